@@ -1,0 +1,15 @@
+"""fourbar: joint reactions, driving torque and shaking loads of a planar four-bar,
+and their minimisation by Cuckoo Search, Firefly and the hybrid H-CS-FA.
+
+>>> import fourbar
+>>> F = fourbar.objectives(fourbar.benchmark.ORIGINAL)
+>>> F.shape
+(12,)
+"""
+from . import benchmark
+from .design import DESIGN_VARIABLES, RESPONSES, InfeasibleDesign
+from .evaluate import objectives, responses
+
+__all__ = ["DESIGN_VARIABLES", "RESPONSES", "InfeasibleDesign", "benchmark",
+           "objectives", "responses"]
+__version__ = "0.1.0"

@@ -1,0 +1,44 @@
+"""Benchmark mechanism B1 of the brief (the paper's Table 1 is not available).
+
+Uniform steel bars, 7850 kg/m^3, 25 mm x 10 mm section (1.9625 kg/m), mass centres
+at mid-length, J = m L^2 / 12.  ``ORIGINAL`` is the design of the brief's table;
+``BOUNDS`` holds the boxes "b1" (like the paper's Table 1) and "b1-wide" (like its
+Table 2, expanded), each an array of shape (16, 2) of [low, high] per variable.
+"""
+import math
+
+import numpy as np
+
+from .design import DESIGN_VARIABLES, as_dict
+
+ORIGINAL = np.array([0.10, 0.40, 0.30, 0.35, 0.0, 0.0, 0.0,
+                     0.19625, 0.785, 0.58875, 1.635417e-4, 1.046667e-2, 4.415625e-3,
+                     0.05, 0.20, 0.15])
+RPM = 300.0
+
+
+def _box(length, ratio, dmax):
+    x = dict(as_dict(ORIGINAL))
+    rows = []
+    for name in DESIGN_VARIABLES:
+        v = x[name]
+        if name.startswith("L"):
+            rows.append((v * (1 - length), v * (1 + length)))
+        elif name.startswith("alpha"):
+            rows.append((-math.pi, math.pi))
+        elif name[0] in "mJ":
+            rows.append((v * ratio[0], v * ratio[1]))
+        else:  # d_p: up to a multiple of the original length of link p
+            rows.append((0.0, dmax * x[f"L{name[1]}"]))
+    return np.array(rows)
+
+
+BOUNDS = {
+    "b1": _box(0.10, (0.5, 2.5), 1.2),
+    "b1-wide": _box(0.30, (0.25, 4.0), 1.5),
+}
+
+
+def original() -> dict:
+    """The B1 original design as {name: value} (SI units)."""
+    return as_dict(ORIGINAL)

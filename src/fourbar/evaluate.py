@@ -1,0 +1,120 @@
+"""Evaluation of designs by the generated kernels: time series and objectives.
+
+The time grid of the paper (eqs. 51-56): t_i = duration * i / (samples - 1),
+i = 0..samples-1; with the defaults t_i = 0.001 i s, one revolution at 300 rpm.
+The crank turns counter-clockwise at constant speed from theta1(0) = 0.
+"""
+import functools
+import math
+
+import numpy as np
+
+from .design import DESIGN_VARIABLES, RESPONSES, InfeasibleDesign, as_vector, check_physical
+from .generated import kernels
+
+G = 9.81  # m/s^2, along -y
+
+
+@functools.lru_cache(maxsize=16)
+def time_grid(rpm: float, samples: int, duration: float):
+    """(t, theta1, cos theta1, sin theta1, omega): arrays of shape (samples,), omega in rad/s.
+
+    Cached and read-only: cos/sin of the crank angle depend on no design variable.
+    """
+    if not (isinstance(samples, (int, np.integer)) and samples >= 2):
+        raise ValueError(f"samples must be an integer >= 2, got {samples!r}")
+    if not (math.isfinite(rpm) and rpm > 0):
+        raise ValueError(f"rpm must be a positive number, got {rpm!r}")
+    if not (math.isfinite(duration) and duration > 0):
+        raise ValueError(f"duration must be a positive number of seconds, got {duration!r}")
+    omega = rpm * 2.0 * math.pi / 60.0
+    t = np.linspace(0.0, duration, samples)
+    th1 = omega * t
+    arrays = (t, th1, np.cos(th1), np.sin(th1))
+    for a in arrays:
+        a.setflags(write=False)
+    return (*arrays, omega)
+
+
+def responses(x, *, rpm: float = 300.0, samples: int = 201, duration: float = 0.2,
+              g: float = G) -> dict:
+    """Time series of one design over the time grid.
+
+    Parameters
+    ----------
+    x : sequence of 16 floats or mapping name -> float
+        The design, SI units, in :data:`DESIGN_VARIABLES` order if a sequence.
+    rpm : float
+        Crank speed, revolutions per minute (counter-clockwise).
+    samples, duration : int, float
+        The time grid: ``samples`` points from 0 to ``duration`` s inclusive.
+    g : float
+        Gravity, m/s^2, acting along -y.
+
+    Returns
+    -------
+    dict of ndarray, each of shape (samples,)
+        ``t`` (s); ``theta1 theta2 theta3`` (rad, continuous); ``omega2 omega3``
+        (rad/s); ``epsilon2 epsilon3`` (rad/s^2); and the 12 :data:`RESPONSES`
+        (N, N m).
+
+    Raises
+    ------
+    InfeasibleDesign
+        When the design is not physical or cannot be assembled at some sample.
+    """
+    v = as_vector(x)
+    check_physical(v)
+    t, th1, c1, s1, omega = time_grid(float(rpm), samples, float(duration))
+    out = np.empty((samples, len(RESPONSES)))
+    kin = np.empty((samples, 6))
+    status = kernels.responses(v, c1, s1, omega, float(g), out, kin)
+    if status >= 0:
+        L1, L2, L3, L4 = v[:4]
+        i = status
+        reach = math.hypot(L4 - L1 * c1[i], L1 * s1[i])
+        raise InfeasibleDesign(
+            f"the linkage cannot be assembled at t = {t[i]:.6g} s (theta1 = "
+            f"{math.degrees(th1[i]):.2f} deg): |O2O4| = {reach:.6g} m is outside "
+            f"[|L2 - L3|, L2 + L3] = [{abs(L2 - L3):.6g}, {L2 + L3:.6g}] m")
+    result = {"t": np.array(t), "theta1": np.array(th1),
+              "theta2": np.unwrap(kin[:, 0]), "theta3": np.unwrap(kin[:, 1]),
+              "omega2": kin[:, 2], "omega3": kin[:, 3],
+              "epsilon2": kin[:, 4], "epsilon3": kin[:, 5]}
+    result.update({name: out[:, j] for j, name in enumerate(RESPONSES)})
+    return result
+
+
+def objectives(X, *, rpm: float = 300.0, samples: int = 201, duration: float = 0.2,
+               g: float = G) -> np.ndarray:
+    """The paper's objective F_j (eq. 51) for a population, in one parallel kernel call.
+
+    F_j = sqrt(sum_i f_j(t_i)^2) / (samples - 1), for the 12 :data:`RESPONSES`.
+
+    Parameters
+    ----------
+    X : array_like, shape (n, 16) or (16,)
+        Designs in :data:`DESIGN_VARIABLES` order, SI units.
+
+    Returns
+    -------
+    ndarray, shape (n, 12) (or (12,) for one design)
+        N or N m; a row of ``inf`` for a design that is not physical or cannot be
+        assembled at some sample (never NaN).
+    """
+    A = np.ascontiguousarray(X, dtype=np.float64)
+    one = A.ndim == 1
+    if one:
+        A = A[None, :]
+    if A.ndim != 2 or A.shape[1] != len(DESIGN_VARIABLES):
+        raise ValueError(f"X must have shape (n, {len(DESIGN_VARIABLES)}), got {np.shape(X)}")
+    _, _, c1, s1, omega = time_grid(float(rpm), samples, float(duration))
+    out = np.empty((A.shape[0], len(RESPONSES)))
+    kernels.objectives(A, c1, s1, omega, float(g), out)
+    return out[0] if one else out
+
+
+def check_design(x, **grid) -> np.ndarray:
+    """Validate one design (raise :class:`InfeasibleDesign` with the reason) and return it (16,)."""
+    responses(x, **grid)
+    return as_vector(x)
