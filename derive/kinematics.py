@@ -84,3 +84,11 @@ def rates():
     sol_a = sp.solve(list(acc), [ddth2, ddth3], dict=True)[0]
     return {dth2: sp.factor(sol_v[dth2]), dth3: sp.factor(sol_v[dth3]),
             ddth2: sol_a[ddth2], ddth3: sol_a[ddth3]}
+
+
+def positions():
+    """``{disc, c2, s2, c3, s3}`` as explicit expressions in c1, s1 and the lengths."""
+    sub = {}
+    for sym, e in position_closed_form():
+        sub[sym] = sp.sympify(e).subs(sub)
+    return {str(k): v for k, v in sub.items() if str(k) in ("disc", "c2", "s2", "c3", "s3")}

@@ -1,5 +1,5 @@
 # GENERATED FILE - do not edit by hand.
-# Written by `python -m derive` from derive/ (inputs sha256 f40b357f8fde5a10bd31fa9aaea5394171adcef5d6fc44c619f296b309d774e3).
+# Written by `python -m derive` from derive/ (inputs sha256 bf1ef8b6e3890951c8becd44bd3c74025be5a0f09b25ad79cd5b82ef4f649307).
 # Regenerate with `python -m derive`; `python -m derive --check` tells whether it is stale.
 """Numba kernels for the four-bar's kinematics, joint reactions and shaking loads.
 
@@ -16,7 +16,7 @@ from math import atan2, cos, inf, isfinite, nan, sin, sqrt
 
 from numba import njit, prange
 
-INPUT_SHA256 = "f40b357f8fde5a10bd31fa9aaea5394171adcef5d6fc44c619f296b309d774e3"
+INPUT_SHA256 = "bf1ef8b6e3890951c8becd44bd3c74025be5a0f09b25ad79cd5b82ef4f649307"
 DESIGN_VARIABLES = ["L1", "L2", "L3", "L4", "alpha1", "alpha2", "alpha3", "m1", "m2", "m3", "J1", "J2", "J3", "d1", "d2", "d3"]
 RESPONSES = ["X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4", "M1", "F_shx", "F_shy", "M_sh"]
 

@@ -118,3 +118,11 @@ def check_design(x, **grid) -> np.ndarray:
     """Validate one design (raise :class:`InfeasibleDesign` with the reason) and return it (16,)."""
     responses(x, **grid)
     return as_vector(x)
+
+
+def grid_for(rpm: float, samples: int = 201) -> dict:
+    """Keyword arguments of the paper's grid for any speed: one revolution, 200 steps.
+
+    At 300 rpm this is exactly the paper's t = 0, 0.001, ..., 0.2 s.
+    """
+    return {"rpm": float(rpm), "samples": samples, "duration": 60.0 / float(rpm)}

@@ -1,0 +1,94 @@
+"""The evaluation API's contract: names, shapes, input checks, inf (never NaN)."""
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import fourbar
+from fourbar import benchmark
+
+
+def test_names_in_the_briefs_order():
+    assert fourbar.DESIGN_VARIABLES == ("L1", "L2", "L3", "L4", "alpha1", "alpha2", "alpha3",
+                                        "m1", "m2", "m3", "J1", "J2", "J3", "d1", "d2", "d3")
+    assert fourbar.RESPONSES == ("X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4",
+                                 "M1", "F_shx", "F_shy", "M_sh")
+
+
+def test_benchmark_b1_is_uniform_steel_bars():
+    x = dict(zip(fourbar.DESIGN_VARIABLES, benchmark.ORIGINAL))
+    for p in (1, 2, 3):
+        L = x[f"L{p}"]
+        assert x[f"m{p}"] == pytest.approx(7850 * 0.025 * 0.010 * L)
+        assert x[f"J{p}"] == pytest.approx(x[f"m{p}"] * L**2 / 12, rel=1e-5)
+        assert x[f"d{p}"] == pytest.approx(L / 2)
+    lo, hi = benchmark.BOUNDS["b1"].T
+    assert np.all(lo <= benchmark.ORIGINAL) and np.all(benchmark.ORIGINAL <= hi)
+    assert lo[0] == pytest.approx(0.09) and hi[13] == pytest.approx(0.12)
+    wlo, whi = benchmark.BOUNDS["b1-wide"].T
+    assert np.all(wlo <= lo) and np.all(hi <= whi)
+
+
+def test_responses_keys_shapes_and_mapping_input():
+    s = fourbar.responses(benchmark.original())
+    for k in ("t", "theta1", "theta2", "theta3", *fourbar.RESPONSES):
+        assert s[k].shape == (201,)
+    assert s["t"][-1] == pytest.approx(0.2) and s["t"][1] == pytest.approx(0.001)
+    assert s["theta1"][-1] == pytest.approx(2 * np.pi)
+    s2 = fourbar.responses(list(benchmark.ORIGINAL))
+    assert all(np.array_equal(s[k], s2[k]) for k in s)
+
+
+def test_objective_is_papers_eq_51():
+    s = fourbar.responses(benchmark.ORIGINAL)
+    F = fourbar.objectives(benchmark.ORIGINAL)
+    want = [np.sqrt(np.sum(s[r] ** 2)) / 200 for r in fourbar.RESPONSES]
+    np.testing.assert_allclose(F, want, rtol=1e-13)
+
+
+@pytest.mark.parametrize("bad, match", [
+    ({"L1": 0.1}, "missing design variable"),
+    ({**benchmark.original(), "L5": 1.0}, "unknown design variable"),
+    ({**benchmark.original(), "m2": "heavy"}, "m2 must be a number"),
+    ({**benchmark.original(), "J1": float("nan")}, "J1 = nan is not a finite"),
+    ({**benchmark.original(), "m1": -1.0}, "m1 = -1.0 kg must be positive"),
+    ({**benchmark.original(), "L2": 0.0}, "L2 = 0.0 m must be positive"),
+    ({**benchmark.original(), "d3": -0.1}, "d3 = -0.1 m must be non-negative"),
+    ({**benchmark.original(), "L1": 0.3}, "cannot be assembled at t = "),
+    ([1.0] * 15, "16 entries"),
+])
+def test_bad_designs_raise_with_reason(bad, match):
+    with pytest.raises(fourbar.InfeasibleDesign, match=match):
+        fourbar.responses(bad)
+    assert issubclass(fourbar.InfeasibleDesign, ValueError)
+
+
+def test_objectives_inf_rows_never_nan():
+    X = np.tile(benchmark.ORIGINAL, (6, 1))
+    X[1, 0] = 0.3          # cannot be assembled
+    X[2, 8] = np.nan       # NaN mass
+    X[3, 11] = -1.0        # negative inertia
+    X[4, 5] = np.inf
+    F = fourbar.objectives(X)
+    assert not np.isnan(F).any()
+    assert np.all(np.isinf(F[1:5])) and np.all(np.isfinite(F[[0, 5]]))
+    assert np.array_equal(F[0], F[5])
+
+
+def test_objectives_rejects_bad_shapes():
+    with pytest.raises(ValueError, match=r"shape \(n, 16\)"):
+        fourbar.objectives(np.zeros((3, 15)))
+
+
+def test_same_input_same_bits():
+    rng = np.random.default_rng(0)
+    from tests.conftest import random_designs
+    X = random_designs(rng, 500, "b1-wide")
+    assert np.array_equal(fourbar.objectives(X), fourbar.objectives(X.copy()), equal_nan=True)
+
+
+def test_import_does_not_load_sympy():
+    code = "import sys, fourbar; fourbar.objectives(fourbar.benchmark.ORIGINAL); print('sympy' in sys.modules)"
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.stdout.strip() == "False", r.stderr
