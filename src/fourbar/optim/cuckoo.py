@@ -1,0 +1,185 @@
+"""Cuckoo Search (Yang & Deb 2009), after Yang's reference MATLAB code ``cuckoo_search.m``.
+
+One generation (``2 n`` objective evaluations, in two calls of the evaluator):
+
+1. *Lévy flights* (``get_cuckoos``): every nest lays an egg
+   ``u_i + 0.01 * L_i * (u_i - best) * N(0, 1)`` with a Mantegna Lévy step ``L_i``
+   (β = 1.5) per component; clipped to the box; all ``n`` eggs evaluated in one call;
+   greedy replacement of nest ``i`` by egg ``i`` (``get_best_nest``).
+2. *Discovery* (``empty_nests``): a fraction ``p_a`` of the components is abandoned
+   and rebuilt by a biased random walk ``u + r * (u[perm1] - u[perm2])`` (one
+   uniform ``r`` per generation, as in Yang's code), masked per component by
+   ``rand > p_a``; clipped; all ``n`` evaluated in one call; greedy replacement.
+
+The initial population costs ``n`` evaluations. Everything runs in the unit cube
+(see ``docs/algorithms.md``).
+"""
+from __future__ import annotations
+
+from math import gamma, pi, sin
+from types import SimpleNamespace
+
+import numpy as np
+
+from .problem import Algorithm
+
+__all__ = ["CuckooSearch", "mantegna_sigma", "levy_steps", "lay_eggs", "discover", "greedy_replace"]
+
+
+def mantegna_sigma(beta=1.5):
+    """Scale of the numerator Gaussian in Mantegna's algorithm.
+
+    Parameters
+    ----------
+    beta : float
+        Lévy index, ``0 < beta < 2``.
+
+    Returns
+    -------
+    float
+        ``(Γ(1+β) sin(πβ/2) / (Γ((1+β)/2) β 2^((β-1)/2)))^(1/β)`` (≈ 0.6966 for β = 1.5).
+    """
+    num = gamma(1.0 + beta) * sin(pi * beta / 2.0)
+    den = gamma((1.0 + beta) / 2.0) * beta * 2.0 ** ((beta - 1.0) / 2.0)
+    return (num / den) ** (1.0 / beta)
+
+
+def levy_steps(rng, shape, beta=1.5):
+    """Draw Mantegna Lévy steps ``u / |v|^(1/β)``, ``u ~ N(0, σ²)``, ``v ~ N(0, 1)``.
+
+    The tail is ``P(|s| > x) ~ C x^(-β)``: the power of ``|v|`` near 0 gives it.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+    shape : tuple of int
+    beta : float
+
+    Returns
+    -------
+    ndarray, shape ``shape``
+    """
+    u = rng.standard_normal(shape) * mantegna_sigma(beta)
+    v = rng.standard_normal(shape)
+    return u / np.abs(v) ** (1.0 / beta)
+
+
+def lay_eggs(U, best, rng, beta=1.5, step_scale=0.01):
+    """Yang's ``get_cuckoos``: one Lévy-flight egg per nest, clipped to the unit cube.
+
+    Parameters
+    ----------
+    U : ndarray, shape (n, d)
+        Nests, unit cube.
+    best : ndarray, shape (d,)
+        Best-so-far, unit cube. The step is proportional to ``U - best``, so the best
+        nest itself stays put and far nests take big steps.
+    rng : numpy.random.Generator
+    beta : float
+        Lévy index.
+    step_scale : float
+        Yang's 0.01.
+
+    Returns
+    -------
+    ndarray, shape (n, d)
+    """
+    L = levy_steps(rng, U.shape, beta)
+    step = step_scale * L * (U - best[None, :])
+    return np.clip(U + step * rng.standard_normal(U.shape), 0.0, 1.0)
+
+
+def discover(U, pa, rng):
+    """Yang's ``empty_nests``: rebuild a fraction ``pa`` of the components by a biased walk.
+
+    Parameters
+    ----------
+    U : ndarray, shape (n, d)
+        Nests, unit cube.
+    pa : float
+        Discovery rate.
+    rng : numpy.random.Generator
+
+    Returns
+    -------
+    ndarray, shape (n, d)
+        ``U + r * (U[perm1] - U[perm2]) * (rand(n, d) > pa)``, clipped, with one
+        uniform ``r`` for the whole generation (Yang's ``rand`` without arguments).
+    """
+    n = U.shape[0]
+    keep = rng.random(U.shape) > pa
+    r = rng.random()
+    step = r * (U[rng.permutation(n)] - U[rng.permutation(n)])
+    return np.clip(U + step * keep, 0.0, 1.0)
+
+
+def greedy_replace(U, F, U_new, F_new, rule):
+    """Replace nest ``i`` by trial ``i`` where ``rule.accept(F_new[i], F[i])`` (in place).
+
+    Parameters
+    ----------
+    U, U_new : ndarray, shape (n, d)
+    F, F_new : ndarray, shape (n, m)
+    rule : Rule
+
+    Returns
+    -------
+    ndarray, shape (n,), bool
+        Which nests were replaced.
+    """
+    ok = rule.accept(F_new, F)
+    U[ok] = U_new[ok]
+    F[ok] = F_new[ok]
+    return ok
+
+
+class CuckooSearch(Algorithm):
+    """Cuckoo Search of Yang & Deb, reference-code version.
+
+    Parameters
+    ----------
+    n : int
+        Number of nests (paper: 25).
+    pa : float
+        Discovery rate of alien eggs (paper: 0.25).
+    beta : float
+        Lévy index of the Mantegna steps (Yang: 1.5).
+    step_scale : float
+        Factor of the Lévy step (Yang: 0.01).
+
+    Notes
+    -----
+    Evaluations: ``n`` for the initial nests, then ``2 n`` per generation (two calls
+    of the evaluator with ``n`` rows each).
+    """
+
+    name = "cs"
+
+    def __init__(self, n=25, pa=0.25, beta=1.5, step_scale=0.01):
+        if int(n) < 2:
+            raise ValueError("n must be >= 2")
+        if not 0.0 <= pa <= 1.0:
+            raise ValueError("pa must be in [0, 1]")
+        if not 0.0 < beta < 2.0:
+            raise ValueError("beta must be in (0, 2)")
+        self.n = int(n)
+        self.pa = float(pa)
+        self.beta = float(beta)
+        self.step_scale = float(step_scale)
+
+    def initial_evaluations(self):
+        return self.n
+
+    def evaluations_per_generation(self):
+        return 2 * self.n
+
+    def setup(self, ctx):
+        U = ctx.initial_population(self.n)
+        F = ctx.evaluate(U)
+        return SimpleNamespace(U=U, F=F)
+
+    def step(self, ctx, state, generation):
+        eggs = lay_eggs(state.U, ctx.best_u, ctx.rng, self.beta, self.step_scale)
+        greedy_replace(state.U, state.F, eggs, ctx.evaluate(eggs), ctx.rule)
+        trial = discover(state.U, self.pa, ctx.rng)
+        greedy_replace(state.U, state.F, trial, ctx.evaluate(trial), ctx.rule)

@@ -1,0 +1,184 @@
+"""Firefly Algorithm (Yang 2008), after Yang's reference MATLAB code ``fa_mincon.m``.
+
+One generation (``n`` objective evaluations, one call of the evaluator):
+
+* rank the fireflies by brightness (lower objective = brighter; several objectives:
+  the comparison rule, by default the paper's Algorithm 2 "strictly smaller in every
+  objective");
+* every firefly ``i`` moves toward every firefly ``j`` brighter than it, in
+  increasing order of dimness of ``j`` (Yang sorts the population first)::
+
+      r = |u_i - u_j_old|                         (unit cube, Euclidean)
+      β = (β0 - βmin) exp(-γ r²) + βmin
+      u_i <- u_i + β (u_j_old - u_i) + α (rand(d) - 0.5)
+
+  where ``u_i`` is the firefly's current (already partly moved) position and
+  ``u_j_old`` the attractor's position at the start of the generation;
+* a firefly that no other is brighter than (the brightest, or a non-dominated one)
+  takes a random walk ``u_i + α (rand(d) - 0.5)`` (Yang's rule "if there is no
+  brighter one, it moves randomly"; without it a multi-objective population under
+  the strict rule can freeze, see ``docs/algorithms.md``);
+* clip to the unit cube, evaluate the whole population, ``α <- δ α``.
+
+``scale = |Ub - Lb|`` of Yang's code is 1 because everything runs in the unit cube.
+α decays geometrically, ``α_k = α0 δ^(k-1)`` in generation ``k`` with ``δ = 0.97``
+(Yang's ``alpha = alpha*delta``), which does not depend on the budget, so a run
+with a larger budget repeats the shorter run exactly as its prefix.
+"""
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+
+from .compare import brighter_matrix
+from .problem import Algorithm
+
+__all__ = ["FireflyAlgorithm", "attractiveness", "firefly_move", "move_order"]
+
+
+def attractiveness(r2, beta0=1.0, beta_min=0.2, gamma=1.0):
+    """Yang's attractiveness ``β = (β0 - βmin) exp(-γ r²) + βmin``.
+
+    Parameters
+    ----------
+    r2 : array_like
+        Squared distances.
+    beta0, beta_min, gamma : float
+
+    Returns
+    -------
+    ndarray, same shape as ``r2``
+    """
+    return (beta0 - beta_min) * np.exp(-gamma * np.asarray(r2, dtype=np.float64)) + beta_min
+
+
+def move_order(brighter):
+    """Order in which attractors act: brightest first (Yang sorts by brightness).
+
+    Parameters
+    ----------
+    brighter : ndarray, shape (k, k), bool
+        ``brighter[i, j]``: ``j`` is brighter than ``i`` (attractors among themselves).
+
+    Returns
+    -------
+    ndarray, shape (k,), int
+        Attractors sorted by the number of attractors brighter than them, ties by
+        index (stable). For one objective this is the ascending sort by value.
+    """
+    return np.argsort(brighter.sum(axis=1), kind="stable")
+
+
+def firefly_move(U, A, brighter, noise, alpha, beta0=1.0, beta_min=0.2, gamma=1.0, order=None,
+                 walk_unattracted=True):
+    """Move fireflies ``U`` toward brighter attractors ``A`` (Yang's ``ffa_move``).
+
+    Parameters
+    ----------
+    U : ndarray, shape (n, d)
+        Positions that move (unit cube). Not modified.
+    A : ndarray, shape (k, d)
+        Attractor positions at the start of the generation (for the FA, ``A`` is a
+        copy of ``U``; for H-CS-FA, the nests while ``U`` are the eggs).
+    brighter : ndarray, shape (n, k), bool
+        ``brighter[i, j]``: attractor ``j`` is brighter than firefly ``i``.
+    noise : ndarray, shape (n, k, d)
+        Uniform [0, 1) numbers; ``noise[i, j]`` is used for the move of ``i`` toward
+        ``j``; ``noise[i, i]`` (needs ``k >= n``) for the random walk of a firefly
+        that nothing attracts.
+    alpha : float
+        Randomisation (already decayed for this generation).
+    beta0, beta_min, gamma : float
+        Attractiveness parameters (Yang: 1, 0.2, 1).
+    order : ndarray, shape (k,), int, optional
+        Order of the attractors; default :func:`move_order` of ``brighter`` when it
+        is square, else ``range(k)``.
+    walk_unattracted : bool
+        Give fireflies that no attractor is brighter than a random walk.
+
+    Returns
+    -------
+    ndarray, shape (n, d)
+        New positions, clipped to the unit cube.
+    """
+    U = np.array(U, dtype=np.float64, copy=True)
+    n, k = brighter.shape
+    if order is None:
+        order = move_order(brighter) if n == k else np.arange(k)
+    # Vectorised over the movers i; the loop over attractors j keeps Yang's sequential
+    # update (the position of i after moving toward j is the start of its move toward
+    # the next j), which is the same for every i because a mover's moves do not
+    # depend on other movers.
+    for j in order:
+        rows = np.flatnonzero(brighter[:, j])
+        if rows.size == 0:
+            continue
+        diff = A[j][None, :] - U[rows]
+        beta = attractiveness(np.einsum("ij,ij->i", diff, diff), beta0, beta_min, gamma)
+        U[rows] += beta[:, None] * diff + alpha * (noise[rows, j] - 0.5)
+    if walk_unattracted:
+        lone = np.flatnonzero(~brighter.any(axis=1))
+        if lone.size:
+            U[lone] += alpha * (noise[lone, lone] - 0.5)
+    return np.clip(U, 0.0, 1.0)
+
+
+class FireflyAlgorithm(Algorithm):
+    """Firefly Algorithm of Yang, reference-code version, in the unit cube.
+
+    Parameters
+    ----------
+    n : int
+        Number of fireflies (paper: 40).
+    alpha : float
+        Initial randomisation α0 (paper: 0.5).
+    gamma : float
+        Absorption coefficient γ (paper: 1), distances in the unit cube.
+    beta0 : float
+        Attractiveness at r = 0 (Yang: 1).
+    beta_min : float
+        Minimum attractiveness (Yang: 0.2; the paper's "β0 = 0.2").
+    alpha_decay : float
+        δ in ``α <- δ α`` per generation (Yang: 0.97).
+    walk_unattracted : bool
+        Random walk of fireflies that no other is brighter than (Yang's rule).
+
+    Notes
+    -----
+    Evaluations: ``n`` for the initial population, then ``n`` per generation (one call).
+    """
+
+    name = "fa"
+
+    def __init__(self, n=40, alpha=0.5, gamma=1.0, beta0=1.0, beta_min=0.2, alpha_decay=0.97,
+                 walk_unattracted=True):
+        if int(n) < 2:
+            raise ValueError("n must be >= 2")
+        if not 0.0 < alpha_decay <= 1.0:
+            raise ValueError("alpha_decay must be in (0, 1]")
+        self.n = int(n)
+        self.alpha = float(alpha)
+        self.gamma = float(gamma)
+        self.beta0 = float(beta0)
+        self.beta_min = float(beta_min)
+        self.alpha_decay = float(alpha_decay)
+        self.walk_unattracted = bool(walk_unattracted)
+
+    def initial_evaluations(self):
+        return self.n
+
+    def evaluations_per_generation(self):
+        return self.n
+
+    def setup(self, ctx):
+        U = ctx.initial_population(self.n)
+        return SimpleNamespace(U=U, F=ctx.evaluate(U))
+
+    def step(self, ctx, state, generation):
+        alpha = self.alpha * self.alpha_decay ** (generation - 1)
+        M = brighter_matrix(state.F, ctx.rule)
+        noise = ctx.rng.random((self.n, self.n, ctx.d))
+        U = firefly_move(state.U, state.U.copy(), M, noise, alpha, self.beta0, self.beta_min, self.gamma,
+                         order=move_order(M), walk_unattracted=self.walk_unattracted)
+        state.U, state.F = U, ctx.evaluate(U)

@@ -1,0 +1,107 @@
+"""Hybrid Cuckoo Search and Firefly Algorithm (H-CS-FA), reconstructed.
+
+The paper (Section 3.1) says only that H-CS-FA "is based on the CS algorithm which
+incorporates a part of the FA" and that a new solution becomes the best only when all
+its objectives are smaller than the best's (Algorithm 2); Algorithms 1 and 2 are
+images missing from the text. This is the project's reconstruction (reasons in
+``docs/algorithms.md``). One generation, ``2 n`` evaluations in two calls:
+
+1. Lévy-flight eggs, exactly as in CS: ``e_i = u_i + 0.01 L (u_i - best) N(0, 1)``.
+2. FA attraction of the eggs: egg ``i`` moves toward every *nest* ``j`` brighter than
+   its own nest ``i`` (brightness known from the nests' objective values, so no extra
+   evaluation), brightest first, with Yang's move
+   ``e_i <- e_i + β(r)(u_j - e_i) + α (rand - 0.5)``, ``r = |e_i - u_j|``; an egg
+   whose nest has no brighter nest (the best nest, whose Lévy step is zero) takes
+   the FA random walk ``e_i + α (rand - 0.5)`` instead, a local search around the
+   best. α decays by δ per generation as in the FA. Clip, evaluate all eggs (one
+   call), greedy replacement of nest ``i`` by egg ``i`` under the comparison rule.
+3. Discovery of a fraction ``p_a``, exactly as in CS; evaluate (one call); greedy.
+
+The best-so-far is updated by Algorithm 2 after every call.
+"""
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+from .compare import brighter_matrix
+from .cuckoo import discover, greedy_replace, lay_eggs
+from .firefly import firefly_move, move_order
+from .problem import Algorithm
+
+__all__ = ["HybridCSFA"]
+
+
+class HybridCSFA(Algorithm):
+    """H-CS-FA: Cuckoo Search backbone with a Firefly attraction of the new eggs.
+
+    Parameters
+    ----------
+    n : int
+        Number of nests (paper: 25).
+    pa : float
+        Discovery rate (paper: 0.25).
+    alpha : float
+        Initial FA randomisation α0 (paper: 0.5).
+    gamma : float
+        FA absorption coefficient (paper: 1), unit-cube distances.
+    beta0 : float
+        FA attractiveness at r = 0 (Yang: 1).
+    beta_min : float
+        FA minimum attractiveness (Yang: 0.2; the paper's "β0 = 0.2").
+    alpha_decay : float
+        δ of ``α <- δ α`` per generation (Yang: 0.97).
+    beta : float
+        Lévy index (1.5).
+    step_scale : float
+        Lévy step factor (0.01).
+
+    Notes
+    -----
+    Evaluations: ``n`` for the initial nests, then ``2 n`` per generation (two calls),
+    the same as CS, so CS and H-CS-FA compare at equal budgets generation by generation.
+    """
+
+    name = "hcsfa"
+
+    def __init__(self, n=25, pa=0.25, alpha=0.5, gamma=1.0, beta0=1.0, beta_min=0.2, alpha_decay=0.97,
+                 beta=1.5, step_scale=0.01):
+        if int(n) < 2:
+            raise ValueError("n must be >= 2")
+        if not 0.0 <= pa <= 1.0:
+            raise ValueError("pa must be in [0, 1]")
+        if not 0.0 < beta < 2.0:
+            raise ValueError("beta must be in (0, 2)")
+        if not 0.0 < alpha_decay <= 1.0:
+            raise ValueError("alpha_decay must be in (0, 1]")
+        self.n = int(n)
+        self.pa = float(pa)
+        self.alpha = float(alpha)
+        self.gamma = float(gamma)
+        self.beta0 = float(beta0)
+        self.beta_min = float(beta_min)
+        self.alpha_decay = float(alpha_decay)
+        self.beta = float(beta)
+        self.step_scale = float(step_scale)
+
+    def initial_evaluations(self):
+        return self.n
+
+    def evaluations_per_generation(self):
+        return 2 * self.n
+
+    def setup(self, ctx):
+        U = ctx.initial_population(self.n)
+        return SimpleNamespace(U=U, F=ctx.evaluate(U))
+
+    def step(self, ctx, state, generation):
+        rng = ctx.rng
+        alpha = self.alpha * self.alpha_decay ** (generation - 1)
+        eggs = lay_eggs(state.U, ctx.best_u, rng, self.beta, self.step_scale)
+        # Brightness of the nests, known without evaluating: M[i, j] = nest j brighter than nest i.
+        M = brighter_matrix(state.F, ctx.rule)
+        noise = rng.random((self.n, self.n, ctx.d))
+        eggs = firefly_move(eggs, state.U, M, noise, alpha, self.beta0, self.beta_min, self.gamma,
+                            order=move_order(M), walk_unattracted=True)
+        greedy_replace(state.U, state.F, eggs, ctx.evaluate(eggs), ctx.rule)
+        trial = discover(state.U, self.pa, rng)
+        greedy_replace(state.U, state.F, trial, ctx.evaluate(trial), ctx.rule)

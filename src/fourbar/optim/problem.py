@@ -1,0 +1,351 @@
+"""Problem, termination, per-generation state and result objects.
+
+The optimisers work in the unit cube ``[0, 1]^d`` and map to the bounds only to
+evaluate (see ``docs/algorithms.md``); the objects here speak in the user's
+variables (bounds space) throughout.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable, Optional, Sequence
+
+import numpy as np
+
+__all__ = [
+    "Problem",
+    "Termination",
+    "History",
+    "State",
+    "Result",
+    "OptimizationInterrupted",
+    "Algorithm",
+]
+
+
+class Problem:
+    """A box-bounded, vectorised minimisation problem.
+
+    Parameters
+    ----------
+    lower, upper : array_like, shape (d,)
+        Finite bounds of the design variables, ``lower <= upper``. A variable with
+        ``lower == upper`` is fixed.
+    evaluate : callable
+        ``evaluate(X) -> F`` with ``X`` an ``(n, d)`` float64 array of designs (rows)
+        and ``F`` an ``(n, n_obj)`` array of objective values (an ``(n,)`` array is
+        accepted when ``n_obj == 1``). ``inf`` or NaN in a row marks that design as
+        infeasible. The optimisers call it once per population, never row by row.
+    n_obj : int
+        Number of objectives, ``>= 1``.
+    names : sequence of str, optional
+        Names of the design variables, length ``d`` (for reports only).
+
+    Attributes
+    ----------
+    lower, upper : ndarray, shape (d,)
+    width : ndarray, shape (d,)
+        ``upper - lower``.
+    d : int
+        Number of design variables.
+    """
+
+    def __init__(self, lower, upper, evaluate: Callable, n_obj: int, names: Optional[Sequence[str]] = None):
+        lower = np.array(lower, dtype=np.float64).reshape(-1)
+        upper = np.array(upper, dtype=np.float64).reshape(-1)
+        if lower.shape != upper.shape or lower.size == 0:
+            raise ValueError(f"lower and upper must have the same shape (d,), got {lower.shape} and {upper.shape}")
+        if not (np.all(np.isfinite(lower)) and np.all(np.isfinite(upper))):
+            raise ValueError("bounds must be finite")
+        if np.any(upper < lower):
+            raise ValueError("every upper bound must be >= its lower bound")
+        n_obj = int(n_obj)
+        if n_obj < 1:
+            raise ValueError("n_obj must be >= 1")
+        if not callable(evaluate):
+            raise TypeError("evaluate must be callable")
+        if names is not None:
+            names = tuple(str(s) for s in names)
+            if len(names) != lower.size:
+                raise ValueError(f"{len(names)} names for {lower.size} variables")
+        self.lower = lower
+        self.upper = upper
+        self.width = upper - lower
+        self.d = lower.size
+        self.n_obj = n_obj
+        self.names = names
+        self._evaluate = evaluate
+
+    def to_bounds(self, U):
+        """Map unit-cube points to design space.
+
+        Parameters
+        ----------
+        U : ndarray, shape (n, d)
+            Points in ``[0, 1]^d``.
+
+        Returns
+        -------
+        ndarray, shape (n, d)
+            ``lower + U * (upper - lower)``.
+        """
+        return self.lower + np.asarray(U, dtype=np.float64) * self.width
+
+    def to_unit(self, X):
+        """Map designs to the unit cube (inverse of :meth:`to_bounds`; fixed variables map to 0).
+
+        Parameters
+        ----------
+        X : ndarray, shape (n, d)
+
+        Returns
+        -------
+        ndarray, shape (n, d)
+        """
+        X = np.asarray(X, dtype=np.float64)
+        w = np.where(self.width > 0, self.width, 1.0)
+        return np.where(self.width > 0, (X - self.lower) / w, 0.0)
+
+    def evaluate(self, X):
+        """Call the user's evaluator once and check the shape of its answer.
+
+        Parameters
+        ----------
+        X : ndarray, shape (n, d)
+
+        Returns
+        -------
+        ndarray, shape (n, n_obj), float64
+            Raw values (not sanitised; see :func:`fourbar.optim.compare.sanitize`).
+        """
+        X = np.ascontiguousarray(X, dtype=np.float64)
+        F = np.asarray(self._evaluate(X), dtype=np.float64)
+        n = X.shape[0]
+        if F.ndim == 1 and self.n_obj == 1 and F.shape[0] == n:
+            F = F[:, None]
+        if F.shape != (n, self.n_obj):
+            raise ValueError(f"evaluate returned shape {F.shape}, expected {(n, self.n_obj)}")
+        return F
+
+    def __repr__(self):
+        return f"Problem(d={self.d}, n_obj={self.n_obj})"
+
+
+class Termination:
+    """Stop after a number of generations or of objective evaluations (exactly one).
+
+    Parameters
+    ----------
+    iterations : int, optional
+        Number of generations after the initial population (Yang's ``MaxGeneration``).
+    evaluations : int, optional
+        Budget of objective evaluations (rows passed to ``evaluate``), counting the
+        initial population. A generation is started only if it fits entirely in the
+        remaining budget, so the budget is **never exceeded**; the run may end up to
+        one generation's worth of evaluations below it. It must cover at least the
+        initial population.
+    """
+
+    def __init__(self, iterations: Optional[int] = None, evaluations: Optional[int] = None):
+        if (iterations is None) == (evaluations is None):
+            raise ValueError("give exactly one of iterations= or evaluations=")
+        if iterations is not None and int(iterations) < 0:
+            raise ValueError("iterations must be >= 0")
+        if evaluations is not None and int(evaluations) < 1:
+            raise ValueError("evaluations must be >= 1")
+        self.iterations = None if iterations is None else int(iterations)
+        self.evaluations = None if evaluations is None else int(evaluations)
+
+    def max_generations(self, initial: int, per_generation: int) -> int:
+        """Number of generations to run.
+
+        Parameters
+        ----------
+        initial : int
+            Evaluations spent on the initial population.
+        per_generation : int
+            Evaluations spent by one generation.
+
+        Returns
+        -------
+        int
+        """
+        if self.iterations is not None:
+            return self.iterations
+        if self.evaluations < initial:
+            raise ValueError(
+                f"an evaluation budget of {self.evaluations} does not cover the initial population ({initial})"
+            )
+        return (self.evaluations - initial) // per_generation
+
+    def __repr__(self):
+        if self.iterations is not None:
+            return f"Termination(iterations={self.iterations})"
+        return f"Termination(evaluations={self.evaluations})"
+
+
+@dataclass
+class History:
+    """Best-so-far after each completed generation (row 0: after the initial population).
+
+    Attributes
+    ----------
+    f : ndarray, shape (iterations + 1, n_obj)
+        Objective values of the best-so-far (``inf`` while nothing feasible was found).
+    x : ndarray, shape (iterations + 1, d)
+        The best-so-far design (NaN while nothing feasible was found).
+    evaluations : ndarray, shape (iterations + 1,), int
+        Cumulative number of objective evaluations at the end of each generation.
+    """
+
+    f: np.ndarray
+    x: np.ndarray
+    evaluations: np.ndarray
+
+
+@dataclass
+class State:
+    """What the callback sees after each generation (and after the initial population).
+
+    Attributes
+    ----------
+    algorithm : str
+        Registry name of the algorithm.
+    iteration : int
+        0 after the initial population, then 1, 2, ... after each generation.
+    max_iterations : int
+        Generations the termination allows (for progress bars).
+    evaluations : int
+        Cumulative objective evaluations so far.
+    X : ndarray, shape (k, d)
+        Every design evaluated in this generation, in evaluation order (bounds space).
+        For CS and H-CS-FA this is both calls of the generation stacked (``k = 2n``).
+    F : ndarray, shape (k, n_obj)
+        Their sanitised objective values (infeasible rows all ``inf``).
+    best_x : ndarray, shape (d,)
+        Best-so-far design (NaN if none is feasible yet).
+    best_f : ndarray, shape (n_obj,)
+        Its objective values (``inf`` if none is feasible yet).
+    pop_X : ndarray, shape (n, d)
+        The current population (nests / fireflies) in bounds space.
+    pop_F : ndarray, shape (n, n_obj)
+        Its objective values.
+
+    Notes
+    -----
+    Arrays are copies owned by the callback; modifying them does not affect the run.
+    """
+
+    algorithm: str
+    iteration: int
+    max_iterations: int
+    evaluations: int
+    X: np.ndarray
+    F: np.ndarray
+    best_x: np.ndarray
+    best_f: np.ndarray
+    pop_X: np.ndarray
+    pop_F: np.ndarray
+
+    @property
+    def feasible(self) -> bool:
+        """True once a feasible design has been found."""
+        return bool(np.all(np.isfinite(self.best_f)))
+
+
+@dataclass
+class Result:
+    """Outcome of :func:`fourbar.optim.minimize`.
+
+    Attributes
+    ----------
+    x : ndarray, shape (d,)
+        Best design found (bounds space), NaN-filled if no evaluated design was feasible.
+    f : ndarray, shape (n_obj,)
+        Its objective values, all ``inf`` if no evaluated design was feasible.
+    evaluations : int
+        Objective evaluations actually performed (rows passed to ``evaluate``).
+    iterations : int
+        Generations completed after the initial population.
+    history : History
+        Best-so-far per completed generation, ``iterations + 1`` rows.
+    stopped_early : bool
+        True if the run ended before its termination (Ctrl-C, or the callback
+        returned True).
+    interrupted : bool
+        True if a KeyboardInterrupt ended the run.
+    feasible : bool
+        False if no evaluated design was feasible.
+    algorithm : str
+        Registry name of the algorithm.
+    seed : object
+        The seed given to :func:`minimize`.
+    rule : str
+        Name of the comparison rule used.
+    X : ndarray, shape (n, d)
+        Final population (bounds space).
+    F : ndarray, shape (n, n_obj)
+        Its objective values.
+    """
+
+    x: np.ndarray
+    f: np.ndarray
+    evaluations: int
+    iterations: int
+    history: History
+    stopped_early: bool = False
+    interrupted: bool = False
+    feasible: bool = True
+    algorithm: str = ""
+    seed: object = None
+    rule: str = ""
+    X: np.ndarray = field(default_factory=lambda: np.empty((0, 0)))
+    F: np.ndarray = field(default_factory=lambda: np.empty((0, 0)))
+
+
+class OptimizationInterrupted(KeyboardInterrupt):
+    """KeyboardInterrupt carrying the result so far (raised with ``on_interrupt="raise"``).
+
+    Attributes
+    ----------
+    result : Result
+    """
+
+    def __init__(self, result: Result):
+        super().__init__("optimisation interrupted")
+        self.result = result
+
+
+class Algorithm:
+    """Base class of the optimisers: parameters only, no run state.
+
+    Subclasses implement :meth:`setup` and :meth:`step`; :func:`fourbar.optim.minimize`
+    drives them. Run state lives in the object :meth:`setup` returns, so one
+    algorithm object can be reused for many runs (and seeds).
+    """
+
+    #: Registry name.
+    name = "algorithm"
+
+    def initial_evaluations(self) -> int:
+        """Evaluations spent on the initial population."""
+        raise NotImplementedError
+
+    def evaluations_per_generation(self) -> int:
+        """Evaluations spent by one generation (exact, constant)."""
+        raise NotImplementedError
+
+    def setup(self, ctx):
+        """Create and evaluate the initial population; return the run state.
+
+        The state must have attributes ``U`` (population in the unit cube, shape
+        (n, d)) and ``F`` (its sanitised objectives, shape (n, n_obj)).
+        """
+        raise NotImplementedError
+
+    def step(self, ctx, state, generation: int) -> None:
+        """Run generation number ``generation`` (1-based), updating ``state`` in place."""
+        raise NotImplementedError
+
+    def __repr__(self):
+        params = ", ".join(f"{k}={v!r}" for k, v in vars(self).items())
+        return f"{type(self).__name__}({params})"
