@@ -1,0 +1,310 @@
+"""Optimisation runs on a mechanism: the paper's three cases, results on disk.
+
+``optimize`` runs one (case, algorithm, seed) and writes ``result.json``,
+``responses.csv`` and figures; ``reproduce`` runs the paper's Table 3 study.
+Every file is written atomically; Ctrl-C keeps the best result found so far.
+"""
+import csv
+import io
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__
+from .design import DESIGN_VARIABLES, RESPONSES, as_dict
+from .evaluate import objectives, responses
+from .io import UsageError, atomic_write_json, atomic_write_text, write_series_csv
+from .mechanism import Mechanism, builtin, load_bounds, load_mechanism, validate
+
+#: The paper's cases (eqs. 51-56): the responses each one minimises.
+CASES = {
+    1: RESPONSES[:8],
+    2: RESPONSES[:9],
+    3: ("F_shx", "F_shy", "M_sh"),
+}
+ALGORITHM_NAMES = {"fa": "FA", "cs": "CS", "hcsfa": "H-CS-FA"}
+DEFAULT_ITERATIONS = 500  # the paper's iter_max
+
+
+def case_problem(mech: Mechanism, case: int):
+    """The case's objectives as a :class:`fourbar.optim.Problem`.
+
+    Each objective is F_j / F_j(original), so 1 is the original design and the
+    reduction in percent is 100 (1 - value).  Returns (problem, F_original (12,)).
+    """
+    from .optim import Problem
+
+    names = CASES[case]
+    idx = np.array([RESPONSES.index(n) for n in names])
+    F0 = objectives(mech.original, **mech.grid)
+    if not np.all(F0[idx] > 0):
+        raise UsageError(f"{mech.name}: the original design has a zero objective in case {case}; "
+                         "nothing to reduce")
+    scale = F0[idx]
+    grid = mech.grid
+
+    def evaluate(X):
+        return objectives(X, **grid)[:, idx] / scale
+
+    return Problem(mech.bounds[:, 0], mech.bounds[:, 1], evaluate, len(names), DESIGN_VARIABLES), F0
+
+
+def reduction_percent(F, F0):
+    """100 (1 - F/F0) per response; (12,) arrays in, dict by name out."""
+    return {n: (100.0 * (1.0 - f / f0) if f0 > 0 else None) for n, f, f0 in zip(RESPONSES, F, F0)}
+
+
+class _Progress:
+    """tqdm bar over generations, quiet when asked or when stderr is not a terminal."""
+
+    def __init__(self, total, label, quiet):
+        self.bar = None
+        if not quiet and sys.stderr.isatty():
+            from tqdm import tqdm
+            self.bar = tqdm(total=total, desc=label, unit="gen", leave=False, dynamic_ncols=True)
+
+    def __call__(self, state):
+        if self.bar is not None:
+            if state.iteration:
+                self.bar.update(1)
+            if math.isfinite(state.best_f.max()):
+                self.bar.set_postfix_str(f"worst ratio {state.best_f.max():.4f}", refresh=False)
+        return False
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+
+
+def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, iterations=None,
+                     evaluations=None, out=None, quiet=True, figures=True) -> dict:
+    """Run one optimisation and (with ``out``) write its files; return the result dict.
+
+    The original design is placed in the initial population, so under the paper's
+    rule (Algorithm 2) the reported design is the original or better in every
+    objective of the case.
+    """
+    from .optim import Termination, minimize
+
+    if case not in CASES:
+        raise UsageError(f"unknown case {case!r}; choose 1, 2 or 3")
+    if algorithm not in ALGORITHM_NAMES:
+        raise UsageError(f"unknown algorithm {algorithm!r}; choose {', '.join(ALGORITHM_NAMES)}")
+    if iterations is None and evaluations is None:
+        iterations = DEFAULT_ITERATIONS
+    try:
+        term = Termination(iterations=iterations, evaluations=evaluations)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    problem, F0 = case_problem(mech, case)
+    names = CASES[case]
+    label = f"case {case} {ALGORITHM_NAMES[algorithm]} seed {seed}"
+    progress = _Progress(None, label, quiet)
+    try:
+        t0 = time.perf_counter()
+        res = minimize(problem, algorithm, term, seed=seed, x0=mech.original,
+                       callback=lambda s: (progress.bar and progress.bar.total is None
+                                           and setattr(progress.bar, "total", s.max_iterations))
+                       or progress(s))
+        wall = time.perf_counter() - t0
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    finally:
+        progress.close()
+
+    F = objectives(res.x, **mech.grid) if res.feasible else np.full(12, np.inf)
+    hist = [{"evaluations": int(e), **{n: float(v) * F0[RESPONSES.index(n)] for n, v in zip(names, f)}}
+            for e, f in zip(res.history.evaluations, res.history.f)]
+    result = {
+        "fourbar_version": __version__,
+        "case": case,
+        "objective_names": list(names),
+        "algorithm": algorithm,
+        "seed": seed,
+        "mechanism": mech.name,
+        "bounds": mech.bounds_name,
+        "bounds_box": {n: [float(lo), float(hi)] for n, (lo, hi) in zip(DESIGN_VARIABLES, mech.bounds)},
+        "rpm": mech.rpm,
+        "termination": {"iterations": iterations, "evaluations": evaluations},
+        "design": as_dict(res.x),
+        "original_design": as_dict(mech.original),
+        "objectives": dict(zip(RESPONSES, map(float, F))),
+        "original_objectives": dict(zip(RESPONSES, map(float, F0))),
+        "reduction_percent": reduction_percent(F, F0),
+        "evaluations": int(res.evaluations),
+        "iterations": int(res.iterations),
+        "wall_time_s": wall,
+        "interrupted": bool(res.interrupted),
+        "feasible": bool(res.feasible),
+        "history": hist,
+    }
+    if out is not None:
+        write_run(Path(out), result, mech, figures=figures)
+    if res.interrupted:
+        raise KeyboardInterrupt  # after the files: the CLI reports and exits 130
+    return result
+
+
+def write_run(out: Path, result: dict, mech: Mechanism, figures=True):
+    """result.json, responses.csv (optimised and original) and figures, atomically."""
+    out.mkdir(parents=True, exist_ok=True)
+    x = np.array([result["design"][n] for n in DESIGN_VARIABLES])
+    s_opt = responses(x, **mech.grid)
+    s_orig = responses(mech.original, **mech.grid)
+    cols = ["t", "theta1", "theta2", "theta3", *RESPONSES]
+    series = {c: s_opt[c] for c in cols}
+    series.update({f"original_{c}": s_orig[c] for c in cols[2:]})
+    write_series_csv(out / "responses.csv", series, cols + [f"original_{c}" for c in cols[2:]])
+    if figures:
+        from .plots import convergence_figure, responses_figure
+        title = (f"Case {result['case']}, {ALGORITHM_NAMES[result['algorithm']]}, seed {result['seed']}"
+                 f" ({mech.name}, bounds {result['bounds']})")
+        responses_figure(out / "responses.png", [("original", s_orig), ("optimised", s_opt)], title=title)
+        names = result["objective_names"]
+        ev = np.array([h["evaluations"] for h in result["history"]])
+        H = np.array([[h[n] for n in names] for h in result["history"]])
+        convergence_figure(out / "convergence.png", ev, H, names,
+                           original=[result["original_objectives"][n] for n in names], title=title)
+    atomic_write_json(out / "result.json", result)  # last: its presence marks a finished run
+
+
+# ---------------------------------------------------------------- reproduce (Table 3)
+
+def reproduce_runs():
+    """The paper's Table 3 columns: (folder, case, algorithm, bounds)."""
+    runs = [(f"case{c}-{a}", c, a, "b1") for c in (1, 2, 3) for a in ("fa", "cs", "hcsfa")]
+    runs.append(("case3-hcsfa-b1-wide", 3, "hcsfa", "b1-wide"))
+    return runs
+
+
+def _load_finished(path: Path, want: dict):
+    try:
+        r = json.loads((path / "result.json").read_text())
+    except (OSError, ValueError):
+        return None
+    same = all(r.get(k) == v for k, v in want.items())
+    return r if same and not r.get("interrupted") else None
+
+
+def reproduce(out: Path, seed: int, iterations=None, evaluations=None, quiet=True, figures=True):
+    """Run the 10 runs of Table 3 (skipping finished ones) and write table3.md/.csv."""
+    out.mkdir(parents=True, exist_ok=True)
+    results = []
+    for folder, case, alg, bounds in reproduce_runs():
+        mech = builtin(bounds)
+        term = {"iterations": iterations if (iterations or evaluations) else DEFAULT_ITERATIONS,
+                "evaluations": evaluations}
+        done = _load_finished(out / folder, {"case": case, "algorithm": alg, "seed": seed,
+                                             "bounds": bounds, "termination": term})
+        if done is None:
+            if not quiet:
+                print(f"running {folder} ...", file=sys.stderr, flush=True)
+            done = run_optimization(mech, case, alg, seed, iterations=term["iterations"],
+                                    evaluations=evaluations, out=out / folder, quiet=quiet,
+                                    figures=figures)
+        results.append((folder, done))
+    md, table_csv = table3(results)
+    atomic_write_text(out / "table3.md", md)
+    atomic_write_text(out / "table3.csv", table_csv)
+    return results
+
+
+def table3(results):
+    """Percentage reductions, laid out like the paper's Table 3 (rows: the 12 quantities)."""
+    head = [f"Case {r['case']} {ALGORITHM_NAMES[r['algorithm']]}" + (" (wide)" if r["bounds"] == "b1-wide" else "")
+            for _, r in results]
+    lines = ["# Percentage decrease relative to the original design (B1)", "",
+             "Bold: the quantities the run's case minimises. Runs by `fourbar reproduce`.", "",
+             "| quantity | " + " | ".join(head) + " |",
+             "|---|" + "---|" * len(results)]
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["quantity", *[f"{f}" for f, _ in results]])
+    for name in RESPONSES:
+        cells, row = [], [name]
+        for _, r in results:
+            v = r["reduction_percent"][name]
+            txt = "n/a" if v is None else f"{v:.3f}"
+            cells.append(f"**{txt}**" if name in r["objective_names"] else txt)
+            row.append("" if v is None else repr(v))
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+        w.writerow(row)
+    lines.append("| evaluations | " + " | ".join(str(r["evaluations"]) for _, r in results) + " |")
+    lines.append("| wall time [s] | " + " | ".join(f"{r['wall_time_s']:.2f}" for _, r in results) + " |")
+    w.writerow(["evaluations", *[r["evaluations"] for _, r in results]])
+    return "\n".join(lines) + "\n", buf.getvalue()
+
+
+# ---------------------------------------------------------------- CLI glue
+
+def _mechanism_from_args(args) -> Mechanism:
+    if args.mechanism:
+        mech = load_mechanism(args.mechanism)
+        if args.bounds:
+            box, name = load_bounds(args.bounds)
+            mech = Mechanism(mech.name, mech.original, box, name, mech.rpm)
+            validate(mech)
+        return mech
+    return builtin(args.bounds or "b1")
+
+
+def cmd_optimize(args):
+    mech = _mechanism_from_args(args)
+    out = Path(args.out)
+    try:
+        r = run_optimization(mech, args.case, args.algorithm, args.seed, iterations=args.iterations,
+                             evaluations=args.evaluations, out=out, quiet=args.quiet)
+    except KeyboardInterrupt:
+        print(f"fourbar: interrupted; best result so far written to {out / 'result.json'}", file=sys.stderr)
+        return 130
+    print(f"case {r['case']}, {ALGORITHM_NAMES[r['algorithm']]}, seed {r['seed']}: "
+          f"{r['evaluations']} evaluations in {r['wall_time_s']:.2f} s")
+    print(f"{'response':8s} {'original':>12s} {'optimised':>12s} {'reduction %':>12s}")
+    for n in RESPONSES:
+        mark = "*" if n in r["objective_names"] else " "
+        red = r["reduction_percent"][n]
+        print(f"{n:8s} {r['original_objectives'][n]:12.6g} {r['objectives'][n]:12.6g} "
+              f"{'n/a' if red is None else f'{red:12.3f}'}{mark}")
+    print(f"(* minimised in case {r['case']}) results in {out}/")
+    return 0
+
+
+def cmd_reproduce(args):
+    out = Path(args.out)
+    try:
+        reproduce(out, args.seed, iterations=args.iterations, evaluations=args.evaluations,
+                  quiet=args.quiet)
+    except KeyboardInterrupt:
+        print(f"fourbar: interrupted; finished runs are kept in {out}/ and a rerun resumes", file=sys.stderr)
+        return 130
+    print((out / "table3.md").read_text())
+    return 0
+
+
+def add_commands(sub, positive_float):
+    def budget(p):
+        g = p.add_mutually_exclusive_group()
+        g.add_argument("--iterations", type=int, help=f"generations (default {DEFAULT_ITERATIONS}, the paper's)")
+        g.add_argument("--evaluations", type=int, help="budget of objective evaluations instead")
+
+    o = sub.add_parser("optimize", help="minimise the objectives of one case")
+    o.add_argument("--case", type=int, choices=sorted(CASES), required=True)
+    o.add_argument("--algorithm", choices=list(ALGORITHM_NAMES), required=True)
+    o.add_argument("--seed", type=int, default=1)
+    budget(o)
+    o.add_argument("--bounds", help="b1 | b1-wide | FILE.toml with a [bounds] table (default b1)")
+    o.add_argument("--mechanism", metavar="FILE.toml", help="your own mechanism: [design], [bounds], [motion]")
+    o.add_argument("--out", required=True, metavar="DIR")
+    o.add_argument("--quiet", action="store_true", help="no progress bar")
+    o.set_defaults(func=cmd_optimize)
+
+    r = sub.add_parser("reproduce", help="the paper's Table 3 study on B1 (10 runs)")
+    r.add_argument("--seed", type=int, default=1)
+    budget(r)
+    r.add_argument("--out", required=True, metavar="DIR")
+    r.add_argument("--quiet", action="store_true")
+    r.set_defaults(func=cmd_reproduce)

@@ -1,0 +1,111 @@
+"""Reading user files and writing results atomically (never a half-written file)."""
+import csv
+import io
+import json
+import math
+import os
+import tempfile
+import tomllib
+from pathlib import Path
+
+import numpy as np
+
+from .design import DESIGN_VARIABLES, InfeasibleDesign, as_vector
+
+
+class UsageError(ValueError):
+    """Bad user input: the CLI prints the message on one line and exits non-zero."""
+
+
+def atomic_write_text(path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file in the same folder and rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", newline="") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+
+
+def _finite_or_none(o):
+    if isinstance(o, float) and not math.isfinite(o):
+        return None
+    if isinstance(o, dict):
+        return {k: _finite_or_none(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [_finite_or_none(v) for v in o]
+    return o
+
+
+def atomic_write_json(path, obj) -> None:
+    """JSON with inf/NaN written as null (strict JSON), atomically."""
+    atomic_write_text(path, json.dumps(_finite_or_none(obj), indent=2) + "\n")
+
+
+def atomic_savefig(fig, path) -> None:
+    """Save a matplotlib figure atomically (PNG unless the suffix says otherwise)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
+    os.close(fd)
+    try:
+        fig.savefig(tmp, dpi=110)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def write_series_csv(path, series: dict, columns) -> None:
+    """Columns of equal-length arrays to CSV (full float precision), atomically."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(columns)
+    for row in np.column_stack([series[c] for c in columns]):
+        w.writerow([repr(float(v)) for v in row])
+    atomic_write_text(path, buf.getvalue())
+
+
+def read_design_json(path) -> np.ndarray:
+    """A design file: a JSON object mapping the 16 names to numbers -> array (16,)."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        raise UsageError(f"design file not found: {path}") from None
+    except OSError as e:
+        raise UsageError(f"cannot read design file {path}: {e.strerror}") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise UsageError(f"{path}: invalid JSON ({e.msg} at line {e.lineno})") from None
+    if not isinstance(data, dict):
+        raise UsageError(f"{path}: expected a JSON object mapping the 16 design variables "
+                         f"({' '.join(DESIGN_VARIABLES)}) to numbers")
+    try:
+        return as_vector(data)
+    except InfeasibleDesign as e:
+        raise UsageError(f"{path}: {e}") from None
+
+
+def read_toml(path) -> dict:
+    path = Path(path)
+    try:
+        with open(path, "rb") as f:
+            return tomllib.load(f)
+    except FileNotFoundError:
+        raise UsageError(f"file not found: {path}") from None
+    except OSError as e:
+        raise UsageError(f"cannot read {path}: {e.strerror}") from None
+    except tomllib.TOMLDecodeError as e:
+        raise UsageError(f"{path}: invalid TOML ({e})") from None

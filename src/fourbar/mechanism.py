@@ -1,0 +1,121 @@
+"""A mechanism to study: original design, bounds of the design variables, motion.
+
+Read from the built-in benchmark or from a user's TOML file::
+
+    [design]            # the 16 names of fourbar.DESIGN_VARIABLES, SI units
+    L1 = 0.10
+    ...
+    [bounds]            # optional; name = [low, high]; names left out keep the
+    L1 = [0.09, 0.11]   # base box's bounds ("b1" scaled to this design when absent)
+    [motion]
+    rpm = 300           # optional, default 300
+
+Bounds alone may also come from a TOML file with only a ``[bounds]`` table.
+"""
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import benchmark
+from .design import DESIGN_VARIABLES, InfeasibleDesign, as_vector
+from .evaluate import check_design, grid_for
+from .io import UsageError, read_toml
+
+
+@dataclass(frozen=True)
+class Mechanism:
+    """Original design (16,), bounds (16, 2) as [low, high], crank speed in rpm."""
+    name: str
+    original: np.ndarray
+    bounds: np.ndarray
+    bounds_name: str
+    rpm: float = benchmark.RPM
+
+    @property
+    def grid(self) -> dict:
+        return grid_for(self.rpm)
+
+
+def _bounds_table(table, base: np.ndarray, where: str) -> np.ndarray:
+    if not isinstance(table, dict):
+        raise UsageError(f"{where}: [bounds] must be a table of name = [low, high]")
+    out = base.copy()
+    for name, pair in table.items():
+        if name not in DESIGN_VARIABLES:
+            raise UsageError(f"{where}: [bounds] names an unknown variable {name!r}")
+        if not (isinstance(pair, list) and len(pair) == 2
+                and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in pair)):
+            raise UsageError(f"{where}: bounds of {name} must be [low, high] numbers, got {pair!r}")
+        lo, hi = float(pair[0]), float(pair[1])
+        if not (math.isfinite(lo) and math.isfinite(hi)):
+            raise UsageError(f"{where}: bounds of {name} must be finite, got {pair!r}")
+        if lo > hi:
+            raise UsageError(f"{where}: bounds of {name} have low {lo} > high {hi}")
+        out[DESIGN_VARIABLES.index(name)] = (lo, hi)
+    return out
+
+
+def _scaled_b1(original: np.ndarray) -> np.ndarray:
+    """The "b1" box rules of the brief applied to another original design."""
+    base = benchmark.ORIGINAL
+    ratio = np.divide(original, base, out=np.ones_like(base), where=base != 0)
+    box = benchmark.BOUNDS["b1"].copy()
+    for k, name in enumerate(DESIGN_VARIABLES):
+        if not name.startswith("alpha"):
+            r = ratio[k] if not name.startswith("d") else ratio[DESIGN_VARIABLES.index("L" + name[1])]
+            box[k] *= r
+    return box
+
+
+def load_bounds(spec) -> tuple[np.ndarray, str]:
+    """``"b1"``, ``"b1-wide"`` or a TOML file with a [bounds] table (over "b1")."""
+    if spec in benchmark.BOUNDS:
+        return benchmark.BOUNDS[spec].copy(), spec
+    data = read_toml(spec)
+    if "bounds" not in data:
+        raise UsageError(f"{spec}: no [bounds] table (or use b1 / b1-wide)")
+    return _bounds_table(data["bounds"], benchmark.BOUNDS["b1"], str(spec)), str(spec)
+
+
+def load_mechanism(path) -> Mechanism:
+    """Read a mechanism TOML file; validate everything, with one-line messages."""
+    data = read_toml(path)
+    where = str(path)
+    if "design" not in data or not isinstance(data["design"], dict):
+        raise UsageError(f"{where}: no [design] table with the 16 design variables")
+    try:
+        x = as_vector(data["design"])
+    except InfeasibleDesign as e:
+        raise UsageError(f"{where}: [design]: {e}") from None
+    rpm = data.get("motion", {}).get("rpm", benchmark.RPM)
+    if isinstance(rpm, bool) or not isinstance(rpm, (int, float)) or not (math.isfinite(rpm) and rpm > 0):
+        raise UsageError(f"{where}: [motion] rpm must be a positive number, got {rpm!r}")
+    # Unlisted bounds follow the "b1" rules around this design (a non-physical
+    # design is rejected by validate() before its odd box could matter).
+    bounds = _bounds_table(data.get("bounds", {}), _scaled_b1(x), where)
+    mech = Mechanism(Path(path).stem, x, bounds, where if "bounds" in data else "b1 (scaled)", float(rpm))
+    validate(mech)
+    return mech
+
+
+def validate(mech: Mechanism) -> None:
+    """The original design must be physical, assemble, and lie inside its bounds."""
+    try:
+        check_design(mech.original, **mech.grid)
+    except InfeasibleDesign as e:
+        raise UsageError(f"{mech.name}: original design: {e}") from None
+    lo, hi = mech.bounds[:, 0], mech.bounds[:, 1]
+    for k, name in enumerate(DESIGN_VARIABLES):
+        if not lo[k] <= mech.original[k] <= hi[k]:
+            raise UsageError(f"{mech.name}: original {name} = {mech.original[k]:g} is outside "
+                             f"its bounds [{lo[k]:g}, {hi[k]:g}]")
+
+
+def builtin(bounds="b1") -> Mechanism:
+    """B1 with the named bounds or a bounds file."""
+    box, name = load_bounds(bounds)
+    mech = Mechanism("B1", benchmark.ORIGINAL.copy(), box, name, benchmark.RPM)
+    validate(mech)
+    return mech

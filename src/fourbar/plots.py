@@ -1,0 +1,82 @@
+"""Figures: responses over a revolution (like the paper's Figs. 4-12) and convergence
+(like Figs. 13-15).  matplotlib is imported lazily and drawn off-screen."""
+import numpy as np
+
+from .io import atomic_savefig
+
+_PANELS = (
+    ("Ground joints O1, O4", ("X_O1", "Y_O1", "X_O4", "Y_O4"), "force [N]"),
+    ("Moving joints O2, O3", ("X_O2", "Y_O2", "X_O3", "Y_O3"), "force [N]"),
+    ("Shaking force", ("F_shx", "F_shy"), "force [N]"),
+    ("Shaking moment and driving torque", ("M_sh", "M1"), "moment [N m]"),
+)
+
+
+def _pyplot():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def responses_figure(path, runs, title=None):
+    """Plot the 12 responses against the crank angle.
+
+    Parameters
+    ----------
+    path : str or Path
+        Output image (PNG).
+    runs : list of (label, series)
+        ``series`` as returned by :func:`fourbar.responses`; the first run is drawn
+        dashed when several are given (the original design), the others solid.
+    """
+    plt = _pyplot()
+    fig, axes = plt.subplots(2, 2, figsize=(12, 8), sharex=True)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax, (heading, names, unit) in zip(axes.flat, _PANELS):
+        for k, name in enumerate(names):
+            for r, (label, s) in enumerate(runs):
+                style = "--" if (len(runs) > 1 and r == 0) else "-"
+                ax.plot(np.degrees(s["theta1"]), s[name], style, color=colours[k % len(colours)],
+                        lw=1.2, label=f"{name} ({label})" if len(runs) > 1 else name)
+        ax.set_title(heading)
+        ax.set_ylabel(unit)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, ncol=2)
+    for ax in axes[1]:
+        ax.set_xlabel("crank angle theta1 [deg]")
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    atomic_savefig(fig, path)
+    plt.close(fig)
+
+
+def convergence_figure(path, evaluations, history, names, original=None, title=None):
+    """Best objective value per iteration for each objective of a case.
+
+    ``evaluations`` (k,), ``history`` (k, len(names)); ``original`` (len(names),)
+    draws the original design's values as horizontal lines.
+    """
+    plt = _pyplot()
+    n = len(names)
+    cols = min(n, 3)
+    rows = -(-n // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.2 * rows), squeeze=False)
+    for j, name in enumerate(names):
+        ax = axes.flat[j]
+        ax.plot(evaluations, history[:, j], lw=1.4)
+        if original is not None:
+            ax.axhline(original[j], ls="--", color="grey", lw=1, label="original")
+            ax.legend(fontsize=7)
+        ax.set_title(name)
+        ax.set_xlabel("evaluations")
+        ax.set_yscale("log")
+        ax.grid(alpha=0.3)
+    for ax in list(axes.flat)[n:]:
+        ax.set_visible(False)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    atomic_savefig(fig, path)
+    plt.close(fig)
