@@ -1,0 +1,98 @@
+"""Optimisation runs end to end: reported figures, files, Ctrl-C, reproduce."""
+import json
+
+import numpy as np
+import pytest
+
+import fourbar
+from fourbar import experiments
+from fourbar.cli import main
+from fourbar.mechanism import builtin
+from tests.reference import newton_euler
+
+# The paper's Table 3, H-CS-FA, Case 3 with the Table 1 bounds (published figures).
+PAPER_CASE3 = {"F_shx": 99.186, "F_shy": 77.396, "M_sh": 76.383}
+
+
+@pytest.fixture(scope="module")
+def case3_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("case3")
+    r = experiments.run_optimization(builtin("b1"), 3, "hcsfa", 1, out=out)
+    return r, out
+
+
+def test_case3_hcsfa_seed1_reaches_the_papers_reductions(case3_run):
+    r, _ = case3_run
+    assert r["evaluations"] == 25 + 500 * 50
+    for name, paper in PAPER_CASE3.items():
+        assert r["reduction_percent"][name] >= paper, (name, r["reduction_percent"][name])
+
+
+def test_reported_figures_agree_with_independent_recomputation(case3_run):
+    r, out = case3_run
+    on_disk = json.loads((out / "result.json").read_text())
+    x = np.array([on_disk["design"][n] for n in fourbar.DESIGN_VARIABLES])
+    lo = np.array([on_disk["bounds_box"][n][0] for n in fourbar.DESIGN_VARIABLES])
+    hi = np.array([on_disk["bounds_box"][n][1] for n in fourbar.DESIGN_VARIABLES])
+    assert np.all(lo <= x) and np.all(x <= hi)
+    F = newton_euler.objectives(x)
+    F0 = newton_euler.objectives(newton_euler.B1)
+    for j, name in enumerate(fourbar.RESPONSES):
+        assert on_disk["objectives"][name] == pytest.approx(F[j], rel=1e-9)
+        assert on_disk["original_objectives"][name] == pytest.approx(F0[j], rel=1e-9)
+        assert on_disk["reduction_percent"][name] == pytest.approx(100 * (1 - F[j] / F0[j]), abs=1e-7)
+    for key in ("case", "algorithm", "seed", "bounds", "design", "objectives", "original_objectives",
+                "reduction_percent", "evaluations", "wall_time_s", "history"):
+        assert key in on_disk
+    for f in ("responses.csv", "responses.png", "convergence.png"):
+        assert (out / f).stat().st_size > 0
+    # history: best-so-far never worse in any objective (Algorithm 2)
+    H = np.array([[h[n] for n in on_disk["objective_names"]] for h in on_disk["history"]])
+    assert np.all(np.diff(H, axis=0) <= 0)
+
+
+@pytest.mark.parametrize("case,alg", [(1, "fa"), (2, "cs"), (3, "hcsfa")])
+def test_every_case_objective_is_reduced_or_kept(case, alg):
+    r = experiments.run_optimization(builtin("b1"), case, alg, 3, iterations=20)
+    for name in experiments.CASES[case]:
+        assert r["reduction_percent"][name] >= 0.0
+    assert r["feasible"]
+
+
+def test_same_seed_same_result():
+    a = experiments.run_optimization(builtin("b1-wide"), 2, "hcsfa", 5, iterations=15)
+    b = experiments.run_optimization(builtin("b1-wide"), 2, "hcsfa", 5, iterations=15)
+    assert a["design"] == b["design"] and a["history"] == b["history"]
+
+
+def test_ctrl_c_keeps_best_so_far(tmp_path, monkeypatch, capsys):
+    real = experiments.objectives
+    calls = {"n": 0}
+
+    def interrupting(X, **kw):
+        if np.ndim(X) == 2 and len(X) > 1:
+            calls["n"] += 1
+            if calls["n"] == 40:
+                raise KeyboardInterrupt
+        return real(X, **kw)
+
+    monkeypatch.setattr(experiments, "objectives", interrupting)
+    code = main(["optimize", "--case", "3", "--algorithm", "cs", "--out", str(tmp_path), "--quiet"])
+    assert code == 130
+    assert "interrupted" in capsys.readouterr().err
+    r = json.loads((tmp_path / "result.json").read_text())
+    assert r["interrupted"] is True and r["evaluations"] < 25025
+    assert all(r["reduction_percent"][n] >= 0 for n in experiments.CASES[3])
+    assert not list(tmp_path.glob(".*.tmp"))  # no half-written file left
+
+
+def test_reproduce_writes_table_and_resumes(tmp_path):
+    results = experiments.reproduce(tmp_path, seed=2, iterations=2, figures=False)
+    assert [f for f, _ in results] == [f for f, *_ in experiments.reproduce_runs()]
+    table = (tmp_path / "table3.md").read_text()
+    assert table.count("\n| ") >= 14 and "Case 3 H-CS-FA (wide)" in table
+    csv_lines = (tmp_path / "table3.csv").read_text().splitlines()
+    assert len(csv_lines) == 1 + 12 + 1
+    stamp = {f: (tmp_path / f / "result.json").stat().st_mtime_ns for f, _ in results}
+    experiments.reproduce(tmp_path, seed=2, iterations=2, figures=False)
+    assert stamp == {f: (tmp_path / f / "result.json").stat().st_mtime_ns for f, _ in results}
