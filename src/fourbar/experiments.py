@@ -69,6 +69,8 @@ class _Progress:
 
     def __call__(self, state):
         if self.bar is not None:
+            if self.bar.total is None:  # known once the driver has sized the run
+                self.bar.total = state.max_iterations
             if state.iteration:
                 self.bar.update(1)
             if math.isfinite(state.best_f.max()):
@@ -106,10 +108,7 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
     progress = _Progress(None, label, quiet)
     try:
         t0 = time.perf_counter()
-        res = minimize(problem, algorithm, term, seed=seed, x0=mech.original,
-                       callback=lambda s: (progress.bar and progress.bar.total is None
-                                           and setattr(progress.bar, "total", s.max_iterations))
-                       or progress(s))
+        res = minimize(problem, algorithm, term, seed=seed, x0=mech.original, callback=progress)
         wall = time.perf_counter() - t0
     except ValueError as e:
         raise UsageError(str(e)) from None
