@@ -1,5 +1,5 @@
 # GENERATED FILE - do not edit by hand.
-# Written by `python -m derive` from derive/ (inputs sha256 bf1ef8b6e3890951c8becd44bd3c74025be5a0f09b25ad79cd5b82ef4f649307).
+# Written by `python -m derive` from derive/ (inputs sha256 35ddeb0c208841954b6fbf891716b71b9c17ca6997c974e6f7b44eb763fb9ea2).
 # Regenerate with `python -m derive`; `python -m derive --check` tells whether it is stale.
 """Numba kernels for the four-bar's kinematics, joint reactions and shaking loads.
 
@@ -11,18 +11,31 @@ Inputs shared by the kernels (SI units):
 - ``omega``: crank speed (rad/s, constant); ``g``: gravity (m/s^2, along -y).
 
 Response order: ``X_O1 Y_O1 X_O2 Y_O2 X_O3 Y_O3 X_O4 Y_O4 M1 F_shx F_shy M_sh`` (N, N*m).
+
+Compilation options (``_JIT``): ``error_model="numpy"`` (a division by zero gives
+inf/NaN as IEEE 754 says instead of a checked Python exception) and of the fast-math
+flags only ``contract``, which lets LLVM fuse a*b + c into one fused multiply-add
+where the CPU has it.  No other flag is set: NaN and inf propagate as usual, no
+reassociation, so the result of a design does not depend on the population it is
+evaluated in nor on the number of threads, and a run repeats bit for bit on the
+same machine (between CPUs with and without FMA the last bits may differ).
 """
 from math import atan2, cos, inf, isfinite, nan, sin, sqrt
 
 from numba import njit, prange
 
-INPUT_SHA256 = "bf1ef8b6e3890951c8becd44bd3c74025be5a0f09b25ad79cd5b82ef4f649307"
+_JIT = {"cache": True, "error_model": "numpy", "fastmath": {"contract"}}
+#: Populations of fewer design-samples than this (50 designs of 201 samples) are
+#: evaluated on one thread by :func:`objectives`.
+PARALLEL_MIN_SAMPLES = 10000
+
+INPUT_SHA256 = "35ddeb0c208841954b6fbf891716b71b9c17ca6997c974e6f7b44eb763fb9ea2"
 DESIGN_VARIABLES = ["L1", "L2", "L3", "L4", "alpha1", "alpha2", "alpha3", "m1", "m2", "m3", "J1", "J2", "J3", "d1", "d2", "d3"]
 RESPONSES = ["X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4", "M1", "F_shx", "F_shy", "M_sh"]
 
 
 
-@njit(cache=True)
+@njit(**_JIT)
 def physical(x):
     """True when all 16 entries are finite, lengths, masses and inertias are
     positive and the mass-centre distances non-negative."""
@@ -38,7 +51,7 @@ def physical(x):
     return True
 
 
-@njit(cache=True)
+@njit(**_JIT)
 def objective_row(x, c1_, s1_, omega, g, out):
     """Paper's eq. (51) for one design: F_j = sqrt(sum_i f_j(t_i)^2) / (m - 1).
 
@@ -73,12 +86,42 @@ def objective_row(x, c1_, s1_, omega, g, out):
     sa2 = sin(alpha2)
     ca3 = cos(alpha3)
     sa3 = sin(alpha3)
-    x0 = (1.0/(L2))
-    x6 = (1.0/(L3))
-    x19 = (L1*L1)
-    x43 = (1.0/(L2*L2))
-    x49 = g*m3
-    x53 = g*m2
+    h0 = (L2*L2) - (L3*L3)
+    h1 = (0.5)/L3
+    h2 = (1.0/(L2))
+    h3 = -L1*omega/L2
+    h4 = -L1*omega/L3
+    h5 = -L1*(omega*omega)
+    h6 = (1.0/(L3))
+    h7 = J3*L2 + L2*(d3*d3)*m3
+    h8 = J2*L3 + L3*(d2*d2)*m2
+    h9 = L2*d3*g*m3
+    h10 = L3*d2*g*m2
+    h11 = L1*L3*d2*m2*(omega*omega)
+    h12 = -1.0/(L2*L3)
+    h13 = -L1*m2*(omega*omega)
+    h14 = -d1*m1*(omega*omega)
+    h15 = -d2*m2
+    h16 = g*m1 + g*m2
+    h17 = d2*m2
+    h18 = g*m2
+    h19 = -d3*m3
+    h20 = g*m3
+    h21 = d3*m3
+    h22 = J2 + (d2*d2)*m2
+    h23 = L1*g*m2
+    h24 = d1*g*m1
+    h25 = d2*g*m2
+    h26 = L1*d2*m2
+    h27 = L1*d2*m2*(omega*omega)
+    h28 = -L1*d2*m2
+    h29 = L1*(omega*omega)
+    h30 = d1*m1*(omega*omega)
+    h31 = (d2*d2)
+    h32 = L1*d2
+    h33 = L1*d2*(omega*omega)
+    h34 = -L1*d2
+    h35 = (0.5)*(d3*d3)
 
     acc0 = 0.0
     acc1 = 0.0
@@ -98,130 +141,77 @@ def objective_row(x, c1_, s1_, omega, g, out):
         Dx = -L1*c1 + L4
         Dy = -L1*s1
         rho2 = (Dx*Dx) + (Dy*Dy)
-        K = (0.5)*((L2*L2) - (L3*L3) - rho2)/L3
+        K = h1*(h0 - rho2)
         disc = -(K*K) + rho2
         if not disc > 0.0:  # cannot be assembled at this sample (or NaN input)
             for j in range(12):
                 out[j] = inf
             return i
         S = sqrt(disc)
-        c3 = (Dx*K - Dy*S)/rho2
-        s3 = (Dx*S + Dy*K)/rho2
-        c2 = (Dx + L3*c3)/L2
-        s2 = (Dy + L3*s3)/L2
-        x1 = c1*s3
-        x2 = c3*s1 - x1
-        x3 = c2*s3
-        x4 = c3*s2 - x3
-        x5 = L1*omega/x4
-        x7 = c1*s2 - c2*s1
-        x8 = -x7
-        x9 = L2*x3
-        x10 = (1.0/((L2*c3*s2 - x9)))
-        x11 = (omega*omega)
-        x12 = L1*c1
-        x13 = x11*x12
-        x14 = c3*x13
-        x15 = L1*s1
-        x16 = x11*x15
-        x17 = s3*x16
-        x18 = (x2*x2)
-        x20 = (1.0/(x4*x4))
-        x21 = x11*x20
-        x22 = x19*x21
-        x23 = x18*x22
-        x24 = x0*x23
-        x25 = (x8*x8)
-        x26 = -c2*c3*x24 + (c3*c3)*x11*x19*x20*x25*x6 - s2*s3*x24 + (s3*s3)*x11*x19*x20*x25*x6 - x14 - x17
-        x27 = x10*x26
-        x28 = (1.0/((L3*c3*s2 - L3*x3)))
-        x29 = c1*c2
-        x30 = L1*x11
-        x31 = s1*s2
-        x32 = -(c2*c2)*x24 + c2*c3*x11*x19*x20*x25*x6 - (s2*s2)*x24 + s2*s3*x11*x19*x20*x25*x6 - x29*x30 - x30*x31
-        x33 = x28*x32
-        x34 = d1*(c1*ca1 - s1*sa1)
-        x35 = m1*x11
-        x36 = x34*x35
-        x37 = m2*x13
-        x38 = c2*sa2 + ca2*s2
-        x39 = d2*x38
-        x40 = x27*x39
-        x41 = c2*ca2 - s2*sa2
-        x42 = d2*x41
-        x44 = x23*x43
-        x45 = x42*x44
-        x46 = (1.0/((-L2*L3*c3*s2 + L3*x9)))
-        x47 = L2*c2
-        x48 = x46*x47
-        x50 = c3*ca3 - s3*sa3
-        x51 = d3*x50
-        x52 = x49*x51
-        x54 = x42*x53
-        x55 = L3*x46
-        x56 = x54*x55
-        x57 = m2*x55
-        x58 = x39*x57
-        x59 = x42*x57
-        x60 = J2*x27
-        x61 = x55*x60
-        x62 = J3*x33
-        x63 = x46*x62
-        x64 = c3*sa3 + ca3*s3
-        x65 = (x64*x64)
-        x66 = (d3*d3)*m3*x33
-        x67 = x48*x66
-        x68 = m2*x27
-        x69 = (d2*d2)*x68
-        x70 = (x38*x38)*x69
-        x71 = c3*x55
-        x72 = (x50*x50)
-        x73 = (x41*x41)*x69
-        x74 = -c3*s1*x30*x59 + c3*x56 + c3*x61 + x14*x58 + x47*x63 + x48*x52 + x65*x67 + x67*x72 + x70*x71 + x71*x73
-        x75 = m2*x40 + m2*x45 + x37 + x74
-        x76 = d1*x35*(c1*sa1 + ca1*s1)
-        x77 = m2*x16
-        x78 = x39*x44
-        x79 = L2*s2
-        x80 = x46*x79
-        x81 = x66*x80
-        x82 = s3*x55
-        x83 = s3*x56 + s3*x61 + x1*x30*x58 - x17*x59 + x52*x80 + x63*x79 + x65*x81 + x70*x82 + x72*x81 + x73*x82
-        x84 = -d2*m2*x10*x26*x41 - g*m2 + m2*x78 + x77 + x83
-        x85 = d3*x64
-        x86 = x33*x85
-        x87 = x22*x25/(L3*L3)
-        x88 = x51*x87
-        x89 = x85*x87
-        x90 = x29 + x31
-        x91 = -x86 - x88
-        x92 = -x13 - x40 - x45
-        x93 = d3*x28*x32*x50 - x89
-        x94 = d2*x10*x26*x41 - x16 - x78
+        irho2 = (1.0/(rho2))
+        c3 = irho2*(Dx*K - Dy*S)
+        s3 = irho2*(Dx*S + Dy*K)
+        c2 = h2*(Dx + L3*c3)
+        s2 = h2*(Dy + L3*s3)
+        x2 = c2*c3 + s2*s3
+        cb1 = c1*ca1 - s1*sa1
+        sb1 = c1*sa1 + ca1*s1
+        cb2 = c2*ca2 - s2*sa2
+        sb2 = c2*sa2 + ca2*s2
+        x6 = c1*sb2 - cb2*s1
+        x18 = c1*cb2 + s1*sb2
+        cb3 = c3*ca3 - s3*sa3
+        sb3 = c3*sa3 + ca3*s3
+        s23 = -c2*s3 + c3*s2
+        is23 = (1.0/(s23))
+        x8 = h12*is23
+        dth2 = h3*is23*(-c1*s3 + c3*s1)
+        x3 = (dth2*dth2)
+        x4 = L2*x3
+        x12 = sb2*x3
+        x19 = x3*x6
+        dth3 = h4*is23*(-c1*s2 + c2*s1)
+        x0 = (dth3*dth3)
+        x1 = L3*x0
+        x14 = cb3*x0
+        x17 = sb3*x0
+        ddth2 = h2*is23*(h5*(c1*c3 + s1*s3) + x1 - x2*x4)
+        x7 = cb2*h10 + ddth2*h8 + h11*x6
+        x9 = cb2*x3 + ddth2*sb2
+        x11 = cb2*ddth2
+        ddth3 = h6*is23*(h5*(c1*c2 + s1*s2) + x1*x2 - x4)
+        x5 = cb3*h9 + ddth3*h7
+        x15 = ddth3*sb3 + x14
+        x16 = cb3*ddth3
+        x20 = x16 - x17
+        X_O3 = x8*(c2*x5 + c3*x7)
+        x10 = -X_O3 + c1*h13 + h15*x9
+        Y_O3 = x8*(s2*x5 + s3*x7)
+        x13 = -Y_O3 + h13*s1 + h15*x12 + h17*x11
 
-        r = -x36 - x75
+        r = cb1*h14 + x10
         acc0 += r * r
-        r = g*m1 - x76 - x84
+        r = h14*sb1 + h16 + x13
         acc1 += r * r
-        r = -x75
+        r = x10
         acc2 += r * r
-        r = -x84
+        r = h18 + x13
         acc3 += r * r
-        r = x74
+        r = X_O3
         acc4 += r * r
-        r = x83
+        r = Y_O3
         acc5 += r * r
-        r = -m3*x86 - m3*x88 + x74
+        r = X_O3 + h19*x15
         acc6 += r * r
-        r = m3*x33*x51 - m3*x89 + x49 + x83
+        r = Y_O3 + h19*x17 + h20 + h21*x16
         acc7 += r * r
-        r = -(L1*L1*L1)*d2*m2*x18*x21*x43*(ca2*x7 + sa2*x90) + L1*d2*x68*(ca2*x90 - sa2*x7) + g*m1*x34 + x12*x53 - x12*x83 + x15*x74 + x37*x39 - x42*x77 - x47*x83 + x54 + x60 + x70 + x73 + x74*x79
+        r = X_O3*(L1*s1 + L2*s2) + Y_O3*(-L1*c1 - L2*c2) + c1*h23 + cb1*h24 + cb2*h25 + ddth2*(h22 + h26*x18) + h27*x6 + h28*x19
         acc8 += r * r
-        r = -m2*x92 - m3*x91 + x36
+        r = cb1*h30 + h21*x15 + m2*(c1*h29 + d2*x9)
         acc9 += r * r
-        r = -m2*x94 - m3*x93 + x76
+        r = h19*x20 + h30*sb1 - m2*(d2*(x11 - x12) + h5*s1)
         acc10 += r * r
-        r = -m2*(-x92*(x15 + x39) + x94*(x12 + x42)) - m3*(-x85*x91 + x93*(L4 + x51)) - x60 - x62
+        r = -J2*ddth2 - J3*ddth3 - m2*(ddth2*(h31 + h32*x18) + h33*x6 + h34*x19) - m3*(d3*x20*(L4 + cb3*d3) + h35*(ddth3*(2.0 - 2.0*(cb3*cb3)) + 2.0*sb3*x14))
         acc11 += r * r
     scale = 1.0 / (m - 1)
     out[0] = sqrt(acc0) * scale
@@ -239,17 +229,25 @@ def objective_row(x, c1_, s1_, omega, g, out):
     return -1
 
 
-@njit(cache=True, parallel=True)
+@njit(parallel=True, **_JIT)
 def objectives(X, c1_, s1_, omega, g, out):
     """Eq. (51) for a population: ``X`` (n, 16) -> ``out`` (n, 12), parallel over rows.
 
-    A row whose design is not physical or cannot be assembled is all inf.
+    A row whose design is not physical or cannot be assembled is all inf.  Below
+    ``PARALLEL_MIN_SAMPLES`` design-samples the rows run serially: waking the
+    thread pool costs about as much as 25 designs of 201 samples, and far more
+    when another process holds the other core.
     """
-    for k in prange(X.shape[0]):
-        objective_row(X[k], c1_, s1_, omega, g, out[k])
+    n = X.shape[0]
+    if n * c1_.shape[0] < PARALLEL_MIN_SAMPLES:
+        for k in range(n):
+            objective_row(X[k], c1_, s1_, omega, g, out[k])
+    else:
+        for k in prange(n):
+            objective_row(X[k], c1_, s1_, omega, g, out[k])
 
 
-@njit(cache=True)
+@njit(**_JIT)
 def responses(x, c1_, s1_, omega, g, out, kin):
     """Time series of one design.
 
@@ -285,12 +283,42 @@ def responses(x, c1_, s1_, omega, g, out, kin):
     sa2 = sin(alpha2)
     ca3 = cos(alpha3)
     sa3 = sin(alpha3)
-    x0 = (1.0/(L2))
-    x6 = (1.0/(L3))
-    x19 = (L1*L1)
-    x43 = (1.0/(L2*L2))
-    x49 = g*m3
-    x53 = g*m2
+    h0 = (L2*L2) - (L3*L3)
+    h1 = (0.5)/L3
+    h2 = (1.0/(L2))
+    h3 = -L1*omega/L2
+    h4 = -L1*omega/L3
+    h5 = -L1*(omega*omega)
+    h6 = (1.0/(L3))
+    h7 = J3*L2 + L2*(d3*d3)*m3
+    h8 = J2*L3 + L3*(d2*d2)*m2
+    h9 = L2*d3*g*m3
+    h10 = L3*d2*g*m2
+    h11 = L1*L3*d2*m2*(omega*omega)
+    h12 = -1.0/(L2*L3)
+    h13 = -L1*m2*(omega*omega)
+    h14 = -d1*m1*(omega*omega)
+    h15 = -d2*m2
+    h16 = g*m1 + g*m2
+    h17 = d2*m2
+    h18 = g*m2
+    h19 = -d3*m3
+    h20 = g*m3
+    h21 = d3*m3
+    h22 = J2 + (d2*d2)*m2
+    h23 = L1*g*m2
+    h24 = d1*g*m1
+    h25 = d2*g*m2
+    h26 = L1*d2*m2
+    h27 = L1*d2*m2*(omega*omega)
+    h28 = -L1*d2*m2
+    h29 = L1*(omega*omega)
+    h30 = d1*m1*(omega*omega)
+    h31 = (d2*d2)
+    h32 = L1*d2
+    h33 = L1*d2*(omega*omega)
+    h34 = -L1*d2
+    h35 = (0.5)*(d3*d3)
 
     for i in range(m):
         c1 = c1_[i]
@@ -298,123 +326,70 @@ def responses(x, c1_, s1_, omega, g, out, kin):
         Dx = -L1*c1 + L4
         Dy = -L1*s1
         rho2 = (Dx*Dx) + (Dy*Dy)
-        K = (0.5)*((L2*L2) - (L3*L3) - rho2)/L3
+        K = h1*(h0 - rho2)
         disc = -(K*K) + rho2
         if not disc > 0.0:  # cannot be assembled at this sample (or NaN input)
             out[i:, :] = nan
             kin[i:, :] = nan
             return i
         S = sqrt(disc)
-        c3 = (Dx*K - Dy*S)/rho2
-        s3 = (Dx*S + Dy*K)/rho2
-        c2 = (Dx + L3*c3)/L2
-        s2 = (Dy + L3*s3)/L2
-        x1 = c1*s3
-        x2 = c3*s1 - x1
-        x3 = c2*s3
-        x4 = c3*s2 - x3
-        x5 = L1*omega/x4
-        x7 = c1*s2 - c2*s1
-        x8 = -x7
-        x9 = L2*x3
-        x10 = (1.0/((L2*c3*s2 - x9)))
-        x11 = (omega*omega)
-        x12 = L1*c1
-        x13 = x11*x12
-        x14 = c3*x13
-        x15 = L1*s1
-        x16 = x11*x15
-        x17 = s3*x16
-        x18 = (x2*x2)
-        x20 = (1.0/(x4*x4))
-        x21 = x11*x20
-        x22 = x19*x21
-        x23 = x18*x22
-        x24 = x0*x23
-        x25 = (x8*x8)
-        x26 = -c2*c3*x24 + (c3*c3)*x11*x19*x20*x25*x6 - s2*s3*x24 + (s3*s3)*x11*x19*x20*x25*x6 - x14 - x17
-        x27 = x10*x26
-        x28 = (1.0/((L3*c3*s2 - L3*x3)))
-        x29 = c1*c2
-        x30 = L1*x11
-        x31 = s1*s2
-        x32 = -(c2*c2)*x24 + c2*c3*x11*x19*x20*x25*x6 - (s2*s2)*x24 + s2*s3*x11*x19*x20*x25*x6 - x29*x30 - x30*x31
-        x33 = x28*x32
-        x34 = d1*(c1*ca1 - s1*sa1)
-        x35 = m1*x11
-        x36 = x34*x35
-        x37 = m2*x13
-        x38 = c2*sa2 + ca2*s2
-        x39 = d2*x38
-        x40 = x27*x39
-        x41 = c2*ca2 - s2*sa2
-        x42 = d2*x41
-        x44 = x23*x43
-        x45 = x42*x44
-        x46 = (1.0/((-L2*L3*c3*s2 + L3*x9)))
-        x47 = L2*c2
-        x48 = x46*x47
-        x50 = c3*ca3 - s3*sa3
-        x51 = d3*x50
-        x52 = x49*x51
-        x54 = x42*x53
-        x55 = L3*x46
-        x56 = x54*x55
-        x57 = m2*x55
-        x58 = x39*x57
-        x59 = x42*x57
-        x60 = J2*x27
-        x61 = x55*x60
-        x62 = J3*x33
-        x63 = x46*x62
-        x64 = c3*sa3 + ca3*s3
-        x65 = (x64*x64)
-        x66 = (d3*d3)*m3*x33
-        x67 = x48*x66
-        x68 = m2*x27
-        x69 = (d2*d2)*x68
-        x70 = (x38*x38)*x69
-        x71 = c3*x55
-        x72 = (x50*x50)
-        x73 = (x41*x41)*x69
-        x74 = -c3*s1*x30*x59 + c3*x56 + c3*x61 + x14*x58 + x47*x63 + x48*x52 + x65*x67 + x67*x72 + x70*x71 + x71*x73
-        x75 = m2*x40 + m2*x45 + x37 + x74
-        x76 = d1*x35*(c1*sa1 + ca1*s1)
-        x77 = m2*x16
-        x78 = x39*x44
-        x79 = L2*s2
-        x80 = x46*x79
-        x81 = x66*x80
-        x82 = s3*x55
-        x83 = s3*x56 + s3*x61 + x1*x30*x58 - x17*x59 + x52*x80 + x63*x79 + x65*x81 + x70*x82 + x72*x81 + x73*x82
-        x84 = -d2*m2*x10*x26*x41 - g*m2 + m2*x78 + x77 + x83
-        x85 = d3*x64
-        x86 = x33*x85
-        x87 = x22*x25/(L3*L3)
-        x88 = x51*x87
-        x89 = x85*x87
-        x90 = x29 + x31
-        x91 = -x86 - x88
-        x92 = -x13 - x40 - x45
-        x93 = d3*x28*x32*x50 - x89
-        x94 = d2*x10*x26*x41 - x16 - x78
+        irho2 = (1.0/(rho2))
+        c3 = irho2*(Dx*K - Dy*S)
+        s3 = irho2*(Dx*S + Dy*K)
+        c2 = h2*(Dx + L3*c3)
+        s2 = h2*(Dy + L3*s3)
+        x2 = c2*c3 + s2*s3
+        cb1 = c1*ca1 - s1*sa1
+        sb1 = c1*sa1 + ca1*s1
+        cb2 = c2*ca2 - s2*sa2
+        sb2 = c2*sa2 + ca2*s2
+        x6 = c1*sb2 - cb2*s1
+        x18 = c1*cb2 + s1*sb2
+        cb3 = c3*ca3 - s3*sa3
+        sb3 = c3*sa3 + ca3*s3
+        s23 = -c2*s3 + c3*s2
+        is23 = (1.0/(s23))
+        x8 = h12*is23
+        dth2 = h3*is23*(-c1*s3 + c3*s1)
+        x3 = (dth2*dth2)
+        x4 = L2*x3
+        x12 = sb2*x3
+        x19 = x3*x6
+        dth3 = h4*is23*(-c1*s2 + c2*s1)
+        x0 = (dth3*dth3)
+        x1 = L3*x0
+        x14 = cb3*x0
+        x17 = sb3*x0
+        ddth2 = h2*is23*(h5*(c1*c3 + s1*s3) + x1 - x2*x4)
+        x7 = cb2*h10 + ddth2*h8 + h11*x6
+        x9 = cb2*x3 + ddth2*sb2
+        x11 = cb2*ddth2
+        ddth3 = h6*is23*(h5*(c1*c2 + s1*s2) + x1*x2 - x4)
+        x5 = cb3*h9 + ddth3*h7
+        x15 = ddth3*sb3 + x14
+        x16 = cb3*ddth3
+        x20 = x16 - x17
+        X_O3 = x8*(c2*x5 + c3*x7)
+        x10 = -X_O3 + c1*h13 + h15*x9
+        Y_O3 = x8*(s2*x5 + s3*x7)
+        x13 = -Y_O3 + h13*s1 + h15*x12 + h17*x11
 
-        out[i, 0] = -x36 - x75
-        out[i, 1] = g*m1 - x76 - x84
-        out[i, 2] = -x75
-        out[i, 3] = -x84
-        out[i, 4] = x74
-        out[i, 5] = x83
-        out[i, 6] = -m3*x86 - m3*x88 + x74
-        out[i, 7] = m3*x33*x51 - m3*x89 + x49 + x83
-        out[i, 8] = -(L1*L1*L1)*d2*m2*x18*x21*x43*(ca2*x7 + sa2*x90) + L1*d2*x68*(ca2*x90 - sa2*x7) + g*m1*x34 + x12*x53 - x12*x83 + x15*x74 + x37*x39 - x42*x77 - x47*x83 + x54 + x60 + x70 + x73 + x74*x79
-        out[i, 9] = -m2*x92 - m3*x91 + x36
-        out[i, 10] = -m2*x94 - m3*x93 + x76
-        out[i, 11] = -m2*(-x92*(x15 + x39) + x94*(x12 + x42)) - m3*(-x85*x91 + x93*(L4 + x51)) - x60 - x62
+        out[i, 0] = cb1*h14 + x10
+        out[i, 1] = h14*sb1 + h16 + x13
+        out[i, 2] = x10
+        out[i, 3] = h18 + x13
+        out[i, 4] = X_O3
+        out[i, 5] = Y_O3
+        out[i, 6] = X_O3 + h19*x15
+        out[i, 7] = Y_O3 + h19*x17 + h20 + h21*x16
+        out[i, 8] = X_O3*(L1*s1 + L2*s2) + Y_O3*(-L1*c1 - L2*c2) + c1*h23 + cb1*h24 + cb2*h25 + ddth2*(h22 + h26*x18) + h27*x6 + h28*x19
+        out[i, 9] = cb1*h30 + h21*x15 + m2*(c1*h29 + d2*x9)
+        out[i, 10] = h19*x20 + h30*sb1 - m2*(d2*(x11 - x12) + h5*s1)
+        out[i, 11] = -J2*ddth2 - J3*ddth3 - m2*(ddth2*(h31 + h32*x18) + h33*x6 + h34*x19) - m3*(d3*x20*(L4 + cb3*d3) + h35*(ddth3*(2.0 - 2.0*(cb3*cb3)) + 2.0*sb3*x14))
         kin[i, 0] = atan2(s2, c2)
         kin[i, 1] = atan2(s3, c3)
-        kin[i, 2] = -x0*x2*x5
-        kin[i, 3] = -x5*x6*x8
-        kin[i, 4] = x27
-        kin[i, 5] = x33
+        kin[i, 2] = dth2
+        kin[i, 3] = dth3
+        kin[i, 4] = ddth2
+        kin[i, 5] = ddth3
     return -1

@@ -65,8 +65,10 @@ def sanitize(F):
     F = np.array(F, dtype=np.float64, copy=True)
     if F.ndim != 2:
         raise ValueError(f"objective array must be 2-D (n, m), got shape {F.shape}")
-    bad = ~np.all(np.isfinite(F), axis=1)
-    F[bad] = np.inf
+    fin = np.isfinite(F)
+    if fin.all():
+        return F
+    F[~np.all(fin, axis=1)] = np.inf
     return F
 
 
@@ -133,7 +135,15 @@ class _StrictAll(Rule):
 
     def better(self, a, b):
         a, b = _clean(a), _clean(b)
-        return np.all(a < b, axis=-1)
+        m = a.shape[-1]
+        if m != b.shape[-1] or not 1 <= m <= 4:
+            return np.all(a < b, axis=-1)
+        # the same as np.all(a < b, axis=-1), component by component: fewer and
+        # smaller temporaries for the few objectives of the paper's cases
+        r = a[..., 0] < b[..., 0]
+        for k in range(1, m):
+            r &= a[..., k] < b[..., k]
+        return r
 
 
 class _Pareto(Rule):
@@ -203,9 +213,10 @@ def update_best(best_f, F, rule):
     F = np.asarray(F, dtype=np.float64)
     # All rules are transitive, so only rows better than the *initial* best can be
     # in the chain; the Python loop then runs over few rows.
-    cand = np.flatnonzero(rule.better(F, best_f[None, :]))
-    if cand.size == 0:
+    wins = rule.better(F, best_f[None, :])
+    if not wins.any():
         return -1
+    cand = np.flatnonzero(wins)
     k = cand[0]
     for i in cand[1:]:
         if rule.better(F[i], F[k]):

@@ -128,8 +128,8 @@ def greedy_replace(U, F, U_new, F_new, rule):
         Which nests were replaced.
     """
     ok = rule.accept(F_new, F)
-    U[ok] = U_new[ok]
-    F[ok] = F_new[ok]
+    np.copyto(U, U_new, where=ok[:, None])
+    np.copyto(F, F_new, where=ok[:, None])
     return ok
 
 

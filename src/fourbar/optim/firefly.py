@@ -110,13 +110,27 @@ def firefly_move(U, A, brighter, noise, alpha, beta0=1.0, beta_min=0.2, gamma=1.
     # update (the position of i after moving toward j is the start of its move toward
     # the next j), which is the same for every i because a mover's moves do not
     # depend on other movers.
-    for j in order:
-        rows = np.flatnonzero(brighter[:, j])
-        if rows.size == 0:
-            continue
-        diff = A[j][None, :] - U[rows]
-        beta = attractiveness(np.einsum("ij,ij->i", diff, diff), beta0, beta_min, gamma)
-        U[rows] += beta[:, None] * diff + alpha * (noise[rows, j] - 0.5)
+    # Vectorised by rounds: round r moves every firefly toward its r-th attractor (in
+    # ``order``), so the Python loop runs over the largest number of attractors of
+    # one firefly (a few under the strict rule), not over the k attractors. Each
+    # firefly still takes its moves in Yang's sequence.
+    order = np.asarray(order)
+    rows, pos = np.nonzero(brighter[:, order])  # row-major: by mover, then by order
+    if rows.size:
+        count = np.bincount(rows, minlength=n)
+        rank = np.arange(rows.size) - (np.cumsum(count) - count)[rows]
+        by_round = np.argsort(rank, kind="stable")
+        rows, cols = rows[by_round], order[pos[by_round]]
+        rand = alpha * (noise[rows, cols] - 0.5)
+        ends = np.cumsum(np.bincount(rank)).tolist()
+        start = 0
+        for end in ends:
+            r, c = rows[start:end], cols[start:end]
+            Ur = U[r]
+            diff = A[c] - Ur
+            beta = (beta0 - beta_min) * np.exp(-gamma * np.einsum("ij,ij->i", diff, diff)) + beta_min
+            U[r] = Ur + (beta[:, None] * diff + rand[start:end])
+            start = end
     if walk_unattracted:
         lone = np.flatnonzero(~brighter.any(axis=1))
         if lone.size:

@@ -193,9 +193,11 @@ def minimize(problem: Problem, algorithm, termination: Termination, seed=None, c
         hist_f.append(ctx.best_f.copy())
         hist_x.append(ctx.best_x())
         hist_e.append(ctx.evaluations)
-        X, F = ctx.take_generation()
         if callback is None:
+            ctx._gen_X.clear()  # nobody looks at this generation's designs
+            ctx._gen_F.clear()
             return False
+        X, F = ctx.take_generation()
         s = State(
             algorithm=algorithm.name, iteration=iteration, max_iterations=max_gen, evaluations=ctx.evaluations,
             X=X, F=F, best_x=ctx.best_x(), best_f=ctx.best_f.copy(),
