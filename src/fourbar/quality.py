@@ -1,0 +1,90 @@
+"""Pareto quality of a run: hypervolume of its archive, and the balanced reduction.
+
+Convention (fixed for every case, see ``docs/study.md``):
+
+* objectives are **normalised by the original design's values**, ``F_j / F_j(original)``,
+  so the original design is the point (1, ..., 1) and 0 is a perfect design;
+* the **reference point is 1.1 in every objective**; a point with any normalised
+  objective ``>= 1.1`` lies outside the reference box and contributes nothing (it
+  is dropped before the computation);
+* the hypervolume is that of the region dominated by the points inside the box
+  ``[0, 1.1]^m`` (at most ``1.1^m``; the original design alone gives ``0.1^m``).
+
+Computation, by moocore (Lopez-Ibanez et al.):
+
+* ``m <= 4`` (case 3 has 3 objectives): exact, :func:`moocore.hypervolume`;
+* ``m >= 5`` (cases 1 and 2 have 8 and 9): exact hypervolume is exponential in m
+  (300 points in 9 objectives took 2 minutes), so :func:`moocore.hv_approx` with
+  its deterministic ``"Rphi-FWE+"`` method and 2**16 directions is used. It is
+  deterministic (same front, same value), and on two fronts of 200 points from
+  this project's Case-1 runs (8 objectives) it was 0.13 % and 0.24 % above the
+  exact value. The same
+  directions are used for every front, so differences between fronts are more
+  accurate than that.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["REFERENCE", "EXACT_MAX_OBJECTIVES", "APPROX_SAMPLES", "hypervolume", "hypervolume_method",
+           "balanced_ratio", "balanced_reduction_percent"]
+
+#: Reference point in every normalised objective.
+REFERENCE = 1.1
+#: Largest number of objectives computed exactly.
+EXACT_MAX_OBJECTIVES = 4
+#: Directions of moocore.hv_approx above that.
+APPROX_SAMPLES = 2 ** 16
+
+
+def hypervolume_method(n_obj: int) -> str:
+    """How :func:`hypervolume` computes for ``n_obj`` objectives (for result files)."""
+    if n_obj <= EXACT_MAX_OBJECTIVES:
+        return "exact (moocore.hypervolume)"
+    return f"approximate (moocore.hv_approx, Rphi-FWE+, {APPROX_SAMPLES} directions)"
+
+
+def hypervolume(F, ref=REFERENCE) -> float:
+    """Hypervolume of normalised objective vectors ``F`` (k, m) against ``ref``.
+
+    Parameters
+    ----------
+    F : array_like, shape (k, m)
+        Objective vectors, each divided by the original design's (minimisation).
+        Dominated points are allowed (they add nothing); rows with a non-finite
+        value or any value ``>= ref`` are ignored.
+    ref : float or array_like (m,)
+        Reference point; default 1.1 in every objective.
+
+    Returns
+    -------
+    float
+        0.0 when no point lies inside the reference box.
+    """
+    import moocore
+
+    F = np.asarray(F, dtype=np.float64)
+    if F.ndim != 2:
+        raise ValueError(f"F must be 2-D (k, m), got shape {F.shape}")
+    m = F.shape[1]
+    r = np.broadcast_to(np.asarray(ref, dtype=np.float64), (m,))
+    inside = np.all(np.isfinite(F), axis=1) & np.all(F < r, axis=1)
+    P = F[inside]
+    if len(P) == 0:
+        return 0.0
+    if m <= EXACT_MAX_OBJECTIVES:
+        return float(moocore.hypervolume(P, ref=r))
+    P = P[moocore.is_nondominated(P, keep_weakly=False)]
+    return float(moocore.hv_approx(P, ref=r, nsamples=APPROX_SAMPLES, method="Rphi-FWE+"))
+
+
+def balanced_ratio(F) -> float:
+    """Smallest largest normalised objective over the rows of ``F`` (k, m) (inf if none finite)."""
+    F = np.asarray(F, dtype=np.float64)
+    ok = np.all(np.isfinite(F), axis=1)
+    return float(F[ok].max(axis=1).min()) if ok.any() else float("inf")
+
+
+def balanced_reduction_percent(F) -> float:
+    """Best balanced reduction: max over rows of the min reduction, 100 (1 - balanced_ratio)."""
+    return 100.0 * (1.0 - balanced_ratio(F))

@@ -1,0 +1,146 @@
+"""The non-dominated archive: exact while under its cap, bounded and still sound above it."""
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from fourbar.archive import ParetoArchive, crowding_distance, nondominated_mask
+
+
+def dominates(a, b):
+    return bool(np.all(a <= b) and np.any(a < b))
+
+
+def brute_front(F):
+    """Distinct objective vectors of the finite rows that no finite row dominates."""
+    F = np.asarray(F, dtype=float)
+    F = F[np.all(np.isfinite(F), axis=1)]
+    keep = [i for i in range(len(F)) if not any(dominates(F[j], F[i]) for j in range(len(F)))]
+    return {tuple(r) for r in F[keep]}
+
+
+@st.composite
+def offers(draw, max_obj=4, max_rows=60):
+    """Objective rows on a coarse grid (ties and duplicates are common), some infeasible,
+    split into batches as the optimisers would offer them."""
+    m = draw(st.integers(1, max_obj))
+    n = draw(st.integers(0, max_rows))
+    vals = draw(st.lists(st.lists(st.integers(0, 6), min_size=m, max_size=m), min_size=n, max_size=n))
+    F = np.array(vals, dtype=float).reshape(n, m)
+    bad = draw(st.lists(st.booleans(), min_size=n, max_size=n))
+    for i, b in enumerate(bad):
+        if b and draw(st.integers(0, 4)) == 0:
+            F[i, draw(st.integers(0, m - 1))] = draw(st.sampled_from([np.inf, np.nan, -np.inf]))
+    cuts = sorted(draw(st.lists(st.integers(0, n), max_size=5)))
+    return F, [0, *cuts, n]
+
+
+def feed(archive, F, cuts):
+    X = np.arange(len(F), dtype=float)[:, None] * np.ones((1, archive.n_var))  # row id as design
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        archive.add(X[a:b], F[a:b])
+
+
+@settings(max_examples=300, deadline=None)
+@given(offers())
+def test_uncapped_archive_is_exactly_the_front(data):
+    F, cuts = data
+    arch = ParetoArchive(F.shape[1], 2, cap=None)
+    feed(arch, F, cuts)
+    A = arch.F
+    # nothing lost, nothing extra, one copy per objective vector
+    assert {tuple(r) for r in A} == brute_front(F)
+    assert len({tuple(r) for r in A}) == len(A)
+    # no member dominated by any evaluated (finite) row
+    finite = F[np.all(np.isfinite(F), axis=1)]
+    for a in A:
+        assert not any(dominates(f, a) for f in finite)
+    # the design kept for an objective vector is the first one offered with it
+    for x, a in zip(arch.X, A):
+        first = np.flatnonzero(np.all(F == a, axis=1))[0]
+        assert x[0] == first
+    assert arch.exact and arch.discarded == 0 and arch.offered == len(F)
+
+
+@settings(max_examples=200, deadline=None)
+@given(offers(max_rows=80), st.integers(0, 6))
+def test_capped_archive_is_bounded_sound_and_keeps_the_extremes(data, extra):
+    F, cuts = data
+    m = F.shape[1]
+    cap = m + 1 + extra
+    arch = ParetoArchive(m, 2, cap=cap)
+    sizes = []
+    X = np.arange(len(F), dtype=float)[:, None] * np.ones((1, 2))
+    exact = ParetoArchive(m, 2, cap=None)
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        arch.add(X[a:b], F[a:b])
+        exact.add(X[a:b], F[a:b])
+        sizes.append(len(arch))
+        if not arch.pruned:  # exact while under the cap
+            assert {tuple(r) for r in arch.F} == {tuple(r) for r in exact.F}
+    assert max(sizes, default=0) <= cap
+    A = arch.F
+    for i in range(len(A)):
+        for j in range(len(A)):
+            assert i == j or not dominates(A[i], A[j])
+    assert arch.pruned == (arch.discarded > 0)
+    finite = F[np.all(np.isfinite(F), axis=1)]
+    if len(finite):
+        # per-objective minima and the smallest largest objective survive pruning
+        assert np.array_equal(A.min(axis=0), finite.min(axis=0))
+        assert A.max(axis=1).min() == finite.max(axis=1).min()
+        assert A[arch.balanced_index()].max() == finite.max(axis=1).min()
+    else:
+        assert len(A) == 0
+
+
+def test_pruning_flags_and_keeps_the_spread():
+    # 2-D front y = 1 - x, 101 points, cap 11: ends kept, spacing roughly even
+    x = np.linspace(0, 1, 101)
+    F = np.column_stack([x, 1 - x])
+    rng = np.random.default_rng(0)
+    arch = ParetoArchive(2, 1, cap=11)
+    perm = rng.permutation(101)
+    arch.add(x[perm][:, None], F[perm])  # the order of the offers does not matter
+    assert len(arch) == 11 and arch.pruned and arch.discarded == 90 and not arch.exact
+    xs = np.sort(arch.F[:, 0])
+    assert xs[0] == 0.0 and xs[-1] == 1.0
+    assert np.max(np.diff(xs)) < 0.35
+    info = arch.info()
+    assert info == {"size": 11, "cap": 11, "offered": 101, "pruned": True, "discarded": 90}
+
+
+def test_large_batches_are_chunked_and_still_exact():
+    rng = np.random.default_rng(3)
+    F = rng.random((1500, 3))
+    arch = ParetoArchive(3, 1, cap=None)
+    arch.add(np.zeros((1500, 1)), F)
+    assert {tuple(r) for r in arch.F} == {tuple(r) for r in F[nondominated_mask(F)]}
+
+
+def test_dominated_members_leave_and_equal_vectors_are_kept_once():
+    arch = ParetoArchive(2, 1, cap=None)
+    assert arch.add([[0], [1]], [[1, 3], [3, 1]]) == 2
+    assert arch.add([[2]], [[1, 3]]) == 0          # equal to a member: not added
+    assert arch.add([[3]], [[2, 2]]) == 1          # incomparable: added
+    assert arch.add([[4]], [[1, 1]]) == 1          # dominates all three
+    assert arch.F.tolist() == [[1, 1]] and arch.X.tolist() == [[4]]
+    assert arch.add([[5]], [[np.nan, 0]]) == 0 and len(arch) == 1
+
+
+def test_crowding_distance_by_hand():
+    F = np.array([[0.0, 4.0], [1.0, 3.0], [3.0, 1.0], [4.0, 0.0]])
+    cd = crowding_distance(F)
+    # inner points: (x_{i+1} - x_{i-1})/4 + (y_{i-1} - y_{i+1})/4
+    assert np.isinf(cd[0]) and np.isinf(cd[3])
+    assert cd[1] == pytest.approx(3 / 4 + 3 / 4) and cd[2] == pytest.approx(3 / 4 + 3 / 4)
+
+
+def test_bad_arguments():
+    with pytest.raises(ValueError, match="cap must be at least"):
+        ParetoArchive(3, 2, cap=3)
+    arch = ParetoArchive(2, 2)
+    with pytest.raises(ValueError, match="designs but"):
+        arch.add(np.zeros((2, 2)), np.zeros((3, 2)))
+    with pytest.raises(ValueError, match="empty"):
+        arch.balanced_index()
