@@ -96,3 +96,89 @@ def test_reproduce_writes_table_and_resumes(tmp_path):
     stamp = {f: (tmp_path / f / "result.json").stat().st_mtime_ns for f, _ in results}
     experiments.reproduce(tmp_path, seed=2, iterations=2, figures=False)
     assert stamp == {f: (tmp_path / f / "result.json").stat().st_mtime_ns for f, _ in results}
+
+
+# ---------------------------------------------------------------- archive, hypervolume, balanced mode
+
+def _archive_arrays(r):
+    names = r["objective_names"]
+    scale = np.array([r["original_objectives"][n] for n in names])
+    X = np.array([[m["design"][n] for n in fourbar.DESIGN_VARIABLES] for m in r["archive"]])
+    F = np.array([[m["objectives"][n] for n in names] for m in r["archive"]])
+    return X, F, F / scale
+
+
+@pytest.mark.parametrize("case,alg,balanced", [(1, "cs", False), (3, "fa", True), (2, "nsga2", False)])
+def test_archive_is_the_front_of_every_evaluated_design(monkeypatch, case, alg, balanced):
+    from fourbar.archive import nondominated_mask
+    from fourbar.quality import hypervolume
+
+    real = experiments.objectives
+    seen = []
+
+    def recording(X, **kw):
+        F = real(X, **kw)
+        if np.ndim(X) == 2 and len(X) > 1:
+            seen.append(F)
+        return F
+
+    monkeypatch.setattr(experiments, "objectives", recording)
+    r = experiments.run_optimization(builtin("b1"), case, alg, 2, evaluations=700, balanced=balanced,
+                                     archive_cap=10 ** 6)
+    idx = [fourbar.RESPONSES.index(n) for n in experiments.CASES[case]]
+    allF = np.vstack(seen)[:, idx]
+    assert len(allF) == r["evaluations"] + (len(r["history"]) if balanced else 0)  # + history recomputation
+    allF = np.vstack(seen)[: r["evaluations"], idx] if not balanced else np.vstack(seen[:-1])[:, idx]
+    scale = np.array([r["original_objectives"][n] for n in r["objective_names"]])
+    allV = allF[np.all(np.isfinite(allF), axis=1)] / scale  # what the archive was offered
+    front = allV[nondominated_mask(allV)]
+    X, F, V = _archive_arrays(r)
+    assert len(V) == len(front)
+    key = lambda A: A[np.lexsort(A.T[::-1])]
+    np.testing.assert_allclose(key(V), key(front), rtol=1e-14)
+    assert r["archive_info"] == {"size": len(front), "cap": 10 ** 6, "offered": r["evaluations"],
+                                 "pruned": False, "discarded": 0}
+    # archive values are the paper's F_j of the archive's designs
+    np.testing.assert_allclose(real(X)[:, idx], F, rtol=1e-12)
+    assert r["hypervolume"] == pytest.approx(hypervolume(V), rel=1e-9)
+    assert r["balanced_reduction_percent"] == pytest.approx(100 * (1 - V.max(axis=1).min()), abs=1e-9)
+    assert r["balanced_member"] in r["archive"]
+    conv = r["convergence"]
+    assert conv["evaluations"][-1] == r["evaluations"] and np.all(np.diff(conv["balanced_ratio"]) <= 0)
+    assert conv["balanced_ratio"][-1] == pytest.approx(V.max(axis=1).min(), rel=1e-12)
+    G, K = len(r["history"]) - 1, experiments.HV_CHECKPOINTS
+    assert len(conv["hypervolume"]) == len({round(G * k / K) for k in range(K + 1)})
+    assert conv["hypervolume"][-1]["hypervolume"] == r["hypervolume"]
+
+
+def test_balanced_mode_minimises_the_largest_ratio():
+    mech = builtin("b1")
+    plain = experiments.run_optimization(mech, 3, "hcsfa", 1, iterations=30)
+    bal = experiments.run_optimization(mech, 3, "hcsfa", 1, iterations=30, balanced=True)
+    assert set(bal) == set(plain) and bal["balanced"] is True and plain["balanced"] is False
+    assert bal["rule"] == "scalar" and plain["rule"] == "strict-all"
+    names = bal["objective_names"]
+    worst = min(bal["reduction_percent"][n] for n in names)
+    # the reported design is the one with the smallest largest ratio evaluated
+    assert worst == pytest.approx(bal["balanced_reduction_percent"], abs=1e-9)
+    assert worst >= min(plain["reduction_percent"][n] for n in names)
+    H = np.array([[h[n] / bal["original_objectives"][n] for n in names] for h in bal["history"]])
+    assert np.all(np.diff(H.max(axis=1)) <= 1e-15) and H.max(axis=1)[0] <= 1.0
+
+
+def test_small_archive_cap_prunes_and_says_so():
+    r = experiments.run_optimization(builtin("b1"), 1, "fa", 1, iterations=20, archive_cap=30)
+    info = r["archive_info"]
+    assert info["pruned"] and info["size"] == 30 and info["discarded"] > 0 and len(r["archive"]) == 30
+    with pytest.raises(experiments.UsageError, match="archive cap"):
+        experiments.run_optimization(builtin("b1"), 1, "fa", 1, iterations=1, archive_cap=5)
+
+
+def test_import_fourbar_stays_light():
+    import subprocess
+    import sys
+    code = ("import sys, fourbar, fourbar.cli, fourbar.experiments, fourbar.study, fourbar.report, "
+            "fourbar.archive, fourbar.quality; heavy = [m for m in ('pymoo', 'dask', 'distributed', "
+            "'moocore') if m in sys.modules]; print(heavy); assert not heavy")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr

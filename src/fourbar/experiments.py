@@ -3,6 +3,13 @@
 ``optimize`` runs one (case, algorithm, seed) and writes ``result.json``,
 ``responses.csv`` and figures; ``reproduce`` runs the paper's Table 3 study.
 Every file is written atomically; Ctrl-C keeps the best result found so far.
+
+Every run keeps a non-dominated archive of the case's objectives
+(:mod:`fourbar.archive`), fed with all designs evaluated in each generation, and
+reports it with its hypervolume (:mod:`fourbar.quality`). ``balanced=True``
+minimises the largest normalised objective instead (a Chebyshev scalarisation,
+one objective, rule ``"scalar"``). ``algorithm="nsga2"`` is pymoo's NSGA-II
+(:mod:`fourbar.baselines`). See ``docs/study.md``.
 """
 import csv
 import io
@@ -15,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from .archive import DEFAULT_CAP, ParetoArchive
 from .design import DESIGN_VARIABLES, RESPONSES, as_dict
 from .evaluate import objectives, responses
 from .io import UsageError, atomic_write_json, atomic_write_text, write_series_csv
@@ -26,8 +34,10 @@ CASES = {
     2: RESPONSES[:9],
     3: ("F_shx", "F_shy", "M_sh"),
 }
-ALGORITHM_NAMES = {"fa": "FA", "cs": "CS", "hcsfa": "H-CS-FA"}
+ALGORITHM_NAMES = {"fa": "FA", "cs": "CS", "hcsfa": "H-CS-FA", "nsga2": "NSGA-II"}
 DEFAULT_ITERATIONS = 500  # the paper's iter_max
+#: Generations (fractions of the run) at which the archive's hypervolume is recorded.
+HV_CHECKPOINTS = 10
 
 
 def case_problem(mech: Mechanism, case: int):
@@ -51,6 +61,96 @@ def case_problem(mech: Mechanism, case: int):
         return objectives(X, **grid)[:, idx] / scale
 
     return Problem(mech.bounds[:, 0], mech.bounds[:, 1], evaluate, len(names), DESIGN_VARIABLES), F0
+
+
+class _VectorTap:
+    """Evaluator of the balanced problem: max of the case's normalised objectives.
+
+    Keeps the objective vectors of every call until :meth:`take`, so the archive of
+    a balanced run is still kept on the case's objectives.
+    """
+
+    def __init__(self, vector_evaluate):
+        self.vector_evaluate = vector_evaluate
+        self._X, self._V = [], []
+
+    def __call__(self, X):
+        V = np.asarray(self.vector_evaluate(X), dtype=np.float64)
+        self._X.append(np.array(X, dtype=np.float64))
+        self._V.append(V)
+        with np.errstate(invalid="ignore"):
+            return V.max(axis=1)
+
+    def take(self):
+        """(X, V) of every call since the last take, stacked."""
+        if not self._V:
+            return None, None
+        X, V = np.vstack(self._X), np.vstack(self._V)
+        self._X, self._V = [], []
+        return X, V
+
+
+def balanced_problem(mech: Mechanism, case: int):
+    """The balanced mode: minimise max_j F_j / F_j(original) over the case's objectives.
+
+    Returns (problem with one objective, F_original (12,), tap) where ``tap.take()``
+    gives the designs and objective vectors evaluated since the last take.
+    """
+    from .optim import Problem
+
+    vec, F0 = case_problem(mech, case)
+    tap = _VectorTap(vec.evaluate)
+    return Problem(vec.lower, vec.upper, tap, 1, DESIGN_VARIABLES), F0, tap
+
+
+class _Tracker:
+    """The run's callback: archive, best balanced ratio and hypervolume checkpoints."""
+
+    def __init__(self, n_obj, cap, tap=None):
+        self.archive = ParetoArchive(n_obj, len(DESIGN_VARIABLES), cap)
+        self.tap = tap
+        self.best_ratio = math.inf
+        self.conv_e, self.conv_r, self.hv = [], [], []
+        self.seconds = 0.0  # spent here (archive, checkpoints), not in the optimiser
+
+    def feed(self, X, V):
+        self.archive.add(X, V)
+        ok = np.all(np.isfinite(V), axis=1)
+        if ok.any():
+            self.best_ratio = min(self.best_ratio, float(V[ok].max(axis=1).min()))
+
+    def __call__(self, state):
+        t0 = time.perf_counter()
+        try:
+            self._record(state)
+        finally:
+            self.seconds += time.perf_counter() - t0
+
+    def _record(self, state):
+        from .quality import hypervolume
+
+        if self.tap is None:
+            self.feed(state.X, state.F)
+        else:
+            X, V = self.tap.take()
+            if X is None or len(X) != len(state.X) or not np.array_equal(X, state.X):
+                raise RuntimeError("balanced run: evaluated designs and recorded vectors disagree")
+            self.feed(X, V)
+        self.conv_e.append(int(state.evaluations))
+        self.conv_r.append(self.best_ratio)
+        G = max(int(state.max_iterations), 1)
+        marks = {round(G * k / HV_CHECKPOINTS) for k in range(HV_CHECKPOINTS + 1)}
+        if state.iteration in marks:
+            self.hv.append({"evaluations": int(state.evaluations), "hypervolume": hypervolume(self.archive.F)})
+
+    def finish(self):
+        """After the run: designs evaluated after the last completed generation (Ctrl-C)."""
+        t0 = time.perf_counter()
+        if self.tap is not None:
+            X, V = self.tap.take()
+            if X is not None:
+                self.feed(X, V)
+        self.seconds += time.perf_counter() - t0
 
 
 def reduction_percent(F, F0):
@@ -83,14 +183,18 @@ class _Progress:
 
 
 def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, iterations=None,
-                     evaluations=None, out=None, quiet=True, figures=True) -> dict:
+                     evaluations=None, out=None, quiet=True, figures=True, balanced=False,
+                     archive_cap=DEFAULT_CAP) -> dict:
     """Run one optimisation and (with ``out``) write its files; return the result dict.
 
     The original design is placed in the initial population, so under the paper's
     rule (Algorithm 2) the reported design is the original or better in every
-    objective of the case.
+    objective of the case; in the balanced mode it is the design with the smallest
+    largest ratio F_j / F_j(original) found, and for NSGA-II the archive's balanced
+    member (both at most 1, i.e. no objective worse than the original's).
     """
     from .optim import Termination, minimize
+    from .quality import REFERENCE, balanced_ratio, hypervolume, hypervolume_method
 
     if case not in CASES:
         raise UsageError(f"unknown case {case!r}; choose 1, 2 or 3")
@@ -102,27 +206,64 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
         term = Termination(iterations=iterations, evaluations=evaluations)
     except ValueError as e:
         raise UsageError(str(e)) from None
-    problem, F0 = case_problem(mech, case)
     names = CASES[case]
-    label = f"case {case} {ALGORITHM_NAMES[algorithm]} seed {seed}"
+    idx = np.array([RESPONSES.index(n) for n in names])
+    vec_problem, F0 = case_problem(mech, case)
+    scale = F0[idx]
+    if balanced:
+        problem, _, tap = balanced_problem(mech, case)
+    else:
+        problem, tap = vec_problem, None
+    try:
+        tracker = _Tracker(len(names), archive_cap, tap)
+    except ValueError as e:
+        raise UsageError(f"archive cap: {e}") from None
+    label = f"case {case} {ALGORITHM_NAMES[algorithm]}{' balanced' if balanced else ''} seed {seed}"
     progress = _Progress(None, label, quiet)
+
+    def callback(s):
+        tracker(s)
+        if progress.bar is not None and progress.bar.total is None:
+            progress.bar.total = s.max_iterations
+        return progress(s)
+
     try:
         t0 = time.perf_counter()
-        res = minimize(problem, algorithm, term, seed=seed, x0=mech.original, callback=progress)
-        wall = time.perf_counter() - t0
+        if algorithm == "nsga2":
+            from .baselines import minimize_nsga2
+            res = minimize_nsga2(problem, term, seed=seed, x0=mech.original, callback=callback)
+        else:
+            res = minimize(problem, algorithm, term, seed=seed, x0=mech.original, callback=callback,
+                           rule="scalar" if balanced else None)
+        tracker.finish()
+        wall = time.perf_counter() - t0 - tracker.seconds
     except ValueError as e:
         raise UsageError(str(e)) from None
     finally:
         progress.close()
 
     F = objectives(res.x, **mech.grid) if res.feasible else np.full(12, np.inf)
+    if balanced:  # the history's designs on the case's objectives (reporting only)
+        H = np.full((len(res.history.x), len(names)), np.inf)
+        ok = np.all(np.isfinite(res.history.x), axis=1)
+        if ok.any():
+            H[ok] = vec_problem.evaluate(res.history.x[ok])
+    else:
+        H = res.history.f
     hist = [{"evaluations": int(e), **{n: float(v) * F0[RESPONSES.index(n)] for n, v in zip(names, f)}}
-            for e, f in zip(res.history.evaluations, res.history.f)]
+            for e, f in zip(res.history.evaluations, H)]
+    arch = tracker.archive
+    AX, AV = arch.X, arch.F
+    members = [{"design": as_dict(x), "objectives": {n: float(v) for n, v in zip(names, f * scale)}}
+               for x, f in zip(AX, AV)]
+    bal_ratio = balanced_ratio(AV)
     result = {
         "fourbar_version": __version__,
         "case": case,
         "objective_names": list(names),
         "algorithm": algorithm,
+        "balanced": bool(balanced),
+        "rule": res.rule,
         "seed": seed,
         "mechanism": mech.name,
         "bounds": mech.bounds_name,
@@ -137,9 +278,19 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
         "evaluations": int(res.evaluations),
         "iterations": int(res.iterations),
         "wall_time_s": wall,
+        "archive_time_s": tracker.seconds,
         "interrupted": bool(res.interrupted),
         "feasible": bool(res.feasible),
+        "hypervolume": hypervolume(AV) if len(AV) else 0.0,
+        "hypervolume_info": {"reference": REFERENCE, "objectives": "F_j / F_j(original design)",
+                             "method": hypervolume_method(len(names))},
+        "balanced_reduction_percent": 100.0 * (1.0 - bal_ratio) if math.isfinite(bal_ratio) else None,
+        "balanced_member": members[arch.balanced_index()] if members else None,
+        "archive_info": arch.info(),
+        "convergence": {"evaluations": tracker.conv_e, "balanced_ratio": tracker.conv_r,
+                        "hypervolume": tracker.hv},
         "history": hist,
+        "archive": members,
     }
     if out is not None:
         write_run(Path(out), result, mech, figures=figures)
@@ -160,7 +311,8 @@ def write_run(out: Path, result: dict, mech: Mechanism, figures=True):
     write_series_csv(out / "responses.csv", series, cols + [f"original_{c}" for c in cols[2:]])
     if figures:
         from .plots import convergence_figure, responses_figure
-        title = (f"Case {result['case']}, {ALGORITHM_NAMES[result['algorithm']]}, seed {result['seed']}"
+        title = (f"Case {result['case']}, {ALGORITHM_NAMES[result['algorithm']]}"
+                 f"{' balanced' if result.get('balanced') else ''}, seed {result['seed']}"
                  f" ({mech.name}, bounds {result['bounds']})")
         responses_figure(out / "responses.png", [("original", s_orig), ("optimised", s_opt)], title=title)
         names = result["objective_names"]
@@ -256,11 +408,13 @@ def cmd_optimize(args):
     out = Path(args.out)
     try:
         r = run_optimization(mech, args.case, args.algorithm, args.seed, iterations=args.iterations,
-                             evaluations=args.evaluations, out=out, quiet=args.quiet)
+                             evaluations=args.evaluations, out=out, quiet=args.quiet,
+                             balanced=args.balanced, archive_cap=args.archive_cap)
     except KeyboardInterrupt:
         print(f"fourbar: interrupted; best result so far written to {out / 'result.json'}", file=sys.stderr)
         return 130
-    print(f"case {r['case']}, {ALGORITHM_NAMES[r['algorithm']]}, seed {r['seed']}: "
+    mode = ", balanced (min max F_j/F_j0)" if r["balanced"] else ""
+    print(f"case {r['case']}, {ALGORITHM_NAMES[r['algorithm']]}{mode}, seed {r['seed']}: "
           f"{r['evaluations']} evaluations in {r['wall_time_s']:.2f} s")
     print(f"{'response':8s} {'original':>12s} {'optimised':>12s} {'reduction %':>12s}")
     for n in RESPONSES:
@@ -268,7 +422,13 @@ def cmd_optimize(args):
         red = r["reduction_percent"][n]
         print(f"{n:8s} {r['original_objectives'][n]:12.6g} {r['objectives'][n]:12.6g} "
               f"{'n/a' if red is None else f'{red:12.3f}'}{mark}")
-    print(f"(* minimised in case {r['case']}) results in {out}/")
+    a = r["archive_info"]
+    worst = min(r["reduction_percent"][n] for n in r["objective_names"])
+    print(f"(* minimised in case {r['case']}) smallest reduction of the design: {worst:.3f} %")
+    print(f"archive: {a['size']} non-dominated designs{' (pruned to the cap)' if a['pruned'] else ''}, "
+          f"hypervolume {r['hypervolume']:.6g} (ref 1.1), "
+          f"best balanced reduction {r['balanced_reduction_percent']:.3f} %")
+    print(f"results in {out}/")
     return 0
 
 
@@ -284,6 +444,17 @@ def cmd_reproduce(args):
     return 0
 
 
+def positive_int(text):
+    import argparse
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid int value: {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}")
+    return v
+
+
 def add_commands(sub, positive_float):
     def budget(p):
         g = p.add_mutually_exclusive_group()
@@ -292,9 +463,14 @@ def add_commands(sub, positive_float):
 
     o = sub.add_parser("optimize", help="minimise the objectives of one case")
     o.add_argument("--case", type=int, choices=sorted(CASES), required=True)
-    o.add_argument("--algorithm", choices=list(ALGORITHM_NAMES), required=True)
+    o.add_argument("--algorithm", choices=list(ALGORITHM_NAMES), default="hcsfa",
+                   help="fa | cs | hcsfa (default) | nsga2 (pymoo's NSGA-II)")
     o.add_argument("--seed", type=int, default=1)
     budget(o)
+    o.add_argument("--balanced", action="store_true",
+                   help="minimise the largest F_j/F_j(original) of the case (one objective)")
+    o.add_argument("--archive-cap", type=positive_int, default=DEFAULT_CAP, metavar="N",
+                   help=f"most non-dominated designs kept (default {DEFAULT_CAP})")
     o.add_argument("--bounds", help="b1 | b1-wide | FILE.toml with a [bounds] table (default b1)")
     o.add_argument("--mechanism", metavar="FILE.toml", help="your own mechanism: [design], [bounds], [motion]")
     o.add_argument("--out", required=True, metavar="DIR")
