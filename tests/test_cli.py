@@ -139,3 +139,27 @@ def test_no_traceback_from_the_installed_command(tmp_path):
     r = subprocess.run([sys.executable, "-m", "fourbar.cli", "simulate", "--design",
                         str(tmp_path / "none.json")], capture_output=True, text=True)
     assert r.returncode == 2 and "Traceback" not in r.stderr and r.stderr.count("\n") == 1
+
+
+def test_optimize_balanced_default_algorithm_and_archive_output(capsys, tmp_path):
+    code, out, err = run(capsys, "optimize", "--case", "3", "--balanced", "--iterations", "3", "--quiet",
+                         "--out", str(tmp_path))
+    assert code == 0, err
+    r = json.loads((tmp_path / "result.json").read_text())
+    assert r["algorithm"] == "hcsfa" and r["balanced"] is True and r["rule"] == "scalar"
+    assert "balanced (min max F_j/F_j0)" in out and "hypervolume" in out and "non-dominated designs" in out
+    assert r["archive"] and set(r["archive"][0]) == {"design", "objectives"}
+    assert set(r["archive"][0]["objectives"]) == {"F_shx", "F_shy", "M_sh"}
+
+
+@pytest.mark.parametrize("argv, match", [
+    (["optimize", "--case", "3", "--archive-cap", "0", "--out", "x"], "must be a positive integer"),
+    (["optimize", "--case", "3", "--archive-cap", "3", "--iterations", "1", "--out", "x"],
+     "archive cap: cap must be at least n_obj + 1 = 4"),
+    (["optimize", "--case", "1", "--algorithm", "nsga2", "--evaluations", "50", "--out", "x"],
+     "does not cover the initial population (100)"),
+])
+def test_optimize_archive_and_nsga2_usage_errors(capsys, tmp_path, monkeypatch, argv, match):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run(capsys, *argv)
+    one_line_error(code, err, match)

@@ -1,4 +1,4 @@
-"""The ``fourbar`` command line: simulate, optimize, reproduce.
+"""The ``fourbar`` command line: simulate, optimize, reproduce, study.
 
 Every user error ends in one line on stderr and exit status 2; never a traceback.
 """
@@ -73,8 +73,9 @@ def build_parser():
     s.add_argument("--rpm", type=_positive_float, help="crank speed (default 300, or the mechanism's)")
     s.set_defaults(func=cmd_simulate)
 
-    from . import experiments
+    from . import experiments, study
     experiments.add_commands(sub, _positive_float)
+    study.add_command(sub)
     return p
 
 

@@ -1,0 +1,250 @@
+"""``fourbar study``: many seeds of every (case, algorithm) at equal budgets, on Dask.
+
+Every (case, algorithm, seed) run is one Dask task (:func:`run_task`); by default
+the tasks run on a :class:`distributed.LocalCluster` of this machine (processes,
+``workers`` x 1 thread, numba at 1 thread inside each task), or on an existing
+cluster given by its scheduler address. The client writes each finished run to
+``DIR/runs/case{c}/{algorithm}/seed{NNN}.json`` as soon as it arrives, atomically,
+so the workers need no shared file system and an interrupted (even killed) study
+loses only the runs in flight; a rerun of the same command skips the runs already
+there. ``DIR/study.json`` holds the settings that every run of the folder shares
+(budget, mode, mechanism, archive cap); a command with other settings is refused.
+At the end ``DIR/report.md`` and ``DIR/figures/`` are written (:mod:`fourbar.report`).
+See ``docs/study.md``.
+"""
+from __future__ import annotations
+
+import json
+import signal
+import sys
+import uuid
+from pathlib import Path
+
+from .archive import DEFAULT_CAP
+from .experiments import ALGORITHM_NAMES, CASES, _mechanism_from_args, positive_int, run_optimization
+from .io import UsageError, atomic_write_json
+from .mechanism import Mechanism, builtin
+
+#: The paper's CS budget: 25 nests + 500 generations x 50.
+DEFAULT_EVALUATIONS = 25025
+DEFAULT_SEEDS = 30
+DEFAULT_WORKERS = 2
+
+
+def run_path(out: Path, case: int, algorithm: str, seed: int) -> Path:
+    return Path(out) / "runs" / f"case{case}" / algorithm / f"seed{seed:03d}.json"
+
+
+def run_task(spec: dict) -> dict:
+    """One run on a worker: ``spec`` holds the mechanism and the run's settings.
+
+    numba runs on one thread here: the cluster's workers are the parallelism.
+    """
+    import numba
+
+    numba.set_num_threads(1)
+    return run_optimization(spec["mechanism"], spec["case"], spec["algorithm"], spec["seed"],
+                            evaluations=spec["evaluations"], balanced=spec["balanced"],
+                            archive_cap=spec["archive_cap"], out=None, quiet=True, figures=False)
+
+
+def _settings(mech: Mechanism, evaluations: int, balanced: bool, archive_cap: int) -> dict:
+    return {"evaluations": int(evaluations), "balanced": bool(balanced), "mechanism": mech.name,
+            "bounds": mech.bounds_name, "rpm": float(mech.rpm), "archive_cap": int(archive_cap)}
+
+
+def _matches(r: dict, case, algorithm, seed, st) -> bool:
+    return (r.get("case") == case and r.get("algorithm") == algorithm and r.get("seed") == seed
+            and r.get("balanced", False) == st["balanced"]
+            and r.get("termination") == {"iterations": None, "evaluations": st["evaluations"]}
+            and r.get("mechanism") == st["mechanism"] and r.get("bounds") == st["bounds"]
+            and r.get("rpm") == st["rpm"] and (r.get("archive_info") or {}).get("cap") == st["archive_cap"]
+            and not r.get("interrupted") and "archive" in r)
+
+
+def load_run(out: Path, case, algorithm, seed, st) -> dict | None:
+    """A finished run of this study from disk, or None (missing, unreadable or other settings)."""
+    try:
+        r = json.loads(run_path(out, case, algorithm, seed).read_text())
+    except (OSError, ValueError):
+        return None
+    return r if isinstance(r, dict) and _matches(r, case, algorithm, seed, st) else None
+
+
+def _check_settings(out: Path, st: dict):
+    path = out / "study.json"
+    if path.exists():
+        try:
+            old = json.loads(path.read_text())
+        except ValueError:
+            old = None
+        if isinstance(old, dict) and old.get("settings") not in (None, st):
+            diff = ", ".join(f"{k} {old['settings'].get(k)!r} -> {v!r}" for k, v in st.items()
+                             if old["settings"].get(k) != v)
+            raise UsageError(f"{out} holds a study with other settings ({diff}); use another --out")
+    atomic_write_json(path, {"settings": st})
+
+
+class _Bar:
+    def __init__(self, total, initial, quiet):
+        self.bar = None
+        if not quiet and sys.stderr.isatty():
+            from tqdm import tqdm
+            self.bar = tqdm(total=total, initial=initial, desc="study", unit="run", dynamic_ncols=True)
+
+    def update(self, text=None):
+        if self.bar is not None:
+            self.bar.update(1)
+            if text:
+                self.bar.set_postfix_str(text, refresh=False)
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+
+
+def _client(scheduler, workers):
+    """(client, cluster or None) for an address or a new LocalCluster on 127.0.0.1."""
+    import logging
+
+    from dask.distributed import Client, LocalCluster
+
+    if scheduler:
+        try:
+            return Client(scheduler, timeout="20s"), None
+        except (OSError, TimeoutError) as e:
+            raise UsageError(f"cannot reach the Dask scheduler at {scheduler}: {e}") from None
+    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                           dashboard_address="127.0.0.1:0", worker_dashboard_address="127.0.0.1:0",
+                           silence_logs=logging.ERROR)
+    return Client(cluster), cluster
+
+
+def run_study(out, cases=(1, 2, 3), algorithms=tuple(ALGORITHM_NAMES), seeds=DEFAULT_SEEDS,
+              evaluations=DEFAULT_EVALUATIONS, *, mech: Mechanism | None = None, balanced=False,
+              archive_cap=DEFAULT_CAP, scheduler=None, workers=DEFAULT_WORKERS, quiet=True,
+              report=True, log=None):
+    """Run (or finish) a study and write its report; return {(case, alg, seed): result}.
+
+    ``seeds`` is a number n (seeds 1..n) or a sequence of seeds. Runs already in
+    ``out`` with the same settings are not run again. Failed tasks are reported on
+    ``log`` and left out; the function then raises :class:`UsageError` after the
+    other runs and the report are written.
+    """
+    out = Path(out)
+    mech = mech or builtin("b1")
+    for c in cases:
+        if c not in CASES:
+            raise UsageError(f"unknown case {c!r}; choose 1, 2 or 3")
+    for a in algorithms:
+        if a not in ALGORITHM_NAMES:
+            raise UsageError(f"unknown algorithm {a!r}; choose {', '.join(ALGORITHM_NAMES)}")
+    seed_list = list(range(1, seeds + 1)) if isinstance(seeds, int) else list(seeds)
+    if not seed_list:
+        raise UsageError("no seeds")
+    st = _settings(mech, evaluations, balanced, archive_cap)
+    out.mkdir(parents=True, exist_ok=True)
+    _check_settings(out, st)
+
+    # seed-major order, so a study stopped early has every algorithm on the first seeds
+    grid = [(c, a, s) for s in seed_list for c in cases for a in algorithms]
+    results, todo = {}, []
+    for key in grid:
+        r = load_run(out, *key, st)
+        if r is None:
+            todo.append(key)
+        else:
+            results[key] = r
+    failures = []
+    if log is not None and results:
+        print(f"{len(results)} of {len(grid)} runs already in {out}; running {len(todo)}", file=log, flush=True)
+    if todo:
+        _run_tasks(out, mech, st, todo, results, failures, len(grid), scheduler, workers, quiet, log)
+    if report:
+        from .report import write_report
+        write_report(out, [results[k] for k in grid if k in results], st)
+    if failures:
+        raise UsageError(f"{len(failures)} run(s) failed (e.g. case {failures[0][0][0]} "
+                         f"{failures[0][0][1]} seed {failures[0][0][2]}: {failures[0][1]}); rerun to retry")
+    return results
+
+
+def _run_tasks(out, mech, st, todo, results, failures, total, scheduler, workers, quiet, log):
+    from dask.distributed import as_completed
+
+    client, cluster = _client(scheduler, workers)
+    bar = _Bar(total, total - len(todo), quiet)
+    futures = {}
+    try:
+        for key in todo:
+            c, a, s = key
+            spec = {"mechanism": mech, "case": c, "algorithm": a, "seed": s,
+                    "evaluations": st["evaluations"], "balanced": st["balanced"],
+                    "archive_cap": st["archive_cap"]}
+            tag = f"fourbar-{'bal-' if st['balanced'] else ''}case{c}-{a}-seed{s}"
+            futures[client.submit(run_task, spec, key=f"{tag}-{uuid.uuid4().hex[:8]}", pure=False)] = key
+        for fut in as_completed(futures):
+            key = futures.pop(fut)
+            c, a, s = key
+            try:
+                r = fut.result()
+            except Exception as e:  # a failed task: report it, keep the others
+                failures.append((key, f"{type(e).__name__}: {e}"))
+                if log is not None:
+                    print(f"fourbar: run case {c} {a} seed {s} failed: {type(e).__name__}: {e}", file=log, flush=True)
+                bar.update()
+                continue
+            atomic_write_json(run_path(out, c, a, s), r)
+            results[key] = r
+            bar.update(f"case {c} {ALGORITHM_NAMES[a]} seed {s}")
+    finally:
+        bar.close()
+        if futures:
+            client.cancel(list(futures))
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+# ---------------------------------------------------------------- CLI
+
+def _sigterm_as_interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
+def cmd_study(args):
+    out = Path(args.out)
+    mech = _mechanism_from_args(args)
+    old = signal.signal(signal.SIGTERM, _sigterm_as_interrupt)  # `kill` stops cleanly too
+    try:
+        run_study(out, cases=args.cases, algorithms=args.algorithms, seeds=args.seeds,
+                  evaluations=args.evaluations, mech=mech, balanced=args.balanced,
+                  archive_cap=args.archive_cap, scheduler=args.scheduler, workers=args.workers,
+                  quiet=args.quiet, log=sys.stderr)
+    except KeyboardInterrupt:
+        print(f"fourbar: interrupted; finished runs are kept in {out}/runs and a rerun resumes", file=sys.stderr)
+        return 130
+    finally:
+        signal.signal(signal.SIGTERM, old)
+    print(f"wrote {out / 'report.md'}")
+    return 0
+
+
+def add_command(sub):
+    p = sub.add_parser("study", help="many seeds of each (case, algorithm) at equal budgets, on Dask")
+    p.add_argument("--cases", type=int, nargs="+", choices=sorted(CASES), default=[1, 2, 3], metavar="CASE")
+    p.add_argument("--algorithms", nargs="+", choices=list(ALGORITHM_NAMES), default=list(ALGORITHM_NAMES),
+                   metavar="ALG", help="fa cs hcsfa nsga2 (default: all)")
+    p.add_argument("--seeds", type=positive_int, default=DEFAULT_SEEDS, help="seeds 1..N (default 30)")
+    p.add_argument("--evaluations", type=positive_int, default=DEFAULT_EVALUATIONS,
+                   help=f"budget of every run (default {DEFAULT_EVALUATIONS}, the paper's CS budget)")
+    p.add_argument("--balanced", action="store_true", help="minimise the largest F_j/F_j(original)")
+    p.add_argument("--bounds", help="b1 | b1-wide | FILE.toml with a [bounds] table (default b1)")
+    p.add_argument("--mechanism", metavar="FILE.toml", help="your own mechanism")
+    p.add_argument("--archive-cap", type=positive_int, default=DEFAULT_CAP, metavar="N")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler, e.g. tcp://host:8786")
+    p.add_argument("--workers", type=positive_int, default=DEFAULT_WORKERS,
+                   help=f"worker processes of the local cluster (default {DEFAULT_WORKERS})")
+    p.add_argument("--out", required=True, metavar="DIR")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_study)

@@ -1,0 +1,151 @@
+"""`fourbar study` on a Dask LocalCluster: files, resume after an interruption, report."""
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from fourbar import study
+from fourbar.cli import main
+from fourbar.io import UsageError
+
+TINY = dict(cases=(1, 3), algorithms=("fa", "cs", "hcsfa", "nsga2"), seeds=2, evaluations=300)
+
+
+def _runs(out):
+    return sorted((out / "runs").rglob("seed*.json"))
+
+
+def test_tiny_study_on_a_local_cluster_resumes_after_an_interruption(tmp_path, monkeypatch):
+    out = tmp_path / "study"
+    real = study.atomic_write_json
+    written = []
+
+    def interrupt_after_three(path, obj):
+        if "runs" in str(path):
+            if len(written) == 3:
+                raise KeyboardInterrupt  # as Ctrl-C (or `kill`) in the middle of the study
+            written.append(path)
+        real(path, obj)
+
+    monkeypatch.setattr(study, "atomic_write_json", interrupt_after_three)
+    with pytest.raises(KeyboardInterrupt):
+        study.run_study(out, **TINY)
+    monkeypatch.setattr(study, "atomic_write_json", real)
+    first = _runs(out)
+    assert first == sorted(written) and len(first) == 3
+    stamps = {p: p.stat().st_mtime_ns for p in first}
+    # a run killed while being written leaves at most a temporary file; a damaged
+    # result file is not trusted
+    (first[0].parent / ".seed009.json.x.tmp").write_text("{")
+    damaged = first[2]
+    damaged.write_text('{"case": 1')
+
+    class Log:
+        text = ""
+
+        def write(self, s):
+            Log.text += s
+
+        def flush(self):
+            pass
+
+    t0 = time.perf_counter()
+    results = study.run_study(out, **TINY, log=Log())
+    assert time.perf_counter() - t0 < 60
+    assert "2 of 16 runs already in" in Log.text
+    assert len(results) == 16 and len(_runs(out)) == 16
+    for p in first[:2]:
+        assert p.stat().st_mtime_ns == stamps[p]  # finished runs were not run again
+    assert json.loads(damaged.read_text())["evaluations"] > 0  # the damaged one was
+    for (case, alg, seed), r in results.items():
+        on_disk = json.loads(study.run_path(out, case, alg, seed).read_text())
+        assert (on_disk["case"], on_disk["algorithm"], on_disk["seed"]) == (case, alg, seed)
+        assert on_disk["termination"] == {"iterations": None, "evaluations": 300}
+        assert on_disk["evaluations"] <= 300 and on_disk["archive"] and not on_disk["balanced"]
+    report = (out / "report.md").read_text()
+    for text in ("## Verdict", "## Case 1", "## Case 3", "Mann-Whitney", "H-CS-FA", "NSGA-II",
+                 "best balanced reduction", "figures/box_case3.png", "figures/convergence_case1.png"):
+        assert text in report
+    for f in ("box_case1.png", "box_case3.png", "convergence_case1.png", "convergence_case3.png"):
+        assert (out / "figures" / f).stat().st_size > 0
+    assert json.loads((out / "study.json").read_text())["settings"]["evaluations"] == 300
+
+
+def test_a_folder_with_other_settings_is_refused(tmp_path):
+    out = tmp_path / "s"
+    out.mkdir()
+    (out / "study.json").write_text(json.dumps({"settings": {**study._settings(
+        __import__("fourbar.mechanism").mechanism.builtin("b1"), 100, False, 2000)}}))
+    with pytest.raises(UsageError, match="other settings .*evaluations 100 -> 200"):
+        study.run_study(out, cases=(3,), algorithms=("cs",), seeds=1, evaluations=200)
+
+
+@pytest.mark.parametrize("argv, match", [
+    (["study", "--cases", "4", "--out", "x"], "invalid choice"),
+    (["study", "--algorithms", "pso", "--out", "x"], "invalid choice"),
+    (["study", "--seeds", "0", "--out", "x"], "must be a positive integer"),
+    (["study", "--evaluations", "ten", "--out", "x"], "invalid int value"),
+    (["study", "--cases", "3"], "required: --out"),
+])
+def test_study_usage_errors(capsys, argv, match):
+    code = main(argv)
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and match in err[0], err
+
+
+# ---------------------------------------------------------------- slow: real processes
+
+def _fourbar(*args):
+    return [sys.executable, "-m", "fourbar.cli", *args]
+
+
+@pytest.mark.slow
+def test_killed_study_resumes(tmp_path):
+    """SIGKILL of `fourbar study` in the middle; the rerun finishes the rest only."""
+    out = tmp_path / "study"
+    argv = _fourbar("study", "--cases", "3", "--algorithms", "cs", "fa", "--seeds", "12",
+                    "--evaluations", "6000", "--out", str(out), "--quiet")
+    proc = subprocess.Popen(argv, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    deadline = time.time() + 120
+    while len(_runs(out)) < 4 and time.time() < deadline:
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGKILL)  # the client, its cluster and its workers
+    proc.wait()
+    before = {p: p.stat().st_mtime_ns for p in _runs(out)}
+    assert 4 <= len(before) < 24
+    for p in before:
+        json.loads(p.read_text())  # every file there is complete
+    r = subprocess.run(argv, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert f"{len(before)} of 24 runs already in" in r.stderr
+    assert len(_runs(out)) == 24
+    assert all(p.stat().st_mtime_ns == t for p, t in before.items())
+
+
+@pytest.mark.slow
+def test_study_on_a_separately_started_dask_cluster(tmp_path):
+    dask = shutil.which("dask", path=os.path.dirname(sys.executable))
+    if dask is None:
+        pytest.skip("no dask command next to this Python")
+    port = 18786
+    sched = subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                              "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    worker = subprocess.Popen([dask, "worker", f"tcp://127.0.0.1:{port}", "--nworkers", "2", "--nthreads", "1",
+                               "--host", "127.0.0.1", "--no-dashboard"],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        out = tmp_path / "ext"
+        r = subprocess.run(_fourbar("study", "--cases", "3", "--algorithms", "hcsfa", "nsga2", "--seeds", "2",
+                                    "--evaluations", "500", "--scheduler", f"tcp://127.0.0.1:{port}",
+                                    "--out", str(out), "--quiet"), capture_output=True, text=True, timeout=180)
+        assert r.returncode == 0, r.stderr
+        assert len(_runs(out)) == 4 and (out / "report.md").exists()
+    finally:
+        for p in (worker, sched):
+            p.terminate()
+            p.wait(timeout=30)
