@@ -33,6 +33,8 @@ from pathlib import Path
 
 import numpy as np
 
+from _machine import cpu_model  # tools/ is on sys.path when a tool runs
+
 import fourbar
 from fourbar.benchmark import BOUNDS
 from fourbar.evaluate import G, time_grid
@@ -46,16 +48,6 @@ def population(n, seed):
     b = BOUNDS["b1"]
     rng = np.random.default_rng(seed)
     return b[:, 0] + rng.random((n, 16)) * (b[:, 1] - b[:, 0])
-
-
-def cpu_model():
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def build_c(tmp):

@@ -35,6 +35,8 @@ from pathlib import Path
 
 import numpy as np
 
+from _machine import cpu_model  # tools/ is on sys.path when a tool runs
+
 ROOT = Path(__file__).resolve().parent.parent
 
 COLD = r"""
@@ -49,16 +51,6 @@ fourbar.responses(fourbar.benchmark.ORIGINAL)
 t3 = time.perf_counter()
 print(json.dumps({"import": t1 - t0, "objectives": t2 - t1, "responses": t3 - t2}))
 """
-
-
-def cpu_model():
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 class _Timed:

@@ -97,11 +97,7 @@ def minimize_nsga2(problem: Problem, termination: Termination, seed=None, callba
 
     X0 = problem.lower + rng.random((pop_size, problem.d)) * problem.width
     if x0 is not None:
-        x0 = np.atleast_2d(np.asarray(x0, dtype=np.float64))
-        if x0.shape[1] != problem.d:
-            raise ValueError(f"x0 must have {problem.d} columns, got shape {x0.shape}")
-        if np.any(x0 < problem.lower) or np.any(x0 > problem.upper):
-            raise ValueError("x0 lies outside the bounds")
+        x0 = problem.check_designs(x0)
         k = min(pop_size, len(x0))
         X0[:k] = x0[:k]
 

@@ -175,11 +175,7 @@ def minimize(problem: Problem, algorithm, termination: Termination, seed=None, c
         raise ValueError("on_interrupt must be 'return' or 'raise'")
     rule = get_rule(rule, problem.n_obj)
     if x0 is not None:
-        x0 = np.atleast_2d(np.asarray(x0, dtype=np.float64))
-        if x0.shape[1] != problem.d:
-            raise ValueError(f"x0 must have {problem.d} columns, got shape {x0.shape}")
-        if np.any(x0 < problem.lower) or np.any(x0 > problem.upper):
-            raise ValueError("x0 lies outside the bounds")
+        x0 = problem.check_designs(x0)
         x0 = problem.to_unit(x0)
     max_gen = termination.max_generations(algorithm.initial_evaluations(), algorithm.evaluations_per_generation())
 

@@ -105,6 +105,21 @@ class Problem:
         w = np.where(self.width > 0, self.width, 1.0)
         return np.where(self.width > 0, (X - self.lower) / w, 0.0)
 
+    def check_designs(self, X):
+        """Designs given by the user (e.g. ``x0``) as a (k, d) float64 array inside the bounds.
+
+        Raises
+        ------
+        ValueError
+            For a wrong number of columns or a design outside the bounds.
+        """
+        X = np.atleast_2d(np.asarray(X, dtype=np.float64))
+        if X.shape[1] != self.d:
+            raise ValueError(f"x0 must have {self.d} columns, got shape {X.shape}")
+        if np.any(X < self.lower) or np.any(X > self.upper):
+            raise ValueError("x0 lies outside the bounds")
+        return X
+
     def evaluate(self, X):
         """Call the user's evaluator once and check the shape of its answer.
 
