@@ -92,6 +92,10 @@ def main(argv=None):
     except BrokenPipeError:  # e.g. piped into `head`
         sys.stderr.close()
         return 0
+    except OSError as e:  # an output that cannot be written, a folder that cannot be made
+        where = f"{e.filename}: " if e.filename else ""
+        print(f"fourbar: error: {where}{e.strerror or e}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

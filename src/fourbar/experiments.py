@@ -161,11 +161,11 @@ def reduction_percent(F, F0):
 class _Progress:
     """tqdm bar over generations, quiet when asked or when stderr is not a terminal."""
 
-    def __init__(self, total, label, quiet):
+    def __init__(self, label, quiet):
         self.bar = None
         if not quiet and sys.stderr.isatty():
             from tqdm import tqdm
-            self.bar = tqdm(total=total, desc=label, unit="gen", leave=False, dynamic_ncols=True)
+            self.bar = tqdm(total=None, desc=label, unit="gen", leave=False, dynamic_ncols=True)
 
     def __call__(self, state):
         if self.bar is not None:
@@ -180,6 +180,24 @@ class _Progress:
     def close(self):
         if self.bar is not None:
             self.bar.close()
+
+
+def termination(algorithm: str, iterations=None, evaluations=None):
+    """The run's :class:`fourbar.optim.Termination`, checked against the algorithm's
+    initial population before anything runs (a user error, one line, otherwise)."""
+    from .optim import Termination, get_algorithm
+
+    try:
+        term = Termination(iterations=iterations, evaluations=evaluations)
+        if algorithm == "nsga2":
+            from .baselines import POP_SIZE
+            term.max_generations(POP_SIZE, POP_SIZE)
+        else:
+            alg = get_algorithm(algorithm)
+            term.max_generations(alg.initial_evaluations(), alg.evaluations_per_generation())
+    except ValueError as e:
+        raise UsageError(f"{ALGORITHM_NAMES.get(algorithm, algorithm)}: {e}") from None
+    return term
 
 
 def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, iterations=None,
@@ -202,10 +220,9 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
         raise UsageError(f"unknown algorithm {algorithm!r}; choose {', '.join(ALGORITHM_NAMES)}")
     if iterations is None and evaluations is None:
         iterations = DEFAULT_ITERATIONS
-    try:
-        term = Termination(iterations=iterations, evaluations=evaluations)
-    except ValueError as e:
-        raise UsageError(str(e)) from None
+    term = termination(algorithm, iterations, evaluations)
+    if out is not None:  # fail on an unwritable folder now, not after the run
+        Path(out).mkdir(parents=True, exist_ok=True)
     names = CASES[case]
     idx = np.array([RESPONSES.index(n) for n in names])
     vec_problem, F0 = case_problem(mech, case)
@@ -219,12 +236,10 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
     except ValueError as e:
         raise UsageError(f"archive cap: {e}") from None
     label = f"case {case} {ALGORITHM_NAMES[algorithm]}{' balanced' if balanced else ''} seed {seed}"
-    progress = _Progress(None, label, quiet)
+    progress = _Progress(label, quiet)
 
     def callback(s):
         tracker(s)
-        if progress.bar is not None and progress.bar.total is None:
-            progress.bar.total = s.max_iterations
         return progress(s)
 
     try:
@@ -237,8 +252,6 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
                            rule="scalar" if balanced else None)
         tracker.finish()
         wall = time.perf_counter() - t0 - tracker.seconds
-    except ValueError as e:
-        raise UsageError(str(e)) from None
     finally:
         progress.close()
 
@@ -318,8 +331,9 @@ def write_run(out: Path, result: dict, mech: Mechanism, figures=True):
         names = result["objective_names"]
         ev = np.array([h["evaluations"] for h in result["history"]])
         H = np.array([[h[n] for n in names] for h in result["history"]])
-        convergence_figure(out / "convergence.png", ev, H, names,
-                           original=[result["original_objectives"][n] for n in names], title=title)
+        if len(ev) > 1:  # a curve needs two points (not so with --iterations 0)
+            convergence_figure(out / "convergence.png", ev, H, names,
+                               original=[result["original_objectives"][n] for n in names], title=title)
     atomic_write_json(out / "result.json", result)  # last: its presence marks a finished run
 
 
@@ -347,8 +361,8 @@ def reproduce(out: Path, seed: int, iterations=None, evaluations=None, quiet=Tru
     results = []
     for folder, case, alg, bounds in reproduce_runs():
         mech = builtin(bounds)
-        term = {"iterations": iterations if (iterations or evaluations) else DEFAULT_ITERATIONS,
-                "evaluations": evaluations}
+        term = {"iterations": DEFAULT_ITERATIONS if iterations is None and evaluations is None
+                else iterations, "evaluations": evaluations}
         done = _load_finished(out / folder, {"case": case, "algorithm": alg, "seed": seed,
                                              "bounds": bounds, "termination": term})
         if done is None:

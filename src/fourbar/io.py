@@ -17,11 +17,19 @@ class UsageError(ValueError):
     """Bad user input: the CLI prints the message on one line and exits non-zero."""
 
 
+def _temporary(path: Path, suffix: str):
+    """A temporary file beside ``path``; an error names ``path``, not the temporary."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        return tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
+    except OSError as e:
+        raise OSError(e.errno, f"cannot write here ({e.strerror})", str(path)) from None
+
+
 def atomic_write_text(path, text: str) -> None:
     """Write ``text`` to ``path`` through a temporary file in the same folder and rename."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    fd, tmp = _temporary(path, ".tmp")
     try:
         with os.fdopen(fd, "w", newline="") as f:
             f.write(text)
@@ -54,8 +62,7 @@ def atomic_write_json(path, obj) -> None:
 def atomic_savefig(fig, path) -> None:
     """Save a matplotlib figure atomically (PNG unless the suffix says otherwise)."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
+    fd, tmp = _temporary(path, path.suffix)
     os.close(fd)
     try:
         fig.savefig(tmp, dpi=110)

@@ -89,7 +89,10 @@ def load_mechanism(path) -> Mechanism:
         x = as_vector(data["design"])
     except InfeasibleDesign as e:
         raise UsageError(f"{where}: [design]: {e}") from None
-    rpm = data.get("motion", {}).get("rpm", benchmark.RPM)
+    motion = data.get("motion", {})
+    if not isinstance(motion, dict):
+        raise UsageError(f"{where}: [motion] must be a table (e.g. rpm = 300)")
+    rpm = motion.get("rpm", benchmark.RPM)
     if isinstance(rpm, bool) or not isinstance(rpm, (int, float)) or not (math.isfinite(rpm) and rpm > 0):
         raise UsageError(f"{where}: [motion] rpm must be a positive number, got {rpm!r}")
     # Unlisted bounds follow the "b1" rules around this design (a non-physical

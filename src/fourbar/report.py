@@ -70,7 +70,8 @@ def mann_whitney(a, b):
     from scipy.stats import mannwhitneyu
 
     a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
-    a, b = a[np.isfinite(a)], b[np.isfinite(b)]
+    # larger is better: a run without a value (NaN) ranks last instead of vanishing
+    a, b = (np.nan_to_num(v, nan=-np.inf, posinf=np.inf, neginf=-np.inf) for v in (a, b))
     if len(a) == 0 or len(b) == 0:
         return float("nan"), float("nan")
     if np.all(a == a[0]) and np.all(b == a[0]):

@@ -21,7 +21,9 @@ import uuid
 from pathlib import Path
 
 from .archive import DEFAULT_CAP
-from .experiments import ALGORITHM_NAMES, CASES, _mechanism_from_args, positive_int, run_optimization
+from .design import DESIGN_VARIABLES, as_dict
+from .experiments import (ALGORITHM_NAMES, CASES, _mechanism_from_args, positive_int, run_optimization,
+                          termination)
 from .io import UsageError, atomic_write_json
 from .mechanism import Mechanism, builtin
 
@@ -50,7 +52,10 @@ def run_task(spec: dict) -> dict:
 
 def _settings(mech: Mechanism, evaluations: int, balanced: bool, archive_cap: int) -> dict:
     return {"evaluations": int(evaluations), "balanced": bool(balanced), "mechanism": mech.name,
-            "bounds": mech.bounds_name, "rpm": float(mech.rpm), "archive_cap": int(archive_cap)}
+            "bounds": mech.bounds_name, "rpm": float(mech.rpm), "archive_cap": int(archive_cap),
+            # the numbers, not only the file names: an edited mechanism file is another study
+            "original_design": as_dict(mech.original),
+            "bounds_box": {n: [float(lo), float(hi)] for n, (lo, hi) in zip(DESIGN_VARIABLES, mech.bounds)}}
 
 
 def _matches(r: dict, case, algorithm, seed, st) -> bool:
@@ -59,6 +64,7 @@ def _matches(r: dict, case, algorithm, seed, st) -> bool:
             and r.get("termination") == {"iterations": None, "evaluations": st["evaluations"]}
             and r.get("mechanism") == st["mechanism"] and r.get("bounds") == st["bounds"]
             and r.get("rpm") == st["rpm"] and (r.get("archive_info") or {}).get("cap") == st["archive_cap"]
+            and r.get("original_design") == st["original_design"] and r.get("bounds_box") == st["bounds_box"]
             and not r.get("interrupted") and "archive" in r)
 
 
@@ -79,7 +85,8 @@ def _check_settings(out: Path, st: dict):
         except ValueError:
             old = None
         if isinstance(old, dict) and old.get("settings") not in (None, st):
-            diff = ", ".join(f"{k} {old['settings'].get(k)!r} -> {v!r}" for k, v in st.items()
+            diff = ", ".join(f"{k} changed" if isinstance(v, dict) else
+                             f"{k} {old['settings'].get(k)!r} -> {v!r}" for k, v in st.items()
                              if old["settings"].get(k) != v)
             raise UsageError(f"{out} holds a study with other settings ({diff}); use another --out")
     atomic_write_json(path, {"settings": st})
@@ -142,6 +149,8 @@ def run_study(out, cases=(1, 2, 3), algorithms=tuple(ALGORITHM_NAMES), seeds=DEF
     seed_list = list(range(1, seeds + 1)) if isinstance(seeds, int) else list(seeds)
     if not seed_list:
         raise UsageError("no seeds")
+    for a in algorithms:  # a budget below a population fails here, not in every task
+        termination(a, evaluations=evaluations)
     st = _settings(mech, evaluations, balanced, archive_cap)
     out.mkdir(parents=True, exist_ok=True)
     _check_settings(out, st)

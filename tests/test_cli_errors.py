@@ -1,0 +1,51 @@
+"""Bad input found in review: unwritable outputs, odd mechanism files, budgets that do
+not cover a population, zero iterations, an edited mechanism under an old study."""
+import pytest
+
+from fourbar import benchmark, experiments, study
+from fourbar.cli import main
+from fourbar.mechanism import builtin
+
+
+def error_line(capsys, argv, match):
+    code = main(argv)
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and err[0].startswith("fourbar: error:"), err
+    assert match in err[0], err[0]
+
+
+@pytest.mark.parametrize("argv, match", [
+    (["simulate", "--csv", "/proc/fourbar/x.csv"], "/proc/fourbar/x.csv: cannot write here"),
+    (["simulate", "--plot", "/proc/fourbar/x.png"], "/proc/fourbar/x.png: cannot write here"),
+    (["optimize", "--case", "3", "--out", "/proc/fourbar"], "/proc/fourbar"),
+    (["reproduce", "--iterations", "1", "--out", "/proc/fourbar"], "/proc/fourbar"),
+    (["optimize", "--case", "3", "--evaluations", "3", "--out", "unused"],
+     "budget of 3 does not cover the initial population (25)"),
+    (["optimize", "--case", "3", "--algorithm", "nsga2", "--evaluations", "50", "--out", "unused"],
+     "does not cover the initial population (100)"),
+    (["study", "--algorithms", "nsga2", "--evaluations", "50", "--seeds", "1", "--out", "unused"],
+     "does not cover the initial population (100)"),
+])
+def test_one_line_errors(capsys, argv, match):
+    error_line(capsys, argv, match)
+
+
+def test_motion_must_be_a_table(capsys, tmp_path):
+    f = tmp_path / "m.toml"
+    f.write_text("motion = 5\n[design]\n" + "\n".join(f"{k} = {v!r}" for k, v in benchmark.original().items()))
+    error_line(capsys, ["simulate", "--mechanism", str(f)], "[motion] must be a table")
+
+
+def test_reproduce_zero_iterations_means_zero(tmp_path):
+    results = experiments.reproduce(tmp_path, seed=1, iterations=0, figures=False)
+    for _, r in results:
+        assert r["iterations"] == 0 and r["termination"] == {"iterations": 0, "evaluations": None}
+
+
+def test_study_does_not_reuse_runs_of_an_edited_mechanism():
+    mech = builtin("b1")
+    st = study._settings(mech, 1000, False, 2000)
+    r = experiments.run_optimization(mech, 3, "cs", 1, evaluations=1000)
+    assert study._matches(r, 3, "cs", 1, st)
+    edited = type(mech)(mech.name, mech.original * 1.01, mech.bounds, mech.bounds_name, mech.rpm)
+    assert not study._matches(r, 3, "cs", 1, study._settings(edited, 1000, False, 2000))
