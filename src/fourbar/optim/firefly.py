@@ -106,10 +106,8 @@ def firefly_move(U, A, brighter, noise, alpha, beta0=1.0, beta_min=0.2, gamma=1.
     n, k = brighter.shape
     if order is None:
         order = move_order(brighter) if n == k else np.arange(k)
-    # Vectorised over the movers i; the loop over attractors j keeps Yang's sequential
-    # update (the position of i after moving toward j is the start of its move toward
-    # the next j), which is the same for every i because a mover's moves do not
-    # depend on other movers.
+    # Yang's sequential update: the position of i after moving toward j is the start of
+    # its move toward the next j; a mover's moves do not depend on other movers.
     # Vectorised by rounds: round r moves every firefly toward its r-th attractor (in
     # ``order``), so the Python loop runs over the largest number of attractors of
     # one firefly (a few under the strict rule), not over the k attractors. Each

@@ -56,7 +56,6 @@ class _Context:
         self.d = problem.d
         self.n_obj = problem.n_obj
         self.evaluations = 0
-        self.calls = 0
         self.best_f = np.full(problem.n_obj, np.inf)
         self._best_u = None
         self._x0 = x0
@@ -87,7 +86,6 @@ class _Context:
         X = self.problem.to_bounds(U)
         F = sanitize(self.problem.evaluate(X))
         self.evaluations += X.shape[0]
-        self.calls += 1
         self._gen_X.append(X)
         self._gen_F.append(F)
         k = update_best(self.best_f, F, self.rule)
