@@ -10,6 +10,7 @@ import pytest
 import fourbar
 from fourbar import benchmark
 from fourbar.cli import main
+from tests.reference import newton_euler
 
 
 def run(capsys, *argv):
@@ -34,27 +35,62 @@ def design_file(tmp_path):
     return write
 
 
+def _printed_objectives(out):
+    """The 12 numbers of the ``name value unit`` lines printed by ``simulate``."""
+    vals = {}
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) >= 2 and parts[0] in newton_euler.RESPONSES:
+            vals[parts[0]] = float(parts[1])
+    assert list(vals) == list(newton_euler.RESPONSES), out
+    return np.array([vals[n] for n in newton_euler.RESPONSES])
+
+
 def test_simulate_b1_prints_objectives_and_writes_files(capsys, tmp_path, design_file):
+    # expected values: the independent Newton-Euler oracle on the published B1 design
     csv_path, png = tmp_path / "r.csv", tmp_path / "r.png"
     code, out, err = run(capsys, "simulate", "--design", design_file(benchmark.original()),
                          "--csv", str(csv_path), "--plot", str(png))
     assert code == 0, err
-    F = fourbar.objectives(benchmark.ORIGINAL)
-    for name, v in zip(fourbar.RESPONSES, F):
-        assert f"{name:8s} {v:.6g}" in out
+    F = newton_euler.objectives(newton_euler.B1, rpm=300, samples=201, duration=0.2)
+    # printed with %.6g: 6 significant digits
+    np.testing.assert_allclose(_printed_objectives(out), F, rtol=1e-5, atol=0)
     rows = list(csv.reader(csv_path.open()))
-    assert rows[0] == ["t", "theta1", "theta2", "theta3", *fourbar.RESPONSES]
+    columns = ["t", "theta1", "theta2", "theta3", *newton_euler.RESPONSES]
+    assert rows[0] == columns
     assert len(rows) == 202
-    s = fourbar.responses(benchmark.ORIGINAL)
-    np.testing.assert_array_equal([float(r[4]) for r in rows[1:]], s["X_O1"])
+    data = np.array([[float(v) for v in r] for r in rows[1:]])
+    assert data.shape == (201, len(columns))
+    ref = newton_euler.responses(newton_euler.B1, rpm=300, samples=201, duration=0.2)
+    for j, name in enumerate(columns):
+        want = ref[name]
+        # CSV is full precision: agreement to 1e-9 of the column's amplitude
+        np.testing.assert_allclose(data[:, j], want, rtol=0, atol=1e-9 * np.max(np.abs(want)),
+                                   err_msg=name)
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_simulate_rpm_scales_inertial_loads(capsys, design_file):
-    # no gravity-free shortcut: compare with the API at the same speed
-    code, out, _ = run(capsys, "simulate", "--rpm", "600")
-    F = fourbar.objectives(benchmark.ORIGINAL, rpm=600, duration=0.1)
-    assert code == 0 and f"F_shx    {F[9]:.6g}" in out
+    code, out, err = run(capsys, "simulate", "--rpm", "600")
+    assert code == 0, err
+    F600 = _printed_objectives(out)
+    # the oracle at 600 rpm over one revolution (0.1 s, 200 steps); printed %.6g
+    want = newton_euler.objectives(newton_euler.B1, rpm=600, samples=201, duration=0.1)
+    np.testing.assert_allclose(F600, want, rtol=1e-5, atol=0)
+
+    # Physical scaling: at constant crank speed the mass-centre accelerations are
+    # omega^2 times functions of the crank angle, so over one revolution (same
+    # crank angles) the gravity-free shaking force and moment at 600 rpm are
+    # exactly 4x those at 300 rpm.
+    code, out, err = run(capsys, "simulate", "--rpm", "300")
+    assert code == 0, err
+    F300 = _printed_objectives(out)
+    for name in ("F_shx", "F_shy", "M_sh"):
+        j = newton_euler.RESPONSES.index(name)
+        assert F600[j] == pytest.approx(4.0 * F300[j], rel=1e-5), name
+    # ...while the joint reactions, which include the weights, do not scale by 4
+    j = newton_euler.RESPONSES.index("Y_O1")
+    assert F600[j] != pytest.approx(4.0 * F300[j], rel=1e-3)
 
 
 @pytest.mark.parametrize("content, match", [

@@ -46,16 +46,19 @@ def sympy_chain(derivation):
 def test_kernels_match_lambdified_sympy(sympy_chain):
     rng = np.random.default_rng(12)
     worst = 0.0
+    checked = 0
     for box in ("b1", "b1-wide"):
         for x in random_designs(rng, 10, box):
             try:
                 got = fourbar.responses(x)
             except fourbar.InfeasibleDesign:
                 continue
+            checked += 1
             want, rates = sympy_chain(x, got["theta1"], 10 * np.pi)
             have = np.array([got[r] for r in RESPONSES])
             worst = max(worst, amplitude_error(have, want).max(),
                         amplitude_error(np.array([got[k] for k in ("omega2", "omega3", "epsilon2", "epsilon3")]), rates).max())
+    assert checked >= 15  # most of the 20 designs assemble; skipping them all must fail
     assert worst < 1e-12
 
 

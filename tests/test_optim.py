@@ -378,7 +378,11 @@ def test_x0_seeds_population_and_strict_rule_improves_on_it():
     f0 = toy3(x0[None])[0]
     for alg in ALGS:
         res = minimize(p, alg, Termination(iterations=20), seed=0, x0=x0)
-        np.testing.assert_array_equal(res.history.f[0], f0) if alg == "fa" else None
+        # x0 = 0.45 is the unique minimiser of f1 + f2, so no other point beats it in
+        # both f1 and f2: under the strict rule the best after the initial population
+        # is x0 itself, for every algorithm.
+        np.testing.assert_array_equal(res.history.f[0], f0, err_msg=alg)
+        np.testing.assert_allclose(res.history.x[0], x0, rtol=0, atol=1e-15, err_msg=alg)
         assert np.all(res.f <= f0)
 
 

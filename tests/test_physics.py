@@ -108,7 +108,8 @@ def test_berkof_lowen_design_has_zero_shaking_force():
 
 def test_static_pendulum_crank():
     """At a very low speed the crank's torque is the weight moments (virtual work):
-    M1 = -(dV/dtheta1), with V the potential energy, to O(omega^2)."""
+    M1 = +dV/dtheta1, with V the potential energy, to O(omega^2) (power balance
+    M1 omega = dV/dt: the motor supplies the potential energy gained)."""
     x = benchmark.ORIGINAL.copy()
     rpm = 1e-3
     s = fourbar.responses(x, rpm=rpm, samples=2001, duration=60 / rpm)

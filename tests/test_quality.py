@@ -58,7 +58,7 @@ def test_approximation_against_exact_on_random_fronts():
         P = P / np.linalg.norm(P, axis=1, keepdims=True) * 0.9  # a concave front in the box
         exact = moocore.hypervolume(P, ref=1.1)
         assert hypervolume(P) == pytest.approx(exact, rel=5e-3)
-        assert hypervolume(P) == hypervolume(P)  # deterministic
+        assert hypervolume(P[::-1]) == pytest.approx(hypervolume(P), rel=1e-12)  # order-free
 
 
 def test_exact_below_five_objectives_matches_brute_force_grid():
