@@ -21,17 +21,14 @@ The best-so-far is updated by Algorithm 2 after every call.
 """
 from __future__ import annotations
 
-from types import SimpleNamespace
-
 from .compare import brighter_matrix
-from .cuckoo import discover, greedy_replace, lay_eggs
+from .cuckoo import CuckooSearch, discover, greedy_replace, lay_eggs
 from .firefly import firefly_move, move_order
-from .problem import Algorithm
 
 __all__ = ["HybridCSFA"]
 
 
-class HybridCSFA(Algorithm):
+class HybridCSFA(CuckooSearch):
     """H-CS-FA: Cuckoo Search backbone with a Firefly attraction of the new eggs.
 
     Parameters
@@ -65,33 +62,15 @@ class HybridCSFA(Algorithm):
 
     def __init__(self, n=25, pa=0.25, alpha=0.5, gamma=1.0, beta0=1.0, beta_min=0.2, alpha_decay=0.97,
                  beta=1.5, step_scale=0.01):
-        if int(n) < 2:
-            raise ValueError("n must be >= 2")
-        if not 0.0 <= pa <= 1.0:
-            raise ValueError("pa must be in [0, 1]")
-        if not 0.0 < beta < 2.0:
-            raise ValueError("beta must be in (0, 2)")
+        # the CS backbone: nests, discovery, Levy steps, evaluation counts, set-up
+        super().__init__(n=n, pa=pa, beta=beta, step_scale=step_scale)
         if not 0.0 < alpha_decay <= 1.0:
             raise ValueError("alpha_decay must be in (0, 1]")
-        self.n = int(n)
-        self.pa = float(pa)
         self.alpha = float(alpha)
         self.gamma = float(gamma)
         self.beta0 = float(beta0)
         self.beta_min = float(beta_min)
         self.alpha_decay = float(alpha_decay)
-        self.beta = float(beta)
-        self.step_scale = float(step_scale)
-
-    def initial_evaluations(self):
-        return self.n
-
-    def evaluations_per_generation(self):
-        return 2 * self.n
-
-    def setup(self, ctx):
-        U = ctx.initial_population(self.n)
-        return SimpleNamespace(U=U, F=ctx.evaluate(U))
 
     def step(self, ctx, state, generation):
         rng = ctx.rng
