@@ -2,7 +2,9 @@
 not cover a population, zero iterations, an edited mechanism under an old study."""
 import pytest
 
-from fourbar import benchmark, experiments, study
+from fourbar import benchmark, study
+from fourbar.reproduce import reproduce
+from fourbar.run import run_optimization
 from fourbar.cli import main
 from fourbar.mechanism import builtin
 
@@ -37,15 +39,15 @@ def test_motion_must_be_a_table(capsys, tmp_path):
 
 
 def test_reproduce_zero_iterations_means_zero(tmp_path):
-    results = experiments.reproduce(tmp_path, seed=1, iterations=0, figures=False)
+    results = reproduce(tmp_path, seed=1, iterations=0, figures=False)
     for _, r in results:
         assert r["iterations"] == 0 and r["termination"] == {"iterations": 0, "evaluations": None}
 
 
 def test_study_does_not_reuse_runs_of_an_edited_mechanism():
     mech = builtin("b1")
-    st = study._settings(mech, 1000, False, 2000)
-    r = experiments.run_optimization(mech, 3, "cs", 1, evaluations=1000)
-    assert study._matches(r, 3, "cs", 1, st)
+    st = study.study_settings(mech, 1000, False, 2000)
+    r = run_optimization(mech, 3, "cs", 1, evaluations=1000)
+    assert study.matches(r, 3, "cs", 1, st)
     edited = type(mech)(mech.name, mech.original * 1.01, mech.bounds, mech.bounds_name, mech.rpm)
-    assert not study._matches(r, 3, "cs", 1, study._settings(edited, 1000, False, 2000))
+    assert not study.matches(r, 3, "cs", 1, study.study_settings(edited, 1000, False, 2000))

@@ -211,7 +211,7 @@ def test_same_seed_bit_identical(alg):
     r2 = minimize(p, alg, Termination(iterations=40), seed=7)
     r3 = minimize(p, alg, Termination(iterations=40), seed=8)
     assert np.array_equal(r1.x, r2.x) and np.array_equal(r1.f, r2.f)
-    assert np.array_equal(r1.history.f, r2.history.f) and np.array_equal(r1.X, r2.X)
+    assert np.array_equal(r1.history.f, r2.history.f) and np.array_equal(r1.pop_X, r2.pop_X)
     assert not np.array_equal(r1.x, r3.x)
 
 
@@ -404,7 +404,7 @@ def test_normalisation_handles_badly_scaled_variables():
 
 
 def test_registry_and_defaults():
-    assert set(ALGORITHMS) == {"cs", "fa", "hcsfa"}
+    assert set(ALGORITHMS) == {"cs", "fa", "hcsfa", "nsga2"}
     cs, fa, hy = CuckooSearch(), FireflyAlgorithm(), HybridCSFA()
     assert (cs.n, cs.pa) == (25, 0.25)
     assert (fa.n, fa.alpha, fa.gamma, fa.beta0, fa.beta_min) == (40, 0.5, 1.0, 1.0, 0.2)

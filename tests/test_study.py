@@ -79,7 +79,7 @@ def test_tiny_study_on_a_local_cluster_resumes_after_an_interruption(tmp_path, m
 def test_a_folder_with_other_settings_is_refused(tmp_path):
     out = tmp_path / "s"
     out.mkdir()
-    (out / "study.json").write_text(json.dumps({"settings": {**study._settings(
+    (out / "study.json").write_text(json.dumps({"settings": {**study.study_settings(
         __import__("fourbar.mechanism").mechanism.builtin("b1"), 100, False, 2000)}}))
     with pytest.raises(UsageError, match="other settings .*evaluations 100 -> 200"):
         study.run_study(out, cases=(3,), algorithms=("cs",), seeds=1, evaluations=200)

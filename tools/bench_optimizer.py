@@ -72,12 +72,12 @@ class _Timed:
 def paper_run(profile=False):
     """One H-CS-FA Case 3 run: (wall, evaluator, kernel, calls, rows, result, profile stats)."""
     import fourbar.evaluate as ev
-    from fourbar.experiments import case_problem
+    from fourbar.cases import case_problem
     from fourbar.mechanism import builtin
     from fourbar.optim import Problem, Termination, minimize
 
     mech = builtin("b1")
-    problem, _ = case_problem(mech, 3)
+    problem = case_problem(mech, 3)
     timed = _Timed(problem._evaluate)
     timed_problem = Problem(problem.lower, problem.upper, timed, problem.n_obj, problem.names)
     kern = ev.kernels

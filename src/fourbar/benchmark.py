@@ -17,8 +17,17 @@ ORIGINAL = np.array([0.10, 0.40, 0.30, 0.35, 0.0, 0.0, 0.0,
 RPM = 300.0
 
 
-def _box(length, ratio, dmax):
-    x = dict(as_dict(ORIGINAL))
+#: The brief's box rules: lengths within +-``length`` of the original, alpha in
+#: [-pi, pi], m_p and J_p within ``ratio`` x the original, d_p in [0, ``dmax`` L_p(original)].
+BOX_RULES = {
+    "b1": {"length": 0.10, "ratio": (0.5, 2.5), "dmax": 1.2},
+    "b1-wide": {"length": 0.30, "ratio": (0.25, 4.0), "dmax": 1.5},
+}
+
+
+def box(original, length, ratio, dmax) -> np.ndarray:
+    """Bounds (16, 2) of [low, high] by the box rules (:data:`BOX_RULES`) around ``original`` (16,)."""
+    x = dict(as_dict(original))
     rows = []
     for name in DESIGN_VARIABLES:
         v = x[name]
@@ -33,10 +42,7 @@ def _box(length, ratio, dmax):
     return np.array(rows)
 
 
-BOUNDS = {
-    "b1": _box(0.10, (0.5, 2.5), 1.2),
-    "b1-wide": _box(0.30, (0.25, 4.0), 1.5),
-}
+BOUNDS = {name: box(ORIGINAL, **rules) for name, rules in BOX_RULES.items()}
 
 
 def original() -> dict:

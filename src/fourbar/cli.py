@@ -1,13 +1,22 @@
 """The ``fourbar`` command line: simulate, optimize, reproduce, study.
 
-Every user error ends in one line on stderr and exit status 2; never a traceback.
+Every argument is defined here; the commands call the library (:mod:`fourbar.run`,
+:mod:`fourbar.reproduce`, :mod:`fourbar.study`). Every user error ends in one line on
+stderr and exit status 2; never a traceback.
 """
+from __future__ import annotations
+
 import argparse
 import math
+import signal
 import sys
+from pathlib import Path
 
+from .archive import DEFAULT_CAP
 from .design import RESPONSES, UNITS, InfeasibleDesign
 from .io import UsageError
+
+DEFAULT_ALGORITHM = "hcsfa"
 
 
 class _Parser(argparse.ArgumentParser):
@@ -24,6 +33,36 @@ def _positive_float(text):
         raise argparse.ArgumentTypeError(f"must be a positive number, got {text!r}")
     return v
 
+
+def positive_int(text):
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid int value: {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}")
+    return v
+
+
+def _algorithm_names():
+    from .optim import ALGORITHMS
+    return list(ALGORITHMS)
+
+
+def _mechanism_from_args(args):
+    from .mechanism import Mechanism, builtin, load_bounds, load_mechanism, validate
+
+    if args.mechanism:
+        mech = load_mechanism(args.mechanism)
+        if args.bounds:
+            box, name = load_bounds(args.bounds)
+            mech = Mechanism(mech.name, mech.original, box, name, mech.rpm)
+            validate(mech)
+        return mech
+    return builtin(args.bounds or "b1")
+
+
+# ---------------------------------------------------------------- simulate
 
 def _print_objectives(F, names=RESPONSES, header="F_j (paper's eq. 51)"):
     print(f"{'response':8s} {header}")
@@ -55,16 +94,92 @@ def cmd_simulate(args):
         write_series_csv(args.csv, series, ["t", "theta1", "theta2", "theta3", *RESPONSES])
         print(f"wrote {args.csv}")
     if args.plot:
-        plots.responses_figure(args.plot, [(label, series)],
-                               title=f"{label}, {rpm:g} rpm")
+        plots.responses_figure(args.plot, [(label, series)], title=f"{label}, {rpm:g} rpm")
         print(f"wrote {args.plot}")
     return 0
 
 
-def build_parser():
-    p = _Parser(prog="fourbar", description="Dynamics and dynamic balancing of planar four-bar linkages.")
-    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+# ---------------------------------------------------------------- optimize, reproduce
 
+def _print_run_summary(r, out):
+    from .optim import label
+
+    mode = ", balanced (min max F_j/F_j0)" if r["balanced"] else ""
+    print(f"case {r['case']}, {label(r['algorithm'])}{mode}, seed {r['seed']}: "
+          f"{r['evaluations']} evaluations in {r['wall_time_s']:.2f} s")
+    print(f"{'response':8s} {'original':>12s} {'optimised':>12s} {'reduction %':>12s}")
+    for n in RESPONSES:
+        mark = "*" if n in r["objective_names"] else " "
+        red = r["reduction_percent"][n]
+        print(f"{n:8s} {r['original_objectives'][n]:12.6g} {r['objectives'][n]:12.6g} "
+              f"{'n/a' if red is None else f'{red:12.3f}'}{mark}")
+    a = r["archive_info"]
+    worst = min(r["reduction_percent"][n] for n in r["objective_names"])
+    print(f"(* minimised in case {r['case']}) smallest reduction of the design: {worst:.3f} %")
+    print(f"archive: {a['size']} non-dominated designs{' (pruned to the cap)' if a['pruned'] else ''}, "
+          f"hypervolume {r['hypervolume']:.6g} (ref 1.1), "
+          f"best balanced reduction {r['balanced_reduction_percent']:.3f} %")
+    print(f"results in {out}/")
+
+
+def cmd_optimize(args):
+    from .run import run_optimization
+
+    mech = _mechanism_from_args(args)
+    out = Path(args.out)
+    try:
+        r = run_optimization(mech, args.case, args.algorithm, args.seed, iterations=args.iterations,
+                             evaluations=args.evaluations, out=out, quiet=args.quiet,
+                             balanced=args.balanced, archive_cap=args.archive_cap)
+    except KeyboardInterrupt:
+        print(f"fourbar: interrupted; best result so far written to {out / 'result.json'}", file=sys.stderr)
+        return 130
+    _print_run_summary(r, out)
+    return 0
+
+
+def cmd_reproduce(args):
+    from .reproduce import reproduce
+
+    out = Path(args.out)
+    try:
+        reproduce(out, args.seed, iterations=args.iterations, evaluations=args.evaluations, quiet=args.quiet)
+    except KeyboardInterrupt:
+        print(f"fourbar: interrupted; finished runs are kept in {out}/ and a rerun resumes", file=sys.stderr)
+        return 130
+    print((out / "table3.md").read_text())
+    return 0
+
+
+# ---------------------------------------------------------------- study
+
+def _sigterm_as_interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
+def cmd_study(args):
+    from .study import run_study
+
+    out = Path(args.out)
+    mech = _mechanism_from_args(args)
+    old = signal.signal(signal.SIGTERM, _sigterm_as_interrupt)  # `kill` stops cleanly too
+    try:
+        run_study(out, cases=args.cases, algorithms=args.algorithms, seeds=args.seeds,
+                  evaluations=args.evaluations, mech=mech, balanced=args.balanced,
+                  archive_cap=args.archive_cap, scheduler=args.scheduler, workers=args.workers,
+                  quiet=args.quiet, log=sys.stderr)
+    except KeyboardInterrupt:
+        print(f"fourbar: interrupted; finished runs are kept in {out}/runs and a rerun resumes", file=sys.stderr)
+        return 130
+    finally:
+        signal.signal(signal.SIGTERM, old)
+    print(f"wrote {out / 'report.md'}")
+    return 0
+
+
+# ---------------------------------------------------------------- the parser
+
+def _add_simulate(sub):
     s = sub.add_parser("simulate", help="responses of one design over a revolution")
     s.add_argument("--design", metavar="FILE.json", help="JSON object of the 16 design variables (default: B1 original)")
     s.add_argument("--mechanism", metavar="FILE.toml", help="mechanism file; its [design] and [motion] are used")
@@ -73,9 +188,71 @@ def build_parser():
     s.add_argument("--rpm", type=_positive_float, help="crank speed (default 300, or the mechanism's)")
     s.set_defaults(func=cmd_simulate)
 
-    from . import experiments, study
-    experiments.add_commands(sub, _positive_float)
-    study.add_command(sub)
+
+def _add_mechanism_options(p):
+    p.add_argument("--bounds", help="b1 | b1-wide | FILE.toml with a [bounds] table (default b1)")
+    p.add_argument("--mechanism", metavar="FILE.toml", help="your own mechanism: [design], [bounds], [motion]")
+    p.add_argument("--balanced", action="store_true",
+                   help="minimise the largest F_j/F_j(original) of the case (one objective)")
+    p.add_argument("--archive-cap", type=positive_int, default=DEFAULT_CAP, metavar="N",
+                   help=f"most non-dominated designs kept (default {DEFAULT_CAP})")
+    p.add_argument("--out", required=True, metavar="DIR")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def _add_budget(p):
+    from .run import DEFAULT_ITERATIONS
+
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--iterations", type=int, help=f"generations (default {DEFAULT_ITERATIONS}, the paper's)")
+    g.add_argument("--evaluations", type=int, help="budget of objective evaluations instead")
+
+
+def _add_optimize(sub):
+    from .cases import CASES
+
+    o = sub.add_parser("optimize", help="minimise the objectives of one case")
+    o.add_argument("--case", type=int, choices=sorted(CASES), required=True)
+    o.add_argument("--algorithm", choices=_algorithm_names(), default=DEFAULT_ALGORITHM,
+                   help="fa | cs | hcsfa (default) | nsga2 (pymoo's NSGA-II) | a registered one")
+    o.add_argument("--seed", type=int, default=1)
+    _add_budget(o)
+    _add_mechanism_options(o)
+    o.set_defaults(func=cmd_optimize)
+
+
+def _add_reproduce(sub):
+    r = sub.add_parser("reproduce", help="the paper's Table 3 study on B1 (10 runs)")
+    r.add_argument("--seed", type=int, default=1)
+    _add_budget(r)
+    r.add_argument("--out", required=True, metavar="DIR")
+    r.add_argument("--quiet", action="store_true")
+    r.set_defaults(func=cmd_reproduce)
+
+
+def _add_study(sub):
+    from .cases import CASES
+    from .study import DEFAULT_EVALUATIONS, DEFAULT_SEEDS, DEFAULT_WORKERS
+
+    p = sub.add_parser("study", help="many seeds of each (case, algorithm) at equal budgets, on Dask")
+    p.add_argument("--cases", type=int, nargs="+", choices=sorted(CASES), default=[1, 2, 3], metavar="CASE")
+    p.add_argument("--algorithms", nargs="+", choices=_algorithm_names(), default=["fa", "cs", "hcsfa", "nsga2"],
+                   metavar="ALG", help="fa cs hcsfa nsga2 (default: these four) or registered ones")
+    p.add_argument("--seeds", type=positive_int, default=DEFAULT_SEEDS, help="seeds 1..N (default 30)")
+    p.add_argument("--evaluations", type=positive_int, default=DEFAULT_EVALUATIONS,
+                   help=f"budget of every run (default {DEFAULT_EVALUATIONS}, the paper's CS budget)")
+    _add_mechanism_options(p)
+    p.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler, e.g. tcp://host:8786")
+    p.add_argument("--workers", type=positive_int, default=DEFAULT_WORKERS,
+                   help=f"worker processes of the local cluster (default {DEFAULT_WORKERS})")
+    p.set_defaults(func=cmd_study)
+
+
+def build_parser():
+    p = _Parser(prog="fourbar", description="Dynamics and dynamic balancing of planar four-bar linkages.")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    for add in (_add_simulate, _add_optimize, _add_reproduce, _add_study):
+        add(sub)
     return p
 
 

@@ -57,18 +57,6 @@ def _bounds_table(table, base: np.ndarray, where: str) -> np.ndarray:
     return out
 
 
-def _scaled_b1(original: np.ndarray) -> np.ndarray:
-    """The "b1" box rules of the brief applied to another original design."""
-    base = benchmark.ORIGINAL
-    ratio = np.divide(original, base, out=np.ones_like(base), where=base != 0)
-    box = benchmark.BOUNDS["b1"].copy()
-    for k, name in enumerate(DESIGN_VARIABLES):
-        if not name.startswith("alpha"):
-            r = ratio[k] if not name.startswith("d") else ratio[DESIGN_VARIABLES.index("L" + name[1])]
-            box[k] *= r
-    return box
-
-
 def load_bounds(spec) -> tuple[np.ndarray, str]:
     """``"b1"``, ``"b1-wide"`` or a TOML file with a [bounds] table (over "b1")."""
     if spec in benchmark.BOUNDS:
@@ -97,7 +85,7 @@ def load_mechanism(path) -> Mechanism:
         raise UsageError(f"{where}: [motion] rpm must be a positive number, got {rpm!r}")
     # Unlisted bounds follow the "b1" rules around this design (a non-physical
     # design is rejected by validate() before its odd box could matter).
-    bounds = _bounds_table(data.get("bounds", {}), _scaled_b1(x), where)
+    bounds = _bounds_table(data.get("bounds", {}), benchmark.box(x, **benchmark.BOX_RULES["b1"]), where)
     mech = Mechanism(Path(path).stem, x, bounds, where if "bounds" in data else "b1 (scaled)", float(rpm))
     validate(mech)
     return mech

@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["REFERENCE", "EXACT_MAX_OBJECTIVES", "APPROX_SAMPLES", "hypervolume", "hypervolume_method",
-           "balanced_ratio", "balanced_reduction_percent"]
+           "worst_ratios", "balanced_ratio", "balanced_reduction_percent"]
 
 #: Reference point in every normalised objective.
 REFERENCE = 1.1
@@ -78,11 +78,21 @@ def hypervolume(F, ref=REFERENCE) -> float:
     return float(moocore.hv_approx(P, ref=r, nsamples=APPROX_SAMPLES, method="Rphi-FWE+"))
 
 
+def worst_ratios(F) -> np.ndarray:
+    """Largest normalised objective of each row of ``F`` (k, m): shape (k,), ``inf`` for a
+    row with a non-finite value (so an infeasible design never wins a comparison)."""
+    F = np.asarray(F, dtype=np.float64)
+    ok = np.all(np.isfinite(F), axis=1)
+    out = np.full(F.shape[0], np.inf)
+    if ok.any():
+        out[ok] = F[ok].max(axis=1)
+    return out
+
+
 def balanced_ratio(F) -> float:
     """Smallest largest normalised objective over the rows of ``F`` (k, m) (inf if none finite)."""
     F = np.asarray(F, dtype=np.float64)
-    ok = np.all(np.isfinite(F), axis=1)
-    return float(F[ok].max(axis=1).min()) if ok.any() else float("inf")
+    return float(worst_ratios(F).min()) if len(F) else float("inf")
 
 
 def balanced_reduction_percent(F) -> float:

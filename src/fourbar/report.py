@@ -17,10 +17,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .experiments import ALGORITHM_NAMES, CASES
+from .cases import CASES
+from .optim import ALGORITHMS
 from .io import atomic_savefig, atomic_write_text
 
 ALPHA = 0.05
+ALGORITHM_NAMES = {name: cls.label for name, cls in ALGORITHMS.items()}
 REFERENCE_ALGORITHM = "hcsfa"
 
 

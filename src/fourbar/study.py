@@ -15,17 +15,16 @@ See ``docs/study.md``.
 from __future__ import annotations
 
 import json
-import signal
-import sys
 import uuid
 from pathlib import Path
 
 from .archive import DEFAULT_CAP
+from .cases import case_names
 from .design import DESIGN_VARIABLES, as_dict
-from .experiments import (ALGORITHM_NAMES, CASES, _mechanism_from_args, positive_int, run_optimization,
-                          termination)
 from .io import UsageError, atomic_write_json
 from .mechanism import Mechanism, builtin
+from .progress import ProgressBar
+from .run import run_optimization, same_run, termination
 
 #: The paper's CS budget: 25 nests + 500 generations x 50.
 DEFAULT_EVALUATIONS = 25025
@@ -50,7 +49,7 @@ def run_task(spec: dict) -> dict:
                             archive_cap=spec["archive_cap"], out=None, quiet=True, figures=False)
 
 
-def _settings(mech: Mechanism, evaluations: int, balanced: bool, archive_cap: int) -> dict:
+def study_settings(mech: Mechanism, evaluations: int, balanced: bool, archive_cap: int) -> dict:
     return {"evaluations": int(evaluations), "balanced": bool(balanced), "mechanism": mech.name,
             "bounds": mech.bounds_name, "rpm": float(mech.rpm), "archive_cap": int(archive_cap),
             # the numbers, not only the file names: an edited mechanism file is another study
@@ -58,23 +57,20 @@ def _settings(mech: Mechanism, evaluations: int, balanced: bool, archive_cap: in
             "bounds_box": {n: [float(lo), float(hi)] for n, (lo, hi) in zip(DESIGN_VARIABLES, mech.bounds)}}
 
 
-def _matches(r: dict, case, algorithm, seed, st) -> bool:
-    return (r.get("case") == case and r.get("algorithm") == algorithm and r.get("seed") == seed
-            and r.get("balanced", False) == st["balanced"]
-            and r.get("termination") == {"iterations": None, "evaluations": st["evaluations"]}
-            and r.get("mechanism") == st["mechanism"] and r.get("bounds") == st["bounds"]
-            and r.get("rpm") == st["rpm"] and (r.get("archive_info") or {}).get("cap") == st["archive_cap"]
-            and r.get("original_design") == st["original_design"] and r.get("bounds_box") == st["bounds_box"]
-            and not r.get("interrupted") and "archive" in r)
+def matches(result: dict, case, algorithm, seed, settings: dict) -> bool:
+    """Is ``result`` the finished run (case, algorithm, seed) of a study with ``settings``?"""
+    want = {**settings, "case": case, "algorithm": algorithm, "seed": seed,
+            "termination": {"iterations": None, "evaluations": settings["evaluations"]}}
+    return same_run(result, want, settings["archive_cap"])
 
 
-def load_run(out: Path, case, algorithm, seed, st) -> dict | None:
+def load_run(out: Path, case, algorithm, seed, settings: dict) -> dict | None:
     """A finished run of this study from disk, or None (missing, unreadable or other settings)."""
     try:
         r = json.loads(run_path(out, case, algorithm, seed).read_text())
     except (OSError, ValueError):
         return None
-    return r if isinstance(r, dict) and _matches(r, case, algorithm, seed, st) else None
+    return r if matches(r, case, algorithm, seed, settings) else None
 
 
 def _check_settings(out: Path, st: dict):
@@ -90,24 +86,6 @@ def _check_settings(out: Path, st: dict):
                              if old["settings"].get(k) != v)
             raise UsageError(f"{out} holds a study with other settings ({diff}); use another --out")
     atomic_write_json(path, {"settings": st})
-
-
-class _Bar:
-    def __init__(self, total, initial, quiet):
-        self.bar = None
-        if not quiet and sys.stderr.isatty():
-            from tqdm import tqdm
-            self.bar = tqdm(total=total, initial=initial, desc="study", unit="run", dynamic_ncols=True)
-
-    def update(self, text=None):
-        if self.bar is not None:
-            self.bar.update(1)
-            if text:
-                self.bar.set_postfix_str(text, refresh=False)
-
-    def close(self):
-        if self.bar is not None:
-            self.bar.close()
 
 
 def _client(scheduler, workers):
@@ -127,7 +105,7 @@ def _client(scheduler, workers):
     return Client(cluster), cluster
 
 
-def run_study(out, cases=(1, 2, 3), algorithms=tuple(ALGORITHM_NAMES), seeds=DEFAULT_SEEDS,
+def run_study(out, cases=(1, 2, 3), algorithms=("fa", "cs", "hcsfa", "nsga2"), seeds=DEFAULT_SEEDS,
               evaluations=DEFAULT_EVALUATIONS, *, mech: Mechanism | None = None, balanced=False,
               archive_cap=DEFAULT_CAP, scheduler=None, workers=DEFAULT_WORKERS, quiet=True,
               report=True, log=None):
@@ -141,17 +119,13 @@ def run_study(out, cases=(1, 2, 3), algorithms=tuple(ALGORITHM_NAMES), seeds=DEF
     out = Path(out)
     mech = mech or builtin("b1")
     for c in cases:
-        if c not in CASES:
-            raise UsageError(f"unknown case {c!r}; choose 1, 2 or 3")
-    for a in algorithms:
-        if a not in ALGORITHM_NAMES:
-            raise UsageError(f"unknown algorithm {a!r}; choose {', '.join(ALGORITHM_NAMES)}")
+        case_names(c)
     seed_list = list(range(1, seeds + 1)) if isinstance(seeds, int) else list(seeds)
     if not seed_list:
         raise UsageError("no seeds")
-    for a in algorithms:  # a budget below a population fails here, not in every task
+    for a in algorithms:  # an unknown name or a budget below a population fails here, not in every task
         termination(a, evaluations=evaluations)
-    st = _settings(mech, evaluations, balanced, archive_cap)
+    st = study_settings(mech, evaluations, balanced, archive_cap)
     out.mkdir(parents=True, exist_ok=True)
     _check_settings(out, st)
 
@@ -182,7 +156,9 @@ def _run_tasks(out, mech, st, todo, results, failures, total, scheduler, workers
     from dask.distributed import as_completed
 
     client, cluster = _client(scheduler, workers)
-    bar = _Bar(total, total - len(todo), quiet)
+    from .optim import label
+
+    bar = ProgressBar("study", "run", total=total, initial=total - len(todo), quiet=quiet)
     futures = {}
     try:
         for key in todo:
@@ -205,7 +181,7 @@ def _run_tasks(out, mech, st, todo, results, failures, total, scheduler, workers
                 continue
             atomic_write_json(run_path(out, c, a, s), r)
             results[key] = r
-            bar.update(f"case {c} {ALGORITHM_NAMES[a]} seed {s}")
+            bar.update(1, f"case {c} {label(a)} seed {s}")
     finally:
         bar.close()
         if futures:
@@ -213,47 +189,3 @@ def _run_tasks(out, mech, st, todo, results, failures, total, scheduler, workers
         client.close()
         if cluster is not None:
             cluster.close()
-
-
-# ---------------------------------------------------------------- CLI
-
-def _sigterm_as_interrupt(signum, frame):
-    raise KeyboardInterrupt
-
-
-def cmd_study(args):
-    out = Path(args.out)
-    mech = _mechanism_from_args(args)
-    old = signal.signal(signal.SIGTERM, _sigterm_as_interrupt)  # `kill` stops cleanly too
-    try:
-        run_study(out, cases=args.cases, algorithms=args.algorithms, seeds=args.seeds,
-                  evaluations=args.evaluations, mech=mech, balanced=args.balanced,
-                  archive_cap=args.archive_cap, scheduler=args.scheduler, workers=args.workers,
-                  quiet=args.quiet, log=sys.stderr)
-    except KeyboardInterrupt:
-        print(f"fourbar: interrupted; finished runs are kept in {out}/runs and a rerun resumes", file=sys.stderr)
-        return 130
-    finally:
-        signal.signal(signal.SIGTERM, old)
-    print(f"wrote {out / 'report.md'}")
-    return 0
-
-
-def add_command(sub):
-    p = sub.add_parser("study", help="many seeds of each (case, algorithm) at equal budgets, on Dask")
-    p.add_argument("--cases", type=int, nargs="+", choices=sorted(CASES), default=[1, 2, 3], metavar="CASE")
-    p.add_argument("--algorithms", nargs="+", choices=list(ALGORITHM_NAMES), default=list(ALGORITHM_NAMES),
-                   metavar="ALG", help="fa cs hcsfa nsga2 (default: all)")
-    p.add_argument("--seeds", type=positive_int, default=DEFAULT_SEEDS, help="seeds 1..N (default 30)")
-    p.add_argument("--evaluations", type=positive_int, default=DEFAULT_EVALUATIONS,
-                   help=f"budget of every run (default {DEFAULT_EVALUATIONS}, the paper's CS budget)")
-    p.add_argument("--balanced", action="store_true", help="minimise the largest F_j/F_j(original)")
-    p.add_argument("--bounds", help="b1 | b1-wide | FILE.toml with a [bounds] table (default b1)")
-    p.add_argument("--mechanism", metavar="FILE.toml", help="your own mechanism")
-    p.add_argument("--archive-cap", type=positive_int, default=DEFAULT_CAP, metavar="N")
-    p.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler, e.g. tcp://host:8786")
-    p.add_argument("--workers", type=positive_int, default=DEFAULT_WORKERS,
-                   help=f"worker processes of the local cluster (default {DEFAULT_WORKERS})")
-    p.add_argument("--out", required=True, metavar="DIR")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
-    p.set_defaults(func=cmd_study)

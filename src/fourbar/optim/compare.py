@@ -8,7 +8,7 @@ values with ``<`` directly; it asks a :class:`Rule`:
 ``accept(a, b)``
     May ``a`` replace ``b`` in the population (greedy nest replacement)?
 
-Three rules are provided:
+Four rules are provided:
 
 ``"scalar"`` (:data:`SCALAR`)
     One objective, ordinary ``<``. ``accept`` is ``<=``, as in Yang's reference
@@ -20,6 +20,9 @@ Three rules are provided:
 ``"pareto"`` (:data:`PARETO`)
     Ordinary Pareto dominance (no component larger, at least one smaller). Not the
     paper's rule; offered for comparison.
+``"balanced-member"`` (:data:`BALANCED_MEMBER`)
+    Smaller largest objective, ties by the smaller sum: the best-so-far is the
+    archive's balanced member. NSGA-II's default (it has no best of its own).
 
 Non-finite values
 -----------------
@@ -38,6 +41,7 @@ __all__ = [
     "SCALAR",
     "STRICT_ALL",
     "PARETO",
+    "BALANCED_MEMBER",
     "RULES",
     "get_rule",
     "sanitize",
@@ -155,10 +159,23 @@ class _Pareto(Rule):
         return finite & np.all(a <= b, axis=-1) & np.any(a < b, axis=-1)
 
 
+class _BalancedMember(Rule):
+    name = "balanced-member"
+
+    def better(self, a, b):
+        a, b = _clean(a), _clean(b)
+        finite = np.all(np.isfinite(a), axis=-1)
+        worst_a, worst_b = a.max(axis=-1), b.max(axis=-1)
+        ties = (worst_a == worst_b) & (a.sum(axis=-1) < b.sum(axis=-1))
+        return finite & ((worst_a < worst_b) | ties)
+
+
 SCALAR = _Scalar()
 STRICT_ALL = _StrictAll()
 PARETO = _Pareto()
-RULES = {r.name: r for r in (SCALAR, STRICT_ALL, PARETO)}
+#: Smaller largest objective, ties by the smaller sum: the archive's balanced member.
+BALANCED_MEMBER = _BalancedMember()
+RULES = {r.name: r for r in (SCALAR, STRICT_ALL, PARETO, BALANCED_MEMBER)}
 
 
 def get_rule(rule, n_obj):

@@ -154,6 +154,7 @@ class CuckooSearch(Algorithm):
     """
 
     name = "cs"
+    label = "CS"
 
     def __init__(self, n=25, pa=0.25, beta=1.5, step_scale=0.01):
         if int(n) < 2:
@@ -180,6 +181,14 @@ class CuckooSearch(Algorithm):
 
     def step(self, ctx, state, generation):
         eggs = lay_eggs(state.U, ctx.best_u, ctx.rng, self.beta, self.step_scale)
+        eggs = self.move_eggs(ctx, state, eggs, generation)
         greedy_replace(state.U, state.F, eggs, ctx.evaluate(eggs), ctx.rule)
         trial = discover(state.U, self.pa, ctx.rng)
         greedy_replace(state.U, state.F, trial, ctx.evaluate(trial), ctx.rule)
+
+    def move_eggs(self, ctx, state, eggs, generation):
+        """Where the Lévy-flight eggs (n, d) go before they are evaluated: nowhere in CS.
+
+        The hook through which H-CS-FA adds its firefly attraction.
+        """
+        return eggs

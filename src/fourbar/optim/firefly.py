@@ -34,7 +34,7 @@ import numpy as np
 from .compare import brighter_matrix
 from .problem import Algorithm
 
-__all__ = ["FireflyAlgorithm", "attractiveness", "firefly_move", "move_order"]
+__all__ = ["FireflyAlgorithm", "attractiveness", "firefly_move", "move_order", "set_firefly_parameters"]
 
 
 def attractiveness(r2, beta0=1.0, beta_min=0.2, gamma=1.0):
@@ -136,6 +136,26 @@ def firefly_move(U, A, brighter, noise, alpha, beta0=1.0, beta_min=0.2, gamma=1.
     return np.clip(U, 0.0, 1.0)
 
 
+def set_firefly_parameters(obj, alpha, gamma, beta0, beta_min, alpha_decay):
+    """Check the firefly parameters (see :class:`FireflyAlgorithm`) and set them on ``obj``.
+
+    Shared by the FA and H-CS-FA, so both accept exactly the same values.
+    """
+    values = {"alpha": alpha, "gamma": gamma, "beta0": beta0, "beta_min": beta_min,
+              "alpha_decay": alpha_decay}
+    for key, v in values.items():
+        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) or not np.isfinite(v):
+            raise ValueError(f"{key} must be a finite number, got {v!r}")
+    if alpha < 0 or gamma < 0 or beta_min < 0:
+        raise ValueError("alpha, gamma and beta_min must be >= 0")
+    if not beta_min <= beta0:
+        raise ValueError(f"beta_min ({beta_min}) must not exceed beta0 ({beta0})")
+    if not 0.0 < alpha_decay <= 1.0:
+        raise ValueError("alpha_decay must be in (0, 1]")
+    for key, v in values.items():
+        setattr(obj, key, float(v))
+
+
 class FireflyAlgorithm(Algorithm):
     """Firefly Algorithm of Yang, reference-code version, in the unit cube.
 
@@ -162,19 +182,14 @@ class FireflyAlgorithm(Algorithm):
     """
 
     name = "fa"
+    label = "FA"
 
     def __init__(self, n=40, alpha=0.5, gamma=1.0, beta0=1.0, beta_min=0.2, alpha_decay=0.97,
                  walk_unattracted=True):
         if int(n) < 2:
             raise ValueError("n must be >= 2")
-        if not 0.0 < alpha_decay <= 1.0:
-            raise ValueError("alpha_decay must be in (0, 1]")
         self.n = int(n)
-        self.alpha = float(alpha)
-        self.gamma = float(gamma)
-        self.beta0 = float(beta0)
-        self.beta_min = float(beta_min)
-        self.alpha_decay = float(alpha_decay)
+        set_firefly_parameters(self, alpha, gamma, beta0, beta_min, alpha_decay)
         self.walk_unattracted = bool(walk_unattracted)
 
     def initial_evaluations(self):

@@ -22,8 +22,8 @@ The best-so-far is updated by Algorithm 2 after every call.
 from __future__ import annotations
 
 from .compare import brighter_matrix
-from .cuckoo import CuckooSearch, discover, greedy_replace, lay_eggs
-from .firefly import firefly_move, move_order
+from .cuckoo import CuckooSearch
+from .firefly import firefly_move, move_order, set_firefly_parameters
 
 __all__ = ["HybridCSFA"]
 
@@ -59,28 +59,19 @@ class HybridCSFA(CuckooSearch):
     """
 
     name = "hcsfa"
+    label = "H-CS-FA"
 
     def __init__(self, n=25, pa=0.25, alpha=0.5, gamma=1.0, beta0=1.0, beta_min=0.2, alpha_decay=0.97,
                  beta=1.5, step_scale=0.01):
-        # the CS backbone: nests, discovery, Levy steps, evaluation counts, set-up
+        # the CS backbone: nests, discovery, Levy steps, evaluation counts, set-up, step
         super().__init__(n=n, pa=pa, beta=beta, step_scale=step_scale)
-        if not 0.0 < alpha_decay <= 1.0:
-            raise ValueError("alpha_decay must be in (0, 1]")
-        self.alpha = float(alpha)
-        self.gamma = float(gamma)
-        self.beta0 = float(beta0)
-        self.beta_min = float(beta_min)
-        self.alpha_decay = float(alpha_decay)
+        set_firefly_parameters(self, alpha, gamma, beta0, beta_min, alpha_decay)
 
-    def step(self, ctx, state, generation):
-        rng = ctx.rng
+    def move_eggs(self, ctx, state, eggs, generation):
+        """Firefly attraction of the eggs toward the nests brighter than their own."""
         alpha = self.alpha * self.alpha_decay ** (generation - 1)
-        eggs = lay_eggs(state.U, ctx.best_u, rng, self.beta, self.step_scale)
         # Brightness of the nests, known without evaluating: M[i, j] = nest j brighter than nest i.
         M = brighter_matrix(state.F, ctx.rule)
-        noise = rng.random((self.n, self.n, ctx.d))
-        eggs = firefly_move(eggs, state.U, M, noise, alpha, self.beta0, self.beta_min, self.gamma,
+        noise = ctx.rng.random((self.n, self.n, ctx.d))
+        return firefly_move(eggs, state.U, M, noise, alpha, self.beta0, self.beta_min, self.gamma,
                             order=move_order(M), walk_unattracted=True)
-        greedy_replace(state.U, state.F, eggs, ctx.evaluate(eggs), ctx.rule)
-        trial = discover(state.U, self.pa, rng)
-        greedy_replace(state.U, state.F, trial, ctx.evaluate(trial), ctx.rule)

@@ -7,6 +7,7 @@ variables (bounds space) throughout.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from collections.abc import Mapping
 from typing import Callable, Optional, Sequence
 
 import numpy as np
@@ -35,6 +36,11 @@ class Problem:
         and ``F`` an ``(n, n_obj)`` array of objective values (an ``(n,)`` array is
         accepted when ``n_obj == 1``). ``inf`` or NaN in a row marks that design as
         infeasible. The optimisers call it once per population, never row by row.
+        It may instead return a mapping, like pymoo's ``out`` dict: ``"F"`` as above
+        plus extra outputs, arrays with ``n`` rows, that the driver carries beside
+        ``F`` (:attr:`State.outputs`). The output ``"objectives"`` (n, m), if given,
+        is what the run's archive keeps (e.g. the objective vectors of a
+        scalarised problem, whose ``F`` is one number per design).
     n_obj : int
         Number of objectives, ``>= 1``.
     names : sequence of str, optional
@@ -58,9 +64,9 @@ class Problem:
             raise ValueError("bounds must be finite")
         if np.any(upper < lower):
             raise ValueError("every upper bound must be >= its lower bound")
+        if isinstance(n_obj, bool) or int(n_obj) != n_obj or int(n_obj) < 1:
+            raise ValueError(f"n_obj must be an integer >= 1, got {n_obj!r}")
         n_obj = int(n_obj)
-        if n_obj < 1:
-            raise ValueError("n_obj must be >= 1")
         if not callable(evaluate):
             raise TypeError("evaluate must be callable")
         if names is not None:
@@ -121,7 +127,7 @@ class Problem:
         return X
 
     def evaluate(self, X):
-        """Call the user's evaluator once and check the shape of its answer.
+        """Call the user's evaluator once; return its objective values.
 
         Parameters
         ----------
@@ -132,14 +138,38 @@ class Problem:
         ndarray, shape (n, n_obj), float64
             Raw values (not sanitised; see :func:`fourbar.optim.compare.sanitize`).
         """
+        return self.evaluate_outputs(X)["F"]
+
+    def evaluate_outputs(self, X):
+        """Call the user's evaluator once; return ``F`` and any extra outputs.
+
+        Parameters
+        ----------
+        X : ndarray, shape (n, d)
+
+        Returns
+        -------
+        dict
+            ``"F"``: ndarray (n, n_obj), float64, raw values; and each extra output
+            of the evaluator as an ndarray with ``n`` rows.
+        """
         X = np.ascontiguousarray(X, dtype=np.float64)
-        F = np.asarray(self._evaluate(X), dtype=np.float64)
+        raw = self._evaluate(X)
+        out = dict(raw) if isinstance(raw, Mapping) else {"F": raw}
+        if "F" not in out:
+            raise ValueError("evaluate returned a mapping without 'F'")
         n = X.shape[0]
+        F = np.asarray(out["F"], dtype=np.float64)
         if F.ndim == 1 and self.n_obj == 1 and F.shape[0] == n:
             F = F[:, None]
         if F.shape != (n, self.n_obj):
             raise ValueError(f"evaluate returned shape {F.shape}, expected {(n, self.n_obj)}")
-        return F
+        out["F"] = F
+        for key, value in out.items():
+            out[key] = value = np.asarray(value)
+            if value.shape[:1] != (n,):
+                raise ValueError(f"evaluate's output {key!r} has shape {value.shape}, expected {n} rows")
+        return out
 
     def __repr__(self):
         return f"Problem(d={self.d}, n_obj={self.n_obj})"
@@ -210,11 +240,15 @@ class History:
         The best-so-far design (NaN while nothing feasible was found).
     evaluations : ndarray, shape (iterations + 1,), int
         Cumulative number of objective evaluations at the end of each generation.
+    outputs : dict of ndarray
+        The evaluator's extra outputs (see :class:`Problem`) of the best-so-far, each
+        with ``iterations + 1`` rows (``inf`` while nothing was feasible).
     """
 
     f: np.ndarray
     x: np.ndarray
     evaluations: np.ndarray
+    outputs: dict = field(default_factory=dict)
 
 
 @dataclass
@@ -244,6 +278,8 @@ class State:
         The current population (nests / fireflies) in bounds space.
     pop_F : ndarray, shape (n, n_obj)
         Its objective values.
+    outputs : dict of ndarray
+        The evaluator's extra outputs for the rows of ``X`` (see :class:`Problem`).
 
     Notes
     -----
@@ -260,6 +296,7 @@ class State:
     best_f: np.ndarray
     pop_X: np.ndarray
     pop_F: np.ndarray
+    outputs: dict = field(default_factory=dict)
 
     @property
     def feasible(self) -> bool:
@@ -296,10 +333,12 @@ class Result:
         The seed given to :func:`minimize`.
     rule : str
         Name of the comparison rule used.
-    X : ndarray, shape (n, d)
-        Final population (bounds space).
-    F : ndarray, shape (n, n_obj)
+    pop_X : ndarray, shape (n, d)
+        Final population (bounds space), as :attr:`State.pop_X`.
+    pop_F : ndarray, shape (n, n_obj)
         Its objective values.
+    archive_seconds : float
+        Time spent adding the run's designs to the archive given to ``minimize`` (s).
     """
 
     x: np.ndarray
@@ -313,8 +352,9 @@ class Result:
     algorithm: str = ""
     seed: object = None
     rule: str = ""
-    X: np.ndarray = field(default_factory=lambda: np.empty((0, 0)))
-    F: np.ndarray = field(default_factory=lambda: np.empty((0, 0)))
+    pop_X: np.ndarray = field(default_factory=lambda: np.empty((0, 0)))
+    pop_F: np.ndarray = field(default_factory=lambda: np.empty((0, 0)))
+    archive_seconds: float = 0.0
 
 
 class OptimizationInterrupted(KeyboardInterrupt):
@@ -334,12 +374,18 @@ class Algorithm:
     """Base class of the optimisers: parameters only, no run state.
 
     Subclasses implement :meth:`setup` and :meth:`step`; :func:`fourbar.optim.minimize`
-    drives them. Run state lives in the object :meth:`setup` returns, so one
-    algorithm object can be reused for many runs (and seeds).
+    drives them and gives both a :class:`fourbar.optim.Context` (the protocol: its
+    ``rng``, ``rule``, ``best_u``, ``best_f``, ``d``, ``initial_population(n)`` and
+    ``evaluate(U)``, all in unit-cube coordinates). Run state lives in the object
+    :meth:`setup` returns, so one algorithm object can be reused for many runs (and
+    seeds). Register a subclass with :func:`fourbar.optim.register` to use it by name
+    from ``minimize``, ``fourbar optimize`` and ``fourbar study``.
     """
 
     #: Registry name.
     name = "algorithm"
+    #: Name in reports and tables.
+    label = "algorithm"
 
     def initial_evaluations(self) -> int:
         """Evaluations spent on the initial population."""
@@ -348,6 +394,10 @@ class Algorithm:
     def evaluations_per_generation(self) -> int:
         """Evaluations spent by one generation (exact, constant)."""
         raise NotImplementedError
+
+    def default_rule(self, n_obj: int):
+        """Comparison rule (name or Rule) of the best-so-far when ``minimize`` gets none."""
+        return None  # the driver's default: scalar for one objective, strict-all for more
 
     def setup(self, ctx):
         """Create and evaluate the initial population; return the run state.

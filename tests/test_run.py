@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 import fourbar
-from fourbar import experiments
+from fourbar import cases, run
+from fourbar.reproduce import reproduce, reproduce_runs
 from fourbar.cli import main
 from fourbar.mechanism import builtin
 from tests.reference import newton_euler
@@ -17,7 +18,7 @@ PAPER_CASE3 = {"F_shx": 99.186, "F_shy": 77.396, "M_sh": 76.383}
 @pytest.fixture(scope="module")
 def case3_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("case3")
-    r = experiments.run_optimization(builtin("b1"), 3, "hcsfa", 1, out=out)
+    r = run.run_optimization(builtin("b1"), 3, "hcsfa", 1, out=out)
     return r, out
 
 
@@ -53,20 +54,20 @@ def test_reported_figures_agree_with_independent_recomputation(case3_run):
 
 @pytest.mark.parametrize("case,alg", [(1, "fa"), (2, "cs"), (3, "hcsfa")])
 def test_every_case_objective_is_reduced_or_kept(case, alg):
-    r = experiments.run_optimization(builtin("b1"), case, alg, 3, iterations=20)
-    for name in experiments.CASES[case]:
+    r = run.run_optimization(builtin("b1"), case, alg, 3, iterations=20)
+    for name in cases.CASES[case]:
         assert r["reduction_percent"][name] >= 0.0
     assert r["feasible"]
 
 
 def test_same_seed_same_result():
-    a = experiments.run_optimization(builtin("b1-wide"), 2, "hcsfa", 5, iterations=15)
-    b = experiments.run_optimization(builtin("b1-wide"), 2, "hcsfa", 5, iterations=15)
+    a = run.run_optimization(builtin("b1-wide"), 2, "hcsfa", 5, iterations=15)
+    b = run.run_optimization(builtin("b1-wide"), 2, "hcsfa", 5, iterations=15)
     assert a["design"] == b["design"] and a["history"] == b["history"]
 
 
 def test_ctrl_c_keeps_best_so_far(tmp_path, monkeypatch, capsys):
-    real = experiments.objectives
+    real = cases.objectives
     calls = {"n": 0}
 
     def interrupting(X, **kw):
@@ -76,25 +77,25 @@ def test_ctrl_c_keeps_best_so_far(tmp_path, monkeypatch, capsys):
                 raise KeyboardInterrupt
         return real(X, **kw)
 
-    monkeypatch.setattr(experiments, "objectives", interrupting)
+    monkeypatch.setattr(cases, "objectives", interrupting)
     code = main(["optimize", "--case", "3", "--algorithm", "cs", "--out", str(tmp_path), "--quiet"])
     assert code == 130
     assert "interrupted" in capsys.readouterr().err
     r = json.loads((tmp_path / "result.json").read_text())
     assert r["interrupted"] is True and r["evaluations"] < 25025
-    assert all(r["reduction_percent"][n] >= 0 for n in experiments.CASES[3])
+    assert all(r["reduction_percent"][n] >= 0 for n in cases.CASES[3])
     assert not list(tmp_path.glob(".*.tmp"))  # no half-written file left
 
 
 def test_reproduce_writes_table_and_resumes(tmp_path):
-    results = experiments.reproduce(tmp_path, seed=2, iterations=2, figures=False)
-    assert [f for f, _ in results] == [f for f, *_ in experiments.reproduce_runs()]
+    results = reproduce(tmp_path, seed=2, iterations=2, figures=False)
+    assert [f for f, _ in results] == [f for f, *_ in reproduce_runs()]
     table = (tmp_path / "table3.md").read_text()
     assert table.count("\n| ") >= 14 and "Case 3 H-CS-FA (wide)" in table
     csv_lines = (tmp_path / "table3.csv").read_text().splitlines()
     assert len(csv_lines) == 1 + 12 + 1
     stamp = {f: (tmp_path / f / "result.json").stat().st_mtime_ns for f, _ in results}
-    experiments.reproduce(tmp_path, seed=2, iterations=2, figures=False)
+    reproduce(tmp_path, seed=2, iterations=2, figures=False)
     assert stamp == {f: (tmp_path / f / "result.json").stat().st_mtime_ns for f, _ in results}
 
 
@@ -113,7 +114,7 @@ def test_archive_is_the_front_of_every_evaluated_design(monkeypatch, case, alg, 
     from fourbar.archive import nondominated_mask
     from fourbar.quality import hypervolume
 
-    real = experiments.objectives
+    real = cases.objectives
     seen = []
 
     def recording(X, **kw):
@@ -122,13 +123,13 @@ def test_archive_is_the_front_of_every_evaluated_design(monkeypatch, case, alg, 
             seen.append(F)
         return F
 
-    monkeypatch.setattr(experiments, "objectives", recording)
-    r = experiments.run_optimization(builtin("b1"), case, alg, 2, evaluations=700, balanced=balanced,
+    monkeypatch.setattr(cases, "objectives", recording)
+    r = run.run_optimization(builtin("b1"), case, alg, 2, evaluations=700, balanced=balanced,
                                      archive_cap=10 ** 6)
-    idx = [fourbar.RESPONSES.index(n) for n in experiments.CASES[case]]
+    idx = [fourbar.RESPONSES.index(n) for n in cases.CASES[case]]
     allF = np.vstack(seen)[:, idx]
-    assert len(allF) == r["evaluations"] + (len(r["history"]) if balanced else 0)  # + history recomputation
-    allF = np.vstack(seen)[: r["evaluations"], idx] if not balanced else np.vstack(seen[:-1])[:, idx]
+    assert len(allF) == r["evaluations"]  # every design evaluated once: no re-evaluation for the history
+    allF = allF[: r["evaluations"]]
     scale = np.array([r["original_objectives"][n] for n in r["objective_names"]])
     allV = allF[np.all(np.isfinite(allF), axis=1)] / scale  # what the archive was offered
     front = allV[nondominated_mask(allV)]
@@ -146,15 +147,15 @@ def test_archive_is_the_front_of_every_evaluated_design(monkeypatch, case, alg, 
     conv = r["convergence"]
     assert conv["evaluations"][-1] == r["evaluations"] and np.all(np.diff(conv["balanced_ratio"]) <= 0)
     assert conv["balanced_ratio"][-1] == pytest.approx(V.max(axis=1).min(), rel=1e-12)
-    G, K = len(r["history"]) - 1, experiments.HV_CHECKPOINTS
+    G, K = len(r["history"]) - 1, run.HV_CHECKPOINTS
     assert len(conv["hypervolume"]) == len({round(G * k / K) for k in range(K + 1)})
     assert conv["hypervolume"][-1]["hypervolume"] == r["hypervolume"]
 
 
 def test_balanced_mode_minimises_the_largest_ratio():
     mech = builtin("b1")
-    plain = experiments.run_optimization(mech, 3, "hcsfa", 1, iterations=30)
-    bal = experiments.run_optimization(mech, 3, "hcsfa", 1, iterations=30, balanced=True)
+    plain = run.run_optimization(mech, 3, "hcsfa", 1, iterations=30)
+    bal = run.run_optimization(mech, 3, "hcsfa", 1, iterations=30, balanced=True)
     assert set(bal) == set(plain) and bal["balanced"] is True and plain["balanced"] is False
     assert bal["rule"] == "scalar" and plain["rule"] == "strict-all"
     names = bal["objective_names"]
@@ -167,17 +168,17 @@ def test_balanced_mode_minimises_the_largest_ratio():
 
 
 def test_small_archive_cap_prunes_and_says_so():
-    r = experiments.run_optimization(builtin("b1"), 1, "fa", 1, iterations=20, archive_cap=30)
+    r = run.run_optimization(builtin("b1"), 1, "fa", 1, iterations=20, archive_cap=30)
     info = r["archive_info"]
     assert info["pruned"] and info["size"] == 30 and info["discarded"] > 0 and len(r["archive"]) == 30
-    with pytest.raises(experiments.UsageError, match="archive cap"):
-        experiments.run_optimization(builtin("b1"), 1, "fa", 1, iterations=1, archive_cap=5)
+    with pytest.raises(run.UsageError, match="archive cap"):
+        run.run_optimization(builtin("b1"), 1, "fa", 1, iterations=1, archive_cap=5)
 
 
 def test_import_fourbar_stays_light():
     import subprocess
     import sys
-    code = ("import sys, fourbar, fourbar.cli, fourbar.experiments, fourbar.study, fourbar.report, "
+    code = ("import sys, fourbar, fourbar.cli, fourbar.run, fourbar.cases, fourbar.reproduce, fourbar.study, fourbar.report, "
             "fourbar.archive, fourbar.quality; heavy = [m for m in ('pymoo', 'dask', 'distributed', "
             "'moocore') if m in sys.modules]; print(heavy); assert not heavy")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)

@@ -1,0 +1,109 @@
+"""NSGA-II from pymoo as an :class:`~fourbar.optim.Algorithm` of the common driver.
+
+pymoo's ``NSGA2`` with its defaults (population 100, 100 offspring per generation by
+simulated binary crossover, eta 15, p 0.9, and polynomial mutation, eta 20;
+duplicates eliminated), run through pymoo's ask-and-tell interface inside
+:meth:`NSGA2.step`, so :func:`fourbar.optim.minimize` is its loop as for CS, FA and
+H-CS-FA (budget, history, archive, callback, Ctrl-C). See ``docs/study.md``.
+
+* pymoo works in the unit cube, like the other algorithms; each offspring
+  population is evaluated by one :meth:`Context.evaluate` call and handed back to
+  pymoo as fixed values (pymoo's ``StaticProblem``). An infeasible design (a row of
+  inf) gets ``F = PENALTY`` in every objective and the constraint ``G = 1 > 0``, so
+  pymoo ranks it behind every feasible design (its NSGA-II compares constraint
+  violation first) without infinities in its crowding distances.
+* The initial population is ``x0`` (e.g. the original design) followed by uniform
+  random designs drawn from a child of the run's seed; pymoo's own generator is
+  seeded from the same seed.
+* Budget: one generation costs ``pop_size`` evaluations, so
+  ``Termination(evaluations=B)`` runs ``(B - 100) // 100`` generations and never
+  exceeds the budget (25 025 -> 249 generations, 25 000 evaluations).
+* The reported best is the **balanced member** of everything evaluated (the rule
+  :data:`~fourbar.optim.compare.BALANCED_MEMBER`: smallest largest objective, ties by
+  the smallest sum), a non-dominated design. For one objective (the balanced mode)
+  that is simply the best value, and NSGA-II's non-dominated sorting reduces to
+  sorting: an elitist real-coded GA.
+"""
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+
+from .compare import BALANCED_MEMBER
+from .problem import Algorithm
+
+__all__ = ["NSGA2", "PENALTY"]
+
+#: Objective value given to pymoo for an infeasible design (normalised objectives ~ 1).
+PENALTY = 1e6
+
+
+def _pymoo_problem(d: int, n_obj: int):
+    """The unit cube as a pymoo problem; its values always come from the driver."""
+    from pymoo.core.problem import Problem as PymooProblem
+
+    return PymooProblem(n_var=d, n_obj=n_obj, n_ieq_constr=1, xl=np.zeros(d), xu=np.ones(d), vtype=float)
+
+
+class NSGA2(Algorithm):
+    """pymoo's NSGA-II (Deb et al. 2002) with pymoo's default operators.
+
+    Parameters
+    ----------
+    pop_size : int
+        Population and offspring per generation (pymoo's default: 100).
+
+    Notes
+    -----
+    Evaluations: ``pop_size`` for the initial population, then ``pop_size`` per generation.
+    """
+
+    name = "nsga2"
+    label = "NSGA-II"
+
+    def __init__(self, pop_size: int = 100):
+        if isinstance(pop_size, bool) or int(pop_size) != pop_size or int(pop_size) < 2:
+            raise ValueError(f"pop_size must be an integer >= 2, got {pop_size!r}")
+        self.pop_size = int(pop_size)
+
+    def initial_evaluations(self):
+        return self.pop_size
+
+    def evaluations_per_generation(self):
+        return self.pop_size
+
+    def default_rule(self, n_obj):
+        return BALANCED_MEMBER
+
+    def setup(self, ctx):
+        from pymoo.algorithms.moo.nsga2 import NSGA2 as PymooNSGA2
+        from pymoo.core.termination import NoTermination
+
+        ss = ctx.seed_sequence
+        sampling_rng = np.random.default_rng(ss.spawn(1)[0])
+        pymoo_seed = int(ss.generate_state(1)[0] % (2 ** 31 - 1))
+        U0 = ctx.initial_population(self.pop_size, rng=sampling_rng)
+        state = SimpleNamespace(problem=_pymoo_problem(ctx.d, ctx.n_obj), U=U0, F=None, pymoo=None)
+        state.pymoo = PymooNSGA2(pop_size=self.pop_size, sampling=U0)
+        state.pymoo.setup(state.problem, termination=NoTermination(), seed=pymoo_seed, verbose=False)
+        self._evaluate_and_tell(ctx, state)
+        return state
+
+    def step(self, ctx, state, generation):
+        self._evaluate_and_tell(ctx, state)
+
+    def _evaluate_and_tell(self, ctx, state):
+        from pymoo.problems.static import StaticProblem
+
+        offspring = state.pymoo.ask()
+        F = ctx.evaluate(np.asarray(offspring.get("X"), dtype=np.float64))
+        bad = ~np.all(np.isfinite(F), axis=1)
+        static = StaticProblem(state.problem, F=np.where(bad[:, None], PENALTY, F),
+                               G=np.where(bad, 1.0, -1.0)[:, None])
+        state.pymoo.evaluator.eval(static, offspring)
+        state.pymoo.tell(infills=offspring)
+        pop = state.pymoo.pop
+        state.U = np.asarray(pop.get("X"), dtype=np.float64)
+        state.F = np.asarray(pop.get("F"), dtype=np.float64).copy()
+        state.F[np.asarray(pop.get("CV"), dtype=np.float64).reshape(-1) > 0] = np.inf

@@ -1,0 +1,93 @@
+"""``fourbar reproduce``: the paper's Table 3 study on B1, and the table itself.
+
+Ten runs (Cases 1-3 with FA, CS and H-CS-FA on the bounds "b1", and Case 3 with
+H-CS-FA on "b1-wide"), one folder each; finished runs are not run again, so an
+interrupted study resumes. ``table3.md``/``.csv`` give every quantity's percentage
+reduction per run, laid out like the paper's Table 3.
+"""
+from __future__ import annotations
+
+import csv
+import io
+import json
+import sys
+from pathlib import Path
+
+from .archive import DEFAULT_CAP
+from .design import RESPONSES, as_dict
+from .io import atomic_write_text
+from .mechanism import builtin
+from .run import DEFAULT_ITERATIONS, run_optimization, same_run
+
+__all__ = ["reproduce_runs", "reproduce", "table3"]
+
+
+def reproduce_runs():
+    """The paper's Table 3 columns: (folder, case, algorithm, bounds)."""
+    runs = [(f"case{c}-{a}", c, a, "b1") for c in (1, 2, 3) for a in ("fa", "cs", "hcsfa")]
+    runs.append(("case3-hcsfa-b1-wide", 3, "hcsfa", "b1-wide"))
+    return runs
+
+
+def _finished(path: Path, want: dict):
+    try:
+        r = json.loads((path / "result.json").read_text())
+    except (OSError, ValueError):
+        return None
+    return r if same_run(r, want, DEFAULT_CAP) else None
+
+
+def reproduce(out: Path, seed: int, iterations=None, evaluations=None, quiet=True, figures=True):
+    """Run the 10 runs of Table 3 (skipping finished ones) and write table3.md/.csv."""
+    out.mkdir(parents=True, exist_ok=True)
+    if iterations is None and evaluations is None:
+        iterations = DEFAULT_ITERATIONS
+    results = []
+    for folder, case, alg, bounds in reproduce_runs():
+        mech = builtin(bounds)
+        want = {"case": case, "algorithm": alg, "balanced": False, "seed": seed, "mechanism": mech.name,
+                "bounds": bounds, "rpm": mech.rpm, "original_design": as_dict(mech.original),
+                "termination": {"iterations": iterations, "evaluations": evaluations}}
+        done = _finished(out / folder, want)
+        if done is None:
+            if not quiet:
+                print(f"running {folder} ...", file=sys.stderr, flush=True)
+            done = run_optimization(mech, case, alg, seed, iterations=iterations, evaluations=evaluations,
+                                    out=out / folder, quiet=quiet, figures=figures)
+        results.append((folder, done))
+    md, table_csv = table3(results)
+    atomic_write_text(out / "table3.md", md)
+    atomic_write_text(out / "table3.csv", table_csv)
+    return results
+
+
+def _column_title(r: dict) -> str:
+    from .optim import label
+    return f"Case {r['case']} {label(r['algorithm'])}" + (" (wide)" if r["bounds"] == "b1-wide" else "")
+
+
+def table3(results):
+    """Percentage reductions, laid out like the paper's Table 3 (rows: the 12 quantities).
+
+    ``results`` is a list of (folder, result dict); returns (markdown, csv) texts.
+    """
+    lines = ["# Percentage decrease relative to the original design (B1)", "",
+             "Bold: the quantities the run's case minimises. Runs by `fourbar reproduce`.", "",
+             "| quantity | " + " | ".join(_column_title(r) for _, r in results) + " |",
+             "|---|" + "---|" * len(results)]
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["quantity", *[f"{f}" for f, _ in results]])
+    for name in RESPONSES:
+        cells, row = [], [name]
+        for _, r in results:
+            v = r["reduction_percent"][name]
+            txt = "n/a" if v is None else f"{v:.3f}"
+            cells.append(f"**{txt}**" if name in r["objective_names"] else txt)
+            row.append("" if v is None else repr(float(v)))  # a number, not np.float64(...)
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+        w.writerow(row)
+    lines.append("| evaluations | " + " | ".join(str(r["evaluations"]) for _, r in results) + " |")
+    lines.append("| wall time [s] | " + " | ".join(f"{r['wall_time_s']:.2f}" for _, r in results) + " |")
+    w.writerow(["evaluations", *[r["evaluations"] for _, r in results]])
+    return "\n".join(lines) + "\n", buf.getvalue()

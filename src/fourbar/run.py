@@ -1,0 +1,244 @@
+"""One optimisation run of a case on a mechanism, and its files.
+
+:func:`run_optimization` runs one (case, algorithm, seed) through
+:func:`fourbar.optim.minimize`, keeps the non-dominated archive of the case's
+objectives (:mod:`fourbar.archive`, fed by the driver with every design evaluated),
+records convergence, and returns the result as a dict; with ``out`` it writes
+``result.json``, ``responses.csv`` and figures, atomically (:func:`write_run`).
+``balanced=True`` minimises the largest normalised objective instead (one
+objective, rule ``"scalar"``); the archive still keeps the case's objective vectors.
+Ctrl-C keeps the best result found so far. See ``docs/study.md``.
+"""
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__
+from .archive import DEFAULT_CAP, ParetoArchive
+from .cases import case_names, case_problem
+from .design import DESIGN_VARIABLES, RESPONSES, as_dict
+from .evaluate import objectives, responses
+from .io import UsageError, atomic_write_json, write_series_csv
+from .mechanism import Mechanism
+from .progress import ProgressBar
+from .quality import REFERENCE, balanced_ratio, hypervolume, hypervolume_method
+
+__all__ = ["DEFAULT_ITERATIONS", "HV_CHECKPOINTS", "termination", "run_optimization", "run_settings",
+           "same_run", "reduction_percent", "write_run"]
+
+DEFAULT_ITERATIONS = 500  # the paper's iter_max
+#: Generations (fractions of the run) at which the archive's hypervolume is recorded.
+HV_CHECKPOINTS = 10
+#: The fields of a result that say which run it is: a finished run with the same
+#: values (and the same archive cap) need not run again.
+IDENTITY = ("case", "algorithm", "balanced", "seed", "mechanism", "bounds", "bounds_box", "rpm",
+            "termination", "original_design")
+
+
+def _algorithm(name: str):
+    from .optim import ALGORITHMS
+    try:
+        return ALGORITHMS[name]()
+    except KeyError:
+        raise UsageError(f"unknown algorithm {name!r}; choose {', '.join(ALGORITHMS)}") from None
+
+
+def termination(algorithm: str, iterations=None, evaluations=None):
+    """The run's :class:`fourbar.optim.Termination`, checked against the algorithm's
+    initial population before anything runs (a user error, one line, otherwise)."""
+    from .optim import Termination, label
+
+    alg = _algorithm(algorithm)
+    try:
+        term = Termination(iterations=iterations, evaluations=evaluations)
+        term.max_generations(alg.initial_evaluations(), alg.evaluations_per_generation())
+    except ValueError as e:
+        raise UsageError(f"{label(algorithm)}: {e}") from None
+    return term
+
+
+class Convergence:
+    """The run's callback: best balanced ratio per generation, hypervolume at checkpoints."""
+
+    def __init__(self, archive: ParetoArchive):
+        self.archive = archive
+        self.best_ratio = math.inf
+        self.evaluations, self.balanced_ratio, self.hypervolume = [], [], []
+        self.seconds = 0.0  # spent here, not in the optimiser
+
+    def __call__(self, state):
+        t0 = time.perf_counter()
+        V = state.outputs.get("objectives", state.F)
+        if len(V):
+            self.best_ratio = min(self.best_ratio, balanced_ratio(V))
+        self.evaluations.append(int(state.evaluations))
+        self.balanced_ratio.append(self.best_ratio)
+        G = max(int(state.max_iterations), 1)
+        if state.iteration in {round(G * k / HV_CHECKPOINTS) for k in range(HV_CHECKPOINTS + 1)}:
+            self.hypervolume.append({"evaluations": int(state.evaluations),
+                                     "hypervolume": hypervolume(self.archive.F)})
+        self.seconds += time.perf_counter() - t0
+
+    def record(self) -> dict:
+        return {"evaluations": self.evaluations, "balanced_ratio": self.balanced_ratio,
+                "hypervolume": self.hypervolume}
+
+
+def _progress_callback(bar: ProgressBar):
+    def show(state):
+        if bar.total is None:  # known once the driver has sized the run
+            bar.set_total(state.max_iterations)
+        worst = state.best_f.max()
+        bar.update(1 if state.iteration else 0, f"worst ratio {worst:.4f}" if math.isfinite(worst) else None)
+    return show
+
+
+def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, iterations=None,
+                     evaluations=None, out=None, quiet=True, figures=True, balanced=False,
+                     archive_cap=DEFAULT_CAP) -> dict:
+    """Run one optimisation and (with ``out``) write its files; return the result dict.
+
+    The original design is placed in the initial population, so under the paper's
+    rule (Algorithm 2) the reported design is the original or better in every
+    objective of the case; in the balanced mode it is the design with the smallest
+    largest ratio F_j / F_j(original) found, and for NSGA-II the archive's balanced
+    member (both at most 1, i.e. no objective worse than the original's).
+    """
+    from .optim import label, minimize
+
+    case_names(case)
+    if iterations is None and evaluations is None:
+        iterations = DEFAULT_ITERATIONS
+    term = termination(algorithm, iterations, evaluations)
+    if out is not None:  # fail on an unwritable folder now, not after the run
+        Path(out).mkdir(parents=True, exist_ok=True)
+    problem = case_problem(mech, case, balanced=balanced)
+    try:
+        archive = ParetoArchive(len(problem.objective_names), len(DESIGN_VARIABLES), archive_cap)
+    except ValueError as e:
+        raise UsageError(f"archive cap: {e}") from None
+    convergence = Convergence(archive)
+    bar = ProgressBar(f"case {case} {label(algorithm)}{' balanced' if balanced else ''} seed {seed}", "gen",
+                      quiet=quiet, leave=False)
+    show = _progress_callback(bar)
+
+    def callback(state):
+        convergence(state)
+        show(state)
+
+    try:
+        t0 = time.perf_counter()
+        res = minimize(problem, algorithm, term, seed=seed, x0=mech.original, callback=callback,
+                       rule="scalar" if balanced else None, archive=archive)
+        bookkeeping = res.archive_seconds + convergence.seconds
+        wall = time.perf_counter() - t0 - bookkeeping
+    finally:
+        bar.close()
+    result = {**run_settings(mech, problem, algorithm, seed, {"iterations": iterations, "evaluations": evaluations},
+                             res.rule),
+              **_outcome(res, problem, mech), "evaluations": int(res.evaluations), "iterations": int(res.iterations),
+              "wall_time_s": wall, "archive_time_s": bookkeeping, "interrupted": bool(res.interrupted),
+              "feasible": bool(res.feasible), **_archive_fields(archive, problem),
+              "convergence": convergence.record(), "history": _history(res, problem),
+              "archive": _members(archive, problem)}
+    if out is not None:
+        write_run(Path(out), result, mech, figures=figures)
+    if res.interrupted:
+        raise KeyboardInterrupt  # after the files: the CLI reports and exits 130
+    return result
+
+
+def run_settings(mech: Mechanism, problem, algorithm: str, seed: int, termination_args: dict, rule: str) -> dict:
+    """The fields of a result that describe the run asked for (not its outcome)."""
+    return {"fourbar_version": __version__, "case": problem.case, "objective_names": list(problem.objective_names),
+            "algorithm": algorithm, "balanced": problem.balanced, "rule": rule, "seed": seed,
+            "mechanism": mech.name, "bounds": mech.bounds_name,
+            "bounds_box": {n: [float(lo), float(hi)] for n, (lo, hi) in zip(DESIGN_VARIABLES, mech.bounds)},
+            "rpm": mech.rpm, "termination": dict(termination_args)}
+
+
+def same_run(result, want: dict, archive_cap: int | None = None) -> bool:
+    """Is ``result`` a finished run with the :data:`IDENTITY` fields of ``want``?
+
+    ``want`` holds those fields (more are ignored); with ``archive_cap`` the
+    result's archive must also have been kept with that cap.
+    """
+    if not isinstance(result, dict) or result.get("interrupted") or "archive" not in result:
+        return False
+    if archive_cap is not None and (result.get("archive_info") or {}).get("cap") != archive_cap:
+        return False
+    return all(result.get(k, False if k == "balanced" else None) == want[k] for k in IDENTITY if k in want)
+
+
+def reduction_percent(F, F0) -> dict:
+    """100 (1 - F/F0) per response; (12,) arrays in, dict by name out (None where F0 = 0)."""
+    return {n: (100.0 * (1.0 - f / f0) if f0 > 0 else None) for n, f, f0 in zip(RESPONSES, F, F0)}
+
+
+def _outcome(res, problem, mech) -> dict:
+    F0 = problem.original_objectives
+    F = objectives(res.x, **mech.grid) if res.feasible else np.full(len(RESPONSES), np.inf)
+    return {"design": as_dict(res.x), "original_design": as_dict(mech.original),
+            "objectives": dict(zip(RESPONSES, map(float, F))), "original_objectives": dict(zip(RESPONSES, map(float, F0))),
+            "reduction_percent": reduction_percent(F, F0)}
+
+
+def _history(res, problem) -> list:
+    """Best-so-far per generation on the case's objectives, N or N m."""
+    normalised = res.history.outputs["objectives"] if problem.balanced else res.history.f
+    if problem.balanced and not len(normalised):  # nothing feasible was ever found
+        normalised = np.full((len(res.history.evaluations), len(problem.objective_names)), np.inf)
+    return [{"evaluations": int(e), **{n: float(v) * s for n, v, s in zip(problem.objective_names, f, problem.scale)}}
+            for e, f in zip(res.history.evaluations, normalised)]
+
+
+def _members(archive, problem) -> list:
+    return [{"design": as_dict(x), "objectives": {n: float(v) for n, v in zip(problem.objective_names, f * problem.scale)}}
+            for x, f in zip(archive.X, archive.F)]
+
+
+def _archive_fields(archive, problem) -> dict:
+    ratio = balanced_ratio(archive.F)
+    members = len(archive)
+    balanced_member = None
+    if members:
+        k = archive.balanced_index()
+        balanced_member = {"design": as_dict(archive.X[k]),
+                           "objectives": {n: float(v) for n, v in zip(problem.objective_names,
+                                                                      archive.F[k] * problem.scale)}}
+    return {"hypervolume": hypervolume(archive.F) if members else 0.0,
+            "hypervolume_info": {"reference": REFERENCE, "objectives": "F_j / F_j(original design)",
+                                 "method": hypervolume_method(len(problem.objective_names))},
+            "balanced_reduction_percent": 100.0 * (1.0 - ratio) if math.isfinite(ratio) else None,
+            "balanced_member": balanced_member, "archive_info": archive.info()}
+
+
+def write_run(out: Path, result: dict, mech: Mechanism, figures=True):
+    """result.json, responses.csv (optimised and original) and figures, atomically."""
+    from .optim import label
+
+    out.mkdir(parents=True, exist_ok=True)
+    x = np.array([result["design"][n] for n in DESIGN_VARIABLES])
+    s_opt = responses(x, **mech.grid)
+    s_orig = responses(mech.original, **mech.grid)
+    cols = ["t", "theta1", "theta2", "theta3", *RESPONSES]
+    series = {c: s_opt[c] for c in cols}
+    series.update({f"original_{c}": s_orig[c] for c in cols[2:]})
+    write_series_csv(out / "responses.csv", series, cols + [f"original_{c}" for c in cols[2:]])
+    if figures:
+        from .plots import convergence_figure, responses_figure
+        title = (f"Case {result['case']}, {label(result['algorithm'])}"
+                 f"{' balanced' if result.get('balanced') else ''}, seed {result['seed']}"
+                 f" ({mech.name}, bounds {result['bounds']})")
+        responses_figure(out / "responses.png", [("original", s_orig), ("optimised", s_opt)], title=title)
+        names = result["objective_names"]
+        ev = np.array([h["evaluations"] for h in result["history"]])
+        H = np.array([[h[n] for n in names] for h in result["history"]])
+        if len(ev) > 1:  # a curve needs two points (not so with --iterations 0)
+            convergence_figure(out / "convergence.png", ev, H, names,
+                               original=[result["original_objectives"][n] for n in names], title=title)
+    atomic_write_json(out / "result.json", result)  # last: its presence marks a finished run

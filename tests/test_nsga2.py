@@ -1,0 +1,113 @@
+"""NSGA-II from pymoo as an Algorithm of the common driver, and `fourbar optimize --algorithm nsga2`."""
+import json
+
+import numpy as np
+import pytest
+
+from fourbar.cases import case_problem
+from fourbar.cli import main
+from fourbar.mechanism import builtin
+from fourbar.optim import NSGA2, Problem, Termination, minimize
+
+
+def _counting(problem):
+    calls = []
+
+    def evaluate(X):
+        calls.append(len(X))
+        return problem.evaluate(X)
+
+    return Problem(problem.lower, problem.upper, evaluate, problem.n_obj, problem.names), calls
+
+
+def test_nsga2_driver_budget_calls_history_and_seed():
+    mech = builtin("b1")
+    base = case_problem(mech, 3)
+    p, calls = _counting(base)
+    seen = []
+    res = minimize(p, "nsga2", Termination(evaluations=1050), seed=4, x0=mech.original,
+                   callback=lambda s: seen.append((s.iteration, len(s.X), s.evaluations)))
+    assert res.evaluations == 1000 <= 1050             # (1050 - 100) // 100 = 9 generations
+    assert calls == [100] * 10                          # one call per generation
+    assert [s[0] for s in seen] == list(range(10)) and all(s[1] == 100 for s in seen)
+    assert res.iterations == 9 and res.history.f.shape == (10, 3)
+    # the balanced member never gets worse, and the original (1,1,1) bounds it
+    worst = res.history.f.max(axis=1)
+    assert np.all(np.diff(worst) <= 0) and worst[0] <= 1.0
+    again = minimize(base, "nsga2", Termination(evaluations=1050), seed=4, x0=mech.original)
+    np.testing.assert_array_equal(res.x, again.x)
+    np.testing.assert_array_equal(res.history.f, again.history.f)
+    other = minimize(base, "nsga2", Termination(evaluations=1050), seed=5, x0=mech.original)
+    assert not np.array_equal(res.x, other.x)
+
+
+def test_nsga2_is_pymoos_algorithm():
+    """The driver's ask/tell loop gives exactly the population of pymoo's own loop."""
+    from pymoo.algorithms.moo.nsga2 import NSGA2 as PymooNSGA2
+    from pymoo.core.problem import Problem as PymooProblem
+    from pymoo.optimize import minimize as pymoo_minimize
+
+    def zdt1(X):
+        f1 = X[:, 0]
+        g = 1 + 9 * X[:, 1:].mean(axis=1)
+        return np.column_stack([f1, g * (1 - np.sqrt(f1 / g))])
+
+    seed, gens = 3, 12
+    res = minimize(Problem(np.zeros(5), np.ones(5), zdt1, 2), NSGA2(pop_size=20), Termination(iterations=gens),
+                   seed=seed)
+    ss = np.random.SeedSequence(seed)  # the initial sampling and pymoo's seed, as NSGA2.setup draws them
+    U0 = np.random.default_rng(ss.spawn(1)[0]).random((20, 5))
+
+    class Zdt1(PymooProblem):
+        def __init__(self):
+            super().__init__(n_var=5, n_obj=2, n_ieq_constr=1, xl=0.0, xu=1.0)
+
+        def _evaluate(self, X, out, *args, **kwargs):
+            out["F"], out["G"] = zdt1(X), -np.ones((len(X), 1))
+
+    ref = pymoo_minimize(Zdt1(), PymooNSGA2(pop_size=20, sampling=U0), ("n_gen", gens + 1),
+                         seed=int(ss.generate_state(1)[0] % (2 ** 31 - 1)), verbose=False)
+    np.testing.assert_array_equal(res.pop_X, ref.algorithm.pop.get("X"))
+    np.testing.assert_array_equal(res.pop_F, ref.algorithm.pop.get("F"))
+
+
+def test_nsga2_never_reports_an_infeasible_design():
+    def evaluate(X):  # half the box infeasible, the optimum (0, 0) on its edge
+        F = X[:, :2] ** 2
+        F[X[:, 0] + X[:, 1] < 0.5] = np.inf
+        return F
+
+    res = minimize(Problem([0, 0], [1, 1], evaluate, 2), NSGA2(pop_size=20), Termination(iterations=15), seed=2)
+    assert res.feasible and np.all(np.isfinite(res.f)) and res.x.sum() >= 0.5
+    assert np.all(np.isfinite(res.history.f))  # the random start has feasible designs
+    feasible = np.all(np.isfinite(res.pop_F), axis=1)
+    assert feasible.mean() > 0.9  # the penalty drives the population into the feasible half
+
+
+def test_nsga2_single_objective_and_stop_by_callback():
+    p = Problem([-5] * 3, [5] * 3, lambda X: (X ** 2).sum(axis=1), 1)
+    res = minimize(p, "nsga2", Termination(iterations=60), seed=1)
+    assert res.f[0] < 1e-2 and res.evaluations == 100 * 61
+    stop = minimize(p, "nsga2", Termination(iterations=60), seed=1, callback=lambda s: s.iteration == 3)
+    assert stop.iterations == 3 and stop.stopped_early and not stop.interrupted
+    with pytest.raises(ValueError, match="does not cover"):
+        minimize(p, "nsga2", Termination(evaluations=50), seed=1)
+    with pytest.raises(ValueError, match="pop_size"):
+        NSGA2(pop_size=1)
+
+
+def test_optimize_nsga2_writes_the_same_fields(tmp_path, capsys):
+    runs = {}
+    for alg in ("hcsfa", "nsga2"):
+        code = main(["optimize", "--case", "3", "--algorithm", alg, "--evaluations", "600", "--quiet",
+                     "--out", str(tmp_path / alg)])
+        assert code == 0, capsys.readouterr().err
+        runs[alg] = json.loads((tmp_path / alg / "result.json").read_text())
+    assert set(runs["nsga2"]) == set(runs["hcsfa"])
+    r = runs["nsga2"]
+    assert r["algorithm"] == "nsga2" and r["evaluations"] == 600
+    # its design is the archive's balanced member
+    assert r["design"] == r["balanced_member"]["design"]
+    assert min(r["reduction_percent"][n] for n in r["objective_names"]) == pytest.approx(
+        r["balanced_reduction_percent"], abs=1e-9)
+    assert "NSGA-II" in capsys.readouterr().out
