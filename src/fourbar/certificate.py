@@ -1,0 +1,85 @@
+"""How far a design is from the best possible mass distribution at its own lengths.
+
+For a design x with lengths L(x) and a case with objectives F_j (scaled by the
+ORIGINAL design's F_j, as every run reports them):
+
+* ``design_percent`` D = min_j 100 (1 - F_j(x) / F_j(original)): the design's smallest
+  reduction over the case's objectives (its balanced reduction);
+* ``bound_percent`` B = 100 (1 - v*), v* the optimum of the convex relaxation of
+  min over the mass distribution in the bounds of max_j F_j / F_j(original) at L(x)
+  (:mod:`fourbar.mass_distribution`): no mass distribution within the bounds reaches a
+  larger smallest reduction at these lengths;
+* ``gap_points`` = B - D >= 0: percentage points of balanced reduction that the mass
+  distribution alone could still gain. 0 means the design is globally optimal at its
+  lengths (a better design must change the lengths).
+
+B is computed to the solver's tolerance (about 1e-6 percentage points); when D
+exceeds it by that much (a design that is itself the optimum), B is reported as D, so
+``gap_points`` is never negative.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .design import DESIGN_VARIABLES, RESPONSES
+from .evaluate import objectives
+from .mass_distribution import BalancingError, solve_mass_distribution
+
+__all__ = ["certificate", "mechanism_certificate"]
+
+
+def certificate(design, case_indices, scale, bounds, *, rpm=300.0, samples=201, duration=0.2,
+                g=9.81, regressor=None, time_limit=10.0) -> dict:
+    """The certificate of ``design`` (16,) for a case.
+
+    Parameters
+    ----------
+    design : array_like (16,)
+        The design (SI units, :data:`fourbar.DESIGN_VARIABLES` order).
+    case_indices : array_like of int (k,)
+        Indices into :data:`fourbar.RESPONSES` of the case's objectives.
+    scale : array_like (k,)
+        F_j of the original design (N or N m).
+    bounds : array_like (16, 2)
+        The design box of the run.
+    rpm, samples, duration, g, regressor, time_limit
+        As in :func:`fourbar.mass_distribution.solve_mass_distribution`.
+
+    Returns
+    -------
+    dict
+        ``{"lengths": {"L1": m, ..., "L4": m}, "bound_percent": B, "design_percent": D,
+        "gap_points": B - D}`` (floats, percent and percentage points).
+
+    Raises
+    ------
+    fourbar.mass_distribution.BalancingError
+        Infeasible design, bounds the convex problem cannot represent, solver failure.
+    """
+    x = np.asarray(design, dtype=np.float64)
+    idx = np.asarray(case_indices, dtype=np.int64)
+    sc = np.asarray(scale, dtype=np.float64)
+    grid = {"rpm": rpm, "samples": samples, "duration": duration, "g": g}
+    F = objectives(x, **grid)[idx]
+    if not np.all(np.isfinite(F)):
+        raise BalancingError("the design is not physical or cannot be assembled: no certificate")
+    D = 100.0 * (1.0 - float(np.max(F / sc)))
+    inner = solve_mass_distribution(x[:4], idx, sc, bounds, regressor=regressor,
+                                    time_limit=time_limit, **grid)
+    B = max(100.0 * (1.0 - inner.bound), D)
+    return {"lengths": {n: float(v) for n, v in zip(DESIGN_VARIABLES[:4], x[:4])},
+            "bound_percent": B, "design_percent": D, "gap_points": B - D}
+
+
+def mechanism_certificate(design, names, mech, *, regressor=None, time_limit=10.0) -> dict:
+    """:func:`certificate` for a :class:`fourbar.mechanism.Mechanism` and a case given by
+    its response names (e.g. ``("F_shx", "F_shy", "M_sh")``): scale = the mechanism's
+    original design's F_j, bounds and grid the mechanism's."""
+    idx = [RESPONSES.index(n) for n in names]
+    F0 = objectives(mech.original, **mech.grid)[idx]
+    if not np.all(F0 > 0) or not all(math.isfinite(f) for f in F0):
+        raise BalancingError("the original design has a zero objective in this case: no certificate")
+    return certificate(design, idx, F0, mech.bounds, regressor=regressor, time_limit=time_limit,
+                       **mech.grid)

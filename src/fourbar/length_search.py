@@ -1,0 +1,188 @@
+"""Outer search over the link lengths, with the globally optimal mass distribution at each point.
+
+The balanced objective of a design splits into an exact inner problem over the mass
+distribution at fixed lengths (:func:`fourbar.mass_distribution.solve_mass_distribution`,
+a convex cone program) and a non-convex search over the 4 lengths L1..L4 only:
+
+    v(L) = min over the mass distribution in the box of max_j F_j(L, phi) / F_j(original).
+
+v is minimised by L-BFGS-B (scipy) in the length box, with its exact gradient from the
+inner problem's dual multipliers and dY/dL (envelope theorem: dv/dL_k = sum_j lambda_j
+d||A_j(L) phi*||/dL_k). v is only piecewise smooth (the active objectives change), so
+the search restarts from several points: the original lengths first (when given), then
+points drawn uniformly in the box by ``numpy.random.default_rng(seed)``. Same seed,
+same result, bit for bit (L-BFGS-B and Clarabel are deterministic).
+
+Every inner solve is one *evaluation*; the budget ``evaluations`` is never exceeded.
+Lengths that cannot be assembled count as an evaluation too and return the value
+:data:`UNASSEMBLABLE_VALUE` with a zero gradient, so the line search backs off.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .mass_distribution import (BalancingError, InnerResult, UnassemblableLengths,
+                                solve_mass_distribution)
+
+__all__ = ["LengthSearchResult", "search_lengths", "UNASSEMBLABLE_VALUE"]
+
+#: Value returned to L-BFGS-B for lengths that cannot be assembled (the original design is 1).
+UNASSEMBLABLE_VALUE = 10.0
+
+
+@dataclass
+class LengthSearchResult:
+    """Best design of the outer search.
+
+    Attributes
+    ----------
+    design : ndarray (16,)
+        Best design found (inside the bounds), SI units.
+    value : float
+        Its balanced objective max_j F_j / scale_j (reduction: 100 (1 - value) percent).
+    inner : InnerResult
+        The inner problem's solution at the best lengths (bound, gap, multipliers).
+    evaluations : int
+        Inner solves used (including unassemblable lengths tried).
+    history : list of dict
+        One entry per evaluation: ``evaluations``, ``start``, ``lengths`` (4,),
+        ``value`` (inf when unassemblable) and ``best`` (best value so far).
+    starts : list of ndarray (4,)
+        Starting lengths of the restarts actually run.
+    interrupted : bool
+        True when Ctrl-C or the callback stopped the search (the best so far is kept).
+    """
+    design: np.ndarray
+    value: float
+    inner: InnerResult
+    evaluations: int
+    history: list = field(default_factory=list)
+    starts: list = field(default_factory=list)
+    interrupted: bool = False
+
+
+class _Budget(Exception):
+    """Raised inside the objective when the evaluation budget is spent."""
+
+
+class _Search:
+    """The objective handed to L-BFGS-B: counts evaluations, keeps the best, honours the budget."""
+
+    def __init__(self, lo, hi, solve, budget, callback):
+        self.lo, self.hi, self.solve, self.budget, self.callback = lo, hi, solve, budget, callback
+        self.count, self.best, self.history, self.start = 0, None, [], 0
+
+    def lengths(self, y):
+        return self.lo + np.clip(y, 0.0, 1.0) * (self.hi - self.lo)
+
+    def __call__(self, y):
+        if self.count >= self.budget:
+            raise _Budget
+        L = self.lengths(y)
+        self.count += 1
+        try:
+            r = self.solve(L)
+        except UnassemblableLengths:
+            self._record(L, math.inf)
+            return UNASSEMBLABLE_VALUE, np.zeros(4)
+        if self.best is None or r.value < self.best.value:
+            self.best = r
+        self._record(L, r.value)
+        if self.callback is not None and self.callback(self.count, self.best):
+            raise KeyboardInterrupt
+        return r.value, r.gradient * (self.hi - self.lo)
+
+    def _record(self, L, value):
+        best = self.best.value if self.best is not None else math.inf
+        self.history.append({"evaluations": self.count, "start": self.start,
+                             "lengths": L.tolist(), "value": value, "best": best})
+
+
+def _starts(lo, hi, original, restarts, rng):
+    """Restart points in the unit box: the original lengths first, then uniform draws."""
+    out, width = [], np.where(hi > lo, hi - lo, 1.0)
+    if original is not None:
+        out.append(np.clip((np.asarray(original, dtype=np.float64) - lo) / width, 0.0, 1.0))
+    while len(out) < restarts:
+        out.append(rng.random(4))
+    return out
+
+
+def search_lengths(case_indices, scale, bounds, *, seed=1, evaluations=600, restarts=8,
+                   original_lengths=None, rpm=300.0, samples=201, duration=0.2, g=9.81,
+                   regressor=None, callback=None, iterations_per_start=60,
+                   time_limit=10.0) -> LengthSearchResult:
+    """Minimise the balanced objective over L1..L4 and the mass distribution.
+
+    Parameters
+    ----------
+    case_indices : array_like of int (k,)
+        Indices into :data:`fourbar.RESPONSES` of the case's objectives.
+    scale : array_like (k,)
+        F_j of the original design (N or N m).
+    bounds : array_like (16, 2)
+        The design box (lengths: rows L1..L4, m; the rest as in
+        :class:`fourbar.mass_distribution.MassBox`).
+    seed : int
+        Seed of the restart points.
+    evaluations : int
+        Budget of inner solves (never exceeded).
+    restarts : int
+        Number of L-BFGS-B starts (the original lengths count as one when given).
+    original_lengths : array_like (4,) or None
+        Tried as the first start (m).
+    rpm, samples, duration, g
+        Time grid and gravity as in :func:`fourbar.responses`.
+    regressor : callable or None
+        As in :func:`fourbar.mass_distribution.solve_mass_distribution`.
+    callback : callable or None
+        ``callback(evaluations, best: InnerResult)`` after every successful inner solve;
+        a true return value stops the search (the best so far is returned).
+    iterations_per_start : int
+        L-BFGS-B iteration limit of each start.
+
+    Raises
+    ------
+    fourbar.mass_distribution.BalancingError
+        When no length tried can be assembled, or the inner problem fails.
+    """
+    from scipy.optimize import minimize
+
+    b = np.asarray(bounds, dtype=np.float64)
+    lo, hi = b[:4, 0], b[:4, 1]
+    if not (np.all(np.isfinite(lo)) and np.all(hi >= lo) and np.all(lo > 0)):
+        raise ValueError("length bounds must be finite, positive and low <= high")
+
+    def solve(L):
+        return solve_mass_distribution(L, case_indices, scale, b, rpm=rpm, samples=samples,
+                                       duration=duration, g=g, regressor=regressor,
+                                       gradient=True, time_limit=time_limit)
+
+    search = _Search(lo, hi, solve, int(evaluations), callback)
+    starts = _starts(lo, hi, original_lengths, max(1, int(restarts)), np.random.default_rng(seed))
+    fixed = hi - lo <= 0
+    run, interrupted = [], False
+    try:
+        for k, y0 in enumerate(starts):
+            search.start = k
+            run.append(lo + y0 * (hi - lo))
+            if np.all(fixed):
+                search(y0)
+                break
+            box = [(0.0, 0.0) if f else (0.0, 1.0) for f in fixed]
+            minimize(search, y0, jac=True, method="L-BFGS-B", bounds=box,
+                     options={"maxiter": int(iterations_per_start), "ftol": 1e-12, "gtol": 1e-9})
+    except _Budget:
+        pass
+    except KeyboardInterrupt:
+        interrupted = True
+    if search.best is None:
+        if interrupted:
+            raise KeyboardInterrupt
+        raise BalancingError("no lengths tried in the bounds can be assembled over the revolution")
+    best = search.best
+    return LengthSearchResult(best.design, best.value, best, search.count, search.history,
+                              run, interrupted)
