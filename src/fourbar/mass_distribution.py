@@ -35,12 +35,13 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass, field
+import warnings
+from dataclasses import dataclass
 
 import numpy as np
 
 from .design import DESIGN_VARIABLES, InfeasibleDesign
-from .evaluate import G, objectives
+from .evaluate import G
 
 __all__ = ["BalancingError", "UnassemblableLengths", "NoFeasibleMassDistribution",
            "SolverFailure", "MassBox", "InnerResult", "solve_mass_distribution",
@@ -51,6 +52,9 @@ GAP_TOL = 1e-6
 #: Largest number of convex-concave iterations for the J_max constraint.
 CCP_MAX_ITERATIONS = 30
 _CCP_TOL = 1e-9
+#: Clarabel's stopping tolerances, tighter than its defaults (1e-8) so that the bound is
+#: good to about 1e-9 in normalised units (1e-7 percentage points).
+_TOLERANCES = {"tol_gap_abs": 1e-9, "tol_gap_rel": 1e-9, "tol_feas": 1e-9}
 _J_TOL = 1e-9  # relative violation of J <= J_max accepted before the CCP starts
 
 
@@ -191,7 +195,6 @@ class InnerResult:
     relaxed_phi: np.ndarray
     ccp_iterations: int = 0
     solves: int = 1
-    notes: list = field(default_factory=list)
 
 
 class _Conic:
@@ -257,7 +260,9 @@ class _Conic:
         import cvxpy as cp
 
         try:
-            self.problem.solve(solver=cp.CLARABEL, time_limit=float(time_limit))
+            with warnings.catch_warnings():  # "inaccurate" is reported by the status below
+                warnings.simplefilter("ignore", UserWarning)
+                self.problem.solve(solver=cp.CLARABEL, time_limit=float(time_limit), **_TOLERANCES)
         except cp.SolverError as e:
             raise SolverFailure(f"the conic solver (Clarabel) failed: {str(e).splitlines()[0]}") from None
         status = self.problem.status
@@ -315,41 +320,89 @@ def _j_excess(phi, box):
     return inertia - (u * u + v * v) / m - np.array(box.J_hi)
 
 
-def _project_jmax(phi, box, links):
-    """Lower I_p of ``links`` until J_p = J_max,p (keeps m, d, alpha): a feasible point."""
-    phi = phi.copy()
-    for p in links:
-        m, u, v = phi[4 * p: 4 * p + 3]
-        phi[4 * p + 3] = box.J_hi[p] + (u * u + v * v) / m
-    return phi
+def _lower_inertia(phi, box, p):
+    """Lower I_p until J_p = J_max,p, keeping m, d, alpha: a point that satisfies J_max."""
+    m, u, v = phi[4 * p: 4 * p + 3]
+    phi[4 * p + 3] = box.J_hi[p] + (u * u + v * v) / m
 
 
-def _enforce_jmax(conic, phi, value, duals, time_limit):
-    """Convex-concave iterations until J <= J_max holds on every link (see module doc)."""
-    box = conic.box
+def _raise_distance(phi, box, p):
+    """Move C_p outwards (along alpha, or +x if d = 0) until J_p = J_max,p, keeping m and I.
+
+    Reachable with d <= d_max because the relaxation keeps the cut I <= J_max + d_max^2 m.
+    """
+    m, u, v, inertia = phi[4 * p: 4 * p + 4]
+    d = math.sqrt(max(inertia - box.J_hi[p], 0.0) / m)
+    angle = math.atan2(v, u) if u or v else 0.0
+    phi[4 * p + 1: 4 * p + 3] = m * d * math.cos(angle), m * d * math.sin(angle)
+
+
+def _violated(phi, box, links=(0, 1, 2)):
     tol = _J_TOL * np.array(box.J_hi)
-    active, iterations, solves = set(), 0, 0
-    while True:
-        new = {p for p in range(3) if _j_excess(phi, box)[p] > tol[p]} - active
-        if not new and iterations > 0:
+    return {p for p in links if _j_excess(phi, box)[p] > tol[p]}
+
+
+def _ccp(conic, phi, move, time_limit):
+    """Convex-concave iterations from ``phi`` (J_max violated), repairing links with ``move``.
+
+    Every iterate satisfies J <= J_max on the links linearised so far (the tangent plane
+    lies below the convex (u^2 + v^2)/m); links that become violated are repaired by
+    ``move`` and join. Returns (phi, value, duals, solves).
+    """
+    box, active, solves, previous = conic.box, set(), 0, math.inf
+    phi, value, duals = phi.copy(), math.inf, None
+    while solves < CCP_MAX_ITERATIONS:
+        new = _violated(phi, box) - active
+        if not new and previous - value < _CCP_TOL:
             break
-        if not new:
-            return phi, value, duals, 0, 0
+        for p in new:
+            move(phi, box, p)
         active |= new
-        phi = _project_jmax(phi, box, new)
-        previous = math.inf
-        for _ in range(CCP_MAX_ITERATIONS):
-            for p in active:
-                conic.tangent(p, phi)
-            phi, value, duals = conic.solve(time_limit)
-            phi = _project_jmax(phi, box, [p for p in active if _j_excess(phi, box)[p] > 0])
-            iterations += 1
-            solves += 1
-            if previous - value < _CCP_TOL:
-                break
-            previous = value
+        previous = value if not new else math.inf
+        for p in active:
+            conic.tangent(p, phi)
+        phi, value, duals = conic.solve(time_limit)
+        solves += 1
+    for p in _violated(phi, box):  # stopped by the iteration limit: repair, stay feasible
+        move(phi, box, p)
+    return phi, value, duals, solves
+
+
+def _enforce_jmax(conic, phi, value, duals, time_limit, score):
+    """J <= J_max on every link, by convex-concave iterations from two repaired starts.
+
+    ``score(phi)`` is the scalar objective (inf when a cap is broken). Returns (phi,
+    value, duals, iterations): the relaxation's solution when it is feasible, or when
+    lowering the excess inertia costs nothing (e.g. I1, which no reaction depends on
+    at constant crank speed).
+    """
+    violated = _violated(phi, conic.box)
+    if not violated:
+        return phi, value, duals, 0
+    repaired = phi.copy()
+    for p in violated:
+        _lower_inertia(repaired, conic.box, p)
+    if score(repaired) <= value + _CCP_TOL:
+        return repaired, value, duals, 0
+    best, iterations = None, 0
+    for move in (_lower_inertia, _raise_distance):
+        conic.release()
+        run = _ccp(conic, phi, move, time_limit)
+        iterations += run[3]
+        if best is None or run[1] < best[1]:
+            best = run
     conic.release()
-    return phi, value, duals, iterations, solves
+    return best[0], best[1], best[2], iterations
+
+
+def _scorer(A, S, weights, caps):
+    """The scalar objective of phi (12,) from the normalised regressors A (k, samples, 12)."""
+    def score(phi):
+        values = np.linalg.norm(A @ (phi / S), axis=1)
+        if caps is not None and np.any(values > np.asarray(caps) + 1e-9):
+            return math.inf
+        return float(values.max() if weights is None else np.asarray(weights) @ values)
+    return score
 
 
 def _gradient(Y, dY, idx, S, sc, delta, z, duals):
@@ -411,11 +464,14 @@ def solve_mass_distribution(lengths, case_indices, scale, bounds, *, weights=Non
     if caps is not None:
         conic.caps.value = np.minimum(np.asarray(caps, dtype=np.float64), 1e6)
     relaxed, bound, duals = conic.solve(time_limit)
-    phi, _, duals, iterations, solves = _enforce_jmax(conic, relaxed, bound, duals, time_limit)
+    phi, _, duals, iterations = _enforce_jmax(conic, relaxed, bound, duals, time_limit,
+                                              _scorer(A, S, weights, caps))
     design = design_from_parameters(lengths, phi, bounds)
-    values = objectives(design, **{k: grid[k] for k in ("rpm", "samples", "duration", "g")})[idx] / sc
+    # The returned design's own objectives (after clipping), from the regressor: equal to
+    # fourbar.objectives(design) to round-off for the symbolic or numerical regressor.
+    values = np.linalg.norm(Y[idx] @ parameters_of(design), axis=1) / (delta * sc)
     value = float(values.max() if weights is None else np.asarray(weights) @ values)
     gap = value - bound
     grad = _gradient(Y, dY, idx, S, sc, delta, phi / S, duals) if gradient else None
     return InnerResult(design, values, value, bound, gap, "optimal" if gap <= GAP_TOL else "gap_open",
-                       duals, grad, phi, relaxed, iterations, 1 + solves)
+                       duals, grad, phi, relaxed, iterations, 1 + iterations)

@@ -89,3 +89,9 @@ def regressor(lengths, *, rpm=300.0, samples=201, duration=0.2, g=9.81,
         e[k] = h
         dY[k] = (at(L + e) - at(L - e)) / (2 * h)
     return Y, dY
+
+
+def library_or_reference():
+    """``fourbar.regressor`` once it exists (the production path), else :func:`regressor`."""
+    import fourbar
+    return getattr(fourbar, "regressor", None) or regressor
