@@ -58,3 +58,10 @@ def test_bounds_from_two_different_grids_bracket_each_other(front):
                         regressor=library_or_reference(), **MECH.grid)
     assert other.hypervolume <= front.hypervolume_upper
     assert front.hypervolume <= other.hypervolume_upper
+
+
+def test_unassemblable_lengths_are_one_clear_error():
+    from fourbar.mass_distribution import UnassemblableLengths
+    with pytest.raises(UnassemblableLengths, match="cannot be assembled"):
+        exact_front([0.1, 0.1, 0.1, 0.5], IDX, F0, MECH.bounds, points=2,
+                    regressor=library_or_reference(), **MECH.grid)

@@ -30,7 +30,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .mass_distribution import NoFeasibleMassDistribution, solve_mass_distribution
+from .design import InfeasibleDesign
+from .mass_distribution import (NoFeasibleMassDistribution, UnassemblableLengths, default_regressor,
+                                solve_mass_distribution)
 from .quality import REFERENCE, hypervolume
 
 __all__ = ["ExactFront", "exact_front"]
@@ -83,15 +85,22 @@ def exact_front(lengths, case_indices, scale, bounds, *, points=21, spacing=3.0,
         Grid points per epsilon axis (>= 2).
     spacing : float
         Exponent of the grid spacing (1: even).
+
+    Raises
+    ------
+    fourbar.mass_distribution.BalancingError
+        As :func:`~fourbar.mass_distribution.solve_mass_distribution`.
     rpm, samples, duration, g, regressor, time_limit
         As in :func:`fourbar.mass_distribution.solve_mass_distribution`.
     """
     if len(case_indices) != 3 or points < 2:
         raise ValueError("exact_front needs 3 objectives and points >= 2")
     grid = {"rpm": rpm, "samples": samples, "duration": duration, "g": g}
-    from .mass_distribution import default_regressor
     reg = regressor if regressor is not None else default_regressor()
-    Y = reg(np.asarray(lengths, dtype=np.float64), derivatives=False, **grid)
+    try:
+        Y = reg(np.asarray(lengths, dtype=np.float64), derivatives=False, **grid)
+    except InfeasibleDesign as e:
+        raise UnassemblableLengths(f"no front at these lengths: {e}") from None
 
     def solve(weights, caps=None):
         return solve_mass_distribution(lengths, case_indices, scale, bounds, weights=weights,
