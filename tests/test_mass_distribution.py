@@ -161,17 +161,20 @@ def _synthetic_regressor(kappa):
     return regressor
 
 
+SYNTHETIC_BOUNDS = MECH.bounds.copy()
+SYNTHETIC_BOUNDS[[8, 11, 14]] = [(1.0, 1.0), (0.01, 0.02), (0.0, 0.5)]  # m2, J2, d2
+
+
+def _synthetic_problem(**kw):
+    return solve_mass_distribution(MECH.original[:4], [0, 1], np.full(2, 1.0 / 200), SYNTHETIC_BOUNDS,
+                                   regressor=_synthetic_regressor(0.2), **kw, **MECH.grid)
+
+
 def test_jmax_method_finds_the_closed_form_tradeoff_and_reports_the_open_gap():
     # m2 = 1 kg fixed, J2 <= 0.02, d2 <= 0.5: min max(|0.2 - I|, d) with I = J + d^2.
     # The relaxation (J_max dropped) reaches 0; the true optimum puts J = J_max and
     # balances 0.2 - 0.02 - d^2 = d: d* = (-1 + sqrt(1 + 4 * 0.18)) / 2.
-    b = MECH.bounds.copy()
-    b[8] = (1.0, 1.0)
-    b[11] = (0.01, 0.02)
-    b[14] = (0.0, 0.5)
-    scale = np.full(2, 1.0 / 200)
-    r = solve_mass_distribution(MECH.original[:4], [0, 1], scale, b,
-                                regressor=_synthetic_regressor(0.2), **MECH.grid)
+    r, b = _synthetic_problem(), SYNTHETIC_BOUNDS
     d_star = (-1 + math.sqrt(1 + 4 * 0.18)) / 2
     assert r.bound < 1e-6
     assert r.design[11] <= 0.02 and _inside(r.design, b)
@@ -214,3 +217,23 @@ def test_errors_are_one_line():
         with pytest.raises(BalancingError) as e:
             call()
         assert "\n" not in str(e.value)
+
+
+def test_an_interrupted_ccp_does_not_leave_the_cached_problem_tightened(monkeypatch):
+    # Ctrl-C during a convex-concave iteration leaves tangent rows in the cached problem;
+    # the next solve must start from the relaxation again (bound 0 here, see above).
+    import cvxpy
+
+    solve, calls = cvxpy.Problem.solve, []
+
+    def interrupted_second_solve(self, *a, **k):
+        calls.append(1)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return solve(self, *a, **k)
+
+    monkeypatch.setattr(cvxpy.Problem, "solve", interrupted_second_solve)
+    with pytest.raises(KeyboardInterrupt):
+        _synthetic_problem()
+    monkeypatch.setattr(cvxpy.Problem, "solve", solve)
+    assert _synthetic_problem().bound < 1e-6

@@ -52,6 +52,9 @@ class LengthSearchResult:
         ``value`` (inf when unassemblable) and ``best`` (best value so far).
     starts : list of ndarray (4,)
         Starting lengths of the restarts actually run.
+    designs, values : ndarray (n, 16), ndarray (n, k)
+        Every inner optimum found (one row per successful evaluation) and its
+        normalised objectives F_j / scale_j: what a run's archive is fed with.
     interrupted : bool
         True when Ctrl-C or the callback stopped the search (the best so far is kept).
     """
@@ -61,6 +64,8 @@ class LengthSearchResult:
     evaluations: int
     history: list = field(default_factory=list)
     starts: list = field(default_factory=list)
+    designs: np.ndarray | None = None
+    values: np.ndarray | None = None
     interrupted: bool = False
 
 
@@ -74,6 +79,7 @@ class _Search:
     def __init__(self, lo, hi, solve, budget, callback):
         self.lo, self.hi, self.solve, self.budget, self.callback = lo, hi, solve, budget, callback
         self.count, self.best, self.history, self.start = 0, None, [], 0
+        self.designs, self.values = [], []
 
     def lengths(self, y):
         return self.lo + np.clip(y, 0.0, 1.0) * (self.hi - self.lo)
@@ -90,6 +96,8 @@ class _Search:
             return UNASSEMBLABLE_VALUE, np.zeros(4)
         if self.best is None or r.value < self.best.value:
             self.best = r
+        self.designs.append(r.design)
+        self.values.append(r.values)
         self._record(L, r.value)
         if self.callback is not None and self.callback(self.count, self.best):
             raise KeyboardInterrupt
@@ -185,4 +193,4 @@ def search_lengths(case_indices, scale, bounds, *, seed=1, evaluations=600, rest
         raise BalancingError("no lengths tried in the bounds can be assembled over the revolution")
     best = search.best
     return LengthSearchResult(best.design, best.value, best, search.count, search.history,
-                              run, interrupted)
+                              run, np.array(search.designs), np.array(search.values), interrupted)

@@ -463,6 +463,7 @@ def solve_mass_distribution(lengths, case_indices, scale, bounds, *, weights=Non
         conic.weights.value = np.asarray(weights, dtype=np.float64)
     if caps is not None:
         conic.caps.value = np.minimum(np.asarray(caps, dtype=np.float64), 1e6)
+    conic.release()  # a CCP stopped by an error or Ctrl-C may have left tangent rows
     relaxed, bound, duals = conic.solve(time_limit)
     phi, _, duals, iterations = _enforce_jmax(conic, relaxed, bound, duals, time_limit,
                                               _scorer(A, S, weights, caps))
