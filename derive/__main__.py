@@ -37,9 +37,14 @@ def main(argv=None) -> int:
         print("generated/ is up to date")
         return 0
 
+    from .codegen import DeriveError
     from .render import render_all
     t0 = time.perf_counter()
-    files = render_all()
+    try:
+        files = render_all()
+    except DeriveError as err:
+        print(f"{COMMAND}: error: {err}", file=sys.stderr)
+        return 1
     if args.check:
         stale = [n for n, text in files.items()
                  if not (args.out / n).is_file() or (args.out / n).read_text() != text]

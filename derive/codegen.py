@@ -28,6 +28,8 @@ reciprocal computed once (per design, or per sample).  One common-subexpression
 elimination runs over all the per-sample expressions together; every subexpression
 that depends on design variables only is hoisted into the per-design block.
 """
+from dataclasses import dataclass
+
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
@@ -36,19 +38,24 @@ from .kane import X_O3, Y_O3
 from .symbols import (DESIGN, L1, L2, L3, L4, RESPONSES, alpha1, alpha2, alpha3, ddth1,
                       ddth2, ddth3, dth1, dth2, dth3, g, th1, th2, th3)
 
+class DeriveError(RuntimeError):
+    """A derivation step produced a statement the kernels could not execute."""
+
+
 omega = sp.Symbol("omega", real=True)
 ca1, sa1, ca2, sa2, ca3, sa3 = sp.symbols("ca1 sa1 ca2 sa2 ca3 sa3", real=True)
 ALPHA_TRIG = ((alpha1, ca1, sa1), (alpha2, ca2, sa2), (alpha3, ca3, sa3))
 
 #: phi_p = th_p + alpha_p, the angle of the line from the base joint to C_p.
-phi = sp.symbols("phi1 phi2 phi3", real=True)
+centre_line = sp.symbols("phi1 phi2 phi3", real=True)
 #: cos/sin of phi_p, per sample.
 cb = sp.symbols("cb1 cb2 cb3", real=True)
 sb = sp.symbols("sb1 sb2 sb3", real=True)
 #: sin(th2 - th3) and its reciprocal, per sample.
 s23, is23 = sp.symbols("s23 is23", real=True)
 
-_ANGLES = ((alpha1, th1, phi[0]), (alpha2, th2, phi[1]), (alpha3, th3, phi[2]))
+_ANGLES = ((alpha1, th1, centre_line[0]), (alpha2, th2, centre_line[1]),
+           (alpha3, th3, centre_line[2]))
 
 
 class KernelPrinter(PythonCodePrinter):
@@ -82,16 +89,16 @@ class KernelPrinter(PythonCodePrinter):
 
 def _to_kernel_symbols(expr):
     """Angles -> cos/sin symbols of th_p and phi_p = th_p + alpha_p; th1'' = 0; th1' = omega."""
-    expr = sp.sympify(expr).subs({a: p - t for a, t, p in _ANGLES})
+    expr = sp.sympify(expr).subs({a: p - th for a, th, p in _ANGLES})
     expr = sp.expand_trig(expr)
     sub = dict(kin.TRIG)
-    for p, c, s in zip(phi, cb, sb):
+    for p, c, s in zip(centre_line, cb, sb):
         sub[sp.cos(p)] = c
         sub[sp.sin(p)] = s
     expr = expr.subs(sub).subs({ddth1: 0, dth1: omega})
     leftover = expr.atoms(sp.cos, sp.sin)
     if leftover:
-        raise RuntimeError(f"trigonometric terms left after substitution: {leftover}")
+        raise DeriveError(f"trigonometric terms left after substitution: {leftover}")
     return expr
 
 
@@ -116,7 +123,7 @@ def _reciprocals(expr, extra=None):
         elif sp.expand(-b) in recip:
             factor *= (-recip[sp.expand(-b)]) ** p
         else:
-            raise RuntimeError(f"no reciprocal for the denominator factor {b}")
+            raise DeriveError(f"no reciprocal for the denominator factor {b}")
     return num * factor
 
 
@@ -193,107 +200,225 @@ def _horner(e, design):
     return f * _horner(sp.Add(*inner), design) + _horner(sp.Add(*rest), design)
 
 
-def _topological(statements, known):
-    """Order (symbol, expr) statements so that each comes after what it uses, keeping
-    the given order where it already is."""
+#: Per design, given to the kernel: the design vector's entries, gravity, crank speed.
+DESIGN_INPUTS = (*DESIGN, g, omega)
+#: Per time sample, given to the kernel: cos and sin of the crank angle.
+SAMPLE_INPUTS = (kin.c1, kin.s1)
+
+
+@dataclass
+class KernelStatements:
+    """Everything one kernel executes, as (Symbol, Expr) pairs, before printing.
+
+    Attributes
+    ----------
+    design : list of (Symbol, Expr)
+        Evaluated once per design, from :data:`DESIGN_INPUTS`.
+    position : list of (Symbol, Expr)
+        Per sample, the closed-form positions from :data:`SAMPLE_INPUTS`; the
+        kernel tests ``disc > 0`` before it takes ``S = sqrt(disc)``.
+    sample : list of (Symbol, Expr)
+        Per sample, the named quantities and common subexpressions.
+    outputs : dict
+        Output name -> Expr, printed where the kernel stores or accumulates it.
+    """
+    design: list
+    position: list
+    sample: list
+    outputs: dict
+
+    def blocks(self):
+        """(block name, statements) in the order the kernel executes them; the
+        outputs come last, each named by its output name."""
+        return [("design", self.design), ("position", self.position),
+                ("sample", self.sample),
+                ("outputs", [(sp.Symbol(n), e) for n, e in self.outputs.items()])]
+
+
+def check_defined(statements: KernelStatements, design_inputs=DESIGN_INPUTS,
+                  sample_inputs=SAMPLE_INPUTS):
+    """Fail unless every free symbol of every statement is a kernel input or an
+    earlier statement (the check PyDy's code generators make before printing).
+
+    Raises
+    ------
+    DeriveError
+        Naming the first undefined symbol and the statement that uses it.
+    """
+    defined = set(design_inputs)
+    for block, pairs in statements.blocks():
+        if block == "position":
+            defined |= set(sample_inputs)
+        for sym, expr in pairs:
+            unknown = sorted(expr.free_symbols - defined, key=str)
+            if unknown:
+                raise DeriveError(
+                    f"{block} statement {sym} uses {', '.join(map(str, unknown))}: "
+                    "neither a kernel input nor an earlier statement")
+            if block != "outputs":
+                defined.add(sym)
+
+
+def order_statements(statements, known):
+    """Order (Symbol, Expr) statements so that each comes after what it uses,
+    keeping the given order where it already is.
+
+    Raises
+    ------
+    DeriveError
+        For a symbol that is neither in ``known`` nor defined by a statement, or
+        for statements that use each other in a cycle.
+    """
+    targets = {s for s, _ in statements}
+    for sym, expr in statements:
+        unknown = sorted(expr.free_symbols - set(known) - targets, key=str)
+        if unknown:
+            raise DeriveError(f"statement {sym} uses {', '.join(map(str, unknown))}: "
+                              "neither a kernel input nor a statement")
     pending = list(statements)
     defined = set(known)
-    out = []
+    ordered = []
     while pending:
-        for k, (s, e) in enumerate(pending):
-            if e.free_symbols <= defined | set(known) or not (
-                    e.free_symbols & {p for p, _ in pending}):
-                out.append((s, e))
-                defined.add(s)
+        for k, (sym, expr) in enumerate(pending):
+            if expr.free_symbols <= defined:
+                ordered.append((sym, expr))
+                defined.add(sym)
                 del pending[k]
                 break
         else:
-            raise RuntimeError("cyclic statements")
-    return out
+            raise DeriveError("cyclic statements: " + ", ".join(str(s) for s, _ in pending))
+    return ordered
 
 
-def kernel_blocks(derivation):
-    """Assemble every statement the kernels execute.
+def alpha_statements():
+    """cos and sin of the mass-centre offset angles alpha_p, once per design."""
+    return [stmt for a, ca, sa in ALPHA_TRIG for stmt in ((ca, sp.cos(a)), (sa, sp.sin(a)))]
 
-    Parameters
-    ----------
-    derivation : derive.kane.Derivation
 
-    Returns
-    -------
-    dict
-        ``position``: list of (name, code) for the closed-form positions (with the
-        name of the feasibility discriminant in ``disc``); ``design``: list of (name,
-        code) evaluated once per design; ``sample``: list of (name, code) evaluated
-        per time sample; ``outputs``: dict of output name -> code, for ``dth2 dth3
-        ddth2 ddth3`` and the 12 responses.
-    """
-    pr = KernelPrinter()
-    design_syms = set(DESIGN) | {ca1, sa1, ca2, sa2, ca3, sa3, g, omega}
-    hoist = _Hoister(design_syms)
-
-    # 1. positions, in the order of derive.kinematics, divisions by reciprocals.
+def position_statements(hoist):
+    """The closed-form positions of :mod:`derive.kinematics`, in its order, with the
+    divisions by lengths and by rho2 as products with reciprocals."""
     steps = kin.position_closed_form()
-    rho2 = next(s for s, _ in steps if str(s) == "rho2")
+    rho2 = next(s for s, _ in steps if s.name == "rho2")
     irho2 = sp.Symbol("irho2", positive=True)
     position = []
     for sym, e in steps:
         e = hoist(_reciprocals(e, {rho2: irho2}))
-        if irho2 in e.free_symbols and all(n != "irho2" for n, _ in position):
-            position.append(("irho2", pr.doprint(1 / rho2)))
-        position.append((str(sym), pr.doprint(e)))
+        if irho2 in e.free_symbols and all(s != irho2 for s, _ in position):
+            position.append((irho2, 1 / rho2))
+        position.append((sym, e))
+    return position
 
-    # 2.-5. named per-sample quantities, in evaluation order.
+
+def mass_centre_line_statements():
+    """cos/sin of phi_p = th_p + alpha_p as angle sums of the known cos/sin."""
+    pairs = []
+    for theta, c, s, (_, ca, sa) in zip((th1, th2, th3), cb, sb, ALPHA_TRIG):
+        cos_t, sin_t = kin.TRIG[sp.cos(theta)], kin.TRIG[sp.sin(theta)]
+        pairs += [(c, cos_t * ca - sin_t * sa), (s, sin_t * ca + cos_t * sa)]
+    return pairs
+
+
+def rate_statements():
+    """sin(th2 - th3) and its reciprocal, then dth2, dth3, ddth2, ddth3 (the
+    accelerations use dth2, dth3 as variables)."""
     rates = kin.rates()
-    named = []
-    for p, c, s, (a, ca, sa) in zip(phi, cb, sb, ALPHA_TRIG):
-        t = (th1, th2, th3)[phi.index(p)]
-        ct, st = kin.TRIG[sp.cos(t)], kin.TRIG[sp.sin(t)]
-        named += [(c, ct * ca - st * sa), (s, st * ca + ct * sa)]
-    named += [(s23, _S23), (is23, 1 / s23)]
+    pairs = [(s23, _S23), (is23, 1 / s23)]
     angles = {v: k for k, v in kin.TRIG.items()}
     for k in (dth2, dth3, ddth2, ddth3):
         num, den = sp.fraction(sp.together(rates[k]))
         num = sp.trigsimp(sp.expand(num.subs(angles)))
-        named.append((k, _reciprocals(_to_kernel_symbols(num) / den)))
-    for k in (X_O3, Y_O3):
-        num, den = sp.fraction(sp.together(derivation.responses[str(k)]))
-        num = sp.trigsimp(sp.expand(num))
-        named.append((k, _reciprocals(_to_kernel_symbols(num) / _to_kernel_symbols(den))))
-    others = [r for r in RESPONSES if r not in ("X_O3", "Y_O3")]
-    for r in others:
-        e = derivation.open_form.get(r, derivation.responses[r])  # shaking: no X_O3
-        named.append((sp.Symbol(r), _to_kernel_symbols(sp.trigsimp(e))))
+        pairs.append((k, _reciprocals(_to_kernel_symbols(num) / den)))
+    return pairs
 
-    names = [s for s, _ in named]
+
+def response_statements(derivation):
+    """X_O3, Y_O3 (eqs. 23-24), then the other responses in their open form (eqs.
+    35-40, M1, shaking loads), which use X_O3, Y_O3 as variables."""
+    pairs = []
+    for k in (X_O3, Y_O3):
+        num, den = sp.fraction(sp.together(derivation.responses[k.name]))
+        num = sp.trigsimp(sp.expand(num))
+        pairs.append((k, _reciprocals(_to_kernel_symbols(num) / _to_kernel_symbols(den))))
+    for r in RESPONSES:
+        if r not in (X_O3.name, Y_O3.name):
+            e = derivation.open_form.get(r, derivation.responses[r])  # shaking: no X_O3
+            pairs.append((sp.Symbol(r), _to_kernel_symbols(sp.trigsimp(e))))
+    return pairs
+
+
+def reduce_statements(named, hoist, design_syms, outputs):
+    """One CSE over all named per-sample quantities, after hoisting and Horner.
+
+    Parameters
+    ----------
+    named : list of (Symbol, Expr)
+        Per-sample quantities in evaluation order.
+    hoist : _Hoister
+        Collects the per-design subexpressions (its ``order`` becomes the design block).
+    design_syms : set of Symbol
+        Everything known once per design.
+    outputs : set of Symbol
+        The quantities of ``named`` that are outputs (printed where they are stored).
+
+    Returns
+    -------
+    design, sample : list of (Symbol, Expr)
+        Per-design and per-sample statements (the sample block not yet ordered).
+    reduced_outputs : dict
+        Output Symbol -> Expr in the statements' symbols.
+    """
     exprs = [_horner(hoist(e), design_syms | set(hoist.defs.values())) if s != is23 else e
              for s, e in named]
     temps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"), order="canonical",
                             ignore=())
-    design_level = list(hoist.order)
-    design_temps = {s for s, _ in design_level}
-    sample_stmts = []
+    design = list(hoist.order)
+    design_temps = {s for s, _ in design}
+    sample = []
     for sym, e in temps:
         if e.free_symbols <= design_syms | design_temps:
-            design_level.append((sym, e))
+            design.append((sym, e))
             design_temps.add(sym)
         else:
-            sample_stmts.append((sym, e))
-    outputs = {}
-    response_syms = {sp.Symbol(r) for r in others}
-    for s, e in zip(names, reduced):
-        if s in response_syms:
-            outputs[str(s)] = e          # printed where it is accumulated / stored
+            sample.append((sym, e))
+    reduced_outputs = {}
+    for s, e in zip((s for s, _ in named), reduced):
+        if s in outputs:
+            reduced_outputs[s] = e
         else:
-            sample_stmts.append((s, e))  # a named intermediate
-    position_syms = {sp.Symbol(n, real=True) for n, _ in position} | set(kin.TRIG.values())
-    sample_stmts = _topological(sample_stmts, design_syms | design_temps | position_syms)
-    outputs.update({str(k): k for k in (dth2, dth3, ddth2, ddth3, X_O3, Y_O3)})
-    return {
-        "position": position,
-        "design": [(str(s), pr.doprint(e)) for s, e in design_level],
-        "sample": [(str(s), pr.doprint(e)) for s, e in sample_stmts],
-        "outputs": {n: pr.doprint(outputs[n]) for n in ["dth2", "dth3", "ddth2", "ddth3", *RESPONSES]},
-        "n_ops": sum(sp.count_ops(e) for _, e in sample_stmts)
-                 + sum(sp.count_ops(outputs[r]) for r in others),
-    }
+            sample.append((s, e))  # a named intermediate
+    return design, sample, reduced_outputs
+
+
+def kernel_statements(derivation) -> KernelStatements:
+    """Every statement of the response and objective kernels, checked, unprinted."""
+    design_syms = set(DESIGN_INPUTS) | {ca1, sa1, ca2, sa2, ca3, sa3}
+    hoist = _Hoister(design_syms)
+    position = position_statements(hoist)
+    responses = response_statements(derivation)
+    named = mass_centre_line_statements() + rate_statements() + responses
+    response_syms = {s for s, _ in responses if s not in (X_O3, Y_O3)}
+    design, sample, outputs = reduce_statements(named, hoist, design_syms, response_syms)
+    known = design_syms | {s for s, _ in design} | set(SAMPLE_INPUTS) | {s for s, _ in position}
+    sample = order_statements(sample, known)
+    by_name = {s.name: e for s, e in outputs.items()}
+    by_name.update({k.name: k for k in (dth2, dth3, ddth2, ddth3, X_O3, Y_O3)})
+    statements = KernelStatements(
+        design=alpha_statements() + design, position=position, sample=sample,
+        outputs={n: by_name[n] for n in ["dth2", "dth3", "ddth2", "ddth3", *RESPONSES]})
+    check_defined(statements)
+    return statements
+
+
+def print_statements(statements: KernelStatements) -> dict:
+    """The one printing step: every block as (name, code) strings for the templates."""
+    printer = KernelPrinter()
+    code = lambda pairs: [(s.name, printer.doprint(e)) for s, e in pairs]  # noqa: E731
+    return {"design": code(statements.design), "position": code(statements.position),
+            "sample": code(statements.sample),
+            "outputs": {n: printer.doprint(e) for n, e in statements.outputs.items()}}
+
+
+def kernel_blocks(derivation) -> dict:
+    """Printed statements of the kernels (see :func:`print_statements`)."""
+    return print_statements(kernel_statements(derivation))

@@ -74,12 +74,12 @@ def rates():
         code evaluates velocities first.
     """
     q = [sp.Function(f"theta{i}")(t) for i in (1, 2, 3)]
-    phi = loop_closure(*q)
+    closure = loop_closure(*q)
     to_state = {q[0].diff(t, 2): ddth1, q[1].diff(t, 2): ddth2, q[2].diff(t, 2): ddth3,
                 q[0].diff(t): dth1, q[1].diff(t): dth2, q[2].diff(t): dth3,
                 q[0]: th1, q[1]: th2, q[2]: th3}
-    vel = phi.diff(t).subs(to_state).subs(TRIG)
-    acc = phi.diff(t, 2).subs(to_state).subs(TRIG)
+    vel = closure.diff(t).subs(to_state).subs(TRIG)
+    acc = closure.diff(t, 2).subs(to_state).subs(TRIG)
     sol_v = sp.solve(list(vel), [dth2, dth3], dict=True)[0]
     sol_a = sp.solve(list(acc), [ddth2, ddth3], dict=True)[0]
     return {dth2: sp.factor(sol_v[dth2]), dth3: sp.factor(sol_v[dth3]),

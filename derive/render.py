@@ -44,14 +44,23 @@ def header(comment: str, digest: str) -> str:
 
 def render_kernels(derivation: Derivation, digest: str) -> str:
     blocks = kernel_blocks(derivation)
-    names = [str(s) for s in DESIGN]
-    positive = [k for k, n in enumerate(names) if n[0] in "LmJ"]
-    nonneg = [k for k, n in enumerate(names) if n[0] == "d"]
     return _env().get_template("kernels.py.j2").render(
-        header=header("#", digest), input_hash=digest, design_names=names,
-        responses=list(RESPONSES), positive_index=positive, nonnegative_index=nonneg,
-        **blocks,
-    )
+        header=header("#", digest), input_hash=digest, **design_context(), **blocks)
+
+
+def design_context() -> dict:
+    """Names of the design variables and responses, and which variables must be
+    positive or non-negative: read from the SymPy symbols' assumptions."""
+    names = [s.name for s in DESIGN]
+    positive = [k for k, s in enumerate(DESIGN) if s.is_positive]
+    nonnegative = [k for k, s in enumerate(DESIGN) if s.is_nonnegative and not s.is_positive]
+    return {
+        "design_names": names, "responses": list(RESPONSES),
+        "positive_index": positive, "nonnegative_index": nonnegative,
+        "design_tuple": repr(tuple(names)), "responses_tuple": repr(tuple(RESPONSES)),
+        "positive_tuple": repr(tuple(names[k] for k in positive)),
+        "nonnegative_tuple": repr(tuple(names[k] for k in nonnegative)),
+    }
 
 
 def _tidy(expr):

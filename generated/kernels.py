@@ -1,5 +1,5 @@
 # GENERATED FILE - do not edit by hand.
-# Written by `python -m derive` from derive/ (inputs sha256 35ddeb0c208841954b6fbf891716b71b9c17ca6997c974e6f7b44eb763fb9ea2).
+# Written by `python -m derive` from derive/ (inputs sha256 ae6ad836a377862e523c46fc2e43ca454b530a0615d08401601a98e39fc272ac).
 # Regenerate with `python -m derive`; `python -m derive --check` tells whether it is stale.
 """Numba kernels for the four-bar's kinematics, joint reactions and shaking loads.
 
@@ -29,9 +29,15 @@ _JIT = {"cache": True, "error_model": "numpy", "fastmath": {"contract"}}
 #: evaluated on one thread by :func:`objectives`.
 PARALLEL_MIN_SAMPLES = 10000
 
-INPUT_SHA256 = "35ddeb0c208841954b6fbf891716b71b9c17ca6997c974e6f7b44eb763fb9ea2"
-DESIGN_VARIABLES = ["L1", "L2", "L3", "L4", "alpha1", "alpha2", "alpha3", "m1", "m2", "m3", "J1", "J2", "J3", "d1", "d2", "d3"]
-RESPONSES = ["X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4", "M1", "F_shx", "F_shy", "M_sh"]
+INPUT_SHA256 = "ae6ad836a377862e523c46fc2e43ca454b530a0615d08401601a98e39fc272ac"
+#: The design vector, the paper's eq. (50), in its order (J_p is J_Cp).
+DESIGN_VARIABLES = ('L1', 'L2', 'L3', 'L4', 'alpha1', 'alpha2', 'alpha3', 'm1', 'm2', 'm3', 'J1', 'J2', 'J3', 'd1', 'd2', 'd3')
+#: The 12 responses, in the order of every vector of them.
+RESPONSES = ('X_O1', 'Y_O1', 'X_O2', 'Y_O2', 'X_O3', 'Y_O3', 'X_O4', 'Y_O4', 'M1', 'F_shx', 'F_shy', 'M_sh')
+#: Design variables that must be positive, and those that must be non-negative
+#: (the assumptions of derive/'s SymPy symbols).
+POSITIVE_VARIABLES = ('L1', 'L2', 'L3', 'L4', 'm1', 'm2', 'm3', 'J1', 'J2', 'J3')
+NONNEGATIVE_VARIABLES = ('d1', 'd2', 'd3')
 
 
 

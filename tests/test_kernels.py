@@ -128,3 +128,37 @@ def test_check_detects_stale_output(tmp_path):
     assert r.returncode == 1 and "stale" in r.stderr
     before = (out / "manifest.json").read_text()
     assert before == '{"inputs_sha256": "0"}'  # --check never rewrites
+
+
+def _derivation_with(expr_of_response):
+    """A stand-in derivation whose responses are ``expr_of_response(name)``."""
+    from derive.kane import Derivation
+    responses = {r: expr_of_response(r) for r in RESPONSES}
+    return Derivation(responses=responses, open_form={})
+
+
+def test_derive_fails_naming_a_symbol_the_kernel_does_not_define(monkeypatch, tmp_path, capsys):
+    """An expression with a symbol that is neither a kernel input nor a statement
+    must stop `python -m derive` with the symbol's name, before anything is written
+    (it would otherwise surface as a NameError when Numba compiles the kernel)."""
+    import derive.kane
+    from derive.__main__ import main
+
+    m1, zeta = DESIGN[7], sp.Symbol("zeta_unknown", real=True)
+    monkeypatch.setattr(derive.kane, "derive", lambda: _derivation_with(
+        lambda r: zeta * m1 if r == "M_sh" else m1 * g))
+    out = tmp_path / "gen"
+    assert main(["--out", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert "zeta_unknown" in err and "M_sh" in err, err
+    assert not out.exists()
+
+
+def test_statement_order_rejects_unknown_symbols_and_cycles():
+    from derive.codegen import DeriveError, order_statements
+    a, b, c, u = sp.symbols("a b c u_unknown")
+    assert order_statements([(b, a + c), (c, 2 * a)], {a}) == [(c, 2 * a), (b, a + c)]
+    with pytest.raises(DeriveError, match="u_unknown"):
+        order_statements([(b, a + u)], {a})
+    with pytest.raises(DeriveError, match="cyclic"):
+        order_statements([(b, c + a), (c, b)], {a})

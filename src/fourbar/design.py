@@ -1,22 +1,23 @@
-"""The design vector: its 16 names, and conversion of user input into it."""
+"""The design vector: its 16 names, and conversion of user input into it.
+
+The names of the design variables and of the responses, and which variables must be
+positive or non-negative, come from the generated kernels (``python -m derive``
+writes them from the SymPy symbols of derive/): one source of truth.
+"""
 import math
 from collections.abc import Mapping
 
 import numpy as np
 
-#: The paper's eq. (50), in its order (J_p is J_Cp).
-DESIGN_VARIABLES = ("L1", "L2", "L3", "L4", "alpha1", "alpha2", "alpha3",
-                    "m1", "m2", "m3", "J1", "J2", "J3", "d1", "d2", "d3")
-#: The 12 responses, in the order used wherever a vector of them appears.
-RESPONSES = ("X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4",
-             "M1", "F_shx", "F_shy", "M_sh")
+from .generated.kernels import (  # noqa: F401  (re-exported)
+    DESIGN_VARIABLES, NONNEGATIVE_VARIABLES, POSITIVE_VARIABLES, RESPONSES,
+)
+
 UNITS = {**{n: "m" for n in ("L1", "L2", "L3", "L4", "d1", "d2", "d3")},
          **{n: "rad" for n in ("alpha1", "alpha2", "alpha3")},
          **{n: "kg" for n in ("m1", "m2", "m3")},
          **{n: "kg m^2" for n in ("J1", "J2", "J3")},
          **{n: "N" for n in RESPONSES}, "M1": "N m", "M_sh": "N m"}
-_POSITIVE = ("L1", "L2", "L3", "L4", "m1", "m2", "m3", "J1", "J2", "J3")
-_NONNEGATIVE = ("d1", "d2", "d3")
 
 
 class InfeasibleDesign(ValueError):
@@ -60,11 +61,11 @@ def check_physical(x: np.ndarray) -> None:
     for name, v in zip(DESIGN_VARIABLES, x):
         if not math.isfinite(v):
             raise InfeasibleDesign(f"{name} = {v} is not a finite number")
-    for name in _POSITIVE:
+    for name in POSITIVE_VARIABLES:
         v = x[DESIGN_VARIABLES.index(name)]
         if not v > 0:
             raise InfeasibleDesign(f"{name} = {v} {UNITS[name]} must be positive")
-    for name in _NONNEGATIVE:
+    for name in NONNEGATIVE_VARIABLES:
         v = x[DESIGN_VARIABLES.index(name)]
         if not v >= 0:
             raise InfeasibleDesign(f"{name} = {v} {UNITS[name]} must be non-negative")
