@@ -14,8 +14,9 @@ ORIGINAL design's F_j, as every run reports them):
   lengths (a better design must change the lengths).
 
 B is computed to the solver's tolerance (about 1e-6 percentage points); when D
-exceeds it by that much (a design that is itself the optimum), B is reported as D, so
-``gap_points`` is never negative.
+exceeds it by at most :data:`BOUND_TOLERANCE_POINTS` (a design that is itself the
+optimum), B is reported as D, so ``gap_points`` is never negative; a larger excess
+would mean an unsound bound and raises :class:`BalancingError` instead of being hidden.
 """
 from __future__ import annotations
 
@@ -27,7 +28,11 @@ from .design import DESIGN_VARIABLES, RESPONSES
 from .evaluate import objectives
 from .mass_distribution import BalancingError, solve_mass_distribution
 
-__all__ = ["certificate", "mechanism_certificate"]
+__all__ = ["certificate", "mechanism_certificate", "BOUND_TOLERANCE_POINTS"]
+
+#: How far (percentage points) a design may exceed the computed bound and still be
+#: reported as meeting it; the solver's tolerance is about 1e-6 points.
+BOUND_TOLERANCE_POINTS = 1e-4
 
 
 def certificate(design, case_indices, scale, bounds, *, rpm=300.0, samples=201, duration=0.2,
@@ -68,7 +73,11 @@ def certificate(design, case_indices, scale, bounds, *, rpm=300.0, samples=201, 
     D = 100.0 * (1.0 - float(np.max(F / sc)))
     inner = solve_mass_distribution(x[:4], idx, sc, bounds, regressor=regressor,
                                     time_limit=time_limit, **grid)
-    B = max(100.0 * (1.0 - inner.bound), D)
+    B = 100.0 * (1.0 - inner.bound)
+    if D > B + BOUND_TOLERANCE_POINTS:  # a bound below a feasible design: never hide it
+        raise BalancingError(f"the relaxation's bound ({B:.6f} %) is below the design's own reduction "
+                             f"({D:.6f} %): the solver's answer is not accurate enough to certify")
+    B = max(B, D)  # within the solver's tolerance: the design is the optimum
     return {"lengths": {n: float(v) for n, v in zip(DESIGN_VARIABLES[:4], x[:4])},
             "bound_percent": B, "design_percent": D, "gap_points": B - D}
 

@@ -45,6 +45,7 @@ def positive_int(text):
 
 
 def _algorithm_names():
+    from . import convex  # noqa: F401  (registers "convex")
     from .optim import ALGORITHMS
     return list(ALGORITHMS)
 
@@ -119,6 +120,13 @@ def _print_run_summary(r, out):
     print(f"archive: {a['size']} non-dominated designs{' (pruned to the cap)' if a['pruned'] else ''}, "
           f"hypervolume {r['hypervolume']:.6g} (ref 1.1), "
           f"best balanced reduction {r['balanced_reduction_percent']:.3f} %")
+    cert = r.get("certificate") or {}
+    if "gap_points" in cert:
+        print(f"certificate: at its lengths no mass distribution within the bounds reduces every "
+              f"objective by more than {cert['bound_percent']:.3f} %; this design {cert['design_percent']:.3f} %, "
+              f"{cert['gap_points']:.3f} points below")
+    elif "error" in cert:
+        print(f"certificate: none ({cert['error']})")
     print(f"results in {out}/")
 
 
@@ -214,7 +222,8 @@ def _add_optimize(sub):
     o = sub.add_parser("optimize", help="minimise the objectives of one case")
     o.add_argument("--case", type=int, choices=sorted(CASES), required=True)
     o.add_argument("--algorithm", choices=_algorithm_names(), default=DEFAULT_ALGORITHM,
-                   help="fa | cs | hcsfa (default) | nsga2 (pymoo's NSGA-II) | a registered one")
+                   help="fa | cs | hcsfa (default) | nsga2 (pymoo's NSGA-II) | convex (the certified "
+                        "length search, with --balanced) | a registered one")
     o.add_argument("--seed", type=int, default=1)
     _add_budget(o)
     _add_mechanism_options(o)

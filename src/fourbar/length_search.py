@@ -190,7 +190,7 @@ def search_lengths(case_indices, scale, bounds, *, seed=1, evaluations=600, rest
     if search.best is None:
         if interrupted:
             raise KeyboardInterrupt
-        raise BalancingError("no lengths tried in the bounds can be assembled over the revolution")
+        raise UnassemblableLengths("no lengths tried in the bounds can be assembled over the revolution")
     best = search.best
     return LengthSearchResult(best.design, best.value, best, search.count, search.history,
                               run, np.array(search.designs), np.array(search.values), interrupted)

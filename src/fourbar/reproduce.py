@@ -61,6 +61,18 @@ def reproduce(out: Path, seed: int, iterations=None, evaluations=None, quiet=Tru
     return results
 
 
+#: (certificate key, row title) of the certificate rows.
+CERTIFICATE_ROWS = (("design_percent", "certificate: design D %"),
+                    ("bound_percent", "certificate: best possible at its lengths B %"),
+                    ("gap_points", "certificate: gap B - D [points]"))
+
+
+def _certificate_cell(r: dict, key: str):
+    cert = r.get("certificate") or {}
+    v = cert.get(key)
+    return None if v is None else float(v)
+
+
 def _column_title(r: dict) -> str:
     from .optim import label
     return f"Case {r['case']} {label(r['algorithm'])}" + (" (wide)" if r["bounds"] == "b1-wide" else "")
@@ -72,7 +84,10 @@ def table3(results):
     ``results`` is a list of (folder, result dict); returns (markdown, csv) texts.
     """
     lines = ["# Percentage decrease relative to the original design (B1)", "",
-             "Bold: the quantities the run's case minimises. Runs by `fourbar reproduce`.", "",
+             "Bold: the quantities the run's case minimises. Runs by `fourbar reproduce`. "
+             "Certificate rows: the design's smallest reduction over its case's objectives (D), "
+             "the largest smallest reduction any mass distribution within the bounds reaches at "
+             "the design's lengths (B, a certified bound), and B - D in percentage points.", "",
              "| quantity | " + " | ".join(_column_title(r) for _, r in results) + " |",
              "|---|" + "---|" * len(results)]
     buf = io.StringIO()
@@ -87,6 +102,10 @@ def table3(results):
             row.append("" if v is None else repr(float(v)))  # a number, not np.float64(...)
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
         w.writerow(row)
+    for key, title in CERTIFICATE_ROWS:
+        cells = [_certificate_cell(r, key) for _, r in results]
+        lines.append(f"| {title} | " + " | ".join("n/a" if c is None else f"{c:.3f}" for c in cells) + " |")
+        w.writerow([f"certificate {key}", *["" if c is None else repr(c) for c in cells]])
     lines.append("| evaluations | " + " | ".join(str(r["evaluations"]) for _, r in results) + " |")
     lines.append("| wall time [s] | " + " | ".join(f"{r['wall_time_s']:.2f}" for _, r in results) + " |")
     w.writerow(["evaluations", *[r["evaluations"] for _, r in results]])

@@ -40,11 +40,17 @@ IDENTITY = ("case", "algorithm", "balanced", "seed", "mechanism", "bounds", "bou
 
 
 def _algorithm(name: str):
+    from . import convex  # noqa: F401  (registers "convex")
     from .optim import ALGORITHMS
     try:
         return ALGORITHMS[name]()
     except KeyError:
         raise UsageError(f"unknown algorithm {name!r}; choose {', '.join(ALGORITHMS)}") from None
+
+
+def default_iterations(algorithm: str) -> int:
+    """Generations of a run without a budget: the paper's 500, or the algorithm's own."""
+    return getattr(type(_algorithm(algorithm)), "default_iterations", DEFAULT_ITERATIONS)
 
 
 def termination(algorithm: str, iterations=None, evaluations=None):
@@ -108,12 +114,15 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
     largest ratio F_j / F_j(original) found, and for NSGA-II the archive's balanced
     member (both at most 1, i.e. no objective worse than the original's).
     """
+    from .mass_distribution import BalancingError
     from .optim import label, minimize
 
     case_names(case)
     if iterations is None and evaluations is None:
-        iterations = DEFAULT_ITERATIONS
+        iterations = default_iterations(algorithm)
     term = termination(algorithm, iterations, evaluations)
+    if getattr(type(_algorithm(algorithm)), "balanced_only", False) and not balanced:
+        raise UsageError(f"{label(algorithm)} minimises the balanced objective only: add --balanced")
     if out is not None:  # fail on an unwritable folder now, not after the run
         Path(out).mkdir(parents=True, exist_ok=True)
     problem = case_problem(mech, case, balanced=balanced)
@@ -136,6 +145,8 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
                        rule="scalar" if balanced else None, archive=archive)
         bookkeeping = res.archive_seconds + convergence.seconds
         wall = time.perf_counter() - t0 - bookkeeping
+    except BalancingError as e:  # a solver failure or a box the convex problem cannot hold
+        raise UsageError(f"{label(algorithm)}: {e}") from None
     finally:
         bar.close()
     result = {**run_settings(mech, problem, algorithm, seed, {"iterations": iterations, "evaluations": evaluations},
@@ -143,6 +154,7 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
               **_outcome(res, problem, mech), "evaluations": int(res.evaluations), "iterations": int(res.iterations),
               "wall_time_s": wall, "archive_time_s": bookkeeping, "interrupted": bool(res.interrupted),
               "feasible": bool(res.feasible), **_archive_fields(archive, problem),
+              "certificate": run_certificate(res, problem, mech),
               "convergence": convergence.record(), "history": _history(res, problem),
               "archive": _members(archive, problem)}
     if out is not None:
@@ -150,6 +162,22 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
     if res.interrupted:
         raise KeyboardInterrupt  # after the files: the CLI reports and exits 130
     return result
+
+
+def run_certificate(res, problem, mech) -> dict | None:
+    """How far the reported design is from the best mass distribution at its lengths
+    (:func:`fourbar.certificate.certificate`); None without a feasible design. A box the
+    convex problem cannot represent gives ``{"error": reason}`` instead."""
+    from .certificate import certificate
+    from .mass_distribution import BalancingError
+
+    if not res.feasible:
+        return None
+    try:
+        return certificate(res.x, problem.indices, problem.scale, np.column_stack([problem.lower, problem.upper]),
+                           **problem.grid)
+    except BalancingError as e:
+        return {"error": str(e)}
 
 
 def run_settings(mech: Mechanism, problem, algorithm: str, seed: int, termination_args: dict, rule: str) -> dict:

@@ -1,0 +1,105 @@
+"""The certified method as an algorithm of the driver: ``--algorithm convex``.
+
+Each generation is one start of the outer search over L1..L4
+(:func:`fourbar.length_search.search_lengths`, L-BFGS-B with the exact envelope
+gradient), with the globally optimal mass distribution at every length tried
+(:func:`fourbar.mass_distribution.solve_mass_distribution`). The first start is the
+original design's lengths, later ones are drawn uniformly in the length box by the
+run's generator. Every inner solve is one *evaluation*: its optimum (or, for lengths
+that cannot be assembled, an infeasible design at those lengths) is evaluated by the
+case problem through :meth:`fourbar.optim.Context.evaluate`, so the budget, the
+best-so-far, the archive and the history are those of every other algorithm.
+
+It needs the balanced problem of a case (:class:`fourbar.cases.CaseProblem` with
+``balanced=True``): it optimises the largest F_j / F_j(original).
+"""
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+
+from .optim import Algorithm, register
+
+__all__ = ["ConvexSearch"]
+
+
+@register
+class ConvexSearch(Algorithm):
+    """Outer length search with the exact convex inner problem (see the module doc).
+
+    Parameters
+    ----------
+    solves_per_start : int
+        Inner solves one L-BFGS-B start may use (its budget, also its iteration limit).
+    time_limit : float
+        Seconds per conic solve.
+
+    Notes
+    -----
+    Evaluations: 1 for the initial design (the original), then at most
+    ``solves_per_start`` per generation: :meth:`evaluations_per_generation` is an upper
+    bound, so an evaluation budget is never exceeded and a start that converges early
+    leaves the rest of its share unused. Default run: 8 starts.
+    """
+
+    name = "convex"
+    label = "convex"
+    default_iterations = 8
+    balanced_only = True
+
+    def __init__(self, solves_per_start: int = 60, time_limit: float = 10.0):
+        if isinstance(solves_per_start, bool) or int(solves_per_start) != solves_per_start or solves_per_start < 1:
+            raise ValueError(f"solves_per_start must be an integer >= 1, got {solves_per_start!r}")
+        if not time_limit > 0:
+            raise ValueError(f"time_limit must be > 0 s, got {time_limit!r}")
+        self.solves_per_start = int(solves_per_start)
+        self.time_limit = float(time_limit)
+
+    def initial_evaluations(self):
+        return 1
+
+    def evaluations_per_generation(self):
+        return self.solves_per_start
+
+    def default_rule(self, n_obj):
+        return "scalar"
+
+    def setup(self, ctx):
+        from .cases import CaseProblem
+
+        problem = ctx.problem
+        if not (isinstance(problem, CaseProblem) and problem.balanced):
+            raise ValueError("the convex search minimises the balanced objective of a case: "
+                             "give it fourbar.cases.case_problem(mech, case, balanced=True)")
+        U = ctx.initial_population(1)
+        return SimpleNamespace(U=U, F=ctx.evaluate(U), original=problem.to_bounds(U)[0])
+
+    def step(self, ctx, state, generation):
+        from .length_search import search_lengths
+        from .mass_distribution import UnassemblableLengths
+
+        problem = ctx.problem
+        bounds = np.column_stack([problem.lower, problem.upper])
+        start = state.original[:4] if generation == 1 else \
+            problem.lower[:4] + ctx.rng.random(4) * problem.width[:4]
+        try:
+            found = search_lengths(problem.indices, problem.scale, bounds, restarts=1, original_lengths=start,
+                                   evaluations=self.solves_per_start, iterations_per_start=self.solves_per_start,
+                                   time_limit=self.time_limit, **problem.grid)
+        except UnassemblableLengths:
+            # no length tried assembles: L-BFGS-B stopped at its start (zero gradient), one solve
+            U = problem.to_unit(np.concatenate([start, state.original[4:]])[None, :])
+            state.U, state.F = U, ctx.evaluate(U)
+            return
+        designs = iter(found.designs)
+        rows = []
+        for tried in found.history:  # one row per inner solve, in the order they ran
+            if np.isfinite(tried["value"]):
+                rows.append(next(designs))
+            else:  # lengths that cannot be assembled: an infeasible design there
+                rows.append(np.concatenate([tried["lengths"], state.original[4:]]))
+        U = problem.to_unit(np.array(rows))
+        state.U, state.F = U, ctx.evaluate(U)
+        if found.interrupted:  # the search keeps its best on Ctrl-C; the run must stop too
+            raise KeyboardInterrupt
