@@ -19,6 +19,17 @@ def _pyplot():
     return plt
 
 
+def _finish(plt, fig, path, title=None, unused_axes=()):
+    """Hide the unused panels, add the title, lay out, save atomically and free the figure."""
+    for ax in unused_axes:
+        ax.set_visible(False)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    atomic_savefig(fig, path)
+    plt.close(fig)
+
+
 def responses_figure(path, runs, title=None):
     """Plot the 12 responses against the crank angle.
 
@@ -45,11 +56,7 @@ def responses_figure(path, runs, title=None):
         ax.legend(fontsize=7, ncol=2)
     for ax in axes[1]:
         ax.set_xlabel("crank angle theta1 [deg]")
-    if title:
-        fig.suptitle(title)
-    fig.tight_layout()
-    atomic_savefig(fig, path)
-    plt.close(fig)
+    _finish(plt, fig, path, title)
 
 
 def convergence_figure(path, evaluations, history, names, original=None, title=None):
@@ -73,10 +80,57 @@ def convergence_figure(path, evaluations, history, names, original=None, title=N
         ax.set_xlabel("evaluations")
         ax.set_yscale("log")
         ax.grid(alpha=0.3)
-    for ax in list(axes.flat)[n:]:
-        ax.set_visible(False)
-    if title:
-        fig.suptitle(title)
-    fig.tight_layout()
-    atomic_savefig(fig, path)
-    plt.close(fig)
+    _finish(plt, fig, path, title, list(axes.flat)[n:])
+
+
+def box_plots_figure(path, panels, labels, title=None, columns=4):
+    """One box plot per panel, one box per label (e.g. the seeds of each algorithm).
+
+    Parameters
+    ----------
+    path : str or Path
+        Output image (PNG).
+    panels : list of (heading, samples)
+        ``samples`` holds one 1-D array per label (its finite values are drawn).
+    labels : list of str
+        The boxes' names, in the order of ``samples``.
+    columns : int
+        Panels per row when there are more than 6 panels.
+    """
+    plt = _pyplot()
+    ncol = columns if len(panels) > 6 else max(len(panels), 1)
+    nrow = -(-len(panels) // ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(3.2 * ncol, 3.0 * nrow), squeeze=False)
+    for ax, (heading, samples) in zip(axes.flat, panels):
+        ax.boxplot([np.asarray(s, dtype=np.float64)[np.isfinite(s)] for s in samples], showfliers=True)
+        ax.set_xticks(range(1, len(labels) + 1), labels)
+        ax.set_title(heading, fontsize=9)
+        ax.tick_params(axis="x", labelsize=8, rotation=30)
+        ax.grid(alpha=0.3, axis="y")
+    _finish(plt, fig, path, title, list(axes.flat)[len(panels):])
+
+
+def bands_figure(path, x, panels, xlabel, title=None):
+    """Side by side panels of median curves with a shaded band (e.g. the IQR).
+
+    Parameters
+    ----------
+    path : str or Path
+        Output image (PNG).
+    x : (k,) array
+        Abscissa shared by every curve.
+    panels : list of (heading, curves)
+        ``curves`` is a list of (label, lower, median, upper), each (k,); NaN is
+        not drawn.
+    """
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, len(panels), figsize=(6 * len(panels), 4.2), squeeze=False)
+    for ax, (heading, curves) in zip(axes.flat, panels):
+        for label, lower, median, upper in curves:
+            (line,) = ax.plot(x, median, label=label)
+            ax.fill_between(x, lower, upper, color=line.get_color(), alpha=0.15)
+        ax.set_title(heading)
+        ax.set_xlabel(xlabel)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    _finish(plt, fig, path, title)

@@ -1,337 +1,553 @@
-"""The report of a study: ``DIR/report.md``, ``DIR/summary.csv`` and ``DIR/figures/``.
+"""The report of a study: ``DIR/report.md``, ``DIR/summary.csv``, ``DIR/tests.csv``, ``DIR/figures/``.
 
 Per case and algorithm, over the seeds: median and interquartile range of the
 archive's hypervolume, of the best balanced reduction (max over the archive of the
-smallest reduction of the case's objectives) and of each objective's reduction of
-the run's reported design; box plots across seeds; median convergence curves
-against evaluations; two-sided Mann-Whitney U tests (scipy.stats) of H-CS-FA against
-every other algorithm, with Vargha-Delaney A12 and Holm-adjusted p-values; and a
-plain verdict of which method wins where.
+smallest reduction of the case's objectives), of the smallest reduction of the
+run's reported design and of each objective's reduction by that design; box plots
+across seeds; median convergence curves against evaluations; two-sided
+Mann-Whitney U tests of H-CS-FA against every other algorithm, with Vargha-Delaney
+A12 and Holm-adjusted p-values (:mod:`fourbar.statistics`); and a plain verdict.
+
+First the data, then the text: :func:`analyse` turns the result dicts into records
+(:class:`RunGroup`, :class:`MetricSummary`, :class:`~fourbar.statistics.Comparison`,
+:class:`CaseAnalysis`, :class:`StudyAnalysis`); :func:`render_markdown`,
+:func:`render_summary_csv` and :func:`render_tests_csv` are pure functions of those
+records; :func:`write_report` draws the figures and writes the files. A metric has
+one name, the same in ``report.md``, ``summary.csv`` and ``tests.csv``.
 """
 from __future__ import annotations
 
 import csv
 import io
-import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from .experiments import ALGORITHM_NAMES, CASES
-from .io import atomic_savefig, atomic_write_text
+from .io import atomic_write_text
+from .statistics import (Comparison, compare, holm_family, pointwise_quartiles, quartiles, runs_needed,
+                         smallest_p)
 
 ALPHA = 0.05
 REFERENCE_ALGORITHM = "hcsfa"
 
-
-def _metrics(case):
-    """(key, label) of every per-run number compared; larger is better for all."""
-    out = [("hypervolume", "hypervolume"), ("balanced", "best balanced reduction %"),
-           ("worst", "smallest reduction of the reported design %")]
-    out += [(f"red:{n}", f"{n} reduction %") for n in CASES[case]]
-    return out
+HYPERVOLUME = "hypervolume"
+BALANCED_REDUCTION = "best balanced reduction %"
+SMALLEST_REDUCTION = "smallest reduction of the reported design %"
+#: The measures of the verdict's summary: the same for every case.
+HEADLINE_METRICS = (HYPERVOLUME, BALANCED_REDUCTION, SMALLEST_REDUCTION)
 
 
-def run_metrics(r) -> dict:
-    """The numbers of one result dict that the report compares."""
-    red = r["reduction_percent"]
-    names = r["objective_names"]
-    m = {"hypervolume": r["hypervolume"],
-         "balanced": r["balanced_reduction_percent"] if r["balanced_reduction_percent"] is not None else np.nan,
-         "worst": min(red[n] if red[n] is not None else -np.inf for n in names)}
-    m.update({f"red:{n}": red[n] for n in names})
-    return m
+def reduction_metric(objective: str) -> str:
+    """The name of the metric "reduction of ``objective`` by the reported design"."""
+    return f"{objective} reduction %"
 
 
-def _q(v):
-    v = np.asarray(v, dtype=np.float64)
-    return np.percentile(v, [25, 50, 75]) if len(v) else np.full(3, np.nan)
+def case_metrics(case: int) -> tuple[str, ...]:
+    """The names of every per-run number compared in a case; larger is better for all."""
+    return HEADLINE_METRICS + tuple(reduction_metric(n) for n in CASES[case])
 
 
-def _fmt(x, digits=4):
+def run_metrics(result: dict) -> dict[str, float]:
+    """The metrics of one result dict, by name; NaN where the run has no value."""
+    reductions = {n: result["reduction_percent"][n] for n in result["objective_names"]}
+    reductions = {n: np.nan if v is None else float(v) for n, v in reductions.items()}
+    balanced = result["balanced_reduction_percent"]
+    values = {HYPERVOLUME: float(result["hypervolume"]),
+              BALANCED_REDUCTION: np.nan if balanced is None else float(balanced),
+              SMALLEST_REDUCTION: float(np.min(list(reductions.values())))}
+    values.update({reduction_metric(n): v for n, v in reductions.items()})
+    return values
+
+
+# ---------------------------------------------------------------- records
+
+@dataclass(frozen=True)
+class RunGroup:
+    """The runs of one algorithm on one case, by seed, and their metrics.
+
+    ``values`` maps every metric of the case to a (runs,) float64 array.
+    """
+
+    case: int
+    algorithm: str
+    runs: tuple[dict, ...]
+    values: dict[str, np.ndarray]
+
+
+@dataclass(frozen=True)
+class MetricSummary:
+    """Quartiles of one metric over the runs of one algorithm (NaN if a run lacks a value)."""
+
+    case: int
+    algorithm: str
+    metric: str
+    runs: int
+    q25: float
+    median: float
+    q75: float
+
+
+@dataclass(frozen=True)
+class CaseAnalysis:
+    """Everything the report says about one case.
+
+    ``comparisons`` is the case's Holm family (every metric x every other
+    algorithm, reference first). ``highest_median`` maps each metric to the
+    algorithm(s) with the highest median: a description of the runs, not a test.
+    ``smallest_p`` is the smallest raw p any of the comparisons can reach with
+    these numbers of runs, ``smallest_p_holm`` the smallest Holm-adjusted one
+    (number of tests x ``smallest_p``, at most 1); NaN without comparisons.
+    """
+
+    case: int
+    objectives: tuple[str, ...]
+    groups: tuple[RunGroup, ...]
+    summaries: tuple[MetricSummary, ...]
+    comparisons: tuple[Comparison, ...]
+    highest_median: dict[str, tuple[str, ...]]
+    smallest_p: float
+    smallest_p_holm: float
+
+    @property
+    def metrics(self) -> tuple[str, ...]:
+        return case_metrics(self.case)
+
+    @property
+    def algorithms(self) -> tuple[str, ...]:
+        return tuple(g.algorithm for g in self.groups)
+
+    @property
+    def others(self) -> tuple[str, ...]:
+        """The algorithms the reference is tested against, in order."""
+        return tuple(dict.fromkeys(c.other for c in self.comparisons))
+
+    def summary(self, algorithm: str, metric: str) -> MetricSummary:
+        return next(s for s in self.summaries if s.algorithm == algorithm and s.metric == metric)
+
+    def comparison(self, metric: str, other: str) -> Comparison:
+        return next(c for c in self.comparisons if c.metric == metric and c.other == other)
+
+
+@dataclass(frozen=True)
+class StudyAnalysis:
+    """The study as a whole: its settings and one :class:`CaseAnalysis` per case."""
+
+    cases: tuple[CaseAnalysis, ...]
+    algorithms: tuple[str, ...]
+    runs: int
+    seeds: tuple[int, ...]
+    budget: int
+    balanced: bool
+    mechanism: str
+    bounds: str
+    reference: str
+    alpha: float
+
+
+# ---------------------------------------------------------------- analysis
+
+def group_runs(results) -> dict[int, tuple[RunGroup, ...]]:
+    """Result dicts by case (ascending), then algorithm (in ``ALGORITHM_NAMES`` order), runs by seed."""
+    grouped = {}
+    for case in sorted({r["case"] for r in results}):
+        groups = []
+        for algorithm in ALGORITHM_NAMES:
+            runs = sorted((r for r in results if r["case"] == case and r["algorithm"] == algorithm),
+                          key=lambda r: r["seed"])
+            if runs:
+                per_run = [run_metrics(r) for r in runs]
+                values = {m: np.array([v[m] for v in per_run], dtype=np.float64) for m in case_metrics(case)}
+                groups.append(RunGroup(case, algorithm, tuple(runs), values))
+        grouped[case] = tuple(groups)
+    return grouped
+
+
+def _highest_median(summaries, metric) -> tuple[str, ...]:
+    medians = {s.algorithm: s.median for s in summaries if s.metric == metric and np.isfinite(s.median)}
+    if not medians:
+        return ()
+    best = max(medians.values())
+    return tuple(a for a, m in medians.items() if m == best)
+
+
+def analyse_case(case, groups, reference=REFERENCE_ALGORITHM, alpha=ALPHA) -> CaseAnalysis:
+    """Summaries and the Holm family of tests (``reference`` against each other algorithm) of one case."""
+    metrics = case_metrics(case)
+    summaries = tuple(MetricSummary(case, g.algorithm, m, len(g.runs), *quartiles(g.values[m]))
+                      for g in groups for m in metrics)
+    by_algorithm = {g.algorithm: g for g in groups}
+    comparisons, floors = [], []
+    if reference in by_algorithm:
+        ref = by_algorithm[reference]
+        others = [g for g in groups if g.algorithm != reference]
+        comparisons = holm_family([compare(m, reference, ref.values[m], o.algorithm, o.values[m])
+                                   for m in metrics for o in others], alpha)
+        floors = [smallest_p(len(ref.runs), len(o.runs)) for o in others]
+    floor = min(floors) if floors else np.nan
+    return CaseAnalysis(case=case, objectives=tuple(CASES[case]), groups=tuple(groups), summaries=summaries,
+                        comparisons=tuple(comparisons),
+                        highest_median={m: _highest_median(summaries, m) for m in metrics},
+                        smallest_p=floor, smallest_p_holm=min(1.0, len(comparisons) * floor))
+
+
+def analyse(results, settings=None, reference=REFERENCE_ALGORITHM, alpha=ALPHA) -> StudyAnalysis:
+    """The records of a study's report from its result dicts (as the study writes them)."""
+    settings = settings or {}
+    first = results[0] if results else {}
+    present = {r["algorithm"] for r in results}
+    return StudyAnalysis(
+        cases=tuple(analyse_case(c, g, reference, alpha) for c, g in group_runs(results).items()),
+        algorithms=tuple(a for a in ALGORITHM_NAMES if a in present),
+        runs=len(results),
+        seeds=tuple(sorted({r["seed"] for r in results})),
+        budget=int(settings.get("evaluations") or max((r["evaluations"] for r in results), default=1)),
+        balanced=bool(settings.get("balanced", any(r.get("balanced") for r in results))),
+        mechanism=str(settings.get("mechanism", first.get("mechanism", "?"))),
+        bounds=str(settings.get("bounds", first.get("bounds", "?"))),
+        reference=reference, alpha=alpha)
+
+
+# ---------------------------------------------------------------- numbers as text
+
+def format_number(x, digits=4) -> str:
+    """``digits`` decimals without trailing zeros; scientific when tiny or huge; "n/a" if not finite."""
     if x is None or not np.isfinite(x):
         return "n/a"
-    return f"{x:.{digits}g}" if abs(x) < 1e-3 or abs(x) >= 1e5 else f"{x:.{digits}f}".rstrip("0").rstrip(".")
+    if abs(x) < 1e-3 or abs(x) >= 1e5:
+        return f"{x:.{digits}g}"
+    return f"{x:.{digits}f}".rstrip("0").rstrip(".")
 
 
-def _mqi(v, digits=4):
-    lo, med, hi = _q(v)
-    return f"{_fmt(med, digits)} [{_fmt(lo, digits)}, {_fmt(hi, digits)}]"
-
-
-def _pfmt(p):
+def format_p(p) -> str:
+    """A p-value with two significant digits; "n/a" if not finite."""
     if p is None or not np.isfinite(p):
         return "n/a"
     return f"{p:.2g}" if p >= 1e-4 else f"{p:.1e}"
 
 
-def mann_whitney(a, b):
-    """Two-sided Mann-Whitney U of samples a, b: (p, A12 = P(a > b) + P(a = b)/2)."""
-    from scipy.stats import mannwhitneyu
-
-    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
-    # larger is better: a run without a value (NaN) ranks last instead of vanishing
-    a, b = (np.nan_to_num(v, nan=-np.inf, posinf=np.inf, neginf=-np.inf) for v in (a, b))
-    if len(a) == 0 or len(b) == 0:
-        return float("nan"), float("nan")
-    if np.all(a == a[0]) and np.all(b == a[0]):
-        return 1.0, 0.5
-    res = mannwhitneyu(a, b, alternative="two-sided")
-    return float(res.pvalue), float(res.statistic) / (len(a) * len(b))
+def median_iqr(summary: MetricSummary, digits=4) -> str:
+    """"median [25th percentile, 75th percentile]"."""
+    return (f"{format_number(summary.median, digits)} "
+            f"[{format_number(summary.q25, digits)}, {format_number(summary.q75, digits)}]")
 
 
-def holm(pvalues):
-    """Holm-Bonferroni adjusted p-values (NaN kept)."""
-    p = np.asarray(pvalues, dtype=np.float64)
-    out = np.full_like(p, np.nan)
-    ok = np.flatnonzero(np.isfinite(p))
-    order = ok[np.argsort(p[ok])]
-    running = 0.0
-    for k, i in enumerate(order):
-        running = max(running, min(1.0, (len(order) - k) * p[i]))
-        out[i] = running
-    return out
+def _label(algorithm: str) -> str:
+    return ALGORITHM_NAMES[algorithm]
 
 
-def _verdict(p_adj, a12, name):
-    if not np.isfinite(p_adj) or p_adj >= ALPHA:
-        return "no significant difference"
-    return f"H-CS-FA better than {name}" if a12 > 0.5 else f"H-CS-FA worse than {name}"
+def _enumerate(words) -> str:
+    """"a", "a and b", "a, b and c"."""
+    words = list(words)
+    return " and ".join(words) if len(words) < 3 else ", ".join(words[:-1]) + " and " + words[-1]
 
 
-def _curve(e, v, grid):
-    e, v = np.asarray(e, dtype=np.float64), np.asarray(v, dtype=np.float64)
-    idx = np.searchsorted(e, grid, side="right") - 1
-    out = np.where(idx >= 0, v[np.clip(idx, 0, None)], np.nan)
-    return out
+def _cases_phrase(cases) -> str:
+    cases = [str(c) for c in cases]
+    return f"case{'s' if len(cases) > 1 else ''} {', '.join(cases)}"
 
 
-def _median_band(curves):
-    C = np.array(curves, dtype=np.float64)
-    with np.errstate(all="ignore"), _quiet_nan_warnings():
-        return np.nanpercentile(C, 25, axis=0), np.nanmedian(C, axis=0), np.nanpercentile(C, 75, axis=0)
+def _sizes_phrase(case: CaseAnalysis) -> str:
+    sizes = sorted({len(g.runs) for g in case.groups})
+    return f"{sizes[0]} runs of each algorithm" if len(sizes) == 1 else f"{sizes[0]} to {sizes[-1]} runs per algorithm"
 
 
-class _quiet_nan_warnings:
-    def __enter__(self):
-        import warnings
-        self._w = warnings.catch_warnings()
-        self._w.__enter__()
-        warnings.simplefilter("ignore", RuntimeWarning)
+# ---------------------------------------------------------------- report.md
 
-    def __exit__(self, *exc):
-        return self._w.__exit__(*exc)
-
-
-def _figures(out: Path, case, algs, by_alg, budget):
-    from .plots import _pyplot
-
-    plt = _pyplot()
-    figs = {}
-    metrics = _metrics(case)
-    ncol = 4 if len(metrics) > 6 else len(metrics)
-    nrow = math.ceil(len(metrics) / ncol)
-    fig, axes = plt.subplots(nrow, ncol, figsize=(3.2 * ncol, 3.0 * nrow), squeeze=False)
-    labels = [ALGORITHM_NAMES[a] for a in algs]
-    for ax, (key, label) in zip(axes.flat, metrics):
-        data = [[m[key] for m in by_alg[a]["metrics"] if m[key] is not None and np.isfinite(m[key])] for a in algs]
-        ax.boxplot(data, showfliers=True)
-        ax.set_xticks(range(1, len(labels) + 1), labels)
-        ax.set_title(label, fontsize=9)
-        ax.tick_params(axis="x", labelsize=8, rotation=30)
-        ax.grid(alpha=0.3, axis="y")
-    for ax in list(axes.flat)[len(metrics):]:
-        ax.set_visible(False)
-    fig.suptitle(f"Case {case}: across seeds (larger is better)")
-    fig.tight_layout()
-    path = out / "figures" / f"box_case{case}.png"
-    atomic_savefig(fig, path)
-    plt.close(fig)
-    figs["box"] = path
-
-    grid = np.linspace(0, budget, 201)
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 4.2))
-    for a in algs:
-        runs = by_alg[a]["runs"]
-        bal = [_curve(r["convergence"]["evaluations"],
-                      [100 * (1 - x) if x is not None else np.nan for x in r["convergence"]["balanced_ratio"]], grid)
-               for r in runs]
-        hv = [_curve([h["evaluations"] for h in r["convergence"]["hypervolume"]],
-                     [h["hypervolume"] for h in r["convergence"]["hypervolume"]], grid) for r in runs]
-        for ax, curves in ((a1, hv), (a2, bal)):
-            lo, med, hi = _median_band(curves)
-            (line,) = ax.plot(grid, med, label=ALGORITHM_NAMES[a])
-            ax.fill_between(grid, lo, hi, color=line.get_color(), alpha=0.15)
-    a1.set_title("archive hypervolume (median, IQR band)")
-    a2.set_title("best balanced reduction % (median, IQR band)")
-    for ax in (a1, a2):
-        ax.set_xlabel("objective evaluations")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.suptitle(f"Case {case}: convergence")
-    fig.tight_layout()
-    path = out / "figures" / f"convergence_case{case}.png"
-    atomic_savefig(fig, path)
-    plt.close(fig)
-    figs["convergence"] = path
-    return figs
+def _mode_lines(study: StudyAnalysis) -> list[str]:
+    paper_rule = [_label(a) for a in study.algorithms if a != "nsga2"]
+    nsga2 = "nsga2" in study.algorithms
+    if study.balanced:
+        mode = "**balanced** (each run minimises max_j F_j/F_j(original), one objective)"
+    else:
+        parts = ([f"the paper rule, Algorithm 2, for {'/'.join(paper_rule)}"] if paper_rule else []) + \
+                (["Pareto ranking for NSGA-II"] if nsga2 else [])
+        mode = f"multi-objective ({'; '.join(parts)})"
+    reported = []
+    if paper_rule:
+        rule = "(the smallest max ratio)" if study.balanced else "under Algorithm 2 (strict improvement in every objective)"
+        reported.append(f"{'/'.join(paper_rule)}: their best-so-far {rule}")
+    if nsga2:
+        reported.append("NSGA-II: the balanced member of everything it evaluated (smallest largest normalised objective)")
+    return [f"- Mode: {mode}.", f"- Reported design: {'; '.join(reported)}."]
 
 
-def write_report(out, results, settings=None, figures=True) -> str:
-    """Write ``out/report.md``, ``out/summary.csv`` and figures from a study's results."""
-    out = Path(out)
-    settings = settings or {}
-    cases = sorted({r["case"] for r in results})
-    order = list(ALGORITHM_NAMES)
-    lines = []
-    verdict = []
-    overall = {}  # other algorithm -> {"better": [...], "worse": [...], "n": int}
-    best_of = {}  # metric label -> [(case, algorithm)]
-    summary = io.StringIO()
-    w = csv.writer(summary, lineterminator="\n")
-    w.writerow(["case", "algorithm", "metric", "runs", "q25", "median", "q75"])
-    budget = settings.get("evaluations") or max((r["evaluations"] for r in results), default=1)
-    balanced = settings.get("balanced", any(r.get("balanced") for r in results))
+def _tests_line(study: StudyAnalysis) -> str:
+    ref = _label(study.reference)
+    if not any(c.comparisons for c in study.cases):
+        return (f"- Tests: none; they compare {ref} with each other algorithm, and {ref} "
+                f"{'was not run' if study.reference not in study.algorithms else 'ran alone'}.")
+    return (f"- Tests: two-sided Mann-Whitney U (scipy.stats; exact when an algorithm has at most 8 runs), "
+            f"{ref} against each algorithm; A12 = P({ref} > other) (+ ties/2; 0.5 = no tendency); "
+            f"a difference is called significant when its Holm-adjusted p (over all tests of the case) "
+            f"is below alpha = {study.alpha}. The highest median is a description of the runs, not a test.")
 
-    lines += ["# Study: CS, FA, H-CS-FA and NSGA-II at equal budgets", ""]
-    seeds = sorted({r["seed"] for r in results})
-    lines += [
-        f"- Mechanism {settings.get('mechanism', results[0]['mechanism'] if results else '?')}, "
-        f"bounds {settings.get('bounds', results[0]['bounds'] if results else '?')}; "
-        f"{len(results)} runs, seeds {seeds[0] if seeds else '-'}..{seeds[-1] if seeds else '-'} "
-        f"({len(seeds)} seeds); budget {budget} objective evaluations per run (never exceeded; "
+
+def _header_lines(study: StudyAnalysis) -> list[str]:
+    seeds = study.seeds
+    seed_range = f"{seeds[0]}..{seeds[-1]}" if seeds else "-"
+    return [
+        f"# Study: {_enumerate(_label(a) for a in study.algorithms)} at equal budgets", "",
+        f"- Mechanism {study.mechanism}, bounds {study.bounds}; {study.runs} runs, seeds {seed_range} "
+        f"({len(seeds)} seeds); budget {study.budget} objective evaluations per run (never exceeded; "
         "the evaluations each algorithm actually used are in the tables).",
-        f"- Mode: {'**balanced** (each run minimises max_j F_j/F_j(original), one objective)' if balanced else 'multi-objective (the paper rule, Algorithm 2, for CS/FA/H-CS-FA; Pareto ranking for NSGA-II)'}.",
-        "- Reported design: CS/FA/H-CS-FA: their best-so-far "
-        + ("(the smallest max ratio)" if balanced else "under Algorithm 2 (strict improvement in every objective)")
-        + "; NSGA-II: the balanced member of everything it evaluated (smallest largest normalised objective).",
+        *_mode_lines(study),
         "- Hypervolume: of each run's non-dominated archive, objectives divided by the original design's, "
         "reference point 1.1 in every objective (points outside contribute nothing); exact in 3 objectives, "
         "moocore's deterministic approximation in 8-9 (docs/study.md).",
         "- Best balanced reduction: max over the archive of the smallest reduction of the case's objectives, "
         "i.e. 100 (1 - min over designs of max_j F_j/F_j(original)).",
-        f"- Tests: two-sided Mann-Whitney U (scipy.stats), H-CS-FA against each algorithm; A12 = P(H-CS-FA > other) "
-        f"(+ ties/2; 0.5 = no tendency); verdicts at alpha = {ALPHA} on Holm-adjusted p-values (all tests of a case).",
-        "- Cells are median [25th percentile, 75th percentile] over the seeds; larger is better everywhere.",
+        _tests_line(study),
+        "- Cells are median [25th percentile, 75th percentile] over the seeds (n/a when a run has no value); "
+        "larger is better everywhere.",
         "",
     ]
-    body = []
-    for case in cases:
-        rs = [r for r in results if r["case"] == case]
-        algs = [a for a in order if any(r["algorithm"] == a for r in rs)]
-        by_alg = {a: {"runs": [r for r in rs if r["algorithm"] == a]} for a in algs}
-        for a in algs:
-            by_alg[a]["metrics"] = [run_metrics(r) for r in by_alg[a]["runs"]]
-        metrics = _metrics(case)
-        names = CASES[case]
-        body += [f"## Case {case}: {', '.join(names)}", ""]
-        body += ["| algorithm | runs | evaluations | hypervolume | best balanced reduction % | "
-                 "smallest reduction of reported design % | archive size | pruned runs | wall time [s] |",
-                 "|---|---|---|---|---|---|---|---|---|"]
-        for a in algs:
-            M, R = by_alg[a]["metrics"], by_alg[a]["runs"]
-            evs = sorted({r["evaluations"] for r in R})
-            body.append(
-                f"| {ALGORITHM_NAMES[a]} | {len(R)} | {', '.join(map(str, evs))} | "
-                f"{_mqi([m['hypervolume'] for m in M])} | {_mqi([m['balanced'] for m in M])} | "
-                f"{_mqi([m['worst'] for m in M])} | {_fmt(float(np.median([r['archive_info']['size'] for r in R])))} | "
-                f"{sum(bool(r['archive_info']['pruned']) for r in R)} | "
-                f"{_fmt(float(np.median([r['wall_time_s'] for r in R])), 3)} |")
-            for key, _ in metrics:
-                lo, med, hi = _q([m[key] for m in M if m[key] is not None])
-                w.writerow([case, a, key, len(M), repr(lo), repr(med), repr(hi)])
-        body += ["", "Reduction (%) of each objective by the run's reported design:", "",
-                 "| algorithm | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]
-        for a in algs:
-            M = by_alg[a]["metrics"]
-            body.append(f"| {ALGORITHM_NAMES[a]} | " + " | ".join(_mqi([m[f'red:{n}'] for m in M], 3) for n in names) + " |")
-        body.append("")
 
-        # H-CS-FA against each other algorithm
-        ref = REFERENCE_ALGORITHM
-        others = [a for a in algs if a != ref]
-        tests = {}
-        if ref in algs and others:
-            raw = []
-            for key, _ in metrics:
-                for o in others:
-                    p, a12 = mann_whitney([m[key] for m in by_alg[ref]["metrics"]],
-                                          [m[key] for m in by_alg[o]["metrics"]])
-                    tests[(key, o)] = [p, a12, None]
-                    raw.append((key, o))
-            adj = holm([tests[k][0] for k in raw])
-            for k, pa in zip(raw, adj):
-                tests[k][2] = pa
-            body += ["Mann-Whitney U, H-CS-FA against each algorithm (p, Holm-adjusted p, A12):", "",
-                     "| metric | " + " | ".join(f"vs {ALGORITHM_NAMES[o]}" for o in others) + " |",
-                     "|---|" + "---|" * len(others)]
-            for key, label in metrics:
-                cells = []
-                for o in others:
-                    p, a12, pa = tests[(key, o)]
-                    v = _verdict(pa, a12, ALGORITHM_NAMES[o])
-                    tag = "better" if "better" in v else ("worse" if "worse" in v else "n.s.")
-                    cells.append(f"p={_pfmt(p)}, p_Holm={_pfmt(pa)}, A12={_fmt(a12, 2)}: **{tag}**")
-                body.append(f"| {label} | " + " | ".join(cells) + " |")
-            body.append("")
 
-        if figures:
-            figs = _figures(out, case, algs, by_alg, budget)
-            body += [f"![box plots, case {case}](figures/{figs['box'].name})", "",
-                     f"![convergence, case {case}](figures/{figs['convergence'].name})", ""]
+def _floor_sentence(case: CaseAnalysis, alpha: float) -> str:
+    """What the numbers of runs allow; plainly that nothing can be significant when so."""
+    tests = len(case.comparisons)
+    text = (f"With {_sizes_phrase(case)} the smallest two-sided p any test here can give is "
+            f"{format_p(case.smallest_p)}, and {format_p(case.smallest_p_holm)} after Holm's adjustment "
+            f"over the case's {tests} tests")
+    if case.smallest_p_holm < alpha:
+        return text + "."
+    needed = runs_needed(tests, alpha)
+    more = f"; that takes at least {needed} runs of each algorithm" if needed else ""
+    return text + f": **no difference can be significant at alpha = {alpha} in this case, whatever the runs**{more}."
 
-        # plain verdict for the case
-        verdict.append(f"**Case {case}** ({', '.join(names)}):")
-        for key, label in metrics[:3]:
-            meds = {a: _q([m[key] for m in by_alg[a]["metrics"]])[1] for a in algs}
-            best = max(algs, key=lambda a: (meds[a] if np.isfinite(meds[a]) else -np.inf))
-            best_of.setdefault(label, []).append((case, best))
-            if ref in algs:
-                for o in others:
-                    v = _verdict(tests[(key, o)][2], tests[(key, o)][1], "")
-                    d = overall.setdefault(o, {"better": [], "worse": [], "n": 0})
-                    d["n"] += 1
-                    if "better" in v:
-                        d["better"].append(f"case {case} {label}")
-                    elif "worse" in v:
-                        d["worse"].append(f"case {case} {label}")
-            txt = f"- {label}: highest median {ALGORITHM_NAMES[best]} ({_fmt(meds[best])})"
-            if ref in algs and others:
-                parts = []
-                for o in others:
-                    p, a12, pa = tests[(key, o)]
-                    v = _verdict(pa, a12, ALGORITHM_NAMES[o])
-                    parts.append(f"{v.replace('H-CS-FA ', '')} (p_Holm={_pfmt(pa)})" if "than" in v
-                                 else f"not distinguishable from {ALGORITHM_NAMES[o]} (p_Holm={_pfmt(pa)})")
-                txt += f"; H-CS-FA (median {_fmt(meds[ref])}) is " + ", ".join(parts)
-            verdict.append(txt + ".")
-        if ref in algs and others:
-            objs = [k for k, _ in metrics[3:]]
-            wins = {o: sum("better" in _verdict(tests[(k, o)][2], tests[(k, o)][1], "") for k in objs) for o in others}
-            losses = {o: sum("worse" in _verdict(tests[(k, o)][2], tests[(k, o)][1], "") for k in objs) for o in others}
-            verdict.append("- single objectives of the reported design: H-CS-FA significantly better / worse in "
-                           + "; ".join(f"{wins[o]} / {losses[o]} of {len(objs)} against {ALGORITHM_NAMES[o]}"
-                                       for o in others) + ".")
-        verdict.append("")
 
-    short = []
-    for label, pairs in best_of.items():
+def _against_phrase(c: Comparison) -> str:
+    other = _label(c.other)
+    stats = f"p_Holm={format_p(c.p_holm)}"
+    if c.outcome == "n.s.":
+        return f"not distinguishable from {other} ({stats})"
+    return f"significantly {c.outcome} than {other} ({stats}, A12={format_number(c.a12, 2)})"
+
+
+def _highest_phrase(case: CaseAnalysis, metric: str) -> str:
+    best = case.highest_median[metric]
+    if not best:
+        return "n/a"
+    return f"{_enumerate(_label(a) for a in best)} ({format_number(case.summary(best[0], metric).median)})"
+
+
+def _case_verdict_lines(case: CaseAnalysis, study: StudyAnalysis) -> list[str]:
+    lines = [f"**Case {case.case}** ({', '.join(case.objectives)}):"]
+    if case.comparisons:
+        lines.append(f"- {_floor_sentence(case, study.alpha)}")
+    ref = study.reference
+    for metric in HEADLINE_METRICS:
+        text = f"- {metric}: highest median {_highest_phrase(case, metric)}"
+        if case.comparisons:
+            against = [_against_phrase(case.comparison(metric, o)) for o in case.others]
+            text += (f"; {_label(ref)} (median {format_number(case.summary(ref, metric).median)}) is "
+                     + ", ".join(against))
+        lines.append(text + ".")
+    if case.comparisons:
+        singles = [reduction_metric(n) for n in case.objectives]
+        counts = []
+        for o in case.others:
+            outcomes = [case.comparison(m, o).outcome for m in singles]
+            counts.append(f"{outcomes.count('better')} / {outcomes.count('worse')} of {len(singles)} "
+                          f"against {_label(o)}")
+        lines.append(f"- single objectives of the reported design: {_label(ref)} significantly better / worse in "
+                     + "; ".join(counts) + ".")
+    return lines + [""]
+
+
+def _highest_median_lines(study: StudyAnalysis) -> list[str]:
+    lines = []
+    for metric in HEADLINE_METRICS:
         winners = {}
-        for c, a in pairs:
-            winners.setdefault(ALGORITHM_NAMES[a], []).append(str(c))
-        short.append(f"- Highest median {label}: " + "; ".join(
-            f"{a} in case{'s' if len(cs) > 1 else ''} {', '.join(cs)}" for a, cs in winners.items()) + ".")
-    for o, d in overall.items():
-        short.append(
-            f"- H-CS-FA against {ALGORITHM_NAMES[o]} on these three measures ({d['n']} case x measure comparisons): "
-            f"significantly better in {len(d['better'])}{' (' + '; '.join(d['better']) + ')' if d['better'] else ''}, "
-            f"significantly worse in {len(d['worse'])}{' (' + '; '.join(d['worse']) + ')' if d['worse'] else ''}, "
-            f"no significant difference in {d['n'] - len(d['better']) - len(d['worse'])}.")
-    if short:
-        short = ["**In short** (hypervolume, best balanced reduction, smallest reduction of the reported design; "
-                 f"Holm-adjusted p < {ALPHA}):", ""] + short + [""]
-    lines += ["## Verdict", ""] + short + verdict + body
-    text = "\n".join(lines).rstrip() + "\n"
+        for case in study.cases:
+            for a in case.highest_median[metric]:
+                winners.setdefault(_label(a), []).append(case.case)
+        found = "; ".join(f"{a} in {_cases_phrase(cs)}" for a, cs in winners.items()) or "n/a"
+        lines.append(f"- {metric}: {found}.")
+    return lines
+
+
+def _significance_lines(study: StudyAnalysis) -> list[str]:
+    ref = _label(study.reference)
+    tested = [c for c in study.cases if c.comparisons]
+    powerless = [c.case for c in tested if not c.smallest_p_holm < study.alpha]
+    lines = []
+    if powerless:
+        lines.append(f"- **No difference can be significant in {_cases_phrase(powerless)}**: with these numbers "
+                     "of runs the smallest attainable Holm-adjusted p is at least alpha (see the case below); "
+                     "the counts below are zero there whatever the runs.")
+    others = list(dict.fromkeys(o for c in tested for o in c.others))
+    for o in others:
+        found = {"better": [], "worse": []}
+        total = 0
+        for case in tested:
+            for metric in HEADLINE_METRICS:
+                if o in case.others:
+                    total += 1
+                    outcome = case.comparison(metric, o).outcome
+                    if outcome in found:
+                        found[outcome].append(f"case {case.case} {metric}")
+        better, worse = found["better"], found["worse"]
+        lines.append(
+            f"- {ref} against {_label(o)} ({total} case x measure comparisons): "
+            f"significantly better in {len(better)}{' (' + '; '.join(better) + ')' if better else ''}, "
+            f"significantly worse in {len(worse)}{' (' + '; '.join(worse) + ')' if worse else ''}, "
+            f"no significant difference in {total - len(better) - len(worse)}.")
+    return lines
+
+
+def _in_short_lines(study: StudyAnalysis) -> list[str]:
+    if not study.cases:
+        return []
+    lines = [f"**In short**: highest median over the seeds of {_enumerate(HEADLINE_METRICS)} "
+             "(a description of these runs, not a test):", "", *_highest_median_lines(study), ""]
+    significance = _significance_lines(study)
+    if significance:
+        lines += [f"Significant differences ({_label(study.reference)} against each algorithm on these measures; "
+                  f"two-sided Mann-Whitney U, Holm-adjusted p < {study.alpha}):", "", *significance, ""]
+    return lines
+
+
+def _algorithm_table(case: CaseAnalysis) -> list[str]:
+    lines = [f"| algorithm | runs | evaluations | {' | '.join(HEADLINE_METRICS)} | archive size | pruned runs "
+             "| wall time [s] |", "|---|" + "---|" * (5 + len(HEADLINE_METRICS))]
+    for g in case.groups:
+        cells = [median_iqr(case.summary(g.algorithm, m)) for m in HEADLINE_METRICS]
+        lines.append(
+            f"| {_label(g.algorithm)} | {len(g.runs)} | {', '.join(map(str, sorted({r['evaluations'] for r in g.runs})))} "
+            f"| {' | '.join(cells)} "
+            f"| {format_number(float(np.median([r['archive_info']['size'] for r in g.runs])))} "
+            f"| {sum(bool(r['archive_info']['pruned']) for r in g.runs)} "
+            f"| {format_number(float(np.median([r['wall_time_s'] for r in g.runs])), 3)} |")
+    return lines
+
+
+def _reduction_table(case: CaseAnalysis) -> list[str]:
+    lines = ["Reduction (%) of each objective by the run's reported design:", "",
+             "| algorithm | " + " | ".join(case.objectives) + " |", "|---|" + "---|" * len(case.objectives)]
+    for g in case.groups:
+        cells = [median_iqr(case.summary(g.algorithm, reduction_metric(n)), 3) for n in case.objectives]
+        lines.append(f"| {_label(g.algorithm)} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def _tests_table(case: CaseAnalysis, study: StudyAnalysis) -> list[str]:
+    if not case.comparisons:
+        return []
+    ref = _label(study.reference)
+    lines = [f"Mann-Whitney U, {ref} against each algorithm (p, Holm-adjusted p, A12; "
+             f"**better** / **worse** only when p_Holm < {study.alpha}):", "",
+             "| metric | " + " | ".join(f"vs {_label(o)}" for o in case.others) + " |",
+             "|---|" + "---|" * len(case.others)]
+    for metric in case.metrics:
+        cells = [f"p={format_p(c.p)}, p_Holm={format_p(c.p_holm)}, A12={format_number(c.a12, 2)}: **{c.outcome}**"
+                 for c in (case.comparison(metric, o) for o in case.others)]
+        lines.append(f"| {metric} | " + " | ".join(cells) + " |")
+    return lines + [""]
+
+
+def _case_section(case: CaseAnalysis, study: StudyAnalysis, figures: dict | None) -> list[str]:
+    lines = [f"## Case {case.case}: {', '.join(case.objectives)}", "", *_algorithm_table(case), "",
+             *_reduction_table(case), "", *_tests_table(case, study)]
+    if figures:
+        lines += [f"![box plots, case {case.case}](figures/{figures['box']})", "",
+                  f"![convergence, case {case.case}](figures/{figures['convergence']})", ""]
+    return lines
+
+
+def render_markdown(study: StudyAnalysis, figures: dict | None = None) -> str:
+    """``report.md`` from the records; ``figures`` maps a case to its {"box", "convergence"} file names."""
+    figures = figures or {}
+    lines = _header_lines(study) + ["## Verdict", ""] + _in_short_lines(study)
+    for case in study.cases:
+        lines += _case_verdict_lines(case, study)
+    for case in study.cases:
+        lines += _case_section(case, study, figures.get(case.case))
+    return "\n".join(lines).rstrip() + "\n"
+
+
+# ---------------------------------------------------------------- CSV
+
+def _csv(header, rows) -> str:
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(header)
+    writer.writerows(rows)
+    return buffer.getvalue()
+
+
+def render_summary_csv(study: StudyAnalysis) -> str:
+    """``summary.csv``: one row per case, algorithm and metric; quartiles as Python floats ("nan": no value)."""
+    return _csv(["case", "algorithm", "metric", "runs", "q25", "median", "q75"],
+                ([s.case, s.algorithm, s.metric, s.runs, repr(s.q25), repr(s.median), repr(s.q75)]
+                 for case in study.cases for s in case.summaries))
+
+
+def render_tests_csv(study: StudyAnalysis) -> str:
+    """``tests.csv``: every comparison with all its fields (``direction``: +1 = ``algorithm`` larger)."""
+    header = ["case", "metric", "algorithm", "other", "n", "n_other", "median", "median_other", "U", "p",
+              "p_holm", "a12", "direction", "significant", "outcome"]
+    return _csv(header, ([case.case, c.metric, c.algorithm, c.other, c.n, c.n_other, repr(c.median),
+                          repr(c.median_other), repr(c.u), repr(c.p), repr(c.p_holm), repr(c.a12), c.direction,
+                          c.significant, c.outcome] for case in study.cases for c in case.comparisons))
+
+
+# ---------------------------------------------------------------- figures and files
+
+def step_curve(evaluations, values, grid) -> np.ndarray:
+    """The value of the last record at or before each grid point; NaN before the first.
+
+    ``evaluations`` (k,) ascending, ``values`` (k,), ``grid`` (g,) -> (g,).
+    """
+    e, v = np.asarray(evaluations, dtype=np.float64), np.asarray(values, dtype=np.float64)
+    idx = np.searchsorted(e, grid, side="right") - 1
+    return np.where(idx >= 0, v[np.clip(idx, 0, None)], np.nan)
+
+
+def convergence_curves(group: RunGroup, grid) -> dict[str, list[np.ndarray]]:
+    """Per run, the archive's hypervolume and the best balanced reduction % on ``grid`` (evaluations)."""
+    hypervolume, balanced = [], []
+    for r in group.runs:
+        conv = r["convergence"]
+        hypervolume.append(step_curve([h["evaluations"] for h in conv["hypervolume"]],
+                                      [h["hypervolume"] for h in conv["hypervolume"]], grid))
+        balanced.append(step_curve(conv["evaluations"],
+                                   [np.nan if x is None else 100 * (1 - x) for x in conv["balanced_ratio"]], grid))
+    return {HYPERVOLUME: hypervolume, BALANCED_REDUCTION: balanced}
+
+
+def draw_case_figures(out: Path, case: CaseAnalysis, budget: int) -> dict[str, str]:
+    """``figures/box_case{c}.png`` and ``figures/convergence_case{c}.png``; their file names."""
+    from .plots import bands_figure, box_plots_figure
+
+    names = {"box": f"box_case{case.case}.png", "convergence": f"convergence_case{case.case}.png"}
+    labels = [_label(a) for a in case.algorithms]
+    box_plots_figure(out / "figures" / names["box"],
+                     [(m, [g.values[m] for g in case.groups]) for m in case.metrics], labels,
+                     title=f"Case {case.case}: across seeds (larger is better)")
+    grid = np.linspace(0, budget, 201)
+    curves = {g.algorithm: convergence_curves(g, grid) for g in case.groups}
+    panels = [(f"{heading} (median, IQR band)",
+               [(_label(a), *pointwise_quartiles(curves[a][metric])) for a in case.algorithms])
+              for metric, heading in ((HYPERVOLUME, "archive hypervolume"), (BALANCED_REDUCTION, BALANCED_REDUCTION))]
+    bands_figure(out / "figures" / names["convergence"], grid, panels, "objective evaluations",
+                 title=f"Case {case.case}: convergence")
+    return names
+
+
+def write_report(out, results, settings=None, figures=True) -> str:
+    """Write ``out/report.md``, ``out/summary.csv``, ``out/tests.csv`` and figures; return the markdown.
+
+    ``results``: the study's result dicts; ``settings``: its ``study.json`` settings
+    (``evaluations``, ``balanced``, ``mechanism``, ``bounds``), else taken from the runs.
+    """
+    out = Path(out)
+    study = analyse(results, settings)
+    drawn = {c.case: draw_case_figures(out, c, study.budget) for c in study.cases} if figures else None
+    text = render_markdown(study, drawn)
     atomic_write_text(out / "report.md", text)
-    atomic_write_text(out / "summary.csv", summary.getvalue())
+    atomic_write_text(out / "summary.csv", render_summary_csv(study))
+    atomic_write_text(out / "tests.csv", render_tests_csv(study))
     return text
