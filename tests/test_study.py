@@ -1,4 +1,6 @@
 """`fourbar study` on a Dask LocalCluster: files, resume after an interruption, report."""
+import csv
+import io
 import json
 import os
 import shutil
@@ -7,6 +9,7 @@ import subprocess
 import sys
 import time
 
+import numpy as np
 import pytest
 
 from fourbar import study
@@ -73,6 +76,22 @@ def test_tiny_study_on_a_local_cluster_resumes_after_an_interruption(tmp_path, m
         assert text in report
     for f in ("box_case1.png", "box_case3.png", "convergence_case1.png", "convergence_case3.png"):
         assert (out / "figures" / f).stat().st_size > 0
+    # 2 runs against 2: the smallest exact two-sided p is 2 / C(4, 2) = 1/3, and the report says so
+    assert report.count("smallest two-sided p any test here can give is 0.33") == 2
+    assert report.count("**no difference can be significant at alpha = 0.05 in this case") == 2
+    # summary.csv recomputed from the run files on disk
+    summary = {(r["case"], r["algorithm"], r["metric"]): r for r in csv.DictReader(io.StringIO(
+        (out / "summary.csv").read_text()))}
+    for case, alg, _ in results:
+        runs = [json.loads(study.run_path(out, case, alg, s).read_text()) for s in (1, 2)]
+        for metric, values in (("hypervolume", [r["hypervolume"] for r in runs]),
+                               ("best balanced reduction %", [r["balanced_reduction_percent"] for r in runs]),
+                               ("smallest reduction of the reported design %",
+                                [min(r["reduction_percent"][n] for n in r["objective_names"]) for r in runs])):
+            row = summary[(str(case), alg, metric)]
+            assert row["runs"] == "2"
+            assert [float(row[k]) for k in ("q25", "median", "q75")] == pytest.approx(
+                np.percentile(values, [25, 50, 75]), rel=1e-12, abs=0)
     assert json.loads((out / "study.json").read_text())["settings"]["evaluations"] == 300
 
 

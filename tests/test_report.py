@@ -1,0 +1,189 @@
+"""The study report from small synthetic result dicts: cells, CSV values and verdicts.
+
+Expected values are recomputed here from the run dicts with numpy (quartiles of the
+right field) or counted by hand (exact Mann-Whitney p of separated samples), never
+taken from fourbar.report itself.
+"""
+import csv
+import io
+import math
+import re
+
+import numpy as np
+import pytest
+
+from fourbar.report import write_report
+
+# Case 3's objectives, from ../shared/design.md (not from the code under test)
+CASE3 = ("F_shx", "F_shy", "M_sh")
+# the metric names the report and summary.csv must share, case 3
+CASE3_METRICS = {"hypervolume", "best balanced reduction %", "smallest reduction of the reported design %",
+                 "F_shx reduction %", "F_shy reduction %", "M_sh reduction %"}
+
+
+def fake_run(algorithm, seed, hypervolume, balanced, reductions, evaluations=100, case=3):
+    """A result dict with the fields the report reads (as experiments.run_optimization writes them)."""
+    names = CASE3 if case == 3 else ("X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4")
+    ratio = None if balanced is None else 1 - balanced / 100
+    return {
+        "case": case, "algorithm": algorithm, "seed": seed, "objective_names": list(names),
+        "reduction_percent": dict(zip(names, reductions)), "hypervolume": hypervolume,
+        "balanced_reduction_percent": balanced, "evaluations": evaluations, "balanced": False,
+        "archive_info": {"size": 4 + seed, "pruned": seed == 1, "cap": 2000}, "wall_time_s": 0.1 * seed,
+        "mechanism": "B1", "bounds": "b1",
+        "convergence": {"evaluations": [10, evaluations], "balanced_ratio": [1.0, ratio],
+                        "hypervolume": [{"evaluations": 0, "hypervolume": 0.0},
+                                        {"evaluations": evaluations, "hypervolume": hypervolume}]},
+    }
+
+
+def sample_runs(seeds, better="hcsfa", worse="cs"):
+    """``better``'s runs all above ``worse``'s in every metric (separated samples)."""
+    rng = np.random.default_rng(7)
+    runs = []
+    for alg, base in ((better, 1.0), (worse, 0.0)):
+        for s in range(1, seeds + 1):
+            u = rng.uniform(0, 0.9, size=5)  # below the gap of 1 between the two groups
+            runs.append(fake_run(alg, s, hypervolume=0.5 + 0.2 * (base + u[0]), balanced=40 + 10 * (base + u[1]),
+                                 reductions=[30 + 10 * (base + x) for x in u[2:]]))
+    return runs
+
+
+def metric_values(runs, algorithm, metric):
+    """The metric straight from the result dicts' fields."""
+    rs = [r for r in runs if r["algorithm"] == algorithm]
+    if metric == "hypervolume":
+        v = [r["hypervolume"] for r in rs]
+    elif metric == "best balanced reduction %":
+        v = [np.nan if r["balanced_reduction_percent"] is None else r["balanced_reduction_percent"] for r in rs]
+    elif metric == "smallest reduction of the reported design %":
+        v = [min(r["reduction_percent"][n] for n in CASE3) for r in rs]
+    else:
+        v = [r["reduction_percent"][metric.split()[0]] for r in rs]
+    return np.array(v, dtype=np.float64)
+
+
+def read_csv(path):
+    return list(csv.DictReader(io.StringIO(path.read_text())))
+
+
+def table_row(text, heading_start, label):
+    """The cells of the row ``label`` in the first table after a line starting with ``heading_start``."""
+    block = text[text.index(heading_start):]
+    for line in block.splitlines():
+        if line.startswith(f"| {label} |"):
+            return [c.strip() for c in line.strip("|").split("|")]
+    raise AssertionError(f"no row {label!r} after {heading_start!r}")
+
+
+def parse_cell(cell):
+    """"median [q25, q75]" -> (q25, median, q75)."""
+    med, lo, hi = map(float, re.fullmatch(r"(\S+) \[(\S+), (\S+)\]", cell).groups())
+    return lo, med, hi
+
+
+def test_summary_csv_holds_the_quartiles_of_each_metric(tmp_path):
+    runs = sample_runs(5)
+    runs[0]["balanced_reduction_percent"] = None  # hcsfa seed 1 without a value
+    write_report(tmp_path, runs, figures=False)
+    rows = read_csv(tmp_path / "summary.csv")
+    assert {r["metric"] for r in rows} == CASE3_METRICS
+    assert len(rows) == 2 * len(CASE3_METRICS)
+    for row in rows:
+        v = metric_values(runs, row["algorithm"], row["metric"])
+        assert row["case"] == "3" and int(row["runs"]) == 5
+        got = [float(row[k]) for k in ("q25", "median", "q75")]
+        if np.all(np.isfinite(v)):
+            assert got == list(np.percentile(v, [25, 50, 75]))  # exact: plain floats written by repr
+        else:
+            assert all(math.isnan(g) for g in got)  # a run without a value: no summary
+
+
+def test_report_cells_are_the_medians_and_iqr_of_the_right_field(tmp_path):
+    runs = sample_runs(5)
+    text = write_report(tmp_path, runs, figures=False)
+    assert text == (tmp_path / "report.md").read_text()
+    for alg, label in (("hcsfa", "H-CS-FA"), ("cs", "CS")):
+        cells = table_row(text, "## Case 3", label)
+        assert cells[1] == "5" and cells[2] == "100"  # runs, evaluations
+        for k, metric in enumerate(("hypervolume", "best balanced reduction %",
+                                    "smallest reduction of the reported design %"), start=3):
+            np.testing.assert_allclose(parse_cell(cells[k]),
+                                       np.percentile(metric_values(runs, alg, metric), [25, 50, 75]),
+                                       atol=0.51e-4)  # 4 decimals
+        archive = [r["archive_info"]["size"] for r in runs if r["algorithm"] == alg]
+        assert float(cells[6]) == np.median(archive) and cells[7] == "1"  # one pruned run (seed 1)
+        reductions = table_row(text, "Reduction (%) of each objective", label)
+        for k, name in enumerate(CASE3, start=1):
+            np.testing.assert_allclose(parse_cell(reductions[k]),
+                                       np.percentile(metric_values(runs, alg, f"{name} reduction %"), [25, 50, 75]),
+                                       atol=0.51e-3)  # 3 decimals
+
+
+@pytest.mark.parametrize("better, worse, outcome", [("hcsfa", "cs", "better"), ("cs", "hcsfa", "worse")])
+def test_verdict_direction_of_clearly_separated_runs(tmp_path, better, worse, outcome):
+    runs = sample_runs(8, better, worse)
+    text = write_report(tmp_path, runs, figures=False)
+    p = 2 / math.comb(16, 8)  # exact two-sided p of completely separated 8 vs 8
+    rows = read_csv(tmp_path / "tests.csv")
+    assert {r["metric"] for r in rows} == CASE3_METRICS
+    for r in rows:
+        assert (r["algorithm"], r["other"], r["n"], r["n_other"]) == ("hcsfa", "cs", "8", "8")
+        assert float(r["p"]) == pytest.approx(p, rel=1e-9)
+        assert float(r["p_holm"]) == pytest.approx(6 * p, rel=1e-9)  # 6 equal p-values: all 6 p
+        assert float(r["a12"]) == (1.0 if outcome == "better" else 0.0)
+        assert float(r["U"]) == (64.0 if outcome == "better" else 0.0)
+        assert int(r["direction"]) == (1 if outcome == "better" else -1)
+        assert r["significant"] == "True" and r["outcome"] == outcome
+    assert table_row(text, "Mann-Whitney U", "hypervolume")[1].endswith(f"**{outcome}**")
+    assert f"H-CS-FA (median" in text and f"is significantly {outcome} than CS" in text
+    assert f"significantly {outcome} in 3 (case 3 hypervolume; case 3 best balanced reduction %" in text
+    assert "no difference can be significant" not in text.lower()
+    winner = "H-CS-FA" if better == "hcsfa" else "CS"
+    assert f"- hypervolume: {winner} in case 3." in text
+
+
+def test_three_seeds_say_plainly_that_nothing_can_be_significant(tmp_path):
+    text = write_report(tmp_path, sample_runs(3), figures=False)
+    # separated runs, yet 3 vs 3 cannot go below p = 2 / C(6, 3) = 0.1
+    assert "smallest two-sided p any test here can give is 0.1" in text
+    assert "**no difference can be significant at alpha = 0.05 in this case, whatever the runs**" in text
+    assert "**No difference can be significant in case 3**" in text
+    assert "significantly better than" not in text
+    # the highest median stands apart from the significance block, and says it is no test
+    short = text[text.index("**In short**"):text.index("**Case 3**")]
+    assert short.index("not a test") < short.index("- hypervolume: H-CS-FA in case 3.") \
+        < short.index("Significant differences")
+    assert "Holm" not in short[:short.index("Significant differences")]
+
+
+def test_title_names_only_the_algorithms_run_and_no_tests_without_the_reference(tmp_path):
+    text = write_report(tmp_path, sample_runs(3, better="fa", worse="cs"), figures=False)
+    assert text.splitlines()[0] == "# Study: FA and CS at equal budgets"
+    assert "H-CS-FA was not run" in text and "Mann-Whitney U, " not in text
+    assert read_csv(tmp_path / "tests.csv") == []
+    assert "NSGA-II" not in text
+    text = write_report(tmp_path, sample_runs(3), figures=False)
+    assert text.splitlines()[0] == "# Study: CS and H-CS-FA at equal budgets"
+
+
+def test_missing_value_shows_as_n_a_and_figures_are_drawn(tmp_path):
+    runs = sample_runs(3)
+    runs[0]["balanced_reduction_percent"] = None
+    runs[0]["convergence"]["balanced_ratio"][-1] = None
+    text = write_report(tmp_path, runs)
+    assert table_row(text, "## Case 3", "H-CS-FA")[4] == "n/a [n/a, n/a]"
+    for name in ("box_case3.png", "convergence_case3.png"):
+        assert f"(figures/{name})" in text
+        assert (tmp_path / "figures" / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_four_seeds_raw_p_below_alpha_but_holm_makes_nothing_significant(tmp_path):
+    text = write_report(tmp_path, sample_runs(4), figures=False)
+    # 4 vs 4 separated: p = 2 / C(8, 4) = 0.029 < 0.05 in every test, but Holm over the
+    # case's 6 tests gives at least 6 x 0.029 = 0.17; 5 runs: 6 x 2 / C(10, 5) = 0.048
+    assert ("smallest two-sided p any test here can give is 0.029, and 0.17 after Holm's adjustment "
+            "over the case's 6 tests: **no difference can be significant") in text
+    assert "that takes at least 5 runs of each algorithm" in text
+    rows = read_csv(tmp_path / "tests.csv")
+    assert all(float(r["p"]) < 0.05 and r["significant"] == "False" for r in rows)

@@ -1,0 +1,128 @@
+"""The study's statistics against answers computed by hand (fourbar.statistics).
+
+Every expected value here is counted or computed on paper: pairs for A12 and U,
+2 / C(n + m, n) for the smallest exact two-sided p, Holm's step-down rule by hand.
+"""
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from fourbar.statistics import (compare, holm, holm_family, mann_whitney, pointwise_quartiles, quartiles,
+                                runs_needed, smallest_p, vargha_delaney_a12)
+
+HIGH = [10.0, 11.0, 12.0, 13.0]
+LOW = [1.0, 2.0, 3.0, 4.0]
+P_SEPARATED_4_4 = 2 / math.comb(8, 4)  # both tails of the exact U distribution: 2/70
+
+
+@pytest.mark.parametrize("first, second, direction, a12, u", [
+    (HIGH, LOW, +1, 1.0, 16.0),  # every pair a > b: U = n m
+    (LOW, HIGH, -1, 0.0, 0.0),
+])
+def test_direction_of_clearly_separated_samples_both_ways(first, second, direction, a12, u):
+    (c,) = holm_family([compare("hypervolume", "hcsfa", first, "cs", second)], alpha=0.05)
+    assert c.direction == direction and c.a12 == a12 and c.u == u
+    assert c.p == pytest.approx(P_SEPARATED_4_4, rel=1e-12)
+    assert c.p_holm == pytest.approx(P_SEPARATED_4_4, rel=1e-12)  # a family of one
+    assert c.significant  # 0.029 < 0.05
+    assert c.outcome == ("better" if direction > 0 else "worse")
+    assert (c.n, c.n_other) == (4, 4)
+    assert (c.median, c.median_other) == ((np.median(first), np.median(second)))
+
+
+def test_not_significant_means_no_verdict_whatever_the_direction():
+    (c,) = holm_family([compare("m", "hcsfa", HIGH, "cs", LOW)], alpha=0.01)  # 0.029 > 0.01
+    assert c.direction == +1 and not c.significant and c.outcome == "n.s."
+
+
+def test_missing_values_rank_last():
+    c = compare("m", "hcsfa", [np.nan, np.nan, np.nan], "cs", [1.0, 2.0, 3.0])
+    assert c.direction == -1 and c.a12 == 0.0 and c.u == 0.0
+    assert np.isnan(c.median) and c.median_other == 2.0
+
+
+@pytest.mark.parametrize("a, b, expected", [
+    # a=1: no pair won; a=2: ties with 2, 2; a=3: beats 2, 2 -> (2 + 2/2) / 9
+    ([1.0, 2.0, 3.0], [2.0, 2.0, 4.0], 3 / 9),
+    # a=5: beats 1; a=6: beats 1, ties 6; a=7, 8: beat 1, 6 -> (6 + 1/2) / 12
+    ([5.0, 6.0, 7.0, 8.0], [1.0, 6.0, 9.0], 6.5 / 12),
+    ([1.0, 1.0], [1.0, 1.0, 1.0], 0.5),
+])
+def test_a12_counted_by_hand_and_u_is_a12_times_nm(a, b, expected):
+    assert vargha_delaney_a12(a, b) == pytest.approx(expected, abs=1e-15)
+    assert vargha_delaney_a12(b, a) == pytest.approx(1 - expected, abs=1e-15)
+    u, _ = mann_whitney(a, b)
+    assert u == pytest.approx(expected * len(a) * len(b), abs=1e-12)
+
+
+def test_mann_whitney_p_of_a_small_sample_from_the_exact_distribution():
+    # a = [1, 2, 4], b = [3, 5, 6]: U_a = 1 (only 4 > 3). Of the C(6, 3) = 20 equally
+    # likely rank sets of a, U <= 1 for {1,2,3} (U=0) and {1,2,4} (U=1): P = 2/20,
+    # two-sided p = 2 * 2/20 = 0.2.
+    u, p = mann_whitney([1.0, 2.0, 4.0], [3.0, 5.0, 6.0])
+    assert u == 1.0 and p == pytest.approx(0.2, rel=1e-12)
+    assert mann_whitney([2.0, 2.0], [2.0, 2.0, 2.0]) == (3.0, 1.0)  # nothing to tell apart
+
+
+def test_holm_adjustment_by_hand():
+    # sorted: 0.005, 0.01, 0.03, 0.04 (m = 4) -> 4*0.005 = 0.02; 3*0.01 = 0.03;
+    # 2*0.03 = 0.06; 1*0.04 = 0.04, raised to 0.06 (adjusted p never decreases)
+    p = [0.01, 0.04, 0.03, 0.005]
+    np.testing.assert_allclose(holm(p), [0.03, 0.06, 0.06, 0.02], rtol=1e-12)
+    # NaN stays NaN and does not count in m: m = 2 here
+    np.testing.assert_allclose(holm([0.02, np.nan, 0.04]), [0.04, np.nan, 0.04], rtol=1e-12)
+    np.testing.assert_array_equal(holm([0.5, 0.6]), [1.0, 1.0])  # capped at 1
+    # equal p-values: all m p (the first is m p, the rest are raised to it)
+    np.testing.assert_allclose(holm([0.001] * 5), [0.005] * 5, rtol=1e-12)
+
+
+def test_holm_family_flags_only_adjusted_p_below_alpha():
+    tests = [compare("m", "x", HIGH, "y", LOW), compare("m", "x", HIGH, "z", LOW)]
+    family = holm_family(tests, alpha=0.05)
+    # two tests of p = 2/70 each: both adjusted to 4/70 = 0.057 >= 0.05
+    assert [c.p_holm for c in family] == pytest.approx([2 * P_SEPARATED_4_4] * 2, rel=1e-12)
+    assert not any(c.significant for c in family)
+    assert all(c.outcome == "n.s." and c.direction == 1 for c in family)
+
+
+@pytest.mark.parametrize("n, m, expected", [
+    (3, 3, 2 / 20),     # 0.1: nothing is significant at 0.05 with 3 runs against 3
+    (2, 3, 2 / 10),
+    (5, 5, 2 / 252),
+    (1, 1, 1.0),        # 2 / C(2, 1) = 1
+    (8, 3, 2 / 165),
+])
+def test_smallest_attainable_p_is_two_over_n_plus_m_choose_n(n, m, expected):
+    assert smallest_p(n, m) == pytest.approx(expected, rel=1e-12)
+
+
+def test_no_3_vs_3_sample_beats_the_bound_even_with_ties():
+    # every way of giving 3 of the ranks 1..6 to a: the smallest p is 0.1
+    ps = [mann_whitney([float(r) for r in a], [float(r) for r in range(1, 7) if r not in a])[1]
+          for a in itertools.combinations(range(1, 7), 3)]
+    assert min(ps) == pytest.approx(0.1, rel=1e-12)
+    # ties within each sample: scipy's "auto" would give 0.047 here (normal approximation)
+    assert mann_whitney([1.0, 1.0, 1.0], [2.0, 2.0, 2.0])[1] == pytest.approx(0.1, rel=1e-12)
+    assert min(ps) >= smallest_p(3, 3) - 1e-15
+
+
+def test_runs_needed_for_a_holm_family():
+    # 33 tests: 33 * 2 / C(2n, n) < 0.05 needs C(2n, n) > 1320: C(12, 6) = 924, C(14, 7) = 3432
+    assert runs_needed(33, 0.05) == 7
+    # 18 tests: C(2n, n) > 720: C(10, 5) = 252, C(12, 6) = 924
+    assert runs_needed(18, 0.05) == 6
+    # one test: C(2n, n) > 40: C(6, 3) = 20, C(8, 4) = 70
+    assert runs_needed(1, 0.05) == 4
+
+
+def test_quartiles_and_pointwise_quartiles():
+    # numpy's linear rule on 1, 2, 3, 4, 10: positions 1 and 3 of 0..4
+    assert quartiles([10.0, 1.0, 3.0, 2.0, 4.0]) == (2.0, 3.0, 4.0)
+    assert all(math.isnan(q) for q in quartiles([1.0, np.nan, 2.0]))
+    assert all(math.isnan(q) for q in quartiles([]))
+    lo, med, hi = pointwise_quartiles([[1.0, np.nan], [3.0, np.nan], [5.0, 2.0]])
+    np.testing.assert_array_equal(lo, [2.0, 2.0])
+    np.testing.assert_array_equal(med, [3.0, 2.0])
+    np.testing.assert_array_equal(hi, [4.0, 2.0])
