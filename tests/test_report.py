@@ -136,7 +136,7 @@ def test_verdict_direction_of_clearly_separated_runs(tmp_path, better, worse, ou
         assert int(r["direction"]) == (1 if outcome == "better" else -1)
         assert r["significant"] == "True" and r["outcome"] == outcome
     assert table_row(text, "Mann-Whitney U", "hypervolume")[1].endswith(f"**{outcome}**")
-    assert f"H-CS-FA (median" in text and f"is significantly {outcome} than CS" in text
+    assert "H-CS-FA (median" in text and f"is significantly {outcome} than CS" in text
     assert f"significantly {outcome} in 3 (case 3 hypervolume; case 3 best balanced reduction %" in text
     assert "no difference can be significant" not in text.lower()
     winner = "H-CS-FA" if better == "hcsfa" else "CS"

@@ -75,6 +75,24 @@ class RunGroup:
     runs: tuple[dict, ...]
     values: dict[str, np.ndarray]
 
+    @property
+    def evaluations_used(self) -> list[int]:
+        """The distinct numbers of objective evaluations the runs used, ascending."""
+        return sorted({r["evaluations"] for r in self.runs})
+
+    @property
+    def median_archive_size(self) -> float:
+        return float(np.median([r["archive_info"]["size"] for r in self.runs]))
+
+    @property
+    def pruned_runs(self) -> int:
+        """Runs whose archive reached its cap and was thinned."""
+        return sum(bool(r["archive_info"]["pruned"]) for r in self.runs)
+
+    @property
+    def median_wall_time_s(self) -> float:
+        return float(np.median([r["wall_time_s"] for r in self.runs]))
+
 
 @dataclass(frozen=True)
 class MetricSummary:
@@ -186,10 +204,11 @@ def analyse_case(case, groups, reference=REFERENCE_ALGORITHM, alpha=ALPHA) -> Ca
                                    for m in metrics for o in others], alpha)
         floors = [smallest_p(len(ref.runs), len(o.runs)) for o in others]
     floor = min(floors) if floors else np.nan
+    floor_holm = min(1.0, len(comparisons) * floor) if floors else np.nan
     return CaseAnalysis(case=case, objectives=tuple(CASES[case]), groups=tuple(groups), summaries=summaries,
                         comparisons=tuple(comparisons),
                         highest_median={m: _highest_median(summaries, m) for m in metrics},
-                        smallest_p=floor, smallest_p_holm=min(1.0, len(comparisons) * floor))
+                        smallest_p=floor, smallest_p_holm=floor_holm)
 
 
 def analyse(results, settings=None, reference=REFERENCE_ALGORITHM, alpha=ALPHA) -> StudyAnalysis:
@@ -266,10 +285,12 @@ def _mode_lines(study: StudyAnalysis) -> list[str]:
         mode = f"multi-objective ({'; '.join(parts)})"
     reported = []
     if paper_rule:
-        rule = "(the smallest max ratio)" if study.balanced else "under Algorithm 2 (strict improvement in every objective)"
+        rule = ("(the smallest max ratio)" if study.balanced
+                else "under Algorithm 2 (strict improvement in every objective)")
         reported.append(f"{'/'.join(paper_rule)}: their best-so-far {rule}")
     if nsga2:
-        reported.append("NSGA-II: the balanced member of everything it evaluated (smallest largest normalised objective)")
+        reported.append("NSGA-II: the balanced member of everything it evaluated "
+                        "(smallest largest normalised objective)")
     return [f"- Mode: {mode}.", f"- Reported design: {'; '.join(reported)}."]
 
 
@@ -415,12 +436,9 @@ def _algorithm_table(case: CaseAnalysis) -> list[str]:
              "| wall time [s] |", "|---|" + "---|" * (5 + len(HEADLINE_METRICS))]
     for g in case.groups:
         cells = [median_iqr(case.summary(g.algorithm, m)) for m in HEADLINE_METRICS]
-        lines.append(
-            f"| {_label(g.algorithm)} | {len(g.runs)} | {', '.join(map(str, sorted({r['evaluations'] for r in g.runs})))} "
-            f"| {' | '.join(cells)} "
-            f"| {format_number(float(np.median([r['archive_info']['size'] for r in g.runs])))} "
-            f"| {sum(bool(r['archive_info']['pruned']) for r in g.runs)} "
-            f"| {format_number(float(np.median([r['wall_time_s'] for r in g.runs])), 3)} |")
+        lines.append(f"| {_label(g.algorithm)} | {len(g.runs)} | {', '.join(map(str, g.evaluations_used))} "
+                     f"| {' | '.join(cells)} | {format_number(g.median_archive_size)} | {g.pruned_runs} "
+                     f"| {format_number(g.median_wall_time_s, 3)} |")
     return lines
 
 
