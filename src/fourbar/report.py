@@ -200,9 +200,9 @@ def analyse_case(case, groups, reference=REFERENCE_ALGORITHM, alpha=ALPHA) -> Ca
     if reference in by_algorithm:
         ref = by_algorithm[reference]
         others = [g for g in groups if g.algorithm != reference]
-        comparisons = holm_family([compare(m, reference, ref.values[m], o.algorithm, o.values[m])
-                                   for m in metrics for o in others], alpha)
-        floors = [smallest_p(len(ref.runs), len(o.runs)) for o in others]
+        comparisons = holm_family([compare(m, reference, ref.values[m], other.algorithm, other.values[m])
+                                   for m in metrics for other in others], alpha)
+        floors = [smallest_p(len(ref.runs), len(other.runs)) for other in others]
     floor = min(floors) if floors else np.nan
     floor_holm = min(1.0, len(comparisons) * floor) if floors else np.nan
     return CaseAnalysis(case=case, objectives=tuple(CASES[case]), groups=tuple(groups), summaries=summaries,
@@ -362,17 +362,17 @@ def _case_verdict_lines(case: CaseAnalysis, study: StudyAnalysis) -> list[str]:
     for metric in HEADLINE_METRICS:
         text = f"- {metric}: highest median {_highest_phrase(case, metric)}"
         if case.comparisons:
-            against = [_against_phrase(case.comparison(metric, o)) for o in case.others]
+            against = [_against_phrase(case.comparison(metric, other)) for other in case.others]
             text += (f"; {_label(ref)} (median {format_number(case.summary(ref, metric).median)}) is "
                      + ", ".join(against))
         lines.append(text + ".")
     if case.comparisons:
         singles = [reduction_metric(n) for n in case.objectives]
         counts = []
-        for o in case.others:
-            outcomes = [case.comparison(m, o).outcome for m in singles]
+        for other in case.others:
+            outcomes = [case.comparison(m, other).outcome for m in singles]
             counts.append(f"{outcomes.count('better')} / {outcomes.count('worse')} of {len(singles)} "
-                          f"against {_label(o)}")
+                          f"against {_label(other)}")
         lines.append(f"- single objectives of the reported design: {_label(ref)} significantly better / worse in "
                      + "; ".join(counts) + ".")
     return lines + [""]
@@ -392,27 +392,27 @@ def _highest_median_lines(study: StudyAnalysis) -> list[str]:
 
 def _significance_lines(study: StudyAnalysis) -> list[str]:
     ref = _label(study.reference)
-    tested = [c for c in study.cases if c.comparisons]
-    powerless = [c.case for c in tested if not c.smallest_p_holm < study.alpha]
+    tested = [case for case in study.cases if case.comparisons]
+    powerless = [case.case for case in tested if not case.smallest_p_holm < study.alpha]
     lines = []
     if powerless:
         lines.append(f"- **No difference can be significant in {_cases_phrase(powerless)}**: with these numbers "
                      "of runs the smallest attainable Holm-adjusted p is at least alpha (see the case below); "
                      "the counts below are zero there whatever the runs.")
-    others = list(dict.fromkeys(o for c in tested for o in c.others))
-    for o in others:
+    others = list(dict.fromkeys(other for case in tested for other in case.others))
+    for other in others:
         found = {"better": [], "worse": []}
         total = 0
         for case in tested:
             for metric in HEADLINE_METRICS:
-                if o in case.others:
+                if other in case.others:
                     total += 1
-                    outcome = case.comparison(metric, o).outcome
+                    outcome = case.comparison(metric, other).outcome
                     if outcome in found:
                         found[outcome].append(f"case {case.case} {metric}")
         better, worse = found["better"], found["worse"]
         lines.append(
-            f"- {ref} against {_label(o)} ({total} case x measure comparisons): "
+            f"- {ref} against {_label(other)} ({total} case x measure comparisons): "
             f"significantly better in {len(better)}{' (' + '; '.join(better) + ')' if better else ''}, "
             f"significantly worse in {len(worse)}{' (' + '; '.join(worse) + ')' if worse else ''}, "
             f"no significant difference in {total - len(better) - len(worse)}.")
@@ -457,11 +457,11 @@ def _tests_table(case: CaseAnalysis, study: StudyAnalysis) -> list[str]:
     ref = _label(study.reference)
     lines = [f"Mann-Whitney U, {ref} against each algorithm (p, Holm-adjusted p, A12; "
              f"**better** / **worse** only when p_Holm < {study.alpha}):", "",
-             "| metric | " + " | ".join(f"vs {_label(o)}" for o in case.others) + " |",
+             "| metric | " + " | ".join(f"vs {_label(other)}" for other in case.others) + " |",
              "|---|" + "---|" * len(case.others)]
     for metric in case.metrics:
         cells = [f"p={format_p(c.p)}, p_Holm={format_p(c.p_holm)}, A12={format_number(c.a12, 2)}: **{c.outcome}**"
-                 for c in (case.comparison(metric, o) for o in case.others)]
+                 for c in (case.comparison(metric, other) for other in case.others)]
         lines.append(f"| {metric} | " + " | ".join(cells) + " |")
     return lines + [""]
 
