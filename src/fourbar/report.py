@@ -287,7 +287,7 @@ def _mode_lines(study: StudyAnalysis) -> list[str]:
     if paper_rule:
         rule = ("(the smallest max ratio)" if study.balanced
                 else "under Algorithm 2 (strict improvement in every objective)")
-        reported.append(f"{'/'.join(paper_rule)}: their best-so-far {rule}")
+        reported.append(f"{'/'.join(paper_rule)}: the best-so-far {rule}")
     if nsga2:
         reported.append("NSGA-II: the balanced member of everything it evaluated "
                         "(smallest largest normalised objective)")
