@@ -187,3 +187,22 @@ def test_four_seeds_raw_p_below_alpha_but_holm_makes_nothing_significant(tmp_pat
     assert "that takes at least 5 runs of each algorithm" in text
     rows = read_csv(tmp_path / "tests.csv")
     assert all(float(r["p"]) < 0.05 and r["significant"] == "False" for r in rows)
+
+
+def test_certificate_table_and_sentence_are_the_runs_medians():
+    from fourbar.report import analyse, render_markdown
+
+    gaps = {"cs": [0.5, 1.5, 2.5], "hcsfa": [3.0, 4.0, 8.0]}
+    results = []
+    for alg, values in gaps.items():
+        for seed, gap in enumerate(values, start=1):
+            r = fake_run(alg, seed, 0.5, 90.0, [90.0, 90.0, 90.0])
+            r["certificate"] = {"lengths": {}, "bound_percent": 95.0, "design_percent": 95.0 - gap,
+                                "gap_points": gap}
+            results.append(r)
+    md = render_markdown(analyse(results))
+    assert "H-CS-FA's Case-3 design is a median 4 points below the best possible" in md
+    assert "CS's Case-3 design is a median 1.5 points below" in md
+    row = next(line for line in md.splitlines() if line.startswith("| H-CS-FA |") and "[" in line
+               and "95" in line)
+    assert row.split("|")[2].strip() == "4 [3.5, 6]"  # numpy's linear quartiles of 3, 4, 8

@@ -94,6 +94,10 @@ class RunGroup:
     def median_wall_time_s(self) -> float:
         return float(np.median([r["wall_time_s"] for r in self.runs]))
 
+    def certificate_values(self, key: str) -> np.ndarray:
+        """(runs,) values of ``key`` of each run's certificate (NaN where a run has none)."""
+        return np.array([float((r.get("certificate") or {}).get(key, np.nan)) for r in self.runs])
+
 
 @dataclass(frozen=True)
 class MetricSummary:
@@ -384,7 +388,7 @@ def _case_verdict_lines(case: CaseAnalysis, study: StudyAnalysis) -> list[str]:
                           f"against {_label(other)}")
         lines.append(f"- single objectives of the reported design: {_label(ref)} significantly better / worse in "
                      + "; ".join(counts) + ".")
-    return lines + [""]
+    return lines + _certificate_sentence(case) + [""]
 
 
 def _highest_median_lines(study: StudyAnalysis) -> list[str]:
@@ -475,9 +479,43 @@ def _tests_table(case: CaseAnalysis, study: StudyAnalysis) -> list[str]:
     return lines + [""]
 
 
+#: (certificate key, column title) of the certificate table.
+CERTIFICATE_COLUMNS = (("gap_points", "gap B - D [points]"), ("bound_percent", "best possible B %"),
+                       ("design_percent", "design D %"))
+
+
+def _quartile_text(values, digits=3) -> str:
+    q25, median, q75 = quartiles(values)
+    return f"{format_number(median, digits)} [{format_number(q25, digits)}, {format_number(q75, digits)}]"
+
+
+def _certificate_table(case: CaseAnalysis) -> list[str]:
+    if not any(np.isfinite(g.certificate_values("gap_points")).any() for g in case.groups):
+        return []
+    lines = ["Certificate of the reported design at its own lengths: D its smallest reduction over the case's "
+             "objectives, B the largest that any mass distribution within the bounds reaches at those lengths "
+             "(a certified bound, docs/balancing.md), gap = B - D:", "",
+             "| algorithm | " + " | ".join(t for _, t in CERTIFICATE_COLUMNS) + " |",
+             "|---|" + "---|" * len(CERTIFICATE_COLUMNS)]
+    for g in case.groups:
+        lines.append(f"| {_label(g.algorithm)} | "
+                     + " | ".join(_quartile_text(g.certificate_values(k)) for k, _ in CERTIFICATE_COLUMNS) + " |")
+    return lines + [""]
+
+
+def _certificate_sentence(case: CaseAnalysis) -> list[str]:
+    parts = []
+    for g in case.groups:
+        median = quartiles(g.certificate_values("gap_points"))[1]
+        if np.isfinite(median):
+            parts.append(f"{_label(g.algorithm)}'s Case-{case.case} design is a median "
+                         f"{format_number(median, 3)} points below the best possible at its lengths")
+    return [f"- Certificate: {'; '.join(parts)}."] if parts else []
+
+
 def _case_section(case: CaseAnalysis, study: StudyAnalysis, figures: dict | None) -> list[str]:
     lines = [f"## Case {case.case}: {', '.join(case.objectives)}", "", *_algorithm_table(case), "",
-             *_reduction_table(case), "", *_tests_table(case, study)]
+             *_reduction_table(case), "", *_certificate_table(case), *_tests_table(case, study)]
     if figures:
         lines += [f"![box plots, case {case.case}](figures/{figures['box']})", "",
                   f"![convergence, case {case.case}](figures/{figures['convergence']})", ""]
