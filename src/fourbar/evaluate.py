@@ -3,12 +3,19 @@
 The time grid of the paper (eqs. 51-56): t_i = duration * i / (samples - 1),
 i = 0..samples-1; with the defaults t_i = 0.001 i s, one revolution at 300 rpm.
 The crank turns counter-clockwise at constant speed from theta1(0) = 0.
+
+Feasibility does not depend on the grid: a design is evaluated only when its crank
+turns a whole revolution on the branch (the closed form of
+:func:`fourbar.assembly.full_rotation`) and, if asked, when its transmission angle
+stays within [min_transmission_angle, 180 deg - min_transmission_angle] throughout.
 """
 import functools
 import math
 
 import numpy as np
 
+from .assembly import (assembly_failure, full_rotation, transmission_angle_range,
+                       worst_transmission_angle)
 from .design import DESIGN_VARIABLES, RESPONSES, InfeasibleDesign, as_vector, check_physical
 from .generated import kernels
 
@@ -36,8 +43,30 @@ def time_grid(rpm: float, samples: int, duration: float):
     return (*arrays, omega)
 
 
+def _transmission_limit(min_transmission_angle):
+    """The limit in rad, or None; ValueError unless 0 <= degrees <= 90."""
+    if min_transmission_angle is None:
+        return None
+    d = min_transmission_angle
+    if isinstance(d, bool) or not isinstance(d, (int, float, np.integer, np.floating)) \
+            or not 0.0 <= d <= 90.0:
+        raise ValueError(f"min_transmission_angle must be a number of degrees in [0, 90], got {d!r}")
+    return math.radians(d)
+
+
+def _infeasible_reason(v, limit):
+    """One line saying why design ``v`` (16,) is excluded before evaluation, or None."""
+    reason = assembly_failure(v)
+    if reason is None and limit is not None and not worst_transmission_angle(v) >= limit:
+        lo, hi = (math.degrees(float(a)) for a in transmission_angle_range(v))
+        reason = (f"the transmission angle must stay within [{math.degrees(limit):.6g}, "
+                  f"{180 - math.degrees(limit):.6g}] deg, but over the revolution it ranges "
+                  f"over [{lo:.6g}, {hi:.6g}] deg")
+    return reason
+
+
 def responses(x, *, rpm: float = 300.0, samples: int = 201, duration: float = 0.2,
-              g: float = G) -> dict:
+              g: float = G, min_transmission_angle=None) -> dict:
     """Time series of one design over the time grid.
 
     Parameters
@@ -50,6 +79,9 @@ def responses(x, *, rpm: float = 300.0, samples: int = 201, duration: float = 0.
         The time grid: ``samples`` points from 0 to ``duration`` s inclusive.
     g : float
         Gravity, m/s^2, acting along -y.
+    min_transmission_angle : float, optional
+        Degrees in [0, 90]: the design must keep its transmission angle within
+        [this, 180 - this] over the whole revolution (exact, not at the samples).
 
     Returns
     -------
@@ -61,15 +93,20 @@ def responses(x, *, rpm: float = 300.0, samples: int = 201, duration: float = 0.
     Raises
     ------
     InfeasibleDesign
-        When the design is not physical or cannot be assembled at some sample.
+        When the design is not physical, its crank cannot turn a whole revolution,
+        or it breaks ``min_transmission_angle``; the message says why in one line.
     """
     v = as_vector(x)
     check_physical(v)
+    limit = _transmission_limit(min_transmission_angle)
     t, th1, c1, s1, omega = time_grid(float(rpm), samples, float(duration))
     out = np.empty((samples, len(RESPONSES)))
     kin = np.empty((samples, 6))
+    reason = _infeasible_reason(v, limit)
+    if reason is not None:
+        raise InfeasibleDesign(reason)
     status = kernels.responses(v, c1, s1, omega, float(g), out, kin)
-    if status >= 0:
+    if status >= 0:  # only within rounding of the closed form's boundary
         L1, L2, L3, L4 = v[:4]
         i = status
         reach = math.hypot(L4 - L1 * c1[i], L1 * s1[i])
@@ -86,7 +123,7 @@ def responses(x, *, rpm: float = 300.0, samples: int = 201, duration: float = 0.
 
 
 def objectives(X, *, rpm: float = 300.0, samples: int = 201, duration: float = 0.2,
-               g: float = G) -> np.ndarray:
+               g: float = G, min_transmission_angle=None) -> np.ndarray:
     """The paper's objective F_j (eq. 51) for a population, in one parallel kernel call.
 
     F_j = sqrt(sum_i f_j(t_i)^2) / (samples - 1), for the 12 :data:`RESPONSES`.
@@ -95,12 +132,15 @@ def objectives(X, *, rpm: float = 300.0, samples: int = 201, duration: float = 0
     ----------
     X : array_like, shape (n, 16) or (16,)
         Designs in :data:`DESIGN_VARIABLES` order, SI units.
+    min_transmission_angle : float, optional
+        Degrees in [0, 90], as in :func:`responses`.
 
     Returns
     -------
     ndarray, shape (n, 12) (or (12,) for one design)
-        N or N m; a row of ``inf`` for a design that is not physical or cannot be
-        assembled at some sample (never NaN).
+        N or N m; a row of ``inf`` for a design that is not physical, whose crank
+        cannot turn a whole revolution, or that breaks ``min_transmission_angle``
+        (never NaN).
     """
     A = np.ascontiguousarray(X, dtype=np.float64)
     one = A.ndim == 1
@@ -108,14 +148,22 @@ def objectives(X, *, rpm: float = 300.0, samples: int = 201, duration: float = 0
         A = A[None, :]
     if A.ndim != 2 or A.shape[1] != len(DESIGN_VARIABLES):
         raise ValueError(f"X must have shape (n, {len(DESIGN_VARIABLES)}), got {np.shape(X)}")
+    limit = _transmission_limit(min_transmission_angle)
     _, _, c1, s1, omega = time_grid(float(rpm), samples, float(duration))
     out = np.empty((A.shape[0], len(RESPONSES)))
     kernels.objectives(A, c1, s1, omega, float(g), out)
+    ok = full_rotation(A)
+    if limit is not None:
+        ok &= worst_transmission_angle(A) >= limit  # NaN (no rotation) compares False
+    out[~ok] = np.inf
     return out[0] if one else out
 
 
 def check_design(x, **grid) -> np.ndarray:
-    """Validate one design (raise :class:`InfeasibleDesign` with the reason) and return it (16,)."""
+    """Validate one design (raise :class:`InfeasibleDesign` with the reason) and return it (16,).
+
+    ``grid``: keywords of :func:`responses` (``rpm samples duration g min_transmission_angle``).
+    """
     responses(x, **grid)
     return as_vector(x)
 
