@@ -14,6 +14,10 @@ noise of a shared machine hits every row alike; ratios are times against row 1):
 (c2) the same C on all threads (one ctypes call per Python thread on its share of
     the rows; ctypes releases the GIL): what the cores deliver in parallel at the
     moment of the run, the reference for the threads' speed-up of row (a);
+(e) the closed-form whole-revolution check alone (``fourbar.assembly.full_rotation``
+    on the (n, 16) array), which row (a) includes: the cost of exact feasibility;
+(f) ``fourbar.assembly.worst_transmission_angle`` alone, what
+    ``min_transmission_angle=`` adds to row (a);
 (d) what a user would write without this tool: SymPy ``lambdify`` (NumPy backend)
     of the derived expressions (``derive.kane.derive()`` responses and
     ``derive.kinematics``), vectorised over the time grid, a Python loop over the
@@ -36,6 +40,7 @@ import numpy as np
 from _machine import cpu_model  # tools/ is on sys.path when a tool runs
 
 import fourbar
+from fourbar.assembly import full_rotation, worst_transmission_angle
 from fourbar.benchmark import BOUNDS
 from fourbar.evaluate import G, time_grid
 
@@ -175,13 +180,21 @@ def main(argv=None):
                 t_.join()
             return time.perf_counter() - t0
 
-        rows = {"a": [], "b": [], "c": [], "c2": []}
-        run_numba(threads)(), run_numba(1)(), run_c(), run_c_threads()  # warm-up
+        def run_numpy(f):
+            def g():
+                t0 = time.perf_counter()
+                f(X)
+                return time.perf_counter() - t0
+            return g
+
+        runs = {"a": run_numba(threads), "b": run_numba(1), "c": run_c, "c2": run_c_threads,
+                "e": run_numpy(full_rotation), "f": run_numpy(worst_transmission_angle)}
+        rows = {k: [] for k in runs}
+        for f in runs.values():  # warm-up
+            f()
         for _ in range(args.reps):
-            rows["a"].append(run_numba(threads)())
-            rows["b"].append(run_numba(1)())
-            rows["c"].append(run_c())
-            rows["c2"].append(run_c_threads())
+            for k, f in runs.items():
+                rows[k].append(f())
         numba.set_num_threads(threads)
         layer = numba.threading_layer()
 
@@ -206,6 +219,8 @@ def main(argv=None):
         "c": f"hand-written C (`{c_cmd}`), 1 thread",
         "c2": f"the same C, {threads} threads (one call per thread on 1/{threads} of the rows)",
         "d": f"SymPy `lambdify` + NumPy, Python loop ({len(Xs)} designs)",
+        "e": "closed-form whole-revolution check alone (`assembly.full_rotation`, NumPy)",
+        "f": "worst transmission angle alone (`assembly.worst_transmission_angle`, NumPy)",
     }
     print()
     print("Machine:", cpu_model(), f"| {os.cpu_count()} cores |",
@@ -218,8 +233,8 @@ def main(argv=None):
     print()
     print("| evaluator | µs per design | time / row 1 |")
     print("|---|---:|---:|")
-    for k in ("a", "b", "c", "c2", "d"):
-        print(f"| ({k}) {labels[k]} | {per[k]:.2f} | {per[k] / per['a']:.2f} |")
+    for k in ("a", "b", "c", "c2", "d", "e", "f"):
+        print(f"| ({k}) {labels[k]} | {per[k]:.3g} | {per[k] / per['a']:.3g} |")
     print()
     print(f"1 thread / C: {per['b'] / per['c']:.2f}x;  1 thread / {threads} threads: "
           f"{per['b'] / per['a']:.2f}x (C: {per['c'] / per['c2']:.2f}x);  lambdify / 1 thread: "
