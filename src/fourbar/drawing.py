@@ -1,0 +1,209 @@
+"""Pictures of the linkage: one design at a crank angle, designs side by side, and
+an animated revolution with the shaking force drawn at O1.
+
+Each function returns what it drew (joint and mass-centre coordinates, m; the
+force arrows, N) so that a picture can be checked by its content.  The artists
+carry gids (``link1 link2 link3 ground pivots joints arm1..3 C1..C3 shaking``)
+for the same purpose.  matplotlib is imported lazily and draws off-screen.
+"""
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from .assembly import positions
+from .design import as_vector
+from .evaluate import G, grid_for, responses
+from .io import atomic_savefig
+
+__all__ = ["draw_linkage", "linkage_figure", "comparison_figure", "animate_revolution"]
+
+_LINKS = (("link1", "O1", "O2"), ("link2", "O2", "O3"), ("link3", "O4", "O3"))
+_ARMS = (("arm1", "O1", "C1"), ("arm2", "O2", "C2"), ("arm3", "O4", "C3"))
+_POINTS = ("O1", "O2", "O3", "O4", "C1", "C2", "C3")
+
+
+def _pyplot():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def _extent(designs, frames=73):
+    """(xmin, xmax, ymin, ymax) holding every joint and mass centre over a revolution, m."""
+    th = np.linspace(0.0, 2 * np.pi, frames)
+    pts = np.concatenate([positions(x, th)[k] for x in designs for k in _POINTS])
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    pad = 0.08 * float(np.max(hi - lo))
+    return lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad
+
+
+def _at(p, k):
+    return {n: np.asarray(p[n][k]) for n in _POINTS}
+
+
+def draw_linkage(ax, x, theta1=0.0, *, colour="C0", names=True) -> dict:
+    """Draw design ``x`` at crank angle ``theta1`` (rad) on the matplotlib Axes ``ax``.
+
+    Links are bars between their joints, the ground pivots O1, O4 triangles, each
+    mass centre C_p a marker at its true place with a thin arm to its base joint (so
+    a counterweight beyond a joint shows).
+
+    Returns
+    -------
+    dict
+        ``O1 O2 O3 O4 C1 C2 C3``: the drawn points, arrays of shape (2,), m;
+        ``artists``: {gid: Line2D}.
+    """
+    p = {k: np.asarray(v) for k, v in positions(x, float(theta1)).items()}
+    art = {}
+    (art["ground"],) = ax.plot(*np.array([p["O1"], p["O4"]]).T, ls="--", color="0.5", lw=1,
+                               gid="ground", zorder=1)
+    for gid, a, b in _LINKS:
+        (art[gid],) = ax.plot(*np.array([p[a], p[b]]).T, color=colour, lw=5, alpha=0.8,
+                              solid_capstyle="round", gid=gid, zorder=2)
+    for gid, a, b in _ARMS:
+        (art[gid],) = ax.plot(*np.array([p[a], p[b]]).T, ls=":", color="k", lw=1, gid=gid, zorder=3)
+    (art["pivots"],) = ax.plot(*np.array([p["O1"], p["O4"]]).T, "^", ms=12, color="0.3",
+                               ls="none", gid="pivots", zorder=4)
+    (art["joints"],) = ax.plot(*np.array([p["O1"], p["O2"], p["O3"], p["O4"]]).T, "o", ms=6,
+                               mfc="white", mec="k", ls="none", gid="joints", zorder=5)
+    for k in (1, 2, 3):
+        (art[f"C{k}"],) = ax.plot(*p[f"C{k}"], marker="o", ms=8, color="k", mfc="gold",
+                                  ls="none", gid=f"C{k}", zorder=6)
+    if names:
+        for n in _POINTS:
+            ax.annotate(n, p[n], xytext=(5, 5), textcoords="offset points", fontsize=8)
+    ax.set_aspect("equal")
+    ax.grid(alpha=0.3)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    return {**{n: p[n] for n in _POINTS}, "artists": art}
+
+
+def linkage_figure(path, x, theta1=0.0, title=None) -> dict:
+    """Write the picture of design ``x`` at ``theta1`` (rad) to ``path`` (.png or .svg).
+
+    Returns the drawn points as :func:`draw_linkage` does.
+    """
+    return comparison_figure(path, [(title or "design", x)], theta1)[0]
+
+
+def comparison_figure(path, designs, theta1=0.0, title=None) -> list:
+    """Designs side by side at the same crank angle and the same scale.
+
+    Parameters
+    ----------
+    path : str or Path
+        Output image (.png or .svg).
+    designs : list of (label, x)
+        E.g. ``[("original", x0), ("optimised", x)]``.
+    theta1 : float
+        Crank angle, rad.
+
+    Returns
+    -------
+    list of dict, one per design, as :func:`draw_linkage` returns.
+    """
+    plt = _pyplot()
+    vs = [as_vector(x) for _, x in designs]
+    x0, x1, y0, y1 = _extent(vs)
+    fig, axes = plt.subplots(1, len(vs), figsize=(5.5 * len(vs), 5), squeeze=False)
+    drawn = []
+    for ax, (label, _), v, c in zip(axes[0], designs, vs, ("C0", "C1", "C2", "C3")):
+        drawn.append(draw_linkage(ax, v, theta1, colour=c))
+        ax.set_xlim(x0, x1)
+        ax.set_ylim(y0, y1)
+        ax.set_title(f"{label}, theta1 = {np.degrees(theta1):.1f} deg")
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    atomic_savefig(fig, path)
+    plt.close(fig)
+    return drawn
+
+
+def _revolution(x, rpm, frames, g):
+    """Positions and shaking force at ``frames`` equal steps of one revolution."""
+    s = responses(x, **grid_for(rpm, samples=frames + 1), g=g)  # last sample = first
+    th = s["theta1"][:-1]
+    p = positions(x, th)
+    F = np.stack([s["F_shx"][:-1], s["F_shy"][:-1]], axis=-1)
+    return th, p, F
+
+
+def animate_revolution(path, x, *, rpm=300.0, frames=72, fps=24, dpi=80, g=G) -> dict:
+    """Write a GIF of one revolution of ``x``, the shaking force an arrow at O1.
+
+    Written with matplotlib's Pillow writer (no external program), atomically.
+
+    Parameters
+    ----------
+    path : str or Path
+        Output ``.gif``.
+    rpm : float
+        Crank speed (the shaking force grows with its square).
+    frames : int
+        Frames per revolution, >= 2; frame k is theta1 = 2 pi k / frames.
+
+    Returns
+    -------
+    dict
+        ``theta1`` (frames,) rad; ``O1 .. C3`` (frames, 2) m, the drawn points;
+        ``F_sh`` (frames, 2) N, the drawn force; ``arrow_scale`` m per N (the arrow
+        of frame k runs from O1 to O1 + arrow_scale * F_sh[k]).
+    """
+    from matplotlib.animation import FuncAnimation, PillowWriter
+    if not (isinstance(frames, (int, np.integer)) and frames >= 2):
+        raise ValueError(f"frames must be an integer >= 2, got {frames!r}")
+    plt = _pyplot()
+    v = as_vector(x)
+    th, p, F = _revolution(v, rpm, int(frames), g)
+    x0, x1, y0, y1 = _extent([v])
+    fmax = float(np.max(np.hypot(F[:, 0], F[:, 1])))
+    scale = 0.4 * v[3] / fmax if fmax > 0 else 0.0
+    fig, ax = plt.subplots(figsize=(6, 5))
+    drawn = draw_linkage(ax, v, th[0], names=False)
+    art = drawn["artists"]
+    arrow = ax.quiver([0.0], [0.0], [scale * F[0, 0]], [scale * F[0, 1]], angles="xy",
+                      scale_units="xy", scale=1.0, color="C3", width=0.008, gid="shaking", zorder=7)
+    ax.set_xlim(min(x0, -0.45 * v[3]), max(x1, 0.45 * v[3]))
+    ax.set_ylim(min(y0, -0.45 * v[3]), max(y1, 0.45 * v[3]))
+    text = ax.set_title("")
+
+    def update(k):
+        q = _at(p, k)
+        for gid, a, b in _LINKS + _ARMS:
+            art[gid].set_data(*np.array([q[a], q[b]]).T)
+        art["joints"].set_data(*np.array([q["O1"], q["O2"], q["O3"], q["O4"]]).T)
+        for c in (1, 2, 3):
+            art[f"C{c}"].set_data([q[f"C{c}"][0]], [q[f"C{c}"][1]])
+        arrow.set_UVC([scale * F[k, 0]], [scale * F[k, 1]])
+        text.set_text(f"theta1 = {np.degrees(th[k]):5.1f} deg   |F_sh| = "
+                      f"{np.hypot(*F[k]):8.2f} N  (at {rpm:g} rpm)")
+        return [*art.values(), arrow, text]
+
+    anim = FuncAnimation(fig, update, frames=len(th), blit=False)
+    _atomic_animation(anim, Path(path), PillowWriter(fps=fps), dpi)
+    plt.close(fig)
+    return {"theta1": th, **{n: p[n] for n in _POINTS}, "F_sh": F, "arrow_scale": scale,
+            "artists": {**art, "shaking": arrow}}
+
+
+def _atomic_animation(anim, path, writer, dpi):
+    """anim.save through a temporary file beside ``path``, then rename; the user's umask."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
+    os.close(fd)
+    try:
+        anim.save(tmp, writer=writer, dpi=dpi)
+        mask = os.umask(0)
+        os.umask(mask)
+        os.chmod(tmp, 0o666 & ~mask)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise

@@ -1,0 +1,97 @@
+"""Pictures of the linkage checked by their content: the drawn joints, mass centres
+and shaking-force arrow equal the kinematics and loads of the independent
+Newton-Euler oracle (tests/reference/newton_euler.py), placed by the conventions
+of docs/conventions.md (C_p at d_p, alpha_p from the base joint O1, O2, O4)."""
+import numpy as np
+import pytest
+from PIL import Image
+
+from fourbar import drawing
+from fourbar.benchmark import ORIGINAL
+from tests.reference import newton_euler
+
+# a counterweighted crank and rocker: C1 beyond O1, C3 off the rocker's line
+COUNTERWEIGHTED = ORIGINAL.copy()
+COUNTERWEIGHTED[[4, 6, 7, 13, 15]] = np.pi, 0.5, 0.4, 0.08, 0.2
+
+
+def e(a):
+    return np.array([np.cos(a), np.sin(a)])
+
+
+def expected_points(x, th1, th2, th3):
+    """Joints and mass centres from the oracle's angles, by the conventions, m."""
+    L1, L2, L3, L4, a1, a2, a3 = x[:7]
+    d1, d2, d3 = x[13:16]
+    O2 = L1 * e(th1)
+    O4 = np.array([L4, 0.0])
+    return {"O1": np.zeros(2), "O2": O2, "O3": O2 + L2 * e(th2), "O4": O4,
+            "C1": d1 * e(th1 + a1), "C2": O2 + d2 * e(th2 + a2), "C3": O4 + d3 * e(th3 + a3),
+            "O3_from_rocker": O4 + L3 * e(th3)}
+
+
+def drawn_points(artists):
+    """The points as the artists hold them (Line2D data), m."""
+    xy = {g: a.get_xydata() for g, a in artists.items() if g != "shaking"}
+    return {"O1": xy["link1"][0], "O2": xy["link1"][1], "O3": xy["link2"][1], "O4": xy["link3"][0],
+            "O3_from_rocker": xy["link3"][1], "C1": xy["C1"][0], "C2": xy["C2"][0],
+            "C3": xy["C3"][0], "arm1": xy["arm1"][1], "arm2": xy["arm2"][1], "arm3": xy["arm3"][1],
+            "pivots": xy["pivots"]}
+
+
+def test_comparison_picture_shows_the_true_joints_and_mass_centres(tmp_path):
+    k, n = 2, 12  # theta1 = 60 deg on a 12-step revolution
+    ref = {name: newton_euler.responses(x, samples=n + 1, duration=0.2)
+           for name, x in (("original", ORIGINAL), ("counterweighted", COUNTERWEIGHTED))}
+    th1 = ref["original"]["theta1"][k]
+    out = tmp_path / "cmp.png"
+    drawn = drawing.comparison_figure(out, [("original", ORIGINAL), ("counterweighted", COUNTERWEIGHTED)], th1)
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    for d, (name, x) in zip(drawn, (("original", ORIGINAL), ("counterweighted", COUNTERWEIGHTED))):
+        r = ref[name]
+        want = expected_points(x, r["theta1"][k], r["theta2"][k], r["theta3"][k])
+        got = drawn_points(d["artists"])
+        for p in want:
+            np.testing.assert_allclose(got[p], want[p], atol=1e-9, err_msg=f"{name} {p}")
+        for c in (1, 2, 3):  # the thin arm ends at the mass centre
+            np.testing.assert_allclose(got[f"arm{c}"], want[f"C{c}"], atol=1e-9)
+        np.testing.assert_allclose(got["pivots"], [want["O1"], want["O4"]], atol=1e-12)
+    # the counterweight lies beyond O1, opposite the crank pin
+    assert drawn[1]["C1"] @ drawn[1]["O2"] < 0 < drawn[0]["C1"] @ drawn[0]["O2"]
+
+
+def test_svg_output(tmp_path):
+    out = tmp_path / "b1.svg"
+    drawing.linkage_figure(out, ORIGINAL, 0.3)
+    assert "<svg" in out.read_text()[:2000]
+
+
+def test_animation_frames_and_shaking_force_arrow(tmp_path):
+    frames, rpm = 6, 600.0
+    out = tmp_path / "rev.gif"
+    d = drawing.animate_revolution(out, COUNTERWEIGHTED, rpm=rpm, frames=frames, dpi=30)
+    with Image.open(out) as im:
+        assert im.n_frames == frames
+    r = newton_euler.responses(COUNTERWEIGHTED, rpm=rpm, samples=frames + 1, duration=60 / rpm)
+    np.testing.assert_allclose(d["theta1"], 2 * np.pi * np.arange(frames) / frames, atol=1e-12)
+    F = np.stack([r["F_shx"], r["F_shy"]], axis=-1)[:-1]
+    np.testing.assert_allclose(d["F_sh"], F, rtol=1e-9, atol=1e-9 * np.abs(F).max())
+    for k in range(frames):
+        want = expected_points(COUNTERWEIGHTED, r["theta1"][k], r["theta2"][k], r["theta3"][k])
+        for p in ("O2", "O3", "C1", "C2", "C3"):
+            np.testing.assert_allclose(d[p][k], want[p], atol=1e-9)
+    # the artists hold the last frame: linkage and arrow (from O1, force times the scale)
+    k = frames - 1
+    want = expected_points(COUNTERWEIGHTED, r["theta1"][k], r["theta2"][k], r["theta3"][k])
+    got = drawn_points(d["artists"])
+    for p in ("O2", "O3", "O3_from_rocker", "C1", "C2", "C3"):
+        np.testing.assert_allclose(got[p], want[p], atol=1e-9)
+    q = d["artists"]["shaking"]
+    np.testing.assert_allclose(q.get_offsets()[0], [0.0, 0.0])
+    np.testing.assert_allclose([q.U[0], q.V[0]], d["arrow_scale"] * F[k], rtol=1e-9)
+    assert d["arrow_scale"] > 0
+
+
+def test_bad_frames(tmp_path):
+    with pytest.raises(ValueError, match="frames"):
+        drawing.animate_revolution(tmp_path / "x.gif", ORIGINAL, frames=1)
