@@ -10,9 +10,9 @@ from fourbar import drawing
 from fourbar.benchmark import ORIGINAL
 from tests.reference import newton_euler
 
-# a counterweighted crank and rocker: C1 beyond O1, C3 off the rocker's line
+# a counterweighted crank and rocker: C1 beyond O1, C2 and C3 off their links' lines
 COUNTERWEIGHTED = ORIGINAL.copy()
-COUNTERWEIGHTED[[4, 6, 7, 13, 15]] = np.pi, 0.5, 0.4, 0.08, 0.2
+COUNTERWEIGHTED[[4, 5, 6, 7, 13, 15]] = np.pi, 0.3, 0.5, 0.4, 0.08, 0.2
 
 
 def e(a):
@@ -30,13 +30,20 @@ def expected_points(x, th1, th2, th3):
             "O3_from_rocker": O4 + L3 * e(th3)}
 
 
-def drawn_points(artists):
-    """The points as the artists hold them (Line2D data), m."""
+#: every drawn bar and arm: (gid, start point, end point)
+SEGMENTS = (("link1", "O1", "O2"), ("link2", "O2", "O3"), ("link3", "O4", "O3_from_rocker"),
+            ("arm1", "O1", "C1"), ("arm2", "O2", "C2"), ("arm3", "O4", "C3"))
+
+
+def check_drawn(artists, want):
+    """Every bar, arm, marker as the artists hold it (Line2D data) equals ``want``, m."""
     xy = {g: a.get_xydata() for g, a in artists.items() if g != "shaking"}
-    return {"O1": xy["link1"][0], "O2": xy["link1"][1], "O3": xy["link2"][1], "O4": xy["link3"][0],
-            "O3_from_rocker": xy["link3"][1], "C1": xy["C1"][0], "C2": xy["C2"][0],
-            "C3": xy["C3"][0], "arm1": xy["arm1"][1], "arm2": xy["arm2"][1], "arm3": xy["arm3"][1],
-            "pivots": xy["pivots"]}
+    for gid, a, b in SEGMENTS:
+        np.testing.assert_allclose(xy[gid], [want[a], want[b]], atol=1e-9, err_msg=gid)
+    for c in ("C1", "C2", "C3"):
+        np.testing.assert_allclose(xy[c], [want[c]], atol=1e-9, err_msg=c)
+    np.testing.assert_allclose(xy["pivots"], [want["O1"], want["O4"]], atol=1e-12)
+    np.testing.assert_allclose(xy["joints"], [want[p] for p in ("O1", "O2", "O3", "O4")], atol=1e-9)
 
 
 def test_comparison_picture_shows_the_true_joints_and_mass_centres(tmp_path):
@@ -49,13 +56,7 @@ def test_comparison_picture_shows_the_true_joints_and_mass_centres(tmp_path):
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     for d, (name, x) in zip(drawn, (("original", ORIGINAL), ("counterweighted", COUNTERWEIGHTED))):
         r = ref[name]
-        want = expected_points(x, r["theta1"][k], r["theta2"][k], r["theta3"][k])
-        got = drawn_points(d["artists"])
-        for p in want:
-            np.testing.assert_allclose(got[p], want[p], atol=1e-9, err_msg=f"{name} {p}")
-        for c in (1, 2, 3):  # the thin arm ends at the mass centre
-            np.testing.assert_allclose(got[f"arm{c}"], want[f"C{c}"], atol=1e-9)
-        np.testing.assert_allclose(got["pivots"], [want["O1"], want["O4"]], atol=1e-12)
+        check_drawn(d["artists"], expected_points(x, r["theta1"][k], r["theta2"][k], r["theta3"][k]))
     # the counterweight lies beyond O1, opposite the crank pin
     assert drawn[1]["C1"] @ drawn[1]["O2"] < 0 < drawn[0]["C1"] @ drawn[0]["O2"]
 
@@ -82,10 +83,8 @@ def test_animation_frames_and_shaking_force_arrow(tmp_path):
             np.testing.assert_allclose(d[p][k], want[p], atol=1e-9)
     # the artists hold the last frame: linkage and arrow (from O1, force times the scale)
     k = frames - 1
-    want = expected_points(COUNTERWEIGHTED, r["theta1"][k], r["theta2"][k], r["theta3"][k])
-    got = drawn_points(d["artists"])
-    for p in ("O2", "O3", "O3_from_rocker", "C1", "C2", "C3"):
-        np.testing.assert_allclose(got[p], want[p], atol=1e-9)
+    check_drawn(d["artists"], expected_points(COUNTERWEIGHTED, r["theta1"][k], r["theta2"][k],
+                                              r["theta3"][k]))
     q = d["artists"]["shaking"]
     np.testing.assert_allclose(q.get_offsets()[0], [0.0, 0.0])
     np.testing.assert_allclose([q.U[0], q.V[0]], d["arrow_scale"] * F[k], rtol=1e-9)
