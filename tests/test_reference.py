@@ -24,7 +24,7 @@ B1 = ne.B1
 
 
 def random_design(rng):
-    """A design in the B1 bounds box (design.md section 3), shape (16,)."""
+    """A design in the B1 bounds box (fourbar.benchmark.BOUNDS["b1"]), shape (16,)."""
     x = B1.copy()
     x[0:4] = B1[0:4] * rng.uniform(0.9, 1.1, 4)
     x[4:7] = rng.uniform(-math.pi, math.pi, 3)

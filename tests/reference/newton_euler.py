@@ -3,8 +3,8 @@
 This module is a test oracle. It is derived from first principles and imports
 nothing from ``derive/`` or ``fourbar`` so that it can catch errors there.
 
-Conventions (``/work/shared/design.md``, sections 2 and 4)
-------------------------------------------------------------
+Conventions (``docs/conventions.md`` of this repository)
+-------------------------------------------------------
 * SI units: m, kg, kg m^2, rad, s, N, N m. Gravity ``g`` acts along -y.
 * ``O1 = (0, 0)``, ``O4 = (L4, 0)``; crank 1 = O1O2 (``L1``, ``theta1``),
   coupler 2 = O2O3 (``L2``, ``theta2``), rocker 3 = O4O3 (``L3``, ``theta3``);
@@ -30,7 +30,7 @@ __all__ = ["RESPONSES", "B1", "kinematics", "solve_dynamics", "responses",
 RESPONSES = ("X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4",
              "M1", "F_shx", "F_shy", "M_sh")
 
-#: Benchmark B1, original design (design.md section 3), shape (16,).
+#: Benchmark B1, original design (uniform steel bars, as fourbar.benchmark), shape (16,).
 B1 = np.array([0.10, 0.40, 0.30, 0.35, 0.0, 0.0, 0.0,
                0.19625, 0.785, 0.58875,
                1.635417e-4, 1.046667e-2, 4.415625e-3,
