@@ -55,7 +55,7 @@ def test_objective_is_papers_eq_51():
     ({**benchmark.original(), "m1": -1.0}, "m1 = -1.0 kg must be positive"),
     ({**benchmark.original(), "L2": 0.0}, "L2 = 0.0 m must be positive"),
     ({**benchmark.original(), "d3": -0.1}, "d3 = -0.1 m must be non-negative"),
-    ({**benchmark.original(), "L1": 0.3}, "cannot be assembled at t = "),
+    ({**benchmark.original(), "L1": 0.3}, "cannot be assembled over a whole revolution: at theta1 = 0 deg"),
     ([1.0] * 15, "16 entries"),
 ])
 def test_bad_designs_raise_with_reason(bad, match):

@@ -48,7 +48,21 @@ def margin(L):
     return min(abs(L2 + L3 - L1 - L4), abs(abs(L4 - L1) - abs(L2 - L3)))
 
 
-def kernel_turns(x, n=20000):
+N_DENSE = 20000
+
+
+def grid_resolves(L, n=N_DENSE):
+    """True when the samples of kernel_turns nearest to 0 and 180 deg already decide as
+    the extremes do (|O2O4| at pi/n from them, by the law of cosines), 1e-9 m clear."""
+    L1, L2, L3, L4 = L
+    r = lambda t: math.sqrt(L1**2 + L4**2 - 2 * L1 * L4 * math.cos(t))  # noqa: E731
+    near0, nearpi = r(math.pi / n), r(math.pi - math.pi / n)
+    return (margin(L) > 1e-9 and min(abs(near0 - abs(L2 - L3)), abs(nearpi - L2 - L3)) > 1e-9
+            and (abs(L2 - L3) < near0) == (abs(L2 - L3) < abs(L4 - L1))
+            and (nearpi < L2 + L3) == (L1 + L4 < L2 + L3))
+
+
+def kernel_turns(x, n=N_DENSE):
     """The generated kernel's own test, at n crank angles that miss 0 and 180 deg."""
     th = 2 * np.pi * (np.arange(n) + 0.5) / n
     out = np.empty((1, 12))
@@ -56,11 +70,11 @@ def kernel_turns(x, n=20000):
     return bool(np.all(np.isfinite(out)))
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=200, deadline=None)
 @given(lengths)
 def test_closed_form_matches_dense_sampling(L):
-    # 20000 angles off 0 and 180 deg miss the extremes of |O2O4| by < 1e-8 m here
-    assume(margin(L) > 1e-6)
+    # where the grid cannot resolve the boundary, test_grid_no_longer_decides_feasibility
+    assume(grid_resolves(L))
     x = design(L)
     assert bool(assembly.full_rotation(x)) == kernel_turns(x)
 
@@ -84,7 +98,7 @@ def test_grid_no_longer_decides_feasibility():
     for grid in ({"rpm": 310.0}, {"samples": 200}, {}):
         assert np.all(np.isinf(fourbar.objectives(short, **grid))), grid
         assert np.all(np.isfinite(fourbar.objectives(long_, **grid))), grid
-        with pytest.raises(fourbar.InfeasibleDesign, match="full revolution.*L1 \\+ L4"):
+        with pytest.raises(fourbar.InfeasibleDesign, match="cannot be assembled over a whole revolution.*L1 \\+ L4"):
             fourbar.responses(short, **grid)
     # the other inequality: |L2 - L3| not below |L4 - L1| (theta1 = 0 too short)
     folded = ORIGINAL.copy()

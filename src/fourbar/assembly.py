@@ -58,14 +58,13 @@ def full_rotation(X) -> np.ndarray:
 def assembly_failure(x):
     """The reason, in one line, why design ``x`` (16,) cannot turn a revolution, or None."""
     L1, L2, L3, L4 = (float(v) for v in as_vector(x)[:4])
+    head = "the linkage cannot be assembled over a whole revolution"
     if not L1 + L4 < L2 + L3:
-        return (f"the crank cannot turn a full revolution: at theta1 = 180 deg |O2O4| = L1 + L4 "
-                f"= {L1 + L4:.9g} m, the coupler and rocker reach only L2 + L3 = {L2 + L3:.9g} m "
-                f"(L1 + L4 < L2 + L3 is required)")
+        return (f"{head}: at theta1 = 180 deg |O2O4| = L1 + L4 = {L1 + L4:.9g} m, the coupler "
+                f"and rocker reach only L2 + L3 = {L2 + L3:.9g} m (L1 + L4 < L2 + L3 is required)")
     if not abs(L2 - L3) < abs(L4 - L1):
-        return (f"the crank cannot turn a full revolution: at theta1 = 0 deg |O2O4| = |L4 - L1| "
-                f"= {abs(L4 - L1):.9g} m is not longer than |L2 - L3| = {abs(L2 - L3):.9g} m "
-                f"(|L2 - L3| < |L4 - L1| is required)")
+        return (f"{head}: at theta1 = 0 deg |O2O4| = |L4 - L1| = {abs(L4 - L1):.9g} m is not "
+                f"longer than |L2 - L3| = {abs(L2 - L3):.9g} m (|L2 - L3| < |L4 - L1| is required)")
     return None
 
 
