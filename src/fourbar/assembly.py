@@ -20,7 +20,7 @@ import numpy as np
 from .design import InfeasibleDesign, as_vector
 
 __all__ = ["full_rotation", "assembly_failure", "transmission_angle_range",
-           "worst_transmission_angle", "positions", "grashof_type", "kinematic_facts"]
+           "worst_transmission_angle", "positions", "grashof_type", "kinematic_facts", "facts_line"]
 
 
 def _lengths(X):
@@ -246,3 +246,15 @@ def kinematic_facts(x) -> dict:
                       / min(forward, 2 * math.pi - forward))
     facts.update(rocker)
     return facts
+
+
+def facts_line(facts: dict) -> str:
+    """:func:`kinematic_facts` in one line, for printed outputs."""
+    if not facts["full_rotation"]:
+        return f"{facts['grashof']}: the crank cannot turn a whole revolution"
+    line = (f"{facts['grashof']}, transmission angle {facts['transmission_angle_min_deg']:.2f}.."
+            f"{facts['transmission_angle_max_deg']:.2f} deg (worst {facts['worst_transmission_angle_deg']:.2f})")
+    if facts["rocker_swing_deg"] is None:
+        return line + ", the rocker turns fully"
+    return (line + f", rocker swing {facts['rocker_swing_deg']:.2f} deg ({facts['rocker_min_deg']:.2f}.."
+            f"{facts['rocker_max_deg']:.2f}), time ratio {facts['time_ratio']:.3f}")

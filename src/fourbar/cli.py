@@ -1,4 +1,4 @@
-"""The ``fourbar`` command line: simulate, optimize, reproduce, study.
+"""The ``fourbar`` command line: simulate, draw, optimize, reproduce, study.
 
 Every argument is defined here; the commands call the library (:mod:`fourbar.run`,
 :mod:`fourbar.reproduce`, :mod:`fourbar.study`). Every user error ends in one line on
@@ -31,6 +31,16 @@ def _positive_float(text):
         raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
     if not (math.isfinite(v) and v > 0):
         raise argparse.ArgumentTypeError(f"must be a positive number, got {text!r}")
+    return v
+
+
+def _finite_float(text):
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
     return v
 
 
@@ -96,6 +106,56 @@ def cmd_simulate(args):
     if args.plot:
         plots.responses_figure(args.plot, [(label, series)], title=f"{label}, {rpm:g} rpm")
         print(f"wrote {args.plot}")
+    return 0
+
+
+# ---------------------------------------------------------------- draw
+
+_PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
+
+
+def _designs_to_draw(args):
+    """([(label, x)], rpm) from RESULT.json, --mechanism or --design (default B1)."""
+    from . import benchmark
+    from .io import read_design_json, read_result_json
+    from .mechanism import load_mechanism
+
+    given = [a for a in (args.result, args.mechanism, args.design) if a]
+    if len(given) > 1:
+        raise UsageError("give one of RESULT.json, --mechanism or --design")
+    if args.result:
+        x, x0, rpm = read_result_json(args.result)
+        designs = [("original", x0), ("optimised", x)]
+    elif args.mechanism:
+        mech = load_mechanism(args.mechanism)
+        designs, rpm = [(Path(args.mechanism).stem, mech.original)], mech.rpm
+    elif args.design:
+        designs, rpm = [(Path(args.design).stem, read_design_json(args.design))], benchmark.RPM
+    else:
+        designs, rpm = [("B1 original", benchmark.ORIGINAL)], benchmark.RPM
+    return designs, (args.rpm if args.rpm is not None else rpm)
+
+
+def cmd_draw(args):
+    from . import drawing, evaluate
+    from .assembly import facts_line, kinematic_facts
+
+    out = Path(args.out) if args.out else (None if args.animate else Path("mechanism.png"))
+    if out is not None and out.suffix.lower() not in _PICTURE_SUFFIXES:
+        raise UsageError(f"--out must end in {', '.join(_PICTURE_SUFFIXES)}, got {out.name!r}")
+    if args.animate and Path(args.animate).suffix.lower() != ".gif":
+        raise UsageError(f"--animate must end in .gif, got {Path(args.animate).name!r}")
+    designs, rpm = _designs_to_draw(args)
+    for label, x in designs:
+        evaluate.check_design(x, **evaluate.grid_for(rpm))  # one line on why not
+        print(f"{label}: {facts_line(kinematic_facts(x))}")
+    if out is not None:
+        drawing.comparison_figure(out, designs, math.radians(args.angle))
+        print(f"wrote {out}")
+    if args.animate:
+        label, x = designs[-1]
+        drawing.animate_revolution(args.animate, x, rpm=rpm, frames=args.frames)
+        print(f"wrote {args.animate} ({label}, {args.frames} frames, {rpm:g} rpm)")
     return 0
 
 
@@ -189,6 +249,24 @@ def _add_simulate(sub):
     s.set_defaults(func=cmd_simulate)
 
 
+def _add_draw(sub):
+    d = sub.add_parser("draw", help="picture of the linkage (and an animated revolution)")
+    d.add_argument("result", nargs="?", metavar="RESULT.json",
+                   help="a run's result.json: the original and the optimised design side by side")
+    d.add_argument("--design", metavar="FILE.json", help="JSON object of the 16 design variables")
+    d.add_argument("--mechanism", metavar="FILE.toml", help="mechanism file; its [design] and [motion]")
+    d.add_argument("--angle", type=_finite_float, default=0.0, metavar="DEG",
+                   help="crank angle theta1 in degrees (default 0)")
+    d.add_argument("--out", metavar="FILE.png", help="picture, .png, .svg or .pdf (default mechanism.png "
+                   "unless only --animate is given)")
+    d.add_argument("--animate", metavar="FILE.gif",
+                   help="a GIF of one revolution (the optimised design for a result), shaking force at O1")
+    d.add_argument("--frames", type=positive_int, default=72, help="frames of the GIF (default 72)")
+    d.add_argument("--rpm", type=_positive_float, help="crank speed for the shaking force (default the "
+                   "result's or mechanism's, else 300)")
+    d.set_defaults(func=cmd_draw)
+
+
 def _add_mechanism_options(p):
     p.add_argument("--bounds", help="b1 | b1-wide | FILE.toml with a [bounds] table (default b1)")
     p.add_argument("--mechanism", metavar="FILE.toml", help="your own mechanism: [design], [bounds], [motion]")
@@ -251,7 +329,7 @@ def _add_study(sub):
 def build_parser():
     p = _Parser(prog="fourbar", description="Dynamics and dynamic balancing of planar four-bar linkages.")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    for add in (_add_simulate, _add_optimize, _add_reproduce, _add_study):
+    for add in (_add_simulate, _add_draw, _add_optimize, _add_reproduce, _add_study):
         add(sub)
     return p
 

@@ -105,6 +105,31 @@ def read_design_json(path) -> np.ndarray:
         raise UsageError(f"{path}: {e}") from None
 
 
+def read_result_json(path):
+    """A run's ``result.json`` -> (optimised design (16,), original design (16,), rpm)."""
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise UsageError(f"result file not found: {path}") from None
+    except IsADirectoryError:
+        raise UsageError(f"{path} is a folder; give the result.json in it") from None
+    except OSError as e:
+        raise UsageError(f"cannot read result file {path}: {e.strerror}") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as e:
+        raise UsageError(f"{path}: invalid JSON ({e})") from None
+    if not (isinstance(data, dict) and isinstance(data.get("design"), dict)
+            and isinstance(data.get("original_design"), dict)):
+        raise UsageError(f"{path}: not a fourbar result (no 'design' and 'original_design' objects)")
+    rpm = data.get("rpm", 300.0)
+    if isinstance(rpm, bool) or not isinstance(rpm, (int, float)) or not (math.isfinite(rpm) and rpm > 0):
+        raise UsageError(f"{path}: rpm must be a positive number, got {rpm!r}")
+    try:
+        return as_vector(data["design"]), as_vector(data["original_design"]), float(rpm)
+    except InfeasibleDesign as e:
+        raise UsageError(f"{path}: {e}") from None
+
+
 def read_toml(path) -> dict:
     path = Path(path)
     try:

@@ -4,7 +4,8 @@
 :func:`fourbar.optim.minimize`, keeps the non-dominated archive of the case's
 objectives (:mod:`fourbar.archive`, fed by the driver with every design evaluated),
 records convergence, and returns the result as a dict; with ``out`` it writes
-``result.json``, ``responses.csv`` and figures, atomically (:func:`write_run`).
+``result.json``, ``responses.csv`` and figures (``mechanism.png``: the original and
+the optimised linkage side by side), atomically (:func:`write_run`).
 ``balanced=True`` minimises the largest normalised objective instead (one
 objective, rule ``"scalar"``); the archive still keeps the case's objective vectors.
 Ctrl-C keeps the best result found so far. See ``docs/study.md``.
@@ -19,10 +20,12 @@ import numpy as np
 
 from . import __version__
 from .archive import DEFAULT_CAP, ParetoArchive
+from .assembly import kinematic_facts
 from .cases import case_names, case_problem
 from .design import DESIGN_VARIABLES, RESPONSES, as_dict
 from .evaluate import objectives, responses
 from .io import UsageError, atomic_write_json, write_series_csv
+from .measures import F_J_MEANING, response_measures
 from .mechanism import Mechanism
 from .progress import ProgressBar
 from .quality import REFERENCE, balanced_ratio, hypervolume, hypervolume_method
@@ -182,9 +185,13 @@ def reduction_percent(F, F0) -> dict:
 def _outcome(res, problem, mech) -> dict:
     F0 = problem.original_objectives
     F = objectives(res.x, **mech.grid) if res.feasible else np.full(len(RESPONSES), np.inf)
+    measures = response_measures(responses(res.x, **mech.grid)) if res.feasible else None
     return {"design": as_dict(res.x), "original_design": as_dict(mech.original),
             "objectives": dict(zip(RESPONSES, map(float, F))), "original_objectives": dict(zip(RESPONSES, map(float, F0))),
-            "reduction_percent": reduction_percent(F, F0)}
+            "reduction_percent": reduction_percent(F, F0),
+            "kinematics": kinematic_facts(res.x), "original_kinematics": kinematic_facts(mech.original),
+            "measures": measures, "original_measures": response_measures(responses(mech.original, **mech.grid)),
+            "measures_info": F_J_MEANING + "; peak = max |f| over the samples, rms over one revolution"}
 
 
 def _history(res, problem) -> list:
@@ -230,11 +237,13 @@ def write_run(out: Path, result: dict, mech: Mechanism, figures=True):
     series.update({f"original_{c}": s_orig[c] for c in cols[2:]})
     write_series_csv(out / "responses.csv", series, cols + [f"original_{c}" for c in cols[2:]])
     if figures:
+        from .drawing import comparison_figure
         from .plots import convergence_figure, responses_figure
         title = (f"Case {result['case']}, {label(result['algorithm'])}"
                  f"{' balanced' if result.get('balanced') else ''}, seed {result['seed']}"
                  f" ({mech.name}, bounds {result['bounds']})")
         responses_figure(out / "responses.png", [("original", s_orig), ("optimised", s_opt)], title=title)
+        comparison_figure(out / "mechanism.png", [("original", mech.original), ("optimised", x)], 0.0, title=title)
         names = result["objective_names"]
         ev = np.array([h["evaluations"] for h in result["history"]])
         H = np.array([[h[n] for n in names] for h in result["history"]])

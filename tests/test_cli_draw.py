@@ -1,0 +1,134 @@
+"""`fourbar draw`, and what `fourbar optimize` now writes about the linkage
+(mechanism.png, the kinematic facts, peak and RMS), checked against the
+Newton-Euler oracle and closed forms, not against the library."""
+import json
+import math
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from fourbar import benchmark, drawing
+from fourbar.cli import main
+from tests.reference import newton_euler
+
+B1 = benchmark.ORIGINAL
+NAMES = ("L1 L2 L3 L4 alpha1 alpha2 alpha3 m1 m2 m3 J1 J2 J3 d1 d2 d3").split()
+
+
+def run(capsys, *argv):
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def one_line_error(code, err, match):
+    assert code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("fourbar: error:"), err
+    assert match in lines[0], lines[0]
+
+
+@pytest.fixture
+def spy(monkeypatch):
+    """Records the calls of the drawing functions (and lets them draw)."""
+    calls = {}
+
+    def wrap(name):
+        real = getattr(drawing, name)
+
+        def f(*a, **k):
+            calls[name] = (a, k, real(*a, **k))
+            return calls[name][2]
+        monkeypatch.setattr(drawing, name, f)
+    wrap("comparison_figure")
+    wrap("animate_revolution")
+    return calls
+
+
+def test_draw_a_result_side_by_side_and_animated(capsys, tmp_path, spy):
+    opt = B1.copy()
+    opt[[4, 7, 13]] = math.pi, 0.4, 0.06  # a counterweighted crank
+    res = tmp_path / "result.json"
+    res.write_text(json.dumps({"design": dict(zip(NAMES, opt)), "original_design": dict(zip(NAMES, B1)),
+                               "rpm": 450.0}))
+    png, gif = tmp_path / "m.png", tmp_path / "m.gif"
+    code, out, err = run(capsys, "draw", res, "--angle", 30, "--out", png, "--animate", gif, "--frames", 4)
+    assert code == 0, err
+    assert out.count("crank-rocker") == 2 and f"wrote {png}" in out
+    (path, designs, theta1), _, drawn = spy["comparison_figure"]
+    assert [label for label, _ in designs] == ["original", "optimised"]
+    np.testing.assert_array_equal(designs[0][1], B1)
+    np.testing.assert_array_equal(designs[1][1], opt)
+    assert theta1 == pytest.approx(math.radians(30))
+    ref = newton_euler.kinematics(opt, np.array([math.radians(30)]), 1.0)
+    O3 = opt[0] * np.array([math.cos(theta1), math.sin(theta1)]) + opt[1] * np.array(
+        [math.cos(ref["theta2"][0]), math.sin(ref["theta2"][0])])
+    np.testing.assert_allclose(drawn[1]["O3"], O3, atol=1e-9)
+    np.testing.assert_allclose(drawn[1]["C1"], 0.06 * np.array([math.cos(theta1 + math.pi),
+                                                                math.sin(theta1 + math.pi)]), atol=1e-12)
+    (gpath, x), kw, anim = spy["animate_revolution"]
+    np.testing.assert_array_equal(x, opt)
+    assert kw["rpm"] == 450.0 and kw["frames"] == 4
+    with Image.open(gif) as im:
+        assert im.n_frames == 4
+    assert png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_draw_defaults_to_b1_and_mechanism_png(capsys, tmp_path, monkeypatch, spy):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = run(capsys, "draw")
+    assert code == 0, err
+    assert (tmp_path / "mechanism.png").exists()
+    np.testing.assert_array_equal(spy["comparison_figure"][0][1][0][1], B1)
+    # B1 by hand: transmission angle 38.62..78.58 deg (law of cosines at |O2O4| = 0.25, 0.45 m)
+    assert "transmission angle 38.62..78.58 deg" in out
+
+
+@pytest.mark.parametrize("argv, match", [
+    (["--design", "d.json", "--mechanism", "m.toml"], "give one of"),
+    (["--out", "m.jpg2"], "--out must end in"),
+    (["--animate", "m.png"], "--animate must end in .gif"),
+    (["--angle", "inf"], "must be a finite number"),
+    (["--frames", "0"], "must be a positive integer"),
+    (["--rpm", "-3"], "must be a positive number"),
+    (["nothere.json"], "result file not found"),
+    (["."], "is a folder"),
+    (["bad_result.json"], "not a fourbar result"),
+    (["--design", "unassemblable.json"], "cannot be assembled over a whole revolution"),
+])
+def test_draw_bad_input(capsys, tmp_path, monkeypatch, argv, match):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "bad_result.json").write_text(json.dumps({"design": {}}))
+    bad = dict(zip(NAMES, B1))
+    bad["L1"] = 0.3
+    (tmp_path / "unassemblable.json").write_text(json.dumps(bad))
+    code, _, err = run(capsys, "draw", *argv)
+    one_line_error(code, err, match)
+    assert not (tmp_path / "mechanism.png").exists()
+
+
+def test_optimize_writes_the_linkage_and_its_facts(capsys, tmp_path):
+    out = tmp_path / "run"
+    code, _, err = run(capsys, "optimize", "--case", 3, "--algorithm", "cs", "--evaluations", 500,
+                       "--quiet", "--out", out)
+    assert code == 0, err
+    assert (out / "mechanism.png").read_bytes()[:4] == b"\x89PNG"
+    r = json.loads((out / "result.json").read_text())
+    x = np.array([r["design"][n] for n in NAMES])
+    # facts of the optimised design against the oracle's kinematics on a dense revolution
+    ref = newton_euler.responses(x, samples=20001, duration=0.2)
+    mu = np.degrees(np.mod(ref["theta3"] - ref["theta2"], 2 * np.pi))
+    k = r["kinematics"]
+    assert k["transmission_angle_min_deg"] == pytest.approx(mu.min(), abs=1e-6)
+    assert k["transmission_angle_max_deg"] == pytest.approx(mu.max(), abs=1e-6)
+    th3 = np.degrees(ref["theta3"])
+    assert k["rocker_swing_deg"] == pytest.approx(th3.max() - th3.min(), abs=1e-3)
+    assert r["original_kinematics"]["transmission_angle_min_deg"] == pytest.approx(
+        math.degrees(math.acos((0.4**2 + 0.3**2 - 0.25**2) / (2 * 0.4 * 0.3))), rel=1e-12)
+    # peak and RMS on the run's grid, from the oracle
+    ref = newton_euler.responses(x)
+    for n in ("F_shx", "M_sh"):
+        assert r["measures"][n]["peak"] == pytest.approx(np.abs(ref[n]).max(), rel=1e-9)
+        assert r["measures"][n]["rms"] == pytest.approx(np.sqrt(np.mean(ref[n][:-1] ** 2)), rel=1e-9)
+    assert r["measures"]["M_sh"]["unit"] == "N m"
