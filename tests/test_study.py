@@ -1,4 +1,5 @@
 """`fourbar study` on a Dask LocalCluster: files, resume after an interruption, report."""
+import csv
 import json
 import os
 import shutil
@@ -74,6 +75,10 @@ def test_tiny_study_on_a_local_cluster_resumes_after_an_interruption(tmp_path, m
     for f in ("box_case1.png", "box_case3.png", "convergence_case1.png", "convergence_case3.png"):
         assert (out / "figures" / f).stat().st_size > 0
     assert json.loads((out / "study.json").read_text())["settings"]["evaluations"] == 300
+    rows = list(csv.reader((out / "summary.csv").open()))
+    assert rows[0][-3:] == ["q25", "median", "q75"] and len(rows) > 1
+    for row in rows[1:]:
+        [float(v) for v in row[-3:]]  # numbers, not "np.float64(...)"
 
 
 def test_a_folder_with_other_settings_is_refused(tmp_path):

@@ -15,7 +15,7 @@ import numpy as np
 from .assembly import positions
 from .design import as_vector
 from .evaluate import G, grid_for, responses
-from .io import atomic_savefig
+from .io import atomic_savefig, user_file_mode
 
 __all__ = ["draw_linkage", "linkage_figure", "comparison_figure", "animate_revolution"]
 
@@ -199,9 +199,7 @@ def _atomic_animation(anim, path, writer, dpi):
     os.close(fd)
     try:
         anim.save(tmp, writer=writer, dpi=dpi)
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(tmp, 0o666 & ~mask)
+        os.chmod(tmp, user_file_mode())
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):

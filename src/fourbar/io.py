@@ -17,11 +17,24 @@ class UsageError(ValueError):
     """Bad user input: the CLI prints the message on one line and exits non-zero."""
 
 
+def user_file_mode() -> int:
+    """The mode a new file gets from ``open()`` under the user's umask (e.g. 0o644)."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
 def _temporary(path: Path, suffix: str):
-    """A temporary file beside ``path``; an error names ``path``, not the temporary."""
+    """A temporary file beside ``path``; an error names ``path``, not the temporary.
+
+    mkstemp makes it 0600; it gets the mode of an ordinary new file instead, so the
+    renamed output is readable as the user's umask says.
+    """
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        return tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
+        os.fchmod(fd, user_file_mode())
+        return fd, tmp
     except OSError as e:
         raise OSError(e.errno, f"cannot write here ({e.strerror})", str(path)) from None
 

@@ -241,7 +241,7 @@ def write_report(out, results, settings=None, figures=True) -> str:
                 f"{_fmt(float(np.median([r['wall_time_s'] for r in R])), 3)} |")
             for key, _ in metrics:
                 lo, med, hi = _q([m[key] for m in M if m[key] is not None])
-                w.writerow([case, a, key, len(M), repr(lo), repr(med), repr(hi)])
+                w.writerow([case, a, key, len(M), repr(float(lo)), repr(float(med)), repr(float(hi))])
         body += ["", "Reduction (%) of each objective by the run's reported design:", "",
                  "| algorithm | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]
         for a in algs:
