@@ -57,7 +57,8 @@ def test_simulate_b1_prints_objectives_and_writes_files(capsys, tmp_path, design
     np.testing.assert_allclose(_printed_objectives(out), F, rtol=1e-5, atol=0)
     rows = list(csv.reader(csv_path.open()))
     columns = ["t", "theta1", "theta2", "theta3", *newton_euler.RESPONSES]
-    assert rows[0] == columns
+    units = ["s", "rad", "rad", "rad", *["N"] * 8, "N m", "N", "N", "N m"]
+    assert rows[0] == [f"{c} [{u}]" for c, u in zip(columns, units)]
     assert len(rows) == 202
     data = np.array([[float(v) for v in r] for r in rows[1:]])
     assert data.shape == (201, len(columns))

@@ -74,16 +74,21 @@ def _mechanism_from_args(args):
 
 # ---------------------------------------------------------------- simulate
 
-def _print_objectives(F, names=RESPONSES, header="F_j (paper's eq. 51)"):
-    print(f"{'response':8s} {header}")
-    for name, v in zip(RESPONSES, F):
-        if name in names:
-            print(f"{name:8s} {v:.6g} {UNITS[name]}")
+def _print_measures(series):
+    """F_j, peak and RMS of the 12 responses, one line each (F_j second: scripts read it)."""
+    from .measures import F_J_MEANING, response_measures
+
+    print(f"{'response':8s} {'F_j':>12s} {'peak':>12s} {'RMS':>12s} unit")
+    for name, m in response_measures(series).items():
+        print(f"{name:8s} {m['F_j']:12.6g} {m['peak']:12.6g} {m['rms']:12.6g} {m['unit']}")
+    print(f"({F_J_MEANING}; peak = max |f| over the samples, RMS over one revolution)")
 
 
 def cmd_simulate(args):
     from . import benchmark, evaluate, plots
+    from .assembly import facts_line, kinematic_facts
     from .io import read_design_json, write_series_csv
+    from .measures import series_header
     from .mechanism import load_mechanism
 
     if args.design and args.mechanism:
@@ -99,9 +104,13 @@ def cmd_simulate(args):
         rpm = args.rpm
     grid = evaluate.grid_for(rpm)
     series = evaluate.responses(x, **grid)  # raises InfeasibleDesign with the reason
-    _print_objectives(evaluate.objectives(x, **grid))
+    print(f"{label} at {rpm:g} rpm: one revolution in {grid['samples'] - 1} steps of "
+          f"{grid['duration'] / (grid['samples'] - 1):.6g} s")
+    print(f"kinematics: {facts_line(kinematic_facts(x))}")
+    _print_measures(series)
     if args.csv:
-        write_series_csv(args.csv, series, ["t", "theta1", "theta2", "theta3", *RESPONSES])
+        cols = ["t", "theta1", "theta2", "theta3", *RESPONSES]
+        write_series_csv(args.csv, series, cols, header=[series_header(c) for c in cols])
         print(f"wrote {args.csv}")
     if args.plot:
         plots.responses_figure(args.plot, [(label, series)], title=f"{label}, {rpm:g} rpm")

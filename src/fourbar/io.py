@@ -86,11 +86,14 @@ def atomic_savefig(fig, path) -> None:
         raise
 
 
-def write_series_csv(path, series: dict, columns) -> None:
-    """Columns of equal-length arrays to CSV (full float precision), atomically."""
+def write_series_csv(path, series: dict, columns, header=None) -> None:
+    """Columns of equal-length arrays to CSV (full float precision), atomically.
+
+    ``header``: the first row (default the column names), e.g. with units.
+    """
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
-    w.writerow(columns)
+    w.writerow(columns if header is None else header)
     for row in np.column_stack([series[c] for c in columns]):
         w.writerow([repr(float(v)) for v in row])
     atomic_write_text(path, buf.getvalue())

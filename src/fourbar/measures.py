@@ -16,7 +16,12 @@ import numpy as np
 
 from .design import RESPONSES, UNITS
 
-__all__ = ["F_J_MEANING", "response_measures", "column"]
+__all__ = ["F_J_MEANING", "SERIES_UNITS", "response_measures", "column", "series_header"]
+
+#: Units of every time series of :func:`fourbar.responses`.
+SERIES_UNITS = {"t": "s", "theta1": "rad", "theta2": "rad", "theta3": "rad", "omega2": "rad/s",
+                "omega3": "rad/s", "epsilon2": "rad/s^2", "epsilon3": "rad/s^2",
+                **{n: UNITS[n] for n in RESPONSES}}
 
 #: One line saying what F_j is, for outputs that show it.
 F_J_MEANING = ("F_j = sqrt(sum of f_j(t_i)^2 over the samples) / (samples - 1), the paper's "
@@ -58,3 +63,9 @@ def column(name: str, measure: str = "") -> str:
     """A column header with its unit: ``column("F_shx") == "F_shx [N]"``; with a measure,
     ``column("F_shx", "rms") == "F_shx rms [N]"``."""
     return f"{name} {measure} [{UNITS[name]}]" if measure else f"{name} [{UNITS[name]}]"
+
+
+def series_header(name: str) -> str:
+    """CSV header of a time series: ``F_shx [N]``, ``t [s]``, ``original_theta2 [rad]``."""
+    base = name.removeprefix("original_")
+    return f"{name} [{SERIES_UNITS[base]}]"

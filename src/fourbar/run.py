@@ -25,7 +25,7 @@ from .cases import case_names, case_problem
 from .design import DESIGN_VARIABLES, RESPONSES, as_dict
 from .evaluate import objectives, responses
 from .io import UsageError, atomic_write_json, write_series_csv
-from .measures import F_J_MEANING, response_measures
+from .measures import F_J_MEANING, response_measures, series_header
 from .mechanism import Mechanism
 from .progress import ProgressBar
 from .quality import REFERENCE, balanced_ratio, hypervolume, hypervolume_method
@@ -235,7 +235,8 @@ def write_run(out: Path, result: dict, mech: Mechanism, figures=True):
     cols = ["t", "theta1", "theta2", "theta3", *RESPONSES]
     series = {c: s_opt[c] for c in cols}
     series.update({f"original_{c}": s_orig[c] for c in cols[2:]})
-    write_series_csv(out / "responses.csv", series, cols + [f"original_{c}" for c in cols[2:]])
+    cols += [f"original_{c}" for c in cols[2:]]
+    write_series_csv(out / "responses.csv", series, cols, header=[series_header(c) for c in cols])
     if figures:
         from .drawing import comparison_figure
         from .plots import convergence_figure, responses_figure

@@ -1,6 +1,7 @@
-"""`fourbar draw`, and what `fourbar optimize` now writes about the linkage
-(mechanism.png, the kinematic facts, peak and RMS), checked against the
-Newton-Euler oracle and closed forms, not against the library."""
+"""What the command line says about the linkage: `fourbar draw`, the kinematic
+facts and the peak and RMS figures of `simulate` and `optimize` (mechanism.png,
+result.json), checked against the Newton-Euler oracle and closed forms, not
+against the library."""
 import json
 import math
 
@@ -132,3 +133,20 @@ def test_optimize_writes_the_linkage_and_its_facts(capsys, tmp_path):
         assert r["measures"][n]["peak"] == pytest.approx(np.abs(ref[n]).max(), rel=1e-9)
         assert r["measures"][n]["rms"] == pytest.approx(np.sqrt(np.mean(ref[n][:-1] ** 2)), rel=1e-9)
     assert r["measures"]["M_sh"]["unit"] == "N m"
+
+
+def test_simulate_prints_peak_rms_and_kinematics(capsys):
+    code, out, err = run(capsys, "simulate", "--rpm", 600)
+    assert code == 0, err
+    assert out.startswith("B1 original at 600 rpm")
+    assert "kinematics: crank-rocker, transmission angle 38.62..78.58 deg" in out
+    ref = newton_euler.responses(B1, rpm=600, samples=201, duration=0.1)
+    rows = {p[0]: p for p in (line.split() for line in out.splitlines()) if p and p[0] in ref}
+    for n in newton_euler.RESPONSES:
+        F_j, peak, rms = (float(v) for v in rows[n][1:4])
+        f = ref[n]
+        assert F_j == pytest.approx(np.sqrt(np.sum(f**2)) / 200, rel=1e-5)
+        assert peak == pytest.approx(np.abs(f).max(), rel=1e-5)
+        assert rms == pytest.approx(np.sqrt(np.mean(f[:-1] ** 2)), rel=1e-5)
+        assert rows[n][4:] == (["N", "m"] if n in ("M1", "M_sh") else ["N"])
+    assert "F_j = sqrt(sum of f_j(t_i)^2" in out
