@@ -17,11 +17,24 @@ class UsageError(ValueError):
     """Bad user input: the CLI prints the message on one line and exits non-zero."""
 
 
+def user_file_mode() -> int:
+    """The mode a new file gets from ``open()`` under the user's umask (e.g. 0o644)."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
 def _temporary(path: Path, suffix: str):
-    """A temporary file beside ``path``; an error names ``path``, not the temporary."""
+    """A temporary file beside ``path``; an error names ``path``, not the temporary.
+
+    mkstemp makes it 0600; it gets the mode of an ordinary new file instead, so the
+    renamed output is readable as the user's umask says.
+    """
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        return tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
+        os.fchmod(fd, user_file_mode())
+        return fd, tmp
     except OSError as e:
         raise OSError(e.errno, f"cannot write here ({e.strerror})", str(path)) from None
 
@@ -73,11 +86,14 @@ def atomic_savefig(fig, path) -> None:
         raise
 
 
-def write_series_csv(path, series: dict, columns) -> None:
-    """Columns of equal-length arrays to CSV (full float precision), atomically."""
+def write_series_csv(path, series: dict, columns, header=None) -> None:
+    """Columns of equal-length arrays to CSV (full float precision), atomically.
+
+    ``header``: the first row (default the column names), e.g. with units.
+    """
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
-    w.writerow(columns)
+    w.writerow(columns if header is None else header)
     for row in np.column_stack([series[c] for c in columns]):
         w.writerow([repr(float(v)) for v in row])
     atomic_write_text(path, buf.getvalue())
@@ -101,6 +117,31 @@ def read_design_json(path) -> np.ndarray:
                          f"({' '.join(DESIGN_VARIABLES)}) to numbers")
     try:
         return as_vector(data)
+    except InfeasibleDesign as e:
+        raise UsageError(f"{path}: {e}") from None
+
+
+def read_result_json(path):
+    """A run's ``result.json`` -> (optimised design (16,), original design (16,), rpm)."""
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise UsageError(f"result file not found: {path}") from None
+    except IsADirectoryError:
+        raise UsageError(f"{path} is a folder; give the result.json in it") from None
+    except OSError as e:
+        raise UsageError(f"cannot read result file {path}: {e.strerror}") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as e:
+        raise UsageError(f"{path}: invalid JSON ({e})") from None
+    if not (isinstance(data, dict) and isinstance(data.get("design"), dict)
+            and isinstance(data.get("original_design"), dict)):
+        raise UsageError(f"{path}: not a fourbar result (no 'design' and 'original_design' objects)")
+    rpm = data.get("rpm", 300.0)
+    if isinstance(rpm, bool) or not isinstance(rpm, (int, float)) or not (math.isfinite(rpm) and rpm > 0):
+        raise UsageError(f"{path}: rpm must be a positive number, got {rpm!r}")
+    try:
+        return as_vector(data["design"]), as_vector(data["original_design"]), float(rpm)
     except InfeasibleDesign as e:
         raise UsageError(f"{path}: {e}") from None
 
