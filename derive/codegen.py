@@ -87,7 +87,7 @@ class KernelPrinter(PythonCodePrinter):
         return repr(float(expr))
 
 
-def _to_kernel_symbols(expr):
+def to_kernel_symbols(expr):
     """Angles -> cos/sin symbols of th_p and phi_p = th_p + alpha_p; th1'' = 0; th1' = omega."""
     expr = sp.sympify(expr).subs({a: p - th for a, th, p in _ANGLES})
     expr = sp.expand_trig(expr)
@@ -106,7 +106,7 @@ def _to_kernel_symbols(expr):
 _S23 = kin.c3 * kin.s2 - kin.c2 * kin.s3
 
 
-def _reciprocals(expr, extra=None):
+def reciprocals(expr, extra=None):
     """num/den -> num * (product of reciprocal symbols); den must factor into
     numbers, lengths, sin(th2 - th3) and the symbols of ``extra`` ({sym: 1/sym})."""
     recip = {**{L: 1 / L for L in (L1, L2, L3, L4)}, _S23: is23, **(extra or {})}
@@ -127,7 +127,7 @@ def _reciprocals(expr, extra=None):
     return num * factor
 
 
-class _Hoister:
+class Hoister:
     """Replace every subexpression that depends on per-design symbols only by a
     per-design temporary (products and sums are regrouped to find them)."""
 
@@ -295,7 +295,7 @@ def alpha_statements():
     return [stmt for a, ca, sa in ALPHA_TRIG for stmt in ((ca, sp.cos(a)), (sa, sp.sin(a)))]
 
 
-def position_statements(hoist):
+def raw_position_statements():
     """The closed-form positions of :mod:`derive.kinematics`, in its order, with the
     divisions by lengths and by rho2 as products with reciprocals."""
     steps = kin.position_closed_form()
@@ -303,11 +303,16 @@ def position_statements(hoist):
     irho2 = sp.Symbol("irho2", positive=True)
     position = []
     for sym, e in steps:
-        e = hoist(_reciprocals(e, {rho2: irho2}))
+        e = reciprocals(e, {rho2: irho2})
         if irho2 in e.free_symbols and all(s != irho2 for s, _ in position):
             position.append((irho2, 1 / rho2))
         position.append((sym, e))
     return position
+
+
+def position_statements(hoist):
+    """:func:`raw_position_statements` with the per-design subexpressions hoisted."""
+    return [(sym, hoist(e)) for sym, e in raw_position_statements()]
 
 
 def mass_centre_line_statements():
@@ -328,7 +333,7 @@ def rate_statements():
     for k in (dth2, dth3, ddth2, ddth3):
         num, den = sp.fraction(sp.together(rates[k]))
         num = sp.trigsimp(sp.expand(num.subs(angles)))
-        pairs.append((k, _reciprocals(_to_kernel_symbols(num) / den)))
+        pairs.append((k, reciprocals(to_kernel_symbols(num) / den)))
     return pairs
 
 
@@ -339,11 +344,11 @@ def response_statements(derivation):
     for k in (X_O3, Y_O3):
         num, den = sp.fraction(sp.together(derivation.responses[k.name]))
         num = sp.trigsimp(sp.expand(num))
-        pairs.append((k, _reciprocals(_to_kernel_symbols(num) / _to_kernel_symbols(den))))
+        pairs.append((k, reciprocals(to_kernel_symbols(num) / to_kernel_symbols(den))))
     for r in RESPONSES:
         if r not in (X_O3.name, Y_O3.name):
             e = derivation.open_form.get(r, derivation.responses[r])  # shaking: no X_O3
-            pairs.append((sp.Symbol(r), _to_kernel_symbols(sp.trigsimp(e))))
+            pairs.append((sp.Symbol(r), to_kernel_symbols(sp.trigsimp(e))))
     return pairs
 
 
@@ -354,7 +359,7 @@ def reduce_statements(named, hoist, design_syms, outputs):
     ----------
     named : list of (Symbol, Expr)
         Per-sample quantities in evaluation order.
-    hoist : _Hoister
+    hoist : Hoister
         Collects the per-design subexpressions (its ``order`` becomes the design block).
     design_syms : set of Symbol
         Everything known once per design.
@@ -393,7 +398,7 @@ def reduce_statements(named, hoist, design_syms, outputs):
 def kernel_statements(derivation) -> KernelStatements:
     """Every statement of the response and objective kernels, checked, unprinted."""
     design_syms = set(DESIGN_INPUTS) | {ca1, sa1, ca2, sa2, ca3, sa3}
-    hoist = _Hoister(design_syms)
+    hoist = Hoister(design_syms)
     position = position_statements(hoist)
     responses = response_statements(derivation)
     named = mass_centre_line_statements() + rate_statements() + responses
