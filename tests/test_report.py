@@ -206,3 +206,27 @@ def test_certificate_table_and_sentence_are_the_runs_medians():
     row = next(line for line in md.splitlines() if line.startswith("| H-CS-FA |") and "[" in line
                and "95" in line)
     assert row.split("|")[2].strip() == "4 [3.5, 6]"  # numpy's linear quartiles of 3, 4, 8
+
+
+def test_exact_front_section_with_fixed_lengths_bounds_every_archive():
+    """No archive of feasible designs dominates more than the true front: fraction <= upper/lower."""
+    import re
+
+    from fourbar import benchmark
+    from fourbar.mechanism import Mechanism
+    from fourbar.report import analyse, exact_front_lines
+    from fourbar.run import run_optimization
+
+    box = benchmark.BOUNDS["b1"].copy()
+    box[:4] = np.column_stack([benchmark.ORIGINAL[:4]] * 2)
+    mech = Mechanism("B1", benchmark.ORIGINAL.copy(), box, "fixed lengths")
+    runs = [run_optimization(mech, 3, alg, 1, evaluations=1000) for alg in ("cs", "nsga2")]
+    lines = exact_front_lines(analyse(runs), points=5)
+    text = "\n".join(lines)
+    low, high = map(float, re.search(r"lies in \[([0-9.]+), ([0-9.]+)\]", text).groups())
+    assert 0 < low <= high
+    fractions = [float(line.split("|")[3]) for line in lines if line.startswith("| CS") or line.startswith("| NSGA")]
+    assert len(fractions) == 2
+    assert all(0 < f <= high / low * (1 + 1e-6) for f in fractions)
+    free = [dict(r, bounds_box={**r["bounds_box"], "L1": [0.09, 0.11]}) for r in runs]
+    assert exact_front_lines(analyse(free)) == []  # lengths that move: no exact front

@@ -533,6 +533,40 @@ def render_markdown(study: StudyAnalysis, figures: dict | None = None) -> str:
     return "\n".join(lines).rstrip() + "\n"
 
 
+def exact_front_lines(study: StudyAnalysis, points: int = 21) -> list[str]:
+    """Case 3 with the lengths held fixed: each algorithm's median archive hypervolume as a
+    fraction of the exact front's at those lengths (:func:`fourbar.exact_front.exact_front`).
+
+    Empty unless the study has Case 3 and every run's bounds fix L1..L4 (equal low and high).
+    """
+    case = next((c for c in study.cases if c.case == 3), None)
+    runs = [r for g in (case.groups if case else ()) for r in g.runs]
+    box = runs[0].get("bounds_box") if runs else None
+    if not box or any(box[n][0] != box[n][1] for n in ("L1", "L2", "L3", "L4")):
+        return []
+    from .design import DESIGN_VARIABLES, RESPONSES
+    from .evaluate import grid_for
+    from .exact_front import exact_front
+
+    bounds = np.array([box[n] for n in DESIGN_VARIABLES], dtype=np.float64)
+    names = runs[0]["objective_names"]
+    scale = [runs[0]["original_objectives"][n] for n in names]
+    front = exact_front(bounds[:4, 0], [RESPONSES.index(n) for n in names], scale, bounds, points=points,
+                        **grid_for(runs[0]["rpm"]))
+    lines = ["## Case 3 against the exact front at the fixed lengths", "",
+             f"The lengths are fixed, so the exact Pareto front of (F_shx, F_shy, M_sh) is computed by "
+             f"epsilon-constraint cone programs ({points} x {points} grid, docs/balancing.md): its hypervolume "
+             f"lies in [{format_number(front.hypervolume, 6)}, {format_number(front.hypervolume_upper, 6)}] "
+             "(same normalisation as the archives'). Each algorithm's median archive hypervolume as a fraction "
+             "of the lower value (at most upper/lower):", "",
+             "| algorithm | median hypervolume | fraction of the exact front |", "|---|---|---|"]
+    for g in case.groups:
+        median = case.summary(g.algorithm, HYPERVOLUME).median
+        lines.append(f"| {_label(g.algorithm)} | {format_number(median, 6)} | "
+                     f"{format_number(median / front.hypervolume, 4)} |")
+    return lines + [""]
+
+
 # ---------------------------------------------------------------- CSV
 
 def _csv(header, rows) -> str:
@@ -611,7 +645,7 @@ def write_report(out, results, settings=None, figures=True) -> str:
     out = Path(out)
     study = analyse(results, settings)
     drawn = {c.case: draw_case_figures(out, c, study.budget) for c in study.cases} if figures else None
-    text = render_markdown(study, drawn)
+    text = render_markdown(study, drawn) + "".join(f"\n{line}" for line in exact_front_lines(study))
     atomic_write_text(out / "report.md", text)
     atomic_write_text(out / "summary.csv", render_summary_csv(study))
     atomic_write_text(out / "tests.csv", render_tests_csv(study))
