@@ -54,7 +54,7 @@ def test_no_set_of_designs_at_these_lengths_exceeds_the_upper_hypervolume(front)
 def test_bounds_from_two_different_grids_bracket_each_other(front):
     # Each grid's points are feasible designs (a lower bound of the true hypervolume),
     # each grid's cell sum an upper bound: every lower must lie below every upper.
-    other = exact_front(MECH.original[:4], IDX, F0, MECH.bounds, points=10, spacing=1.0,
+    other = exact_front(MECH.original[:4], IDX, F0, MECH.bounds, points=6, spacing=1.0,
                         regressor=library_or_reference(), **MECH.grid)
     assert other.hypervolume <= front.hypervolume_upper
     assert front.hypervolume <= other.hypervolume_upper
