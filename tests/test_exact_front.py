@@ -2,7 +2,6 @@
 import numpy as np
 import pytest
 
-import fourbar
 from fourbar import mechanism
 from fourbar.exact_front import exact_front
 from fourbar.quality import hypervolume

@@ -2,7 +2,6 @@
 import numpy as np
 import pytest
 
-import fourbar
 from fourbar import mechanism
 from fourbar.length_search import search_lengths
 from fourbar.mass_distribution import BalancingError, solve_mass_distribution

@@ -15,7 +15,6 @@ from fourbar import mechanism
 from fourbar.mass_distribution import (BalancingError, NoFeasibleMassDistribution, SolverFailure,
                                        UnassemblableLengths, solve_mass_distribution)
 from tests.reference import newton_euler as ne
-from tests.reference import numeric_regressor as nr
 from tests.reference.numeric_regressor import library_or_reference
 
 CASES = {1: fourbar.RESPONSES[:8], 2: fourbar.RESPONSES[:9], 3: ("F_shx", "F_shy", "M_sh")}

@@ -19,7 +19,6 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
 
 from _machine import cpu_model  # tools/ is on sys.path when a tool runs
 

@@ -24,8 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .mass_distribution import (BalancingError, InnerResult, UnassemblableLengths,
-                                solve_mass_distribution)
+from .mass_distribution import InnerResult, UnassemblableLengths, solve_mass_distribution
 
 __all__ = ["LengthSearchResult", "search_lengths", "UNASSEMBLABLE_VALUE"]
 
