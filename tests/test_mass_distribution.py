@@ -236,3 +236,22 @@ def test_an_interrupted_ccp_does_not_leave_the_cached_problem_tightened(monkeypa
         _synthetic_problem()
     monkeypatch.setattr(cvxpy.Problem, "solve", solve)
     assert _synthetic_problem().bound < 1e-6
+
+
+def test_when_tight_tolerances_fail_the_solver_defaults_are_tried(monkeypatch):
+    import cvxpy
+
+    solve = cvxpy.Problem.solve
+
+    def fails_when_tight(self, *a, **k):
+        if "tol_gap_abs" in k:
+            raise cvxpy.SolverError("Solver 'CLARABEL' failed.")
+        return solve(self, *a, **k)
+
+    expected = _solve(CASES[3])
+    monkeypatch.setattr(cvxpy.Problem, "solve", fails_when_tight)
+    r = _solve(CASES[3])
+    assert r.bound == pytest.approx(expected.bound, abs=1e-7)  # Clarabel's default tolerance
+    monkeypatch.setattr(cvxpy.Problem, "solve", lambda self, *a, **k: fails_when_tight(self, tol_gap_abs=0))
+    with pytest.raises(SolverFailure, match="failed"):
+        _solve(CASES[3])

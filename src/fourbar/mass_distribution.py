@@ -52,9 +52,11 @@ GAP_TOL = 1e-6
 #: Largest number of convex-concave iterations for the J_max constraint.
 CCP_MAX_ITERATIONS = 30
 _CCP_TOL = 1e-9
-#: Clarabel's stopping tolerances, tighter than its defaults (1e-8) so that the bound is
-#: good to about 1e-9 in normalised units (1e-7 percentage points).
-_TOLERANCES = {"tol_gap_abs": 1e-9, "tol_gap_rel": 1e-9, "tol_feas": 1e-9}
+#: Clarabel's stopping tolerances, tried in turn: tighter than its defaults, so that the
+#: bound is good to about 1e-10 in normalised units (1e-8 percentage points; Clarabel
+#: often ends such solves "almost solved", cvxpy's optimal_inaccurate, which is
+#: accepted), then its defaults (1e-8) when it cannot get there.
+_TOLERANCES = ({"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10}, {})
 _J_TOL = 1e-9  # relative violation of J <= J_max accepted before the CCP starts
 
 
@@ -256,24 +258,36 @@ class _Conic:
         self.lin.value = lin
 
     def solve(self, time_limit):
-        """(phi (12,), optimal value, multipliers (k,)); raise BalancingError on failure."""
+        """(phi (12,), optimal value, multipliers (k,)); raise BalancingError on failure.
+
+        Tight tolerances first; when Clarabel cannot reach them (numerical error,
+        insufficient progress) once more with its defaults (1e-8).
+        """
         import cvxpy as cp
 
-        try:
-            with warnings.catch_warnings():  # "inaccurate" is reported by the status below
-                warnings.simplefilter("ignore", UserWarning)
-                self.problem.solve(solver=cp.CLARABEL, time_limit=float(time_limit), **_TOLERANCES)
-        except cp.SolverError as e:
-            raise SolverFailure(f"the conic solver (Clarabel) failed: {str(e).splitlines()[0]}") from None
-        status = self.problem.status
-        if status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
-            raise NoFeasibleMassDistribution(
-                "no mass distribution inside the bounds meets the constraints at these lengths")
-        if status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
-            raise SolverFailure(f"the conic solver (Clarabel) stopped with status {status!r} "
-                                f"(time limit {time_limit:g} s)")
-        duals = np.array([float(np.ravel(c.dual_value[0])[0]) for c in self.cones])
-        return self.S * self.z.value, float(self.problem.value), duals
+        for tolerances in _TOLERANCES:
+            try:
+                with warnings.catch_warnings():  # "inaccurate": accepted, see _TOLERANCES
+                    warnings.simplefilter("ignore", UserWarning)
+                    # warm_start=False: a fresh Clarabel each time (cvxpy would otherwise reuse
+                    # the previous solver and its settings), so a result depends on its data only
+                    self.problem.solve(solver=cp.CLARABEL, warm_start=False, time_limit=float(time_limit),
+                                       **tolerances)
+            except cp.SolverError as e:
+                failure = f"the conic solver (Clarabel) failed: {str(e).splitlines()[0]}"
+                continue
+            status = self.problem.status
+            if status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
+                raise NoFeasibleMassDistribution(
+                    "no mass distribution inside the bounds meets the constraints at these lengths")
+            if status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
+                duals = np.array([float(np.ravel(c.dual_value[0])[0]) for c in self.cones])
+                return self.S * self.z.value, float(self.problem.value), duals
+            failure = (f"the conic solver (Clarabel) stopped with status {status!r} "
+                       f"(time limit {time_limit:g} s)")
+            if status == cp.USER_LIMIT:
+                break
+        raise SolverFailure(failure)
 
 
 @functools.lru_cache(maxsize=32)
