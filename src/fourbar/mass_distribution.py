@@ -16,12 +16,15 @@ The bounds of the design box become, per link:
 The *relaxation* drops only the reverse-convex J_max constraint (keeping the cut): its
 optimum is a certified lower bound on the objective of every design in the box at
 these lengths. When its solution satisfies J <= J_max the bound is attained and the
-design is globally optimal. Otherwise a convex-concave procedure (CCP) runs: the
-convex function (u^2 + v^2)/m is replaced by its tangent plane at the current design,
-which lies below it, so every CCP iterate satisfies J <= J_max exactly (an inner
-approximation). It starts from the relaxed optimum with I lowered until J = J_max
-(feasible), and stops when the objective improves by less than 1e-9. The returned
-design is always inside all bounds; ``gap`` says how far it may be from the optimum.
+design is globally optimal. Otherwise, when lowering the excess I until J = J_max
+costs nothing (I1: no reaction depends on it at constant crank speed), that repaired
+point is returned. Else a convex-concave procedure (CCP) runs: the convex function
+(u^2 + v^2)/m is replaced by its tangent plane at the current design, which lies below
+it, so every CCP iterate satisfies J <= J_max exactly (an inner approximation). It runs
+from two repaired starts (I lowered; the mass centre moved outwards at fixed I) until
+the objective improves by less than 1e-9, and the better end is kept. The returned
+design is always inside all bounds; ``gap`` says how far it
+may be from the optimum (docs/balancing.md).
 
 Only box bounds with alpha_p over the full circle [-pi, pi] and d_min = 0 are
 handled; other boxes (a restricted angle or d_min > 0 make the set non-convex) are
