@@ -45,10 +45,11 @@ import numpy as np
 
 from .design import DESIGN_VARIABLES, InfeasibleDesign
 from .evaluate import G
+from .regressor import inertial_parameters
 
 __all__ = ["BalancingError", "UnassemblableLengths", "NoFeasibleMassDistribution",
            "SolverFailure", "MassBox", "InnerResult", "solve_mass_distribution",
-           "design_from_parameters", "parameters_of"]
+           "design_from_parameters"]
 
 #: A gap below this (normalised objective units, 1e-6 = 1e-4 percentage points) counts as closed.
 GAP_TOL = 1e-6
@@ -131,13 +132,6 @@ class MassBox:
             mu = self.m_hi[p] * max(self.d_max[p], 1e-3)
             s += [self.m_hi[p], mu, mu, self.J_hi[p] + self.m_hi[p] * self.d_max[p] ** 2]
         return np.array(s)
-
-
-def parameters_of(x) -> np.ndarray:
-    """Inertial parameters phi (12,) of a design x (16,): (m, u, v, I) per link, SI units."""
-    x = np.asarray(x, dtype=np.float64)
-    a, m, J, d = x[4:7], x[7:10], x[10:13], x[13:16]
-    return np.column_stack([m, m * d * np.cos(a), m * d * np.sin(a), J + m * d * d]).ravel()
 
 
 def design_from_parameters(lengths, phi, bounds=None) -> np.ndarray:
@@ -299,14 +293,9 @@ def _conic(k, box: MassBox, weighted: bool, capped: bool) -> _Conic:
 
 
 def default_regressor():
-    """``fourbar.regressor`` (issue 10, item 1), looked up when first needed."""
-    import fourbar
-
-    reg = getattr(fourbar, "regressor", None)
-    if reg is None:
-        raise BalancingError("fourbar.regressor is not available in this installation; "
-                             "pass regressor=... explicitly")
-    return reg
+    """:func:`fourbar.regressor` (the generated kernels of Y and dY/dL)."""
+    from .regressor import regressor
+    return regressor
 
 
 def _regress(regressor, lengths, grid, derivatives):
@@ -487,7 +476,7 @@ def solve_mass_distribution(lengths, case_indices, scale, bounds, *, weights=Non
     design = design_from_parameters(lengths, phi, bounds)
     # The returned design's own objectives (after clipping), from the regressor: equal to
     # fourbar.objectives(design) to round-off for the symbolic or numerical regressor.
-    values = np.linalg.norm(Y[idx] @ parameters_of(design), axis=1) / (delta * sc)
+    values = np.linalg.norm(Y[idx] @ inertial_parameters(design), axis=1) / (delta * sc)
     value = float(values.max() if weights is None else np.asarray(weights) @ values)
     gap = value - bound
     grad = _gradient(Y, dY, idx, S, sc, delta, phi / S, duals) if gradient else None
