@@ -111,9 +111,10 @@ def test_draw_bad_input(capsys, tmp_path, monkeypatch, argv, match):
 
 def test_optimize_writes_the_linkage_and_its_facts(capsys, tmp_path):
     out = tmp_path / "run"
-    code, _, err = run(capsys, "optimize", "--case", 3, "--algorithm", "cs", "--evaluations", 500,
-                       "--quiet", "--out", out)
+    code, printed, err = run(capsys, "optimize", "--case", 3, "--algorithm", "cs", "--evaluations", 500,
+                             "--quiet", "--out", out)
     assert code == 0, err
+    assert "B1 at 300 rpm, bounds b1" in printed and "original:  crank-rocker" in printed
     assert (out / "mechanism.png").read_bytes()[:4] == b"\x89PNG"
     r = json.loads((out / "result.json").read_text())
     x = np.array([r["design"][n] for n in NAMES])
@@ -127,8 +128,13 @@ def test_optimize_writes_the_linkage_and_its_facts(capsys, tmp_path):
     assert k["rocker_swing_deg"] == pytest.approx(th3.max() - th3.min(), abs=1e-3)
     assert r["original_kinematics"]["transmission_angle_min_deg"] == pytest.approx(
         math.degrees(math.acos((0.4**2 + 0.3**2 - 0.25**2) / (2 * 0.4 * 0.3))), rel=1e-12)
-    # peak and RMS on the run's grid, from the oracle
+    # peak and RMS on the run's grid, from the oracle; the summary prints both peaks
     ref = newton_euler.responses(x)
+    ref0 = newton_euler.responses(B1)
+    rows = {p[0]: p for p in (line.split() for line in printed.splitlines()) if p and p[0] in ref}
+    for n in newton_euler.RESPONSES:
+        assert float(rows[n][4]) == pytest.approx(np.abs(ref0[n]).max(), rel=1e-5), n
+        assert float(rows[n][5]) == pytest.approx(np.abs(ref[n]).max(), rel=1e-5), n
     for n in ("F_shx", "M_sh"):
         assert r["measures"][n]["peak"] == pytest.approx(np.abs(ref[n]).max(), rel=1e-9)
         assert r["measures"][n]["rms"] == pytest.approx(np.sqrt(np.mean(ref[n][:-1] ** 2)), rel=1e-9)

@@ -171,17 +171,26 @@ def cmd_draw(args):
 # ---------------------------------------------------------------- optimize, reproduce
 
 def _print_run_summary(r, out):
+    from .assembly import facts_line
     from .optim import label
 
     mode = ", balanced (min max F_j/F_j0)" if r["balanced"] else ""
     print(f"case {r['case']}, {label(r['algorithm'])}{mode}, seed {r['seed']}: "
           f"{r['evaluations']} evaluations in {r['wall_time_s']:.2f} s")
-    print(f"{'response':8s} {'original':>12s} {'optimised':>12s} {'reduction %':>12s}")
+    print(f"{r['mechanism']} at {r['rpm']:g} rpm, bounds {r['bounds']}")
+    print(f"{'':8s} {'F_j':>25s} {'':12s} {'peak':>25s}")
+    print(f"{'response':8s} {'original':>12s} {'optimised':>12s} {'reduction %':>12s} "
+          f"{'original':>12s} {'optimised':>12s} unit")
+    peak0 = {n: m["peak"] for n, m in r["original_measures"].items()}
+    peak = {n: m["peak"] for n, m in (r["measures"] or {}).items()}
     for n in RESPONSES:
         mark = "*" if n in r["objective_names"] else " "
         red = r["reduction_percent"][n]
-        print(f"{n:8s} {r['original_objectives'][n]:12.6g} {r['objectives'][n]:12.6g} "
-              f"{'n/a' if red is None else f'{red:12.3f}'}{mark}")
+        red = f"{'n/a':>12s}" if red is None else f"{red:12.3f}"
+        print(f"{n:8s} {r['original_objectives'][n]:12.6g} {r['objectives'][n]:12.6g} {red}{mark}"
+              f"{peak0[n]:12.6g} {peak.get(n, math.inf):12.6g} {UNITS[n]}")
+    print(f"original:  {facts_line(r['original_kinematics'])}")
+    print(f"optimised: {facts_line(r['kinematics'])}")
     a = r["archive_info"]
     worst = min(r["reduction_percent"][n] for n in r["objective_names"])
     print(f"(* minimised in case {r['case']}) smallest reduction of the design: {worst:.3f} %")
