@@ -71,6 +71,10 @@ def test_draw_a_result_side_by_side_and_animated(capsys, tmp_path, spy):
     (gpath, x), kw, anim = spy["animate_revolution"]
     np.testing.assert_array_equal(x, opt)
     assert kw["rpm"] == 450.0 and kw["frames"] == 4
+    # the arrow's scale is the original's: 0.4 L4 per its largest shaking force
+    ref0 = newton_euler.responses(B1, rpm=450.0, samples=5, duration=60 / 450.0)
+    assert anim["arrow_scale"] == pytest.approx(
+        0.4 * opt[3] / np.hypot(ref0["F_shx"][:-1], ref0["F_shy"][:-1]).max(), rel=1e-9)
     with Image.open(gif) as im:
         assert im.n_frames == 4
     assert png.read_bytes()[:4] == b"\x89PNG"

@@ -162,8 +162,8 @@ def cmd_draw(args):
         drawing.comparison_figure(out, designs, math.radians(args.angle))
         print(f"wrote {out}")
     if args.animate:
-        label, x = designs[-1]
-        drawing.animate_revolution(args.animate, x, rpm=rpm, frames=args.frames)
+        label, x = designs[-1]  # the arrow to the original's scale: the balancing shows
+        drawing.animate_revolution(args.animate, x, rpm=rpm, frames=args.frames, reference=designs[0][1])
         print(f"wrote {args.animate} ({label}, {args.frames} frames, {rpm:g} rpm)")
     return 0
 

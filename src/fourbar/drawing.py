@@ -134,7 +134,7 @@ def _revolution(x, rpm, frames, g):
     return th, p, F
 
 
-def animate_revolution(path, x, *, rpm=300.0, frames=72, fps=24, dpi=80, g=G) -> dict:
+def animate_revolution(path, x, *, rpm=300.0, frames=72, fps=24, dpi=80, g=G, reference=None) -> dict:
     """Write a GIF of one revolution of ``x``, the shaking force an arrow at O1.
 
     Written with matplotlib's Pillow writer (no external program), atomically.
@@ -147,6 +147,10 @@ def animate_revolution(path, x, *, rpm=300.0, frames=72, fps=24, dpi=80, g=G) ->
         Crank speed (the shaking force grows with its square).
     frames : int
         Frames per revolution, >= 2; frame k is theta1 = 2 pi k / frames.
+    reference : design, optional
+        The arrow's scale is set by this design's largest shaking force (e.g. the
+        original, so that a balanced design's arrow shows how much smaller its force
+        is); by default by ``x``'s own.
 
     Returns
     -------
@@ -162,7 +166,8 @@ def animate_revolution(path, x, *, rpm=300.0, frames=72, fps=24, dpi=80, g=G) ->
     v = as_vector(x)
     th, p, F = _revolution(v, rpm, int(frames), g)
     x0, x1, y0, y1 = _extent([v])
-    fmax = float(np.max(np.hypot(F[:, 0], F[:, 1])))
+    Fr = F if reference is None else _revolution(as_vector(reference), rpm, int(frames), g)[2]
+    fmax = float(np.max(np.hypot(Fr[:, 0], Fr[:, 1])))
     scale = 0.4 * v[3] / fmax if fmax > 0 else 0.0
     fig, ax = plt.subplots(figsize=(6, 5))
     drawn = draw_linkage(ax, v, th[0], names=False)
