@@ -94,6 +94,10 @@ def test_reproduce_writes_table_and_resumes(tmp_path):
     assert table.count("\n| ") >= 14 and "Case 3 H-CS-FA (wide)" in table
     csv_lines = (tmp_path / "table3.csv").read_text().splitlines()
     assert len(csv_lines) == 1 + 12 + 1
+    # the peak table: the original's peaks from the Newton-Euler oracle
+    ref = newton_euler.responses(newton_euler.B1)
+    for n, unit in (("F_shx", "N"), ("M_sh", "N m")):
+        assert f"| {n} | {unit} | {np.abs(ref[n]).max():.4g} |" in table
     stamp = {f: (tmp_path / f / "result.json").stat().st_mtime_ns for f, _ in results}
     reproduce(tmp_path, seed=2, iterations=2, figures=False)
     assert stamp == {f: (tmp_path / f / "result.json").stat().st_mtime_ns for f, _ in results}

@@ -90,4 +90,24 @@ def table3(results):
     lines.append("| evaluations | " + " | ".join(str(r["evaluations"]) for _, r in results) + " |")
     lines.append("| wall time [s] | " + " | ".join(f"{r['wall_time_s']:.2f}" for _, r in results) + " |")
     w.writerow(["evaluations", *[r["evaluations"] for _, r in results]])
+    lines += _peak_table(results)
     return "\n".join(lines) + "\n", buf.getvalue()
+
+
+def _peak_table(results) -> list:
+    """Markdown lines: the peak |f| of each quantity, original and each run's design."""
+    from .design import UNITS
+    from .measures import F_J_MEANING
+
+    first = next((r for _, r in results if r.get("original_measures")), None)
+    if first is None:
+        return []
+    lines = ["", "Peak |f| over the revolution, the figure parts are sized with "
+             f"(the reductions above are of F_j: {F_J_MEANING}):", "",
+             "| quantity | unit | original | " + " | ".join(_column_title(r) for _, r in results) + " |",
+             "|---|---|---|" + "---|" * len(results)]
+    for name in RESPONSES:
+        cells = [f"{r['measures'][name]['peak']:.4g}" if r.get("measures") else "n/a" for _, r in results]
+        lines.append(f"| {name} | {UNITS[name]} | {first['original_measures'][name]['peak']:.4g} | "
+                     + " | ".join(cells) + " |")
+    return lines
