@@ -6,7 +6,7 @@ import pytest
 
 import fourbar
 from fourbar import cases, run
-from fourbar.reproduce import reproduce, reproduce_runs
+from fourbar.reproduce import CERTIFICATE_ROWS, reproduce, reproduce_runs
 from fourbar.cli import main
 from fourbar.mechanism import builtin
 from tests.reference import newton_euler
@@ -93,7 +93,7 @@ def test_reproduce_writes_table_and_resumes(tmp_path):
     table = (tmp_path / "table3.md").read_text()
     assert table.count("\n| ") >= 14 and "Case 3 H-CS-FA (wide)" in table
     csv_lines = (tmp_path / "table3.csv").read_text().splitlines()
-    assert len(csv_lines) == 1 + 12 + 1
+    assert len(csv_lines) == 1 + 12 + len(CERTIFICATE_ROWS) + 1  # quantities, certificate, evaluations
     # the peak table: the original's peaks from the Newton-Euler oracle
     ref = newton_euler.responses(newton_euler.B1)
     for n, unit in (("F_shx", "N"), ("M_sh", "N m")):
