@@ -404,7 +404,8 @@ def test_normalisation_handles_badly_scaled_variables():
 
 
 def test_registry_and_defaults():
-    assert set(ALGORITHMS) == {"cs", "fa", "hcsfa", "nsga2"}
+    # "convex" joins when fourbar.convex has been imported (by the CLI or another test)
+    assert set(ALGORITHMS) - {"convex"} == {"cs", "fa", "hcsfa", "nsga2"}
     cs, fa, hy = CuckooSearch(), FireflyAlgorithm(), HybridCSFA()
     assert (cs.n, cs.pa) == (25, 0.25)
     assert (fa.n, fa.alpha, fa.gamma, fa.beta0, fa.beta_min) == (40, 0.5, 1.0, 1.0, 0.2)
