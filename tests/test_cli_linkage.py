@@ -71,6 +71,10 @@ def test_draw_a_result_side_by_side_and_animated(capsys, tmp_path, spy):
     (gpath, x), kw, anim = spy["animate_revolution"]
     np.testing.assert_array_equal(x, opt)
     assert kw["rpm"] == 450.0 and kw["frames"] == 4
+    # the arrow's scale is the original's: 0.4 L4 per its largest shaking force
+    ref0 = newton_euler.responses(B1, rpm=450.0, samples=5, duration=60 / 450.0)
+    assert anim["arrow_scale"] == pytest.approx(
+        0.4 * opt[3] / np.hypot(ref0["F_shx"][:-1], ref0["F_shy"][:-1]).max(), rel=1e-9)
     with Image.open(gif) as im:
         assert im.n_frames == 4
     assert png.read_bytes()[:4] == b"\x89PNG"
@@ -111,9 +115,10 @@ def test_draw_bad_input(capsys, tmp_path, monkeypatch, argv, match):
 
 def test_optimize_writes_the_linkage_and_its_facts(capsys, tmp_path):
     out = tmp_path / "run"
-    code, _, err = run(capsys, "optimize", "--case", 3, "--algorithm", "cs", "--evaluations", 500,
-                       "--quiet", "--out", out)
+    code, printed, err = run(capsys, "optimize", "--case", 3, "--algorithm", "cs", "--evaluations", 500,
+                             "--quiet", "--out", out)
     assert code == 0, err
+    assert "B1 at 300 rpm, bounds b1" in printed and "original:  crank-rocker" in printed
     assert (out / "mechanism.png").read_bytes()[:4] == b"\x89PNG"
     r = json.loads((out / "result.json").read_text())
     x = np.array([r["design"][n] for n in NAMES])
@@ -127,8 +132,13 @@ def test_optimize_writes_the_linkage_and_its_facts(capsys, tmp_path):
     assert k["rocker_swing_deg"] == pytest.approx(th3.max() - th3.min(), abs=1e-3)
     assert r["original_kinematics"]["transmission_angle_min_deg"] == pytest.approx(
         math.degrees(math.acos((0.4**2 + 0.3**2 - 0.25**2) / (2 * 0.4 * 0.3))), rel=1e-12)
-    # peak and RMS on the run's grid, from the oracle
+    # peak and RMS on the run's grid, from the oracle; the summary prints both peaks
     ref = newton_euler.responses(x)
+    ref0 = newton_euler.responses(B1)
+    rows = {p[0]: p for p in (line.split() for line in printed.splitlines()) if p and p[0] in ref}
+    for n in newton_euler.RESPONSES:
+        assert float(rows[n][4]) == pytest.approx(np.abs(ref0[n]).max(), rel=1e-5), n
+        assert float(rows[n][5]) == pytest.approx(np.abs(ref[n]).max(), rel=1e-5), n
     for n in ("F_shx", "M_sh"):
         assert r["measures"][n]["peak"] == pytest.approx(np.abs(ref[n]).max(), rel=1e-9)
         assert r["measures"][n]["rms"] == pytest.approx(np.sqrt(np.mean(ref[n][:-1] ** 2)), rel=1e-9)

@@ -91,10 +91,6 @@ def test_tiny_study_on_a_local_cluster_resumes_after_an_interruption(tmp_path, m
             assert [float(row[k]) for k in ("q25", "median", "q75")] == pytest.approx(
                 np.percentile(values, [25, 50, 75]), rel=1e-12, abs=0)
     assert json.loads((out / "study.json").read_text())["settings"]["evaluations"] == 300
-    rows = list(csv.reader((out / "summary.csv").open()))
-    assert rows[0][-3:] == ["q25", "median", "q75"] and len(rows) > 1
-    for row in rows[1:]:
-        [float(v) for v in row[-3:]]  # numbers, not "np.float64(...)"
 
 
 def test_a_folder_with_other_settings_is_refused(tmp_path):
