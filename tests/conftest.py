@@ -1,8 +1,25 @@
-"""Shared test helpers: random designs in the brief's boxes, and the oracles."""
-import numpy as np
-import pytest
+"""Shared test helpers: random designs in the brief's boxes, and the oracles.
 
-from fourbar import benchmark
+First of all, the suite tests this checkout (``src/`` and ``generated/``), not an
+installed copy of fourbar: see ``tests/_checkout/sitecustomize.py``. Subprocesses
+started by the tests inherit ``PYTHONPATH`` with that folder first, so they import
+the checkout too.
+"""
+import importlib.util
+import os
+from pathlib import Path
+
+_CHECKOUT = Path(__file__).resolve().parent / "_checkout"
+_spec = importlib.util.spec_from_file_location("_fourbar_checkout", _CHECKOUT / "sitecustomize.py")
+checkout = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(checkout)  # puts src/ and generated/ first, before anything imports fourbar
+os.environ["PYTHONPATH"] = os.pathsep.join(
+    [str(_CHECKOUT), str(checkout.ROOT)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+from fourbar import benchmark  # noqa: E402
 
 
 def random_designs(rng, n, box="b1"):
