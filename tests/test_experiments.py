@@ -5,12 +5,14 @@ import numpy as np
 import pytest
 
 import fourbar
-from fourbar import experiments
 from fourbar.cli import main
-from fourbar.mechanism import builtin
+from tests import experiments_api as experiments
+from tests.experiments_api import builtin
 from tests.reference import newton_euler
 
-# The paper's Table 3, H-CS-FA, Case 3 with the Table 1 bounds (published figures).
+# The paper's Table 3, H-CS-FA, Case 3 with the Table 1 bounds (published figures),
+# used below only as fixed levels: they were measured on the paper's mechanism, not
+# on B1, and FA reaches them on B1 too, so passing them reproduces nothing.
 PAPER_CASE3 = {"F_shx": 99.186, "F_shy": 77.396, "M_sh": 76.383}
 
 
@@ -21,7 +23,7 @@ def case3_run(tmp_path_factory):
     return r, out
 
 
-def test_case3_hcsfa_seed1_reaches_the_papers_reductions(case3_run):
+def test_case3_hcsfa_seed1_spends_the_paper_budget_and_clears_fixed_levels(case3_run):
     r, _ = case3_run
     assert r["evaluations"] == 25 + 500 * 50
     for name, paper in PAPER_CASE3.items():
@@ -66,7 +68,7 @@ def test_same_seed_same_result():
 
 
 def test_ctrl_c_keeps_best_so_far(tmp_path, monkeypatch, capsys):
-    real = experiments.objectives
+    real = experiments.EVALUATION_MODULE.objectives
     calls = {"n": 0}
 
     def interrupting(X, **kw):
@@ -76,7 +78,7 @@ def test_ctrl_c_keeps_best_so_far(tmp_path, monkeypatch, capsys):
                 raise KeyboardInterrupt
         return real(X, **kw)
 
-    monkeypatch.setattr(experiments, "objectives", interrupting)
+    monkeypatch.setattr(experiments.EVALUATION_MODULE, "objectives", interrupting)
     code = main(["optimize", "--case", "3", "--algorithm", "cs", "--out", str(tmp_path), "--quiet"])
     assert code == 130
     assert "interrupted" in capsys.readouterr().err
@@ -113,7 +115,7 @@ def test_archive_is_the_front_of_every_evaluated_design(monkeypatch, case, alg, 
     from fourbar.archive import nondominated_mask
     from fourbar.quality import hypervolume
 
-    real = experiments.objectives
+    real = experiments.EVALUATION_MODULE.objectives
     seen = []
 
     def recording(X, **kw):
@@ -122,7 +124,7 @@ def test_archive_is_the_front_of_every_evaluated_design(monkeypatch, case, alg, 
             seen.append(F)
         return F
 
-    monkeypatch.setattr(experiments, "objectives", recording)
+    monkeypatch.setattr(experiments.EVALUATION_MODULE, "objectives", recording)
     r = experiments.run_optimization(builtin("b1"), case, alg, 2, evaluations=700, balanced=balanced,
                                      archive_cap=10 ** 6)
     idx = [fourbar.RESPONSES.index(n) for n in experiments.CASES[case]]

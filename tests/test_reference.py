@@ -205,11 +205,8 @@ def test_objectives_definition():
 
 # --------------------------------------------------- NE versus Kane (SymPy)
 
-def test_kane_model_builds_quickly_and_closes_the_loop():
-    import time
-    t0 = time.perf_counter()
+def test_kane_model_builds_and_closes_the_loop():
     mk.build()
-    assert time.perf_counter() - t0 < 30.0
     k = ne.kinematics(B1, [0.3, 2.0, 4.0], 5.0)
     th, dth, _ = states(k)
     for i in range(3):

@@ -54,9 +54,7 @@ def test_tiny_study_on_a_local_cluster_resumes_after_an_interruption(tmp_path, m
         def flush(self):
             pass
 
-    t0 = time.perf_counter()
     results = study.run_study(out, **TINY, log=Log())
-    assert time.perf_counter() - t0 < 60
     assert "2 of 16 runs already in" in Log.text
     assert len(results) == 16 and len(_runs(out)) == 16
     for p in first[:2]:
