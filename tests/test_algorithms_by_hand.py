@@ -1,0 +1,220 @@
+"""CS, FA and H-CS-FA generation by generation against a re-statement of docs/algorithms.md.
+
+``Reference`` below is written from the formulas of ``docs/algorithms.md`` (§4 CS,
+§5 FA, §6 H-CS-FA, §3 rules, §7 driver) and the brief's parameters
+(``../shared/design.md`` §5), not from ``fourbar.optim``: Mantegna's sigma from its
+formula with ``math.gamma``, the 0.01 step size, Yang's attractiveness, the FA
+attraction of the eggs toward brighter nests, brightest first. It draws the same
+random numbers in the same order (the order is part of the bit-for-bit promise:
+same seed, same result) and the test compares every population passed to the
+evaluator, so any change of a formula, a parameter or a step shows up.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from fourbar.optim import (
+    CuckooSearch, FireflyAlgorithm, HybridCSFA, Problem, Termination, levy_steps, mantegna_sigma, minimize,
+)
+
+BETA = 1.5  # Yang's Levy index
+# Mantegna (1994): sigma_u = [Gamma(1+b) sin(pi b/2) / (Gamma((1+b)/2) b 2^((b-1)/2))]^(1/b)
+SIGMA = (math.gamma(1 + BETA) * math.sin(math.pi * BETA / 2)
+         / (math.gamma((1 + BETA) / 2) * BETA * 2 ** ((BETA - 1) / 2))) ** (1 / BETA)
+STEP = 0.01  # Yang's step size
+PA = 0.25
+ALPHA0, DELTA, GAMMA, BETA0, BETA_MIN = 0.5, 0.97, 1.0, 1.0, 0.2
+
+
+def two_targets(X):
+    """Two conflicting objectives on [0, 1]^3 (distances to two points): a partial order."""
+    return np.column_stack([((X - 0.2) ** 2).sum(1), ((X - np.array([0.9, 0.6, 0.3])) ** 2).sum(1)])
+
+
+def bowl(X):
+    return ((X - np.array([0.3, 0.7, 0.55])) ** 2).sum(1, keepdims=True)
+
+
+def better(a, b):
+    """docs/algorithms.md §3: one objective '<'; several: every objective strictly smaller."""
+    return bool(np.all(a < b))
+
+
+def accept(a, b):
+    """Greedy replacement: '<=' for one objective (Yang's CS), the strict rule for several."""
+    return bool(a[0] <= b[0]) if len(a) == 1 else better(a, b)
+
+
+class Reference:
+    """One run of an algorithm, written from the documentation, recording every evaluated population."""
+
+    def __init__(self, f, n, d, seed):
+        self.f, self.n, self.d = f, n, d
+        self.rng = np.random.default_rng(seed)
+        self.calls = []
+        self.best_u, self.best_f = None, None
+
+    def evaluate(self, U):
+        F = self.f(U.copy())
+        self.calls.append(U.copy())
+        for u, fu in zip(U, F):  # Algorithm 2: a sequential pass over the new rows
+            if self.best_f is None or better(fu, self.best_f):
+                self.best_u, self.best_f = u.copy(), fu.copy()
+        return F
+
+    def greedy(self, U, F, T, FT):
+        for i in range(self.n):
+            if accept(FT[i], F[i]):
+                U[i], F[i] = T[i], FT[i]
+
+    def levy_eggs(self, U):
+        a = self.rng.standard_normal(U.shape) * SIGMA
+        b = self.rng.standard_normal(U.shape)
+        L = a / np.abs(b) ** (1 / BETA)
+        return np.clip(U + STEP * L * (U - self.best_u) * self.rng.standard_normal(U.shape), 0, 1)
+
+    def discovery(self, U):
+        keep = self.rng.random(U.shape) > PA
+        r = self.rng.random()
+        p1, p2 = self.rng.permutation(self.n), self.rng.permutation(self.n)
+        return np.clip(U + r * (U[p1] - U[p2]) * keep, 0, 1)
+
+    def attract(self, movers, A, FA, alpha):
+        """Yang's move of each mover i toward every attractor j brighter than A[i], brightest first."""
+        n = len(A)
+        noise = self.rng.random((n, n, self.d))
+        brighter = [[better(FA[j], FA[i]) for j in range(n)] for i in range(n)]
+        rank = [sum(brighter[j]) for j in range(n)]  # how many are brighter than j
+        out = movers.copy()
+        for i in range(n):
+            js = sorted((j for j in range(n) if brighter[i][j]), key=lambda j: (rank[j], j))
+            e = movers[i].copy()
+            for j in js:
+                r2 = np.sum((A[j] - e) ** 2)
+                beta = (BETA0 - BETA_MIN) * math.exp(-GAMMA * r2) + BETA_MIN
+                e = e + beta * (A[j] - e) + alpha * (noise[i, j] - 0.5)
+            if not js:  # nothing brighter: the random walk
+                e = e + alpha * (noise[i, i] - 0.5)
+            out[i] = e
+        return np.clip(out, 0, 1)
+
+    def run(self, algorithm, generations):
+        U = self.rng.random((self.n, self.d))
+        F = self.evaluate(U)
+        for k in range(1, generations + 1):
+            alpha = ALPHA0 * DELTA ** (k - 1)
+            if algorithm == "fa":
+                U = self.attract(U, U.copy(), F, alpha)
+                F = self.evaluate(U)
+                continue
+            eggs = self.levy_eggs(U)
+            if algorithm == "hcsfa":
+                eggs = self.attract(eggs, U, F, alpha)
+            self.greedy(U, F, eggs, self.evaluate(eggs))
+            trial = self.discovery(U)
+            self.greedy(U, F, trial, self.evaluate(trial))
+        return self
+
+
+def library_run(f, n_obj, algorithm, n, generations, seed):
+    calls = []
+
+    def record(X):
+        calls.append(X.copy())
+        return f(X)
+
+    d = 3
+    res = minimize(Problem(np.zeros(d), np.ones(d), record, n_obj), algorithm, Termination(iterations=generations),
+                   seed=seed)
+    return res, calls
+
+
+CASES = [(bowl, 1), (two_targets, 2)]
+
+
+@pytest.mark.parametrize("f,n_obj", CASES, ids=["one objective", "two objectives"])
+@pytest.mark.parametrize("name,algorithm", [("cs", CuckooSearch(n=6)), ("hcsfa", HybridCSFA(n=6)),
+                                            ("fa", FireflyAlgorithm(n=6))])
+def test_every_evaluated_population_matches_the_documented_algorithm(f, n_obj, name, algorithm):
+    generations = 4  # > 1: the decay of alpha and the moving best are exercised
+    res, calls = library_run(f, n_obj, algorithm, 6, generations, seed=3)
+    ref = Reference(f, 6, 3, seed=3).run(name, generations)
+    assert len(calls) == len(ref.calls) == 1 + generations * (1 if name == "fa" else 2)
+    for k, (got, want) in enumerate(zip(calls, ref.calls)):
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-13, err_msg=f"evaluator call {k}")
+    np.testing.assert_allclose(res.f, ref.best_f, rtol=0, atol=1e-13)
+    np.testing.assert_allclose(res.x, ref.best_u, rtol=0, atol=1e-13)
+
+
+@pytest.mark.parametrize("f,n_obj", CASES, ids=["one objective", "two objectives"])
+def test_hcsfa_is_not_cs(f, n_obj):
+    """Same seed: the same initial nests, then different eggs (the FA attraction), and the
+    hybrid's eggs are CS's Levy eggs moved toward brighter nests by hand."""
+    cs, cs_calls = library_run(f, n_obj, CuckooSearch(n=6), 6, 1, seed=5)
+    hy, hy_calls = library_run(f, n_obj, HybridCSFA(n=6), 6, 1, seed=5)
+    np.testing.assert_array_equal(cs_calls[0], hy_calls[0])
+    assert np.max(np.abs(cs_calls[1] - hy_calls[1])) > 1e-3
+    # the CS eggs by hand, then the FA step on them with the next draws of the same stream
+    ref = Reference(f, 6, 3, seed=5)
+    U = ref.rng.random((6, 3))
+    F = ref.evaluate(U)
+    eggs = ref.levy_eggs(U)
+    np.testing.assert_allclose(cs_calls[1], eggs, rtol=0, atol=1e-15)
+    moved = ref.attract(eggs, U, F, ALPHA0)
+    np.testing.assert_allclose(hy_calls[1], moved, rtol=0, atol=1e-13)
+
+
+def test_hcsfa_differs_from_cs_on_a_case_of_the_paper():
+    from tests.experiments_api import builtin, run_optimization
+
+    a = run_optimization(builtin("b1"), 3, "cs", 1, iterations=5)
+    b = run_optimization(builtin("b1"), 3, "hcsfa", 1, iterations=5)
+    assert a["history"][0] == b["history"][0]  # same initial nests
+    assert a["design"] != b["design"] and a["history"] != b["history"]
+
+
+def test_mantegna_sigma_and_levy_steps_follow_the_formula():
+    assert mantegna_sigma(1.5) == pytest.approx(SIGMA, rel=1e-15)
+    assert SIGMA == pytest.approx(0.696575, abs=1e-6)  # the value quoted by Yang's codes (0.6966)
+    for b in (1.0, 1.3, 1.9):
+        s = (math.gamma(1 + b) * math.sin(math.pi * b / 2) / (math.gamma((1 + b) / 2) * b * 2 ** ((b - 1) / 2))) ** (1 / b)
+        assert mantegna_sigma(b) == pytest.approx(s, rel=1e-15)
+    assert mantegna_sigma(1.0) == pytest.approx(1.0, rel=1e-15)  # beta = 1: Cauchy steps, sigma = 1
+    rng = np.random.default_rng(9)
+    a, b = rng.standard_normal((4, 5)) * SIGMA, rng.standard_normal((4, 5))
+    np.testing.assert_array_equal(levy_steps(np.random.default_rng(9), (4, 5)), a / np.abs(b) ** (1 / 1.5))
+
+
+def test_default_parameters_are_the_papers_and_yangs():
+    cs, fa, hy = CuckooSearch(), FireflyAlgorithm(), HybridCSFA()
+    assert (cs.n, cs.pa, cs.beta, cs.step_scale) == (25, 0.25, 1.5, 0.01)
+    assert (fa.n, fa.alpha, fa.gamma, fa.beta0, fa.beta_min, fa.alpha_decay, fa.walk_unattracted) == \
+        (40, 0.5, 1.0, 1.0, 0.2, 0.97, True)
+    assert (hy.n, hy.pa, hy.alpha, hy.gamma, hy.beta0, hy.beta_min, hy.alpha_decay, hy.beta, hy.step_scale) == \
+        (25, 0.25, 0.5, 1.0, 1.0, 0.2, 0.97, 1.5, 0.01)
+    assert (cs.name, fa.name, hy.name) == ("cs", "fa", "hcsfa")
+
+
+@pytest.mark.parametrize("make,match", [
+    (lambda: CuckooSearch(n=1), "n must be >= 2"),
+    (lambda: CuckooSearch(pa=-0.01), r"pa must be in \[0, 1\]"),
+    (lambda: CuckooSearch(pa=1.01), r"pa must be in \[0, 1\]"),
+    (lambda: CuckooSearch(beta=0.0), r"beta must be in \(0, 2\)"),
+    (lambda: CuckooSearch(beta=2.0), r"beta must be in \(0, 2\)"),
+    (lambda: HybridCSFA(n=1), "n must be >= 2"),
+    (lambda: HybridCSFA(alpha_decay=0.0), r"alpha_decay must be in \(0, 1\]"),
+    (lambda: HybridCSFA(alpha_decay=1.01), r"alpha_decay must be in \(0, 1\]"),
+    (lambda: FireflyAlgorithm(n=1), "n must be >= 2"),
+    (lambda: FireflyAlgorithm(alpha_decay=0.0), r"alpha_decay must be in \(0, 1\]"),
+    (lambda: FireflyAlgorithm(alpha_decay=1.01), r"alpha_decay must be in \(0, 1\]"),
+])
+def test_bad_parameters_are_refused(make, match):
+    with pytest.raises(ValueError, match=f"^{match}$"):
+        make()
+
+
+def test_parameters_on_the_edges_are_accepted():
+    for a in (CuckooSearch(n=2, pa=0.0, beta=1.99), CuckooSearch(pa=1.0, beta=0.01), HybridCSFA(n=2, alpha_decay=1.0),
+              FireflyAlgorithm(n=2, alpha_decay=1.0)):
+        assert a.n in (2, 25)

@@ -1,0 +1,146 @@
+"""The paper's three cases fixed against the brief, and Table 3 recomputed from the run files.
+
+Expected values are written here literally from ``../shared/design.md`` §2 (the
+response order and the cases) and the paper's Table 3 layout, and recomputed from
+the Newton-Euler oracle; nothing is read from the code under test.
+"""
+import csv
+import json
+
+import numpy as np
+import pytest
+
+from tests.experiments_api import CASES, builtin, case_problem, reproduce, run_optimization
+from tests.reference import newton_euler
+
+DESIGN_VARIABLES = ["L1", "L2", "L3", "L4", "alpha1", "alpha2", "alpha3", "m1", "m2", "m3", "J1", "J2", "J3",
+                    "d1", "d2", "d3"]  # design.md §2, the paper's eq. 50
+
+# design.md §2: "Response order wherever a vector of the 12 responses appears"
+RESPONSES = ["X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4", "M1", "F_shx", "F_shy", "M_sh"]
+# design.md §2: "Case 1: the 8 reaction components. Case 2: the 8 reactions and M1. Case 3: F_shx, F_shy, M_sh."
+CASE_OBJECTIVES = {
+    1: ["X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4"],
+    2: ["X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4", "M1"],
+    3: ["F_shx", "F_shy", "M_sh"],
+}
+# The paper's Table 3: FA, CS, H-CS-FA for each case on the Table-1 bounds, then
+# H-CS-FA in Case 3 on the wide (Table-2) bounds.
+TABLE3_RUNS = [
+    ("case1-fa", 1, "fa", "b1", "Case 1 FA"), ("case1-cs", 1, "cs", "b1", "Case 1 CS"),
+    ("case1-hcsfa", 1, "hcsfa", "b1", "Case 1 H-CS-FA"),
+    ("case2-fa", 2, "fa", "b1", "Case 2 FA"), ("case2-cs", 2, "cs", "b1", "Case 2 CS"),
+    ("case2-hcsfa", 2, "hcsfa", "b1", "Case 2 H-CS-FA"),
+    ("case3-fa", 3, "fa", "b1", "Case 3 FA"), ("case3-cs", 3, "cs", "b1", "Case 3 CS"),
+    ("case3-hcsfa", 3, "hcsfa", "b1", "Case 3 H-CS-FA"),
+    ("case3-hcsfa-b1-wide", 3, "hcsfa", "b1-wide", "Case 3 H-CS-FA (wide)"),
+]
+
+
+def test_the_cases_are_the_briefs():
+    assert {c: list(v) for c, v in CASES.items()} == CASE_OBJECTIVES
+
+
+@pytest.mark.parametrize("case", [1, 2, 3])
+def test_case_problem_is_the_cases_objectives_over_the_originals(case):
+    mech = builtin("b1")
+    problem, F0 = case_problem(mech, case)
+    idx = [RESPONSES.index(n) for n in CASE_OBJECTIVES[case]]
+    ref0 = newton_euler.objectives(newton_euler.B1)
+    np.testing.assert_allclose(F0, ref0, rtol=1e-9)
+    assert problem.n_obj == len(idx) and problem.d == 16
+    np.testing.assert_array_equal(problem.lower, mech.bounds[:, 0])
+    np.testing.assert_array_equal(problem.upper, mech.bounds[:, 1])
+    X = problem.to_bounds(np.random.default_rng(case).random((3, 16)))
+    X = np.vstack([newton_euler.B1, X])
+    V = problem.evaluate(X)
+    want = np.array([newton_euler.objectives(x)[idx] / ref0[idx] for x in X])
+    np.testing.assert_allclose(V, want, rtol=1e-9)
+    np.testing.assert_allclose(V[0], 1.0, rtol=1e-12)  # the original design is (1, ..., 1)
+
+
+@pytest.mark.parametrize("case", [1, 2, 3])
+def test_a_run_minimises_the_cases_objectives(case):
+    r = run_optimization(builtin("b1"), case, "cs", 1, iterations=0)
+    assert r["objective_names"] == CASE_OBJECTIVES[case] and r["case"] == case
+    assert list(r["objectives"]) == RESPONSES and list(r["reduction_percent"]) == RESPONSES
+    assert len(r["archive"][0]["objectives"]) == len(CASE_OBJECTIVES[case])
+
+
+@pytest.fixture(scope="module")
+def table3_folder(tmp_path_factory):
+    out = tmp_path_factory.mktemp("reproduce")
+    reproduce(out, seed=2, iterations=3, figures=False)
+    return out
+
+
+def test_reproduce_runs_the_papers_table3(table3_folder):
+    for folder, case, alg, bounds, _ in TABLE3_RUNS:
+        r = json.loads((table3_folder / folder / "result.json").read_text())
+        assert (r["case"], r["algorithm"], r["bounds"], r["seed"]) == (case, alg, bounds, 2)
+        assert r["objective_names"] == CASE_OBJECTIVES[case] and r["iterations"] == 3
+        lo = np.array([r["bounds_box"][n][0] for n in DESIGN_VARIABLES])
+        box = builtin(bounds).bounds
+        np.testing.assert_array_equal(lo, box[:, 0])
+
+
+def _reductions_by_oracle(r):
+    x = np.array([r["design"][n] for n in DESIGN_VARIABLES])
+    F, F0 = newton_euler.objectives(x), newton_euler.objectives(newton_euler.B1)
+    return {n: 100 * (1 - F[j] / F0[j]) for j, n in enumerate(RESPONSES)}
+
+
+def _results(folder):
+    return {f: json.loads((folder / f / "result.json").read_text()) for f, *_ in TABLE3_RUNS}
+
+
+def test_run_files_reductions_agree_with_the_oracle(table3_folder):
+    for f, r in _results(table3_folder).items():
+        oracle = _reductions_by_oracle(r)
+        for n in RESPONSES:
+            assert r["reduction_percent"][n] == pytest.approx(oracle[n], abs=1e-7), (f, n)
+    # the evaluations of 3 generations: 25 + 3 * 50 for CS and H-CS-FA, 40 + 3 * 40 for FA
+    assert [r["evaluations"] for r in _results(table3_folder).values()] == [160, 175, 175] * 3 + [175]
+
+
+def test_table3_md_cells_are_the_run_files_reductions(table3_folder):
+    results = _results(table3_folder)
+    lines = (table3_folder / "table3.md").read_text().splitlines()
+    header = next(line for line in lines if line.startswith("| quantity |"))
+    assert [c.strip() for c in header.strip("|").split("|")][1:] == [h for *_, h in TABLE3_RUNS]
+    body = {line.split("|")[1].strip(): [c.strip() for c in line.strip("|").split("|")[1:]]
+            for line in lines if line.startswith("| ") and not line.startswith("| quantity")}
+    assert [k for k in body if k in RESPONSES] == RESPONSES
+    for n in RESPONSES:
+        # the same numbers to 3 decimals, bold where the run's case minimises the quantity
+        for (f, case, *_), cell in zip(TABLE3_RUNS, body[n], strict=True):
+            text = f"{results[f]['reduction_percent'][n]:.3f}"
+            assert cell == (f"**{text}**" if n in CASE_OBJECTIVES[case] else text), (f, n)
+    assert body["evaluations"] == [str(results[f]["evaluations"]) for f, *_ in TABLE3_RUNS]
+
+
+def _check_table3_csv(folder):
+    results = _results(folder)
+    rows = list(csv.reader((folder / "table3.csv").read_text().splitlines()))
+    assert rows[0] == ["quantity"] + [f for f, *_ in TABLE3_RUNS]
+    assert [row[0] for row in rows[1:]] == RESPONSES + ["evaluations"]
+    for row in rows[1:13]:
+        for f, cell in zip(rows[0][1:], row[1:], strict=True):
+            assert float(cell) == results[f]["reduction_percent"][row[0]], (f, row[0])
+    assert rows[13][1:] == [str(results[f]["evaluations"]) for f, *_ in TABLE3_RUNS]
+
+
+@pytest.mark.xfail(strict=True, raises=ValueError,
+                   reason="bug in table3(): a fresh run's cells are repr(np.float64), 'np.float64(58.99...)', "
+                          "not a number (a resumed run's, read back from JSON, are floats)")
+def test_table3_csv_cells_of_fresh_runs_are_the_run_files_reductions(table3_folder):
+    _check_table3_csv(table3_folder)
+
+
+def test_table3_csv_cells_of_resumed_runs_are_the_run_files_reductions(table3_folder, tmp_path):
+    import shutil
+
+    shutil.copytree(table3_folder, tmp_path / "again")
+    (tmp_path / "again" / "table3.csv").unlink()
+    reproduce(tmp_path / "again", seed=2, iterations=3, figures=False)  # every run finished: read back
+    _check_table3_csv(tmp_path / "again")
