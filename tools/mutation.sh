@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Mutation testing of the claims layer (targets and tests: [tool.mutmut] in pyproject.toml;
+# results and every surviving mutant explained: docs/testing.md).
+#
+#   tools/mutation.sh           run, or resume: mutmut keeps its verdicts in mutants/
+#   tools/mutation.sh --fresh   start again from scratch (after editing src/ or tests/)
+#
+# Needs `pip install -e '.[test,mutation]'` (PYTHON=... picks another interpreter).
+# About 20 minutes on a 2-core machine from scratch.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+PY=${PYTHON:-.venv/bin/python}
+"$PY" -c "import mutmut" 2>/dev/null || { echo "mutation.sh: mutmut is missing; run: $PY -m pip install -e '.[test,mutation]'" >&2; exit 2; }
+if [ "${1:-}" = "--fresh" ]; then rm -rf mutants; fi
+# mutmut forks one worker per mutant from a process that has already run the tests:
+# numba's OpenMP pool is not fork-safe, its workqueue layer is.
+export NUMBA_THREADING_LAYER=workqueue
+export PYTHONHASHSEED=0
+"$PY" -m mutmut run --max-children "${MUTATION_JOBS:-2}" || true
+"$PY" -m mutmut export-cicd-stats >/dev/null
+"$PY" - <<'PY'
+import json
+s = json.load(open("mutants/mutmut-cicd-stats.json"))
+killed = s["killed"] + s.get("timeout", 0) + s.get("segfault", 0)
+# a mutant that no selected test reaches counts as surviving
+total = killed + s["survived"] + s.get("no_tests", 0)
+print(f"mutants: {s['total']}  killed: {killed}  survived: {s['survived']}  "
+      f"no tests: {s.get('no_tests', 0)}  skipped: {s.get('skipped', 0)}  suspicious: {s.get('suspicious', 0)}")
+print(f"score (killed / (killed + survived + no tests)): {100 * killed / max(total, 1):.1f} %")
+PY
+echo "survivors: $PY -m mutmut results; one of them: $PY -m mutmut show NAME"
