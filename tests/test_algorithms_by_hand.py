@@ -36,6 +36,19 @@ def bowl(X):
     return ((X - np.array([0.3, 0.7, 0.55])) ** 2).sum(1, keepdims=True)
 
 
+class InfeasibleFirst:
+    """``bowl``, but every design of the first population is infeasible (inf): until a
+    feasible design is found, the Levy steps are taken relative to the cube's centre."""
+
+    def __init__(self):
+        self.calls = 0
+
+    def __call__(self, X):
+        self.calls += 1
+        F = bowl(X)
+        return np.full_like(F, np.inf) if self.calls == 1 else F
+
+
 def better(a, b):
     """docs/algorithms.md §3: one objective '<'; several: every objective strictly smaller."""
     return bool(np.all(a < b))
@@ -59,7 +72,7 @@ class Reference:
         F = self.f(U.copy())
         self.calls.append(U.copy())
         for u, fu in zip(U, F):  # Algorithm 2: a sequential pass over the new rows
-            if self.best_f is None or better(fu, self.best_f):
+            if np.all(np.isfinite(fu)) and (self.best_f is None or better(fu, self.best_f)):
                 self.best_u, self.best_f = u.copy(), fu.copy()
         return F
 
@@ -72,7 +85,8 @@ class Reference:
         a = self.rng.standard_normal(U.shape) * SIGMA
         b = self.rng.standard_normal(U.shape)
         L = a / np.abs(b) ** (1 / BETA)
-        return np.clip(U + STEP * L * (U - self.best_u) * self.rng.standard_normal(U.shape), 0, 1)
+        best = np.full(self.d, 0.5) if self.best_u is None else self.best_u  # nothing feasible yet: the centre
+        return np.clip(U + STEP * L * (U - best) * self.rng.standard_normal(U.shape), 0, 1)
 
     def discovery(self, U):
         keep = self.rng.random(U.shape) > PA
@@ -133,13 +147,15 @@ def library_run(f, n_obj, algorithm, n, generations, seed):
 CASES = [(bowl, 1), (two_targets, 2)]
 
 
-@pytest.mark.parametrize("f,n_obj", CASES, ids=["one objective", "two objectives"])
+@pytest.mark.parametrize("f,n_obj", CASES + [("infeasible first", 1)],
+                         ids=["one objective", "two objectives", "infeasible first population"])
 @pytest.mark.parametrize("name,algorithm", [("cs", CuckooSearch(n=6)), ("hcsfa", HybridCSFA(n=6)),
                                             ("fa", FireflyAlgorithm(n=6))])
 def test_every_evaluated_population_matches_the_documented_algorithm(f, n_obj, name, algorithm):
     generations = 4  # > 1: the decay of alpha and the moving best are exercised
-    res, calls = library_run(f, n_obj, algorithm, 6, generations, seed=3)
-    ref = Reference(f, 6, 3, seed=3).run(name, generations)
+    mine, theirs = (InfeasibleFirst(), InfeasibleFirst()) if f == "infeasible first" else (f, f)
+    res, calls = library_run(mine, n_obj, algorithm, 6, generations, seed=3)
+    ref = Reference(theirs, 6, 3, seed=3).run(name, generations)
     assert len(calls) == len(ref.calls) == 1 + generations * (1 if name == "fa" else 2)
     for k, (got, want) in enumerate(zip(calls, ref.calls)):
         np.testing.assert_allclose(got, want, rtol=0, atol=1e-13, err_msg=f"evaluator call {k}")

@@ -81,3 +81,38 @@ def test_balanced_ratio_and_reduction():
     assert balanced_ratio(F) == 0.5
     assert balanced_reduction_percent(F) == pytest.approx(50.0)
     assert balanced_ratio(np.full((2, 2), np.inf)) == np.inf
+
+
+def test_method_strings_of_the_result_files():
+    # result.json's hypervolume_info.method: exact up to 4 objectives, approximate above
+    for m in (1, 2, 3, 4):
+        assert quality.hypervolume_method(m) == "exact (moocore.hypervolume)"
+    for m in (5, 8, 9):
+        assert quality.hypervolume_method(m) == "approximate (moocore.hv_approx, Rphi-FWE+, 65536 directions)"
+    assert quality.REFERENCE == 1.1 and quality.EXACT_MAX_OBJECTIVES == 4 and quality.APPROX_SAMPLES == 2 ** 16
+
+
+def test_approximation_is_moocores_rphi_fwe_with_65536_directions():
+    # docs/study.md and hypervolume_info promise exactly this computation above 4 objectives
+    import moocore
+
+    rng = np.random.default_rng(11)
+    P = rng.random((30, 8)) ** 0.5
+    P = P / np.linalg.norm(P, axis=1, keepdims=True) * 0.9
+    want = moocore.hv_approx(P, ref=np.full(8, 1.1), nsamples=2 ** 16, method="Rphi-FWE+")
+    assert hypervolume(P) == want
+    assert want != moocore.hv_approx(P, ref=np.full(8, 1.1), method="Rphi-FWE+")  # the directions matter
+
+
+@pytest.mark.parametrize("m", [2, 5])
+def test_minus_infinity_and_nan_rows_are_ignored(m):
+    # a broken evaluation (-inf) must not win an unbounded volume
+    good = np.full((1, m), 0.5)
+    bad = np.vstack([np.r_[-np.inf, np.full(m - 1, 0.5)], np.r_[np.nan, np.full(m - 1, 0.1)]])
+    assert hypervolume(np.vstack([good, bad])) == hypervolume(good)
+    assert hypervolume(good) == pytest.approx(0.6 ** m, rel=5e-3)
+
+
+def test_bad_shape_is_refused_with_its_shape():
+    with pytest.raises(ValueError, match=r"^F must be 2-D \(k, m\), got shape \(3,\)$"):
+        hypervolume([0.1, 0.2, 0.3])

@@ -1,0 +1,301 @@
+"""fourbar.optim's public contracts that the benchmark tests do not pin down: argument
+checks and their messages, rule selection, the fields a callback and a result carry.
+
+Found by mutation testing (tools/mutation.sh, docs/testing.md): each test here fails
+for at least one change of the code that the rest of the suite let through.
+"""
+import numpy as np
+import pytest
+
+from fourbar.optim import (
+    PARETO, SCALAR, STRICT_ALL, CuckooSearch, FireflyAlgorithm, HybridCSFA, OptimizationInterrupted, Problem,
+    Result, Termination, get_algorithm, get_rule, minimize, sanitize, update_best,
+)
+from fourbar.optim.compare import brighter_matrix
+
+
+def sphere(X):
+    return ((X - 0.3) ** 2).sum(axis=1, keepdims=True)
+
+
+def unit(d=2, f=sphere, n_obj=1):
+    return Problem(np.zeros(d), np.ones(d), f, n_obj)
+
+
+# ---------------------------------------------------------------- Problem
+@pytest.mark.parametrize("args,match", [
+    (([0, 0], [1]), r"^lower and upper must have the same shape \(d,\), got \(2,\) and \(1,\)$"),
+    (([], []), r"^lower and upper must have the same shape \(d,\), got \(0,\) and \(0,\)$"),
+    (([0, -np.inf], [1, 1]), "^bounds must be finite$"),
+    (([0, 0], [1, np.nan]), "^bounds must be finite$"),
+    (([0, 2], [1, 1]), "^every upper bound must be >= its lower bound$"),
+])
+def test_problem_refuses_bad_bounds(args, match):
+    with pytest.raises(ValueError, match=match):
+        Problem(*args, sphere, 1)
+
+
+def test_problem_other_arguments():
+    with pytest.raises(ValueError, match="^n_obj must be >= 1$"):
+        Problem([0], [1], sphere, 0)
+    with pytest.raises(TypeError, match="^evaluate must be callable$"):
+        Problem([0], [1], "sphere", 1)
+    with pytest.raises(ValueError, match="^1 names for 2 variables$"):
+        Problem([0, 0], [1, 1], sphere, 1, names=["a"])
+    p = Problem([0, 5], [1, 5], sphere, 1, names=("a", 7))  # a fixed variable is allowed
+    assert p.names == ("a", "7") and p.d == 2 and p.n_obj == 1 and p.width.tolist() == [1.0, 0.0]
+    assert Problem([0], [1], sphere, 1).names is None
+    assert repr(p) == "Problem(d=2, n_obj=1)"
+
+
+def test_unit_cube_maps_with_a_fixed_variable():
+    p = Problem([1.0, 5.0, -2.0], [3.0, 5.0, 2.0], sphere, 1)
+    U = np.array([[0.0, 0.3, 1.0], [0.25, 0.9, 0.5]])
+    X = p.to_bounds(U)
+    np.testing.assert_array_equal(X, [[1.0, 5.0, 2.0], [1.5, 5.0, 0.0]])
+    np.testing.assert_array_equal(p.to_unit(X), [[0.0, 0.0, 1.0], [0.25, 0.0, 0.5]])  # fixed -> 0
+
+
+def test_check_designs_accepts_the_bounds_themselves():
+    p = Problem([0.0, 1.0], [1.0, 2.0], sphere, 1)
+    np.testing.assert_array_equal(p.check_designs([0.0, 2.0]), [[0.0, 2.0]])
+    np.testing.assert_array_equal(p.check_designs([[1.0, 1.0], [0.5, 1.5]]), [[1.0, 1.0], [0.5, 1.5]])
+    with pytest.raises(ValueError, match=r"^x0 must have 2 columns, got shape \(1, 3\)$"):
+        p.check_designs([0.0, 1.0, 2.0])
+    for bad in ([-1e-12, 1.0], [0.0, 2.0 + 1e-12], [1.0 + 1e-12, 1.5], [0.5, 1.0 - 1e-12]):
+        with pytest.raises(ValueError, match="^x0 lies outside the bounds$"):
+            p.check_designs(bad)
+
+
+def test_evaluate_shapes():
+    p1 = Problem([0, 0], [1, 1], lambda X: X.sum(axis=1), 1)  # (n,) accepted for one objective
+    np.testing.assert_array_equal(p1.evaluate(np.ones((3, 2))), np.full((3, 1), 2.0))
+    p2 = Problem([0, 0], [1, 1], lambda X: X.sum(axis=1), 2)  # (n,) is not (n, 2)
+    with pytest.raises(ValueError, match=r"^evaluate returned shape \(3,\), expected \(3, 2\)$"):
+        p2.evaluate(np.ones((3, 2)))
+    p3 = Problem([0, 0], [1, 1], lambda X: X.sum(axis=1)[:2], 1)  # wrong length
+    with pytest.raises(ValueError, match=r"^evaluate returned shape \(2,\), expected \(3, 1\)$"):
+        p3.evaluate(np.ones((3, 2)))
+    got = []
+    p4 = Problem([0, 0], [1, 1], lambda X: got.append(X) or X[:, :1], 1)
+    p4.evaluate(np.asfortranarray(np.ones((3, 2), dtype=np.float32)))
+    assert got[0].dtype == np.float64 and got[0].flags.c_contiguous
+
+
+# ---------------------------------------------------------------- Termination
+def test_termination_arguments_and_generations():
+    with pytest.raises(ValueError, match="^give exactly one of iterations= or evaluations=$"):
+        Termination()
+    with pytest.raises(ValueError, match="^give exactly one of iterations= or evaluations=$"):
+        Termination(iterations=1, evaluations=100)
+    with pytest.raises(ValueError, match="^iterations must be >= 0$"):
+        Termination(iterations=-1)
+    with pytest.raises(ValueError, match="^evaluations must be >= 1$"):
+        Termination(evaluations=0)
+    assert Termination(iterations=0).max_generations(25, 50) == 0
+    assert Termination(evaluations=1).evaluations == 1 and Termination(evaluations=1).iterations is None
+    assert Termination(iterations=7).iterations == 7 and Termination(iterations=7).evaluations is None
+    assert Termination(evaluations=25).max_generations(25, 50) == 0  # exactly the initial population
+    assert Termination(evaluations=124).max_generations(25, 50) == 1
+    assert Termination(evaluations=125).max_generations(25, 50) == 2
+    with pytest.raises(ValueError, match="^an evaluation budget of 24 does not cover the initial population "
+                                         r"\(25\)$"):
+        Termination(evaluations=24).max_generations(25, 50)
+    assert repr(Termination(iterations=3)) == "Termination(iterations=3)"
+    assert repr(Termination(evaluations=300)) == "Termination(evaluations=300)"
+
+
+# ---------------------------------------------------------------- rules
+def test_get_rule_defaults_names_and_errors():
+    assert get_rule(None, 1) is SCALAR and get_rule(None, 2) is STRICT_ALL and get_rule(None, 9) is STRICT_ALL
+    assert get_rule("pareto", 3) is PARETO and get_rule(PARETO, 3) is PARETO and get_rule("scalar", 1) is SCALAR
+    assert get_rule("strict-all", 1) is STRICT_ALL
+    with pytest.raises(ValueError, match=r"^unknown comparison rule 'best'; known: \['pareto', 'scalar', "
+                                         r"'strict-all'\]$"):
+        get_rule("best", 2)
+    for rule in ("scalar", SCALAR):
+        with pytest.raises(ValueError, match="^the scalar rule needs exactly one objective$"):
+            get_rule(rule, 2)
+    assert (SCALAR.name, STRICT_ALL.name, PARETO.name) == ("scalar", "strict-all", "pareto")
+    assert repr(STRICT_ALL) == "<Rule 'strict-all'>"
+
+
+def test_scalar_rule_refuses_several_objectives_on_either_side():
+    for a, b in ((np.zeros((2, 2)), np.zeros(1)), (np.zeros((2, 1)), np.zeros(2))):
+        for op in (SCALAR.better, SCALAR.accept):
+            with pytest.raises(ValueError, match="^the scalar rule needs exactly one objective$"):
+                op(a, b)
+
+
+def test_scalar_accept_is_yangs_less_or_equal_and_infeasible_never_replaces_feasible():
+    a = np.array([[1.0], [2.0], [np.inf], [np.nan], [np.inf]])
+    b = np.array([[1.0], [1.0], [1.0], [np.inf], [np.nan]])
+    assert SCALAR.accept(a, b).tolist() == [True, False, False, True, True]
+    assert SCALAR.better(a, b).tolist() == [False, False, False, False, False]
+
+
+@pytest.mark.parametrize("m", [2, 3, 4, 5, 9])
+def test_strict_all_needs_every_objective_smaller(m):
+    b = np.ones(m)
+    for k in range(m):  # equal in objective k only, smaller in all others
+        a = np.full(m, 0.5)
+        a[k] = 1.0
+        assert not STRICT_ALL.better(a[None], b)[0], k
+        assert STRICT_ALL.accept(a[None], b).tolist() == [False]
+        assert PARETO.better(a[None], b)[0]
+    assert STRICT_ALL.better(np.full((1, m), 0.5), b)[0]
+    # broadcasting (n, m) against (k, 1, m), the shape the firefly's brightness needs
+    A = np.array([np.full(m, 0.5), np.full(m, 2.0)])
+    assert STRICT_ALL.better(A[None, :, :], A[:, None, :]).tolist() == [[False, False], [True, False]]
+
+
+def test_rules_clean_rows_with_any_non_finite_value():
+    a = np.array([[0.0, np.nan], [np.inf, 0.0], [0.0, -np.inf], [0.5, 0.5]])
+    inf_row = np.array([np.inf, np.inf])
+    for rule in (STRICT_ALL, PARETO):
+        assert rule.better(a, np.array([1.0, 1.0])).tolist() == [False, False, False, True]
+        # every non-finite row counts as all +inf, so any finite row beats it ...
+        assert rule.better(np.array([[5.0, 5.0]]), a[:3]).tolist() == [True, True, True]
+        # ... and it beats nothing, not even another infeasible row
+        assert not rule.better(a[:3], inf_row).any()
+
+
+def test_sanitize_makes_whole_rows_infinite():
+    F = np.array([[1.0, np.nan, 2.0], [3.0, 4.0, 5.0], [-np.inf, 0.0, 0.0]])
+    S = sanitize(F)
+    assert S.tolist() == [[np.inf] * 3, [3.0, 4.0, 5.0], [np.inf] * 3]
+    assert np.isnan(F[0, 1])  # a copy: the input is untouched
+    clean = np.ones((2, 2))
+    out = sanitize(clean)
+    assert out is not clean and out.tolist() == clean.tolist()
+    with pytest.raises(ValueError, match=r"^objective array must be 2-D \(n, m\), got shape \(3,\)$"):
+        sanitize(np.ones(3))
+
+
+def test_update_best_takes_the_chain_and_the_first_of_equals():
+    F = np.array([[5.0], [3.0], [3.0], [4.0], [1.0], [1.0]])
+    assert update_best(np.array([np.inf]), F, SCALAR) == 4
+    assert update_best(np.array([3.0]), F[:4], SCALAR) == -1
+    assert update_best(np.array([6.0]), F[:1], SCALAR) == 0
+    assert update_best(np.array([6.0]), F[[3, 1]], SCALAR) == 1
+
+
+def test_brighter_matrix_against_other_attractors():
+    F = np.array([[1.0, 1.0], [3.0, 3.0]])
+    G = np.array([[0.5, 0.5], [2.0, 2.0], [0.5, 4.0]])
+    M = brighter_matrix(F, STRICT_ALL, G)
+    assert M.shape == (2, 3)
+    assert M.tolist() == [[True, False, False], [True, True, False]]
+    assert brighter_matrix(F, STRICT_ALL).tolist() == [[False, False], [True, False]]
+
+
+# ---------------------------------------------------------------- driver
+def test_get_algorithm_names_objects_and_errors():
+    assert isinstance(get_algorithm("cs"), CuckooSearch) and isinstance(get_algorithm("fa"), FireflyAlgorithm)
+    assert get_algorithm("hcsfa", n=7).n == 7
+    cs = CuckooSearch(n=5)
+    assert get_algorithm(cs) is cs
+    with pytest.raises(TypeError, match="^parameters can only be given with an algorithm name$"):
+        get_algorithm(cs, n=3)
+    for bad in ("nope", None, 3):
+        with pytest.raises(ValueError, match=r"^unknown algorithm .*; known: \['cs', 'fa', 'hcsfa'\]$"):
+            get_algorithm(bad)
+    assert repr(CuckooSearch(n=5)) == "CuckooSearch(n=5, pa=0.25, beta=1.5, step_scale=0.01)"
+
+
+def test_minimize_argument_errors():
+    with pytest.raises(TypeError, match=r"^problem must be a fourbar.optim.Problem$"):
+        minimize(sphere, "cs", 1)
+    with pytest.raises(ValueError, match=r"^on_interrupt must be 'return' or 'raise'$"):
+        minimize(unit(), "cs", 1, on_interrupt="ignore")
+
+
+def test_an_int_termination_is_a_number_of_generations():
+    res = minimize(unit(), "cs", np.int64(3), seed=0)
+    assert res.iterations == 3 and res.evaluations == 25 + 3 * 50
+
+
+def test_result_fields():
+    res = minimize(unit(3), HybridCSFA(n=6), Termination(iterations=4), seed=12, rule="scalar")
+    assert (res.algorithm, res.seed, res.rule, res.iterations) == ("hcsfa", 12, "scalar", 4)
+    assert res.evaluations == 6 + 4 * 12 and res.feasible and not res.stopped_early and not res.interrupted
+    assert res.X.shape == (6, 3) and res.F.shape == (6, 1)
+    np.testing.assert_array_equal(res.F, sphere(res.X))
+    np.testing.assert_array_equal(res.history.evaluations, [6, 18, 30, 42, 54])
+    assert res.history.evaluations.dtype == np.int64
+    fa = minimize(unit(3, lambda X: np.column_stack([sphere(X)[:, 0], X[:, 0]]), 2), "fa", 2, seed=1)
+    assert (fa.algorithm, fa.rule, fa.seed) == ("fa", "strict-all", 1)
+    r = Result(x=np.zeros(1), f=np.zeros(1), evaluations=0, iterations=0, history=None)
+    assert (r.stopped_early, r.interrupted, r.feasible, r.algorithm, r.seed, r.rule) == \
+        (False, False, True, "", None, "")
+    assert r.X.shape == (0, 0) and r.F.shape == (0, 0)
+
+
+def test_callback_state_fields():
+    states = []
+    p = Problem([0.0, 10.0], [2.0, 20.0], sphere, 1)
+    minimize(p, CuckooSearch(n=4), Termination(evaluations=4 + 3 * 8 + 5), seed=3, callback=states.append)
+    assert [s.iteration for s in states] == [0, 1, 2, 3]
+    assert [s.evaluations for s in states] == [4, 12, 20, 28]
+    assert all(s.max_iterations == 3 and s.algorithm == "cs" for s in states)
+    for s in states:
+        assert s.pop_X.shape == (4, 2) and s.pop_F.shape == (4, 1) and s.feasible
+        assert np.all((s.pop_X >= p.lower) & (s.pop_X <= p.upper))  # bounds space, not the unit cube
+        np.testing.assert_array_equal(s.pop_F, sphere(s.pop_X))
+        np.testing.assert_array_equal(s.best_f, sphere(s.best_x[None])[0])
+        assert s.best_f[0] == min(s.F.min(), s.best_f[0])
+    assert states[-1].best_f[0] <= min(s.F.min() for s in states)
+
+
+def test_no_callback_runs_the_same():
+    a = minimize(unit(), "cs", 5, seed=4)
+    b = minimize(unit(), "cs", 5, seed=4, callback=lambda s: False)
+    np.testing.assert_array_equal(a.history.f, b.history.f)
+    np.testing.assert_array_equal(a.X, b.X)
+
+
+def test_state_feasible_while_nothing_is_feasible():
+    seen = []
+
+    def f(X):
+        F = sphere(X)
+        if len(seen) < 1:
+            F[:] = np.inf
+        return F
+
+    minimize(unit(2, f), CuckooSearch(n=4), 2, seed=0, callback=lambda s: seen.append(s.feasible))
+    assert seen == [False, True, True]
+
+
+def test_x0_rows_fill_the_initial_population():
+    calls = []
+
+    def f(X):
+        calls.append(X.copy())
+        return sphere(X)
+
+    p = Problem([0.0, 0.0], [2.0, 4.0], f, 1)
+    x0 = np.array([[0.5, 1.0], [2.0, 0.0]])
+    minimize(p, CuckooSearch(n=5), 0, seed=1, x0=x0)
+    np.testing.assert_array_equal(calls[0][:2], x0)
+    U = np.random.default_rng(1).random((5, 2))  # the rest: the run's first uniform draws
+    np.testing.assert_array_equal(calls[0][2:], p.to_bounds(U)[2:])
+    many = np.tile([1.0, 1.0], (8, 1))
+    calls.clear()
+    minimize(p, CuckooSearch(n=5), 0, seed=1, x0=many)  # more rows than nests: the first n
+    np.testing.assert_array_equal(calls[0], many[:5])
+
+
+def test_interrupt_in_the_first_population_returns_an_empty_result():
+    def f(X):
+        raise KeyboardInterrupt
+
+    res = minimize(unit(), "cs", 5, seed=0)
+    assert res.feasible
+    res = minimize(unit(2, f), "cs", 5, seed=0)
+    assert res.interrupted and res.stopped_early and not res.feasible and res.iterations == 0
+    assert res.X.shape == (0, 2) and res.F.shape == (0, 1) and res.history.f.shape == (0, 1)
+    assert res.evaluations == 0 and np.all(np.isnan(res.x)) and np.all(np.isposinf(res.f))
+    with pytest.raises(OptimizationInterrupted, match="^optimisation interrupted$") as e:
+        minimize(unit(2, f), "cs", 5, seed=0, on_interrupt="raise")
+    assert e.value.result.interrupted
