@@ -40,3 +40,9 @@ def amplitude_error(a, b):
 def derivation():
     from derive.kane import derive
     return derive()
+
+
+def examples(n):
+    """Hypothesis examples per test: ``n``, or fewer under ``FOURBAR_HYPOTHESIS_EXAMPLES``
+    (tools/mutation.sh runs each covering test once per mutant)."""
+    return min(n, int(os.environ.get("FOURBAR_HYPOTHESIS_EXAMPLES", n)))

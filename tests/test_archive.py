@@ -5,6 +5,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fourbar.archive import ParetoArchive, crowding_distance, nondominated_mask
+from tests.conftest import examples
 
 
 def dominates(a, b):
@@ -41,7 +42,7 @@ def feed(archive, F, cuts):
         archive.add(X[a:b], F[a:b])
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=examples(300), deadline=None)
 @given(offers())
 def test_uncapped_archive_is_exactly_the_front(data):
     F, cuts = data
@@ -62,7 +63,7 @@ def test_uncapped_archive_is_exactly_the_front(data):
     assert arch.exact and arch.discarded == 0 and arch.offered == len(F)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(offers(max_rows=80), st.integers(0, 6))
 def test_capped_archive_is_bounded_sound_and_keeps_the_extremes(data, extra):
     F, cuts = data

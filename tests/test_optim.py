@@ -28,6 +28,7 @@ from fourbar.optim import (
 )
 from fourbar.optim.compare import brighter_matrix
 from fourbar.optim.cuckoo import discover, lay_eggs
+from tests.conftest import examples
 
 
 # ---------------------------------------------------------------- test functions
@@ -180,7 +181,7 @@ def test_rules_on_examples():
 finite_or_not = st.one_of(st.floats(-1e3, 1e3), st.just(np.nan), st.just(np.inf), st.just(-np.inf))
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(arrays(np.float64, (6, 3), elements=finite_or_not), arrays(np.float64, (3,), elements=finite_or_not))
 def test_non_finite_rows_never_win(F, b):
     bad = ~np.all(np.isfinite(F), axis=1)

@@ -299,3 +299,61 @@ def test_interrupt_in_the_first_population_returns_an_empty_result():
     with pytest.raises(OptimizationInterrupted, match="^optimisation interrupted$") as e:
         minimize(unit(2, f), "cs", 5, seed=0, on_interrupt="raise")
     assert e.value.result.interrupted
+
+
+def test_pareto_rule_is_ordinary_dominance():
+    b = np.array([1.0, 1.0])
+    a = np.array([[0.5, 2.0], [2.0, 2.0], [1.0, 1.0], [1.0, 0.5], [0.5, 0.5]])
+    assert PARETO.better(a, b).tolist() == [False, False, False, True, True]
+    # broadcasting (n, m) against (k, 1, m), the shape the firefly's brightness needs
+    A = np.array([[0.5, 0.5], [1.0, 0.5], [np.inf, 0.0]])
+    assert PARETO.better(A[None, :, :], A[:, None, :]).tolist() == \
+        [[False, False, False], [True, False, False], [True, True, False]]
+    assert brighter_matrix(A, PARETO).tolist() == [[False, False, False], [True, False, False], [True, True, False]]
+
+
+def test_attractiveness_is_yangs():
+    from fourbar.optim import attractiveness
+
+    assert attractiveness(0.0) == pytest.approx(1.0, rel=1e-15)              # beta0 at r = 0
+    assert attractiveness(1e6) == pytest.approx(0.2, rel=1e-15)              # beta_min far away
+    assert attractiveness(1.0) == pytest.approx(0.8 / np.e + 0.2, rel=1e-15)
+    np.testing.assert_allclose(attractiveness([0.5, 2.0], beta0=2.0, beta_min=0.5, gamma=3.0),
+                               [1.5 * np.exp(-1.5) + 0.5, 1.5 * np.exp(-6.0) + 0.5], rtol=1e-15)
+    assert attractiveness(np.array([1], dtype=np.int64)).dtype == np.float64
+
+
+def test_a_generation_that_evaluates_nothing_shows_empty_arrays():
+    from types import SimpleNamespace
+
+    from fourbar.optim import Algorithm
+
+    class Idle(Algorithm):
+        name = "idle"
+
+        def initial_evaluations(self):
+            return 3
+
+        def evaluations_per_generation(self):
+            return 0
+
+        def setup(self, ctx):
+            U = ctx.initial_population(3)
+            return SimpleNamespace(U=U, F=ctx.evaluate(U))
+
+        def step(self, ctx, state, generation):
+            pass
+
+    states = []
+    res = minimize(unit(2, lambda X: np.column_stack([X[:, 0], X[:, 1]]), 2), Idle(), 2, seed=0,
+                   callback=states.append)
+    assert [s.X.shape for s in states] == [(3, 2), (0, 2), (0, 2)]
+    assert [s.F.shape for s in states] == [(3, 2), (0, 2), (0, 2)]
+    assert res.evaluations == 3 and repr(Idle()) == "Idle()"
+
+
+def test_to_unit_with_widths_below_one_and_fixed_variables():
+    p = Problem([0.0, 5.0, 1.0], [0.5, 5.0, 1.25], sphere, 1)
+    np.testing.assert_allclose(p.to_unit([[0.25, 5.0, 1.0], [0.5, 7.0, 1.25]]), [[0.5, 0.0, 0.0], [1.0, 0.0, 1.0]],
+                               rtol=0, atol=1e-15)  # a fixed variable maps to 0 whatever its value
+    assert p.check_designs([0, 5, 1]).dtype == np.float64

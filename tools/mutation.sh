@@ -16,6 +16,9 @@ if [ "${1:-}" = "--fresh" ]; then rm -rf mutants; fi
 # numba's OpenMP pool is not fork-safe, its workqueue layer is.
 export NUMBA_THREADING_LAYER=workqueue
 export PYTHONHASHSEED=0
+# each covering test runs once per mutant: fewer hypothesis examples (the seeds of the
+# strategies still vary), the default suite keeps its 200-300
+export FOURBAR_HYPOTHESIS_EXAMPLES=${FOURBAR_HYPOTHESIS_EXAMPLES:-40}
 "$PY" -m mutmut run --max-children "${MUTATION_JOBS:-2}" || true
 "$PY" -m mutmut export-cicd-stats >/dev/null
 "$PY" - <<'PY'
