@@ -37,6 +37,11 @@ TABLE3_RUNS = [
 ]
 
 
+CERTIFICATE_KEYS = ["design_percent", "bound_percent", "gap_points"]
+CERTIFICATE_TITLES = ["certificate: design D %", "certificate: best possible at its lengths B %",
+                      "certificate: gap B - D [points]"]
+
+
 def test_the_cases_are_the_briefs():
     assert {c: list(v) for c, v in CASES.items()} == CASE_OBJECTIVES
 
@@ -44,7 +49,8 @@ def test_the_cases_are_the_briefs():
 @pytest.mark.parametrize("case", [1, 2, 3])
 def test_case_problem_is_the_cases_objectives_over_the_originals(case):
     mech = builtin("b1")
-    problem, F0 = case_problem(mech, case)
+    problem = case_problem(mech, case)
+    F0 = problem.original_objectives
     idx = [RESPONSES.index(n) for n in CASE_OBJECTIVES[case]]
     ref0 = newton_euler.objectives(newton_euler.B1)
     np.testing.assert_allclose(F0, ref0, rtol=1e-9)
@@ -117,22 +123,48 @@ def test_table3_md_cells_are_the_run_files_reductions(table3_folder):
             text = f"{results[f]['reduction_percent'][n]:.3f}"
             assert cell == (f"**{text}**" if n in CASE_OBJECTIVES[case] else text), (f, n)
     assert body["evaluations"] == [str(results[f]["evaluations"]) for f, *_ in TABLE3_RUNS]
+    for key, title in zip(CERTIFICATE_KEYS, CERTIFICATE_TITLES):
+        want = [_certificate_value(results[f], key) for f, *_ in TABLE3_RUNS]
+        assert body[title] == ["n/a" if v is None else f"{v:.3f}" for v in want]
+
+
+def _certificate_value(r, key):
+    """The run file's certificate figure, or None when the run has none (e.g. {"error": ...})."""
+    v = (r.get("certificate") or {}).get(key)
+    return None if v is None else float(v)
+
+
+def test_certificate_rows_are_the_designs_smallest_reduction_and_its_gap(table3_folder):
+    results = _results(table3_folder)
+    if all("error" in (r.get("certificate") or {"error": 1}) for r in results.values()):
+        pytest.skip("no run has a certificate here: " + str(next(iter(results.values())).get("certificate")))
+    for f, case, *_ in TABLE3_RUNS:
+        r = results[f]
+        cert = r["certificate"]
+        if "error" in cert:
+            continue
+        D = min(r["reduction_percent"][n] for n in CASE_OBJECTIVES[case])
+        assert cert["design_percent"] == pytest.approx(D, abs=1e-9), f
+        assert cert["gap_points"] == pytest.approx(cert["bound_percent"] - cert["design_percent"], abs=1e-9), f
+        assert cert["bound_percent"] >= cert["design_percent"] - 1e-6, f  # a bound on what the design reaches
 
 
 def _check_table3_csv(folder):
     results = _results(folder)
     rows = list(csv.reader((folder / "table3.csv").read_text().splitlines()))
     assert rows[0] == ["quantity"] + [f for f, *_ in TABLE3_RUNS]
-    assert [row[0] for row in rows[1:]] == RESPONSES + ["evaluations"]
+    assert [row[0] for row in rows[1:]] == RESPONSES + [f"certificate {k}" for k in CERTIFICATE_KEYS] + ["evaluations"]
     for row in rows[1:13]:
         for f, cell in zip(rows[0][1:], row[1:], strict=True):
+            # a number (a fresh run once wrote 'np.float64(...)' here), the run file's exactly
             assert float(cell) == results[f]["reduction_percent"][row[0]], (f, row[0])
-    assert rows[13][1:] == [str(results[f]["evaluations"]) for f, *_ in TABLE3_RUNS]
+    for row, key in zip(rows[13:16], CERTIFICATE_KEYS):
+        for f, cell in zip(rows[0][1:], row[1:], strict=True):
+            want = _certificate_value(results[f], key)
+            assert (cell == "") if want is None else (float(cell) == want), (f, key)
+    assert rows[16][1:] == [str(results[f]["evaluations"]) for f, *_ in TABLE3_RUNS]
 
 
-@pytest.mark.xfail(strict=True, raises=ValueError,
-                   reason="bug in table3(): a fresh run's cells are repr(np.float64), 'np.float64(58.99...)', "
-                          "not a number (a resumed run's, read back from JSON, are floats)")
 def test_table3_csv_cells_of_fresh_runs_are_the_run_files_reductions(table3_folder):
     _check_table3_csv(table3_folder)
 
@@ -144,3 +176,45 @@ def test_table3_csv_cells_of_resumed_runs_are_the_run_files_reductions(table3_fo
     (tmp_path / "again" / "table3.csv").unlink()
     reproduce(tmp_path / "again", seed=2, iterations=3, figures=False)  # every run finished: read back
     _check_table3_csv(tmp_path / "again")
+
+
+def _fake_result(case, alg, bounds, reductions, cert, evaluations):
+    return {"case": case, "algorithm": alg, "bounds": bounds, "objective_names": CASE_OBJECTIVES[case],
+            "reduction_percent": dict(zip(RESPONSES, reductions)), "certificate": cert,
+            "evaluations": evaluations, "wall_time_s": 1.234}
+
+
+def test_table3_of_given_results_by_hand():
+    from tests.experiments_api import table3
+
+    red1 = [10.0 + k + 0.00049 for k in range(12)]
+    red3 = [-5.5, None] + [np.float64(1.0 / 3.0)] * 10
+    results = [("case1-fa", _fake_result(1, "fa", "b1", red1, {"design_percent": 10.0, "bound_percent": 12.5,
+                                                               "gap_points": 2.5}, 20040)),
+               ("case3-hcsfa-b1-wide", _fake_result(3, "hcsfa", "b1-wide", red3, None, 25025))]
+    md, text = table3(results)
+    lines = md.splitlines()
+    assert lines[0] == "# Percentage decrease relative to the original design (B1)"
+    assert "| quantity | Case 1 FA | Case 3 H-CS-FA (wide) |" in lines
+    assert "| X_O1 | **10.000** | -5.500 |" in lines          # bold: minimised by case 1 only
+    assert "| Y_O1 | **11.000** | n/a |" in lines
+    assert "| M1 | 18.000 | 0.333 |" in lines                  # case 2's objective, minimised by neither
+    assert "| F_shx | 19.000 | **0.333** |" in lines
+    assert "| certificate: design D % | 10.000 | n/a |" in lines
+    assert "| certificate: best possible at its lengths B % | 12.500 | n/a |" in lines
+    assert "| certificate: gap B - D [points] | 2.500 | n/a |" in lines
+    assert "| evaluations | 20040 | 25025 |" in lines
+    assert "| wall time [s] | 1.23 | 1.23 |" in lines
+    rows = list(csv.reader(text.splitlines()))
+    assert rows[0] == ["quantity", "case1-fa", "case3-hcsfa-b1-wide"]
+    assert rows[1] == ["X_O1", repr(10.00049), "-5.5"]
+    assert rows[2] == ["Y_O1", repr(11.00049), ""]
+    assert rows[10] == ["F_shx", repr(19.00049), repr(1.0 / 3.0)]
+    assert rows[13:] == [["certificate design_percent", "10.0", ""], ["certificate bound_percent", "12.5", ""],
+                         ["certificate gap_points", "2.5", ""], ["evaluations", "20040", "25025"]]
+
+
+def test_reproduce_runs_are_the_papers_columns():
+    from tests.experiments_api import reproduce_runs
+
+    assert [tuple(r) for r in reproduce_runs()] == [(f, c, a, b) for f, c, a, b, _ in TABLE3_RUNS]

@@ -405,7 +405,9 @@ def test_normalisation_handles_badly_scaled_variables():
 
 
 def test_registry_and_defaults():
-    assert set(ALGORITHMS) == {"cs", "fa", "hcsfa", "nsga2"}
+    # "convex" registers itself when fourbar.convex is first imported (by fourbar.run or
+    # the CLI), so whether it is there depends on what ran before in the session
+    assert {"cs", "fa", "hcsfa", "nsga2"} <= set(ALGORITHMS) <= {"cs", "fa", "hcsfa", "nsga2", "convex"}
     cs, fa, hy = CuckooSearch(), FireflyAlgorithm(), HybridCSFA()
     assert (cs.n, cs.pa) == (25, 0.25)
     assert (fa.n, fa.alpha, fa.gamma, fa.beta0, fa.beta_min) == (40, 0.5, 1.0, 1.0, 0.2)

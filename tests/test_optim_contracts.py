@@ -36,7 +36,7 @@ def test_problem_refuses_bad_bounds(args, match):
 
 
 def test_problem_other_arguments():
-    with pytest.raises(ValueError, match="^n_obj must be >= 1$"):
+    with pytest.raises(ValueError, match="^n_obj must be an integer >= 1, got 0$"):
         Problem([0], [1], sphere, 0)
     with pytest.raises(TypeError, match="^evaluate must be callable$"):
         Problem([0], [1], "sphere", 1)
@@ -110,8 +110,8 @@ def test_get_rule_defaults_names_and_errors():
     assert get_rule(None, 1) is SCALAR and get_rule(None, 2) is STRICT_ALL and get_rule(None, 9) is STRICT_ALL
     assert get_rule("pareto", 3) is PARETO and get_rule(PARETO, 3) is PARETO and get_rule("scalar", 1) is SCALAR
     assert get_rule("strict-all", 1) is STRICT_ALL
-    with pytest.raises(ValueError, match=r"^unknown comparison rule 'best'; known: \['pareto', 'scalar', "
-                                         r"'strict-all'\]$"):
+    with pytest.raises(ValueError, match=r"^unknown comparison rule 'best'; known: \['balanced-member', "
+                                         r"'pareto', 'scalar', 'strict-all'\]$"):
         get_rule("best", 2)
     for rule in ("scalar", SCALAR):
         with pytest.raises(ValueError, match="^the scalar rule needs exactly one objective$"):
@@ -198,7 +198,7 @@ def test_get_algorithm_names_objects_and_errors():
     with pytest.raises(TypeError, match="^parameters can only be given with an algorithm name$"):
         get_algorithm(cs, n=3)
     for bad in ("nope", None, 3):
-        with pytest.raises(ValueError, match=r"^unknown algorithm .*; known: \['cs', 'fa', 'hcsfa'\]$"):
+        with pytest.raises(ValueError, match=r"^unknown algorithm .*; known: fa, cs, hcsfa, nsga2"):
             get_algorithm(bad)
     assert repr(CuckooSearch(n=5)) == "CuckooSearch(n=5, pa=0.25, beta=1.5, step_scale=0.01)"
 
@@ -219,8 +219,8 @@ def test_result_fields():
     res = minimize(unit(3), HybridCSFA(n=6), Termination(iterations=4), seed=12, rule="scalar")
     assert (res.algorithm, res.seed, res.rule, res.iterations) == ("hcsfa", 12, "scalar", 4)
     assert res.evaluations == 6 + 4 * 12 and res.feasible and not res.stopped_early and not res.interrupted
-    assert res.X.shape == (6, 3) and res.F.shape == (6, 1)
-    np.testing.assert_array_equal(res.F, sphere(res.X))
+    assert res.pop_X.shape == (6, 3) and res.pop_F.shape == (6, 1)
+    np.testing.assert_array_equal(res.pop_F, sphere(res.pop_X))
     np.testing.assert_array_equal(res.history.evaluations, [6, 18, 30, 42, 54])
     assert res.history.evaluations.dtype == np.int64
     fa = minimize(unit(3, lambda X: np.column_stack([sphere(X)[:, 0], X[:, 0]]), 2), "fa", 2, seed=1)
@@ -228,7 +228,7 @@ def test_result_fields():
     r = Result(x=np.zeros(1), f=np.zeros(1), evaluations=0, iterations=0, history=None)
     assert (r.stopped_early, r.interrupted, r.feasible, r.algorithm, r.seed, r.rule) == \
         (False, False, True, "", None, "")
-    assert r.X.shape == (0, 0) and r.F.shape == (0, 0)
+    assert r.pop_X.shape == (0, 0) and r.pop_F.shape == (0, 0) and r.archive_seconds == 0.0
 
 
 def test_callback_state_fields():
@@ -251,7 +251,7 @@ def test_no_callback_runs_the_same():
     a = minimize(unit(), "cs", 5, seed=4)
     b = minimize(unit(), "cs", 5, seed=4, callback=lambda s: False)
     np.testing.assert_array_equal(a.history.f, b.history.f)
-    np.testing.assert_array_equal(a.X, b.X)
+    np.testing.assert_array_equal(a.pop_X, b.pop_X)
 
 
 def test_state_feasible_while_nothing_is_feasible():
@@ -294,7 +294,7 @@ def test_interrupt_in_the_first_population_returns_an_empty_result():
     assert res.feasible
     res = minimize(unit(2, f), "cs", 5, seed=0)
     assert res.interrupted and res.stopped_early and not res.feasible and res.iterations == 0
-    assert res.X.shape == (0, 2) and res.F.shape == (0, 1) and res.history.f.shape == (0, 1)
+    assert res.pop_X.shape == (0, 2) and res.pop_F.shape == (0, 1) and res.history.f.shape == (0, 1)
     assert res.evaluations == 0 and np.all(np.isnan(res.x)) and np.all(np.isposinf(res.f))
     with pytest.raises(OptimizationInterrupted, match="^optimisation interrupted$") as e:
         minimize(unit(2, f), "cs", 5, seed=0, on_interrupt="raise")
