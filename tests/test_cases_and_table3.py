@@ -218,3 +218,27 @@ def test_reproduce_runs_are_the_papers_columns():
     from tests.experiments_api import reproduce_runs
 
     assert [tuple(r) for r in reproduce_runs()] == [(f, c, a, b) for f, c, a, b, _ in TABLE3_RUNS]
+
+
+def test_reproduce_resumes_only_runs_with_the_same_settings(table3_folder, tmp_path):
+    import shutil
+
+    out = tmp_path / "nested" / "again"  # parents are created
+    shutil.copytree(table3_folder, out)
+    stamp = lambda f: (out / f / "result.json").stat().st_mtime_ns
+    before = {f: stamp(f) for f, *_ in TABLE3_RUNS}
+    edited = json.loads((out / "case2-cs" / "result.json").read_text())
+    edited["seed"] = 3                       # another run's file: not this study's
+    (out / "case2-cs" / "result.json").write_text(json.dumps(edited))
+    (out / "case3-fa" / "result.json").write_text("{")           # damaged: not trusted
+    (out / "case1-hcsfa" / "result.json").unlink()               # missing
+    reproduce(out, seed=2, iterations=3, figures=False)
+    rerun = {f for f, *_ in TABLE3_RUNS if stamp(f) != before.get(f)}
+    assert rerun == {"case2-cs", "case3-fa", "case1-hcsfa"}
+    for f in rerun:
+        r = json.loads((out / f / "result.json").read_text())
+        assert r["seed"] == 2 and r == json.loads((table3_folder / f / "result.json").read_text()) | {
+            k: r[k] for k in ("wall_time_s", "archive_time_s") if k in r}
+    fresh = tmp_path / "a" / "b"
+    reproduce(fresh, seed=2, iterations=0, figures=False)
+    assert (fresh / "table3.md").exists()

@@ -18,8 +18,8 @@ export NUMBA_THREADING_LAYER=workqueue
 export PYTHONHASHSEED=0
 # each covering test runs once per mutant: fewer hypothesis examples (the seeds of the
 # strategies still vary), the default suite keeps its 200-300
-export FOURBAR_HYPOTHESIS_EXAMPLES=${FOURBAR_HYPOTHESIS_EXAMPLES:-40}
-"$PY" -m mutmut run --max-children "${MUTATION_JOBS:-2}" || true
+export FOURBAR_HYPOTHESIS_EXAMPLES=${FOURBAR_HYPOTHESIS_EXAMPLES:-15}
+"$PY" -m mutmut run --max-children "${MUTATION_JOBS:-2}" || { echo "mutation.sh: mutmut run failed (see above)" >&2; exit 1; }
 "$PY" -m mutmut export-cicd-stats >/dev/null
 "$PY" - <<'PY'
 import json
