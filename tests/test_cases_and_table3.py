@@ -220,7 +220,7 @@ def test_reproduce_runs_are_the_papers_columns():
     assert [tuple(r) for r in reproduce_runs()] == [(f, c, a, b) for f, c, a, b, _ in TABLE3_RUNS]
 
 
-def test_reproduce_resumes_only_runs_with_the_same_settings(table3_folder, tmp_path):
+def test_reproduce_resumes_only_runs_with_the_same_settings(table3_folder, tmp_path, capsys):
     import shutil
 
     out = tmp_path / "nested" / "again"  # parents are created
@@ -232,13 +232,17 @@ def test_reproduce_resumes_only_runs_with_the_same_settings(table3_folder, tmp_p
     (out / "case2-cs" / "result.json").write_text(json.dumps(edited))
     (out / "case3-fa" / "result.json").write_text("{")           # damaged: not trusted
     (out / "case1-hcsfa" / "result.json").unlink()               # missing
-    reproduce(out, seed=2, iterations=3, figures=False)
+    capsys.readouterr()
+    reproduce(out, seed=2, iterations=3, figures=False, quiet=False)
     rerun = {f for f, *_ in TABLE3_RUNS if stamp(f) != before.get(f)}
     assert rerun == {"case2-cs", "case3-fa", "case1-hcsfa"}
+    assert capsys.readouterr().err.splitlines() == [f"running {f} ..." for f in ("case1-hcsfa", "case2-cs", "case3-fa")]
     for f in rerun:
         r = json.loads((out / f / "result.json").read_text())
         assert r["seed"] == 2 and r == json.loads((table3_folder / f / "result.json").read_text()) | {
             k: r[k] for k in ("wall_time_s", "archive_time_s") if k in r}
     fresh = tmp_path / "a" / "b"
-    reproduce(fresh, seed=2, iterations=0, figures=False)
-    assert (fresh / "table3.md").exists()
+    reproduce(fresh, seed=2, evaluations=45, figures=False)  # a budget instead of generations
+    r = json.loads((fresh / "case1-fa" / "result.json").read_text())
+    assert r["termination"] == {"iterations": None, "evaluations": 45} and r["evaluations"] == 40
+    assert json.loads((fresh / "case1-cs" / "result.json").read_text())["evaluations"] == 25
