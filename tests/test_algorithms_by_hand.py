@@ -234,3 +234,16 @@ def test_parameters_on_the_edges_are_accepted():
     for a in (CuckooSearch(n=2, pa=0.0, beta=1.99), CuckooSearch(pa=1.0, beta=0.01), HybridCSFA(n=2, alpha_decay=1.0),
               FireflyAlgorithm(n=2, alpha_decay=1.0)):
         assert a.n in (2, 25)
+
+
+def test_fa_without_the_random_walk_leaves_the_brightest_in_place():
+    res, calls = library_run(bowl, 1, FireflyAlgorithm(n=6, walk_unattracted=False), 6, 1, seed=3)
+    ref = Reference(bowl, 6, 3, seed=3)
+    U = ref.rng.random((6, 3))
+    F = ref.evaluate(U)
+    moved = ref.attract(U, U.copy(), F, ALPHA0)  # walks the brightest; the others are the same
+    b = int(np.argmin(F[:, 0]))
+    np.testing.assert_array_equal(calls[1][b], U[b])
+    others = np.arange(6) != b
+    np.testing.assert_allclose(calls[1][others], moved[others], rtol=0, atol=1e-13)
+    assert np.max(np.abs(moved[b] - U[b])) > 1e-3

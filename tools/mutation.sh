@@ -4,6 +4,7 @@
 #
 #   tools/mutation.sh           run, or resume: mutmut keeps its verdicts in mutants/
 #   tools/mutation.sh --fresh   start again from scratch (after editing src/ or tests/)
+#   tools/mutation.sh 'fourbar.optim.hybrid.*' ...   only the mutants matching these patterns
 #
 # Needs `pip install -e '.[test,mutation]'` (PYTHON=... picks another interpreter).
 # About 20 minutes on a 2-core machine from scratch.
@@ -11,7 +12,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 PY=${PYTHON:-.venv/bin/python}
 "$PY" -c "import mutmut" 2>/dev/null || { echo "mutation.sh: mutmut is missing; run: $PY -m pip install -e '.[test,mutation]'" >&2; exit 2; }
-if [ "${1:-}" = "--fresh" ]; then rm -rf mutants; fi
+if [ "${1:-}" = "--fresh" ]; then rm -rf mutants; shift; fi
 # mutmut forks one worker per mutant from a process that has already run the tests:
 # numba's OpenMP pool is not fork-safe, its workqueue layer is.
 export NUMBA_THREADING_LAYER=workqueue
@@ -19,7 +20,7 @@ export PYTHONHASHSEED=0
 # each covering test runs once per mutant: fewer hypothesis examples (the seeds of the
 # strategies still vary), the default suite keeps its 200-300
 export FOURBAR_HYPOTHESIS_EXAMPLES=${FOURBAR_HYPOTHESIS_EXAMPLES:-15}
-"$PY" -m mutmut run --max-children "${MUTATION_JOBS:-2}" || { echo "mutation.sh: mutmut run failed (see above)" >&2; exit 1; }
+"$PY" -m mutmut run --max-children "${MUTATION_JOBS:-2}" "$@" || { echo "mutation.sh: mutmut run failed (see above)" >&2; exit 1; }
 "$PY" -m mutmut export-cicd-stats >/dev/null
 "$PY" - <<'PY'
 import json
