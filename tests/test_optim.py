@@ -28,6 +28,7 @@ from fourbar.optim import (
 )
 from fourbar.optim.compare import brighter_matrix
 from fourbar.optim.cuckoo import discover, lay_eggs
+from tests.conftest import examples
 
 
 # ---------------------------------------------------------------- test functions
@@ -180,7 +181,7 @@ def test_rules_on_examples():
 finite_or_not = st.one_of(st.floats(-1e3, 1e3), st.just(np.nan), st.just(np.inf), st.just(-np.inf))
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(arrays(np.float64, (6, 3), elements=finite_or_not), arrays(np.float64, (3,), elements=finite_or_not))
 def test_non_finite_rows_never_win(F, b):
     bad = ~np.all(np.isfinite(F), axis=1)
@@ -404,8 +405,9 @@ def test_normalisation_handles_badly_scaled_variables():
 
 
 def test_registry_and_defaults():
-    # "convex" joins when fourbar.convex has been imported (by the CLI or another test)
-    assert set(ALGORITHMS) - {"convex"} == {"cs", "fa", "hcsfa", "nsga2"}
+    # "convex" registers itself when fourbar.convex is first imported (by fourbar.run or
+    # the CLI), so whether it is there depends on what ran before in the session
+    assert {"cs", "fa", "hcsfa", "nsga2"} <= set(ALGORITHMS) <= {"cs", "fa", "hcsfa", "nsga2", "convex"}
     cs, fa, hy = CuckooSearch(), FireflyAlgorithm(), HybridCSFA()
     assert (cs.n, cs.pa) == (25, 0.25)
     assert (fa.n, fa.alpha, fa.gamma, fa.beta0, fa.beta_min) == (40, 0.5, 1.0, 1.0, 0.2)

@@ -11,7 +11,9 @@ from fourbar.cli import main
 from fourbar.mechanism import builtin
 from tests.reference import newton_euler
 
-# The paper's Table 3, H-CS-FA, Case 3 with the Table 1 bounds (published figures).
+# The paper's Table 3, H-CS-FA, Case 3 with the Table 1 bounds (published figures),
+# used below only as fixed levels: they were measured on the paper's mechanism, not
+# on B1, and FA reaches them on B1 too, so passing them reproduces nothing.
 PAPER_CASE3 = {"F_shx": 99.186, "F_shy": 77.396, "M_sh": 76.383}
 
 
@@ -22,7 +24,7 @@ def case3_run(tmp_path_factory):
     return r, out
 
 
-def test_case3_hcsfa_seed1_reaches_the_papers_reductions(case3_run):
+def test_case3_hcsfa_seed1_spends_the_paper_budget_and_clears_fixed_levels(case3_run):
     r, _ = case3_run
     assert r["evaluations"] == 25 + 500 * 50
     for name, paper in PAPER_CASE3.items():
