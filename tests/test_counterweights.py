@@ -1,0 +1,198 @@
+"""Counterweights on the real links: the exact cone program, the parts, buildability.
+
+Expected values come from the Newton-Euler oracle (tests/reference/newton_euler.py),
+from the Berkof-Lowen force-balance conditions (closed form), from the moments of
+solid discs written out here, and from random counterweights; never from the code
+under test.
+"""
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+import fourbar
+from fourbar import mechanism
+from fourbar.counterweights import (CounterweightSpec, buildability, counterweight_spec, solve_counterweights)
+from fourbar.io import UsageError
+from tests.reference import newton_euler as ne
+from tests.reference.numeric_regressor import library_or_reference
+
+MECH = mechanism.builtin("b1")
+CASES = {1: fourbar.RESPONSES[:8], 2: fourbar.RESPONSES[:9], 3: ("F_shx", "F_shy", "M_sh")}
+F0 = ne.objectives(MECH.original)
+REG = library_or_reference()
+SPEC = counterweight_spec(MECH)
+
+
+def _idx(names):
+    return [fourbar.RESPONSES.index(n) for n in names]
+
+
+def _phi(x):
+    """(m, u, v, I about the base joint) per link (3, 4), written out from the design's definition."""
+    a, m, J, d = x[4:7], x[7:10], x[10:13], x[13:16]
+    return np.column_stack([m, m * d * np.cos(a), m * d * np.sin(a), J + m * d ** 2])
+
+
+def _design(phi):
+    m, u, v, inertia = phi.T
+    d = np.hypot(u, v) / m
+    return np.concatenate([MECH.original[:4], np.arctan2(v, u), m, inertia - m * d ** 2, d])
+
+
+def _disc_moments(parts):
+    """Solid disc of mass m, centre (r, angle), diameter 2a: (m, m x, m y, m (x^2 + y^2) + m a^2 / 2)."""
+    out = np.zeros(4)
+    for q in parts:
+        x, y, a = q["radius"] * math.cos(q["angle"]), q["radius"] * math.sin(q["angle"]), q["diameter"] / 2
+        out += [q["mass"], q["mass"] * x, q["mass"] * y, q["mass"] * (x * x + y * y) + q["mass"] * a * a / 2]
+    return out
+
+
+@pytest.fixture(scope="module")
+def optima():
+    return {c: solve_counterweights(MECH, c, regressor=REG) for c in (1, 2, 3)}
+
+
+@pytest.mark.parametrize("case", [1, 2, 3])
+def test_optimum_reevaluated_by_newton_euler_is_the_cone_programs_value(optima, case):
+    r = optima[case]
+    idx = _idx(CASES[case])
+    oracle = ne.objectives(r.design)[idx] / F0[idx]
+    np.testing.assert_allclose(r.values, oracle, rtol=1e-9)
+    assert oracle.max() == pytest.approx(r.bound, abs=1e-7)  # the parts realise the optimum: gap 0
+    assert r.value <= 1.0 + 1e-9  # no counterweight (the original) is feasible: never worse than it
+    np.testing.assert_array_equal(r.design[:4], MECH.original[:4])
+
+
+@pytest.mark.parametrize("case", [1, 2, 3])
+def test_design_is_the_original_plus_the_parts_and_the_parts_fit(optima, case):
+    r = optima[case]
+    added = _phi(r.design) - _phi(MECH.original)
+    assert r.parts, "B1 balancing adds mass somewhere"
+    for p in (1, 2, 3):
+        parts = r.parts.get(str(p), [])
+        np.testing.assert_allclose(added[p - 1], _disc_moments(parts), rtol=1e-9, atol=1e-15)
+        assert sum(q["mass"] for q in parts) <= SPEC.max_mass[p - 1] * (1 + 1e-9)
+        for q in parts:
+            assert q["radius"] + q["diameter"] / 2 <= SPEC.radius[p - 1] * (1 + 1e-12)
+            # a disc of the plate: its diameter follows from its mass, density and thickness
+            assert q["mass"] == pytest.approx(7850 * 0.01 * math.pi * q["diameter"] ** 2 / 4, rel=1e-12)
+
+
+def test_berkof_lowen_force_balance_is_found_with_counterweights_on_links_1_and_3():
+    spec = CounterweightSpec((1, 3), (0.5, 0.5, 0.5), (3.0, 3.0, 3.0))
+    r = solve_counterweights(MECH, ("F_shx", "F_shy"), spec=spec, regressor=REG)
+    F = ne.objectives(r.design)[_idx(("F_shx", "F_shy"))] / F0[_idx(("F_shx", "F_shy"))]
+    assert 100 * (1 - F.max()) > 100 - 1e-5
+    # Berkof-Lowen with the coupler unchanged: m1 d1 e^{i a1} = m2 L1 (d2 e^{i a2} / L2 - 1),
+    # m3 d3 e^{i a3} = -m2 d2 e^{i a2} L3 / L2
+    L1, L2, L3 = MECH.original[:3]
+    m2, d2, a2 = MECH.original[8], MECH.original[14], MECH.original[5]
+    phi = _phi(r.design)
+    np.testing.assert_allclose(phi[1], _phi(MECH.original)[1], rtol=1e-12, atol=1e-15)
+    z2 = d2 * np.exp(1j * a2)
+    assert complex(phi[0, 1], phi[0, 2]) == pytest.approx(m2 * L1 * (z2 / L2 - 1), abs=1e-6)
+    assert complex(phi[2, 1], phi[2, 2]) == pytest.approx(-m2 * z2 * L3 / L2, abs=1e-6)
+
+
+def test_default_counterweights_cannot_reach_berkof_lowen_on_the_rocker():
+    # the rocker needs |du3| = m2 d2 L3/L2 + m3 d3 = 0.206 kg m from at most 0.883 kg within
+    # 0.3 m: a point mass could (0.233 m), a pair of 10 mm steel discs cannot fit that far out
+    r = solve_counterweights(MECH, ("F_shx", "F_shy"), regressor=REG)
+    assert r.value > 1e-3
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.floats(0.0, 1.0), min_size=18, max_size=18))
+def test_no_random_point_masses_in_the_regions_beat_the_ideal_optimum(unit):
+    # two point masses per link, each up to M_p / 2, anywhere in the disc of radius R_p
+    u = np.asarray(unit).reshape(3, 2, 3)
+    phi = _phi(MECH.original)
+    for p in range(3):
+        for mass, rad, ang in u[p]:
+            m, r, t = mass * SPEC.max_mass[p] / 2, math.sqrt(rad) * SPEC.radius[p], 2 * math.pi * ang
+            phi[p] += [m, m * r * math.cos(t), m * r * math.sin(t), m * r * r]
+    idx = _idx(CASES[3])
+    best = solve_counterweights(MECH, 3, ideal=True, regressor=REG)
+    assert np.max(ne.objectives(_design(phi))[idx] / F0[idx]) >= best.bound - 1e-9
+
+
+def test_ideal_limit_is_at_least_as_good_as_the_plate_parts(optima):
+    for c in (1, 2, 3):
+        ideal = solve_counterweights(MECH, c, ideal=True, regressor=REG)
+        assert ideal.bound <= optima[c].value + 1e-9
+
+
+def test_weighted_mode_minimises_the_weighted_sum():
+    w = np.array([0.0, 0.0, 1.0])  # the shaking moment alone
+    r = solve_counterweights(MECH, 3, balanced=False, weights=w, regressor=REG)
+    b = solve_counterweights(MECH, 3, regressor=REG)
+    idx = _idx(CASES[3])
+    assert r.value == pytest.approx((ne.objectives(r.design)[idx] / F0[idx]) @ w, rel=1e-9)
+    assert r.values[2] <= b.values[2] + 1e-9
+
+
+# ---------------------------------------------------------------- the [counterweights] table
+
+def test_table_defaults_are_all_links_their_lengths_and_one_and_a_half_masses():
+    s = counterweight_spec(MECH, {})
+    assert s.links == (1, 2, 3)
+    assert s.radius == (0.10, 0.40, 0.30)
+    np.testing.assert_allclose(s.max_mass, [1.5 * 0.19625, 1.5 * 0.785, 1.5 * 0.58875])
+    assert (s.density, s.thickness) == (7850.0, 0.01)
+
+
+def test_table_values_and_errors():
+    s = counterweight_spec(MECH, {"links": [3, 1], "radius": 0.2, "max_mass": [1, 0, 2], "density": 2700})
+    assert s.links == (1, 3) and s.radius == (0.2,) * 3 and s.max_mass == (1.0, 0.0, 2.0)
+    with pytest.raises(UsageError, match="unknown key 'radious'.*'radius'"):
+        counterweight_spec(MECH, {"radious": 0.2})
+    with pytest.raises(UsageError, match="max_mass"):
+        counterweight_spec(MECH, {"max_mass": [1, 2]})
+    with pytest.raises(UsageError, match="links"):
+        counterweight_spec(MECH, {"links": [4]})
+    with pytest.raises(UsageError, match="thickness"):
+        counterweight_spec(MECH, {"thickness": -1})
+
+
+# ---------------------------------------------------------------- buildability
+
+def _with_link(phi_link, p):
+    phi = _phi(MECH.original)
+    phi[p - 1] = phi_link
+    return _design(phi)
+
+
+def test_buildability_of_the_original_and_of_hand_made_designs():
+    b = buildability(MECH.original, MECH)
+    assert b["buildable"] and all(not v["parts"] for v in b["links"].values())
+    phi3 = _phi(MECH.original)[2]
+    # lighter rocker
+    b = buildability(_with_link(phi3 * [0.5, 0.5, 0.5, 0.5], 3), MECH)
+    assert not b["buildable"] and "lighter" in b["links"]["3"]["reason"]
+    # a point mass of 0.2 kg at 0.1 m behind O4: reachable, but only by an ideal distribution
+    point = phi3 + [0.2, -0.02, 0.0, 0.2 * 0.01]
+    b = buildability(_with_link(point, 3), MECH)
+    assert b["links"]["3"]["buildable"] and b["links"]["3"]["plate_reason"] and not b["links"]["3"]["parts"]
+    # the same mass and mass centre with less inertia than the point mass gives
+    b = buildability(_with_link(point - [0, 0, 0, 1e-4], 3), MECH)
+    assert "inertia below" in b["links"]["3"]["reason"]
+    # 0.1 kg at 0.5 m (rms), beyond R3 = 0.3 m
+    b = buildability(_with_link(phi3 + [0.1, 0.0, 0.0, 0.1 * 0.25], 3), MECH)
+    assert "outside the region" in b["links"]["3"]["reason"]
+    # a change of length
+    x = MECH.original.copy()
+    x[2] *= 1.05
+    assert "length" in buildability(x, MECH)["links"]["3"]["reason"]
+
+
+def test_buildability_of_a_disc_pair_gives_parts_that_rebuild_it():
+    m, a = 0.3, math.sqrt(0.15 / (math.pi * 78.5))  # two discs of 0.15 kg of 10 mm steel
+    parts = [{"mass": 0.15, "radius": 0.12, "angle": math.pi + s * 0.2, "diameter": 2 * a} for s in (1, -1)]
+    x = _with_link(_phi(MECH.original)[2] + _disc_moments(parts), 3)
+    link = buildability(x, MECH)["links"]["3"]
+    assert link["buildable"] and link["plate_reason"] is None
+    np.testing.assert_allclose(_disc_moments(link["parts"]), _disc_moments(parts), rtol=1e-9)
+    assert sum(q["mass"] for q in link["parts"]) == pytest.approx(m)
