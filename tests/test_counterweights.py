@@ -104,19 +104,39 @@ def test_default_counterweights_cannot_reach_berkof_lowen_on_the_rocker():
     assert r.value > 1e-3
 
 
+@pytest.fixture(scope="module")
+def ideal3():
+    return solve_counterweights(MECH, 3, ideal=True, regressor=REG)
+
+
+def _point_pair(dphi):
+    """Two point masses (mass, x, y) with the moments dphi = (dm, du, dv, dI): c +- s n (the docs' proof)."""
+    dm, du, dv, dI = dphi
+    if dm <= 0:
+        return []
+    c = np.array([du, dv]) / dm
+    n = np.array([-c[1], c[0]]) / np.linalg.norm(c) if np.linalg.norm(c) > 0 else np.array([0.0, 1.0])
+    s = math.sqrt(max(dI / dm - c @ c, 0.0))
+    return [(dm / 2, *(c + s * n)), (dm / 2, *(c - s * n))]
+
+
 @settings(max_examples=30, deadline=None)
-@given(st.lists(st.floats(0.0, 1.0), min_size=18, max_size=18))
-def test_no_random_point_masses_in_the_regions_beat_the_ideal_optimum(unit):
-    # two point masses per link, each up to M_p / 2, anywhere in the disc of radius R_p
+@given(st.floats(0.0, 0.3), st.lists(st.floats(0.0, 1.0), min_size=18, max_size=18))
+def test_no_random_point_masses_in_the_regions_beat_the_ideal_optimum(ideal3, share, unit):
+    # per link: the optimum's two point masses scaled by (1 - share), plus two random point
+    # masses of share * M_p / 2 at most each, anywhere in the disc of radius R_p
     u = np.asarray(unit).reshape(3, 2, 3)
     phi = _phi(MECH.original)
     for p in range(3):
+        masses = [(m * (1 - share), x, y) for m, x, y in _point_pair(ideal3.added[p])]
         for mass, rad, ang in u[p]:
-            m, r, t = mass * SPEC.max_mass[p] / 2, math.sqrt(rad) * SPEC.radius[p], 2 * math.pi * ang
-            phi[p] += [m, m * r * math.cos(t), m * r * math.sin(t), m * r * r]
+            r, t = math.sqrt(rad) * SPEC.radius[p], 2 * math.pi * ang
+            masses.append((share * mass * SPEC.max_mass[p] / 2, r * math.cos(t), r * math.sin(t)))
+        for m, x, y in masses:
+            assert math.hypot(x, y) <= SPEC.radius[p] * (1 + 1e-9)
+            phi[p] += [m, m * x, m * y, m * (x * x + y * y)]
     idx = _idx(CASES[3])
-    best = solve_counterweights(MECH, 3, ideal=True, regressor=REG)
-    assert np.max(ne.objectives(_design(phi))[idx] / F0[idx]) >= best.bound - 1e-9
+    assert np.max(ne.objectives(_design(phi))[idx] / F0[idx]) >= ideal3.bound - 1e-9
 
 
 def test_ideal_limit_is_at_least_as_good_as_the_plate_parts(optima):
