@@ -135,6 +135,9 @@ def cmd_optimize(args):
 
     mech = _mechanism_from_args(args)
     out = Path(args.out)
+    if args.counterweights:
+        from .counterweights import cli_counterweights
+        return cli_counterweights(mech, args.case, args.balanced, args.mechanism, out)
     try:
         r = run_optimization(mech, args.case, args.algorithm, args.seed, iterations=args.iterations,
                              evaluations=args.evaluations, out=out, quiet=args.quiet,
@@ -225,6 +228,9 @@ def _add_optimize(sub):
                    help="fa | cs | hcsfa (default) | nsga2 (pymoo's NSGA-II) | convex (the certified "
                         "length search, with --balanced) | a registered one")
     o.add_argument("--seed", type=int, default=1)
+    o.add_argument("--counterweights", action="store_true",
+                   help="keep the lengths and links, add counterweights (the mechanism's [counterweights] "
+                        "table): the exact optimum and the parts")
     _add_budget(o)
     _add_mechanism_options(o)
     o.set_defaults(func=cmd_optimize)

@@ -483,3 +483,15 @@ def summary_lines(r: dict) -> list:
                          f"centre {q['radius'] * 1e3:.1f} mm from the joint at {math.degrees(q['angle']):.1f} deg "
                          "from the link line")
     return lines
+
+
+def cli_counterweights(mech, case, balanced, mechanism_file, out) -> int:
+    """``fourbar optimize --counterweights``: solve, write ``out``/result.json, print the summary."""
+    spec = load_counterweights(mechanism_file, mech) if mechanism_file else counterweight_spec(mech)
+    try:
+        r = run_counterweights(mech, case, balanced=balanced, spec=spec, out=out)
+    except BalancingError as e:
+        raise UsageError(f"counterweights: {e}") from None
+    print("\n".join(summary_lines(r)))
+    print(f"results in {out}/")
+    return 0
