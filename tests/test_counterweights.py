@@ -205,7 +205,8 @@ def test_buildability_of_the_original_and_of_hand_made_designs():
     # a change of length
     x = MECH.original.copy()
     x[2] *= 1.05
-    assert "length" in buildability(x, MECH)["links"]["3"]["reason"]
+    link = buildability(x, MECH)["links"]["3"]
+    assert link["why"] == ["length"] and "length" in link["reason"]
 
 
 def test_buildability_of_a_disc_pair_gives_parts_that_rebuild_it():
@@ -216,3 +217,18 @@ def test_buildability_of_a_disc_pair_gives_parts_that_rebuild_it():
     assert link["buildable"] and link["plate_reason"] is None
     np.testing.assert_allclose(_disc_moments(link["parts"]), _disc_moments(parts), rtol=1e-9)
     assert sum(q["mass"] for q in link["parts"]) == pytest.approx(m)
+
+
+def test_table3_row_says_which_links_are_not_buildable_and_why():
+    from fourbar.reproduce import table3
+
+    lighter = MECH.original.copy()
+    lighter[9] *= 0.5  # m3 halved, J3 and d3 kept
+    base = {"case": 3, "algorithm": "cs", "bounds": "b1", "objective_names": list(CASES[3]),
+            "reduction_percent": {n: 0.0 for n in fourbar.RESPONSES}, "evaluations": 1, "wall_time_s": 0.0}
+    results = [("a", {**base, "buildability": buildability(MECH.original, MECH)}),
+               ("b", {**base, "buildability": buildability(lighter, MECH)}), ("c", base)]
+    md, csv_text = table3(results)
+    row = next(line for line in md.splitlines() if line.startswith("| buildable by counterweights"))
+    assert row == "| buildable by counterweights | yes | no (3: lighter) | n/a |"
+    assert "buildable by counterweights,yes,no (3: lighter),n/a" in csv_text

@@ -93,7 +93,7 @@ def test_reproduce_writes_table_and_resumes(tmp_path):
     table = (tmp_path / "table3.md").read_text()
     assert table.count("\n| ") >= 14 and "Case 3 H-CS-FA (wide)" in table
     csv_lines = (tmp_path / "table3.csv").read_text().splitlines()
-    assert len(csv_lines) == 1 + 12 + 1
+    assert len(csv_lines) == 1 + 12 + 3 + 1 + 1  # header, quantities, certificate, buildable, evaluations
     stamp = {f: (tmp_path / f / "result.json").stat().st_mtime_ns for f, _ in results}
     reproduce(tmp_path, seed=2, iterations=2, figures=False)
     assert stamp == {f: (tmp_path / f / "result.json").stat().st_mtime_ns for f, _ in results}

@@ -73,6 +73,17 @@ def _certificate_cell(r: dict, key: str):
     return None if v is None else float(v)
 
 
+def buildable_cell(b) -> str:
+    """"yes", "n/a", or "no (link: why codes; ...)" of a result's buildability
+    (:func:`fourbar.counterweights.buildability`)."""
+    if not b:
+        return "n/a"
+    if b["buildable"]:
+        return "yes"
+    why = [f"{p}: {', '.join(v['why'])}" for p, v in b["links"].items() if v["why"]]
+    return "no (" + "; ".join(why + (["L4"] if b.get("ground_length_changed") else [])) + ")"
+
+
 def _column_title(r: dict) -> str:
     from .optim import label
     return f"Case {r['case']} {label(r['algorithm'])}" + (" (wide)" if r["bounds"] == "b1-wide" else "")
@@ -106,6 +117,9 @@ def table3(results):
         cells = [_certificate_cell(r, key) for _, r in results]
         lines.append(f"| {title} | " + " | ".join("n/a" if c is None else f"{c:.3f}" for c in cells) + " |")
         w.writerow([f"certificate {key}", *["" if c is None else repr(c) for c in cells]])
+    cells = [buildable_cell(r.get("buildability")) for _, r in results]
+    lines.append("| buildable by counterweights | " + " | ".join(cells) + " |")
+    w.writerow(["buildable by counterweights", *cells])
     lines.append("| evaluations | " + " | ".join(str(r["evaluations"]) for _, r in results) + " |")
     lines.append("| wall time [s] | " + " | ".join(f"{r['wall_time_s']:.2f}" for _, r in results) + " |")
     w.writerow(["evaluations", *[r["evaluations"] for _, r in results]])

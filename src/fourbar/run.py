@@ -114,6 +114,7 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
     largest ratio F_j / F_j(original) found, and for NSGA-II the archive's balanced
     member (both at most 1, i.e. no objective worse than the original's).
     """
+    from .counterweights import buildability
     from .mass_distribution import BalancingError
     from .optim import label, minimize
 
@@ -155,6 +156,7 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
               "wall_time_s": wall, "archive_time_s": bookkeeping, "interrupted": bool(res.interrupted),
               "feasible": bool(res.feasible), **_archive_fields(archive, problem),
               "certificate": run_certificate(res, problem, mech),
+              "buildability": buildability(res.x, mech) if res.feasible else None,
               "convergence": convergence.record(), "history": _history(res, problem),
               "archive": _members(archive, problem)}
     if out is not None:
