@@ -62,7 +62,7 @@ def test_optimum_reevaluated_by_newton_euler_is_the_cone_programs_value(optima, 
     oracle = ne.objectives(r.design)[idx] / F0[idx]
     np.testing.assert_allclose(r.values, oracle, rtol=1e-9)
     assert oracle.max() == pytest.approx(r.bound, abs=1e-7)  # the parts realise the optimum: gap 0
-    assert r.value <= 1.0 + 1e-9  # no counterweight (the original) is feasible: never worse than it
+    assert r.value <= 1.0 + 1e-8  # no counterweight (the original) is feasible: never worse than it
     np.testing.assert_array_equal(r.design[:4], MECH.original[:4])
 
 

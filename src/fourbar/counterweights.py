@@ -163,13 +163,16 @@ class _Program:
         cons = [cp.SOC(s[j], self.P[j] @ self.z + self.b[j]) for j in range(k)]
         cons += self._regions(cp, spec, ideal)
         self.weights = cp.Parameter(k, nonneg=True) if weighted else None
+        self.refine = None
         if weighted:
-            goal = self.weights @ s
+            self.problem = cp.Problem(cp.Minimize(self.weights @ s), cons)
         else:
             t = cp.Variable()
-            cons.append(s <= t)
-            goal = t
-        self.problem = cp.Problem(cp.Minimize(goal), cons)
+            self.problem = cp.Problem(cp.Minimize(t), cons + [s <= t])
+            # among the Chebyshev optima, the least sum: a Pareto-optimal one (the max alone
+            # leaves the others free, e.g. in Case 1 where the max cannot move at all)
+            self.cap = cp.Parameter(nonneg=True)
+            self.refine = cp.Problem(cp.Minimize(cp.sum(s)), cons + [s <= self.cap])
 
     def _regions(self, cp, spec, ideal):
         out = []
@@ -190,17 +193,30 @@ class _Program:
         return out
 
     def solve(self, time_limit):
-        import cvxpy as cp
+        """(dphi (12,), optimal value); balanced: then the least sum among the optima."""
+        value = _solve(self.problem, time_limit)
+        if self.refine is not None:
+            self.cap.value = value + _REFINE_SLACK
+            _solve(self.refine, time_limit)
+        return self.S * self.z.value, value
 
-        try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", UserWarning)
-                self.problem.solve(solver=cp.CLARABEL, time_limit=float(time_limit), **_TOLERANCES)
-        except cp.SolverError as e:
-            raise SolverFailure(f"the conic solver (Clarabel) failed: {str(e).splitlines()[0]}") from None
-        if self.problem.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
-            raise SolverFailure(f"the conic solver (Clarabel) stopped with status {self.problem.status!r}")
-        return self.S * self.z.value, float(self.problem.value)
+
+#: Slack of the balanced optimum allowed to the second stage (normalised units, 1e-7 points).
+_REFINE_SLACK = 1e-9
+
+
+def _solve(problem, time_limit) -> float:
+    import cvxpy as cp
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            problem.solve(solver=cp.CLARABEL, time_limit=float(time_limit), **_TOLERANCES)
+    except cp.SolverError as e:
+        raise SolverFailure(f"the conic solver (Clarabel) failed: {str(e).splitlines()[0]}") from None
+    if problem.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
+        raise SolverFailure(f"the conic solver (Clarabel) stopped with status {problem.status!r}")
+    return float(problem.value)
 
 
 @functools.lru_cache(maxsize=32)
@@ -285,6 +301,7 @@ def solve_counterweights(mech, case, *, balanced=True, weights=None, spec=None, 
         prog.weights.value = weights
     dphi, bound = prog.solve(time_limit)
     added = dphi.reshape(3, 4).copy()
+    added[[p - 1 for p in (1, 2, 3) if p not in spec.links]] = 0.0  # the solver's round-off
     parts = {}
     if not ideal:
         for p in spec.links:
