@@ -301,7 +301,10 @@ def solve_counterweights(mech, case, *, balanced=True, weights=None, spec=None, 
         prog.weights.value = weights
     dphi, bound = prog.solve(time_limit)
     added = dphi.reshape(3, 4).copy()
-    added[[p - 1 for p in (1, 2, 3) if p not in spec.links]] = 0.0  # the solver's round-off
+    # the solver's round-off: links without counterweights, or with less than 1e-9 M_p
+    # (no part; its moments' ratios would be noise)
+    added[[p - 1 for p in (1, 2, 3) if p not in spec.links
+           or not added[p - 1, 0] > 1e-9 * max(spec.max_mass[p - 1], 1e-12)]] = 0.0
     parts = {}
     if not ideal:
         for p in spec.links:
