@@ -46,7 +46,8 @@ from .mass_distribution import (BalancingError, SolverFailure, default_regressor
                                 parameters_of)
 
 __all__ = ["CounterweightSpec", "CounterweightResult", "counterweight_spec", "load_counterweights",
-           "solve_counterweights", "plate_parts", "parts_moments", "buildability", "STEEL_DENSITY",
+           "solve_counterweights", "plate_parts", "parts_moments", "buildability", "run_counterweights",
+           "summary_lines", "cli_counterweights", "STEEL_DENSITY",
            "PLATE_THICKNESS"]
 
 #: Default plate: steel, 10 mm.
