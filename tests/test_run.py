@@ -95,7 +95,7 @@ def test_reproduce_writes_table_and_resumes(tmp_path):
     table = (tmp_path / "table3.md").read_text()
     assert table.count("\n| ") >= 14 and "Case 3 H-CS-FA (wide)" in table
     csv_lines = (tmp_path / "table3.csv").read_text().splitlines()
-    assert len(csv_lines) == 1 + 12 + len(CERTIFICATE_ROWS) + 1  # quantities, certificate, evaluations
+    assert len(csv_lines) == 1 + 12 + len(CERTIFICATE_ROWS) + 1 + 1  # quantities, certificate, buildable, evaluations
     # the peak table: the original's peaks from the Newton-Euler oracle
     ref = newton_euler.responses(newton_euler.B1)
     for n, unit in (("F_shx", "N"), ("M_sh", "N m")):
