@@ -230,3 +230,15 @@ def test_exact_front_section_with_fixed_lengths_bounds_every_archive():
     assert all(0 < f <= high / low * (1 + 1e-6) for f in fractions)
     free = [dict(r, bounds_box={**r["bounds_box"], "L1": [0.09, 0.11]}) for r in runs]
     assert exact_front_lines(analyse(free)) == []  # lengths that move: no exact front
+
+
+def test_buildable_counts_are_the_runs():
+    from fourbar.report import analyse, render_markdown
+
+    results = []
+    for seed, ok in enumerate([True, False, False], start=1):
+        r = fake_run("cs", seed, 0.5, 90.0, [90.0, 90.0, 90.0])
+        r["buildability"] = {"buildable": ok, "links": {}}
+        results.append(r)
+    md = render_markdown(analyse(results))
+    assert "counterweights in their regions" in md and "CS 1 of 3." in md

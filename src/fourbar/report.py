@@ -513,9 +513,23 @@ def _certificate_sentence(case: CaseAnalysis) -> list[str]:
     return [f"- Certificate: {'; '.join(parts)}."] if parts else []
 
 
+def _buildable_lines(case: CaseAnalysis) -> list[str]:
+    """How many reported designs a designer could build from the original links plus counterweights."""
+    counts = []
+    for g in case.groups:
+        known = [r["buildability"]["buildable"] for r in g.runs if isinstance(r.get("buildability"), dict)]
+        if known:
+            counts.append(f"{_label(g.algorithm)} {sum(map(bool, known))} of {len(known)}")
+    if not counts:
+        return []
+    return ["Reported designs buildable as the original links plus counterweights in their regions "
+            "(`buildability` of each result.json, docs/counterweights.md): " + "; ".join(counts) + ".", ""]
+
+
 def _case_section(case: CaseAnalysis, study: StudyAnalysis, figures: dict | None) -> list[str]:
     lines = [f"## Case {case.case}: {', '.join(case.objectives)}", "", *_algorithm_table(case), "",
-             *_reduction_table(case), "", *_certificate_table(case), *_tests_table(case, study)]
+             *_reduction_table(case), "", *_certificate_table(case), *_buildable_lines(case),
+             *_tests_table(case, study)]
     if figures:
         lines += [f"![box plots, case {case.case}](figures/{figures['box']})", "",
                   f"![convergence, case {case.case}](figures/{figures['convergence']})", ""]
