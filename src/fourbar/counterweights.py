@@ -42,8 +42,8 @@ import numpy as np
 from .design import DESIGN_VARIABLES, RESPONSES, as_dict
 from .evaluate import objectives
 from .io import UsageError, read_toml
-from .mass_distribution import (BalancingError, SolverFailure, default_regressor, design_from_parameters,
-                                parameters_of)
+from .mass_distribution import BalancingError, SolverFailure, default_regressor, design_from_parameters
+from .regressor import inertial_parameters as parameters_of
 
 __all__ = ["CounterweightSpec", "CounterweightResult", "counterweight_spec", "load_counterweights",
            "solve_counterweights", "plate_parts", "parts_moments", "buildability", "run_counterweights",
