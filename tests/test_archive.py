@@ -144,3 +144,53 @@ def test_bad_arguments():
         arch.add(np.zeros((2, 2)), np.zeros((3, 2)))
     with pytest.raises(ValueError, match="empty"):
         arch.balanced_index()
+
+
+def _reference_archive(batches, cap):
+    """The documented rule written plainly: brute-force front per offer, then pruning
+    rounds of at most 2 % by NSGA-II crowding distance (protected members last, ties:
+    the most recent first). Returns the members' objective vectors in archive order."""
+    A = np.empty((0, batches[0].shape[1]))
+    for F in batches:
+        F = F[np.all(np.isfinite(F), axis=1)]
+        both = np.vstack([A, F])
+        keep = nondominated_mask(both)
+        A = both[keep]
+        if cap is not None and len(A) > cap:
+            s = A.sum(axis=1)
+            prot = np.zeros(len(A), dtype=bool)
+            for j in range(A.shape[1]):
+                prot[np.lexsort((np.arange(len(A)), s, A[:, j]))[0]] = True
+            prot[np.lexsort((np.arange(len(A)), s, A.max(axis=1)))[0]] = True
+            while len(A) > cap:
+                excess = min(len(A) - cap, max(1, len(A) // 50))
+                order = np.lexsort((-np.arange(len(A)), crowding_distance(A), prot))
+                keep = np.ones(len(A), dtype=bool)
+                keep[order[:excess]] = False
+                A, prot = A[keep], prot[keep]
+    return A
+
+
+@pytest.mark.parametrize("m, cap", [(3, None), (8, None), (3, 12), (8, 120), (2, 3)])
+def test_random_fronts_match_the_brute_force_rule(m, cap):
+    """Random many-objective streams (continuous values, a few exact copies and
+    infeasible rows): the archive holds exactly what the plain rule keeps, in order."""
+    rng = np.random.default_rng(100 + m)
+    batches = []
+    for g in range(40):
+        F = rng.random((50, m)) ** (1 + g / 10)  # the stream improves, as an optimiser's does
+        F[rng.random(50) < 0.05] = np.inf
+        if g:
+            F[:3] = batches[-1][-3:]  # re-offered vectors
+        batches.append(F)
+    arch = ParetoArchive(m, 1, cap=cap)
+    for F in batches:
+        arch.add(np.zeros((len(F), 1)), F)
+    ref = _reference_archive(batches, cap)
+    np.testing.assert_array_equal(arch.F, ref)
+    if cap is None:
+        allF = np.vstack(batches)
+        allF = allF[np.all(np.isfinite(allF), axis=1)]
+        assert {tuple(r) for r in arch.F} == {tuple(r) for r in allF[nondominated_mask(allF)]}
+    else:
+        assert arch.pruned and len(arch) == cap

@@ -64,7 +64,10 @@ def nondominated_mask(F):
 def crowding_distance(F):
     """NSGA-II crowding distance of each row of ``F`` (k, m); ends of each objective inf.
 
-    Each objective is scaled by its range over the rows (a zero range counts as 1).
+    Each objective is scaled by its range over the rows (a zero range counts as 1);
+    the objectives' contributions are added in their order (0, 1, ..., m-1), the
+    order the archive's incremental pruning adds them in, so both agree bit for bit.
+    Ties in an objective are ordered by row (a stable sort).
     """
     F = np.asarray(F, dtype=np.float64)
     k, m = F.shape
@@ -79,7 +82,10 @@ def crowding_distance(F):
     contrib[1:-1] = (Fs[2:] - Fs[:-2]) / span
     cd = np.empty((k, m))
     np.put_along_axis(cd, order, contrib, axis=0)
-    return cd.sum(axis=1)
+    total = cd[:, 0].copy()
+    for j in range(1, m):
+        total += cd[:, j]
+    return total
 
 
 @numba.njit(cache=True, nogil=True)
@@ -110,9 +116,140 @@ def _compare(A, B, covered, beaten):  # pragma: no cover - compiled
                 beaten[a] = True
 
 
+@numba.njit(cache=True, nogil=True)
+def _chunk_front(F):  # pragma: no cover - compiled
+    """:func:`nondominated_mask` of a chunk (n, m), compiled."""
+    n, m = F.shape
+    keep = np.ones(n, dtype=np.bool_)
+    for i in range(n):
+        for a in range(n):
+            if a == i:
+                continue
+            le = True
+            lt = False
+            for j in range(m):
+                if F[a, j] > F[i, j]:
+                    le = False
+                    break
+                if F[a, j] < F[i, j]:
+                    lt = True
+            if le and (lt or a < i):  # dominated, or equal to an earlier row
+                keep[i] = False
+                break
+    return keep
+
+
+@numba.njit(cache=True, nogil=True)
+def _merge_orders(order, F, n_old, n):  # pragma: no cover - compiled
+    """Merge members ``n_old..n-1`` into ``order[j, :n_old]`` (sorted by (F[:, j], index))."""
+    m = F.shape[1]
+    tmp = np.empty(n, dtype=np.int64)
+    for j in range(m):
+        s = np.argsort(F[n_old:n, j], kind="mergesort")  # stable: ties by index
+        a = 0
+        b = 0
+        t = 0
+        nb = n - n_old
+        while a < n_old and b < nb:
+            ia = order[j, a]
+            ib = n_old + s[b]
+            if F[ib, j] < F[ia, j]:  # ties: the older member (smaller index) first
+                tmp[t] = ib
+                b += 1
+            else:
+                tmp[t] = ia
+                a += 1
+            t += 1
+        while a < n_old:
+            tmp[t] = order[j, a]
+            a += 1
+            t += 1
+        while b < nb:
+            tmp[t] = n_old + s[b]
+            b += 1
+            t += 1
+        order[j, :n] = tmp
+
+
+@numba.njit(cache=True, nogil=True)
+def _compact(keep, X, F, order, n, with_order):  # pragma: no cover - compiled
+    """Remove the members with ``keep`` False (rows and orders), in place; return the size."""
+    new = np.empty(n, dtype=np.int64)
+    k = 0
+    for i in range(n):
+        if keep[i]:
+            new[i] = k
+            if k != i:
+                X[k] = X[i]
+                F[k] = F[i]
+            k += 1
+        else:
+            new[i] = -1
+    if with_order:
+        for j in range(order.shape[0]):
+            t = 0
+            for p in range(n):
+                q = new[order[j, p]]
+                if q >= 0:
+                    order[j, t] = q
+                    t += 1
+    return k
+
+
+@numba.njit(cache=True, nogil=True)
+def _crowding_from_orders(F, order, n):  # pragma: no cover - compiled
+    """:func:`crowding_distance` of ``F[:n]`` from the per-objective orders, O(n m)."""
+    cd = np.zeros(n)
+    if n <= 2:
+        cd[:] = np.inf
+        return cd
+    for j in range(F.shape[1]):
+        o = order[j]
+        span = F[o[n - 1], j] - F[o[0], j]
+        if span == 0:
+            span = 1.0
+        cd[o[0]] += np.inf
+        cd[o[n - 1]] += np.inf
+        for p in range(1, n - 1):
+            cd[o[p]] += (F[o[p + 1], j] - F[o[p - 1], j]) / span
+    return cd
+
+
+@numba.njit(cache=True, nogil=True)
+def _prune_rounds(X, F, order, prot, n, cap, rounds):  # pragma: no cover - compiled
+    """Remove members down to ``cap``, in rounds (see the module's Bound); return the size."""
+    while n > cap:
+        excess = min(n - cap, max(1, n // rounds))
+        cd = _crowding_from_orders(F, order, n)
+        # unprotected first, smallest distance first; ties: the most recently added first
+        rev = np.arange(n - 1, -1, -1)
+        key = np.empty(n)
+        for p in range(n):
+            key[p] = cd[rev[p]]
+        srt = np.argsort(key, kind="mergesort")
+        keep = np.ones(n, dtype=np.bool_)
+        left = excess
+        for want_prot in (False, True):
+            for p in range(n):
+                if left == 0:
+                    break
+                i = rev[srt[p]]
+                if prot[i] == want_prot:
+                    keep[i] = False
+                    left -= 1
+        t = 0
+        for i in range(n):
+            if keep[i]:
+                prot[t] = prot[i]
+                t += 1
+        n = _compact(keep, X, F, order, n, True)
+    return n
+
+
 def _lexmin(primary, secondary):
     """Index of the smallest ``primary``, ties by ``secondary``, then the first."""
-    return int(np.lexsort((np.arange(len(primary)), secondary, primary))[0])
+    tied = np.flatnonzero(primary == primary.min())
+    return int(tied[np.argmin(secondary[tied])])
 
 
 class ParetoArchive:
@@ -146,14 +283,27 @@ class ParetoArchive:
         if cap is not None and int(cap) < self.n_obj + 1:
             raise ValueError(f"cap must be at least n_obj + 1 = {self.n_obj + 1}, got {cap}")
         self.cap = None if cap is None else int(cap)
-        self._X = np.empty((0, self.n_var))
-        self._F = np.empty((0, self.n_obj))
+        # members are rows [0, n) of preallocated buffers, in the order they were added
+        self._n = 0
+        self._Xb = np.empty((64, self.n_var))
+        self._Fb = np.empty((64, self.n_obj))
+        # per objective, the members sorted by (value, row): kept up to date once the
+        # archive has been pruned, so pruning costs O(size * m) instead of m sorts
+        self._order = None
         self.offered = 0
         self.pruned = False
         self.discarded = 0
 
     def __len__(self):
-        return len(self._F)
+        return self._n
+
+    @property
+    def _X(self):
+        return self._Xb[:self._n]
+
+    @property
+    def _F(self):
+        return self._Fb[:self._n]
 
     @property
     def X(self):
@@ -182,34 +332,53 @@ class ParetoArchive:
             raise ValueError(f"{len(X)} designs but {len(F)} objective vectors")
         self.offered += len(F)
         ok = np.all(np.isfinite(F), axis=1)
-        X, F = X[ok], F[ok]
+        if not ok.all():
+            X, F = X[ok], F[ok]
         added = 0
         for s in range(0, len(F), _CHUNK):
-            added += self._add_chunk(X[s:s + _CHUNK], F[s:s + _CHUNK])
+            added += self._add_chunk(np.ascontiguousarray(X[s:s + _CHUNK]), np.ascontiguousarray(F[s:s + _CHUNK]))
         return added
 
     def _add_chunk(self, X, F) -> int:
         if len(F) == 0:
             return 0
-        keep = nondominated_mask(F)
+        keep = _chunk_front(F)
         X, F = X[keep], F[keep]
-        A = self._F
-        if len(A):
+        if self._n:
             # a new row dominated by or equal to a member is not added, and a
             # member dominated by a new row leaves
             covered = np.zeros(len(F), dtype=np.bool_)
-            beaten = np.zeros(len(A), dtype=np.bool_)
-            _compare(np.ascontiguousarray(A), np.ascontiguousarray(F), covered, beaten)
+            beaten = np.zeros(self._n, dtype=np.bool_)
+            _compare(self._Fb[:self._n], F, covered, beaten)
             X, F = X[~covered], F[~covered]
             if len(F) == 0:
                 return 0
             if beaten.any():
-                self._X, self._F = self._X[~beaten], self._F[~beaten]
-        self._X = np.vstack([self._X, X])
-        self._F = np.vstack([self._F, F])
-        if self.cap is not None and len(self._F) > self.cap:
+                self._remove(~beaten)
+        self._append(X, F)
+        if self.cap is not None and self._n > self.cap:
             self._prune()
         return len(F)
+
+    def _append(self, X, F):
+        n0, n = self._n, self._n + len(F)
+        if n > len(self._Fb):
+            size = max(n, 2 * len(self._Fb))
+            self._Xb = np.concatenate([self._Xb[:n0], np.empty((size - n0, self.n_var))])
+            self._Fb = np.concatenate([self._Fb[:n0], np.empty((size - n0, self.n_obj))])
+            if self._order is not None:
+                self._order = np.concatenate([self._order, np.empty((self.n_obj, size - self._order.shape[1]),
+                                                                    dtype=np.int64)], axis=1)
+        self._Xb[n0:n] = X
+        self._Fb[n0:n] = F
+        self._n = n
+        if self._order is not None:
+            _merge_orders(self._order, self._Fb, n0, n)
+
+    def _remove(self, keep):
+        with_order = self._order is not None
+        order = self._order if with_order else np.empty((0, 0), dtype=np.int64)
+        self._n = _compact(keep, self._Xb, self._Fb, order, self._n, with_order)
 
     def protected(self):
         """Indices never pruned: the minimum of each objective and the balanced member."""
@@ -222,17 +391,15 @@ class ParetoArchive:
         return np.array(sorted(idx), dtype=np.int64)
 
     def _prune(self):
-        prot = np.zeros(len(self._F), dtype=bool)
+        if self._order is None:
+            order = np.empty((self.n_obj, len(self._Fb)), dtype=np.int64)
+            order[:, :self._n] = np.argsort(self._F, axis=0, kind="stable").T
+            self._order = order
+        prot = np.zeros(self._n, dtype=np.bool_)
         prot[self.protected()] = True
-        while len(self._F) > self.cap:
-            excess = min(len(self._F) - self.cap, max(1, len(self._F) // _ROUND))
-            cd = crowding_distance(self._F)
-            # unprotected first, smallest distance first; ties: the most recently added first
-            order = np.lexsort((-np.arange(len(cd)), cd, prot))
-            keep = np.ones(len(cd), dtype=bool)
-            keep[order[:excess]] = False
-            self._X, self._F, prot = self._X[keep], self._F[keep], prot[keep]
-            self.discarded += excess
+        n = _prune_rounds(self._Xb, self._Fb, self._order, prot, self._n, self.cap, _ROUND)
+        self.discarded += self._n - n
+        self._n = n
         self.pruned = True
 
     def balanced_index(self) -> int:
