@@ -89,30 +89,31 @@ def crowding_distance(F):
 
 
 @numba.njit(cache=True, nogil=True)
-def _compare(A, B, covered, beaten):  # pragma: no cover - compiled
-    """covered[i]: some A row <= B[i] everywhere; beaten[a]: some B row dominates A[a].
+def _compare(AT, B, covered, beaten):  # pragma: no cover - compiled
+    """covered[i]: some member <= B[i] everywhere; beaten[a]: some B row dominates member a.
 
-    One pass with early exit. A B row that is covered never dominates a member of a
-    mutually non-dominated A (it would make that member dominated by another), so
-    the two answers can be gathered together.
+    ``AT`` (m, k) holds the members' objective vectors by column, so that the loop
+    over members runs on packed vector compares (no early exit, no branch). A B row
+    that is covered never dominates a member of a mutually non-dominated archive (it
+    would make that member dominated by another), so the two answers can be
+    gathered together.
     """
-    k, m = A.shape
+    m, k = AT.shape
+    le = np.empty(k, dtype=np.uint8)
+    ge = np.empty(k, dtype=np.uint8)
     for i in range(B.shape[0]):
+        le[:] = 1
+        ge[:] = 1
+        for j in range(m):
+            y = B[i, j]
+            row = AT[j]
+            for a in range(k):
+                le[a] &= row[a] <= y
+                ge[a] &= row[a] >= y
         for a in range(k):
-            le = True
-            ge = True
-            for j in range(m):
-                x = A[a, j]
-                y = B[i, j]
-                if x > y:
-                    le = False
-                elif x < y:
-                    ge = False
-                if not (le or ge):
-                    break
-            if le:
+            if le[a]:
                 covered[i] = True
-            elif ge:
+            elif ge[a]:
                 beaten[a] = True
 
 
@@ -349,7 +350,7 @@ class ParetoArchive:
             # member dominated by a new row leaves
             covered = np.zeros(len(F), dtype=np.bool_)
             beaten = np.zeros(self._n, dtype=np.bool_)
-            _compare(self._Fb[:self._n], F, covered, beaten)
+            _compare(np.ascontiguousarray(self._Fb[:self._n].T), F, covered, beaten)
             X, F = X[~covered], F[~covered]
             if len(F) == 0:
                 return 0
