@@ -181,7 +181,7 @@ def test_optimize_balanced_default_algorithm_and_archive_output(capsys, tmp_path
     code, out, err = run(capsys, "optimize", "--case", "3", "--balanced", "--iterations", "3", "--quiet",
                          "--out", str(tmp_path))
     assert code == 0, err
-    r = json.loads((tmp_path / "result.json").read_text())
+    r = fourbar.load_result(tmp_path)
     assert r["algorithm"] == "hcsfa" and r["balanced"] is True and r["rule"] == "scalar"
     assert "balanced (min max F_j/F_j0)" in out and "hypervolume" in out and "non-dominated designs" in out
     assert r["archive"] and set(r["archive"][0]) == {"design", "objectives"}

@@ -31,7 +31,7 @@ def test_case3_hcsfa_seed1_reaches_the_papers_reductions(case3_run):
 
 def test_reported_figures_agree_with_independent_recomputation(case3_run):
     r, out = case3_run
-    on_disk = json.loads((out / "result.json").read_text())
+    on_disk = fourbar.load_result(out / "result.json")
     x = np.array([on_disk["design"][n] for n in fourbar.DESIGN_VARIABLES])
     lo = np.array([on_disk["bounds_box"][n][0] for n in fourbar.DESIGN_VARIABLES])
     hi = np.array([on_disk["bounds_box"][n][1] for n in fourbar.DESIGN_VARIABLES])

@@ -9,6 +9,7 @@ import time
 
 import pytest
 
+import fourbar
 from fourbar import study
 from fourbar.cli import main
 from fourbar.io import UsageError
@@ -63,7 +64,7 @@ def test_tiny_study_on_a_local_cluster_resumes_after_an_interruption(tmp_path, m
         assert p.stat().st_mtime_ns == stamps[p]  # finished runs were not run again
     assert json.loads(damaged.read_text())["evaluations"] > 0  # the damaged one was
     for (case, alg, seed), r in results.items():
-        on_disk = json.loads(study.run_path(out, case, alg, seed).read_text())
+        on_disk = fourbar.load_result(study.run_path(out, case, alg, seed))
         assert (on_disk["case"], on_disk["algorithm"], on_disk["seed"]) == (case, alg, seed)
         assert on_disk["termination"] == {"iterations": None, "evaluations": 300}
         assert on_disk["evaluations"] <= 300 and on_disk["archive"] and not on_disk["balanced"]

@@ -16,7 +16,8 @@ os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 from . import benchmark  # noqa: E402
 from .design import DESIGN_VARIABLES, RESPONSES, InfeasibleDesign  # noqa: E402
 from .evaluate import objectives, responses  # noqa: E402
+from .results import load_result  # noqa: E402
 
 __all__ = ["DESIGN_VARIABLES", "RESPONSES", "InfeasibleDesign", "benchmark",
-           "objectives", "responses"]
+           "load_result", "objectives", "responses"]
 __version__ = "0.1.0"

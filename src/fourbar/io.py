@@ -44,6 +44,24 @@ def atomic_write_text(path, text: str) -> None:
         raise
 
 
+def atomic_write_bytes(path, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file in the same folder and rename."""
+    path = Path(path)
+    fd, tmp = _temporary(path, ".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+
+
 def _finite_or_none(o):
     if isinstance(o, float) and not math.isfinite(o):
         return None

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 import sys
 from pathlib import Path
 
@@ -17,6 +16,7 @@ from .archive import DEFAULT_CAP
 from .design import RESPONSES, as_dict
 from .io import atomic_write_text
 from .mechanism import builtin
+from .results import load_result
 from .run import DEFAULT_ITERATIONS, run_optimization, same_run
 
 __all__ = ["reproduce_runs", "reproduce", "table3"]
@@ -31,8 +31,8 @@ def reproduce_runs():
 
 def _finished(path: Path, want: dict):
     try:
-        r = json.loads((path / "result.json").read_text())
-    except (OSError, ValueError):
+        r = load_result(path / "result.json")
+    except (OSError, ValueError, KeyError):
         return None
     return r if same_run(r, want, DEFAULT_CAP) else None
 

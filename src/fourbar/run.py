@@ -22,10 +22,11 @@ from .archive import DEFAULT_CAP, ParetoArchive
 from .cases import case_names, case_problem
 from .design import DESIGN_VARIABLES, RESPONSES, as_dict
 from .evaluate import objectives, responses
-from .io import UsageError, atomic_write_json, write_series_csv
+from .io import UsageError, write_series_csv
 from .mechanism import Mechanism
 from .progress import ProgressBar
 from .quality import REFERENCE, balanced_ratio, hypervolume, hypervolume_method
+from .results import write_result
 
 __all__ = ["DEFAULT_ITERATIONS", "HV_CHECKPOINTS", "termination", "run_optimization", "run_settings",
            "same_run", "reduction_percent", "write_run"]
@@ -134,8 +135,8 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
         t0 = time.perf_counter()
         res = minimize(problem, algorithm, term, seed=seed, x0=mech.original, callback=callback,
                        rule="scalar" if balanced else None, archive=archive)
+        wall = time.perf_counter() - t0  # the whole run's, archive and convergence included
         bookkeeping = res.archive_seconds + convergence.seconds
-        wall = time.perf_counter() - t0 - bookkeeping
     finally:
         bar.close()
     result = {**run_settings(mech, problem, algorithm, seed, {"iterations": iterations, "evaluations": evaluations},
@@ -167,7 +168,7 @@ def same_run(result, want: dict, archive_cap: int | None = None) -> bool:
     ``want`` holds those fields (more are ignored); with ``archive_cap`` the
     result's archive must also have been kept with that cap.
     """
-    if not isinstance(result, dict) or result.get("interrupted") or "archive" not in result:
+    if not isinstance(result, dict) or result.get("interrupted") or not ("archive" in result or "arrays" in result):
         return False
     if archive_cap is not None and (result.get("archive_info") or {}).get("cap") != archive_cap:
         return False
@@ -218,7 +219,8 @@ def _archive_fields(archive, problem) -> dict:
 
 
 def write_run(out: Path, result: dict, mech: Mechanism, figures=True):
-    """result.json, responses.csv (optimised and original) and figures, atomically."""
+    """result.json (its archive and history in result.npz beside it, :mod:`fourbar.results`),
+    responses.csv (optimised and original) and figures, atomically."""
     from .optim import label
 
     out.mkdir(parents=True, exist_ok=True)
@@ -241,4 +243,4 @@ def write_run(out: Path, result: dict, mech: Mechanism, figures=True):
         if len(ev) > 1:  # a curve needs two points (not so with --iterations 0)
             convergence_figure(out / "convergence.png", ev, H, names,
                                original=[result["original_objectives"][n] for n in names], title=title)
-    atomic_write_json(out / "result.json", result)  # last: its presence marks a finished run
+    write_result(out / "result.json", result)  # last: its presence marks a finished run

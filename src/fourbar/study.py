@@ -4,7 +4,8 @@ Every (case, algorithm, seed) run is one Dask task (:func:`run_task`); by defaul
 the tasks run on a :class:`distributed.LocalCluster` of this machine (processes,
 ``workers`` x 1 thread, numba at 1 thread inside each task), or on an existing
 cluster given by its scheduler address. The client writes each finished run to
-``DIR/runs/case{c}/{algorithm}/seed{NNN}.json`` as soon as it arrives, atomically,
+``DIR/runs/case{c}/{algorithm}/seed{NNN}.json`` (its archive and history in
+``seed{NNN}.npz`` beside it, :mod:`fourbar.results`) as soon as it arrives, atomically,
 so the workers need no shared file system and an interrupted (even killed) study
 loses only the runs in flight; a rerun of the same command skips the runs already
 there. ``DIR/study.json`` holds the settings that every run of the folder shares
@@ -24,6 +25,7 @@ from .design import DESIGN_VARIABLES, as_dict
 from .io import UsageError, atomic_write_json
 from .mechanism import Mechanism, builtin
 from .progress import ProgressBar
+from .results import load_result, write_result
 from .run import run_optimization, same_run, termination
 
 #: The paper's CS budget: 25 nests + 500 generations x 50.
@@ -67,8 +69,8 @@ def matches(result: dict, case, algorithm, seed, settings: dict) -> bool:
 def load_run(out: Path, case, algorithm, seed, settings: dict) -> dict | None:
     """A finished run of this study from disk, or None (missing, unreadable or other settings)."""
     try:
-        r = json.loads(run_path(out, case, algorithm, seed).read_text())
-    except (OSError, ValueError):
+        r = load_result(run_path(out, case, algorithm, seed), arrays=False)
+    except (OSError, ValueError, KeyError):
         return None
     return r if matches(r, case, algorithm, seed, settings) else None
 
@@ -179,7 +181,7 @@ def _run_tasks(out, mech, st, todo, results, failures, total, scheduler, workers
                     print(f"fourbar: run case {c} {a} seed {s} failed: {type(e).__name__}: {e}", file=log, flush=True)
                 bar.update()
                 continue
-            atomic_write_json(run_path(out, c, a, s), r)
+            write_result(run_path(out, c, a, s), r)
             results[key] = r
             bar.update(1, f"case {c} {label(a)} seed {s}")
     finally:
