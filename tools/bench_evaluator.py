@@ -11,6 +11,10 @@ noise of a shared machine hits every row alike; ratios are times against row 1):
     compiled now with ``gcc -O3 -march=native`` into a shared library and called
     through ctypes over the whole population in one call, one thread; its objectives
     must agree with ``fourbar.objectives`` to 1e-9 relative before it is timed;
+(c3) ``tools/c/fourbar_ref_soa.c``, the same C written structure-of-arrays (a block of 8
+    designs per sample loop, the loop over designs branch-free), ``gcc -O3
+    -march=native -fno-math-errno`` (without it gcc keeps sqrt scalar for errno), one
+    thread: the fair C counterpart of a kernel vectorised across designs;
 (c2) the same C on all threads (one ctypes call per Python thread on its share of
     the rows; ctypes releases the GIL): what the cores deliver in parallel at the
     moment of the run, the reference for the threads' speed-up of row (a);
@@ -18,6 +22,15 @@ noise of a shared machine hits every row alike; ratios are times against row 1):
     of the derived expressions (``derive.kane.derive()`` responses and
     ``derive.kinematics``), vectorised over the time grid, a Python loop over the
     designs; timed on a subsample of ``--lambdify-n`` designs.
+
+Roofline: the floating-point operations per sample are counted in the per-sample
+loop of ``objective_row`` in ``generated/kernels.py`` (its AST: every binary + - * /,
+every += and every sqrt counts 1, so an FMA counts 2; negations, comparisons and
+loads count 0). The peak of one core is clock x doubles per vector register
+(8 with ``avx512f`` in /proc/cpuinfo, 4 with ``avx2``, else 2) x 2 (an FMA) x 2 FMA
+units per core (Skylake-SP and later server cores; an assumption the tool states),
+the clock from the "@ x GHz" of the model name (else "cpu MHz"). Each row's
+fraction of peak is (flops per sample x samples x feasible designs) / its time.
 """
 import argparse
 import ctypes
@@ -42,6 +55,45 @@ from fourbar.evaluate import G, time_grid
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))  # derive/ lives at the repository root
 C_SOURCE = HERE / "c" / "fourbar_ref.c"
+C_SOA_SOURCE = HERE / "c" / "fourbar_ref_soa.c"
+KERNELS = HERE.parent / "generated" / "kernels.py"
+
+
+def kernel_flops_per_sample(path=KERNELS):
+    """+ - * / and sqrt in the per-sample loop of ``objective_row`` (FMA = 2), or None."""
+    import ast
+
+    tree = ast.parse(Path(path).read_text())
+    fn = next((n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef) and n.name == "objective_row"), None)
+    loops = [n for n in ast.walk(fn) if isinstance(n, ast.For)] if fn else []
+    loop = next((n for n in loops if isinstance(n.iter, ast.Call) and ast.unparse(n.iter) == "range(m)"), None)
+    if loop is None:
+        return None
+    count = 0
+    for node in ast.walk(loop):
+        if isinstance(node, (ast.BinOp, ast.AugAssign)) and isinstance(node.op, (ast.Add, ast.Sub, ast.Mult, ast.Div)):
+            count += 1
+        elif isinstance(node, ast.Call) and ast.unparse(node.func) == "sqrt":
+            count += 1
+    return count
+
+
+def core_peak():
+    """(GFLOP/s of one core, how it was obtained)."""
+    import re
+
+    text = Path("/proc/cpuinfo").read_text() if Path("/proc/cpuinfo").exists() else ""
+    flags = set(next((l.split(":", 1)[1].split() for l in text.splitlines() if l.startswith("flags")), []))
+    lanes = 8 if "avx512f" in flags else 4 if "avx2" in flags else 2
+    ghz = re.search(r"@\s*([0-9.]+)\s*GHz", cpu_model())
+    if ghz:
+        clock, src = float(ghz.group(1)), "model name"
+    else:
+        mhz = re.search(r"cpu MHz\s*:\s*([0-9.]+)", text)
+        clock, src = (float(mhz.group(1)) / 1000, "cpu MHz") if mhz else (float("nan"), "unknown")
+    width = {8: "avx512f", 4: "avx2", 2: "sse2"}[lanes]
+    return clock * lanes * 2 * 2, (f"{clock:.2f} GHz ({src}) x {lanes} doubles ({width}) x 2 (FMA) "
+                                   f"x 2 FMA units (assumed)")
 
 
 def population(n, seed):
@@ -50,9 +102,9 @@ def population(n, seed):
     return b[:, 0] + rng.random((n, 16)) * (b[:, 1] - b[:, 0])
 
 
-def build_c(tmp):
-    lib = Path(tmp) / "libfourbar_ref.so"
-    cmd = ["gcc", "-O3", "-march=native", "-shared", "-fPIC", "-o", str(lib), str(C_SOURCE), "-lm"]
+def build_c(tmp, source=C_SOURCE, flags=()):
+    lib = Path(tmp) / f"lib{source.stem}.so"
+    cmd = ["gcc", "-O3", "-march=native", *flags, "-shared", "-fPIC", "-o", str(lib), str(source), "-lm"]
     subprocess.run(cmd, check=True)
     so = ctypes.CDLL(str(lib))
     f = so.fourbar_objectives
@@ -66,7 +118,7 @@ def build_c(tmp):
         p = lambda a: a.ctypes.data_as(dp)  # noqa: E731
         f(p(X), X.shape[0], p(c1), p(s1), c1.shape[0], omega, g, p(out))
         return out
-    return objectives, " ".join(cmd[:3])
+    return objectives, " ".join(cmd[:3 + len(flags)])
 
 
 def lambdify_evaluator():
@@ -148,6 +200,11 @@ def main(argv=None):
               f"over {feasible} feasible of {args.n} designs (infeasible rows identical)", flush=True)
         if not err_c <= 1e-9:
             sys.exit("C reference disagrees with fourbar.objectives beyond 1e-9")
+        soa_obj, soa_cmd = build_c(tmp, C_SOA_SOURCE, ["-fno-math-errno"])
+        err_soa = rel_err(soa_obj(X, c1, s1, omega), F)
+        print(f"C structure-of-arrays vs fourbar.objectives: max relative difference {err_soa:.2e}", flush=True)
+        if not err_soa <= 1e-9:
+            sys.exit("C structure-of-arrays disagrees with fourbar.objectives beyond 1e-9")
 
         def run_numba(nt):
             def f():
@@ -160,6 +217,11 @@ def main(argv=None):
         def run_c():
             t0 = time.perf_counter()
             c_obj(X, c1, s1, omega)
+            return time.perf_counter() - t0
+
+        def run_soa():
+            t0 = time.perf_counter()
+            soa_obj(X, c1, s1, omega)
             return time.perf_counter() - t0
 
         halves = np.array_split(X, threads)
@@ -175,12 +237,13 @@ def main(argv=None):
                 t_.join()
             return time.perf_counter() - t0
 
-        rows = {"a": [], "b": [], "c": [], "c2": []}
-        run_numba(threads)(), run_numba(1)(), run_c(), run_c_threads()  # warm-up
+        rows = {"a": [], "b": [], "c": [], "c3": [], "c2": []}
+        run_numba(threads)(), run_numba(1)(), run_c(), run_soa(), run_c_threads()  # warm-up
         for _ in range(args.reps):
             rows["a"].append(run_numba(threads)())
             rows["b"].append(run_numba(1)())
             rows["c"].append(run_c())
+            rows["c3"].append(run_soa())
             rows["c2"].append(run_c_threads())
         numba.set_num_threads(threads)
         layer = numba.threading_layer()
@@ -204,6 +267,7 @@ def main(argv=None):
         "a": f"`fourbar.objectives`, {threads} threads",
         "b": "`fourbar.objectives`, 1 thread",
         "c": f"hand-written C (`{c_cmd}`), 1 thread",
+        "c3": f"the same C structure-of-arrays, block of 8 (`{soa_cmd}`), 1 thread",
         "c2": f"the same C, {threads} threads (one call per thread on 1/{threads} of the rows)",
         "d": f"SymPy `lambdify` + NumPy, Python loop ({len(Xs)} designs)",
     }
@@ -216,10 +280,21 @@ def main(argv=None):
           f"{args.samples} samples; medians of {args.reps} repetitions "
           f"({args.lambdify_reps} for lambdify); first call (cache load) {first:.2f} s")
     print()
-    print("| evaluator | µs per design | time / row 1 |")
-    print("|---|---:|---:|")
-    for k in ("a", "b", "c", "c2", "d"):
-        print(f"| ({k}) {labels[k]} | {per[k]:.2f} | {per[k] / per['a']:.2f} |")
+    flops = kernel_flops_per_sample()
+    peak, how = core_peak()
+    nthreads = {"a": threads, "c2": threads}
+    print("| evaluator | µs per design | time / row 1 | GFLOP/s | fraction of peak |")
+    print("|---|---:|---:|---:|---:|")
+    for k in ("a", "b", "c", "c3", "c2", "d"):
+        gf = flops * args.samples * feasible / args.n / (per[k] * 1e-6) / 1e9 if flops else float("nan")
+        frac = gf / (peak * nthreads.get(k, 1))
+        print(f"| ({k}) {labels[k]} | {per[k]:.2f} | {per[k] / per['a']:.2f} | {gf:.2f} | {100 * frac:.1f} % |")
+    print()
+    print(f"Roofline: {flops} floating-point operations per sample (counted in {KERNELS.name}: "
+          f"+ - * / sqrt, FMA = 2); peak of one core {peak:.0f} GFLOP/s = {how}; rows (a) and (c2) "
+          f"against {threads} cores; work counted for the {feasible} feasible designs only")
+    print(f"C structure-of-arrays / scalar C: {per['c3'] / per['c']:.2f}x;  "
+          f"1 thread / C structure-of-arrays: {per['b'] / per['c3']:.2f}x")
     print()
     print(f"1 thread / C: {per['b'] / per['c']:.2f}x;  1 thread / {threads} threads: "
           f"{per['b'] / per['a']:.2f}x (C: {per['c'] / per['c2']:.2f}x);  lambdify / 1 thread: "
