@@ -23,7 +23,7 @@ def _runs(out):
 
 def test_tiny_study_on_a_local_cluster_resumes_after_an_interruption(tmp_path, monkeypatch):
     out = tmp_path / "study"
-    real = study.atomic_write_json
+    real = study.write_result
     written = []
 
     def interrupt_after_three(path, obj):
@@ -33,10 +33,10 @@ def test_tiny_study_on_a_local_cluster_resumes_after_an_interruption(tmp_path, m
             written.append(path)
         real(path, obj)
 
-    monkeypatch.setattr(study, "atomic_write_json", interrupt_after_three)
+    monkeypatch.setattr(study, "write_result", interrupt_after_three)
     with pytest.raises(KeyboardInterrupt):
         study.run_study(out, **TINY)
-    monkeypatch.setattr(study, "atomic_write_json", real)
+    monkeypatch.setattr(study, "write_result", real)
     first = _runs(out)
     assert first == sorted(written) and len(first) == 3
     stamps = {p: p.stat().st_mtime_ns for p in first}
@@ -55,9 +55,7 @@ def test_tiny_study_on_a_local_cluster_resumes_after_an_interruption(tmp_path, m
         def flush(self):
             pass
 
-    t0 = time.perf_counter()
-    results = study.run_study(out, **TINY, log=Log())
-    assert time.perf_counter() - t0 < 60
+    results = study.run_study(out, **TINY, log=Log())  # finished runs not run again: the stamps below
     assert "2 of 16 runs already in" in Log.text
     assert len(results) == 16 and len(_runs(out)) == 16
     for p in first[:2]:

@@ -3,15 +3,22 @@
     .venv/bin/python tools/bench_archive.py [--sizes 100 250 500 1000 2000] [--gens 40]
 
 For 8 objectives (Case 1) and 3 objectives (Case 3), an archive with ``cap = S`` is
-filled to S by a stream of random fronts (generations of 50 rows, improving as an
-optimiser's do), then ``--gens`` more generations are timed: the steady state at the
+filled to S by a stream of near-spherical fronts (generations of 50 rows, improving
+as an optimiser's do), then ``--gens`` more generations are timed: the steady state at the
 cap, where every generation adds members and prunes. Printed: µs per offered row
 (median over generations) and its ratio to one evaluation of ``fourbar.objectives``
 (µs per design on a 50-design B1 population, one thread), measured in the same run.
+With ``--baseline REV`` the archive.py of git revision REV (e.g. ``06c865e``, before
+this rewrite) is timed on the same streams in the same run, one more column.
 """
 import argparse
+import importlib.util
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numba
 import numpy as np
@@ -24,8 +31,11 @@ from fourbar.benchmark import BOUNDS
 
 
 def stream(rng, m, g):
-    F = rng.random((50, m)) ** (1 + g / 20)
-    return F
+    """50 rows near the positive orthant of the unit sphere (mostly mutually
+    non-dominated, in 3 objectives as in 8), the noise shrinking as a run improves."""
+    v = np.abs(rng.standard_normal((50, m)))
+    v /= np.linalg.norm(v, axis=1, keepdims=True)
+    return v * (1 + 0.1 * rng.random((50, 1)) / (1 + g / 20))
 
 
 def evaluation_us(reps=50):
@@ -40,11 +50,25 @@ def evaluation_us(reps=50):
     return statistics.median(t)
 
 
-def archive_us(m, size, gens, seed=0):
+def baseline_class(rev):
+    """ParetoArchive of ``src/fourbar/archive.py`` at git revision ``rev``."""
+    root = Path(__file__).resolve().parent.parent
+    text = subprocess.run(["git", "show", f"{rev}:src/fourbar/archive.py"], cwd=root, check=True,
+                          capture_output=True, text=True).stdout
+    path = Path(tempfile.mkdtemp()) / "archive_baseline.py"
+    path.write_text(text)
+    spec = importlib.util.spec_from_file_location("archive_baseline", path)
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules["archive_baseline"] = mod
+    spec.loader.exec_module(mod)
+    return mod.ParetoArchive
+
+
+def archive_us(m, size, gens, seed=0, cls=ParetoArchive):
     rng = np.random.default_rng(seed)
-    arch = ParetoArchive(m, 16, cap=size)
+    arch = cls(m, 16, cap=size)
     g = 0
-    while len(arch) < size and g < 100000:
+    while len(arch) < size and g < 400:  # a 3-objective stream settles below large caps
         arch.add(rng.random((50, 16)), stream(rng, m, g % 200))
         g += 1
     t = []
@@ -62,17 +86,26 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[100, 250, 500, 1000, 2000])
     ap.add_argument("--gens", type=int, default=40)
+    ap.add_argument("--baseline", metavar="REV", help="also time archive.py of this git revision")
     a = ap.parse_args(argv)
     numba.set_num_threads(1)
+    base = baseline_class(a.baseline) if a.baseline else None
     archive_us(3, 10, 2)  # compile
+    if base is not None:
+        archive_us(3, 10, 2, cls=base)
     ev = evaluation_us()
     print(f"machine: {cpu_model()}; one evaluation (50-design population, 1 thread): {ev:.2f} us/design")
-    print("| objectives | cap (size) | archive us/row | ratio to one evaluation |")
-    print("|---|---|---|---|")
+    extra = f" {a.baseline} us/row | {a.baseline} ratio |" if base is not None else ""
+    print("| objectives | cap (size) | archive us/row | ratio to one evaluation |" + extra)
+    print("|---|---|---|---|" + ("---|---|" if base is not None else ""))
     for m in (8, 3):
         for s in a.sizes:
             us, n = archive_us(m, s, a.gens)
-            print(f"| {m} | {s} ({n}) | {us:.2f} | {us / ev:.2f} |", flush=True)
+            row = f"| {m} | {s} ({n}) | {us:.2f} | {us / ev:.2f} |"
+            if base is not None:
+                ub, _ = archive_us(m, s, a.gens, cls=base)
+                row += f" {ub:.2f} | {ub / ev:.2f} |"
+            print(row, flush=True)
 
 
 if __name__ == "__main__":

@@ -31,6 +31,14 @@ Bound
     dominated by a design that was removed. Even then the per-objective minima and
     the balanced member are those of everything evaluated (a design better in that
     respect can only be discarded by a member at least as good in it).
+
+Cost
+    An offer is compared with the members in one compiled, branch-free pass over
+    the members' objective columns; the members live in preallocated rows; once the
+    archive has been pruned, each objective's order of the members is kept up to
+    date by merging (O(size) per objective per offer), so a pruning round costs
+    O(size * m) instead of m sorts (``tools/bench_archive.py`` times it against one
+    evaluation).
 """
 from __future__ import annotations
 
@@ -41,7 +49,7 @@ __all__ = ["ParetoArchive", "DEFAULT_CAP", "nondominated_mask", "crowding_distan
 
 #: Default bound on the number of members. At 25 025 evaluations the exact archives
 #: of this project's runs held up to ~8000 members in 8-9 objectives; 2000 keeps a
-#: result.json under ~2.5 MB and cost < 0.1 % of hypervolume in those runs.
+#: run's arrays (result.npz) near 0.3 MB and cost < 0.1 % of hypervolume in those runs.
 DEFAULT_CAP = 2000
 _CHUNK = 256  # rows compared at once: memory O(_CHUNK * max(_CHUNK, size) * m)
 _ROUND = 50  # pruning removes at most 1/_ROUND of the archive between crowding updates
