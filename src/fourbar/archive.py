@@ -225,27 +225,53 @@ def _crowding_from_orders(F, order, n):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, nogil=True)
+def _drop_smallest(cd, among, k, keep):  # pragma: no cover - compiled
+    """keep[i] = False for the k members with ``among`` of smallest ``cd``, ties: the
+    most recently added (largest index) first; returns how many it could drop.
+
+    The order of a stable sort by distance over the members in reverse, in O(n)
+    (a partition finds the k-th distance) instead of a sort.
+    """
+    n = cd.shape[0]
+    u = 0
+    for i in range(n):
+        if among[i]:
+            u += 1
+    if u == 0 or k == 0:
+        return 0
+    k = min(k, u)
+    keys = np.empty(u)
+    t = 0
+    for i in range(n):
+        if among[i]:
+            keys[t] = cd[i]
+            t += 1
+    kth = np.partition(keys, k - 1)[k - 1]
+    left = k
+    for i in range(n):
+        if among[i] and cd[i] < kth:
+            keep[i] = False
+            left -= 1
+    for i in range(n - 1, -1, -1):
+        if left == 0:
+            break
+        if among[i] and cd[i] == kth:
+            keep[i] = False
+            left -= 1
+    return k
+
+
+@numba.njit(cache=True, nogil=True)
 def _prune_rounds(X, F, order, prot, n, cap, rounds):  # pragma: no cover - compiled
     """Remove members down to ``cap``, in rounds (see the module's Bound); return the size."""
     while n > cap:
         excess = min(n - cap, max(1, n // rounds))
         cd = _crowding_from_orders(F, order, n)
         # unprotected first, smallest distance first; ties: the most recently added first
-        rev = np.arange(n - 1, -1, -1)
-        key = np.empty(n)
-        for p in range(n):
-            key[p] = cd[rev[p]]
-        srt = np.argsort(key, kind="mergesort")
         keep = np.ones(n, dtype=np.bool_)
-        left = excess
-        for want_prot in (False, True):
-            for p in range(n):
-                if left == 0:
-                    break
-                i = rev[srt[p]]
-                if prot[i] == want_prot:
-                    keep[i] = False
-                    left -= 1
+        done = _drop_smallest(cd, ~prot[:n], excess, keep)
+        if done < excess:
+            _drop_smallest(cd, prot[:n].copy(), excess - done, keep)
         t = 0
         for i in range(n):
             if keep[i]:
@@ -253,6 +279,24 @@ def _prune_rounds(X, F, order, prot, n, cap, rounds):  # pragma: no cover - comp
                 t += 1
         n = _compact(keep, X, F, order, n, True)
     return n
+
+
+@numba.njit(cache=True, nogil=True)
+def _protected(F, s):  # pragma: no cover - compiled
+    """Mask of the minimum of each objective and of the largest objective (ties: ``s``, then first)."""
+    n, m = F.shape
+    mask = np.zeros(n, dtype=np.bool_)
+    worst = np.empty(n)
+    for i in range(n):
+        worst[i] = F[i].max()
+    for j in range(m + 1):
+        col = worst if j == m else F[:, j]
+        b = 0
+        for i in range(1, n):
+            if col[i] < col[b] or (col[i] == col[b] and s[i] < s[b]):
+                b = i
+        mask[b] = True
+    return mask
 
 
 def _lexmin(primary, secondary):
@@ -394,18 +438,14 @@ class ParetoArchive:
         F = self._F
         if len(F) == 0:
             return np.empty(0, dtype=np.int64)
-        s = F.sum(axis=1)
-        idx = {_lexmin(F[:, j], s) for j in range(self.n_obj)}
-        idx.add(_lexmin(F.max(axis=1), s))
-        return np.array(sorted(idx), dtype=np.int64)
+        return np.flatnonzero(_protected(np.ascontiguousarray(F), F.sum(axis=1)))
 
     def _prune(self):
         if self._order is None:
             order = np.empty((self.n_obj, len(self._Fb)), dtype=np.int64)
             order[:, :self._n] = np.argsort(self._F, axis=0, kind="stable").T
             self._order = order
-        prot = np.zeros(self._n, dtype=np.bool_)
-        prot[self.protected()] = True
+        prot = _protected(self._F, self._F.sum(axis=1))
         n = _prune_rounds(self._Xb, self._Fb, self._order, prot, self._n, self.cap, _ROUND)
         self.discarded += self._n - n
         self._n = n
