@@ -12,6 +12,7 @@ import time
 import numpy as np
 import pytest
 
+import fourbar
 from fourbar import study
 from fourbar.cli import main
 from fourbar.io import UsageError
@@ -25,7 +26,7 @@ def _runs(out):
 
 def test_tiny_study_on_a_local_cluster_resumes_after_an_interruption(tmp_path, monkeypatch):
     out = tmp_path / "study"
-    real = study.atomic_write_json
+    real = study.write_result
     written = []
 
     def interrupt_after_three(path, obj):
@@ -35,10 +36,10 @@ def test_tiny_study_on_a_local_cluster_resumes_after_an_interruption(tmp_path, m
             written.append(path)
         real(path, obj)
 
-    monkeypatch.setattr(study, "atomic_write_json", interrupt_after_three)
+    monkeypatch.setattr(study, "write_result", interrupt_after_three)
     with pytest.raises(KeyboardInterrupt):
         study.run_study(out, **TINY)
-    monkeypatch.setattr(study, "atomic_write_json", real)
+    monkeypatch.setattr(study, "write_result", real)
     first = _runs(out)
     assert first == sorted(written) and len(first) == 3
     stamps = {p: p.stat().st_mtime_ns for p in first}
@@ -57,14 +58,14 @@ def test_tiny_study_on_a_local_cluster_resumes_after_an_interruption(tmp_path, m
         def flush(self):
             pass
 
-    results = study.run_study(out, **TINY, log=Log())
+    results = study.run_study(out, **TINY, log=Log())  # finished runs not run again: the stamps below
     assert "2 of 16 runs already in" in Log.text
     assert len(results) == 16 and len(_runs(out)) == 16
     for p in first[:2]:
         assert p.stat().st_mtime_ns == stamps[p]  # finished runs were not run again
     assert json.loads(damaged.read_text())["evaluations"] > 0  # the damaged one was
     for (case, alg, seed), r in results.items():
-        on_disk = json.loads(study.run_path(out, case, alg, seed).read_text())
+        on_disk = fourbar.load_result(study.run_path(out, case, alg, seed))
         assert (on_disk["case"], on_disk["algorithm"], on_disk["seed"]) == (case, alg, seed)
         assert on_disk["termination"] == {"iterations": None, "evaluations": 300}
         assert on_disk["evaluations"] <= 300 and on_disk["archive"] and not on_disk["balanced"]

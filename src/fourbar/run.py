@@ -24,11 +24,12 @@ from .assembly import kinematic_facts
 from .cases import case_names, case_problem
 from .design import DESIGN_VARIABLES, RESPONSES, as_dict
 from .evaluate import objectives, responses
-from .io import UsageError, atomic_write_json, write_series_csv
+from .io import UsageError, write_series_csv
 from .measures import F_J_MEANING, response_measures, series_header
 from .mechanism import Mechanism
 from .progress import ProgressBar
 from .quality import REFERENCE, balanced_ratio, hypervolume, hypervolume_method
+from .results import write_result
 
 __all__ = ["DEFAULT_ITERATIONS", "HV_CHECKPOINTS", "termination", "run_optimization", "run_settings",
            "same_run", "reduction_percent", "write_run"]
@@ -147,8 +148,8 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
         t0 = time.perf_counter()
         res = minimize(problem, algorithm, term, seed=seed, x0=mech.original, callback=callback,
                        rule="scalar" if balanced else None, archive=archive)
+        wall = time.perf_counter() - t0  # the whole run's, archive and convergence included
         bookkeeping = res.archive_seconds + convergence.seconds
-        wall = time.perf_counter() - t0 - bookkeeping
     except BalancingError as e:  # a solver failure or a box the convex problem cannot hold
         raise UsageError(f"{label(algorithm)}: {e}") from None
     finally:
@@ -200,7 +201,7 @@ def same_run(result, want: dict, archive_cap: int | None = None) -> bool:
     ``want`` holds those fields (more are ignored); with ``archive_cap`` the
     result's archive must also have been kept with that cap.
     """
-    if not isinstance(result, dict) or result.get("interrupted") or "archive" not in result:
+    if not isinstance(result, dict) or result.get("interrupted") or not ("archive" in result or "arrays" in result):
         return False
     if archive_cap is not None and (result.get("archive_info") or {}).get("cap") != archive_cap:
         return False
@@ -255,7 +256,8 @@ def _archive_fields(archive, problem) -> dict:
 
 
 def write_run(out: Path, result: dict, mech: Mechanism, figures=True):
-    """result.json, responses.csv (optimised and original) and figures, atomically."""
+    """result.json (its archive and history in result.npz beside it, :mod:`fourbar.results`),
+    responses.csv (optimised and original) and figures, atomically."""
     from .optim import label
 
     out.mkdir(parents=True, exist_ok=True)
@@ -281,4 +283,4 @@ def write_run(out: Path, result: dict, mech: Mechanism, figures=True):
         if len(ev) > 1:  # a curve needs two points (not so with --iterations 0)
             convergence_figure(out / "convergence.png", ev, H, names,
                                original=[result["original_objectives"][n] for n in names], title=title)
-    atomic_write_json(out / "result.json", result)  # last: its presence marks a finished run
+    write_result(out / "result.json", result)  # last: its presence marks a finished run
