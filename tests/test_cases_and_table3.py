@@ -114,8 +114,10 @@ def test_table3_md_cells_are_the_run_files_reductions(table3_folder):
     lines = (table3_folder / "table3.md").read_text().splitlines()
     header = next(line for line in lines if line.startswith("| quantity |"))
     assert [c.strip() for c in header.strip("|").split("|")][1:] == [h for *_, h in TABLE3_RUNS]
+    start = lines.index(header)
+    end = next((k for k in range(start, len(lines)) if not lines[k].strip()), len(lines))
     body = {line.split("|")[1].strip(): [c.strip() for c in line.strip("|").split("|")[1:]]
-            for line in lines if line.startswith("| ") and not line.startswith("| quantity")}
+            for line in lines[start + 2:end]}  # the reductions table only (a table of peaks follows)
     assert [k for k in body if k in RESPONSES] == RESPONSES
     for n in RESPONSES:
         # the same numbers to 3 decimals, bold where the run's case minimises the quantity
