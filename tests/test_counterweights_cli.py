@@ -66,3 +66,32 @@ def test_counterweights_unknown_key_is_one_line_naming_the_closest(capsys, tmp_p
                         "--out", str(tmp_path / "o"))
     assert code == 2 and len(err.strip().splitlines()) == 1
     assert "unknown key 'max_mas'" in err and "'max_mass'" in err
+
+
+def test_the_linkage_picture_draws_the_parts_where_they_are(tmp_path):
+    """Each disc is drawn at base joint + radius (cos, sin)(link angle + part angle), by the
+    oracle's kinematics, and the picture is written."""
+    from fourbar.drawing import draw_linkage
+
+    assert main(["optimize", "--counterweights", "--case", "3", "--balanced", "--out", str(tmp_path)]) == 0
+    r = json.loads((tmp_path / "result.json").read_text())
+    assert (tmp_path / "mechanism.png").stat().st_size > 0
+    x = np.array([r["design"][n] for n in fourbar.DESIGN_VARIABLES])
+    parts = {int(p): link["parts"] for p, link in r["counterweights"]["links"].items()}
+    assert sum(map(len, parts.values())) > 0
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots()
+    theta1 = 0.7
+    drawn = draw_linkage(ax, x, theta1, parts=parts)
+    plt.close(fig)
+    k = ne.kinematics(x, theta1, 10 * math.pi)
+    th = {1: theta1, 2: float(k["theta2"][0]), 3: float(k["theta3"][0])}
+    base = {1: np.zeros(2), 2: x[0] * np.array([math.cos(theta1), math.sin(theta1)]), 3: np.array([x[3], 0.0])}
+    want = [(p, base[p] + q["radius"] * np.array([math.cos(th[p] + q["angle"]), math.sin(th[p] + q["angle"])]),
+             q["diameter"] / 2) for p in (1, 2, 3) for q in parts.get(p, [])]
+    assert len(drawn["parts"]) == len(want)
+    for (p, c, a), (pw, cw, aw) in zip(drawn["parts"], want):
+        assert p == pw and a == pytest.approx(aw)
+        np.testing.assert_allclose(c, cw, atol=1e-12)

@@ -481,7 +481,12 @@ def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, regres
               "buildability": buildability(res.design, mech, spec)}
     if out is not None:
         from pathlib import Path
+
+        from .drawing import comparison_figure
         write_run(Path(out), result, mech, figures=False)
+        comparison_figure(Path(out) / "mechanism.png", [("original", mech.original), ("with counterweights", res.design)],
+                          0.0, title=f"Case {case}, counterweights ({mech.name})",
+                          parts={int(p): link["parts"] for p, link in links.items()})
     return result
 
 

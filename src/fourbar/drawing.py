@@ -6,6 +6,7 @@ force arrows, N) so that a picture can be checked by its content.  The artists
 carry gids (``link1 link2 link3 ground pivots joints arm1..3 C1..C3 shaking``)
 for the same purpose.  matplotlib is imported lazily and draws off-screen.
 """
+import math
 import os
 import tempfile
 from pathlib import Path
@@ -44,18 +45,37 @@ def _at(p, k):
     return {n: np.asarray(p[n][k]) for n in _POINTS}
 
 
-def draw_linkage(ax, x, theta1=0.0, *, colour="C0", names=True) -> dict:
+def part_centres(x, theta1, parts) -> list:
+    """Where counterweight discs sit at crank angle ``theta1`` (rad).
+
+    ``parts`` maps a link (1, 2, 3) to its discs as :func:`fourbar.counterweights.plate_parts`
+    gives them (``radius`` from the base joint, ``angle`` from the link line, ``diameter``).
+    Returns a list of (link, centre (2,) in m, disc radius in m).
+    """
+    p = {k: np.asarray(v) for k, v in positions(x, float(theta1)).items()}
+    out = []
+    for (_, base, end), link in zip(_LINKS, (1, 2, 3)):
+        line = p[end] - p[base]
+        heading = math.atan2(line[1], line[0])
+        for q in parts.get(link, parts.get(str(link), [])) if parts else []:
+            t = heading + q["angle"]
+            out.append((link, p[base] + q["radius"] * np.array([math.cos(t), math.sin(t)]), q["diameter"] / 2))
+    return out
+
+
+def draw_linkage(ax, x, theta1=0.0, *, colour="C0", names=True, parts=None) -> dict:
     """Draw design ``x`` at crank angle ``theta1`` (rad) on the matplotlib Axes ``ax``.
 
     Links are bars between their joints, the ground pivots O1, O4 triangles, each
     mass centre C_p a marker at its true place with a thin arm to its base joint (so
-    a counterweight beyond a joint shows).
+    a counterweight beyond a joint shows), and counterweight discs (``parts``, as
+    :func:`part_centres` takes them) as grey circles.
 
     Returns
     -------
     dict
         ``O1 O2 O3 O4 C1 C2 C3``: the drawn points, arrays of shape (2,), m;
-        ``artists``: {gid: Line2D}.
+        ``parts``: :func:`part_centres`; ``artists``: {gid: Line2D}.
     """
     p = {k: np.asarray(v) for k, v in positions(x, float(theta1)).items()}
     art = {}
@@ -73,6 +93,9 @@ def draw_linkage(ax, x, theta1=0.0, *, colour="C0", names=True) -> dict:
     for k in (1, 2, 3):
         (art[f"C{k}"],) = ax.plot(*p[f"C{k}"], marker="o", ms=8, color="k", mfc="gold",
                                   ls="none", gid=f"C{k}", zorder=6)
+    discs = part_centres(x, theta1, parts)
+    for k, (link, centre, radius) in enumerate(discs):
+        art[f"part{k}"] = ax.add_patch(plt_circle(centre, radius, gid=f"part{link}-{k}"))
     if names:
         for n in _POINTS:
             ax.annotate(n, p[n], xytext=(5, 5), textcoords="offset points", fontsize=8)
@@ -80,7 +103,7 @@ def draw_linkage(ax, x, theta1=0.0, *, colour="C0", names=True) -> dict:
     ax.grid(alpha=0.3)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    return {**{n: p[n] for n in _POINTS}, "artists": art}
+    return {**{n: p[n] for n in _POINTS}, "parts": discs, "artists": art}
 
 
 def linkage_figure(path, x, theta1=0.0, title=None) -> dict:
@@ -91,7 +114,12 @@ def linkage_figure(path, x, theta1=0.0, title=None) -> dict:
     return comparison_figure(path, [(title or "design", x)], theta1)[0]
 
 
-def comparison_figure(path, designs, theta1=0.0, title=None) -> list:
+def plt_circle(centre, radius, gid):
+    from matplotlib.patches import Circle
+    return Circle(tuple(centre), radius, facecolor="0.6", edgecolor="k", alpha=0.6, zorder=4, gid=gid)
+
+
+def comparison_figure(path, designs, theta1=0.0, title=None, parts=None) -> list:
     """Designs side by side at the same crank angle and the same scale.
 
     Parameters
@@ -102,6 +130,8 @@ def comparison_figure(path, designs, theta1=0.0, title=None) -> list:
         E.g. ``[("original", x0), ("optimised", x)]``.
     theta1 : float
         Crank angle, rad.
+    parts : dict, optional
+        Counterweight discs of the last design (see :func:`part_centres`).
 
     Returns
     -------
@@ -112,8 +142,8 @@ def comparison_figure(path, designs, theta1=0.0, title=None) -> list:
     x0, x1, y0, y1 = _extent(vs)
     fig, axes = plt.subplots(1, len(vs), figsize=(5.5 * len(vs), 5), squeeze=False)
     drawn = []
-    for ax, (label, _), v, c in zip(axes[0], designs, vs, ("C0", "C1", "C2", "C3")):
-        drawn.append(draw_linkage(ax, v, theta1, colour=c))
+    for k, (ax, (label, _), v, c) in enumerate(zip(axes[0], designs, vs, ("C0", "C1", "C2", "C3"))):
+        drawn.append(draw_linkage(ax, v, theta1, colour=c, parts=parts if k == len(vs) - 1 else None))
         ax.set_xlim(x0, x1)
         ax.set_ylim(y0, y1)
         ax.set_title(f"{label}, theta1 = {np.degrees(theta1):.1f} deg")
