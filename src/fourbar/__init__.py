@@ -6,17 +6,11 @@ and their minimisation by Cuckoo Search, Firefly and the hybrid H-CS-FA.
 >>> F.shape
 (12,)
 """
-import os
-
-# OpenMP threads that spin while waiting steal the core from the caller on a busy
-# 2-core machine: a 50-design population then took 15x longer than serially.
-# Passive waiting makes small parallel calls cheap; set before numba loads libgomp.
-os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
-
-from . import benchmark  # noqa: E402
-from .design import DESIGN_VARIABLES, RESPONSES, InfeasibleDesign  # noqa: E402
-from .evaluate import objectives, responses  # noqa: E402
+from . import benchmark
+from .design import DESIGN_VARIABLES, RESPONSES, InfeasibleDesign
+from .evaluate import objectives, responses
+from .threads import get_threads, set_threads
 
 __all__ = ["DESIGN_VARIABLES", "RESPONSES", "InfeasibleDesign", "benchmark",
-           "objectives", "responses"]
+           "objectives", "responses", "set_threads", "get_threads"]
 __version__ = "0.1.0"

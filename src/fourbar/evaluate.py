@@ -11,6 +11,7 @@ import numpy as np
 
 from .design import DESIGN_VARIABLES, RESPONSES, InfeasibleDesign, as_vector, check_physical
 from .generated import kernels
+from .threads import run_objectives
 
 G = 9.81  # m/s^2, along -y
 
@@ -110,7 +111,7 @@ def objectives(X, *, rpm: float = 300.0, samples: int = 201, duration: float = 0
         raise ValueError(f"X must have shape (n, {len(DESIGN_VARIABLES)}), got {np.shape(X)}")
     _, _, c1, s1, omega = time_grid(float(rpm), samples, float(duration))
     out = np.empty((A.shape[0], len(RESPONSES)))
-    kernels.objectives(A, c1, s1, omega, float(g), out)
+    run_objectives(kernels.objectives, A, c1, s1, omega, float(g), out)
     return out[0] if one else out
 
 

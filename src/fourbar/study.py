@@ -41,9 +41,9 @@ def run_task(spec: dict) -> dict:
 
     numba runs on one thread here: the cluster's workers are the parallelism.
     """
-    import numba
+    from .threads import set_threads
 
-    numba.set_num_threads(1)
+    set_threads(1)
     return run_optimization(spec["mechanism"], spec["case"], spec["algorithm"], spec["seed"],
                             evaluations=spec["evaluations"], balanced=spec["balanced"],
                             archive_cap=spec["archive_cap"], out=None, quiet=True, figures=False)
