@@ -47,16 +47,26 @@ def test_objective_is_papers_eq_51():
     np.testing.assert_allclose(F, want, rtol=1e-13)
 
 
+@pytest.mark.parametrize("bad, error, match", [
+    ({"L1": 0.1}, ValueError, "missing design variable"),
+    ({**benchmark.original(), "L5": 1.0}, ValueError, "unknown design variable"),
+    ({**benchmark.original(), "m2": "heavy"}, TypeError, "m2 must be a real number"),
+    ([1.0] * 15, ValueError, r"\(16,\)"),
+])
+def test_malformed_designs_are_value_or_type_errors_not_infeasible(bad, error, match):
+    # a programming error must not be swallowed by `except InfeasibleDesign`
+    for call in (fourbar.responses, fourbar.objectives):
+        with pytest.raises(error, match=match) as info:
+            call(bad)
+        assert not isinstance(info.value, fourbar.InfeasibleDesign)
+
+
 @pytest.mark.parametrize("bad, match", [
-    ({"L1": 0.1}, "missing design variable"),
-    ({**benchmark.original(), "L5": 1.0}, "unknown design variable"),
-    ({**benchmark.original(), "m2": "heavy"}, "m2 must be a number"),
     ({**benchmark.original(), "J1": float("nan")}, "J1 = nan is not a finite"),
     ({**benchmark.original(), "m1": -1.0}, "m1 = -1.0 kg must be positive"),
     ({**benchmark.original(), "L2": 0.0}, "L2 = 0.0 m must be positive"),
     ({**benchmark.original(), "d3": -0.1}, "d3 = -0.1 m must be non-negative"),
     ({**benchmark.original(), "L1": 0.3}, "cannot be assembled at t = "),
-    ([1.0] * 15, "16 entries"),
 ])
 def test_bad_designs_raise_with_reason(bad, match):
     with pytest.raises(fourbar.InfeasibleDesign, match=match):
@@ -92,3 +102,31 @@ def test_import_does_not_load_sympy():
     code = "import sys, fourbar; fourbar.objectives(fourbar.benchmark.ORIGINAL); print('sympy' in sys.modules)"
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.stdout.strip() == "False", r.stderr
+
+
+def test_objectives_and_responses_accept_the_same_designs():
+    x = benchmark.ORIGINAL
+    want = fourbar.objectives(x)
+    s = fourbar.responses(x)
+    ref = [np.sqrt(np.sum(s[r] ** 2)) / 200 for r in fourbar.RESPONSES]  # eq. (51) from the series
+    for same in (benchmark.original(), list(x), tuple(x), x[None, :].tolist()):
+        np.testing.assert_array_equal(np.reshape(fourbar.objectives(same), -1), want)
+    np.testing.assert_allclose(want, ref, rtol=1e-13)
+    F2 = fourbar.objectives([benchmark.original(), benchmark.original()])  # a sequence of mappings
+    assert F2.shape == (2, 12) and np.array_equal(F2[1], want)
+    assert fourbar.objectives(np.ones((0, 16))).shape == (0, 12)
+
+
+@pytest.mark.parametrize("bad, error, match", [
+    ([None] * 16, TypeError, "L1 must be a real number, got None"),
+    (np.ones(16, dtype=bool), TypeError, "booleans are not designs"),
+    (np.ones((2, 16), dtype=complex), TypeError, "real numbers"),
+    ([["0.1"] * 16], TypeError, "real numbers"),
+    ([[1.0] * 16, [1.0] * 15], ValueError, r"shape \(n, 16\) or \(16,\)"),
+    (np.zeros((2, 3, 16)), ValueError, r"got \(2, 3, 16\)"),
+    (np.zeros(15), ValueError, r"shape \(n, 16\) or \(16,\), got \(15,\)"),
+    (3.0, TypeError, "array of shape"),
+])
+def test_objectives_refuses_what_is_not_a_design(bad, error, match):
+    with pytest.raises(error, match=match):
+        fourbar.objectives(bad)

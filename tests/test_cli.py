@@ -99,7 +99,7 @@ def test_simulate_rpm_scales_inertial_loads(capsys, design_file):
     ("[1, 2]", "expected a JSON object"),
     ({"L1": 0.1}, "missing design variable"),
     ({**benchmark.original(), "L9": 1}, "unknown design variable(s): L9"),
-    ({**benchmark.original(), "m1": "x"}, "m1 must be a number"),
+    ({**benchmark.original(), "m1": "x"}, "m1 must be a real number"),
     ('{"L1": NaN}', "L1 = nan is not a finite number"),
     ({**benchmark.original(), "m2": -0.5}, "m2 = -0.5 kg must be positive"),
     ({**benchmark.original(), "L3": 0.0}, "L3 = 0.0 m must be positive"),

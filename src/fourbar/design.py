@@ -1,6 +1,9 @@
 """The design vector: its 16 names, and conversion of user input into it."""
+from __future__ import annotations
+
 import math
 from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
@@ -23,36 +26,101 @@ class InfeasibleDesign(ValueError):
     """A design that is not physical or cannot be assembled over the revolution."""
 
 
-def as_vector(x) -> np.ndarray:
+def _number(name: str, v: Any) -> float:
+    """A real number (bool, None, str, complex refused with a TypeError naming the entry)."""
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name} must be a real number, got {v!r}")
+    return float(v)
+
+
+def as_vector(x: Any) -> np.ndarray:
     """One design as a float64 array of shape (16,), in :data:`DESIGN_VARIABLES` order.
+
+    The validation policy of every function that takes designs: a wrong shape, a
+    missing or unknown name is a ``ValueError``, an entry that is not a real number
+    (``None``, ``bool``, ``str``, complex) a ``TypeError``; both name what was
+    expected. Values are not judged here: NaN, a negative mass or a linkage that
+    cannot be assembled is an :class:`InfeasibleDesign` of :func:`check_physical`
+    and :func:`fourbar.responses` (a row of ``inf`` in :func:`fourbar.objectives`).
 
     Parameters
     ----------
-    x : sequence of 16 numbers, or mapping name -> number with exactly the 16 names.
+    x : sequence or ndarray of 16 numbers, shape (16,), or mapping name -> number
+        with exactly the 16 names.
+
+    Returns
+    -------
+    ndarray, shape (16,), float64
+        A new array.
 
     Raises
     ------
-    InfeasibleDesign
-        For a missing, unknown or non-numeric entry.
+    ValueError
+        Wrong number of entries, missing or unknown names.
+    TypeError
+        An entry that is not a real number.
     """
     if isinstance(x, Mapping):
-        unknown = sorted(set(x) - set(DESIGN_VARIABLES))
+        unknown = sorted(map(str, set(x) - set(DESIGN_VARIABLES)))
         missing = [n for n in DESIGN_VARIABLES if n not in x]
         if unknown:
-            raise InfeasibleDesign(f"unknown design variable(s): {', '.join(map(str, unknown))}")
+            raise ValueError(f"unknown design variable(s): {', '.join(unknown)}")
         if missing:
-            raise InfeasibleDesign(f"missing design variable(s): {', '.join(missing)}")
-        values = [x[n] for n in DESIGN_VARIABLES]
-    else:
-        values = list(x)
-        if len(values) != len(DESIGN_VARIABLES):
-            raise InfeasibleDesign(f"a design has {len(DESIGN_VARIABLES)} entries, got {len(values)}")
-    out = np.empty(len(DESIGN_VARIABLES))
-    for k, (name, v) in enumerate(zip(DESIGN_VARIABLES, values)):
-        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
-            raise InfeasibleDesign(f"{name} must be a number, got {v!r}")
-        out[k] = float(v)
-    return out
+            raise ValueError(f"missing design variable(s): {', '.join(missing)}")
+        return np.array([_number(n, x[n]) for n in DESIGN_VARIABLES])
+    if isinstance(x, (str, bytes)) or not hasattr(x, "__len__"):
+        raise TypeError(f"a design is a sequence of {len(DESIGN_VARIABLES)} numbers or a mapping of "
+                        f"the {len(DESIGN_VARIABLES)} names, got {type(x).__name__}")
+    if isinstance(x, np.ndarray) and x.ndim != 1:
+        raise ValueError(f"a design has shape ({len(DESIGN_VARIABLES)},), got {x.shape}")
+    if len(x) != len(DESIGN_VARIABLES):
+        raise ValueError(f"a design has {len(DESIGN_VARIABLES)} entries, shape ({len(DESIGN_VARIABLES)},), "
+                         f"got {len(x)}")
+    return np.array([_number(n, v) for n, v in zip(DESIGN_VARIABLES, x)])
+
+
+def as_designs(X: Any) -> tuple[np.ndarray, bool]:
+    """Designs as a C-contiguous float64 array of shape (n, 16), and whether one was given.
+
+    Parameters
+    ----------
+    X : array_like, shape (n, 16) or (16,); a mapping (one design); or a sequence
+        of mappings (n designs). Real numbers only, as in :func:`as_vector`.
+
+    Returns
+    -------
+    A : ndarray, shape (n, 16), float64
+    one : bool
+        True when ``X`` was one design (shape (16,) or a mapping).
+
+    Raises
+    ------
+    ValueError
+        Any other shape, naming the expected one.
+    TypeError
+        Entries that are not real numbers (bool, None, str, complex, objects).
+    """
+    d = len(DESIGN_VARIABLES)
+    if isinstance(X, Mapping):
+        return as_vector(X)[None, :], True
+    if not isinstance(X, np.ndarray):
+        if isinstance(X, (str, bytes)) or not hasattr(X, "__len__"):
+            raise TypeError(f"X must be an array of shape (n, {d}) or ({d},), got {type(X).__name__}")
+        if len(X) and all(isinstance(r, Mapping) for r in X):
+            return np.array([as_vector(r) for r in X]), False
+        try:
+            X = np.asarray(X)
+        except ValueError:  # ragged nesting
+            raise ValueError(f"X must have shape (n, {d}) or ({d},); got rows of different lengths") from None
+    if X.dtype.kind not in "iuf" and not (X.dtype.kind == "O" and X.ndim == 1):
+        raise TypeError(f"X must hold real numbers, got dtype {X.dtype}"
+                        + (" (booleans are not designs)" if X.dtype.kind == "b" else ""))
+    if X.ndim == 1 and X.shape[0] == d:
+        return as_vector(X)[None, :] if X.dtype.kind == "O" else \
+            np.ascontiguousarray(X, dtype=np.float64)[None, :], True
+    if X.ndim != 2 or X.shape[1] != d:
+        raise ValueError(f"X must have shape (n, {d}) or ({d},), got {X.shape}")
+    return np.ascontiguousarray(X, dtype=np.float64), False
 
 
 def check_physical(x: np.ndarray) -> None:
@@ -70,6 +138,6 @@ def check_physical(x: np.ndarray) -> None:
             raise InfeasibleDesign(f"{name} = {v} {UNITS[name]} must be non-negative")
 
 
-def as_dict(x) -> dict:
+def as_dict(x: np.ndarray) -> dict[str, float]:
     """Design array (16,) -> {name: float}."""
     return {n: float(v) for n, v in zip(DESIGN_VARIABLES, x)}

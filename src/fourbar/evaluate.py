@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-from .design import DESIGN_VARIABLES, RESPONSES, InfeasibleDesign, as_vector, check_physical
+from .design import RESPONSES, InfeasibleDesign, as_designs, as_vector, check_physical
 from .generated import kernels
 from .threads import run_objectives
 
@@ -63,6 +63,9 @@ def responses(x, *, rpm: float = 300.0, samples: int = 201, duration: float = 0.
     ------
     InfeasibleDesign
         When the design is not physical or cannot be assembled at some sample.
+    ValueError, TypeError
+        For a wrong shape or an entry that is not a number
+        (:func:`fourbar.design.as_vector`).
     """
     v = as_vector(x)
     check_physical(v)
@@ -94,8 +97,10 @@ def objectives(X, *, rpm: float = 300.0, samples: int = 201, duration: float = 0
 
     Parameters
     ----------
-    X : array_like, shape (n, 16) or (16,)
-        Designs in :data:`DESIGN_VARIABLES` order, SI units.
+    X : array_like, shape (n, 16) or (16,), or mapping name -> float (one design)
+        Designs in :data:`DESIGN_VARIABLES` order, SI units (see
+        :func:`fourbar.design.as_designs`: a wrong shape is a ``ValueError``, entries
+        that are not real numbers a ``TypeError``).
 
     Returns
     -------
@@ -103,12 +108,7 @@ def objectives(X, *, rpm: float = 300.0, samples: int = 201, duration: float = 0
         N or N m; a row of ``inf`` for a design that is not physical or cannot be
         assembled at some sample (never NaN).
     """
-    A = np.ascontiguousarray(X, dtype=np.float64)
-    one = A.ndim == 1
-    if one:
-        A = A[None, :]
-    if A.ndim != 2 or A.shape[1] != len(DESIGN_VARIABLES):
-        raise ValueError(f"X must have shape (n, {len(DESIGN_VARIABLES)}), got {np.shape(X)}")
+    A, one = as_designs(X)
     _, _, c1, s1, omega = time_grid(float(rpm), samples, float(duration))
     out = np.empty((A.shape[0], len(RESPONSES)))
     run_objectives(kernels.objectives, A, c1, s1, omega, float(g), out)

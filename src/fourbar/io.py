@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .design import DESIGN_VARIABLES, InfeasibleDesign, as_vector
+from .design import DESIGN_VARIABLES, as_vector
 
 
 class UsageError(ValueError):
@@ -101,7 +101,7 @@ def read_design_json(path) -> np.ndarray:
                          f"({' '.join(DESIGN_VARIABLES)}) to numbers")
     try:
         return as_vector(data)
-    except InfeasibleDesign as e:
+    except (ValueError, TypeError) as e:  # names or types (as_vector)
         raise UsageError(f"{path}: {e}") from None
 
 

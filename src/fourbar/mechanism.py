@@ -75,7 +75,7 @@ def load_mechanism(path) -> Mechanism:
         raise UsageError(f"{where}: no [design] table with the 16 design variables")
     try:
         x = as_vector(data["design"])
-    except InfeasibleDesign as e:
+    except (ValueError, TypeError) as e:  # shape, names or types (as_vector)
         raise UsageError(f"{where}: [design]: {e}") from None
     motion = data.get("motion", {})
     if not isinstance(motion, dict):

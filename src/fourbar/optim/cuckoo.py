@@ -21,6 +21,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
+from .checks import integer, real
 from .problem import Algorithm
 
 __all__ = ["CuckooSearch", "mantegna_sigma", "levy_steps", "lay_eggs", "discover", "greedy_replace"]
@@ -157,16 +158,10 @@ class CuckooSearch(Algorithm):
     label = "CS"
 
     def __init__(self, n=25, pa=0.25, beta=1.5, step_scale=0.01):
-        if int(n) < 2:
-            raise ValueError("n must be >= 2")
-        if not 0.0 <= pa <= 1.0:
-            raise ValueError("pa must be in [0, 1]")
-        if not 0.0 < beta < 2.0:
-            raise ValueError("beta must be in (0, 2)")
-        self.n = int(n)
-        self.pa = float(pa)
-        self.beta = float(beta)
-        self.step_scale = float(step_scale)
+        self.n = integer("n", n, 2)
+        self.pa = real("pa", pa, 0.0, 1.0)
+        self.beta = real("beta", beta, 0.0, 2.0, low_open=True, high_open=True)
+        self.step_scale = real("step_scale", step_scale, 0.0, low_open=True)
 
     def initial_evaluations(self):
         return self.n

@@ -32,6 +32,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from .compare import brighter_matrix
+from .checks import integer, real
 from .problem import Algorithm
 
 __all__ = ["FireflyAlgorithm", "attractiveness", "firefly_move", "move_order", "set_firefly_parameters"]
@@ -144,8 +145,7 @@ def set_firefly_parameters(obj, alpha, gamma, beta0, beta_min, alpha_decay):
     values = {"alpha": alpha, "gamma": gamma, "beta0": beta0, "beta_min": beta_min,
               "alpha_decay": alpha_decay}
     for key, v in values.items():
-        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) or not np.isfinite(v):
-            raise ValueError(f"{key} must be a finite number, got {v!r}")
+        real(key, v)  # a TypeError for a non-number, a ValueError for NaN or inf
     if alpha < 0 or gamma < 0 or beta_min < 0:
         raise ValueError("alpha, gamma and beta_min must be >= 0")
     if not beta_min <= beta0:
@@ -186,9 +186,7 @@ class FireflyAlgorithm(Algorithm):
 
     def __init__(self, n=40, alpha=0.5, gamma=1.0, beta0=1.0, beta_min=0.2, alpha_decay=0.97,
                  walk_unattracted=True):
-        if int(n) < 2:
-            raise ValueError("n must be >= 2")
-        self.n = int(n)
+        self.n = integer("n", n, 2)
         set_firefly_parameters(self, alpha, gamma, beta0, beta_min, alpha_decay)
         self.walk_unattracted = bool(walk_unattracted)
 

@@ -142,6 +142,10 @@ def minimize(problem: Problem, algorithm, termination: Termination, seed=None, c
         termination = Termination(iterations=int(termination))
     if not isinstance(termination, Termination):
         raise TypeError(f"termination must be a Termination or an int, got {termination!r}")
+    if callback is not None and not callable(callback):
+        raise TypeError(f"callback must be callable, got {callback!r}")
+    if archive is not None and not callable(getattr(archive, "add", None)):
+        raise TypeError("archive must have a method add(X, F)")
     if on_interrupt not in ("return", "raise"):
         raise ValueError("on_interrupt must be 'return' or 'raise'")
     rule = get_rule(algorithm.default_rule(problem.n_obj) if rule is None else rule, problem.n_obj)

@@ -31,6 +31,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from .compare import BALANCED_MEMBER
+from .checks import integer
 from .problem import Algorithm
 
 __all__ = ["NSGA2", "PENALTY"]
@@ -63,9 +64,7 @@ class NSGA2(Algorithm):
     label = "NSGA-II"
 
     def __init__(self, pop_size: int = 100):
-        if isinstance(pop_size, bool) or int(pop_size) != pop_size or int(pop_size) < 2:
-            raise ValueError(f"pop_size must be an integer >= 2, got {pop_size!r}")
-        self.pop_size = int(pop_size)
+        self.pop_size = integer("pop_size", pop_size, 2)
 
     def initial_evaluations(self):
         return self.pop_size

@@ -12,6 +12,8 @@ from typing import Callable, Optional, Sequence
 
 import numpy as np
 
+from .checks import integer
+
 __all__ = [
     "Problem",
     "Termination",
@@ -64,9 +66,7 @@ class Problem:
             raise ValueError("bounds must be finite")
         if np.any(upper < lower):
             raise ValueError("every upper bound must be >= its lower bound")
-        if isinstance(n_obj, bool) or int(n_obj) != n_obj or int(n_obj) < 1:
-            raise ValueError(f"n_obj must be an integer >= 1, got {n_obj!r}")
-        n_obj = int(n_obj)
+        n_obj = integer("n_obj", n_obj, 1)
         if not callable(evaluate):
             raise TypeError("evaluate must be callable")
         if names is not None:
@@ -117,14 +117,24 @@ class Problem:
         Raises
         ------
         ValueError
-            For a wrong number of columns or a design outside the bounds.
+            For a shape other than (d,) or (k, d), a NaN or inf, or a design outside
+            the bounds.
+        TypeError
+            For entries that are not real numbers.
         """
-        X = np.atleast_2d(np.asarray(X, dtype=np.float64))
-        if X.shape[1] != self.d:
-            raise ValueError(f"x0 must have {self.d} columns, got shape {X.shape}")
-        if np.any(X < self.lower) or np.any(X > self.upper):
-            raise ValueError("x0 lies outside the bounds")
-        return X
+        A = np.asarray(X)
+        if A.dtype.kind not in "iuf":
+            raise TypeError(f"x0 must hold real numbers, got dtype {A.dtype}")
+        A = np.atleast_2d(A.astype(np.float64))
+        if A.ndim != 2 or A.shape[1] != self.d or A.shape[0] == 0:
+            raise ValueError(f"x0 must have shape ({self.d},) or (k, {self.d}), got {np.shape(X)}")
+        bad = ~np.all(np.isfinite(A), axis=1)
+        if bad.any():
+            raise ValueError(f"x0 row {int(np.flatnonzero(bad)[0])} has a NaN or inf entry")
+        out = np.any((A < self.lower) | (A > self.upper), axis=1)
+        if out.any():
+            raise ValueError(f"x0 row {int(np.flatnonzero(out)[0])} lies outside the bounds")
+        return A
 
     def evaluate(self, X):
         """Call the user's evaluator once; return its objective values.
@@ -193,12 +203,8 @@ class Termination:
     def __init__(self, iterations: Optional[int] = None, evaluations: Optional[int] = None):
         if (iterations is None) == (evaluations is None):
             raise ValueError("give exactly one of iterations= or evaluations=")
-        if iterations is not None and int(iterations) < 0:
-            raise ValueError("iterations must be >= 0")
-        if evaluations is not None and int(evaluations) < 1:
-            raise ValueError("evaluations must be >= 1")
-        self.iterations = None if iterations is None else int(iterations)
-        self.evaluations = None if evaluations is None else int(evaluations)
+        self.iterations = None if iterations is None else integer("iterations", iterations, 0)
+        self.evaluations = None if evaluations is None else integer("evaluations", evaluations, 1)
 
     def max_generations(self, initial: int, per_generation: int) -> int:
         """Number of generations to run.
