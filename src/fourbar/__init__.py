@@ -7,10 +7,11 @@ and their minimisation by Cuckoo Search, Firefly and the hybrid H-CS-FA.
 (12,)
 """
 from . import benchmark
+from .cases import CaseProblem, problem
 from .design import DESIGN_VARIABLES, RESPONSES, InfeasibleDesign
 from .evaluate import objectives, responses
 from .threads import get_threads, set_threads
 
 __all__ = ["DESIGN_VARIABLES", "RESPONSES", "InfeasibleDesign", "benchmark",
-           "objectives", "responses", "set_threads", "get_threads"]
+           "objectives", "responses", "problem", "CaseProblem", "set_threads", "get_threads"]
 __version__ = "0.1.0"

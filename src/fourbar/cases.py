@@ -12,16 +12,20 @@ the whole vector beside it as the ``"objectives"`` output, which the run's archi
 """
 from __future__ import annotations
 
-import numpy as np
+import os
+from typing import Any
 
-from .design import DESIGN_VARIABLES, RESPONSES
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .design import DESIGN_VARIABLES, RESPONSES, as_designs
 from .evaluate import objectives
 from .io import UsageError
 from .mechanism import Mechanism
 from .optim import Problem
 from .quality import worst_ratios
 
-__all__ = ["CASES", "case_names", "case_indices", "CaseProblem", "case_problem"]
+__all__ = ["CASES", "case_names", "case_indices", "CaseProblem", "case_problem", "problem"]
 
 #: The responses each case minimises.
 CASES = {
@@ -33,10 +37,9 @@ CASES = {
 
 def case_names(case: int) -> tuple[str, ...]:
     """Names of the case's objectives; :class:`UsageError` (a ValueError) for an unknown case."""
-    try:
-        return CASES[case]
-    except (KeyError, TypeError):
-        raise UsageError(f"unknown case {case!r}; choose {', '.join(map(str, CASES))}") from None
+    if isinstance(case, (bool, np.bool_)) or not isinstance(case, (int, np.integer)) or int(case) not in CASES:
+        raise UsageError(f"unknown case {case!r}; choose {', '.join(map(str, CASES))}")
+    return CASES[int(case)]
 
 
 def case_indices(case: int) -> np.ndarray:
@@ -60,8 +63,14 @@ class CaseProblem(Problem):
     Attributes
     ----------
     case, balanced
+    mechanism : Mechanism
+        The mechanism (original design, bounds, rpm).
     objective_names : tuple of str
         The case's objectives (m of them). (``names`` are the design variables'.)
+    original_design : ndarray, shape (16,)
+        ``mechanism.original``, SI units; its objectives are all 1.
+    bounds : ndarray, shape (16, 2)
+        ``[low, high]`` of each design variable (``lower``, ``upper`` as columns).
     indices : ndarray, shape (m,)
         Their positions in :data:`fourbar.RESPONSES`.
     original_objectives : ndarray, shape (12,)
@@ -73,8 +82,9 @@ class CaseProblem(Problem):
     """
 
     def __init__(self, mech: Mechanism, case: int, balanced: bool = False):
-        self.case, self.balanced = case, bool(balanced)
         self.objective_names = case_names(case)
+        self.case, self.balanced = int(case), bool(balanced)
+        self.mechanism = mech
         self.indices = case_indices(case)
         self.grid = dict(mech.grid)
         self.original_objectives = objectives(mech.original, **self.grid)
@@ -85,17 +95,137 @@ class CaseProblem(Problem):
         n_obj = 1 if self.balanced else len(self.objective_names)
         super().__init__(mech.bounds[:, 0], mech.bounds[:, 1], self._evaluate_case, n_obj, DESIGN_VARIABLES)
 
-    def normalised(self, X):
-        """F_j / F_j(original) of the case's objectives for designs ``X`` (n, 16): shape (n, m)."""
-        return objectives(X, **self.grid)[:, self.indices] / self.scale
+    @property
+    def original_design(self) -> np.ndarray:
+        return self.mechanism.original.copy()
 
-    def _evaluate_case(self, X):
+    @property
+    def bounds(self) -> np.ndarray:
+        return np.column_stack([self.lower, self.upper])
+
+    def normalised(self, X: ArrayLike) -> np.ndarray:
+        """F_j / F_j(original) of the case's objectives for designs ``X`` (n, 16): shape (n, m).
+
+        ``inf`` in every column of a design that is not physical or cannot be assembled.
+        """
+        return objectives(np.atleast_2d(as_designs(X)[0]), **self.grid)[:, self.indices] / self.scale
+
+    def __call__(self, X: ArrayLike) -> np.ndarray:
+        """The problem's values ``F`` for designs ``X`` (n, 16): shape (n, n_obj).
+
+        The normalised objectives, or for a balanced problem their largest, (n, 1);
+        rows of ``inf`` for infeasible designs.
+        """
+        return self.evaluate(as_designs(X)[0])
+
+    def scipy_objective(self, x: ArrayLike) -> float | np.ndarray:
+        """The balanced problem's value in scipy's conventions (``scipy.optimize``).
+
+        Parameters
+        ----------
+        x : array_like, shape (16,) or (16, S)
+            One design, or ``S`` designs as columns (what ``differential_evolution``
+            passes with ``vectorized=True``).
+
+        Returns
+        -------
+        float or ndarray, shape (S,)
+            The largest F_j / F_j(original) of the case; ``inf`` for an infeasible
+            design (scipy's derivative-free methods handle it; do not polish with a
+            gradient method across the infeasible region).
+
+        Raises
+        ------
+        ValueError
+            For a problem of several objectives (``balanced=False``): scipy minimises
+            one number.
+        """
+        if self.n_obj != 1:
+            raise ValueError(f"scipy minimises one objective; case {self.case} has {self.n_obj}: "
+                             "use fourbar.problem(case, balanced=True)")
+        A = np.asarray(x)
+        if A.ndim == 2 and A.shape[0] == self.d:
+            return self.evaluate(as_designs(A.T)[0])[:, 0]
+        if A.ndim == 1:
+            return float(self.evaluate(as_designs(A)[0])[0, 0])
+        raise ValueError(f"x must have shape ({self.d},) or ({self.d}, S), got {A.shape}")
+
+    def to_pymoo(self) -> Any:
+        """This problem as a pymoo ``Problem`` (see :class:`fourbar.pymoo_adapter.PymooCaseProblem`)."""
+        from .pymoo_adapter import PymooCaseProblem
+
+        return PymooCaseProblem(self)
+
+    def _evaluate_case(self, X: np.ndarray) -> np.ndarray | dict[str, np.ndarray]:
         V = self.normalised(X)
         if not self.balanced:
             return V
         return {"F": worst_ratios(V), "objectives": V}
 
+    def __repr__(self) -> str:
+        mode = ", balanced" if self.balanced else ""
+        return (f"CaseProblem(case={self.case}{mode}, mechanism={self.mechanism.name!r}, "
+                f"bounds={self.mechanism.bounds_name!r}, rpm={self.mechanism.rpm:g}, "
+                f"objectives={list(self.objective_names)})")
+
 
 def case_problem(mech: Mechanism, case: int, *, balanced: bool = False) -> CaseProblem:
     """The :class:`CaseProblem` of ``case`` on ``mech`` (see there)."""
+    return CaseProblem(mech, case, balanced)
+
+
+def problem(case: int, *, bounds: str | os.PathLike | None = None,
+            mechanism: Mechanism | str | os.PathLike | None = None, balanced: bool = False,
+            rpm: float | None = None) -> CaseProblem:
+    """The paper's optimisation problem of ``case``, ready for fourbar, scipy and pymoo.
+
+    Parameters
+    ----------
+    case : int
+        1 (the 8 reaction components), 2 (the reactions and M1) or 3 (F_shx, F_shy,
+        M_sh); anything else is a ``ValueError``.
+    bounds : str or path, optional
+        ``"b1"``, ``"b1-wide"`` or a TOML file with a ``[bounds]`` table. Default: the
+        mechanism's own bounds (``"b1"`` for the built-in benchmark B1).
+    mechanism : Mechanism, str or path, optional
+        A :class:`fourbar.mechanism.Mechanism` or a mechanism TOML file; default B1.
+    balanced : bool
+        Minimise the largest F_j / F_j(original) (one objective) instead of the vector.
+    rpm : float, optional
+        Crank speed (default the mechanism's, 300 for B1); the grid is one
+        revolution in 200 steps.
+
+    Returns
+    -------
+    CaseProblem
+        Picklable. ``names`` (the 16 design variables), ``objective_names``,
+        ``original_design`` (16,), ``original_objectives`` (12,), ``bounds`` (16, 2),
+        ``n_obj``; calling it on designs (n, 16) gives F_j / F_j(original) (n, n_obj),
+        1 at the original design, ``inf`` rows for infeasible designs. Use it with
+        :func:`fourbar.optim.minimize`, with scipy through :meth:`CaseProblem.scipy_objective`
+        (balanced problems) and with pymoo through :meth:`CaseProblem.to_pymoo`.
+
+    Examples
+    --------
+    >>> import fourbar
+    >>> p = fourbar.problem(3)
+    >>> p.objective_names, p.n_obj, p.bounds.shape
+    (('F_shx', 'F_shy', 'M_sh'), 3, (16, 2))
+    >>> p(p.original_design).tolist()
+    [[1.0, 1.0, 1.0]]
+    """
+    from .mechanism import Mechanism as Mech, builtin, load_bounds, load_mechanism, validate
+
+    if mechanism is None:
+        mech = builtin("b1" if bounds is None else bounds)
+    else:
+        mech = mechanism if isinstance(mechanism, Mech) else load_mechanism(mechanism)
+        if bounds is not None:
+            box, name = load_bounds(bounds)
+            mech = Mech(mech.name, mech.original, box, name, mech.rpm)
+    if rpm is not None:
+        if isinstance(rpm, bool) or not isinstance(rpm, (int, float, np.integer, np.floating)):
+            raise TypeError(f"rpm must be a number, got {rpm!r}")
+        mech = Mech(mech.name, mech.original, mech.bounds, mech.bounds_name, float(rpm))
+    validate(mech)
     return CaseProblem(mech, case, balanced)
