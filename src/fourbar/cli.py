@@ -198,6 +198,9 @@ def _add_mechanism_options(p):
                    help=f"most non-dominated designs kept (default {DEFAULT_CAP})")
     p.add_argument("--out", required=True, metavar="DIR")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--plugin", action="append", metavar="MODULE",
+                   help="import MODULE (a module name or a .py file) first; its registered "
+                        "algorithms become choices (repeatable)")
 
 
 def _add_budget(p):
@@ -257,7 +260,11 @@ def build_parser():
 
 
 def main(argv=None):
+    from .plugins import load_plugin, plugins_in_argv
+
     try:
+        for plugin in plugins_in_argv(sys.argv[1:] if argv is None else argv):
+            load_plugin(plugin)  # before the parser: it reads the registry's names
         args = build_parser().parse_args(argv)
         return args.func(args)
     except (UsageError, InfeasibleDesign) as e:

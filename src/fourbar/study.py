@@ -15,7 +15,11 @@ See ``docs/study.md``.
 from __future__ import annotations
 
 import json
+import pickle
+import sys
 import uuid
+from collections.abc import Iterable, Sequence
+from typing import Any, TextIO
 from pathlib import Path
 
 from .archive import DEFAULT_CAP
@@ -39,10 +43,19 @@ def run_path(out: Path, case: int, algorithm: str, seed: int) -> Path:
 def run_task(spec: dict) -> dict:
     """One run on a worker: ``spec`` holds the mechanism and the run's settings.
 
-    numba runs on one thread here: the cluster's workers are the parallelism.
+    ``spec["algorithm_class"]``, if given, is the algorithm's class pickled by
+    cloudpickle (by value for a user's class, see :func:`algorithm_classes`); it is
+    registered under ``spec["algorithm"]`` first, so a worker runs algorithms it has
+    never imported. The evaluator runs on
+    one thread here: the cluster's workers are the parallelism.
     """
+    from .optim import ALGORITHMS, register
     from .threads import set_threads
 
+    if spec.get("algorithm_class") is not None:  # a user's algorithm, sent with the task
+        cls = pickle.loads(spec["algorithm_class"])
+        if ALGORITHMS.get(spec["algorithm"]) is not cls:
+            register(cls, spec["algorithm"])
     set_threads(1)
     return run_optimization(spec["mechanism"], spec["case"], spec["algorithm"], spec["seed"],
                             evaluations=spec["evaluations"], balanced=spec["balanced"],
@@ -57,14 +70,14 @@ def study_settings(mech: Mechanism, evaluations: int, balanced: bool, archive_ca
             "bounds_box": {n: [float(lo), float(hi)] for n, (lo, hi) in zip(DESIGN_VARIABLES, mech.bounds)}}
 
 
-def matches(result: dict, case, algorithm, seed, settings: dict) -> bool:
+def matches(result: dict, case: int, algorithm: str, seed: int, settings: dict) -> bool:
     """Is ``result`` the finished run (case, algorithm, seed) of a study with ``settings``?"""
     want = {**settings, "case": case, "algorithm": algorithm, "seed": seed,
             "termination": {"iterations": None, "evaluations": settings["evaluations"]}}
     return same_run(result, want, settings["archive_cap"])
 
 
-def load_run(out: Path, case, algorithm, seed, settings: dict) -> dict | None:
+def load_run(out: Path, case: int, algorithm: str, seed: int, settings: dict) -> dict | None:
     """A finished run of this study from disk, or None (missing, unreadable or other settings)."""
     try:
         r = json.loads(run_path(out, case, algorithm, seed).read_text())
@@ -73,7 +86,7 @@ def load_run(out: Path, case, algorithm, seed, settings: dict) -> dict | None:
     return r if matches(r, case, algorithm, seed, settings) else None
 
 
-def _check_settings(out: Path, st: dict):
+def _check_settings(out: Path, st: dict) -> None:
     path = out / "study.json"
     if path.exists():
         try:
@@ -88,7 +101,7 @@ def _check_settings(out: Path, st: dict):
     atomic_write_json(path, {"settings": st})
 
 
-def _client(scheduler, workers):
+def _client(scheduler: str | None, workers: int) -> tuple[Any, Any]:
     """(client, cluster or None) for an address or a new LocalCluster on 127.0.0.1."""
     import logging
 
@@ -105,10 +118,11 @@ def _client(scheduler, workers):
     return Client(cluster), cluster
 
 
-def run_study(out, cases=(1, 2, 3), algorithms=("fa", "cs", "hcsfa", "nsga2"), seeds=DEFAULT_SEEDS,
-              evaluations=DEFAULT_EVALUATIONS, *, mech: Mechanism | None = None, balanced=False,
-              archive_cap=DEFAULT_CAP, scheduler=None, workers=DEFAULT_WORKERS, quiet=True,
-              report=True, log=None):
+def run_study(out: str | Path, cases: Sequence[int] = (1, 2, 3),
+              algorithms: Sequence[str] = ("fa", "cs", "hcsfa", "nsga2"), seeds: int | Sequence[int] = DEFAULT_SEEDS,
+              evaluations: int = DEFAULT_EVALUATIONS, *, mech: Mechanism | None = None, balanced: bool = False,
+              archive_cap: int = DEFAULT_CAP, scheduler: str | None = None, workers: int = DEFAULT_WORKERS,
+              quiet: bool = True, report: bool = True, log: TextIO | None = None) -> dict[tuple[int, str, int], dict]:
     """Run (or finish) a study and write its report; return {(case, alg, seed): result}.
 
     ``seeds`` is a number n (seeds 1..n) or a sequence of seeds. Runs already in
@@ -138,7 +152,7 @@ def run_study(out, cases=(1, 2, 3), algorithms=("fa", "cs", "hcsfa", "nsga2"), s
             todo.append(key)
         else:
             results[key] = r
-    failures = []
+    failures: list[tuple[tuple[int, str, int], str]] = []
     if log is not None and results:
         print(f"{len(results)} of {len(grid)} runs already in {out}; running {len(todo)}", file=log, flush=True)
     if todo:
@@ -152,7 +166,33 @@ def run_study(out, cases=(1, 2, 3), algorithms=("fa", "cs", "hcsfa", "nsga2"), s
     return results
 
 
-def _run_tasks(out, mech, st, todo, results, failures, total, scheduler, workers, quiet, log):
+def algorithm_classes(names: Iterable[str]) -> dict[str, bytes | None]:
+    """name -> the registered class pickled for the workers (None for fourbar's own).
+
+    A user's class is pickled by value (``cloudpickle.register_pickle_by_value`` of
+    its module), so the workers need not import its module or file. (Dask itself
+    would pickle a class in a spec by reference.)
+    """
+    import cloudpickle
+
+    from .optim import ALGORITHMS
+
+    out: dict[str, bytes | None] = {}
+    for a in names:
+        cls = ALGORITHMS[a]
+        if cls.__module__.startswith("fourbar."):
+            out[a] = None  # every worker has it
+            continue
+        module = sys.modules.get(cls.__module__)
+        if module is not None and cls.__module__ != "__main__":
+            cloudpickle.register_pickle_by_value(module)
+        out[a] = cloudpickle.dumps(cls)
+    return out
+
+
+def _run_tasks(out: Path, mech: Mechanism, st: dict, todo: list[tuple[int, str, int]], results: dict,
+               failures: list[tuple[tuple[int, str, int], str]], total: int, scheduler: str | None, workers: int,
+               quiet: bool, log: TextIO | None) -> None:
     from dask.distributed import as_completed
 
     client, cluster = _client(scheduler, workers)
@@ -160,10 +200,11 @@ def _run_tasks(out, mech, st, todo, results, failures, total, scheduler, workers
 
     bar = ProgressBar("study", "run", total=total, initial=total - len(todo), quiet=quiet)
     futures = {}
+    classes = algorithm_classes({a for _, a, _ in todo})
     try:
         for key in todo:
             c, a, s = key
-            spec = {"mechanism": mech, "case": c, "algorithm": a, "seed": s,
+            spec = {"mechanism": mech, "case": c, "algorithm": a, "algorithm_class": classes[a], "seed": s,
                     "evaluations": st["evaluations"], "balanced": st["balanced"],
                     "archive_cap": st["archive_cap"]}
             tag = f"fourbar-{'bal-' if st['balanced'] else ''}case{c}-{a}-seed{s}"
