@@ -81,3 +81,24 @@ def test_balanced_ratio_and_reduction():
     assert balanced_ratio(F) == 0.5
     assert balanced_reduction_percent(F) == pytest.approx(50.0)
     assert balanced_ratio(np.full((2, 2), np.inf)) == np.inf
+
+
+def test_hypervolume_of_raw_objectives_with_the_reference_values():
+    # a raw front in N and the original's values: the same as the normalised front by hand
+    original = np.array([4.0, 2.0, 0.5])
+    normalised = np.array([[0.5, 0.5, 0.5], [0.2, 0.9, 0.3]])
+    raw = normalised * original
+    assert hypervolume(raw, original=original) == pytest.approx(hypervolume(normalised), rel=1e-15)
+    # the same front: 0.6^3 + the part of the second box outside the first
+    assert hypervolume(normalised) == pytest.approx(0.6 ** 3 + 0.9 * 0.2 * 0.8 - 0.6 * 0.2 * 0.6, abs=1e-12)
+
+
+@pytest.mark.parametrize("F, original, match", [
+    ([[1.0, -0.1]], None, "negative"),
+    ([[1.0, 1.0]], [1.0], "2 finite positive"),
+    ([[1.0, 1.0]], [1.0, 0.0], "finite positive"),
+    ([[1.0, 1.0]], [1.0, np.nan], "finite positive"),
+])
+def test_hypervolume_refuses_what_cannot_be_objectives(F, original, match):
+    with pytest.raises(ValueError, match=match):
+        hypervolume(F, original=original)

@@ -25,6 +25,7 @@ Computation, by moocore (Lopez-Ibanez et al.):
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 __all__ = ["REFERENCE", "EXACT_MAX_OBJECTIVES", "APPROX_SAMPLES", "hypervolume", "hypervolume_method",
            "worst_ratios", "balanced_ratio", "balanced_reduction_percent"]
@@ -44,22 +45,35 @@ def hypervolume_method(n_obj: int) -> str:
     return f"approximate (moocore.hv_approx, Rphi-FWE+, {APPROX_SAMPLES} directions)"
 
 
-def hypervolume(F, ref=REFERENCE) -> float:
-    """Hypervolume of normalised objective vectors ``F`` (k, m) against ``ref``.
+def hypervolume(F: ArrayLike, ref: float | ArrayLike = REFERENCE, *,
+                original: ArrayLike | None = None) -> float:
+    """Hypervolume of objective vectors ``F`` (k, m) against ``ref``, in normalised objectives.
 
     Parameters
     ----------
     F : array_like, shape (k, m)
-        Objective vectors, each divided by the original design's (minimisation).
-        Dominated points are allowed (they add nothing); rows with a non-finite
-        value or any value ``>= ref`` are ignored.
+        Objective vectors (minimisation): normalised, ``F_j / F_j(original)``, or,
+        with ``original``, raw (N, N m). Dominated points are allowed (they add
+        nothing); rows with a non-finite value or any normalised value ``>= ref``
+        are ignored.
     ref : float or array_like (m,)
-        Reference point; default 1.1 in every objective.
+        Reference point in normalised objectives; default 1.1 in every objective.
+    original : array_like, shape (m,), optional
+        The original design's raw objective values: ``F`` is raw and is divided by
+        them first. Without it ``F`` is taken as normalised (raw values cannot be
+        told from normalised ones by their numbers, so pass ``original`` whenever
+        ``F`` is in N or N m).
 
     Returns
     -------
     float
         0.0 when no point lies inside the reference box.
+
+    Raises
+    ------
+    ValueError
+        ``F`` not 2-D; ``original`` not (m,), or not finite and positive; a negative
+        value in ``F`` (objectives here are norms, so ``F`` cannot hold one).
     """
     import moocore
 
@@ -67,6 +81,14 @@ def hypervolume(F, ref=REFERENCE) -> float:
     if F.ndim != 2:
         raise ValueError(f"F must be 2-D (k, m), got shape {F.shape}")
     m = F.shape[1]
+    if np.any(F < 0):
+        raise ValueError("F has a negative value: objectives are norms (>= 0), normalised or raw")
+    if original is not None:
+        scale = np.asarray(original, dtype=np.float64)
+        if scale.shape != (m,) or not np.all(np.isfinite(scale) & (scale > 0)):
+            raise ValueError(f"original must be {m} finite positive values (the original design's "
+                             f"objectives), got {np.asarray(original).tolist()!r}")
+        F = F / scale
     r = np.broadcast_to(np.asarray(ref, dtype=np.float64), (m,))
     inside = np.all(np.isfinite(F), axis=1) & np.all(F < r, axis=1)
     P = F[inside]
@@ -78,7 +100,7 @@ def hypervolume(F, ref=REFERENCE) -> float:
     return float(moocore.hv_approx(P, ref=r, nsamples=APPROX_SAMPLES, method="Rphi-FWE+"))
 
 
-def worst_ratios(F) -> np.ndarray:
+def worst_ratios(F: ArrayLike) -> np.ndarray:
     """Largest normalised objective of each row of ``F`` (k, m): shape (k,), ``inf`` for a
     row with a non-finite value (so an infeasible design never wins a comparison)."""
     F = np.asarray(F, dtype=np.float64)
@@ -89,12 +111,12 @@ def worst_ratios(F) -> np.ndarray:
     return out
 
 
-def balanced_ratio(F) -> float:
+def balanced_ratio(F: ArrayLike) -> float:
     """Smallest largest normalised objective over the rows of ``F`` (k, m) (inf if none finite)."""
     F = np.asarray(F, dtype=np.float64)
     return float(worst_ratios(F).min()) if len(F) else float("inf")
 
 
-def balanced_reduction_percent(F) -> float:
+def balanced_reduction_percent(F: ArrayLike) -> float:
     """Best balanced reduction: max over rows of the min reduction, 100 (1 - balanced_ratio)."""
     return 100.0 * (1.0 - balanced_ratio(F))

@@ -70,7 +70,7 @@ def set_threads(n: int | None) -> int | None:
     """
     global _threads
     if n is not None:
-        limit = numba.config.NUMBA_NUM_THREADS
+        limit = int(getattr(numba.config, "NUMBA_NUM_THREADS"))  # untyped in numba
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
             raise TypeError(f"set_threads takes an int or None, got {type(n).__name__}")
         if not 1 <= n <= limit:

@@ -35,6 +35,7 @@ never win a comparison, whatever the rule, even on un-sanitised input.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 __all__ = [
     "Rule",
@@ -50,7 +51,7 @@ __all__ = [
 ]
 
 
-def sanitize(F):
+def sanitize(F: ArrayLike) -> np.ndarray:
     """Return objective values with every infeasible row set to ``+inf``.
 
     Parameters
@@ -76,7 +77,7 @@ def sanitize(F):
     return F
 
 
-def _clean(a):
+def _clean(a: ArrayLike) -> np.ndarray:
     """NaN -> +inf and a row with any non-finite entry -> all +inf (no copy if clean)."""
     a = np.asarray(a, dtype=np.float64)
     fin = np.isfinite(a)
@@ -103,29 +104,29 @@ class Rule:
 
     name = "rule"
 
-    def better(self, a, b):  # pragma: no cover - abstract
+    def better(self, a: ArrayLike, b: ArrayLike) -> np.ndarray:  # pragma: no cover - abstract
         """Is ``a`` strictly better than ``b``? Returns bool array, shape (...)."""
         raise NotImplementedError
 
-    def accept(self, a, b):
+    def accept(self, a: ArrayLike, b: ArrayLike) -> np.ndarray:
         """May ``a`` replace ``b`` in the population? Returns bool array, shape (...)."""
         return self.better(a, b)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"<Rule {self.name!r}>"
 
 
 class _Scalar(Rule):
     name = "scalar"
 
-    def better(self, a, b):
+    def better(self, a: ArrayLike, b: ArrayLike) -> np.ndarray:
         a, b = _clean(a), _clean(b)
         if a.shape[-1] != 1 or b.shape[-1] != 1:
             raise ValueError("the scalar rule needs exactly one objective")
         # inf < inf is False, so an infeasible design never counts as better.
         return a[..., 0] < b[..., 0]
 
-    def accept(self, a, b):
+    def accept(self, a: ArrayLike, b: ArrayLike) -> np.ndarray:
         a, b = _clean(a), _clean(b)
         if a.shape[-1] != 1 or b.shape[-1] != 1:
             raise ValueError("the scalar rule needs exactly one objective")
@@ -137,7 +138,7 @@ class _Scalar(Rule):
 class _StrictAll(Rule):
     name = "strict-all"
 
-    def better(self, a, b):
+    def better(self, a: ArrayLike, b: ArrayLike) -> np.ndarray:
         a, b = _clean(a), _clean(b)
         m = a.shape[-1]
         if m != b.shape[-1] or not 1 <= m <= 4:
@@ -153,7 +154,7 @@ class _StrictAll(Rule):
 class _Pareto(Rule):
     name = "pareto"
 
-    def better(self, a, b):
+    def better(self, a: ArrayLike, b: ArrayLike) -> np.ndarray:
         a, b = _clean(a), _clean(b)
         finite = np.all(np.isfinite(a), axis=-1)
         return finite & np.all(a <= b, axis=-1) & np.any(a < b, axis=-1)
@@ -162,7 +163,7 @@ class _Pareto(Rule):
 class _BalancedMember(Rule):
     name = "balanced-member"
 
-    def better(self, a, b):
+    def better(self, a: ArrayLike, b: ArrayLike) -> np.ndarray:
         a, b = _clean(a), _clean(b)
         finite = np.all(np.isfinite(a), axis=-1)
         worst_a, worst_b = a.max(axis=-1), b.max(axis=-1)
@@ -178,7 +179,7 @@ BALANCED_MEMBER = _BalancedMember()
 RULES = {r.name: r for r in (SCALAR, STRICT_ALL, PARETO, BALANCED_MEMBER)}
 
 
-def get_rule(rule, n_obj):
+def get_rule(rule: str | Rule | None, n_obj: int) -> Rule:
     """Resolve a rule name or object; ``None`` picks the default for ``n_obj``.
 
     Parameters
@@ -207,7 +208,7 @@ def get_rule(rule, n_obj):
     return r
 
 
-def update_best(best_f, F, rule):
+def update_best(best_f: np.ndarray, F: ArrayLike, rule: Rule) -> int:
     """Scan candidates in row order and return the index of the new best.
 
     This is Algorithm 2 as a pass over the rows of the new solution matrix: a row
@@ -241,7 +242,7 @@ def update_best(best_f, F, rule):
     return int(k)
 
 
-def brighter_matrix(F, rule, G=None):
+def brighter_matrix(F: ArrayLike, rule: Rule, G: ArrayLike | None = None) -> np.ndarray:
     """Pairwise "brighter than" relation for the firefly move.
 
     Parameters

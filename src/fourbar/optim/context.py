@@ -14,7 +14,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from .compare import sanitize, update_best
+from typing import TYPE_CHECKING, Any
+
+from .compare import Rule, sanitize, update_best
+
+if TYPE_CHECKING:
+    from .problem import Problem
 
 __all__ = ["Context"]
 
@@ -41,7 +46,8 @@ class Context:
         The evaluator's extra outputs (see :class:`Problem`) for the best-so-far.
     """
 
-    def __init__(self, problem, rule, seed_sequence, x0_unit=None):
+    def __init__(self, problem: Problem, rule: Rule, seed_sequence: np.random.SeedSequence,
+                 x0_unit: np.ndarray | None = None):
         self.problem = problem
         self.rule = rule
         self.seed_sequence = seed_sequence
@@ -50,13 +56,13 @@ class Context:
         self.n_obj = problem.n_obj
         self.evaluations = 0
         self.best_f = np.full(problem.n_obj, np.inf)
-        self.best_outputs = None  # the evaluator's extra outputs of the best-so-far
-        self._best_u = None
+        self.best_outputs: dict[str, np.ndarray] | None = None  # the evaluator's extra outputs of the best-so-far
+        self._best_u: np.ndarray | None = None
         self._x0_unit = x0_unit
-        self._generation = []  # (X, F, outputs) of each call since the last take
+        self._generation: list[tuple[np.ndarray, np.ndarray, dict[str, Any]]] = []  # (X, F, outputs) of each call since the last take
 
     @property
-    def best_u(self):
+    def best_u(self) -> np.ndarray:
         """Best-so-far in the unit cube, shape (d,); the cube's centre while none is feasible."""
         if self._best_u is None:
             return np.full(self.d, 0.5)
@@ -67,7 +73,7 @@ class Context:
         """True once a feasible design has been evaluated."""
         return self._best_u is not None
 
-    def initial_population(self, n: int, rng=None):
+    def initial_population(self, n: int, rng: np.random.Generator | None = None) -> np.ndarray:
         """Uniform random population in the unit cube, shape (n, d), with the ``x0`` rows first.
 
         ``rng`` (default the run's) draws the random rows.
@@ -78,7 +84,7 @@ class Context:
             U[:k] = self._x0_unit[:k]
         return U
 
-    def evaluate(self, U):
+    def evaluate(self, U: np.ndarray) -> np.ndarray:
         """Evaluate unit-cube points ``U`` (n, d) in one evaluator call.
 
         Returns
@@ -99,7 +105,7 @@ class Context:
             self.best_outputs = {key: np.array(v[k]) for key, v in outputs.items()}
         return F
 
-    def take_generation(self):
+    def take_generation(self) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
         """Designs, values and extra outputs evaluated since the last call, stacked.
 
         Returns
@@ -116,7 +122,7 @@ class Context:
         outputs = {k: np.concatenate([c[2][k] for c in calls]) for k in calls[0][2]}
         return X, F, outputs
 
-    def best_x(self):
+    def best_x(self) -> np.ndarray:
         """Best-so-far design in bounds space, shape (d,) (NaN while none is feasible)."""
         if self._best_u is None:
             return np.full(self.d, np.nan)

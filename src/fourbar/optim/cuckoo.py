@@ -18,16 +18,19 @@ from __future__ import annotations
 
 from math import gamma, pi, sin
 from types import SimpleNamespace
+from typing import Any
 
 import numpy as np
 
 from .checks import integer, real
+from .compare import Rule
+from .context import Context
 from .problem import Algorithm
 
 __all__ = ["CuckooSearch", "mantegna_sigma", "levy_steps", "lay_eggs", "discover", "greedy_replace"]
 
 
-def mantegna_sigma(beta=1.5):
+def mantegna_sigma(beta: float = 1.5) -> float:
     """Scale of the numerator Gaussian in Mantegna's algorithm.
 
     Parameters
@@ -45,7 +48,7 @@ def mantegna_sigma(beta=1.5):
     return (num / den) ** (1.0 / beta)
 
 
-def levy_steps(rng, shape, beta=1.5):
+def levy_steps(rng: np.random.Generator, shape: tuple[int, ...], beta: float = 1.5) -> np.ndarray:
     """Draw Mantegna Lévy steps ``u / |v|^(1/β)``, ``u ~ N(0, σ²)``, ``v ~ N(0, 1)``.
 
     The tail is ``P(|s| > x) ~ C x^(-β)``: the power of ``|v|`` near 0 gives it.
@@ -65,7 +68,8 @@ def levy_steps(rng, shape, beta=1.5):
     return u / np.abs(v) ** (1.0 / beta)
 
 
-def lay_eggs(U, best, rng, beta=1.5, step_scale=0.01):
+def lay_eggs(U: np.ndarray, best: np.ndarray, rng: np.random.Generator, beta: float = 1.5,
+             step_scale: float = 0.01) -> np.ndarray:
     """Yang's ``get_cuckoos``: one Lévy-flight egg per nest, clipped to the unit cube.
 
     Parameters
@@ -90,7 +94,7 @@ def lay_eggs(U, best, rng, beta=1.5, step_scale=0.01):
     return np.clip(U + step * rng.standard_normal(U.shape), 0.0, 1.0)
 
 
-def discover(U, pa, rng):
+def discover(U: np.ndarray, pa: float, rng: np.random.Generator) -> np.ndarray:
     """Yang's ``empty_nests``: rebuild a fraction ``pa`` of the components by a biased walk.
 
     Parameters
@@ -114,7 +118,7 @@ def discover(U, pa, rng):
     return np.clip(U + step * keep, 0.0, 1.0)
 
 
-def greedy_replace(U, F, U_new, F_new, rule):
+def greedy_replace(U: np.ndarray, F: np.ndarray, U_new: np.ndarray, F_new: np.ndarray, rule: Rule) -> np.ndarray:
     """Replace nest ``i`` by trial ``i`` where ``rule.accept(F_new[i], F[i])`` (in place).
 
     Parameters
@@ -157,31 +161,31 @@ class CuckooSearch(Algorithm):
     name = "cs"
     label = "CS"
 
-    def __init__(self, n=25, pa=0.25, beta=1.5, step_scale=0.01):
+    def __init__(self, n: int = 25, pa: float = 0.25, beta: float = 1.5, step_scale: float = 0.01):
         self.n = integer("n", n, 2)
         self.pa = real("pa", pa, 0.0, 1.0)
         self.beta = real("beta", beta, 0.0, 2.0, low_open=True, high_open=True)
         self.step_scale = real("step_scale", step_scale, 0.0, low_open=True)
 
-    def initial_evaluations(self):
+    def initial_evaluations(self) -> int:
         return self.n
 
-    def evaluations_per_generation(self):
+    def evaluations_per_generation(self) -> int:
         return 2 * self.n
 
-    def setup(self, ctx):
+    def setup(self, ctx: Context) -> SimpleNamespace:
         U = ctx.initial_population(self.n)
         F = ctx.evaluate(U)
         return SimpleNamespace(U=U, F=F)
 
-    def step(self, ctx, state, generation):
+    def step(self, ctx: Context, state: Any, generation: int) -> None:
         eggs = lay_eggs(state.U, ctx.best_u, ctx.rng, self.beta, self.step_scale)
         eggs = self.move_eggs(ctx, state, eggs, generation)
         greedy_replace(state.U, state.F, eggs, ctx.evaluate(eggs), ctx.rule)
         trial = discover(state.U, self.pa, ctx.rng)
         greedy_replace(state.U, state.F, trial, ctx.evaluate(trial), ctx.rule)
 
-    def move_eggs(self, ctx, state, eggs, generation):
+    def move_eggs(self, ctx: Context, state: Any, eggs: np.ndarray, generation: int) -> np.ndarray:
         """Where the Lévy-flight eggs (n, d) go before they are evaluated: nowhere in CS.
 
         The hook through which H-CS-FA adds its firefly attraction.

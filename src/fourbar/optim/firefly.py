@@ -28,17 +28,20 @@ with a larger budget repeats the shorter run exactly as its prefix.
 from __future__ import annotations
 
 from types import SimpleNamespace
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .compare import brighter_matrix
+from .context import Context
 from .checks import integer, real
 from .problem import Algorithm
 
 __all__ = ["FireflyAlgorithm", "attractiveness", "firefly_move", "move_order", "set_firefly_parameters"]
 
 
-def attractiveness(r2, beta0=1.0, beta_min=0.2, gamma=1.0):
+def attractiveness(r2: ArrayLike, beta0: float = 1.0, beta_min: float = 0.2, gamma: float = 1.0) -> np.ndarray:
     """Yang's attractiveness ``β = (β0 - βmin) exp(-γ r²) + βmin``.
 
     Parameters
@@ -54,7 +57,7 @@ def attractiveness(r2, beta0=1.0, beta_min=0.2, gamma=1.0):
     return (beta0 - beta_min) * np.exp(-gamma * np.asarray(r2, dtype=np.float64)) + beta_min
 
 
-def move_order(brighter):
+def move_order(brighter: np.ndarray) -> np.ndarray:
     """Order in which attractors act: brightest first (Yang sorts by brightness).
 
     Parameters
@@ -71,8 +74,9 @@ def move_order(brighter):
     return np.argsort(brighter.sum(axis=1), kind="stable")
 
 
-def firefly_move(U, A, brighter, noise, alpha, beta0=1.0, beta_min=0.2, gamma=1.0, order=None,
-                 walk_unattracted=True):
+def firefly_move(U: np.ndarray, A: np.ndarray, brighter: np.ndarray, noise: np.ndarray, alpha: float,
+                 beta0: float = 1.0, beta_min: float = 0.2, gamma: float = 1.0, order: ArrayLike | None = None,
+                 walk_unattracted: bool = True) -> np.ndarray:
     """Move fireflies ``U`` toward brighter attractors ``A`` (Yang's ``ffa_move``).
 
     Parameters
@@ -137,7 +141,8 @@ def firefly_move(U, A, brighter, noise, alpha, beta0=1.0, beta_min=0.2, gamma=1.
     return np.clip(U, 0.0, 1.0)
 
 
-def set_firefly_parameters(obj, alpha, gamma, beta0, beta_min, alpha_decay):
+def set_firefly_parameters(obj: object, alpha: float, gamma: float, beta0: float, beta_min: float,
+                           alpha_decay: float) -> None:
     """Check the firefly parameters (see :class:`FireflyAlgorithm`) and set them on ``obj``.
 
     Shared by the FA and H-CS-FA, so both accept exactly the same values.
@@ -181,26 +186,33 @@ class FireflyAlgorithm(Algorithm):
     Evaluations: ``n`` for the initial population, then ``n`` per generation (one call).
     """
 
+    # set by set_firefly_parameters
+    alpha: float
+    gamma: float
+    beta0: float
+    beta_min: float
+    alpha_decay: float
+
     name = "fa"
     label = "FA"
 
-    def __init__(self, n=40, alpha=0.5, gamma=1.0, beta0=1.0, beta_min=0.2, alpha_decay=0.97,
-                 walk_unattracted=True):
+    def __init__(self, n: int = 40, alpha: float = 0.5, gamma: float = 1.0, beta0: float = 1.0,
+                 beta_min: float = 0.2, alpha_decay: float = 0.97, walk_unattracted: bool = True):
         self.n = integer("n", n, 2)
         set_firefly_parameters(self, alpha, gamma, beta0, beta_min, alpha_decay)
         self.walk_unattracted = bool(walk_unattracted)
 
-    def initial_evaluations(self):
+    def initial_evaluations(self) -> int:
         return self.n
 
-    def evaluations_per_generation(self):
+    def evaluations_per_generation(self) -> int:
         return self.n
 
-    def setup(self, ctx):
+    def setup(self, ctx: Context) -> SimpleNamespace:
         U = ctx.initial_population(self.n)
         return SimpleNamespace(U=U, F=ctx.evaluate(U))
 
-    def step(self, ctx, state, generation):
+    def step(self, ctx: Context, state: Any, generation: int) -> None:
         alpha = self.alpha * self.alpha_decay ** (generation - 1)
         M = brighter_matrix(state.F, ctx.rule)
         noise = ctx.rng.random((self.n, self.n, ctx.d))

@@ -21,7 +21,12 @@ The best-so-far is updated by Algorithm 2 after every call.
 """
 from __future__ import annotations
 
+from typing import Any
+
+import numpy as np
+
 from .compare import brighter_matrix
+from .context import Context
 from .cuckoo import CuckooSearch
 from .firefly import firefly_move, move_order, set_firefly_parameters
 
@@ -58,16 +63,23 @@ class HybridCSFA(CuckooSearch):
     the same as CS, so CS and H-CS-FA compare at equal budgets generation by generation.
     """
 
+    # set by set_firefly_parameters
+    alpha: float
+    gamma: float
+    beta0: float
+    beta_min: float
+    alpha_decay: float
+
     name = "hcsfa"
     label = "H-CS-FA"
 
-    def __init__(self, n=25, pa=0.25, alpha=0.5, gamma=1.0, beta0=1.0, beta_min=0.2, alpha_decay=0.97,
-                 beta=1.5, step_scale=0.01):
+    def __init__(self, n: int = 25, pa: float = 0.25, alpha: float = 0.5, gamma: float = 1.0, beta0: float = 1.0,
+                 beta_min: float = 0.2, alpha_decay: float = 0.97, beta: float = 1.5, step_scale: float = 0.01):
         # the CS backbone: nests, discovery, Levy steps, evaluation counts, set-up, step
         super().__init__(n=n, pa=pa, beta=beta, step_scale=step_scale)
         set_firefly_parameters(self, alpha, gamma, beta0, beta_min, alpha_decay)
 
-    def move_eggs(self, ctx, state, eggs, generation):
+    def move_eggs(self, ctx: Context, state: Any, eggs: np.ndarray, generation: int) -> np.ndarray:
         """Firefly attraction of the eggs toward the nests brighter than their own."""
         alpha = self.alpha * self.alpha_decay ** (generation - 1)
         # Brightness of the nests, known without evaluating: M[i, j] = nest j brighter than nest i.

@@ -9,12 +9,15 @@ history, the callback, the termination and Ctrl-C.
 from __future__ import annotations
 
 import time
+from typing import Any, Callable
 
 import numpy as np
 
-from .compare import get_rule
+from numpy.typing import ArrayLike
+
+from .compare import Rule, get_rule
 from .context import Context
-from .problem import History, OptimizationInterrupted, Problem, Result, State, Termination
+from .problem import Algorithm, History, OptimizationInterrupted, Problem, Result, State, Termination
 from .registry import get_algorithm
 
 __all__ = ["minimize"]
@@ -23,13 +26,17 @@ __all__ = ["minimize"]
 class _Run:
     """The loop's bookkeeping: history rows, the archive and the callback's states."""
 
-    def __init__(self, ctx, algorithm, max_gen, callback, archive):
+    def __init__(self, ctx: Context, algorithm: Algorithm, max_gen: int, callback: Callable[[State], Any] | None,
+                 archive: Any):
         self.ctx, self.algorithm, self.max_gen = ctx, algorithm, max_gen
         self.callback, self.archive = callback, archive
-        self.best_f, self.best_x, self.best_outputs, self.evaluations = [], [], [], []
+        self.best_f: list[np.ndarray] = []
+        self.best_x: list[np.ndarray] = []
+        self.best_outputs: list[dict[str, np.ndarray] | None] = []
+        self.evaluations: list[int] = []
         self.archive_seconds = 0.0
 
-    def feed_archive(self):
+    def feed_archive(self) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
         """The generation's designs into the archive; returns them for the callback."""
         X, F, outputs = self.ctx.take_generation()
         if self.archive is not None and len(X):
@@ -38,7 +45,7 @@ class _Run:
             self.archive_seconds += time.perf_counter() - t0
         return X, F, outputs
 
-    def record(self, iteration, population) -> bool:
+    def record(self, iteration: int, population: Any) -> bool:
         """History row, archive and callback after a generation; True asks to stop."""
         ctx = self.ctx
         self.best_f.append(ctx.best_f.copy())
@@ -53,14 +60,14 @@ class _Run:
                       pop_X=ctx.problem.to_bounds(population.U), pop_F=population.F.copy(), outputs=outputs)
         return bool(self.callback(state))
 
-    def history(self, problem):
+    def history(self, problem: Problem) -> History:
         n = len(self.best_f)
         return History(f=np.array(self.best_f, dtype=np.float64).reshape(n, problem.n_obj),
                        x=np.array(self.best_x, dtype=np.float64).reshape(n, problem.d),
                        evaluations=np.array(self.evaluations, dtype=np.int64),
                        outputs=self._output_history())
 
-    def _output_history(self):
+    def _output_history(self) -> dict[str, np.ndarray]:
         """Extra outputs of the best-so-far per history row (``inf`` while nothing is feasible)."""
         known = next((o for o in self.best_outputs if o is not None), None)
         if known is None:
@@ -69,12 +76,13 @@ class _Run:
                               dtype=np.float64) for key, v in known.items()}
 
 
-def _seed_sequence(seed):
+def _seed_sequence(seed: Any) -> np.random.SeedSequence:
     return seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
 
 
-def minimize(problem: Problem, algorithm, termination: Termination, seed=None, callback=None, rule=None,
-             x0=None, on_interrupt="return", archive=None) -> Result:
+def minimize(problem: Problem, algorithm: str | Algorithm, termination: Termination | int, seed: Any = None,
+             callback: Callable[[State], Any] | None = None, rule: str | Rule | None = None,
+             x0: ArrayLike | None = None, on_interrupt: str = "return", archive: Any = None) -> Result:
     """Minimise ``problem`` with a registered or given algorithm.
 
     Parameters

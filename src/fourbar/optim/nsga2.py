@@ -27,10 +27,12 @@ H-CS-FA (budget, history, archive, callback, Ctrl-C). See ``docs/study.md``.
 from __future__ import annotations
 
 from types import SimpleNamespace
+from typing import Any
 
 import numpy as np
 
-from .compare import BALANCED_MEMBER
+from .compare import BALANCED_MEMBER, Rule
+from .context import Context
 from .checks import integer
 from .problem import Algorithm
 
@@ -40,7 +42,7 @@ __all__ = ["NSGA2", "PENALTY"]
 PENALTY = 1e6
 
 
-def _pymoo_problem(d: int, n_obj: int):
+def _pymoo_problem(d: int, n_obj: int) -> Any:
     """The unit cube as a pymoo problem; its values always come from the driver."""
     from pymoo.core.problem import Problem as PymooProblem
 
@@ -66,16 +68,16 @@ class NSGA2(Algorithm):
     def __init__(self, pop_size: int = 100):
         self.pop_size = integer("pop_size", pop_size, 2)
 
-    def initial_evaluations(self):
+    def initial_evaluations(self) -> int:
         return self.pop_size
 
-    def evaluations_per_generation(self):
+    def evaluations_per_generation(self) -> int:
         return self.pop_size
 
-    def default_rule(self, n_obj):
+    def default_rule(self, n_obj: int) -> Rule:
         return BALANCED_MEMBER
 
-    def setup(self, ctx):
+    def setup(self, ctx: Context) -> SimpleNamespace:
         from pymoo.algorithms.moo.nsga2 import NSGA2 as PymooNSGA2
         from pymoo.core.termination import NoTermination
 
@@ -89,10 +91,10 @@ class NSGA2(Algorithm):
         self._evaluate_and_tell(ctx, state)
         return state
 
-    def step(self, ctx, state, generation):
+    def step(self, ctx: Context, state: Any, generation: int) -> None:
         self._evaluate_and_tell(ctx, state)
 
-    def _evaluate_and_tell(self, ctx, state):
+    def _evaluate_and_tell(self, ctx: Context, state: Any) -> None:
         from pymoo.problems.static import StaticProblem
 
         offspring = state.pymoo.ask()

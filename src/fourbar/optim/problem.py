@@ -8,11 +8,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from collections.abc import Mapping
-from typing import Callable, Optional, Sequence
+from typing import TYPE_CHECKING, Any, Callable, Optional, Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .checks import integer
+
+if TYPE_CHECKING:
+    from .context import Context
 
 __all__ = [
     "Problem",
@@ -57,7 +61,8 @@ class Problem:
         Number of design variables.
     """
 
-    def __init__(self, lower, upper, evaluate: Callable, n_obj: int, names: Optional[Sequence[str]] = None):
+    def __init__(self, lower: ArrayLike, upper: ArrayLike, evaluate: Callable[[np.ndarray], Any], n_obj: int,
+                 names: Optional[Sequence[str]] = None):
         lower = np.array(lower, dtype=np.float64).reshape(-1)
         upper = np.array(upper, dtype=np.float64).reshape(-1)
         if lower.shape != upper.shape or lower.size == 0:
@@ -81,7 +86,7 @@ class Problem:
         self.names = names
         self._evaluate = evaluate
 
-    def to_bounds(self, U):
+    def to_bounds(self, U: ArrayLike) -> np.ndarray:
         """Map unit-cube points to design space.
 
         Parameters
@@ -96,7 +101,7 @@ class Problem:
         """
         return self.lower + np.asarray(U, dtype=np.float64) * self.width
 
-    def to_unit(self, X):
+    def to_unit(self, X: ArrayLike) -> np.ndarray:
         """Map designs to the unit cube (inverse of :meth:`to_bounds`; fixed variables map to 0).
 
         Parameters
@@ -111,7 +116,7 @@ class Problem:
         w = np.where(self.width > 0, self.width, 1.0)
         return np.where(self.width > 0, (X - self.lower) / w, 0.0)
 
-    def check_designs(self, X):
+    def check_designs(self, X: ArrayLike) -> np.ndarray:
         """Designs given by the user (e.g. ``x0``) as a (k, d) float64 array inside the bounds.
 
         Raises
@@ -136,7 +141,7 @@ class Problem:
             raise ValueError(f"x0 row {int(np.flatnonzero(out)[0])} lies outside the bounds")
         return A
 
-    def evaluate(self, X):
+    def evaluate(self, X: ArrayLike) -> np.ndarray:
         """Call the user's evaluator once; return its objective values.
 
         Parameters
@@ -150,7 +155,7 @@ class Problem:
         """
         return self.evaluate_outputs(X)["F"]
 
-    def evaluate_outputs(self, X):
+    def evaluate_outputs(self, X: ArrayLike) -> dict[str, np.ndarray]:
         """Call the user's evaluator once; return ``F`` and any extra outputs.
 
         Parameters
@@ -181,7 +186,7 @@ class Problem:
                 raise ValueError(f"evaluate's output {key!r} has shape {value.shape}, expected {n} rows")
         return out
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"Problem(d={self.d}, n_obj={self.n_obj})"
 
 
@@ -222,13 +227,14 @@ class Termination:
         """
         if self.iterations is not None:
             return self.iterations
+        assert self.evaluations is not None
         if self.evaluations < initial:
             raise ValueError(
                 f"an evaluation budget of {self.evaluations} does not cover the initial population ({initial})"
             )
         return (self.evaluations - initial) // per_generation
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         if self.iterations is not None:
             return f"Termination(iterations={self.iterations})"
         return f"Termination(evaluations={self.evaluations})"
@@ -254,7 +260,7 @@ class History:
     f: np.ndarray
     x: np.ndarray
     evaluations: np.ndarray
-    outputs: dict = field(default_factory=dict)
+    outputs: dict[str, np.ndarray] = field(default_factory=dict)
 
 
 @dataclass
@@ -302,7 +308,7 @@ class State:
     best_f: np.ndarray
     pop_X: np.ndarray
     pop_F: np.ndarray
-    outputs: dict = field(default_factory=dict)
+    outputs: dict[str, np.ndarray] = field(default_factory=dict)
 
     @property
     def feasible(self) -> bool:
@@ -356,7 +362,7 @@ class Result:
     interrupted: bool = False
     feasible: bool = True
     algorithm: str = ""
-    seed: object = None
+    seed: Any = None
     rule: str = ""
     pop_X: np.ndarray = field(default_factory=lambda: np.empty((0, 0)))
     pop_F: np.ndarray = field(default_factory=lambda: np.empty((0, 0)))
@@ -401,11 +407,11 @@ class Algorithm:
         """Evaluations spent by one generation (exact, constant)."""
         raise NotImplementedError
 
-    def default_rule(self, n_obj: int):
+    def default_rule(self, n_obj: int) -> Any:
         """Comparison rule (name or Rule) of the best-so-far when ``minimize`` gets none."""
         return None  # the driver's default: scalar for one objective, strict-all for more
 
-    def setup(self, ctx):
+    def setup(self, ctx: Context) -> Any:
         """Create and evaluate the initial population; return the run state.
 
         The state must have attributes ``U`` (population in the unit cube, shape
@@ -413,10 +419,10 @@ class Algorithm:
         """
         raise NotImplementedError
 
-    def step(self, ctx, state, generation: int) -> None:
+    def step(self, ctx: Context, state: Any, generation: int) -> None:
         """Run generation number ``generation`` (1-based), updating ``state`` in place."""
         raise NotImplementedError
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         params = ", ".join(f"{k}={v!r}" for k, v in vars(self).items())
         return f"{type(self).__name__}({params})"

@@ -6,6 +6,8 @@
 """
 from __future__ import annotations
 
+from typing import Any
+
 from .cuckoo import CuckooSearch
 from .firefly import FireflyAlgorithm
 from .hybrid import HybridCSFA
@@ -36,7 +38,7 @@ for _cls in (FireflyAlgorithm, CuckooSearch, HybridCSFA, NSGA2):
     register(_cls)
 
 
-def get_algorithm(algorithm, **params) -> Algorithm:
+def get_algorithm(algorithm: str | Algorithm, **params: Any) -> Algorithm:
     """Return an algorithm object from a registry name or pass an object through.
 
     Parameters
