@@ -8,7 +8,11 @@ process (``NUMBA_THREADING_LAYER=...``), and the children of all layers take tur
 layer alike. Each child times populations of random B1 designs (201 samples) on 1
 and 2 threads, ``--reps`` repetitions each, and reports medians; the table gives the
 median over the rounds and the ratio to the old choice, row "omp, passive" (GNU
-OpenMP with ``OMP_WAIT_POLICY=PASSIVE``, what ``import fourbar`` set before).
+OpenMP with ``OMP_WAIT_POLICY=PASSIVE``, what ``import fourbar`` set before and
+what it now sets only while the layer loads). The last column times a process
+forked from the child after it used the layer (a ``multiprocessing`` fork pool's
+worker; under GNU OpenMP fourbar's fork guard runs it in serial chunks, where it
+used to abort).
 ``tbb`` is timed when numba can load it (the PyPI wheel puts ``libtbb.so.12`` in
 ``<venv>/lib``, which is not on the loader's path: the child gets it through
 ``LD_LIBRARY_PATH``).
@@ -22,8 +26,10 @@ import sys
 import time
 
 LAYERS = {  # label -> environment of the child
-    "omp, passive (old)": {"NUMBA_THREADING_LAYER": "omp", "OMP_WAIT_POLICY": "PASSIVE"},
-    "omp, default wait": {"NUMBA_THREADING_LAYER": "omp"},
+    "omp, OMP_WAIT_POLICY=PASSIVE in the environment (old)": {"NUMBA_THREADING_LAYER": "omp",
+                                                              "OMP_WAIT_POLICY": "PASSIVE"},
+    "omp, nothing set (now: passive while the layer loads)": {"NUMBA_THREADING_LAYER": "omp"},
+    "omp, OMP_WAIT_POLICY=ACTIVE": {"NUMBA_THREADING_LAYER": "omp", "OMP_WAIT_POLICY": "ACTIVE"},
     "workqueue": {"NUMBA_THREADING_LAYER": "workqueue"},
     "tbb": {"NUMBA_THREADING_LAYER": "tbb"},
 }
@@ -54,7 +60,25 @@ def child(reps):
                     fourbar.objectives(Xn)
                 ts.append((time.perf_counter() - t0) / (loops * n) * 1e6)
             out[f"{n}/{nt}"] = statistics.median(ts)
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    # a process forked after this one used the layer (a multiprocessing "fork" pool's
+    # worker): fourbar's fork guard runs it in serial chunks under GNU OpenMP
+    import multiprocessing as mp
+    with mp.get_context("fork").Pool(1) as pool:
+        out["forked"], out["guarded"] = pool.apply(_forked_timing, (X, reps))
     print(json.dumps(out))
+
+
+def _forked_timing(X, reps):
+    import fourbar
+
+    fourbar.objectives(X)
+    ts = []
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        fourbar.objectives(X)
+        ts.append((time.perf_counter() - t0) / len(X) * 1e6)
+    return statistics.median(ts), fourbar.threads.serial_only()
 
 
 def run_child(label, reps):
@@ -96,10 +120,11 @@ def main(argv=None):
     missing = [k for k in LAYERS if k not in results]
     if missing:
         print("not loadable here:", ", ".join(missing))
-    cols = [f"{n}/{nt}" for n in SIZES for nt in (1, 2)]
+    cols = [f"{n}/{nt}" for n in SIZES for nt in (1, 2)] + ["forked"]
     print()
     print("µs per design (median over rounds); in brackets: time / old choice's")
-    print("| layer | " + " | ".join(f"n={c.split('/')[0]}, {c.split('/')[1]} thr" for c in cols) + " |")
+    heads = [f"n={c.split('/')[0]}, {c.split('/')[1]} thr" for c in cols[:-1]] + [f"n={max(SIZES)}, forked child"]
+    print("| layer | " + " | ".join(heads) + " |")
     print("|---|" + "---:|" * len(cols))
     old = next(iter(results.values()))
     base = {c: statistics.median(r[c] for r in old) for c in cols}
@@ -108,7 +133,8 @@ def main(argv=None):
         for c in cols:
             v = statistics.median(r[c] for r in rs)
             cells.append(f"{v:.2f} ({v / base[c]:.2f})")
-        print(f"| {label} | " + " | ".join(cells) + " |")
+        guard = " (fork guard on)" if any(r.get("guarded") for r in rs) else ""
+        print(f"| {label}{guard} | " + " | ".join(cells) + " |")
 
 
 if __name__ == "__main__":
