@@ -6,19 +6,15 @@ and their minimisation by Cuckoo Search, Firefly and the hybrid H-CS-FA.
 >>> F.shape
 (12,)
 """
-import os
+from . import benchmark
+from .cases import CaseProblem, problem
+from .design import DESIGN_VARIABLES, RESPONSES, InfeasibleDesign
+from .evaluate import objectives, responses
+from .regressor import INERTIAL_PARAMETERS, inertial_parameters, regressor
+from .results import load_result
+from .threads import get_threads, set_threads
 
-# OpenMP threads that spin while waiting steal the core from the caller on a busy
-# 2-core machine: a 50-design population then took 15x longer than serially.
-# Passive waiting makes small parallel calls cheap; set before numba loads libgomp.
-os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
-
-from . import benchmark  # noqa: E402
-from .design import DESIGN_VARIABLES, RESPONSES, InfeasibleDesign  # noqa: E402
-from .evaluate import objectives, responses  # noqa: E402
-from .regressor import INERTIAL_PARAMETERS, inertial_parameters, regressor  # noqa: E402
-from .results import load_result  # noqa: E402
-
-__all__ = ["DESIGN_VARIABLES", "INERTIAL_PARAMETERS", "RESPONSES", "InfeasibleDesign",
-           "benchmark", "inertial_parameters", "load_result", "objectives", "regressor", "responses"]
+__all__ = ["DESIGN_VARIABLES", "INERTIAL_PARAMETERS", "RESPONSES", "InfeasibleDesign", "benchmark",
+           "inertial_parameters", "load_result", "objectives", "regressor", "responses", "problem",
+           "CaseProblem", "set_threads", "get_threads"]
 __version__ = "0.1.0"

@@ -16,8 +16,9 @@ import numpy as np
 
 from .assembly import (assembly_failure, full_rotation, transmission_angle_range,
                        worst_transmission_angle)
-from .design import DESIGN_VARIABLES, RESPONSES, InfeasibleDesign, as_vector, check_physical
+from .design import RESPONSES, InfeasibleDesign, as_designs, as_vector, check_physical
 from .generated import kernels
+from .threads import run_objectives
 
 G = 9.81  # m/s^2, along -y
 
@@ -95,6 +96,9 @@ def responses(x, *, rpm: float = 300.0, samples: int = 201, duration: float = 0.
     InfeasibleDesign
         When the design is not physical, its crank cannot turn a whole revolution,
         or it breaks ``min_transmission_angle``; the message says why in one line.
+    ValueError, TypeError
+        For a wrong shape or an entry that is not a number
+        (:func:`fourbar.design.as_vector`).
     """
     v = as_vector(x)
     check_physical(v)
@@ -130,8 +134,10 @@ def objectives(X, *, rpm: float = 300.0, samples: int = 201, duration: float = 0
 
     Parameters
     ----------
-    X : array_like, shape (n, 16) or (16,)
-        Designs in :data:`DESIGN_VARIABLES` order, SI units.
+    X : array_like, shape (n, 16) or (16,), or mapping name -> float (one design)
+        Designs in :data:`DESIGN_VARIABLES` order, SI units (see
+        :func:`fourbar.design.as_designs`: a wrong shape is a ``ValueError``, entries
+        that are not real numbers a ``TypeError``).
     min_transmission_angle : float, optional
         Degrees in [0, 90], as in :func:`responses`.
 
@@ -142,16 +148,11 @@ def objectives(X, *, rpm: float = 300.0, samples: int = 201, duration: float = 0
         cannot turn a whole revolution, or that breaks ``min_transmission_angle``
         (never NaN).
     """
-    A = np.ascontiguousarray(X, dtype=np.float64)
-    one = A.ndim == 1
-    if one:
-        A = A[None, :]
-    if A.ndim != 2 or A.shape[1] != len(DESIGN_VARIABLES):
-        raise ValueError(f"X must have shape (n, {len(DESIGN_VARIABLES)}), got {np.shape(X)}")
+    A, one = as_designs(X)
     limit = _transmission_limit(min_transmission_angle)
     _, _, c1, s1, omega = time_grid(float(rpm), samples, float(duration))
     out = np.empty((A.shape[0], len(RESPONSES)))
-    kernels.objectives(A, c1, s1, omega, float(g), out)
+    run_objectives(kernels.objectives, A, c1, s1, omega, float(g), out)
     ok = full_rotation(A)
     if limit is not None:
         ok &= worst_transmission_angle(A) >= limit  # NaN (no rotation) compares False

@@ -8,9 +8,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from collections.abc import Mapping
-from typing import Callable, Optional, Sequence
+from typing import TYPE_CHECKING, Any, Callable, Optional, Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
+
+from .checks import integer
+
+if TYPE_CHECKING:
+    from .context import Context
 
 __all__ = [
     "Problem",
@@ -55,7 +61,8 @@ class Problem:
         Number of design variables.
     """
 
-    def __init__(self, lower, upper, evaluate: Callable, n_obj: int, names: Optional[Sequence[str]] = None):
+    def __init__(self, lower: ArrayLike, upper: ArrayLike, evaluate: Callable[[np.ndarray], Any], n_obj: int,
+                 names: Optional[Sequence[str]] = None):
         lower = np.array(lower, dtype=np.float64).reshape(-1)
         upper = np.array(upper, dtype=np.float64).reshape(-1)
         if lower.shape != upper.shape or lower.size == 0:
@@ -64,9 +71,7 @@ class Problem:
             raise ValueError("bounds must be finite")
         if np.any(upper < lower):
             raise ValueError("every upper bound must be >= its lower bound")
-        if isinstance(n_obj, bool) or int(n_obj) != n_obj or int(n_obj) < 1:
-            raise ValueError(f"n_obj must be an integer >= 1, got {n_obj!r}")
-        n_obj = int(n_obj)
+        n_obj = integer("n_obj", n_obj, 1)
         if not callable(evaluate):
             raise TypeError("evaluate must be callable")
         if names is not None:
@@ -81,7 +86,7 @@ class Problem:
         self.names = names
         self._evaluate = evaluate
 
-    def to_bounds(self, U):
+    def to_bounds(self, U: ArrayLike) -> np.ndarray:
         """Map unit-cube points to design space.
 
         Parameters
@@ -96,7 +101,7 @@ class Problem:
         """
         return self.lower + np.asarray(U, dtype=np.float64) * self.width
 
-    def to_unit(self, X):
+    def to_unit(self, X: ArrayLike) -> np.ndarray:
         """Map designs to the unit cube (inverse of :meth:`to_bounds`; fixed variables map to 0).
 
         Parameters
@@ -111,22 +116,32 @@ class Problem:
         w = np.where(self.width > 0, self.width, 1.0)
         return np.where(self.width > 0, (X - self.lower) / w, 0.0)
 
-    def check_designs(self, X):
+    def check_designs(self, X: ArrayLike) -> np.ndarray:
         """Designs given by the user (e.g. ``x0``) as a (k, d) float64 array inside the bounds.
 
         Raises
         ------
         ValueError
-            For a wrong number of columns or a design outside the bounds.
+            For a shape other than (d,) or (k, d), a NaN or inf, or a design outside
+            the bounds.
+        TypeError
+            For entries that are not real numbers.
         """
-        X = np.atleast_2d(np.asarray(X, dtype=np.float64))
-        if X.shape[1] != self.d:
-            raise ValueError(f"x0 must have {self.d} columns, got shape {X.shape}")
-        if np.any(X < self.lower) or np.any(X > self.upper):
-            raise ValueError("x0 lies outside the bounds")
-        return X
+        A = np.asarray(X)
+        if A.dtype.kind not in "iuf":
+            raise TypeError(f"x0 must hold real numbers, got dtype {A.dtype}")
+        A = np.atleast_2d(A.astype(np.float64))
+        if A.ndim != 2 or A.shape[1] != self.d or A.shape[0] == 0:
+            raise ValueError(f"x0 must have shape ({self.d},) or (k, {self.d}), got {np.shape(X)}")
+        bad = ~np.all(np.isfinite(A), axis=1)
+        if bad.any():
+            raise ValueError(f"x0 row {int(np.flatnonzero(bad)[0])} has a NaN or inf entry")
+        out = np.any((A < self.lower) | (A > self.upper), axis=1)
+        if out.any():
+            raise ValueError(f"x0 row {int(np.flatnonzero(out)[0])} lies outside the bounds")
+        return A
 
-    def evaluate(self, X):
+    def evaluate(self, X: ArrayLike) -> np.ndarray:
         """Call the user's evaluator once; return its objective values.
 
         Parameters
@@ -140,7 +155,7 @@ class Problem:
         """
         return self.evaluate_outputs(X)["F"]
 
-    def evaluate_outputs(self, X):
+    def evaluate_outputs(self, X: ArrayLike) -> dict[str, np.ndarray]:
         """Call the user's evaluator once; return ``F`` and any extra outputs.
 
         Parameters
@@ -171,7 +186,7 @@ class Problem:
                 raise ValueError(f"evaluate's output {key!r} has shape {value.shape}, expected {n} rows")
         return out
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"Problem(d={self.d}, n_obj={self.n_obj})"
 
 
@@ -193,12 +208,8 @@ class Termination:
     def __init__(self, iterations: Optional[int] = None, evaluations: Optional[int] = None):
         if (iterations is None) == (evaluations is None):
             raise ValueError("give exactly one of iterations= or evaluations=")
-        if iterations is not None and int(iterations) < 0:
-            raise ValueError("iterations must be >= 0")
-        if evaluations is not None and int(evaluations) < 1:
-            raise ValueError("evaluations must be >= 1")
-        self.iterations = None if iterations is None else int(iterations)
-        self.evaluations = None if evaluations is None else int(evaluations)
+        self.iterations = None if iterations is None else integer("iterations", iterations, 0)
+        self.evaluations = None if evaluations is None else integer("evaluations", evaluations, 1)
 
     def max_generations(self, initial: int, per_generation: int) -> int:
         """Number of generations to run.
@@ -216,13 +227,14 @@ class Termination:
         """
         if self.iterations is not None:
             return self.iterations
+        assert self.evaluations is not None
         if self.evaluations < initial:
             raise ValueError(
                 f"an evaluation budget of {self.evaluations} does not cover the initial population ({initial})"
             )
         return (self.evaluations - initial) // per_generation
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         if self.iterations is not None:
             return f"Termination(iterations={self.iterations})"
         return f"Termination(evaluations={self.evaluations})"
@@ -248,7 +260,7 @@ class History:
     f: np.ndarray
     x: np.ndarray
     evaluations: np.ndarray
-    outputs: dict = field(default_factory=dict)
+    outputs: dict[str, np.ndarray] = field(default_factory=dict)
 
 
 @dataclass
@@ -296,7 +308,7 @@ class State:
     best_f: np.ndarray
     pop_X: np.ndarray
     pop_F: np.ndarray
-    outputs: dict = field(default_factory=dict)
+    outputs: dict[str, np.ndarray] = field(default_factory=dict)
 
     @property
     def feasible(self) -> bool:
@@ -350,7 +362,7 @@ class Result:
     interrupted: bool = False
     feasible: bool = True
     algorithm: str = ""
-    seed: object = None
+    seed: Any = None
     rule: str = ""
     pop_X: np.ndarray = field(default_factory=lambda: np.empty((0, 0)))
     pop_F: np.ndarray = field(default_factory=lambda: np.empty((0, 0)))
@@ -395,11 +407,11 @@ class Algorithm:
         """Evaluations spent by one generation (exact, constant)."""
         raise NotImplementedError
 
-    def default_rule(self, n_obj: int):
+    def default_rule(self, n_obj: int) -> Any:
         """Comparison rule (name or Rule) of the best-so-far when ``minimize`` gets none."""
         return None  # the driver's default: scalar for one objective, strict-all for more
 
-    def setup(self, ctx):
+    def setup(self, ctx: Context) -> Any:
         """Create and evaluate the initial population; return the run state.
 
         The state must have attributes ``U`` (population in the unit cube, shape
@@ -407,10 +419,10 @@ class Algorithm:
         """
         raise NotImplementedError
 
-    def step(self, ctx, state, generation: int) -> None:
+    def step(self, ctx: Context, state: Any, generation: int) -> None:
         """Run generation number ``generation`` (1-based), updating ``state`` in place."""
         raise NotImplementedError
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         params = ", ".join(f"{k}={v!r}" for k, v in vars(self).items())
         return f"{type(self).__name__}({params})"
