@@ -62,8 +62,8 @@ def accept(a, b):
 class Reference:
     """One run of an algorithm, written from the documentation, recording every evaluated population."""
 
-    def __init__(self, f, n, d, seed):
-        self.f, self.n, self.d = f, n, d
+    def __init__(self, f, n, d, seed, gamma=GAMMA):
+        self.f, self.n, self.d, self.gamma = f, n, d, gamma
         self.rng = np.random.default_rng(seed)
         self.calls = []
         self.best_u, self.best_f = None, None
@@ -106,7 +106,7 @@ class Reference:
             e = movers[i].copy()
             for j in js:
                 r2 = np.sum((A[j] - e) ** 2)
-                beta = (BETA0 - BETA_MIN) * math.exp(-GAMMA * r2) + BETA_MIN
+                beta = (BETA0 - BETA_MIN) * math.exp(-self.gamma * r2) + BETA_MIN
                 e = e + beta * (A[j] - e) + alpha * (noise[i, j] - 0.5)
             if not js:  # nothing brighter: the random walk
                 e = e + alpha * (noise[i, i] - 0.5)
@@ -247,3 +247,16 @@ def test_fa_without_the_random_walk_leaves_the_brightest_in_place():
     others = np.arange(6) != b
     np.testing.assert_allclose(calls[1][others], moved[others], rtol=0, atol=1e-13)
     assert np.max(np.abs(moved[b] - U[b])) > 1e-3
+
+
+@pytest.mark.parametrize("name,algorithm", [("fa", FireflyAlgorithm(n=6, gamma=3.0)), ("hcsfa", HybridCSFA(n=6, gamma=3.0))])
+def test_the_absorption_coefficient_reaches_the_move(name, algorithm):
+    res, calls = library_run(bowl, 1, algorithm, 6, 2, seed=4)
+    ref = Reference(bowl, 6, 3, seed=4, gamma=3.0).run(name, 2)
+    for got, want in zip(calls, ref.calls, strict=True):
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-13)
+
+
+def test_hybrid_passes_its_cs_parameters_on():
+    h = HybridCSFA(n=7, pa=0.4, beta=1.2, step_scale=0.02)
+    assert (h.n, h.pa, h.beta, h.step_scale) == (7, 0.4, 1.2, 0.02)

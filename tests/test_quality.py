@@ -116,3 +116,8 @@ def test_minus_infinity_and_nan_rows_are_ignored(m):
 def test_bad_shape_is_refused_with_its_shape():
     with pytest.raises(ValueError, match=r"^F must be 2-D \(k, m\), got shape \(3,\)$"):
         hypervolume([0.1, 0.2, 0.3])
+
+
+def test_balanced_ratio_of_no_rows_is_infinite():
+    assert balanced_ratio(np.empty((0, 3))) == np.inf
+    assert balanced_reduction_percent(np.empty((0, 3))) == -np.inf
