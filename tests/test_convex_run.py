@@ -79,3 +79,20 @@ def test_table3_shows_the_certificates():
     for key in ("design_percent", "bound_percent", "gap_points"):
         assert [float(v) for v in rows[f"certificate {key}"]] == [r["certificate"][key] for r in runs]
     assert "best possible at its lengths" in md
+
+
+def test_convex_bad_input_is_one_line_and_writes_nothing(tmp_path, capsys):
+    narrow = tmp_path / "narrow.toml"  # alpha bounds narrower than the circle: not a convex set
+    narrow.write_text("[bounds]\nalpha1 = [-0.5, 0.5]\n")
+    out = tmp_path / "run"
+    code = main(["optimize", "--case", "3", "--balanced", "--algorithm", "convex", "--iterations", "1",
+                 "--bounds", str(narrow), "--quiet", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2 and err.startswith("fourbar: error: convex:") and len(err.strip().splitlines()) == 1
+    assert not (out / "result.json").exists()
+    # any other algorithm still runs there, and says why its result has no certificate
+    r = run_optimization(builtin("b1").__class__("B1", builtin("b1").original,
+                                                  np.where(np.arange(16)[:, None] == 4, [-0.5, 0.5],
+                                                           builtin("b1").bounds), "narrow"),
+                         3, "cs", 1, evaluations=200)
+    assert set(r["certificate"]) == {"error"} and "alpha" in r["certificate"]["error"]

@@ -16,12 +16,15 @@ The bounds of the design box become, per link:
 The *relaxation* drops only the reverse-convex J_max constraint (keeping the cut): its
 optimum is a certified lower bound on the objective of every design in the box at
 these lengths. When its solution satisfies J <= J_max the bound is attained and the
-design is globally optimal. Otherwise a convex-concave procedure (CCP) runs: the
-convex function (u^2 + v^2)/m is replaced by its tangent plane at the current design,
-which lies below it, so every CCP iterate satisfies J <= J_max exactly (an inner
-approximation). It starts from the relaxed optimum with I lowered until J = J_max
-(feasible), and stops when the objective improves by less than 1e-9. The returned
-design is always inside all bounds; ``gap`` says how far it may be from the optimum.
+design is globally optimal. Otherwise, when lowering the excess I until J = J_max
+costs nothing (I1: no reaction depends on it at constant crank speed), that repaired
+point is returned. Else a convex-concave procedure (CCP) runs: the convex function
+(u^2 + v^2)/m is replaced by its tangent plane at the current design, which lies below
+it, so every CCP iterate satisfies J <= J_max exactly (an inner approximation). It runs
+from two repaired starts (I lowered; the mass centre moved outwards at fixed I) until
+the objective improves by less than 1e-9, and the better end is kept. The returned
+design is always inside all bounds; ``gap`` says how far it
+may be from the optimum (docs/balancing.md).
 
 Only box bounds with alpha_p over the full circle [-pi, pi] and d_min = 0 are
 handled; other boxes (a restricted angle or d_min > 0 make the set non-convex) are
@@ -42,19 +45,22 @@ import numpy as np
 
 from .design import DESIGN_VARIABLES, InfeasibleDesign
 from .evaluate import G
+from .regressor import inertial_parameters
 
 __all__ = ["BalancingError", "UnassemblableLengths", "NoFeasibleMassDistribution",
            "SolverFailure", "MassBox", "InnerResult", "solve_mass_distribution",
-           "design_from_parameters", "parameters_of"]
+           "design_from_parameters"]
 
 #: A gap below this (normalised objective units, 1e-6 = 1e-4 percentage points) counts as closed.
 GAP_TOL = 1e-6
 #: Largest number of convex-concave iterations for the J_max constraint.
 CCP_MAX_ITERATIONS = 30
 _CCP_TOL = 1e-9
-#: Clarabel's stopping tolerances, tighter than its defaults (1e-8) so that the bound is
-#: good to about 1e-9 in normalised units (1e-7 percentage points).
-_TOLERANCES = {"tol_gap_abs": 1e-9, "tol_gap_rel": 1e-9, "tol_feas": 1e-9}
+#: Clarabel's stopping tolerances, tried in turn: tighter than its defaults, so that the
+#: bound is good to about 1e-10 in normalised units (1e-8 percentage points; Clarabel
+#: often ends such solves "almost solved", cvxpy's optimal_inaccurate, which is
+#: accepted), then its defaults (1e-8) when it cannot get there.
+_TOLERANCES = ({"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10}, {})
 _J_TOL = 1e-9  # relative violation of J <= J_max accepted before the CCP starts
 
 
@@ -126,13 +132,6 @@ class MassBox:
             mu = self.m_hi[p] * max(self.d_max[p], 1e-3)
             s += [self.m_hi[p], mu, mu, self.J_hi[p] + self.m_hi[p] * self.d_max[p] ** 2]
         return np.array(s)
-
-
-def parameters_of(x) -> np.ndarray:
-    """Inertial parameters phi (12,) of a design x (16,): (m, u, v, I) per link, SI units."""
-    x = np.asarray(x, dtype=np.float64)
-    a, m, J, d = x[4:7], x[7:10], x[10:13], x[13:16]
-    return np.column_stack([m, m * d * np.cos(a), m * d * np.sin(a), J + m * d * d]).ravel()
 
 
 def design_from_parameters(lengths, phi, bounds=None) -> np.ndarray:
@@ -256,24 +255,36 @@ class _Conic:
         self.lin.value = lin
 
     def solve(self, time_limit):
-        """(phi (12,), optimal value, multipliers (k,)); raise BalancingError on failure."""
+        """(phi (12,), optimal value, multipliers (k,)); raise BalancingError on failure.
+
+        Tight tolerances first; when Clarabel cannot reach them (numerical error,
+        insufficient progress) once more with its defaults (1e-8).
+        """
         import cvxpy as cp
 
-        try:
-            with warnings.catch_warnings():  # "inaccurate" is reported by the status below
-                warnings.simplefilter("ignore", UserWarning)
-                self.problem.solve(solver=cp.CLARABEL, time_limit=float(time_limit), **_TOLERANCES)
-        except cp.SolverError as e:
-            raise SolverFailure(f"the conic solver (Clarabel) failed: {str(e).splitlines()[0]}") from None
-        status = self.problem.status
-        if status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
-            raise NoFeasibleMassDistribution(
-                "no mass distribution inside the bounds meets the constraints at these lengths")
-        if status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
-            raise SolverFailure(f"the conic solver (Clarabel) stopped with status {status!r} "
-                                f"(time limit {time_limit:g} s)")
-        duals = np.array([float(np.ravel(c.dual_value[0])[0]) for c in self.cones])
-        return self.S * self.z.value, float(self.problem.value), duals
+        for tolerances in _TOLERANCES:
+            try:
+                with warnings.catch_warnings():  # "inaccurate": accepted, see _TOLERANCES
+                    warnings.simplefilter("ignore", UserWarning)
+                    # warm_start=False: a fresh Clarabel each time (cvxpy would otherwise reuse
+                    # the previous solver and its settings), so a result depends on its data only
+                    self.problem.solve(solver=cp.CLARABEL, warm_start=False, time_limit=float(time_limit),
+                                       **tolerances)
+            except cp.SolverError as e:
+                failure = f"the conic solver (Clarabel) failed: {str(e).splitlines()[0]}"
+                continue
+            status = self.problem.status
+            if status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
+                raise NoFeasibleMassDistribution(
+                    "no mass distribution inside the bounds meets the constraints at these lengths")
+            if status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
+                duals = np.array([float(np.ravel(c.dual_value[0])[0]) for c in self.cones])
+                return self.S * self.z.value, float(self.problem.value), duals
+            failure = (f"the conic solver (Clarabel) stopped with status {status!r} "
+                       f"(time limit {time_limit:g} s)")
+            if status == cp.USER_LIMIT:
+                break
+        raise SolverFailure(failure)
 
 
 @functools.lru_cache(maxsize=32)
@@ -282,14 +293,9 @@ def _conic(k, box: MassBox, weighted: bool, capped: bool) -> _Conic:
 
 
 def default_regressor():
-    """``fourbar.regressor`` (issue 10, item 1), looked up when first needed."""
-    import fourbar
-
-    reg = getattr(fourbar, "regressor", None)
-    if reg is None:
-        raise BalancingError("fourbar.regressor is not available in this installation; "
-                             "pass regressor=... explicitly")
-    return reg
+    """:func:`fourbar.regressor` (the generated kernels of Y and dY/dL)."""
+    from .regressor import regressor
+    return regressor
 
 
 def _regress(regressor, lengths, grid, derivatives):
@@ -470,7 +476,7 @@ def solve_mass_distribution(lengths, case_indices, scale, bounds, *, weights=Non
     design = design_from_parameters(lengths, phi, bounds)
     # The returned design's own objectives (after clipping), from the regressor: equal to
     # fourbar.objectives(design) to round-off for the symbolic or numerical regressor.
-    values = np.linalg.norm(Y[idx] @ parameters_of(design), axis=1) / (delta * sc)
+    values = np.linalg.norm(Y[idx] @ inertial_parameters(design), axis=1) / (delta * sc)
     value = float(values.max() if weights is None else np.asarray(weights) @ values)
     gap = value - bound
     grad = _gradient(Y, dY, idx, S, sc, delta, phi / S, duals) if gradient else None
