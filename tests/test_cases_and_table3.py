@@ -112,10 +112,12 @@ def test_run_files_reductions_agree_with_the_oracle(table3_folder):
 def test_table3_md_cells_are_the_run_files_reductions(table3_folder):
     results = _results(table3_folder)
     lines = (table3_folder / "table3.md").read_text().splitlines()
-    header = next(line for line in lines if line.startswith("| quantity |"))
+    start = next(i for i, line in enumerate(lines) if line.startswith("| quantity |"))
+    header = lines[start]
     assert [c.strip() for c in header.strip("|").split("|")][1:] == [h for *_, h in TABLE3_RUNS]
-    body = {line.split("|")[1].strip(): [c.strip() for c in line.strip("|").split("|")[1:]]
-            for line in lines if line.startswith("| ") and not line.startswith("| quantity")}
+    table = lines[start + 2:]
+    table = table[:table.index("")] if "" in table else table  # the first table only (more may follow)
+    body = {line.split("|")[1].strip(): [c.strip() for c in line.strip("|").split("|")[1:]] for line in table}
     assert [k for k in body if k in RESPONSES] == RESPONSES
     for n in RESPONSES:
         # the same numbers to 3 decimals, bold where the run's case minimises the quantity
