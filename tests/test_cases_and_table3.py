@@ -112,12 +112,12 @@ def test_run_files_reductions_agree_with_the_oracle(table3_folder):
 def test_table3_md_cells_are_the_run_files_reductions(table3_folder):
     results = _results(table3_folder)
     lines = (table3_folder / "table3.md").read_text().splitlines()
-    header = next(line for line in lines if line.startswith("| quantity |"))
+    start = next(i for i, line in enumerate(lines) if line.startswith("| quantity |"))
+    header = lines[start]
     assert [c.strip() for c in header.strip("|").split("|")][1:] == [h for *_, h in TABLE3_RUNS]
-    start = lines.index(header)
-    end = next((k for k in range(start, len(lines)) if not lines[k].strip()), len(lines))
-    body = {line.split("|")[1].strip(): [c.strip() for c in line.strip("|").split("|")[1:]]
-            for line in lines[start + 2:end]}  # the reductions table only (a table of peaks follows)
+    table = lines[start + 2:]
+    table = table[:table.index("")] if "" in table else table  # the first table only (more may follow)
+    body = {line.split("|")[1].strip(): [c.strip() for c in line.strip("|").split("|")[1:]] for line in table}
     assert [k for k in body if k in RESPONSES] == RESPONSES
     for n in RESPONSES:
         # the same numbers to 3 decimals, bold where the run's case minimises the quantity
@@ -155,7 +155,8 @@ def _check_table3_csv(folder):
     results = _results(folder)
     rows = list(csv.reader((folder / "table3.csv").read_text().splitlines()))
     assert rows[0] == ["quantity"] + [f for f, *_ in TABLE3_RUNS]
-    assert [row[0] for row in rows[1:]] == RESPONSES + [f"certificate {k}" for k in CERTIFICATE_KEYS] + ["evaluations"]
+    assert [row[0] for row in rows[1:]] == (RESPONSES + [f"certificate {k}" for k in CERTIFICATE_KEYS]
+                                            + ["buildable by counterweights", "evaluations"])
     for row in rows[1:13]:
         for f, cell in zip(rows[0][1:], row[1:], strict=True):
             # a number (a fresh run once wrote 'np.float64(...)' here), the run file's exactly
@@ -164,7 +165,9 @@ def _check_table3_csv(folder):
         for f, cell in zip(rows[0][1:], row[1:], strict=True):
             want = _certificate_value(results[f], key)
             assert (cell == "") if want is None else (float(cell) == want), (f, key)
-    assert rows[16][1:] == [str(results[f]["evaluations"]) for f, *_ in TABLE3_RUNS]
+    for f, cell in zip(rows[0][1:], rows[16][1:], strict=True):  # "yes" exactly when the run file says so
+        assert cell.startswith("yes") == bool(results[f]["buildability"]["buildable"]), f
+    assert rows[17][1:] == [str(results[f]["evaluations"]) for f, *_ in TABLE3_RUNS]
 
 
 def test_table3_csv_cells_of_fresh_runs_are_the_run_files_reductions(table3_folder):
@@ -213,7 +216,8 @@ def test_table3_of_given_results_by_hand():
     assert rows[2] == ["Y_O1", repr(11.00049), ""]
     assert rows[10] == ["F_shx", repr(19.00049), repr(1.0 / 3.0)]
     assert rows[13:] == [["certificate design_percent", "10.0", ""], ["certificate bound_percent", "12.5", ""],
-                         ["certificate gap_points", "2.5", ""], ["evaluations", "20040", "25025"]]
+                         ["certificate gap_points", "2.5", ""], ["buildable by counterweights", "n/a", "n/a"],
+                         ["evaluations", "20040", "25025"]]
 
 
 def test_reproduce_runs_are_the_papers_columns():

@@ -137,3 +137,8 @@ def test_hypervolume_of_raw_objectives_with_the_reference_values():
 def test_hypervolume_refuses_what_cannot_be_objectives(F, original, match):
     with pytest.raises(ValueError, match=match):
         hypervolume(F, original=original)
+
+
+def test_balanced_ratio_of_no_rows_is_infinite():
+    assert balanced_ratio(np.empty((0, 3))) == np.inf
+    assert balanced_reduction_percent(np.empty((0, 3))) == -np.inf

@@ -161,7 +161,7 @@ class _Program:
         self.z, s = cp.Variable(12), cp.Variable(k)
         self.P = [cp.Parameter((12, 12)) for _ in range(k)]
         self.b = [cp.Parameter(12) for _ in range(k)]
-        cons = [cp.SOC(s[j], self.P[j] @ self.z + self.b[j]) for j in range(k)]
+        cons: list = [cp.SOC(s[j], self.P[j] @ self.z + self.b[j]) for j in range(k)]
         cons += self._regions(cp, spec, ideal)
         self.weights = cp.Parameter(k, nonneg=True) if weighted else None
         self.refine = None
@@ -299,6 +299,7 @@ def solve_counterweights(mech, case, *, balanced=True, weights=None, spec=None, 
         R = np.linalg.qr(Y[idx[j]] / (delta * F0[j]), mode="r")
         prog.P[j].value, prog.b[j].value = R * prog.S, R @ phi0
     if not balanced:
+        assert prog.weights is not None  # a weighted program has its weights parameter
         prog.weights.value = weights
     dphi, bound = prog.solve(time_limit)
     added = dphi.reshape(3, 4).copy()

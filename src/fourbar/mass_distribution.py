@@ -60,7 +60,7 @@ _CCP_TOL = 1e-9
 #: bound is good to about 1e-10 in normalised units (1e-8 percentage points; Clarabel
 #: often ends such solves "almost solved", cvxpy's optimal_inaccurate, which is
 #: accepted), then its defaults (1e-8) when it cannot get there.
-_TOLERANCES = ({"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10}, {})
+_TOLERANCES: tuple[dict[str, float], ...] = ({"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10}, {})
 _J_TOL = 1e-9  # relative violation of J <= J_max accepted before the CCP starts
 
 
@@ -466,8 +466,10 @@ def solve_mass_distribution(lengths, case_indices, scale, bounds, *, weights=Non
     for j in range(len(idx)):
         conic.R[j].value = np.linalg.qr(A[j], mode="r")
     if weights is not None:
+        assert conic.weights is not None  # built with weights: the same key of the cache
         conic.weights.value = np.asarray(weights, dtype=np.float64)
     if caps is not None:
+        assert conic.caps is not None
         conic.caps.value = np.minimum(np.asarray(caps, dtype=np.float64), 1e6)
     conic.release()  # a CCP stopped by an error or Ctrl-C may have left tangent rows
     relaxed, bound, duals = conic.solve(time_limit)

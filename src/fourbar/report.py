@@ -554,7 +554,9 @@ def exact_front_lines(study: StudyAnalysis, points: int = 21) -> list[str]:
     Empty unless the study has Case 3 and every run's bounds fix L1..L4 (equal low and high).
     """
     case = next((c for c in study.cases if c.case == 3), None)
-    runs = [r for g in (case.groups if case else ()) for r in g.runs]
+    if case is None:
+        return []
+    runs = [r for g in case.groups for r in g.runs]
     box = runs[0].get("bounds_box") if runs else None
     if not box or any(box[n][0] != box[n][1] for n in ("L1", "L2", "L3", "L4")):
         return []
