@@ -213,15 +213,15 @@ def test_default_parameters_are_the_papers_and_yangs():
 
 
 @pytest.mark.parametrize("make,match", [
-    (lambda: CuckooSearch(n=1), "n must be >= 2"),
-    (lambda: CuckooSearch(pa=-0.01), r"pa must be in \[0, 1\]"),
-    (lambda: CuckooSearch(pa=1.01), r"pa must be in \[0, 1\]"),
-    (lambda: CuckooSearch(beta=0.0), r"beta must be in \(0, 2\)"),
-    (lambda: CuckooSearch(beta=2.0), r"beta must be in \(0, 2\)"),
-    (lambda: HybridCSFA(n=1), "n must be >= 2"),
+    (lambda: CuckooSearch(n=1), "n must be >= 2, got 1"),
+    (lambda: CuckooSearch(pa=-0.01), r"pa must be a finite number in \[0, 1\], got -0.01"),
+    (lambda: CuckooSearch(pa=1.01), r"pa must be a finite number in \[0, 1\], got 1.01"),
+    (lambda: CuckooSearch(beta=0.0), r"beta must be a finite number in \(0, 2\), got 0.0"),
+    (lambda: CuckooSearch(beta=2.0), r"beta must be a finite number in \(0, 2\), got 2.0"),
+    (lambda: HybridCSFA(n=1), "n must be >= 2, got 1"),
     (lambda: HybridCSFA(alpha_decay=0.0), r"alpha_decay must be in \(0, 1\]"),
     (lambda: HybridCSFA(alpha_decay=1.01), r"alpha_decay must be in \(0, 1\]"),
-    (lambda: FireflyAlgorithm(n=1), "n must be >= 2"),
+    (lambda: FireflyAlgorithm(n=1), "n must be >= 2, got 1"),
     (lambda: FireflyAlgorithm(alpha_decay=0.0), r"alpha_decay must be in \(0, 1\]"),
     (lambda: FireflyAlgorithm(alpha_decay=1.01), r"alpha_decay must be in \(0, 1\]"),
 ])

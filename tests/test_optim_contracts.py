@@ -36,7 +36,7 @@ def test_problem_refuses_bad_bounds(args, match):
 
 
 def test_problem_other_arguments():
-    with pytest.raises(ValueError, match="^n_obj must be an integer >= 1, got 0$"):
+    with pytest.raises(ValueError, match="^n_obj must be >= 1, got 0$"):
         Problem([0], [1], sphere, 0)
     with pytest.raises(TypeError, match="^evaluate must be callable$"):
         Problem([0], [1], "sphere", 1)
@@ -60,10 +60,10 @@ def test_check_designs_accepts_the_bounds_themselves():
     p = Problem([0.0, 1.0], [1.0, 2.0], sphere, 1)
     np.testing.assert_array_equal(p.check_designs([0.0, 2.0]), [[0.0, 2.0]])
     np.testing.assert_array_equal(p.check_designs([[1.0, 1.0], [0.5, 1.5]]), [[1.0, 1.0], [0.5, 1.5]])
-    with pytest.raises(ValueError, match=r"^x0 must have 2 columns, got shape \(1, 3\)$"):
+    with pytest.raises(ValueError, match=r"^x0 must have shape \(2,\) or \(k, 2\), got \(3,\)$"):
         p.check_designs([0.0, 1.0, 2.0])
     for bad in ([-1e-12, 1.0], [0.0, 2.0 + 1e-12], [1.0 + 1e-12, 1.5], [0.5, 1.0 - 1e-12]):
-        with pytest.raises(ValueError, match="^x0 lies outside the bounds$"):
+        with pytest.raises(ValueError, match="^x0 row 0 lies outside the bounds$"):
             p.check_designs(bad)
 
 
@@ -88,9 +88,9 @@ def test_termination_arguments_and_generations():
         Termination()
     with pytest.raises(ValueError, match="^give exactly one of iterations= or evaluations=$"):
         Termination(iterations=1, evaluations=100)
-    with pytest.raises(ValueError, match="^iterations must be >= 0$"):
+    with pytest.raises(ValueError, match="^iterations must be >= 0, got -1$"):
         Termination(iterations=-1)
-    with pytest.raises(ValueError, match="^evaluations must be >= 1$"):
+    with pytest.raises(ValueError, match="^evaluations must be >= 1, got 0$"):
         Termination(evaluations=0)
     assert Termination(iterations=0).max_generations(25, 50) == 0
     assert Termination(evaluations=1).evaluations == 1 and Termination(evaluations=1).iterations is None

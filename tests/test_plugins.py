@@ -6,6 +6,8 @@ import textwrap
 
 import pytest
 
+import fourbar
+
 PLUGIN = textwrap.dedent('''
     import numpy as np
     from types import SimpleNamespace
@@ -52,7 +54,7 @@ def test_user_algorithm_through_optimize(plugin, tmp_path):
     p = fourbar_cli("optimize", "--plugin", str(plugin), "--case", "3", "--algorithm", "userrs",
                     "--evaluations", "200", "--quiet", "--out", str(tmp_path / "run"), cwd=tmp_path)
     assert p.returncode == 0, p.stderr
-    r = json.loads((tmp_path / "run" / "result.json").read_text())
+    r = fourbar.load_result(tmp_path / "run" / "result.json")  # the archive is in the .npz beside it
     assert r["algorithm"] == "userrs" and r["evaluations"] == 200 and r["archive"] and r["hypervolume"] > 0
     assert "user random search" in p.stdout
 

@@ -72,8 +72,9 @@ def hypervolume(F: ArrayLike, ref: float | ArrayLike = REFERENCE, *,
     Raises
     ------
     ValueError
-        ``F`` not 2-D; ``original`` not (m,), or not finite and positive; a negative
-        value in ``F`` (objectives here are norms, so ``F`` cannot hold one).
+        ``F`` not 2-D; ``original`` not (m,), or not finite and positive; a finite
+        negative value in ``F`` (objectives here are norms, so ``F`` cannot hold one;
+        rows with a non-finite value, -inf included, are ignored as infeasible).
     """
     import moocore
 
@@ -81,7 +82,7 @@ def hypervolume(F: ArrayLike, ref: float | ArrayLike = REFERENCE, *,
     if F.ndim != 2:
         raise ValueError(f"F must be 2-D (k, m), got shape {F.shape}")
     m = F.shape[1]
-    if np.any(F < 0):
+    if np.any(np.isfinite(F) & (F < 0)):  # a non-finite row (a broken evaluation) is ignored below
         raise ValueError("F has a negative value: objectives are norms (>= 0), normalised or raw")
     if original is not None:
         scale = np.asarray(original, dtype=np.float64)
