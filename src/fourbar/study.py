@@ -88,19 +88,19 @@ def load_run(out: Path, case: int, algorithm: str, seed: int, settings: dict) ->
     return r if matches(r, case, algorithm, seed, settings) else None
 
 
-def _check_settings(out: Path, st: dict) -> None:
+def _check_settings(out: Path, settings: dict) -> None:
     path = out / "study.json"
     if path.exists():
         try:
             old = json.loads(path.read_text())
         except ValueError:
             old = None
-        if isinstance(old, dict) and old.get("settings") not in (None, st):
+        if isinstance(old, dict) and old.get("settings") not in (None, settings):
             diff = ", ".join(f"{k} changed" if isinstance(v, dict) else
-                             f"{k} {old['settings'].get(k)!r} -> {v!r}" for k, v in st.items()
+                             f"{k} {old['settings'].get(k)!r} -> {v!r}" for k, v in settings.items()
                              if old["settings"].get(k) != v)
             raise UsageError(f"{out} holds a study with other settings ({diff}); use another --out")
-    atomic_write_json(path, {"settings": st})
+    atomic_write_json(path, {"settings": settings})
 
 
 def _client(scheduler: str | None, workers: int) -> tuple[Any, Any]:
@@ -141,15 +141,15 @@ def run_study(out: str | Path, cases: Sequence[int] = (1, 2, 3),
         raise UsageError("no seeds")
     for a in algorithms:  # an unknown name or a budget below a population fails here, not in every task
         termination(a, evaluations=evaluations)
-    st = study_settings(mech, evaluations, balanced, archive_cap)
+    settings = study_settings(mech, evaluations, balanced, archive_cap)
     out.mkdir(parents=True, exist_ok=True)
-    _check_settings(out, st)
+    _check_settings(out, settings)
 
     # seed-major order, so a study stopped early has every algorithm on the first seeds
     grid = [(c, a, s) for s in seed_list for c in cases for a in algorithms]
     results, todo = {}, []
     for key in grid:
-        r = load_run(out, *key, st)
+        r = load_run(out, *key, settings)
         if r is None:
             todo.append(key)
         else:
@@ -158,10 +158,10 @@ def run_study(out: str | Path, cases: Sequence[int] = (1, 2, 3),
     if log is not None and results:
         print(f"{len(results)} of {len(grid)} runs already in {out}; running {len(todo)}", file=log, flush=True)
     if todo:
-        _run_tasks(out, mech, st, todo, results, failures, len(grid), scheduler, workers, quiet, log)
+        _run_tasks(out, mech, settings, todo, results, failures, len(grid), scheduler, workers, quiet, log)
     if report:
         from .report import write_report
-        write_report(out, [results[k] for k in grid if k in results], st)
+        write_report(out, [results[k] for k in grid if k in results], settings)
     if failures:
         raise UsageError(f"{len(failures)} run(s) failed (e.g. case {failures[0][0][0]} "
                          f"{failures[0][0][1]} seed {failures[0][0][2]}: {failures[0][1]}); rerun to retry")
@@ -192,7 +192,7 @@ def algorithm_classes(names: Iterable[str]) -> dict[str, bytes | None]:
     return out
 
 
-def _run_tasks(out: Path, mech: Mechanism, st: dict, todo: list[tuple[int, str, int]], results: dict,
+def _run_tasks(out: Path, mech: Mechanism, settings: dict, todo: list[tuple[int, str, int]], results: dict,
                failures: list[tuple[tuple[int, str, int], str]], total: int, scheduler: str | None, workers: int,
                quiet: bool, log: TextIO | None) -> None:
     from dask.distributed import as_completed
@@ -207,9 +207,9 @@ def _run_tasks(out: Path, mech: Mechanism, st: dict, todo: list[tuple[int, str, 
         for key in todo:
             c, a, s = key
             spec = {"mechanism": mech, "case": c, "algorithm": a, "algorithm_class": classes[a], "seed": s,
-                    "evaluations": st["evaluations"], "balanced": st["balanced"],
-                    "archive_cap": st["archive_cap"]}
-            tag = f"fourbar-{'bal-' if st['balanced'] else ''}case{c}-{a}-seed{s}"
+                    "evaluations": settings["evaluations"], "balanced": settings["balanced"],
+                    "archive_cap": settings["archive_cap"]}
+            tag = f"fourbar-{'bal-' if settings['balanced'] else ''}case{c}-{a}-seed{s}"
             futures[client.submit(run_task, spec, key=f"{tag}-{uuid.uuid4().hex[:8]}", pure=False)] = key
         for fut in as_completed(futures):
             key = futures.pop(fut)
