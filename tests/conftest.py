@@ -46,3 +46,20 @@ def examples(n):
     """Hypothesis examples per test: ``n``, or fewer under ``FOURBAR_HYPOTHESIS_EXAMPLES``
     (tools/mutation.sh runs each covering test once per mutant)."""
     return min(n, int(os.environ.get("FOURBAR_HYPOTHESIS_EXAMPLES", n)))
+
+
+def run_cli(capsys, *argv):
+    """``fourbar.cli.main(argv)`` (arguments as strings): (exit code, stdout, stderr)."""
+    from fourbar.cli import main
+
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def one_line_error(code, err, match):
+    """Exit status 2 and one line on stderr that starts "fourbar: error:" and contains ``match``."""
+    assert code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("fourbar: error:"), err
+    assert match in lines[0], lines[0]

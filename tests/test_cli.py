@@ -11,19 +11,11 @@ import fourbar
 from fourbar import benchmark
 from fourbar.cli import main
 from tests.reference import newton_euler
+from tests.conftest import one_line_error, run_cli
 
 
 def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def one_line_error(code, err, match):
-    assert code == 2
-    lines = err.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("fourbar: error:"), err
-    assert match in lines[0], lines[0]
+    return run_cli(capsys, *argv)
 
 
 @pytest.fixture

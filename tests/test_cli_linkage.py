@@ -12,22 +12,14 @@ from PIL import Image
 from fourbar import benchmark, drawing
 from fourbar.cli import main
 from tests.reference import newton_euler
+from tests.conftest import one_line_error, run_cli
 
 B1 = benchmark.ORIGINAL
 NAMES = ("L1 L2 L3 L4 alpha1 alpha2 alpha3 m1 m2 m3 J1 J2 J3 d1 d2 d3").split()
 
 
 def run(capsys, *argv):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def one_line_error(code, err, match):
-    assert code == 2
-    lines = err.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("fourbar: error:"), err
-    assert match in lines[0], lines[0]
+    return run_cli(capsys, *argv)
 
 
 @pytest.fixture
