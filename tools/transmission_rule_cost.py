@@ -4,38 +4,31 @@
         [--seeds 3] [--limits 0 40 45 50] [--cases 1 3]
 
 For each case and limit (degrees; 0 = no rule), runs the balanced mode (minimise the
-largest F_j / F_j(original) of the case, B1 bounds, 300 rpm) with
-``fourbar.objectives(..., min_transmission_angle=limit)`` as the evaluator, seeds
-1..N, and prints the median (min..max) best balanced reduction in percent and the
-kinematic facts of the best seed's design.  With a rule the original B1 (worst
-transmission angle 38.6 deg) is not a starting design: it breaks a 40 deg rule.
+largest F_j / F_j(original) of the case, B1 bounds, 300 rpm) on the case problem
+``fourbar.problem(case, balanced=True, min_transmission_angle=limit)`` (what
+``fourbar optimize --balanced --min-transmission-angle`` runs), seeds 1..N, with the
+original in the initial population as ``fourbar optimize`` has it, and prints the
+median (min..max) best balanced reduction in percent and the kinematic facts of the
+best seed's design.  The reductions are against the original B1 without the rule;
+B1 itself (worst transmission angle 38.6 deg) breaks a 40 deg rule, so under it the
+original in the population is infeasible and loses to any feasible design.
 """
 import argparse
+import math
 import statistics
 
-import numpy as np
-
 import fourbar
+import fourbar.convex  # noqa: F401  (registers --algorithm convex)
 from fourbar.assembly import kinematic_facts
-from fourbar.benchmark import BOUNDS, ORIGINAL
-from fourbar.design import RESPONSES
-from fourbar.optim import Problem, Termination, minimize
-
-CASES = {1: RESPONSES[:8], 2: RESPONSES[:9], 3: RESPONSES[9:]}  # docs/conventions.md
+from fourbar.benchmark import ORIGINAL
+from fourbar.optim import Termination, minimize
 
 
 def run(case, limit, algorithm, evaluations, seed):
-    idx = np.array([RESPONSES.index(n) for n in CASES[case]])
-    F0 = fourbar.objectives(ORIGINAL)[idx]  # reductions always against the original
-
-    def balanced(X):
-        F = fourbar.objectives(X, min_transmission_angle=limit or None)[:, idx] / F0
-        return F.max(axis=1)  # a row of inf stays inf
-
-    p = Problem(BOUNDS["b1"][:, 0], BOUNDS["b1"][:, 1], balanced, 1)
+    p = fourbar.problem(case, balanced=True, min_transmission_angle=limit or None)
     r = minimize(p, algorithm, Termination(evaluations=evaluations), seed=seed,
-                 x0=None if limit else ORIGINAL, rule="scalar")
-    return 100 * (1 - float(balanced(r.x[None])[0])), r.x
+                 x0=p.original_design, rule="scalar")
+    return 100 * (1 - float(r.f[0])), r.x
 
 
 def main(argv=None):
@@ -53,13 +46,18 @@ def main(argv=None):
     for case in a.cases:
         for limit in a.limits:
             runs = [run(case, limit, a.algorithm, a.evaluations, s) for s in range(1, a.seeds + 1)]
-            red = [r for r, _ in runs]
-            f = kinematic_facts(max(runs, key=lambda t: t[0])[1])
+            red = [r for r, _ in runs if math.isfinite(r)]  # not the runs that found no feasible design
             rule = f"mu in [{limit:g}, {180 - limit:g}] deg" if limit else "none"
-            print(f"| {case} | {rule} | {statistics.median(red):.2f} ({min(red):.2f}..{max(red):.2f}) | "
+            best = max(runs, key=lambda t: t[0])
+            if not math.isfinite(best[0]):
+                print(f"| {case} | {rule} | no feasible design found | |", flush=True)
+                continue
+            f = kinematic_facts(best[1])
+            swing = "n/a" if f["rocker_swing_deg"] is None else f"{f['rocker_swing_deg']:.2f} deg"
+            few = "" if len(red) == len(runs) else f", {len(red)} of {len(runs)} seeds found a feasible design"
+            print(f"| {case} | {rule} | {statistics.median(red):.2f} ({min(red):.2f}..{max(red):.2f}){few} | "
                   f"{f['worst_transmission_angle_deg']:.2f} deg, {f['transmission_angle_min_deg']:.2f}.."
-                  f"{f['transmission_angle_max_deg']:.2f} deg, {f['rocker_swing_deg']:.2f} deg |",
-                  flush=True)
+                  f"{f['transmission_angle_max_deg']:.2f} deg, {swing} |", flush=True)
     f = kinematic_facts(ORIGINAL)
     print(f"original B1: worst mu {f['worst_transmission_angle_deg']:.2f} deg, mu "
           f"{f['transmission_angle_min_deg']:.2f}..{f['transmission_angle_max_deg']:.2f} deg, "

@@ -12,6 +12,7 @@ the whole vector beside it as the ``"objectives"`` output, which the run's archi
 """
 from __future__ import annotations
 
+import dataclasses
 import os
 from typing import Any
 
@@ -79,6 +80,10 @@ class CaseProblem(Problem):
         ``original_objectives[indices]``: the normalisation.
     grid : dict
         Time grid of :func:`fourbar.objectives` (``mech.grid``).
+    min_transmission_angle : float or None
+        The mechanism's rule, degrees: a design whose transmission angle leaves
+        [this, 180 - this] over the revolution is infeasible (a row of ``inf``).
+        ``original_objectives`` are computed without it (the original may break it).
     """
 
     def __init__(self, mech: Mechanism, case: int, balanced: bool = False):
@@ -87,7 +92,8 @@ class CaseProblem(Problem):
         self.mechanism = mech
         self.indices = case_indices(case)
         self.grid = dict(mech.grid)
-        self.original_objectives = objectives(mech.original, **self.grid)
+        self.min_transmission_angle = mech.min_transmission_angle
+        self.original_objectives = objectives(mech.original, **self.grid)  # the rule does not apply
         self.scale = self.original_objectives[self.indices]
         if not np.all(self.scale > 0):
             raise UsageError(f"{mech.name}: the original design has a zero objective in case {case}; "
@@ -106,9 +112,11 @@ class CaseProblem(Problem):
     def normalised(self, X: ArrayLike) -> np.ndarray:
         """F_j / F_j(original) of the case's objectives for designs ``X`` (n, 16): shape (n, m).
 
-        ``inf`` in every column of a design that is not physical or cannot be assembled.
+        ``inf`` in every column of a design that is not physical, cannot be assembled or
+        breaks the mechanism's transmission-angle rule.
         """
-        return objectives(np.atleast_2d(as_designs(X)[0]), **self.grid)[:, self.indices] / self.scale
+        return objectives(np.atleast_2d(as_designs(X)[0]), **self.grid,
+                          **self.mechanism.rule)[:, self.indices] / self.scale
 
     def __call__(self, X: ArrayLike) -> np.ndarray:
         """The problem's values ``F`` for designs ``X`` (n, 16): shape (n, n_obj).
@@ -164,8 +172,10 @@ class CaseProblem(Problem):
 
     def __repr__(self) -> str:
         mode = ", balanced" if self.balanced else ""
+        rule = "" if self.min_transmission_angle is None else \
+            f", min_transmission_angle={self.min_transmission_angle:g}"
         return (f"CaseProblem(case={self.case}{mode}, mechanism={self.mechanism.name!r}, "
-                f"bounds={self.mechanism.bounds_name!r}, rpm={self.mechanism.rpm:g}, "
+                f"bounds={self.mechanism.bounds_name!r}, rpm={self.mechanism.rpm:g}{rule}, "
                 f"objectives={list(self.objective_names)})")
 
 
@@ -176,7 +186,7 @@ def case_problem(mech: Mechanism, case: int, *, balanced: bool = False) -> CaseP
 
 def problem(case: int, *, bounds: str | os.PathLike | None = None,
             mechanism: Mechanism | str | os.PathLike | None = None, balanced: bool = False,
-            rpm: float | None = None) -> CaseProblem:
+            rpm: float | None = None, min_transmission_angle: float | None = None) -> CaseProblem:
     """The paper's optimisation problem of ``case``, ready for fourbar, scipy and pymoo.
 
     Parameters
@@ -194,6 +204,10 @@ def problem(case: int, *, bounds: str | os.PathLike | None = None,
     rpm : float, optional
         Crank speed (default the mechanism's, 300 for B1); the grid is one
         revolution in 200 steps.
+    min_transmission_angle : float, optional
+        Degrees in [0, 90]: designs whose transmission angle leaves [this, 180 - this]
+        anywhere in the revolution are infeasible (default the mechanism's
+        ``[constraints]``, none for B1). F_j(original) is computed without it.
 
     Returns
     -------
@@ -222,10 +236,12 @@ def problem(case: int, *, bounds: str | os.PathLike | None = None,
         mech = mechanism if isinstance(mechanism, Mech) else load_mechanism(mechanism)
         if bounds is not None:
             box, name = load_bounds(bounds)
-            mech = Mech(mech.name, mech.original, box, name, mech.rpm)
+            mech = dataclasses.replace(mech, bounds=box, bounds_name=name)
     if rpm is not None:
         if isinstance(rpm, bool) or not isinstance(rpm, (int, float, np.integer, np.floating)):
             raise TypeError(f"rpm must be a number, got {rpm!r}")
-        mech = Mech(mech.name, mech.original, mech.bounds, mech.bounds_name, float(rpm))
+        mech = dataclasses.replace(mech, rpm=float(rpm))
+    if min_transmission_angle is not None:
+        mech = dataclasses.replace(mech, min_transmission_angle=min_transmission_angle)
     validate(mech)
     return CaseProblem(mech, case, balanced)

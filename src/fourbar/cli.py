@@ -58,17 +58,43 @@ def _algorithm_names():
     return list(ALGORITHMS)
 
 
+def _transmission_degrees(text):
+    return _number(text, lambda v: 0 <= v <= 90, "number of degrees in [0, 90]")
+
+
+def _add_rule_option(p):
+    p.add_argument("--min-transmission-angle", type=_transmission_degrees, metavar="DEG",
+                   help="the transmission angle must stay within [DEG, 180 - DEG] over the revolution "
+                        "(default the mechanism's [constraints], else no rule); designers often ask 40")
+
+
+def _with_rule(mech, args):
+    """``mech`` with the command line's --min-transmission-angle, if given (it wins over the file's)."""
+    deg = getattr(args, "min_transmission_angle", None)
+    return mech if deg is None else mech.replace(min_transmission_angle=deg)
+
+
 def _mechanism_from_args(args):
-    from .mechanism import Mechanism, builtin, load_bounds, load_mechanism, validate
+    from .mechanism import builtin, load_bounds, load_mechanism
 
     if args.mechanism:
         mech = load_mechanism(args.mechanism)
         if args.bounds:
             box, name = load_bounds(args.bounds)
-            mech = Mechanism(mech.name, mech.original, box, name, mech.rpm)
-            validate(mech)
-        return mech
-    return builtin(args.bounds or "b1")
+            mech = mech.replace(bounds=box, bounds_name=name)
+    else:
+        mech = builtin(args.bounds or "b1")
+    return _with_rule(mech, args)
+
+
+def _rule_line(deg, facts, who="the design") -> str:
+    """One line on the transmission-angle rule ``deg`` and whether ``facts``
+    (:func:`fourbar.assembly.kinematic_facts`) meet it."""
+    worst = facts["worst_transmission_angle_deg"]
+    met = worst is not None and worst >= deg
+    return (f"rule: transmission angle within [{deg:g}, {180 - deg:g}] deg: {who} "
+            + ("meets it" if met else "does NOT meet it")
+            + (f" (worst {worst:.2f} deg)" if worst is not None else " (no full revolution)"))
 
 
 # ---------------------------------------------------------------- simulate
@@ -92,20 +118,26 @@ def cmd_simulate(args):
 
     if args.design and args.mechanism:
         raise UsageError("give --design or --mechanism, not both")
+    rule = None
     if args.mechanism:
         mech = load_mechanism(args.mechanism)
-        x, rpm, label = mech.original, mech.rpm, str(args.mechanism)
+        x, rpm, label, rule = mech.original, mech.rpm, str(args.mechanism), mech.min_transmission_angle
     elif args.design:
         x, rpm, label = read_design_json(args.design), benchmark.RPM, str(args.design)
     else:
         x, rpm, label = benchmark.ORIGINAL, benchmark.RPM, "B1 original"
     if args.rpm is not None:
         rpm = args.rpm
+    if args.min_transmission_angle is not None:
+        rule = args.min_transmission_angle
     grid = evaluate.grid_for(rpm)
     series = evaluate.responses(x, **grid)  # raises InfeasibleDesign with the reason
     print(f"{label} at {rpm:g} rpm: one revolution in {grid['samples'] - 1} steps of "
           f"{grid['duration'] / (grid['samples'] - 1):.6g} s")
-    print(f"kinematics: {facts_line(kinematic_facts(x))}")
+    facts = kinematic_facts(x)
+    print(f"kinematics: {facts_line(facts)}")
+    if rule is not None:
+        print(_rule_line(rule, facts))
     _print_measures(series)
     if args.csv:
         cols = ["t", "theta1", "theta2", "theta3", *RESPONSES]
@@ -190,6 +222,10 @@ def _print_run_summary(r, out):
               f"{peak0[n]:12.6g} {peak.get(n, math.inf):12.6g} {UNITS[n]}")
     print(f"original:  {facts_line(r['original_kinematics'])}")
     print(f"optimised: {facts_line(r['kinematics'])}")
+    rule = r.get("min_transmission_angle")
+    if rule is not None:
+        print(_rule_line(rule, r["original_kinematics"], "the original"))
+        print(_rule_line(rule, r["kinematics"], "the optimised design"))
     a = r["archive_info"]
     worst = min(r["reduction_percent"][n] for n in r["objective_names"])
     print(f"(* minimised in case {r['case']}) smallest reduction of the design: {worst:.3f} %")
@@ -206,6 +242,16 @@ def _print_run_summary(r, out):
     print(f"results in {out}/")
 
 
+def _check_rule_at_fixed_lengths(mech):
+    """Counterweights keep the lengths: a rule they break cannot be met (one line)."""
+    from .assembly import kinematic_facts
+
+    deg = mech.min_transmission_angle
+    facts = kinematic_facts(mech.original)
+    if deg is not None and not (facts["worst_transmission_angle_deg"] or 0.0) >= deg:
+        raise UsageError(f"--counterweights keeps the lengths, and {_rule_line(deg, facts, mech.name)}")
+
+
 def cmd_optimize(args):
     from .run import run_optimization
 
@@ -213,6 +259,7 @@ def cmd_optimize(args):
     out = Path(args.out)
     if args.counterweights:
         from .counterweights import cli_counterweights
+        _check_rule_at_fixed_lengths(mech)
         return cli_counterweights(mech, args.case, args.balanced, args.mechanism, out)
     try:
         r = run_optimization(mech, args.case, args.algorithm, args.seed, iterations=args.iterations,
@@ -230,7 +277,8 @@ def cmd_reproduce(args):
 
     out = Path(args.out)
     try:
-        reproduce(out, args.seed, iterations=args.iterations, evaluations=args.evaluations, quiet=args.quiet)
+        reproduce(out, args.seed, iterations=args.iterations, evaluations=args.evaluations, quiet=args.quiet,
+                  min_transmission_angle=args.min_transmission_angle)
     except KeyboardInterrupt:
         print(f"fourbar: interrupted; finished runs are kept in {out}/ and a rerun resumes", file=sys.stderr)
         return 130
@@ -273,6 +321,7 @@ def _add_simulate(sub):
     s.add_argument("--csv", metavar="OUT.csv", help="write the time series")
     s.add_argument("--plot", metavar="OUT.png", help="draw the responses over the revolution")
     s.add_argument("--rpm", type=_positive_float, help="crank speed (default 300, or the mechanism's)")
+    _add_rule_option(s)
     s.set_defaults(func=cmd_simulate)
 
 
@@ -299,6 +348,7 @@ def _add_mechanism_options(p):
     p.add_argument("--mechanism", metavar="FILE.toml", help="your own mechanism: [design], [bounds], [motion]")
     p.add_argument("--balanced", action="store_true",
                    help="minimise the largest F_j/F_j(original) of the case (one objective)")
+    _add_rule_option(p)
     p.add_argument("--archive-cap", type=positive_int, default=DEFAULT_CAP, metavar="N",
                    help=f"most non-dominated designs kept (default {DEFAULT_CAP})")
     p.add_argument("--out", required=True, metavar="DIR")
@@ -337,6 +387,7 @@ def _add_reproduce(sub):
     r = sub.add_parser("reproduce", help="the paper's Table 3 study on B1 (10 runs)")
     r.add_argument("--seed", type=int, default=1)
     _add_budget(r)
+    _add_rule_option(r)
     r.add_argument("--out", required=True, metavar="DIR")
     r.add_argument("--quiet", action="store_true")
     r.set_defaults(func=cmd_reproduce)

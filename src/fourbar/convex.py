@@ -10,6 +10,13 @@ that cannot be assembled, an infeasible design at those lengths) is evaluated by
 case problem through :meth:`fourbar.optim.Context.evaluate`, so the budget, the
 best-so-far, the archive and the history are those of every other algorithm.
 
+The case's transmission-angle rule (``min_transmission_angle``) depends on the
+lengths only: lengths that break it count as lengths that cannot be assembled
+(:func:`fourbar.length_search.search_lengths`), so the search backs off them; and
+the starts are lengths that meet it: the original's when they do, else (and for every
+later start) uniform draws, redrawn until one meets the rule (at most
+:data:`START_DRAWS` draws; without a rule the first draw is taken, as before).
+
 It needs the balanced problem of a case (:class:`fourbar.cases.CaseProblem` with
 ``balanced=True``): it optimises the largest F_j / F_j(original).
 """
@@ -21,7 +28,10 @@ import numpy as np
 
 from .optim import Algorithm, register
 
-__all__ = ["ConvexSearch"]
+__all__ = ["ConvexSearch", "START_DRAWS"]
+
+#: Most uniform draws for a start that meets the transmission-angle rule.
+START_DRAWS = 1000
 
 
 @register
@@ -75,18 +85,37 @@ class ConvexSearch(Algorithm):
         U = ctx.initial_population(1)
         return SimpleNamespace(U=U, F=ctx.evaluate(U), original=problem.to_bounds(U)[0])
 
+    @staticmethod
+    def _start(ctx, original, generation):
+        """Lengths (4,) to start from: the original's first, then uniform draws, meeting the rule."""
+        from .assembly import worst_transmission_angle
+
+        problem = ctx.problem
+        limit = problem.min_transmission_angle
+
+        def meets(L):
+            return limit is None or worst_transmission_angle(np.concatenate([L, original[4:]])) >= np.radians(limit)
+
+        if generation == 1 and meets(original[:4]):
+            return original[:4]
+        for _ in range(START_DRAWS):
+            L = problem.lower[:4] + ctx.rng.random(4) * problem.width[:4]
+            if meets(L):
+                break
+        return L
+
     def step(self, ctx, state, generation):
         from .length_search import search_lengths
         from .mass_distribution import UnassemblableLengths
 
         problem = ctx.problem
         bounds = np.column_stack([problem.lower, problem.upper])
-        start = state.original[:4] if generation == 1 else \
-            problem.lower[:4] + ctx.rng.random(4) * problem.width[:4]
+        start = self._start(ctx, state.original, generation)
         try:
             found = search_lengths(problem.indices, problem.scale, bounds, restarts=1, original_lengths=start,
                                    evaluations=self.solves_per_start, iterations_per_start=self.solves_per_start,
-                                   time_limit=self.time_limit, **problem.grid)
+                                   time_limit=self.time_limit,
+                                   min_transmission_angle=problem.min_transmission_angle, **problem.grid)
         except UnassemblableLengths:
             # no length tried assembles: L-BFGS-B stopped at its start (zero gradient), one solve
             U = problem.to_unit(np.concatenate([start, state.original[4:]])[None, :])

@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .assembly import worst_transmission_angle
 from .mass_distribution import InnerResult, UnassemblableLengths, solve_mass_distribution
 
 __all__ = ["LengthSearchResult", "search_lengths", "UNASSEMBLABLE_VALUE"]
@@ -121,7 +122,7 @@ def _starts(lo, hi, original, restarts, rng):
 def search_lengths(case_indices, scale, bounds, *, seed=1, evaluations=600, restarts=8,
                    original_lengths=None, rpm=300.0, samples=201, duration=0.2, g=9.81,
                    regressor=None, callback=None, iterations_per_start=60,
-                   time_limit=10.0) -> LengthSearchResult:
+                   time_limit=10.0, min_transmission_angle=None) -> LengthSearchResult:
     """Minimise the balanced objective over L1..L4 and the mass distribution.
 
     Parameters
@@ -150,6 +151,10 @@ def search_lengths(case_indices, scale, bounds, *, seed=1, evaluations=600, rest
         a true return value stops the search (the best so far is returned).
     iterations_per_start : int
         L-BFGS-B iteration limit of each start.
+    min_transmission_angle : float or None
+        Degrees: lengths whose transmission angle leaves [this, 180 - this] over the
+        revolution are treated as lengths that cannot be assembled (one evaluation,
+        value :data:`UNASSEMBLABLE_VALUE`, zero gradient).
 
     Raises
     ------
@@ -163,7 +168,11 @@ def search_lengths(case_indices, scale, bounds, *, seed=1, evaluations=600, rest
     if not (np.all(np.isfinite(lo)) and np.all(hi >= lo) and np.all(lo > 0)):
         raise ValueError("length bounds must be finite, positive and low <= high")
 
+    limit = None if min_transmission_angle is None else math.radians(min_transmission_angle)
+
     def solve(L):
+        if limit is not None and not worst_transmission_angle(np.concatenate([L, b[4:, 0]])) >= limit:
+            raise UnassemblableLengths("the lengths break the transmission-angle rule")
         return solve_mass_distribution(L, case_indices, scale, b, rpm=rpm, samples=samples,
                                        duration=duration, g=g, regressor=regressor,
                                        gradient=True, time_limit=time_limit)

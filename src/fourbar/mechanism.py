@@ -9,9 +9,12 @@ Read from the built-in benchmark or from a user's TOML file::
     L1 = [0.09, 0.11]   # base box's bounds ("b1" scaled to this design when absent)
     [motion]
     rpm = 300           # optional, default 300
+    [constraints]       # optional
+    min_transmission_angle = 40   # deg: mu stays within [40, 140] deg (the optimisers' rule)
 
 Bounds alone may also come from a TOML file with only a ``[bounds]`` table.
 """
+import dataclasses
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,16 +29,41 @@ from .io import UsageError, read_toml
 
 @dataclass(frozen=True)
 class Mechanism:
-    """Original design (16,), bounds (16, 2) as [low, high], crank speed in rpm."""
+    """Original design (16,), bounds (16, 2) as [low, high], crank speed in rpm, and
+    the optimisers' rule: the least transmission angle in degrees (None: no rule)."""
     name: str
     original: np.ndarray
     bounds: np.ndarray
     bounds_name: str
     rpm: float = benchmark.RPM
+    min_transmission_angle: float | None = None
 
     @property
     def grid(self) -> dict:
+        """The time grid (keywords of :func:`fourbar.objectives`), without the rule."""
         return grid_for(self.rpm)
+
+    @property
+    def rule(self) -> dict:
+        """The rule as keywords of :func:`fourbar.objectives` (empty without one)."""
+        if self.min_transmission_angle is None:
+            return {}
+        return {"min_transmission_angle": self.min_transmission_angle}
+
+    def replace(self, **changes) -> "Mechanism":
+        """A copy with some fields changed (``dataclasses.replace``), validated."""
+        mech = dataclasses.replace(self, **changes)
+        validate(mech)
+        return mech
+
+
+def check_transmission_limit(deg, where: str) -> float | None:
+    """The least transmission angle in degrees, checked: None or a number in [0, 90]."""
+    if deg is None:
+        return None
+    if isinstance(deg, bool) or not isinstance(deg, (int, float)) or not (math.isfinite(deg) and 0 <= deg <= 90):
+        raise UsageError(f"{where}: min_transmission_angle must be a number of degrees in [0, 90], got {deg!r}")
+    return float(deg)
 
 
 def _bounds_table(table, base: np.ndarray, where: str) -> np.ndarray:
@@ -83,16 +111,25 @@ def load_mechanism(path) -> Mechanism:
     rpm = motion.get("rpm", benchmark.RPM)
     if isinstance(rpm, bool) or not isinstance(rpm, (int, float)) or not (math.isfinite(rpm) and rpm > 0):
         raise UsageError(f"{where}: [motion] rpm must be a positive number, got {rpm!r}")
+    constraints = data.get("constraints", {})
+    if not isinstance(constraints, dict):
+        raise UsageError(f"{where}: [constraints] must be a table (e.g. min_transmission_angle = 40)")
+    limit = check_transmission_limit(constraints.get("min_transmission_angle"), f"{where}: [constraints]")
     # Unlisted bounds follow the "b1" rules around this design (a non-physical
     # design is rejected by validate() before its odd box could matter).
     bounds = _bounds_table(data.get("bounds", {}), benchmark.box(x, **benchmark.BOX_RULES["b1"]), where)
-    mech = Mechanism(Path(path).stem, x, bounds, where if "bounds" in data else "b1 (scaled)", float(rpm))
+    mech = Mechanism(Path(path).stem, x, bounds, where if "bounds" in data else "b1 (scaled)", float(rpm), limit)
     validate(mech)
     return mech
 
 
 def validate(mech: Mechanism) -> None:
-    """The original design must be physical, assemble, and lie inside its bounds."""
+    """The original design must be physical, assemble, and lie inside its bounds.
+
+    It need not meet the transmission-angle rule (B1 does not meet 40 deg): the rule
+    binds the optimised designs, and the reductions are against the original's F_j.
+    """
+    check_transmission_limit(mech.min_transmission_angle, mech.name)
     try:
         check_design(mech.original, **mech.grid)
     except InfeasibleDesign as e:

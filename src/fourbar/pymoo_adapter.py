@@ -17,6 +17,10 @@ design that is not physical or that the evaluator finds infeasible anyway. In bo
 cases an infeasible row's ``F`` is :data:`PENALTY` in every objective (pymoo's
 normalisations need finite values), so an algorithm that ignores constraints only
 sees very bad designs.
+
+With a transmission-angle rule (``case_problem.min_transmission_angle``, degrees)
+there is always a constraint: ``G = max(assembly, rule)``, the rule's part being
+``radians(limit) - worst transmission angle`` in rad (1 where the crank cannot turn).
 """
 from __future__ import annotations
 
@@ -25,6 +29,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from pymoo.core.problem import Problem
 
+from .assembly import worst_transmission_angle
 from .design import DESIGN_VARIABLES
 
 if TYPE_CHECKING:
@@ -83,7 +88,7 @@ class PymooCaseProblem(Problem):
 
     def __init__(self, case_problem: CaseProblem):
         self.case_problem = case_problem
-        self.constrained = can_be_infeasible(case_problem.bounds)
+        self.constrained = can_be_infeasible(case_problem.bounds) or case_problem.min_transmission_angle is not None
         super().__init__(n_var=case_problem.d, n_obj=case_problem.n_obj,
                          n_ieq_constr=1 if self.constrained else 0,
                          xl=case_problem.lower.copy(), xu=case_problem.upper.copy(), vtype=float)
@@ -95,4 +100,8 @@ class PymooCaseProblem(Problem):
         out["F"] = np.where(bad[:, None], PENALTY, F)
         if self.constrained:
             G = assembly_violation(X)
+            limit = self.case_problem.min_transmission_angle
+            if limit is not None:
+                mu = worst_transmission_angle(X)
+                G = np.maximum(G, np.where(np.isnan(mu), 1.0, np.radians(limit) - mu))
             out["G"] = np.where(bad, np.maximum(G, 1.0), G)[:, None]

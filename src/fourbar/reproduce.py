@@ -37,16 +37,22 @@ def _finished(path: Path, want: dict):
     return r if same_run(r, want, DEFAULT_CAP) else None
 
 
-def reproduce(out: Path, seed: int, iterations=None, evaluations=None, quiet=True, figures=True):
-    """Run the 10 runs of Table 3 (skipping finished ones) and write table3.md/.csv."""
+def reproduce(out: Path, seed: int, iterations=None, evaluations=None, quiet=True, figures=True,
+              min_transmission_angle=None):
+    """Run the 10 runs of Table 3 (skipping finished ones) and write table3.md/.csv.
+
+    ``min_transmission_angle`` (degrees) puts the transmission-angle rule on every run;
+    the reductions stay against the original B1 (which breaks a 40 deg rule).
+    """
     out.mkdir(parents=True, exist_ok=True)
     if iterations is None and evaluations is None:
         iterations = DEFAULT_ITERATIONS
     results = []
     for folder, case, alg, bounds in reproduce_runs():
-        mech = builtin(bounds)
+        mech = builtin(bounds).replace(min_transmission_angle=min_transmission_angle)
         want = {"case": case, "algorithm": alg, "balanced": False, "seed": seed, "mechanism": mech.name,
-                "bounds": bounds, "rpm": mech.rpm, "original_design": as_dict(mech.original),
+                "bounds": bounds, "rpm": mech.rpm, "min_transmission_angle": mech.min_transmission_angle,
+                "original_design": as_dict(mech.original),
                 "termination": {"iterations": iterations, "evaluations": evaluations}}
         done = _finished(out / folder, want)
         if done is None:
@@ -84,6 +90,11 @@ def buildable_cell(b) -> str:
     return "no (" + "; ".join(why + (["L4"] if b.get("ground_length_changed") else [])) + ")"
 
 
+def _rule_note(results) -> str:
+    rules = {r.get("min_transmission_angle") for _, r in results} - {None}
+    return "".join(f", with the transmission angle kept within [{d:g}, {180 - d:g}] deg" for d in sorted(rules))
+
+
 def _column_title(r: dict) -> str:
     from .optim import label
     return f"Case {r['case']} {label(r['algorithm'])}" + (" (wide)" if r["bounds"] == "b1-wide" else "")
@@ -95,7 +106,8 @@ def table3(results):
     ``results`` is a list of (folder, result dict); returns (markdown, csv) texts.
     """
     lines = ["# Percentage decrease relative to the original design (B1)", "",
-             "Bold: the quantities the run's case minimises. Runs by `fourbar reproduce`. "
+             "Bold: the quantities the run's case minimises. Runs by `fourbar reproduce`"
+             + _rule_note(results) + ". "
              "Certificate rows: the design's smallest reduction over its case's objectives (D), "
              "the largest smallest reduction any mass distribution within the bounds reaches at "
              "the design's lengths (B, a certified bound), and B - D in percentage points.", "",

@@ -40,7 +40,7 @@ HV_CHECKPOINTS = 10
 #: The fields of a result that say which run it is: a finished run with the same
 #: values (and the same archive cap) need not run again.
 IDENTITY = ("case", "algorithm", "balanced", "seed", "mechanism", "bounds", "bounds_box", "rpm",
-            "termination", "original_design")
+            "min_transmission_angle", "termination", "original_design")
 
 
 def _algorithm(name: str):
@@ -192,7 +192,8 @@ def run_settings(mech: Mechanism, problem, algorithm: str, seed: int, terminatio
             "algorithm": algorithm, "balanced": problem.balanced, "rule": rule, "seed": seed,
             "mechanism": mech.name, "bounds": mech.bounds_name,
             "bounds_box": {n: [float(lo), float(hi)] for n, (lo, hi) in zip(DESIGN_VARIABLES, mech.bounds)},
-            "rpm": mech.rpm, "termination": dict(termination_args)}
+            "rpm": mech.rpm, "min_transmission_angle": mech.min_transmission_angle,
+            "termination": dict(termination_args)}
 
 
 def same_run(result, want: dict, archive_cap: int | None = None) -> bool:

@@ -67,6 +67,7 @@ def run_task(spec: dict) -> dict:
 def study_settings(mech: Mechanism, evaluations: int, balanced: bool, archive_cap: int) -> dict:
     return {"evaluations": int(evaluations), "balanced": bool(balanced), "mechanism": mech.name,
             "bounds": mech.bounds_name, "rpm": float(mech.rpm), "archive_cap": int(archive_cap),
+            "min_transmission_angle": mech.min_transmission_angle,
             # the numbers, not only the file names: an edited mechanism file is another study
             "original_design": as_dict(mech.original),
             "bounds_box": {n: [float(lo), float(hi)] for n, (lo, hi) in zip(DESIGN_VARIABLES, mech.bounds)}}
