@@ -170,7 +170,9 @@ def test_balanced_mode_minimises_the_largest_ratio():
     assert worst == pytest.approx(bal["balanced_reduction_percent"], abs=1e-9)
     assert worst >= min(plain["reduction_percent"][n] for n in names)
     H = np.array([[h[n] / bal["original_objectives"][n] for n in names] for h in bal["history"]])
-    assert np.all(np.diff(H.max(axis=1)) <= 1e-15) and H.max(axis=1)[0] <= 1.0
+    # the original enters the population through the unit cube (lower + u * width), which
+    # may move m1, m2 by an ulp: its ratio is 1 to within rounding
+    assert np.all(np.diff(H.max(axis=1)) <= 1e-15) and H.max(axis=1)[0] <= 1.0 + 4 * np.finfo(float).eps
 
 
 def test_small_archive_cap_prunes_and_says_so():

@@ -25,20 +25,29 @@ BOX_RULES = {
 }
 
 
+def _decimal(v: float) -> float:
+    """``v`` to 15 significant digits: 0.9 * 0.1 is 0.09, not 0.09000000000000001
+    (a change of at most a few ulp, so written boxes read as the numbers meant)."""
+    return float(f"{v:.15g}")
+
+
 def box(original, length, ratio, dmax) -> np.ndarray:
-    """Bounds (16, 2) of [low, high] by the box rules (:data:`BOX_RULES`) around ``original`` (16,)."""
+    """Bounds (16, 2) of [low, high] by the box rules (:data:`BOX_RULES`) around ``original`` (16,).
+
+    The products are rounded to 15 significant digits (:func:`_decimal`); +-pi is pi.
+    """
     x = dict(as_dict(original))
     rows = []
     for name in DESIGN_VARIABLES:
         v = x[name]
         if name.startswith("L"):
-            rows.append((v * (1 - length), v * (1 + length)))
+            rows.append((_decimal(v * (1 - length)), _decimal(v * (1 + length))))
         elif name.startswith("alpha"):
             rows.append((-math.pi, math.pi))
         elif name[0] in "mJ":
-            rows.append((v * ratio[0], v * ratio[1]))
+            rows.append((_decimal(v * ratio[0]), _decimal(v * ratio[1])))
         else:  # d_p: up to a multiple of the original length of link p
-            rows.append((0.0, dmax * x[f"L{name[1]}"]))
+            rows.append((0.0, _decimal(dmax * x[f"L{name[1]}"])))
     return np.array(rows)
 
 

@@ -75,16 +75,42 @@ def _with_rule(mech, args):
 
 
 def _mechanism_from_args(args):
+    """The run's mechanism: --mechanism or B1, with --design as its original (optimize),
+    --bounds, --rpm and --min-transmission-angle applied."""
     from .mechanism import builtin, load_bounds, load_mechanism
 
-    if args.mechanism:
-        mech = load_mechanism(args.mechanism)
-        if args.bounds:
-            box, name = load_bounds(args.bounds)
-            mech = mech.replace(bounds=box, bounds_name=name)
-    else:
+    mech = load_mechanism(args.mechanism) if args.mechanism else None
+    design = getattr(args, "design", None)
+    if design:
+        mech = _with_original(mech, design, args.bounds)
+    elif mech is None:
         mech = builtin(args.bounds or "b1")
+    elif args.bounds:
+        box, name = load_bounds(args.bounds)
+        mech = mech.replace(bounds=box, bounds_name=name)
+    if getattr(args, "rpm", None) is not None:
+        mech = mech.replace(rpm=args.rpm)
     return _with_rule(mech, args)
+
+
+def _with_original(mech, path, bounds):
+    """``mech`` (None: B1) with the design of ``path`` (a design file or a result.json) as
+    its original; bounds from --bounds, else the mechanism file's, else the "b1" rules
+    scaled to the design."""
+    from . import benchmark
+    from .io import read_design_source
+    from .mechanism import builtin, load_bounds
+
+    src = read_design_source(path)
+    base = mech if mech is not None else builtin("b1")
+    if bounds:
+        box, box_name = load_bounds(bounds)
+    elif mech is not None:
+        box, box_name = mech.bounds, mech.bounds_name
+    else:
+        box, box_name = benchmark.box(src.design, **benchmark.BOX_RULES["b1"]), "b1 (scaled)"
+    return base.replace(name=src.label, original=src.design, bounds=box, bounds_name=box_name,
+                        rpm=base.rpm if src.rpm is None else src.rpm)
 
 
 def _rule_line(deg, facts, who="the design") -> str:
@@ -109,11 +135,12 @@ def _print_measures(series):
     print(f"({F_J_MEANING}; peak = max |f| over the samples, RMS over one revolution)")
 
 
-def cmd_simulate(args):
-    from . import benchmark, evaluate, plots
-    from .assembly import facts_line, kinematic_facts
-    from .io import read_design_json, write_series_csv
-    from .measures import series_header
+def _one_design(args):
+    """(design (16,), rpm, label, rule) from --mechanism or --design (a design file or a
+    result.json: its optimised design and rpm), default B1; --rpm and
+    --min-transmission-angle (where the command has them) win."""
+    from . import benchmark
+    from .io import read_design_source
     from .mechanism import load_mechanism
 
     if args.design and args.mechanism:
@@ -121,15 +148,24 @@ def cmd_simulate(args):
     rule = None
     if args.mechanism:
         mech = load_mechanism(args.mechanism)
-        x, rpm, label, rule = mech.original, mech.rpm, str(args.mechanism), mech.min_transmission_angle
+        x, rpm, label, rule = mech.original, mech.rpm, mech.name, mech.min_transmission_angle
     elif args.design:
-        x, rpm, label = read_design_json(args.design), benchmark.RPM, str(args.design)
+        x, rpm, label = read_design_source(args.design)
     else:
-        x, rpm, label = benchmark.ORIGINAL, benchmark.RPM, "B1 original"
-    if args.rpm is not None:
-        rpm = args.rpm
-    if args.min_transmission_angle is not None:
+        x, rpm, label = benchmark.ORIGINAL, None, "B1 original"
+    rpm = args.rpm if args.rpm is not None else (benchmark.RPM if rpm is None else rpm)
+    if getattr(args, "min_transmission_angle", None) is not None:
         rule = args.min_transmission_angle
+    return x, rpm, label, rule
+
+
+def cmd_simulate(args):
+    from . import evaluate, plots
+    from .assembly import facts_line, kinematic_facts
+    from .io import write_series_csv
+    from .measures import series_header
+
+    x, rpm, label, rule = _one_design(args)
     grid = evaluate.grid_for(rpm)
     series = evaluate.responses(x, **grid)  # raises InfeasibleDesign with the reason
     print(f"{label} at {rpm:g} rpm: one revolution in {grid['samples'] - 1} steps of "
@@ -142,7 +178,7 @@ def cmd_simulate(args):
     if args.csv:
         cols = ["t", "theta1", "theta2", "theta3", *RESPONSES]
         write_series_csv(args.csv, series, cols, header=[series_header(c) for c in cols])
-        print(f"wrote {args.csv}")
+        print(f"wrote {args.csv} ({label}, {rpm:g} rpm)")
     if args.plot:
         plots.responses_figure(args.plot, [(label, series)], title=f"{label}, {rpm:g} rpm")
         print(f"wrote {args.plot}")
@@ -155,25 +191,17 @@ _PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
 
 
 def _designs_to_draw(args):
-    """([(label, x)], rpm) from RESULT.json, --mechanism or --design (default B1)."""
-    from . import benchmark
-    from .io import read_design_json, read_result_json
-    from .mechanism import load_mechanism
+    """([(label, x)], rpm, title) from RESULT.json, else :func:`_one_design`."""
+    from .io import read_result_json
 
-    given = [a for a in (args.result, args.mechanism, args.design) if a]
-    if len(given) > 1:
+    if sum(bool(a) for a in (args.result, args.mechanism, args.design)) > 1:
         raise UsageError("give one of RESULT.json, --mechanism or --design")
     if args.result:
-        x, x0, rpm = read_result_json(args.result)
-        designs = [("original", x0), ("optimised", x)]
-    elif args.mechanism:
-        mech = load_mechanism(args.mechanism)
-        designs, rpm = [(Path(args.mechanism).stem, mech.original)], mech.rpm
-    elif args.design:
-        designs, rpm = [(Path(args.design).stem, read_design_json(args.design))], benchmark.RPM
-    else:
-        designs, rpm = [("B1 original", benchmark.ORIGINAL)], benchmark.RPM
-    return designs, (args.rpm if args.rpm is not None else rpm)
+        x, x0, rpm, name = read_result_json(args.result)
+        rpm = args.rpm if args.rpm is not None else rpm
+        return [("original", x0), ("optimised", x)], rpm, name
+    x, rpm, label, _ = _one_design(args)
+    return [(label, x)], rpm, label
 
 
 def cmd_draw(args):
@@ -185,12 +213,13 @@ def cmd_draw(args):
         raise UsageError(f"--out must end in {', '.join(_PICTURE_SUFFIXES)}, got {out.name!r}")
     if args.animate and Path(args.animate).suffix.lower() != ".gif":
         raise UsageError(f"--animate must end in .gif, got {Path(args.animate).name!r}")
-    designs, rpm = _designs_to_draw(args)
+    designs, rpm, name = _designs_to_draw(args)
+    print(f"{name} at {rpm:g} rpm, crank at {args.angle:g} deg")
     for label, x in designs:
         evaluate.check_design(x, **evaluate.grid_for(rpm))  # one line on why not
         print(f"{label}: {facts_line(kinematic_facts(x))}")
     if out is not None:
-        drawing.comparison_figure(out, designs, math.radians(args.angle))
+        drawing.comparison_figure(out, designs, math.radians(args.angle), title=f"{name}, {rpm:g} rpm")
         print(f"wrote {out}")
     if args.animate:
         label, x = designs[-1]  # the arrow to the original's scale: the balancing shows
@@ -209,6 +238,8 @@ def _print_run_summary(r, out):
     print(f"case {r['case']}, {label(r['algorithm'])}{mode}, seed {r['seed']}: "
           f"{r['evaluations']} evaluations in {r['wall_time_s']:.2f} s")
     print(f"{r['mechanism']} at {r['rpm']:g} rpm, bounds {r['bounds']}")
+    if r.get("start_design"):
+        print("started from the given design (--start); reductions against the original")
     print(f"{'':8s} {'F_j':>25s} {'':12s} {'peak':>25s}")
     print(f"{'response':8s} {'original':>12s} {'optimised':>12s} {'reduction %':>12s} "
           f"{'original':>12s} {'optimised':>12s} unit")
@@ -239,7 +270,7 @@ def _print_run_summary(r, out):
               f"{cert['gap_points']:.3f} points below")
     elif "error" in cert:
         print(f"certificate: none ({cert['error']})")
-    print(f"results in {out}/")
+    print(f"results in {out}/ (design.json and mechanism.toml: the optimised design, to pass on)")
 
 
 def _check_rule_at_fixed_lengths(mech):
@@ -261,10 +292,14 @@ def cmd_optimize(args):
         from .counterweights import cli_counterweights
         _check_rule_at_fixed_lengths(mech)
         return cli_counterweights(mech, args.case, args.balanced, args.mechanism, out)
+    start = None
+    if args.start:
+        from .io import read_design_source
+        start = read_design_source(args.start).design
     try:
         r = run_optimization(mech, args.case, args.algorithm, args.seed, iterations=args.iterations,
                              evaluations=args.evaluations, out=out, quiet=args.quiet,
-                             balanced=args.balanced, archive_cap=args.archive_cap)
+                             balanced=args.balanced, archive_cap=args.archive_cap, start=start)
     except KeyboardInterrupt:
         print(f"fourbar: interrupted; best result so far written to {out / 'result.json'}", file=sys.stderr)
         return 130
@@ -316,7 +351,8 @@ def cmd_study(args):
 
 def _add_simulate(sub):
     s = sub.add_parser("simulate", help="responses of one design over a revolution")
-    s.add_argument("--design", metavar="FILE.json", help="JSON object of the 16 design variables (default: B1 original)")
+    s.add_argument("--design", metavar="FILE.json", help="JSON object of the 16 design variables, or a run's "
+                   "result.json (its optimised design and rpm) (default: B1 original)")
     s.add_argument("--mechanism", metavar="FILE.toml", help="mechanism file; its [design] and [motion] are used")
     s.add_argument("--csv", metavar="OUT.csv", help="write the time series")
     s.add_argument("--plot", metavar="OUT.png", help="draw the responses over the revolution")
@@ -329,7 +365,8 @@ def _add_draw(sub):
     d = sub.add_parser("draw", help="picture of the linkage (and an animated revolution)")
     d.add_argument("result", nargs="?", metavar="RESULT.json",
                    help="a run's result.json: the original and the optimised design side by side")
-    d.add_argument("--design", metavar="FILE.json", help="JSON object of the 16 design variables")
+    d.add_argument("--design", metavar="FILE.json", help="JSON object of the 16 design variables, or a "
+                   "result.json (its optimised design alone)")
     d.add_argument("--mechanism", metavar="FILE.toml", help="mechanism file; its [design] and [motion]")
     d.add_argument("--angle", type=_finite_float, default=0.0, metavar="DEG",
                    help="crank angle theta1 in degrees (default 0)")
@@ -345,7 +382,9 @@ def _add_draw(sub):
 
 def _add_mechanism_options(p):
     p.add_argument("--bounds", help="b1 | b1-wide | FILE.toml with a [bounds] table (default b1)")
-    p.add_argument("--mechanism", metavar="FILE.toml", help="your own mechanism: [design], [bounds], [motion]")
+    p.add_argument("--mechanism", metavar="FILE.toml",
+                   help="your own mechanism: [design], [bounds], [motion], [constraints]")
+    p.add_argument("--rpm", type=_positive_float, help="crank speed (default the mechanism's or result's, else 300)")
     p.add_argument("--balanced", action="store_true",
                    help="minimise the largest F_j/F_j(original) of the case (one objective)")
     _add_rule_option(p)
@@ -375,6 +414,12 @@ def _add_optimize(sub):
                    help="fa | cs | hcsfa (default) | nsga2 (pymoo's NSGA-II) | convex (the certified "
                         "length search, with --balanced) | a registered one")
     o.add_argument("--seed", type=int, default=1)
+    o.add_argument("--design", metavar="FILE.json",
+                   help="the original design (reductions are against it) instead of the mechanism's: a "
+                        "design file or a result.json (its optimised design and rpm); bounds from --bounds, "
+                        "else the mechanism file's, else the b1 rules scaled to it")
+    o.add_argument("--start", metavar="FILE.json",
+                   help="a design (file or result.json) placed in the initial population instead of the original")
     o.add_argument("--counterweights", action="store_true",
                    help="keep the lengths and links, add counterweights (the mechanism's [counterweights] "
                         "table): the exact optimum and the parts")

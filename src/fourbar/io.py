@@ -1,4 +1,6 @@
 """Reading user files and writing results atomically (never a half-written file)."""
+from __future__ import annotations
+
 import csv
 import io
 import json
@@ -7,6 +9,7 @@ import os
 import tempfile
 import tomllib
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -104,51 +107,121 @@ def write_series_csv(path, series: dict, columns, header=None) -> None:
     atomic_write_text(path, buf.getvalue())
 
 
-def read_design_json(path) -> np.ndarray:
-    """A design file: a JSON object mapping the 16 names to numbers -> array (16,)."""
+def _read_json(path, what: str):
+    """The JSON in ``path`` (a folder: its result.json), or a one-line UsageError."""
     path = Path(path)
+    if path.is_dir() and (path / "result.json").is_file():
+        path = path / "result.json"
     try:
-        text = path.read_text()
+        return path, json.loads(path.read_text())
     except FileNotFoundError:
-        raise UsageError(f"design file not found: {path}") from None
+        raise UsageError(f"{what} file not found: {path}") from None
+    except IsADirectoryError:
+        raise UsageError(f"{path} is a folder without a result.json") from None
     except OSError as e:
-        raise UsageError(f"cannot read design file {path}: {e.strerror}") from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise UsageError(f"{path}: invalid JSON ({e.msg} at line {e.lineno})") from None
-    if not isinstance(data, dict):
-        raise UsageError(f"{path}: expected a JSON object mapping the 16 design variables "
-                         f"({' '.join(DESIGN_VARIABLES)}) to numbers")
+        raise UsageError(f"cannot read {what} file {path}: {e.strerror}") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as e:
+        raise UsageError(f"{path}: invalid JSON ({e})") from None
+
+
+def is_result(data) -> bool:
+    """Is this JSON object a run's result (it has ``design`` and ``original_design``)?"""
+    return isinstance(data, dict) and isinstance(data.get("design"), dict) \
+        and isinstance(data.get("original_design"), dict)
+
+
+def _vector(data, path, what="design") -> np.ndarray:
     try:
         return as_vector(data)
     except (ValueError, TypeError) as e:  # names or types (as_vector)
-        raise UsageError(f"{path}: {e}") from None
+        raise UsageError(f"{path}: {what}: {e}" if what != "design" else f"{path}: {e}") from None
 
 
-def read_result_json(path):
-    """A run's ``result.json`` -> (optimised design (16,), original design (16,), rpm)."""
-    path = Path(path)
-    try:
-        data = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise UsageError(f"result file not found: {path}") from None
-    except IsADirectoryError:
-        raise UsageError(f"{path} is a folder; give the result.json in it") from None
-    except OSError as e:
-        raise UsageError(f"cannot read result file {path}: {e.strerror}") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as e:
-        raise UsageError(f"{path}: invalid JSON ({e})") from None
-    if not (isinstance(data, dict) and isinstance(data.get("design"), dict)
-            and isinstance(data.get("original_design"), dict)):
-        raise UsageError(f"{path}: not a fourbar result (no 'design' and 'original_design' objects)")
+def _result_rpm(data, path) -> float:
     rpm = data.get("rpm", 300.0)
     if isinstance(rpm, bool) or not isinstance(rpm, (int, float)) or not (math.isfinite(rpm) and rpm > 0):
         raise UsageError(f"{path}: rpm must be a positive number, got {rpm!r}")
-    try:
-        return as_vector(data["design"]), as_vector(data["original_design"]), float(rpm)
-    except InfeasibleDesign as e:
-        raise UsageError(f"{path}: {e}") from None
+    return float(rpm)
+
+
+def _result_design(data, path) -> np.ndarray:
+    if data.get("feasible") is False:
+        raise UsageError(f"{path}: the run found no feasible design")
+    return _vector(data["design"], path, "design")
+
+
+def read_design_json(path) -> np.ndarray:
+    """A design file: a JSON object mapping the 16 names to numbers -> array (16,).
+
+    A run's ``result.json`` (or its folder) is read as its optimised design
+    (:func:`read_design_source` also gives its rpm).
+    """
+    return read_design_source(path).design
+
+
+class DesignSource(NamedTuple):
+    """What :func:`read_design_source` read."""
+    design: np.ndarray
+    rpm: float | None
+    label: str
+
+
+def read_design_source(path) -> DesignSource:
+    """A design file or a run's ``result.json`` (or its folder).
+
+    Returns
+    -------
+    DesignSource
+        ``design`` (16,), SI units; ``rpm``: the run's crank speed for a result, None
+        for a design file (which has no speed); ``label``: the file's stem, or for a
+        result ``"<mechanism> optimised (<path>)"``.
+    """
+    path, data = _read_json(path, "design")
+    if is_result(data):
+        label = f"{data.get('mechanism', 'result')} optimised ({path})"
+        return DesignSource(_result_design(data, path), _result_rpm(data, path), label)
+    if not isinstance(data, dict):
+        raise UsageError(f"{path}: expected a JSON object mapping the 16 design variables "
+                         f"({' '.join(DESIGN_VARIABLES)}) to numbers, or a run's result.json")
+    return DesignSource(_vector(data, path), None, path.stem)
+
+
+def read_result_json(path):
+    """A run's ``result.json`` (or its folder) -> (optimised design (16,), original
+    design (16,), rpm, the mechanism's name)."""
+    path, data = _read_json(path, "result")
+    if not is_result(data):
+        raise UsageError(f"{path}: not a fourbar result (no 'design' and 'original_design' objects)")
+    return (_result_design(data, path), _vector(data["original_design"], path, "original_design"),
+            _result_rpm(data, path), str(data.get("mechanism", path)))
+
+
+def toml_number(v: float) -> str:
+    """A float as TOML: the shortest text that reads back to the same float (``repr``)."""
+    v = float(v)
+    if not math.isfinite(v):
+        raise ValueError(f"TOML mechanism files hold finite numbers, got {v!r}")
+    return repr(v)
+
+
+def mechanism_toml(design, bounds=None, rpm=None, constraints=None, comment="") -> str:
+    """A mechanism file's text: ``[design]``, ``[bounds]``, ``[motion]``, ``[constraints]``.
+
+    ``design`` (16,) and ``bounds`` (16, 2) in SI units, :data:`DESIGN_VARIABLES`
+    order; ``constraints`` a dict of numbers (e.g. ``{"min_transmission_angle": 40}``,
+    degrees). Numbers are the shortest that round-trip (:func:`toml_number`).
+    """
+    lines = [f"# {c}" if c else "#" for c in comment.splitlines()]
+    lines += ["# SI units: m, rad, kg, kg m^2; rpm; transmission angle in degrees.", "", "[design]"]
+    lines += [f"{n} = {toml_number(v)}" for n, v in zip(DESIGN_VARIABLES, design)]
+    if bounds is not None:
+        lines += ["", "[bounds]", "# name = [low, high]"]
+        lines += [f"{n} = [{toml_number(lo)}, {toml_number(hi)}]" for n, (lo, hi) in zip(DESIGN_VARIABLES, bounds)]
+    if rpm is not None:
+        lines += ["", "[motion]", f"rpm = {toml_number(rpm)}"]
+    if constraints:
+        lines += ["", "[constraints]"] + [f"{k} = {toml_number(v)}" for k, v in constraints.items()]
+    return "\n".join(lines) + "\n"
 
 
 def read_toml(path) -> dict:

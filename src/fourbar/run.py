@@ -24,7 +24,7 @@ from .assembly import kinematic_facts
 from .cases import case_names, case_problem
 from .design import DESIGN_VARIABLES, RESPONSES, as_dict
 from .evaluate import objectives, responses
-from .io import UsageError, write_series_csv
+from .io import UsageError, atomic_write_json, atomic_write_text, mechanism_toml, write_series_csv
 from .measures import F_J_MEANING, response_measures, series_header
 from .mechanism import Mechanism
 from .progress import ProgressBar
@@ -40,7 +40,7 @@ HV_CHECKPOINTS = 10
 #: The fields of a result that say which run it is: a finished run with the same
 #: values (and the same archive cap) need not run again.
 IDENTITY = ("case", "algorithm", "balanced", "seed", "mechanism", "bounds", "bounds_box", "rpm",
-            "min_transmission_angle", "termination", "original_design")
+            "min_transmission_angle", "termination", "original_design", "start_design")
 
 
 def _algorithm(name: str):
@@ -109,8 +109,11 @@ def _progress_callback(bar: ProgressBar):
 
 def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, iterations=None,
                      evaluations=None, out=None, quiet=True, figures=True, balanced=False,
-                     archive_cap=DEFAULT_CAP) -> dict:
+                     archive_cap=DEFAULT_CAP, start=None) -> dict:
     """Run one optimisation and (with ``out``) write its files; return the result dict.
+
+    ``start`` (16,): a design placed in the initial population instead of the original
+    (inside the bounds; the reductions stay against the original).
 
     The original design is placed in the initial population, so under the paper's
     rule (Algorithm 2) the reported design is the original or better in every
@@ -131,6 +134,7 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
     if out is not None:  # fail on an unwritable folder now, not after the run
         Path(out).mkdir(parents=True, exist_ok=True)
     problem = case_problem(mech, case, balanced=balanced)
+    x0 = _start_design(problem, mech.original if start is None else start)
     try:
         archive = ParetoArchive(len(problem.objective_names), len(DESIGN_VARIABLES), archive_cap)
     except ValueError as e:
@@ -146,7 +150,7 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
 
     try:
         t0 = time.perf_counter()
-        res = minimize(problem, algorithm, term, seed=seed, x0=mech.original, callback=callback,
+        res = minimize(problem, algorithm, term, seed=seed, x0=x0, callback=callback,
                        rule="scalar" if balanced else None, archive=archive)
         wall = time.perf_counter() - t0  # the whole run's, archive and convergence included
         bookkeeping = res.archive_seconds + convergence.seconds
@@ -156,6 +160,7 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
         bar.close()
     result = {**run_settings(mech, problem, algorithm, seed, {"iterations": iterations, "evaluations": evaluations},
                              res.rule),
+              "start_design": None if start is None else as_dict(x0),
               **_outcome(res, problem, mech), "evaluations": int(res.evaluations), "iterations": int(res.iterations),
               "wall_time_s": wall, "archive_time_s": bookkeeping, "interrupted": bool(res.interrupted),
               "feasible": bool(res.feasible), **_archive_fields(archive, problem),
@@ -168,6 +173,16 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
     if res.interrupted:
         raise KeyboardInterrupt  # after the files: the CLI reports and exits 130
     return result
+
+
+def _start_design(problem, x) -> np.ndarray:
+    """The start design (16,), checked: a real design inside the bounds (one line otherwise)."""
+    x = np.asarray(x, dtype=np.float64)
+    for k, name in enumerate(DESIGN_VARIABLES):
+        if not problem.lower[k] <= x[k] <= problem.upper[k]:
+            raise UsageError(f"start design: {name} = {x[k]:g} is outside its bounds "
+                             f"[{problem.lower[k]:g}, {problem.upper[k]:g}]")
+    return problem.check_designs(x)[0]
 
 
 def run_certificate(res, problem, mech) -> dict | None:
@@ -256,9 +271,22 @@ def _archive_fields(archive, problem) -> dict:
             "balanced_member": balanced_member, "archive_info": archive.info()}
 
 
+def _write_design_files(out: Path, result: dict, mech: Mechanism, x: np.ndarray) -> None:
+    """design.json (the optimised design) and mechanism.toml (it, with the run's bounds,
+    rpm and rule: ``fourbar optimize --mechanism`` goes on from there)."""
+    from .optim import label
+
+    atomic_write_json(out / "design.json", as_dict(x))
+    comment = (f"The optimised design of fourbar optimize (case {result['case']}, {label(result['algorithm'])}"
+               f"{', balanced' if result.get('balanced') else ''}, seed {result['seed']}) on {mech.name},\n"
+               f"with the run's bounds ({mech.bounds_name}) and motion.")
+    atomic_write_text(out / "mechanism.toml", mechanism_toml(x, mech.bounds, mech.rpm, mech.rule, comment))
+
+
 def write_run(out: Path, result: dict, mech: Mechanism, figures=True):
     """result.json (its archive and history in result.npz beside it, :mod:`fourbar.results`),
-    responses.csv (optimised and original) and figures, atomically."""
+    design.json and mechanism.toml (the optimised design; with the run's bounds, motion
+    and rule), responses.csv (optimised and original) and figures, atomically."""
     from .optim import label
 
     out.mkdir(parents=True, exist_ok=True)
@@ -270,12 +298,13 @@ def write_run(out: Path, result: dict, mech: Mechanism, figures=True):
     series.update({f"original_{c}": s_orig[c] for c in cols[2:]})
     cols += [f"original_{c}" for c in cols[2:]]
     write_series_csv(out / "responses.csv", series, cols, header=[series_header(c) for c in cols])
+    _write_design_files(out, result, mech, x)
     if figures:
         from .drawing import comparison_figure
         from .plots import convergence_figure, responses_figure
         title = (f"Case {result['case']}, {label(result['algorithm'])}"
                  f"{' balanced' if result.get('balanced') else ''}, seed {result['seed']}"
-                 f" ({mech.name}, bounds {result['bounds']})")
+                 f" ({mech.name}, {mech.rpm:g} rpm, bounds {result['bounds']})")
         responses_figure(out / "responses.png", [("original", s_orig), ("optimised", s_opt)], title=title)
         comparison_figure(out / "mechanism.png", [("original", mech.original), ("optimised", x)], 0.0, title=title)
         names = result["objective_names"]
