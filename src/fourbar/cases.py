@@ -22,7 +22,7 @@ from numpy.typing import ArrayLike
 from .design import DESIGN_VARIABLES, RESPONSES, as_designs
 from .evaluate import objectives
 from .io import UsageError
-from .mechanism import Mechanism
+from .mechanism import Mechanism, validate
 from .optim import Problem
 from .quality import worst_ratios
 
@@ -88,6 +88,7 @@ class CaseProblem(Problem):
 
     def __init__(self, mech: Mechanism, case: int, balanced: bool = False):
         self.objective_names = case_names(case)
+        validate(mech)  # the original inside its bounds, among the rest
         self.case, self.balanced = int(case), bool(balanced)
         self.mechanism = mech
         self.indices = case_indices(case)
@@ -228,7 +229,7 @@ def problem(case: int, *, bounds: str | os.PathLike | None = None,
     >>> p(p.original_design).tolist()
     [[1.0, 1.0, 1.0]]
     """
-    from .mechanism import Mechanism as Mech, builtin, load_bounds, load_mechanism, validate
+    from .mechanism import Mechanism as Mech, builtin, load_bounds, load_mechanism
 
     if mechanism is None:
         mech = builtin("b1" if bounds is None else bounds)
@@ -243,5 +244,4 @@ def problem(case: int, *, bounds: str | os.PathLike | None = None,
         mech = dataclasses.replace(mech, rpm=float(rpm))
     if min_transmission_angle is not None:
         mech = dataclasses.replace(mech, min_transmission_angle=min_transmission_angle)
-    validate(mech)
     return CaseProblem(mech, case, balanced)

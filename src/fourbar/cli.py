@@ -8,15 +8,20 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import signal
+import warnings
 import sys
 from pathlib import Path
 
 from .archive import DEFAULT_CAP
 from .design import RESPONSES, UNITS, InfeasibleDesign
-from .io import UsageError
+from .io import InputWarning, UsageError
 
 DEFAULT_ALGORITHM = "hcsfa"
+MAX_FRAMES = 3600           # a GIF of more frames than this is a typo, not a wish
+MAX_SEEDS = 10_000
+MAX_WORKERS = 4 * (os.cpu_count() or 1)  # worker processes of a local Dask cluster
 
 
 class _Parser(argparse.ArgumentParser):
@@ -34,22 +39,57 @@ def _number(text, ok, what):
     return v
 
 
-def _positive_float(text):
-    return _number(text, lambda v: v > 0, "positive number")
-
-
 def _finite_float(text):
     return _number(text, lambda v: True, "finite number")
 
 
-def positive_int(text):
+def _integer(text, lo, hi=None):
     try:
         v = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"invalid int value: {text!r}") from None
-    if v < 1:
-        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}")
+    if v < lo:
+        what = "a positive integer" if lo == 1 else f"an integer >= {lo}"
+        raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}")
+    if hi is not None and v > hi:
+        raise argparse.ArgumentTypeError(f"must be an integer <= {hi}, got {text!r}")
     return v
+
+
+def positive_int(text):
+    return _integer(text, 1)
+
+
+def _seed(text):
+    return _integer(text, 0)  # numpy's SeedSequence takes non-negative integers
+
+
+def _at_most(hi):
+    """A positive integer up to ``hi``, as an argparse type."""
+    def check(text):
+        return _integer(text, 1, hi)
+    return check
+
+
+def _rpm(text):
+    from .io import RPM_RANGE
+
+    lo, hi = RPM_RANGE
+    v = _number(text, lambda v: v > 0, "positive number")
+    if not lo <= v <= hi:
+        raise argparse.ArgumentTypeError(f"must be a crank speed within [{lo:g}, {hi:g}] rpm, got {text!r}")
+    return v
+
+
+def _output_file(path, option):
+    """Fail now, not after the work, when an output file names a folder."""
+    if path and Path(path).is_dir():
+        raise UsageError(f"{option} {path} is a folder; give a file name")
+
+
+def _output_folder(path, option="--out"):
+    if Path(path).exists() and not Path(path).is_dir():
+        raise UsageError(f"{option} {path} is a file, not a folder")
 
 
 def _algorithm_names():
@@ -165,6 +205,8 @@ def cmd_simulate(args):
     from .io import write_series_csv
     from .measures import series_header
 
+    _output_file(args.csv, "--csv")
+    _output_file(args.plot, "--plot")
     x, rpm, label, rule = _one_design(args)
     grid = evaluate.grid_for(rpm)
     series = evaluate.responses(x, **grid)  # raises InfeasibleDesign with the reason
@@ -213,6 +255,8 @@ def cmd_draw(args):
         raise UsageError(f"--out must end in {', '.join(_PICTURE_SUFFIXES)}, got {out.name!r}")
     if args.animate and Path(args.animate).suffix.lower() != ".gif":
         raise UsageError(f"--animate must end in .gif, got {Path(args.animate).name!r}")
+    _output_file(out, "--out")
+    _output_file(args.animate, "--animate")
     designs, rpm, name = _designs_to_draw(args)
     print(f"{name} at {rpm:g} rpm, crank at {args.angle:g} deg")
     for label, x in designs:
@@ -286,6 +330,7 @@ def _check_rule_at_fixed_lengths(mech):
 def cmd_optimize(args):
     from .run import run_optimization
 
+    _output_folder(args.out)
     mech = _mechanism_from_args(args)
     out = Path(args.out)
     if args.counterweights:
@@ -310,6 +355,7 @@ def cmd_optimize(args):
 def cmd_reproduce(args):
     from .reproduce import reproduce
 
+    _output_folder(args.out)
     out = Path(args.out)
     try:
         reproduce(out, args.seed, iterations=args.iterations, evaluations=args.evaluations, quiet=args.quiet,
@@ -330,6 +376,7 @@ def _sigterm_as_interrupt(signum, frame):
 def cmd_study(args):
     from .study import run_study
 
+    _output_folder(args.out)
     out = Path(args.out)
     mech = _mechanism_from_args(args)
     old = signal.signal(signal.SIGTERM, _sigterm_as_interrupt)  # `kill` stops cleanly too
@@ -356,7 +403,7 @@ def _add_simulate(sub):
     s.add_argument("--mechanism", metavar="FILE.toml", help="mechanism file; its [design] and [motion] are used")
     s.add_argument("--csv", metavar="OUT.csv", help="write the time series")
     s.add_argument("--plot", metavar="OUT.png", help="draw the responses over the revolution")
-    s.add_argument("--rpm", type=_positive_float, help="crank speed (default 300, or the mechanism's)")
+    s.add_argument("--rpm", type=_rpm, help="crank speed (default 300, or the mechanism's)")
     _add_rule_option(s)
     s.set_defaults(func=cmd_simulate)
 
@@ -374,8 +421,9 @@ def _add_draw(sub):
                    "unless only --animate is given)")
     d.add_argument("--animate", metavar="FILE.gif",
                    help="a GIF of one revolution (the optimised design for a result), shaking force at O1")
-    d.add_argument("--frames", type=positive_int, default=72, help="frames of the GIF (default 72)")
-    d.add_argument("--rpm", type=_positive_float, help="crank speed for the shaking force (default the "
+    d.add_argument("--frames", type=_at_most(MAX_FRAMES), default=72,
+                   help=f"frames of the GIF (default 72, at most {MAX_FRAMES})")
+    d.add_argument("--rpm", type=_rpm, help="crank speed for the shaking force (default the "
                    "result's or mechanism's, else 300)")
     d.set_defaults(func=cmd_draw)
 
@@ -384,7 +432,7 @@ def _add_mechanism_options(p):
     p.add_argument("--bounds", help="b1 | b1-wide | FILE.toml with a [bounds] table (default b1)")
     p.add_argument("--mechanism", metavar="FILE.toml",
                    help="your own mechanism: [design], [bounds], [motion], [constraints]")
-    p.add_argument("--rpm", type=_positive_float, help="crank speed (default the mechanism's or result's, else 300)")
+    p.add_argument("--rpm", type=_rpm, help="crank speed (default the mechanism's or result's, else 300)")
     p.add_argument("--balanced", action="store_true",
                    help="minimise the largest F_j/F_j(original) of the case (one objective)")
     _add_rule_option(p)
@@ -413,7 +461,7 @@ def _add_optimize(sub):
     o.add_argument("--algorithm", choices=_algorithm_names(), default=DEFAULT_ALGORITHM,
                    help="fa | cs | hcsfa (default) | nsga2 (pymoo's NSGA-II) | convex (the certified "
                         "length search, with --balanced) | a registered one")
-    o.add_argument("--seed", type=int, default=1)
+    o.add_argument("--seed", type=_seed, default=1, help="seed of the run's random numbers (>= 0, default 1)")
     o.add_argument("--design", metavar="FILE.json",
                    help="the original design (reductions are against it) instead of the mechanism's: a "
                         "design file or a result.json (its optimised design and rpm); bounds from --bounds, "
@@ -430,7 +478,7 @@ def _add_optimize(sub):
 
 def _add_reproduce(sub):
     r = sub.add_parser("reproduce", help="the paper's Table 3 study on B1 (10 runs)")
-    r.add_argument("--seed", type=int, default=1)
+    r.add_argument("--seed", type=_seed, default=1, help="seed of every run (>= 0, default 1)")
     _add_budget(r)
     _add_rule_option(r)
     r.add_argument("--out", required=True, metavar="DIR")
@@ -446,12 +494,13 @@ def _add_study(sub):
     p.add_argument("--cases", type=int, nargs="+", choices=sorted(CASES), default=[1, 2, 3], metavar="CASE")
     p.add_argument("--algorithms", nargs="+", choices=_algorithm_names(), default=["fa", "cs", "hcsfa", "nsga2"],
                    metavar="ALG", help="fa cs hcsfa nsga2 (default: these four) or registered ones")
-    p.add_argument("--seeds", type=positive_int, default=DEFAULT_SEEDS, help="seeds 1..N (default 30)")
+    p.add_argument("--seeds", type=_at_most(MAX_SEEDS), default=DEFAULT_SEEDS,
+                   help=f"seeds 1..N (default 30, at most {MAX_SEEDS})")
     p.add_argument("--evaluations", type=positive_int, default=DEFAULT_EVALUATIONS,
                    help=f"budget of every run (default {DEFAULT_EVALUATIONS}, the paper's CS budget)")
     _add_mechanism_options(p)
     p.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler, e.g. tcp://host:8786")
-    p.add_argument("--workers", type=positive_int, default=DEFAULT_WORKERS,
+    p.add_argument("--workers", type=_at_most(MAX_WORKERS), default=DEFAULT_WORKERS,
                    help=f"worker processes of the local cluster (default {DEFAULT_WORKERS})")
     p.set_defaults(func=cmd_study)
 
@@ -464,7 +513,25 @@ def build_parser():
     return p
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """Input warnings as one line on stderr; others as Python shows them."""
+    if issubclass(category, InputWarning):
+        print(f"fourbar: warning: {message}", file=sys.stderr)
+    else:
+        _PYTHON_SHOWWARNING(message, category, filename, lineno, file, line)
+
+
+_PYTHON_SHOWWARNING = warnings.showwarning
+
+
 def main(argv=None):
+    with warnings.catch_warnings():
+        warnings.showwarning = _show_warning
+        warnings.simplefilter("always", InputWarning)
+        return _main(argv)
+
+
+def _main(argv):
     from .plugins import load_plugin, plugins_in_argv
 
     try:

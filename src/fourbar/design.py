@@ -6,6 +6,7 @@ writes them from the SymPy symbols of derive/): one source of truth.
 """
 from __future__ import annotations
 
+import difflib
 import math
 from collections.abc import Mapping
 from typing import Any
@@ -25,6 +26,40 @@ UNITS = {**{n: "m" for n in ("L1", "L2", "L3", "L4", "d1", "d2", "d3")},
 
 class InfeasibleDesign(ValueError):
     """A design that is not physical or cannot be assembled over the revolution."""
+
+
+def closest_hint(name: str, valid) -> str:
+    """"; did you mean 'x'?" for the valid name closest to ``name`` (difflib), or the list."""
+    valid = list(valid)
+    close = difflib.get_close_matches(str(name), valid, n=1, cutoff=0.5) or (valid if len(valid) == 1 else [])
+    return f"; did you mean {close[0]!r}?" if close else f"; valid: {', '.join(valid)}"
+
+
+#: Magnitudes beyond which a design is implausible for a linkage in SI units.
+PLAUSIBLE = {"length": 10.0, "mass": 1000.0}
+
+
+def plausibility_warnings(x: np.ndarray) -> list[str]:
+    """Warnings (one line each) for implausible magnitudes of design ``x`` (16,), SI units.
+
+    Lengths and offsets over 10 m (millimetres read as metres?), masses over 1000 kg
+    (grams?), link angles alpha_p beyond 2 pi (degrees read as radians?).
+    """
+    v = dict(zip(DESIGN_VARIABLES, map(float, x)))
+    out = []
+    lengths = [n for n in ("L1", "L2", "L3", "L4", "d1", "d2", "d3") if abs(v[n]) > PLAUSIBLE["length"]]
+    if lengths:
+        out.append(f"{', '.join(f'{n} = {v[n]:g}' for n in lengths)} m: over {PLAUSIBLE['length']:g} m; "
+                   "lengths are in metres (millimetres given?)")
+    masses = [n for n in ("m1", "m2", "m3") if abs(v[n]) > PLAUSIBLE["mass"]]
+    if masses:
+        out.append(f"{', '.join(f'{n} = {v[n]:g}' for n in masses)} kg: over {PLAUSIBLE['mass']:g} kg; "
+                   "masses are in kg (grams given?)")
+    angles = [n for n in ("alpha1", "alpha2", "alpha3") if abs(v[n]) > 2 * math.pi]
+    if angles:
+        out.append(f"{', '.join(f'{n} = {v[n]:g}' for n in angles)}: beyond 2 pi; angles are in radians "
+                   "(degrees given?)")
+    return out
 
 
 def _number(name: str, v: Any) -> float:
@@ -65,7 +100,8 @@ def as_vector(x: Any) -> np.ndarray:
         unknown = sorted(map(str, set(x) - set(DESIGN_VARIABLES)))
         missing = [n for n in DESIGN_VARIABLES if n not in x]
         if unknown:
-            raise ValueError(f"unknown design variable(s): {', '.join(unknown)}")
+            raise ValueError(f"unknown design variable(s): {', '.join(unknown)}"
+                             f"{closest_hint(unknown[0], DESIGN_VARIABLES)}")
         if missing:
             raise ValueError(f"missing design variable(s): {', '.join(missing)}")
         return np.array([_number(n, x[n]) for n in DESIGN_VARIABLES])

@@ -20,6 +20,35 @@ class UsageError(ValueError):
     """Bad user input: the CLI prints the message on one line and exits non-zero."""
 
 
+class InputWarning(UserWarning):
+    """Input that is accepted but looks wrong (e.g. lengths in millimetres); the CLI
+    prints it as one line ``fourbar: warning: ...`` on stderr."""
+
+
+#: Crank speeds accepted, rpm: beyond them the responses over- or underflow.
+RPM_RANGE = (1e-3, 1e6)
+
+
+def check_rpm(rpm, where: str) -> float:
+    """``rpm`` as a float, or a one-line :class:`UsageError` naming ``where``."""
+    lo, hi = RPM_RANGE
+    if isinstance(rpm, bool) or not isinstance(rpm, (int, float)) or not (math.isfinite(rpm) and rpm > 0):
+        raise UsageError(f"{where}: rpm must be a positive number, got {rpm!r}")
+    if not lo <= rpm <= hi:
+        raise UsageError(f"{where}: rpm must be within [{lo:g}, {hi:g}], got {rpm!r}")
+    return float(rpm)
+
+
+def warn_implausible(x, where: str) -> None:
+    """Warn (:class:`InputWarning`) about implausible magnitudes of design ``x`` (16,)."""
+    import warnings
+
+    from .design import plausibility_warnings
+
+    for w in plausibility_warnings(x):
+        warnings.warn(f"{where}: {w}", InputWarning, stacklevel=3)
+
+
 def user_file_mode() -> int:
     """The mode a new file gets from ``open()`` under the user's umask (e.g. 0o644)."""
     mask = os.umask(0o022)
@@ -138,10 +167,7 @@ def _vector(data, path, what="design") -> np.ndarray:
 
 
 def _result_rpm(data, path) -> float:
-    rpm = data.get("rpm", 300.0)
-    if isinstance(rpm, bool) or not isinstance(rpm, (int, float)) or not (math.isfinite(rpm) and rpm > 0):
-        raise UsageError(f"{path}: rpm must be a positive number, got {rpm!r}")
-    return float(rpm)
+    return check_rpm(data.get("rpm", 300.0), str(path))
 
 
 def _result_design(data, path) -> np.ndarray:
@@ -183,7 +209,9 @@ def read_design_source(path) -> DesignSource:
     if not isinstance(data, dict):
         raise UsageError(f"{path}: expected a JSON object mapping the 16 design variables "
                          f"({' '.join(DESIGN_VARIABLES)}) to numbers, or a run's result.json")
-    return DesignSource(_vector(data, path), None, path.stem)
+    x = _vector(data, path)
+    warn_implausible(x, str(path))
+    return DesignSource(x, None, path.stem)
 
 
 def read_result_json(path):

@@ -22,9 +22,27 @@ from pathlib import Path
 import numpy as np
 
 from . import benchmark
-from .design import DESIGN_VARIABLES, InfeasibleDesign, as_vector
+from .design import DESIGN_VARIABLES, InfeasibleDesign, as_vector, closest_hint
 from .evaluate import check_design, grid_for
-from .io import UsageError, read_toml
+from .io import UsageError, check_rpm, read_toml, warn_implausible
+
+#: The tables of a mechanism file and the keys each holds (None: checked by its reader:
+#: the design variables by :func:`fourbar.design.as_vector` and :func:`_bounds_table`,
+#: ``[counterweights]`` by :mod:`fourbar.counterweights`).
+TABLES = {"design": None, "bounds": None, "motion": ("rpm",),
+          "constraints": ("min_transmission_angle",), "counterweights": None}
+
+
+def check_tables(data: dict, where: str) -> None:
+    """Unknown tables and keys are errors naming the closest valid name (difflib)."""
+    for name, table in data.items():
+        if name not in TABLES:
+            raise UsageError(f"{where}: unknown table [{name}]{closest_hint(name, tuple(TABLES))}")
+        keys = TABLES[name]
+        if keys is not None and isinstance(table, dict):
+            for key in table:
+                if key not in keys:
+                    raise UsageError(f"{where}: [{name}] has an unknown key {key!r}{closest_hint(key, keys)}")
 
 
 @dataclass(frozen=True)
@@ -72,7 +90,8 @@ def _bounds_table(table, base: np.ndarray, where: str) -> np.ndarray:
     out = base.copy()
     for name, pair in table.items():
         if name not in DESIGN_VARIABLES:
-            raise UsageError(f"{where}: [bounds] names an unknown variable {name!r}")
+            raise UsageError(f"{where}: [bounds] names an unknown variable {name!r}"
+                             f"{closest_hint(name, DESIGN_VARIABLES)}")
         if not (isinstance(pair, list) and len(pair) == 2
                 and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in pair)):
             raise UsageError(f"{where}: bounds of {name} must be [low, high] numbers, got {pair!r}")
@@ -90,6 +109,7 @@ def load_bounds(spec) -> tuple[np.ndarray, str]:
     if spec in benchmark.BOUNDS:
         return benchmark.BOUNDS[spec].copy(), spec
     data = read_toml(spec)
+    check_tables(data, str(spec))
     if "bounds" not in data:
         raise UsageError(f"{spec}: no [bounds] table (or use b1 / b1-wide)")
     return _bounds_table(data["bounds"], benchmark.BOUNDS["b1"], str(spec)), str(spec)
@@ -99,6 +119,7 @@ def load_mechanism(path) -> Mechanism:
     """Read a mechanism TOML file; validate everything, with one-line messages."""
     data = read_toml(path)
     where = str(path)
+    check_tables(data, where)
     if "design" not in data or not isinstance(data["design"], dict):
         raise UsageError(f"{where}: no [design] table with the 16 design variables")
     try:
@@ -108,9 +129,8 @@ def load_mechanism(path) -> Mechanism:
     motion = data.get("motion", {})
     if not isinstance(motion, dict):
         raise UsageError(f"{where}: [motion] must be a table (e.g. rpm = 300)")
-    rpm = motion.get("rpm", benchmark.RPM)
-    if isinstance(rpm, bool) or not isinstance(rpm, (int, float)) or not (math.isfinite(rpm) and rpm > 0):
-        raise UsageError(f"{where}: [motion] rpm must be a positive number, got {rpm!r}")
+    rpm = check_rpm(motion.get("rpm", benchmark.RPM), f"{where}: [motion]")
+    warn_implausible(x, where)
     constraints = data.get("constraints", {})
     if not isinstance(constraints, dict):
         raise UsageError(f"{where}: [constraints] must be a table (e.g. min_transmission_angle = 40)")
@@ -119,26 +139,33 @@ def load_mechanism(path) -> Mechanism:
     # design is rejected by validate() before its odd box could matter).
     bounds = _bounds_table(data.get("bounds", {}), benchmark.box(x, **benchmark.BOX_RULES["b1"]), where)
     mech = Mechanism(Path(path).stem, x, bounds, where if "bounds" in data else "b1 (scaled)", float(rpm), limit)
-    validate(mech)
+    validate(mech, inside=False)
     return mech
 
 
-def validate(mech: Mechanism) -> None:
-    """The original design must be physical, assemble, and lie inside its bounds.
+def validate(mech: Mechanism, inside: bool = True) -> None:
+    """The original design must be physical, assemble, and (``inside``) lie inside its bounds.
 
     It need not meet the transmission-angle rule (B1 does not meet 40 deg): the rule
     binds the optimised designs, and the reductions are against the original's F_j.
+    Reading a file checks all but ``inside``, so a design outside the default box
+    (e.g. alpha1 = 3.2 rad) can be simulated and drawn; the case problem of an
+    optimisation checks it too.
     """
     check_transmission_limit(mech.min_transmission_angle, mech.name)
+    check_rpm(mech.rpm, mech.name)
     try:
         check_design(mech.original, **mech.grid)
     except InfeasibleDesign as e:
         raise UsageError(f"{mech.name}: original design: {e}") from None
+    if not inside:
+        return
     lo, hi = mech.bounds[:, 0], mech.bounds[:, 1]
     for k, name in enumerate(DESIGN_VARIABLES):
         if not lo[k] <= mech.original[k] <= hi[k]:
+            unit = " (angles are in radians)" if name.startswith("alpha") else ""
             raise UsageError(f"{mech.name}: original {name} = {mech.original[k]:g} is outside "
-                             f"its bounds [{lo[k]:g}, {hi[k]:g}]")
+                             f"its bounds [{lo[k]:g}, {hi[k]:g}]{unit}")
 
 
 def builtin(bounds="b1") -> Mechanism:

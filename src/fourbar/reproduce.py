@@ -17,7 +17,7 @@ from .design import RESPONSES, as_dict
 from .io import atomic_write_text
 from .mechanism import builtin
 from .results import load_result
-from .run import DEFAULT_ITERATIONS, run_optimization, same_run
+from .run import DEFAULT_ITERATIONS, run_optimization, same_run, termination
 
 __all__ = ["reproduce_runs", "reproduce", "table3"]
 
@@ -44,9 +44,11 @@ def reproduce(out: Path, seed: int, iterations=None, evaluations=None, quiet=Tru
     ``min_transmission_angle`` (degrees) puts the transmission-angle rule on every run;
     the reductions stay against the original B1 (which breaks a 40 deg rule).
     """
-    out.mkdir(parents=True, exist_ok=True)
     if iterations is None and evaluations is None:
         iterations = DEFAULT_ITERATIONS
+    for alg in {alg for _, _, alg, _ in reproduce_runs()}:  # a bad budget: one line, before any run
+        termination(alg, iterations, evaluations)
+    out.mkdir(parents=True, exist_ok=True)
     results = []
     for folder, case, alg, bounds in reproduce_runs():
         mech = builtin(bounds).replace(min_transmission_angle=min_transmission_angle)

@@ -1,0 +1,164 @@
+"""Every argument of every command with bad input: one line on stderr, exit status 2.
+
+Negative, zero, huge, non-finite, wrong type, unknown names, a path that is a folder
+or a file where a folder goes; and mechanism/design files with unknown tables or keys
+(named with the closest valid name) or implausible magnitudes (a warning, one line).
+"""
+import json
+
+import pytest
+
+from fourbar import benchmark
+
+from conftest import one_line_error, run_cli
+
+
+@pytest.fixture
+def files(tmp_path):
+    """Placeholders of the table below: {dir} a folder, {file} a file, {typo} a design
+    file with a misspelt name, {json} a design file of B1."""
+    d = tmp_path / "folder"
+    d.mkdir()
+    f = tmp_path / "plain.txt"
+    f.write_text("x")
+    x = benchmark.original()
+    (tmp_path / "b1.json").write_text(json.dumps(x))
+    x["alpa1"] = x.pop("alpha1")
+    (tmp_path / "typo.json").write_text(json.dumps(x))
+    return {"dir": str(d), "file": str(f), "typo": str(tmp_path / "typo.json"), "json": str(tmp_path / "b1.json"),
+            "out": str(tmp_path / "out")}
+
+
+OPT = ["optimize", "--case", "3", "--out", "{out}"]
+BAD = [
+    # simulate
+    (["simulate", "--rpm", "-300"], "argument --rpm: must be a positive number"),
+    (["simulate", "--rpm", "0"], "argument --rpm"),
+    (["simulate", "--rpm", "inf"], "argument --rpm"),
+    (["simulate", "--rpm", "1e300"], "within [0.001, 1e+06] rpm"),
+    (["simulate", "--rpm", "fast"], "argument --rpm: not a number"),
+    (["simulate", "--min-transmission-angle", "-5"], "argument --min-transmission-angle"),
+    (["simulate", "--design", "{dir}"], "is a folder without a result.json"),
+    (["simulate", "--design", "{file}"], "invalid JSON"),
+    (["simulate", "--design", "{typo}"], "unknown design variable(s): alpa1; did you mean 'alpha1'?"),
+    (["simulate", "--mechanism", "{dir}"], "Is a directory"),
+    (["simulate", "--csv", "{dir}"], "--csv {dir} is a folder; give a file name"),
+    (["simulate", "--plot", "{dir}"], "--plot {dir} is a folder"),
+    (["simulate", "--design", "{json}", "--mechanism", "{json}"], "give --design or --mechanism, not both"),
+    # draw
+    (["draw", "--angle", "nan"], "argument --angle"),
+    (["draw", "--frames", "0"], "argument --frames: must be a positive integer"),
+    (["draw", "--frames", "100000"], "argument --frames: must be an integer <= 3600"),
+    (["draw", "--frames", "2.5"], "argument --frames: invalid int value"),
+    (["draw", "--rpm", "-1"], "argument --rpm"),
+    (["draw", "--out", "{dir}/x.png", "--design", "{typo}"], "did you mean 'alpha1'?"),
+    (["draw", "--animate", "{dir}"], "--animate must end in .gif"),
+    (["draw", "{dir}"], "is a folder without a result.json"),
+    (["draw", "{json}"], "not a fourbar result"),
+    # optimize
+    ([*OPT, "--seed", "-1"], "argument --seed: must be an integer >= 0"),
+    ([*OPT, "--seed", "1.5"], "argument --seed: invalid int value"),
+    ([*OPT, "--iterations", "-1"], "iterations must be >= 0"),
+    ([*OPT, "--evaluations", "0"], "evaluations must be >= 1"),
+    ([*OPT, "--evaluations", "1e9"], "argument --evaluations: invalid int value"),
+    ([*OPT, "--archive-cap", "0"], "argument --archive-cap: must be a positive integer"),
+    ([*OPT, "--archive-cap", "2"], "archive cap"),
+    ([*OPT, "--rpm", "nan"], "argument --rpm"),
+    ([*OPT, "--min-transmission-angle", "91"], "argument --min-transmission-angle"),
+    ([*OPT, "--bounds", "b2"], "file not found: b2"),
+    ([*OPT, "--bounds", "{dir}"], "Is a directory"),
+    ([*OPT, "--design", "{typo}"], "did you mean 'alpha1'?"),
+    ([*OPT, "--start", "{dir}"], "is a folder without a result.json"),
+    ([*OPT, "--plugin", "no_such_module_x"], "plugin 'no_such_module_x'"),
+    (["optimize", "--case", "4", "--out", "{out}"], "argument --case: invalid choice"),
+    (["optimize", "--case", "3", "--algorithm", "pso", "--out", "{out}"], "argument --algorithm: invalid choice"),
+    (["optimize", "--case", "3", "--out", "{file}"], "--out {file} is a file, not a folder"),
+    (["optimize", "--case", "3", "--algorithm", "convex", "--out", "{out}"], "add --balanced"),
+    # reproduce
+    (["reproduce", "--seed", "-2", "--out", "{out}"], "argument --seed"),
+    (["reproduce", "--iterations", "-3", "--out", "{out}"], "iterations must be >= 0"),
+    (["reproduce", "--out", "{file}"], "is a file, not a folder"),
+    (["reproduce", "--min-transmission-angle", "inf", "--out", "{out}"], "argument --min-transmission-angle"),
+    # study
+    (["study", "--seeds", "0", "--out", "{out}"], "argument --seeds: must be a positive integer"),
+    (["study", "--seeds", "100000", "--out", "{out}"], "argument --seeds: must be an integer <= 10000"),
+    (["study", "--workers", "100000", "--out", "{out}"], "argument --workers: must be an integer <="),
+    (["study", "--evaluations", "-1", "--out", "{out}"], "argument --evaluations"),
+    (["study", "--cases", "7", "--out", "{out}"], "argument --cases: invalid choice"),
+    (["study", "--out", "{file}"], "is a file, not a folder"),
+    (["study", "--scheduler", "nonsense", "--seeds", "1", "--evaluations", "1000", "--cases", "3",
+      "--algorithms", "cs", "--out", "{out}"], "cannot reach the Dask scheduler at nonsense"),
+    # the command line itself
+    ([], "the following arguments are required: command"),
+    (["fly"], "invalid choice: 'fly'"),
+    (["simulate", "--nonsense"], "unrecognized arguments: --nonsense"),
+]
+
+
+@pytest.mark.parametrize("argv, match", BAD, ids=[" ".join(a) for a, _ in BAD])
+def test_bad_argument(files, capsys, argv, match):
+    code, _, err = run_cli(capsys, *[a.format(**files) for a in argv])
+    one_line_error(code, err, match.format(**files))
+
+
+def _b1_toml(tmp_path, edit=lambda text: text):
+    from pathlib import Path
+    text = (Path(__file__).resolve().parents[1] / "examples" / "b1.toml").read_text()
+    f = tmp_path / "m.toml"
+    f.write_text(edit(text))
+    return f
+
+
+@pytest.mark.parametrize("edit, match", [
+    (lambda t: t.replace("[motion]", "[motion]\nspeed = 600"), "[motion] has an unknown key 'speed'; did you mean 'rpm'?"),
+    (lambda t: t.replace("[bounds]", "[bound]"), "unknown table [bound]; did you mean 'bounds'?"),
+    (lambda t: t.replace("[motion]", "[moton]"), "unknown table [moton]; did you mean 'motion'?"),
+    (lambda t: t.replace("L1 = [", "L_1 = ["), "[bounds] names an unknown variable 'L_1'; did you mean 'L1'?"),
+    (lambda t: t.replace("m2 = 0.785", "mass2 = 0.785"), "[design]: unknown design variable(s): mass2; did you mean 'm2'?"),
+    (lambda t: t + "[constraints]\nmin_transmision_angle = 40\n", "did you mean 'min_transmission_angle'?"),
+    (lambda t: "rpm = 600\n" + t, "unknown table [rpm]"),
+    (lambda t: t.replace("rpm = 300.0", "rpm = 0"), "[motion]: rpm must be a positive number"),
+    (lambda t: t.replace("rpm = 300.0", "rpm = 1e9"), "rpm must be within [0.001, 1e+06]"),
+    (lambda t: t.replace("rpm = 300.0", 'rpm = "300"'), "rpm must be a positive number, got '300'"),
+])
+def test_mechanism_file_mistakes(tmp_path, capsys, edit, match):
+    code, _, err = run_cli(capsys, "simulate", "--mechanism", _b1_toml(tmp_path, edit))
+    one_line_error(code, err, match)
+
+
+def _mm_design(tmp_path):
+    x = benchmark.original()
+    for n in ("L1", "L2", "L3", "L4", "d1", "d2", "d3"):
+        x[n] *= 1000
+    f = tmp_path / "mm.json"
+    f.write_text(json.dumps(x))
+    return f
+
+
+def test_millimetres_and_degrees_are_warned(tmp_path, capsys):
+    code, out, err = run_cli(capsys, "simulate", "--design", _mm_design(tmp_path))
+    assert code == 0 and err.count("\n") == 1
+    assert err.startswith("fourbar: warning: ") and "L1 = 100, L2 = 400" in err and "millimetres" in err
+    f = _b1_toml(tmp_path, lambda t: t.replace("alpha1 = 0.0", "alpha1 = 180"))
+    code, out, err = run_cli(capsys, "simulate", "--mechanism", f)  # a valid angle, in radians
+    assert code == 0 and err == "fourbar: warning: " + str(f) + ": alpha1 = 180: beyond 2 pi; angles are in " \
+        "radians (degrees given?)\n"
+    # a design file is read the same way
+    x = benchmark.original()
+    x["alpha1"] = 180
+    g = tmp_path / "deg.json"
+    g.write_text(json.dumps(x))
+    code, out, err = run_cli(capsys, "simulate", "--design", g)
+    assert code == 0 and "alpha1 = 180: beyond 2 pi" in err
+    # and outside the b1 box as an original, whichever the file: the warning, then one error
+    for argv in (["--mechanism", f], ["--design", g]):
+        code, _, err = run_cli(capsys, "optimize", "--case", 3, *argv, "--out", tmp_path / "o")
+        warning, error = err.splitlines()
+        assert "alpha1 = 180: beyond 2 pi" in warning
+        one_line_error(code, error, "original alpha1 = 180 is outside its bounds [-3.14159, 3.14159] "
+                                    "(angles are in radians)")
+
+
+def test_plausible_designs_are_not_warned(tmp_path, capsys):
+    code, _, err = run_cli(capsys, "simulate", "--mechanism", _b1_toml(tmp_path))
+    assert code == 0 and err == ""
