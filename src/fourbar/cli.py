@@ -279,8 +279,10 @@ def _print_run_summary(r, out):
     from .optim import label
 
     mode = ", balanced (min max F_j/F_j0)" if r["balanced"] else ""
+    whole = r.get("run_time_s", r["wall_time_s"])
     print(f"case {r['case']}, {label(r['algorithm'])}{mode}, seed {r['seed']}: "
-          f"{r['evaluations']} evaluations in {r['wall_time_s']:.2f} s")
+          f"{r['evaluations']} evaluations; the whole run took {whole:.2f} s "
+          f"(the optimiser {r['wall_time_s']:.2f} s, its archive included; then the certificate and files)")
     print(f"{r['mechanism']} at {r['rpm']:g} rpm, bounds {r['bounds']}")
     if r.get("start_design"):
         print("started from the given design (--start); reductions against the original")
@@ -327,6 +329,27 @@ def _check_rule_at_fixed_lengths(mech):
         raise UsageError(f"--counterweights keeps the lengths, and {_rule_line(deg, facts, mech.name)}")
 
 
+def _check_counterweights_folder(out, force):
+    """A counterweights run never reuses a folder's result: it replaces it only with --force."""
+    from .run import RUN_FILES
+
+    if (out / "result.json").exists() and not force:
+        raise UsageError(f"{out} holds a result; give another --out, or --force to replace it")
+    if force:
+        for name in RUN_FILES:
+            (out / name).unlink(missing_ok=True)
+
+
+def _existing_run(args, mech, out, start):
+    """The finished identical run in ``out``, None to run; an error for another run (--force)."""
+    from .run import existing_run, run_identity, termination
+
+    termination(args.algorithm, args.iterations, args.evaluations)  # a bad budget first, in one line
+    want = run_identity(mech, args.case, args.algorithm, args.seed, iterations=args.iterations,
+                        evaluations=args.evaluations, balanced=args.balanced, start=start)
+    return existing_run(out, want, args.archive_cap, args.force)
+
+
 def cmd_optimize(args):
     from .run import run_optimization
 
@@ -336,11 +359,17 @@ def cmd_optimize(args):
     if args.counterweights:
         from .counterweights import cli_counterweights
         _check_rule_at_fixed_lengths(mech)
+        _check_counterweights_folder(out, args.force)
         return cli_counterweights(mech, args.case, args.balanced, args.mechanism, out)
     start = None
     if args.start:
         from .io import read_design_source
         start = read_design_source(args.start).design
+    done = _existing_run(args, mech, out, start)
+    if done is not None:
+        print(f"{out}/ holds this run, finished: not run again (--force runs it anew)")
+        _print_run_summary(done, out)
+        return 0
     try:
         r = run_optimization(mech, args.case, args.algorithm, args.seed, iterations=args.iterations,
                              evaluations=args.evaluations, out=out, quiet=args.quiet,
@@ -353,17 +382,22 @@ def cmd_optimize(args):
 
 
 def cmd_reproduce(args):
+    import time
+
     from .reproduce import reproduce
 
     _output_folder(args.out)
     out = Path(args.out)
+    t0 = time.perf_counter()
     try:
-        reproduce(out, args.seed, iterations=args.iterations, evaluations=args.evaluations, quiet=args.quiet,
-                  min_transmission_angle=args.min_transmission_angle)
+        results = reproduce(out, args.seed, iterations=args.iterations, evaluations=args.evaluations,
+                            quiet=args.quiet, min_transmission_angle=args.min_transmission_angle, force=args.force)
     except KeyboardInterrupt:
         print(f"fourbar: interrupted; finished runs are kept in {out}/ and a rerun resumes", file=sys.stderr)
         return 130
     print((out / "table3.md").read_text())
+    print(f"B1 at 300 rpm, {len(results)} runs in {out}/; this command took {time.perf_counter() - t0:.2f} s "
+          "(finished runs found there are reused, not run again)")
     return 0
 
 
@@ -445,6 +479,10 @@ def _add_mechanism_options(p):
                         "algorithms become choices (repeatable)")
 
 
+def _add_force(p, policy):
+    p.add_argument("--force", action="store_true", help=f"replace what --out holds ({policy})")
+
+
 def _add_budget(p):
     from .run import DEFAULT_ITERATIONS
 
@@ -473,6 +511,8 @@ def _add_optimize(sub):
                         "table): the exact optimum and the parts")
     _add_budget(o)
     _add_mechanism_options(o)
+    _add_force(o, "a finished identical run in --out is reused; another run there is an error unless --force "
+                  "replaces it")
     o.set_defaults(func=cmd_optimize)
 
 
@@ -483,6 +523,8 @@ def _add_reproduce(sub):
     _add_rule_option(r)
     r.add_argument("--out", required=True, metavar="DIR")
     r.add_argument("--quiet", action="store_true")
+    _add_force(r, "finished identical runs in --out are reused; other runs there (another seed, budget or rule) "
+                  "are an error unless --force replaces them")
     r.set_defaults(func=cmd_reproduce)
 
 

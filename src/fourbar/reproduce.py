@@ -13,11 +13,10 @@ import sys
 from pathlib import Path
 
 from .archive import DEFAULT_CAP
-from .design import RESPONSES, as_dict
+from .design import RESPONSES
 from .io import atomic_write_text
 from .mechanism import builtin
-from .results import load_result
-from .run import DEFAULT_ITERATIONS, run_optimization, same_run, termination
+from .run import DEFAULT_ITERATIONS, existing_run, run_identity, run_optimization, termination
 
 __all__ = ["reproduce_runs", "reproduce", "table3"]
 
@@ -29,18 +28,13 @@ def reproduce_runs():
     return runs
 
 
-def _finished(path: Path, want: dict):
-    try:
-        r = load_result(path / "result.json")
-    except (OSError, ValueError, KeyError):
-        return None
-    return r if same_run(r, want, DEFAULT_CAP) else None
-
-
 def reproduce(out: Path, seed: int, iterations=None, evaluations=None, quiet=True, figures=True,
-              min_transmission_angle=None):
-    """Run the 10 runs of Table 3 (skipping finished ones) and write table3.md/.csv.
+              min_transmission_angle=None, force=False):
+    """Run the 10 runs of Table 3 and write table3.md/.csv.
 
+    A run folder that holds the same run, finished, is reused (an interrupted study
+    resumes); one that holds another run (another seed, budget or rule) is an error
+    naming it unless ``force``, which replaces it (:func:`fourbar.run.existing_run`).
     ``min_transmission_angle`` (degrees) puts the transmission-angle rule on every run;
     the reductions stay against the original B1 (which breaks a 40 deg rule).
     """
@@ -49,14 +43,13 @@ def reproduce(out: Path, seed: int, iterations=None, evaluations=None, quiet=Tru
     for alg in {alg for _, _, alg, _ in reproduce_runs()}:  # a bad budget: one line, before any run
         termination(alg, iterations, evaluations)
     out.mkdir(parents=True, exist_ok=True)
-    results = []
-    for folder, case, alg, bounds in reproduce_runs():
+    runs = []
+    for folder, case, alg, bounds in reproduce_runs():  # every folder checked before anything runs
         mech = builtin(bounds).replace(min_transmission_angle=min_transmission_angle)
-        want = {"case": case, "algorithm": alg, "balanced": False, "seed": seed, "mechanism": mech.name,
-                "bounds": bounds, "rpm": mech.rpm, "min_transmission_angle": mech.min_transmission_angle,
-                "original_design": as_dict(mech.original),
-                "termination": {"iterations": iterations, "evaluations": evaluations}}
-        done = _finished(out / folder, want)
+        want = run_identity(mech, case, alg, seed, iterations=iterations, evaluations=evaluations)
+        runs.append((folder, case, alg, mech, existing_run(out / folder, want, DEFAULT_CAP, force)))
+    results = []
+    for folder, case, alg, mech, done in runs:
         if done is None:
             if not quiet:
                 print(f"running {folder} ...", file=sys.stderr, flush=True)
@@ -135,7 +128,8 @@ def table3(results):
     lines.append("| buildable by counterweights | " + " | ".join(cells) + " |")
     w.writerow(["buildable by counterweights", *cells])
     lines.append("| evaluations | " + " | ".join(str(r["evaluations"]) for _, r in results) + " |")
-    lines.append("| wall time [s] | " + " | ".join(f"{r['wall_time_s']:.2f}" for _, r in results) + " |")
+    lines.append("| wall time of the run [s] | " + " | ".join(
+        f"{r.get('run_time_s', r['wall_time_s']):.2f}" for _, r in results) + " |")
     w.writerow(["evaluations", *[r["evaluations"] for _, r in results]])
     lines += _peak_table(results)
     return "\n".join(lines) + "\n", buf.getvalue()

@@ -31,8 +31,8 @@ from .progress import ProgressBar
 from .quality import REFERENCE, balanced_ratio, hypervolume, hypervolume_method
 from .results import write_result
 
-__all__ = ["DEFAULT_ITERATIONS", "HV_CHECKPOINTS", "termination", "run_optimization", "run_settings",
-           "same_run", "reduction_percent", "write_run"]
+__all__ = ["DEFAULT_ITERATIONS", "HV_CHECKPOINTS", "RUN_FILES", "termination", "run_optimization", "run_settings",
+           "same_run", "run_identity", "existing_run", "reduction_percent", "write_run"]
 
 DEFAULT_ITERATIONS = 500  # the paper's iter_max
 #: Generations (fractions of the run) at which the archive's hypervolume is recorded.
@@ -41,6 +41,11 @@ HV_CHECKPOINTS = 10
 #: values (and the same archive cap) need not run again.
 IDENTITY = ("case", "algorithm", "balanced", "seed", "mechanism", "bounds", "bounds_box", "rpm",
             "min_transmission_angle", "termination", "original_design", "start_design")
+
+
+#: The files :func:`write_run` writes into a run's folder.
+RUN_FILES = ("result.json", "result.npz", "design.json", "mechanism.toml", "responses.csv", "responses.png",
+             "convergence.png", "mechanism.png")
 
 
 def _algorithm(name: str):
@@ -125,6 +130,7 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
     from .mass_distribution import BalancingError
     from .optim import label, minimize
 
+    started = time.perf_counter()
     case_names(case)
     if iterations is None and evaluations is None:
         iterations = default_iterations(algorithm)
@@ -169,7 +175,9 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
               "convergence": convergence.record(), "history": _history(res, problem),
               "archive": _members(archive, problem)}
     if out is not None:
-        write_run(Path(out), result, mech, figures=figures)
+        write_run(Path(out), result, mech, figures=figures, started=started)
+    else:
+        result["run_time_s"] = time.perf_counter() - started
     if res.interrupted:
         raise KeyboardInterrupt  # after the files: the CLI reports and exits 130
     return result
@@ -222,6 +230,54 @@ def same_run(result, want: dict, archive_cap: int | None = None) -> bool:
     if archive_cap is not None and (result.get("archive_info") or {}).get("cap") != archive_cap:
         return False
     return all(result.get(k, False if k == "balanced" else None) == want[k] for k in IDENTITY if k in want)
+
+
+def run_identity(mech: Mechanism, case: int, algorithm: str, seed: int, *, iterations=None, evaluations=None,
+                 balanced=False, start=None) -> dict:
+    """The :data:`IDENTITY` fields a run with these arguments will have (for :func:`same_run`)."""
+    if iterations is None and evaluations is None:
+        iterations = default_iterations(algorithm)
+    return {"case": int(case), "algorithm": algorithm, "balanced": bool(balanced), "seed": seed,
+            "mechanism": mech.name, "bounds": mech.bounds_name,
+            "bounds_box": {n: [float(lo), float(hi)] for n, (lo, hi) in zip(DESIGN_VARIABLES, mech.bounds)},
+            "rpm": mech.rpm, "min_transmission_angle": mech.min_transmission_angle,
+            "termination": {"iterations": iterations, "evaluations": evaluations},
+            "original_design": as_dict(mech.original), "start_design": None if start is None else as_dict(start)}
+
+
+def existing_run(out, want: dict, archive_cap: int, force: bool = False) -> dict | None:
+    """The overwrite policy of a run's folder ``out``; returns the finished result to reuse, or None.
+
+    * no result.json there: None (run);
+    * a finished run with the identity ``want`` (:func:`same_run`, same archive cap):
+      that result (resume: nothing to run);
+    * the same run, interrupted: None (run it again);
+    * another run: :class:`UsageError` naming it, unless ``force`` (then its files,
+      :data:`RUN_FILES`, are removed and None is returned).
+    """
+    from .optim import label
+    from .results import load_result
+
+    path = Path(out) / "result.json"
+    if not path.is_file():
+        return None
+    try:
+        old = load_result(path)
+    except (OSError, ValueError, KeyError):
+        old = None
+    if old is not None and same_run(old, want, archive_cap):
+        return old
+    if old is not None and old.get("interrupted") and same_run({**old, "interrupted": False}, want, archive_cap):
+        return None
+    if not force:
+        what = "an unreadable result" if not isinstance(old, dict) else (
+            f"another run (case {old.get('case')}, {label(str(old.get('algorithm')))}, seed {old.get('seed')}, "
+            f"{old.get('mechanism')} at {old.get('rpm')} rpm, bounds {old.get('bounds')}, "
+            f"termination {old.get('termination')})")
+        raise UsageError(f"{out} holds {what}; give another --out, or --force to replace it")
+    for name in RUN_FILES:
+        (Path(out) / name).unlink(missing_ok=True)
+    return None
 
 
 def reduction_percent(F, F0) -> dict:
@@ -283,10 +339,14 @@ def _write_design_files(out: Path, result: dict, mech: Mechanism, x: np.ndarray)
     atomic_write_text(out / "mechanism.toml", mechanism_toml(x, mech.bounds, mech.rpm, mech.rule, comment))
 
 
-def write_run(out: Path, result: dict, mech: Mechanism, figures=True):
+def write_run(out: Path, result: dict, mech: Mechanism, figures=True, started=None):
     """result.json (its archive and history in result.npz beside it, :mod:`fourbar.results`),
     design.json and mechanism.toml (the optimised design; with the run's bounds, motion
-    and rule), responses.csv (optimised and original) and figures, atomically."""
+    and rule), responses.csv (optimised and original) and figures, atomically.
+
+    ``started`` (``time.perf_counter()`` at the run's start): ``result["run_time_s"]``
+    becomes the whole run's time, files included, up to the result.json written last.
+    """
     from .optim import label
 
     out.mkdir(parents=True, exist_ok=True)
@@ -313,4 +373,6 @@ def write_run(out: Path, result: dict, mech: Mechanism, figures=True):
         if len(ev) > 1:  # a curve needs two points (not so with --iterations 0)
             convergence_figure(out / "convergence.png", ev, H, names,
                                original=[result["original_objectives"][n] for n in names], title=title)
+    if started is not None:
+        result["run_time_s"] = time.perf_counter() - started
     write_result(out / "result.json", result)  # last: its presence marks a finished run
