@@ -1,8 +1,8 @@
 """CS, FA and H-CS-FA generation by generation against a re-statement of docs/algorithms.md.
 
 ``Reference`` below is written from the formulas of ``docs/algorithms.md`` (§4 CS,
-§5 FA, §6 H-CS-FA, §3 rules, §7 driver) and the brief's parameters
-(``../shared/design.md`` §5), not from ``fourbar.optim``: Mantegna's sigma from its
+§5 FA, §6 H-CS-FA, §3 rules, §7 driver) and the paper's parameters
+(``docs/algorithms.md`` §1), not from ``fourbar.optim``: Mantegna's sigma from its
 formula with ``math.gamma``, the 0.01 step size, Yang's attractiveness, the FA
 attraction of the eggs toward brighter nests, brightest first. It draws the same
 random numbers in the same order (the order is part of the bit-for-bit promise:

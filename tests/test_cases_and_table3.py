@@ -1,7 +1,7 @@
 """The paper's three cases fixed against the brief, and Table 3 recomputed from the run files.
 
-Expected values are written here literally from ``../shared/design.md`` §2 (the
-response order and the cases) and the paper's Table 3 layout, and recomputed from
+Expected values are written here literally from ``docs/conventions.md`` (Responses:
+the response order; Objective: the cases) and the paper's Table 3 layout, and recomputed from
 the Newton-Euler oracle; nothing is read from the code under test.
 """
 import csv

@@ -14,7 +14,7 @@ import pytest
 
 from fourbar.report import write_report
 
-# Case 3's objectives, from ../shared/design.md (not from the code under test)
+# Case 3's objectives, from docs/conventions.md, Objective (not from the code under test)
 CASE3 = ("F_shx", "F_shy", "M_sh")
 # the metric names the report and summary.csv must share, case 3
 CASE3_METRICS = {"hypervolume", "best balanced reduction %", "smallest reduction of the reported design %",

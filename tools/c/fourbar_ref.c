@@ -3,7 +3,7 @@
  * Written by hand for tools/bench_evaluator.py (not generated): the practical speed
  * limit of the computation on this machine, compiled with gcc -O3 -march=native.
  *
- * Conventions of /work/shared/design.md: SI units, O1 = (0, 0), O4 = (L4, 0),
+ * Conventions of docs/conventions.md: SI units, O1 = (0, 0), O4 = (L4, 0),
  * absolute angles, crank at constant speed omega (th1'' = 0), O3 on the left of
  * O2 -> O4.  Design rows: L1 L2 L3 L4 alpha1 alpha2 alpha3 m1 m2 m3 J1 J2 J3 d1 d2 d3.
  * Output rows: F_j = sqrt(sum_i f_j(t_i)^2) / (m - 1) for
