@@ -10,6 +10,8 @@ import json
 import numpy as np
 import pytest
 
+from fourbar.io import UsageError
+
 from tests.experiments_api import CASES, builtin, case_problem, reproduce, run_optimization
 from tests.reference import newton_euler
 
@@ -239,14 +241,18 @@ def test_reproduce_resumes_only_runs_with_the_same_settings(table3_folder, tmp_p
     (out / "case3-fa" / "result.json").write_text("{")           # damaged: not trusted
     (out / "case1-hcsfa" / "result.json").unlink()               # missing
     capsys.readouterr()
-    reproduce(out, seed=2, iterations=3, figures=False, quiet=False)
+    with pytest.raises(UsageError, match="case2-cs holds another run .*seed 3.*--force"):
+        reproduce(out, seed=2, iterations=3, figures=False, quiet=False)  # refused: another run is there
+    assert {f for f, *_ in TABLE3_RUNS if (out / f / "result.json").exists() and stamp(f) != before.get(f)} \
+        == {"case2-cs", "case3-fa"}  # the two edited by hand above, nothing run
+    reproduce(out, seed=2, iterations=3, figures=False, quiet=False, force=True)  # --force replaces it
     rerun = {f for f, *_ in TABLE3_RUNS if stamp(f) != before.get(f)}
     assert rerun == {"case2-cs", "case3-fa", "case1-hcsfa"}
     assert capsys.readouterr().err.splitlines() == [f"running {f} ..." for f in ("case1-hcsfa", "case2-cs", "case3-fa")]
     for f in rerun:
         r = json.loads((out / f / "result.json").read_text())
         assert r["seed"] == 2 and r == json.loads((table3_folder / f / "result.json").read_text()) | {
-            k: r[k] for k in ("wall_time_s", "archive_time_s") if k in r}
+            k: r[k] for k in ("wall_time_s", "archive_time_s", "run_time_s") if k in r}
     fresh = tmp_path / "a" / "b"
     reproduce(fresh, seed=2, evaluations=45, figures=False)  # a budget instead of generations
     r = json.loads((fresh / "case1-fa" / "result.json").read_text())

@@ -342,11 +342,14 @@ def _check_counterweights_folder(out, force):
 
 def _existing_run(args, mech, out, start):
     """The finished identical run in ``out``, None to run; an error for another run (--force)."""
-    from .run import existing_run, run_identity, termination
+    from .run import default_iterations, existing_run, run_identity, termination
 
-    termination(args.algorithm, args.iterations, args.evaluations)  # a bad budget first, in one line
-    want = run_identity(mech, args.case, args.algorithm, args.seed, iterations=args.iterations,
-                        evaluations=args.evaluations, balanced=args.balanced, start=start)
+    iterations, evaluations = args.iterations, args.evaluations
+    if iterations is None and evaluations is None:
+        iterations = default_iterations(args.algorithm)
+    termination(args.algorithm, iterations, evaluations)  # a bad budget first, in one line
+    want = run_identity(mech, args.case, args.algorithm, args.seed, iterations=iterations,
+                        evaluations=evaluations, balanced=args.balanced, start=start)
     return existing_run(out, want, args.archive_cap, args.force)
 
 

@@ -28,7 +28,7 @@ class InfeasibleDesign(ValueError):
     """A design that is not physical or cannot be assembled over the revolution."""
 
 
-def closest_hint(name: str, valid) -> str:
+def closest_hint(name: str, valid: Any) -> str:
     """"; did you mean 'x'?" for the valid name closest to ``name`` (difflib), or the list."""
     valid = list(valid)
     close = difflib.get_close_matches(str(name), valid, n=1, cutoff=0.5) or (valid if len(valid) == 1 else [])

@@ -128,7 +128,7 @@ def table3(results):
     lines.append("| buildable by counterweights | " + " | ".join(cells) + " |")
     w.writerow(["buildable by counterweights", *cells])
     lines.append("| evaluations | " + " | ".join(str(r["evaluations"]) for _, r in results) + " |")
-    lines.append("| wall time of the run [s] | " + " | ".join(
+    lines.append("| wall time [s] | " + " | ".join(
         f"{r.get('run_time_s', r['wall_time_s']):.2f}" for _, r in results) + " |")
     w.writerow(["evaluations", *[r["evaluations"] for _, r in results]])
     lines += _peak_table(results)

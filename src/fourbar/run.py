@@ -251,7 +251,8 @@ def existing_run(out, want: dict, archive_cap: int, force: bool = False) -> dict
     * no result.json there: None (run);
     * a finished run with the identity ``want`` (:func:`same_run`, same archive cap):
       that result (resume: nothing to run);
-    * the same run, interrupted: None (run it again);
+    * the same run, interrupted, or a result.json that cannot be read: None (run it
+      again over it: nothing of value is lost);
     * another run: :class:`UsageError` naming it, unless ``force`` (then its files,
       :data:`RUN_FILES`, are removed and None is returned).
     """
@@ -264,17 +265,18 @@ def existing_run(out, want: dict, archive_cap: int, force: bool = False) -> dict
     try:
         old = load_result(path)
     except (OSError, ValueError, KeyError):
-        old = None
-    if old is not None and same_run(old, want, archive_cap):
+        return None
+    if not isinstance(old, dict):
+        return None
+    if same_run(old, want, archive_cap):
         return old
-    if old is not None and old.get("interrupted") and same_run({**old, "interrupted": False}, want, archive_cap):
+    if old.get("interrupted") and same_run({**old, "interrupted": False}, want, archive_cap):
         return None
     if not force:
-        what = "an unreadable result" if not isinstance(old, dict) else (
-            f"another run (case {old.get('case')}, {label(str(old.get('algorithm')))}, seed {old.get('seed')}, "
-            f"{old.get('mechanism')} at {old.get('rpm')} rpm, bounds {old.get('bounds')}, "
-            f"termination {old.get('termination')})")
-        raise UsageError(f"{out} holds {what}; give another --out, or --force to replace it")
+        raise UsageError(f"{out} holds another run (case {old.get('case')}, {label(str(old.get('algorithm')))}, "
+                         f"seed {old.get('seed')}, {old.get('mechanism')} at {old.get('rpm')} rpm, bounds "
+                         f"{old.get('bounds')}, termination {old.get('termination')}); give another --out, "
+                         "or --force to replace it")
     for name in RUN_FILES:
         (Path(out) / name).unlink(missing_ok=True)
     return None
