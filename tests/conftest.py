@@ -63,3 +63,63 @@ def one_line_error(code, err, match):
     lines = err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("fourbar: error:"), err
     assert match in lines[0], lines[0]
+
+
+# --- Under mutmut (tools/mutation.sh) only: mutmut sets MUTANT_UNDER_TEST in every run. ---
+
+def _under_mutmut():
+    return "MUTANT_UNDER_TEST" in os.environ
+
+
+_SETUP_TIMES = "mutation-setup-durations.json"  # written into mutants/ by the stats run
+
+
+def pytest_runtest_logreport(report):
+    """Stats run: remember each test's setup time (mutmut records only the call phase)."""
+    if os.environ.get("MUTANT_UNDER_TEST") == "stats" and report.when == "setup":
+        _setup_durations[report.nodeid] = report.duration
+
+
+_setup_durations = {}
+
+
+def pytest_sessionfinish(session):
+    if not _under_mutmut():
+        return
+    if os.environ.get("MUTANT_UNDER_TEST") == "stats" and _setup_durations:
+        import json
+        Path(_SETUP_TIMES).write_text(json.dumps(_setup_durations))
+    # mutmut forks one worker per mutant from this process: freezing the heap keeps each
+    # worker's garbage collector off the parent's objects (a full collection of numba's and
+    # scipy's objects cost more than most tests)
+    import gc
+    gc.freeze()
+
+
+def _module_fixtures(item):
+    """Names of the module-scoped fixtures ``item`` uses (pytest keeps no public list)."""
+    defs = getattr(getattr(item, "_fixtureinfo", None), "name2fixturedefs", {})
+    return tuple(sorted(n for n, d in defs.items() if d and getattr(d[-1], "scope", "function") == "module"))
+
+
+def pytest_collection_modifyitems(config, items):
+    """In a mutant's run (which stops at its first failure, -x), the fastest tests first.
+
+    Tests that share a module-scoped fixture stay together, placed by the fixture's set-up
+    time plus their fastest test, so the fixture is built once per mutant.
+    """
+    mutant = os.environ.get("MUTANT_UNDER_TEST", "")
+    if mutant in ("", "stats", "fail", "list_all_tests", "mutant_generation") or not Path("mutmut-stats.json").exists():
+        return
+    import json
+    calls = json.loads(Path("mutmut-stats.json").read_text()).get("duration_by_test", {})
+    setups = json.loads(Path(_SETUP_TIMES).read_text()) if Path(_SETUP_TIMES).exists() else {}
+    cost = {it.nodeid: calls.get(it.nodeid, 1.0) for it in items}
+    groups = {}
+    for it in items:
+        shared = _module_fixtures(it)
+        groups.setdefault((it.module.__name__, shared) if shared else (it.nodeid,), []).append(it)
+    def group_cost(members):
+        return min(cost[m.nodeid] for m in members) + max(setups.get(m.nodeid, 0.0) for m in members)
+    ordered = sorted(groups.values(), key=group_cost)
+    items[:] = [m for g in ordered for m in sorted(g, key=lambda m: cost[m.nodeid])]

@@ -195,3 +195,20 @@ def test_random_fronts_match_the_brute_force_rule(m, cap):
         assert {tuple(r) for r in arch.F} == {tuple(r) for r in allF[nondominated_mask(allF)]}
     else:
         assert arch.pruned and len(arch) == cap
+
+
+def test_protected_members_are_each_objectives_minimum_and_the_smallest_largest():
+    """By hand: the minimum of each objective and the member whose largest objective is smallest."""
+    a = ParetoArchive(2, 1, cap=None)
+    a.add(np.zeros((5, 1)), np.array([[10.0, 0.0], [3.0, 3.0], [0.0, 10.0], [1.0, 4.0], [4.0, 1.5]]))
+    assert {tuple(a.F[i]) for i in a.protected()} == {(10.0, 0.0), (0.0, 10.0), (3.0, 3.0)}
+    # largest objectives 10, 10, 5, 5: the tie goes to the smaller sum, (5, 2)
+    b = ParetoArchive(2, 1, cap=None)
+    b.add(np.zeros((4, 1)), np.array([[0.0, 10.0], [3.0, 5.0], [5.0, 2.0], [10.0, 0.0]]))
+    assert {tuple(b.F[i]) for i in b.protected()} == {(0.0, 10.0), (10.0, 0.0), (5.0, 2.0)}
+    # one member is all three; an empty archive protects nothing
+    c = ParetoArchive(3, 1, cap=None)
+    c.add(np.zeros((1, 1)), np.array([[1.0, 2.0, 3.0]]))
+    assert c.protected().tolist() == [0]
+    empty = ParetoArchive(2, 1).protected()
+    assert empty.shape == (0,) and empty.dtype == np.int64

@@ -1,5 +1,6 @@
 """Optimisation runs end to end: reported figures, files, Ctrl-C, reproduce."""
 import json
+import os
 
 import numpy as np
 import pytest
@@ -17,13 +18,20 @@ from tests.reference import newton_euler
 PAPER_CASE3 = {"F_shx": 99.186, "F_shy": 77.396, "M_sh": 76.383}
 
 
+# tools/mutation.sh runs every covering test once per mutant: there the run below takes
+# a few generations instead of the paper's 500 (the figures it reports are checked the same way)
+CASE3_ITERATIONS = os.environ.get("FOURBAR_CASE3_ITERATIONS")
+
+
 @pytest.fixture(scope="module")
 def case3_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("case3")
-    r = run.run_optimization(builtin("b1"), 3, "hcsfa", 1, out=out)
+    iterations = int(CASE3_ITERATIONS) if CASE3_ITERATIONS else None
+    r = run.run_optimization(builtin("b1"), 3, "hcsfa", 1, out=out, iterations=iterations)
     return r, out
 
 
+@pytest.mark.skipif(CASE3_ITERATIONS is not None, reason="the paper's budget only (FOURBAR_CASE3_ITERATIONS is set)")
 def test_case3_hcsfa_seed1_spends_the_paper_budget_and_clears_fixed_levels(case3_run):
     r, _ = case3_run
     assert r["evaluations"] == 25 + 500 * 50

@@ -117,6 +117,24 @@ def test_runs_needed_for_a_holm_family():
     assert runs_needed(1, 0.05) == 4
 
 
+def _separated_p_normal(n):
+    """Two-sided p of n runs against n, completely separated, by the normal approximation
+    with continuity correction (scipy's "asymptotic" method): U = n^2, mean n^2 / 2,
+    variance n^2 (2n + 1) / 12, p = erfc(z / sqrt 2) with z = (U - mean - 1/2) / sd."""
+    z = (n * n / 2 - 0.5) / math.sqrt(n * n * (2 * n + 1) / 12)
+    return math.erfc(z / math.sqrt(2))
+
+
+def test_runs_needed_at_the_ends_of_its_search():
+    assert runs_needed(1, 0.5) == 2            # two runs each: 2 / C(4, 2) = 1/3 < 0.5
+    # a bound equal to alpha is not below it: 3 x 1/3 = 1 is not < 1; three runs: 3 x 2 / C(6, 3) = 0.3
+    assert runs_needed(3, 1.0) == 3
+    assert runs_needed(1, 0.05, largest=3) is None and runs_needed(1, 0.05, largest=4) == 4
+    # the default search ends at 100 runs: an alpha between the bounds of 100 and 101 runs
+    alpha = math.sqrt(_separated_p_normal(100) * _separated_p_normal(101))
+    assert runs_needed(1, alpha) is None and runs_needed(1, alpha, largest=101) == 101
+
+
 def test_quartiles_and_pointwise_quartiles():
     # numpy's linear rule on 1, 2, 3, 4, 10: positions 1 and 3 of 0..4
     assert quartiles([10.0, 1.0, 3.0, 2.0, 4.0]) == (2.0, 3.0, 4.0)

@@ -7,7 +7,7 @@
 #   tools/mutation.sh 'fourbar.optim.hybrid.*' ...   only the mutants matching these patterns
 #
 # Needs `pip install -e '.[test,mutation]'` (PYTHON=... picks another interpreter).
-# About 20 minutes on a 2-core machine from scratch.
+
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PY=${PYTHON:-.venv/bin/python}
@@ -20,7 +20,10 @@ export PYTHONHASHSEED=0
 # each covering test runs once per mutant: fewer hypothesis examples (the seeds of the
 # strategies still vary), the default suite keeps its 200-300
 export FOURBAR_HYPOTHESIS_EXAMPLES=${FOURBAR_HYPOTHESIS_EXAMPLES:-15}
-"$PY" -m mutmut run --max-children "${MUTATION_JOBS:-2}" "$@" || { echo "mutation.sh: mutmut run failed (see above)" >&2; exit 1; }
+# test_run.py's module fixture: 10 generations instead of the paper's 500 (its
+# paper-budget test is skipped then; the default suite runs it)
+export FOURBAR_CASE3_ITERATIONS=${FOURBAR_CASE3_ITERATIONS:-10}
+nice -n "${MUTATION_NICE:-5}" "$PY" -m mutmut run --max-children "${MUTATION_JOBS:-2}" "$@" || { echo "mutation.sh: mutmut run failed (see above)" >&2; exit 1; }
 "$PY" -m mutmut export-cicd-stats >/dev/null
 "$PY" - <<'PY'
 import json
