@@ -5,6 +5,8 @@
 #   tools/mutation.sh           run, or resume: mutmut keeps its verdicts in mutants/
 #   tools/mutation.sh --fresh   start again from scratch (after editing src/ or tests/)
 #   tools/mutation.sh 'fourbar.optim.hybrid.*' ...   only the mutants matching these patterns
+#   tools/mutation.sh --sample 600    a stratified random sample of 600 mutants (fixed seed,
+#                                     tools/mutation_sample.py): the score in ~30 minutes
 #
 # Needs `pip install -e '.[test,mutation]'` (PYTHON=... picks another interpreter).
 
@@ -13,6 +15,11 @@ cd "$(dirname "$0")/.."
 PY=${PYTHON:-.venv/bin/python}
 "$PY" -c "import mutmut" 2>/dev/null || { echo "mutation.sh: mutmut is missing; run: $PY -m pip install -e '.[test,mutation]'" >&2; exit 2; }
 if [ "${1:-}" = "--fresh" ]; then rm -rf mutants; shift; fi
+if [ "${1:-}" = "--sample" ]; then
+    names=$(nice -n "${MUTATION_NICE:-5}" "$PY" tools/mutation_sample.py "${2:?--sample needs a number}")
+    shift 2
+    set -- $names "$@"
+fi
 # mutmut forks one worker per mutant from a process that has already run the tests:
 # numba's OpenMP pool is not fork-safe, its workqueue layer is.
 export NUMBA_THREADING_LAYER=workqueue
