@@ -41,7 +41,9 @@ def test_nsga2_driver_budget_calls_history_and_seed():
     assert not np.array_equal(res.x, other.x)
 
 
-def test_nsga2_is_pymoos_algorithm():
+# seed 6: its first state word, 3060664978, is above 2**31 + 1, where the reduction modulo 2**31 - 1 matters
+@pytest.mark.parametrize("seed", [3, 6])
+def test_nsga2_is_pymoos_algorithm(seed):
     """The driver's ask/tell loop gives exactly the population of pymoo's own loop."""
     from pymoo.algorithms.moo.nsga2 import NSGA2 as PymooNSGA2
     from pymoo.core.problem import Problem as PymooProblem
@@ -52,7 +54,7 @@ def test_nsga2_is_pymoos_algorithm():
         g = 1 + 9 * X[:, 1:].mean(axis=1)
         return np.column_stack([f1, g * (1 - np.sqrt(f1 / g))])
 
-    seed, gens = 3, 12
+    gens = 12
     res = minimize(Problem(np.zeros(5), np.ones(5), zdt1, 2), NSGA2(pop_size=20), Termination(iterations=gens),
                    seed=seed)
     ss = np.random.SeedSequence(seed)  # the initial sampling and pymoo's seed, as NSGA2.setup draws them
@@ -111,3 +113,17 @@ def test_optimize_nsga2_writes_the_same_fields(tmp_path, capsys):
     assert min(r["reduction_percent"][n] for n in r["objective_names"]) == pytest.approx(
         r["balanced_reduction_percent"], abs=1e-9)
     assert "NSGA-II" in capsys.readouterr().out
+
+
+def test_nsga2_population_size_is_checked():
+    assert NSGA2(pop_size=2).pop_size == 2 and NSGA2().pop_size == 100  # pymoo's default
+    with pytest.raises(ValueError, match="^pop_size must be >= 2, got 1$"):
+        NSGA2(pop_size=1)
+    with pytest.raises(TypeError, match="^pop_size must be an integer, got 2.5$"):
+        NSGA2(pop_size=2.5)
+
+
+def test_nsga2_prints_nothing(capsys):
+    minimize(Problem(np.zeros(2), np.ones(2), lambda X: X ** 2, 2), NSGA2(pop_size=10), Termination(iterations=3),
+             seed=1)
+    assert capsys.readouterr() == ("", "")

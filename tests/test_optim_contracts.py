@@ -357,3 +357,24 @@ def test_to_unit_with_widths_below_one_and_fixed_variables():
     np.testing.assert_allclose(p.to_unit([[0.25, 5.0, 1.0], [0.5, 7.0, 1.25]]), [[0.5, 0.0, 0.0], [1.0, 0.0, 1.0]],
                                rtol=0, atol=1e-15)  # a fixed variable maps to 0 whatever its value
     assert p.check_designs([0, 5, 1]).dtype == np.float64
+
+
+def test_balanced_member_rule_by_hand_row_by_row():
+    """Smaller largest objective wins; equal largest: the smaller sum; a NaN row never wins."""
+    from fourbar.optim.compare import BALANCED_MEMBER
+
+    a = np.array([[1.0, 3.0], [2.0, 2.0], [3.0, 0.2], [3.0, 0.5], [np.nan, 0.0], [0.0, 4.0]])
+    b = np.array([[3.0, 0.5], [2.5, 2.5], [3.0, 0.5], [3.0, 0.5], [1.0, 1.0], [5.0, 5.0]])
+    # largest 3 = 3 and sum 4 > 3.5; 2 < 2.5; 3 = 3 and 3.2 < 3.5; all equal; NaN; 4 < 5
+    assert BALANCED_MEMBER.better(a, b).tolist() == [False, True, True, False, False, True]
+    assert BALANCED_MEMBER.better(a, b[0]).tolist() == [False, True, True, False, False, False]
+
+
+def test_scalar_rule_takes_one_objective_as_a_vector_or_rows():
+    assert SCALAR.accept(np.array([1.0]), np.array([2.0])).tolist() is True
+    assert SCALAR.accept(np.array([[2.0], [1.0]]), np.array([[1.0], [1.0]])).tolist() == [False, True]
+    for a, b in [(np.ones(2), np.ones(1)), (np.ones(1), np.ones((1, 2)))]:
+        with pytest.raises(ValueError, match="^the scalar rule needs exactly one objective$"):
+            SCALAR.accept(a, b)
+        with pytest.raises(ValueError, match="^the scalar rule needs exactly one objective$"):
+            SCALAR.better(a, b)

@@ -46,3 +46,24 @@ def test_register_refuses_what_is_not_an_algorithm():
         register(object)
     with pytest.raises(ValueError, match="unknown algorithm"):
         minimize(Problem([0], [1], lambda X: X, 1), "no-such", 1)
+
+
+def test_register_names_are_lower_case_identifiers_with_their_messages():
+    from fourbar.optim import Algorithm
+
+    class Walk(Algorithm):
+        name = "walk"
+
+    try:
+        with pytest.raises(TypeError, match=r"^register\(\) takes a subclass of fourbar\.optim\.Algorithm$"):
+            register(int)
+        for bad in ["", "Walk", "two words", "1st", 3]:
+            with pytest.raises(ValueError, match=r"^an algorithm's name must be a lower-case identifier, got "
+                                                 + re.escape(repr(bad)) + "$"):
+                register(Walk, bad)
+        assert "walk" not in ALGORITHMS and "" not in ALGORITHMS
+        assert register(Walk) is Walk and ALGORITHMS["walk"] is Walk          # its own name by default
+        assert register(Walk, "walk_2") is Walk and ALGORITHMS["walk_2"] is Walk  # a given name wins
+    finally:
+        ALGORITHMS.pop("walk", None)
+        ALGORITHMS.pop("walk_2", None)

@@ -242,3 +242,17 @@ def test_buildable_counts_are_the_runs():
         results.append(r)
     md = render_markdown(analyse(results))
     assert "counterweights in their regions" in md and "CS 1 of 3." in md
+
+
+def test_certificate_quartiles_are_given_to_three_decimals():
+    from fourbar.report import analyse, render_markdown
+
+    results = []
+    for seed, gap in enumerate([0.12344, 1.23456, 2.5], start=1):
+        r = fake_run("cs", seed, 0.5, 90.0, [90.0, 90.0, 90.0])
+        r["certificate"] = {"lengths": {}, "bound_percent": 95.0, "design_percent": 95.0 - gap, "gap_points": gap}
+        results.append(r)
+    md = render_markdown(analyse(results))
+    row = next(line for line in md.splitlines() if line.startswith("| CS |") and "[" in line and "95" in line)
+    # numpy's linear quartiles of 0.12344, 1.23456, 2.5: 0.679, 1.23456, 1.86728
+    assert row.split("|")[2].strip() == "1.235 [0.679, 1.867]"
