@@ -127,3 +127,16 @@ def test_nsga2_prints_nothing(capsys):
     minimize(Problem(np.zeros(2), np.ones(2), lambda X: X ** 2, 2), NSGA2(pop_size=10), Termination(iterations=3),
              seed=1)
     assert capsys.readouterr() == ("", "")
+
+
+def test_nsga2_population_keeps_infeasible_rows_infinite():
+    """pymoo sees a penalty and a violated constraint; the driver's population shows inf, never the penalty."""
+    def evaluate(X):  # x0 < 0.5 infeasible
+        F = X[:, :2].copy()
+        F[X[:, 0] < 0.5] = np.inf
+        return F
+
+    res = minimize(Problem([0, 0], [1, 1], evaluate, 2), NSGA2(pop_size=20), Termination(iterations=0), seed=2)
+    bad = res.pop_X[:, 0] < 0.5  # the initial population: 9 of 20 with this seed
+    assert bad.any() and not bad.all()
+    assert np.all(np.isinf(res.pop_F[bad])) and np.all(np.isfinite(res.pop_F[~bad]))

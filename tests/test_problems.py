@@ -122,3 +122,16 @@ def test_calling_the_problem_on_one_design_gives_one_row():
     p = fourbar.problem(1)
     assert p(list(benchmark.ORIGINAL)).tolist() == [[1.0] * 8]
     assert p(np.array([benchmark.ORIGINAL] * 2)).shape == (2, 8)
+
+
+def test_problem_of_a_given_mechanism_keeps_its_bounds_unless_others_are_named():
+    from fourbar.mechanism import builtin
+
+    # design.md: B1 lengths +-10 %, B1-wide +-30 % of the originals (L1 = 0.10 m)
+    own = fourbar.problem(1, mechanism=builtin("b1"))
+    wide = fourbar.problem(1, mechanism=builtin("b1"), bounds="b1-wide")
+    np.testing.assert_allclose(own.bounds[0], [0.09, 0.11], rtol=1e-12)
+    np.testing.assert_allclose(wide.bounds[0], [0.07, 0.13], rtol=1e-12)
+    assert (own.mechanism.bounds_name, wide.mechanism.bounds_name) == ("b1", "b1-wide")
+    assert wide.mechanism.rpm == 300 and wide.mechanism.name == "B1"
+    np.testing.assert_array_equal(wide.original_design, benchmark.ORIGINAL)

@@ -256,3 +256,39 @@ def test_certificate_quartiles_are_given_to_three_decimals():
     row = next(line for line in md.splitlines() if line.startswith("| CS |") and "[" in line and "95" in line)
     # numpy's linear quartiles of 0.12344, 1.23456, 2.5: 0.679, 1.23456, 1.86728
     assert row.split("|")[2].strip() == "1.235 [0.679, 1.867]"
+
+
+def test_step_curve_by_hand():
+    from fourbar.report import step_curve
+
+    got = step_curve([10, 20], [1.0, 2.0], [0, 9, 10, 15, 20, 30])
+    np.testing.assert_array_equal(got, [np.nan, np.nan, 1.0, 1.0, 2.0, 2.0])  # NaN before the first record
+
+
+def test_case_figures_are_drawn_with_their_titles_labels_and_medians(tmp_path, monkeypatch):
+    from fourbar import plots
+    from fourbar.report import analyse, draw_case_figures
+
+    calls = {}
+    monkeypatch.setattr(plots, "box_plots_figure", lambda path, data, labels, title: calls.update(
+        box=(path, data, labels, title)))
+    monkeypatch.setattr(plots, "bands_figure", lambda path, grid, panels, xlabel, title: calls.update(
+        bands=(path, grid, panels, xlabel, title)))
+    runs = [fake_run("cs", s, hv, 40.0, [30.0, 30.0, 30.0]) for s, hv in ((1, 0.5), (2, 0.6), (3, 0.7))]
+    (case,) = analyse(runs).cases
+    names = draw_case_figures(tmp_path, case, 100)
+    assert names == {"box": "box_case3.png", "convergence": "convergence_case3.png"}
+    path, data, labels, title = calls["box"]
+    assert path == tmp_path / "figures" / "box_case3.png" and labels == ["CS"]
+    assert title == "Case 3: across seeds (larger is better)"
+    path, grid, panels, xlabel, title = calls["bands"]
+    assert path == tmp_path / "figures" / "convergence_case3.png"
+    assert (xlabel, title) == ("objective evaluations", "Case 3: convergence")
+    np.testing.assert_array_equal(grid, np.linspace(0, 100, 201))
+    assert [h for h, _ in panels] == ["archive hypervolume (median, IQR band)",
+                                      "best balanced reduction % (median, IQR band)"]
+    (label, lo, med, hi), = panels[0][1]
+    assert label == "CS"
+    # hypervolume 0 until the runs' last record at 100 evaluations, then 0.5, 0.6, 0.7
+    np.testing.assert_allclose([lo[-1], med[-1], hi[-1]], [0.55, 0.6, 0.65], rtol=1e-12)
+    assert med[-2] == 0.0

@@ -197,3 +197,19 @@ def test_import_fourbar_stays_light():
             "'moocore') if m in sys.modules]; print(heavy); assert not heavy")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
+
+
+def test_same_run_by_its_identity_fields():
+    want = {"case": 3, "algorithm": "cs", "balanced": False, "seed": 2, "rpm": 300.0}
+    done = {"case": 3, "algorithm": "cs", "seed": 2, "rpm": 300.0, "archive": []}  # written before 'balanced' existed
+    assert run.same_run(done, want)
+    assert run.same_run({k: v for k, v in done.items() if k != "archive"} | {"arrays": "run.npz"}, want)
+    assert not run.same_run({k: v for k, v in done.items() if k != "archive"}, want)   # no archive: unfinished
+    assert not run.same_run(done | {"interrupted": True}, want)
+    assert not run.same_run(done, want | {"balanced": True})
+    assert not run.same_run({k: v for k, v in done.items() if k != "rpm"}, want)        # a field missing
+    assert not run.same_run(done | {"seed": 3}, want)
+    assert not run.same_run([done], want) and not run.same_run(None, want)
+    capped = done | {"archive_info": {"cap": 2000}}
+    assert run.same_run(capped, want, archive_cap=2000) and not run.same_run(capped, want, archive_cap=100)
+    assert not run.same_run(done, want, archive_cap=2000)
