@@ -252,3 +252,28 @@ def test_reproduce_resumes_only_runs_with_the_same_settings(table3_folder, tmp_p
     r = json.loads((fresh / "case1-fa" / "result.json").read_text())
     assert r["termination"] == {"iterations": None, "evaluations": 45} and r["evaluations"] == 40
     assert json.loads((fresh / "case1-cs" / "result.json").read_text())["evaluations"] == 25
+
+
+def test_table3_caption_buildable_row_and_peak_table_by_hand():
+    from tests.experiments_api import table3
+
+    red = [1.0] * 12
+    ok = _fake_result(1, "fa", "b1", red, None, 100) | {"buildability": {"buildable": True, "links": {}}}
+    no = _fake_result(3, "cs", "b1", red, None, 100) | {"buildability": {
+        "buildable": False, "ground_length_changed": True,
+        "links": {"link 1": {"why": []}, "link 2": {"why": ["mass", "inertia"]}}}}
+    peaks = {n: {"peak": 12.3456 * (j + 1)} for j, n in enumerate(RESPONSES)}
+    ok |= {"original_measures": peaks, "measures": {n: {"peak": 1.23456} for n in RESPONSES}}
+    md, text = table3([("case1-fa", ok), ("case3-cs", no)])
+    lines = md.splitlines()
+    assert lines[2] == ("Bold: the quantities the run's case minimises. Runs by `fourbar reproduce`. "
+                        "Certificate rows: the design's smallest reduction over its case's objectives (D), "
+                        "the largest smallest reduction any mass distribution within the bounds reaches at "
+                        "the design's lengths (B, a certified bound), and B - D in percentage points.")
+    assert "| buildable by counterweights | yes | no (link 2: mass, inertia; L4) |" in lines
+    assert ["buildable by counterweights", "yes", "no (link 2: mass, inertia; L4)"] in list(csv.reader(text.splitlines()))
+    peak = lines.index("| quantity | unit | original | Case 1 FA | Case 3 CS |")
+    assert lines[peak - 2].startswith("Peak |f| over the revolution, the figure parts are sized with "
+                                      "(the reductions above are of F_j: ")
+    assert lines[peak + 2] == "| X_O1 | N | 12.35 | 1.235 | n/a |"      # 4 significant digits; no measures: n/a
+    assert lines[peak + 10] == "| M1 | N m | 111.1 | 1.235 | n/a |"    # 9 x 12.3456 = 111.1104
