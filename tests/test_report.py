@@ -292,3 +292,41 @@ def test_case_figures_are_drawn_with_their_titles_labels_and_medians(tmp_path, m
     # hypervolume 0 until the runs' last record at 100 evaluations, then 0.5, 0.6, 0.7
     np.testing.assert_allclose([lo[-1], med[-1], hi[-1]], [0.55, 0.6, 0.65], rtol=1e-12)
     assert med[-2] == 0.0
+
+
+@pytest.mark.parametrize("better, wins, word", [("hcsfa", "3 / 0", "better"), ("cs", "0 / 3", "worse")])
+def test_five_separated_seeds_give_significant_verdicts_by_hand(tmp_path, better, wins, word):
+    """5 runs against 5, separated: U = 25 or 0, p = 2 / C(10, 5) = 2/252, Holm over the case's
+    6 tests: 6 x 2/252 = 0.048 < 0.05, so every test is significant, A12 = 1 or 0."""
+    worse = "cs" if better == "hcsfa" else "hcsfa"
+    text = write_report(tmp_path, sample_runs(5, better=better, worse=worse), figures=False)
+    lines = text.splitlines()
+    assert "## Verdict" in lines
+    a12 = "1" if better == "hcsfa" else "0"
+    assert (f"- single objectives of the reported design: H-CS-FA significantly better / worse in {wins} of 3 "
+            "against CS.") in lines
+    assert f"| F_shx reduction % | p=0.0079, p_Holm=0.048, A12={a12}: **{word}** |" in lines
+    assert f"is significantly {word} than CS (p_Holm=0.048, A12={a12})." in text
+    n_better, n_worse = ("3", "0") if word == "better" else ("0", "3")
+    assert (f"significantly better in {n_better}" + (" (case 3 hypervolume; case 3 best balanced reduction %; "
+            "case 3 smallest reduction of the reported design %)" if word == "better" else "")
+            + f", significantly worse in {n_worse}") in text
+    rows = list(csv.reader(io.StringIO((tmp_path / "tests.csv").read_text())))
+    # docs/study.md: sizes, medians, U, p, adjusted p, A12, direction, significance, outcome
+    assert rows[0] == ["case", "metric", "algorithm", "other", "n", "n_other", "median", "median_other", "U", "p",
+                       "p_holm", "a12", "direction", "significant", "outcome"]
+    assert len(rows) == 7
+    for row in rows[1:]:
+        assert row[:6] == ["3", row[1], "hcsfa", "cs", "5", "5"]
+        assert float(row[8]) == (25.0 if word == "better" else 0.0)
+        assert float(row[9]) == pytest.approx(2 / 252, rel=1e-12)
+        assert float(row[10]) == pytest.approx(12 / 252, rel=1e-12)
+        assert row[11:] == (["1.0", "1", "True", "better"] if word == "better" else ["0.0", "-1", "True", "worse"])
+
+
+def test_missing_numbers_show_as_n_a():
+    from fourbar.report import format_number, format_p
+
+    assert [format_p(None), format_p(math.nan), format_p(math.inf)] == ["n/a"] * 3
+    assert [format_number(None), format_number(math.nan)] == ["n/a"] * 2
+    assert format_p(0.047619) == "0.048" and format_number(0.0001234) == "0.0001234"
