@@ -224,6 +224,9 @@ def test_default_parameters_are_the_papers_and_yangs():
     (lambda: FireflyAlgorithm(n=1), "n must be >= 2, got 1"),
     (lambda: FireflyAlgorithm(alpha_decay=0.0), r"alpha_decay must be in \(0, 1\]"),
     (lambda: FireflyAlgorithm(alpha_decay=1.01), r"alpha_decay must be in \(0, 1\]"),
+    (lambda: FireflyAlgorithm(alpha=-0.5), "alpha, gamma and beta_min must be >= 0"),   # each one alone
+    (lambda: FireflyAlgorithm(gamma=-1.0), "alpha, gamma and beta_min must be >= 0"),
+    (lambda: HybridCSFA(beta_min=-0.1), "alpha, gamma and beta_min must be >= 0"),
 ])
 def test_bad_parameters_are_refused(make, match):
     with pytest.raises(ValueError, match=f"^{match}$"):
