@@ -213,3 +213,16 @@ def test_same_run_by_its_identity_fields():
     capped = done | {"archive_info": {"cap": 2000}}
     assert run.same_run(capped, want, archive_cap=2000) and not run.same_run(capped, want, archive_cap=100)
     assert not run.same_run(done, want, archive_cap=2000)
+
+
+def test_responses_csv_header_names_every_series_with_its_si_unit(tmp_path):
+    run.run_optimization(builtin("b1"), 3, "cs", 1, iterations=0, out=tmp_path, figures=False)
+    first, second = (tmp_path / "responses.csv").read_text().splitlines()[:2]
+    # design.md §2: SI units, the 12 responses in their order, angles in rad; then the original design's
+    unit = {n: "N m" if n in ("M1", "M_sh") else "N" for n in RESPONSES_ORDER}
+    series = ["theta2 [rad]", "theta3 [rad]"] + [f"{n} [{unit[n]}]" for n in RESPONSES_ORDER]
+    assert first.split(",") == ["t [s]", "theta1 [rad]", *series, *[f"original_{s}" for s in series]]
+    assert [float(v) for v in second.split(",")[:2]] == [0.0, 0.0]  # t = 0, theta1(0) = 0
+
+
+RESPONSES_ORDER = ["X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4", "M1", "F_shx", "F_shy", "M_sh"]
