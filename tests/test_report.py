@@ -330,3 +330,22 @@ def test_missing_numbers_show_as_n_a():
     assert [format_p(None), format_p(math.nan), format_p(math.inf)] == ["n/a"] * 3
     assert [format_number(None), format_number(math.nan)] == ["n/a"] * 2
     assert format_p(0.047619) == "0.048" and format_number(0.0001234) == "0.0001234"
+
+
+def test_unequal_run_counts_and_a_powerless_case_by_hand(tmp_path):
+    """H-CS-FA 5 runs, CS 4, FA 3. Smallest p: 5 against 4 separated, 2 / C(9, 4) = 0.016; Holm over
+    6 measures x 2 others = 12 tests: 0.19 >= 0.05, so nothing can be significant; 12 tests need
+    C(2n, n) > 480 (C(10, 5) = 252, C(12, 6) = 924): 6 runs each."""
+    runs = [r for r in sample_runs(5) if not (r["algorithm"] == "cs" and r["seed"] == 5)]
+    runs += [fake_run("fa", s, 0.1, 10.0, [5.0, 5.0, 5.0]) for s in (1, 2, 3)]
+    lines = write_report(tmp_path, runs, figures=False).splitlines()
+    assert ("- With 3 to 5 runs per algorithm the smallest two-sided p any test here can give is 0.016, and 0.19 "
+            "after Holm's adjustment over the case's 12 tests: **no difference can be significant at alpha = 0.05 "
+            "in this case, whatever the runs**; that takes at least 6 runs of each algorithm.") in lines
+    assert any(line.startswith("- **No difference can be significant in case 3**") for line in lines)
+    for other in ("FA", "CS"):
+        assert (f"- H-CS-FA against {other} (3 case x measure comparisons): significantly better in 0, "
+                "significantly worse in 0, no significant difference in 3.") in lines
+    assert "- Mode: multi-objective (the paper rule, Algorithm 2, for FA/CS/H-CS-FA)." in lines
+    assert ("- single objectives of the reported design: H-CS-FA significantly better / worse in 0 / 0 of 3 "
+            "against FA; 0 / 0 of 3 against CS.") in lines
