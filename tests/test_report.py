@@ -242,3 +242,110 @@ def test_buildable_counts_are_the_runs():
         results.append(r)
     md = render_markdown(analyse(results))
     assert "counterweights in their regions" in md and "CS 1 of 3." in md
+
+
+def test_certificate_quartiles_are_given_to_three_decimals():
+    from fourbar.report import analyse, render_markdown
+
+    results = []
+    for seed, gap in enumerate([0.12344, 1.23456, 2.5], start=1):
+        r = fake_run("cs", seed, 0.5, 90.0, [90.0, 90.0, 90.0])
+        r["certificate"] = {"lengths": {}, "bound_percent": 95.0, "design_percent": 95.0 - gap, "gap_points": gap}
+        results.append(r)
+    md = render_markdown(analyse(results))
+    row = next(line for line in md.splitlines() if line.startswith("| CS |") and "[" in line and "95" in line)
+    # numpy's linear quartiles of 0.12344, 1.23456, 2.5: 0.679, 1.23456, 1.86728
+    assert row.split("|")[2].strip() == "1.235 [0.679, 1.867]"
+
+
+def test_step_curve_by_hand():
+    from fourbar.report import step_curve
+
+    got = step_curve([10, 20], [1.0, 2.0], [0, 9, 10, 15, 20, 30])
+    np.testing.assert_array_equal(got, [np.nan, np.nan, 1.0, 1.0, 2.0, 2.0])  # NaN before the first record
+
+
+def test_case_figures_are_drawn_with_their_titles_labels_and_medians(tmp_path, monkeypatch):
+    from fourbar import plots
+    from fourbar.report import analyse, draw_case_figures
+
+    calls = {}
+    monkeypatch.setattr(plots, "box_plots_figure", lambda path, data, labels, title: calls.update(
+        box=(path, data, labels, title)))
+    monkeypatch.setattr(plots, "bands_figure", lambda path, grid, panels, xlabel, title: calls.update(
+        bands=(path, grid, panels, xlabel, title)))
+    runs = [fake_run("cs", s, hv, 40.0, [30.0, 30.0, 30.0]) for s, hv in ((1, 0.5), (2, 0.6), (3, 0.7))]
+    (case,) = analyse(runs).cases
+    names = draw_case_figures(tmp_path, case, 100)
+    assert names == {"box": "box_case3.png", "convergence": "convergence_case3.png"}
+    path, data, labels, title = calls["box"]
+    assert path == tmp_path / "figures" / "box_case3.png" and labels == ["CS"]
+    assert title == "Case 3: across seeds (larger is better)"
+    path, grid, panels, xlabel, title = calls["bands"]
+    assert path == tmp_path / "figures" / "convergence_case3.png"
+    assert (xlabel, title) == ("objective evaluations", "Case 3: convergence")
+    np.testing.assert_array_equal(grid, np.linspace(0, 100, 201))
+    assert [h for h, _ in panels] == ["archive hypervolume (median, IQR band)",
+                                      "best balanced reduction % (median, IQR band)"]
+    (label, lo, med, hi), = panels[0][1]
+    assert label == "CS"
+    # hypervolume 0 until the runs' last record at 100 evaluations, then 0.5, 0.6, 0.7
+    np.testing.assert_allclose([lo[-1], med[-1], hi[-1]], [0.55, 0.6, 0.65], rtol=1e-12)
+    assert med[-2] == 0.0
+
+
+@pytest.mark.parametrize("better, wins, word", [("hcsfa", "3 / 0", "better"), ("cs", "0 / 3", "worse")])
+def test_five_separated_seeds_give_significant_verdicts_by_hand(tmp_path, better, wins, word):
+    """5 runs against 5, separated: U = 25 or 0, p = 2 / C(10, 5) = 2/252, Holm over the case's
+    6 tests: 6 x 2/252 = 0.048 < 0.05, so every test is significant, A12 = 1 or 0."""
+    worse = "cs" if better == "hcsfa" else "hcsfa"
+    text = write_report(tmp_path, sample_runs(5, better=better, worse=worse), figures=False)
+    lines = text.splitlines()
+    assert "## Verdict" in lines
+    a12 = "1" if better == "hcsfa" else "0"
+    assert (f"- single objectives of the reported design: H-CS-FA significantly better / worse in {wins} of 3 "
+            "against CS.") in lines
+    assert f"| F_shx reduction % | p=0.0079, p_Holm=0.048, A12={a12}: **{word}** |" in lines
+    assert f"is significantly {word} than CS (p_Holm=0.048, A12={a12})." in text
+    n_better, n_worse = ("3", "0") if word == "better" else ("0", "3")
+    assert (f"significantly better in {n_better}" + (" (case 3 hypervolume; case 3 best balanced reduction %; "
+            "case 3 smallest reduction of the reported design %)" if word == "better" else "")
+            + f", significantly worse in {n_worse}") in text
+    rows = list(csv.reader(io.StringIO((tmp_path / "tests.csv").read_text())))
+    # docs/study.md: sizes, medians, U, p, adjusted p, A12, direction, significance, outcome
+    assert rows[0] == ["case", "metric", "algorithm", "other", "n", "n_other", "median", "median_other", "U", "p",
+                       "p_holm", "a12", "direction", "significant", "outcome"]
+    assert len(rows) == 7
+    for row in rows[1:]:
+        assert row[:6] == ["3", row[1], "hcsfa", "cs", "5", "5"]
+        assert float(row[8]) == (25.0 if word == "better" else 0.0)
+        assert float(row[9]) == pytest.approx(2 / 252, rel=1e-12)
+        assert float(row[10]) == pytest.approx(12 / 252, rel=1e-12)
+        assert row[11:] == (["1.0", "1", "True", "better"] if word == "better" else ["0.0", "-1", "True", "worse"])
+
+
+def test_missing_numbers_show_as_n_a():
+    from fourbar.report import format_number, format_p
+
+    assert [format_p(None), format_p(math.nan), format_p(math.inf)] == ["n/a"] * 3
+    assert [format_number(None), format_number(math.nan)] == ["n/a"] * 2
+    assert format_p(0.047619) == "0.048" and format_number(0.0001234) == "0.0001234"
+
+
+def test_unequal_run_counts_and_a_powerless_case_by_hand(tmp_path):
+    """H-CS-FA 5 runs, CS 4, FA 3. Smallest p: 5 against 4 separated, 2 / C(9, 4) = 0.016; Holm over
+    6 measures x 2 others = 12 tests: 0.19 >= 0.05, so nothing can be significant; 12 tests need
+    C(2n, n) > 480 (C(10, 5) = 252, C(12, 6) = 924): 6 runs each."""
+    runs = [r for r in sample_runs(5) if not (r["algorithm"] == "cs" and r["seed"] == 5)]
+    runs += [fake_run("fa", s, 0.1, 10.0, [5.0, 5.0, 5.0]) for s in (1, 2, 3)]
+    lines = write_report(tmp_path, runs, figures=False).splitlines()
+    assert ("- With 3 to 5 runs per algorithm the smallest two-sided p any test here can give is 0.016, and 0.19 "
+            "after Holm's adjustment over the case's 12 tests: **no difference can be significant at alpha = 0.05 "
+            "in this case, whatever the runs**; that takes at least 6 runs of each algorithm.") in lines
+    assert any(line.startswith("- **No difference can be significant in case 3**") for line in lines)
+    for other in ("FA", "CS"):
+        assert (f"- H-CS-FA against {other} (3 case x measure comparisons): significantly better in 0, "
+                "significantly worse in 0, no significant difference in 3.") in lines
+    assert "- Mode: multi-objective (the paper rule, Algorithm 2, for FA/CS/H-CS-FA)." in lines
+    assert ("- single objectives of the reported design: H-CS-FA significantly better / worse in 0 / 0 of 3 "
+            "against FA; 0 / 0 of 3 against CS.") in lines

@@ -1,5 +1,6 @@
 """Optimisation runs end to end: reported figures, files, Ctrl-C, reproduce."""
 import json
+import os
 
 import numpy as np
 import pytest
@@ -17,13 +18,20 @@ from tests.reference import newton_euler
 PAPER_CASE3 = {"F_shx": 99.186, "F_shy": 77.396, "M_sh": 76.383}
 
 
+# tools/mutation.sh runs every covering test once per mutant: there the run below takes
+# a few generations instead of the paper's 500 (the figures it reports are checked the same way)
+CASE3_ITERATIONS = os.environ.get("FOURBAR_CASE3_ITERATIONS")
+
+
 @pytest.fixture(scope="module")
 def case3_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("case3")
-    r = run.run_optimization(builtin("b1"), 3, "hcsfa", 1, out=out)
+    iterations = int(CASE3_ITERATIONS) if CASE3_ITERATIONS else None
+    r = run.run_optimization(builtin("b1"), 3, "hcsfa", 1, out=out, iterations=iterations)
     return r, out
 
 
+@pytest.mark.skipif(CASE3_ITERATIONS is not None, reason="the paper's budget only (FOURBAR_CASE3_ITERATIONS is set)")
 def test_case3_hcsfa_seed1_spends_the_paper_budget_and_clears_fixed_levels(case3_run):
     r, _ = case3_run
     assert r["evaluations"] == 25 + 500 * 50
@@ -191,3 +199,32 @@ def test_import_fourbar_stays_light():
             "'moocore') if m in sys.modules]; print(heavy); assert not heavy")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
+
+
+def test_same_run_by_its_identity_fields():
+    want = {"case": 3, "algorithm": "cs", "balanced": False, "seed": 2, "rpm": 300.0}
+    done = {"case": 3, "algorithm": "cs", "seed": 2, "rpm": 300.0, "archive": []}  # written before 'balanced' existed
+    assert run.same_run(done, want)
+    assert run.same_run({k: v for k, v in done.items() if k != "archive"} | {"arrays": "run.npz"}, want)
+    assert not run.same_run({k: v for k, v in done.items() if k != "archive"}, want)   # no archive: unfinished
+    assert not run.same_run(done | {"interrupted": True}, want)
+    assert not run.same_run(done, want | {"balanced": True})
+    assert not run.same_run({k: v for k, v in done.items() if k != "rpm"}, want)        # a field missing
+    assert not run.same_run(done | {"seed": 3}, want)
+    assert not run.same_run([done], want) and not run.same_run(None, want)
+    capped = done | {"archive_info": {"cap": 2000}}
+    assert run.same_run(capped, want, archive_cap=2000) and not run.same_run(capped, want, archive_cap=100)
+    assert not run.same_run(done, want, archive_cap=2000)
+
+
+def test_responses_csv_header_names_every_series_with_its_si_unit(tmp_path):
+    run.run_optimization(builtin("b1"), 3, "cs", 1, iterations=0, out=tmp_path, figures=False)
+    first, second = (tmp_path / "responses.csv").read_text().splitlines()[:2]
+    # design.md §2: SI units, the 12 responses in their order, angles in rad; then the original design's
+    unit = {n: "N m" if n in ("M1", "M_sh") else "N" for n in RESPONSES_ORDER}
+    series = ["theta2 [rad]", "theta3 [rad]"] + [f"{n} [{unit[n]}]" for n in RESPONSES_ORDER]
+    assert first.split(",") == ["t [s]", "theta1 [rad]", *series, *[f"original_{s}" for s in series]]
+    assert [float(v) for v in second.split(",")[:2]] == [0.0, 0.0]  # t = 0, theta1(0) = 0
+
+
+RESPONSES_ORDER = ["X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4", "M1", "F_shx", "F_shy", "M_sh"]

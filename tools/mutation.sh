@@ -5,22 +5,38 @@
 #   tools/mutation.sh           run, or resume: mutmut keeps its verdicts in mutants/
 #   tools/mutation.sh --fresh   start again from scratch (after editing src/ or tests/)
 #   tools/mutation.sh 'fourbar.optim.hybrid.*' ...   only the mutants matching these patterns
+#   tools/mutation.sh --sample 600    a stratified random sample of 600 mutants (fixed seed,
+#                                     tools/mutation_sample.py): the score in ~30 minutes
 #
 # Needs `pip install -e '.[test,mutation]'` (PYTHON=... picks another interpreter).
-# About 20 minutes on a 2-core machine from scratch.
+
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PY=${PYTHON:-.venv/bin/python}
 "$PY" -c "import mutmut" 2>/dev/null || { echo "mutation.sh: mutmut is missing; run: $PY -m pip install -e '.[test,mutation]'" >&2; exit 2; }
 if [ "${1:-}" = "--fresh" ]; then rm -rf mutants; shift; fi
+if [ "${1:-}" = "--sample" ]; then
+    names=$(nice -n "${MUTATION_NICE:-5}" "$PY" tools/mutation_sample.py "${2:?--sample needs a number}")
+    shift 2
+    set -- $names "$@"
+fi
 # mutmut forks one worker per mutant from a process that has already run the tests:
 # numba's OpenMP pool is not fork-safe, its workqueue layer is.
 export NUMBA_THREADING_LAYER=workqueue
+# Numba: mutmut never mutates a decorated function, so @numba.njit kernels (archive.py's,
+# generated/) are not targets; their tests are the oracles'. A kernel written as a plain
+# function and compiled by assignment (`_step = numba.njit(_step_py)`) is mutated, but its
+# trampoline cannot be compiled: run its module's mutants with NUMBA_DISABLE_JIT=1, e.g.
+#   NUMBA_DISABLE_JIT=1 tools/mutation.sh 'fourbar.optim.cuckoo.*'
+# (not for the whole run: the generated kernels would run as pure Python, far slower).
 export PYTHONHASHSEED=0
 # each covering test runs once per mutant: fewer hypothesis examples (the seeds of the
 # strategies still vary), the default suite keeps its 200-300
 export FOURBAR_HYPOTHESIS_EXAMPLES=${FOURBAR_HYPOTHESIS_EXAMPLES:-15}
-"$PY" -m mutmut run --max-children "${MUTATION_JOBS:-2}" "$@" || { echo "mutation.sh: mutmut run failed (see above)" >&2; exit 1; }
+# test_run.py's module fixture: 10 generations instead of the paper's 500 (its
+# paper-budget test is skipped then; the default suite runs it)
+export FOURBAR_CASE3_ITERATIONS=${FOURBAR_CASE3_ITERATIONS:-10}
+nice -n "${MUTATION_NICE:-5}" "$PY" -m mutmut run --max-children "${MUTATION_JOBS:-2}" "$@" || { echo "mutation.sh: mutmut run failed (see above)" >&2; exit 1; }
 "$PY" -m mutmut export-cicd-stats >/dev/null
 "$PY" - <<'PY'
 import json
