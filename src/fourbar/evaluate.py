@@ -17,7 +17,7 @@ import numpy as np
 from .assembly import (assembly_failure, full_rotation, transmission_angle_range,
                        worst_transmission_angle)
 from .design import RESPONSES, InfeasibleDesign, as_designs, as_vector, check_physical
-from .generated import kernels
+from .generated import batch, kernels
 from .threads import run_objectives
 
 G = 9.81  # m/s^2, along -y
@@ -131,6 +131,9 @@ def objectives(X, *, rpm: float = 300.0, samples: int = 201, duration: float = 0
     """The paper's objective F_j (eq. 51) for a population, in one parallel kernel call.
 
     F_j = sqrt(sum_i f_j(t_i)^2) / (samples - 1), for the 12 :data:`RESPONSES`.
+    Every design, alone or in a population, goes through the kernel vectorised
+    across designs (``generated/batch.py``): its result does not depend on the
+    population it is in nor on the number of threads, bit for bit.
 
     Parameters
     ----------
@@ -152,7 +155,7 @@ def objectives(X, *, rpm: float = 300.0, samples: int = 201, duration: float = 0
     limit = _transmission_limit(min_transmission_angle)
     _, _, c1, s1, omega = time_grid(float(rpm), samples, float(duration))
     out = np.empty((A.shape[0], len(RESPONSES)))
-    run_objectives(kernels.objectives, A, c1, s1, omega, float(g), out)
+    run_objectives(batch.objectives, A, c1, s1, omega, float(g), out)
     ok = full_rotation(A)
     if limit is not None:
         ok &= worst_transmission_angle(A) >= limit  # NaN (no rotation) compares False
