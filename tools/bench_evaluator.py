@@ -1,12 +1,20 @@
 """Benchmark of the evaluator: µs per design for a population of random B1 designs.
 
-    .venv/bin/python tools/bench_evaluator.py [--n 20000] [--reps 7] [--lambdify-n 200]
+    .venv/bin/python tools/bench_evaluator.py [--n 20000] [--reps 7] [--lambdify-n 200] [--no-avx512]
+
+``--no-avx512`` compiles the Numba kernels for this CPU with its AVX-512 features
+switched off (``NUMBA_CPU_FEATURES``, in a separate Numba cache), as for a CPU with
+AVX2 only: 4 doubles per vector instead of 8.
 
 Rows, all in one run (medians of ``--reps`` repetitions, interleaved so that the
 noise of a shared machine hits every row alike; ratios are times against row 1):
 
-(a) ``fourbar.objectives``, the generated Numba kernels, all threads;
+(a) ``fourbar.objectives``, the generated Numba kernel vectorised across designs
+    (``generated/batch.py``), all threads;
 (b) the same with ``numba.set_num_threads(1)``;
+(b2) the generated kernel that computes one design at a time
+    (``generated/kernels.py``'s ``objectives``, what ``fourbar.objectives`` ran
+    before the batch kernel), one thread;
 (c) ``tools/c/fourbar_ref.c``, the same formulas by hand (closed-form Newton-Euler),
     compiled now with ``gcc -O3 -march=native`` into a shared library and called
     through ctypes over the whole population in one call, one thread; its objectives
@@ -52,7 +60,23 @@ import numpy as np
 
 from _machine import cpu_model  # tools/ is on sys.path when a tool runs
 
+
+def _without_avx512():
+    """Set up Numba (before its import) to compile without AVX-512, in its own cache."""
+    import llvmlite.binding as ll
+
+    ll.initialize_native_target()
+    feats = ll.get_host_cpu_features()
+    os.environ["NUMBA_CPU_FEATURES"] = ",".join(
+        ("-" if k.startswith("avx512") else "+" if v else "-") + k for k, v in feats.items())
+    os.environ["NUMBA_CACHE_DIR"] = str(Path(tempfile.gettempdir()) / "fourbar-numba-no-avx512")
+
+
+if "--no-avx512" in sys.argv[1:]:
+    _without_avx512()
+
 import fourbar
+from fourbar.generated import kernels
 from fourbar.assembly import full_rotation, worst_transmission_angle
 from fourbar.benchmark import BOUNDS
 from fourbar.evaluate import G, time_grid
@@ -184,6 +208,7 @@ def main(argv=None):
     ap.add_argument("--lambdify-n", type=int, default=200, help="designs for the lambdify row")
     ap.add_argument("--lambdify-reps", type=int, default=3)
     ap.add_argument("--seed", type=int, default=20240)
+    ap.add_argument("--no-avx512", action="store_true", help="compile as for a CPU with AVX2 only")
     args = ap.parse_args(argv)
 
     import numba
@@ -219,6 +244,20 @@ def main(argv=None):
                 return time.perf_counter() - t0
             return f
 
+        out_scalar = np.empty((args.n, 12))
+        kernels.objectives(X, c1, s1, omega, G, out_scalar)
+        fin = np.isfinite(F)
+        same = np.all((out_scalar == F) | (~fin & ~np.isfinite(out_scalar)), axis=1)
+        err_s = rel_err(np.where(full_rotation(X)[:, None], out_scalar, np.inf), F)
+        print(f"scalar kernel vs fourbar.objectives: {same.sum()} of {args.n} rows bit-identical, "
+              f"max relative difference {err_s:.2e}", flush=True)
+
+        def run_scalar():
+            numba.set_num_threads(1)
+            t0 = time.perf_counter()
+            kernels.objectives(X, c1, s1, omega, G, out_scalar)
+            return time.perf_counter() - t0
+
         def run_c():
             t0 = time.perf_counter()
             c_obj(X, c1, s1, omega)
@@ -249,7 +288,7 @@ def main(argv=None):
                 return time.perf_counter() - t0
             return g
 
-        runs = {"a": run_numba(threads), "b": run_numba(1), "c": run_c, "c3": run_soa, "c2": run_c_threads,
+        runs = {"a": run_numba(threads), "b": run_numba(1), "b2": run_scalar, "c": run_c, "c3": run_soa, "c2": run_c_threads,
                 "e": run_numpy(full_rotation), "f": run_numpy(worst_transmission_angle)}
         rows = {k: [] for k in runs}
         for f in runs.values():  # warm-up
@@ -278,6 +317,7 @@ def main(argv=None):
     labels = {
         "a": f"`fourbar.objectives`, {threads} threads",
         "b": "`fourbar.objectives`, 1 thread",
+        "b2": "the generated kernel one design at a time (`kernels.objectives`), 1 thread",
         "c": f"hand-written C (`{c_cmd}`), 1 thread",
         "c3": f"the same C structure-of-arrays, block of 8 (`{soa_cmd}`), 1 thread",
         "c2": f"the same C, {threads} threads (one call per thread on 1/{threads} of the rows)",
@@ -289,7 +329,9 @@ def main(argv=None):
     print("Machine:", cpu_model(), f"| {os.cpu_count()} cores |",
           f"Python {platform.python_version()}, numba {numba.__version__}, "
           f"NumPy {np.__version__} | numba threading layer: {layer}, "
-          f"NUMBA_NUM_THREADS={threads}, OMP_WAIT_POLICY={os.environ.get('OMP_WAIT_POLICY')}")
+          f"NUMBA_NUM_THREADS={threads}, OMP_WAIT_POLICY={os.environ.get('OMP_WAIT_POLICY')}"
+          f"{', AVX-512 off (--no-avx512)' if args.no_avx512 else ''} | load average "
+          f"{' '.join(f'{v:.2f}' for v in os.getloadavg())}")
     print(f"Population: {args.n} random B1 designs (seed {args.seed}, {feasible} feasible), "
           f"{args.samples} samples; medians of {args.reps} repetitions "
           f"({args.lambdify_reps} for lambdify); first call (cache load) {first:.2f} s")
@@ -299,7 +341,7 @@ def main(argv=None):
     nthreads = {"a": threads, "c2": threads}
     print("| evaluator | µs per design | time / row 1 | GFLOP/s | fraction of peak |")
     print("|---|---:|---:|---:|---:|")
-    for k in ("a", "b", "c", "c3", "c2", "d", "e", "f"):
+    for k in ("a", "b", "b2", "c", "c3", "c2", "d", "e", "f"):
         gf = (flops * args.samples * feasible / args.n / (per[k] * 1e-6) / 1e9 if flops and k not in ("e", "f")
               else float("nan"))  # (e), (f) are not the kernel
         frac = gf / (peak * nthreads.get(k, 1))
@@ -308,6 +350,9 @@ def main(argv=None):
     print(f"Roofline: {flops} floating-point operations per sample (counted in {KERNELS.name}: "
           f"+ - * / sqrt, FMA = 2); peak of one core {peak:.0f} GFLOP/s = {how}; rows (a) and (c2) "
           f"against {threads} cores; work counted for the {feasible} feasible designs only")
+    print(f"1 thread of fourbar.objectives / scalar C: {per['b'] / per['c']:.2f}x (target <= 0.35x);  "
+          f"/ C structure-of-arrays: {per['b'] / per['c3']:.2f}x (target <= 1);  "
+          f"/ the one-design-at-a-time kernel: {per['b'] / per['b2']:.2f}x")
     print(f"C structure-of-arrays / scalar C: {per['c3'] / per['c']:.2f}x;  "
           f"1 thread / C structure-of-arrays: {per['b'] / per['c3']:.2f}x")
     print()

@@ -8,7 +8,7 @@ One run prints one table (medians of repetitions):
    generations, 25 025 evaluations, seed 1, the original design in the initial
    population), in process: wall time split into the time spent in the problem's
    evaluator (a timer wraps it; inside it, the time in the Numba kernel, timed by a
-   wrapper around ``fourbar.evaluate.kernels``) and the optimiser's own time (the rest);
+   wrapper around ``fourbar.evaluate.batch``, the kernel vectorised across designs) and the optimiser's own time (the rest);
 2. ``fourbar optimize --case 3 --algorithm hcsfa --out TMP --quiet`` as a subprocess,
    start to result, with a warm kernel cache (one untimed run first);
 3. the first-call compile time with a cold cache: a subprocess with NUMBA_CACHE_DIR
@@ -80,9 +80,9 @@ def paper_run(profile=False):
     problem = case_problem(mech, 3)
     timed = _Timed(problem._evaluate)
     timed_problem = Problem(problem.lower, problem.upper, timed, problem.n_obj, problem.names)
-    kern = ev.kernels
+    kern = ev.batch
     kern_timed = _Timed(kern.objectives)
-    ev.kernels = types.SimpleNamespace(objectives=kern_timed, responses=kern.responses)
+    ev.batch = types.SimpleNamespace(objectives=kern_timed)
     prof = cProfile.Profile() if profile else None
     try:
         t0 = time.perf_counter()
@@ -93,7 +93,7 @@ def paper_run(profile=False):
             prof.disable()
         wall = time.perf_counter() - t0
     finally:
-        ev.kernels = kern
+        ev.batch = kern
     return wall, timed.total, kern_timed.total, timed.calls, timed.rows, res, prof
 
 

@@ -130,7 +130,8 @@ def run_objectives(kernel: Callable[..., None], X: np.ndarray, c1: np.ndarray, *
     Parameters
     ----------
     kernel : callable
-        ``generated.kernels.objectives``; its last argument ``out`` (n, 12) is filled.
+        ``generated.batch.objectives`` (or ``generated.kernels.objectives``: same
+        arguments); its last argument ``out`` (n, 12) is filled.
     X : ndarray, shape (n, 16)
     c1 : ndarray, shape (samples,)
     *args
