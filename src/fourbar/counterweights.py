@@ -206,13 +206,22 @@ class _Program:
 _REFINE_SLACK = 1e-9
 
 
+#: Tolerances of the one retry when Clarabel fails at :data:`_TOLERANCES`: its
+#: round-off is about 1e-9, and the Case-3 program on B1 failed at 1e-10 and 3e-10
+#: for a change of one of its scale factors F0 in the last bit.
+_RETRY_TOLERANCES = {"tol_gap_abs": 1e-9, "tol_gap_rel": 1e-9, "tol_feas": 1e-9}
+
+
 def _solve(problem, time_limit) -> float:
     import cvxpy as cp
 
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)
-            problem.solve(solver=cp.CLARABEL, time_limit=float(time_limit), **_TOLERANCES)
+            try:
+                problem.solve(solver=cp.CLARABEL, time_limit=float(time_limit), **_TOLERANCES)
+            except cp.SolverError:
+                problem.solve(solver=cp.CLARABEL, time_limit=float(time_limit), **_RETRY_TOLERANCES)
     except cp.SolverError as e:
         raise SolverFailure(f"the conic solver (Clarabel) failed: {str(e).splitlines()[0]}") from None
     if problem.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
