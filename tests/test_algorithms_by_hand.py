@@ -94,10 +94,11 @@ class Reference:
         p1, p2 = self.rng.permutation(self.n), self.rng.permutation(self.n)
         return np.clip(U + r * (U[p1] - U[p2]) * keep, 0, 1)
 
-    def attract(self, movers, A, FA, alpha):
-        """Yang's move of each mover i toward every attractor j brighter than A[i], brightest first."""
+    def attract(self, movers, A, FA, alpha, walk=True):
+        """Yang's move of each mover i toward every attractor j brighter than A[i], brightest first;
+        like Yang's ffa_move, every move (and every random walk) draws its own rand(d), in the
+        order the moves are made."""
         n = len(A)
-        noise = self.rng.random((n, n, self.d))
         brighter = [[better(FA[j], FA[i]) for j in range(n)] for i in range(n)]
         rank = [sum(brighter[j]) for j in range(n)]  # how many are brighter than j
         out = movers.copy()
@@ -107,9 +108,9 @@ class Reference:
             for j in js:
                 r2 = np.sum((A[j] - e) ** 2)
                 beta = (BETA0 - BETA_MIN) * math.exp(-self.gamma * r2) + BETA_MIN
-                e = e + beta * (A[j] - e) + alpha * (noise[i, j] - 0.5)
-            if not js:  # nothing brighter: the random walk
-                e = e + alpha * (noise[i, i] - 0.5)
+                e = e + beta * (A[j] - e) + alpha * (self.rng.random(self.d) - 0.5)
+            if not js and walk:  # nothing brighter: the random walk
+                e = e + alpha * (self.rng.random(self.d) - 0.5)
             out[i] = e
         return np.clip(out, 0, 1)
 
@@ -241,11 +242,13 @@ def test_fa_without_the_random_walk_leaves_the_brightest_in_place():
     ref = Reference(bowl, 6, 3, seed=3)
     U = ref.rng.random((6, 3))
     F = ref.evaluate(U)
-    moved = ref.attract(U, U.copy(), F, ALPHA0)  # walks the brightest; the others are the same
+    state = ref.rng.bit_generator.state
+    still = ref.attract(U, U.copy(), F, ALPHA0, walk=False)
+    ref.rng.bit_generator.state = state
+    moved = ref.attract(U, U.copy(), F, ALPHA0)  # the same, and the brightest walks
     b = int(np.argmin(F[:, 0]))
     np.testing.assert_array_equal(calls[1][b], U[b])
-    others = np.arange(6) != b
-    np.testing.assert_allclose(calls[1][others], moved[others], rtol=0, atol=1e-13)
+    np.testing.assert_allclose(calls[1], still, rtol=0, atol=1e-13)
     assert np.max(np.abs(moved[b] - U[b])) > 1e-3
 
 

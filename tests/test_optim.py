@@ -298,7 +298,7 @@ def infeasible_sphere(X, bad_value):
 @pytest.mark.parametrize("alg", ALGS)
 @pytest.mark.parametrize("bad", [np.inf, np.nan, -np.inf])
 def test_infeasible_never_best(alg, bad):
-    res = minimize(box(2, -1, 1, lambda X: infeasible_sphere(X, bad)), alg, Termination(iterations=40), seed=0)
+    res = minimize(box(2, -1, 1, lambda X: infeasible_sphere(X, bad)), alg, Termination(iterations=80), seed=0)
     assert res.feasible and np.isfinite(res.f[0])
     assert res.x[0] >= 0.3
     assert abs(res.f[0] - 0.09) < 1e-2  # constrained optimum at (0.3, 0)

@@ -37,6 +37,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
+from . import kernels
+
 __all__ = [
     "Rule",
     "SCALAR",
@@ -48,6 +50,7 @@ __all__ = [
     "sanitize",
     "update_best",
     "brighter_matrix",
+    "rule_code",
 ]
 
 
@@ -177,6 +180,25 @@ PARETO = _Pareto()
 #: Smaller largest objective, ties by the smaller sum: the archive's balanced member.
 BALANCED_MEMBER = _BalancedMember()
 RULES = {r.name: r for r in (SCALAR, STRICT_ALL, PARETO, BALANCED_MEMBER)}
+# the rules compiled in kernels.py, by identity: a subclass of a built-in rule is a user's rule
+_CODES = {id(SCALAR): 0, id(STRICT_ALL): 1, id(PARETO): 2, id(BALANCED_MEMBER): 3}
+
+
+def rule_code(rule: object, *arrays: np.ndarray) -> int:
+    """The compiled rule's code for ``arrays`` (kernels.py), or ``-1`` for the NumPy path.
+
+    -1 for a rule that is not one of the four built-in objects, and unless every array
+    is a 2-D float64 array with the same number of objectives (1 for the scalar rule),
+    so that the NumPy methods keep their checks and messages.
+    """
+    code = _CODES.get(id(rule), -1)
+    if code < 0:
+        return -1
+    m = arrays[0].shape[-1] if arrays[0].ndim else -1
+    for a in arrays:
+        if not (isinstance(a, np.ndarray) and a.dtype == np.float64 and a.ndim in (1, 2) and a.shape[-1] == m):
+            return -1
+    return -1 if code == 0 and m != 1 else code
 
 
 def get_rule(rule: str | Rule | None, n_obj: int) -> Rule:
@@ -229,6 +251,9 @@ def update_best(best_f: np.ndarray, F: ArrayLike, rule: Rule) -> int:
         Row index of the new best, or ``-1`` if no row beats ``best_f``.
     """
     F = np.asarray(F, dtype=np.float64)
+    code = rule_code(rule, best_f, F)
+    if code >= 0 and F.ndim == 2 and best_f.ndim == 1:
+        return int(kernels.update_best(code, best_f[None, :], F))
     # All rules are transitive, so only rows better than the *initial* best can be
     # in the chain; the Python loop then runs over few rows.
     wins = rule.better(F, best_f[None, :])
@@ -259,5 +284,9 @@ def brighter_matrix(F: ArrayLike, rule: Rule, G: ArrayLike | None = None) -> np.
         ``M[i, j]`` is True when attractor ``j`` is strictly better (brighter) than
         firefly ``i`` under ``rule``.
     """
-    G = F if G is None else G
-    return rule.better(np.asarray(G)[None, :, :], np.asarray(F)[:, None, :])
+    F = np.asarray(F)
+    G = F if G is None else np.asarray(G)
+    code = rule_code(rule, F, G)
+    if code >= 0 and F.ndim == 2 and G.ndim == 2:
+        return kernels.brighter(code, F, G)
+    return rule.better(G[None, :, :], F[:, None, :])

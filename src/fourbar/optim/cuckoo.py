@@ -22,8 +22,9 @@ from typing import Any
 
 import numpy as np
 
+from . import kernels
 from .checks import integer, real
-from .compare import Rule
+from .compare import Rule, rule_code
 from .context import Context
 from .problem import Algorithm
 
@@ -89,9 +90,13 @@ def lay_eggs(U: np.ndarray, best: np.ndarray, rng: np.random.Generator, beta: fl
     -------
     ndarray, shape (n, d)
     """
-    L = levy_steps(rng, U.shape, beta)
-    step = step_scale * L * (U - best[None, :])
-    return np.clip(U + step * rng.standard_normal(U.shape), 0.0, 1.0)
+    U = np.asarray(U, dtype=np.float64)
+    best = np.asarray(best, dtype=np.float64)
+    if best.shape != U.shape[1:]:
+        raise ValueError(f"best must have shape ({U.shape[1]},), got {best.shape}")
+    # the draws of levy_steps, then the Gaussian factor; the arithmetic in one compiled pass
+    a, b, z = rng.standard_normal(U.shape), rng.standard_normal(U.shape), rng.standard_normal(U.shape)
+    return kernels.lay_eggs(U, best, a, b, z, mantegna_sigma(beta), float(beta), float(step_scale))
 
 
 def discover(U: np.ndarray, pa: float, rng: np.random.Generator) -> np.ndarray:
@@ -111,11 +116,12 @@ def discover(U: np.ndarray, pa: float, rng: np.random.Generator) -> np.ndarray:
         ``U + r * (U[perm1] - U[perm2]) * (rand(n, d) > pa)``, clipped, with one
         uniform ``r`` for the whole generation (Yang's ``rand`` without arguments).
     """
+    U = np.asarray(U, dtype=np.float64)
     n = U.shape[0]
-    keep = rng.random(U.shape) > pa
+    keep = rng.random(U.shape)
     r = rng.random()
-    step = r * (U[rng.permutation(n)] - U[rng.permutation(n)])
-    return np.clip(U + step * keep, 0.0, 1.0)
+    p1 = rng.permutation(n)
+    return kernels.discover(U, keep, float(pa), r, p1, rng.permutation(n))
 
 
 def greedy_replace(U: np.ndarray, F: np.ndarray, U_new: np.ndarray, F_new: np.ndarray, rule: Rule) -> np.ndarray:
@@ -132,6 +138,10 @@ def greedy_replace(U: np.ndarray, F: np.ndarray, U_new: np.ndarray, F_new: np.nd
     ndarray, shape (n,), bool
         Which nests were replaced.
     """
+    code = rule_code(rule, F, F_new)
+    if (code >= 0 and F.ndim == 2 and F.shape == F_new.shape and U.shape == U_new.shape and U.shape[0] == F.shape[0]
+            and U.dtype == U_new.dtype == np.float64):
+        return kernels.greedy_replace(code, U, F, U_new, F_new)
     ok = rule.accept(F_new, F)
     np.copyto(U, U_new, where=ok[:, None])
     np.copyto(F, F_new, where=ok[:, None])

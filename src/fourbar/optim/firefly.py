@@ -33,12 +33,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from . import kernels
 from .compare import brighter_matrix
 from .context import Context
 from .checks import integer, real
 from .problem import Algorithm
 
-__all__ = ["FireflyAlgorithm", "attractiveness", "firefly_move", "move_order", "set_firefly_parameters"]
+__all__ = ["FireflyAlgorithm", "attractiveness", "firefly_move", "firefly_step", "move_order",
+           "set_firefly_parameters"]
 
 
 def attractiveness(r2: ArrayLike, beta0: float = 1.0, beta_min: float = 0.2, gamma: float = 1.0) -> np.ndarray:
@@ -71,7 +73,24 @@ def move_order(brighter: np.ndarray) -> np.ndarray:
         Attractors sorted by the number of attractors brighter than them, ties by
         index (stable). For one objective this is the ascending sort by value.
     """
-    return np.argsort(brighter.sum(axis=1), kind="stable")
+    return kernels.move_order(np.asarray(brighter, dtype=np.bool_))
+
+
+def _move_arguments(U: ArrayLike, A: ArrayLike, brighter: ArrayLike,
+                    order: ArrayLike | None) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The arrays of a firefly move, checked (the kernel reads them unchecked), and its order."""
+    U = np.asarray(U, dtype=np.float64)
+    A = np.asarray(A, dtype=np.float64)
+    brighter = np.asarray(brighter, dtype=np.bool_)
+    if brighter.ndim != 2 or U.ndim != 2 or U.shape[0] != brighter.shape[0] or A.shape != (brighter.shape[1], U.shape[1]):
+        raise ValueError(f"shapes do not match: U {U.shape} (n, d), A {A.shape} (k, d), brighter {brighter.shape} (n, k)")
+    n, k = brighter.shape
+    if order is None:
+        order = move_order(brighter) if n == k else np.arange(k)
+    order = np.asarray(order, dtype=np.int64)
+    if order.ndim != 1 or (order.size and not (order.min() >= 0 and order.max() < k)):
+        raise ValueError(f"order must hold attractor indices 0..{k - 1}")
+    return U, A, brighter, order
 
 
 def firefly_move(U: np.ndarray, A: np.ndarray, brighter: np.ndarray, noise: np.ndarray, alpha: float,
@@ -107,38 +126,50 @@ def firefly_move(U: np.ndarray, A: np.ndarray, brighter: np.ndarray, noise: np.n
     ndarray, shape (n, d)
         New positions, clipped to the unit cube.
     """
-    U = np.array(U, dtype=np.float64, copy=True)
+    U, A, brighter, order = _move_arguments(U, A, brighter, order)
     n, k = brighter.shape
-    if order is None:
-        order = move_order(brighter) if n == k else np.arange(k)
+    d = U.shape[1]
+    noise = np.asarray(noise, dtype=np.float64)
+    if noise.shape != (n, k, d):
+        raise ValueError(f"noise must have shape {(n, k, d)}, got {noise.shape}")
+    if walk_unattracted and n > k and not brighter[k:].any(axis=1).all():
+        raise IndexError("the random walk of firefly i uses noise[i, i]: it needs k >= n")
     # Yang's sequential update: the position of i after moving toward j is the start of
     # its move toward the next j; a mover's moves do not depend on other movers.
-    # Vectorised by rounds: round r moves every firefly toward its r-th attractor (in
-    # ``order``), so the Python loop runs over the largest number of attractors of
-    # one firefly (a few under the strict rule), not over the k attractors. Each
-    # firefly still takes its moves in Yang's sequence.
-    order = np.asarray(order)
-    rows, pos = np.nonzero(brighter[:, order])  # row-major: by mover, then by order
-    if rows.size:
-        count = np.bincount(rows, minlength=n)
-        rank = np.arange(rows.size) - (np.cumsum(count) - count)[rows]
-        by_round = np.argsort(rank, kind="stable")
-        rows, cols = rows[by_round], order[pos[by_round]]
-        rand = alpha * (noise[rows, cols] - 0.5)
-        ends = np.cumsum(np.bincount(rank)).tolist()
-        start = 0
-        for end in ends:
-            r, c = rows[start:end], cols[start:end]
-            Ur = U[r]
-            diff = A[c] - Ur
-            beta = (beta0 - beta_min) * np.exp(-gamma * np.einsum("ij,ij->i", diff, diff)) + beta_min
-            U[r] = Ur + (beta[:, None] * diff + rand[start:end])
-            start = end
-    if walk_unattracted:
-        lone = np.flatnonzero(~brighter.any(axis=1))
-        if lone.size:
-            U[lone] += alpha * (noise[lone, lone] - 0.5)
-    return np.clip(U, 0.0, 1.0)
+    return kernels.firefly_move(U, A, brighter, noise.reshape(n * k, d), float(alpha), float(beta0), float(beta_min),
+                                float(gamma), order, bool(walk_unattracted), True)
+
+
+def firefly_step(U: np.ndarray, A: np.ndarray, brighter: np.ndarray, rng: np.random.Generator, alpha: float,
+                 beta0: float = 1.0, beta_min: float = 0.2, gamma: float = 1.0, order: ArrayLike | None = None,
+                 walk_unattracted: bool = True) -> np.ndarray:
+    """:func:`firefly_move` with its random terms drawn from ``rng``, one ``rand(d)`` per move.
+
+    As in Yang's ``ffa_move`` (``rand(1, nd)`` inside the double loop), each move of a
+    firefly toward a brighter one, and each random walk, draws ``d`` uniforms, in the
+    order the moves are made: fireflies by index, each one's attractors in ``order``
+    (default as in :func:`firefly_move`), then its walk. One ``rng.random((R, d))``
+    call draws them all, R the number of moves (fewer than the ``n k d`` numbers of a
+    full noise array: under the strict rule most pairs do not move).
+
+    Parameters
+    ----------
+    U : ndarray, shape (n, d)
+    A : ndarray, shape (k, d)
+    brighter : ndarray, shape (n, k), bool
+    rng : numpy.random.Generator
+    alpha, beta0, beta_min, gamma, order, walk_unattracted
+        As in :func:`firefly_move`.
+
+    Returns
+    -------
+    ndarray, shape (n, d)
+        New positions, clipped to the unit cube.
+    """
+    U, A, brighter, order = _move_arguments(U, A, brighter, order)
+    draws = rng.random((kernels.move_count(brighter, bool(walk_unattracted)), U.shape[1]))
+    return kernels.firefly_move(U, A, brighter, draws, float(alpha), float(beta0), float(beta_min), float(gamma),
+                                order, bool(walk_unattracted), False)
 
 
 def set_firefly_parameters(obj: object, alpha: float, gamma: float, beta0: float, beta_min: float,
@@ -215,7 +246,6 @@ class FireflyAlgorithm(Algorithm):
     def step(self, ctx: Context, state: Any, generation: int) -> None:
         alpha = self.alpha * self.alpha_decay ** (generation - 1)
         M = brighter_matrix(state.F, ctx.rule)
-        noise = ctx.rng.random((self.n, self.n, ctx.d))
-        U = firefly_move(state.U, state.U.copy(), M, noise, alpha, self.beta0, self.beta_min, self.gamma,
+        U = firefly_step(state.U, state.U, M, ctx.rng, alpha, self.beta0, self.beta_min, self.gamma,
                          order=move_order(M), walk_unattracted=self.walk_unattracted)
         state.U, state.F = U, ctx.evaluate(U)

@@ -28,7 +28,7 @@ import numpy as np
 from .compare import brighter_matrix
 from .context import Context
 from .cuckoo import CuckooSearch
-from .firefly import firefly_move, move_order, set_firefly_parameters
+from .firefly import firefly_step, move_order, set_firefly_parameters
 
 __all__ = ["HybridCSFA"]
 
@@ -84,6 +84,5 @@ class HybridCSFA(CuckooSearch):
         alpha = self.alpha * self.alpha_decay ** (generation - 1)
         # Brightness of the nests, known without evaluating: M[i, j] = nest j brighter than nest i.
         M = brighter_matrix(state.F, ctx.rule)
-        noise = ctx.rng.random((self.n, self.n, ctx.d))
-        return firefly_move(eggs, state.U, M, noise, alpha, self.beta0, self.beta_min, self.gamma,
+        return firefly_step(eggs, state.U, M, ctx.rng, alpha, self.beta0, self.beta_min, self.gamma,
                             order=move_order(M), walk_unattracted=True)

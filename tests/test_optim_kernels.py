@@ -1,0 +1,123 @@
+"""The compiled generation step (``fourbar.optim.kernels``) against the rules' NumPy methods and by-hand loops.
+
+The four built-in rules are compiled; their NumPy methods in ``compare.py`` (tested on
+examples in ``test_optim.py``) are the reference here, on populations with
+infeasible (inf, NaN, -inf) rows. The firefly step with drawn noise is checked
+against ``firefly_move`` with the same draws placed by hand at ``noise[i, j]`` in the
+documented order (fireflies by index, attractors brightest first, then the walk).
+"""
+import numpy as np
+import pytest
+
+from fourbar.optim import BALANCED_MEMBER, PARETO, RULES, SCALAR, STRICT_ALL, Rule, update_best
+from fourbar.optim.compare import brighter_matrix, rule_code
+from fourbar.optim.cuckoo import greedy_replace
+from fourbar.optim.firefly import firefly_move, firefly_step, move_order
+
+BUILTIN = [SCALAR, STRICT_ALL, PARETO, BALANCED_MEMBER]
+
+
+def population(rng, n, m):
+    """Values with ties, a few infeasible rows (inf, NaN, -inf) and one partly NaN row."""
+    F = rng.integers(0, 4, size=(n, m)).astype(float) + (rng.random((n, m)) < 0.5) * 0.5
+    F[1] = np.inf
+    F[3, 0] = np.nan
+    F[5, -1] = -np.inf
+    return F
+
+
+class NumpyOnly(Rule):
+    """A user's rule with the behaviour of a built-in one: it takes the NumPy path."""
+
+    def __init__(self, rule):
+        self.rule, self.name = rule, "user-" + rule.name
+
+    def better(self, a, b):
+        return self.rule.better(a, b)
+
+    def accept(self, a, b):
+        return self.rule.accept(a, b)
+
+
+@pytest.mark.parametrize("rule", BUILTIN, ids=lambda r: r.name)
+@pytest.mark.parametrize("seed", range(5))
+def test_compiled_rules_equal_their_numpy_methods(rule, seed):
+    rng = np.random.default_rng(seed)
+    m = 1 if rule is SCALAR else int(rng.integers(2, 5))
+    F, G = population(rng, 9, m), population(rng, 7, m)[::-1].copy()
+    assert rule_code(rule, F, G) >= 0 and rule_code(NumpyOnly(rule), F, G) == -1
+    want = rule.better(G[None, :, :], F[:, None, :])
+    np.testing.assert_array_equal(brighter_matrix(F, rule, G), want)
+    np.testing.assert_array_equal(brighter_matrix(F, rule), rule.better(F[None, :, :], F[:, None, :]))
+    # Algorithm 2: a sequential pass with the NumPy method
+    for best in (np.full(m, np.inf), F[0].copy(), np.full(m, 1.0)):
+        k, cur = -1, best
+        for i, row in enumerate(F):
+            if rule.better(row, cur):
+                k, cur = i, row
+        assert update_best(best, F, rule) == k
+    # greedy replacement: accept, then copy the accepted rows
+    U, T = rng.random((9, 3)), rng.random((9, 3))
+    F_new = population(rng, 9, m)[rng.permutation(9)]
+    ok = rule.accept(F_new, F)
+    U2, F2 = U.copy(), F.copy()
+    got = greedy_replace(U2, F2, T, F_new, rule)
+    np.testing.assert_array_equal(got, ok)
+    np.testing.assert_array_equal(U2, np.where(ok[:, None], T, U))
+    np.testing.assert_array_equal(F2, np.where(ok[:, None], F_new, F))
+    U3, F3 = U.copy(), F.copy()
+    greedy_replace(U3, F3, T, F_new, NumpyOnly(rule))  # the NumPy path gives the same
+    np.testing.assert_array_equal(U3, U2)
+    np.testing.assert_array_equal(F3, F2)
+
+
+def test_rule_code_only_for_the_builtin_objects_and_float_arrays():
+    F = np.ones((3, 2))
+    assert [rule_code(r, F) for r in BUILTIN[1:]] == [1, 2, 3]
+    assert rule_code(SCALAR, F) == -1 and rule_code(SCALAR, np.ones((3, 1))) == 0  # the scalar rule needs m = 1
+    assert rule_code(STRICT_ALL, F.astype(np.float32)) == -1 and rule_code(STRICT_ALL, F, np.ones((3, 3))) == -1
+    assert set(RULES.values()) == set(BUILTIN)
+    with pytest.raises(ValueError, match="exactly one objective"):  # the NumPy path keeps its check
+        brighter_matrix(F, SCALAR)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_move_order_is_the_stable_sort_of_the_counts(seed):
+    M = np.random.default_rng(seed).random((12, 12)) < 0.3
+    np.testing.assert_array_equal(move_order(M), np.argsort(M.sum(axis=1), kind="stable"))
+
+
+@pytest.mark.parametrize("walk", [True, False])
+@pytest.mark.parametrize("seed", range(4))
+def test_firefly_step_draws_one_rand_per_move_in_the_order_of_the_moves(seed, walk):
+    rng = np.random.default_rng(seed)
+    n, d = 8, 3
+    U, A = rng.random((n, d)), rng.random((n, d))
+    M = brighter_matrix(population(rng, n, 2), STRICT_ALL)
+    order = move_order(M)
+    draws = np.random.default_rng(100 + seed)
+    noise = np.full((n, n, d), np.nan)  # entries that no move uses stay NaN and would show
+    for i in range(n):
+        js = [j for j in order if M[i, j]]
+        for j in js:
+            noise[i, j] = draws.random(d)
+        if not js and walk:
+            noise[i, i] = draws.random(d)
+    want = firefly_move(U, A, M, noise, 0.3, 1.0, 0.2, 2.0, order=order, walk_unattracted=walk)
+    assert np.all(np.isfinite(want))
+    rng2 = np.random.default_rng(100 + seed)
+    got = firefly_step(U, A, M, rng2, 0.3, 1.0, 0.2, 2.0, walk_unattracted=walk)
+    np.testing.assert_array_equal(got, want)
+    assert rng2.random() == draws.random()  # and nothing more was drawn
+
+
+def test_firefly_move_refuses_arrays_that_do_not_fit():
+    U, M = np.zeros((3, 2)), np.zeros((3, 3), dtype=bool)
+    with pytest.raises(ValueError, match="noise must have shape"):
+        firefly_move(U, U, M, np.zeros((3, 2, 2)), 0.1)
+    with pytest.raises(ValueError, match="shapes do not match"):
+        firefly_move(U, np.zeros((2, 2)), M, np.zeros((3, 3, 2)), 0.1)
+    with pytest.raises(ValueError, match="order must hold attractor indices"):
+        firefly_move(U, U, M, np.zeros((3, 3, 2)), 0.1, order=[0, 3])
+    with pytest.raises(IndexError, match="k >= n"):  # the walk of firefly 2 would need noise[2, 2]
+        firefly_move(U, U[:2], np.zeros((3, 2), dtype=bool), np.zeros((3, 2, 2)), 0.1)
