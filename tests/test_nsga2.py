@@ -58,12 +58,12 @@ def test_nsga2_is_pymoos_algorithm():
     ss = np.random.SeedSequence(seed)  # the initial sampling and pymoo's seed, as NSGA2.setup draws them
     U0 = np.random.default_rng(ss.spawn(1)[0]).random((20, 5))
 
-    class Zdt1(PymooProblem):
+    class Zdt1(PymooProblem):  # no constraint: the driver gives infeasible designs a penalty instead
         def __init__(self):
-            super().__init__(n_var=5, n_obj=2, n_ieq_constr=1, xl=0.0, xu=1.0)
+            super().__init__(n_var=5, n_obj=2, xl=0.0, xu=1.0)
 
         def _evaluate(self, X, out, *args, **kwargs):
-            out["F"], out["G"] = zdt1(X), -np.ones((len(X), 1))
+            out["F"] = zdt1(X)
 
     ref = pymoo_minimize(Zdt1(), PymooNSGA2(pop_size=20, sampling=U0), ("n_gen", gens + 1),
                          seed=int(ss.generate_state(1)[0] % (2 ** 31 - 1)), verbose=False)

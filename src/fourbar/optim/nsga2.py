@@ -9,9 +9,15 @@ H-CS-FA (budget, history, archive, callback, Ctrl-C). See ``docs/study.md``.
 * pymoo works in the unit cube, like the other algorithms; each offspring
   population is evaluated by one :meth:`Context.evaluate` call and handed back to
   pymoo as fixed values (pymoo's ``StaticProblem``). An infeasible design (a row of
-  inf) gets ``F = PENALTY`` in every objective and the constraint ``G = 1 > 0``, so
-  pymoo ranks it behind every feasible design (its NSGA-II compares constraint
-  violation first) without infinities in its crowding distances.
+  inf) gets ``F = PENALTY`` in every objective: every feasible design (objectives
+  below ``PENALTY``) dominates it, so pymoo's non-dominated sorting and its
+  tournament rank it behind every feasible design, without infinities in the
+  crowding distances. No constraint is declared to pymoo: its constraint handling
+  (feasibility split before the survival, per-individual constraint-violation
+  look-ups) cost about half of its bookkeeping per generation, and where every
+  design is feasible (the built-in boxes) the run is the same, bit for bit. Where
+  there are infeasible designs, pymoo orders them among themselves by crowding
+  instead of by constraint violation (all have the same violation anyway).
 * The initial population is ``x0`` (e.g. the original design) followed by uniform
   random designs drawn from a child of the run's seed; pymoo's own generator is
   seeded from the same seed.
@@ -38,15 +44,16 @@ from .problem import Algorithm
 
 __all__ = ["NSGA2", "PENALTY"]
 
-#: Objective value given to pymoo for an infeasible design (normalised objectives ~ 1).
-PENALTY = 1e6
+#: Objective value given to pymoo for an infeasible design (the case problems' normalised
+#: objectives are ~ 1; a feasible design must stay below it to dominate an infeasible one).
+PENALTY = 1e30
 
 
 def _pymoo_problem(d: int, n_obj: int) -> Any:
     """The unit cube as a pymoo problem; its values always come from the driver."""
     from pymoo.core.problem import Problem as PymooProblem
 
-    return PymooProblem(n_var=d, n_obj=n_obj, n_ieq_constr=1, xl=np.zeros(d), xu=np.ones(d), vtype=float)
+    return PymooProblem(n_var=d, n_obj=n_obj, xl=np.zeros(d), xu=np.ones(d), vtype=float)
 
 
 class NSGA2(Algorithm):
@@ -100,11 +107,9 @@ class NSGA2(Algorithm):
         offspring = state.pymoo.ask()
         F = ctx.evaluate(np.asarray(offspring.get("X"), dtype=np.float64))
         bad = ~np.all(np.isfinite(F), axis=1)
-        static = StaticProblem(state.problem, F=np.where(bad[:, None], PENALTY, F),
-                               G=np.where(bad, 1.0, -1.0)[:, None])
-        state.pymoo.evaluator.eval(static, offspring)
+        state.pymoo.evaluator.eval(StaticProblem(state.problem, F=np.where(bad[:, None], PENALTY, F)), offspring)
         state.pymoo.tell(infills=offspring)
-        pop = state.pymoo.pop
-        state.U = np.asarray(pop.get("X"), dtype=np.float64)
-        state.F = np.asarray(pop.get("F"), dtype=np.float64).copy()
-        state.F[np.asarray(pop.get("CV"), dtype=np.float64).reshape(-1) > 0] = np.inf
+        X, F = state.pymoo.pop.get("X", "F")  # one pass over pymoo's individuals
+        state.U = np.asarray(X, dtype=np.float64)
+        state.F = np.array(F, dtype=np.float64)
+        state.F[np.all(state.F == PENALTY, axis=1)] = np.inf
