@@ -46,7 +46,7 @@ def hypervolume_method(n_obj: int) -> str:
 
 
 def hypervolume(F: ArrayLike, ref: float | ArrayLike = REFERENCE, *,
-                original: ArrayLike | None = None) -> float:
+                original: ArrayLike | None = None, samples: int = APPROX_SAMPLES) -> float:
     """Hypervolume of objective vectors ``F`` (k, m) against ``ref``, in normalised objectives.
 
     Parameters
@@ -63,6 +63,8 @@ def hypervolume(F: ArrayLike, ref: float | ArrayLike = REFERENCE, *,
         them first. Without it ``F`` is taken as normalised (raw values cannot be
         told from normalised ones by their numbers, so pass ``original`` whenever
         ``F`` is in N or N m).
+    samples : int
+        Directions of the approximation (``m >= 5``); default :data:`APPROX_SAMPLES`.
 
     Returns
     -------
@@ -98,7 +100,7 @@ def hypervolume(F: ArrayLike, ref: float | ArrayLike = REFERENCE, *,
     if m <= EXACT_MAX_OBJECTIVES:
         return float(moocore.hypervolume(P, ref=r))
     P = P[moocore.is_nondominated(P, keep_weakly=False)]
-    return float(moocore.hv_approx(P, ref=r, nsamples=APPROX_SAMPLES, method="Rphi-FWE+"))
+    return float(moocore.hv_approx(P, ref=r, nsamples=int(samples), method="Rphi-FWE+"))
 
 
 def worst_ratios(F: ArrayLike) -> np.ndarray:

@@ -28,15 +28,20 @@ from .io import UsageError, write_series_csv
 from .measures import F_J_MEANING, response_measures, series_header
 from .mechanism import Mechanism
 from .progress import ProgressBar
-from .quality import REFERENCE, balanced_ratio, hypervolume, hypervolume_method
+from .quality import APPROX_SAMPLES, REFERENCE, balanced_ratio, hypervolume, hypervolume_method
 from .results import write_result
 
-__all__ = ["DEFAULT_ITERATIONS", "HV_CHECKPOINTS", "termination", "run_optimization", "run_settings",
+__all__ = ["DEFAULT_ITERATIONS", "HV_CHECKPOINTS", "HV_CHECKPOINT_SAMPLES", "termination", "run_optimization", "run_settings",
            "same_run", "reduction_percent", "write_run"]
 
 DEFAULT_ITERATIONS = 500  # the paper's iter_max
 #: Generations (fractions of the run) at which the archive's hypervolume is recorded.
 HV_CHECKPOINTS = 10
+#: Directions of the approximate hypervolume (8-9 objectives) at the checkpoints before
+#: the last: 8x cheaper than the final value's APPROX_SAMPLES and within 0.3 % of it on
+#: Case 1-2 archives of 1200-2000 members (docs/study.md); the last checkpoint is the
+#: reported hypervolume, with all of them.
+HV_CHECKPOINT_SAMPLES = 2 ** 13
 #: The fields of a result that say which run it is: a finished run with the same
 #: values (and the same archive cap) need not run again.
 IDENTITY = ("case", "algorithm", "balanced", "seed", "mechanism", "bounds", "bounds_box", "rpm",
@@ -79,6 +84,7 @@ class Convergence:
         self.best_ratio = math.inf
         self.evaluations, self.balanced_ratio, self.hypervolume = [], [], []
         self.seconds = 0.0  # spent here, not in the optimiser
+        self.final: tuple[int, float] | None = None  # (rows offered to the archive, its hypervolume)
 
     def __call__(self, state):
         t0 = time.perf_counter()
@@ -89,8 +95,11 @@ class Convergence:
         self.balanced_ratio.append(self.best_ratio)
         G = max(int(state.max_iterations), 1)
         if state.iteration in {round(G * k / HV_CHECKPOINTS) for k in range(HV_CHECKPOINTS + 1)}:
-            self.hypervolume.append({"evaluations": int(state.evaluations),
-                                     "hypervolume": hypervolume(self.archive.F)})
+            last = state.iteration >= int(state.max_iterations)
+            hv = hypervolume(self.archive.F, samples=APPROX_SAMPLES if last else HV_CHECKPOINT_SAMPLES)
+            self.hypervolume.append({"evaluations": int(state.evaluations), "hypervolume": hv})
+            if last:
+                self.final = (self.archive.offered, hv)
         self.seconds += time.perf_counter() - t0
 
     def record(self) -> dict:
@@ -158,7 +167,7 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
                              res.rule),
               **_outcome(res, problem, mech), "evaluations": int(res.evaluations), "iterations": int(res.iterations),
               "wall_time_s": wall, "archive_time_s": bookkeeping, "interrupted": bool(res.interrupted),
-              "feasible": bool(res.feasible), **_archive_fields(archive, problem),
+              "feasible": bool(res.feasible), **_archive_fields(archive, problem, convergence.final),
               "certificate": run_certificate(res, problem, mech),
               "buildability": buildability(res.x, mech) if res.feasible else None,
               "convergence": convergence.record(), "history": _history(res, problem),
@@ -239,7 +248,8 @@ def _members(archive, problem) -> list:
             for x, f in zip(archive.X, archive.F)]
 
 
-def _archive_fields(archive, problem) -> dict:
+def _archive_fields(archive, problem, known: tuple[int, float] | None = None) -> dict:
+    """The archive's fields of a result; ``known``: (rows offered, hypervolume) of its last checkpoint."""
     ratio = balanced_ratio(archive.F)
     members = len(archive)
     balanced_member = None
@@ -248,7 +258,11 @@ def _archive_fields(archive, problem) -> dict:
         balanced_member = {"design": as_dict(archive.X[k]),
                            "objectives": {n: float(v) for n, v in zip(problem.objective_names,
                                                                       archive.F[k] * problem.scale)}}
-    return {"hypervolume": hypervolume(archive.F) if members else 0.0,
+    if known is not None and known[0] == archive.offered:  # nothing offered since the last checkpoint
+        hv = known[1]
+    else:
+        hv = hypervolume(archive.F) if members else 0.0
+    return {"hypervolume": hv,
             "hypervolume_info": {"reference": REFERENCE, "objectives": "F_j / F_j(original design)",
                                  "method": hypervolume_method(len(problem.objective_names))},
             "balanced_reduction_percent": 100.0 * (1.0 - ratio) if math.isfinite(ratio) else None,

@@ -49,6 +49,30 @@ __all__ = ["NSGA2", "PENALTY"]
 PENALTY = 1e30
 
 
+def _positions(pop: Any) -> np.ndarray:
+    """``pop.get("X")`` without pymoo's per-individual attribute look-up (the same array)."""
+    return np.array([ind.X for ind in pop])
+
+
+def _pymoo_nsga2(pop_size: int, sampling: np.ndarray) -> Any:
+    """pymoo's NSGA2 with its defaults, two pieces of bookkeeping made cheaper, same results.
+
+    * duplicate elimination (pymoo's default, distance <= 1e-16 to the population or
+      the other offspring) reads the positions directly (:func:`_positions`);
+    * ``opt`` (pymoo's record of the best, not used by its mating or survival) is the
+      first front, what pymoo's own ``_set_optimum`` gives without constraints, without
+      its feasibility check of every individual.
+    """
+    from pymoo.algorithms.moo.nsga2 import NSGA2 as PymooNSGA2
+    from pymoo.core.duplicate import DefaultDuplicateElimination
+
+    class _NSGA2(PymooNSGA2):
+        def _set_optimum(self, **kwargs: Any) -> None:
+            self.opt = self.pop[self.pop.get("rank") == 0]
+
+    return _NSGA2(pop_size=pop_size, sampling=sampling, eliminate_duplicates=DefaultDuplicateElimination(func=_positions))
+
+
 def _pymoo_problem(d: int, n_obj: int) -> Any:
     """The unit cube as a pymoo problem; its values always come from the driver."""
     from pymoo.core.problem import Problem as PymooProblem
@@ -85,7 +109,6 @@ class NSGA2(Algorithm):
         return BALANCED_MEMBER
 
     def setup(self, ctx: Context) -> SimpleNamespace:
-        from pymoo.algorithms.moo.nsga2 import NSGA2 as PymooNSGA2
         from pymoo.core.termination import NoTermination
 
         ss = ctx.seed_sequence
@@ -93,7 +116,7 @@ class NSGA2(Algorithm):
         pymoo_seed = int(ss.generate_state(1)[0] % (2 ** 31 - 1))
         U0 = ctx.initial_population(self.pop_size, rng=sampling_rng)
         state = SimpleNamespace(problem=_pymoo_problem(ctx.d, ctx.n_obj), U=U0, F=None, pymoo=None)
-        state.pymoo = PymooNSGA2(pop_size=self.pop_size, sampling=U0)
+        state.pymoo = _pymoo_nsga2(self.pop_size, U0)
         state.pymoo.setup(state.problem, termination=NoTermination(), seed=pymoo_seed, verbose=False)
         self._evaluate_and_tell(ctx, state)
         return state
