@@ -28,7 +28,7 @@ __all__ = ["accept_rows", "brighter", "greedy_replace", "move_order",
            "lay_eggs", "discover", "firefly_move"]
 
 @numba.njit(cache=True, nogil=True)
-def _finite_rows(A):
+def _finite_rows(A: np.ndarray) -> np.ndarray:
     """(n,) bool: row i of A (n, m) has only finite values."""
     ok = np.ones(A.shape[0], dtype=np.bool_)
     for i in range(A.shape[0]):
@@ -40,7 +40,7 @@ def _finite_rows(A):
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
-def _compare(code, A, i, a_ok, B, j, b_ok, accept):
+def _compare(code: int, A: np.ndarray, i: int, a_ok: bool, B: np.ndarray, j: int, b_ok: bool, accept: bool) -> bool:
     """``rule.better(A[i], B[j])`` (or ``rule.accept`` when ``accept``); ``*_ok``: the rows are finite."""
     if not a_ok:
         # an infeasible row is all +inf: only the scalar rule's accept (<=) lets it
@@ -73,7 +73,7 @@ def _compare(code, A, i, a_ok, B, j, b_ok, accept):
 
 
 @numba.njit(cache=True, nogil=True)
-def accept_rows(code, A, B):
+def accept_rows(code: int, A: np.ndarray, B: np.ndarray) -> np.ndarray:
     """``accept(A[i], B[i])`` for every row: A, B (n, m) -> (n,) bool."""
     a_ok, b_ok = _finite_rows(A), _finite_rows(B)
     out = np.empty(A.shape[0], dtype=np.bool_)
@@ -83,7 +83,7 @@ def accept_rows(code, A, B):
 
 
 @numba.njit(cache=True, nogil=True)
-def brighter(code, F, G):
+def brighter(code: int, F: np.ndarray, G: np.ndarray) -> np.ndarray:
     """``M[i, j] = better(G[j], F[i])``: F (n, m) movers, G (k, m) attractors -> (n, k) bool."""
     n, k = F.shape[0], G.shape[0]
     f_ok, g_ok = _finite_rows(F), _finite_rows(G)
@@ -95,7 +95,7 @@ def brighter(code, F, G):
 
 
 @numba.njit(cache=True, nogil=True)
-def greedy_replace(code, U, F, U_new, F_new):
+def greedy_replace(code: int, U: np.ndarray, F: np.ndarray, U_new: np.ndarray, F_new: np.ndarray) -> np.ndarray:
     """Rows i with ``accept(F_new[i], F[i])`` copied into U (n, d) and F (n, m) in place -> (n,) bool."""
     n = U.shape[0]
     ok = accept_rows(code, F_new, F)
@@ -107,7 +107,7 @@ def greedy_replace(code, U, F, U_new, F_new):
 
 
 @numba.njit(cache=True, nogil=True)
-def move_order(M):
+def move_order(M: np.ndarray) -> np.ndarray:
     """Rows of M (k, k') sorted by their number of True entries, ties by index (stable) -> (k,).
 
     A stable insertion sort (k is a population size).
@@ -129,7 +129,7 @@ def move_order(M):
 
 
 @numba.njit(cache=True, nogil=True)
-def update_best(code, best_f, F):
+def update_best(code: int, best_f: np.ndarray, F: np.ndarray) -> int:
     """Algorithm 2 as a sequential pass: the row index of the new best, ``-1`` if none.
 
     best_f (1, m), F (n, m); row i replaces the best when ``better(F[i], best)``, and
@@ -148,7 +148,7 @@ def update_best(code, best_f, F):
 
 
 @numba.njit(cache=True, nogil=True)
-def _clip01(x):
+def _clip01(x: float) -> float:
     # as np.clip: NaN stays NaN (an infeasible design, never a corner of the cube)
     if x < 0.0:
         return 0.0
@@ -158,7 +158,8 @@ def _clip01(x):
 
 
 @numba.njit(cache=True, nogil=True)
-def lay_eggs(U, best, a, b, z, sigma, beta, step_scale):
+def lay_eggs(U: np.ndarray, best: np.ndarray, a: np.ndarray, b: np.ndarray, z: np.ndarray, sigma: float, beta: float,
+             step_scale: float) -> np.ndarray:
     """Lévy-flight eggs ``clip(U + step_scale * L * (U - best) * z)``, ``L = sigma a / |b|^(1/beta)``.
 
     U, a, b, z (n, d) (a, b, z standard normal draws), best (d,) -> (n, d).
@@ -175,7 +176,7 @@ def lay_eggs(U, best, a, b, z, sigma, beta, step_scale):
 
 
 @numba.njit(cache=True, nogil=True)
-def discover(U, keep_draw, pa, r, p1, p2):
+def discover(U: np.ndarray, keep_draw: np.ndarray, pa: float, r: float, p1: np.ndarray, p2: np.ndarray) -> np.ndarray:
     """Biased walk ``clip(U + r (U[p1] - U[p2]) * (keep_draw > pa))``.
 
     U, keep_draw (n, d) (uniform draws), r a uniform draw, p1, p2 (n,) permutations -> (n, d).
@@ -190,7 +191,7 @@ def discover(U, keep_draw, pa, r, p1, p2):
 
 
 @numba.njit(cache=True, nogil=True)
-def move_count(M, walk_unattracted):
+def move_count(M: np.ndarray, walk_unattracted: bool) -> int:
     """Moves of a firefly step: True entries of M (n, k), plus the rows without one if they walk."""
     count = 0
     for i in range(M.shape[0]):
@@ -202,7 +203,8 @@ def move_count(M, walk_unattracted):
 
 
 @numba.njit(cache=True, nogil=True)
-def firefly_move(U, A, M, noise, alpha, beta0, beta_min, gamma, order, walk_unattracted, dense):
+def firefly_move(U: np.ndarray, A: np.ndarray, M: np.ndarray, noise: np.ndarray, alpha: float, beta0: float, beta_min: float,
+                 gamma: float, order: np.ndarray, walk_unattracted: bool, dense: bool) -> np.ndarray:
     """Yang's sequential firefly move of every mover (see :func:`fourbar.optim.firefly_move`).
 
     U (n, d) movers, A (k, d) attractors, M (n, k) bool, order (t,) int -> (n, d),
