@@ -9,9 +9,15 @@ H-CS-FA (budget, history, archive, callback, Ctrl-C). See ``docs/study.md``.
 * pymoo works in the unit cube, like the other algorithms; each offspring
   population is evaluated by one :meth:`Context.evaluate` call and handed back to
   pymoo as fixed values (pymoo's ``StaticProblem``). An infeasible design (a row of
-  inf) gets ``F = PENALTY`` in every objective and the constraint ``G = 1 > 0``, so
-  pymoo ranks it behind every feasible design (its NSGA-II compares constraint
-  violation first) without infinities in its crowding distances.
+  inf) gets ``F = PENALTY`` in every objective: every feasible design (objectives
+  below ``PENALTY``) dominates it, so pymoo's non-dominated sorting and its
+  tournament rank it behind every feasible design, without infinities in the
+  crowding distances. No constraint is declared to pymoo: its constraint handling
+  (feasibility split before the survival, per-individual constraint-violation
+  look-ups) cost about half of its bookkeeping per generation, and where every
+  design is feasible (the built-in boxes) the run is the same, bit for bit. Where
+  there are infeasible designs, pymoo orders them among themselves by crowding
+  instead of by constraint violation (all have the same violation anyway).
 * The initial population is ``x0`` (e.g. the original design) followed by uniform
   random designs drawn from a child of the run's seed; pymoo's own generator is
   seeded from the same seed.
@@ -38,15 +44,40 @@ from .problem import Algorithm
 
 __all__ = ["NSGA2", "PENALTY"]
 
-#: Objective value given to pymoo for an infeasible design (normalised objectives ~ 1).
-PENALTY = 1e6
+#: Objective value given to pymoo for an infeasible design (the case problems' normalised
+#: objectives are ~ 1; a feasible design must stay below it to dominate an infeasible one).
+PENALTY = 1e30
+
+
+def _positions(pop: Any) -> np.ndarray:
+    """``pop.get("X")`` without pymoo's per-individual attribute look-up (the same array)."""
+    return np.array([ind.X for ind in pop])
+
+
+def _pymoo_nsga2(pop_size: int, sampling: np.ndarray) -> Any:
+    """pymoo's NSGA2 with its defaults, two pieces of bookkeeping made cheaper, same results.
+
+    * duplicate elimination (pymoo's default, distance <= 1e-16 to the population or
+      the other offspring) reads the positions directly (:func:`_positions`);
+    * ``opt`` (pymoo's record of the best, not used by its mating or survival) is the
+      first front, what pymoo's own ``_set_optimum`` gives without constraints, without
+      its feasibility check of every individual.
+    """
+    from pymoo.algorithms.moo.nsga2 import NSGA2 as PymooNSGA2
+    from pymoo.core.duplicate import DefaultDuplicateElimination
+
+    class _NSGA2(PymooNSGA2):
+        def _set_optimum(self, **kwargs: Any) -> None:
+            self.opt = self.pop[self.pop.get("rank") == 0]
+
+    return _NSGA2(pop_size=pop_size, sampling=sampling, eliminate_duplicates=DefaultDuplicateElimination(func=_positions))
 
 
 def _pymoo_problem(d: int, n_obj: int) -> Any:
     """The unit cube as a pymoo problem; its values always come from the driver."""
     from pymoo.core.problem import Problem as PymooProblem
 
-    return PymooProblem(n_var=d, n_obj=n_obj, n_ieq_constr=1, xl=np.zeros(d), xu=np.ones(d), vtype=float)
+    return PymooProblem(n_var=d, n_obj=n_obj, xl=np.zeros(d), xu=np.ones(d), vtype=float)
 
 
 class NSGA2(Algorithm):
@@ -78,7 +109,6 @@ class NSGA2(Algorithm):
         return BALANCED_MEMBER
 
     def setup(self, ctx: Context) -> SimpleNamespace:
-        from pymoo.algorithms.moo.nsga2 import NSGA2 as PymooNSGA2
         from pymoo.core.termination import NoTermination
 
         ss = ctx.seed_sequence
@@ -86,7 +116,7 @@ class NSGA2(Algorithm):
         pymoo_seed = int(ss.generate_state(1)[0] % (2 ** 31 - 1))
         U0 = ctx.initial_population(self.pop_size, rng=sampling_rng)
         state = SimpleNamespace(problem=_pymoo_problem(ctx.d, ctx.n_obj), U=U0, F=None, pymoo=None)
-        state.pymoo = PymooNSGA2(pop_size=self.pop_size, sampling=U0)
+        state.pymoo = _pymoo_nsga2(self.pop_size, U0)
         state.pymoo.setup(state.problem, termination=NoTermination(), seed=pymoo_seed, verbose=False)
         self._evaluate_and_tell(ctx, state)
         return state
@@ -100,11 +130,9 @@ class NSGA2(Algorithm):
         offspring = state.pymoo.ask()
         F = ctx.evaluate(np.asarray(offspring.get("X"), dtype=np.float64))
         bad = ~np.all(np.isfinite(F), axis=1)
-        static = StaticProblem(state.problem, F=np.where(bad[:, None], PENALTY, F),
-                               G=np.where(bad, 1.0, -1.0)[:, None])
-        state.pymoo.evaluator.eval(static, offspring)
+        state.pymoo.evaluator.eval(StaticProblem(state.problem, F=np.where(bad[:, None], PENALTY, F)), offspring)
         state.pymoo.tell(infills=offspring)
-        pop = state.pymoo.pop
-        state.U = np.asarray(pop.get("X"), dtype=np.float64)
-        state.F = np.asarray(pop.get("F"), dtype=np.float64).copy()
-        state.F[np.asarray(pop.get("CV"), dtype=np.float64).reshape(-1) > 0] = np.inf
+        X, F = state.pymoo.pop.get("X", "F")  # one pass over pymoo's individuals
+        state.U = np.asarray(X, dtype=np.float64)
+        state.F = np.array(F, dtype=np.float64)
+        state.F[np.all(state.F == PENALTY, axis=1)] = np.inf
