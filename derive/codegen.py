@@ -34,28 +34,32 @@ import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
 from . import kinematics as kin
-from .kane import X_O3, Y_O3
-from .symbols import (DESIGN, L1, L2, L3, L4, RESPONSES, alpha1, alpha2, alpha3, ddth1,
-                      ddth2, ddth3, dth1, dth2, dth3, g, th1, th2, th3)
+from .linkages import fourbar
+from .symbols import g
 
 class DeriveError(RuntimeError):
     """A derivation step produced a statement the kernels could not execute."""
 
 
 omega = sp.Symbol("omega", real=True)
-ca1, sa1, ca2, sa2, ca3, sa3 = sp.symbols("ca1 sa1 ca2 sa2 ca3 sa3", real=True)
-ALPHA_TRIG = ((alpha1, ca1, sa1), (alpha2, ca2, sa2), (alpha3, ca3, sa3))
 
-#: phi_p = th_p + alpha_p, the angle of the line from the base joint to C_p.
-centre_line = sp.symbols("phi1 phi2 phi3", real=True)
-#: cos/sin of phi_p, per sample.
-cb = sp.symbols("cb1 cb2 cb3", real=True)
-sb = sp.symbols("sb1 sb2 sb3", real=True)
-#: sin(th2 - th3) and its reciprocal, per sample.
-s23, is23 = sp.symbols("s23 is23", real=True)
 
-_ANGLES = ((alpha1, th1, centre_line[0]), (alpha2, th2, centre_line[1]),
-           (alpha3, th3, centre_line[2]))
+def alpha_trig(linkage=fourbar):
+    """(alpha_p, ca_p, sa_p) per rigid link: its offset angle and the symbols of its
+    cos and sin, known once per design."""
+    return tuple((a, sp.Symbol(f"ca{k}", real=True), sp.Symbol(f"sa{k}", real=True))
+                 for k, a in enumerate(linkage.ALPHAS, 1))
+
+
+def centre_lines(linkage=fourbar):
+    """(th_p, phi_p, cb_p, sb_p) per rigid link: its angle, phi_p = th_p + alpha_p
+    (the line from the base joint to C_p) and the symbols of cos/sin phi_p."""
+    return tuple((linkage.POSITIONS[r], sp.Symbol(f"phi{k}", real=True),
+                  sp.Symbol(f"cb{k}", real=True), sp.Symbol(f"sb{k}", real=True))
+                 for k, r in enumerate((r for r in linkage.ROTATIONS if r is not None), 1))
+
+
+ALPHA_TRIG = alpha_trig()
 
 
 class KernelPrinter(PythonCodePrinter):
@@ -87,29 +91,28 @@ class KernelPrinter(PythonCodePrinter):
         return repr(float(expr))
 
 
-def to_kernel_symbols(expr):
+def to_kernel_symbols(expr, linkage=fourbar):
     """Angles -> cos/sin symbols of th_p and phi_p = th_p + alpha_p; th1'' = 0; th1' = omega."""
-    expr = sp.sympify(expr).subs({a: p - th for a, th, p in _ANGLES})
+    lines = centre_lines(linkage)
+    expr = sp.sympify(expr).subs({a: p - th for a, (th, p, _, _) in zip(linkage.ALPHAS, lines)})
     expr = sp.expand_trig(expr)
-    sub = dict(kin.TRIG)
-    for p, c, s in zip(centre_line, cb, sb):
+    sub = dict(linkage.TRIG)
+    for _, p, c, s in lines:
         sub[sp.cos(p)] = c
         sub[sp.sin(p)] = s
-    expr = expr.subs(sub).subs({ddth1: 0, dth1: omega})
+    expr = expr.subs(sub).subs({linkage.ACCELERATIONS[0]: 0, linkage.RATES[0]: omega})
     leftover = expr.atoms(sp.cos, sp.sin)
     if leftover:
         raise DeriveError(f"trigonometric terms left after substitution: {leftover}")
     return expr
 
 
-#: Denominators that become products with a reciprocal.
-_S23 = kin.c3 * kin.s2 - kin.c2 * kin.s3
-
-
-def reciprocals(expr, extra=None):
+def reciprocals(expr, extra=None, linkage=fourbar):
     """num/den -> num * (product of reciprocal symbols); den must factor into
-    numbers, lengths, sin(th2 - th3) and the symbols of ``extra`` ({sym: 1/sym})."""
-    recip = {**{L: 1 / L for L in (L1, L2, L3, L4)}, _S23: is23, **(extra or {})}
+    numbers, lengths, the linkage's determinant (four-bar: sin(th2 - th3)) and the
+    symbols of ``extra`` ({sym: 1/sym})."""
+    _, det, inverse = linkage.DETERMINANT
+    recip = {**{L: 1 / L for L in linkage.LENGTHS}, det: inverse, **(extra or {})}
     num, den = sp.fraction(sp.together(expr))
     if den == 1:
         return expr
@@ -200,8 +203,12 @@ def _horner(e, design):
     return f * _horner(sp.Add(*inner), design) + _horner(sp.Add(*rest), design)
 
 
-#: Per design, given to the kernel: the design vector's entries, gravity, crank speed.
-DESIGN_INPUTS = (*DESIGN, g, omega)
+def design_inputs(linkage=fourbar):
+    """Per design, given to the kernel: the design vector's entries, gravity, crank speed."""
+    return (*linkage.DESIGN, g, omega)
+
+
+DESIGN_INPUTS = design_inputs()
 #: Per time sample, given to the kernel: cos and sin of the crank angle.
 SAMPLE_INPUTS = (kin.c1, kin.s1)
 
@@ -290,69 +297,77 @@ def order_statements(statements, known):
     return ordered
 
 
-def alpha_statements():
+def alpha_statements(linkage=fourbar):
     """cos and sin of the mass-centre offset angles alpha_p, once per design."""
-    return [stmt for a, ca, sa in ALPHA_TRIG for stmt in ((ca, sp.cos(a)), (sa, sp.sin(a)))]
+    return [stmt for a, ca, sa in alpha_trig(linkage)
+            for stmt in ((ca, sp.cos(a)), (sa, sp.sin(a)))]
 
 
-def raw_position_statements():
-    """The closed-form positions of :mod:`derive.kinematics`, in its order, with the
-    divisions by lengths and by rho2 as products with reciprocals."""
-    steps = kin.position_closed_form()
-    rho2 = next(s for s, _ in steps if s.name == "rho2")
-    irho2 = sp.Symbol("irho2", positive=True)
+def raw_position_statements(linkage=fourbar):
+    """The linkage's closed-form positions, in its order, with the divisions by
+    lengths and by its ``POSITION_RECIPROCALS`` (four-bar: rho2) as products with
+    reciprocals."""
+    steps = linkage.position_closed_form()
+    extra = {sym: sp.Symbol(linkage.POSITION_RECIPROCALS[sym.name], positive=True)
+             for sym, _ in steps if sym.name in linkage.POSITION_RECIPROCALS}
     position = []
     for sym, e in steps:
-        e = reciprocals(e, {rho2: irho2})
-        if irho2 in e.free_symbols and all(s != irho2 for s, _ in position):
-            position.append((irho2, 1 / rho2))
+        e = reciprocals(e, extra, linkage)
+        for base, inverse in extra.items():
+            if inverse in e.free_symbols and all(s != inverse for s, _ in position):
+                position.append((inverse, 1 / base))
         position.append((sym, e))
     return position
 
 
-def position_statements(hoist):
+def position_statements(hoist, linkage=fourbar):
     """:func:`raw_position_statements` with the per-design subexpressions hoisted."""
-    return [(sym, hoist(e)) for sym, e in raw_position_statements()]
+    return [(sym, hoist(e)) for sym, e in raw_position_statements(linkage)]
 
 
-def mass_centre_line_statements():
+def mass_centre_line_statements(linkage=fourbar):
     """cos/sin of phi_p = th_p + alpha_p as angle sums of the known cos/sin."""
     pairs = []
-    for theta, c, s, (_, ca, sa) in zip((th1, th2, th3), cb, sb, ALPHA_TRIG):
-        cos_t, sin_t = kin.TRIG[sp.cos(theta)], kin.TRIG[sp.sin(theta)]
+    for (theta, _, c, s), (_, ca, sa) in zip(centre_lines(linkage), alpha_trig(linkage)):
+        cos_t, sin_t = linkage.TRIG[sp.cos(theta)], linkage.TRIG[sp.sin(theta)]
         pairs += [(c, cos_t * ca - sin_t * sa), (s, sin_t * ca + cos_t * sa)]
     return pairs
 
 
-def rate_statements():
-    """sin(th2 - th3) and its reciprocal, then dth2, dth3, ddth2, ddth3 (the
-    accelerations use dth2, dth3 as variables)."""
-    rates = kin.rates()
-    pairs = [(s23, _S23), (is23, 1 / s23)]
-    angles = {v: k for k, v in kin.TRIG.items()}
-    for k in (dth2, dth3, ddth2, ddth3):
+def rate_statements(linkage=fourbar):
+    """The determinant of the rate equations (four-bar: sin(th2 - th3)) and its
+    reciprocal, then the rates and accelerations of q2, q3 (the accelerations use
+    the rates as variables)."""
+    rates = linkage.rates()
+    det_sym, det, inverse = linkage.DETERMINANT
+    pairs = [(inverse, 1 / det)] if det_sym is None else [(det_sym, det), (inverse, 1 / det_sym)]
+    angles = {v: k for k, v in linkage.TRIG.items()}
+    for k in (*linkage.RATES[1:], *linkage.ACCELERATIONS[1:]):
         num, den = sp.fraction(sp.together(rates[k]))
         num = sp.trigsimp(sp.expand(num.subs(angles)))
-        pairs.append((k, reciprocals(to_kernel_symbols(num) / den)))
+        pairs.append((k, reciprocals(to_kernel_symbols(num, linkage) / den, linkage=linkage)))
     return pairs
 
 
-def response_statements(derivation):
-    """X_O3, Y_O3 (eqs. 23-24), then the other responses in their open form (eqs.
-    35-40, M1, shaking loads), which use X_O3, Y_O3 as variables."""
+def response_statements(derivation, linkage=fourbar):
+    """The cut force (four-bar: X_O3, Y_O3, eqs. 23-24), then the other responses in
+    their open form (eqs. 35-40, M1, shaking loads), which use the cut force as
+    variables."""
     pairs = []
-    for k in (X_O3, Y_O3):
+    cut_names = [k.name for k in linkage.CUT]
+    for k in linkage.CUT:
         num, den = sp.fraction(sp.together(derivation.responses[k.name]))
         num = sp.trigsimp(sp.expand(num))
-        pairs.append((k, reciprocals(to_kernel_symbols(num) / to_kernel_symbols(den))))
-    for r in RESPONSES:
-        if r not in (X_O3.name, Y_O3.name):
-            e = derivation.open_form.get(r, derivation.responses[r])  # shaking: no X_O3
-            pairs.append((sp.Symbol(r), to_kernel_symbols(sp.trigsimp(e))))
+        pairs.append((k, reciprocals(to_kernel_symbols(num, linkage)
+                                     / to_kernel_symbols(den, linkage), linkage=linkage)))
+    for r in linkage.RESPONSES:
+        if r not in cut_names:
+            e = derivation.open_form.get(r, derivation.responses[r])  # shaking: no cut force
+            pairs.append((sp.Symbol(r), to_kernel_symbols(sp.trigsimp(e), linkage)))
     return pairs
 
 
-def reduce_statements(named, hoist, design_syms, outputs):
+def reduce_statements(named, hoist, design_syms, outputs, linkage=fourbar):
     """One CSE over all named per-sample quantities, after hoisting and Horner.
 
     Parameters
@@ -373,7 +388,8 @@ def reduce_statements(named, hoist, design_syms, outputs):
     reduced_outputs : dict
         Output Symbol -> Expr in the statements' symbols.
     """
-    exprs = [_horner(hoist(e), design_syms | set(hoist.defs.values())) if s != is23 else e
+    inverse = linkage.DETERMINANT[2]
+    exprs = [_horner(hoist(e), design_syms | set(hoist.defs.values())) if s != inverse else e
              for s, e in named]
     temps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"), order="canonical",
                             ignore=())
@@ -395,23 +411,26 @@ def reduce_statements(named, hoist, design_syms, outputs):
     return design, sample, reduced_outputs
 
 
-def kernel_statements(derivation) -> KernelStatements:
+def kernel_statements(derivation, linkage=fourbar) -> KernelStatements:
     """Every statement of the response and objective kernels, checked, unprinted."""
-    design_syms = set(DESIGN_INPUTS) | {ca1, sa1, ca2, sa2, ca3, sa3}
+    inputs = design_inputs(linkage)
+    design_syms = set(inputs) | {s for _, ca, sa in alpha_trig(linkage) for s in (ca, sa)}
     hoist = Hoister(design_syms)
-    position = position_statements(hoist)
-    responses = response_statements(derivation)
-    named = mass_centre_line_statements() + rate_statements() + responses
-    response_syms = {s for s, _ in responses if s not in (X_O3, Y_O3)}
-    design, sample, outputs = reduce_statements(named, hoist, design_syms, response_syms)
+    position = position_statements(hoist, linkage)
+    responses = response_statements(derivation, linkage)
+    named = mass_centre_line_statements(linkage) + rate_statements(linkage) + responses
+    response_syms = {s for s, _ in responses if s not in linkage.CUT}
+    design, sample, outputs = reduce_statements(named, hoist, design_syms, response_syms,
+                                                linkage)
     known = design_syms | {s for s, _ in design} | set(SAMPLE_INPUTS) | {s for s, _ in position}
     sample = order_statements(sample, known)
     by_name = {s.name: e for s, e in outputs.items()}
-    by_name.update({k.name: k for k in (dth2, dth3, ddth2, ddth3, X_O3, Y_O3)})
+    state = (*linkage.RATES[1:], *linkage.ACCELERATIONS[1:])
+    by_name.update({k.name: k for k in (*state, *linkage.CUT)})
     statements = KernelStatements(
-        design=alpha_statements() + design, position=position, sample=sample,
-        outputs={n: by_name[n] for n in ["dth2", "dth3", "ddth2", "ddth3", *RESPONSES]})
-    check_defined(statements)
+        design=alpha_statements(linkage) + design, position=position, sample=sample,
+        outputs={n: by_name[n] for n in [*(k.name for k in state), *linkage.RESPONSES]})
+    check_defined(statements, inputs)
     return statements
 
 
@@ -424,6 +443,6 @@ def print_statements(statements: KernelStatements) -> dict:
             "outputs": {n: printer.doprint(e) for n, e in statements.outputs.items()}}
 
 
-def kernel_blocks(derivation) -> dict:
+def kernel_blocks(derivation, linkage=fourbar) -> dict:
     """Printed statements of the kernels (see :func:`print_statements`)."""
-    return print_statements(kernel_statements(derivation))
+    return print_statements(kernel_statements(derivation, linkage))

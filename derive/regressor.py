@@ -19,46 +19,61 @@ loads, so every response f_j(t_i) = Y_j(t_i; L) . phi, with no constant term.
 the Jacobian); tests/test_regressor.py proves ``responses - Y phi == 0``
 symbolically.  Expressions are in the cos/sin symbols of the link angles of
 :mod:`derive.kinematics` and the plain rate symbols of :mod:`derive.symbols`.
+
+A linkage with a mass that the balancing does not change (the slider-crank's piston
+m3, its ``FIXED_MASSES``) has that mass as a last column: its coefficient times the
+fixed mass is the regressor's constant term.
 """
 import sympy as sp
 
-from . import kinematics as kin
-from .codegen import ALPHA_TRIG, DeriveError
-from .kane import X_O3, Y_O3
-from .symbols import J1, J2, J3, RESPONSES, alpha1, alpha2, alpha3, d1, d2, d3, m1, m2, m3
-
-u1, u2, u3 = sp.symbols("u1 u2 u3", real=True)
-v1, v2, v3 = sp.symbols("v1 v2 v3", real=True)
-I1, I2, I3 = sp.symbols("I1 I2 I3", positive=True)
-
-#: phi, in the order of the regressor's columns.
-INERTIAL = (m1, u1, v1, I1, m2, u2, v2, I2, m3, u3, v3, I3)
-_LINKS = ((m1, d1, alpha1, J1, u1, v1, I1), (m2, d2, alpha2, J2, u2, v2, I2),
-          (m3, d3, alpha3, J3, u3, v3, I3))
-
-#: phi as functions of the design variables (kg, kg*m, kg*m, kg*m^2).
-INERTIAL_OF_DESIGN = {
-    s: e for m, d, a, J, u, v, I in _LINKS
-    for s, e in ((m, m), (u, m * d * sp.cos(a)), (v, m * d * sp.sin(a)), (I, J + m * d**2))}
-
-#: Any point of phi's domain: Y is the Jacobian of the responses in phi, which does
-#: not depend on phi (the responses are linear), so it is taken here, where the
-#: terms that vanish only by cos^2 + sin^2 = 1 are zero term by term.
-_REFERENCE_POINT = {s: 0 for s in INERTIAL}
-_REFERENCE_POINT.update({m1: 1, m2: 1, m3: 1})
+from .codegen import DeriveError, alpha_trig
+from .linkages import fourbar
 
 
-def in_trig_symbols(expr):
+def links(linkage=fourbar):
+    """(m_p, d_p, alpha_p, J_p, u_p, v_p, I_p) of every rigid link."""
+    return tuple((m, d, a, J, sp.Symbol(f"u{k}", real=True), sp.Symbol(f"v{k}", real=True),
+                  sp.Symbol(f"I{k}", positive=True))
+                 for k, (m, d, a, J) in enumerate(linkage.LINKS, 1))
+
+
+def inertial(linkage=fourbar):
+    """phi, in the order of the regressor's columns, then the fixed masses."""
+    return (*(s for m, _, _, _, u, v, I in links(linkage) for s in (m, u, v, I)),
+            *linkage.FIXED_MASSES)
+
+
+def inertial_of_design(linkage=fourbar):
+    """phi as functions of the design variables (kg, kg*m, kg*m, kg*m^2)."""
+    return {s: e for m, d, a, J, u, v, I in links(linkage)
+            for s, e in ((m, m), (u, m * d * sp.cos(a)), (v, m * d * sp.sin(a)),
+                         (I, J + m * d**2))}
+
+
+INERTIAL = inertial()
+INERTIAL_OF_DESIGN = inertial_of_design()
+
+
+def _reference_point(linkage):
+    """Any point of phi's domain: Y is the Jacobian of the responses in phi, which
+    does not depend on phi (the responses are linear), so it is taken here, where
+    the terms that vanish only by cos^2 + sin^2 = 1 are zero term by term."""
+    point = {s: 0 for s in inertial(linkage)}
+    point.update({m: 1 for m in (*(ln[0] for ln in linkage.LINKS), *linkage.FIXED_MASSES)})
+    return point
+
+
+def in_trig_symbols(expr, linkage=fourbar):
     """cos/sin of the link angles -> c_p, s_p; of alpha_p -> ca_p, sa_p (angle sums
     expanded)."""
     alpha = {}
-    for a, ca, sa in ALPHA_TRIG:
+    for a, ca, sa in alpha_trig(linkage):
         alpha[sp.cos(a)] = ca
         alpha[sp.sin(a)] = sa
-    return sp.expand(sp.expand_trig(sp.sympify(expr))).subs(kin.TRIG).subs(alpha)
+    return sp.expand(sp.expand_trig(sp.sympify(expr))).subs(linkage.TRIG).subs(alpha)
 
 
-def in_inertial_parameters(expr):
+def in_inertial_parameters(expr, linkage=fourbar):
     """A response in the design symbols -> the same response in phi.
 
     cos(alpha_p) = u_p/(m_p d_p), sin(alpha_p) = v_p/(m_p d_p), d_p^2 = (u_p^2 +
@@ -69,52 +84,60 @@ def in_inertial_parameters(expr):
     DeriveError
         When d_p, alpha_p or J_p is left (the response would not be a function of phi).
     """
-    e = in_trig_symbols(expr)
+    e = in_trig_symbols(expr, linkage)
+    rigid, trig = links(linkage), alpha_trig(linkage)
     to_phi = {}
-    for (m, d, _, J, u, v, I), (_, ca, sa) in zip(_LINKS, ALPHA_TRIG):
+    for (m, d, _, J, u, v, I), (_, ca, sa) in zip(rigid, trig):
         to_phi.update({ca: u / (m * d), sa: v / (m * d), J: I - (u**2 + v**2) / m})
     e = sp.expand(e).subs(to_phi)
-    e = e.subs({d**2: (u**2 + v**2) / m**2 for m, d, _, _, u, v, _ in _LINKS})
-    left = e.free_symbols & {s for m, d, a, J, *_ in _LINKS for s in (d, a, J)}
-    left |= e.free_symbols & {s for _, ca, sa in ALPHA_TRIG for s in (ca, sa)}
+    e = e.subs({d**2: (u**2 + v**2) / m**2 for m, d, _, _, u, v, _ in rigid})
+    left = e.free_symbols & {s for m, d, a, J, *_ in rigid for s in (d, a, J)}
+    left |= e.free_symbols & {s for _, ca, sa in trig for s in (ca, sa)}
     if left:
         raise DeriveError(f"not a function of the inertial parameters: {sorted(map(str, left))} left")
     return e
 
 
-def regressor_row(expr_in_phi):
-    """The 12 coefficients of phi in a response written in phi (its Jacobian)."""
-    return tuple(sp.diff(expr_in_phi, s).subs(_REFERENCE_POINT) for s in INERTIAL)
+def regressor_row(expr_in_phi, linkage=fourbar):
+    """The coefficients of phi (and of the fixed masses) in a response written in
+    phi (its Jacobian)."""
+    point = _reference_point(linkage)
+    return tuple(sp.diff(expr_in_phi, s).subs(point) for s in inertial(linkage))
 
 
-def regressor(derivation) -> dict:
-    """Y of every response: name -> 12 Exprs (the coefficients of :data:`INERTIAL`).
+def regressor(derivation, linkage=fourbar) -> dict:
+    """Y of every response: name -> Exprs (the coefficients of :func:`inertial`).
 
     In the symbols c_p, s_p, th_p', th_p'', the lengths and g (N per unit of each
     parameter).
     """
-    return {r: regressor_row(in_inertial_parameters(derivation.responses[r])) for r in RESPONSES}
+    return {r: regressor_row(in_inertial_parameters(derivation.responses[r], linkage), linkage)
+            for r in linkage.RESPONSES}
 
 
-def open_regressor(derivation) -> dict:
+def open_regressor(derivation, linkage=fourbar) -> dict:
     """Y in the open form of eqs. (35-40), for code generation.
 
     Returns
     -------
     dict
-        ``"X_O3"``, ``"Y_O3"`` -> 12 Exprs (their rows); every other response ->
-        ``(row, a, b)``, where the response's row is ``row + a * Y[X_O3] + b * Y[Y_O3]``
-        (``a``, ``b``: the coefficients of X_O3, Y_O3 in its open form, which carry
-        no inertial parameter).
+        The cut force's components (four-bar ``"X_O3"``, ``"Y_O3"``) -> their rows;
+        every other response -> ``(row, a, b)``, where the response's row is
+        ``row + a * Y[X_cut] + b * Y[Y_cut]`` (``a``, ``b``: the coefficients of the
+        cut force in its open form, which carry no inertial parameter).
     """
+    X, Y = linkage.CUT
+    phi = set(inertial(linkage))
     rows = {}
-    for r in RESPONSES:
-        if r in (X_O3.name, Y_O3.name):
-            rows[r] = regressor_row(in_inertial_parameters(derivation.responses[r]))
+    for r in linkage.RESPONSES:
+        if r in (X.name, Y.name):
+            rows[r] = regressor_row(in_inertial_parameters(derivation.responses[r], linkage),
+                                    linkage)
             continue
-        e = in_inertial_parameters(derivation.open_form.get(r, derivation.responses[r]))
-        a, b = sp.diff(e, X_O3), sp.diff(e, Y_O3)
-        if (a.free_symbols | b.free_symbols) & set(INERTIAL):
-            raise DeriveError(f"the O3 force enters {r} with an inertial coefficient")
-        rows[r] = (regressor_row(e.subs({X_O3: 0, Y_O3: 0})), a, b)
+        e = in_inertial_parameters(derivation.open_form.get(r, derivation.responses[r]),
+                                   linkage)
+        a, b = sp.diff(e, X), sp.diff(e, Y)
+        if (a.free_symbols | b.free_symbols) & phi:
+            raise DeriveError(f"the cut force enters {r} with an inertial coefficient")
+        rows[r] = (regressor_row(e.subs({X: 0, Y: 0}), linkage), a, b)
     return rows

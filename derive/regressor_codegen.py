@@ -17,12 +17,19 @@ from . import codegen
 from .codegen import (SAMPLE_INPUTS, Hoister, KernelStatements, check_defined,
                       order_statements, raw_position_statements, reciprocals,
                       reduce_statements, to_kernel_symbols)
-from .regressor import INERTIAL, open_regressor
-from .symbols import L1, L2, L3, L4, RESPONSES, g
+from .linkages import fourbar
+from .regressor import inertial, open_regressor
+from .symbols import g
 
-LENGTHS = (L1, L2, L3, L4)
-#: Per design, given to the regressor kernels: the lengths, gravity, crank speed.
-REGRESSOR_INPUTS = (*LENGTHS, g, codegen.omega)
+LENGTHS = fourbar.GEOMETRY
+
+
+def regressor_inputs(linkage=fourbar):
+    """Per design, given to the regressor kernels: the geometry, gravity, crank speed."""
+    return (*linkage.GEOMETRY, g, codegen.omega)
+
+
+REGRESSOR_INPUTS = regressor_inputs()
 
 
 def entry_symbol(response, parameter, length=None):
@@ -31,8 +38,9 @@ def entry_symbol(response, parameter, length=None):
     return sp.Symbol(f"{prefix}_{response}_{parameter}")
 
 
-def row_statements(derivation):
-    """Named rows of X_O3, Y_O3 and the regressor's non-zero entries.
+def row_statements(derivation, linkage=fourbar):
+    """Named rows of the cut force (four-bar: X_O3, Y_O3) and the regressor's
+    non-zero entries.
 
     Returns
     -------
@@ -41,22 +49,25 @@ def row_statements(derivation):
     entries : dict
         (response index, parameter index) -> Expr of that entry (non-zero only).
     """
-    rows = open_regressor(derivation)
+    rows = open_regressor(derivation, linkage)
+    phi = inertial(linkage)
+    X, Y = (k.name for k in linkage.CUT)
     named, o3 = [], {}
-    for r in ("X_O3", "Y_O3"):
-        for p, e in zip(INERTIAL, rows[r]):
-            e = reciprocals(to_kernel_symbols(e))
+    for r in (X, Y):
+        for p, e in zip(phi, rows[r]):
+            e = reciprocals(to_kernel_symbols(e, linkage), linkage=linkage)
             o3[r, p] = 0 if e == 0 else sp.Symbol(f"row_{r}_{p}")
             if e != 0:
                 named.append((o3[r, p], e))
     entries = {}
-    for i, r in enumerate(RESPONSES):
-        for j, p in enumerate(INERTIAL):
-            if r in ("X_O3", "Y_O3"):
+    for i, r in enumerate(linkage.RESPONSES):
+        for j, p in enumerate(phi):
+            if r in (X, Y):
                 e = o3[r, p]
             else:
                 row, a, b = rows[r]
-                e = reciprocals(to_kernel_symbols(row[j] + a * o3["X_O3", p] + b * o3["Y_O3", p]))
+                e = reciprocals(to_kernel_symbols(row[j] + a * o3[X, p] + b * o3[Y, p], linkage),
+                                linkage=linkage)
             if e != 0:
                 entries[i, j] = e
     return named, entries
@@ -104,7 +115,7 @@ def differentiate(chain, wrt):
     return statements, derivatives
 
 
-def regressor_statements(derivation):
+def regressor_statements(derivation, linkage=fourbar):
     """Every statement of the regressor kernels, checked, unprinted.
 
     Returns
@@ -114,34 +125,37 @@ def regressor_statements(derivation):
     entries : list of (response index, parameter index, output name)
     derivative_entries : list of (length index, response index, parameter index, output name)
     """
-    design_syms = set(REGRESSOR_INPUTS)
+    inputs = regressor_inputs(linkage)
+    responses, phi = linkage.RESPONSES, inertial(linkage)
+    design_syms = set(inputs)
     hoist = Hoister(design_syms)
-    raw_position = raw_position_statements()
+    raw_position = raw_position_statements(linkage)
     position = [(s, hoist(e)) for s, e in raw_position]
-    rates = codegen.rate_statements()
-    rows, entries = row_statements(derivation)
+    rates = codegen.rate_statements(linkage)
+    rows, entries = row_statements(derivation, linkage)
     chain = raw_position + rates + rows
-    outputs = {entry_symbol(RESPONSES[i], INERTIAL[j]): e for (i, j), e in entries.items()}
+    outputs = {entry_symbol(responses[i], phi[j]): e for (i, j), e in entries.items()}
     named = rates + rows + list(outputs.items())
     derivative_entries = []
-    for k, L in enumerate(LENGTHS):
+    for k, L in enumerate(linkage.GEOMETRY):
         statements, derivatives = differentiate(chain, L)
         named += statements
         for (i, j), e in entries.items():
             d = _derivative(e, L, derivatives)
             if d != 0:
-                sym = entry_symbol(RESPONSES[i], INERTIAL[j], L)
+                sym = entry_symbol(responses[i], phi[j], L)
                 named.append((sym, d))
                 outputs[sym] = d
                 derivative_entries.append((k, i, j, sym.name))
-    design, sample, reduced = reduce_statements(named, hoist, design_syms, set(outputs))
+    design, sample, reduced = reduce_statements(named, hoist, design_syms, set(outputs),
+                                                linkage)
     known = (design_syms | {s for s, _ in design} | set(SAMPLE_INPUTS)
              | {s for s, _ in position})
     statements = KernelStatements(
         design=design, position=position, sample=order_statements(sample, known),
         outputs={s.name: reduced[s] for s in outputs})
-    check_defined(statements, REGRESSOR_INPUTS, SAMPLE_INPUTS)
-    plain = [(i, j, entry_symbol(RESPONSES[i], INERTIAL[j]).name) for i, j in entries]
+    check_defined(statements, inputs, SAMPLE_INPUTS)
+    plain = [(i, j, entry_symbol(responses[i], phi[j]).name) for i, j in entries]
     return statements, plain, derivative_entries
 
 

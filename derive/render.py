@@ -9,18 +9,19 @@ import sympy as sp
 from . import kinematics as kin
 from .codegen import kernel_blocks, print_statements
 from .kane import X_O3, Y_O3, Derivation
-from .regressor import INERTIAL
+from .linkages import fourbar, slider_crank
+from .regressor import inertial
 from .regressor_codegen import pruned, regressor_statements
-from .symbols import DESIGN, RESPONSES, ddth1, ddth2, ddth3, dth1, dth2, dth3
+from .symbols import ddth1, ddth2, ddth3, dth1, dth2, dth3
 
 HERE = Path(__file__).resolve().parent
 COMMAND = "python -m derive"
 
 
 def input_hash() -> str:
-    """sha256 over every file that determines the output: derive/*.py and templates."""
+    """sha256 over every file that determines the output: derive/**/*.py and templates."""
     h = hashlib.sha256()
-    files = sorted(HERE.glob("*.py")) + sorted((HERE / "templates").glob("*.j2"))
+    files = sorted(HERE.rglob("*.py")) + sorted((HERE / "templates").glob("*.j2"))
     for f in files:
         h.update(f.relative_to(HERE).as_posix().encode())
         h.update(b"\0")
@@ -44,36 +45,53 @@ def header(comment: str, digest: str) -> str:
             f"{comment} Regenerate with `{COMMAND}`; `{COMMAND} --check` tells whether it is stale.")
 
 
-def render_kernels(derivation: Derivation, digest: str) -> str:
+#: What the templates say differently per linkage.
+_WORDING = {
+    fourbar: {"design_source": "the paper's eq. (50)", "geometry_doc": "L1..L4"},
+    slider_crank: {"design_source": "design.md section 7", "geometry_doc": "L1, L2, e"},
+}
+
+
+def render_kernels(derivation: Derivation, digest: str, linkage=fourbar) -> str:
     """generated/kernels.py: the response and objective kernels."""
-    blocks = kernel_blocks(derivation)
+    blocks = kernel_blocks(derivation, linkage)
+    kin_lines = [k if isinstance(k, str) else blocks["outputs"][k.name]
+                 for k in linkage.KIN_OUTPUTS]
     return _env().get_template("kernels.py.j2").render(
-        header=header("#", digest), input_hash=digest, **design_context(), **blocks)
+        header=header("#", digest), input_hash=digest, **design_context(linkage), **blocks,
+        title=linkage.TITLE, kin=kin_lines, kin_doc=linkage.KIN_DOC, **_WORDING[linkage])
 
 
-def design_context() -> dict:
+def design_context(linkage=fourbar) -> dict:
     """Names of the design variables and responses, and which variables must be
     positive or non-negative: read from the SymPy symbols' assumptions."""
-    names = [s.name for s in DESIGN]
-    positive = [k for k, s in enumerate(DESIGN) if s.is_positive]
-    nonnegative = [k for k, s in enumerate(DESIGN) if s.is_nonnegative and not s.is_positive]
+    design, responses = linkage.DESIGN, linkage.RESPONSES
+    names = [s.name for s in design]
+    positive = [k for k, s in enumerate(design) if s.is_positive]
+    nonnegative = [k for k, s in enumerate(design) if s.is_nonnegative and not s.is_positive]
     return {
-        "design_names": names, "responses": list(RESPONSES),
+        "n_design": len(design), "n_responses": len(responses),
+        "design_names": names, "responses": list(responses),
         "positive_index": positive, "nonnegative_index": nonnegative,
-        "design_tuple": repr(tuple(names)), "responses_tuple": repr(tuple(RESPONSES)),
+        "design_tuple": repr(tuple(names)), "responses_tuple": repr(tuple(responses)),
         "positive_tuple": repr(tuple(names[k] for k in positive)),
         "nonnegative_tuple": repr(tuple(names[k] for k in nonnegative)),
     }
 
 
-def render_regressor(derivation: Derivation, digest: str) -> str:
+def render_regressor(derivation: Derivation, digest: str, linkage=fourbar) -> str:
     """generated/regressor.py: Y and dY/dL kernels (plain: the statements Y needs)."""
-    statements, entries, derivative_entries = regressor_statements(derivation)
+    statements, entries, derivative_entries = regressor_statements(derivation, linkage)
     plain = pruned(statements, [name for *_, name in entries])
+    phi = [s.name for s in inertial(linkage)]
+    responses = linkage.RESPONSES
     return _env().get_template("regressor.py.j2").render(
         header=header("#", digest), input_hash=digest,
-        inertial=[s.name for s in INERTIAL], inertial_tuple=repr(tuple(s.name for s in INERTIAL)),
-        responses=list(RESPONSES), responses_tuple=repr(tuple(RESPONSES)),
+        inertial=phi, inertial_tuple=repr(tuple(phi)),
+        n_inertial=len(phi) - len(linkage.FIXED_MASSES),
+        fixed=[m.name for m in linkage.FIXED_MASSES],
+        geometry=[s.name for s in linkage.GEOMETRY], **_WORDING[linkage],
+        responses=list(responses), responses_tuple=repr(tuple(responses)),
         entries=entries, derivative_entries=derivative_entries,
         plain=print_statements(plain), full=print_statements(statements))
 
@@ -125,10 +143,17 @@ def render_all() -> dict:
 
     digest = input_hash()
     d = derive()
-    return {
+    files = {
         "kernels.py": render_kernels(d, digest),
         "regressor.py": render_regressor(d, digest),
         "equations.md": render_equations(d, digest),
+    }
+    sc = derive(slider_crank)
+    prefix = slider_crank.NAME + "_"
+    return {
+        **files,
+        prefix + "kernels.py": render_kernels(sc, digest, slider_crank),
+        prefix + "regressor.py": render_regressor(sc, digest, slider_crank),
         "__init__.py": header("#", digest) + "\n" + '"""Code generated by derive/: see kernels.py."""\n',
         "manifest.json": json.dumps({"inputs_sha256": digest, "command": COMMAND,
                                      "sympy": sp.__version__}, indent=2) + "\n",

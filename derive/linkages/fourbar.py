@@ -1,0 +1,81 @@
+"""The four-bar O1-O2-O3-O4 cut at O3 (paper, Sec. 2): what differs from other linkages.
+
+Coordinates q1..q3 = th1..th3, open-constraint s1..s6 = the prohibited translations
+at O1 (link 1 on the ground), O2 (link 2 on link 1) and O4 (link 3 on the ground).
+Mechanism I: the links with mass, torques M*_1..3; mechanism II: massless, the O3
+force pair (on link 2; its opposite on link 3), torques M**_1..3.  The loop closure
+is :mod:`derive.kinematics`.
+"""
+import sympy as sp
+
+from .. import kinematics as kin
+from ..symbols import (DESIGN, J1, J2, J3, L1, L2, L3, L4, RESPONSES, alpha1, alpha2,
+                       alpha3, d1, d2, d3, ddth1, ddth2, ddth3, dth1, dth2, dth3, g, m1, m2,
+                       m3, th1, th2, th3)
+
+NAME, TITLE = "", "four-bar"
+GEOMETRY = LENGTHS = (L1, L2, L3, L4)
+ALPHAS = (alpha1, alpha2, alpha3)
+
+POSITIONS, RATES, ACCELERATIONS = (th1, th2, th3), (dth1, dth2, dth3), (ddth1, ddth2, ddth3)
+N_OPEN = 6
+
+MASSES = (m1, m2, m3)
+INERTIAS = (J1, J2, J3)
+ROTATIONS = (0, 1, 2)
+
+X_O3, Y_O3 = sp.symbols("X_O3 Y_O3", real=True)
+M1s, M2s, M3s = sp.symbols("M1^* M2^* M3^*", real=True)        # mechanism I torques
+M1ss, M2ss, M3ss = sp.symbols("M1^** M2^** M3^**", real=True)  # mechanism II torques
+ACTUATORS_I, ACTUATORS_II = (M1s, M2s, M3s), (M1ss, M2ss, M3ss)
+CUT = (X_O3, Y_O3)
+#: X_O1 Y_O1 X_O2 Y_O2 (lambda1..4), X_O3 Y_O3 (the cut), X_O4 Y_O4 (lambda5, 6).
+REACTIONS = (0, 1, 2, 3, X_O3, Y_O3, 4, 5)
+
+
+def mass_centres(q):
+    """r_Cp in q1..q9 (m), the paper's Appendix."""
+    q1, q2, q3, s1, s2, s3, s4, s5, s6 = q
+    return [
+        sp.Matrix([s1 + d1 * sp.cos(q1 + alpha1), s2 + d1 * sp.sin(q1 + alpha1), 0]),
+        sp.Matrix([s1 + L1 * sp.cos(q1) + s3 + d2 * sp.cos(q2 + alpha2),
+                   s2 + L1 * sp.sin(q1) + s4 + d2 * sp.sin(q2 + alpha2), 0]),
+        sp.Matrix([L4 + s5 + d3 * sp.cos(q3 + alpha3), s6 + d3 * sp.sin(q3 + alpha3), 0]),
+    ]
+
+
+def loads_I():
+    """Gravity through the mass centres and the joint torques M*_p (eqs. 3-6)."""
+    return ([sp.Matrix([0, -mp * g, 0]) for mp in MASSES],
+            [sp.Matrix([0, 0, M1s - M2s]), sp.Matrix([0, 0, M2s]), sp.Matrix([0, 0, M3s])])
+
+
+def loads_II(q):
+    """The O3 force pair moved to C2 and C3 with its couple, torques M**_p (eqs. 7-12)."""
+    q2, q3 = q[1], q[2]
+    return (
+        [sp.zeros(3, 1), sp.Matrix([X_O3, Y_O3, 0]), sp.Matrix([-X_O3, -Y_O3, 0])],
+        [
+            sp.Matrix([0, 0, M1ss - M2ss]),
+            sp.Matrix([0, 0, M2ss + X_O3 * (d2 * sp.sin(q2 + alpha2) - L2 * sp.sin(q2))
+                       + Y_O3 * (-d2 * sp.cos(q2 + alpha2) + L2 * sp.cos(q2))]),
+            sp.Matrix([0, 0, M3ss + X_O3 * (-d3 * sp.sin(q3 + alpha3) + L3 * sp.sin(q3))
+                       - Y_O3 * (-d3 * sp.cos(q3 + alpha3) + L3 * sp.cos(q3))]),
+        ],
+    )
+
+
+# Closure: derive.kinematics.
+TRIG = kin.TRIG
+position_closed_form = kin.position_closed_form
+rates = kin.rates
+POSITION_RECIPROCALS = {"rho2": "irho2"}
+#: sin(th2 - th3), the determinant of every 2x2 system of the linkage.
+DETERMINANT = (sp.Symbol("s23", real=True), kin.c3 * kin.s2 - kin.c2 * kin.s3,
+               sp.Symbol("is23", real=True))
+#: What the responses kernel writes into ``kin`` (m, 6) per sample: code or output names.
+KIN_OUTPUTS = ("atan2(s2, c2)", "atan2(s3, c3)", dth2, dth3, ddth2, ddth3)
+KIN_DOC = ("th2, th3\n    (rad, in (-pi, pi]), dth2, dth3 (rad/s), ddth2, ddth3 (rad/s^2)")
+
+LINKS = ((m1, d1, alpha1, J1), (m2, d2, alpha2, J2), (m3, d3, alpha3, J3))
+FIXED_MASSES = ()
