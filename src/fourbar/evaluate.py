@@ -18,6 +18,7 @@ from .assembly import (assembly_failure, full_rotation, transmission_angle_range
                        worst_transmission_angle)
 from .design import RESPONSES, InfeasibleDesign, as_designs, as_vector, check_physical
 from .generated import kernels
+from .linkage import get as get_linkage
 from .threads import run_objectives
 
 G = 9.81  # m/s^2, along -y
@@ -66,8 +67,8 @@ def _infeasible_reason(v, limit):
     return reason
 
 
-def responses(x, *, rpm: float = 300.0, samples: int = 201, duration: float = 0.2,
-              g: float = G, min_transmission_angle=None) -> dict:
+def responses(x, *, rpm: float | None = None, samples: int = 201, duration: float | None = None,
+              g: float = G, min_transmission_angle=None, linkage=None) -> dict:
     """Time series of one design over the time grid.
 
     Parameters
@@ -83,6 +84,10 @@ def responses(x, *, rpm: float = 300.0, samples: int = 201, duration: float = 0.
     min_transmission_angle : float, optional
         Degrees in [0, 90]: the design must keep its transmission angle within
         [this, 180 - this] over the whole revolution (exact, not at the samples).
+    linkage : str or Linkage, optional
+        ``"slider-crank"`` evaluates a slider-crank design (12,) instead
+        (:func:`fourbar.slider_crank.responses`; default grid 1500 rpm, one
+        revolution); default the four-bar (300 rpm, 0.2 s).
 
     Returns
     -------
@@ -100,6 +105,10 @@ def responses(x, *, rpm: float = 300.0, samples: int = 201, duration: float = 0.
         For a wrong shape or an entry that is not a number
         (:func:`fourbar.design.as_vector`).
     """
+    other = get_linkage(linkage)
+    if other is not None:
+        return other.response_series(x, rpm=rpm, samples=samples, duration=duration, g=g)
+    rpm, duration = 300.0 if rpm is None else rpm, 0.2 if duration is None else duration
     v = as_vector(x)
     check_physical(v)
     limit = _transmission_limit(min_transmission_angle)
@@ -126,8 +135,8 @@ def responses(x, *, rpm: float = 300.0, samples: int = 201, duration: float = 0.
     return result
 
 
-def objectives(X, *, rpm: float = 300.0, samples: int = 201, duration: float = 0.2,
-               g: float = G, min_transmission_angle=None) -> np.ndarray:
+def objectives(X, *, rpm: float | None = None, samples: int = 201, duration: float | None = None,
+               g: float = G, min_transmission_angle=None, linkage=None) -> np.ndarray:
     """The paper's objective F_j (eq. 51) for a population, in one parallel kernel call.
 
     F_j = sqrt(sum_i f_j(t_i)^2) / (samples - 1), for the 12 :data:`RESPONSES`.
@@ -140,6 +149,9 @@ def objectives(X, *, rpm: float = 300.0, samples: int = 201, duration: float = 0
         that are not real numbers a ``TypeError``).
     min_transmission_angle : float, optional
         Degrees in [0, 90], as in :func:`responses`.
+    linkage : str or Linkage, optional
+        ``"slider-crank"``: designs (n, 12) of the slider-crank, 11 responses
+        (:func:`fourbar.slider_crank.objectives`); default the four-bar.
 
     Returns
     -------
@@ -148,6 +160,10 @@ def objectives(X, *, rpm: float = 300.0, samples: int = 201, duration: float = 0
         cannot turn a whole revolution, or that breaks ``min_transmission_angle``
         (never NaN).
     """
+    other = get_linkage(linkage)
+    if other is not None:
+        return other.objectives(X, rpm=rpm, samples=samples, duration=duration, g=g)
+    rpm, duration = 300.0 if rpm is None else rpm, 0.2 if duration is None else duration
     A, one = as_designs(X)
     limit = _transmission_limit(min_transmission_angle)
     _, _, c1, s1, omega = time_grid(float(rpm), samples, float(duration))
