@@ -83,7 +83,55 @@ def _print_measures(series):
     print(f"({F_J_MEANING}; peak = max |f| over the samples, RMS over one revolution)")
 
 
+def _is_slider(args) -> bool:
+    """``--linkage slider-crank``, or a mechanism file with ``[linkage] type = "slider-crank"``."""
+    from .slider_run import is_slider_file
+
+    from_file = bool(getattr(args, "mechanism", None)) and is_slider_file(args.mechanism)
+    if args.linkage == "four-bar" and from_file:
+        raise UsageError(f"{args.mechanism} is a slider-crank but --linkage says four-bar")
+    return args.linkage == "slider-crank" or from_file
+
+
+def _slider_mechanism(args):
+    from . import slider_run
+
+    if getattr(args, "bounds", None) not in (None, "b2"):
+        raise UsageError("the slider-crank's bounds are b2 or a mechanism file's [bounds]")
+    if getattr(args, "design", None):
+        raise UsageError("--design is for the four-bar; give the slider-crank a --mechanism file")
+    return slider_run.load(args.mechanism) if args.mechanism else slider_run.builtin()
+
+
+def _simulate_slider(args):
+    from . import slider_crank as sc
+    from .io import write_series_csv
+
+    mech = _slider_mechanism(args)
+    rpm = mech.rpm if args.rpm is None else args.rpm
+    grid = sc.grid_for(rpm)
+    try:
+        series = sc.responses(mech.original, **grid)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    print(f"slider-crank {mech.name} at {rpm:g} rpm: one revolution in {grid['samples'] - 1} steps of "
+          f"{grid['duration'] / (grid['samples'] - 1):.6g} s")
+    F = sc.objectives(mech.original, **grid)
+    print(f"{'response':8s} {'F_j':>12s} {'peak':>12s} unit")
+    for j, n in enumerate(sc.RESPONSES):
+        print(f"{n:8s} {F[j]:12.6g} {abs(series[n]).max():12.6g} {sc.UNITS[n]}")
+    print("(F_j = sqrt(sum_i f_j(t_i)^2) / 200, the paper's eq. 51; peak = max |f| over the samples)")
+    if args.csv:
+        write_series_csv(args.csv, series, ["t", "theta1", "theta2", "xB", *sc.RESPONSES])
+        print(f"wrote {args.csv}")
+    if args.plot:
+        raise UsageError("--plot is not available for the slider-crank yet")
+    return 0
+
+
 def cmd_simulate(args):
+    if _is_slider(args):
+        return _simulate_slider(args)
     from . import benchmark, evaluate, plots
     from .assembly import facts_line, kinematic_facts
     from .io import read_design_json, write_series_csv
@@ -209,6 +257,16 @@ def _print_run_summary(r, out):
 def cmd_optimize(args):
     from .run import run_optimization
 
+    if _is_slider(args):
+        from . import slider_run
+        if args.counterweights:
+            raise UsageError("--counterweights is for the four-bar")
+        out = Path(args.out)
+        r = slider_run.run(_slider_mechanism(args), args.case, args.algorithm, args.seed,
+                           iterations=args.iterations, evaluations=args.evaluations,
+                           balanced=args.balanced, out=out)
+        slider_run.print_summary(r, out)
+        return 0
     mech = _mechanism_from_args(args)
     out = Path(args.out)
     if args.counterweights:
@@ -273,7 +331,13 @@ def _add_simulate(sub):
     s.add_argument("--csv", metavar="OUT.csv", help="write the time series")
     s.add_argument("--plot", metavar="OUT.png", help="draw the responses over the revolution")
     s.add_argument("--rpm", type=_positive_float, help="crank speed (default 300, or the mechanism's)")
+    _add_linkage(s)
     s.set_defaults(func=cmd_simulate)
+
+
+def _add_linkage(p):
+    p.add_argument("--linkage", choices=["four-bar", "slider-crank"],
+                   help="four-bar (default, B1) or slider-crank (B2 at 1500 rpm, bounds b2)")
 
 
 def _add_draw(sub):
@@ -330,6 +394,7 @@ def _add_optimize(sub):
                         "table): the exact optimum and the parts")
     _add_budget(o)
     _add_mechanism_options(o)
+    _add_linkage(o)
     o.set_defaults(func=cmd_optimize)
 
 
