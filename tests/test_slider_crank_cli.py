@@ -1,0 +1,104 @@
+"""The slider-crank on the command line and its certificate, checked against the
+Newton-Euler oracle (tests/reference/slider_crank_newton_euler.py), not the library."""
+import json
+
+import numpy as np
+
+from fourbar import slider_balancing, slider_crank as sc
+from tests.conftest import one_line_error, run_cli
+from tests.reference import slider_crank_newton_euler as ne
+
+CASE3 = [8, 9, 10]
+
+
+def _table(out):
+    rows = {}
+    for line in out.splitlines():
+        parts = line.split()
+        if parts and parts[0] in ne.RESPONSES and len(parts) >= 3:
+            rows[parts[0]] = float(parts[1])
+    return rows
+
+
+def test_simulate_prints_b2s_eleven_objectives(capsys):
+    code, out, err = run_cli(capsys, "simulate", "--linkage", "slider-crank")
+    assert code == 0, err
+    rows = _table(out)
+    assert list(rows) == list(ne.RESPONSES)
+    np.testing.assert_allclose([rows[n] for n in ne.RESPONSES], ne.objectives(ne.B2), rtol=1e-5)
+
+
+def test_a_mechanism_file_selects_the_slider_crank(capsys, tmp_path):
+    x = ne.B2.copy()
+    x[2] = 0.004                                       # an offset guide
+    design = "\n".join(f"{n} = {float(v)!r}" for n, v in zip(sc.DESIGN_VARIABLES, x))
+    f = tmp_path / "engine.toml"
+    f.write_text(f'[linkage]\ntype = "slider-crank"\n[design]\n{design}\n[motion]\nrpm = 1200\n')
+    code, out, err = run_cli(capsys, "simulate", "--mechanism", f)
+    assert code == 0, err
+    rows = _table(out)
+    np.testing.assert_allclose([rows[n] for n in ne.RESPONSES], ne.objectives(x, rpm=1200.0), rtol=1e-5)
+    f.write_text(f'[linkage]\ntype = "slider"\n[design]\n{design}\n')
+    code, _, err = run_cli(capsys, "simulate", "--mechanism", f)
+    one_line_error(code, err, "[linkage] type")
+
+
+def test_optimize_balanced_case3_result_and_certificate(capsys, tmp_path):
+    out = tmp_path / "c3"
+    code, text, err = run_cli(capsys, "optimize", "--linkage", "slider-crank", "--case", "3", "--balanced",
+                              "--algorithm", "cs", "--evaluations", "300", "--out", out)
+    assert code == 0, err
+    r = json.loads((out / "result.json").read_text())
+    x = np.array([r["design"][n] for n in sc.DESIGN_VARIABLES])
+    lo, hi = sc.BOUNDS["b2"].T
+    assert np.all(lo <= x) and np.all(x <= hi)
+    F, F0 = ne.objectives(x), ne.objectives(ne.B2)
+    np.testing.assert_allclose([r["objectives"][n] for n in ne.RESPONSES], F, rtol=1e-9)
+    c = r["certificate"]
+    D = 100 * (1 - np.max(F[CASE3] / F0[CASE3]))
+    assert abs(c["design_percent"] - D) < 1e-6
+    assert c["bound_percent"] >= D and c["gap_points"] >= 0
+    # the bound is attained: the solver's own design, evaluated by the oracle
+    best = np.array([c["best_design"][n] for n in sc.DESIGN_VARIABLES])
+    assert np.all(lo - 1e-12 <= best) and np.all(best <= hi + 1e-12)
+    attained = 100 * (1 - np.max(ne.objectives(best)[CASE3] / F0[CASE3]))
+    assert abs(attained - c["bound_percent"]) < 1e-4
+    assert "certificate:" in text
+
+
+def test_no_mass_distribution_beats_the_certificate_at_b2s_geometry():
+    """Random crank and rod mass distributions inside B2, evaluated by the oracle,
+    never reduce every case-3 objective by more than the certified bound."""
+    grid = {**sc.grid_for(), "g": 9.81}
+    F0 = ne.objectives(ne.B2)[CASE3]
+    c = slider_balancing.certificate(ne.B2, np.array(CASE3), F0, sc.BOUNDS["b2"], grid)
+    lo, hi = sc.BOUNDS["b2"].T
+    rng = np.random.default_rng(2)
+    best = -np.inf
+    for _ in range(300):
+        x = lo + (hi - lo) * rng.random(12)
+        x[:3] = ne.B2[:3]
+        best = max(best, 100 * (1 - np.max(ne.objectives(x)[CASE3] / F0)))
+    assert best <= c["bound_percent"]
+    assert c["bound_percent"] < 100                   # the slider's force cannot be cancelled
+
+
+def test_convex_gives_a_certified_design(capsys, tmp_path):
+    out = tmp_path / "cv"
+    code, _, err = run_cli(capsys, "optimize", "--linkage", "slider-crank", "--case", "3", "--balanced",
+                           "--algorithm", "convex", "--evaluations", "15", "--out", out)
+    assert code == 0, err
+    r = json.loads((out / "result.json").read_text())
+    assert r["evaluations"] <= 15
+    assert r["certificate"]["gap_points"] < 1e-3
+    x = np.array([r["design"][n] for n in sc.DESIGN_VARIABLES])
+    F, F0 = ne.objectives(x), ne.objectives(ne.B2)
+    assert abs(100 * (1 - np.max(F[CASE3] / F0[CASE3])) - r["certificate"]["design_percent"]) < 1e-6
+
+
+def test_bad_slider_input_is_one_line(capsys, tmp_path):
+    code, _, err = run_cli(capsys, "optimize", "--linkage", "slider-crank", "--case", "3",
+                           "--algorithm", "convex", "--out", tmp_path / "x")
+    one_line_error(code, err, "--balanced")
+    code, _, err = run_cli(capsys, "simulate", "--linkage", "slider-crank", "--design", "x.json")
+    one_line_error(code, err, "--design")
