@@ -115,3 +115,28 @@ def test_a_rod_too_short_for_the_guide_is_infeasible():
         fourbar.responses(x, linkage="slider-crank")
     with pytest.raises(ValueError, match="linkage must be one of"):
         fourbar.objectives(x, linkage="slider")
+
+
+def test_counterweights_on_crank_and_rod_can_cancel_the_shaking_force():
+    """Full force balance (closed form): the rod's mass centre beyond A with
+    m2 d2 = m3 L2 puts the rod and slider's mass centre at A; the crank's with
+    m1 d1 = (m2 + m3) L1 puts the whole mass centre at O1, so F_sh = 0 at every
+    instant, while the shaking moment grows."""
+    x = sc.ORIGINAL.copy()
+    L1, L2, m2, m3 = x[0], x[1], x[6], x[7]
+    x[3] = x[4] = math.pi                              # alpha1, alpha2: beyond O1, beyond A
+    x[11] = m3 * L2 / m2                               # d2
+    x[10] = 0.05                                       # d1
+    x[5] = (m2 + m3) * L1 / x[10]                      # m1
+    F, F0 = fourbar.objectives(x, linkage="slider-crank"), fourbar.objectives(sc.ORIGINAL, linkage="slider-crank")
+    i = sc.RESPONSES.index
+    assert F[i("F_shx")] < 1e-12 * F0[i("F_shx")] and F[i("F_shy")] < 1e-12 * F0[i("F_shx")]
+    assert F[i("M_sh")] > 10 * F0[i("M_sh")]
+
+
+def test_the_crank_enters_no_shaking_moment_at_constant_speed():
+    """Its mass centre accelerates towards O1 (centripetal), so r x m a = 0, and
+    J1 theta1'' = 0: the regressor's M_sh row has zero crank columns."""
+    Y, _ = sc.regressor(sc.ORIGINAL[:3], sc.ORIGINAL[7])
+    assert np.all(Y[sc.RESPONSES.index("M_sh"), :, :4] == 0)
+    assert np.any(Y[sc.RESPONSES.index("M_sh"), :, 4:] != 0)
