@@ -59,6 +59,41 @@ def position_closed_form():
     return steps
 
 
+def closure_rates(closure, names, positions, rates, accelerations, trig):
+    """Rates and accelerations of the coordinates q2, q3 from a loop closure.
+
+    Differentiates ``closure(q1(t), q2(t), q3(t))`` (a 2x1 Matrix) once and twice in
+    time and solves the linear systems for the rates and accelerations of q2, q3.
+
+    Parameters
+    ----------
+    closure : callable
+    names : the names of the functions q_p(t)
+    positions, rates, accelerations : the three state symbols of each coordinate
+    trig : {cos/sin of an angle: symbol}
+
+    Returns
+    -------
+    dict
+        ``{q2', q3', q2'', q3''}`` (their symbols) -> expr in the trig symbols,
+        ``rates[0]``, ``accelerations[0]`` and the design symbols; the
+        accelerations use the rates as symbols, so the code evaluates them first.
+    """
+    q = [sp.Function(n)(t) for n in names]
+    to_state = {}
+    for qj, a in zip(q, accelerations):
+        to_state[qj.diff(t, 2)] = a
+    for qj, v in zip(q, rates):
+        to_state[qj.diff(t)] = v
+    to_state.update(dict(zip(q, positions)))
+    vel = closure(*q).diff(t).subs(to_state).subs(trig)
+    acc = closure(*q).diff(t, 2).subs(to_state).subs(trig)
+    sol_v = sp.solve(list(vel), list(rates[1:]), dict=True)[0]
+    sol_a = sp.solve(list(acc), list(accelerations[1:]), dict=True)[0]
+    return {rates[1]: sp.factor(sol_v[rates[1]]), rates[2]: sp.factor(sol_v[rates[2]]),
+            accelerations[1]: sol_a[accelerations[1]], accelerations[2]: sol_a[accelerations[2]]}
+
+
 def rates():
     """Angular velocities and accelerations of links 2 and 3.
 
@@ -73,17 +108,8 @@ def rates():
         The acceleration expressions use ``dth2``, ``dth3`` as symbols, so the
         code evaluates velocities first.
     """
-    q = [sp.Function(f"theta{i}")(t) for i in (1, 2, 3)]
-    closure = loop_closure(*q)
-    to_state = {q[0].diff(t, 2): ddth1, q[1].diff(t, 2): ddth2, q[2].diff(t, 2): ddth3,
-                q[0].diff(t): dth1, q[1].diff(t): dth2, q[2].diff(t): dth3,
-                q[0]: th1, q[1]: th2, q[2]: th3}
-    vel = closure.diff(t).subs(to_state).subs(TRIG)
-    acc = closure.diff(t, 2).subs(to_state).subs(TRIG)
-    sol_v = sp.solve(list(vel), [dth2, dth3], dict=True)[0]
-    sol_a = sp.solve(list(acc), [ddth2, ddth3], dict=True)[0]
-    return {dth2: sp.factor(sol_v[dth2]), dth3: sp.factor(sol_v[dth3]),
-            ddth2: sol_a[ddth2], ddth3: sol_a[ddth3]}
+    return closure_rates(loop_closure, ("theta1", "theta2", "theta3"), (th1, th2, th3),
+                         (dth1, dth2, dth3), (ddth1, ddth2, ddth3), TRIG)
 
 
 def positions():

@@ -15,6 +15,8 @@ root per sample, no trigonometric call.
 """
 import sympy as sp
 
+from ..kinematics import closure_rates
+
 L1, L2 = sp.symbols("L1 L2", positive=True)
 e = sp.Symbol("e", real=True)
 alpha1, alpha2 = sp.symbols("alpha1 alpha2", real=True)
@@ -80,7 +82,6 @@ def loads_II(q):
     )
 
 
-t = sp.Symbol("t", real=True)
 c1, s1, c2, s2 = sp.symbols("c1 s1 c2 s2", real=True)
 TRIG = {sp.cos(th1): c1, sp.sin(th1): s1, sp.cos(th2): c2, sp.sin(th2): s2}
 POSITION_RECIPROCALS = {}
@@ -107,18 +108,8 @@ def loop_closure(theta1, theta2, x_b):
 def rates():
     """``{dth2, dxB, ddth2, ddxB}`` from the differentiated closure, in c1..s2, dth1,
     ddth1 and the lengths (the accelerations use dth2 as a symbol)."""
-    q = [sp.Function(f"theta{i}")(t) for i in (1, 2)] + [sp.Function("x_B")(t)]
-    closure = loop_closure(*q)
-    to_state = {}
-    for qj, p, v, a in zip(q, POSITIONS, RATES, ACCELERATIONS):
-        to_state.update({qj.diff(t, 2): a, qj.diff(t): v})
-    to_state.update(dict(zip(q, POSITIONS)))
-    vel = closure.diff(t).subs(to_state).subs(TRIG)
-    acc = closure.diff(t, 2).subs(to_state).subs(TRIG)
-    sol_v = sp.solve(list(vel), [dth2, dxB], dict=True)[0]
-    sol_a = sp.solve(list(acc), [ddth2, ddxB], dict=True)[0]
-    return {dth2: sp.factor(sol_v[dth2]), dxB: sp.factor(sol_v[dxB]),
-            ddth2: sol_a[ddth2], ddxB: sol_a[ddxB]}
+    return closure_rates(loop_closure, ("theta1", "theta2", "x_B"), POSITIONS, RATES,
+                         ACCELERATIONS, TRIG)
 
 
 LINKS = ((m1, d1, alpha1, J1), (m2, d2, alpha2, J2))
