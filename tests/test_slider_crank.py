@@ -140,3 +140,10 @@ def test_the_crank_enters_no_shaking_moment_at_constant_speed():
     Y, _ = sc.regressor(sc.ORIGINAL[:3], sc.ORIGINAL[7])
     assert np.all(Y[sc.RESPONSES.index("M_sh"), :, :4] == 0)
     assert np.any(Y[sc.RESPONSES.index("M_sh"), :, 4:] != 0)
+
+
+def test_a_linkage_object_selects_the_slider_crank():
+    link = fourbar.linkage.slider_crank()
+    assert isinstance(link, fourbar.Linkage) and link.cases[1] == ne.RESPONSES[:7]
+    np.testing.assert_allclose(fourbar.objectives(link.original, linkage=link), ne.objectives(ne.B2),
+                               rtol=1e-9)

@@ -10,11 +10,12 @@ from . import benchmark
 from .cases import CaseProblem, problem
 from .design import DESIGN_VARIABLES, RESPONSES, InfeasibleDesign
 from .evaluate import objectives, responses
+from .linkage import Linkage
 from .regressor import INERTIAL_PARAMETERS, inertial_parameters, regressor
 from .results import load_result
 from .threads import get_threads, set_threads
 
-__all__ = ["DESIGN_VARIABLES", "INERTIAL_PARAMETERS", "RESPONSES", "InfeasibleDesign", "benchmark",
+__all__ = ["DESIGN_VARIABLES", "INERTIAL_PARAMETERS", "RESPONSES", "InfeasibleDesign", "Linkage", "benchmark",
            "inertial_parameters", "load_result", "objectives", "regressor", "responses", "problem",
            "CaseProblem", "set_threads", "get_threads"]
 __version__ = "0.1.0"

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Linkage", "LINKAGE_NAMES", "get"]
+__all__ = ["Linkage", "LINKAGE_NAMES", "get", "slider_crank"]
 
 LINKAGE_NAMES = ("four-bar", "slider-crank")
 
@@ -62,6 +62,11 @@ def _slider_crank() -> Linkage:
     r = sc.RESPONSES
     return Linkage("slider-crank", sc.DESIGN_VARIABLES, r, sc.ORIGINAL, sc.RPM, sc.BOUNDS,
                    {1: r[:7], 2: r[:8], 3: r[8:]}, sc)
+
+
+def slider_crank() -> Linkage:
+    """The slider-crank's Linkage (B2, bounds "b2", cases 1-3 of design.md section 7)."""
+    return _slider_crank()
 
 
 def get(linkage: Any) -> Linkage | None:
