@@ -1,5 +1,5 @@
 # GENERATED FILE - do not edit by hand.
-# Written by `python -m derive` from derive/ (inputs sha256 e5bd6c98d3a938549a5ce18bd0c73c7dea79e9e64904005ccd43238e87bf404e).
+# Written by `python -m derive` from derive/ (inputs sha256 e7056d3f7f21d364f918a672722ce19c24734e63c251fe9de64cbb4911797cc8).
 # Regenerate with `python -m derive`; `python -m derive --check` tells whether it is stale.
 """Numba kernels of the regressor form: Y(t_i; L) and its length derivatives dY/dL_k.
 
@@ -19,7 +19,7 @@ from numba import njit
 
 _JIT = {"cache": True, "error_model": "numpy", "fastmath": {"contract"}}
 
-INPUT_SHA256 = "e5bd6c98d3a938549a5ce18bd0c73c7dea79e9e64904005ccd43238e87bf404e"
+INPUT_SHA256 = "e7056d3f7f21d364f918a672722ce19c24734e63c251fe9de64cbb4911797cc8"
 #: The columns of Y, in order.
 INERTIAL_PARAMETERS = ('m1', 'u1', 'v1', 'I1', 'm2', 'u2', 'v2', 'I2', 'm3', 'u3', 'v3', 'I3')
 #: The rows of Y, in order.

@@ -1,5 +1,5 @@
 # GENERATED FILE - do not edit by hand.
-# Written by `python -m derive` from derive/ (inputs sha256 e5bd6c98d3a938549a5ce18bd0c73c7dea79e9e64904005ccd43238e87bf404e).
+# Written by `python -m derive` from derive/ (inputs sha256 e7056d3f7f21d364f918a672722ce19c24734e63c251fe9de64cbb4911797cc8).
 # Regenerate with `python -m derive`; `python -m derive --check` tells whether it is stale.
 """Numba kernels for the offset slider-crank's kinematics, joint reactions and shaking loads.
 
@@ -29,7 +29,7 @@ _JIT = {"cache": True, "error_model": "numpy", "fastmath": {"contract"}}
 #: evaluated on one thread by :func:`objectives`.
 PARALLEL_MIN_SAMPLES = 10000
 
-INPUT_SHA256 = "e5bd6c98d3a938549a5ce18bd0c73c7dea79e9e64904005ccd43238e87bf404e"
+INPUT_SHA256 = "e7056d3f7f21d364f918a672722ce19c24734e63c251fe9de64cbb4911797cc8"
 #: The design vector, design.md section 7, in its order (J_p is J_Cp).
 DESIGN_VARIABLES = ('L1', 'L2', 'e', 'alpha1', 'alpha2', 'm1', 'm2', 'm3', 'J1', 'J2', 'd1', 'd2')
 #: The 11 responses, in the order of every vector of them.

@@ -1,14 +1,14 @@
 # GENERATED FILE - do not edit by hand.
-# Written by `python -m derive` from derive/ (inputs sha256 e5bd6c98d3a938549a5ce18bd0c73c7dea79e9e64904005ccd43238e87bf404e).
+# Written by `python -m derive` from derive/ (inputs sha256 e7056d3f7f21d364f918a672722ce19c24734e63c251fe9de64cbb4911797cc8).
 # Regenerate with `python -m derive`; `python -m derive --check` tells whether it is stale.
 """Numba kernels of the regressor form: Y(t_i; L) and its length derivatives dY/dL_k.
 
 At fixed lengths every response is linear in the 8 inertial parameters
-``m1 u1 v1 I1 m2 u2 v2 I2 m3`` (m_p kg, u_p = m_p d_p cos(alpha_p) and
+``m1 u1 v1 I1 m2 u2 v2 I2`` (m_p kg, u_p = m_p d_p cos(alpha_p) and
 v_p = m_p d_p sin(alpha_p) kg*m, I_p = J_p + m_p d_p^2 kg*m^2 about the link's base
 joint): response ``r`` at sample ``i`` is ``sum_j Y[r, i, j] phi[j]``.
-The last 1 column(s) (m3) belong to mass(es) that the balancing does
-not change: their coefficient times the mass is the regressor's constant term.
+Y has one more column, of m3 (kg): a mass that the balancing does not change, so
+that column times the mass is the regressor's constant term.
 
 Inputs (SI units): ``lengths`` (3,) = L1, L2, e (m); ``c1_``, ``s1_`` (m,): cos and sin
 of the crank angle at each time sample; ``omega``: crank speed (rad/s, constant);
@@ -21,7 +21,7 @@ from numba import njit
 
 _JIT = {"cache": True, "error_model": "numpy", "fastmath": {"contract"}}
 
-INPUT_SHA256 = "e5bd6c98d3a938549a5ce18bd0c73c7dea79e9e64904005ccd43238e87bf404e"
+INPUT_SHA256 = "e7056d3f7f21d364f918a672722ce19c24734e63c251fe9de64cbb4911797cc8"
 #: The columns of Y, in order.
 INERTIAL_PARAMETERS = ('m1', 'u1', 'v1', 'I1', 'm2', 'u2', 'v2', 'I2', 'm3')
 #: The rows of Y, in order.

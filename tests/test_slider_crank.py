@@ -147,3 +147,20 @@ def test_a_linkage_object_selects_the_slider_crank():
     assert isinstance(link, fourbar.Linkage) and link.cases[1] == ne.RESPONSES[:7]
     np.testing.assert_allclose(fourbar.objectives(link.original, linkage=link), ne.objectives(ne.B2),
                                rtol=1e-9)
+
+
+def test_loads_agree_with_kanes_method_with_auxiliary_speeds():
+    """sympy.physics.mechanics' KanesMethod with u_auxiliary (tests/reference/
+    slider_crank_kane.py), at states from the Newton-Euler oracle's kinematics."""
+    from tests.reference import slider_crank_kane as kane
+
+    for x in random_b2(np.random.default_rng(21), 3):
+        r = fourbar.responses(x, linkage="slider-crank")
+        k = ne.kinematics(x, r["theta1"], OMEGA)
+        for i in range(0, 201, 20):
+            s = (k["th1"][i], k["th2"][i], k["B"][0][0][i], OMEGA, k["dth2"][i], k["B"][1][0][i],
+                 0.0, k["ddth2"][i], k["B"][2][0][i])
+            want = kane.evaluate(x, s)
+            scale = max(abs(v) for v in want.values())
+            for name, v in want.items():
+                assert abs(r[name][i] - v) < 1e-9 * scale, name

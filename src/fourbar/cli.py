@@ -100,7 +100,12 @@ def _slider_mechanism(args):
         raise UsageError("the slider-crank's bounds are b2 or a mechanism file's [bounds]")
     if getattr(args, "design", None):
         raise UsageError("--design is for the four-bar; give the slider-crank a --mechanism file")
-    return slider_run.load(args.mechanism) if args.mechanism else slider_run.builtin()
+    from .slider_crank import b2_bounds
+
+    mech = slider_run.load(args.mechanism) if args.mechanism else slider_run.builtin()
+    if getattr(args, "bounds", None) == "b2" and args.mechanism:  # the B2 rules around the file's design
+        mech = slider_run.SliderMechanism(mech.name, mech.original, b2_bounds(mech.original), "b2", mech.rpm)
+    return mech
 
 
 def _simulate_slider(args):

@@ -73,6 +73,9 @@ def load(path) -> SliderMechanism:
         raise UsageError(f"{where}: [design] must give exactly the 12 variables "
                          f"{' '.join(sc.DESIGN_VARIABLES)}")
     x = np.array([_number(where, n, design[n]) for n in sc.DESIGN_VARIABLES])
+    for table in ("motion", "bounds"):
+        if not isinstance(data.get(table, {}), dict):
+            raise UsageError(f"{where}: [{table}] must be a table")
     rpm = _number(where, "rpm", data.get("motion", {}).get("rpm", sc.RPM))
     if not rpm > 0:
         raise UsageError(f"{where}: [motion] rpm must be positive, got {rpm}")
