@@ -102,3 +102,16 @@ def test_bad_slider_input_is_one_line(capsys, tmp_path):
     one_line_error(code, err, "--balanced")
     code, _, err = run_cli(capsys, "simulate", "--linkage", "slider-crank", "--design", "x.json")
     one_line_error(code, err, "--design")
+
+
+def test_a_four_bar_file_without_linkage_table_stays_a_four_bar(capsys, tmp_path):
+    f = tmp_path / "fb.toml"
+    f.write_text("[design]\n" + "\n".join(
+        f"{n} = {v!r}" for n, v in zip("L1 L2 L3 L4 alpha1 alpha2 alpha3 m1 m2 m3 J1 J2 J3 d1 d2 d3".split(),
+                                        [0.1, 0.4, 0.3, 0.35, 0.0, 0.0, 0.0, 0.19625, 0.785, 0.58875,
+                                         1.635417e-4, 1.046667e-2, 4.415625e-3, 0.05, 0.2, 0.15])))
+    code, out, err = run_cli(capsys, "simulate", "--mechanism", f)
+    assert code == 0, err
+    assert "X_O4" in out
+    code, _, err = run_cli(capsys, "simulate", "--mechanism", f, "--linkage", "slider-crank")
+    assert code == 2

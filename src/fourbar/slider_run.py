@@ -52,8 +52,8 @@ def builtin() -> SliderMechanism:
 
 def is_slider_file(path) -> bool:
     """Does the mechanism file say ``[linkage] type = "slider-crank"``?"""
-    data = read_toml(path)
-    kind = data.get("linkage", {}).get("type", "four-bar") if isinstance(data.get("linkage"), dict) else None
+    table = read_toml(path).get("linkage", {})
+    kind = table.get("type", "four-bar") if isinstance(table, dict) else None
     if kind not in ("four-bar", "slider-crank"):
         raise UsageError(f"{path}: [linkage] type must be \"four-bar\" or \"slider-crank\", got {kind!r}")
     return kind == "slider-crank"
