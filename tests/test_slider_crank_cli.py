@@ -115,3 +115,29 @@ def test_a_four_bar_file_without_linkage_table_stays_a_four_bar(capsys, tmp_path
     assert "X_O4" in out
     code, _, err = run_cli(capsys, "simulate", "--mechanism", f, "--linkage", "slider-crank")
     assert code == 2
+
+
+def test_reproduce_table_for_the_slider_crank(capsys, tmp_path):
+    out = tmp_path / "rep"
+    code, text, err = run_cli(capsys, "reproduce", "--linkage", "slider-crank", "--evaluations", "300",
+                              "--out", out)
+    assert code == 0, err
+    rows = {ln.split("|")[1].strip(): ln.split("|")[2:-1] for ln in text.splitlines() if ln.startswith("| ")}
+    assert len(rows["X_O1"]) == 10
+    r = json.loads((out / "case3" / "cs" / "result.json").read_text())
+    x = np.array([r["design"][n] for n in sc.DESIGN_VARIABLES])
+    red = 100 * (1 - ne.objectives(x) / ne.objectives(ne.B2))
+    col = 7                                            # case 3 cs
+    for j, n in enumerate(ne.RESPONSES):
+        assert abs(float(rows[n][col].strip().rstrip("*")) - red[j]) < 0.006, n
+    # X_B = -m3 x_B'' is fixed by the geometry: no mass distribution reduces every
+    # reaction by more than X_B's reduction at that geometry
+    for c in ("1", "2"):
+        for alg in ("fa", "cs", "hcsfa"):
+            r = json.loads((out / f"case{c}" / alg / "result.json").read_text())
+            assert r["certificate"]["bound_percent"] <= r["reduction_percent"]["X_B"] + 1e-6
+    before = (out / "case1" / "fa" / "result.json").stat().st_mtime_ns
+    code, text2, _ = run_cli(capsys, "reproduce", "--linkage", "slider-crank", "--evaluations", "300",
+                             "--out", out)
+    assert code == 0 and text2 == text
+    assert (out / "case1" / "fa" / "result.json").stat().st_mtime_ns == before

@@ -292,6 +292,10 @@ def cmd_reproduce(args):
     from .reproduce import reproduce
 
     out = Path(args.out)
+    if args.linkage == "slider-crank":
+        from . import slider_run
+        print(slider_run.reproduce(out, args.seed, iterations=args.iterations, evaluations=args.evaluations))
+        return 0
     try:
         reproduce(out, args.seed, iterations=args.iterations, evaluations=args.evaluations, quiet=args.quiet)
     except KeyboardInterrupt:
@@ -409,6 +413,7 @@ def _add_reproduce(sub):
     _add_budget(r)
     r.add_argument("--out", required=True, metavar="DIR")
     r.add_argument("--quiet", action="store_true")
+    _add_linkage(r)
     r.set_defaults(func=cmd_reproduce)
 
 

@@ -29,7 +29,8 @@ from . import slider_crank as sc
 from .io import UsageError, atomic_write_json, read_toml, write_series_csv
 from .linkage import get
 
-__all__ = ["SliderMechanism", "builtin", "load", "is_slider_file", "run", "print_summary"]
+__all__ = ["SliderMechanism", "builtin", "load", "is_slider_file", "run", "print_summary", "reproduce",
+           "TABLE_RUNS"]
 
 
 @dataclass(frozen=True)
@@ -206,3 +207,38 @@ def print_summary(r, out) -> None:
         print(f"certificate: none ({cert['error']})")
     if out is not None:
         print(f"results in {out}/")
+
+
+#: The runs of :func:`reproduce`: the paper's Table 3 layout, and the certified method.
+TABLE_RUNS = [(c, a, False) for c in (1, 2, 3) for a in ("fa", "cs", "hcsfa")] + [(3, "convex", True)]
+
+
+def reproduce(out, seed=1, *, iterations=None, evaluations=None) -> str:
+    """Table 3 for B2: cases 1-3 by FA, CS, H-CS-FA (and case 3 balanced by convex);
+    each run in ``out/case{c}/{alg}[-balanced]/``, kept when its result.json exists
+    (a rerun resumes). Writes and returns ``out/table.md``."""
+    import json
+
+    from .io import atomic_write_text
+
+    out, mech, results = Path(out), builtin(), []
+    for case, alg, balanced in TABLE_RUNS:
+        d = out / f"case{case}" / (alg + ("-balanced" if balanced else ""))
+        if (d / "result.json").is_file():
+            results.append(json.loads((d / "result.json").read_text()))
+            continue
+        results.append(run(mech, case, alg, seed, balanced=balanced, out=d, iterations=iterations,
+                           evaluations=evaluations))
+    head = [f"case {r['case']} {r['algorithm']}{' bal.' if r['balanced'] else ''}" for r in results]
+    lines = ["# Slider-crank B2: reduction of each F_j in percent (* minimised)", "",
+             "| response | " + " | ".join(head) + " |", "|---" * (len(head) + 1) + "|"]
+    for n in sc.RESPONSES:
+        cells = [f"{r['reduction_percent'][n]:.2f}{'*' if n in r['objective_names'] else ''}" for r in results]
+        lines.append(f"| {n} | " + " | ".join(cells) + " |")
+    for key, label in (("bound_percent", "certified bound %"), ("gap_points", "gap, points")):
+        cells = [f"{(r['certificate'] or {}).get(key, math.nan):.3f}" for r in results]
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    lines.append("| evaluations | " + " | ".join(str(r["evaluations"]) for r in results) + " |")
+    text = "\n".join(lines) + "\n"
+    atomic_write_text(out / "table.md", text)
+    return text
