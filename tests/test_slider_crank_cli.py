@@ -141,3 +141,18 @@ def test_reproduce_table_for_the_slider_crank(capsys, tmp_path):
                              "--out", out)
     assert code == 0 and text2 == text
     assert (out / "case1" / "fa" / "result.json").stat().st_mtime_ns == before
+
+
+def test_draw_places_joints_and_mass_centres_by_the_oracle(capsys, tmp_path):
+    from fourbar import slider_drawing
+
+    for x in (ne.B2, np.array([0.047, 0.21, 0.004, 1.0, -2.0, 0.1, 0.4, 0.5, 2e-5, 1e-3, 0.03, 0.15])):
+        for th in (0.0, 1.0, 4.0):
+            p = slider_drawing.points(x, th)
+            k = ne.kinematics(x, np.array([th]), 1.0)
+            for name in ("A", "B", "C1", "C2"):
+                np.testing.assert_allclose(p[name], k[name][0][:, 0], atol=1e-14)
+    out = tmp_path / "sc.png"
+    code, _, err = run_cli(capsys, "draw", "--linkage", "slider-crank", "--angle", "30", "--out", out)
+    assert code == 0, err
+    assert out.stat().st_size > 0

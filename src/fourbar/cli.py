@@ -197,10 +197,35 @@ def _designs_to_draw(args):
     return designs, (args.rpm if args.rpm is not None else rpm)
 
 
+def _draw_slider(args):
+    import json
+
+    from . import slider_drawing
+
+    if args.animate:
+        raise UsageError("--animate is not available for the slider-crank yet")
+    if args.result:
+        from . import slider_crank as sc
+        try:
+            r = json.loads(Path(args.result).read_text())
+            designs = [(k, [float(r[f][n]) for n in sc.DESIGN_VARIABLES])
+                       for k, f in (("original", "original_design"), ("optimised", "design"))]
+        except (OSError, ValueError, KeyError, TypeError) as e:
+            raise UsageError(f"{args.result}: not a slider-crank result.json ({e})") from None
+    else:
+        designs = [("original", _slider_mechanism(args).original)]
+    out = Path(args.out or "mechanism.png")
+    slider_drawing.figure(out, designs, math.radians(args.angle), title="slider-crank")
+    print(f"wrote {out}")
+    return 0
+
+
 def cmd_draw(args):
     from . import drawing, evaluate
     from .assembly import facts_line, kinematic_facts
 
+    if _is_slider(args):
+        return _draw_slider(args)
     out = Path(args.out) if args.out else (None if args.animate else Path("mechanism.png"))
     if out is not None and out.suffix.lower() not in _PICTURE_SUFFIXES:
         raise UsageError(f"--out must end in {', '.join(_PICTURE_SUFFIXES)}, got {out.name!r}")
@@ -362,6 +387,7 @@ def _add_draw(sub):
     d.add_argument("--animate", metavar="FILE.gif",
                    help="a GIF of one revolution (the optimised design for a result), shaking force at O1")
     d.add_argument("--frames", type=positive_int, default=72, help="frames of the GIF (default 72)")
+    _add_linkage(d)
     d.add_argument("--rpm", type=_positive_float, help="crank speed for the shaking force (default the "
                    "result's or mechanism's, else 300)")
     d.set_defaults(func=cmd_draw)
