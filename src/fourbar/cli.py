@@ -87,7 +87,9 @@ def _is_slider(args) -> bool:
     """``--linkage slider-crank``, or a mechanism file with ``[linkage] type = "slider-crank"``."""
     from .slider_run import is_slider_file
 
-    from_file = bool(getattr(args, "mechanism", None)) and is_slider_file(args.mechanism)
+    mech = getattr(args, "mechanism", None)
+    # a missing file: the command's own checks say what is wrong, as for a four-bar
+    from_file = bool(mech) and Path(mech).is_file() and is_slider_file(mech)
     if args.linkage == "four-bar" and from_file:
         raise UsageError(f"{args.mechanism} is a slider-crank but --linkage says four-bar")
     return args.linkage == "slider-crank" or from_file
