@@ -89,7 +89,7 @@ def _is_slider(args) -> bool:
 
     mech = getattr(args, "mechanism", None)
     # a missing file: the command's own checks say what is wrong, as for a four-bar
-    from_file = bool(mech) and Path(mech).is_file() and is_slider_file(mech)
+    from_file = mech is not None and Path(mech).is_file() and is_slider_file(mech)
     if args.linkage == "four-bar" and from_file:
         raise UsageError(f"{args.mechanism} is a slider-crank but --linkage says four-bar")
     return args.linkage == "slider-crank" or from_file
