@@ -175,6 +175,64 @@ def _print_measures(series):
     print(f"({F_J_MEANING}; peak = max |f| over the samples, RMS over one revolution)")
 
 
+def _is_slider(args) -> bool:
+    """``--linkage slider-crank``, or a mechanism file with ``[linkage] type = "slider-crank"``."""
+    from .slider_run import is_slider_file
+
+    mech = getattr(args, "mechanism", None)
+    # a missing file: the command's own checks say what is wrong, as for a four-bar
+    from_file = mech is not None and Path(mech).is_file() and is_slider_file(mech)
+    if args.linkage == "four-bar" and from_file:
+        raise UsageError(f"{args.mechanism} is a slider-crank but --linkage says four-bar")
+    return args.linkage == "slider-crank" or from_file
+
+
+def _slider_mechanism(args):
+    from . import slider_run
+
+    if getattr(args, "bounds", None) not in (None, "b2"):
+        raise UsageError("the slider-crank's bounds are b2 or a mechanism file's [bounds]")
+    if getattr(args, "design", None):
+        raise UsageError("--design is for the four-bar; give the slider-crank a --mechanism file")
+    for option in ("min_transmission_angle", "start"):
+        if getattr(args, option, None) is not None:
+            raise UsageError(f"--{option.replace('_', '-')} is for the four-bar")
+    from .slider_crank import b2_bounds
+
+    mech = slider_run.load(args.mechanism) if args.mechanism else slider_run.builtin()
+    if getattr(args, "bounds", None) == "b2" and args.mechanism:  # the B2 rules around the file's design
+        mech = slider_run.SliderMechanism(mech.name, mech.original, b2_bounds(mech.original), "b2", mech.rpm)
+    if getattr(args, "rpm", None) is not None:
+        mech = slider_run.SliderMechanism(mech.name, mech.original, mech.bounds, mech.bounds_name, args.rpm)
+    return mech
+
+
+def _simulate_slider(args):
+    from . import slider_crank as sc
+    from .io import write_series_csv
+
+    mech = _slider_mechanism(args)
+    rpm = mech.rpm if args.rpm is None else args.rpm
+    grid = sc.grid_for(rpm)
+    try:
+        series = sc.responses(mech.original, **grid)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    print(f"slider-crank {mech.name} at {rpm:g} rpm: one revolution in {grid['samples'] - 1} steps of "
+          f"{grid['duration'] / (grid['samples'] - 1):.6g} s")
+    F = sc.objectives(mech.original, **grid)
+    print(f"{'response':8s} {'F_j':>12s} {'peak':>12s} unit")
+    for j, n in enumerate(sc.RESPONSES):
+        print(f"{n:8s} {F[j]:12.6g} {abs(series[n]).max():12.6g} {sc.UNITS[n]}")
+    print("(F_j = sqrt(sum_i f_j(t_i)^2) / 200, the paper's eq. 51; peak = max |f| over the samples)")
+    if args.csv:
+        write_series_csv(args.csv, series, ["t", "theta1", "theta2", "xB", *sc.RESPONSES])
+        print(f"wrote {args.csv}")
+    if args.plot:
+        raise UsageError("--plot is not available for the slider-crank yet")
+    return 0
+
+
 def _one_design(args):
     """(design (16,), rpm, label, rule) from --mechanism or --design (a design file or a
     result.json: its optimised design and rpm), default B1; --rpm and
@@ -200,6 +258,8 @@ def _one_design(args):
 
 
 def cmd_simulate(args):
+    if _is_slider(args):
+        return _simulate_slider(args)
     from . import evaluate, plots
     from .assembly import facts_line, kinematic_facts
     from .io import write_series_csv
@@ -246,10 +306,35 @@ def _designs_to_draw(args):
     return [(label, x)], rpm, label
 
 
+def _draw_slider(args):
+    import json
+
+    from . import slider_drawing
+
+    if args.animate:
+        raise UsageError("--animate is not available for the slider-crank yet")
+    if args.result:
+        from . import slider_crank as sc
+        try:
+            r = json.loads(Path(args.result).read_text())
+            designs = [(k, [float(r[f][n]) for n in sc.DESIGN_VARIABLES])
+                       for k, f in (("original", "original_design"), ("optimised", "design"))]
+        except (OSError, ValueError, KeyError, TypeError) as e:
+            raise UsageError(f"{args.result}: not a slider-crank result.json ({e})") from None
+    else:
+        designs = [("original", _slider_mechanism(args).original)]
+    out = Path(args.out or "mechanism.png")
+    slider_drawing.figure(out, designs, math.radians(args.angle), title="slider-crank")
+    print(f"wrote {out}")
+    return 0
+
+
 def cmd_draw(args):
     from . import drawing, evaluate
     from .assembly import facts_line, kinematic_facts
 
+    if _is_slider(args):
+        return _draw_slider(args)
     out = Path(args.out) if args.out else (None if args.animate else Path("mechanism.png"))
     if out is not None and out.suffix.lower() not in _PICTURE_SUFFIXES:
         raise UsageError(f"--out must end in {', '.join(_PICTURE_SUFFIXES)}, got {out.name!r}")
@@ -357,6 +442,16 @@ def cmd_optimize(args):
     from .run import run_optimization
 
     _output_folder(args.out)
+    if _is_slider(args):
+        from . import slider_run
+        if args.counterweights:
+            raise UsageError("--counterweights is for the four-bar")
+        out = Path(args.out)
+        r = slider_run.run(_slider_mechanism(args), args.case, args.algorithm, args.seed,
+                           iterations=args.iterations, evaluations=args.evaluations,
+                           balanced=args.balanced, out=out)
+        slider_run.print_summary(r, out)
+        return 0
     mech = _mechanism_from_args(args)
     out = Path(args.out)
     if args.counterweights:
@@ -392,6 +487,10 @@ def cmd_reproduce(args):
     _output_folder(args.out)
     out = Path(args.out)
     t0 = time.perf_counter()
+    if args.linkage == "slider-crank":
+        from . import slider_run
+        print(slider_run.reproduce(out, args.seed, iterations=args.iterations, evaluations=args.evaluations))
+        return 0
     try:
         results = reproduce(out, args.seed, iterations=args.iterations, evaluations=args.evaluations,
                             quiet=args.quiet, min_transmission_angle=args.min_transmission_angle, force=args.force)
@@ -442,7 +541,13 @@ def _add_simulate(sub):
     s.add_argument("--plot", metavar="OUT.png", help="draw the responses over the revolution")
     s.add_argument("--rpm", type=_rpm, help="crank speed (default 300, or the mechanism's)")
     _add_rule_option(s)
+    _add_linkage(s)
     s.set_defaults(func=cmd_simulate)
+
+
+def _add_linkage(p):
+    p.add_argument("--linkage", choices=["four-bar", "slider-crank"],
+                   help="four-bar (default, B1) or slider-crank (B2 at 1500 rpm, bounds b2)")
 
 
 def _add_draw(sub):
@@ -460,6 +565,7 @@ def _add_draw(sub):
                    help="a GIF of one revolution (the optimised design for a result), shaking force at O1")
     d.add_argument("--frames", type=_at_most(MAX_FRAMES), default=72,
                    help=f"frames of the GIF (default 72, at most {MAX_FRAMES})")
+    _add_linkage(d)
     d.add_argument("--rpm", type=_rpm, help="crank speed for the shaking force (default the "
                    "result's or mechanism's, else 300)")
     d.set_defaults(func=cmd_draw)
@@ -516,6 +622,7 @@ def _add_optimize(sub):
     _add_mechanism_options(o)
     _add_force(o, "a finished identical run in --out is reused; another run there is an error unless --force "
                   "replaces it")
+    _add_linkage(o)
     o.set_defaults(func=cmd_optimize)
 
 
@@ -528,6 +635,7 @@ def _add_reproduce(sub):
     r.add_argument("--quiet", action="store_true")
     _add_force(r, "finished identical runs in --out are reused; other runs there (another seed, budget or rule) "
                   "are an error unless --force replaces them")
+    _add_linkage(r)
     r.set_defaults(func=cmd_reproduce)
 
 
