@@ -3,6 +3,7 @@ Newton-Euler oracle (tests/reference/slider_crank_newton_euler.py), not the libr
 import json
 
 import numpy as np
+import pytest
 
 from fourbar import slider_balancing, slider_crank as sc
 from tests.conftest import one_line_error, run_cli
@@ -156,3 +157,24 @@ def test_draw_places_joints_and_mass_centres_by_the_oracle(capsys, tmp_path):
     code, _, err = run_cli(capsys, "draw", "--linkage", "slider-crank", "--angle", "30", "--out", out)
     assert code == 0, err
     assert out.stat().st_size > 0
+
+
+def _fj(out, name):
+    return float(next(line.split()[1] for line in out.splitlines() if line.split()[:1] == [name]))
+
+
+def test_rpm_reaches_the_slider_crank(capsys):
+    # the shaking force is inertial only: at twice the crank speed it is four times larger (omega^2)
+    _, slow, _ = run_cli(capsys, "simulate", "--linkage", "slider-crank", "--rpm", "750")
+    _, fast, _ = run_cli(capsys, "simulate", "--linkage", "slider-crank", "--rpm", "1500")
+    assert "at 750 rpm" in slow and "at 1500 rpm" in fast
+    for name in ("F_shx", "F_shy", "M_sh"):
+        assert _fj(fast, name) == pytest.approx(4 * _fj(slow, name), rel=1e-5)
+
+
+def test_four_bar_only_options_are_refused_for_the_slider_crank(capsys, tmp_path):
+    code, _, err = run_cli(capsys, "simulate", "--linkage", "slider-crank", "--min-transmission-angle", "40")
+    one_line_error(code, err, "--min-transmission-angle is for the four-bar")
+    code, _, err = run_cli(capsys, "optimize", "--linkage", "slider-crank", "--case", "3", "--balanced",
+                           "--start", tmp_path / "x.json", "--out", tmp_path / "o")
+    one_line_error(code, err, "--start is for the four-bar")

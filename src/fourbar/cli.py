@@ -258,6 +258,8 @@ def _one_design(args):
 
 
 def cmd_simulate(args):
+    if args.design and args.mechanism:  # before reading either file
+        raise UsageError("give --design or --mechanism, not both")
     if _is_slider(args):
         return _simulate_slider(args)
     from . import evaluate, plots
