@@ -48,7 +48,7 @@ def header(comment: str, digest: str) -> str:
 #: What the templates say differently per linkage.
 _WORDING = {
     fourbar: {"design_source": "the paper's eq. (50)", "geometry_doc": "L1..L4"},
-    slider_crank: {"design_source": "design.md section 7", "geometry_doc": "L1, L2, e"},
+    slider_crank: {"design_source": "docs/slider_crank.md", "geometry_doc": "L1, L2, e"},
 }
 
 

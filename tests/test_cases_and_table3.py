@@ -16,11 +16,11 @@ from tests.experiments_api import CASES, builtin, case_problem, reproduce, run_o
 from tests.reference import newton_euler
 
 DESIGN_VARIABLES = ["L1", "L2", "L3", "L4", "alpha1", "alpha2", "alpha3", "m1", "m2", "m3", "J1", "J2", "J3",
-                    "d1", "d2", "d3"]  # design.md §2, the paper's eq. 50
+                    "d1", "d2", "d3"]  # docs/conventions.md, the paper's eq. 50
 
-# design.md §2: "Response order wherever a vector of the 12 responses appears"
+# docs/conventions.md: "Response order wherever a vector of the 12 responses appears"
 RESPONSES = ["X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4", "M1", "F_shx", "F_shy", "M_sh"]
-# design.md §2: "Case 1: the 8 reaction components. Case 2: the 8 reactions and M1. Case 3: F_shx, F_shy, M_sh."
+# docs/conventions.md: "Case 1: the 8 reaction components. Case 2: the 8 reactions and M1. Case 3: F_shx, F_shy, M_sh."
 CASE_OBJECTIVES = {
     1: ["X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4"],
     2: ["X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4", "M1"],

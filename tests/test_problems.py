@@ -98,7 +98,7 @@ def test_pymoo_algorithms_run(name, bounds):
 
 
 def test_case_problem_repr_names_case_mechanism_bounds_speed_and_objectives():
-    # design.md: benchmark B1 at 300 rpm, case 3 = F_shx, F_shy, M_sh, case 2 = the 8 reactions and M1
+    # docs/conventions.md: benchmark B1 at 300 rpm, case 3 = F_shx, F_shy, M_sh, case 2 = the 8 reactions and M1
     assert repr(fourbar.problem(3, balanced=True)) == (
         "CaseProblem(case=3, balanced, mechanism='B1', bounds='b1', rpm=300, objectives=['F_shx', 'F_shy', 'M_sh'])")
     assert repr(fourbar.problem(2, bounds="b1-wide", rpm=450.5)) == (
@@ -127,7 +127,7 @@ def test_calling_the_problem_on_one_design_gives_one_row():
 def test_problem_of_a_given_mechanism_keeps_its_bounds_unless_others_are_named():
     from fourbar.mechanism import builtin
 
-    # design.md: B1 lengths +-10 %, B1-wide +-30 % of the originals (L1 = 0.10 m)
+    # docs/conventions.md: B1 lengths +-10 %, B1-wide +-30 % of the originals (L1 = 0.10 m)
     own = fourbar.problem(1, mechanism=builtin("b1"))
     wide = fourbar.problem(1, mechanism=builtin("b1"), bounds="b1-wide")
     np.testing.assert_allclose(own.bounds[0], [0.09, 0.11], rtol=1e-12)

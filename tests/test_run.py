@@ -220,7 +220,7 @@ def test_same_run_by_its_identity_fields():
 def test_responses_csv_header_names_every_series_with_its_si_unit(tmp_path):
     run.run_optimization(builtin("b1"), 3, "cs", 1, iterations=0, out=tmp_path, figures=False)
     first, second = (tmp_path / "responses.csv").read_text().splitlines()[:2]
-    # design.md §2: SI units, the 12 responses in their order, angles in rad; then the original design's
+    # docs/conventions.md: SI units, the 12 responses in their order, angles in rad; then the original design's
     unit = {n: "N m" if n in ("M1", "M_sh") else "N" for n in RESPONSES_ORDER}
     series = ["theta2 [rad]", "theta3 [rad]"] + [f"{n} [{unit[n]}]" for n in RESPONSES_ORDER]
     assert first.split(",") == ["t [s]", "theta1 [rad]", *series, *[f"original_{s}" for s in series]]

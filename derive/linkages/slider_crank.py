@@ -1,4 +1,4 @@
-"""The offset slider-crank O1-A-B cut at B (design.md section 7): what differs from the four-bar.
+"""The offset slider-crank O1-A-B cut at B (docs/slider_crank.md): what differs from the four-bar.
 
 Crank 1 = O1A (L1, th1), connecting rod 2 = AB (L2, th2), slider 3 a point mass m3
 at B on the guide y = e, right of O1 (cos th2 > 0).  Coordinates q1 = th1, q2 = th2,
@@ -26,7 +26,7 @@ d1, d2 = sp.symbols("d1 d2", nonnegative=True)
 g = sp.symbols("g", positive=True)
 
 NAME, TITLE = "slider_crank", "offset slider-crank"
-#: design.md section 7's order.
+#: docs/slider_crank.md's order.
 DESIGN = (L1, L2, e, alpha1, alpha2, m1, m2, m3, J1, J2, d1, d2)
 RESPONSES = ("X_O1", "Y_O1", "X_A", "Y_A", "X_B", "Y_B", "N", "M1", "F_shx", "F_shy", "M_sh")
 GEOMETRY = (L1, L2, e)

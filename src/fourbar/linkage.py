@@ -65,7 +65,7 @@ def _slider_crank() -> Linkage:
 
 
 def slider_crank() -> Linkage:
-    """The slider-crank's Linkage (B2, bounds "b2", cases 1-3 of design.md section 7)."""
+    """The slider-crank's Linkage (B2, bounds "b2", cases 1-3 of docs/slider_crank.md)."""
     return _slider_crank()
 
 

@@ -1,4 +1,4 @@
-"""The offset slider-crank (design.md section 7): benchmark B2, evaluation, regressor.
+"""The offset slider-crank (docs/slider_crank.md): benchmark B2, evaluation, regressor.
 
 Crank 1 = O1A (L1, theta1 = omega t), connecting rod 2 = AB (L2, theta2), slider 3 a
 point mass m3 at B on the guide y = e, right of O1.  Design vector (12,) in
@@ -25,7 +25,7 @@ RESPONSES = kernels.RESPONSES
 #: Columns of :func:`regressor` (the crank's and rod's phi); m3 is its constant term.
 INERTIAL_PARAMETERS = regressor_kernels.INERTIAL_PARAMETERS[:-1]
 RPM = 1500.0
-#: B2 (steel bars as B1, a 0.5 kg piston), design.md section 7.
+#: B2 (steel bars as B1, a 0.5 kg piston), docs/slider_crank.md.
 ORIGINAL = np.array([0.05, 0.20, 0.0, 0.0, 0.0, 0.098125, 0.3925, 0.5,
                      2.044271e-5, 1.308333e-3, 0.025, 0.10])
 _IDX = {n: k for k, n in enumerate(DESIGN_VARIABLES)}

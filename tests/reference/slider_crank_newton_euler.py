@@ -1,4 +1,4 @@
-"""Plain NumPy Newton--Euler reference for the offset slider-crank (design.md section 7).
+"""Plain NumPy Newton--Euler reference for the offset slider-crank (docs/slider_crank.md).
 
 A test oracle written from first principles: it imports nothing from ``derive/``
 or ``fourbar``.  Each body is cut free and its three (crank, rod) or two (slider)
