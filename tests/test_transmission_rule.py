@@ -149,3 +149,17 @@ def test_length_search_treats_rule_breaking_lengths_as_unassemblable():
     assert any(w < RULE for w in worst)  # rule-breaking lengths were tried (B1's among them) ...
     assert all(math.isinf(v) for (_, v), w in zip(tried, worst) if w < RULE - 1e-9)  # ... and refused
     assert all(math.isfinite(v) for (_, v), w in zip(tried, worst) if w > RULE + 1e-9)
+
+
+@pytest.mark.parametrize("algorithm, budget", [("cs", "200"), ("convex", "20")])
+def test_a_rule_no_design_in_the_box_meets_is_one_line_and_writes_no_result(tmp_path, capsys, algorithm, budget):
+    # cos(mu) spans 2 L1 L4 / (L2 L3) over a revolution (law of cosines, |O2O4| from L4 - L1 to
+    # L4 + L1): at least 2 * 0.09 * 0.315 / (0.44 * 0.33) = 0.39 in the b1 box, while mu in
+    # [89, 91] deg allows a span of 2 sin(1 deg) = 0.035: no design of the box meets an 89 deg rule.
+    assert 2 * 0.09 * 0.315 / (0.44 * 0.33) > 2 * math.sin(math.radians(1.0))
+    out = tmp_path / "run"
+    code, _, err = run_cli(capsys, "optimize", "--case", 2, "--balanced", "--algorithm", algorithm,
+                           "--evaluations", budget, "--min-transmission-angle", 89, "--out", out, "--quiet")
+    one_line_error(code, err, "found no design in the bounds that turned a whole revolution with the "
+                              "transmission angle in [89, 91] deg")
+    assert not (out / "result.json").exists()

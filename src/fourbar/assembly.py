@@ -174,6 +174,8 @@ def grashof_type(x) -> str:
     (non-Grashof) when it is larger; ``Grashof, shortest links equal`` for a tie.
     """
     L = [float(v) for v in as_vector(x)[:4]]
+    if not all(math.isfinite(v) and v > 0 for v in L):  # e.g. a run that found no design
+        return "no linkage (lengths not finite and positive)"
     s, l = min(L), max(L)
     pq = sum(L) - s - l
     if s + l == pq:

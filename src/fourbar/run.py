@@ -174,6 +174,12 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
         raise UsageError(f"{label(algorithm)}: {e}") from None
     finally:
         bar.close()
+    if not res.feasible:  # no design to report, draw or write
+        rule = mech.min_transmission_angle
+        why = (f"turned a whole revolution with the transmission angle in [{rule:g}, {180 - rule:g}] deg"
+               if rule is not None else "turned a whole revolution")
+        raise UsageError(f"{label(algorithm)} found no design in the bounds that {why} "
+                         f"({res.evaluations} evaluations, seed {seed}); nothing written")
     result = {**run_settings(mech, problem, algorithm, seed, {"iterations": iterations, "evaluations": evaluations},
                              res.rule),
               "start_design": None if start is None else as_dict(x0),
@@ -311,7 +317,7 @@ def _outcome(res, problem, mech) -> dict:
 
 def _history(res, problem) -> list:
     """Best-so-far per generation on the case's objectives, N or N m."""
-    normalised = res.history.outputs["objectives"] if problem.balanced else res.history.f
+    normalised = res.history.outputs.get("objectives", []) if problem.balanced else res.history.f
     if problem.balanced and not len(normalised):  # nothing feasible was ever found
         normalised = np.full((len(res.history.evaluations), len(problem.objective_names)), np.inf)
     return [{"evaluations": int(e), **{n: float(v) * s for n, v, s in zip(problem.objective_names, f, problem.scale)}}
