@@ -7,7 +7,6 @@ the population around it (the serial and the parallel branch of the kernel) nor
 on the thread count; those tests compare the kernel with itself under a change
 that must not matter, never with values it produced as the expected ones.
 """
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -131,9 +130,10 @@ def _cpu_flags():
 def test_the_hot_loop_is_packed_vector_code():
     """The disassembly of the batch kernel's sample loop: packed FMA, division and
     square root (tools/inspect_vectorisation.py), and no scalar arithmetic."""
-    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    # the environment as conftest leaves it: its PYTHONPATH maps the checkout's src/ and
+    # generated/ (src/ alone has no fourbar.generated when the package is not installed editable)
     r = subprocess.run([sys.executable, str(ROOT / "tools" / "inspect_vectorisation.py"), "--json"],
-                       capture_output=True, text=True, env=env, timeout=600)
+                       capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr
     import json
     counts = json.loads(r.stdout)["batch"]["counts"]
