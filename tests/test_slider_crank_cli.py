@@ -87,10 +87,10 @@ def test_no_mass_distribution_beats_the_certificate_at_b2s_geometry():
 def test_convex_gives_a_certified_design(capsys, tmp_path):
     out = tmp_path / "cv"
     code, _, err = run_cli(capsys, "optimize", "--linkage", "slider-crank", "--case", "3", "--balanced",
-                           "--algorithm", "convex", "--evaluations", "15", "--out", out)
+                           "--algorithm", "convex", "--iterations", "1", "--out", out)
     assert code == 0, err
     r = json.loads((out / "result.json").read_text())
-    assert r["evaluations"] <= 15
+    assert r["evaluations"] <= 61                     # the original, then one start of at most 60 solves
     assert r["certificate"]["gap_points"] < 1e-3
     x = np.array([r["design"][n] for n in sc.DESIGN_VARIABLES])
     F, F0 = ne.objectives(x), ne.objectives(ne.B2)
@@ -102,7 +102,7 @@ def test_bad_slider_input_is_one_line(capsys, tmp_path):
                            "--algorithm", "convex", "--out", tmp_path / "x")
     one_line_error(code, err, "--balanced")
     code, _, err = run_cli(capsys, "simulate", "--linkage", "slider-crank", "--design", "x.json")
-    one_line_error(code, err, "--design")
+    one_line_error(code, err, "x.json")
 
 
 def test_a_four_bar_file_without_linkage_table_stays_a_four_bar(capsys, tmp_path):
@@ -121,27 +121,32 @@ def test_a_four_bar_file_without_linkage_table_stays_a_four_bar(capsys, tmp_path
 def test_reproduce_table_for_the_slider_crank(capsys, tmp_path):
     out = tmp_path / "rep"
     code, text, err = run_cli(capsys, "reproduce", "--linkage", "slider-crank", "--evaluations", "300",
-                              "--out", out)
+                              "--out", out, "--quiet")
     assert code == 0, err
-    rows = {ln.split("|")[1].strip(): ln.split("|")[2:-1] for ln in text.splitlines() if ln.startswith("| ")}
+    table = text.split("Peak |f|")[0]                  # the reductions, before the table of peaks
+    rows = {ln.split("|")[1].strip(): ln.split("|")[2:-1] for ln in table.splitlines() if ln.startswith("| ")}
     assert len(rows["X_O1"]) == 10
-    r = json.loads((out / "case3" / "cs" / "result.json").read_text())
+    assert rows["quantity"][9].strip() == "Case 3 convex balanced"
+    r = json.loads((out / "case3-cs" / "result.json").read_text())
     x = np.array([r["design"][n] for n in sc.DESIGN_VARIABLES])
     red = 100 * (1 - ne.objectives(x) / ne.objectives(ne.B2))
     col = 7                                            # case 3 cs
     for j, n in enumerate(ne.RESPONSES):
-        assert abs(float(rows[n][col].strip().rstrip("*")) - red[j]) < 0.006, n
+        assert abs(float(rows[n][col].strip().strip("*")) - red[j]) < 0.0006, n
     # X_B = -m3 x_B'' is fixed by the geometry: no mass distribution reduces every
     # reaction by more than X_B's reduction at that geometry
     for c in ("1", "2"):
         for alg in ("fa", "cs", "hcsfa"):
-            r = json.loads((out / f"case{c}" / alg / "result.json").read_text())
+            r = json.loads((out / f"case{c}-{alg}" / "result.json").read_text())
             assert r["certificate"]["bound_percent"] <= r["reduction_percent"]["X_B"] + 1e-6
-    before = (out / "case1" / "fa" / "result.json").stat().st_mtime_ns
+    convex = json.loads((out / "case3-convex" / "result.json").read_text())
+    assert convex["balanced"] and convex["evaluations"] <= 300
+    before = (out / "case1-fa" / "result.json").stat().st_mtime_ns
+    table_before = (out / "table3.md").read_bytes()
     code, text2, _ = run_cli(capsys, "reproduce", "--linkage", "slider-crank", "--evaluations", "300",
-                             "--out", out)
-    assert code == 0 and text2 == text
-    assert (out / "case1" / "fa" / "result.json").stat().st_mtime_ns == before
+                             "--out", out, "--quiet")
+    assert code == 0 and (out / "table3.md").read_bytes() == table_before
+    assert (out / "case1-fa" / "result.json").stat().st_mtime_ns == before
 
 
 def test_draw_places_joints_and_mass_centres_by_the_oracle(capsys, tmp_path):
@@ -175,6 +180,15 @@ def test_rpm_reaches_the_slider_crank(capsys):
 def test_four_bar_only_options_are_refused_for_the_slider_crank(capsys, tmp_path):
     code, _, err = run_cli(capsys, "simulate", "--linkage", "slider-crank", "--min-transmission-angle", "40")
     one_line_error(code, err, "--min-transmission-angle is for the four-bar")
+    four_bar = tmp_path / "x.json"
+    four_bar.write_text(json.dumps(dict(zip(
+        "L1 L2 L3 L4 alpha1 alpha2 alpha3 m1 m2 m3 J1 J2 J3 d1 d2 d3".split(),
+        [0.1, 0.4, 0.3, 0.35, 0.0, 0.0, 0.0, 0.19625, 0.785, 0.58875, 1.635417e-4, 1.046667e-2,
+         4.415625e-3, 0.05, 0.2, 0.15]))))
     code, _, err = run_cli(capsys, "optimize", "--linkage", "slider-crank", "--case", "3", "--balanced",
-                           "--start", tmp_path / "x.json", "--out", tmp_path / "o")
-    one_line_error(code, err, "--start is for the four-bar")
+                           "--start", four_bar, "--out", tmp_path / "o")
+    one_line_error(code, err, f"{four_bar} is a four-bar but --linkage says slider-crank")
+    code, _, err = run_cli(capsys, "optimize", "--linkage", "slider-crank", "--case", "3", "--counterweights",
+                           "--out", tmp_path / "o")
+    one_line_error(code, err, "--counterweights is for the four-bar")
+    assert not (tmp_path / "o").exists()

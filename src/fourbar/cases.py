@@ -19,9 +19,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .design import DESIGN_VARIABLES, RESPONSES, as_designs
+from .design import RESPONSES
 from .evaluate import objectives
 from .io import UsageError
+from .linkage import of
 from .mechanism import Mechanism, validate
 from .optim import Problem
 from .quality import worst_ratios
@@ -36,16 +37,18 @@ CASES = {
 }
 
 
-def case_names(case: int) -> tuple[str, ...]:
-    """Names of the case's objectives; :class:`UsageError` (a ValueError) for an unknown case."""
-    if isinstance(case, (bool, np.bool_)) or not isinstance(case, (int, np.integer)) or int(case) not in CASES:
-        raise UsageError(f"unknown case {case!r}; choose {', '.join(map(str, CASES))}")
-    return CASES[int(case)]
+def case_names(case: int, linkage=None) -> tuple[str, ...]:
+    """Names of the case's objectives (of the four-bar, or of ``linkage``: a name or a
+    :class:`fourbar.linkage.Linkage`); :class:`UsageError` (a ValueError) for an unknown case."""
+    cases = of(linkage).cases
+    if isinstance(case, (bool, np.bool_)) or not isinstance(case, (int, np.integer)) or int(case) not in cases:
+        raise UsageError(f"unknown case {case!r}; choose {', '.join(map(str, cases))}")
+    return cases[int(case)]
 
 
-def case_indices(case: int) -> np.ndarray:
-    """Positions of the case's objectives in :data:`fourbar.RESPONSES`, shape (m,)."""
-    return np.array([RESPONSES.index(n) for n in case_names(case)])
+def case_indices(case: int, linkage=None) -> np.ndarray:
+    """Positions of the case's objectives in :data:`fourbar.RESPONSES` (the linkage's), shape (m,)."""
+    return np.array([of(linkage).responses.index(n) for n in case_names(case, linkage)])
 
 
 class CaseProblem(Problem):
@@ -54,7 +57,8 @@ class CaseProblem(Problem):
     Parameters
     ----------
     mech : Mechanism
-        Original design, bounds and crank speed.
+        Original design, bounds and crank speed; its linkage (``mech.spec``) gives the
+        design variables, responses and cases (the four-bar's are written below).
     case : int
         1, 2 or 3.
     balanced : bool
@@ -87,20 +91,31 @@ class CaseProblem(Problem):
     """
 
     def __init__(self, mech: Mechanism, case: int, balanced: bool = False):
-        self.objective_names = case_names(case)
+        self.objective_names = case_names(case, mech.linkage)
         validate(mech)  # the original inside its bounds, among the rest
         self.case, self.balanced = int(case), bool(balanced)
         self.mechanism = mech
-        self.indices = case_indices(case)
+        self.indices = case_indices(case, mech.linkage)
         self.grid = dict(mech.grid)
         self.min_transmission_angle = mech.min_transmission_angle
-        self.original_objectives = objectives(mech.original, **self.grid)  # the rule does not apply
+        self.original_objectives = self._objectives(mech.original, **self.grid)  # the rule does not apply
         self.scale = self.original_objectives[self.indices]
         if not np.all(self.scale > 0):
             raise UsageError(f"{mech.name}: the original design has a zero objective in case {case}; "
                              "nothing to reduce")
         n_obj = 1 if self.balanced else len(self.objective_names)
-        super().__init__(mech.bounds[:, 0], mech.bounds[:, 1], self._evaluate_case, n_obj, DESIGN_VARIABLES)
+        super().__init__(mech.bounds[:, 0], mech.bounds[:, 1], self._evaluate_case, n_obj,
+                         self.linkage.design_variables)
+
+    def _objectives(self, X, **grid):
+        """F_j of designs: :func:`fourbar.objectives` (this module's, for the four-bar), or
+        the linkage's."""
+        return objectives(X, **grid) if self.mechanism.linkage == "four-bar" else self.linkage.objectives(X, **grid)
+
+    @property
+    def linkage(self):
+        """The mechanism's :class:`fourbar.linkage.Linkage` (not stored: the problem pickles)."""
+        return self.mechanism.spec
 
     @property
     def original_design(self) -> np.ndarray:
@@ -116,8 +131,8 @@ class CaseProblem(Problem):
         ``inf`` in every column of a design that is not physical, cannot be assembled or
         breaks the mechanism's transmission-angle rule.
         """
-        return objectives(np.atleast_2d(as_designs(X)[0]), **self.grid,
-                          **self.mechanism.rule)[:, self.indices] / self.scale
+        return self._objectives(np.atleast_2d(self.linkage.as_designs(X)[0]), **self.grid,
+                                **self.mechanism.rule)[:, self.indices] / self.scale
 
     def __call__(self, X: ArrayLike) -> np.ndarray:
         """The problem's values ``F`` for designs ``X`` (n, 16): shape (n, n_obj).
@@ -125,7 +140,7 @@ class CaseProblem(Problem):
         The normalised objectives, or for a balanced problem their largest, (n, 1);
         rows of ``inf`` for infeasible designs.
         """
-        return self.evaluate(as_designs(X)[0])
+        return self.evaluate(self.linkage.as_designs(X)[0])
 
     def scipy_objective(self, x: ArrayLike) -> float | np.ndarray:
         """The balanced problem's value in scipy's conventions (``scipy.optimize``).
@@ -154,9 +169,9 @@ class CaseProblem(Problem):
                              "use fourbar.problem(case, balanced=True)")
         A = np.asarray(x)
         if A.ndim == 2 and A.shape[0] == self.d:
-            return self.evaluate(as_designs(A.T)[0])[:, 0]
+            return self.evaluate(self.linkage.as_designs(A.T)[0])[:, 0]
         if A.ndim == 1:
-            return float(self.evaluate(as_designs(A)[0])[0, 0])
+            return float(self.evaluate(self.linkage.as_designs(A)[0])[0, 0])
         raise ValueError(f"x must have shape ({self.d},) or ({self.d}, S), got {A.shape}")
 
     def to_pymoo(self) -> Any:
@@ -187,7 +202,8 @@ def case_problem(mech: Mechanism, case: int, *, balanced: bool = False) -> CaseP
 
 def problem(case: int, *, bounds: str | os.PathLike | None = None,
             mechanism: Mechanism | str | os.PathLike | None = None, balanced: bool = False,
-            rpm: float | None = None, min_transmission_angle: float | None = None) -> CaseProblem:
+            rpm: float | None = None, min_transmission_angle: float | None = None,
+            linkage: str | None = None) -> CaseProblem:
     """The paper's optimisation problem of ``case``, ready for fourbar, scipy and pymoo.
 
     Parameters
@@ -209,6 +225,10 @@ def problem(case: int, *, bounds: str | os.PathLike | None = None,
         Degrees in [0, 90]: designs whose transmission angle leaves [this, 180 - this]
         anywhere in the revolution are infeasible (default the mechanism's
         ``[constraints]``, none for B1). F_j(original) is computed without it.
+    linkage : str, optional
+        ``"slider-crank"``: without ``mechanism``, B2 with the bounds "b2" (or
+        ``bounds``); its designs have the 12 variables of
+        :data:`fourbar.slider_crank.DESIGN_VARIABLES`. A mechanism file says its own.
 
     Returns
     -------
@@ -232,11 +252,13 @@ def problem(case: int, *, bounds: str | os.PathLike | None = None,
     from .mechanism import Mechanism as Mech, builtin, load_bounds, load_mechanism
 
     if mechanism is None:
-        mech = builtin("b1" if bounds is None else bounds)
+        mech = builtin(bounds, linkage or "four-bar")
     else:
         mech = mechanism if isinstance(mechanism, Mech) else load_mechanism(mechanism)
+        if linkage is not None and linkage != mech.linkage:
+            raise UsageError(f"{mech.name} is a {mech.linkage}, not a {linkage}")
         if bounds is not None:
-            box, name = load_bounds(bounds)
+            box, name = load_bounds(bounds, mech.linkage)
             mech = dataclasses.replace(mech, bounds=box, bounds_name=name)
     if rpm is not None:
         if isinstance(rpm, bool) or not isinstance(rpm, (int, float, np.integer, np.floating)):

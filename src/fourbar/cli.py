@@ -115,40 +115,43 @@ def _with_rule(mech, args):
 
 
 def _mechanism_from_args(args):
-    """The run's mechanism: --mechanism or B1, with --design as its original (optimize),
-    --bounds, --rpm and --min-transmission-angle applied."""
+    """The run's mechanism: --mechanism or the linkage's benchmark (B1, B2), with --design
+    as its original (optimize), --bounds, --rpm and --min-transmission-angle applied."""
     from .mechanism import builtin, load_bounds, load_mechanism
 
+    kind = _linkage(args)
+    _refuse_four_bar_options(args, kind)
     mech = load_mechanism(args.mechanism) if args.mechanism else None
     design = getattr(args, "design", None)
     if design:
-        mech = _with_original(mech, design, args.bounds)
+        mech = _with_original(mech, design, args.bounds, kind)
     elif mech is None:
-        mech = builtin(args.bounds or "b1")
+        mech = builtin(args.bounds, kind)
     elif args.bounds:
-        box, name = load_bounds(args.bounds)
+        box, name = load_bounds(args.bounds, kind)
         mech = mech.replace(bounds=box, bounds_name=name)
     if getattr(args, "rpm", None) is not None:
         mech = mech.replace(rpm=args.rpm)
     return _with_rule(mech, args)
 
 
-def _with_original(mech, path, bounds):
-    """``mech`` (None: B1) with the design of ``path`` (a design file or a result.json) as
-    its original; bounds from --bounds, else the mechanism file's, else the "b1" rules
-    scaled to the design."""
-    from . import benchmark
+def _with_original(mech, path, bounds, linkage="four-bar"):
+    """``mech`` (None: the linkage's benchmark) with the design of ``path`` (a design file
+    or a result.json) as its original; bounds from --bounds, else the mechanism file's,
+    else the "b1" ("b2") rules scaled to the design."""
     from .io import read_design_source
+    from .linkage import of
     from .mechanism import builtin, load_bounds
 
     src = read_design_source(path)
-    base = mech if mech is not None else builtin("b1")
+    base = mech if mech is not None else builtin(linkage=linkage)
     if bounds:
-        box, box_name = load_bounds(bounds)
+        box, box_name = load_bounds(bounds, linkage)
     elif mech is not None:
         box, box_name = mech.bounds, mech.bounds_name
     else:
-        box, box_name = benchmark.box(src.design, **benchmark.BOX_RULES["b1"]), "b1 (scaled)"
+        kind = of(linkage)
+        box, box_name = kind.box(src.design), f"{kind.default_bounds} (scaled)"
     return base.replace(name=src.label, original=src.design, bounds=box, bounds_name=box_name,
                         rpm=base.rpm if src.rpm is None else src.rpm)
 
@@ -175,35 +178,62 @@ def _print_measures(series):
     print(f"({F_J_MEANING}; peak = max |f| over the samples, RMS over one revolution)")
 
 
-def _is_slider(args) -> bool:
-    """``--linkage slider-crank``, or a mechanism file with ``[linkage] type = "slider-crank"``."""
-    from .slider_run import is_slider_file
+def _linkage(args) -> str:
+    """The command's linkage: what --linkage, a --mechanism file's ``[linkage]`` table and
+    the linkage of a --design, --start or RESULT file say (they must agree), else the
+    four-bar. A file that cannot be read is left to the command's own checks."""
+    from .io import design_linkage
+    from .mechanism import linkage_of_file
 
+    said = {}
+    if getattr(args, "linkage", None):
+        said["--linkage"] = args.linkage
     mech = getattr(args, "mechanism", None)
-    # a missing file: the command's own checks say what is wrong, as for a four-bar
-    from_file = mech is not None and Path(mech).is_file() and is_slider_file(mech)
-    if args.linkage == "four-bar" and from_file:
-        raise UsageError(f"{args.mechanism} is a slider-crank but --linkage says four-bar")
-    return args.linkage == "slider-crank" or from_file
+    if mech is not None and Path(mech).is_file():
+        said[str(mech)] = linkage_of_file(mech)
+    for option in ("design", "start", "result"):
+        path = getattr(args, option, None)
+        kind = design_linkage(path) if path else None
+        if kind is not None:
+            said[str(path)] = kind
+    for (a, ka), (b, kb) in zip(said.items(), list(said.items())[1:]):
+        if ka != kb:
+            if a == "--linkage":
+                raise UsageError(f"{b} is a {kb} but --linkage says {ka}")
+            raise UsageError(f"{a} is a {ka} but {b} is a {kb}")
+    return next(iter(said.values()), "four-bar")
+
+
+def _is_slider(args) -> bool:
+    """``--linkage slider-crank``, a mechanism file with ``[linkage] type = "slider-crank"``,
+    or a slider-crank design or result (:func:`_linkage`)."""
+    return _linkage(args) == "slider-crank"
+
+
+def _refuse_four_bar_options(args, kind):
+    """One line for an option the ``kind`` linkage does not have."""
+    if kind != "four-bar" and getattr(args, "min_transmission_angle", None) is not None:
+        raise UsageError("--min-transmission-angle is for the four-bar")
 
 
 def _slider_mechanism(args):
-    from . import slider_run
+    """The slider-crank design ``simulate`` and ``draw`` show: --mechanism, --design (a
+    design file or a result: its optimised design and rpm), else B2; --rpm wins. Its
+    bounds do not matter here (not checked)."""
+    import dataclasses
 
-    if getattr(args, "bounds", None) not in (None, "b2"):
-        raise UsageError("the slider-crank's bounds are b2 or a mechanism file's [bounds]")
+    from .io import read_design_source
+    from .mechanism import builtin, load_mechanism
+
+    _refuse_four_bar_options(args, "slider-crank")
+    if getattr(args, "design", None) and args.mechanism:
+        raise UsageError("give --design or --mechanism, not both")
+    mech = load_mechanism(args.mechanism) if args.mechanism else builtin(linkage="slider-crank")
     if getattr(args, "design", None):
-        raise UsageError("--design is for the four-bar; give the slider-crank a --mechanism file")
-    for option in ("min_transmission_angle", "start"):
-        if getattr(args, option, None) is not None:
-            raise UsageError(f"--{option.replace('_', '-')} is for the four-bar")
-    from .slider_crank import b2_bounds
-
-    mech = slider_run.load(args.mechanism) if args.mechanism else slider_run.builtin()
-    if getattr(args, "bounds", None) == "b2" and args.mechanism:  # the B2 rules around the file's design
-        mech = slider_run.SliderMechanism(mech.name, mech.original, b2_bounds(mech.original), "b2", mech.rpm)
+        src = read_design_source(args.design)
+        mech = dataclasses.replace(mech, name=src.label, original=src.design, rpm=src.rpm or mech.rpm)
     if getattr(args, "rpm", None) is not None:
-        mech = slider_run.SliderMechanism(mech.name, mech.original, mech.bounds, mech.bounds_name, args.rpm)
+        mech = dataclasses.replace(mech, rpm=args.rpm)
     return mech
 
 
@@ -248,7 +278,8 @@ def _one_design(args):
         mech = load_mechanism(args.mechanism)
         x, rpm, label, rule = mech.original, mech.rpm, mech.name, mech.min_transmission_angle
     elif args.design:
-        x, rpm, label = read_design_source(args.design)
+        src = read_design_source(args.design)
+        x, rpm, label = src.design, src.rpm, src.label
     else:
         x, rpm, label = benchmark.ORIGINAL, None, "B1 original"
     rpm = args.rpm if args.rpm is not None else (benchmark.RPM if rpm is None else rpm)
@@ -362,8 +393,10 @@ def cmd_draw(args):
 # ---------------------------------------------------------------- optimize, reproduce
 
 def _print_run_summary(r, out):
-    from .assembly import facts_line
+    from .linkage import of
     from .optim import label
+
+    kind = of(r.get("linkage"))
 
     mode = ", balanced (min max F_j/F_j0)" if r["balanced"] else ""
     whole = r.get("run_time_s", r["wall_time_s"])
@@ -378,14 +411,14 @@ def _print_run_summary(r, out):
           f"{'original':>12s} {'optimised':>12s} unit")
     peak0 = {n: m["peak"] for n, m in r["original_measures"].items()}
     peak = {n: m["peak"] for n, m in (r["measures"] or {}).items()}
-    for n in RESPONSES:
+    for n in kind.responses:
         mark = "*" if n in r["objective_names"] else " "
         red = r["reduction_percent"][n]
         red = f"{'n/a':>12s}" if red is None else f"{red:12.3f}"
         print(f"{n:8s} {r['original_objectives'][n]:12.6g} {r['objectives'][n]:12.6g} {red}{mark}"
-              f"{peak0[n]:12.6g} {peak.get(n, math.inf):12.6g} {UNITS[n]}")
-    print(f"original:  {facts_line(r['original_kinematics'])}")
-    print(f"optimised: {facts_line(r['kinematics'])}")
+              f"{peak0[n]:12.6g} {peak.get(n, math.inf):12.6g} {kind.units[n]}")
+    print(f"original:  {kind.facts_line(r['original_kinematics'])}")
+    print(f"optimised: {kind.facts_line(r['kinematics'])}")
     rule = r.get("min_transmission_angle")
     if rule is not None:
         print(_rule_line(rule, r["original_kinematics"], "the original"))
@@ -444,16 +477,9 @@ def cmd_optimize(args):
     from .run import run_optimization
 
     _output_folder(args.out)
-    if _is_slider(args):
-        from . import slider_run
-        if args.counterweights:
-            raise UsageError("--counterweights is for the four-bar")
-        out = Path(args.out)
-        r = slider_run.run(_slider_mechanism(args), args.case, args.algorithm, args.seed,
-                           iterations=args.iterations, evaluations=args.evaluations,
-                           balanced=args.balanced, out=out)
-        slider_run.print_summary(r, out)
-        return 0
+    if args.counterweights and _linkage(args) != "four-bar":
+        raise UsageError(f"--counterweights is for the four-bar; for the {_linkage(args)} a --balanced run's "
+                         "certificate says what crank and rod masses can reach")
     mech = _mechanism_from_args(args)
     out = Path(args.out)
     if args.counterweights:
@@ -462,7 +488,7 @@ def cmd_optimize(args):
         _check_counterweights_folder(out, args.force)
         return cli_counterweights(mech, args.case, args.balanced, args.mechanism, out)
     start = None
-    if args.start:
+    if args.start:  # of the run's linkage (_linkage checked it)
         from .io import read_design_source
         start = read_design_source(args.start).design
     done = _existing_run(args, mech, out, start)
@@ -489,19 +515,19 @@ def cmd_reproduce(args):
     _output_folder(args.out)
     out = Path(args.out)
     t0 = time.perf_counter()
-    if args.linkage == "slider-crank":
-        from . import slider_run
-        print(slider_run.reproduce(out, args.seed, iterations=args.iterations, evaluations=args.evaluations))
-        return 0
+    kind = args.linkage or "four-bar"
+    _refuse_four_bar_options(args, kind)
     try:
         results = reproduce(out, args.seed, iterations=args.iterations, evaluations=args.evaluations,
-                            quiet=args.quiet, min_transmission_angle=args.min_transmission_angle, force=args.force)
+                            quiet=args.quiet, min_transmission_angle=args.min_transmission_angle, force=args.force,
+                            linkage=kind)
     except KeyboardInterrupt:
         print(f"fourbar: interrupted; finished runs are kept in {out}/ and a rerun resumes", file=sys.stderr)
         return 130
     print((out / "table3.md").read_text())
-    print(f"B1 at 300 rpm, {len(results)} runs in {out}/; this command took {time.perf_counter() - t0:.2f} s "
-          "(finished runs found there are reused, not run again)")
+    first = results[0][1]
+    print(f"{first['mechanism']} at {first['rpm']:g} rpm, {len(results)} runs in {out}/; this command took "
+          f"{time.perf_counter() - t0:.2f} s (finished runs found there are reused, not run again)")
     return 0
 
 
@@ -574,7 +600,8 @@ def _add_draw(sub):
 
 
 def _add_mechanism_options(p):
-    p.add_argument("--bounds", help="b1 | b1-wide | FILE.toml with a [bounds] table (default b1)")
+    p.add_argument("--bounds", help="b1 | b1-wide | FILE.toml with a [bounds] table (default b1; "
+                   "b2 | FILE.toml for the slider-crank)")
     p.add_argument("--mechanism", metavar="FILE.toml",
                    help="your own mechanism: [design], [bounds], [motion], [constraints]")
     p.add_argument("--rpm", type=_rpm, help="crank speed (default the mechanism's or result's, else 300)")
@@ -629,7 +656,7 @@ def _add_optimize(sub):
 
 
 def _add_reproduce(sub):
-    r = sub.add_parser("reproduce", help="the paper's Table 3 study on B1 (10 runs)")
+    r = sub.add_parser("reproduce", help="the paper's Table 3 study on B1 (10 runs; B2 with --linkage slider-crank)")
     r.add_argument("--seed", type=_seed, default=1, help="seed of every run (>= 0, default 1)")
     _add_budget(r)
     _add_rule_option(r)
@@ -657,6 +684,7 @@ def _add_study(sub):
     p.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler, e.g. tcp://host:8786")
     p.add_argument("--workers", type=_at_most(MAX_WORKERS), default=DEFAULT_WORKERS,
                    help=f"worker processes of the local cluster (default {DEFAULT_WORKERS})")
+    _add_linkage(p)
     p.set_defaults(func=cmd_study)
 
 

@@ -18,7 +18,11 @@ later start) uniform draws, redrawn until one meets the rule (at most
 :data:`START_DRAWS` draws; without a rule the first draw is taken, as before).
 
 It needs the balanced problem of a case (:class:`fourbar.cases.CaseProblem` with
-``balanced=True``): it optimises the largest F_j / F_j(original).
+``balanced=True``): it optimises the largest F_j / F_j(original). On another linkage
+the search sees the case's designs as its Linkage embeds them in the four-bar's 16
+slots (``search_bounds``, ``to_search``, ``from_search``, ``search_regressor``: the
+slider-crank's L1, L2, e, :mod:`fourbar.slider_balancing`); for the four-bar they are
+its own.
 """
 from __future__ import annotations
 
@@ -86,8 +90,10 @@ class ConvexSearch(Algorithm):
         return SimpleNamespace(U=U, F=ctx.evaluate(U), original=problem.to_bounds(U)[0])
 
     @staticmethod
-    def _start(ctx, original, generation):
-        """Lengths (4,) to start from: the original's first, then uniform draws, meeting the rule."""
+    def _start(ctx, original, bounds, generation):
+        """Lengths (4,) to start from: the original's first, then uniform draws, meeting the rule.
+
+        ``original`` (16,) and ``bounds`` (16, 2) as the search sees them."""
         from .assembly import worst_transmission_angle
 
         problem = ctx.problem
@@ -98,8 +104,9 @@ class ConvexSearch(Algorithm):
 
         if generation == 1 and meets(original[:4]):
             return original[:4]
+        lower, width = bounds[:4, 0], bounds[:4, 1] - bounds[:4, 0]
         for _ in range(START_DRAWS):
-            L = problem.lower[:4] + ctx.rng.random(4) * problem.width[:4]
+            L = lower + ctx.rng.random(4) * width
             if meets(L):
                 break
         return L
@@ -109,16 +116,18 @@ class ConvexSearch(Algorithm):
         from .mass_distribution import UnassemblableLengths
 
         problem = ctx.problem
-        bounds = np.column_stack([problem.lower, problem.upper])
-        start = self._start(ctx, state.original, generation)
+        kind = problem.linkage
+        bounds = kind.search_bounds(np.column_stack([problem.lower, problem.upper]))
+        original = kind.to_search(state.original)
+        start = self._start(ctx, original, bounds, generation)
         try:
             found = search_lengths(problem.indices, problem.scale, bounds, restarts=1, original_lengths=start,
                                    evaluations=self.solves_per_start, iterations_per_start=self.solves_per_start,
-                                   time_limit=self.time_limit,
+                                   time_limit=self.time_limit, regressor=kind.search_regressor,
                                    min_transmission_angle=problem.min_transmission_angle, **problem.grid)
         except UnassemblableLengths:
             # no length tried assembles: L-BFGS-B stopped at its start (zero gradient), one solve
-            U = problem.to_unit(np.concatenate([start, state.original[4:]])[None, :])
+            U = problem.to_unit(kind.from_search(np.concatenate([start, original[4:]]))[None, :])
             state.U, state.F = U, ctx.evaluate(U)
             return
         designs = iter(found.designs)
@@ -127,8 +136,8 @@ class ConvexSearch(Algorithm):
             if np.isfinite(tried["value"]):
                 rows.append(next(designs))
             else:  # lengths that cannot be assembled: an infeasible design there
-                rows.append(np.concatenate([tried["lengths"], state.original[4:]]))
-        U = problem.to_unit(np.array(rows))
+                rows.append(np.concatenate([tried["lengths"], original[4:]]))
+        U = problem.to_unit(kind.from_search(np.array(rows)))
         state.U, state.F = U, ctx.evaluate(U)
         if found.interrupted:  # the search keeps its best on Ctrl-C; the run must stop too
             raise KeyboardInterrupt

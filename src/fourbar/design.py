@@ -69,8 +69,8 @@ def _number(name: str, v: Any) -> float:
     return float(v)
 
 
-def as_vector(x: Any) -> np.ndarray:
-    """One design as a float64 array of shape (16,), in :data:`DESIGN_VARIABLES` order.
+def as_vector(x: Any, names: tuple = DESIGN_VARIABLES) -> np.ndarray:
+    """One design as a float64 array of shape (16,), in :data:`DESIGN_VARIABLES` (``names``) order.
 
     The validation policy of every function that takes designs: a wrong shape, a
     missing or unknown name is a ``ValueError``, an entry that is not a real number
@@ -83,6 +83,9 @@ def as_vector(x: Any) -> np.ndarray:
     ----------
     x : sequence or ndarray of 16 numbers, shape (16,), or mapping name -> number
         with exactly the 16 names.
+    names : tuple of str
+        The design variables (default the four-bar's 16; a
+        :class:`fourbar.linkage.Linkage` passes its own).
 
     Returns
     -------
@@ -97,26 +100,26 @@ def as_vector(x: Any) -> np.ndarray:
         An entry that is not a real number.
     """
     if isinstance(x, Mapping):
-        unknown = sorted(map(str, set(x) - set(DESIGN_VARIABLES)))
-        missing = [n for n in DESIGN_VARIABLES if n not in x]
+        unknown = sorted(map(str, set(x) - set(names)))
+        missing = [n for n in names if n not in x]
         if unknown:
             raise ValueError(f"unknown design variable(s): {', '.join(unknown)}"
-                             f"{closest_hint(unknown[0], DESIGN_VARIABLES)}")
+                             f"{closest_hint(unknown[0], names)}")
         if missing:
             raise ValueError(f"missing design variable(s): {', '.join(missing)}")
-        return np.array([_number(n, x[n]) for n in DESIGN_VARIABLES])
+        return np.array([_number(n, x[n]) for n in names])
     if isinstance(x, (str, bytes)) or not hasattr(x, "__len__"):
-        raise TypeError(f"a design is a sequence of {len(DESIGN_VARIABLES)} numbers or a mapping of "
-                        f"the {len(DESIGN_VARIABLES)} names, got {type(x).__name__}")
+        raise TypeError(f"a design is a sequence of {len(names)} numbers or a mapping of "
+                        f"the {len(names)} names, got {type(x).__name__}")
     if isinstance(x, np.ndarray) and x.ndim != 1:
-        raise ValueError(f"a design has shape ({len(DESIGN_VARIABLES)},), got {x.shape}")
-    if len(x) != len(DESIGN_VARIABLES):
-        raise ValueError(f"a design has {len(DESIGN_VARIABLES)} entries, shape ({len(DESIGN_VARIABLES)},), "
+        raise ValueError(f"a design has shape ({len(names)},), got {x.shape}")
+    if len(x) != len(names):
+        raise ValueError(f"a design has {len(names)} entries, shape ({len(names)},), "
                          f"got {len(x)}")
-    return np.array([_number(n, v) for n, v in zip(DESIGN_VARIABLES, x)])
+    return np.array([_number(n, v) for n, v in zip(names, x)])
 
 
-def as_designs(X: Any) -> tuple[np.ndarray, bool]:
+def as_designs(X: Any, names: tuple = DESIGN_VARIABLES) -> tuple[np.ndarray, bool]:
     """Designs as a C-contiguous float64 array of shape (n, 16), and whether one was given.
 
     Parameters
@@ -137,14 +140,14 @@ def as_designs(X: Any) -> tuple[np.ndarray, bool]:
     TypeError
         Entries that are not real numbers (bool, None, str, complex, objects).
     """
-    d = len(DESIGN_VARIABLES)
+    d = len(names)
     if isinstance(X, Mapping):
-        return as_vector(X)[None, :], True
+        return as_vector(X, names)[None, :], True
     if not isinstance(X, np.ndarray):
         if isinstance(X, (str, bytes)) or not hasattr(X, "__len__"):
             raise TypeError(f"X must be an array of shape (n, {d}) or ({d},), got {type(X).__name__}")
         if len(X) and all(isinstance(r, Mapping) for r in X):
-            return np.array([as_vector(r) for r in X]), False
+            return np.array([as_vector(r, names) for r in X]), False
         try:
             X = np.asarray(X)
         except ValueError:  # ragged nesting
@@ -153,7 +156,7 @@ def as_designs(X: Any) -> tuple[np.ndarray, bool]:
         raise TypeError(f"X must hold real numbers, got dtype {X.dtype}"
                         + (" (booleans are not designs)" if X.dtype.kind == "b" else ""))
     if X.ndim == 1 and X.shape[0] == d:
-        return as_vector(X)[None, :] if X.dtype.kind == "O" else \
+        return as_vector(X, names)[None, :] if X.dtype.kind == "O" else \
             np.ascontiguousarray(X, dtype=np.float64)[None, :], True
     if X.ndim != 2 or X.shape[1] != d:
         raise ValueError(f"X must have shape (n, {d}) or ({d},), got {X.shape}")

@@ -159,21 +159,21 @@ def is_result(data) -> bool:
         and isinstance(data.get("original_design"), dict)
 
 
-def _vector(data, path, what="design") -> np.ndarray:
+def _vector(data, path, what="design", names=DESIGN_VARIABLES) -> np.ndarray:
     try:
-        return as_vector(data)
+        return as_vector(data, names)
     except (ValueError, TypeError) as e:  # names or types (as_vector)
         raise UsageError(f"{path}: {what}: {e}" if what != "design" else f"{path}: {e}") from None
 
 
-def _result_rpm(data, path) -> float:
-    return check_rpm(data.get("rpm", 300.0), str(path))
+def _result_rpm(data, path, default=300.0) -> float:
+    return check_rpm(data.get("rpm", default), str(path))
 
 
-def _result_design(data, path) -> np.ndarray:
+def _result_design(data, path, names=DESIGN_VARIABLES) -> np.ndarray:
     if data.get("feasible") is False:
         raise UsageError(f"{path}: the run found no feasible design")
-    return _vector(data["design"], path, "design")
+    return _vector(data["design"], path, "design", names)
 
 
 def read_design_json(path) -> np.ndarray:
@@ -190,6 +190,7 @@ class DesignSource(NamedTuple):
     design: np.ndarray
     rpm: float | None
     label: str
+    linkage: str = "four-bar"
 
 
 def read_design_source(path) -> DesignSource:
@@ -200,18 +201,45 @@ def read_design_source(path) -> DesignSource:
     DesignSource
         ``design`` (16,), SI units; ``rpm``: the run's crank speed for a result, None
         for a design file (which has no speed); ``label``: the file's stem, or for a
-        result ``"<mechanism> optimised (<path>)"``.
+        result ``"<mechanism> optimised (<path>)"``; ``linkage``: a result's
+        ``"linkage"`` (absent: the four-bar), for a design file the linkage whose
+        names it holds (the slider-crank's 12, else the four-bar; a misspelt file is
+        read as the linkage it shares the most names with).
     """
+    from .linkage import name_of_design, of
+
     path, data = _read_json(path, "design")
     if is_result(data):
+        try:
+            kind = of(data.get("linkage"))
+        except ValueError as e:
+            raise UsageError(f"{path}: {e}") from None
         label = f"{data.get('mechanism', 'result')} optimised ({path})"
-        return DesignSource(_result_design(data, path), _result_rpm(data, path), label)
+        return DesignSource(_result_design(data, path, kind.design_variables), _result_rpm(data, path, kind.rpm),
+                            label, kind.name)
     if not isinstance(data, dict):
         raise UsageError(f"{path}: expected a JSON object mapping the 16 design variables "
                          f"({' '.join(DESIGN_VARIABLES)}) to numbers, or a run's result.json")
-    x = _vector(data, path)
-    warn_implausible(x, str(path))
-    return DesignSource(x, None, path.stem)
+    kind = of(name_of_design(data, exact=False))
+    x = _vector(data, path, names=kind.design_variables)
+    if kind.name == "four-bar":
+        warn_implausible(x, str(path))
+    return DesignSource(x, None, path.stem, kind.name)
+
+
+def design_linkage(path) -> str | None:
+    """The linkage of a design file or result (as :func:`read_design_source` would read
+    it), without checking or warning about its values; None when it cannot be read
+    (the command's own reading then says why)."""
+    from .linkage import name_of_design
+
+    try:
+        _, data = _read_json(path, "design")
+    except UsageError:
+        return None
+    if is_result(data):
+        return str(data.get("linkage", "four-bar"))
+    return name_of_design(data) if isinstance(data, dict) else None
 
 
 def read_result_json(path):
@@ -232,19 +260,25 @@ def toml_number(v: float) -> str:
     return repr(v)
 
 
-def mechanism_toml(design, bounds=None, rpm=None, constraints=None, comment="") -> str:
-    """A mechanism file's text: ``[design]``, ``[bounds]``, ``[motion]``, ``[constraints]``.
+def mechanism_toml(design, bounds=None, rpm=None, constraints=None, comment="", names=DESIGN_VARIABLES,
+                   linkage="four-bar") -> str:
+    """A mechanism file's text: ``[linkage]`` (not for the four-bar), ``[design]``,
+    ``[bounds]``, ``[motion]``, ``[constraints]``.
 
     ``design`` (16,) and ``bounds`` (16, 2) in SI units, :data:`DESIGN_VARIABLES`
-    order; ``constraints`` a dict of numbers (e.g. ``{"min_transmission_angle": 40}``,
-    degrees). Numbers are the shortest that round-trip (:func:`toml_number`).
+    order (``names``: a linkage's own); ``constraints`` a dict of numbers (e.g.
+    ``{"min_transmission_angle": 40}``, degrees). Numbers are the shortest that
+    round-trip (:func:`toml_number`).
     """
     lines = [f"# {c}" if c else "#" for c in comment.splitlines()]
-    lines += ["# SI units: m, rad, kg, kg m^2; rpm; transmission angle in degrees.", "", "[design]"]
-    lines += [f"{n} = {toml_number(v)}" for n, v in zip(DESIGN_VARIABLES, design)]
+    lines += ["# SI units: m, rad, kg, kg m^2; rpm; transmission angle in degrees.", ""]
+    if linkage != "four-bar":
+        lines += ["[linkage]", f'type = "{linkage}"', ""]
+    lines += ["[design]"]
+    lines += [f"{n} = {toml_number(v)}" for n, v in zip(names, design)]
     if bounds is not None:
         lines += ["", "[bounds]", "# name = [low, high]"]
-        lines += [f"{n} = [{toml_number(lo)}, {toml_number(hi)}]" for n, (lo, hi) in zip(DESIGN_VARIABLES, bounds)]
+        lines += [f"{n} = [{toml_number(lo)}, {toml_number(hi)}]" for n, (lo, hi) in zip(names, bounds)]
     if rpm is not None:
         lines += ["", "[motion]", f"rpm = {toml_number(rpm)}"]
     if constraints:

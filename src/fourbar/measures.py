@@ -28,7 +28,7 @@ F_J_MEANING = ("F_j = sqrt(sum of f_j(t_i)^2 over the samples) / (samples - 1), 
                "eq. 51; about RMS / 14.1 on 201 samples")
 
 
-def response_measures(series: dict, names=RESPONSES) -> dict:
+def response_measures(series: dict, names=RESPONSES, units=UNITS) -> dict:
     """F_j, peak and RMS of each response of one design over its time grid.
 
     Parameters
@@ -38,6 +38,8 @@ def response_measures(series: dict, names=RESPONSES) -> dict:
         shape (samples,).
     names : sequence of str
         Responses to measure (default the 12 :data:`RESPONSES`).
+    units : dict
+        Unit of each name (default the four-bar's; a linkage's ``units``).
 
     Returns
     -------
@@ -55,7 +57,7 @@ def response_measures(series: dict, names=RESPONSES) -> dict:
         f2 = f * f
         rms = np.sqrt(np.sum((f2[1:] + f2[:-1]) * np.diff(t)) / (2.0 * T))
         out[n] = {"F_j": float(np.sqrt(np.sum(f2)) / (f.size - 1)), "peak": float(np.max(np.abs(f))),
-                  "rms": float(rms), "unit": UNITS[n]}
+                  "rms": float(rms), "unit": units[n]}
     return out
 
 
@@ -65,7 +67,8 @@ def column(name: str, measure: str = "") -> str:
     return f"{name} {measure} [{UNITS[name]}]" if measure else f"{name} [{UNITS[name]}]"
 
 
-def series_header(name: str) -> str:
-    """CSV header of a time series: ``F_shx [N]``, ``t [s]``, ``original_theta2 [rad]``."""
+def series_header(name: str, units=SERIES_UNITS) -> str:
+    """CSV header of a time series: ``F_shx [N]``, ``t [s]``, ``original_theta2 [rad]``
+    (``units``: of every series, default the four-bar's; a linkage's ``series_units``)."""
     base = name.removeprefix("original_")
-    return f"{name} [{SERIES_UNITS[base]}]"
+    return f"{name} [{units[base]}]"

@@ -12,6 +12,14 @@ Read from the built-in benchmark or from a user's TOML file::
     [constraints]       # optional
     min_transmission_angle = 40   # deg: mu stays within [40, 140] deg (the optimisers' rule)
 
+A slider-crank (docs/slider_crank.md) says so in a ``[linkage]`` table; its
+``[design]`` holds the 12 names of :data:`fourbar.slider_crank.DESIGN_VARIABLES`,
+unlisted bounds follow the "b2" rules, the default speed is 1500 rpm, and it has no
+``[constraints]`` or ``[counterweights]``::
+
+    [linkage]
+    type = "slider-crank"
+
 Bounds alone may also come from a TOML file with only a ``[bounds]`` table.
 """
 import dataclasses
@@ -22,15 +30,18 @@ from pathlib import Path
 import numpy as np
 
 from . import benchmark
-from .design import DESIGN_VARIABLES, InfeasibleDesign, as_vector, closest_hint
-from .evaluate import check_design, grid_for
+from .design import InfeasibleDesign, closest_hint
+from .evaluate import grid_for
 from .io import UsageError, check_rpm, read_toml, warn_implausible
+from .linkage import LINKAGE_NAMES, Linkage, of
 
 #: The tables of a mechanism file and the keys each holds (None: checked by its reader:
 #: the design variables by :func:`fourbar.design.as_vector` and :func:`_bounds_table`,
 #: ``[counterweights]`` by :mod:`fourbar.counterweights`).
 TABLES = {"design": None, "bounds": None, "motion": ("rpm",),
-          "constraints": ("min_transmission_angle",), "counterweights": None}
+          "constraints": ("min_transmission_angle",), "counterweights": None, "linkage": ("type",)}
+#: The tables only a four-bar's file may have.
+FOUR_BAR_TABLES = ("constraints", "counterweights")
 
 
 def check_tables(data: dict, where: str) -> None:
@@ -47,14 +58,22 @@ def check_tables(data: dict, where: str) -> None:
 
 @dataclass(frozen=True)
 class Mechanism:
-    """Original design (16,), bounds (16, 2) as [low, high], crank speed in rpm, and
-    the optimisers' rule: the least transmission angle in degrees (None: no rule)."""
+    """Original design (d,), bounds (d, 2) as [low, high], crank speed in rpm, the
+    optimisers' rule: the least transmission angle in degrees (None: no rule; the
+    four-bar's only), and the linkage's name (d = 16 for the four-bar, 12 for the
+    slider-crank: ``spec.design_variables``)."""
     name: str
     original: np.ndarray
     bounds: np.ndarray
     bounds_name: str
     rpm: float = benchmark.RPM
     min_transmission_angle: float | None = None
+    linkage: str = "four-bar"
+
+    @property
+    def spec(self) -> Linkage:
+        """The :class:`fourbar.linkage.Linkage` of :attr:`linkage`."""
+        return of(self.linkage)
 
     @property
     def grid(self) -> dict:
@@ -84,14 +103,14 @@ def check_transmission_limit(deg, where: str) -> float | None:
     return float(deg)
 
 
-def _bounds_table(table, base: np.ndarray, where: str) -> np.ndarray:
+def _bounds_table(table, base: np.ndarray, where: str, names=benchmark.DESIGN_VARIABLES) -> np.ndarray:
     if not isinstance(table, dict):
         raise UsageError(f"{where}: [bounds] must be a table of name = [low, high]")
     out = base.copy()
     for name, pair in table.items():
-        if name not in DESIGN_VARIABLES:
+        if name not in names:
             raise UsageError(f"{where}: [bounds] names an unknown variable {name!r}"
-                             f"{closest_hint(name, DESIGN_VARIABLES)}")
+                             f"{closest_hint(name, names)}")
         if not (isinstance(pair, list) and len(pair) == 2
                 and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in pair)):
             raise UsageError(f"{where}: bounds of {name} must be [low, high] numbers, got {pair!r}")
@@ -100,19 +119,40 @@ def _bounds_table(table, base: np.ndarray, where: str) -> np.ndarray:
             raise UsageError(f"{where}: bounds of {name} must be finite, got {pair!r}")
         if lo > hi:
             raise UsageError(f"{where}: bounds of {name} have low {lo} > high {hi}")
-        out[DESIGN_VARIABLES.index(name)] = (lo, hi)
+        out[names.index(name)] = (lo, hi)
     return out
 
 
-def load_bounds(spec) -> tuple[np.ndarray, str]:
-    """``"b1"``, ``"b1-wide"`` or a TOML file with a [bounds] table (over "b1")."""
-    if spec in benchmark.BOUNDS:
-        return benchmark.BOUNDS[spec].copy(), spec
+def load_bounds(spec, linkage="four-bar") -> tuple[np.ndarray, str]:
+    """``"b1"``, ``"b1-wide"`` or a TOML file with a [bounds] table (over "b1"); for the
+    slider-crank ``"b2"`` or a file over "b2"."""
+    kind = of(linkage)
+    if spec in kind.bounds:
+        return kind.bounds[spec].copy(), spec
+    for other in LINKAGE_NAMES if kind.name != "four-bar" else ():  # (the four-bar's message as before)
+        if spec in of(other).bounds:
+            raise UsageError(f"bounds {spec} are the {other}'s; the {kind.name}'s are "
+                             f"{' / '.join(kind.bounds)} or a file with a [bounds] table")
     data = read_toml(spec)
     check_tables(data, str(spec))
     if "bounds" not in data:
-        raise UsageError(f"{spec}: no [bounds] table (or use b1 / b1-wide)")
-    return _bounds_table(data["bounds"], benchmark.BOUNDS["b1"], str(spec)), str(spec)
+        raise UsageError(f"{spec}: no [bounds] table (or use {' / '.join(kind.bounds)})")
+    return (_bounds_table(data["bounds"], kind.bounds[kind.default_bounds], str(spec), kind.design_variables),
+            str(spec))
+
+
+def linkage_of_file(path) -> str:
+    """The linkage a mechanism file's ``[linkage] type`` names ("four-bar" without the table)."""
+    return _linkage_type(read_toml(path), str(path))
+
+
+def _linkage_type(data: dict, where: str) -> str:
+    table = data.get("linkage", {})
+    kind = table.get("type", "four-bar") if isinstance(table, dict) else None
+    if kind not in LINKAGE_NAMES:
+        raise UsageError(f"{where}: [linkage] type must be " + " or ".join(f'"{n}"' for n in LINKAGE_NAMES)
+                         + f", got {kind!r}")
+    return kind
 
 
 def load_mechanism(path) -> Mechanism:
@@ -120,25 +160,32 @@ def load_mechanism(path) -> Mechanism:
     data = read_toml(path)
     where = str(path)
     check_tables(data, where)
+    kind = of(_linkage_type(data, where))
+    four_bar = kind.name == "four-bar"
+    for table in FOUR_BAR_TABLES if not four_bar else ():
+        if table in data:
+            raise UsageError(f"{where}: [{table}] is for the four-bar, not the {kind.name}")
     if "design" not in data or not isinstance(data["design"], dict):
-        raise UsageError(f"{where}: no [design] table with the 16 design variables")
+        raise UsageError(f"{where}: no [design] table with the {len(kind.design_variables)} design variables")
     try:
-        x = as_vector(data["design"])
+        x = kind.as_vector(data["design"])
     except (ValueError, TypeError) as e:  # shape, names or types (as_vector)
         raise UsageError(f"{where}: [design]: {e}") from None
     motion = data.get("motion", {})
     if not isinstance(motion, dict):
-        raise UsageError(f"{where}: [motion] must be a table (e.g. rpm = 300)")
-    rpm = check_rpm(motion.get("rpm", benchmark.RPM), f"{where}: [motion]")
-    warn_implausible(x, where)
+        raise UsageError(f"{where}: [motion] must be a table (e.g. rpm = {kind.rpm:g})")
+    rpm = check_rpm(motion.get("rpm", kind.rpm), f"{where}: [motion]")
+    if four_bar:  # its magnitudes are the four-bar's names
+        warn_implausible(x, where)
     constraints = data.get("constraints", {})
     if not isinstance(constraints, dict):
         raise UsageError(f"{where}: [constraints] must be a table (e.g. min_transmission_angle = 40)")
     limit = check_transmission_limit(constraints.get("min_transmission_angle"), f"{where}: [constraints]")
-    # Unlisted bounds follow the "b1" rules around this design (a non-physical
+    # Unlisted bounds follow the "b1" ("b2") rules around this design (a non-physical
     # design is rejected by validate() before its odd box could matter).
-    bounds = _bounds_table(data.get("bounds", {}), benchmark.box(x, **benchmark.BOX_RULES["b1"]), where)
-    mech = Mechanism(Path(path).stem, x, bounds, where if "bounds" in data else "b1 (scaled)", float(rpm), limit)
+    bounds = _bounds_table(data.get("bounds", {}), kind.box(x), where, kind.design_variables)
+    mech = Mechanism(Path(path).stem, x, bounds, where if "bounds" in data else f"{kind.default_bounds} (scaled)",
+                     float(rpm), limit, kind.name)
     validate(mech, inside=False)
     return mech
 
@@ -153,24 +200,29 @@ def validate(mech: Mechanism, inside: bool = True) -> None:
     optimisation checks it too.
     """
     check_transmission_limit(mech.min_transmission_angle, mech.name)
+    if mech.min_transmission_angle is not None and mech.linkage != "four-bar":
+        raise UsageError(f"{mech.name}: the transmission-angle rule is for the four-bar, not the {mech.linkage}")
     check_rpm(mech.rpm, mech.name)
+    kind = mech.spec
     try:
-        check_design(mech.original, **mech.grid)
+        kind.check_design(mech.original, **mech.grid)
     except InfeasibleDesign as e:
         raise UsageError(f"{mech.name}: original design: {e}") from None
     if not inside:
         return
     lo, hi = mech.bounds[:, 0], mech.bounds[:, 1]
-    for k, name in enumerate(DESIGN_VARIABLES):
+    for k, name in enumerate(kind.design_variables):
         if not lo[k] <= mech.original[k] <= hi[k]:
             unit = " (angles are in radians)" if name.startswith("alpha") else ""
             raise UsageError(f"{mech.name}: original {name} = {mech.original[k]:g} is outside "
                              f"its bounds [{lo[k]:g}, {hi[k]:g}]{unit}")
 
 
-def builtin(bounds="b1") -> Mechanism:
-    """B1 with the named bounds or a bounds file."""
-    box, name = load_bounds(bounds)
-    mech = Mechanism("B1", benchmark.ORIGINAL.copy(), box, name, benchmark.RPM)
+def builtin(bounds=None, linkage="four-bar") -> Mechanism:
+    """B1 with the named bounds or a bounds file (default "b1"); for the slider-crank B2
+    (default "b2")."""
+    kind = of(linkage)
+    box, name = load_bounds(kind.default_bounds if bounds is None else bounds, kind.name)
+    mech = Mechanism(kind.benchmark, kind.original.copy(), box, name, kind.rpm, None, kind.name)
     validate(mech)
     return mech

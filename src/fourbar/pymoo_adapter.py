@@ -88,7 +88,9 @@ class PymooCaseProblem(Problem):
 
     def __init__(self, case_problem: CaseProblem):
         self.case_problem = case_problem
-        self.constrained = can_be_infeasible(case_problem.bounds) or case_problem.min_transmission_angle is not None
+        # the constraint is the four-bar's assembly; another linkage's infeasible designs get PENALTY alone
+        self.constrained = case_problem.mechanism.linkage == "four-bar" and (
+            can_be_infeasible(case_problem.bounds) or case_problem.min_transmission_angle is not None)
         super().__init__(n_var=case_problem.d, n_obj=case_problem.n_obj,
                          n_ieq_constr=1 if self.constrained else 0,
                          xl=case_problem.lower.copy(), xu=case_problem.upper.copy(), vtype=float)

@@ -4,6 +4,9 @@ Ten runs (Cases 1-3 with FA, CS and H-CS-FA on the bounds "b1", and Case 3 with
 H-CS-FA on "b1-wide"), one folder each; finished runs are not run again, so an
 interrupted study resumes. ``table3.md``/``.csv`` give every quantity's percentage
 reduction per run, laid out like the paper's Table 3.
+
+``linkage="slider-crank"``: the same table for B2 (Cases 1-3 with FA, CS and H-CS-FA
+on "b2", and Case 3 by the certified ``convex``, balanced), through the same driver.
 """
 from __future__ import annotations
 
@@ -13,23 +16,33 @@ import sys
 from pathlib import Path
 
 from .archive import DEFAULT_CAP
-from .design import RESPONSES
 from .io import atomic_write_text
+from .linkage import of
 from .mechanism import builtin
 from .run import DEFAULT_ITERATIONS, existing_run, run_identity, run_optimization, termination
 
 __all__ = ["reproduce_runs", "reproduce", "table3"]
 
 
-def reproduce_runs():
-    """The paper's Table 3 columns: (folder, case, algorithm, bounds)."""
+def reproduce_runs(linkage="four-bar"):
+    """The paper's Table 3 columns: (folder, case, algorithm, bounds); for the
+    slider-crank B2's, the last by the certified method (a balanced run, as every
+    run of a ``balanced_only`` algorithm)."""
+    if of(linkage).name == "slider-crank":
+        return [(f"case{c}-{a}", c, a, "b2") for c in (1, 2, 3) for a in ("fa", "cs", "hcsfa")] + \
+            [("case3-convex", 3, "convex", "b2")]
     runs = [(f"case{c}-{a}", c, a, "b1") for c in (1, 2, 3) for a in ("fa", "cs", "hcsfa")]
     runs.append(("case3-hcsfa-b1-wide", 3, "hcsfa", "b1-wide"))
     return runs
 
 
+def _balanced(algorithm: str) -> bool:
+    from .run import _algorithm
+    return bool(getattr(type(_algorithm(algorithm)), "balanced_only", False))
+
+
 def reproduce(out: Path, seed: int, iterations=None, evaluations=None, quiet=True, figures=True,
-              min_transmission_angle=None, force=False):
+              min_transmission_angle=None, force=False, linkage="four-bar"):
     """Run the 10 runs of Table 3 and write table3.md/.csv.
 
     A run folder that holds the same run, finished, is reused (an interrupted study
@@ -37,16 +50,18 @@ def reproduce(out: Path, seed: int, iterations=None, evaluations=None, quiet=Tru
     naming it unless ``force``, which replaces it (:func:`fourbar.run.existing_run`).
     ``min_transmission_angle`` (degrees) puts the transmission-angle rule on every run;
     the reductions stay against the original B1 (which breaks a 40 deg rule).
+    ``linkage="slider-crank"``: B2's runs (:func:`reproduce_runs`).
     """
     if iterations is None and evaluations is None:
         iterations = DEFAULT_ITERATIONS
-    for alg in {alg for _, _, alg, _ in reproduce_runs()}:  # a bad budget: one line, before any run
+    for alg in {alg for _, _, alg, _ in reproduce_runs(linkage)}:  # a bad budget: one line, before any run
         termination(alg, iterations, evaluations)
     out.mkdir(parents=True, exist_ok=True)
     runs = []
-    for folder, case, alg, bounds in reproduce_runs():  # every folder checked before anything runs
-        mech = builtin(bounds).replace(min_transmission_angle=min_transmission_angle)
-        want = run_identity(mech, case, alg, seed, iterations=iterations, evaluations=evaluations)
+    for folder, case, alg, bounds in reproduce_runs(linkage):  # every folder checked before anything runs
+        mech = builtin(bounds, linkage).replace(min_transmission_angle=min_transmission_angle)
+        want = run_identity(mech, case, alg, seed, iterations=iterations, evaluations=evaluations,
+                            balanced=_balanced(alg))
         runs.append((folder, case, alg, mech, existing_run(out / folder, want, DEFAULT_CAP, force)))
     results = []
     for folder, case, alg, mech, done in runs:
@@ -54,7 +69,7 @@ def reproduce(out: Path, seed: int, iterations=None, evaluations=None, quiet=Tru
             if not quiet:
                 print(f"running {folder} ...", file=sys.stderr, flush=True)
             done = run_optimization(mech, case, alg, seed, iterations=iterations, evaluations=evaluations,
-                                    out=out / folder, quiet=quiet, figures=figures)
+                                    out=out / folder, quiet=quiet, figures=figures, balanced=_balanced(alg))
         results.append((folder, done))
     md, table_csv = table3(results)
     atomic_write_text(out / "table3.md", md)
@@ -92,7 +107,8 @@ def _rule_note(results) -> str:
 
 def _column_title(r: dict) -> str:
     from .optim import label
-    return f"Case {r['case']} {label(r['algorithm'])}" + (" (wide)" if r["bounds"] == "b1-wide" else "")
+    return (f"Case {r['case']} {label(r['algorithm'])}" + (" (wide)" if r["bounds"] == "b1-wide" else "")
+            + (" balanced" if r.get("balanced") else ""))
 
 
 def table3(results):
@@ -100,7 +116,9 @@ def table3(results):
 
     ``results`` is a list of (folder, result dict); returns (markdown, csv) texts.
     """
-    lines = ["# Percentage decrease relative to the original design (B1)", "",
+    kind = of(results[0][1].get("linkage") if results else None)
+    RESPONSES = kind.responses  # noqa: N806
+    lines = [f"# Percentage decrease relative to the original design ({kind.benchmark})", "",
              "Bold: the quantities the run's case minimises. Runs by `fourbar reproduce`"
              + _rule_note(results) + ". "
              "Certificate rows: the design's smallest reduction over its case's objectives (D), "
@@ -137,8 +155,10 @@ def table3(results):
 
 def _peak_table(results) -> list:
     """Markdown lines: the peak |f| of each quantity, original and each run's design."""
-    from .design import UNITS
     from .measures import F_J_MEANING
+
+    kind = of(results[0][1].get("linkage") if results else None)
+    RESPONSES, UNITS = kind.responses, kind.units  # noqa: N806
 
     first = next((r for _, r in results if r.get("original_measures")), None)
     if first is None:

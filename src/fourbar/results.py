@@ -14,7 +14,8 @@ in :data:`fourbar.DESIGN_VARIABLES` order, SI units):
 
 ``archive_design`` (k, 16), ``archive_objectives`` (k, m), ``history_evaluations``
 (G+1,) int64, ``history_objectives`` (G+1, m) (inf while nothing was feasible),
-``design_names`` (16,) and ``objective_names`` (m,) strings.
+``design_names`` (16,) and ``objective_names`` (m,) strings. (A slider-crank result,
+``"linkage": "slider-crank"``, has its 12 design variables in place of the 16.)
 """
 from __future__ import annotations
 
@@ -24,7 +25,6 @@ from pathlib import Path
 
 import numpy as np
 
-from .design import DESIGN_VARIABLES
 from .io import atomic_write_bytes, atomic_write_json
 
 __all__ = ["load_result", "write_result", "arrays_path"]
@@ -39,6 +39,9 @@ def arrays_path(json_path) -> Path:
 
 
 def _tables(result: dict) -> dict:
+    from .linkage import of
+
+    DESIGN_VARIABLES = of(result.get("linkage")).design_variables  # noqa: N806  (the result's linkage's)
     names = list(result["objective_names"])
     archive = result.get("archive") or []
     history = result.get("history") or []
@@ -86,7 +89,8 @@ def _fields(z, names) -> dict:
         raise ValueError("the arrays file holds other objectives than its result")
     def val(v):
         return float(v) if np.isfinite(v) else None  # as strict JSON has it
-    archive = [{"design": dict(zip(DESIGN_VARIABLES, map(float, x))),
+    design_names = [str(n) for n in z["design_names"]]  # the run's linkage's
+    archive = [{"design": dict(zip(design_names, map(float, x))),
                 "objectives": {n: val(v) for n, v in zip(names, f)}}
                for x, f in zip(z["archive_design"], z["archive_objectives"])]
     history = [{"evaluations": int(e), **{n: val(v) for n, v in zip(names, f)}}

@@ -9,6 +9,11 @@ the optimised linkage side by side), atomically (:func:`write_run`).
 ``balanced=True`` minimises the largest normalised objective instead (one
 objective, rule ``"scalar"``); the archive still keeps the case's objective vectors.
 Ctrl-C keeps the best result found so far. See ``docs/study.md``.
+
+The driver is the same for every linkage: what differs (design variables,
+responses, kinematic facts, certificate, pictures) comes from the mechanism's
+:class:`fourbar.linkage.Linkage` (``mech.spec``). A result of another linkage than the
+four-bar says so in its ``"linkage"`` field (absent: the four-bar).
 """
 from __future__ import annotations
 
@@ -20,12 +25,10 @@ import numpy as np
 
 from . import __version__
 from .archive import DEFAULT_CAP, ParetoArchive
-from .assembly import kinematic_facts
 from .cases import case_names, case_problem
-from .design import DESIGN_VARIABLES, RESPONSES, as_dict
-from .evaluate import objectives, responses
 from .io import UsageError, atomic_write_json, atomic_write_text, mechanism_toml, write_series_csv
 from .measures import F_J_MEANING, response_measures, series_header
+from .linkage import of
 from .mechanism import Mechanism
 from .progress import ProgressBar
 from .quality import APPROX_SAMPLES, REFERENCE, balanced_ratio, hypervolume, hypervolume_method
@@ -33,6 +36,7 @@ from .results import write_result
 
 __all__ = ["DEFAULT_ITERATIONS", "HV_CHECKPOINTS", "HV_CHECKPOINT_SAMPLES", "RUN_FILES", "termination",
            "run_optimization", "run_settings", "same_run", "run_identity", "existing_run", "reduction_percent",
+           "linkage_field", "bounds_box",
            "write_run"]
 
 DEFAULT_ITERATIONS = 500  # the paper's iter_max
@@ -46,7 +50,9 @@ HV_CHECKPOINT_SAMPLES = 2 ** 13
 #: The fields of a result that say which run it is: a finished run with the same
 #: values (and the same archive cap) need not run again.
 IDENTITY = ("case", "algorithm", "balanced", "seed", "mechanism", "bounds", "bounds_box", "rpm",
-            "min_transmission_angle", "termination", "original_design", "start_design")
+            "min_transmission_angle", "termination", "original_design", "start_design", "linkage")
+#: Identity fields a result may lack, and what their absence means.
+IDENTITY_DEFAULTS = {"balanced": False, "linkage": "four-bar"}
 
 
 #: The files :func:`write_run` writes into a run's folder.
@@ -136,12 +142,12 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
     largest ratio F_j / F_j(original) found, and for NSGA-II the archive's balanced
     member (both at most 1, i.e. no objective worse than the original's).
     """
-    from .counterweights import buildability
     from .mass_distribution import BalancingError
     from .optim import label, minimize
 
     started = time.perf_counter()
-    case_names(case)
+    kind = mech.spec
+    case_names(case, kind)
     if iterations is None and evaluations is None:
         iterations = default_iterations(algorithm)
     term = termination(algorithm, iterations, evaluations)
@@ -152,7 +158,7 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
     problem = case_problem(mech, case, balanced=balanced)
     x0 = _start_design(problem, mech.original if start is None else start)
     try:
-        archive = ParetoArchive(len(problem.objective_names), len(DESIGN_VARIABLES), archive_cap)
+        archive = ParetoArchive(len(problem.objective_names), len(kind.design_variables), archive_cap)
     except ValueError as e:
         raise UsageError(f"archive cap: {e}") from None
     convergence = Convergence(archive)
@@ -182,12 +188,12 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
                          f"({res.evaluations} evaluations, seed {seed}); nothing written")
     result = {**run_settings(mech, problem, algorithm, seed, {"iterations": iterations, "evaluations": evaluations},
                              res.rule),
-              "start_design": None if start is None else as_dict(x0),
+              "start_design": None if start is None else kind.as_dict(x0),
               **_outcome(res, problem, mech), "evaluations": int(res.evaluations), "iterations": int(res.iterations),
               "wall_time_s": wall, "archive_time_s": bookkeeping, "interrupted": bool(res.interrupted),
               "feasible": bool(res.feasible), **_archive_fields(archive, problem, convergence.final),
               "certificate": run_certificate(res, problem, mech),
-              "buildability": buildability(res.x, mech) if res.feasible else None,
+              "buildability": kind.buildability(res.x, mech) if res.feasible else None,
               "convergence": convergence.record(), "history": _history(res, problem),
               "archive": _members(archive, problem)}
     if out is not None:
@@ -200,9 +206,11 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
 
 
 def _start_design(problem, x) -> np.ndarray:
-    """The start design (16,), checked: a real design inside the bounds (one line otherwise)."""
+    """The start design (d,), checked: a real design inside the bounds (one line otherwise)."""
     x = np.asarray(x, dtype=np.float64)
-    for k, name in enumerate(DESIGN_VARIABLES):
+    if x.shape != (problem.d,):
+        raise UsageError(f"start design: {x.size} variables, but a {problem.linkage.name} design has {problem.d}")
+    for k, name in enumerate(problem.names):
         if not problem.lower[k] <= x[k] <= problem.upper[k]:
             raise UsageError(f"start design: {name} = {x[k]:g} is outside its bounds "
                              f"[{problem.lower[k]:g}, {problem.upper[k]:g}]")
@@ -213,26 +221,36 @@ def run_certificate(res, problem, mech) -> dict | None:
     """How far the reported design is from the best mass distribution at its lengths
     (:func:`fourbar.certificate.certificate`); None without a feasible design. A box the
     convex problem cannot represent gives ``{"error": reason}`` instead."""
-    from .certificate import certificate
     from .mass_distribution import BalancingError
 
     if not res.feasible:
         return None
     try:
-        return certificate(res.x, problem.indices, problem.scale, np.column_stack([problem.lower, problem.upper]),
-                           **problem.grid)
+        return mech.spec.certificate(res.x, problem.indices, problem.scale,
+                                     np.column_stack([problem.lower, problem.upper]), problem.grid)
     except BalancingError as e:
         return {"error": str(e)}
 
 
 def run_settings(mech: Mechanism, problem, algorithm: str, seed: int, termination_args: dict, rule: str) -> dict:
     """The fields of a result that describe the run asked for (not its outcome)."""
-    return {"fourbar_version": __version__, "case": problem.case, "objective_names": list(problem.objective_names),
+    return {"fourbar_version": __version__, **linkage_field(mech), "case": problem.case,
+            "objective_names": list(problem.objective_names),
             "algorithm": algorithm, "balanced": problem.balanced, "rule": rule, "seed": seed,
-            "mechanism": mech.name, "bounds": mech.bounds_name,
-            "bounds_box": {n: [float(lo), float(hi)] for n, (lo, hi) in zip(DESIGN_VARIABLES, mech.bounds)},
+            "mechanism": mech.name, "bounds": mech.bounds_name, "bounds_box": bounds_box(mech),
             "rpm": mech.rpm, "min_transmission_angle": mech.min_transmission_angle,
             "termination": dict(termination_args)}
+
+
+def linkage_field(mech: Mechanism) -> dict:
+    """``{"linkage": name}`` for a linkage other than the four-bar; empty for the four-bar
+    (whose results and studies predate the field and read the same without it)."""
+    return {} if mech.linkage == "four-bar" else {"linkage": mech.linkage}
+
+
+def bounds_box(mech: Mechanism) -> dict:
+    """The mechanism's bounds as {name: [low, high]}."""
+    return {n: [float(lo), float(hi)] for n, (lo, hi) in zip(mech.spec.design_variables, mech.bounds)}
 
 
 def same_run(result, want: dict, archive_cap: int | None = None) -> bool:
@@ -245,7 +263,7 @@ def same_run(result, want: dict, archive_cap: int | None = None) -> bool:
         return False
     if archive_cap is not None and (result.get("archive_info") or {}).get("cap") != archive_cap:
         return False
-    return all(result.get(k, False if k == "balanced" else None) == want[k] for k in IDENTITY if k in want)
+    return all(result.get(k, IDENTITY_DEFAULTS.get(k)) == want[k] for k in IDENTITY if k in want)
 
 
 def run_identity(mech: Mechanism, case: int, algorithm: str, seed: int, *, iterations=None, evaluations=None,
@@ -253,12 +271,13 @@ def run_identity(mech: Mechanism, case: int, algorithm: str, seed: int, *, itera
     """The :data:`IDENTITY` fields a run with these arguments will have (for :func:`same_run`)."""
     if iterations is None and evaluations is None:
         iterations = default_iterations(algorithm)
+    kind = mech.spec
     return {"case": int(case), "algorithm": algorithm, "balanced": bool(balanced), "seed": seed,
-            "mechanism": mech.name, "bounds": mech.bounds_name,
-            "bounds_box": {n: [float(lo), float(hi)] for n, (lo, hi) in zip(DESIGN_VARIABLES, mech.bounds)},
+            "mechanism": mech.name, "bounds": mech.bounds_name, "bounds_box": bounds_box(mech),
             "rpm": mech.rpm, "min_transmission_angle": mech.min_transmission_angle,
             "termination": {"iterations": iterations, "evaluations": evaluations},
-            "original_design": as_dict(mech.original), "start_design": None if start is None else as_dict(start)}
+            "original_design": kind.as_dict(mech.original),
+            "start_design": None if start is None else kind.as_dict(start), "linkage": mech.linkage}
 
 
 def existing_run(out, want: dict, archive_cap: int, force: bool = False) -> dict | None:
@@ -298,20 +317,27 @@ def existing_run(out, want: dict, archive_cap: int, force: bool = False) -> dict
     return None
 
 
-def reduction_percent(F, F0) -> dict:
-    """100 (1 - F/F0) per response; (12,) arrays in, dict by name out (None where F0 = 0)."""
-    return {n: (100.0 * (1.0 - f / f0) if f0 > 0 else None) for n, f, f0 in zip(RESPONSES, F, F0)}
+def reduction_percent(F, F0, names=None) -> dict:
+    """100 (1 - F/F0) per response; (12,) arrays in, dict by name out (None where F0 = 0).
+
+    ``names``: the responses (default the four-bar's :data:`fourbar.RESPONSES`)."""
+    names = of(None).responses if names is None else names
+    return {n: (100.0 * (1.0 - f / f0) if f0 > 0 else None) for n, f, f0 in zip(names, F, F0)}
 
 
 def _outcome(res, problem, mech) -> dict:
+    kind = mech.spec
+    names = kind.responses
     F0 = problem.original_objectives
-    F = objectives(res.x, **mech.grid) if res.feasible else np.full(len(RESPONSES), np.inf)
-    measures = response_measures(responses(res.x, **mech.grid)) if res.feasible else None
-    return {"design": as_dict(res.x), "original_design": as_dict(mech.original),
-            "objectives": dict(zip(RESPONSES, map(float, F))), "original_objectives": dict(zip(RESPONSES, map(float, F0))),
-            "reduction_percent": reduction_percent(F, F0),
-            "kinematics": kinematic_facts(res.x), "original_kinematics": kinematic_facts(mech.original),
-            "measures": measures, "original_measures": response_measures(responses(mech.original, **mech.grid)),
+    F = kind.objectives(res.x, **mech.grid) if res.feasible else np.full(len(names), np.inf)
+
+    def measures(x):
+        return response_measures(kind.response_series(x, **mech.grid), names, kind.units)
+    return {"design": kind.as_dict(res.x), "original_design": kind.as_dict(mech.original),
+            "objectives": dict(zip(names, map(float, F))), "original_objectives": dict(zip(names, map(float, F0))),
+            "reduction_percent": reduction_percent(F, F0, names),
+            "kinematics": kind.kinematic_facts(res.x), "original_kinematics": kind.kinematic_facts(mech.original),
+            "measures": measures(res.x) if res.feasible else None, "original_measures": measures(mech.original),
             "measures_info": F_J_MEANING + "; peak = max |f| over the samples, rms over one revolution"}
 
 
@@ -325,6 +351,7 @@ def _history(res, problem) -> list:
 
 
 def _members(archive, problem) -> list:
+    as_dict = problem.linkage.as_dict
     return [{"design": as_dict(x), "objectives": {n: float(v) for n, v in zip(problem.objective_names, f * problem.scale)}}
             for x, f in zip(archive.X, archive.F)]
 
@@ -336,7 +363,7 @@ def _archive_fields(archive, problem, known: tuple[int, float] | None = None) ->
     balanced_member = None
     if members:
         k = archive.balanced_index()
-        balanced_member = {"design": as_dict(archive.X[k]),
+        balanced_member = {"design": problem.linkage.as_dict(archive.X[k]),
                            "objectives": {n: float(v) for n, v in zip(problem.objective_names,
                                                                       archive.F[k] * problem.scale)}}
     if known is not None and known[0] == archive.offered:  # nothing offered since the last checkpoint
@@ -355,11 +382,13 @@ def _write_design_files(out: Path, result: dict, mech: Mechanism, x: np.ndarray)
     rpm and rule: ``fourbar optimize --mechanism`` goes on from there)."""
     from .optim import label
 
-    atomic_write_json(out / "design.json", as_dict(x))
+    kind = mech.spec
+    atomic_write_json(out / "design.json", kind.as_dict(x))
     comment = (f"The optimised design of fourbar optimize (case {result['case']}, {label(result['algorithm'])}"
                f"{', balanced' if result.get('balanced') else ''}, seed {result['seed']}) on {mech.name},\n"
                f"with the run's bounds ({mech.bounds_name}) and motion.")
-    atomic_write_text(out / "mechanism.toml", mechanism_toml(x, mech.bounds, mech.rpm, mech.rule, comment))
+    atomic_write_text(out / "mechanism.toml", mechanism_toml(x, mech.bounds, mech.rpm, mech.rule, comment,
+                                                             kind.design_variables, kind.name))
 
 
 def write_run(out: Path, result: dict, mech: Mechanism, figures=True, started=None):
@@ -373,23 +402,24 @@ def write_run(out: Path, result: dict, mech: Mechanism, figures=True, started=No
     from .optim import label
 
     out.mkdir(parents=True, exist_ok=True)
-    x = np.array([result["design"][n] for n in DESIGN_VARIABLES])
-    s_opt = responses(x, **mech.grid)
-    s_orig = responses(mech.original, **mech.grid)
-    cols = ["t", "theta1", "theta2", "theta3", *RESPONSES]
+    kind = mech.spec
+    x = np.array([result["design"][n] for n in kind.design_variables])
+    s_opt = kind.response_series(x, **mech.grid)
+    s_orig = kind.response_series(mech.original, **mech.grid)
+    cols = ["t", "theta1", *kind.kinematics, *kind.responses]
     series = {c: s_opt[c] for c in cols}
     series.update({f"original_{c}": s_orig[c] for c in cols[2:]})
     cols += [f"original_{c}" for c in cols[2:]]
-    write_series_csv(out / "responses.csv", series, cols, header=[series_header(c) for c in cols])
+    write_series_csv(out / "responses.csv", series, cols, header=[series_header(c, kind.series_units) for c in cols])
     _write_design_files(out, result, mech, x)
     if figures:
-        from .drawing import comparison_figure
-        from .plots import convergence_figure, responses_figure
+        from .plots import convergence_figure
         title = (f"Case {result['case']}, {label(result['algorithm'])}"
                  f"{' balanced' if result.get('balanced') else ''}, seed {result['seed']}"
                  f" ({mech.name}, {mech.rpm:g} rpm, bounds {result['bounds']})")
-        responses_figure(out / "responses.png", [("original", s_orig), ("optimised", s_opt)], title=title)
-        comparison_figure(out / "mechanism.png", [("original", mech.original), ("optimised", x)], 0.0, title=title)
+        kind.responses_figure(out / "responses.png", [("original", s_orig), ("optimised", s_opt)], title=title)
+        kind.comparison_figure(out / "mechanism.png", [("original", mech.original), ("optimised", x)], 0.0,
+                               title=title)
         names = result["objective_names"]
         ev = np.array([h["evaluations"] for h in result["history"]])
         H = np.array([[h[n] for n in names] for h in result["history"]])
