@@ -45,9 +45,12 @@ def reduction_metric(objective: str) -> str:
     return f"{objective} reduction %"
 
 
-def case_metrics(case: int) -> tuple[str, ...]:
-    """The names of every per-run number compared in a case; larger is better for all."""
-    return HEADLINE_METRICS + tuple(reduction_metric(n) for n in CASES[case])
+def case_metrics(case: int, objectives=None) -> tuple[str, ...]:
+    """The names of every per-run number compared in a case; larger is better for all.
+
+    ``objectives``: the case's objective names (default the four-bar's; a study of
+    another linkage passes its runs' ``objective_names``)."""
+    return HEADLINE_METRICS + tuple(reduction_metric(n) for n in (CASES[case] if objectives is None else objectives))
 
 
 def run_metrics(result: dict) -> dict[str, float]:
@@ -135,7 +138,7 @@ class CaseAnalysis:
 
     @property
     def metrics(self) -> tuple[str, ...]:
-        return case_metrics(self.case)
+        return case_metrics(self.case, self.objectives)
 
     @property
     def algorithms(self) -> tuple[str, ...]:
@@ -189,7 +192,8 @@ def group_runs(results) -> dict[int, tuple[RunGroup, ...]]:
                           key=lambda r: r["seed"])
             if runs:
                 per_run = [run_metrics(r) for r in runs]
-                values = {m: np.array([v[m] for v in per_run], dtype=np.float64) for m in case_metrics(case)}
+                metrics = case_metrics(case, runs[0]["objective_names"])
+                values = {m: np.array([v[m] for v in per_run], dtype=np.float64) for m in metrics}
                 groups.append(RunGroup(case, algorithm, tuple(runs), values))
         grouped[case] = tuple(groups)
     return grouped
@@ -205,7 +209,8 @@ def _highest_median(summaries, metric) -> tuple[str, ...]:
 
 def analyse_case(case, groups, reference=REFERENCE_ALGORITHM, alpha=ALPHA) -> CaseAnalysis:
     """Summaries and the Holm family of tests (``reference`` against each other algorithm) of one case."""
-    metrics = case_metrics(case)
+    objectives = tuple(groups[0].runs[0]["objective_names"]) if groups else tuple(CASES[case])
+    metrics = case_metrics(case, objectives)
     summaries = tuple(MetricSummary(case, g.algorithm, m, len(g.runs), *quartiles(g.values[m]))
                       for g in groups for m in metrics)
     by_algorithm = {g.algorithm: g for g in groups}
@@ -218,7 +223,7 @@ def analyse_case(case, groups, reference=REFERENCE_ALGORITHM, alpha=ALPHA) -> Ca
         floors = [smallest_p(len(ref.runs), len(other.runs)) for other in others]
     floor = min(floors) if floors else np.nan
     floor_holm = min(1.0, len(comparisons) * floor) if floors else np.nan
-    return CaseAnalysis(case=case, objectives=tuple(CASES[case]), groups=tuple(groups), summaries=summaries,
+    return CaseAnalysis(case=case, objectives=objectives, groups=tuple(groups), summaries=summaries,
                         comparisons=tuple(comparisons),
                         highest_median={m: _highest_median(summaries, m) for m in metrics},
                         smallest_p=floor, smallest_p_holm=floor_holm)
@@ -236,7 +241,8 @@ def analyse(results, settings=None, reference=REFERENCE_ALGORITHM, alpha=ALPHA) 
         seeds=tuple(sorted({r["seed"] for r in results})),
         budget=int(settings.get("evaluations") or max((r["evaluations"] for r in results), default=1)),
         balanced=bool(settings.get("balanced", any(r.get("balanced") for r in results))),
-        mechanism=str(settings.get("mechanism", first.get("mechanism", "?"))),
+        mechanism=str(settings.get("mechanism", first.get("mechanism", "?")))
+        + (lambda k: "" if k == "four-bar" else f" ({k})")(settings.get("linkage", first.get("linkage", "four-bar"))),
         bounds=str(settings.get("bounds", first.get("bounds", "?"))),
         reference=reference, alpha=alpha)
 
@@ -558,7 +564,7 @@ def exact_front_lines(study: StudyAnalysis, points: int = 21) -> list[str]:
         return []
     runs = [r for g in case.groups for r in g.runs]
     box = runs[0].get("bounds_box") if runs else None
-    if not box or any(box[n][0] != box[n][1] for n in ("L1", "L2", "L3", "L4")):
+    if not box or any(n not in box or box[n][0] != box[n][1] for n in ("L1", "L2", "L3", "L4")):  # four-bar's
         return []
     from .design import DESIGN_VARIABLES, RESPONSES
     from .evaluate import grid_for

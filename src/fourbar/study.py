@@ -9,7 +9,9 @@ cluster given by its scheduler address. The client writes each finished run to
 so the workers need no shared file system and an interrupted (even killed) study
 loses only the runs in flight; a rerun of the same command skips the runs already
 there. ``DIR/study.json`` holds the settings that every run of the folder shares
-(budget, mode, mechanism, archive cap); a command with other settings is refused.
+(budget, mode, mechanism, archive cap, and the linkage when it is not the four-bar);
+a command with other settings is refused. Every linkage runs through the same driver
+(a slider-crank study: ``mech`` from ``builtin(linkage="slider-crank")``).
 At the end ``DIR/report.md`` and ``DIR/figures/`` are written (:mod:`fourbar.report`).
 See ``docs/study.md``.
 """
@@ -25,12 +27,11 @@ from pathlib import Path
 
 from .archive import DEFAULT_CAP
 from .cases import case_names
-from .design import DESIGN_VARIABLES, as_dict
 from .io import UsageError, atomic_write_json
 from .mechanism import Mechanism, builtin
 from .progress import ProgressBar
 from .results import load_result, write_result
-from .run import run_optimization, same_run, termination
+from .run import bounds_box, linkage_field, run_optimization, same_run, termination
 
 #: The paper's CS budget: 25 nests + 500 generations x 50.
 DEFAULT_EVALUATIONS = 25025
@@ -69,13 +70,13 @@ def study_settings(mech: Mechanism, evaluations: int, balanced: bool, archive_ca
             "bounds": mech.bounds_name, "rpm": float(mech.rpm), "archive_cap": int(archive_cap),
             "min_transmission_angle": mech.min_transmission_angle,
             # the numbers, not only the file names: an edited mechanism file is another study
-            "original_design": as_dict(mech.original),
-            "bounds_box": {n: [float(lo), float(hi)] for n, (lo, hi) in zip(DESIGN_VARIABLES, mech.bounds)}}
+            "original_design": mech.spec.as_dict(mech.original), "bounds_box": bounds_box(mech),
+            **linkage_field(mech)}
 
 
 def matches(result: dict, case: int, algorithm: str, seed: int, settings: dict) -> bool:
     """Is ``result`` the finished run (case, algorithm, seed) of a study with ``settings``?"""
-    want = {**settings, "case": case, "algorithm": algorithm, "seed": seed,
+    want = {"linkage": "four-bar", **settings, "case": case, "algorithm": algorithm, "seed": seed,
             "termination": {"iterations": None, "evaluations": settings["evaluations"]}}
     return same_run(result, want, settings["archive_cap"])
 
@@ -136,7 +137,7 @@ def run_study(out: str | Path, cases: Sequence[int] = (1, 2, 3),
     out = Path(out)
     mech = mech or builtin("b1")
     for c in cases:
-        case_names(c)
+        case_names(c, mech.linkage)
     seed_list = list(range(1, seeds + 1)) if isinstance(seeds, int) else list(seeds)
     if not seed_list:
         raise UsageError("no seeds")
