@@ -22,7 +22,7 @@ from numpy.typing import ArrayLike
 from .design import RESPONSES
 from .evaluate import objectives
 from .io import UsageError
-from .linkage import of
+from .linkage import Linkage, of
 from .mechanism import Mechanism, validate
 from .optim import Problem
 from .quality import worst_ratios
@@ -37,7 +37,7 @@ CASES = {
 }
 
 
-def case_names(case: int, linkage=None) -> tuple[str, ...]:
+def case_names(case: int, linkage: Any = None) -> tuple[str, ...]:
     """Names of the case's objectives (of the four-bar, or of ``linkage``: a name or a
     :class:`fourbar.linkage.Linkage`); :class:`UsageError` (a ValueError) for an unknown case."""
     cases = of(linkage).cases
@@ -46,7 +46,7 @@ def case_names(case: int, linkage=None) -> tuple[str, ...]:
     return cases[int(case)]
 
 
-def case_indices(case: int, linkage=None) -> np.ndarray:
+def case_indices(case: int, linkage: Any = None) -> np.ndarray:
     """Positions of the case's objectives in :data:`fourbar.RESPONSES` (the linkage's), shape (m,)."""
     return np.array([of(linkage).responses.index(n) for n in case_names(case, linkage)])
 
@@ -107,13 +107,13 @@ class CaseProblem(Problem):
         super().__init__(mech.bounds[:, 0], mech.bounds[:, 1], self._evaluate_case, n_obj,
                          self.linkage.design_variables)
 
-    def _objectives(self, X, **grid):
+    def _objectives(self, X: np.ndarray, **grid: Any) -> np.ndarray:
         """F_j of designs: :func:`fourbar.objectives` (this module's, for the four-bar), or
         the linkage's."""
         return objectives(X, **grid) if self.mechanism.linkage == "four-bar" else self.linkage.objectives(X, **grid)
 
     @property
-    def linkage(self):
+    def linkage(self) -> Linkage:
         """The mechanism's :class:`fourbar.linkage.Linkage` (not stored: the problem pickles)."""
         return self.mechanism.spec
 
