@@ -47,7 +47,7 @@ BAD = [
     (["simulate", "--design", "{json}", "--mechanism", "{json}"], "give --design or --mechanism, not both"),
     # draw
     (["draw", "--angle", "nan"], "argument --angle"),
-    (["draw", "--frames", "0"], "argument --frames: must be a positive integer"),
+    (["draw", "--frames", "1"], "argument --frames: must be an integer >= 2"),
     (["draw", "--frames", "100000"], "argument --frames: must be an integer <= 3600"),
     (["draw", "--frames", "2.5"], "argument --frames: invalid int value"),
     (["draw", "--rpm", "-1"], "argument --rpm"),

@@ -87,7 +87,7 @@ def test_draw_defaults_to_b1_and_mechanism_png(capsys, tmp_path, monkeypatch, sp
     (["--out", "m.jpg2"], "--out must end in"),
     (["--animate", "m.png"], "--animate must end in .gif"),
     (["--angle", "inf"], "must be a finite number"),
-    (["--frames", "0"], "must be a positive integer"),
+    (["--frames", "1"], "must be an integer >= 2"),
     (["--rpm", "-3"], "must be a positive number"),
     (["nothere.json"], "result file not found"),
     (["."], "is a folder"),

@@ -71,6 +71,10 @@ def _at_most(hi):
     return check
 
 
+def _frames(text):
+    return _integer(text, 2, MAX_FRAMES)  # one revolution needs two pictures
+
+
 def _rpm(text):
     from .io import RPM_RANGE
 
@@ -208,9 +212,12 @@ def _slider_mechanism(args):
 
 
 def _simulate_slider(args):
+    from . import plots
     from . import slider_crank as sc
     from .io import write_series_csv
 
+    _output_file(args.csv, "--csv")
+    _output_file(args.plot, "--plot")
     mech = _slider_mechanism(args)
     rpm = mech.rpm if args.rpm is None else args.rpm
     grid = sc.grid_for(rpm)
@@ -225,11 +232,15 @@ def _simulate_slider(args):
     for j, n in enumerate(sc.RESPONSES):
         print(f"{n:8s} {F[j]:12.6g} {abs(series[n]).max():12.6g} {sc.UNITS[n]}")
     print("(F_j = sqrt(sum_i f_j(t_i)^2) / 200, the paper's eq. 51; peak = max |f| over the samples)")
+    label = f"slider-crank {mech.name}"
     if args.csv:
-        write_series_csv(args.csv, series, ["t", "theta1", "theta2", "xB", *sc.RESPONSES])
-        print(f"wrote {args.csv}")
+        cols = ["t", "theta1", "theta2", "xB", "omega2", "vB", "epsilon2", "aB", *sc.RESPONSES]
+        write_series_csv(args.csv, series, cols, header=[f"{c} [{sc.SERIES_UNITS[c]}]" for c in cols])
+        print(f"wrote {args.csv} ({label}, {rpm:g} rpm)")
     if args.plot:
-        raise UsageError("--plot is not available for the slider-crank yet")
+        plots.responses_figure(args.plot, [(label, series)], title=f"{label}, {rpm:g} rpm",
+                               linkage="slider-crank")
+        print(f"wrote {args.plot}")
     return 0
 
 
@@ -308,26 +319,55 @@ def _designs_to_draw(args):
     return [(label, x)], rpm, label
 
 
-def _draw_slider(args):
-    import json
+def _slider_result(path):
+    """([("original", x0), ("optimised", x)], rpm or None, name) of a slider-crank result.json."""
+    import numpy as np
 
+    from . import slider_crank as sc
+    from .io import _read_json
+
+    path, r = _read_json(path, "result")
+    try:
+        designs = [(k, np.array([float(r[f][n]) for n in sc.DESIGN_VARIABLES]))
+                   for k, f in (("original", "original_design"), ("optimised", "design"))]
+        rpm = None if r.get("rpm") is None else float(r["rpm"])
+    except (ValueError, KeyError, TypeError) as e:
+        raise UsageError(f"{path}: not a slider-crank result.json (no {e})") from None
+    return designs, rpm, str(r.get("mechanism", path))
+
+
+def _is_slider_result(path) -> bool:
+    """A result.json (or its folder) that says ``"linkage": "slider-crank"``."""
+    from .io import _read_json
+
+    return isinstance(data := _read_json(path, "result")[1], dict) and data.get("linkage") == "slider-crank"
+
+
+def _draw_slider(args, out):
+    from . import slider_crank as sc
     from . import slider_drawing
 
-    if args.animate:
-        raise UsageError("--animate is not available for the slider-crank yet")
+    if args.result and (args.mechanism or args.design):
+        raise UsageError("give one of RESULT.json, --mechanism or --design")
     if args.result:
-        from . import slider_crank as sc
-        try:
-            r = json.loads(Path(args.result).read_text())
-            designs = [(k, [float(r[f][n]) for n in sc.DESIGN_VARIABLES])
-                       for k, f in (("original", "original_design"), ("optimised", "design"))]
-        except (OSError, ValueError, KeyError, TypeError) as e:
-            raise UsageError(f"{args.result}: not a slider-crank result.json ({e})") from None
+        designs, rpm, name = _slider_result(args.result)
     else:
-        designs = [("original", _slider_mechanism(args).original)]
-    out = Path(args.out or "mechanism.png")
-    slider_drawing.figure(out, designs, math.radians(args.angle), title="slider-crank")
-    print(f"wrote {out}")
+        mech = _slider_mechanism(args)
+        designs, rpm, name = [(mech.name, mech.original)], mech.rpm, f"slider-crank {mech.name}"
+    rpm = args.rpm if args.rpm is not None else (sc.RPM if rpm is None else rpm)
+    print(f"{name} at {rpm:g} rpm, crank at {args.angle:g} deg")
+    for label, x in designs:  # one line on why not
+        try:
+            sc.responses(x, **sc.grid_for(rpm, samples=2))
+        except ValueError as e:
+            raise UsageError(f"{label}: {e}") from None
+    if out is not None:
+        slider_drawing.figure(out, designs, math.radians(args.angle), title=f"{name}, {rpm:g} rpm")
+        print(f"wrote {out}")
+    if args.animate:
+        slider_drawing.animate_revolution(args.animate, designs, rpm=rpm, frames=args.frames)
+        what = " and ".join(label for label, _ in designs)
+        print(f"wrote {args.animate} ({what}, {args.frames} frames, {rpm:g} rpm)")
     return 0
 
 
@@ -335,8 +375,6 @@ def cmd_draw(args):
     from . import drawing, evaluate
     from .assembly import facts_line, kinematic_facts
 
-    if _is_slider(args):
-        return _draw_slider(args)
     out = Path(args.out) if args.out else (None if args.animate else Path("mechanism.png"))
     if out is not None and out.suffix.lower() not in _PICTURE_SUFFIXES:
         raise UsageError(f"--out must end in {', '.join(_PICTURE_SUFFIXES)}, got {out.name!r}")
@@ -344,6 +382,11 @@ def cmd_draw(args):
         raise UsageError(f"--animate must end in .gif, got {Path(args.animate).name!r}")
     _output_file(out, "--out")
     _output_file(args.animate, "--animate")
+    slider_result = bool(args.result) and _is_slider_result(args.result)
+    if slider_result and args.linkage == "four-bar":
+        raise UsageError(f"{args.result} is a slider-crank result but --linkage says four-bar")
+    if slider_result or _is_slider(args):
+        return _draw_slider(args, out)
     designs, rpm, name = _designs_to_draw(args)
     print(f"{name} at {rpm:g} rpm, crank at {args.angle:g} deg")
     for label, x in designs:
@@ -565,8 +608,8 @@ def _add_draw(sub):
                    "unless only --animate is given)")
     d.add_argument("--animate", metavar="FILE.gif",
                    help="a GIF of one revolution (the optimised design for a result), shaking force at O1")
-    d.add_argument("--frames", type=_at_most(MAX_FRAMES), default=72,
-                   help=f"frames of the GIF (default 72, at most {MAX_FRAMES})")
+    d.add_argument("--frames", type=_frames, default=72,
+                   help=f"frames of the GIF (default 72, at least 2, at most {MAX_FRAMES})")
     _add_linkage(d)
     d.add_argument("--rpm", type=_rpm, help="crank speed for the shaking force (default the "
                    "result's or mechanism's, else 300)")

@@ -7,16 +7,14 @@ carry gids (``link1 link2 link3 ground pivots joints arm1..3 C1..C3 shaking``)
 for the same purpose.  matplotlib is imported lazily and draws off-screen.
 """
 import math
-import os
-import tempfile
-from pathlib import Path
 
 import numpy as np
 
+from . import animation
 from .assembly import positions
 from .design import as_vector
 from .evaluate import G, grid_for, responses
-from .io import atomic_savefig, user_file_mode
+from .io import atomic_savefig
 
 __all__ = ["draw_linkage", "linkage_figure", "comparison_figure", "animate_revolution"]
 
@@ -167,7 +165,7 @@ def _revolution(x, rpm, frames, g):
 def animate_revolution(path, x, *, rpm=300.0, frames=72, fps=24, dpi=80, g=G, reference=None) -> dict:
     """Write a GIF of one revolution of ``x``, the shaking force an arrow at O1.
 
-    Written with matplotlib's Pillow writer (no external program), atomically.
+    Written by :func:`fourbar.animation.write_revolution` (Pillow, atomically).
 
     Parameters
     ----------
@@ -187,56 +185,32 @@ def animate_revolution(path, x, *, rpm=300.0, frames=72, fps=24, dpi=80, g=G, re
     dict
         ``theta1`` (frames,) rad; ``O1 .. C3`` (frames, 2) m, the drawn points;
         ``F_sh`` (frames, 2) N, the drawn force; ``arrow_scale`` m per N (the arrow
-        of frame k runs from O1 to O1 + arrow_scale * F_sh[k]).
+        of frame k runs from O1 to O1 + arrow_scale * F_sh[k]); ``drawn``: per frame
+        {gid: data} as the artists held it; ``artists`` (the last frame).
     """
-    from matplotlib.animation import FuncAnimation, PillowWriter
-    if not (isinstance(frames, (int, np.integer)) and frames >= 2):
-        raise ValueError(f"frames must be an integer >= 2, got {frames!r}")
+    frames = animation.frame_count(frames)
     plt = _pyplot()
     v = as_vector(x)
-    th, p, F = _revolution(v, rpm, int(frames), g)
+    th, p, F = _revolution(v, rpm, frames, g)
     x0, x1, y0, y1 = _extent([v])
-    Fr = F if reference is None else _revolution(as_vector(reference), rpm, int(frames), g)[2]
-    fmax = float(np.max(np.hypot(Fr[:, 0], Fr[:, 1])))
-    scale = 0.4 * v[3] / fmax if fmax > 0 else 0.0
+    Fr = F if reference is None else _revolution(as_vector(reference), rpm, frames, g)[2]
+    scale = animation.arrow_scale(Fr, 0.4 * v[3])
     fig, ax = plt.subplots(figsize=(6, 5))
-    drawn = draw_linkage(ax, v, th[0], names=False)
-    art = drawn["artists"]
-    arrow = ax.quiver([0.0], [0.0], [scale * F[0, 0]], [scale * F[0, 1]], angles="xy",
-                      scale_units="xy", scale=1.0, color="C3", width=0.008, gid="shaking", zorder=7)
+    art = draw_linkage(ax, v, th[0], names=False)["artists"]
     ax.set_xlim(min(x0, -0.45 * v[3]), max(x1, 0.45 * v[3]))
     ax.set_ylim(min(y0, -0.45 * v[3]), max(y1, 0.45 * v[3]))
-    text = ax.set_title("")
 
-    def update(k):
+    def move(k):
         q = _at(p, k)
         for gid, a, b in _LINKS + _ARMS:
             art[gid].set_data(*np.array([q[a], q[b]]).T)
         art["joints"].set_data(*np.array([q["O1"], q["O2"], q["O3"], q["O4"]]).T)
         for c in (1, 2, 3):
             art[f"C{c}"].set_data([q[f"C{c}"][0]], [q[f"C{c}"][1]])
-        arrow.set_UVC([scale * F[k, 0]], [scale * F[k, 1]])
-        text.set_text(f"theta1 = {np.degrees(th[k]):5.1f} deg   |F_sh| = "
-                      f"{np.hypot(*F[k]):8.2f} N  (at {rpm:g} rpm)")
-        return [*art.values(), arrow, text]
+        return art
 
-    anim = FuncAnimation(fig, update, frames=len(th), blit=False)
-    _atomic_animation(anim, Path(path), PillowWriter(fps=fps), dpi)
+    (view,) = animation.write_revolution(path, fig, [animation.Panel(ax, move, th, F)], scale,
+                                         rpm=rpm, fps=fps, dpi=dpi)
     plt.close(fig)
     return {"theta1": th, **{n: p[n] for n in _POINTS}, "F_sh": F, "arrow_scale": scale,
-            "artists": {**art, "shaking": arrow}}
-
-
-def _atomic_animation(anim, path, writer, dpi):
-    """anim.save through a temporary file beside ``path``, then rename; the user's umask."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
-    os.close(fd)
-    try:
-        anim.save(tmp, writer=writer, dpi=dpi)
-        os.chmod(tmp, user_file_mode())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+            "drawn": view["drawn"], "artists": {**art, "shaking": view["arrow"]}}

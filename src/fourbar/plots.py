@@ -4,12 +4,21 @@ import numpy as np
 
 from .io import atomic_savefig
 
-_PANELS = (
-    ("Ground joints O1, O4", ("X_O1", "Y_O1", "X_O4", "Y_O4"), "force [N]"),
-    ("Moving joints O2, O3", ("X_O2", "Y_O2", "X_O3", "Y_O3"), "force [N]"),
-    ("Shaking force", ("F_shx", "F_shy"), "force [N]"),
-    ("Shaking moment and driving torque", ("M_sh", "M1"), "moment [N m]"),
-)
+#: The 2 x 2 panels of :func:`responses_figure` per linkage: (heading, responses, unit).
+PANELS = {
+    "four-bar": (
+        ("Ground joints O1, O4", ("X_O1", "Y_O1", "X_O4", "Y_O4"), "force [N]"),
+        ("Moving joints O2, O3", ("X_O2", "Y_O2", "X_O3", "Y_O3"), "force [N]"),
+        ("Shaking force", ("F_shx", "F_shy"), "force [N]"),
+        ("Shaking moment and driving torque", ("M_sh", "M1"), "moment [N m]"),
+    ),
+    "slider-crank": (
+        ("Ground: joint O1 and the guide's force N", ("X_O1", "Y_O1", "N"), "force [N]"),
+        ("Moving joints A, B", ("X_A", "Y_A", "X_B", "Y_B"), "force [N]"),
+        ("Shaking force", ("F_shx", "F_shy"), "force [N]"),
+        ("Shaking moment and driving torque", ("M_sh", "M1"), "moment [N m]"),
+    ),
+}
 
 
 def _pyplot():
@@ -30,26 +39,39 @@ def _finish(plt, fig, path, title=None, unused_axes=()):
     plt.close(fig)
 
 
-def responses_figure(path, runs, title=None):
-    """Plot the 12 responses against the crank angle.
+def responses_figure(path, runs, title=None, linkage=None) -> dict:
+    """Plot the responses against the crank angle, in the 2 x 2 :data:`PANELS`.
 
     Parameters
     ----------
     path : str or Path
         Output image (PNG).
     runs : list of (label, series)
-        ``series`` as returned by :func:`fourbar.responses`; the first run is drawn
-        dashed when several are given (the original design), the others solid.
+        ``series`` as returned by :func:`fourbar.responses` (or the slider-crank's
+        :func:`fourbar.slider_crank.responses`); the first run is drawn dashed when
+        several are given (the original design), the others solid.
+    linkage : "four-bar" or "slider-crank", optional
+        The panels; by default the linkage whose responses the series hold.
+
+    Returns
+    -------
+    dict
+        ``(response, label) -> (theta1 in deg, values in N or N m)``, each (samples,),
+        as the plotted lines hold them.
     """
     plt = _pyplot()
+    if linkage is None:
+        linkage = "slider-crank" if "N" in runs[0][1] else "four-bar"
     fig, axes = plt.subplots(2, 2, figsize=(12, 8), sharex=True)
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for ax, (heading, names, unit) in zip(axes.flat, _PANELS):
+    drawn = {}
+    for ax, (heading, names, unit) in zip(axes.flat, PANELS[linkage]):
         for k, name in enumerate(names):
             for r, (label, s) in enumerate(runs):
                 style = "--" if (len(runs) > 1 and r == 0) else "-"
-                ax.plot(np.degrees(s["theta1"]), s[name], style, color=colours[k % len(colours)],
-                        lw=1.2, label=f"{name} ({label})" if len(runs) > 1 else name)
+                (line,) = ax.plot(np.degrees(s["theta1"]), s[name], style, color=colours[k % len(colours)],
+                                  lw=1.2, label=f"{name} ({label})" if len(runs) > 1 else name)
+                drawn[name, label] = (np.array(line.get_xdata()), np.array(line.get_ydata()))
         ax.set_title(heading)
         ax.set_ylabel(unit)
         ax.grid(alpha=0.3)
@@ -57,6 +79,7 @@ def responses_figure(path, runs, title=None):
     for ax in axes[1]:
         ax.set_xlabel("crank angle theta1 [deg]")
     _finish(plt, fig, path, title)
+    return drawn
 
 
 def convergence_figure(path, evaluations, history, names, original=None, title=None):

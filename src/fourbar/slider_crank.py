@@ -32,6 +32,9 @@ _IDX = {n: k for k, n in enumerate(DESIGN_VARIABLES)}
 UNITS = {**{n: "m" for n in ("L1", "L2", "e", "d1", "d2")}, "alpha1": "rad", "alpha2": "rad",
          **{n: "kg" for n in ("m1", "m2", "m3")}, "J1": "kg m^2", "J2": "kg m^2",
          **{n: "N" for n in RESPONSES}, "M1": "N m", "M_sh": "N m"}
+#: Units of the time series of :func:`responses` (e.g. CSV headers).
+SERIES_UNITS = {"t": "s", "theta1": "rad", "theta2": "rad", "xB": "m", "omega2": "rad/s", "vB": "m/s",
+                "epsilon2": "rad/s^2", "aB": "m/s^2", **{n: UNITS[n] for n in RESPONSES}}
 
 
 def b2_bounds(original=ORIGINAL) -> np.ndarray:
