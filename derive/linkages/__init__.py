@@ -31,6 +31,10 @@ Closure
 Regressor
     ``LINKS``: (m, d, alpha, J) of each rigid link; ``FIXED_MASSES``: masses that
     are not design variables of the balancing (their column is a constant term).
+Document
+    ``DOC``: the equations file's name and wording, the TeX names of the responses,
+    which mass centres it lists, TeX names of the linkage's own state symbols
+    (:func:`derive.render.render_equations`, one template for every linkage).
 """
 from . import fourbar, slider_crank
 

@@ -79,3 +79,22 @@ KIN_DOC = ("th2, th3\n    (rad, in (-pi, pi]), dth2, dth3 (rad/s), ddth2, ddth3 
 
 LINKS = ((m1, d1, alpha1, J1), (m2, d2, alpha2, J2), (m3, d3, alpha3, J3))
 FIXED_MASSES = ()
+
+#: The equations document (generated/equations.md): its wording, the TeX names of the
+#: responses and which mass-centre accelerations it lists (key, TeX subscript).
+DOC = {
+    "file": "equations.md",
+    "title": "Derived equations",
+    "intro": "`docs/derivation.md` for the steps, and for where it differs from the paper's text).",
+    "symbols": ("link angles $\\theta_p$ (absolute, from $+x$), their rates\n"
+                "$\\dot\\theta_p$, $\\ddot\\theta_p$"),
+    "branch": "the assembly branch (O3 on the left of O2 -> O4)",
+    "cut_heading": "Force at $O_3$ (paper's eqs. 23-24)",
+    "multipliers_heading": "Multipliers (paper's eqs. 25-34)",
+    "reactions_heading": "Reactions at $O_1$, $O_2$, $O_4$ and the driving torque (eqs. 35-40)",
+    "tex": {"X_O1": "X_{O_1}", "Y_O1": "Y_{O_1}", "X_O2": "X_{O_2}", "Y_O2": "Y_{O_2}",
+            "X_O3": "X_{O_3}", "Y_O3": "Y_{O_3}", "X_O4": "X_{O_4}", "Y_O4": "Y_{O_4}",
+            "M1": "M_1", "F_shx": "F_{sh,x}", "F_shy": "F_{sh,y}", "M_sh": "M_{sh}"},
+    "points": (("C1", "C_1"), ("C2", "C_2"), ("C3", "C_3")),
+    "symbol_names": {},
+}

@@ -114,3 +114,24 @@ def rates():
 
 LINKS = ((m1, d1, alpha1, J1), (m2, d2, alpha2, J2))
 FIXED_MASSES = (m3,)
+
+#: The equations document (generated/slider_crank_equations.md), as the four-bar's DOC.
+DOC = {
+    "file": NAME + "_equations.md",
+    "title": "Derived equations of the offset slider-crank",
+    "intro": ("`docs/derivation.md` for the steps, and `docs/slider_crank.md` for what changes from\n"
+              "the four-bar)."),
+    "symbols": ("crank and rod angles $\\theta_1$, $\\theta_2$ (absolute, from $+x$), the slider's\n"
+                "position $x_B$ along the guide $y = e$, their rates $\\dot\\theta_p$, $\\dot x_B$,\n"
+                "$\\ddot\\theta_p$, $\\ddot x_B$"),
+    "branch": "the branch with B right of A ($\\cos\\theta_2 > 0$)",
+    "cut_heading": "Force at $B$ (the cut: $P^*_3 + P^{**}_3 = 0$ along the guide)",
+    "multipliers_heading": ("Multipliers ($s_1$, $s_2$ at $O_1$, $s_3$, $s_4$ at $A$, "
+                            "$s_5$ off the guide)"),
+    "reactions_heading": "Reactions at $O_1$, $A$, the guide force $N$ and the driving torque",
+    "tex": {"X_O1": "X_{O_1}", "Y_O1": "Y_{O_1}", "X_A": "X_{A}", "Y_A": "Y_{A}",
+            "X_B": "X_{B}", "Y_B": "Y_{B}", "N": "N", "M1": "M_1", "F_shx": "F_{sh,x}",
+            "F_shy": "F_{sh,y}", "M_sh": "M_{sh}"},
+    "points": (("C1", "C_1"), ("C2", "C_2")),   # the slider's: x_B'' above, 0 along y
+    "symbol_names": {xB: "x_{B}", dxB: "\\dot x_{B}", ddxB: "\\ddot x_{B}"},
+}
