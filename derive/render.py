@@ -62,6 +62,8 @@ def render_kernels(derivation: Derivation, digest: str, linkage=fourbar) -> str:
 
 #: Designs per block of generated/batch.py: a multiple of every vector width (8 doubles).
 BATCH_BLOCK = 8
+#: The narrower blocks for the rest of a population (a lone design: one lane).
+BATCH_WIDTHS = (1, 2, 4, BATCH_BLOCK)
 
 
 def render_batch(derivation: Derivation, digest: str, linkage=fourbar) -> str:
@@ -72,6 +74,8 @@ def render_batch(derivation: Derivation, digest: str, linkage=fourbar) -> str:
     rows = context["design_names"] + [name for name, _ in blocks["design"]]
     return _env().get_template("batch.py.j2").render(
         header=header("#", digest), input_hash=digest, block=BATCH_BLOCK, rows=rows,
+        widths_tuple=repr(BATCH_WIDTHS),
+        blocks=[("objective_block" if w == BATCH_BLOCK else f"objective_block{w}", w) for w in BATCH_WIDTHS],
         rows_tuple=repr(tuple(rows)), **context, **blocks)
 
 

@@ -1,5 +1,5 @@
 # GENERATED FILE - do not edit by hand.
-# Written by `python -m derive` from derive/ (inputs sha256 fe5ab4b049da767ef9adbff67f76d2a3c767331def307f5c25987fbac762e230).
+# Written by `python -m derive` from derive/ (inputs sha256 89bce0b1915d91437a4fbc845a0d451d0d318fb9f4bf96073af054995635da30).
 # Regenerate with `python -m derive`; `python -m derive --check` tells whether it is stale.
 """The paper's objective (eq. 51) for blocks of designs, vectorised across designs.
 
@@ -14,9 +14,15 @@ discriminant and counts the sample in row ``ROW_BAD``; its row becomes inf at th
 
 Every design of every block, padding lanes included, runs the same machine code
 (``BLOCK`` is a multiple of every vector width, so the loop has no scalar
-remainder), and lanes never mix: a design's result does not depend on the
-block it is in, its position there, the population's size or the number of
-threads.  The per-sample function is inlined at Numba's level
+remainder), and lanes never mix.  The designs after the last full block (all of
+them when there are fewer than ``BLOCK``) go into the narrowest block of
+:data:`WIDTHS` that holds them, with the same statements: a lone design costs one
+design's work, not a block's.  The narrower blocks compile to narrower vectors
+(or scalar code for one design) of the same per-lane operations, IEEE 754's
+correctly rounded + - * / and sqrt and the same fused multiply-adds, so a design's
+result does not depend on the block it is in, its width, its position there, the
+population's size or the number of threads (tests/test_batch.py checks the bits
+of every width).  The per-sample function is inlined at Numba's level
 (``inline="always"``): called as a function, LLVM does not vectorise the loop.
 Compilation options as in ``kernels`` (``contract`` only: a*b + c may become one
 fused multiply-add, nothing is reassociated).
@@ -37,6 +43,9 @@ from .kernels import PARALLEL_MIN_SAMPLES, physical
 _JIT = {"cache": True, "error_model": "numpy", "fastmath": {"contract"}}
 #: Designs per block: a multiple of 8 doubles (one AVX-512 register, two AVX2 ones).
 BLOCK = 8
+#: The block widths: the rest of a population after its full blocks goes into the
+#: narrowest that holds it.
+WIDTHS = (1, 2, 4, 8)
 #: The first rows of a block's table ``P`` (shape (ROW_BAD + 1, BLOCK), one column per
 #: design): the design variables, then the per-design constants of the derivation;
 #: then the sums of squares of the 12 responses (ROW_SUM on), then the
@@ -44,7 +53,7 @@ BLOCK = 8
 DESIGN_ROWS = ('L1', 'L2', 'L3', 'L4', 'alpha1', 'alpha2', 'alpha3', 'm1', 'm2', 'm3', 'J1', 'J2', 'J3', 'd1', 'd2', 'd3', 'ca1', 'sa1', 'ca2', 'sa2', 'ca3', 'sa3', 'h0', 'h1', 'h2', 'h3', 'h4', 'h5', 'h6', 'h7', 'h8', 'h9', 'h10', 'h11', 'h12', 'h13', 'h14', 'h15', 'h16', 'h17', 'h18', 'h19', 'h20', 'h21', 'h22', 'h23', 'h24', 'h25', 'h26', 'h27', 'h28', 'h29', 'h30', 'h31', 'h32', 'h33', 'h34', 'h35')
 ROW_SUM = 58
 ROW_BAD = ROW_SUM + 12
-INPUT_SHA256 = "fe5ab4b049da767ef9adbff67f76d2a3c767331def307f5c25987fbac762e230"
+INPUT_SHA256 = "89bce0b1915d91437a4fbc845a0d451d0d318fb9f4bf96073af054995635da30"
 
 
 @intrinsic
@@ -334,16 +343,15 @@ def sample(P, b, c1, s1, omega, g):
 
 
 @njit(**_JIT)
-def objective_block(X, k0, c1_, s1_, omega, g, out):
-    """Eq. (51) for rows ``k0 .. k0 + BLOCK - 1`` of ``X`` (fewer at the end) into ``out``.
+def objective_block1(X, k0, c1_, s1_, omega, g, out):
+    """Eq. (51) for rows ``k0 .. k0 + 1 - 1`` of ``X`` (fewer at the end) into ``out``.
 
     Lanes past the end of ``X`` and lanes of designs that are not physical compute
     the block's first physical design (finite numbers in every lane) and are
     discarded; a block without a physical design is all inf without a sample.
     """
-    _prefer_wide_vectors()
     m = c1_.shape[0]
-    nb = min(BLOCK, X.shape[0] - k0)
+    nb = min(1, X.shape[0] - k0)
     first = -1
     for b in range(nb):
         if physical(X[k0 + b]):
@@ -355,8 +363,8 @@ def objective_block(X, k0, c1_, s1_, omega, g, out):
     # one table for the design columns, the sums and the marks: LLVM then sees that
     # its rows do not overlap (no runtime alias checks, which it refuses for a loop
     # of so few iterations)
-    P = np.zeros((ROW_BAD + 1, BLOCK))
-    for b in range(BLOCK):
+    P = np.zeros((ROW_BAD + 1, 1))
+    for b in range(1):
         if b < nb and physical(X[k0 + b]):
             design_column(X[k0 + b], omega, g, P, b)
         else:
@@ -365,7 +373,7 @@ def objective_block(X, k0, c1_, s1_, omega, g, out):
     for i in range(m):
         c1 = c1_[i]
         s1 = s1_[i]
-        for b in range(BLOCK):
+        for b in range(1):
             ok, r0, r1, r2, r3, r4, r5, r6, r7, r8, r9, r10, r11 = sample(P, b, c1, s1, omega, g)
             P[ROW_BAD, b] += 0.0 if ok else 1.0  # a load and a select: no branch
             P[ROW_SUM + 0, b] += r0 * r0
@@ -386,18 +394,197 @@ def objective_block(X, k0, c1_, s1_, omega, g, out):
             out[k0 + b, j] = sqrt(P[ROW_SUM + j, b]) * scale if P[ROW_BAD, b] == 0.0 else inf
 
 
+@njit(**_JIT)
+def objective_block2(X, k0, c1_, s1_, omega, g, out):
+    """Eq. (51) for rows ``k0 .. k0 + 2 - 1`` of ``X`` (fewer at the end) into ``out``.
+
+    Lanes past the end of ``X`` and lanes of designs that are not physical compute
+    the block's first physical design (finite numbers in every lane) and are
+    discarded; a block without a physical design is all inf without a sample.
+    """
+    m = c1_.shape[0]
+    nb = min(2, X.shape[0] - k0)
+    first = -1
+    for b in range(nb):
+        if physical(X[k0 + b]):
+            first = b
+            break
+    if first < 0:
+        out[k0:k0 + nb, :] = inf
+        return
+    # one table for the design columns, the sums and the marks: LLVM then sees that
+    # its rows do not overlap (no runtime alias checks, which it refuses for a loop
+    # of so few iterations)
+    P = np.zeros((ROW_BAD + 1, 2))
+    for b in range(2):
+        if b < nb and physical(X[k0 + b]):
+            design_column(X[k0 + b], omega, g, P, b)
+        else:
+            design_column(X[k0 + first], omega, g, P, b)
+            P[ROW_BAD, b] = 1.0
+    for i in range(m):
+        c1 = c1_[i]
+        s1 = s1_[i]
+        for b in range(2):
+            ok, r0, r1, r2, r3, r4, r5, r6, r7, r8, r9, r10, r11 = sample(P, b, c1, s1, omega, g)
+            P[ROW_BAD, b] += 0.0 if ok else 1.0  # a load and a select: no branch
+            P[ROW_SUM + 0, b] += r0 * r0
+            P[ROW_SUM + 1, b] += r1 * r1
+            P[ROW_SUM + 2, b] += r2 * r2
+            P[ROW_SUM + 3, b] += r3 * r3
+            P[ROW_SUM + 4, b] += r4 * r4
+            P[ROW_SUM + 5, b] += r5 * r5
+            P[ROW_SUM + 6, b] += r6 * r6
+            P[ROW_SUM + 7, b] += r7 * r7
+            P[ROW_SUM + 8, b] += r8 * r8
+            P[ROW_SUM + 9, b] += r9 * r9
+            P[ROW_SUM + 10, b] += r10 * r10
+            P[ROW_SUM + 11, b] += r11 * r11
+    scale = 1.0 / (m - 1)
+    for b in range(nb):
+        for j in range(12):
+            out[k0 + b, j] = sqrt(P[ROW_SUM + j, b]) * scale if P[ROW_BAD, b] == 0.0 else inf
+
+
+@njit(**_JIT)
+def objective_block4(X, k0, c1_, s1_, omega, g, out):
+    """Eq. (51) for rows ``k0 .. k0 + 4 - 1`` of ``X`` (fewer at the end) into ``out``.
+
+    Lanes past the end of ``X`` and lanes of designs that are not physical compute
+    the block's first physical design (finite numbers in every lane) and are
+    discarded; a block without a physical design is all inf without a sample.
+    """
+    m = c1_.shape[0]
+    nb = min(4, X.shape[0] - k0)
+    first = -1
+    for b in range(nb):
+        if physical(X[k0 + b]):
+            first = b
+            break
+    if first < 0:
+        out[k0:k0 + nb, :] = inf
+        return
+    # one table for the design columns, the sums and the marks: LLVM then sees that
+    # its rows do not overlap (no runtime alias checks, which it refuses for a loop
+    # of so few iterations)
+    P = np.zeros((ROW_BAD + 1, 4))
+    for b in range(4):
+        if b < nb and physical(X[k0 + b]):
+            design_column(X[k0 + b], omega, g, P, b)
+        else:
+            design_column(X[k0 + first], omega, g, P, b)
+            P[ROW_BAD, b] = 1.0
+    for i in range(m):
+        c1 = c1_[i]
+        s1 = s1_[i]
+        for b in range(4):
+            ok, r0, r1, r2, r3, r4, r5, r6, r7, r8, r9, r10, r11 = sample(P, b, c1, s1, omega, g)
+            P[ROW_BAD, b] += 0.0 if ok else 1.0  # a load and a select: no branch
+            P[ROW_SUM + 0, b] += r0 * r0
+            P[ROW_SUM + 1, b] += r1 * r1
+            P[ROW_SUM + 2, b] += r2 * r2
+            P[ROW_SUM + 3, b] += r3 * r3
+            P[ROW_SUM + 4, b] += r4 * r4
+            P[ROW_SUM + 5, b] += r5 * r5
+            P[ROW_SUM + 6, b] += r6 * r6
+            P[ROW_SUM + 7, b] += r7 * r7
+            P[ROW_SUM + 8, b] += r8 * r8
+            P[ROW_SUM + 9, b] += r9 * r9
+            P[ROW_SUM + 10, b] += r10 * r10
+            P[ROW_SUM + 11, b] += r11 * r11
+    scale = 1.0 / (m - 1)
+    for b in range(nb):
+        for j in range(12):
+            out[k0 + b, j] = sqrt(P[ROW_SUM + j, b]) * scale if P[ROW_BAD, b] == 0.0 else inf
+
+
+@njit(**_JIT)
+def objective_block(X, k0, c1_, s1_, omega, g, out):
+    """Eq. (51) for rows ``k0 .. k0 + 8 - 1`` of ``X`` (fewer at the end) into ``out``.
+
+    Lanes past the end of ``X`` and lanes of designs that are not physical compute
+    the block's first physical design (finite numbers in every lane) and are
+    discarded; a block without a physical design is all inf without a sample.
+    """
+    _prefer_wide_vectors()
+    m = c1_.shape[0]
+    nb = min(8, X.shape[0] - k0)
+    first = -1
+    for b in range(nb):
+        if physical(X[k0 + b]):
+            first = b
+            break
+    if first < 0:
+        out[k0:k0 + nb, :] = inf
+        return
+    # one table for the design columns, the sums and the marks: LLVM then sees that
+    # its rows do not overlap (no runtime alias checks, which it refuses for a loop
+    # of so few iterations)
+    P = np.zeros((ROW_BAD + 1, 8))
+    for b in range(8):
+        if b < nb and physical(X[k0 + b]):
+            design_column(X[k0 + b], omega, g, P, b)
+        else:
+            design_column(X[k0 + first], omega, g, P, b)
+            P[ROW_BAD, b] = 1.0
+    for i in range(m):
+        c1 = c1_[i]
+        s1 = s1_[i]
+        for b in range(8):
+            ok, r0, r1, r2, r3, r4, r5, r6, r7, r8, r9, r10, r11 = sample(P, b, c1, s1, omega, g)
+            P[ROW_BAD, b] += 0.0 if ok else 1.0  # a load and a select: no branch
+            P[ROW_SUM + 0, b] += r0 * r0
+            P[ROW_SUM + 1, b] += r1 * r1
+            P[ROW_SUM + 2, b] += r2 * r2
+            P[ROW_SUM + 3, b] += r3 * r3
+            P[ROW_SUM + 4, b] += r4 * r4
+            P[ROW_SUM + 5, b] += r5 * r5
+            P[ROW_SUM + 6, b] += r6 * r6
+            P[ROW_SUM + 7, b] += r7 * r7
+            P[ROW_SUM + 8, b] += r8 * r8
+            P[ROW_SUM + 9, b] += r9 * r9
+            P[ROW_SUM + 10, b] += r10 * r10
+            P[ROW_SUM + 11, b] += r11 * r11
+    scale = 1.0 / (m - 1)
+    for b in range(nb):
+        for j in range(12):
+            out[k0 + b, j] = sqrt(P[ROW_SUM + j, b]) * scale if P[ROW_BAD, b] == 0.0 else inf
+
+
+@njit(**_JIT)
+def rest_block(X, k0, c1_, s1_, omega, g, out):
+    """Rows ``k0 ..`` (fewer than ``BLOCK``) in the narrowest block of :data:`WIDTHS` that holds them."""
+    r = X.shape[0] - k0
+    if r <= 1:
+        objective_block1(X, k0, c1_, s1_, omega, g, out)
+    elif r <= 2:
+        objective_block2(X, k0, c1_, s1_, omega, g, out)
+    elif r <= 4:
+        objective_block4(X, k0, c1_, s1_, omega, g, out)
+    elif r <= 8:
+        objective_block(X, k0, c1_, s1_, omega, g, out)
+
+
 @njit(parallel=True, **_JIT)
 def objectives(X, c1_, s1_, omega, g, out):
     """Eq. (51) for a population: ``X`` (n, 16) -> ``out`` (n, 12), parallel over blocks.
 
-    A row whose design is not physical or cannot be assembled at a sample is all
-    inf.  Below ``PARALLEL_MIN_SAMPLES`` design-samples the blocks run serially
-    (as in ``kernels.objectives``).
+    Full blocks of ``BLOCK`` designs, then the rest in a narrower block
+    (:func:`rest_block`).  A row whose design is not physical or cannot be
+    assembled at a sample is all inf.  Below ``PARALLEL_MIN_SAMPLES``
+    design-samples the blocks run serially (as in ``kernels.objectives``).
     """
     nblocks = (X.shape[0] + BLOCK - 1) // BLOCK
+    full = X.shape[0] // BLOCK
     if X.shape[0] * c1_.shape[0] < PARALLEL_MIN_SAMPLES:
         for q in range(nblocks):
-            objective_block(X, q * BLOCK, c1_, s1_, omega, g, out)
+            if q < full:
+                objective_block(X, q * BLOCK, c1_, s1_, omega, g, out)
+            else:
+                rest_block(X, q * BLOCK, c1_, s1_, omega, g, out)
     else:
         for q in prange(nblocks):
-            objective_block(X, q * BLOCK, c1_, s1_, omega, g, out)
+            if q < full:
+                objective_block(X, q * BLOCK, c1_, s1_, omega, g, out)
+            else:
+                rest_block(X, q * BLOCK, c1_, s1_, omega, g, out)

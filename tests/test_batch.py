@@ -2,7 +2,8 @@
 
 Oracle: the Newton-Euler solve of tests/reference/newton_euler.py (values, and
 which designs cannot be assembled at a sample of the grid).  Repeatability: a
-design's bits must not depend on the block it is evaluated in, its lane there,
+design's bits must not depend on the block it is evaluated in, its width (the
+narrow blocks for the rest of a population), its lane there,
 the population around it (the serial and the parallel branch of the kernel) nor
 on the thread count; those tests compare the kernel with itself under a change
 that must not matter, never with values it produced as the expected ones.
@@ -93,6 +94,25 @@ def test_a_design_has_the_same_bits_in_any_block_and_lane(probes):
     F = fourbar.objectives(probes)
     for x, f in zip(probes, F):
         np.testing.assert_array_equal(fourbar.objectives(x), f)
+
+
+def test_every_block_width_gives_the_same_bits(probes):
+    """The narrow blocks (the rest of a population after its full blocks, a lone
+    design) against the full block, design by design: the same bits, inf where inf."""
+    rng = np.random.default_rng(145)
+    X = np.ascontiguousarray(np.vstack([probes, random_designs(rng, 500, "b1-wide"),
+                                        random_designs(rng, 300, "b1")]))
+    _, _, c1, s1, omega = GRID
+    full = np.full((len(X), 12), np.nan)
+    for k0 in range(0, len(X), batch.BLOCK):
+        batch.objective_block(X, k0, c1, s1, omega, G, full)
+    assert np.isinf(full).any() and np.isfinite(full).any() and not np.isnan(full).any()
+    assert batch.WIDTHS[-1] == batch.BLOCK and len(batch.WIDTHS) > 1
+    for w in batch.WIDTHS[:-1]:
+        narrow = np.full_like(full, np.nan)
+        for k0 in range(0, len(X), w):
+            getattr(batch, f"objective_block{w}")(X, k0, c1, s1, omega, G, narrow)
+        np.testing.assert_array_equal(narrow, full, err_msg=f"{w} lanes")
 
 
 def test_a_design_has_the_same_bits_on_one_and_two_threads(probes):
