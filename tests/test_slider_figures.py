@@ -43,6 +43,7 @@ def _check_frame(drawn, x, p, F, scale):
     np.testing.assert_allclose(corner + size / 2, p["B"], atol=1e-12)   # the block is centred on B
     assert np.all(drawn["guide"][:, 1] == e) and drawn["guide"][0, 0] < p["B"][0] < drawn["guide"][1, 0]
     np.testing.assert_allclose(drawn["offset"][:, 1], [0.0, e])           # the offset e, from y = 0
+    assert drawn["offset_label"] == {0.0: "e = 0 mm", 0.004: "e = 4 mm"}[e]
     assert np.all(drawn["axis"][:, 1] == 0.0)
     if F is not None:                                                      # the arrow from O1
         np.testing.assert_allclose(drawn["shaking"], [scale * F], rtol=1e-9, atol=1e-12)

@@ -63,7 +63,8 @@ def _artists(ax, x, colour):
     (art["guide"],) = ax.plot([g0, g1], [e, e], "k--", lw=1, gid="guide", zorder=1)
     (art["offset"],) = ax.plot([g1, g1], [0.0, e], "-", color="0.3", lw=1, marker="_", ms=8,
                                gid="offset", zorder=1)
-    art["offset_label"] = ax.annotate(f"e = {1e3 * e:.3g} mm", (g1, e), xytext=(4, 4 if e >= 0 else -12),
+    label = round(1e3 * e, 2) + 0.0                 # to 0.01 mm, never "-0"
+    art["offset_label"] = ax.annotate(f"e = {label:g} mm", (g1, e), xytext=(4, 4 if e >= 0 else -12),
                                       textcoords="offset points", fontsize=8, gid="offset_label")
     for gid, _, _ in _BARS:
         (art[gid],) = ax.plot([], [], "-", color=colour, lw=4, alpha=0.85, solid_capstyle="round",
