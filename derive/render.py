@@ -6,13 +6,11 @@ from pathlib import Path
 import jinja2
 import sympy as sp
 
-from . import kinematics as kin
 from .codegen import kernel_blocks, print_statements
-from .kane import X_O3, Y_O3, Derivation
+from .kane import Derivation
 from .linkages import fourbar, slider_crank
 from .regressor import inertial
 from .regressor_codegen import pruned, regressor_statements
-from .symbols import ddth1, ddth2, ddth3, dth1, dth2, dth3
 
 HERE = Path(__file__).resolve().parent
 COMMAND = "python -m derive"
@@ -64,6 +62,8 @@ def render_kernels(derivation: Derivation, digest: str, linkage=fourbar) -> str:
 
 #: Designs per block of generated/batch.py: a multiple of every vector width (8 doubles).
 BATCH_BLOCK = 8
+#: The narrower blocks for the rest of a population (a lone design: one lane).
+BATCH_WIDTHS = (1, 2, 4, BATCH_BLOCK)
 
 
 def render_batch(derivation: Derivation, digest: str, linkage=fourbar) -> str:
@@ -74,6 +74,8 @@ def render_batch(derivation: Derivation, digest: str, linkage=fourbar) -> str:
     rows = context["design_names"] + [name for name, _ in blocks["design"]]
     return _env().get_template("batch.py.j2").render(
         header=header("#", digest), input_hash=digest, block=BATCH_BLOCK, rows=rows,
+        widths_tuple=repr(BATCH_WIDTHS),
+        blocks=[("objective_block" if w == BATCH_BLOCK else f"objective_block{w}", w) for w in BATCH_WIDTHS],
         rows_tuple=repr(tuple(rows)), **context, **blocks)
 
 
@@ -111,37 +113,40 @@ def render_regressor(derivation: Derivation, digest: str, linkage=fourbar) -> st
         plain=print_statements(plain), full=print_statements(statements))
 
 
-def _tidy(expr):
+def _tidy(expr, linkage=fourbar):
     """A readable form for the document: rational function with a trig-simplified
     numerator and denominator, grouped by the state rates."""
     num, den = sp.fraction(sp.together(sp.sympify(expr)))
-    num = sp.collect(sp.trigsimp(sp.expand(num)), [ddth1, ddth2, ddth3, dth1, dth2, dth3])
+    num = sp.collect(sp.trigsimp(sp.expand(num)), [*linkage.ACCELERATIONS, *linkage.RATES])
     return num / sp.trigsimp(den)
 
 
-def render_equations(derivation: Derivation, digest: str) -> str:
-    latex = lambda e: sp.latex(e, symbol_names=_SYMBOL_NAMES)  # noqa: E731
-    rates = kin.rates()
+def render_equations(derivation: Derivation, digest: str, linkage=fourbar) -> str:
+    """generated/equations.md (the linkage's ``DOC["file"]``): the derivation in LaTeX."""
+    doc = linkage.DOC
+    names = {**_SYMBOL_NAMES, **doc["symbol_names"]}
+    latex = lambda e: sp.latex(e, symbol_names=names)  # noqa: E731
+    tex, cut = doc["tex"], [s.name for s in linkage.CUT]
+    acc = derivation.accelerations
     ctx = {
         "header": header("<!--", digest).replace("\n<!--", " -->\n<!--") + " -->",
-        "position": [(latex(s), latex(e)) for s, e in kin.position_closed_form()],
-        "rates": [(latex(k), latex(v)) for k, v in rates.items()],
-        "accelerations": [(f"\\ddot {k[0]}_{{C_{k[-1]}}}", latex(sp.trigsimp(v)))
-                          for k, v in derivation.accelerations.items()],
+        **{k: doc[k] for k in ("title", "intro", "symbols", "branch", "cut_heading",
+                               "multipliers_heading", "reactions_heading")},
+        "design_source": _WORDING[linkage]["design_source"],
+        "position": [(latex(s), latex(e)) for s, e in linkage.position_closed_form()],
+        "rates": [(latex(k), latex(v)) for k, v in linkage.rates().items()],
+        "accelerations": [(f"\\ddot {c}_{{{point}}}", latex(sp.trigsimp(acc[f"{c}{key}"])))
+                          for key, point in doc["points"] for c in "xy"],
         "multipliers": [(k, latex(v)) for k, v in derivation.multipliers.items()],
-        "o3": [("X_{O_3}", latex(_tidy(derivation.responses["X_O3"]))),
-               ("Y_{O_3}", latex(_tidy(derivation.responses["Y_O3"])))],
-        "open_form": [(_TEX[k], latex(sp.collect(sp.trigsimp(sp.expand(v)), [X_O3, Y_O3])))
-                      for k, v in derivation.open_form.items() if k not in ("X_O3", "Y_O3")],
-        "shaking": [(_TEX[k], latex(sp.trigsimp(derivation.responses[k])))
+        "cut": [(tex[n], latex(_tidy(derivation.responses[n], linkage))) for n in cut],
+        "open_form": [(tex[k], latex(sp.collect(sp.trigsimp(sp.expand(v)), list(linkage.CUT))))
+                      for k, v in derivation.open_form.items() if k not in cut],
+        "shaking": [(tex[k], latex(sp.trigsimp(derivation.responses[k])))
                     for k in ("F_shx", "F_shy", "M_sh")],
     }
     return _env().get_template("equations.md.j2").render(**ctx)
 
 
-_TEX = {"X_O1": "X_{O_1}", "Y_O1": "Y_{O_1}", "X_O2": "X_{O_2}", "Y_O2": "Y_{O_2}",
-        "X_O3": "X_{O_3}", "Y_O3": "Y_{O_3}", "X_O4": "X_{O_4}", "Y_O4": "Y_{O_4}",
-        "M1": "M_1", "F_shx": "F_{sh,x}", "F_shy": "F_{sh,y}", "M_sh": "M_{sh}"}
 _SYMBOL_NAMES = {
     sp.Symbol(f"{p}{i}", **a): f"{t}_{{{i}}}"
     for i in (1, 2, 3)
@@ -162,7 +167,7 @@ def render_all() -> dict:
         "kernels.py": render_kernels(d, digest),
         "batch.py": render_batch(d, digest),
         "regressor.py": render_regressor(d, digest),
-        "equations.md": render_equations(d, digest),
+        fourbar.DOC["file"]: render_equations(d, digest),
     }
     sc = derive(slider_crank)
     prefix = slider_crank.NAME + "_"
@@ -170,6 +175,7 @@ def render_all() -> dict:
         **files,
         prefix + "kernels.py": render_kernels(sc, digest, slider_crank),
         prefix + "regressor.py": render_regressor(sc, digest, slider_crank),
+        slider_crank.DOC["file"]: render_equations(sc, digest, slider_crank),
         "__init__.py": header("#", digest) + "\n" + '"""Code generated by derive/: see kernels.py."""\n',
         "manifest.json": json.dumps({"inputs_sha256": digest, "command": COMMAND,
                                      "sympy": sp.__version__}, indent=2) + "\n",

@@ -137,14 +137,11 @@ def _four_bar() -> Linkage:
         from .drawing import comparison_figure
         return comparison_figure(path, designs, theta1, title=title)
 
-    def responses_figure(path, runs, title=None):
-        from .plots import responses_figure
-        return responses_figure(path, runs, title=title)
 
     hooks = SimpleNamespace(
         box=lambda x: benchmark.box(x, **benchmark.BOX_RULES["b1"]), kinematic_facts=kinematic_facts,
         facts_line=facts_line, certificate=certificate, buildability=buildability,
-        comparison_figure=comparison_figure, responses_figure=responses_figure,
+        comparison_figure=comparison_figure, responses_figure=_responses_figure("four-bar"),
         # the certified length search works on the four-bar's own design vector
         search_bounds=_identity, to_search=_identity, from_search=_identity, search_regressor=None)
     return Linkage("four-bar", DESIGN_VARIABLES, RESPONSES, benchmark.ORIGINAL, benchmark.RPM, benchmark.BOUNDS,
@@ -152,32 +149,12 @@ def _four_bar() -> Linkage:
                    "B1", "b1", UNITS, ("theta2", "theta3"), SERIES_UNITS, hooks)
 
 
-#: The slider-crank's panels of ``responses.png``: (heading, responses, unit).
-SLIDER_PANELS = (("Crank pivot O1 and pin A", ("X_O1", "Y_O1", "X_A", "Y_A"), "force [N]"),
-                 ("Pin B and the guide force N", ("X_B", "Y_B", "N"), "force [N]"),
-                 ("Shaking force", ("F_shx", "F_shy"), "force [N]"),
-                 ("Shaking moment and driving torque", ("M_sh", "M1"), "moment [N m]"))
-
-
-def _slider_responses_figure(path, runs, title=None):
-    """``responses.png`` of a slider-crank run: :data:`SLIDER_PANELS` against the crank
-    angle, the original dashed (until :func:`fourbar.plots.responses_figure` draws the
-    slider-crank's panels itself)."""
-    from .plots import _finish, _pyplot
-
-    plt = _pyplot()
-    fig, axes = plt.subplots(2, 2, figsize=(12, 8), sharex=True)
-    for ax, (heading, names, unit) in zip(axes.flat, SLIDER_PANELS):
-        for (label, s), style in zip(runs, ("--", "-") if len(runs) > 1 else ("-",)):
-            ax.set_prop_cycle(None)
-            for name in names:
-                ax.plot(np.degrees(s["theta1"]), s[name], style, lw=1.2, label=f"{name} ({label})")
-        ax.set(title=heading, ylabel=unit)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, ncol=2)
-    for ax in axes[1]:
-        ax.set_xlabel("crank angle theta1 [deg]")
-    _finish(plt, fig, path, title)
+def _responses_figure(name: str):
+    """``responses.png`` of a run: :func:`fourbar.plots.responses_figure` with the linkage's panels."""
+    def draw(path, runs, title=None):
+        from .plots import responses_figure
+        return responses_figure(path, runs, title=title, linkage=name)
+    return draw
 
 
 def _slider_crank() -> Linkage:
@@ -207,7 +184,7 @@ def _slider_crank() -> Linkage:
     hooks = SimpleNamespace(
         box=sc.b2_bounds, kinematic_facts=slider_assembly.kinematic_facts, facts_line=slider_assembly.facts_line,
         certificate=certificate, buildability=lambda x, mech: None,  # counterweights: the four-bar's
-        comparison_figure=comparison_figure, responses_figure=_slider_responses_figure,
+        comparison_figure=comparison_figure, responses_figure=_responses_figure("slider-crank"),
         # the length search sees a slider-crank design embedded in the four-bar's 16 slots
         search_bounds=embedding("embed_bounds"), to_search=embedding("embed"), from_search=embedding("unembed"),
         search_regressor=search_regressor)
