@@ -138,8 +138,8 @@ def test_draw_the_builtin_b2_animated_only(capsys, tmp_path, monkeypatch):
     (["--linkage", "slider-crank", "--animate", "folder.gif"], "--animate folder.gif is a folder"),
     (["--linkage", "slider-crank", "--out", "m.jpg2"], "--out must end in"),
     (["--linkage", "slider-crank", "--animate", "/proc/fourbar/x.gif"], "/proc/fourbar"),
-    (["four.json", "--linkage", "slider-crank", "--animate", "x.gif"], "not a slider-crank result"),
-    (["slider.json", "--linkage", "four-bar", "--animate", "x.gif"], "is a slider-crank result but"),
+    (["four.json", "--linkage", "slider-crank", "--animate", "x.gif"], "is a four-bar but --linkage says slider-crank"),
+    (["slider.json", "--linkage", "four-bar", "--animate", "x.gif"], "is a slider-crank but --linkage says four-bar"),
     (["short.json", "--animate", "x.gif"], "optimised: the rod cannot reach the guide"),
     (["nothere.json", "--linkage", "slider-crank"], "result file not found"),
 ])

@@ -367,13 +367,6 @@ def _slider_result(path):
     return designs, rpm, str(r.get("mechanism", path))
 
 
-def _is_slider_result(path) -> bool:
-    """A result.json (or its folder) that says ``"linkage": "slider-crank"``."""
-    from .io import _read_json
-
-    return isinstance(data := _read_json(path, "result")[1], dict) and data.get("linkage") == "slider-crank"
-
-
 def _draw_slider(args, out):
     from . import slider_crank as sc
     from . import slider_drawing
@@ -413,10 +406,7 @@ def cmd_draw(args):
         raise UsageError(f"--animate must end in .gif, got {Path(args.animate).name!r}")
     _output_file(out, "--out")
     _output_file(args.animate, "--animate")
-    slider_result = bool(args.result) and _is_slider_result(args.result)
-    if slider_result and args.linkage == "four-bar":
-        raise UsageError(f"{args.result} is a slider-crank result but --linkage says four-bar")
-    if slider_result or _is_slider(args):
+    if _is_slider(args):  # --linkage, --mechanism, --design and RESULT must agree
         return _draw_slider(args, out)
     designs, rpm, name = _designs_to_draw(args)
     print(f"{name} at {rpm:g} rpm, crank at {args.angle:g} deg")
