@@ -108,7 +108,7 @@ class Linkage:
 
     def __getattr__(self, name: str) -> Any:
         # kinematic_facts, facts_line, certificate, buildability, comparison_figure,
-        # responses_figure, search_bounds, to_search, from_search, search_regressor
+        # responses_figure, picture_angle (rad), search_bounds, to_search, from_search, search_regressor
         hooks = self.__dict__.get("hooks")
         if hooks is not None and hasattr(hooks, name):
             return getattr(hooks, name)
@@ -141,7 +141,7 @@ def _four_bar() -> Linkage:
     hooks = SimpleNamespace(
         box=lambda x: benchmark.box(x, **benchmark.BOX_RULES["b1"]), kinematic_facts=kinematic_facts,
         facts_line=facts_line, certificate=certificate, buildability=buildability,
-        comparison_figure=comparison_figure, responses_figure=_responses_figure("four-bar"),
+        comparison_figure=comparison_figure, responses_figure=_responses_figure("four-bar"), picture_angle=0.0,
         # the certified length search works on the four-bar's own design vector
         search_bounds=_identity, to_search=_identity, from_search=_identity, search_regressor=None)
     return Linkage("four-bar", DESIGN_VARIABLES, RESPONSES, benchmark.ORIGINAL, benchmark.RPM, benchmark.BOUNDS,
@@ -185,6 +185,7 @@ def _slider_crank() -> Linkage:
         box=sc.b2_bounds, kinematic_facts=slider_assembly.kinematic_facts, facts_line=slider_assembly.facts_line,
         certificate=certificate, buildability=lambda x, mech: None,  # counterweights: the four-bar's
         comparison_figure=comparison_figure, responses_figure=_responses_figure("slider-crank"),
+        picture_angle=1.0471975511965976,  # mechanism.png at 60 deg: at 0 the links lie on the guide
         # the length search sees a slider-crank design embedded in the four-bar's 16 slots
         search_bounds=embedding("embed_bounds"), to_search=embedding("embed"), from_search=embedding("unembed"),
         search_regressor=search_regressor)

@@ -418,7 +418,8 @@ def write_run(out: Path, result: dict, mech: Mechanism, figures=True, started=No
                  f"{' balanced' if result.get('balanced') else ''}, seed {result['seed']}"
                  f" ({mech.name}, {mech.rpm:g} rpm, bounds {result['bounds']})")
         kind.responses_figure(out / "responses.png", [("original", s_orig), ("optimised", s_opt)], title=title)
-        kind.comparison_figure(out / "mechanism.png", [("original", mech.original), ("optimised", x)], 0.0,
+        kind.comparison_figure(out / "mechanism.png", [("original", mech.original), ("optimised", x)],
+                               kind.picture_angle,
                                title=title)
         names = result["objective_names"]
         ev = np.array([h["evaluations"] for h in result["history"]])
