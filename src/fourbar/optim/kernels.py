@@ -15,10 +15,17 @@ counts as all ``+inf``: it is never better than anything.
 Arithmetic is IEEE (no ``fastmath``): the same inputs give the same bits. Rounding
 may differ from NumPy's vectorised expressions in the last place (``exp``, ``pow``,
 summation order).
+
+Each kernel is a plain function compiled by assignment (``f = _kernel(f)``) rather than
+under ``@numba.njit``: mutation testing (``tools/mutation.sh``, docs/testing.md) mutates
+only undecorated functions, and runs them uncompiled with ``FOURBAR_OPTIM_KERNELS=python``
+(mutmut's trampolines cannot be compiled). That variable is for that run only: the
+compiled kernels are the ones the project uses and tests.
 """
 from __future__ import annotations
 
 import math
+import os
 
 import numba
 import numpy as np
@@ -27,7 +34,20 @@ __all__ = ["accept_rows", "brighter", "greedy_replace", "move_order",
            "update_best", "move_count",
            "lay_eggs", "discover", "firefly_move"]
 
-@numba.njit(cache=True, nogil=True)
+_PYTHON = os.environ.get("FOURBAR_OPTIM_KERNELS") == "python"
+
+
+# pragma: no mutate start
+# (runs at import, before mutmut activates any mutant: none of its mutants could be tested)
+def _kernel(function, **options):
+    """``numba.njit(cache=True, nogil=True, **options)(function)``; ``function`` itself
+    under ``FOURBAR_OPTIM_KERNELS=python`` (the mutation run, see the module docstring)."""
+    if _PYTHON:
+        return function
+    return numba.njit(cache=True, nogil=True, **options)(function)
+# pragma: no mutate end
+
+
 def _finite_rows(A: np.ndarray) -> np.ndarray:
     """(n,) bool: row i of A (n, m) has only finite values."""
     ok = np.ones(A.shape[0], dtype=np.bool_)
@@ -37,9 +57,9 @@ def _finite_rows(A: np.ndarray) -> np.ndarray:
                 ok[i] = False
                 break
     return ok
+_finite_rows = _kernel(_finite_rows)
 
 
-@numba.njit(cache=True, nogil=True, inline="always")
 def _compare(code: int, A: np.ndarray, i: int, a_ok: bool, B: np.ndarray, j: int, b_ok: bool, accept: bool) -> bool:
     """``rule.better(A[i], B[j])`` (or ``rule.accept`` when ``accept``); ``*_ok``: the rows are finite."""
     if not a_ok:
@@ -70,9 +90,9 @@ def _compare(code: int, A: np.ndarray, i: int, a_ok: bool, B: np.ndarray, j: int
         sa += A[i, c]
         sb += B[j, c]
     return wa < wb or (wa == wb and sa < sb)
+_compare = _kernel(_compare, inline="always")
 
 
-@numba.njit(cache=True, nogil=True)
 def accept_rows(code: int, A: np.ndarray, B: np.ndarray) -> np.ndarray:
     """``accept(A[i], B[i])`` for every row: A, B (n, m) -> (n,) bool."""
     a_ok, b_ok = _finite_rows(A), _finite_rows(B)
@@ -80,9 +100,9 @@ def accept_rows(code: int, A: np.ndarray, B: np.ndarray) -> np.ndarray:
     for i in range(A.shape[0]):
         out[i] = _compare(code, A, i, a_ok[i], B, i, b_ok[i], True)
     return out
+accept_rows = _kernel(accept_rows)
 
 
-@numba.njit(cache=True, nogil=True)
 def brighter(code: int, F: np.ndarray, G: np.ndarray) -> np.ndarray:
     """``M[i, j] = better(G[j], F[i])``: F (n, m) movers, G (k, m) attractors -> (n, k) bool."""
     n, k = F.shape[0], G.shape[0]
@@ -92,9 +112,9 @@ def brighter(code: int, F: np.ndarray, G: np.ndarray) -> np.ndarray:
         for j in range(k):
             M[i, j] = _compare(code, G, j, g_ok[j], F, i, f_ok[i], False)
     return M
+brighter = _kernel(brighter)
 
 
-@numba.njit(cache=True, nogil=True)
 def greedy_replace(code: int, U: np.ndarray, F: np.ndarray, U_new: np.ndarray, F_new: np.ndarray) -> np.ndarray:
     """Rows i with ``accept(F_new[i], F[i])`` copied into U (n, d) and F (n, m) in place -> (n,) bool."""
     n = U.shape[0]
@@ -104,9 +124,9 @@ def greedy_replace(code: int, U: np.ndarray, F: np.ndarray, U_new: np.ndarray, F
             U[i] = U_new[i]
             F[i] = F_new[i]
     return ok
+greedy_replace = _kernel(greedy_replace)
 
 
-@numba.njit(cache=True, nogil=True)
 def move_order(M: np.ndarray) -> np.ndarray:
     """Rows of M (k, k') sorted by their number of True entries, ties by index (stable) -> (k,).
 
@@ -126,9 +146,9 @@ def move_order(M: np.ndarray) -> np.ndarray:
             b -= 1
         order[b + 1] = v
     return order
+move_order = _kernel(move_order)
 
 
-@numba.njit(cache=True, nogil=True)
 def update_best(code: int, best_f: np.ndarray, F: np.ndarray) -> int:
     """Algorithm 2 as a sequential pass: the row index of the new best, ``-1`` if none.
 
@@ -145,9 +165,9 @@ def update_best(code: int, best_f: np.ndarray, F: np.ndarray) -> int:
         elif _compare(code, F, i, ok[i], F, k, ok[k], False):
             k = i
     return k
+update_best = _kernel(update_best)
 
 
-@numba.njit(cache=True, nogil=True)
 def _clip01(x: float) -> float:
     # as np.clip: NaN stays NaN (an infeasible design, never a corner of the cube)
     if x < 0.0:
@@ -155,9 +175,9 @@ def _clip01(x: float) -> float:
     if x > 1.0:
         return 1.0
     return x
+_clip01 = _kernel(_clip01)
 
 
-@numba.njit(cache=True, nogil=True)
 def lay_eggs(U: np.ndarray, best: np.ndarray, a: np.ndarray, b: np.ndarray, z: np.ndarray, sigma: float, beta: float,
              step_scale: float) -> np.ndarray:
     """Lévy-flight eggs ``clip(U + step_scale * L * (U - best) * z)``, ``L = sigma a / |b|^(1/beta)``.
@@ -173,9 +193,9 @@ def lay_eggs(U: np.ndarray, best: np.ndarray, a: np.ndarray, b: np.ndarray, z: n
             step = step_scale * L * (U[i, c] - best[c])
             out[i, c] = _clip01(U[i, c] + step * z[i, c])
     return out
+lay_eggs = _kernel(lay_eggs)
 
 
-@numba.njit(cache=True, nogil=True)
 def discover(U: np.ndarray, keep_draw: np.ndarray, pa: float, r: float, p1: np.ndarray, p2: np.ndarray) -> np.ndarray:
     """Biased walk ``clip(U + r (U[p1] - U[p2]) * (keep_draw > pa))``.
 
@@ -188,9 +208,9 @@ def discover(U: np.ndarray, keep_draw: np.ndarray, pa: float, r: float, p1: np.n
             step = r * (U[p1[i], c] - U[p2[i], c])
             out[i, c] = _clip01(U[i, c] + step * (1.0 if keep_draw[i, c] > pa else 0.0))
     return out
+discover = _kernel(discover)
 
 
-@numba.njit(cache=True, nogil=True)
 def move_count(M: np.ndarray, walk_unattracted: bool) -> int:
     """Moves of a firefly step: True entries of M (n, k), plus the rows without one if they walk."""
     count = 0
@@ -200,9 +220,9 @@ def move_count(M: np.ndarray, walk_unattracted: bool) -> int:
             row += M[i, j]
         count += row if row or not walk_unattracted else 1
     return count
+move_count = _kernel(move_count)
 
 
-@numba.njit(cache=True, nogil=True)
 def firefly_move(U: np.ndarray, A: np.ndarray, M: np.ndarray, noise: np.ndarray, alpha: float, beta0: float, beta_min: float,
                  gamma: float, order: np.ndarray, walk_unattracted: bool, dense: bool) -> np.ndarray:
     """Yang's sequential firefly move of every mover (see :func:`fourbar.optim.firefly_move`).
@@ -243,3 +263,4 @@ def firefly_move(U: np.ndarray, A: np.ndarray, M: np.ndarray, noise: np.ndarray,
         for c in range(d):
             out[i, c] = _clip01(e[c])
     return out
+firefly_move = _kernel(firefly_move)
