@@ -349,3 +349,182 @@ def test_unequal_run_counts_and_a_powerless_case_by_hand(tmp_path):
     assert "- Mode: multi-objective (the paper rule, Algorithm 2, for FA/CS/H-CS-FA)." in lines
     assert ("- single objectives of the reported design: H-CS-FA significantly better / worse in 0 / 0 of 3 "
             "against FA; 0 / 0 of 3 against CS.") in lines
+
+
+# --- The report's sentences as docs/study.md §6 describes them; every number in them by hand. ---
+
+def _header(runs, settings=None):
+    from fourbar.report import analyse, render_markdown
+
+    return render_markdown(analyse(runs, settings)).split("## Verdict")[0].splitlines()
+
+
+def test_header_states_mechanism_bounds_runs_seeds_and_budget_from_the_settings():
+    runs = sample_runs(3)  # seeds 1..3 of H-CS-FA and CS: 6 runs, each of 100 evaluations
+    lines = _header(runs, {"evaluations": 500, "mechanism": "B9", "bounds": "b1-wide", "balanced": False})
+    assert lines[0] == "# Study: CS and H-CS-FA at equal budgets" and lines[1] == ""
+    assert lines[2] == ("- Mechanism B9, bounds b1-wide; 6 runs, seeds 1..3 (3 seeds); budget 500 objective "
+                        "evaluations per run (never exceeded; the evaluations each algorithm actually used are in "
+                        "the tables).")
+    # without settings: the first run's mechanism and bounds, the largest evaluations used as the budget
+    runs[2]["evaluations"] = 120
+    lines = _header(runs)
+    assert lines[2].startswith("- Mechanism B1, bounds b1; 6 runs, seeds 1..3 (3 seeds); budget 120 objective ")
+    assert ("- Best balanced reduction: max over the archive of the smallest reduction of the case's objectives, "
+            "i.e. 100 (1 - min over designs of max_j F_j/F_j(original)).") in lines
+    assert ("- Cells are median [25th percentile, 75th percentile] over the seeds (n/a when a run has no value); "
+            "larger is better everywhere.") in lines
+    assert lines[-1] == ""
+
+
+def test_mode_lines_name_each_rule_and_the_reported_design():
+    runs = sample_runs(3) + [fake_run("nsga2", s, 0.6, 45.0, [35.0, 35.0, 35.0]) for s in (1, 2, 3)]
+    lines = _header(runs)
+    assert lines[0] == "# Study: CS, H-CS-FA and NSGA-II at equal budgets"
+    assert "- Mode: multi-objective (the paper rule, Algorithm 2, for CS/H-CS-FA; Pareto ranking for NSGA-II)." \
+        in lines
+    assert ("- Reported design: CS/H-CS-FA: the best-so-far under Algorithm 2 (strict improvement in every "
+            "objective); NSGA-II: the balanced member of everything it evaluated (smallest largest normalised "
+            "objective).") in lines
+    only_nsga2 = _header([r for r in runs if r["algorithm"] == "nsga2"])
+    assert "- Mode: multi-objective (Pareto ranking for NSGA-II)." in only_nsga2
+    # the balanced mode, taken from the runs when the settings do not say
+    for r in runs:
+        r["balanced"] = True
+    paper = [r for r in runs if r["algorithm"] != "nsga2"]
+    lines = _header(paper)
+    assert "- Mode: **balanced** (each run minimises max_j F_j/F_j(original), one objective)." in lines
+    assert "- Reported design: CS/H-CS-FA: the best-so-far (the smallest max ratio)." in lines
+    assert "- Mode: multi-objective (the paper rule, Algorithm 2, for CS/H-CS-FA)." in _header(paper, {"balanced": False})
+
+
+def test_tests_line_says_how_the_reference_is_tested_or_why_not():
+    lines = _header(sample_runs(3))
+    assert ("- Tests: two-sided Mann-Whitney U (scipy.stats; exact when an algorithm has at most 8 runs), H-CS-FA "
+            "against each algorithm; A12 = P(H-CS-FA > other) (+ ties/2; 0.5 = no tendency); a difference is "
+            "called significant when its Holm-adjusted p (over all tests of the case) is below alpha = 0.05. The "
+            "highest median is a description of the runs, not a test.") in lines
+    alone = _header([r for r in sample_runs(3) if r["algorithm"] == "hcsfa"])
+    assert "- Tests: none; they compare H-CS-FA with each other algorithm, and H-CS-FA ran alone." in alone
+
+
+def test_algorithm_table_row_by_hand():
+    from fourbar.report import analyse, render_markdown
+
+    runs = [fake_run("cs", s, hv, 40.0 + s, [30.0, 31.0, 32.0], evaluations=e)
+            for s, hv, e in ((1, 0.5, 100), (2, 0.6, 120), (3, 0.7, 100))]
+    for r, t in zip(runs, (1.23456, 9.0, 0.5)):
+        r["wall_time_s"] = t
+    text = render_markdown(analyse(runs))
+    header = ("| algorithm | runs | evaluations | hypervolume | best balanced reduction % | smallest reduction of the "
+              "reported design % | archive size | pruned runs | wall time [s] |")
+    lines = text.splitlines()
+    k = lines.index(header)
+    assert lines[k + 1] == "|---|---|---|---|---|---|---|---|---|"
+    # evaluations used 100 and 120; quartiles of 0.5, 0.6, 0.7 and of 41, 42, 43; smallest reduction 30;
+    # archive sizes 5, 6, 7; seed 1 pruned; wall times' median 1.23456 to 3 decimals
+    assert lines[k + 2] == ("| CS | 3 | 100, 120 | 0.6 [0.55, 0.65] | 42 [41.5, 42.5] | 30 [30, 30] | 6 | 1 "
+                            "| 1.235 |")
+    assert lines[k + 3] == ""
+    assert "Reduction (%) of each objective by the run's reported design:" in lines
+    k = lines.index("| algorithm | F_shx | F_shy | M_sh |")
+    assert lines[k + 1:k + 3] == ["|---|---|---|---|", "| CS | 30 [30, 30] | 31 [31, 31] | 32 [32, 32] |"]
+
+
+def test_reduction_cells_have_three_decimals_and_headline_cells_four():
+    from fourbar.report import analyse, render_markdown
+
+    runs = [fake_run("cs", s, 0.123456789, 41.23456789, [30.123456, 31.0, 32.0]) for s in (1, 2, 3)]
+    lines = render_markdown(analyse(runs)).splitlines()
+    assert next(line for line in lines if line.startswith("| CS | 3 |")).split(" | ")[3:5] == \
+        ["0.1235 [0.1235, 0.1235]", "41.2346 [41.2346, 41.2346]"]
+    assert "| CS | 30.123 [30.123, 30.123] | 31 [31, 31] | 32 [32, 32] |" in lines
+
+
+def test_no_value_anywhere_gives_n_a_as_the_highest_median():
+    from fourbar.report import analyse, render_markdown
+
+    runs = sample_runs(3)
+    for r in runs:
+        r["balanced_reduction_percent"] = None
+    lines = render_markdown(analyse(runs)).splitlines()
+    assert "- best balanced reduction %: n/a." in lines  # In short
+    assert any(line.startswith("- best balanced reduction %: highest median n/a; H-CS-FA (median n/a) is "
+                               "not distinguishable from CS (p_Holm=") for line in lines)
+
+
+def test_tests_table_header_and_rows_by_hand(tmp_path):
+    text = write_report(tmp_path, sample_runs(5), figures=False)
+    lines = text.splitlines()
+    k = lines.index("Mann-Whitney U, H-CS-FA against each algorithm (p, Holm-adjusted p, A12; "
+                    "**better** / **worse** only when p_Holm < 0.05):")
+    assert lines[k + 1:k + 4] == ["", "| metric | vs CS |", "|---|---|"]
+    # 5 against 5 separated: p = 2/252 = 0.0079, Holm over 6 tests 12/252 = 0.048, A12 = 1
+    assert lines[k + 4] == "| hypervolume | p=0.0079, p_Holm=0.048, A12=1: **better** |"
+    # 6 metrics, and the table ends the file (no figures, no exact front)
+    assert len(lines) == k + 4 + 6 and lines[-1].startswith("| M_sh reduction % | p=0.0079")
+    assert lines[0] == "# Study: CS and H-CS-FA at equal budgets"
+
+
+def test_case_verdict_heading_names_the_case_objectives_and_the_in_short_block():
+    from fourbar.report import analyse, render_markdown
+
+    lines = render_markdown(analyse(sample_runs(5))).splitlines()
+    assert "**Case 3** (F_shx, F_shy, M_sh):" in lines
+    assert "## Case 3: F_shx, F_shy, M_sh" in lines
+    k = lines.index("**In short**: highest median over the seeds of hypervolume, best balanced reduction % and "
+                    "smallest reduction of the reported design % (a description of these runs, not a test):")
+    assert lines[k + 1:k + 6] == ["", "- hypervolume: H-CS-FA in case 3.", "- best balanced reduction %: H-CS-FA in "
+                                  "case 3.", "- smallest reduction of the reported design %: H-CS-FA in case 3.", ""]
+    assert lines[k + 6] == ("Significant differences (H-CS-FA against each algorithm on these measures; two-sided "
+                            "Mann-Whitney U, Holm-adjusted p < 0.05):")
+    assert lines[k + 7] == ""
+
+
+def test_several_cases_are_named_together():
+    from fourbar.report import analyse, render_markdown
+
+    runs = sample_runs(3)
+    other = sample_runs(3)
+    names = ("X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4")  # case 1, docs/conventions.md
+    for r in other:
+        r.update(case=1, objective_names=list(names), reduction_percent=dict.fromkeys(names, 20.0))
+    lines = render_markdown(analyse(runs + other)).splitlines()
+    assert "- hypervolume: H-CS-FA in cases 1, 3." in lines
+    assert ("- **No difference can be significant in cases 1, 3**: with these numbers of runs the smallest attainable "
+            "Holm-adjusted p is at least alpha (see the case below); the counts below are zero there whatever the "
+            "runs.") in lines
+
+
+def test_exact_front_section_digits_by_hand(monkeypatch):
+    """The section's numbers with the exact front stubbed (its own tests are in test_exact_front.py)."""
+    from types import SimpleNamespace
+
+    from fourbar import benchmark, exact_front
+    from fourbar.design import DESIGN_VARIABLES
+    from fourbar.report import analyse, exact_front_lines
+
+    seen = {}
+
+    def front(lengths, columns, scale, bounds, points, **grid):
+        seen.update(lengths=lengths, points=points)
+        return SimpleNamespace(hypervolume=0.5, hypervolume_upper=0.123456789 * 5)
+
+    monkeypatch.setattr(exact_front, "exact_front", front)
+    box = {n: [float(lo), float(hi)] for n, (lo, hi) in zip(DESIGN_VARIABLES, benchmark.BOUNDS["b1"])}
+    for n, v in zip(("L1", "L2", "L3", "L4"), benchmark.ORIGINAL[:4]):
+        box[n] = [float(v), float(v)]
+    runs = [fake_run("cs", s, hv, 40.0, [30.0, 30.0, 30.0]) for s, hv in ((1, 0.30864), (2, 0.2), (3, 0.4))]
+    for r in runs:
+        r.update(bounds_box=box, original_objectives=dict.fromkeys(CASE3, 1.0), rpm=60.0)
+    lines = exact_front_lines(analyse(runs), points=7)
+    assert seen["points"] == 7
+    np.testing.assert_array_equal(seen["lengths"], benchmark.ORIGINAL[:4])
+    assert lines[:2] == ["## Case 3 against the exact front at the fixed lengths", ""]
+    assert ("The lengths are fixed, so the exact Pareto front of (F_shx, F_shy, M_sh) is computed by "
+            "epsilon-constraint cone programs (7 x 7 grid, docs/balancing.md): its hypervolume lies in "
+            "[0.5, 0.617284] (same normalisation as the archives'). Each algorithm's median archive hypervolume as "
+            "a fraction of the lower value (at most upper/lower):") == lines[2]
+    assert lines[3:6] == ["", "| algorithm | median hypervolume | fraction of the exact front |", "|---|---|---|"]
+    # median 0.30864 / 0.5 = 0.61728 to 4 decimals
+    assert lines[6:] == ["| CS | 0.30864 | 0.6173 |", ""]

@@ -74,8 +74,24 @@ def test_holm_adjustment_by_hand():
     # NaN stays NaN and does not count in m: m = 2 here
     np.testing.assert_allclose(holm([0.02, np.nan, 0.04]), [0.04, np.nan, 0.04], rtol=1e-12)
     np.testing.assert_array_equal(holm([0.5, 0.6]), [1.0, 1.0])  # capped at 1
+    np.testing.assert_array_equal(holm([0.6, 0.7]), [1.0, 1.0])  # 2 x 0.6 = 1.2, capped at 1
+    # p-values given as integers (0 and 1 are p-values): float64 out, 2 x 0 = 0, then min(1, 1 x 1)
+    got = holm([1, 0])
+    assert got.dtype == np.float64 and got.tolist() == [1.0, 0.0]
     # equal p-values: all m p (the first is m p, the rest are raised to it)
     np.testing.assert_allclose(holm([0.001] * 5), [0.005] * 5, rtol=1e-12)
+
+
+def test_an_adjusted_p_equal_to_alpha_is_not_significant():
+    """docs/study.md: significant when the adjusted p is below alpha; 2 x 0.025 = 0.05 exactly."""
+    from fourbar.statistics import Comparison
+
+    family = holm_family([Comparison("m", "x", o, 5, 5, 1.0, 0.0, 25.0, p, 1.0, 1) for o, p in
+                          (("y", 0.025), ("z", 0.5))], alpha=0.05)
+    assert [c.p_holm for c in family] == [0.05, 0.5]
+    assert [c.significant for c in family] == [False, False]
+    (c,) = holm_family([Comparison("m", "x", "y", 5, 5, 1.0, 0.0, 25.0, 0.0499, 1.0, 1)], alpha=0.05)
+    assert c.significant and c.outcome == "better"
 
 
 def test_holm_family_flags_only_adjusted_p_below_alpha():
