@@ -102,15 +102,57 @@ def _module_fixtures(item):
     return tuple(sorted(n for n, d in defs.items() if d and getattr(d[-1], "scope", "function") == "module"))
 
 
+#: Under mutmut, these slow tests run only for the mutants whose names start with one of the
+#: prefixes (a key is a fixture name, or a test's node id without its parameters). mutmut
+#: gives a mutant every selected test that reaches its function, however indirectly; these
+#: run whole studies or draw figures and reach most of the claims layer, so a surviving
+#: mutant anywhere paid for them. The functions they are about keep them; the rest of the
+#: layer has its own unit tests (docs/testing.md).
+MUTATION_SCOPE = {
+    # reproduce() of the paper's Table-3 columns (a module fixture of 10 runs)
+    "table3_folder": ("fourbar.reproduce.", "fourbar.cases."),
+    "tests/test_cases_and_table3.py::test_a_run_minimises_the_cases_objectives": (
+        "fourbar.cases.", "fourbar.optim.problem."),
+    # two optimisation runs, then the exact front's cone programs
+    "tests/test_report.py::test_exact_front_section_with_fixed_lengths_bounds_every_archive": (
+        "fourbar.report.x_exact_front_lines",),
+    # matplotlib figures
+    "tests/test_report.py::test_missing_value_shows_as_n_a_and_figures_are_drawn": (
+        "fourbar.report.x_draw_case_figures", "fourbar.report.x_convergence_curves", "fourbar.report.x_step_curve",
+        "fourbar.report.x_write_report", "fourbar.report.x_format", "fourbar.report.x_median_iqr",
+        "fourbar.statistics.x_pointwise_quartiles", "fourbar.statistics.x_quartiles"),
+}
+#: The kernels run as plain Python under mutmut (FOURBAR_OPTIM_KERNELS=python, ~100 x slower):
+#: their mutants run the tests written for them (against NumPy re-statements, and the
+#: populations by hand), not every optimiser test that calls them.
+MUTATION_TESTS_OF_MODULE = {
+    "fourbar.optim.kernels.": ("tests/test_optim_kernels.py", "tests/test_algorithms_by_hand.py",
+                               "tests/test_optim_contracts.py"),
+}
+
+
+def _in_mutation_scope(item, mutant):
+    for module, files in MUTATION_TESTS_OF_MODULE.items():
+        if mutant.startswith(module) and item.nodeid.split("::")[0] not in files:
+            return False
+    keys = [item.nodeid.split("[")[0], *getattr(item, "fixturenames", ())]
+    return all(mutant.startswith(MUTATION_SCOPE[k]) for k in keys if k in MUTATION_SCOPE)
+
+
 def pytest_collection_modifyitems(config, items):
     """In a mutant's run (which stops at its first failure, -x), the fastest tests first.
 
     Tests that share a module-scoped fixture stay together, placed by the fixture's set-up
-    time plus their fastest test, so the fixture is built once per mutant.
+    time plus their fastest test, so the fixture is built once per mutant. Tests outside
+    :data:`MUTATION_SCOPE` for the mutant are left out.
     """
     mutant = os.environ.get("MUTANT_UNDER_TEST", "")
     if mutant in ("", "stats", "fail", "list_all_tests", "mutant_generation") or not Path("mutmut-stats.json").exists():
         return
+    kept = [it for it in items if _in_mutation_scope(it, mutant)]
+    if len(kept) < len(items):
+        config.hook.pytest_deselected(items=[it for it in items if it not in kept])
+        items[:] = kept
     import json
     calls = json.loads(Path("mutmut-stats.json").read_text()).get("duration_by_test", {})
     setups = json.loads(Path(_SETUP_TIMES).read_text()) if Path(_SETUP_TIMES).exists() else {}

@@ -24,11 +24,11 @@ fi
 # numba's OpenMP pool is not fork-safe, its workqueue layer is.
 export NUMBA_THREADING_LAYER=workqueue
 # Numba: mutmut never mutates a decorated function, so @numba.njit kernels (archive.py's,
-# generated/) are not targets; their tests are the oracles'. A kernel written as a plain
-# function and compiled by assignment (`_step = numba.njit(_step_py)`) is mutated, but its
-# trampoline cannot be compiled: run its module's mutants with NUMBA_DISABLE_JIT=1, e.g.
-#   NUMBA_DISABLE_JIT=1 tools/mutation.sh 'fourbar.optim.cuckoo.*'
-# (not for the whole run: the generated kernels would run as pure Python, far slower).
+# generated/) are not targets; their tests are the oracles'. optim/kernels.py (the generation
+# step of CS, FA, H-CS-FA) is written as plain functions compiled by assignment, which mutmut
+# mutates; their trampolines cannot be compiled, so that module alone runs as plain Python
+# here (NUMBA_DISABLE_JIT=1 would do it for every kernel, generated/ too: far slower).
+export FOURBAR_OPTIM_KERNELS=python
 export PYTHONHASHSEED=0
 # each covering test runs once per mutant: fewer hypothesis examples (the seeds of the
 # strategies still vary), the default suite keeps its 200-300
