@@ -122,9 +122,9 @@ MUTATION_SCOPE = {
         "fourbar.report.x_write_report", "fourbar.report.x_format", "fourbar.report.x_median_iqr",
         "fourbar.statistics.x_pointwise_quartiles", "fourbar.statistics.x_quartiles"),
 }
-#: The kernels run as plain Python under mutmut (FOURBAR_OPTIM_KERNELS=python, ~100 x slower):
-#: their mutants run the tests written for them (against NumPy re-statements, and the
-#: populations by hand), not every optimiser test that calls them.
+#: A mutant of optim/kernels.py runs that module as plain Python (FOURBAR_OPTIM_KERNELS=mutation,
+#: 10-30 x slower than compiled): it runs the tests written for the kernels (against NumPy
+#: re-statements, and the populations by hand), not every optimiser test that calls them.
 MUTATION_TESTS_OF_MODULE = {
     "fourbar.optim.kernels.": ("tests/test_optim_kernels.py", "tests/test_algorithms_by_hand.py",
                                "tests/test_optim_contracts.py"),

@@ -528,3 +528,12 @@ def test_exact_front_section_digits_by_hand(monkeypatch):
     assert lines[3:6] == ["", "| algorithm | median hypervolume | fraction of the exact front |", "|---|---|---|"]
     # median 0.30864 / 0.5 = 0.61728 to 4 decimals
     assert lines[6:] == ["| CS | 0.30864 | 0.6173 |", ""]
+
+
+def test_a_study_of_one_run_takes_its_mechanism_and_bounds():
+    run = fake_run("cs", 4, 0.5, 40.0, [30.0, 30.0, 30.0])
+    run.update(mechanism="B7", bounds="b1-wide")
+    lines = _header([run])
+    assert lines[0] == "# Study: CS at equal budgets"
+    assert lines[2].startswith("- Mechanism B7, bounds b1-wide; 1 runs, seeds 4..4 (1 seeds); budget 100 ")
+    assert "- Tests: none; they compare H-CS-FA with each other algorithm, and H-CS-FA was not run." in lines

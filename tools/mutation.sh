@@ -26,9 +26,11 @@ export NUMBA_THREADING_LAYER=workqueue
 # Numba: mutmut never mutates a decorated function, so @numba.njit kernels (archive.py's,
 # generated/) are not targets; their tests are the oracles'. optim/kernels.py (the generation
 # step of CS, FA, H-CS-FA) is written as plain functions compiled by assignment, which mutmut
-# mutates; their trampolines cannot be compiled, so that module alone runs as plain Python
-# here (NUMBA_DISABLE_JIT=1 would do it for every kernel, generated/ too: far slower).
-export FOURBAR_OPTIM_KERNELS=python
+# mutates; their trampolines cannot be compiled, so here each of them runs as plain Python
+# for that module's mutants and mutmut's stats run, and as a compiled copy of the original
+# code for every other mutant (NUMBA_DISABLE_JIT=1 would run every kernel, generated/ too,
+# as Python: far slower).
+export FOURBAR_OPTIM_KERNELS=mutation
 export PYTHONHASHSEED=0
 # each covering test runs once per mutant: fewer hypothesis examples (the seeds of the
 # strategies still vary), the default suite keeps its 200-300

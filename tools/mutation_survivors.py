@@ -2,15 +2,21 @@
 
 Reads mutmut's verdicts (``mutants/**/*.py.meta``) and the mutated sources beside them,
 so it is much faster than one ``mutmut show`` per mutant. Prints one Markdown table
-row per surviving (or untested) mutant: name, original line(s), mutated line(s); the
-"why" column is left for docs/testing.md.
+row per surviving (or untested) mutant: name, original line(s), mutated line(s) and why
+it survives, from ``tools/mutation_reasons.toml`` (the first entry whose ``match``, an
+fnmatch pattern or a list of them, fits the mutant's name; "UNEXPLAINED" otherwise).
+``--update docs/testing.md`` writes the table between the file's
+``<!-- survivors -->`` and ``<!-- /survivors -->`` lines instead of printing it.
 
-    python tools/mutation_survivors.py [--status survived,"no tests"] > survivors.md
+    python tools/mutation_survivors.py [--status survived,"no tests"] [--update docs/testing.md]
 """
 import argparse
 import ast
 import difflib
+import fnmatch
 import json
+import sys
+import tomllib
 from pathlib import Path
 
 STATUS = {0: "survived", 5: "no tests", 33: "no tests"}
@@ -48,17 +54,54 @@ def survivors(root, wanted):
             yield key, status, minus, plus
 
 
+def load_reasons(path):
+    """[(patterns, why)] from the TOML file's ``[[reason]]`` tables, in order."""
+    if not Path(path).exists():
+        return []
+    out = []
+    for entry in tomllib.loads(Path(path).read_text())["reason"]:
+        match = entry["match"]
+        out.append(([match] if isinstance(match, str) else list(match), entry["why"]))
+    return out
+
+
+def reason_for(key, reasons):
+    for patterns, why in reasons:
+        if any(fnmatch.fnmatchcase(key, p) for p in patterns):
+            return why
+    return "UNEXPLAINED"
+
+
+def table(rows, reasons):
+    cell = lambda s: "`" + s.replace("|", "\\|").replace("`", "'") + "`" if s else ""
+    lines = ["| mutant | verdict | original | mutated | why it survives |", "|---|---|---|---|---|"]
+    for key, status, minus, plus in rows:
+        why = reason_for(key, reasons).replace("|", "\\|")
+        lines.append(f"| `{key.replace('fourbar.', '', 1)}` | {status} | {cell(minus)} | {cell(plus)} | {why} |")
+    return lines
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--mutants", default="mutants", help="mutmut's folder (default: mutants)")
     ap.add_argument("--status", default="survived,no tests", help="comma-separated verdicts to list")
+    ap.add_argument("--reasons", default=str(Path(__file__).with_name("mutation_reasons.toml")))
+    ap.add_argument("--update", metavar="MARKDOWN", help="write the table into this file between its markers")
     args = ap.parse_args()
-    wanted = set(args.status.split(","))
-    print("| mutant | verdict | original | mutated |")
-    print("|---|---|---|---|")
-    for key, status, minus, plus in survivors(Path(args.mutants), wanted):
-        cell = lambda s: "`" + s.replace("|", "\\|").replace("`", "'") + "`" if s else ""
-        print(f"| `{key.replace('fourbar.', '', 1)}` | {status} | {cell(minus)} | {cell(plus)} |")
+    rows = list(survivors(Path(args.mutants), set(args.status.split(","))))
+    lines = table(rows, load_reasons(args.reasons))
+    unexplained = sum("UNEXPLAINED" in line for line in lines)
+    if not args.update:
+        print("\n".join(lines))
+    else:
+        doc = Path(args.update)
+        text = doc.read_text()
+        start, end = "<!-- survivors -->", "<!-- /survivors -->"
+        if start not in text or end not in text:
+            sys.exit(f"mutation_survivors.py: {doc} has no {start} ... {end} lines")
+        head, rest = text.split(start, 1)
+        doc.write_text(head + start + "\n" + "\n".join(lines) + "\n" + end + rest.split(end, 1)[1])
+    print(f"{len(rows)} survivors, {unexplained} unexplained", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -17,10 +17,12 @@ may differ from NumPy's vectorised expressions in the last place (``exp``, ``pow
 summation order).
 
 Each kernel is a plain function compiled by assignment (``f = _kernel(f)``) rather than
-under ``@numba.njit``: mutation testing (``tools/mutation.sh``, docs/testing.md) mutates
-only undecorated functions, and runs them uncompiled with ``FOURBAR_OPTIM_KERNELS=python``
-(mutmut's trampolines cannot be compiled). That variable is for that run only: the
-compiled kernels are the ones the project uses and tests.
+under ``@numba.njit``, so that mutation testing (``tools/mutation.sh``, docs/testing.md)
+can mutate it: mutmut mutates only undecorated functions, and its mutated functions
+(trampolines) cannot be compiled. Under ``FOURBAR_OPTIM_KERNELS=mutation`` (that run
+only) each kernel runs as plain Python while a mutant of this module is under test (and
+in mutmut's stats run, which must see the calls), and otherwise as a compiled copy of its
+original code; the project itself always uses the compiled kernels.
 """
 from __future__ import annotations
 
@@ -34,17 +36,31 @@ __all__ = ["accept_rows", "brighter", "greedy_replace", "move_order",
            "update_best", "move_count",
            "lay_eggs", "discover", "firefly_move"]
 
-_PYTHON = os.environ.get("FOURBAR_OPTIM_KERNELS") == "python"
+_MUTATION = os.environ.get("FOURBAR_OPTIM_KERNELS") == "mutation"
+_COMPILED = {"math": math, "np": np}  # the globals of the compiled copies (mutation run)
 
 
 # pragma: no mutate start
 # (runs at import, before mutmut activates any mutant: none of its mutants could be tested)
 def _kernel(function, **options):
-    """``numba.njit(cache=True, nogil=True, **options)(function)``; ``function`` itself
-    under ``FOURBAR_OPTIM_KERNELS=python`` (the mutation run, see the module docstring)."""
-    if _PYTHON:
-        return function
-    return numba.njit(cache=True, nogil=True, **options)(function)
+    """``numba.njit(cache=True, nogil=True, **options)(function)``, or the mutation run's
+    dispatch between ``function`` and a compiled copy of its original (module docstring)."""
+    if not _MUTATION:
+        return numba.njit(cache=True, nogil=True, **options)(function)
+    import inspect
+    import types
+
+    original = inspect.unwrap(function)  # mutmut's trampoline wraps the original definition
+    copy = types.FunctionType(original.__code__, _COMPILED, original.__name__, original.__defaults__)
+    compiled = _COMPILED[original.__name__] = numba.njit(nogil=True, **options)(copy)
+    prefix = __name__ + "."
+
+    def kernel(*args):
+        mutant = os.environ.get("MUTANT_UNDER_TEST", "")
+        return function(*args) if mutant == "stats" or mutant.startswith(prefix) else compiled(*args)
+
+    kernel.__wrapped__ = function
+    return kernel
 # pragma: no mutate end
 
 
