@@ -266,3 +266,40 @@ def test_the_absorption_coefficient_reaches_the_move(name, algorithm):
 def test_hybrid_passes_its_cs_parameters_on():
     h = HybridCSFA(n=7, pa=0.4, beta=1.2, step_scale=0.02)
     assert (h.n, h.pa, h.beta, h.step_scale) == (7, 0.4, 1.2, 0.02)
+
+
+# --- firefly_move's defaults and its argument checks, by hand ---
+
+def test_firefly_move_defaults_are_yangs_parameters_by_hand():
+    """One firefly at 0.2 moved toward a brighter one at 0.7, noise 0.5 (no random term):
+    Yang's beta0 = 1, beta_min = 0.2, gamma = 1 give beta = 0.8 exp(-0.25) + 0.2."""
+    from fourbar.optim.firefly import attractiveness, firefly_move
+
+    beta = 0.8 * math.exp(-0.25) + 0.2
+    got = firefly_move(np.array([[0.2]]), np.array([[0.7]]), np.array([[True]]), np.full((1, 1, 1), 0.5), alpha=0.3)
+    assert got[0, 0] == pytest.approx(0.2 + beta * 0.5, rel=1e-15)
+    # attractiveness computes in float64 whatever the input's type (float32 0.3 is 0.30000001192...)
+    r2 = np.array([0.3], dtype=np.float32)
+    got = attractiveness(r2)
+    assert got.dtype == np.float64
+    assert got[0] == 0.8 * math.exp(-float(r2[0])) + 0.2
+
+
+def test_firefly_move_walks_only_when_asked_and_needs_noise_for_each_walk():
+    from fourbar.optim.firefly import firefly_move
+
+    U = np.array([[0.1], [0.2], [0.3], [0.4]])
+    A = np.array([[0.5], [0.6]])  # k = 2 attractors for n = 4 movers
+    noise = np.full((4, 2, 1), 0.75)  # each move adds alpha (0.75 - 0.5) = 0.1 at alpha = 0.4
+    beta0 = 1.0
+    # firefly 3 has no attractor: without walks it stays where it is; a walk would need noise[3, 3]
+    M = np.array([[True, False], [False, True], [True, False], [False, False]])
+    got = firefly_move(U, A, M, noise, alpha=0.4, beta0=beta0, beta_min=beta0, walk_unattracted=False)
+    # beta0 = beta_min: beta = 1 at any distance, so a move lands on the attractor, plus 0.1
+    np.testing.assert_allclose(got[:, 0], [0.6, 0.7, 0.6, 0.4], rtol=1e-15)
+    with pytest.raises(IndexError, match=r"the random walk of firefly i uses noise\[i, i\]: it needs k >= n"):
+        firefly_move(U, A, M, noise, alpha=0.4)
+    # (numpy types other than float64 are read as numbers: long double noise is converted)
+    got = firefly_move(U, A, M, noise.astype(np.longdouble), alpha=0.4, beta0=beta0, beta_min=beta0,
+                       walk_unattracted=False)
+    np.testing.assert_allclose(got[:, 0], [0.6, 0.7, 0.6, 0.4], rtol=1e-15)

@@ -283,3 +283,10 @@ def test_table3_caption_buildable_row_and_peak_table_by_hand():
                                       "(the reductions above are of F_j: ")
     assert lines[peak + 2] == "| X_O1 | N | 12.35 | 1.235 | n/a |"      # 4 significant digits; no measures: n/a
     assert lines[peak + 10] == "| M1 | N m | 111.1 | 1.235 | n/a |"    # 9 x 12.3456 = 111.1104
+
+
+def test_case_problem_repr_names_a_transmission_rule():
+    mech = builtin("b1").replace(min_transmission_angle=30.0)
+    assert repr(case_problem(mech, 3)) == (
+        "CaseProblem(case=3, mechanism='B1', bounds='b1', rpm=300, min_transmission_angle=30, "
+        "objectives=['F_shx', 'F_shy', 'M_sh'])")

@@ -256,6 +256,11 @@ def test_certificate_quartiles_are_given_to_three_decimals():
     row = next(line for line in md.splitlines() if line.startswith("| CS |") and "[" in line and "95" in line)
     # numpy's linear quartiles of 0.12344, 1.23456, 2.5: 0.679, 1.23456, 1.86728
     assert row.split("|")[2].strip() == "1.235 [0.679, 1.867]"
+    for r, gap in zip(results, [0.1, 0.1469, 3.0]):  # quartiles 0.12345, 0.1469, 1.57345
+        r["certificate"]["gap_points"] = gap
+    md = render_markdown(analyse(results))
+    row = next(line for line in md.splitlines() if line.startswith("| CS |") and "[" in line and "95" in line)
+    assert row.split("|")[2].strip() == "0.147 [0.123, 1.573]"
 
 
 def test_step_curve_by_hand():
@@ -537,3 +542,24 @@ def test_a_study_of_one_run_takes_its_mechanism_and_bounds():
     assert lines[0] == "# Study: CS at equal budgets"
     assert lines[2].startswith("- Mechanism B7, bounds b1-wide; 1 runs, seeds 4..4 (1 seeds); budget 100 ")
     assert "- Tests: none; they compare H-CS-FA with each other algorithm, and H-CS-FA was not run." in lines
+
+
+def test_certificate_and_buildable_blocks_line_by_line():
+    from fourbar.report import analyse, render_markdown
+
+    results = []
+    for seed, gap in enumerate([1.0, 2.0, 4.0], start=1):
+        r = fake_run("cs", seed, 0.5, 90.0, [90.0, 90.0, 90.0])
+        r["certificate"] = {"lengths": {}, "bound_percent": 96.0, "design_percent": 96.0 - gap, "gap_points": gap}
+        r["buildability"] = {"buildable": seed != 2, "links": {}}
+        results.append(r)
+    lines = render_markdown(analyse(results)).splitlines()
+    k = lines.index("Certificate of the reported design at its own lengths: D its smallest reduction over the "
+                    "case's objectives, B the largest that any mass distribution within the bounds reaches at "
+                    "those lengths (a certified bound, docs/balancing.md), gap = B - D:")
+    # quartiles of the gaps 1, 2, 4 (numpy's linear rule): 1.5, 2, 3; of D = 95, 94, 92: 93, 94, 94.5
+    assert lines[k + 1:k + 6] == ["", "| algorithm | gap B - D [points] | best possible B % | design D % |",
+                                  "|---|---|---|---|", "| CS | 2 [1.5, 3] | 96 [96, 96] | 94 [93, 94.5] |", ""]
+    assert lines[k + 6:] == ["Reported designs buildable as the original links plus counterweights in their "
+                             "regions (`buildability` of each result.json, docs/counterweights.md): CS 2 of 3."]
+    assert "- Certificate: CS's Case-3 design is a median 2 points below the best possible at its lengths." in lines
