@@ -290,3 +290,36 @@ def test_case_problem_repr_names_a_transmission_rule():
     assert repr(case_problem(mech, 3)) == (
         "CaseProblem(case=3, mechanism='B1', bounds='b1', rpm=300, min_transmission_angle=30, "
         "objectives=['F_shx', 'F_shy', 'M_sh'])")
+
+
+def test_problem_with_a_transmission_rule_makes_the_original_infeasible_above_its_worst_angle():
+    import math
+
+    import fourbar
+
+    # B1 (docs/conventions.md: L1 = 0.1, L2 = 0.4, L3 = 0.3, L4 = 0.35; O2O4 = L4 - L1 = 0.25 at theta1 = 0):
+    # law of cosines, the smallest transmission angle of the original is 38.62 deg
+    worst = math.degrees(math.acos((0.4**2 + 0.3**2 - 0.25**2) / (2 * 0.4 * 0.3)))
+    below = fourbar.problem(3, min_transmission_angle=worst - 1e-6)
+    above = fourbar.problem(3, min_transmission_angle=worst + 1e-6)
+    assert below.min_transmission_angle == worst - 1e-6 and fourbar.problem(3).min_transmission_angle is None
+    assert below(below.original_design).tolist() == [[1.0, 1.0, 1.0]]  # F_j(original) without the rule
+    assert np.all(np.isinf(above(above.original_design)))
+
+
+def test_reproduce_runs_quietly_and_draws_the_run_figures_by_default(tmp_path, monkeypatch, capsys):
+    import fourbar.reproduce as reproduce_module
+
+    calls = []
+
+    def fake_run(mech, case, alg, seed, **kwargs):
+        calls.append(kwargs)
+        return _fake_result(case, alg, mech.bounds_name, [10.0] * 12, None, 100)
+
+    monkeypatch.setattr(reproduce_module, "run_optimization", fake_run)
+    reproduce(tmp_path, seed=1, iterations=2)
+    assert len(calls) == 10  # the paper's 10 columns
+    assert all(c["quiet"] is True and c["figures"] is True for c in calls)
+    assert capsys.readouterr().err == ""
+    reproduce(tmp_path / "loud", seed=1, iterations=2, quiet=False, figures=False)
+    assert capsys.readouterr().err.count("running ") == 10
