@@ -323,3 +323,23 @@ def test_reproduce_runs_quietly_and_draws_the_run_figures_by_default(tmp_path, m
     assert capsys.readouterr().err == ""
     reproduce(tmp_path / "loud", seed=1, iterations=2, quiet=False, figures=False)
     assert capsys.readouterr().err.count("running ") == 10
+
+
+def test_reproduce_budget_defaults_to_the_papers_500_iterations_and_names_the_runs_by_it(tmp_path, monkeypatch):
+    """design.md: the paper's control parameters include 500 iterations; a budget given in
+    evaluations is part of each run's identity (what a resumed study compares)."""
+    import fourbar.reproduce as reproduce_module
+
+    calls, wants = [], []
+    monkeypatch.setattr(reproduce_module, "run_optimization", lambda mech, case, alg, seed, **kw: calls.append(kw) or
+                        _fake_result(case, alg, mech.bounds_name, [10.0] * 12, None, 100))
+    real_existing = reproduce_module.existing_run
+    monkeypatch.setattr(reproduce_module, "existing_run", lambda out, want, cap, force: wants.append(want) or
+                        real_existing(out, want, cap, force))
+    reproduce(tmp_path / "a", seed=1)
+    assert {c["iterations"] for c in calls} == {500} and {c["evaluations"] for c in calls} == {None}
+    assert {w["termination"]["iterations"] for w in wants} == {500}
+    calls.clear(), wants.clear()
+    reproduce(tmp_path / "b", seed=1, evaluations=1234)
+    assert {(c["iterations"], c["evaluations"]) for c in calls} == {(None, 1234)}
+    assert all(w["termination"] == {"iterations": None, "evaluations": 1234} for w in wants) and len(wants) == 10

@@ -378,3 +378,14 @@ def test_scalar_rule_takes_one_objective_as_a_vector_or_rows():
             SCALAR.accept(a, b)
         with pytest.raises(ValueError, match="^the scalar rule needs exactly one objective$"):
             SCALAR.better(a, b)
+
+
+def test_strict_all_broadcasts_one_objective_against_several():
+    """numpy's broadcasting of a last axis of 1 against m (the rules take broadcastable arrays):
+    0.5 is below 1 and 3 but not below 0.2, so not better in every objective."""
+    from fourbar.optim import STRICT_ALL
+
+    a, b = np.array([[0.5]]), np.array([[1.0, 0.2, 3.0]])
+    assert STRICT_ALL.better(a, b).tolist() == [False]
+    assert STRICT_ALL.better(a, np.array([[1.0, 0.6, 3.0]])).tolist() == [True]
+    assert STRICT_ALL.better(b, a).tolist() == [False]  # 1 and 3 are not below 0.5
