@@ -160,3 +160,10 @@ def test_quartiles_and_pointwise_quartiles():
     np.testing.assert_array_equal(lo, [2.0, 2.0])
     np.testing.assert_array_equal(med, [3.0, 2.0])
     np.testing.assert_array_equal(hi, [4.0, 2.0])
+
+
+def test_a_comparison_with_an_empty_sample_has_no_direction():
+    """docstrings: A12 and the test are NaN when a sample is empty; the direction is then 0."""
+    c = compare("m", "x", [], "y", [1.0, 2.0])
+    assert c.direction == 0 and math.isnan(c.a12) and math.isnan(c.p) and (c.n, c.n_other) == (0, 2)
+    assert c.outcome == "n.s."
