@@ -167,3 +167,21 @@ def test_a_comparison_with_an_empty_sample_has_no_direction():
     c = compare("m", "x", [], "y", [1.0, 2.0])
     assert c.direction == 0 and math.isnan(c.a12) and math.isnan(c.p) and (c.n, c.n_other) == (0, 2)
     assert c.outcome == "n.s."
+
+
+def test_one_run_against_others_and_an_empty_sample_by_hand():
+    import warnings
+
+    from fourbar.statistics import vargha_delaney_a12
+
+    # A12 = P(a > b) + ties / 2 over all pairs: 3 beats both of 1, 2; 1.5 beats 1 and loses to 2
+    assert vargha_delaney_a12([3.0], [1.0, 2.0]) == 1.0
+    assert vargha_delaney_a12([1.0, 2.0], [1.5]) == 0.5
+    assert vargha_delaney_a12([2.0], [2.0]) == 0.5
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # NaN by the rule, not by a division 0 / 0
+        assert math.isnan(vargha_delaney_a12([], [1.0, 2.0])) and math.isnan(vargha_delaney_a12([1.0], []))
+        u, p = mann_whitney([], [1.0, 2.0])
+        assert math.isnan(u) and math.isnan(p)
+        u, p = mann_whitney([1.0, 2.0], [])
+        assert math.isnan(u) and math.isnan(p)
