@@ -62,8 +62,8 @@ def accept(a, b):
 class Reference:
     """One run of an algorithm, written from the documentation, recording every evaluated population."""
 
-    def __init__(self, f, n, d, seed, gamma=GAMMA):
-        self.f, self.n, self.d, self.gamma = f, n, d, gamma
+    def __init__(self, f, n, d, seed, gamma=GAMMA, step=STEP):
+        self.f, self.n, self.d, self.gamma, self.step = f, n, d, gamma, step
         self.rng = np.random.default_rng(seed)
         self.calls = []
         self.best_u, self.best_f = None, None
@@ -86,7 +86,7 @@ class Reference:
         b = self.rng.standard_normal(U.shape)
         L = a / np.abs(b) ** (1 / BETA)
         best = np.full(self.d, 0.5) if self.best_u is None else self.best_u  # nothing feasible yet: the centre
-        return np.clip(U + STEP * L * (U - best) * self.rng.standard_normal(U.shape), 0, 1)
+        return np.clip(U + self.step * L * (U - best) * self.rng.standard_normal(U.shape), 0, 1)
 
     def discovery(self, U):
         keep = self.rng.random(U.shape) > PA
@@ -303,3 +303,30 @@ def test_firefly_move_walks_only_when_asked_and_needs_noise_for_each_walk():
     got = firefly_move(U, A, M, noise.astype(np.longdouble), alpha=0.4, beta0=beta0, beta_min=beta0,
                        walk_unattracted=False)
     np.testing.assert_allclose(got[:, 0], [0.6, 0.7, 0.6, 0.4], rtol=1e-15)
+
+
+@pytest.mark.parametrize("name,algorithm", [("cs", CuckooSearch(n=6, step_scale=0.05)),
+                                            ("hcsfa", HybridCSFA(n=6, step_scale=0.05))])
+def test_the_step_size_reaches_the_levy_eggs(name, algorithm):
+    res, calls = library_run(bowl, 1, algorithm, 6, 2, seed=5)
+    ref = Reference(bowl, 6, 3, seed=5, step=0.05).run(name, 2)
+    for got, want in zip(calls, ref.calls, strict=True):
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-13)
+
+
+def test_lay_eggs_defaults_and_checks_by_hand():
+    """Defaults beta = 1.5 (Mantegna's sigma from its formula) and Yang's step 0.01."""
+    from fourbar.optim.cuckoo import lay_eggs
+
+    assert mantegna_sigma() == pytest.approx(SIGMA, rel=1e-15)
+    rng = np.random.default_rng(11)
+    U, best = rng.random((4, 3)), rng.random(3)
+    draws = np.random.default_rng(12)
+    a, b, z = draws.standard_normal((4, 3)), draws.standard_normal((4, 3)), draws.standard_normal((4, 3))
+    want = np.clip(U + 0.01 * (SIGMA * a / np.abs(b) ** (1 / 1.5)) * (U - best) * z, 0, 1)
+    np.testing.assert_allclose(lay_eggs(U, best, np.random.default_rng(12)), want, rtol=0, atol=1e-15)
+    # long double nests are converted (the compiled kernel takes float64 only)
+    got = lay_eggs(U.astype(np.longdouble), best.astype(np.longdouble), np.random.default_rng(12))
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-15)
+    with pytest.raises(ValueError, match=r"best must have shape \(3,\), got \(2,\)"):
+        lay_eggs(U, best[:2], rng)
