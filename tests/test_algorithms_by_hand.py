@@ -330,3 +330,23 @@ def test_lay_eggs_defaults_and_checks_by_hand():
     np.testing.assert_allclose(got, want, rtol=0, atol=1e-15)
     with pytest.raises(ValueError, match=r"best must have shape \(3,\), got \(2,\)"):
         lay_eggs(U, best[:2], rng)
+
+
+def test_discovery_by_hand_keeps_components_whose_draw_is_not_above_pa():
+    """Yang's empty_nests: a component moves where rand > pa; a draw equal to pa keeps it."""
+    from fourbar.optim import kernels
+    from fourbar.optim.cuckoo import discover
+
+    U = np.array([[0.2, 0.4], [0.6, 0.8], [0.1, 0.3]])
+    keep = np.array([[0.25, 0.9], [0.1, 0.25000001], [0.26, 0.25]])
+    p1, p2 = np.array([1, 2, 0]), np.array([2, 0, 1])
+    got = kernels.discover(U, keep, 0.25, 0.5, p1, p2)
+    want = np.clip(U + 0.5 * (U[p1] - U[p2]) * (keep > 0.25), 0, 1)  # row 2, column 0: -0.1 -> 0
+    np.testing.assert_array_equal(got, want)
+    assert got[0, 0] == 0.2 and got[2, 1] == 0.3 and got[1, 1] != 0.8
+    # the public step: its draws in Yang's order (keep, r, two permutations), long double nests converted
+    draws = np.random.default_rng(3)
+    keep, r = draws.random(U.shape), draws.random()
+    p1, p2 = draws.permutation(3), draws.permutation(3)
+    want = np.clip(U + r * (U[p1] - U[p2]) * (keep > 0.25), 0, 1)
+    np.testing.assert_array_equal(discover(U.astype(np.longdouble), 0.25, np.random.default_rng(3)), want)
