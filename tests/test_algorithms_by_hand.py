@@ -228,6 +228,8 @@ def test_default_parameters_are_the_papers_and_yangs():
     (lambda: FireflyAlgorithm(alpha=-0.5), "alpha, gamma and beta_min must be >= 0"),   # each one alone
     (lambda: FireflyAlgorithm(gamma=-1.0), "alpha, gamma and beta_min must be >= 0"),
     (lambda: HybridCSFA(beta_min=-0.1), "alpha, gamma and beta_min must be >= 0"),
+    (lambda: CuckooSearch(step_scale=0.0), r"step_scale must be a finite number in \(0, inf\], got 0.0"),
+    (lambda: CuckooSearch(step_scale=-1), r"step_scale must be a finite number in \(0, inf\], got -1.0"),
 ])
 def test_bad_parameters_are_refused(make, match):
     with pytest.raises(ValueError, match=f"^{match}$"):

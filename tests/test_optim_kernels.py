@@ -63,6 +63,7 @@ def test_compiled_rules_equal_their_numpy_methods(rule, seed):
     U2, F2 = U.copy(), F.copy()
     got = greedy_replace(U2, F2, T, F_new, rule)
     np.testing.assert_array_equal(got, ok)
+    assert got.dtype == np.bool_  # documented: (n,) bool
     np.testing.assert_array_equal(U2, np.where(ok[:, None], T, U))
     np.testing.assert_array_equal(F2, np.where(ok[:, None], F_new, F))
     U3, F3 = U.copy(), F.copy()

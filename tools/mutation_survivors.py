@@ -8,7 +8,7 @@ fnmatch pattern or a list of them, fits the mutant's name; "UNEXPLAINED" otherwi
 ``--update docs/testing.md`` writes the table between the file's
 ``<!-- survivors -->`` and ``<!-- /survivors -->`` lines instead of printing it.
 
-    python tools/mutation_survivors.py [--status survived,"no tests"] [--update docs/testing.md]
+    python tools/mutation_survivors.py [--status survived,"no tests"] [--fallback DIR] [--update docs/testing.md]
 """
 import argparse
 import ast
@@ -40,9 +40,14 @@ def changed_lines(orig, mutant):
     return " / ".join(minus), " / ".join(plus)
 
 
-def survivors(root, wanted):
+def survivors(root, wanted, fallback=None):
+    """(name, verdict, original, mutated) of the mutants in ``wanted``; a mutant ``root`` has not
+    checked takes its verdict from ``fallback`` (another mutants/ folder of the same sources)."""
     for meta in sorted(root.rglob("*.py.meta")):
         codes = json.loads(meta.read_text())["exit_code_by_key"]
+        if fallback is not None and (fallback / meta.relative_to(root)).exists():
+            old = json.loads((fallback / meta.relative_to(root)).read_text())["exit_code_by_key"]
+            codes = {k: (c if c is not None else old.get(k)) for k, c in codes.items()}
         bad = {k: STATUS[c] for k, c in codes.items() if STATUS.get(c) in wanted}
         if not bad:
             continue
@@ -85,10 +90,12 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--mutants", default="mutants", help="mutmut's folder (default: mutants)")
     ap.add_argument("--status", default="survived,no tests", help="comma-separated verdicts to list")
+    ap.add_argument("--fallback", help="another mutants/ folder for the mutants this one has not checked")
     ap.add_argument("--reasons", default=str(Path(__file__).with_name("mutation_reasons.toml")))
     ap.add_argument("--update", metavar="MARKDOWN", help="write the table into this file between its markers")
     args = ap.parse_args()
-    rows = list(survivors(Path(args.mutants), set(args.status.split(","))))
+    rows = list(survivors(Path(args.mutants), set(args.status.split(",")),
+                          Path(args.fallback) if args.fallback else None))
     lines = table(rows, load_reasons(args.reasons))
     unexplained = sum("UNEXPLAINED" in line for line in lines)
     if not args.update:
