@@ -122,3 +122,16 @@ def test_firefly_move_refuses_arrays_that_do_not_fit():
         firefly_move(U, U, M, np.zeros((3, 3, 2)), 0.1, order=[0, 3])
     with pytest.raises(IndexError, match="k >= n"):  # the walk of firefly 2 would need noise[2, 2]
         firefly_move(U, U[:2], np.zeros((3, 2), dtype=bool), np.zeros((3, 2, 2)), 0.1)
+
+
+@pytest.mark.parametrize("shapes", [((9, 3), (9, 3), (9, 2), (5, 2)),   # fewer trials than nests
+                                    ((9, 3), (9, 4), (9, 2), (9, 2)),   # trials of another dimension
+                                    ((4, 9), (4, 9), (9, 2), (9, 2)),   # 4 nests, 9 values
+                                    ((2, 3), (2, 3), (9, 2), (9, 2))])  # 2 nests, 9 values of 2 objectives
+def test_greedy_replace_refuses_arrays_that_do_not_fit(shapes):
+    """Only arrays that fit reach the compiled kernel (which reads them unchecked); the others
+    take the NumPy path, whose broadcasting refuses them."""
+    rng = np.random.default_rng(0)
+    U, T, F, F_new = (rng.random(s) for s in shapes)
+    with pytest.raises(ValueError):
+        greedy_replace(U, F, T, F_new, STRICT_ALL)
