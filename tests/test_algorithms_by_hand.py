@@ -352,3 +352,29 @@ def test_discovery_by_hand_keeps_components_whose_draw_is_not_above_pa():
     p1, p2 = draws.permutation(3), draws.permutation(3)
     want = np.clip(U + r * (U[p1] - U[p2]) * (keep > 0.25), 0, 1)
     np.testing.assert_array_equal(discover(U.astype(np.longdouble), 0.25, np.random.default_rng(3)), want)
+
+
+def test_firefly_step_defaults_and_its_draws_by_hand():
+    """Yang's beta0 = 1, beta_min = 0.2, gamma = 1 and the random walk by default; one rand(d)
+    per move in the order of the moves (movers by index): here 3 movers, 2 attractors."""
+    from fourbar.optim.firefly import firefly_step
+
+    U, A = np.array([[0.2], [0.5], [0.9]]), np.array([[0.7], [0.3]])
+    M = np.array([[True, False], [False, False], [False, True]])  # 0 -> 0, 1 walks, 2 -> 1
+    draws = np.random.default_rng(6).random((3, 1))
+    alpha = 0.3
+    beta = lambda r2: 0.8 * math.exp(-r2) + 0.2  # noqa: E731
+    want = [0.2 + beta(0.25) * 0.5 + alpha * (draws[0, 0] - 0.5),
+            0.5 + alpha * (draws[1, 0] - 0.5),
+            0.9 + beta(0.36) * (0.3 - 0.9) + alpha * (draws[2, 0] - 0.5)]
+    got = firefly_step(U, A, M, np.random.default_rng(6), alpha)
+    np.testing.assert_allclose(got[:, 0], np.clip(want, 0, 1), rtol=0, atol=1e-15)
+
+
+def test_firefly_parameters_on_their_edges_and_beyond():
+    FireflyAlgorithm(alpha=0.0, gamma=0.0, beta_min=0.0)  # each may be 0
+    FireflyAlgorithm(beta0=0.5, beta_min=0.5)  # beta_min may equal beta0
+    with pytest.raises(ValueError, match=r"^beta_min \(0.6\) must not exceed beta0 \(0.5\)$"):
+        FireflyAlgorithm(beta0=0.5, beta_min=0.6)
+    with pytest.raises(TypeError, match="^alpha must be a real number, got 'x'$"):
+        FireflyAlgorithm(alpha="x")
