@@ -378,3 +378,22 @@ def test_firefly_parameters_on_their_edges_and_beyond():
         FireflyAlgorithm(beta0=0.5, beta_min=0.6)
     with pytest.raises(TypeError, match="^alpha must be a real number, got 'x'$"):
         FireflyAlgorithm(alpha="x")
+
+
+def test_firefly_step_takes_the_given_order_and_converts_long_double_positions():
+    from fourbar.optim.firefly import firefly_move, firefly_step
+
+    U, A, M, alpha = np.array([[0.2]]), np.array([[0.7], [0.3]]), np.array([[True, True]]), 0.3
+    d = np.random.default_rng(8).random((2, 1))[:, 0]
+    beta = lambda r2: 0.8 * math.exp(-r2) + 0.2  # noqa: E731
+    e = 0.2 + beta((0.3 - 0.2) ** 2) * (0.3 - 0.2) + alpha * (d[0] - 0.5)  # toward attractor 1 first
+    e = e + beta((0.7 - e) ** 2) * (0.7 - e) + alpha * (d[1] - 0.5)  # then toward 0
+    got = firefly_step(U, A, M, np.random.default_rng(8), alpha, order=[1, 0])
+    assert got[0, 0] == pytest.approx(e, abs=1e-15)
+    got = firefly_step(U.astype(np.longdouble), A.astype(np.longdouble), M, np.random.default_rng(8), alpha,
+                       order=[1, 0])
+    assert got[0, 0] == pytest.approx(e, abs=1e-15)
+    noise = np.full((1, 2, 1), 0.5)
+    want = firefly_move(U, A, M, noise, alpha)
+    np.testing.assert_array_equal(firefly_move(U.astype(np.longdouble), A.astype(np.longdouble), M, noise, alpha),
+                                  want)
