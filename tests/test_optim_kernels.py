@@ -135,3 +135,20 @@ def test_greedy_replace_refuses_arrays_that_do_not_fit(shapes):
     U, T, F, F_new = (rng.random(s) for s in shapes)
     with pytest.raises(ValueError):
         greedy_replace(U, F, T, F_new, STRICT_ALL)
+
+
+def test_move_order_of_a_relation_that_is_not_square_by_hand():
+    from fourbar.optim import kernels
+
+    M = np.array([[True, True], [False, False], [True, False]])  # counts 2, 0, 1
+    np.testing.assert_array_equal(kernels.move_order(M), [1, 2, 0])
+
+
+@pytest.mark.parametrize("U, A, brighter, order, match", [
+    (np.zeros((3, 2)), np.zeros((2, 2)), np.zeros((2, 2), bool), None, "shapes do not match"),  # 3 movers, 2 rows
+    (np.zeros((2, 2)), np.zeros((2, 2)), np.zeros(2, bool), None, "shapes do not match"),  # a relation of 1-D
+    (np.zeros((2, 2)), np.zeros((2, 2)), np.zeros((2, 2), bool), [5], r"order must hold attractor indices 0\.\.1$"),
+])
+def test_firefly_move_names_what_does_not_fit(U, A, brighter, order, match):
+    with pytest.raises(ValueError, match=match):
+        firefly_move(U, A, brighter, np.zeros((U.shape[0], A.shape[0], 2)), 0.1, order=order)
