@@ -48,6 +48,7 @@ def test_compiled_rules_equal_their_numpy_methods(rule, seed):
     assert rule_code(rule, F, G) >= 0 and rule_code(NumpyOnly(rule), F, G) == -1
     want = rule.better(G[None, :, :], F[:, None, :])
     np.testing.assert_array_equal(brighter_matrix(F, rule, G), want)
+    assert brighter_matrix(F, rule, G).dtype == np.bool_  # documented: (n, k) bool
     np.testing.assert_array_equal(brighter_matrix(F, rule), rule.better(F[None, :, :], F[:, None, :]))
     # Algorithm 2: a sequential pass with the NumPy method
     for best in (np.full(m, np.inf), F[0].copy(), np.full(m, 1.0)):
