@@ -6,7 +6,7 @@
 #   tools/mutation.sh --fresh   start again from scratch (after editing src/ or tests/)
 #   tools/mutation.sh 'fourbar.optim.hybrid.*' ...   only the mutants matching these patterns
 #   tools/mutation.sh --sample 600    a stratified random sample of 600 mutants (fixed seed,
-#                                     tools/mutation_sample.py): the score in ~30 minutes
+#                                     tools/mutation_sample.py)
 #
 # Needs `pip install -e '.[test,mutation]'` (PYTHON=... picks another interpreter).
 
@@ -35,9 +35,7 @@ export PYTHONHASHSEED=0
 # each covering test runs once per mutant: fewer hypothesis examples (the seeds of the
 # strategies still vary), the default suite keeps its 200-300
 export FOURBAR_HYPOTHESIS_EXAMPLES=${FOURBAR_HYPOTHESIS_EXAMPLES:-15}
-# test_run.py's module fixture: 10 generations instead of the paper's 500 (its
-# paper-budget test is skipped then; the default suite runs it)
-export FOURBAR_CASE3_ITERATIONS=${FOURBAR_CASE3_ITERATIONS:-10}
+# (test_run.py, whose fixture read FOURBAR_CASE3_ITERATIONS, is no longer in the selection)
 nice -n "${MUTATION_NICE:-5}" "$PY" -m mutmut run --max-children "${MUTATION_JOBS:-2}" "$@" || { echo "mutation.sh: mutmut run failed (see above)" >&2; exit 1; }
 "$PY" -m mutmut export-cicd-stats >/dev/null
 "$PY" - <<'PY'
