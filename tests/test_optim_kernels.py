@@ -153,3 +153,13 @@ def test_move_order_of_a_relation_that_is_not_square_by_hand():
 def test_firefly_move_names_what_does_not_fit(U, A, brighter, order, match):
     with pytest.raises(ValueError, match=match):
         firefly_move(U, A, brighter, np.zeros((U.shape[0], A.shape[0], 2)), 0.1, order=order)
+
+
+def test_balanced_member_rule_of_one_objective_is_the_scalar_order():
+    """With one objective the smallest largest value is the smaller value (ties: equal sums)."""
+    from fourbar.optim import kernels
+
+    F = np.array([[3.0], [1.0], [2.0], [np.inf], [1.0]])
+    assert rule_code(BALANCED_MEMBER, F, F) == 3
+    np.testing.assert_array_equal(kernels.brighter(3, F, F), F[None, :, 0] < F[:, None, 0])
+    np.testing.assert_array_equal(brighter_matrix(F, BALANCED_MEMBER), BALANCED_MEMBER.better(F[None], F[:, None]))
