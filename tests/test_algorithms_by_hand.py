@@ -299,7 +299,7 @@ def test_firefly_move_walks_only_when_asked_and_needs_noise_for_each_walk():
     got = firefly_move(U, A, M, noise, alpha=0.4, beta0=beta0, beta_min=beta0, walk_unattracted=False)
     # beta0 = beta_min: beta = 1 at any distance, so a move lands on the attractor, plus 0.1
     np.testing.assert_allclose(got[:, 0], [0.6, 0.7, 0.6, 0.4], rtol=1e-15)
-    with pytest.raises(IndexError, match=r"the random walk of firefly i uses noise\[i, i\]: it needs k >= n"):
+    with pytest.raises(IndexError, match=r"^the random walk of firefly i uses noise\[i, i\]: it needs k >= n$"):
         firefly_move(U, A, M, noise, alpha=0.4)
     # (numpy types other than float64 are read as numbers: long double noise is converted)
     got = firefly_move(U, A, M, noise.astype(np.longdouble), alpha=0.4, beta0=beta0, beta_min=beta0,
