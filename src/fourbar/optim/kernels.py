@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 import os
+from typing import Any, Callable
 
 import numba
 import numpy as np
@@ -42,7 +43,7 @@ _COMPILED = {"math": math, "np": np}  # the globals of the compiled copies (muta
 
 # pragma: no mutate start
 # (runs at import, before mutmut activates any mutant: none of its mutants could be tested)
-def _kernel(function, **options):
+def _kernel(function: Callable[..., Any], **options: Any) -> Callable[..., Any]:
     """``numba.njit(cache=True, nogil=True, **options)(function)``, or the mutation run's
     dispatch between ``function`` and a compiled copy of its original (module docstring)."""
     if not _MUTATION:
@@ -55,11 +56,11 @@ def _kernel(function, **options):
     compiled = _COMPILED[original.__name__] = numba.njit(nogil=True, **options)(copy)
     prefix = __name__ + "."
 
-    def kernel(*args):
+    def kernel(*args: Any) -> Any:
         mutant = os.environ.get("MUTANT_UNDER_TEST", "")
         return function(*args) if mutant == "stats" or mutant.startswith(prefix) else compiled(*args)
 
-    kernel.__wrapped__ = function
+    kernel.__wrapped__ = function  # type: ignore[attr-defined]
     return kernel
 # pragma: no mutate end
 
