@@ -62,8 +62,8 @@ def accept(a, b):
 class Reference:
     """One run of an algorithm, written from the documentation, recording every evaluated population."""
 
-    def __init__(self, f, n, d, seed, gamma=GAMMA):
-        self.f, self.n, self.d, self.gamma = f, n, d, gamma
+    def __init__(self, f, n, d, seed, gamma=GAMMA, step=STEP):
+        self.f, self.n, self.d, self.gamma, self.step = f, n, d, gamma, step
         self.rng = np.random.default_rng(seed)
         self.calls = []
         self.best_u, self.best_f = None, None
@@ -86,7 +86,7 @@ class Reference:
         b = self.rng.standard_normal(U.shape)
         L = a / np.abs(b) ** (1 / BETA)
         best = np.full(self.d, 0.5) if self.best_u is None else self.best_u  # nothing feasible yet: the centre
-        return np.clip(U + STEP * L * (U - best) * self.rng.standard_normal(U.shape), 0, 1)
+        return np.clip(U + self.step * L * (U - best) * self.rng.standard_normal(U.shape), 0, 1)
 
     def discovery(self, U):
         keep = self.rng.random(U.shape) > PA
@@ -228,6 +228,8 @@ def test_default_parameters_are_the_papers_and_yangs():
     (lambda: FireflyAlgorithm(alpha=-0.5), "alpha, gamma and beta_min must be >= 0"),   # each one alone
     (lambda: FireflyAlgorithm(gamma=-1.0), "alpha, gamma and beta_min must be >= 0"),
     (lambda: HybridCSFA(beta_min=-0.1), "alpha, gamma and beta_min must be >= 0"),
+    (lambda: CuckooSearch(step_scale=0.0), r"step_scale must be a finite number in \(0, inf\], got 0.0"),
+    (lambda: CuckooSearch(step_scale=-1), r"step_scale must be a finite number in \(0, inf\], got -1.0"),
 ])
 def test_bad_parameters_are_refused(make, match):
     with pytest.raises(ValueError, match=f"^{match}$"):
@@ -266,3 +268,132 @@ def test_the_absorption_coefficient_reaches_the_move(name, algorithm):
 def test_hybrid_passes_its_cs_parameters_on():
     h = HybridCSFA(n=7, pa=0.4, beta=1.2, step_scale=0.02)
     assert (h.n, h.pa, h.beta, h.step_scale) == (7, 0.4, 1.2, 0.02)
+
+
+# --- firefly_move's defaults and its argument checks, by hand ---
+
+def test_firefly_move_defaults_are_yangs_parameters_by_hand():
+    """One firefly at 0.2 moved toward a brighter one at 0.7, noise 0.5 (no random term):
+    Yang's beta0 = 1, beta_min = 0.2, gamma = 1 give beta = 0.8 exp(-0.25) + 0.2."""
+    from fourbar.optim.firefly import attractiveness, firefly_move
+
+    beta = 0.8 * math.exp(-0.25) + 0.2
+    got = firefly_move(np.array([[0.2]]), np.array([[0.7]]), np.array([[True]]), np.full((1, 1, 1), 0.5), alpha=0.3)
+    assert got[0, 0] == pytest.approx(0.2 + beta * 0.5, rel=1e-15)
+    # attractiveness computes in float64 whatever the input's type (float32 0.3 is 0.30000001192...)
+    r2 = np.array([0.3], dtype=np.float32)
+    got = attractiveness(r2)
+    assert got.dtype == np.float64
+    assert got[0] == 0.8 * math.exp(-float(r2[0])) + 0.2
+
+
+def test_firefly_move_walks_only_when_asked_and_needs_noise_for_each_walk():
+    from fourbar.optim.firefly import firefly_move
+
+    U = np.array([[0.1], [0.2], [0.3], [0.4]])
+    A = np.array([[0.5], [0.6]])  # k = 2 attractors for n = 4 movers
+    noise = np.full((4, 2, 1), 0.75)  # each move adds alpha (0.75 - 0.5) = 0.1 at alpha = 0.4
+    beta0 = 1.0
+    # firefly 3 has no attractor: without walks it stays where it is; a walk would need noise[3, 3]
+    M = np.array([[True, False], [False, True], [True, False], [False, False]])
+    got = firefly_move(U, A, M, noise, alpha=0.4, beta0=beta0, beta_min=beta0, walk_unattracted=False)
+    # beta0 = beta_min: beta = 1 at any distance, so a move lands on the attractor, plus 0.1
+    np.testing.assert_allclose(got[:, 0], [0.6, 0.7, 0.6, 0.4], rtol=1e-15)
+    with pytest.raises(IndexError, match=r"^the random walk of firefly i uses noise\[i, i\]: it needs k >= n$"):
+        firefly_move(U, A, M, noise, alpha=0.4)
+    # (numpy types other than float64 are read as numbers: long double noise is converted)
+    got = firefly_move(U, A, M, noise.astype(np.longdouble), alpha=0.4, beta0=beta0, beta_min=beta0,
+                       walk_unattracted=False)
+    np.testing.assert_allclose(got[:, 0], [0.6, 0.7, 0.6, 0.4], rtol=1e-15)
+
+
+@pytest.mark.parametrize("name,algorithm", [("cs", CuckooSearch(n=6, step_scale=0.05)),
+                                            ("hcsfa", HybridCSFA(n=6, step_scale=0.05))])
+def test_the_step_size_reaches_the_levy_eggs(name, algorithm):
+    res, calls = library_run(bowl, 1, algorithm, 6, 2, seed=5)
+    ref = Reference(bowl, 6, 3, seed=5, step=0.05).run(name, 2)
+    for got, want in zip(calls, ref.calls, strict=True):
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-13)
+
+
+def test_lay_eggs_defaults_and_checks_by_hand():
+    """Defaults beta = 1.5 (Mantegna's sigma from its formula) and Yang's step 0.01."""
+    from fourbar.optim.cuckoo import lay_eggs
+
+    assert mantegna_sigma() == pytest.approx(SIGMA, rel=1e-15)
+    rng = np.random.default_rng(11)
+    U, best = rng.random((4, 3)), rng.random(3)
+    draws = np.random.default_rng(12)
+    a, b, z = draws.standard_normal((4, 3)), draws.standard_normal((4, 3)), draws.standard_normal((4, 3))
+    want = np.clip(U + 0.01 * (SIGMA * a / np.abs(b) ** (1 / 1.5)) * (U - best) * z, 0, 1)
+    np.testing.assert_allclose(lay_eggs(U, best, np.random.default_rng(12)), want, rtol=0, atol=1e-15)
+    # long double nests are converted (the compiled kernel takes float64 only)
+    got = lay_eggs(U.astype(np.longdouble), best.astype(np.longdouble), np.random.default_rng(12))
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-15)
+    with pytest.raises(ValueError, match=r"best must have shape \(3,\), got \(2,\)"):
+        lay_eggs(U, best[:2], rng)
+
+
+def test_discovery_by_hand_keeps_components_whose_draw_is_not_above_pa():
+    """Yang's empty_nests: a component moves where rand > pa; a draw equal to pa keeps it."""
+    from fourbar.optim import kernels
+    from fourbar.optim.cuckoo import discover
+
+    U = np.array([[0.2, 0.4], [0.6, 0.8], [0.1, 0.3]])
+    keep = np.array([[0.25, 0.9], [0.1, 0.25000001], [0.26, 0.25]])
+    p1, p2 = np.array([1, 2, 0]), np.array([2, 0, 1])
+    got = kernels.discover(U, keep, 0.25, 0.5, p1, p2)
+    want = np.clip(U + 0.5 * (U[p1] - U[p2]) * (keep > 0.25), 0, 1)  # row 2, column 0: -0.1 -> 0
+    np.testing.assert_array_equal(got, want)
+    assert got[0, 0] == 0.2 and got[2, 1] == 0.3 and got[1, 1] != 0.8
+    # the public step: its draws in Yang's order (keep, r, two permutations), long double nests converted
+    draws = np.random.default_rng(3)
+    keep, r = draws.random(U.shape), draws.random()
+    p1, p2 = draws.permutation(3), draws.permutation(3)
+    want = np.clip(U + r * (U[p1] - U[p2]) * (keep > 0.25), 0, 1)
+    np.testing.assert_array_equal(discover(U.astype(np.longdouble), 0.25, np.random.default_rng(3)), want)
+
+
+def test_firefly_step_defaults_and_its_draws_by_hand():
+    """Yang's beta0 = 1, beta_min = 0.2, gamma = 1 and the random walk by default; one rand(d)
+    per move in the order of the moves (movers by index): here 3 movers, 2 attractors."""
+    from fourbar.optim.firefly import firefly_step
+
+    U, A = np.array([[0.2], [0.5], [0.9]]), np.array([[0.7], [0.3]])
+    M = np.array([[True, False], [False, False], [False, True]])  # 0 -> 0, 1 walks, 2 -> 1
+    draws = np.random.default_rng(6).random((3, 1))
+    alpha = 0.3
+    beta = lambda r2: 0.8 * math.exp(-r2) + 0.2  # noqa: E731
+    want = [0.2 + beta(0.25) * 0.5 + alpha * (draws[0, 0] - 0.5),
+            0.5 + alpha * (draws[1, 0] - 0.5),
+            0.9 + beta(0.36) * (0.3 - 0.9) + alpha * (draws[2, 0] - 0.5)]
+    got = firefly_step(U, A, M, np.random.default_rng(6), alpha)
+    np.testing.assert_allclose(got[:, 0], np.clip(want, 0, 1), rtol=0, atol=1e-15)
+
+
+def test_firefly_parameters_on_their_edges_and_beyond():
+    FireflyAlgorithm(alpha=0.0, gamma=0.0, beta_min=0.0)  # each may be 0
+    FireflyAlgorithm(beta0=0.5, beta_min=0.5)  # beta_min may equal beta0
+    with pytest.raises(ValueError, match=r"^beta_min \(0.6\) must not exceed beta0 \(0.5\)$"):
+        FireflyAlgorithm(beta0=0.5, beta_min=0.6)
+    with pytest.raises(TypeError, match="^alpha must be a real number, got 'x'$"):
+        FireflyAlgorithm(alpha="x")
+
+
+def test_firefly_step_takes_the_given_order_and_converts_long_double_positions():
+    from fourbar.optim.firefly import firefly_move, firefly_step
+
+    U, A, M, alpha = np.array([[0.2]]), np.array([[0.7], [0.3]]), np.array([[True, True]]), 0.3
+    d = np.random.default_rng(8).random((2, 1))[:, 0]
+    beta = lambda r2: 0.8 * math.exp(-r2) + 0.2  # noqa: E731
+    e = 0.2 + beta((0.3 - 0.2) ** 2) * (0.3 - 0.2) + alpha * (d[0] - 0.5)  # toward attractor 1 first
+    e = e + beta((0.7 - e) ** 2) * (0.7 - e) + alpha * (d[1] - 0.5)  # then toward 0
+    got = firefly_step(U, A, M, np.random.default_rng(8), alpha, order=[1, 0])
+    assert got[0, 0] == pytest.approx(e, abs=1e-15)
+    got = firefly_step(U.astype(np.longdouble), A.astype(np.longdouble), M, np.random.default_rng(8), alpha,
+                       order=[1, 0])
+    assert got[0, 0] == pytest.approx(e, abs=1e-15)
+    noise = np.full((1, 2, 1), 0.5)
+    want = firefly_move(U, A, M, noise, alpha)
+    np.testing.assert_array_equal(firefly_move(U.astype(np.longdouble), A.astype(np.longdouble), M, noise, alpha),
+                                  want)

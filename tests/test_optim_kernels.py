@@ -48,6 +48,7 @@ def test_compiled_rules_equal_their_numpy_methods(rule, seed):
     assert rule_code(rule, F, G) >= 0 and rule_code(NumpyOnly(rule), F, G) == -1
     want = rule.better(G[None, :, :], F[:, None, :])
     np.testing.assert_array_equal(brighter_matrix(F, rule, G), want)
+    assert brighter_matrix(F, rule, G).dtype == np.bool_  # documented: (n, k) bool
     np.testing.assert_array_equal(brighter_matrix(F, rule), rule.better(F[None, :, :], F[:, None, :]))
     # Algorithm 2: a sequential pass with the NumPy method
     for best in (np.full(m, np.inf), F[0].copy(), np.full(m, 1.0)):
@@ -63,6 +64,7 @@ def test_compiled_rules_equal_their_numpy_methods(rule, seed):
     U2, F2 = U.copy(), F.copy()
     got = greedy_replace(U2, F2, T, F_new, rule)
     np.testing.assert_array_equal(got, ok)
+    assert got.dtype == np.bool_  # documented: (n,) bool
     np.testing.assert_array_equal(U2, np.where(ok[:, None], T, U))
     np.testing.assert_array_equal(F2, np.where(ok[:, None], F_new, F))
     U3, F3 = U.copy(), F.copy()
@@ -121,3 +123,43 @@ def test_firefly_move_refuses_arrays_that_do_not_fit():
         firefly_move(U, U, M, np.zeros((3, 3, 2)), 0.1, order=[0, 3])
     with pytest.raises(IndexError, match="k >= n"):  # the walk of firefly 2 would need noise[2, 2]
         firefly_move(U, U[:2], np.zeros((3, 2), dtype=bool), np.zeros((3, 2, 2)), 0.1)
+
+
+@pytest.mark.parametrize("shapes", [((9, 3), (9, 3), (9, 2), (5, 2)),   # fewer trials than nests
+                                    ((9, 3), (9, 4), (9, 2), (9, 2)),   # trials of another dimension
+                                    ((4, 9), (4, 9), (9, 2), (9, 2)),   # 4 nests, 9 values
+                                    ((2, 3), (2, 3), (9, 2), (9, 2))])  # 2 nests, 9 values of 2 objectives
+def test_greedy_replace_refuses_arrays_that_do_not_fit(shapes):
+    """Only arrays that fit reach the compiled kernel (which reads them unchecked); the others
+    take the NumPy path, whose broadcasting refuses them."""
+    rng = np.random.default_rng(0)
+    U, T, F, F_new = (rng.random(s) for s in shapes)
+    with pytest.raises(ValueError):
+        greedy_replace(U, F, T, F_new, STRICT_ALL)
+
+
+def test_move_order_of_a_relation_that_is_not_square_by_hand():
+    from fourbar.optim import kernels
+
+    M = np.array([[True, True], [False, False], [True, False]])  # counts 2, 0, 1
+    np.testing.assert_array_equal(kernels.move_order(M), [1, 2, 0])
+
+
+@pytest.mark.parametrize("U, A, brighter, order, match", [
+    (np.zeros((3, 2)), np.zeros((2, 2)), np.zeros((2, 2), bool), None, "shapes do not match"),  # 3 movers, 2 rows
+    (np.zeros((2, 2)), np.zeros((2, 2)), np.zeros(2, bool), None, "shapes do not match"),  # a relation of 1-D
+    (np.zeros((2, 2)), np.zeros((2, 2)), np.zeros((2, 2), bool), [5], r"order must hold attractor indices 0\.\.1$"),
+])
+def test_firefly_move_names_what_does_not_fit(U, A, brighter, order, match):
+    with pytest.raises(ValueError, match=match):
+        firefly_move(U, A, brighter, np.zeros((U.shape[0], A.shape[0], 2)), 0.1, order=order)
+
+
+def test_balanced_member_rule_of_one_objective_is_the_scalar_order():
+    """With one objective the smallest largest value is the smaller value (ties: equal sums)."""
+    from fourbar.optim import kernels
+
+    F = np.array([[3.0], [1.0], [2.0], [np.inf], [1.0]])
+    assert rule_code(BALANCED_MEMBER, F, F) == 3
+    np.testing.assert_array_equal(kernels.brighter(3, F, F), F[None, :, 0] < F[:, None, 0])
+    np.testing.assert_array_equal(brighter_matrix(F, BALANCED_MEMBER), BALANCED_MEMBER.better(F[None], F[:, None]))
