@@ -41,36 +41,80 @@ def test_nsga2_driver_budget_calls_history_and_seed():
     assert not np.array_equal(res.x, other.x)
 
 
-# seed 6: its first state word, 3060664978, is above 2**31 + 1, where the reduction modulo 2**31 - 1 matters
-@pytest.mark.parametrize("seed", [3, 6])
-def test_nsga2_is_pymoos_algorithm(seed):
-    """The driver's ask/tell loop gives exactly the population of pymoo's own loop."""
+def _pymoo_reference(evaluate, d, n_obj, pop_size, gens, seed, x0=None):
+    """pymoo's own ``minimize`` of NSGA2 on the problem the driver sees (PENALTY for inf rows).
+
+    Same initial sampling and pymoo seed as :meth:`NSGA2.setup` draws them from the run's seed.
+    """
     from pymoo.algorithms.moo.nsga2 import NSGA2 as PymooNSGA2
     from pymoo.core.problem import Problem as PymooProblem
     from pymoo.optimize import minimize as pymoo_minimize
 
-    def zdt1(X):
-        f1 = X[:, 0]
-        g = 1 + 9 * X[:, 1:].mean(axis=1)
-        return np.column_stack([f1, g * (1 - np.sqrt(f1 / g))])
+    from fourbar.optim.nsga2 import PENALTY
 
-    gens = 12
-    res = minimize(Problem(np.zeros(5), np.ones(5), zdt1, 2), NSGA2(pop_size=20), Termination(iterations=gens),
-                   seed=seed)
-    ss = np.random.SeedSequence(seed)  # the initial sampling and pymoo's seed, as NSGA2.setup draws them
-    U0 = np.random.default_rng(ss.spawn(1)[0]).random((20, 5))
+    ss = np.random.SeedSequence(seed)
+    U0 = np.random.default_rng(ss.spawn(1)[0]).random((pop_size, d))
+    if x0 is not None:
+        U0[:len(x0)] = x0
 
-    class Zdt1(PymooProblem):  # no constraint: the driver gives infeasible designs a penalty instead
+    class Static(PymooProblem):  # no constraint: the driver gives infeasible designs a penalty instead
         def __init__(self):
-            super().__init__(n_var=5, n_obj=2, xl=0.0, xu=1.0)
+            super().__init__(n_var=d, n_obj=n_obj, xl=0.0, xu=1.0)
 
         def _evaluate(self, X, out, *args, **kwargs):
-            out["F"] = zdt1(X)
+            F = np.asarray(evaluate(X), dtype=np.float64).reshape(len(X), n_obj)
+            out["F"] = np.where(np.all(np.isfinite(F), axis=1)[:, None], F, PENALTY)
 
-    ref = pymoo_minimize(Zdt1(), PymooNSGA2(pop_size=20, sampling=U0), ("n_gen", gens + 1),
+    ref = pymoo_minimize(Static(), PymooNSGA2(pop_size=pop_size, sampling=U0), ("n_gen", gens + 1),
                          seed=int(ss.generate_state(1)[0] % (2 ** 31 - 1)), verbose=False)
-    np.testing.assert_array_equal(res.pop_X, ref.algorithm.pop.get("X"))
-    np.testing.assert_array_equal(res.pop_F, ref.algorithm.pop.get("F"))
+    return ref.algorithm.pop.get("X"), ref.algorithm.pop.get("F")
+
+
+def _zdt1(X):
+    f1 = X[:, 0]
+    g = 1 + 9 * X[:, 1:].mean(axis=1)
+    return np.column_stack([f1, g * (1 - np.sqrt(f1 / g))])
+
+
+def _coarse(X):
+    """Objectives on a coarse grid: many equal vectors, so the tournament's and the
+    survival's random tie-breaks are drawn; a quarter of the box infeasible."""
+    F = np.floor(np.column_stack([X[:, 0], 1 - X[:, 0] * X[:, 1], X[:, 2]]) * 4) / 4
+    F[(X[:, 0] < 0.25) & (X[:, 1] < 0.25)] = np.inf
+    return F
+
+
+# seed 6: its first state word, 3060664978, is above 2**31 + 1, where the reduction modulo 2**31 - 1 matters
+@pytest.mark.parametrize("name, d, n_obj, pop, gens, seed", [
+    ("zdt1", 5, 2, 20, 12, 3), ("zdt1", 5, 2, 20, 12, 6),
+    ("coarse", 3, 3, 24, 15, 2),  # ties, the penalty, and duplicates (3 variables: unchanged copies of parents)
+    ("case1", 16, 8, 30, 6, 1),   # the study's 8 objectives on B1, the original design first
+])
+def test_nsga2_is_pymoos_algorithm(name, d, n_obj, pop, gens, seed, monkeypatch):
+    """The driver's array loop gives exactly the population of pymoo's own minimize(), every generation."""
+    from fourbar.optim import nsga2
+
+    if name == "case1":
+        mech = builtin("b1")
+        base = case_problem(mech, 1)
+        problem, x0 = base, mech.original
+        evaluate = lambda U: base.evaluate(base.to_bounds(U))  # noqa: E731  (pymoo works in the unit cube)
+        x0_unit = base.to_unit(base.check_designs(x0))[0]  # as minimize() maps it
+    else:
+        evaluate = {"zdt1": _zdt1, "coarse": _coarse}[name]
+        problem, x0, x0_unit = Problem(np.zeros(d), np.ones(d), lambda X: seen.append(evaluate(X)) or seen[-1],
+                                       n_obj), None, None
+    rounds, seen = [], []
+    mate = nsga2._ArrayNSGA2._mate
+    monkeypatch.setattr(nsga2._ArrayNSGA2, "_mate", lambda self, n: rounds.append(n) or mate(self, n))
+    res = minimize(problem, NSGA2(pop_size=pop), Termination(iterations=gens), seed=seed, x0=x0)
+    X, F = _pymoo_reference(evaluate, d, n_obj, pop, gens, seed, None if x0 is None else [x0_unit])
+    np.testing.assert_array_equal(problem.to_bounds(X) if name == "case1" else X, res.pop_X)
+    F = np.where(F == nsga2.PENALTY, np.inf, F)
+    np.testing.assert_array_equal(res.pop_F, F)
+    if name == "coarse":  # the duplicate elimination made pymoo mate again in some generation
+        assert len(rounds) > gens and len(np.unique(F, axis=0)) < len(F)
+        assert any(np.isinf(f).any() for f in seen)  # and designs with the penalty
 
 
 def test_nsga2_never_reports_an_infeasible_design():

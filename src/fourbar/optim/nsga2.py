@@ -1,23 +1,30 @@
 """NSGA-II from pymoo as an :class:`~fourbar.optim.Algorithm` of the common driver.
 
 pymoo's ``NSGA2`` with its defaults (population 100, 100 offspring per generation by
-simulated binary crossover, eta 15, p 0.9, and polynomial mutation, eta 20;
-duplicates eliminated), run through pymoo's ask-and-tell interface inside
+binary tournament, simulated binary crossover, eta 15, p 0.9, and polynomial
+mutation, eta 20; duplicates eliminated; rank-and-crowding survival), run inside
 :meth:`NSGA2.step`, so :func:`fourbar.optim.minimize` is its loop as for CS, FA and
 H-CS-FA (budget, history, archive, callback, Ctrl-C). See ``docs/study.md``.
 
+* pymoo's loop on arrays (:class:`_ArrayNSGA2`): the population is a few NumPy
+  arrays instead of pymoo's ``Population`` of ``Individual`` objects, whose
+  attribute look-ups were ~2 s of a 25 000-evaluation run (5-8x the evaluations'
+  time). Every random draw and every piece of arithmetic is pymoo's own, in its
+  order, from the operator objects of a pymoo ``NSGA2``: its tournament's
+  permutations and tie draws, its ``SBX._do`` and ``PM._do``, its crossover and
+  mutation probabilities, its duplicate elimination, its non-dominated sorting,
+  crowding distance and randomised sort. So the population of every generation is
+  pymoo's own ``minimize``'s, bit for bit (``tests/test_nsga2.py`` checks it).
 * pymoo works in the unit cube, like the other algorithms; each offspring
-  population is evaluated by one :meth:`Context.evaluate` call and handed back to
-  pymoo as fixed values (pymoo's ``StaticProblem``). An infeasible design (a row of
-  inf) gets ``F = PENALTY`` in every objective: every feasible design (objectives
-  below ``PENALTY``) dominates it, so pymoo's non-dominated sorting and its
-  tournament rank it behind every feasible design, without infinities in the
-  crowding distances. No constraint is declared to pymoo: its constraint handling
-  (feasibility split before the survival, per-individual constraint-violation
-  look-ups) cost about half of its bookkeeping per generation, and where every
-  design is feasible (the built-in boxes) the run is the same, bit for bit. Where
-  there are infeasible designs, pymoo orders them among themselves by crowding
-  instead of by constraint violation (all have the same violation anyway).
+  population is evaluated by one :meth:`Context.evaluate` call. An infeasible
+  design (a row of inf) gets ``F = PENALTY`` in every objective: every feasible
+  design (objectives below ``PENALTY``) dominates it, so the non-dominated sorting
+  and the tournament rank it behind every feasible design, without infinities in
+  the crowding distances. No constraint is declared to pymoo (its constraint
+  handling, feasibility split before the survival, is not used): where every design
+  is feasible (the built-in boxes) the run is the same as with it, and infeasible
+  designs are ordered among themselves by crowding instead of by constraint
+  violation (all have the same violation anyway).
 * The initial population is ``x0`` (e.g. the original design) followed by uniform
   random designs drawn from a child of the run's seed; pymoo's own generator is
   seeded from the same seed.
@@ -32,6 +39,7 @@ H-CS-FA (budget, history, archive, callback, Ctrl-C). See ``docs/study.md``.
 """
 from __future__ import annotations
 
+import math
 from types import SimpleNamespace
 from typing import Any
 
@@ -49,35 +57,182 @@ __all__ = ["NSGA2", "PENALTY"]
 PENALTY = 1e30
 
 
-def _positions(pop: Any) -> np.ndarray:
-    """``pop.get("X")`` without pymoo's per-individual attribute look-up (the same array)."""
-    return np.array([ind.X for ind in pop])
+class _Duplicates:
+    """pymoo's ``DefaultDuplicateElimination`` (Euclidean distance <= 1e-16) on arrays, cheaper.
 
-
-def _pymoo_nsga2(pop_size: int, sampling: np.ndarray) -> Any:
-    """pymoo's NSGA2 with its defaults, two pieces of bookkeeping made cheaper, same results.
-
-    * duplicate elimination (pymoo's default, distance <= 1e-16 to the population or
-      the other offspring) reads the positions directly (:func:`_positions`);
-    * ``opt`` (pymoo's record of the best, not used by its mating or survival) is the
-      first front, what pymoo's own ``_set_optimum`` gives without constraints, without
-      its feasibility check of every individual.
+    pymoo computes every distance between the offspring and the population (and
+    among the offspring). Two rows within ``epsilon`` have coordinate sums within
+    ``sqrt(d) epsilon`` plus the sums' round-off (below ``2 d eps sum|x|``), so only
+    the pairs whose sums are that close (in practice the copies of a parent that
+    neither crossover nor mutation changed) are measured, by pymoo's own
+    ``calc_dist``: the same rows are removed.
     """
-    from pymoo.algorithms.moo.nsga2 import NSGA2 as PymooNSGA2
-    from pymoo.core.duplicate import DefaultDuplicateElimination
 
-    class _NSGA2(PymooNSGA2):
-        def _set_optimum(self, **kwargs: Any) -> None:
-            self.opt = self.pop[self.pop.get("rank") == 0]
+    def __init__(self):
+        from pymoo.core.duplicate import DefaultDuplicateElimination
 
-    return _NSGA2(pop_size=pop_size, sampling=sampling, eliminate_duplicates=DefaultDuplicateElimination(func=_positions))
+        self.pymoo = DefaultDuplicateElimination(func=lambda X: X)
+
+    def do(self, X: np.ndarray, *others: np.ndarray) -> np.ndarray:
+        """``X`` (n, d) without its rows equal to an earlier row or to a row of ``others``."""
+        X = X[~self._duplicated(X, None)]
+        for other in others:
+            if len(X) and len(other):
+                X = X[~self._duplicated(X, other)]
+        return X
+
+    def _duplicated(self, X: np.ndarray, other: np.ndarray | None) -> np.ndarray:
+        ref = X if other is None else other
+        d = X.shape[1]
+        sx, sr = X.sum(axis=1), ref.sum(axis=1)
+        size = max(np.abs(X).sum(axis=1).max(), np.abs(ref).sum(axis=1).max())
+        margin = 4.0 * (math.sqrt(d) * self.pymoo.epsilon + 2 * d * np.finfo(np.float64).eps * size)
+        near = np.abs(sx[:, None] - sr[None, :]) <= margin  # NaN: never near, never equal (as in pymoo)
+        if other is None:  # pymoo: an earlier row of X only
+            near &= np.tri(len(X), k=-1, dtype=np.bool_)
+        dup = np.zeros(len(X), dtype=np.bool_)
+        for i in np.flatnonzero(near.any(axis=1)):
+            dup[i] = self.pymoo._do(X[i:i + 1], ref[near[i]], np.zeros(1, dtype=np.bool_))[0]
+        return dup
 
 
-def _pymoo_problem(d: int, n_obj: int) -> Any:
-    """The unit cube as a pymoo problem; its values always come from the driver."""
-    from pymoo.core.problem import Problem as PymooProblem
+class _ArrayNSGA2:
+    """pymoo's ``NSGA2`` (genetic algorithm with ``advance_after_initial_infill``) on arrays.
 
-    return PymooProblem(n_var=d, n_obj=n_obj, xl=np.zeros(d), xu=np.ones(d), vtype=float)
+    ``X`` (n, d) positions in the unit cube, ``F`` (n, m) the objective values pymoo
+    sees, ``rank`` and ``crowding`` (n,) as pymoo's survival sets them; the rows in
+    the order of pymoo's population. :meth:`ask` is pymoo's ``Mating.do`` (tournament,
+    crossover, mutation, duplicate elimination, up to 100 rounds), :meth:`tell` its
+    survival; the operators are those of ``pymoo.algorithms.moo.nsga2.NSGA2(pop_size)``.
+    """
+
+    def __init__(self, pop_size: int, d: int, n_obj: int, sampling: np.ndarray, seed: int):
+        from pymoo.algorithms.moo.nsga2 import NSGA2 as PymooNSGA2
+        from pymoo.core.problem import Problem as PymooProblem
+
+        alg = PymooNSGA2(pop_size=pop_size)
+        if alg.tournament_type != "comp_by_dom_and_crowding":  # what _tournament implements
+            raise NotImplementedError(f"pymoo NSGA2 tournament {alg.tournament_type!r}")
+        mating = alg.mating
+        self.pop_size, self.n_offsprings = pop_size, alg.n_offsprings
+        self.selection, self.crossover, self.mutation = mating.selection, mating.crossover, mating.mutation
+        self.n_max_iterations = mating.n_max_iterations
+        self.survival = alg.survival
+        self.duplicates = _Duplicates()
+        self.problem = PymooProblem(n_var=d, n_obj=n_obj, xl=np.zeros(d), xu=np.ones(d), vtype=float)
+        self.random_state = np.random.default_rng(seed)  # as pymoo's Algorithm.setup
+        # pymoo's Initialization: the sampling, its duplicates removed
+        self.X = self.duplicates.do(np.atleast_2d(np.asarray(sampling, dtype=np.float64)))
+        self.F = self.rank = self.crowding = None
+
+    # -- ask: pymoo's Mating.do (InfillCriterion.do) -------------------------------------
+    def ask(self) -> np.ndarray:
+        """The offspring (n_offsprings, d) of the current population (pymoo's ``ask``)."""
+        if self.F is None:
+            return self.X  # the initial infill
+        d = self.X.shape[1]
+        off = np.empty((0, d))
+        for _ in range(self.n_max_iterations):
+            if len(off) >= self.n_offsprings:
+                break
+            new = self._mate(self.n_offsprings - len(off))
+            new = self.duplicates.do(new, self.X, off)
+            off = np.concatenate([off, new[:self.n_offsprings - len(off)]])
+        if len(off) == 0:
+            raise RuntimeError("NSGA-II: pymoo's mating produced no new offspring (the population has collapsed)")
+        return off
+
+    def _mate(self, n_offsprings: int) -> np.ndarray:
+        from pymoo.core.variable import get
+        from pymoo.util.misc import random_permutations
+
+        rs = self.random_state
+        cx = self.crossover
+        n_matings = math.ceil(n_offsprings / cx.n_offsprings)
+        # TournamentSelection._do
+        pressure = self.selection.pressure
+        n_random = n_matings * cx.n_parents * pressure
+        n_perms = math.ceil(n_random / len(self.X))
+        P = random_permutations(n_perms, len(self.X), random_state=rs)[:n_random]
+        P = np.reshape(P, (n_matings * cx.n_parents, pressure))
+        S = np.reshape(self._tournament(P), (n_matings, cx.n_parents))
+        # Crossover.do
+        X = np.swapaxes(self.X[S], 0, 1)  # (n_parents, n_matings, d)
+        Xp = np.empty((cx.n_offsprings, n_matings, X.shape[-1]), dtype=X.dtype)
+        cross = rs.random(n_matings) < get(cx.prob, size=n_matings)
+        if np.any(cross):
+            Q = cx._do(self.problem, X, random_state=rs)
+            Xp[:, cross] = Q[:, cross]
+        if cx.n_offsprings != cx.n_parents:  # pymoo's SBX: 2 and 2
+            raise NotImplementedError("crossover with n_offsprings != n_parents")
+        Xp[:, ~cross] = X[:, ~cross]
+        Xp = Xp.reshape(-1, X.shape[-1])
+        # Mutation.do
+        mu = self.mutation
+        Xm = mu._do(self.problem, Xp, random_state=rs)
+        mut = rs.random(size=len(Xp)) <= get(mu.prob, size=len(Xp))
+        Xp[mut] = Xm[mut]
+        return Xp
+
+    def _tournament(self, P: np.ndarray) -> np.ndarray:
+        """pymoo's ``binary_tournament`` (by domination, then crowding) for the pairs ``P``.
+
+        Without constraints every CV is 0, so pymoo compares by domination; where
+        neither dominates, the larger crowding distance wins, a tie is drawn by
+        ``random_state.choice([a, b])``, in the order of the tournaments.
+        """
+        if P.shape[1] != 2:
+            raise ValueError("Only implemented for binary tournament!")
+        a, b = P[:, 0], P[:, 1]
+        Fa, Fb = self.F[a], self.F[b]
+        better, worse = np.any(Fa < Fb, axis=1), np.any(Fb < Fa, axis=1)
+        S = np.where(better & ~worse, a, np.where(worse & ~better, b, -1))
+        ca, cb = self.crowding[a], self.crowding[b]
+        open_ = S < 0
+        S = np.where(open_ & (ca > cb), a, np.where(open_ & (ca < cb), b, S))
+        for i in np.flatnonzero(S < 0):  # equal crowding (NaN compares neither way, as in pymoo)
+            S[i] = self.random_state.choice([a[i], b[i]])
+        return S
+
+    # -- tell: pymoo's GeneticAlgorithm._advance / _initialize_advance ---------------------
+    def tell(self, X: np.ndarray, F: np.ndarray) -> None:
+        """Merge the evaluated offspring ``X`` (n, d), ``F`` (n, m) and keep the survivors."""
+        if self.F is None:  # the initial population: all survive, sorted into fronts
+            self.X, self.F = X, F
+            self._survive(len(X))
+            return
+        self.X = np.concatenate([self.X, X])
+        self.F = np.concatenate([self.F, F])
+        self.rank = np.concatenate([self.rank, np.zeros(len(X), dtype=self.rank.dtype)])
+        self.crowding = np.concatenate([self.crowding, np.zeros(len(X))])
+        self._survive(self.pop_size)
+
+    def _survive(self, n_survive: int) -> None:
+        """pymoo's ``RankAndCrowding._do`` (no constraints): fronts, crowding, the last front cut."""
+        from pymoo.util.randomized_argsort import randomized_argsort
+
+        sv = self.survival
+        n_survive = min(n_survive, len(self.X))
+        F = self.F.astype(float, copy=False)
+        rank = np.zeros(len(F), dtype=np.int64) if self.rank is None else self.rank
+        crowding = np.zeros(len(F)) if self.crowding is None else self.crowding
+        survivors: list[np.ndarray] = []
+        count = 0
+        for k, front in enumerate(sv.nds.do(F, n_stop_if_ranked=n_survive)):
+            I = np.arange(len(front))  # noqa: E741
+            if count + len(I) > n_survive:
+                n_remove = count + len(front) - n_survive
+                cd = sv.crowding_func.do(F[front, :], n_remove=n_remove)
+                I = randomized_argsort(cd, order="descending", method="numpy",  # noqa: E741
+                                       random_state=self.random_state)[:-n_remove]
+            else:
+                cd = sv.crowding_func.do(F[front, :], n_remove=0)
+            rank[front] = k
+            crowding[front] = cd
+            survivors.append(front[I])
+            count += len(I)
+        keep = np.concatenate(survivors)
+        self.X, self.F, self.rank, self.crowding = self.X[keep], self.F[keep], rank[keep], crowding[keep]
 
 
 class NSGA2(Algorithm):
@@ -109,15 +264,11 @@ class NSGA2(Algorithm):
         return BALANCED_MEMBER
 
     def setup(self, ctx: Context) -> SimpleNamespace:
-        from pymoo.core.termination import NoTermination
-
         ss = ctx.seed_sequence
         sampling_rng = np.random.default_rng(ss.spawn(1)[0])
         pymoo_seed = int(ss.generate_state(1)[0] % (2 ** 31 - 1))
         U0 = ctx.initial_population(self.pop_size, rng=sampling_rng)
-        state = SimpleNamespace(problem=_pymoo_problem(ctx.d, ctx.n_obj), U=U0, F=None, pymoo=None)
-        state.pymoo = _pymoo_nsga2(self.pop_size, U0)
-        state.pymoo.setup(state.problem, termination=NoTermination(), seed=pymoo_seed, verbose=False)
+        state = SimpleNamespace(U=U0, F=None, nsga2=_ArrayNSGA2(self.pop_size, ctx.d, ctx.n_obj, U0, pymoo_seed))
         self._evaluate_and_tell(ctx, state)
         return state
 
@@ -125,14 +276,11 @@ class NSGA2(Algorithm):
         self._evaluate_and_tell(ctx, state)
 
     def _evaluate_and_tell(self, ctx: Context, state: Any) -> None:
-        from pymoo.problems.static import StaticProblem
-
-        offspring = state.pymoo.ask()
-        F = ctx.evaluate(np.asarray(offspring.get("X"), dtype=np.float64))
+        ga = state.nsga2
+        offspring = ga.ask()
+        F = ctx.evaluate(offspring)
         bad = ~np.all(np.isfinite(F), axis=1)
-        state.pymoo.evaluator.eval(StaticProblem(state.problem, F=np.where(bad[:, None], PENALTY, F)), offspring)
-        state.pymoo.tell(infills=offspring)
-        X, F = state.pymoo.pop.get("X", "F")  # one pass over pymoo's individuals
-        state.U = np.asarray(X, dtype=np.float64)
-        state.F = np.array(F, dtype=np.float64)
+        ga.tell(offspring, np.where(bad[:, None], PENALTY, F))
+        state.U = ga.X.copy()
+        state.F = np.array(ga.F, dtype=np.float64)
         state.F[np.all(state.F == PENALTY, axis=1)] = np.inf
