@@ -54,3 +54,51 @@ def test_missing_or_foreign_arrays_fail_clearly(result, tmp_path):
     with pytest.raises(FileNotFoundError):
         fourbar.load_result(path, arrays=False)
     assert not run.same_run({"interrupted": False}, {})  # no arrays, no archive: not a finished run
+
+
+def test_convergence_lists_live_in_the_npz_and_come_back_without_the_archive(result, tmp_path):
+    path = tmp_path / "result.json"
+    write_result(path, result)
+    on_disk = json.loads(path.read_text())
+    assert set(on_disk["convergence"]) == {"hypervolume"}  # the checkpoints stay readable in the JSON
+    with np.load(arrays_path(path)) as z:
+        assert z["convergence_evaluations"].tolist() == result["convergence"]["evaluations"]
+        assert z["convergence_balanced_ratio"].tolist() == result["convergence"]["balanced_ratio"]
+    slim = fourbar.load_result(path, arrays=False)  # what a study's resume and report read
+    assert slim["convergence"] == result["convergence"] and "archive" not in slim
+
+
+def test_float32_archive_is_the_rounded_archive_inside_the_box(result, tmp_path):
+    path = tmp_path / "seed001.json"
+    write_result(path, result, archive_float32=True)
+    write_result(tmp_path / "double.json", result)
+    assert arrays_path(path).stat().st_size < 0.7 * arrays_path(tmp_path / "double.json").stat().st_size
+    back = fourbar.load_result(path)
+    expected = json.loads(json.dumps(result, allow_nan=True).replace("Infinity", "null"))
+    assert {k: v for k, v in back.items() if k != "archive"} == {k: v for k, v in expected.items() if k != "archive"}
+    assert len(back["archive"]) == len(result["archive"])
+    for got, want in zip(back["archive"], result["archive"]):
+        for n, v in want["design"].items():
+            lo, hi = result["bounds_box"][n]
+            # the nearest float32 (NumPy's rounding), then onto the bound if it stepped over it
+            assert got["design"][n] == min(max(float(np.float32(v)), lo), hi)
+            assert got["design"][n] == pytest.approx(v, rel=2 ** -24, abs=0)
+        for n, v in want["objectives"].items():
+            assert got["objectives"][n] == float(np.float32(v))
+    on_bound = [(m["design"][n], result["bounds_box"][n]) for m in back["archive"] for n in m["design"]]
+    assert all(lo <= v <= hi for v, (lo, hi) in on_bound)
+
+
+def test_a_result_written_before_the_convergence_moved_still_loads(result, tmp_path):
+    """The layout of the first .npz files: float64 archive, convergence lists in the JSON."""
+    from fourbar.io import atomic_write_bytes
+    from fourbar.results import _npz_bytes, _tables
+
+    tables = _tables(result)
+    old = {k: v for k, v in tables.items() if not k.startswith("convergence_")}
+    atomic_write_bytes(tmp_path / "result.npz", _npz_bytes(old))
+    slim = {k: v for k, v in result.items() if k not in ("archive", "history")} | {"arrays": "result.npz"}
+    atomic_write_json(tmp_path / "result.json", slim)
+    expected = json.loads(json.dumps(result, allow_nan=True).replace("Infinity", "null"))
+    assert fourbar.load_result(tmp_path) == expected
+    assert fourbar.load_result(tmp_path, arrays=False)["convergence"] == expected["convergence"]

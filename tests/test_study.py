@@ -29,12 +29,12 @@ def test_tiny_study_on_a_local_cluster_resumes_after_an_interruption(tmp_path, m
     real = study.write_result
     written = []
 
-    def interrupt_after_three(path, obj):
+    def interrupt_after_three(path, obj, **kw):
         if "runs" in str(path):
             if len(written) == 3:
                 raise KeyboardInterrupt  # as Ctrl-C (or `kill`) in the middle of the study
             written.append(path)
-        real(path, obj)
+        real(path, obj, **kw)
 
     monkeypatch.setattr(study, "write_result", interrupt_after_three)
     with pytest.raises(KeyboardInterrupt):

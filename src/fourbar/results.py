@@ -12,9 +12,14 @@ before, with ``"archive"`` and ``"history"`` inside the JSON.
 Arrays in the ``.npz`` (m objectives in ``objective_names`` order, N or N m; designs
 in :data:`fourbar.DESIGN_VARIABLES` order, SI units):
 
-``archive_design`` (k, 16), ``archive_objectives`` (k, m), ``history_evaluations``
+``archive_design`` (k, 16), ``archive_objectives`` (k, m) (float64, or float32 when
+written with ``archive_float32``, as a study writes them), ``history_evaluations``
 (G+1,) int64, ``history_objectives`` (G+1, m) (inf while nothing was feasible),
-``design_names`` (16,) and ``objective_names`` (m,) strings.
+``convergence_evaluations`` (G+1,) int64 and ``convergence_balanced_ratio`` (G+1,)
+(the per-generation lists of the JSON's ``"convergence"``; its hypervolume
+checkpoints stay in the JSON), ``design_names`` (16,) and ``objective_names`` (m,)
+strings. Files written before the convergence lists moved here hold them in the
+JSON, and their archives in float64; both load the same way.
 """
 from __future__ import annotations
 
@@ -30,6 +35,8 @@ from .io import atomic_write_bytes, atomic_write_json
 __all__ = ["load_result", "write_result", "arrays_path"]
 
 ARRAY_FIELDS = ("archive", "history")
+#: The per-generation lists of ``result["convergence"]`` kept in the ``.npz``.
+CONVERGENCE_LISTS = ("evaluations", "balanced_ratio")
 
 
 def arrays_path(json_path) -> Path:
@@ -38,17 +45,24 @@ def arrays_path(json_path) -> Path:
     return p.with_suffix(".npz")
 
 
-def _tables(result: dict) -> dict:
+def _tables(result: dict, archive_dtype=np.float64) -> dict:
     names = list(result["objective_names"])
     archive = result.get("archive") or []
     history = result.get("history") or []
     def num(v):
         return np.inf if v is None else float(v)
+    conv = result.get("convergence") or {}
+    lists = {}
+    if all(k in conv for k in CONVERGENCE_LISTS):
+        lists = {"convergence_evaluations": np.array(conv["evaluations"], dtype=np.int64),
+                 "convergence_balanced_ratio": np.array([num(v) for v in conv["balanced_ratio"]], dtype=np.float64)}
     return {
+        **lists,
+        # rounded to the nearest float32 when asked (from the float64 values)
         "archive_design": np.array([[m["design"][n] for n in DESIGN_VARIABLES] for m in archive],
-                                   dtype=np.float64).reshape(len(archive), len(DESIGN_VARIABLES)),
+                                   dtype=np.float64).reshape(len(archive), len(DESIGN_VARIABLES)).astype(archive_dtype),
         "archive_objectives": np.array([[num(m["objectives"][n]) for n in names] for m in archive],
-                                       dtype=np.float64).reshape(len(archive), len(names)),
+                                       dtype=np.float64).reshape(len(archive), len(names)).astype(archive_dtype),
         "history_evaluations": np.array([h["evaluations"] for h in history], dtype=np.int64),
         "history_objectives": np.array([[num(h[n]) for n in names] for h in history],
                                        dtype=np.float64).reshape(len(history), len(names)),
@@ -62,16 +76,23 @@ def _npz_bytes(arrays: dict) -> bytes:
     return buf.getvalue()
 
 
-def write_result(json_path, result: dict) -> None:
-    """``result`` to ``json_path`` with its archive and history in the ``.npz`` beside it.
+def write_result(json_path, result: dict, archive_float32: bool = False) -> None:
+    """``result`` to ``json_path`` with its archive, history and per-generation
+    convergence lists in the ``.npz`` beside it.
 
-    The ``.npz`` is written first and the JSON last, both atomically, so a JSON on
-    disk always has its arrays.
+    ``archive_float32``: the archive's designs and objectives are stored rounded to
+    float32 (relative error <= 2**-24 = 6e-8, half the size; a study's archives,
+    whose hypervolume is computed in the run from the float64 values); the rest
+    stays float64. The ``.npz`` is written first and the JSON last, both atomically,
+    so a JSON on disk always has its arrays.
     """
     json_path = Path(json_path)
     npz = arrays_path(json_path)
-    atomic_write_bytes(npz, _npz_bytes(_tables(result)))
+    tables = _tables(result, np.float32 if archive_float32 else np.float64)
+    atomic_write_bytes(npz, _npz_bytes(tables))
     slim = {k: v for k, v in result.items() if k not in ARRAY_FIELDS}
+    if "convergence_evaluations" in tables:
+        slim["convergence"] = {k: v for k, v in result["convergence"].items() if k not in CONVERGENCE_LISTS}
     slim["arrays"] = npz.name
     atomic_write_json(json_path, slim)
 
@@ -81,14 +102,22 @@ def _resolve(path) -> Path:
     return p / "result.json" if p.is_dir() else p
 
 
-def _fields(z, names) -> dict:
+def _val(v):
+    return float(v) if np.isfinite(v) else None  # as strict JSON has it
+
+
+def _fields(z, names, bounds_box=None) -> dict:
     if [str(n) for n in z["objective_names"]] != list(names):
         raise ValueError("the arrays file holds other objectives than its result")
-    def val(v):
-        return float(v) if np.isfinite(v) else None  # as strict JSON has it
+    val = _val
+    X = np.asarray(z["archive_design"], dtype=np.float64)
+    if z["archive_design"].dtype != np.float64 and bounds_box and len(X):
+        # float32 rounding may step a design on its bound just outside: back onto it
+        box = np.array([bounds_box[n] for n in DESIGN_VARIABLES], dtype=np.float64)
+        X = np.clip(X, box[:, 0], box[:, 1])
     archive = [{"design": dict(zip(DESIGN_VARIABLES, map(float, x))),
                 "objectives": {n: val(v) for n, v in zip(names, f)}}
-               for x, f in zip(z["archive_design"], z["archive_objectives"])]
+               for x, f in zip(X, z["archive_objectives"])]
     history = [{"evaluations": int(e), **{n: val(v) for n, v in zip(names, f)}}
                for e, f in zip(z["history_evaluations"], z["history_objectives"])]
     return {"archive": archive, "history": history}
@@ -101,7 +130,10 @@ def load_result(path, arrays: bool = True) -> dict:
     ``.npz`` the JSON names (``"arrays"``), as lists of dicts exactly like a result
     written before that file existed, with inf and NaN as None (as in strict JSON);
     ``arrays=False`` skips reading them (the ``"arrays"`` field stays, and the file
-    must exist). Raises OSError or ValueError on a missing or damaged file.
+    must exist); the convergence lists are put back either way (they are small). An
+    archive stored in float32 comes back as those values (as float), its designs
+    clipped into the result's ``bounds_box``. Raises OSError or ValueError on a
+    missing or damaged file.
     """
     p = _resolve(path)
     result = json.loads(p.read_text())
@@ -111,11 +143,16 @@ def load_result(path, arrays: bool = True) -> dict:
     if name is None:
         return result  # the old layout: everything in the JSON
     npz = p.parent / name
-    if not arrays:
-        if not npz.is_file():
-            raise FileNotFoundError(f"{npz}: the arrays of {p} are missing")
-        return result
+    if not npz.is_file():
+        raise FileNotFoundError(f"{npz}: the arrays of {p} are missing")
     with np.load(npz, allow_pickle=False) as z:
-        result.update(_fields(z, result["objective_names"]))
+        if "convergence_evaluations" in z.files:
+            result["convergence"] = {
+                "evaluations": [int(e) for e in z["convergence_evaluations"]],
+                "balanced_ratio": [_val(v) for v in z["convergence_balanced_ratio"]],
+                **(result.get("convergence") or {})}
+        if not arrays:
+            return result
+        result.update(_fields(z, result["objective_names"], result.get("bounds_box")))
     del result["arrays"]
     return result

@@ -223,7 +223,7 @@ def _run_tasks(out: Path, mech: Mechanism, settings: dict, todo: list[tuple[int,
                     print(f"fourbar: run case {c} {a} seed {s} failed: {type(e).__name__}: {e}", file=log, flush=True)
                 bar.update()
                 continue
-            write_result(run_path(out, c, a, s), r)
+            write_result(run_path(out, c, a, s), r, archive_float32=True)  # half the size (docs/study.md)
             results[key] = r
             bar.update(1, f"case {c} {label(a)} seed {s}")
     finally:
