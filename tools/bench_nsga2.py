@@ -6,8 +6,9 @@ For each case, a paper-sized NSGA-II run on B1 (population 100, 25 025 evaluatio
 seed 1, the original design in the initial population) of ``fourbar.optim.NSGA2``
 and of the ``src/fourbar/optim/nsga2.py`` of git revision ``--baseline`` (pymoo's
 ask/tell on its ``Population``), interleaved, medians of ``--reps``. A timer wraps the
-problem's evaluator; the algorithm's own time is the rest of the run (the driver's
-history included, no archive). Before timing, the final populations and best designs
+problem's evaluator (CPU time of this process, ``time.process_time``, so that other
+jobs on a shared machine count less); the algorithm's own time is the rest of the
+run's CPU time (the driver's history included, no archive). Before timing, the final populations and best designs
 of the two are checked to be equal bit for bit (the baseline is pymoo's own loop).
 """
 import argparse
@@ -46,15 +47,15 @@ class _Timed:
         self.fn, self.total = fn, 0.0
 
     def __call__(self, X):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         try:
             return self.fn(X)
         finally:
-            self.total += time.perf_counter() - t0
+            self.total += time.process_time() - t0
 
 
 def one_run(cls, case, evaluations):
-    """(wall s, cpu s, evaluator s, result) of one run."""
+    """(wall s, cpu s, evaluator cpu s, result) of one run."""
     from fourbar.cases import case_problem
     from fourbar.mechanism import builtin
     from fourbar.optim import Problem, Termination, minimize
@@ -84,7 +85,7 @@ def main(argv=None):
     print(f"# {cpu_model()}, Python {platform.python_version()}, load average "
           f"{' '.join(f'{x:.1f}' for x in __import__('os').getloadavg())}; {a.evaluations} evaluations, "
           f"seed 1, 1 thread, medians of {a.reps}")
-    print(f"| case | loop | wall s | cpu s | evaluator s | own s | own / evaluator |")
+    print(f"| case | loop | wall s | cpu s | evaluator cpu s | own cpu s | own / evaluator |")
     print("|---|---|---:|---:|---:|---:|---:|")
     for case in a.cases:
         ref, new = one_run(base, case, 1025)[3], one_run(NSGA2, case, 1025)[3]  # warm, and the check
@@ -95,7 +96,7 @@ def main(argv=None):
         for _ in range(a.reps):
             for label, cls in (("pymoo Population", base), ("arrays", NSGA2)):
                 wall, cpu, ev, res = one_run(cls, case, a.evaluations)
-                rows[label].append((wall, cpu, ev, wall - ev))
+                rows[label].append((wall, cpu, ev, cpu - ev))
                 if label == "arrays":
                     same = np.array_equal(res.pop_X, last.pop_X) and np.array_equal(res.x, last.x)
                     if not same:
