@@ -68,7 +68,7 @@ class _Duplicates:
     ``calc_dist``: the same rows are removed.
     """
 
-    def __init__(self):
+    def __init__(self) -> None:
         from pymoo.core.duplicate import DefaultDuplicateElimination
 
         self.pymoo = DefaultDuplicateElimination(func=lambda X: X)
@@ -123,7 +123,10 @@ class _ArrayNSGA2:
         self.random_state = np.random.default_rng(seed)  # as pymoo's Algorithm.setup
         # pymoo's Initialization: the sampling, its duplicates removed
         self.X = self.duplicates.do(np.atleast_2d(np.asarray(sampling, dtype=np.float64)))
-        self.F = self.rank = self.crowding = None
+        # None until the initial population is told (then (n, m), (n,), (n,))
+        self.F: Any = None
+        self.rank: Any = None
+        self.crowding: Any = None
 
     # -- ask: pymoo's Mating.do (InfillCriterion.do) -------------------------------------
     def ask(self) -> np.ndarray:
