@@ -54,7 +54,13 @@ def test_a_tiny_slider_crank_study_and_its_report(tmp_path, capsys):
         np.testing.assert_allclose([r["objectives"][n] for n in ne.RESPONSES], ne.objectives(x), rtol=1e-9)
         F0 = ne.objectives(ne.B2)[8:]
         V = np.array([[m["objectives"][n] for n in r["objective_names"]] for m in r["archive"]])
-        assert r["hypervolume"] == pytest.approx(_hypervolume_by_cells(V / F0, 1.1), rel=1e-9)
+        # a study stores its archives in float32: a stored value s = fl32(v) has |s - v| <= u |v|,
+        # u = 2^-24, so the run's float64 archive lies between V / (1 + u) and V / (1 - u); the
+        # hypervolume falls as any objective grows, so the reported value lies between theirs
+        u = 2.0 ** -24
+        low, high = (_hypervolume_by_cells(V / (1 - k * u) / F0, 1.1) for k in (1, -1))
+        assert low * (1 - 1e-12) <= r["hypervolume"] <= high * (1 + 1e-12)
+        assert high - low <= 1e-5 * r["hypervolume"]  # the bracket is narrow enough to mean something
         runs[a, s] = r
     values = {a: {m: np.array([_metrics(runs[a, s])[m] for s in SEEDS]) for m in _metrics(runs[a, 1])}
               for a in ALGORITHMS}
