@@ -20,7 +20,11 @@ Computation, by moocore (Lopez-Ibanez et al.):
   this project's Case-1 runs (8 objectives) it was 0.13 % and 0.24 % above the
   exact value. The same
   directions are used for every front, so differences between fronts are more
-  accurate than that.
+  accurate than that. The value is computed by :mod:`fourbar.hvapprox`, which
+  recomputes moocore's method bit for bit (the same double, tested against
+  moocore.hv_approx) with its directions cached per process and a kernel that
+  visits only the points that can matter for each direction, 4-9x less CPU;
+  moocore itself above 16 objectives or where NumPy's long double is not x87's.
 """
 from __future__ import annotations
 
@@ -80,6 +84,8 @@ def hypervolume(F: ArrayLike, ref: float | ArrayLike = REFERENCE, *,
     """
     import moocore
 
+    from . import hvapprox
+
     F = np.asarray(F, dtype=np.float64)
     if F.ndim != 2:
         raise ValueError(f"F must be 2-D (k, m), got shape {F.shape}")
@@ -99,8 +105,11 @@ def hypervolume(F: ArrayLike, ref: float | ArrayLike = REFERENCE, *,
         return 0.0
     if m <= EXACT_MAX_OBJECTIVES:
         return float(moocore.hypervolume(P, ref=r))
-    P = P[moocore.is_nondominated(P, keep_weakly=False)]
-    return float(moocore.hv_approx(P, ref=r, nsamples=int(samples), method="Rphi-FWE+"))
+    if m > hvapprox.MAX_OBJECTIVES or not hvapprox.AVAILABLE:
+        return float(moocore.hv_approx(P, ref=r, nsamples=int(samples), method="Rphi-FWE+"))
+    # moocore's method, recomputed bit for bit by a vectorised kernel with cached directions
+    # (fourbar.hvapprox); dominated points add nothing to it, so they need no filter
+    return hvapprox.hv_rphi(P, r, int(samples))
 
 
 def worst_ratios(F: ArrayLike) -> np.ndarray:

@@ -1,0 +1,135 @@
+"""fourbar.hvapprox: moocore's Rphi-FWE+ hypervolume recomputed, against moocore itself.
+
+moocore.hv_approx (its C code) is an independent implementation of the same method:
+the values must be the same double. The exact hypervolume (moocore.hypervolume) bounds
+the method's error on small fronts; the constants are checked against their definitions.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from fourbar import hvapprox
+
+moocore = pytest.importorskip("moocore")
+
+
+def moocore_value(P, ref, n):
+    P = np.asarray(P, dtype=np.float64)
+    inside = P[np.all(np.isfinite(P), axis=1) & np.all(P < ref, axis=1)]
+    if len(inside) == 0:
+        return 0.0
+    return moocore.hv_approx(inside, ref=ref, nsamples=n, method="Rphi-FWE+")
+
+
+def front(rng, k, m, spread=0.6):
+    """k points near the positive orthant of a sphere (mostly mutually non-dominated), in (0.5, 1.1+)."""
+    v = np.abs(rng.standard_normal((k, m)))
+    v /= np.linalg.norm(v, axis=1, keepdims=True)
+    return 0.5 + spread * v * (1 + 0.05 * rng.random((k, 1)))
+
+
+@pytest.mark.parametrize("m", [2, 3, 5, 6, 8, 9, 12, 16])
+def test_same_double_as_moocore_on_random_fronts(m):
+    rng = np.random.default_rng(m)
+    ref = np.full(m, 1.1)
+    for k, n in [(1, 1), (3, 7), (40, 1000), (300, 2 ** 13), (700, 2 ** 16)]:
+        for P in (front(rng, k, m), rng.random((k, m)) * 1.2):  # spherical, and uniform with dominated rows
+            assert hvapprox.hv_rphi(P, ref, n) == moocore_value(P, ref, n), (m, k, n)
+
+
+def test_same_double_as_moocore_on_run_archives():
+    # Case 1-2 archives of real runs (8 and 9 objectives, pruned to 120 members)
+    from fourbar.mechanism import builtin
+    from fourbar.run import run_optimization
+
+    for case, alg in ((1, "fa"), (2, "hcsfa")):
+        r = run_optimization(builtin("b1"), case, alg, 3, evaluations=1500, archive_cap=120)
+        names = r["objective_names"]
+        F = np.array([[a["objectives"][n] for n in names] for a in r["archive"]])
+        V = F / np.array([r["original_objectives"][n] for n in names])
+        assert len(V) == 120 and r["archive_info"]["pruned"]
+        ref = np.full(len(names), 1.1)
+        for n in (2 ** 13, 2 ** 16):
+            assert hvapprox.hv_rphi(V, ref, n) == moocore_value(V, ref, n)
+        assert r["hypervolume"] == moocore_value(V, ref, 2 ** 16)  # the run's reported value
+
+
+def test_duplicates_ties_boundary_and_non_finite_rows():
+    rng = np.random.default_rng(5)
+    m, ref, n = 8, np.full(8, 1.1), 2 ** 13
+    P = front(rng, 200, m)
+    P[10] = P[11]  # a duplicate
+    P[20, 3] = P[21, 3]  # a tie in one objective
+    P[30, 0] = 1.1  # on the box's face: outside
+    base = hvapprox.hv_rphi(P, ref, n)
+    assert base == moocore_value(P, ref, n)
+    bad = np.vstack([P, [[np.inf] * m], [[np.nan] + [0.5] * (m - 1)], [[-np.inf] + [0.5] * (m - 1)]])
+    assert hvapprox.hv_rphi(bad, ref, n) == base  # non-finite rows add nothing
+    assert hvapprox.hv_rphi(P[::-1], ref, n) == base  # the order of the points does not matter
+    assert hvapprox.hv_rphi(np.empty((0, m)), ref, n) == 0.0
+    assert hvapprox.hv_rphi(np.full((3, m), 1.2), ref, n) == 0.0
+
+
+def test_within_the_methods_error_of_the_exact_hypervolume():
+    # moocore's exact algorithm on small fronts in 5 and 6 objectives; the method's error
+    # with 2^16 directions is well below 1 % there (its authors' and our measurements)
+    rng = np.random.default_rng(2)
+    for m in (5, 6):
+        ref = np.full(m, 1.1)
+        for k in (1, 5, 30, 120):
+            P = front(rng, k, m)
+            exact = moocore.hypervolume(P, ref=ref)
+            assert hvapprox.hv_rphi(P, ref, 2 ** 16) == pytest.approx(exact, rel=5e-3)
+
+
+def test_one_point_is_its_box():
+    # one point p: the dominated region is the box prod (r_j - p_j)
+    for m in (5, 8, 9):
+        p = np.linspace(0.2, 0.9, m)
+        box = float(np.prod(1.1 - p))
+        assert hvapprox.hv_rphi(p[None, :], np.full(m, 1.1), 2 ** 16) == pytest.approx(box, rel=5e-3)
+
+
+def test_directions_are_unit_vectors_of_the_positive_orthant_and_a_prefix():
+    for m in (2, 5, 8, 9):
+        W = hvapprox.directions(m, 2 ** 13)
+        w = 1.0 / W
+        assert W.shape == (m, 2 ** 13) and np.all(np.isfinite(W)) and np.all(w > 0)
+        np.testing.assert_allclose(np.linalg.norm(w, axis=0), 1.0, rtol=1e-13)
+        longer = hvapprox.directions(m, 2 ** 16)
+        assert np.array_equal(longer[:, :2 ** 13], W)  # the first n of a longer set are the n-set
+    with pytest.raises(ValueError):
+        hvapprox.directions(1, 10)
+
+
+def test_constants_against_their_definitions():
+    for d in range(1, 16):
+        y = float(hvapprox._recip_phi(d))
+        assert abs(y ** (d + 1) + y ** d - 1) < 1e-15  # 1/phi_d: phi_d^(d+1) = phi_d + 1
+    for m in range(2, 17):
+        want = 2 * math.pi ** (m / 2) / math.gamma(m / 2) / (m * 2 ** m)  # S_{m-1} / (m 2^m)
+        assert float(hvapprox._sphere_constant(m)) == pytest.approx(want, rel=1e-14)
+
+
+def test_smax_with_a_lower_bound_is_the_running_max():
+    # s over a set A, then updated with set B from that start = s over A and B together
+    rng = np.random.default_rng(9)
+    m, ref = 8, np.full(8, 1.1)
+    A, B = front(rng, 150, m), front(rng, 80, m)
+    DA, DB = hvapprox.outward(A, ref), hvapprox.outward(B, ref)
+    both = hvapprox.smax(np.vstack([DA, DB]), 100, 5000)
+    assert np.array_equal(hvapprox.smax(DB, 100, 5000, hvapprox.smax(DA, 100, 5000)), both)
+    # and each s is the brute-force max over the points of min_j (r_j - p_j) / w_j
+    W = hvapprox.directions(m, 5000)[:, 100:5000]
+    brute = np.max(np.min(np.vstack([DA, DB])[:, :, None] * W[None, :, :], axis=1), axis=0)
+    assert np.array_equal(both, brute)
+
+
+def test_bad_arguments():
+    with pytest.raises(ValueError):
+        hvapprox.hv_rphi(np.ones((2, 8)), 1.1, 0)
+    with pytest.raises(ValueError):
+        hvapprox.hv_rphi(np.ones(8), 1.1, 10)
+    with pytest.raises(ValueError):
+        hvapprox.hv_rphi(np.ones((2, 17)), 1.1, 10)
