@@ -299,6 +299,44 @@ def _protected(F, s):  # pragma: no cover - compiled
     return mask
 
 
+@numba.njit(cache=True, nogil=True)
+def _protected_untied(F):  # pragma: no cover - compiled
+    """:func:`_protected` without the sums, in one pass over the rows: the mask, and
+    whether some column's minimum is tied (then the sums decide: call :func:`_protected`)."""
+    n, m = F.shape
+    best = np.empty(m + 1)
+    arg = np.zeros(m + 1, dtype=np.int64)
+    tied = np.zeros(m + 1, dtype=np.bool_)
+    for i in range(n):
+        worst = F[i, 0]
+        for j in range(m):
+            v = F[i, j]
+            worst = v if v > worst else worst
+            if i == 0 or v < best[j]:
+                best[j] = v
+                arg[j] = i
+                tied[j] = False
+            elif v == best[j]:
+                tied[j] = True
+        if i == 0 or worst < best[m]:
+            best[m] = worst
+            arg[m] = i
+            tied[m] = False
+        elif worst == best[m]:
+            tied[m] = True
+    mask = np.zeros(n, dtype=np.bool_)
+    for j in range(m + 1):
+        mask[arg[j]] = True
+    return mask, tied.any()
+
+
+def _protected_mask(F):
+    """:func:`_protected` of ``F`` (n >= 1, m) with its tie-breaking sums, which only
+    ties need: the one-pass kernel first (the row sums cost more than it)."""
+    mask, tied = _protected_untied(F)
+    return _protected(F, F.sum(axis=1)) if tied else mask
+
+
 def _lexmin(primary, secondary):
     """Index of the smallest ``primary``, ties by ``secondary``, then the first."""
     tied = np.flatnonzero(primary == primary.min())
@@ -438,14 +476,14 @@ class ParetoArchive:
         F = self._F
         if len(F) == 0:
             return np.empty(0, dtype=np.int64)
-        return np.flatnonzero(_protected(np.ascontiguousarray(F), F.sum(axis=1)))
+        return np.flatnonzero(_protected_mask(np.ascontiguousarray(F)))
 
     def _prune(self):
         if self._order is None:
             order = np.empty((self.n_obj, len(self._Fb)), dtype=np.int64)
             order[:, :self._n] = np.argsort(self._F, axis=0, kind="stable").T
             self._order = order
-        prot = _protected(self._F, self._F.sum(axis=1))
+        prot = _protected_mask(self._F)
         n = _prune_rounds(self._Xb, self._Fb, self._order, prot, self._n, self.cap, _ROUND)
         self.discarded += self._n - n
         self._n = n
