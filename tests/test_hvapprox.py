@@ -133,3 +133,23 @@ def test_bad_arguments():
         hvapprox.hv_rphi(np.ones(8), 1.1, 10)
     with pytest.raises(ValueError):
         hvapprox.hv_rphi(np.ones((2, 17)), 1.1, 10)
+
+
+def test_incremental_checkpoints_are_the_hypervolume_of_each_front():
+    # a front that gains points, loses dominated ones and, as under the archive's cap,
+    # loses non-dominated ones (among them the points that gave s(w)): every call must be
+    # the same double as hypervolume() of that front, at the checkpoints' 2^13 directions
+    # and then at 2^16
+    from fourbar.quality import IncrementalHypervolume, hypervolume
+
+    rng = np.random.default_rng(4)
+    for m in (3, 8):
+        inc = IncrementalHypervolume()
+        F = front(rng, 60, m, spread=0.5)
+        for step in range(8):
+            n = 2 ** 16 if step == 7 else 2 ** 13
+            assert inc(F, samples=n) == hypervolume(F, samples=n), (m, step)
+            keep = rng.random(len(F)) > 0.3  # the cap (or domination) removes a third
+            keep[np.argmin(F.max(axis=1))] = step % 2 == 0  # sometimes a point that matters
+            F = np.vstack([F[keep], front(rng, 40, m, spread=0.45), [[np.inf] * m]])
+        assert inc(F[:0], samples=2 ** 13) == 0.0

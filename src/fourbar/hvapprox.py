@@ -171,8 +171,9 @@ def directions(m: int, n: int) -> np.ndarray:
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
-def _mins_max(C, w, a, b, seg, best):  # pragma: no cover - compiled
-    """max(best, max over t in [a, b) of min_k C[k, t] * w[k]); C (m, n) by column.
+def _mins_max(C, w, a, b, seg, best, at):  # pragma: no cover - compiled
+    """(max(best, max over t in [a, b) of min_k C[k, t] * w[k]), the t of it or ``at`` if
+    none is larger than ``best``); C (m, n) by column.
 
     Packed: each component's products over the points [a, b) in one vectorised
     loop (no branch, no reduction), then the max over them (exact in any order)."""
@@ -190,8 +191,10 @@ def _mins_max(C, w, a, b, seg, best):  # pragma: no cover - compiled
             x = row[t] * wk
             sg[t] = x if x < sg[t] else sg[t]
     for t in range(n):
-        best = sg[t] if sg[t] > best else best
-    return best
+        if sg[t] > best:
+            best = sg[t]
+            at = a + t
+    return best, at
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
@@ -210,17 +213,18 @@ _HEAD, _CHUNK = 32, 128  # points of the first pass, then of each further pass (
 
 
 @numba.njit(cache=True, nogil=True)
-def _smax_sorted(DT, Wr, k1s, dirs, lo, s, seg):  # pragma: no cover - compiled
-    """s[j - lo] = max(s[j - lo], max over the points of min_k p_k * Wr[j, k]) for j in ``dirs``.
+def _smax_sorted(DT, OT, Wr, k1s, dirs, lo, s, arg, seg):  # pragma: no cover - compiled
+    """s[j - lo] = max(s[j - lo], max over the points of min_k p_k * Wr[j, k]) for j in
+    ``dirs``, and arg[j - lo] = the point (row of D) of it where it grew.
 
     ``DT`` (m, m, n): for each component c, the points' columns (m, n) with the points
-    sorted by p_c, largest first. For a direction, k1 = ``k1s[j]`` is its largest
-    component (smallest reciprocal): a point p has min_k p_k Wr[j, k] <= p_k1 Wr[j, k1],
-    so only the points with p_k1 Wr[j, k1] > (the best so far) can raise it, and they
-    are a prefix of the order by p_k1. The prefix is visited in passes of packed
-    products; after each pass the best is larger and the prefix is cut again (a
-    binary search). The points skipped cannot change the max, so it is the
-    brute-force max bit for bit."""
+    sorted by p_c, largest first; ``OT[c]`` (n,): their rows. For a direction, k1 =
+    ``k1s[j]`` is its largest component (smallest reciprocal): a point p has
+    min_k p_k Wr[j, k] <= p_k1 Wr[j, k1], so only the points with p_k1 Wr[j, k1] >
+    (the best so far) can raise it, and they are a prefix of the order by p_k1. The
+    prefix is visited in passes of packed products; after each pass the best is
+    larger and the prefix is cut again (a binary search). The points skipped cannot
+    change the max, so it is the brute-force max bit for bit."""
     n = DT.shape[2]
     for jj in range(dirs.shape[0]):
         j = dirs[jj]
@@ -230,16 +234,19 @@ def _smax_sorted(DT, Wr, k1s, dirs, lo, s, seg):  # pragma: no cover - compiled
         C = DT[k1]
         c1 = C[k1]
         best = s[j - lo]
+        at = -1
         end = _cut(c1, w1, best, 0, n)
         a = 0
         size = _HEAD
         while a < end:
             b = min(end, a + size)
-            best = _mins_max(C, w, a, b, seg, best)
+            best, at = _mins_max(C, w, a, b, seg, best, at)
             a = b
             end = _cut(c1, w1, best, a, end)
             size = _CHUNK
         s[j - lo] = best
+        if at >= 0:
+            arg[j - lo] = OT[k1, at]
 
 
 def outward(P, ref) -> np.ndarray:
@@ -251,23 +258,33 @@ def outward(P, ref) -> np.ndarray:
     return D[keep]
 
 
-def smax(D: np.ndarray, lo: int, hi: int, s: np.ndarray | None = None) -> np.ndarray:
+def smax(D: np.ndarray, lo: int, hi: int, s: np.ndarray | None = None, *, arg: np.ndarray | None = None,
+         only: np.ndarray | None = None) -> np.ndarray:
     """s(w) = max over the rows p of ``D`` (k, m) (``r - p``, all > 0) of min_j p_j / w_j
     for the directions ``lo .. hi-1`` of :func:`directions`; shape (hi - lo,).
 
     With ``s`` (hi - lo,): start from it (a lower bound, e.g. the values over fewer
-    points), and update it in place: the result is max(s, the points' values)."""
+    points), and update it in place: the result is max(s, the points' values). With
+    ``arg`` (hi - lo,) int: set to the row of ``D`` where a value grew (left alone
+    elsewhere). With ``only``: just those directions (indices in lo .. hi-1)."""
     D = np.asarray(D, dtype=np.float64)
     k, m = D.shape
     if s is None:
         s = np.zeros(hi - lo)
+    if arg is None:
+        arg = np.empty(hi - lo, dtype=np.int64)
     if k == 0 or hi <= lo:
         return s
     Wr, k1s, by_k1 = _row_directions(m, hi)
-    dirs = by_k1[(by_k1 >= lo) & (by_k1 < hi)]
+    if only is None:
+        dirs = by_k1[(by_k1 >= lo) & (by_k1 < hi)]
+    else:
+        dirs = np.asarray(only, dtype=np.int64)
+        dirs = dirs[np.argsort(k1s[dirs], kind="stable")]
     order = np.argsort(-D, axis=0, kind="stable")  # (k, m): the rows by each component, largest first
-    DT = np.ascontiguousarray(D[order.T].transpose(0, 2, 1))  # (m, m, k)
-    _smax_sorted(DT, Wr, k1s, dirs, lo, s, np.empty(k))
+    OT = np.ascontiguousarray(order.T)
+    DT = np.ascontiguousarray(D[OT].transpose(0, 2, 1))  # (m, m, k)
+    _smax_sorted(DT, OT, Wr, k1s, dirs, lo, s, arg, np.empty(k))
     return s
 
 

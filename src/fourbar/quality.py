@@ -32,6 +32,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 __all__ = ["REFERENCE", "EXACT_MAX_OBJECTIVES", "APPROX_SAMPLES", "hypervolume", "hypervolume_method",
+           "IncrementalHypervolume",
            "worst_ratios", "balanced_ratio", "balanced_reduction_percent"]
 
 #: Reference point in every normalised objective.
@@ -86,6 +87,22 @@ def hypervolume(F: ArrayLike, ref: float | ArrayLike = REFERENCE, *,
 
     from . import hvapprox
 
+    P, r = _inside(F, ref, original)
+    m = P.shape[1]
+    if len(P) == 0:
+        return 0.0
+    if m <= EXACT_MAX_OBJECTIVES:
+        return float(moocore.hypervolume(P, ref=r))
+    if m > hvapprox.MAX_OBJECTIVES or not hvapprox.AVAILABLE:
+        return float(moocore.hv_approx(P, ref=r, nsamples=int(samples), method="Rphi-FWE+"))
+    # moocore's method, recomputed bit for bit by a vectorised kernel with cached directions
+    # (fourbar.hvapprox); dominated points add nothing to it, so they need no filter
+    return hvapprox.hv_rphi(P, r, int(samples))
+
+
+def _inside(F, ref, original) -> tuple[np.ndarray, np.ndarray]:
+    """The rows of ``F`` inside the reference box, normalised, (k', m), and the reference (m,);
+    the checks of :func:`hypervolume`."""
     F = np.asarray(F, dtype=np.float64)
     if F.ndim != 2:
         raise ValueError(f"F must be 2-D (k, m), got shape {F.shape}")
@@ -100,16 +117,68 @@ def hypervolume(F: ArrayLike, ref: float | ArrayLike = REFERENCE, *,
         F = F / scale
     r = np.broadcast_to(np.asarray(ref, dtype=np.float64), (m,))
     inside = np.all(np.isfinite(F), axis=1) & np.all(F < r, axis=1)
-    P = F[inside]
-    if len(P) == 0:
-        return 0.0
-    if m <= EXACT_MAX_OBJECTIVES:
-        return float(moocore.hypervolume(P, ref=r))
-    if m > hvapprox.MAX_OBJECTIVES or not hvapprox.AVAILABLE:
-        return float(moocore.hv_approx(P, ref=r, nsamples=int(samples), method="Rphi-FWE+"))
-    # moocore's method, recomputed bit for bit by a vectorised kernel with cached directions
-    # (fourbar.hvapprox); dominated points add nothing to it, so they need no filter
-    return hvapprox.hv_rphi(P, r, int(samples))
+    return F[inside], r
+
+
+class IncrementalHypervolume:
+    """:func:`hypervolume` of a growing front (normalised objectives, default reference),
+    reusing the previous call's work: the same double as ``hypervolume(F, samples=n)``.
+
+    For the approximation (5-16 objectives) it keeps, per direction w, s(w) and the
+    point that gives it. The next front's s(w) is the max of the old s(w) and the new
+    points' values (points of the old front that are gone, because a new point
+    dominates them or the archive's cap pruned them, are no larger than s(w)) unless
+    the point that gave s(w) is gone and no new point reaches s(w): then s(w) is
+    computed again over the whole front (the cap can lower s(w)). Directions beyond the
+    previous call's are computed over the whole front. Points are matched by their
+    exact objective vector. Up to 4 objectives (exact) each call is independent.
+    """
+
+    def __init__(self):
+        self._state = None  # (m, {row bytes: row}, rows, s (n,), arg (n,))
+
+    def __call__(self, F: ArrayLike, samples: int = APPROX_SAMPLES) -> float:
+        from . import hvapprox
+
+        P, r = _inside(F, REFERENCE, None)
+        m, n = P.shape[1], int(samples)
+        if m <= EXACT_MAX_OBJECTIVES or m > hvapprox.MAX_OBJECTIVES or not hvapprox.AVAILABLE or len(P) == 0:
+            self._state = None
+            return hypervolume(P, samples=n)
+        if n != samples or not 1 <= n < 2 ** 31:
+            raise ValueError(f"samples must be an integer in [1, 2^31), got {samples!r}")
+        D = np.ascontiguousarray(r - P)
+        keys = {row.tobytes(): i for i, row in enumerate(P)}
+        s = np.zeros(n)
+        arg = np.full(n, -1, dtype=np.int64)
+        old = self._state
+        if old is None or old[0] != m:
+            hvapprox.smax(D, 0, n, s, arg=arg)
+        else:
+            _, old_keys, old_rows, s0, arg0 = old
+            n0 = min(len(s0), n)
+            here = np.full(old_rows, -1, dtype=np.int64)  # old row -> its row now, -1 if gone
+            for key, i in old_keys.items():
+                here[i] = keys.get(key, -1)
+            fresh = np.ones(len(P), dtype=bool)
+            fresh[here[here >= 0]] = False
+            new_rows = np.flatnonzero(fresh)
+            s[:n0] = s0[:n0]
+            arg[:n0] = np.where(arg0[:n0] >= 0, here[np.maximum(arg0[:n0], 0)], -1)
+            gone = (arg0[:n0] >= 0) & (arg[:n0] < 0)
+            grew = np.full(n0, -1, dtype=np.int64)
+            hvapprox.smax(D[new_rows], 0, n0, s[:n0], arg=grew)
+            won = grew >= 0
+            arg[:n0][won] = new_rows[grew[won]]
+            redo = np.flatnonzero(gone & ~won)
+            if len(redo):
+                s[redo] = 0.0
+                arg[redo] = -1
+                hvapprox.smax(D, 0, n0, s[:n0], arg=arg[:n0], only=redo)
+            if n > n0:
+                hvapprox.smax(D, n0, n, s[n0:], arg=arg[n0:])
+        self._state = (m, keys, len(P), s, arg)
+        return hvapprox.hv_from_smax(s, m)
 
 
 def worst_ratios(F: ArrayLike) -> np.ndarray:

@@ -31,7 +31,7 @@ from .measures import F_J_MEANING, response_measures, series_header
 from .linkage import of
 from .mechanism import Mechanism
 from .progress import ProgressBar
-from .quality import APPROX_SAMPLES, REFERENCE, balanced_ratio, hypervolume, hypervolume_method
+from .quality import APPROX_SAMPLES, REFERENCE, IncrementalHypervolume, balanced_ratio, hypervolume, hypervolume_method
 from .results import write_result
 
 __all__ = ["DEFAULT_ITERATIONS", "HV_CHECKPOINTS", "HV_CHECKPOINT_SAMPLES", "RUN_FILES", "termination",
@@ -97,6 +97,7 @@ class Convergence:
         self.evaluations, self.balanced_ratio, self.hypervolume = [], [], []
         self.seconds = 0.0  # spent here, not in the optimiser
         self.final: tuple[int, float] | None = None  # (rows offered to the archive, its hypervolume)
+        self._hypervolume = IncrementalHypervolume()  # each checkpoint reuses the previous one's work
 
     def __call__(self, state):
         t0 = time.perf_counter()
@@ -108,7 +109,7 @@ class Convergence:
         G = max(int(state.max_iterations), 1)
         if state.iteration in {round(G * k / HV_CHECKPOINTS) for k in range(HV_CHECKPOINTS + 1)}:
             last = state.iteration >= int(state.max_iterations)
-            hv = hypervolume(self.archive.F, samples=APPROX_SAMPLES if last else HV_CHECKPOINT_SAMPLES)
+            hv = self._hypervolume(self.archive.F, samples=APPROX_SAMPLES if last else HV_CHECKPOINT_SAMPLES)
             self.hypervolume.append({"evaluations": int(state.evaluations), "hypervolume": hv})
             if last:
                 self.final = (self.archive.offered, hv)
