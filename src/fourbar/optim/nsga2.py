@@ -91,8 +91,12 @@ class _Duplicates:
         if other is None:  # pymoo: an earlier row of X only
             near &= np.tri(len(X), k=-1, dtype=np.bool_)
         dup = np.zeros(len(X), dtype=np.bool_)
-        for i in np.flatnonzero(near.any(axis=1)):
-            dup[i] = self.pymoo._do(X[i:i + 1], ref[near[i]], np.zeros(1, dtype=np.bool_))[0]
+        rows = np.flatnonzero(near.any(axis=1))
+        if len(rows):  # pymoo's distances (its calc_dist, pair by pair) of the near pairs, in one call
+            cols = np.flatnonzero(near[rows].any(axis=0))
+            D = self.pymoo.calc_dist(X[rows], ref[cols])
+            D[np.isnan(D)] = np.inf
+            dup[rows] = np.any((D <= self.pymoo.epsilon) & near[np.ix_(rows, cols)], axis=1)
         return dup
 
 
