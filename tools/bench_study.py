@@ -18,6 +18,17 @@ subprocess and prints:
 * the folder's size (``du``-like, bytes of the files), per case and per file type.
 
 The folder is removed afterwards unless ``--keep`` or ``--out`` is given.
+
+``--src DIR`` times another revision: ``DIR/src`` goes first on the study's
+``PYTHONPATH`` (its workers inherit it), e.g. the baseline of a change::
+
+    git archive c8d3440 | tar -x -C /tmp/base     # warm its Numba caches first:
+    PYTHONPATH=/tmp/base/src .venv/bin/fourbar study --cases 1 2 3 --algorithms fa cs hcsfa nsga2 \
+        --seeds 1 --evaluations 2000 --out /tmp/warm --quiet
+    .venv/bin/python tools/bench_study.py --seeds 30 --src /tmp/base
+
+(``fourbar.generated`` still comes from this checkout: compare revisions with the same
+``generated/``.)
 """
 import argparse
 import collections
@@ -79,6 +90,7 @@ def main(argv=None):
     ap.add_argument("--evaluations", type=int, default=25025)
     ap.add_argument("--out", help="the study's folder (kept); default a temporary one")
     ap.add_argument("--keep", action="store_true", help="keep the temporary folder")
+    ap.add_argument("--src", help="time another revision's tree: DIR/src first on PYTHONPATH")
     a = ap.parse_args(argv)
 
     out = Path(a.out) if a.out else Path(tempfile.mkdtemp(prefix="bench_study_")) / "study"
@@ -90,7 +102,13 @@ def main(argv=None):
     load0 = os.getloadavg()[0]
     seen, loads = {}, []
     t0 = time.perf_counter()
-    proc = psutil.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    env = dict(os.environ)
+    if a.src:
+        src = Path(a.src).resolve() / "src"
+        if not (src / "fourbar" / "__init__.py").is_file():
+            sys.exit(f"{src} holds no fourbar package")
+        env["PYTHONPATH"] = os.pathsep.join([str(src)] + [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p])
+    proc = psutil.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
     while proc.poll() is None:
         tree_cpu(proc, seen)
         loads.append(os.getloadavg()[0])
@@ -101,7 +119,7 @@ def main(argv=None):
         sys.exit(f"the study failed ({proc.returncode}):\n{log}")
     cpu = sum(seen.values())
     cores = psutil.cpu_count()
-    print(f"# {' '.join(cmd[1:])}")
+    print(f"# {' '.join(cmd[1:])}" + (f"  (PYTHONPATH {env['PYTHONPATH']})" if a.src else ""))
     print(f"# {cpu_model()}, {cores} logical cores")
     print(f"wall {wall:.0f} s; CPU (process tree) {cpu:.0f} s; quiet-machine estimate CPU/{cores} = "
           f"{cpu / cores:.0f} s")
