@@ -100,7 +100,8 @@ def hypervolume(F: ArrayLike, ref: float | ArrayLike = REFERENCE, *,
     return hvapprox.hv_rphi(P, r, int(samples))
 
 
-def _inside(F, ref, original) -> tuple[np.ndarray, np.ndarray]:
+def _inside(F: ArrayLike, ref: float | ArrayLike,
+            original: ArrayLike | None) -> tuple[np.ndarray, np.ndarray]:
     """The rows of ``F`` inside the reference box, normalised, (k', m), and the reference (m,);
     the checks of :func:`hypervolume`."""
     F = np.asarray(F, dtype=np.float64)
@@ -134,8 +135,8 @@ class IncrementalHypervolume:
     exact objective vector. Up to 4 objectives (exact) each call is independent.
     """
 
-    def __init__(self):
-        self._state = None  # (m, {row bytes: row}, rows, s (n,), arg (n,))
+    def __init__(self) -> None:
+        self._state: tuple | None = None  # (m, {row bytes: row}, rows, s (n,), arg (n,))
 
     def __call__(self, F: ArrayLike, samples: int = APPROX_SAMPLES) -> float:
         from . import hvapprox
