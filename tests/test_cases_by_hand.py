@@ -98,7 +98,7 @@ def test_problem_of_a_mechanism_file_and_the_linkage_it_says(tmp_path):
     assert q.mechanism.bounds_name == "b2" and q.bounds.shape == (12, 2)
 
 
-@pytest.mark.parametrize("rpm", ["300", True, None.__class__])
+@pytest.mark.parametrize("rpm", ["300", True, [300.0]])
 def test_problem_refuses_an_rpm_that_is_not_a_number(rpm):
     with pytest.raises(TypeError, match=r"^rpm must be a number, got "):
         fourbar.problem(3, rpm=rpm)

@@ -28,7 +28,7 @@ def _lines(runs, **kw):
 # --- two others: each cell is its own comparison -----------------------------------------------
 
 def _three_algorithms():
-    """6 runs each. Hypervolume: FA above H-CS-FA above CS, separated; balanced reduction: FA below
+    """6 runs each. Hypervolume: FA above H-CS-FA, separated, and CS below but for one; balanced reduction: FA below
     H-CS-FA; reductions: H-CS-FA above both. CS's seed-6 hypervolume (0.66) is above all of H-CS-FA's."""
     runs = []
     for s in range(1, 7):
