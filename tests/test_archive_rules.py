@@ -1,0 +1,72 @@
+"""The archive's reference rules by hand: NSGA-II's crowding distance and the non-dominated
+mask (fourbar.archive.crowding_distance, nondominated_mask), the definitions the archive's
+pruning and its exactness are tested against."""
+import numpy as np
+import pytest
+
+from fourbar.archive import crowding_distance, nondominated_mask
+
+
+def _crowding_by_definition(F):
+    """Deb et al.'s crowding distance written out: per objective, the rows sorted by
+    (value, row), the two ends infinite, an inner row (next - previous) / range, a zero
+    range counting as 1; the objectives' parts added in their order."""
+    F = [list(map(float, r)) for r in F]
+    k, m = len(F), len(F[0])
+    total = [0.0] * k
+    for j in range(m):
+        order = sorted(range(k), key=lambda i: (F[i][j], i))
+        span = F[order[-1]][j] - F[order[0]][j] or 1.0
+        part = [0.0] * k
+        part[order[0]] = part[order[-1]] = float("inf")
+        for p in range(1, k - 1):
+            part[order[p]] = (F[order[p + 1]][j] - F[order[p - 1]][j]) / span
+        total = [t + q for t, q in zip(total, part)]
+    return np.array(total)
+
+
+@pytest.mark.parametrize("k", [0, 1, 2])
+def test_crowding_of_two_rows_or_fewer_is_infinite(k):
+    cd = crowding_distance(np.arange(3.0 * k).reshape(k, 3))
+    assert cd.shape == (k,) and cd.dtype == np.float64 and np.all(cd == np.inf)
+
+
+def test_crowding_of_three_rows_away_from_zero_by_hand():
+    # objective 0: 10, 11, 14 (range 4); objective 1: 14, 11, 10 (range 4); the middle row
+    # gets (14 - 10) / 4 from each, the ends of each objective (rows 0 and 2) are infinite
+    cd = crowding_distance([[10.0, 14.0], [11.0, 11.0], [14.0, 10.0]])
+    assert cd.tolist() == [np.inf, 2.0, np.inf]
+
+
+def test_a_constant_objective_adds_nothing_but_its_two_ends():
+    # objective 1 is 5 everywhere: range 0 counts as 1, its inner parts are 0, and its
+    # ends by row order are rows 0 and 3 (already the ends of objective 0)
+    F = [[0.0, 5.0], [1.0, 5.0], [3.0, 5.0], [4.0, 5.0]]
+    assert crowding_distance(F).tolist() == [np.inf, 3 / 4, 3 / 4, np.inf]
+    # row 4 is in the middle of objective 0 ((3 - 1) / 4) but the last of the tie in
+    # objective 1 (rows 0..4 in row order), so one of that objective's two ends
+    F = [[0.0, 5.0], [1.0, 5.0], [3.0, 5.0], [4.0, 5.0], [2.0, 5.0]]
+    assert crowding_distance(F).tolist() == [np.inf, 2 / 4, 2 / 4, np.inf, np.inf]
+
+
+def test_crowding_with_many_ties_orders_them_by_row():
+    # 60 rows, objective 0 taking only 3 values: which of the tied rows are the ends and
+    # the neighbours of the next value is decided by row order (a stable sort)
+    rng = np.random.default_rng(7)
+    F = np.column_stack([rng.integers(0, 3, 60).astype(float), rng.random(60), rng.integers(0, 2, 60)])
+    np.testing.assert_array_equal(crowding_distance(F), _crowding_by_definition(F))
+
+
+def test_crowding_of_float32_values_is_that_of_their_float64_values():
+    # the study's archives are float32: the distances are computed in float64 all the same
+    F32 = np.random.default_rng(2).random((9, 3)).astype(np.float32)
+    cd = crowding_distance(F32)
+    assert cd.dtype == np.float64
+    np.testing.assert_array_equal(cd, _crowding_by_definition(F32.astype(np.float64)))
+
+
+def test_nondominated_mask_keeps_the_first_of_equal_rows_by_hand():
+    # row 2 equals row 0 (the first is kept), row 3 is dominated by row 0, row 1 by none
+    F = [[1.0, 2.0], [0.0, 3.0], [1.0, 2.0], [2.0, 2.0]]
+    assert nondominated_mask(F).tolist() == [True, True, False, False]
+    assert nondominated_mask(F[::-1]).tolist() == [False, True, True, False]
