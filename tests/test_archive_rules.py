@@ -70,3 +70,38 @@ def test_nondominated_mask_keeps_the_first_of_equal_rows_by_hand():
     F = [[1.0, 2.0], [0.0, 3.0], [1.0, 2.0], [2.0, 2.0]]
     assert nondominated_mask(F).tolist() == [True, True, False, False]
     assert nondominated_mask(F[::-1]).tolist() == [False, True, True, False]
+
+
+def test_balanced_index_breaks_a_tie_of_the_largest_objective_by_the_sum():
+    from fourbar.archive import ParetoArchive
+
+    arch = ParetoArchive(3, 1, cap=None)
+    # both have largest objective 2 and neither dominates the other; sums 3 and 2.5
+    assert arch.add([[0.0], [1.0]], [[2.0, 1.0, 0.0], [0.0, 2.0, 0.5]]) == 2
+    assert arch.balanced_index() == 1
+    with pytest.raises(ValueError, match="^the archive is empty$"):
+        ParetoArchive(3, 1).balanced_index()
+
+
+def test_discarded_counts_every_pruning():
+    from fourbar.archive import ParetoArchive
+
+    arch = ParetoArchive(2, 1, cap=3)
+    for i in range(7):  # the front x + y = 6: each offer after the third prunes one member
+        arch.add([[i]], [[float(i), 6.0 - i]])
+    assert len(arch) == 3 and arch.discarded == 4 and arch.info()["discarded"] == 4 and arch.pruned
+
+
+def test_pruning_a_front_with_many_ties_follows_the_rule():
+    # the 91 integer points of i + j + k = 12 (mutually non-dominated), each objective taking
+    # 13 values: the order of tied members decides the crowding ends and the pruning
+    from fourbar.archive import ParetoArchive
+    from test_archive import _reference_archive
+
+    pts = np.array([(i, j, 12 - i - j) for i in range(13) for j in range(13 - i)], dtype=float)
+    pts = pts[np.random.default_rng(4).permutation(len(pts))]
+    batches = [pts[s:s + 20] for s in range(0, len(pts), 20)]
+    arch = ParetoArchive(3, 1, cap=30)
+    for F in batches:
+        arch.add(np.zeros((len(F), 1)), F)
+    np.testing.assert_array_equal(arch.F, _reference_archive(batches, 30))

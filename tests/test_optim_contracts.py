@@ -389,3 +389,24 @@ def test_strict_all_broadcasts_one_objective_against_several():
     assert STRICT_ALL.better(a, b).tolist() == [False]
     assert STRICT_ALL.better(a, np.array([[1.0, 0.6, 3.0]])).tolist() == [True]
     assert STRICT_ALL.better(b, a).tolist() == [False]  # 1 and 3 are not below 0.5
+
+
+def test_check_designs_names_the_first_bad_row_and_refuses_no_rows_and_text():
+    p = Problem([0.0, 1.0], [1.0, 2.0], sphere, 1)
+    with pytest.raises(ValueError, match="^x0 row 1 has a NaN or inf entry$"):
+        p.check_designs([[0.5, 1.5], [0.5, np.nan], [np.inf, 1.5]])
+    with pytest.raises(ValueError, match="^x0 row 2 lies outside the bounds$"):
+        p.check_designs([[0.5, 1.5], [0.0, 1.0], [0.5, 2.5]])
+    with pytest.raises(ValueError, match=r"^x0 must have shape \(2,\) or \(k, 2\), got \(0, 2\)$"):
+        p.check_designs(np.empty((0, 2)))
+    with pytest.raises(TypeError, match="^x0 must hold real numbers, got dtype <U3$"):
+        p.check_designs(["0.5", "1.5"])
+
+
+def test_fixed_variables_map_to_the_unit_cube_without_a_division_warning():
+    import warnings
+
+    p = Problem([1.0, 5.0], [2.0, 5.0], sphere, 1)  # the second variable fixed at 5
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # 0 / 0 for the fixed variable would warn
+        np.testing.assert_array_equal(p.to_unit([[1.5, 5.0], [2.0, 5.0]]), [[0.5, 0.0], [1.0, 0.0]])

@@ -67,3 +67,10 @@ def test_register_names_are_lower_case_identifiers_with_their_messages():
     finally:
         ALGORITHMS.pop("walk", None)
         ALGORITHMS.pop("walk_2", None)
+
+
+def test_label_of_a_name_nobody_registered_is_the_name():
+    from fourbar.optim.registry import label
+
+    assert label("hcsfa") == "H-CS-FA" and label("nsga2") == "NSGA-II"
+    assert label("not-registered") == "not-registered"
