@@ -113,6 +113,13 @@ class _FirstDraws:
         return getattr(self.rng, name)
 
 
+class _AllDraws(_FirstDraws):
+    """Every ``random`` call returns ``value``."""
+
+    def random(self, *args, **kwargs):
+        return np.full(np.shape(self.rng.random(*args, **kwargs)), self.value)
+
+
 @pytest.mark.parametrize("draw, crossed", [(0.9, False), (np.nextafter(0.9, 0.0), True)])
 def test_a_mating_crosses_over_when_its_draw_is_below_the_crossover_probability(draw, crossed):
     """pymoo's Crossover.do: ``cross = random_state.random(n_matings) < prob`` (SBX: prob 0.9).
@@ -126,6 +133,41 @@ def test_a_mating_crosses_over_when_its_draw_is_below_the_crossover_probability(
     off = ga._mate(10)
     copies = [any(np.array_equal(o, x) for x in ga.X) for o in off]
     assert (not all(copies)) if crossed else all(copies)
+
+
+def test_a_mating_mutates_when_its_draw_is_at_most_the_mutation_probability():
+    """pymoo's Mutation.do: ``mut = random_state.random(size=n) <= prob`` (PM: prob 0.9).
+
+    Every draw 0.9: no crossover (0.9 < 0.9 is false), and every offspring mutated; the
+    mutation here negates, so each offspring is a parent negated."""
+    ga = _ga(pop_size=10, d=4)
+    assert float(ga.mutation.prob.get()) == 0.9
+    ga.random_state = _AllDraws(ga.random_state, 0.9)
+    ga.mutation = SimpleNamespace(prob=ga.mutation.prob, _do=lambda problem, X, random_state: -X)
+    off = ga._mate(10)
+    assert all(any(np.array_equal(-o, x) for x in ga.X) for o in off)
+
+
+def test_infeasible_designs_reach_pymoo_without_infinities():
+    """The penalty keeps inf out of pymoo's crowding distances (inf - inf would warn)."""
+    import warnings
+
+    from fourbar.optim import NSGA2, Problem, Termination, minimize
+
+    infeasible = []
+
+    def evaluate(X):  # a quarter of the box infeasible
+        F = X[:, :2].copy()
+        bad = (X[:, 0] < 0.5) & (X[:, 1] < 0.5)
+        F[bad] = np.inf
+        infeasible.append(bad.sum())
+        return F
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        res = minimize(Problem(np.zeros(3), np.ones(3), evaluate, 2), NSGA2(pop_size=24),
+                       Termination(iterations=5), seed=2)
+    assert sum(infeasible) > 0 and res.feasible
 
 
 def test_operators_the_loop_does_not_implement_are_refused(monkeypatch):
