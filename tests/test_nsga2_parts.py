@@ -22,24 +22,24 @@ def _pymoo_duplicates(X, *others):
     return DefaultDuplicateElimination().do(Population.new(X=np.asarray(X, dtype=np.float64)), *pops).get("X")
 
 
-def _rows_with_sums_that_round_apart(d=20):
+def _rows_with_sums_that_round_apart(lead):
     """Two rows 2**-54 apart (pymoo's duplicates: distance <= 1e-16) whose sums differ by 2**-28.
 
-    One coordinate 2**24, d - 2 zeros, and v = 0.25 + 2**-29: 2**24 + v is halfway between
-    two neighbouring doubles (spacing 2**-28 there) and rounds to the even one, below; the
-    next double after v, v + 2**-54, rounds above. So the sums of the two rows differ by one
-    spacing, 2**-28 ~ 3.7e-9, far above the rows' distance.
+    The coordinates ``lead`` (summing to 0 exactly), 2**24, and v = 0.25 + 2**-29: 2**24 + v
+    is halfway between two neighbouring doubles (spacing 2**-28 there) and rounds to the
+    even one, below; the next double after v, v + 2**-54, rounds above. So the sums of the
+    two rows differ by one spacing, 2**-28 ~ 3.7e-9, far above the rows' distance.
     """
-    a = np.zeros(d)
-    a[0] = 2.0 ** 24
-    a[-1] = 0.25 + 2.0 ** -29
+    a = np.array([*lead, 2.0 ** 24, 0.25 + 2.0 ** -29])
     b = a.copy()
     b[-1] = np.nextafter(a[-1], 1.0)
     return a, b
 
 
-def test_duplicates_found_when_the_sums_of_equal_rows_round_apart():
-    a, b = _rows_with_sums_that_round_apart()
+# 18 zeros ahead: many coordinates; +-2**80 ahead: coordinates far larger than the sums
+@pytest.mark.parametrize("lead", [[0.0] * 18, [2.0 ** 80, -2.0 ** 80]])
+def test_duplicates_found_when_the_sums_of_equal_rows_round_apart(lead):
+    a, b = _rows_with_sums_that_round_apart(lead)
     X = np.array([a, b])
     s = X.sum(axis=1)
     assert s[1] - s[0] == 2.0 ** -28                       # the construction: the sums round apart
@@ -47,7 +47,7 @@ def test_duplicates_found_when_the_sums_of_equal_rows_round_apart():
     assert len(_pymoo_duplicates(X)) == 1
     np.testing.assert_array_equal(_Duplicates().do(X), X[:1])
     # against another population (the parents): b is a copy of a parent
-    other = np.array([np.full(20, 0.5), a])
+    other = np.array([np.full(len(a), 0.5), a])
     assert len(_pymoo_duplicates(X[1:], other)) == 0
     assert len(_Duplicates().do(X[1:], other)) == 0
 
