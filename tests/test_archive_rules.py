@@ -105,3 +105,33 @@ def test_pruning_a_front_with_many_ties_follows_the_rule():
     for F in batches:
         arch.add(np.zeros((len(F), 1)), F)
     np.testing.assert_array_equal(arch.F, _reference_archive(batches, 30))
+
+
+def _front(n, m, rng):
+    """n points of the simplex sum = 1 in m objectives (mutually non-dominated), shuffled."""
+    P = rng.random((n, m))
+    return P / P.sum(axis=1, keepdims=True)
+
+
+def test_a_pruned_archive_that_outgrows_its_buffers_keeps_following_the_rule():
+    # cap 100: the first offer (150) grows the buffers and is pruned (the per-objective
+    # orders start); the second (200 at once, two chunks) grows them again with the orders
+    from fourbar.archive import ParetoArchive
+    from test_archive import _reference_archive
+
+    rng = np.random.default_rng(9)
+    batches = [_front(150, 3, rng), _front(200, 3, rng), _front(40, 3, rng)]
+    arch = ParetoArchive(3, 1, cap=100)
+    added = [arch.add(np.zeros((len(F), 1)), F) for F in batches]
+    assert added[0] == 150 and added[1] == 200  # every point of a simplex is non-dominated
+    np.testing.assert_array_equal(arch.F, _reference_archive(batches, 100))
+
+
+def test_archive_arguments_are_checked_with_their_messages():
+    from fourbar.archive import ParetoArchive
+
+    for n_obj, n_var in ((0, 2), (2, 0)):
+        with pytest.raises(ValueError, match="^n_obj and n_var must be >= 1$"):
+            ParetoArchive(n_obj, n_var)
+    with pytest.raises(ValueError, match=r"^cap must be at least n_obj \+ 1 = 4, got 3$"):
+        ParetoArchive(3, 2, cap=3)

@@ -410,3 +410,54 @@ def test_fixed_variables_map_to_the_unit_cube_without_a_division_warning():
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # 0 / 0 for the fixed variable would warn
         np.testing.assert_array_equal(p.to_unit([[1.5, 5.0], [2.0, 5.0]]), [[0.5, 0.0], [1.0, 0.0]])
+
+
+def test_integer_check_accepts_integral_floats_and_refuses_text():
+    from fourbar.optim.checks import integer
+
+    assert integer("n", 25.0) == 25 and integer("n", np.int32(3), 1) == 3
+    with pytest.raises(TypeError, match="^n must be an integer, got '3'$"):
+        integer("n", "3")
+    with pytest.raises(TypeError, match="^n must be an integer, got True$"):
+        integer("n", True)
+
+
+def test_bounds_given_as_a_number_or_nested_are_vectors():
+    p = Problem(0.0, 1.0, sphere, 1)
+    assert p.lower.shape == (1,) and p.upper.shape == (1,) and p.d == 1
+    q = Problem([[0.0, 1.0]], [[2.0, 3.0]], sphere, 1)
+    assert q.lower.shape == (2,) and q.width.tolist() == [2.0, 2.0]
+
+
+def test_evaluate_outputs_are_float64_and_bad_mappings_are_named():
+    p = Problem([0, 0], [1, 1], lambda X: np.ones((len(X), 1), dtype=np.int64), 1)
+    assert p.evaluate(np.zeros((2, 2))).dtype == np.float64
+    q = Problem([0, 0], [1, 1], lambda X: {"G": X}, 2)
+    with pytest.raises(ValueError, match="^evaluate returned a mapping without 'F'$"):
+        q.evaluate(np.zeros((2, 2)))
+    r = Problem([0, 0], [1, 1], lambda X: {"F": X, "g": np.zeros(3)}, 2)
+    with pytest.raises(ValueError, match=r"^evaluate's output 'g' has shape \(3,\), expected 2 rows$"):
+        r.evaluate(np.zeros((2, 2)))
+
+
+def test_only_the_objectives_output_is_sanitised():
+    class Archive:
+        rows = []
+
+        def add(self, X, F):
+            self.rows.append(np.array(F))
+
+    def evaluate(X):  # objectives with a NaN in the first row; g with a NaN too
+        obj = X.copy()
+        obj[0, 1] = np.nan
+        g = X[:, :1].copy()
+        g[0, 0] = np.nan
+        return {"F": X.copy(), "objectives": obj, "g": g}
+
+    seen = []
+    arch = Archive()
+    minimize(Problem([0, 0], [1, 1], evaluate, 2), "cs", 0, seed=1, archive=arch,
+             callback=lambda s: seen.append(s.outputs))
+    assert arch.rows[0][0].tolist() == [np.inf, np.inf] and np.isfinite(arch.rows[0][1:]).all()
+    assert seen[0]["objectives"][0].tolist() == [np.inf, np.inf]
+    assert np.isnan(seen[0]["g"][0, 0]) and np.isfinite(seen[0]["g"][1:]).all()
