@@ -101,6 +101,24 @@ def test_directions_are_unit_vectors_of_the_positive_orthant_and_a_prefix():
         assert np.array_equal(longer[:, :2 ** 13], W)  # the first n of a longer set are the n-set
     with pytest.raises(ValueError):
         hvapprox.directions(1, 10)
+    with pytest.raises(ValueError, match="read-only"):  # the cache is shared: no caller may write it
+        W[0, 0] = 1.0
+
+
+def test_without_x87_long_double_moocore_computes_it(monkeypatch):
+    # where NumPy's long double is not x87's, the constants cannot be those of moocore's C:
+    # refused with the reason, and quality.hypervolume calls moocore itself
+    from fractions import Fraction
+
+    from fourbar.quality import hypervolume
+
+    rng = np.random.default_rng(5)
+    P = front(rng, 30, 6, spread=0.55)
+    monkeypatch.setattr(hvapprox, "AVAILABLE", False)
+    with pytest.raises(RuntimeError, match="^numpy.longdouble is not the x87 80-bit format that moocore's C uses here$"):
+        hvapprox._to_longdouble(Fraction(1, 3))
+    assert hypervolume(P, samples=3000) == moocore.hv_approx(P, ref=np.full(6, 1.1), nsamples=3000,
+                                                             method="Rphi-FWE+")
 
 
 def test_constants_against_their_definitions():
@@ -127,29 +145,123 @@ def test_smax_with_a_lower_bound_is_the_running_max():
 
 
 def test_bad_arguments():
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"^nsamples must be an integer in \[1, 2\^31\), got 0$"):
         hvapprox.hv_rphi(np.ones((2, 8)), 1.1, 0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"^P must be 2-D \(k, m\), got shape \(8,\)$"):
         hvapprox.hv_rphi(np.ones(8), 1.1, 10)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"^hv_rphi needs 2 <= m <= 16 objectives, got 17$"):
         hvapprox.hv_rphi(np.ones((2, 17)), 1.1, 10)
+    with pytest.raises(ValueError, match=r"^hv_rphi needs 2 <= m <= 16 objectives, got 1$"):
+        hvapprox.hv_rphi(np.ones((2, 1)), 1.1, 10)
+    with pytest.raises(ValueError, match=r"^hv_from_smax needs 2 <= m <= 16 and n >= 1, got m = 17, n = 3$"):
+        hvapprox.hv_from_smax(np.ones(3), 17)
+    with pytest.raises(ValueError, match=r"^hv_from_smax needs 2 <= m <= 16 and n >= 1, got m = 5, n = 0$"):
+        hvapprox.hv_from_smax(np.ones(0), 5)
+    with pytest.raises(ValueError, match=r"^directions need m >= 2 and n >= 1, got m = 3, n = 0$"):
+        hvapprox.directions(3, 0)
+
+
+def test_samples_count_at_its_bounds():
+    # moocore's nsamples is a C int: 1 .. 2^31 - 1 directions
+    assert hvapprox.samples_count(1) == 1 and hvapprox.samples_count(3.0) == 3
+    assert hvapprox.samples_count(2 ** 31 - 1) == 2 ** 31 - 1
+    for bad in (0, -5, 2 ** 31, 2.5):
+        with pytest.raises(ValueError, match=r"^spam must be an integer in \[1, 2\^31\), got "):
+            hvapprox.samples_count(bad, "spam")
+    with pytest.raises(ValueError, match="^nsamples must"):
+        hvapprox.samples_count(0)
 
 
 def test_incremental_checkpoints_are_the_hypervolume_of_each_front():
     # a front that gains points, loses dominated ones and, as under the archive's cap,
-    # loses non-dominated ones (among them the points that gave s(w)): every call must be
-    # the same double as hypervolume() of that front, at the checkpoints' 2^13 directions
-    # and then at 2^16
+    # loses non-dominated ones (among them the points that gave s(w), and a duplicated
+    # one): every call must be the same double as hypervolume() of that front, while the
+    # number of directions grows and shrinks (2^13 as the checkpoints, 2^16 at the end)
+    # and the number of objectives changes on the same object (4 and 16 are the edges of
+    # the approximation; 17 goes to moocore)
     from fourbar.quality import IncrementalHypervolume, hypervolume
 
     rng = np.random.default_rng(4)
-    for m in (3, 8):
-        inc = IncrementalHypervolume()
+    sizes = [2 ** 13, 2 ** 13, 2 ** 16, 2 ** 16, 2 ** 13, 2 ** 16, 2 ** 16, 2 ** 10]
+    inc = IncrementalHypervolume()
+    for m in (3, 8, 9, 4, 8, 16, 17):
         F = front(rng, 60, m, spread=0.5)
-        for step in range(8):
-            n = 2 ** 16 if step == 7 else 2 ** 13
+        F = np.vstack([F, F[[np.argmin(F.max(axis=1))]]])  # a duplicate of a point that matters
+        for step, n in enumerate(sizes if m <= 9 else sizes[-3:]):
             assert inc(F, samples=n) == hypervolume(F, samples=n), (m, step)
             keep = rng.random(len(F)) > 0.3  # the cap (or domination) removes a third
-            keep[np.argmin(F.max(axis=1))] = step % 2 == 0  # sometimes a point that matters
+            best = np.flatnonzero(np.all(F == F[np.argmin(F.max(axis=1))], axis=1))
+            keep[best] = step % 2 == 1  # sometimes the point that matters, with its duplicate
             F = np.vstack([F[keep], front(rng, 40, m, spread=0.45), [[np.inf] * m]])
         assert inc(F[:0], samples=2 ** 13) == 0.0
+    with pytest.raises(ValueError, match="^samples must be an integer"):
+        inc(F, samples=0)
+
+
+def test_incremental_checkpoints_redo_only_the_directions_whose_point_left(monkeypatch):
+    # the work IncrementalHypervolume promises to reuse, against a brute-force account:
+    # for the directions it had, only the new points are scanned, and a direction is
+    # scanned over the whole front again exactly when the point that gave its s(w) has
+    # left and no new point exceeds s(w); directions beyond the previous call's are new
+    from fourbar.quality import REFERENCE, IncrementalHypervolume
+
+    m, n0, n1 = 6, 2 ** 11, 2 ** 12
+    W = hvapprox.directions(m, n1)
+    calls = []
+    real = hvapprox.smax
+
+    def spy(D, lo, hi, s=None, *, arg=None, only=None):
+        D = np.asarray(D)
+        dirs = np.arange(lo, hi) if only is None else np.sort(np.asarray(only))
+        if len(D) and len(dirs):  # a call that visits no (point, direction) pair does no work
+            calls.append(({row.tobytes() for row in D}, list(dirs)))
+        return real(D, lo, hi, s, arg=arg, only=only)
+
+    monkeypatch.setattr(hvapprox, "smax", spy)
+
+    def values(P, n):  # min_j (r_j - p_j) / w_j, (k, n)
+        return np.min((REFERENCE - P)[:, :, None] * W[None, :, :n], axis=1)
+
+    def rows(P):
+        return {row.tobytes() for row in REFERENCE - P}
+
+    rng = np.random.default_rng(21)
+    F1 = front(rng, 80, m, spread=0.5)
+    inc = IncrementalHypervolume()
+    inc(F1, samples=n0)
+    assert calls == [(rows(F1), list(range(n0)))]  # the first call scans everything once
+
+    V1 = values(F1, n0)
+    s1, giver = V1.max(axis=0), np.argmax(V1, axis=0)
+    keep = rng.random(len(F1)) > 0.4
+    keep[np.bincount(giver).argmax()] = False  # the point that gave the most s(w) leaves
+    keep[0] = True
+    new = front(rng, 30, m, spread=0.48)
+    F2 = np.vstack([new[:10], F1[keep], new[10:]])  # the kept points move to other rows
+    redo = np.flatnonzero(~keep[giver] & ~(values(new, n0).max(axis=0) > s1))
+    assert 0 < len(redo) < n0  # the account is not trivial
+
+    calls.clear()
+    inc(F2, samples=n0)
+    assert calls == [(rows(new), list(range(n0))), (rows(F2), list(redo))]
+
+    calls.clear()
+    inc(F2, samples=n1)  # the same front with more directions: only the new directions
+    assert calls == [(rows(F2), list(range(n0, n1)))]
+
+    one = IncrementalHypervolume()  # a front of one point: the same, nothing done the second time
+    one(F1[:1], samples=n0)
+    calls.clear()
+    one(F1[:1], samples=n0)
+    assert calls == []
+
+
+def test_above_sixteen_objectives_moocore_computes_it():
+    # no x87 power table beyond 16 objectives: moocore's own hv_approx, with the samples asked
+    from fourbar.quality import hypervolume
+
+    rng = np.random.default_rng(17)
+    P = front(rng, 25, 17, spread=0.55)
+    want = moocore.hv_approx(P, ref=np.full(17, 1.1), nsamples=1000, method="Rphi-FWE+")
+    assert hypervolume(P, samples=1000) == want
+    assert want != moocore.hv_approx(P, ref=np.full(17, 1.1), nsamples=2000, method="Rphi-FWE+")

@@ -41,13 +41,15 @@ from fractions import Fraction
 import numba
 import numpy as np
 
-__all__ = ["AVAILABLE", "MAX_OBJECTIVES", "directions", "hv_rphi", "smax", "hv_from_smax", "outward"]
+__all__ = ["AVAILABLE", "MAX_OBJECTIVES", "MAX_SAMPLES", "samples_count", "directions", "hv_rphi", "smax", "hv_from_smax", "outward"]
 
 #: NumPy's long double is the x87 80-bit format of moocore's C on x86-64 Linux and macOS
 #: (elsewhere :func:`fourbar.quality.hypervolume` calls moocore itself).
 AVAILABLE = np.finfo(np.longdouble).nmant == 63
 #: Largest number of objectives (the powers of :func:`_pow_sum`).
 MAX_OBJECTIVES = 16
+#: Most directions: moocore's ``nsamples`` is a C ``int``.
+MAX_SAMPLES = 2 ** 31 - 1
 
 _LOCK = threading.Lock()
 _CACHE: dict[int, tuple[np.ndarray, np.ndarray]] = {}  # m -> (W (m, n) reciprocals, last u (m-1,))
@@ -378,6 +380,15 @@ def hv_from_smax(s: np.ndarray, m: int) -> float:
     return float(_sphere_constant(int(m)) * (total / np.longdouble(n)))
 
 
+def samples_count(nsamples, name: str = "nsamples") -> int:
+    """``nsamples`` as an ``int``, refused (ValueError naming ``name``) unless it is an
+    integer in [1, :data:`MAX_SAMPLES`]."""
+    n = int(nsamples)
+    if n != nsamples or not 1 <= n <= MAX_SAMPLES:
+        raise ValueError(f"{name} must be an integer in [1, 2^31), got {nsamples!r}")
+    return n
+
+
 def hv_rphi(P, ref, nsamples: int) -> float:
     """moocore.hv_approx(P, ref=ref, nsamples=nsamples, method="Rphi-FWE+"), minimisation.
 
@@ -391,9 +402,7 @@ def hv_rphi(P, ref, nsamples: int) -> float:
     if not 2 <= m <= MAX_OBJECTIVES:
         raise ValueError(f"hv_rphi needs 2 <= m <= {MAX_OBJECTIVES} objectives, got {m}")
     ref = np.broadcast_to(np.asarray(ref, dtype=np.float64), (m,))
-    n = int(nsamples)
-    if n != nsamples or not 1 <= n < 2 ** 31:
-        raise ValueError(f"nsamples must be an integer in [1, 2^31), got {nsamples!r}")
+    n = samples_count(nsamples)
     D = outward(P, ref)
     if len(D) == 0:
         return 0.0

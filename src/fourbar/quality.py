@@ -142,12 +142,10 @@ class IncrementalHypervolume:
         from . import hvapprox
 
         P, r = _inside(F, REFERENCE, None)
-        m, n = P.shape[1], int(samples)
+        m, n = P.shape[1], hvapprox.samples_count(samples, "samples")
         if m <= EXACT_MAX_OBJECTIVES or m > hvapprox.MAX_OBJECTIVES or not hvapprox.AVAILABLE or len(P) == 0:
             self._state = None
             return hypervolume(P, samples=n)
-        if n != samples or not 1 <= n < 2 ** 31:
-            raise ValueError(f"samples must be an integer in [1, 2^31), got {samples!r}")
         D = np.ascontiguousarray(r - P)
         keys = {row.tobytes(): i for i, row in enumerate(P)}
         s = np.zeros(n)
