@@ -135,3 +135,15 @@ def test_archive_arguments_are_checked_with_their_messages():
             ParetoArchive(n_obj, n_var)
     with pytest.raises(ValueError, match=r"^cap must be at least n_obj \+ 1 = 4, got 3$"):
         ParetoArchive(3, 2, cap=3)
+
+
+def test_add_returns_every_member_it_added_across_its_chunks():
+    # 700 points of the line f0 + f1 = 1 (none dominates another) in one call: all 700 enter,
+    # the count includes every block of rows compared at once (archive._CHUNK is 256)
+    from fourbar.archive import ParetoArchive
+
+    t = np.linspace(0.0, 1.0, 700)
+    F = np.column_stack([t, 1.0 - t])
+    arch = ParetoArchive(n_var=1, n_obj=2)
+    assert arch.add(t[:, None], F) == 700 and len(arch.F) == 700
+    assert arch.add(t[:, None] + 1.0, F + 1.0) == 0  # all dominated now

@@ -19,8 +19,9 @@ class _Archive:
 
 
 def _with_outputs(n_infeasible_calls=0):
-    """2 variables; F = the point's coordinates, extra outputs "objectives" = 10 F and "g" =
-    (x0 + x1, integer 7); the first ``n_infeasible_calls`` evaluator calls all infeasible."""
+    """2 variables; F = the point's coordinates, extra outputs "objectives" = 10 F, "g" =
+    (x0 + x1, 7) and "n" = the integer 7 (int64); the first ``n_infeasible_calls`` evaluator
+    calls all infeasible."""
     calls = []
 
     def evaluate(X):
@@ -28,7 +29,8 @@ def _with_outputs(n_infeasible_calls=0):
         F = X.copy()
         if len(calls) <= n_infeasible_calls:
             F[:] = np.inf
-        return {"F": F, "objectives": 10 * X, "g": np.column_stack([X.sum(axis=1), np.full(len(X), 7)])}
+        return {"F": F, "objectives": 10 * X, "g": np.column_stack([X.sum(axis=1), np.full(len(X), 7)]),
+                "n": np.full(len(X), 7)}
 
     return Problem([0, 0], [1, 1], evaluate, 2)
 
@@ -55,13 +57,15 @@ def test_history_outputs_are_the_best_so_fars_and_inf_before_any_feasible_design
     assert np.all(g[0] == np.inf) and not np.isinf(g[1:]).any()
     np.testing.assert_array_equal(g[1:, 0], res.history.x[1:].sum(axis=1))
     np.testing.assert_array_equal(g[1:, 1], 7.0)
-    assert [sorted(o) for o in seen] == [["g", "objectives"]] * 5 and len(seen[1]["g"]) == 8
+    assert [sorted(o) for o in seen] == [["g", "n", "objectives"]] * 5 and len(seen[1]["g"]) == 8
 
 
 def test_history_outputs_of_a_run_feasible_from_the_start():
     res = minimize(_with_outputs(), CuckooSearch(n=4), Termination(iterations=2), seed=3)
     np.testing.assert_array_equal(res.history.outputs["g"][:, 0], res.history.x.sum(axis=1))
-    assert res.history.outputs["g"].dtype == np.float64  # 7 is an integer
+    assert res.history.outputs["g"].dtype == np.float64
+    n = res.history.outputs["n"]  # an integer output, feasible from the first row: float all the same
+    assert n.dtype == np.float64 and n.shape == (3,) and np.all(n == 7.0)
 
 
 def test_the_rule_is_the_given_one_else_the_algorithms_default():

@@ -65,6 +65,20 @@ def test_duplicates_of_neighbouring_and_distant_rows_are_pymoos():
     np.testing.assert_array_equal(_Duplicates().do(X, other), base[[0, 1, 2]])
 
 
+def test_rows_with_equal_sums_that_are_not_duplicates_stay_as_in_pymoo():
+    # (0.3, 0.7) and (0.7, 0.3) have the same sum, so they are measured, and are far apart:
+    # only the true copy goes; and a pair exactly pymoo's epsilon (1e-16) apart is a duplicate
+    X = np.array([[0.3, 0.7], [0.7, 0.3], [0.3, 0.7], [0.5, 0.5]])
+    np.testing.assert_array_equal(_pymoo_duplicates(X), X[[0, 1, 3]])
+    np.testing.assert_array_equal(_Duplicates().do(X), X[[0, 1, 3]])
+    other = np.array([[0.5, 0.5]])
+    np.testing.assert_array_equal(_Duplicates().do(X, other), X[[0, 1]])
+    edge = np.array([[0.0], [1e-16], [3e-16]])
+    assert np.sqrt((edge[1, 0] - edge[0, 0]) ** 2) == 1e-16  # the distance pymoo computes
+    np.testing.assert_array_equal(_pymoo_duplicates(edge), edge[[0, 2]])
+    np.testing.assert_array_equal(_Duplicates().do(edge), edge[[0, 2]])
+
+
 def _ga(pop_size=6, d=3, n_obj=2, seed=1):
     """An _ArrayNSGA2 after its initial population (random positions, random objectives)."""
     rng = np.random.default_rng(seed)
