@@ -89,6 +89,27 @@ def test_full_rotation_is_strict_grashof_with_crank_or_ground_shortest(L):
     assert (kind == "crank-rocker") == (bool(assembly.full_rotation(x)) and L[0] < L[3])
 
 
+@settings(max_examples=300, deadline=None)
+@given(st.tuples(*[st.integers(1, 8)] * 4))
+def test_compiled_mask_is_strict_grashof_with_crank_or_ground_shortest(L):
+    # the evaluator's compiled copy of the condition, against Grashof's classification
+    x = design(np.array(L, dtype=float))
+    out = np.ones((1, 3))
+    assembly.inf_unless_full_rotation(x[None, :], out)
+    turns = assembly.grashof_type(x) in ("crank-rocker", "double-crank")
+    assert np.array_equal(out, np.ones((1, 3)) if turns else np.full((1, 3), np.inf))
+
+
+def test_compiled_mask_by_hand():
+    # rows: turns (1 + 4 < 3 + 3, |3 - 3| < 3); L1 + L4 = L2 + L3 (flat at 180 deg);
+    # |L2 - L3| = |L4 - L1| (flat at 0 deg); a NaN length; only the masked rows change
+    X = np.zeros((4, 16))
+    X[:, :4] = [[1, 3, 3, 4], [1, 2, 3, 4], [1, 2, 4, 3], [np.nan, 3, 3, 4]]
+    out = np.arange(8.0).reshape(4, 2)
+    assembly.inf_unless_full_rotation(X, out)
+    assert np.array_equal(out, [[0, 1], [np.inf, np.inf], [np.inf, np.inf], [np.inf, np.inf]])
+
+
 def test_grid_no_longer_decides_feasibility():
     # L2 + L3 one micrometre short of L1 + L4: the dyad cannot span O2O4 at 180 deg
     short = ORIGINAL.copy()

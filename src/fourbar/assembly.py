@@ -15,11 +15,12 @@ True
 """
 import math
 
+import numba
 import numpy as np
 
 from .design import InfeasibleDesign, as_vector
 
-__all__ = ["full_rotation", "assembly_failure", "transmission_angle_range",
+__all__ = ["full_rotation", "inf_unless_full_rotation", "assembly_failure", "transmission_angle_range",
            "worst_transmission_angle", "positions", "grashof_type", "kinematic_facts", "facts_line"]
 
 
@@ -53,6 +54,20 @@ def full_rotation(X) -> np.ndarray:
     L1, L2, L3, L4 = _lengths(X)
     with np.errstate(invalid="ignore"):
         return (L1 + L4 < L2 + L3) & (np.abs(L2 - L3) < np.abs(L4 - L1))
+
+
+@numba.njit(cache=True, nogil=True)
+def inf_unless_full_rotation(X, out):
+    """Rows of ``out`` (n, k) set to ``inf`` where :func:`full_rotation` of ``X`` (n, >= 4) is False.
+
+    The same comparisons, row by row in one compiled pass (the NumPy expression costs
+    nine array operations per evaluator call, about 40 µs for 25 designs, more than an
+    eighth of the call); NaN lengths compare False, so their rows are ``inf`` too.
+    """
+    for i in range(X.shape[0]):
+        L1, L2, L3, L4 = X[i, 0], X[i, 1], X[i, 2], X[i, 3]
+        if not (L1 + L4 < L2 + L3 and abs(L2 - L3) < abs(L4 - L1)):
+            out[i, :] = np.inf
 
 
 def assembly_failure(x):

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from .assembly import (assembly_failure, full_rotation, transmission_angle_range,
+from .assembly import (assembly_failure, inf_unless_full_rotation, transmission_angle_range,
                        worst_transmission_angle)
 from .design import RESPONSES, InfeasibleDesign, as_designs, as_vector, check_physical
 from .generated import batch, kernels
@@ -172,10 +172,9 @@ def objectives(X, *, rpm: float | None = None, samples: int = 201, duration: flo
     _, _, c1, s1, omega = time_grid(float(rpm), samples, float(duration))
     out = np.empty((A.shape[0], len(RESPONSES)))
     run_objectives(batch.objectives, A, c1, s1, omega, float(g), out)
-    ok = full_rotation(A)
+    inf_unless_full_rotation(A, out)
     if limit is not None:
-        ok &= worst_transmission_angle(A) >= limit  # NaN (no rotation) compares False
-    out[~ok] = np.inf
+        out[~(worst_transmission_angle(A) >= limit)] = np.inf  # NaN (no rotation) compares False
     return out[0] if one else out
 
 

@@ -73,10 +73,7 @@ def sanitize(F: ArrayLike) -> np.ndarray:
     F = np.array(F, dtype=np.float64, copy=True)
     if F.ndim != 2:
         raise ValueError(f"objective array must be 2-D (n, m), got shape {F.shape}")
-    fin = np.isfinite(F)
-    if fin.all():
-        return F
-    F[~np.all(fin, axis=1)] = np.inf
+    kernels.infeasible_to_inf(F)  # one compiled pass: NumPy's isfinite/all/mask cost ~10 µs a call
     return F
 
 

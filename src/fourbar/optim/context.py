@@ -105,8 +105,10 @@ class Context:
             self.best_outputs = {key: np.array(v[k]) for key, v in outputs.items()}
         return F
 
-    def take_generation(self) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+    def take_generation(self, stack: bool = True) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
         """Designs, values and extra outputs evaluated since the last call, stacked.
+
+        ``stack=False`` forgets them and returns empty arrays (when no one reads them).
 
         Returns
         -------
@@ -115,7 +117,7 @@ class Context:
         outputs : dict of ndarray, each with k rows
         """
         calls, self._generation = self._generation, []
-        if not calls:
+        if not (calls and stack):
             return np.empty((0, self.d)), np.empty((0, self.n_obj)), {}
         X = np.vstack([c[0] for c in calls])
         F = np.vstack([c[1] for c in calls])

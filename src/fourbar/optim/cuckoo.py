@@ -94,8 +94,9 @@ def lay_eggs(U: np.ndarray, best: np.ndarray, rng: np.random.Generator, beta: fl
     best = np.asarray(best, dtype=np.float64)
     if best.shape != U.shape[1:]:
         raise ValueError(f"best must have shape ({U.shape[1]},), got {best.shape}")
-    # the draws of levy_steps, then the Gaussian factor; the arithmetic in one compiled pass
-    a, b, z = rng.standard_normal(U.shape), rng.standard_normal(U.shape), rng.standard_normal(U.shape)
+    # the draws of levy_steps, then the Gaussian factor, in one call (the same stream as
+    # three calls); the arithmetic in one compiled pass
+    a, b, z = rng.standard_normal((3, *U.shape))
     return kernels.lay_eggs(U, best, a, b, z, mantegna_sigma(beta), float(beta), float(step_scale))
 
 
@@ -118,10 +119,10 @@ def discover(U: np.ndarray, pa: float, rng: np.random.Generator) -> np.ndarray:
     """
     U = np.asarray(U, dtype=np.float64)
     n = U.shape[0]
-    keep = rng.random(U.shape)
-    r = rng.random()
+    # keep (n, d), then r: one call, the same stream as two
+    draws = rng.random(U.size + 1)
     p1 = rng.permutation(n)
-    return kernels.discover(U, keep, float(pa), r, p1, rng.permutation(n))
+    return kernels.discover(U, draws[:-1].reshape(U.shape), float(pa), float(draws[-1]), p1, rng.permutation(n))
 
 
 def greedy_replace(U: np.ndarray, F: np.ndarray, U_new: np.ndarray, F_new: np.ndarray, rule: Rule) -> np.ndarray:

@@ -33,7 +33,7 @@ from typing import Any, Callable
 import numba
 import numpy as np
 
-__all__ = ["accept_rows", "brighter", "greedy_replace", "move_order",
+__all__ = ["infeasible_to_inf", "accept_rows", "brighter", "greedy_replace", "move_order",
            "update_best", "move_count",
            "lay_eggs", "discover", "firefly_move"]
 
@@ -75,6 +75,15 @@ def _finite_rows(A: np.ndarray) -> np.ndarray:
                 break
     return ok
 _finite_rows = _kernel(_finite_rows)
+
+
+def infeasible_to_inf(F: np.ndarray) -> None:
+    """Every row of F (n, m) with a non-finite value set to all ``+inf``, in place."""
+    ok = _finite_rows(F)
+    for i in range(F.shape[0]):
+        if not ok[i]:
+            F[i, :] = np.inf
+infeasible_to_inf = _kernel(infeasible_to_inf)
 
 
 def _compare(code: int, A: np.ndarray, i: int, a_ok: bool, B: np.ndarray, j: int, b_ok: bool, accept: bool) -> bool:

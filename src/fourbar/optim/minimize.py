@@ -31,7 +31,7 @@ class _Run:
         self.ctx, self.algorithm, self.max_gen = ctx, algorithm, max_gen
         self.callback, self.archive = callback, archive
         self.best_f: list[np.ndarray] = []
-        self.best_x: list[np.ndarray] = []
+        self.best_u: list[np.ndarray | None] = []  # unit cube, None while nothing is feasible
         self.best_outputs: list[dict[str, np.ndarray] | None] = []
         self.evaluations: list[int] = []
         self.archive_seconds = 0.0
@@ -49,9 +49,13 @@ class _Run:
         """History row, archive and callback after a generation; True asks to stop."""
         ctx = self.ctx
         self.best_f.append(ctx.best_f.copy())
-        self.best_x.append(ctx.best_x())
+        # mapped to the bounds once, in history(): the same bits, one NumPy call instead of one a generation
+        self.best_u.append(ctx.best_u.copy() if ctx.has_best else None)
         self.best_outputs.append(ctx.best_outputs)
         self.evaluations.append(ctx.evaluations)
+        if self.callback is None and self.archive is None:
+            ctx.take_generation(stack=False)  # nothing reads the designs: do not stack them
+            return False
         X, F, outputs = self.feed_archive()
         if self.callback is None:
             return False
@@ -62,8 +66,10 @@ class _Run:
 
     def history(self, problem: Problem) -> History:
         n = len(self.best_f)
+        best_u = np.array([np.full(problem.d, np.nan) if u is None else u for u in self.best_u],
+                          dtype=np.float64).reshape(n, problem.d)
         return History(f=np.array(self.best_f, dtype=np.float64).reshape(n, problem.n_obj),
-                       x=np.array(self.best_x, dtype=np.float64).reshape(n, problem.d),
+                       x=problem.to_bounds(best_u),  # NaN rows stay NaN
                        evaluations=np.array(self.evaluations, dtype=np.int64),
                        outputs=self._output_history())
 
