@@ -131,7 +131,8 @@ class CaseProblem(Problem):
         ``inf`` in every column of a design that is not physical, cannot be assembled or
         breaks the mechanism's transmission-angle rule.
         """
-        return self._objectives(np.atleast_2d(self.linkage.as_designs(X)[0]), **self.grid,
+        # as_designs gives (n, d), one design too
+        return self._objectives(self.linkage.as_designs(X)[0], **self.grid,
                                 **self.mechanism.rule)[:, self.indices] / self.scale
 
     def __call__(self, X: ArrayLike) -> np.ndarray:

@@ -24,6 +24,8 @@ from typing import Any
 
 import numpy as np
 
+from .design import as_designs, as_vector  # at import: a local import costs ~3 µs an evaluator call
+
 __all__ = ["Linkage", "LINKAGE_NAMES", "get", "of", "slider_crank"]
 
 LINKAGE_NAMES = ("four-bar", "slider-crank")
@@ -85,12 +87,10 @@ class Linkage:
 
     def as_vector(self, x: Any) -> np.ndarray:
         """One design (sequence or mapping of the names) as an array (d,): :func:`fourbar.design.as_vector`."""
-        from .design import as_vector
         return as_vector(x, self.design_variables)
 
     def as_designs(self, X: Any) -> tuple[np.ndarray, bool]:
         """Designs as an array (n, d) and whether one was given: :func:`fourbar.design.as_designs`."""
-        from .design import as_designs
         return as_designs(X, self.design_variables)
 
     def as_dict(self, x: Any) -> dict[str, float]:

@@ -38,6 +38,8 @@ from typing import Any
 import numba
 import numpy as np
 
+from .generated.kernels import PARALLEL_MIN_SAMPLES
+
 __all__ = ["set_threads", "get_threads", "serial_only", "run_objectives"]
 
 _threads: int | None = None     # set_threads(); None: numba's own setting of the thread
@@ -144,8 +146,6 @@ def run_objectives(kernel: Callable[..., None], X: np.ndarray, c1: np.ndarray, *
 
 
 def _run(kernel: Callable[..., None], X: np.ndarray, c1: np.ndarray, args: tuple) -> None:
-    from .generated.kernels import PARALLEL_MIN_SAMPLES
-
     n, samples = X.shape[0], c1.shape[0]
     if n * samples < PARALLEL_MIN_SAMPLES:  # the kernel's serial branch
         kernel(X, c1, *args)

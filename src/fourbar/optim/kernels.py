@@ -33,7 +33,7 @@ from typing import Any, Callable
 import numba
 import numpy as np
 
-__all__ = ["infeasible_to_inf", "accept_rows", "brighter", "greedy_replace", "move_order",
+__all__ = ["to_bounds", "infeasible_to_inf", "accept_rows", "brighter", "greedy_replace", "move_order",
            "update_best", "move_count",
            "lay_eggs", "discover", "firefly_move"]
 
@@ -75,6 +75,17 @@ def _finite_rows(A: np.ndarray) -> np.ndarray:
                 break
     return ok
 _finite_rows = _kernel(_finite_rows)
+
+
+def to_bounds(lower: np.ndarray, width: np.ndarray, U: np.ndarray) -> np.ndarray:
+    """``lower + U * width``: U (n, d), lower and width (d,) -> (n, d), NumPy's two roundings."""
+    n, d = U.shape
+    out = np.empty((n, d))
+    for i in range(n):
+        for c in range(d):
+            out[i, c] = lower[c] + U[i, c] * width[c]
+    return out
+to_bounds = _kernel(to_bounds)
 
 
 def infeasible_to_inf(F: np.ndarray) -> None:

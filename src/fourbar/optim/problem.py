@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any, Callable, Optional, Sequence
 import numpy as np
 from numpy.typing import ArrayLike
 
+from . import kernels
 from .checks import integer
 
 if TYPE_CHECKING:
@@ -99,7 +100,10 @@ class Problem:
         ndarray, shape (n, d)
             ``lower + U * (upper - lower)``.
         """
-        return self.lower + np.asarray(U, dtype=np.float64) * self.width
+        U = np.asarray(U, dtype=np.float64)
+        if U.ndim == 2 and U.shape[1] == self.d:  # a population: one compiled pass, not two array operations
+            return kernels.to_bounds(self.lower, self.width, U)
+        return self.lower + U * self.width
 
     def to_unit(self, X: ArrayLike) -> np.ndarray:
         """Map designs to the unit cube (inverse of :meth:`to_bounds`; fixed variables map to 0).
