@@ -6,9 +6,13 @@ One run prints one table (medians of repetitions):
 
 1. a paper-sized H-CS-FA run, Case 3 on B1 with the defaults (25 nests, 500
    generations, 25 025 evaluations, seed 1, the original design in the initial
-   population), in process: wall time split into the time spent in the problem's
-   evaluator (a timer wraps it; inside it, the time in the Numba kernel, timed by a
-   wrapper around ``fourbar.evaluate.batch``, the kernel vectorised across designs) and the optimiser's own time (the rest);
+   population; ``--case``, ``--algorithm``, ``--seed`` choose another), in process: wall
+   time split into the time spent in the problem's evaluator (a timer wraps it; inside
+   it, the time in the Numba kernel, timed by a wrapper around ``fourbar.evaluate.batch``,
+   the kernel vectorised across designs) and the optimiser's own time (the rest); and,
+   between the runs, one scalar evaluation of the hand-written C (``tools/c/fourbar_ref.c``
+   built as in ``bench_evaluator.py``, 20 000 random B1 designs in one call), so that the
+   loop's time per evaluation is a ratio to it measured in the same run;
 2. ``fourbar optimize --case 3 --algorithm hcsfa --out TMP --quiet`` as a subprocess,
    start to result, with a warm kernel cache (one untimed run first);
 3. the first-call compile time with a cold cache: a subprocess with NUMBA_CACHE_DIR
@@ -69,15 +73,15 @@ class _Timed:
             self.rows += len(X)
 
 
-def paper_run(profile=False):
-    """One H-CS-FA Case 3 run: (wall, evaluator, kernel, calls, rows, result, profile stats)."""
+def paper_run(profile=False, case=3, algorithm="hcsfa", seed=1):
+    """One run (default H-CS-FA, Case 3): (wall, evaluator, kernel, calls, rows, result, profile stats)."""
     import fourbar.evaluate as ev
     from fourbar.cases import case_problem
     from fourbar.mechanism import builtin
     from fourbar.optim import Problem, Termination, minimize
 
     mech = builtin("b1")
-    problem = case_problem(mech, 3)
+    problem = case_problem(mech, case)
     timed = _Timed(problem._evaluate)
     timed_problem = Problem(problem.lower, problem.upper, timed, problem.n_obj, problem.names)
     kern = ev.batch
@@ -88,7 +92,7 @@ def paper_run(profile=False):
         t0 = time.perf_counter()
         if prof:
             prof.enable()
-        res = minimize(timed_problem, "hcsfa", Termination(iterations=500), seed=1, x0=mech.original)
+        res = minimize(timed_problem, algorithm, Termination(iterations=500), seed=seed, x0=mech.original)
         if prof:
             prof.disable()
         wall = time.perf_counter() - t0
@@ -113,7 +117,11 @@ def main(argv=None):
     ap.add_argument("--cold-reps", type=int, default=2, help="repetitions of the cold compile")
     ap.add_argument("--skip-derive", action="store_true", help="do not time python -m derive")
     ap.add_argument("--profile", action="store_true", help="cProfile the optimiser's own time")
+    ap.add_argument("--case", type=int, default=3, help="case of the in-process run (default 3)")
+    ap.add_argument("--algorithm", default="hcsfa", help="algorithm of the in-process run (default hcsfa)")
+    ap.add_argument("--seed", type=int, default=1, help="seed of the in-process run (default 1)")
     args = ap.parse_args(argv)
+    run_kw = {"case": args.case, "algorithm": args.algorithm, "seed": args.seed}
 
     import numba
     import fourbar
@@ -122,8 +130,21 @@ def main(argv=None):
     bindir = Path(py).parent
     fourbar_cmd = [str(bindir / "fourbar")] if (bindir / "fourbar").exists() else [py, "-m", "fourbar.cli"]
 
-    # 1. paper-sized run, in process
-    runs = [paper_run() for _ in range(args.reps)]
+    # 1. paper-sized run, in process, each followed by one scalar C evaluation of 20 000 designs
+    from bench_evaluator import build_c, population
+    from fourbar.evaluate import time_grid
+    X_c = population(20000, 20240)
+    _, _, c1, s1, omega = time_grid(300.0, 201, 0.2)
+    runs, c_times = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        c_obj, _ = build_c(tmp)
+        c_obj(X_c, c1, s1, omega)
+        for _ in range(args.reps):
+            runs.append(paper_run(**run_kw))
+            t0 = time.perf_counter()
+            c_obj(X_c, c1, s1, omega)
+            c_times.append(time.perf_counter() - t0)
+    c_us = statistics.median(c_times) / len(X_c) * 1e6
     wall = statistics.median(r[0] for r in runs)
     evalt = statistics.median(r[1] for r in runs)
     kern = statistics.median(r[2] for r in runs)
@@ -131,14 +152,16 @@ def main(argv=None):
     _, _, _, calls, rows, res, _ = runs[0]
     assert all(np.array_equal(r[5].x, res.x) for r in runs), "the same seed must repeat bit for bit"
 
-    # 2. CLI, warm cache
-    with tempfile.TemporaryDirectory() as tmp:
-        cli = fourbar_cmd + ["optimize", "--case", "3", "--algorithm", "hcsfa", "--quiet"]
-        timed_subprocess(cli + ["--out", str(Path(tmp) / "warm")])  # warm the cache
-        cli_t = [timed_subprocess(cli + ["--out", str(Path(tmp) / f"r{k}")])[0]
-                 for k in range(args.cli_reps)]
-        result = json.loads((Path(tmp) / "r0" / "result.json").read_text())
-    imp_t = [timed_subprocess([py, "-c", "import fourbar"])[0] for _ in range(args.cli_reps)]
+    # 2. CLI, warm cache (--cli-reps 0 skips it, and 3. with --cold-reps 0)
+    cli_t = imp_t = []
+    if args.cli_reps:
+        with tempfile.TemporaryDirectory() as tmp:
+            cli = fourbar_cmd + ["optimize", "--case", "3", "--algorithm", "hcsfa", "--quiet"]
+            timed_subprocess(cli + ["--out", str(Path(tmp) / "warm")])  # warm the cache
+            cli_t = [timed_subprocess(cli + ["--out", str(Path(tmp) / f"r{k}")])[0]
+                     for k in range(args.cli_reps)]
+            result = json.loads((Path(tmp) / "r0" / "result.json").read_text())
+        imp_t = [timed_subprocess([py, "-c", "import fourbar"])[0] for _ in range(args.cli_reps)]
 
     # 3. cold compile
     cold = []
@@ -147,7 +170,7 @@ def main(argv=None):
             env = dict(os.environ, NUMBA_CACHE_DIR=cache)
             dt, out = timed_subprocess([py, "-c", COLD], env=env)
             cold.append({**json.loads(out.strip().splitlines()[-1]), "process": dt})
-    cold_med = {k: statistics.median(c[k] for c in cold) for k in cold[0]}
+    cold_med = {k: statistics.median(c[k] for c in cold) for k in cold[0]} if cold else {}
 
     # 4. derive
     if not args.skip_derive:
@@ -158,31 +181,37 @@ def main(argv=None):
           f"Python {platform.python_version()}, numba {numba.__version__}, NumPy {np.__version__}"
           f" | numba threading layer: {numba.threading_layer()}, "
           f"NUMBA_NUM_THREADS={numba.config.NUMBA_NUM_THREADS}")
-    print(f"Paper-sized run: H-CS-FA, Case 3, B1, 500 generations, seed 1: {rows} evaluations "
+    print(f"Paper-sized run: {args.algorithm}, Case {args.case}, B1, 500 generations, seed {args.seed}: {rows} evaluations "
           f"in {calls} evaluator calls ({rows / calls:.0f} designs per call); medians of "
           f"{args.reps} runs; best F/F0 = {np.array2string(res.f, precision=4)}")
     print()
     print("| measurement | time | note |")
     print("|---|---:|---|")
-    print(f"| paper-sized H-CS-FA run, wall (in process) | {wall:.3f} s | {wall / rows * 1e6:.1f} µs per evaluation |")
+    print(f"| paper-sized run, wall (in process) | {wall:.3f} s | {wall / rows * 1e6:.1f} µs per evaluation: "
+          f"**{wall / rows * 1e6 / c_us:.2f}x one scalar C evaluation** |")
     print(f"| … in the problem's evaluator | {evalt:.3f} s | {evalt / wall * 100:.0f} % of wall; "
           f"{evalt / calls * 1e6:.0f} µs per call |")
     print(f"| … … of which in the Numba kernel | {kern:.3f} s | {kern / rows * 1e6:.2f} µs per design |")
     print(f"| … optimiser's own time (wall − evaluator) | {own:.3f} s | **{own / evalt * 100:.0f} % of "
-          f"the evaluation time**; {own / (calls / 2) * 1e6:.0f} µs per generation |")
-    print(f"| `fourbar optimize --case 3 --algorithm hcsfa --quiet`, warm cache, start to result | "
-          f"{statistics.median(cli_t):.2f} s | median of {args.cli_reps}; min {min(cli_t):.2f} s; "
-          f"the run inside: {result['wall_time_s']:.2f} s |")
-    print(f"| `python -c 'import fourbar'` (process) | {statistics.median(imp_t):.2f} s | median of {args.cli_reps} |")
-    print(f"| cold cache: `import fourbar` | {cold_med['import']:.2f} s | NUMBA_CACHE_DIR empty; median of {args.cold_reps} |")
-    print(f"| cold cache: first `fourbar.objectives` call (compile) | {cold_med['objectives']:.2f} s | |")
-    print(f"| cold cache: first `fourbar.responses` call (compile) | {cold_med['responses']:.2f} s | |")
-    print(f"| cold cache: whole process | {cold_med['process']:.2f} s | |")
+          f"the evaluation time**; {own / max(res.iterations, 1) * 1e6:.0f} µs per generation |")
+    print(f"| one scalar evaluation of the hand-written C (`tools/c/fourbar_ref.c`, gcc -O3 -march=native) | "
+          f"{c_us:.1f} µs | per design, 20 000 random B1 designs in one call, median of {args.reps}, "
+          f"between the runs |")
+    if cli_t:
+        print(f"| `fourbar optimize --case 3 --algorithm hcsfa --quiet`, warm cache, start to result | "
+              f"{statistics.median(cli_t):.2f} s | median of {args.cli_reps}; min {min(cli_t):.2f} s; "
+              f"the run inside: {result['wall_time_s']:.2f} s |")
+        print(f"| `python -c 'import fourbar'` (process) | {statistics.median(imp_t):.2f} s | median of {args.cli_reps} |")
+    if cold_med:
+        print(f"| cold cache: `import fourbar` | {cold_med['import']:.2f} s | NUMBA_CACHE_DIR empty; median of {args.cold_reps} |")
+        print(f"| cold cache: first `fourbar.objectives` call (compile) | {cold_med['objectives']:.2f} s | |")
+        print(f"| cold cache: first `fourbar.responses` call (compile) | {cold_med['responses']:.2f} s | |")
+        print(f"| cold cache: whole process | {cold_med['process']:.2f} s | |")
     if not args.skip_derive:
         print(f"| `python -m derive --out TMPDIR` | {derive_t:.1f} s | whole derivation + generation |")
 
     if args.profile:
-        *_, prof = paper_run(profile=True)
+        *_, prof = paper_run(profile=True, **run_kw)
         print("\ncProfile of one run (tottime; the evaluator's share is in _Timed.__call__ and below):")
         st = pstats.Stats(prof)
         st.sort_stats("tottime").print_stats(25)
