@@ -116,6 +116,10 @@ MUTATION_SCOPE = {
     # two optimisation runs, then the exact front's cone programs
     "tests/test_report.py::test_exact_front_section_with_fixed_lengths_bounds_every_archive": (
         "fourbar.report.x_exact_front_lines",),
+    # two optimisation runs (Case 1 and 2, 1500 evaluations): about hvapprox on real archives
+    # and the run's reported hypervolume; the optimisers and the archive have their own tests
+    "tests/test_hvapprox.py::test_same_double_as_moocore_on_run_archives": (
+        "fourbar.quality.", "fourbar.hvapprox.x_smax", "fourbar.hvapprox.x_outward", "fourbar.hvapprox.x_hv_"),
     # matplotlib figures
     "tests/test_report.py::test_missing_value_shows_as_n_a_and_figures_are_drawn": (
         "fourbar.report.x_draw_case_figures", "fourbar.report.x_convergence_curves", "fourbar.report.x_step_curve",
@@ -125,10 +129,39 @@ MUTATION_SCOPE = {
 #: A mutant of optim/kernels.py runs that module as plain Python (FOURBAR_OPTIM_KERNELS=mutation,
 #: 10-30 x slower than compiled): it runs the tests written for the kernels (against NumPy
 #: re-statements, and the populations by hand), not every optimiser test that calls them.
+#: hvapprox's functions that compute the directions it caches per process (see
+#: :func:`_hvapprox_directions_computed_in_the_test`)
+_DIRECTIONS_CODE = tuple(f"fourbar.hvapprox.x_{f}__mutmut_" for f in (
+    "_to_longdouble", "_recip_phi", "_rphi_sequence", "directions", "_row_directions"))
 MUTATION_TESTS_OF_MODULE = {
     "fourbar.optim.kernels.": ("tests/test_optim_kernels.py", "tests/test_algorithms_by_hand.py",
                                "tests/test_optim_contracts.py"),
+    # hvapprox's own tests (against moocore, bit for bit) and the hypervolume's
+    "fourbar.hvapprox.": ("tests/test_hvapprox.py", "tests/test_quality.py"),
+    # the directions: against moocore's values in 2 to 16 objectives
+    **{code: ("tests/test_hvapprox.py",) for code in _DIRECTIONS_CODE},
 }
+
+
+def _clear_hvapprox_directions():
+    from fourbar import hvapprox
+    with hvapprox._LOCK:
+        hvapprox._CACHE.clear()
+        hvapprox._ROWS.clear()
+
+
+@pytest.fixture(autouse=True)
+def _hvapprox_directions_computed_in_the_test(request):
+    """Under mutmut's stats run: empty hvapprox's caches of directions before each of its
+    tests, so that mutmut sees every one of them reach the code that computes them (else
+    only the first test per number of objectives would, and a mutant of that code would
+    get only that test). See also :func:`pytest_collection_modifyitems`."""
+    if os.environ.get("MUTANT_UNDER_TEST") == "stats" and \
+            request.node.nodeid.split("::")[0] in MUTATION_TESTS_OF_MODULE["fourbar.hvapprox."]:
+        _clear_hvapprox_directions()
+    yield
+
+
 
 
 def _in_mutation_scope(item, mutant):
@@ -149,6 +182,12 @@ def pytest_collection_modifyitems(config, items):
     mutant = os.environ.get("MUTANT_UNDER_TEST", "")
     if mutant in ("", "stats", "fail", "list_all_tests", "mutant_generation") or not Path("mutmut-stats.json").exists():
         return
+    if mutant.startswith(_DIRECTIONS_CODE):
+        # mutmut forks this worker from a process that has run the tests: its cached
+        # directions were computed by the original code, so this mutant's would never run
+        # (182 mutants of hvapprox survived so in round 4). Computed again here, once per
+        # number of objectives, by the mutant.
+        _clear_hvapprox_directions()
     kept = [it for it in items if _in_mutation_scope(it, mutant)]
     if len(kept) < len(items):
         config.hook.pytest_deselected(items=[it for it in items if it not in kept])
