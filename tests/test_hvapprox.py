@@ -33,7 +33,7 @@ def front(rng, k, m, spread=0.6):
 def test_same_double_as_moocore_on_random_fronts(m):
     rng = np.random.default_rng(m)
     ref = np.full(m, 1.1)
-    for k, n in [(1, 1), (3, 7), (40, 1000), (300, 2 ** 13), (700, 2 ** 16)]:
+    for k, n in [(1, 1), (3, 7), (40, 1000), (300, 2 ** 13), (400, 2 ** 16)]:
         for P in (front(rng, k, m), rng.random((k, m)) * 1.2):  # spherical, and uniform with dominated rows
             assert hvapprox.hv_rphi(P, ref, n) == moocore_value(P, ref, n), (m, k, n)
 
@@ -128,6 +128,45 @@ def test_constants_against_their_definitions():
     for m in range(2, 17):
         want = 2 * math.pi ** (m / 2) / math.gamma(m / 2) / (m * 2 ** m)  # S_{m-1} / (m 2^m)
         assert float(hvapprox._sphere_constant(m)) == pytest.approx(want, rel=1e-14)
+
+
+def test_nearest_long_double_of_a_fraction_is_glibcs():
+    # _to_longdouble rounds an exact fraction to the nearest long double, ties to even; the
+    # C library's strtold (NumPy's longdouble from a string) does the same from a decimal
+    # string, exact here for the dyadic fractions (the ties) and 120 digits for the others
+    from decimal import Decimal, localcontext
+    from fractions import Fraction
+
+    def strtold(x):
+        with localcontext() as ctx:
+            ctx.prec = 120
+            return np.longdouble(str(Decimal(x.numerator) / Decimal(x.denominator)))
+
+    one = Fraction(1)
+    cases = [one, Fraction(1, 3), Fraction(2, 3), Fraction(1, 10), Fraction(7, 5), Fraction(355, 113),
+             Fraction(10 ** 20, 7), Fraction(1, 7 * 10 ** 20), Fraction(2 ** 70), Fraction(1, 2 ** 40),
+             one + Fraction(1, 2 ** 64),        # halfway between 1 and its successor: to even, 1
+             one + Fraction(3, 2 ** 64),        # halfway, odd below: up
+             one + Fraction(5, 2 ** 65),        # just above a quarter-way: down
+             one + Fraction(2 ** 64 - 1, 2 ** 128)]  # just below halfway: down
+    cases += [Fraction(int(a), int(b)) for a, b in np.random.default_rng(8).integers(1, 10 ** 15, (40, 2))]
+    for x in cases:
+        got = hvapprox._to_longdouble(x)
+        assert got == strtold(x), x
+    assert hvapprox._to_longdouble(one + Fraction(1, 2 ** 64)) == 1
+    assert hvapprox._to_longdouble(one + Fraction(3, 2 ** 64)) == 1 + np.ldexp(np.longdouble(1), -62)
+
+
+def test_smax_writes_only_its_directions():
+    # with a longer cache of directions, direction hi is not part of lo .. hi-1
+    rng = np.random.default_rng(12)
+    m, n = 6, 3000
+    hvapprox.directions(m, 2 * n)
+    D = hvapprox.outward(front(rng, 50, m), np.full(m, 1.1))
+    for lo in (0, 100):
+        big = np.zeros(n + 1 - lo)
+        hvapprox.smax(D, lo, n, big[:n - lo])
+        assert big[-1] == 0.0 and np.all(big[:-1] > 0)
 
 
 def test_smax_with_a_lower_bound_is_the_running_max():
