@@ -135,7 +135,7 @@ _DIRECTIONS_CODE = tuple(f"fourbar.hvapprox.x_{f}__mutmut_" for f in (
     "_to_longdouble", "_recip_phi", "_rphi_sequence", "directions", "_row_directions"))
 MUTATION_TESTS_OF_MODULE = {
     "fourbar.optim.kernels.": ("tests/test_optim_kernels.py", "tests/test_algorithms_by_hand.py",
-                               "tests/test_optim_contracts.py"),
+                               "tests/test_optim_contracts.py", "tests/test_optim_loop_costs.py"),
     # hvapprox's own tests (against moocore, bit for bit) and the hypervolume's
     "fourbar.hvapprox.": ("tests/test_hvapprox.py", "tests/test_quality.py"),
     # the directions: against moocore's values in 2 to 16 objectives
