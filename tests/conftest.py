@@ -172,6 +172,38 @@ def _in_mutation_scope(item, mutant):
     return all(mutant.startswith(MUTATION_SCOPE[k]) for k in keys if k in MUTATION_SCOPE)
 
 
+#: Under mutmut, a test of a mutant fails when it runs longer than this many times its time in
+#: mutmut's stats run plus the constant (s): a mutant that never ends (``while not stopped or
+#: ...``) is then killed by its first test within seconds, where mutmut's own timeout, over the
+#: estimate of all the mutant's tests, held a worker for minutes (2.5 min for minimize 96, 107)
+_LIMIT_FACTOR, _LIMIT_CONSTANT = 5.0, 10.0
+_test_limits: dict[str, float] = {}
+
+
+class MutantTooSlow(Exception):
+    """A test of a mutant ran past its limit (see :data:`_LIMIT_FACTOR`)."""
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_call(item):
+    limit = _test_limits.get(item.nodeid)
+    if limit is None:  # not under mutmut's mutant runs
+        yield
+        return
+    import signal
+
+    def too_slow(signum, frame):
+        raise MutantTooSlow(f"{item.nodeid} ran past {limit:.0f} s under {os.environ.get('MUTANT_UNDER_TEST')}")
+
+    previous = signal.signal(signal.SIGALRM, too_slow)
+    signal.setitimer(signal.ITIMER_REAL, limit)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
 def pytest_collection_modifyitems(config, items):
     """In a mutant's run (which stops at its first failure, -x), the fastest tests first.
 
@@ -196,6 +228,7 @@ def pytest_collection_modifyitems(config, items):
     calls = json.loads(Path("mutmut-stats.json").read_text()).get("duration_by_test", {})
     setups = json.loads(Path(_SETUP_TIMES).read_text()) if Path(_SETUP_TIMES).exists() else {}
     cost = {it.nodeid: calls.get(it.nodeid, 1.0) for it in items}
+    _test_limits.update((nodeid, _LIMIT_FACTOR * c + _LIMIT_CONSTANT) for nodeid, c in cost.items())
     groups = {}
     for it in items:
         shared = _module_fixtures(it)
