@@ -74,3 +74,14 @@ def test_history_without_archive_or_callback_is_the_best_the_callback_sees():
     assert np.array_equal(plain.history.x, watched.history.x, equal_nan=True)
     assert np.array_equal(plain.history.x[-1], plain.x)
     assert np.isnan(plain.history.x[0]).all() and np.isfinite(plain.history.x[1:]).all()
+
+
+def test_to_bounds_refuses_rows_of_another_length_on_either_path():
+    # (n, d + 1) is no population of this problem: NumPy's broadcasting error, as before the
+    # compiled path existed (which must not read past the bounds' d values)
+    import pytest
+
+    p = Problem([0.0, 1.0, 2.0], [1.0, 3.0, 6.0], lambda X: X.copy(), 1)
+    with pytest.raises(ValueError, match="broadcast"):
+        p.to_bounds(np.zeros((4, 4)))
+    np.testing.assert_array_equal(p.to_bounds(np.ones((2, 3))), [[1.0, 3.0, 6.0]] * 2)
