@@ -147,3 +147,14 @@ def test_add_returns_every_member_it_added_across_its_chunks():
     arch = ParetoArchive(n_var=1, n_obj=2)
     assert arch.add(t[:, None], F) == 700 and len(arch.F) == 700
     assert arch.add(t[:, None] + 1.0, F + 1.0) == 0  # all dominated now
+
+
+def test_an_archive_filled_to_its_cap_has_not_pruned():
+    # exactly cap members: nothing was discarded, so the result files must not say "pruned"
+    from fourbar.archive import ParetoArchive
+
+    arch = ParetoArchive(2, 1, cap=3)
+    arch.add([[0.0], [1.0], [2.0]], [[0.0, 6.0], [1.0, 5.0], [2.0, 4.0]])
+    assert len(arch) == 3 and not arch.pruned and arch.discarded == 0
+    arch.add([[3.0]], [[3.0, 3.0]])
+    assert len(arch) == 3 and arch.pruned and arch.discarded == 1
