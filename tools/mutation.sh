@@ -36,7 +36,10 @@ export PYTHONHASHSEED=0
 # strategies still vary), the default suite keeps its 200-300
 export FOURBAR_HYPOTHESIS_EXAMPLES=${FOURBAR_HYPOTHESIS_EXAMPLES:-15}
 # (test_run.py, whose fixture read FOURBAR_CASE3_ITERATIONS, is no longer in the selection)
-nice -n "${MUTATION_NICE:-5}" "$PY" -m mutmut run --max-children "${MUTATION_JOBS:-2}" "$@" || { echo "mutation.sh: mutmut run failed (see above)" >&2; exit 1; }
+# tools/mutation_run.py: mutmut's run with the selected tests collected once, not once per
+# mutant (MUTATION_RUNNER=mutmut: mutmut's own workers, each a whole pytest session)
+if [ "${MUTATION_RUNNER:-collected}" = mutmut ]; then run=(-m mutmut run); else run=(tools/mutation_run.py run); fi
+nice -n "${MUTATION_NICE:-5}" "$PY" "${run[@]}" --max-children "${MUTATION_JOBS:-2}" "$@" || { echo "mutation.sh: mutmut run failed (see above)" >&2; exit 1; }
 "$PY" -m mutmut export-cicd-stats >/dev/null
 "$PY" - <<'PY'
 import json
