@@ -163,3 +163,90 @@ def test_balanced_member_rule_of_one_objective_is_the_scalar_order():
     assert rule_code(BALANCED_MEMBER, F, F) == 3
     np.testing.assert_array_equal(kernels.brighter(3, F, F), F[None, :, 0] < F[:, None, 0])
     np.testing.assert_array_equal(brighter_matrix(F, BALANCED_MEMBER), BALANCED_MEMBER.better(F[None], F[:, None]))
+
+
+@pytest.mark.parametrize("rule", BUILTIN, ids=lambda r: r.name)
+@pytest.mark.parametrize("seed", range(4))
+def test_sanitize_and_best_is_sanitize_then_algorithm_2(rule, seed):
+    from fourbar.optim import kernels
+    from fourbar.optim.compare import sanitize
+
+    rng = np.random.default_rng(seed)
+    m = 1 if rule is SCALAR else int(rng.integers(2, 5))
+    F = population(rng, 9, m)
+    for best in (np.full(m, np.inf), F[0].copy(), np.full(m, 1.0)):
+        # the reference: NumPy's mask by hand, then the rule's NumPy method in a sequential pass
+        want = np.where(np.all(np.isfinite(F), axis=1)[:, None], F, np.inf)
+        k, cur = -1, best
+        for i, row in enumerate(want):
+            if rule.better(row, cur):
+                k, cur = i, row
+        G, got = kernels.sanitize_and_best(rule_code(rule, F), best[None, :], F)
+        np.testing.assert_array_equal(G, want)
+        assert got == k and G is not F and np.isnan(F[3, 0])  # a new array, F unchanged
+        np.testing.assert_array_equal(G, sanitize(F))
+
+
+@pytest.mark.parametrize("walk", [True, False])
+@pytest.mark.parametrize("rule", BUILTIN, ids=lambda r: r.name)
+def test_attraction_is_brightness_order_and_count_by_numpy(rule, walk):
+    from fourbar.optim import kernels
+
+    rng = np.random.default_rng(5)
+    F = population(rng, 10, 1 if rule is SCALAR else 3)
+    M, order, moves = kernels.attraction(rule_code(rule, F), F, walk)
+    want = rule.better(F[None, :, :], F[:, None, :])  # M[i, j]: j brighter than i
+    np.testing.assert_array_equal(M, want)
+    np.testing.assert_array_equal(order, np.argsort(want.sum(axis=1), kind="stable"))
+    per_row = want.sum(axis=1)
+    assert moves == per_row.sum() + (walk * (per_row == 0)).sum()
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_attracted_eggs_are_the_levy_eggs_moved_by_firefly_move(seed):
+    from fourbar.optim import kernels
+    from fourbar.optim.cuckoo import mantegna_sigma
+
+    rng = np.random.default_rng(seed)
+    n, d, beta, scale = 9, 4, 1.5, 0.01
+    U, best = rng.random((n, d)), rng.random(d)
+    a, b, z = rng.standard_normal((3, n, d))
+    M = brighter_matrix(population(rng, n, 2), STRICT_ALL)
+    order = move_order(M)
+    moves = int(M.sum() + (~M.any(axis=1)).sum())
+    noise = rng.random((moves, d))
+    sigma = mantegna_sigma(beta)
+    # NumPy's statement of Yang's get_cuckoos (the last place may differ: pow)
+    eggs = np.clip(U + scale * (sigma * a / np.abs(b) ** (1 / beta)) * (U - best) * z, 0.0, 1.0)
+    np.testing.assert_allclose(kernels.lay_eggs(U, best, a, b, z, sigma, beta, scale), eggs, rtol=0, atol=1e-15)
+    # the firefly move with the draws placed by hand in the documented order (see above)
+    dense = np.full((n, n, d), np.nan)
+    row = 0
+    for i in range(n):
+        js = [j for j in order if M[i, j]] or [i]
+        for j in js:
+            dense[i, j] = noise[row]
+            row += 1
+    want = firefly_move(kernels.lay_eggs(U, best, a, b, z, sigma, beta, scale), U, M, dense, 0.4, 1.0, 0.2, 1.0,
+                        order=order)
+    got = kernels.attracted_eggs(U, best, a, b, z, sigma, beta, scale, M, order, noise, 0.4, 1.0, 0.2, 1.0)
+    np.testing.assert_array_equal(got, want)
+    assert np.all((got >= 0) & (got <= 1))
+
+
+@pytest.mark.parametrize("algorithm", ["cs", "fa", "hcsfa"])
+def test_the_compiled_steps_give_the_run_of_the_rules_numpy_methods(algorithm):
+    # a user's rule (NumpyOnly) takes the checked NumPy path of every step: the same run, bit for bit
+    from fourbar.optim import Problem, Termination, minimize
+
+    def f(X):
+        F = np.stack([((X - 0.3) ** 2).sum(axis=1), ((X + 0.2) ** 2).sum(axis=1)], axis=1)
+        F[X[:, 0] > 0.9] = np.nan  # some infeasible designs
+        return F
+
+    p = Problem([-1.0] * 5, [1.0] * 5, f, n_obj=2)
+    fast = minimize(p, algorithm, Termination(iterations=40), seed=4)
+    slow = minimize(p, algorithm, Termination(iterations=40), seed=4, rule=NumpyOnly(STRICT_ALL))
+    np.testing.assert_array_equal(fast.history.f, slow.history.f)
+    np.testing.assert_array_equal(fast.pop_X, slow.pop_X)
+    assert fast.evaluations == slow.evaluations and np.isfinite(fast.f).all()

@@ -16,7 +16,8 @@ import numpy as np
 
 from typing import TYPE_CHECKING, Any
 
-from .compare import Rule, sanitize, update_best
+from . import kernels
+from .compare import Rule, rule_code, sanitize, update_best
 
 if TYPE_CHECKING:
     from .problem import Problem
@@ -50,6 +51,7 @@ class Context:
                  x0_unit: np.ndarray | None = None):
         self.problem = problem
         self.rule = rule
+        self._code = rule_code(rule, np.empty((0, problem.n_obj)))  # the compiled rule, or -1
         self.seed_sequence = seed_sequence
         self.rng = np.random.default_rng(seed_sequence)
         self.d = problem.d
@@ -94,11 +96,15 @@ class Context:
         """
         X = self.problem.to_bounds(U)
         out = self.problem.evaluate_outputs(X)
-        F = sanitize(out.pop("F"))
-        outputs = {k: sanitize(v) if k == "objectives" else v for k, v in out.items()}
+        raw = out.pop("F")  # float64 (n, n_obj)
+        outputs = {k: sanitize(v) if k == "objectives" else v for k, v in out.items()} if out else {}
+        if self._code >= 0:  # sanitize and Algorithm 2 in one compiled pass
+            F, k = kernels.sanitize_and_best(self._code, self.best_f[None, :], raw)
+        else:
+            F = sanitize(raw)
+            k = update_best(self.best_f, F, self.rule)
         self.evaluations += X.shape[0]
         self._generation.append((X, F, outputs))
-        k = update_best(self.best_f, F, self.rule)
         if k >= 0:
             self.best_f = F[k].copy()
             self._best_u = np.array(U[k], dtype=np.float64)

@@ -187,18 +187,25 @@ class CuckooSearch(Algorithm):
     def setup(self, ctx: Context) -> SimpleNamespace:
         U = ctx.initial_population(self.n)
         F = ctx.evaluate(U)
-        return SimpleNamespace(U=U, F=F)
+        # code: the compiled rule for the population's (n, m) float64 values, or -1 (kernels.py)
+        return SimpleNamespace(U=U, F=F, code=rule_code(ctx.rule, F))
 
     def step(self, ctx: Context, state: Any, generation: int) -> None:
-        eggs = lay_eggs(state.U, ctx.best_u, ctx.rng, self.beta, self.step_scale)
-        eggs = self.move_eggs(ctx, state, eggs, generation)
-        greedy_replace(state.U, state.F, eggs, ctx.evaluate(eggs), ctx.rule)
-        trial = discover(state.U, self.pa, ctx.rng)
-        greedy_replace(state.U, state.F, trial, ctx.evaluate(trial), ctx.rule)
+        self._replace(state, self.new_eggs(ctx, state, generation), ctx)
+        self._replace(state, discover(state.U, self.pa, ctx.rng), ctx)
 
-    def move_eggs(self, ctx: Context, state: Any, eggs: np.ndarray, generation: int) -> np.ndarray:
-        """Where the Lévy-flight eggs (n, d) go before they are evaluated: nowhere in CS.
+    def new_eggs(self, ctx: Context, state: Any, generation: int) -> np.ndarray:
+        """The generation's eggs (n, d), before they are evaluated: the Lévy flights in CS.
 
         The hook through which H-CS-FA adds its firefly attraction.
         """
-        return eggs
+        return lay_eggs(state.U, ctx.best_u, ctx.rng, self.beta, self.step_scale)
+
+    @staticmethod
+    def _replace(state: Any, trial: np.ndarray, ctx: Context) -> None:
+        """Evaluate ``trial`` (n, d) and replace the nests it beats (greedy, the run's rule)."""
+        F_trial = ctx.evaluate(trial)
+        if state.code >= 0:  # the arrays fit (the driver's own): no checks
+            kernels.greedy_replace(state.code, state.U, state.F, trial, F_trial)
+        else:
+            greedy_replace(state.U, state.F, trial, F_trial, ctx.rule)

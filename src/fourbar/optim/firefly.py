@@ -34,7 +34,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import kernels
-from .compare import brighter_matrix
+from .compare import brighter_matrix, rule_code
 from .context import Context
 from .checks import integer, real
 from .problem import Algorithm
@@ -241,11 +241,18 @@ class FireflyAlgorithm(Algorithm):
 
     def setup(self, ctx: Context) -> SimpleNamespace:
         U = ctx.initial_population(self.n)
-        return SimpleNamespace(U=U, F=ctx.evaluate(U))
+        F = ctx.evaluate(U)
+        # code: the compiled rule for the population's (n, m) float64 values, or -1 (kernels.py)
+        return SimpleNamespace(U=U, F=F, code=rule_code(ctx.rule, F))
 
     def step(self, ctx: Context, state: Any, generation: int) -> None:
         alpha = self.alpha * self.alpha_decay ** (generation - 1)
-        M = brighter_matrix(state.F, ctx.rule)
-        U = firefly_step(state.U, state.U, M, ctx.rng, alpha, self.beta0, self.beta_min, self.gamma,
-                         order=move_order(M), walk_unattracted=self.walk_unattracted)
+        if state.code < 0:  # a user's rule: the NumPy path of its methods (the same draws)
+            M = brighter_matrix(state.F, ctx.rule)
+            U = firefly_step(state.U, state.U, M, ctx.rng, alpha, self.beta0, self.beta_min, self.gamma,
+                             order=move_order(M), walk_unattracted=self.walk_unattracted)
+        else:  # firefly_step on the driver's own arrays: no checks, two compiled calls
+            M, order, moves = kernels.attraction(state.code, state.F, self.walk_unattracted)
+            U = kernels.firefly_move(state.U, state.U, M, ctx.rng.random((moves, ctx.d)), alpha, self.beta0,
+                                     self.beta_min, self.gamma, order, self.walk_unattracted, False)
         state.U, state.F = U, ctx.evaluate(U)

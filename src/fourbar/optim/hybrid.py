@@ -25,9 +25,10 @@ from typing import Any
 
 import numpy as np
 
+from . import kernels
 from .compare import brighter_matrix
 from .context import Context
-from .cuckoo import CuckooSearch
+from .cuckoo import CuckooSearch, mantegna_sigma
 from .firefly import firefly_step, move_order, set_firefly_parameters
 
 __all__ = ["HybridCSFA"]
@@ -79,10 +80,19 @@ class HybridCSFA(CuckooSearch):
         super().__init__(n=n, pa=pa, beta=beta, step_scale=step_scale)
         set_firefly_parameters(self, alpha, gamma, beta0, beta_min, alpha_decay)
 
-    def move_eggs(self, ctx: Context, state: Any, eggs: np.ndarray, generation: int) -> np.ndarray:
-        """Firefly attraction of the eggs toward the nests brighter than their own."""
+    def new_eggs(self, ctx: Context, state: Any, generation: int) -> np.ndarray:
+        """Lévy-flight eggs, then their firefly attraction toward the nests brighter than their own."""
         alpha = self.alpha * self.alpha_decay ** (generation - 1)
-        # Brightness of the nests, known without evaluating: M[i, j] = nest j brighter than nest i.
-        M = brighter_matrix(state.F, ctx.rule)
-        return firefly_step(eggs, state.U, M, ctx.rng, alpha, self.beta0, self.beta_min, self.gamma,
-                            order=move_order(M), walk_unattracted=True)
+        if state.code < 0:  # a user's rule: the NumPy path of its methods (the same draws)
+            eggs = super().new_eggs(ctx, state, generation)
+            # Brightness of the nests, known without evaluating: M[i, j] = nest j brighter than nest i.
+            M = brighter_matrix(state.F, ctx.rule)
+            return firefly_step(eggs, state.U, M, ctx.rng, alpha, self.beta0, self.beta_min, self.gamma,
+                                order=move_order(M), walk_unattracted=True)
+        # the same steps in two compiled calls: brightness, order and number of moves; then,
+        # with lay_eggs' Gaussian draws and firefly_step's uniforms, in that order, the eggs
+        M, order, moves = kernels.attraction(state.code, state.F, True)
+        a, b, z = ctx.rng.standard_normal((3, *state.U.shape))
+        noise = ctx.rng.random((moves, ctx.d))
+        return kernels.attracted_eggs(state.U, ctx.best_u, a, b, z, mantegna_sigma(self.beta), self.beta,
+                                      self.step_scale, M, order, noise, alpha, self.beta0, self.beta_min, self.gamma)

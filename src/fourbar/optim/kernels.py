@@ -34,8 +34,8 @@ import numba
 import numpy as np
 
 __all__ = ["to_bounds", "infeasible_to_inf", "accept_rows", "brighter", "greedy_replace", "move_order",
-           "update_best", "move_count",
-           "lay_eggs", "discover", "firefly_move"]
+           "update_best", "sanitize_and_best", "move_count",
+           "lay_eggs", "discover", "firefly_move", "attraction", "attracted_eggs"]
 
 _MUTATION = os.environ.get("FOURBAR_OPTIM_KERNELS") == "mutation"
 _COMPILED = {"math": math, "np": np}  # the globals of the compiled copies (mutation run)
@@ -205,6 +205,21 @@ def update_best(code: int, best_f: np.ndarray, F: np.ndarray) -> int:
 update_best = _kernel(update_best)
 
 
+def sanitize_and_best(code: int, best_f: np.ndarray, F: np.ndarray) -> tuple[np.ndarray, int]:
+    """``sanitize(F)`` (a new array, infeasible rows all ``+inf``) and :func:`update_best` of it.
+
+    best_f (1, m), F (n, m) -> ((n, m), the row index of the new best or ``-1``): the
+    driver's work after every evaluator call, in one compiled call.
+    """
+    G = np.empty(F.shape)
+    for i in range(F.shape[0]):
+        for c in range(F.shape[1]):
+            G[i, c] = F[i, c]
+    infeasible_to_inf(G)
+    return G, update_best(code, best_f, G)
+sanitize_and_best = _kernel(sanitize_and_best)
+
+
 def _clip01(x: float) -> float:
     # as np.clip: NaN stays NaN (an infeasible design, never a corner of the cube)
     if x < 0.0:
@@ -301,3 +316,27 @@ def firefly_move(U: np.ndarray, A: np.ndarray, M: np.ndarray, noise: np.ndarray,
             out[i, c] = _clip01(e[c])
     return out
 firefly_move = _kernel(firefly_move)
+
+
+def attraction(code: int, F: np.ndarray, walk_unattracted: bool) -> tuple[np.ndarray, np.ndarray, int]:
+    """The FA bookkeeping of a generation from the population's values F (n, m), in one call.
+
+    Returns ``M = brighter(code, F, F)`` (n, n) bool, ``move_order(M)`` (n,) int and
+    ``move_count(M, walk_unattracted)``, the rows of uniforms the moves draw.
+    """
+    M = brighter(code, F, F)
+    return M, move_order(M), move_count(M, walk_unattracted)
+attraction = _kernel(attraction)
+
+
+def attracted_eggs(U: np.ndarray, best: np.ndarray, a: np.ndarray, b: np.ndarray, z: np.ndarray, sigma: float,
+                   beta: float, step_scale: float, M: np.ndarray, order: np.ndarray, noise: np.ndarray, alpha: float,
+                   beta0: float, beta_min: float, gamma: float) -> np.ndarray:
+    """H-CS-FA's eggs: :func:`lay_eggs`, then :func:`firefly_move` of them toward the nests U, in one call.
+
+    U, a, b, z (n, d), best (d,), M (n, n) bool, order (n,) int, noise (R, d) uniform
+    draws in the order of the moves (the unattracted walk): -> (n, d), in the unit cube.
+    """
+    eggs = lay_eggs(U, best, a, b, z, sigma, beta, step_scale)
+    return firefly_move(eggs, U, M, noise, alpha, beta0, beta_min, gamma, order, True, False)
+attracted_eggs = _kernel(attracted_eggs)

@@ -174,10 +174,12 @@ class Problem:
         """
         X = np.ascontiguousarray(X, dtype=np.float64)
         raw = self._evaluate(X)
+        n = X.shape[0]
+        if type(raw) is np.ndarray and raw.dtype == np.float64 and raw.shape == (n, self.n_obj):
+            return {"F": raw}  # what the checks below would give, without their cost
         out = dict(raw) if isinstance(raw, Mapping) else {"F": raw}
         if "F" not in out:
             raise ValueError("evaluate returned a mapping without 'F'")
-        n = X.shape[0]
         F = np.asarray(out["F"], dtype=np.float64)
         if F.ndim == 1 and self.n_obj == 1 and F.shape[0] == n:
             F = F[:, None]
