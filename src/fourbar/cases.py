@@ -189,7 +189,7 @@ class CaseProblem(Problem):
         # normalised()'s checks
         if (self._grid_args is not None and X.ndim == 2 and X.shape[1] == self.d and X.dtype == np.float64
                 and X.flags.c_contiguous):
-            V = objectives_on_grid(X, *self._grid_args)[:, self.indices] / self.scale
+            V = objectives_on_grid(X, *self._grid_args, self.indices, self.scale)
         else:
             V = self.normalised(X)
         if not self.balanced:
