@@ -110,17 +110,6 @@ def test_compiled_mask_by_hand():
     assert np.array_equal(out, [[0, 1], [np.inf, np.inf], [np.inf, np.inf], [np.inf, np.inf]])
 
 
-def test_compiled_scaled_columns_by_hand():
-    # the same rows as above: the selected columns divided by the scale, inf where the
-    # crank does not turn; columns in any order, repeated
-    X = np.zeros((4, 16))
-    X[:, :4] = [[1, 3, 3, 4], [1, 2, 3, 4], [1, 2, 4, 3], [np.nan, 3, 3, 4]]
-    out = np.arange(12.0).reshape(4, 3)
-    V = assembly.scaled_unless_full_rotation(X, out, np.array([2, 0, 2]), np.array([4.0, 0.5, 8.0]))
-    assert np.array_equal(V, [[0.5, 0.0, 0.25]] + [[np.inf] * 3] * 3)
-    assert np.array_equal(out, np.arange(12.0).reshape(4, 3))  # a new array, out unchanged
-
-
 def test_grid_no_longer_decides_feasibility():
     # L2 + L3 one micrometre short of L1 + L4: the dyad cannot span O2O4 at 180 deg
     short = ORIGINAL.copy()

@@ -135,26 +135,3 @@ def test_problem_of_a_given_mechanism_keeps_its_bounds_unless_others_are_named()
     assert (own.mechanism.bounds_name, wide.mechanism.bounds_name) == ("b1", "b1-wide")
     assert wide.mechanism.rpm == 300 and wide.mechanism.name == "B1"
     np.testing.assert_array_equal(wide.original_design, benchmark.ORIGINAL)
-
-
-@pytest.mark.parametrize("balanced", [False, True])
-@pytest.mark.parametrize("case", [1, 3])
-def test_the_optimisers_call_gives_normalised_bit_for_bit(case, balanced):
-    # Problem.evaluate (the optimisers' path, the kernel on the stored grid without the
-    # input checks) against normalised(), which checks its input, on random designs, some
-    # of which cannot turn a whole revolution (rows of inf)
-    p = fourbar.problem(case, balanced=balanced)
-    X = random_designs(np.random.default_rng(case + 10 * balanced), 60, "b1-wide")
-    V = p.normalised(X)
-    assert np.isinf(V).all(axis=1).any() and np.isfinite(V).all(axis=1).any()
-    F = p.evaluate(X)
-    if balanced:
-        np.testing.assert_array_equal(F[:, 0], V.max(axis=1))
-        np.testing.assert_array_equal(p.evaluate_outputs(X)["objectives"], V)
-    else:
-        np.testing.assert_array_equal(F, V)
-    # a rule on the transmission angle takes the same path
-    q = fourbar.problem(case, balanced=balanced, min_transmission_angle=40)
-    W = q.normalised(X)
-    assert np.isinf(W).all(axis=1).sum() > np.isinf(V).all(axis=1).sum()  # the rule excludes more
-    np.testing.assert_array_equal(q.evaluate_outputs(X)["objectives"] if balanced else q.evaluate(X), W)

@@ -70,25 +70,6 @@ def inf_unless_full_rotation(X, out):
             out[i, :] = np.inf
 
 
-@numba.njit(cache=True, nogil=True)
-def scaled_unless_full_rotation(X, out, columns, scale):
-    """``out[:, columns] / scale`` with rows of ``inf`` where :func:`full_rotation` of ``X`` is False.
-
-    X (n, >= 4), out (n, k), columns (m,) int, scale (m,) -> a new array (n, m): what
-    :func:`inf_unless_full_rotation` then the NumPy selection and division give, bit for
-    bit, in one compiled pass (inside an optimiser's loop, after the kernel has run, those
-    two NumPy operations cost about 25 µs a call).
-    """
-    n, m = out.shape[0], columns.shape[0]
-    V = np.empty((n, m))
-    for i in range(n):
-        L1, L2, L3, L4 = X[i, 0], X[i, 1], X[i, 2], X[i, 3]
-        turns = L1 + L4 < L2 + L3 and abs(L2 - L3) < abs(L4 - L1)
-        for k in range(m):
-            V[i, k] = out[i, columns[k]] / scale[k] if turns else np.inf
-    return V
-
-
 def assembly_failure(x):
     """The reason, in one line, why design ``x`` (16,) cannot turn a revolution, or None."""
     L1, L2, L3, L4 = (float(v) for v in as_vector(x)[:4])

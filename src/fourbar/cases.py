@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .design import RESPONSES
-from .evaluate import kernel_grid, objectives, objectives_on_grid
+from .evaluate import objectives
 from .io import UsageError
 from .linkage import Linkage, of
 from .mechanism import Mechanism, validate
@@ -103,8 +103,6 @@ class CaseProblem(Problem):
         if not np.all(self.scale > 0):
             raise UsageError(f"{mech.name}: the original design has a zero objective in case {case}; "
                              "nothing to reduce")
-        # the four-bar's grid as kernel arguments, once: the optimisers' calls skip the checks
-        self._grid_args = (kernel_grid(**self.grid, **mech.rule) if mech.linkage == "four-bar" else None)
         n_obj = 1 if self.balanced else len(self.objective_names)
         super().__init__(mech.bounds[:, 0], mech.bounds[:, 1], self._evaluate_case, n_obj,
                          self.linkage.design_variables)
@@ -184,14 +182,7 @@ class CaseProblem(Problem):
         return PymooCaseProblem(self)
 
     def _evaluate_case(self, X: np.ndarray) -> np.ndarray | dict[str, np.ndarray]:
-        # X comes from Problem.evaluate_outputs (C-contiguous float64): a population of the
-        # right width goes straight to the kernel on the stored grid, anything else through
-        # normalised()'s checks
-        if (self._grid_args is not None and X.ndim == 2 and X.shape[1] == self.d and X.dtype == np.float64
-                and X.flags.c_contiguous):
-            V = objectives_on_grid(X, *self._grid_args, self.indices, self.scale)
-        else:
-            V = self.normalised(X)
+        V = self.normalised(X)
         if not self.balanced:
             return V
         return {"F": worst_ratios(V), "objectives": V}

@@ -14,8 +14,8 @@ import math
 
 import numpy as np
 
-from .assembly import (assembly_failure, inf_unless_full_rotation, scaled_unless_full_rotation,
-                       transmission_angle_range, worst_transmission_angle)
+from .assembly import (assembly_failure, inf_unless_full_rotation, transmission_angle_range,
+                       worst_transmission_angle)
 from .design import RESPONSES, InfeasibleDesign, as_designs, as_vector, check_physical
 from .generated import batch, kernels
 from .linkage import get as get_linkage
@@ -166,43 +166,16 @@ def objectives(X, *, rpm: float | None = None, samples: int = 201, duration: flo
     other = get_linkage(linkage)
     if other is not None:
         return other.objectives(X, rpm=rpm, samples=samples, duration=duration, g=g)
-    A, one = as_designs(X)
-    out = objectives_on_grid(A, *kernel_grid(rpm=rpm, samples=samples, duration=duration, g=g,
-                                             min_transmission_angle=min_transmission_angle))
-    return out[0] if one else out
-
-
-def kernel_grid(*, rpm: float | None = None, samples: int = 201, duration: float | None = None, g: float = G,
-                min_transmission_angle=None) -> tuple:
-    """The keywords of :func:`objectives` (four-bar) as the arguments of :func:`objectives_on_grid`.
-
-    Returns ``(cos theta1, sin theta1, omega, g, limit)``: arrays (samples,), rad/s, m/s^2,
-    and the transmission-angle limit in rad or None. Checks the keywords as :func:`objectives` does.
-    """
     rpm, duration = 300.0 if rpm is None else rpm, 0.2 if duration is None else duration
+    A, one = as_designs(X)
     limit = _transmission_limit(min_transmission_angle)
     _, _, c1, s1, omega = time_grid(float(rpm), samples, float(duration))
-    return c1, s1, omega, float(g), limit
-
-
-def objectives_on_grid(A: np.ndarray, c1: np.ndarray, s1: np.ndarray, omega: float, g: float,
-                       limit: float | None, columns: np.ndarray | None = None,
-                       scale: np.ndarray | None = None) -> np.ndarray:
-    """:func:`objectives` of designs ``A`` (n, 16), C-contiguous float64 (unchecked), on a
-    :func:`kernel_grid`: shape (n, 12), N or N m, ``inf`` rows as there; with ``columns``
-    (m,) int and ``scale`` (m,), ``F[:, columns] / scale`` (n, m), in one compiled pass.
-
-    For callers that evaluate many populations on one grid (an optimiser's problem): no
-    checks of the input, whose cost is a sixth of a 25-design call.
-    """
     out = np.empty((A.shape[0], len(RESPONSES)))
-    run_objectives(batch.objectives, A, c1, s1, omega, g, out)
+    run_objectives(batch.objectives, A, c1, s1, omega, float(g), out)
+    inf_unless_full_rotation(A, out)
     if limit is not None:
         out[~(worst_transmission_angle(A) >= limit)] = np.inf  # NaN (no rotation) compares False
-    if columns is not None:
-        return scaled_unless_full_rotation(A, out, columns, scale)
-    inf_unless_full_rotation(A, out)
-    return out
+    return out[0] if one else out
 
 
 def check_design(x, **grid) -> np.ndarray:
