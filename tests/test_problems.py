@@ -135,3 +135,17 @@ def test_problem_of_a_given_mechanism_keeps_its_bounds_unless_others_are_named()
     assert (own.mechanism.bounds_name, wide.mechanism.bounds_name) == ("b1", "b1-wide")
     assert wide.mechanism.rpm == 300 and wide.mechanism.name == "B1"
     np.testing.assert_array_equal(wide.original_design, benchmark.ORIGINAL)
+
+
+def test_scaled_columns_is_numpys_selection_and_division_bit_for_bit():
+    from fourbar.cases import _scaled_columns
+
+    rng = np.random.default_rng(3)
+    F = rng.random((7, 12)) * 10.0 ** rng.integers(-3, 4, size=(7, 12))
+    F[2] = np.inf
+    F[4, 5] = np.nan
+    columns, scale = np.array([9, 0, 11, 9]), rng.random(4) + 0.1
+    want = F[:, columns] / scale
+    got = _scaled_columns(F, columns, scale)
+    assert np.array_equal(got.view(np.int64), want.view(np.int64))
+    assert np.array_equal(_scaled_columns(np.asfortranarray(F), columns, scale), want, equal_nan=True)

@@ -16,6 +16,7 @@ import dataclasses
 import os
 from typing import Any
 
+import numba
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -49,6 +50,20 @@ def case_names(case: int, linkage: Any = None) -> tuple[str, ...]:
 def case_indices(case: int, linkage: Any = None) -> np.ndarray:
     """Positions of the case's objectives in :data:`fourbar.RESPONSES` (the linkage's), shape (m,)."""
     return np.array([of(linkage).responses.index(n) for n in case_names(case, linkage)])
+
+
+@numba.njit(cache=True, nogil=True)
+def _scaled_columns(F: np.ndarray, columns: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    """``F[:, columns] / scale``: F (n, k), columns (m,) int, scale (m,) -> a new array (n, m).
+
+    The NumPy selection and division bit for bit, in one compiled pass: inside an
+    optimiser's loop, right after the kernel, those two operations cost about 25 µs a call.
+    """
+    V = np.empty((F.shape[0], columns.shape[0]))
+    for i in range(F.shape[0]):
+        for k in range(columns.shape[0]):
+            V[i, k] = F[i, columns[k]] / scale[k]
+    return V
 
 
 class CaseProblem(Problem):
@@ -132,8 +147,8 @@ class CaseProblem(Problem):
         breaks the mechanism's transmission-angle rule.
         """
         # as_designs gives (n, d), one design too
-        return self._objectives(self.linkage.as_designs(X)[0], **self.grid,
-                                **self.mechanism.rule)[:, self.indices] / self.scale
+        return _scaled_columns(self._objectives(self.linkage.as_designs(X)[0], **self.grid, **self.mechanism.rule),
+                               self.indices, self.scale)
 
     def __call__(self, X: ArrayLike) -> np.ndarray:
         """The problem's values ``F`` for designs ``X`` (n, 16): shape (n, n_obj).
