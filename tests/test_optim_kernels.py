@@ -234,19 +234,61 @@ def test_attracted_eggs_are_the_levy_eggs_moved_by_firefly_move(seed):
     assert np.all((got >= 0) & (got <= 1))
 
 
-@pytest.mark.parametrize("algorithm", ["cs", "fa", "hcsfa"])
+def _two_objectives(X):
+    F = np.stack([((X - 0.3) ** 2).sum(axis=1), ((X + 0.2) ** 2).sum(axis=1)], axis=1)
+    F[X[:, 0] > 0.9] = np.nan  # some infeasible designs
+    return F
+
+
+def _algorithms():
+    from fourbar.optim import FireflyAlgorithm, HybridCSFA
+    # the registered ones, and FA/H-CS-FA with parameters off their defaults (the NumPy
+    # path passes them on by keyword, the compiled one by position)
+    return ["cs", "fa", "hcsfa", FireflyAlgorithm(n=12, gamma=0.4, beta_min=0.1, walk_unattracted=False),
+            HybridCSFA(n=10, gamma=0.4, beta_min=0.1)]
+
+
+@pytest.mark.parametrize("algorithm", _algorithms(), ids=["cs", "fa", "hcsfa", "fa-no-walk", "hcsfa-gamma"])
 def test_the_compiled_steps_give_the_run_of_the_rules_numpy_methods(algorithm):
     # a user's rule (NumpyOnly) takes the checked NumPy path of every step: the same run, bit for bit
     from fourbar.optim import Problem, Termination, minimize
 
-    def f(X):
-        F = np.stack([((X - 0.3) ** 2).sum(axis=1), ((X + 0.2) ** 2).sum(axis=1)], axis=1)
-        F[X[:, 0] > 0.9] = np.nan  # some infeasible designs
-        return F
-
-    p = Problem([-1.0] * 5, [1.0] * 5, f, n_obj=2)
+    p = Problem([-1.0] * 5, [1.0] * 5, _two_objectives, n_obj=2)
     fast = minimize(p, algorithm, Termination(iterations=40), seed=4)
     slow = minimize(p, algorithm, Termination(iterations=40), seed=4, rule=NumpyOnly(STRICT_ALL))
     np.testing.assert_array_equal(fast.history.f, slow.history.f)
     np.testing.assert_array_equal(fast.pop_X, slow.pop_X)
     assert fast.evaluations == slow.evaluations and np.isfinite(fast.f).all()
+
+
+@pytest.mark.parametrize("rule", BUILTIN, ids=lambda r: r.name)
+@pytest.mark.parametrize("algorithm", ["cs", "fa", "hcsfa"])
+def test_a_builtin_rule_runs_the_compiled_steps_only(monkeypatch, rule, algorithm):
+    """The point of the compiled path is its cost: with a built-in rule (the scalar one, code
+    0, included) no step of a run goes through the checked NumPy functions; a user's rule
+    with the same behaviour goes through them (so the spies see calls when there are some)."""
+    from fourbar.optim import Problem, Termination, context, cuckoo, firefly, hybrid, minimize
+
+    calls = []
+
+    def spy(module, name):
+        f = getattr(module, name)
+
+        def counted(*args, **kwargs):
+            calls.append(f"{module.__name__}.{name}")
+            return f(*args, **kwargs)
+        monkeypatch.setattr(module, name, counted)
+
+    for module, name in ((context, "sanitize"), (context, "update_best"), (cuckoo, "greedy_replace"),
+                         (firefly, "brighter_matrix"), (firefly, "firefly_step"),
+                         (hybrid, "brighter_matrix"), (hybrid, "firefly_step")):
+        spy(module, name)
+    one = rule is SCALAR
+    p = Problem([-1.0] * 4, [1.0] * 4, (lambda X: _two_objectives(X)[:, :1]) if one else _two_objectives,
+                n_obj=1 if one else 2)
+    minimize(p, algorithm, Termination(iterations=3), seed=2, rule=rule)
+    assert calls == []
+    minimize(p, algorithm, Termination(iterations=3), seed=2, rule=NumpyOnly(rule))
+    assert f"{context.__name__}.update_best" in calls
+    expected = {"cs": "cuckoo.greedy_replace", "fa": "firefly.brighter_matrix", "hcsfa": "hybrid.brighter_matrix"}
+    assert f"fourbar.optim.{expected[algorithm]}" in calls
