@@ -28,6 +28,7 @@ reciprocal computed once (per design, or per sample).  One common-subexpression
 elimination runs over all the per-sample expressions together; every subexpression
 that depends on design variables only is hoisted into the per-design block.
 """
+
 from dataclasses import dataclass
 
 import sympy as sp
@@ -36,6 +37,7 @@ from sympy.printing.pycode import PythonCodePrinter
 from . import kinematics as kin
 from .linkages import fourbar
 from .symbols import g
+
 
 class DeriveError(RuntimeError):
     """A derivation step produced a statement the kernels could not execute."""
@@ -47,16 +49,23 @@ omega = sp.Symbol("omega", real=True)
 def alpha_trig(linkage=fourbar):
     """(alpha_p, ca_p, sa_p) per rigid link: its offset angle and the symbols of its
     cos and sin, known once per design."""
-    return tuple((a, sp.Symbol(f"ca{k}", real=True), sp.Symbol(f"sa{k}", real=True))
-                 for k, a in enumerate(linkage.ALPHAS, 1))
+    return tuple(
+        (a, sp.Symbol(f"ca{k}", real=True), sp.Symbol(f"sa{k}", real=True)) for k, a in enumerate(linkage.ALPHAS, 1)
+    )
 
 
 def centre_lines(linkage=fourbar):
     """(th_p, phi_p, cb_p, sb_p) per rigid link: its angle, phi_p = th_p + alpha_p
     (the line from the base joint to C_p) and the symbols of cos/sin phi_p."""
-    return tuple((linkage.POSITIONS[r], sp.Symbol(f"phi{k}", real=True),
-                  sp.Symbol(f"cb{k}", real=True), sp.Symbol(f"sb{k}", real=True))
-                 for k, r in enumerate((r for r in linkage.ROTATIONS if r is not None), 1))
+    return tuple(
+        (
+            linkage.POSITIONS[r],
+            sp.Symbol(f"phi{k}", real=True),
+            sp.Symbol(f"cb{k}", real=True),
+            sp.Symbol(f"sb{k}", real=True),
+        )
+        for k, r in enumerate((r for r in linkage.ROTATIONS if r is not None), 1)
+    )
 
 
 ALPHA_TRIG = alpha_trig()
@@ -136,8 +145,8 @@ class Hoister:
 
     def __init__(self, design_syms):
         self.design = set(design_syms)
-        self.defs = {}    # expr -> symbol
-        self.order = []   # (symbol, expr) in creation order
+        self.defs = {}  # expr -> symbol
+        self.order = []  # (symbol, expr) in creation order
         self._names = sp.numbered_symbols("h", real=True)
 
     def _is_design(self, e):
@@ -229,6 +238,7 @@ class KernelStatements:
     outputs : dict
         Output name -> Expr, printed where the kernel stores or accumulates it.
     """
+
     design: list
     position: list
     sample: list
@@ -237,13 +247,15 @@ class KernelStatements:
     def blocks(self):
         """(block name, statements) in the order the kernel executes them; the
         outputs come last, each named by its output name."""
-        return [("design", self.design), ("position", self.position),
-                ("sample", self.sample),
-                ("outputs", [(sp.Symbol(n), e) for n, e in self.outputs.items()])]
+        return [
+            ("design", self.design),
+            ("position", self.position),
+            ("sample", self.sample),
+            ("outputs", [(sp.Symbol(n), e) for n, e in self.outputs.items()]),
+        ]
 
 
-def check_defined(statements: KernelStatements, design_inputs=DESIGN_INPUTS,
-                  sample_inputs=SAMPLE_INPUTS):
+def check_defined(statements: KernelStatements, design_inputs=DESIGN_INPUTS, sample_inputs=SAMPLE_INPUTS):
     """Fail unless every free symbol of every statement is a kernel input or an
     earlier statement (the check PyDy's code generators make before printing).
 
@@ -261,7 +273,8 @@ def check_defined(statements: KernelStatements, design_inputs=DESIGN_INPUTS,
             if unknown:
                 raise DeriveError(
                     f"{block} statement {sym} uses {', '.join(map(str, unknown))}: "
-                    "neither a kernel input nor an earlier statement")
+                    "neither a kernel input nor an earlier statement"
+                )
             if block != "outputs":
                 defined.add(sym)
 
@@ -280,8 +293,9 @@ def order_statements(statements, known):
     for sym, expr in statements:
         unknown = sorted(expr.free_symbols - set(known) - targets, key=str)
         if unknown:
-            raise DeriveError(f"statement {sym} uses {', '.join(map(str, unknown))}: "
-                              "neither a kernel input nor a statement")
+            raise DeriveError(
+                f"statement {sym} uses {', '.join(map(str, unknown))}: neither a kernel input nor a statement"
+            )
     pending = list(statements)
     defined = set(known)
     ordered = []
@@ -299,8 +313,7 @@ def order_statements(statements, known):
 
 def alpha_statements(linkage=fourbar):
     """cos and sin of the mass-centre offset angles alpha_p, once per design."""
-    return [stmt for a, ca, sa in alpha_trig(linkage)
-            for stmt in ((ca, sp.cos(a)), (sa, sp.sin(a)))]
+    return [stmt for a, ca, sa in alpha_trig(linkage) for stmt in ((ca, sp.cos(a)), (sa, sp.sin(a)))]
 
 
 def raw_position_statements(linkage=fourbar):
@@ -308,8 +321,11 @@ def raw_position_statements(linkage=fourbar):
     lengths and by its ``POSITION_RECIPROCALS`` (four-bar: rho2) as products with
     reciprocals."""
     steps = linkage.position_closed_form()
-    extra = {sym: sp.Symbol(linkage.POSITION_RECIPROCALS[sym.name], positive=True)
-             for sym, _ in steps if sym.name in linkage.POSITION_RECIPROCALS}
+    extra = {
+        sym: sp.Symbol(linkage.POSITION_RECIPROCALS[sym.name], positive=True)
+        for sym, _ in steps
+        if sym.name in linkage.POSITION_RECIPROCALS
+    }
     position = []
     for sym, e in steps:
         e = reciprocals(e, extra, linkage)
@@ -358,8 +374,9 @@ def response_statements(derivation, linkage=fourbar):
     for k in linkage.CUT:
         num, den = sp.fraction(sp.together(derivation.responses[k.name]))
         num = sp.trigsimp(sp.expand(num))
-        pairs.append((k, reciprocals(to_kernel_symbols(num, linkage)
-                                     / to_kernel_symbols(den, linkage), linkage=linkage)))
+        pairs.append(
+            (k, reciprocals(to_kernel_symbols(num, linkage) / to_kernel_symbols(den, linkage), linkage=linkage))
+        )
     for r in linkage.RESPONSES:
         if r not in cut_names:
             e = derivation.open_form.get(r, derivation.responses[r])  # shaking: no cut force
@@ -389,10 +406,8 @@ def reduce_statements(named, hoist, design_syms, outputs, linkage=fourbar):
         Output Symbol -> Expr in the statements' symbols.
     """
     inverse = linkage.DETERMINANT[2]
-    exprs = [_horner(hoist(e), design_syms | set(hoist.defs.values())) if s != inverse else e
-             for s, e in named]
-    temps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"), order="canonical",
-                            ignore=())
+    exprs = [_horner(hoist(e), design_syms | set(hoist.defs.values())) if s != inverse else e for s, e in named]
+    temps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"), order="canonical", ignore=())
     design = list(hoist.order)
     design_temps = {s for s, _ in design}
     sample = []
@@ -420,16 +435,18 @@ def kernel_statements(derivation, linkage=fourbar) -> KernelStatements:
     responses = response_statements(derivation, linkage)
     named = mass_centre_line_statements(linkage) + rate_statements(linkage) + responses
     response_syms = {s for s, _ in responses if s not in linkage.CUT}
-    design, sample, outputs = reduce_statements(named, hoist, design_syms, response_syms,
-                                                linkage)
+    design, sample, outputs = reduce_statements(named, hoist, design_syms, response_syms, linkage)
     known = design_syms | {s for s, _ in design} | set(SAMPLE_INPUTS) | {s for s, _ in position}
     sample = order_statements(sample, known)
     by_name = {s.name: e for s, e in outputs.items()}
     state = (*linkage.RATES[1:], *linkage.ACCELERATIONS[1:])
     by_name.update({k.name: k for k in (*state, *linkage.CUT)})
     statements = KernelStatements(
-        design=alpha_statements(linkage) + design, position=position, sample=sample,
-        outputs={n: by_name[n] for n in [*(k.name for k in state), *linkage.RESPONSES]})
+        design=alpha_statements(linkage) + design,
+        position=position,
+        sample=sample,
+        outputs={n: by_name[n] for n in [*(k.name for k in state), *linkage.RESPONSES]},
+    )
     check_defined(statements, inputs)
     return statements
 
@@ -438,9 +455,12 @@ def print_statements(statements: KernelStatements) -> dict:
     """The one printing step: every block as (name, code) strings for the templates."""
     printer = KernelPrinter()
     code = lambda pairs: [(s.name, printer.doprint(e)) for s, e in pairs]  # noqa: E731
-    return {"design": code(statements.design), "position": code(statements.position),
-            "sample": code(statements.sample),
-            "outputs": {n: printer.doprint(e) for n, e in statements.outputs.items()}}
+    return {
+        "design": code(statements.design),
+        "position": code(statements.position),
+        "sample": code(statements.sample),
+        "outputs": {n: printer.doprint(e) for n, e in statements.outputs.items()},
+    }
 
 
 def kernel_blocks(derivation, linkage=fourbar) -> dict:

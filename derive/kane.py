@@ -21,12 +21,13 @@ The result is a set of expressions in the linkage's plain state symbols: the joi
 reactions, the driving torque M1 and the shaking force and moment.  Nothing here is
 evaluated numerically.
 """
+
 from dataclasses import dataclass, field
 
 import sympy as sp
 
 from .linkages import fourbar
-from .linkages.fourbar import M1s, M1ss, M2s, M2ss, M3s, M3ss, X_O3, Y_O3  # noqa: F401
+from .linkages.fourbar import X_O3, Y_O3, M1s, M1ss, M2s, M2ss, M3s, M3ss  # noqa: F401
 
 t = sp.Symbol("t", real=True)
 
@@ -57,6 +58,7 @@ class Derivation:
     open_form : dict
         The responses with the cut force left as symbols (the form of eqs. 35-40).
     """
+
     responses: dict = field(default_factory=dict)
     multipliers: dict = field(default_factory=dict)
     torques: dict = field(default_factory=dict)
@@ -71,18 +73,20 @@ class LinkKinematics:
     Every list has one entry per body p = 1, 2, 3 (3x1 matrices); the partial
     velocities have one further index j over the generalized speeds q'_j.
     """
-    positions: list                  # r_Cp (m), the paper's Appendix
-    velocities: list                 # V_Cp (m/s)
-    accelerations: list              # a_Cp (m/s^2)
-    angular_velocities: list         # w_p = q'_p e_z (rad/s), zero for a slider
-    angular_accelerations: list      # eps_p (rad/s^2)
-    partial_velocities: list         # dV_Cp/dq'_j
+
+    positions: list  # r_Cp (m), the paper's Appendix
+    velocities: list  # V_Cp (m/s)
+    accelerations: list  # a_Cp (m/s^2)
+    angular_velocities: list  # w_p = q'_p e_z (rad/s), zero for a slider
+    angular_accelerations: list  # eps_p (rad/s^2)
+    partial_velocities: list  # dV_Cp/dq'_j
     partial_angular_velocities: list  # dw_p/dq'_j
 
 
 @dataclass(frozen=True)
 class Loads:
     """Forces through and torques on the three bodies' mass centres (3x1 matrices)."""
+
     forces: list
     torques: list
 
@@ -103,8 +107,7 @@ def link_kinematics(q, linkage=fourbar) -> LinkKinematics:
     speeds = [qj.diff(t) for qj in q]
     positions = linkage.mass_centres(q)
     velocities = [r.diff(t) for r in positions]
-    angular = [sp.zeros(3, 1) if k is None else sp.Matrix([0, 0, speeds[k]])
-               for k in linkage.ROTATIONS]
+    angular = [sp.zeros(3, 1) if k is None else sp.Matrix([0, 0, speeds[k]]) for k in linkage.ROTATIONS]
     return LinkKinematics(
         positions=positions,
         velocities=velocities,
@@ -133,9 +136,10 @@ def _dot(a, b):
 def generalized_active_forces(loads: Loads, kin: LinkKinematics) -> list:
     """Q^a_j = sum_p M_p . dw_p/dq'_j + F_p . dV_Cp/dq'_j, every j (eqs. 19, 20)."""
     pv, pw = kin.partial_velocities, kin.partial_angular_velocities
-    return [sum(_dot(loads.torques[p], pw[p][j]) + _dot(loads.forces[p], pv[p][j])
-                for p in range(len(loads.forces)))
-            for j in range(len(pv[0]))]
+    return [
+        sum(_dot(loads.torques[p], pw[p][j]) + _dot(loads.forces[p], pv[p][j]) for p in range(len(loads.forces)))
+        for j in range(len(pv[0]))
+    ]
 
 
 def generalized_inertia_forces(kin: LinkKinematics, linkage=fourbar) -> list:
@@ -145,10 +149,14 @@ def generalized_inertia_forces(kin: LinkKinematics, linkage=fourbar) -> list:
     """
     pv, pw = kin.partial_velocities, kin.partial_angular_velocities
     masses, inertias = linkage.MASSES, linkage.INERTIAS
-    return [-sum(masses[p] * _dot(kin.accelerations[p], pv[p][j])
-                 + inertias[p] * _dot(kin.angular_accelerations[p], pw[p][j])
-                 for p in range(len(masses)))
-            for j in range(len(pv[0]))]
+    return [
+        -sum(
+            masses[p] * _dot(kin.accelerations[p], pv[p][j])
+            + inertias[p] * _dot(kin.angular_accelerations[p], pw[p][j])
+            for p in range(len(masses))
+        )
+        for j in range(len(pv[0]))
+    ]
 
 
 def closed_constraints(q, linkage=fourbar):
@@ -167,6 +175,7 @@ def closed_constraints(q, linkage=fourbar):
 
     def at_zero(expr):
         return sp.expand(sp.sympify(expr).subs(derivatives).subs(values))
+
     return at_zero, values
 
 
@@ -180,8 +189,7 @@ def solve_joint_torques(eq15, eq17, linkage=fourbar):
 
 def solve_O3_force(sol_I, sol_II, linkage=fourbar) -> dict:
     """The cut force from the passive joints (eqs. 1, 2): M*_p + M**_p = 0."""
-    passive = [sp.expand(sol_I[a] + sol_II[b])
-               for a, b in zip(linkage.ACTUATORS_I[1:], linkage.ACTUATORS_II[1:])]
+    passive = [sp.expand(sol_I[a] + sol_II[b]) for a, b in zip(linkage.ACTUATORS_I[1:], linkage.ACTUATORS_II[1:])]
     return sp.solve(passive, list(linkage.CUT), dict=True)[0]
 
 
@@ -208,14 +216,14 @@ def shaking_loads(kin: LinkKinematics, at_zero, closed_values, linkage=fourbar):
     ``[F_shx, F_shy, M_sh]``.
     """
     masses, inertias, n = linkage.MASSES, linkage.INERTIAS, len(linkage.MASSES)
-    acc = {f"{c}C{p + 1}": at_zero(kin.accelerations[p][k])
-           for p in range(n) for k, c in enumerate("xy")}
+    acc = {f"{c}C{p + 1}": at_zero(kin.accelerations[p][k]) for p in range(n) for k, c in enumerate("xy")}
     force = [-sum(masses[p] * acc[f"{c}C{p + 1}"] for p in range(n)) for c in "xy"]
     r = [kin.positions[p].subs(closed_values) for p in range(n)]
     ddth = [0 if k is None else linkage.ACCELERATIONS[k] for k in linkage.ROTATIONS]
-    moment = -sum(inertias[p] * ddth[p]
-                  + masses[p] * (r[p][0] * acc[f"yC{p + 1}"] - r[p][1] * acc[f"xC{p + 1}"])
-                  for p in range(n))
+    moment = -sum(
+        inertias[p] * ddth[p] + masses[p] * (r[p][0] * acc[f"yC{p + 1}"] - r[p][1] * acc[f"xC{p + 1}"])
+        for p in range(n)
+    )
     return acc, [*force, moment]
 
 
@@ -244,11 +252,10 @@ def derive(linkage=fourbar) -> Derivation:
     values = [sp.sympify(e).subs(cut) for e in layout]
     names = linkage.RESPONSES
     out = Derivation()
-    out.open_form = dict(zip(names[:len(layout) + 1], [*layout, M1]))
+    out.open_form = dict(zip(names[: len(layout) + 1], [*layout, M1]))
     out.responses = dict(zip(names, [*values, M1.subs(cut), *shaking]))
     out.multipliers = {f"lambda{r + 1}*": lam_I[r] for r in range(linkage.N_OPEN)}
     out.multipliers.update({f"lambda{r + 1}**": lam_II[r] for r in range(linkage.N_OPEN)})
-    out.torques = {**{a: sol_I[a] for a in linkage.ACTUATORS_I[1:]},
-                   **{a: sol_II[a] for a in linkage.ACTUATORS_II[1:]}}
+    out.torques = {**{a: sol_I[a] for a in linkage.ACTUATORS_I[1:]}, **{a: sol_II[a] for a in linkage.ACTUATORS_II[1:]}}
     out.accelerations = acc
     return out

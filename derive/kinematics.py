@@ -11,24 +11,26 @@ plain symbols, so the generated kernel needs one square root per sample and no
 trigonometric call.  Velocities and accelerations come from differentiating the
 loop-closure equations with respect to time and solving the 2x2 linear systems.
 """
+
 import sympy as sp
 
-from .symbols import L1, L2, L3, L4, dth1, dth2, dth3, ddth1, ddth2, ddth3, th1, th2, th3
+from .symbols import L1, L2, L3, L4, ddth1, ddth2, ddth3, dth1, dth2, dth3, th1, th2, th3
 
 t = sp.Symbol("t", real=True)
 
 #: cos and sin of the absolute link angles, as the generated code sees them.
 c1, s1, c2, s2, c3, s3 = sp.symbols("c1 s1 c2 s2 c3 s3", real=True)
-TRIG = {sp.cos(th1): c1, sp.sin(th1): s1, sp.cos(th2): c2, sp.sin(th2): s2,
-        sp.cos(th3): c3, sp.sin(th3): s3}
+TRIG = {sp.cos(th1): c1, sp.sin(th1): s1, sp.cos(th2): c2, sp.sin(th2): s2, sp.cos(th3): c3, sp.sin(th3): s3}
 
 
 def loop_closure(theta1, theta2, theta3):
     """The two scalar loop-closure residuals (x, y) for angle expressions (m)."""
-    return sp.Matrix([
-        L1 * sp.cos(theta1) + L2 * sp.cos(theta2) - L3 * sp.cos(theta3) - L4,
-        L1 * sp.sin(theta1) + L2 * sp.sin(theta2) - L3 * sp.sin(theta3),
-    ])
+    return sp.Matrix(
+        [
+            L1 * sp.cos(theta1) + L2 * sp.cos(theta2) - L3 * sp.cos(theta3) - L4,
+            L1 * sp.sin(theta1) + L2 * sp.sin(theta2) - L3 * sp.sin(theta3),
+        ]
+    )
 
 
 def position_closed_form():
@@ -90,8 +92,12 @@ def closure_rates(closure, names, positions, rates, accelerations, trig):
     acc = closure(*q).diff(t, 2).subs(to_state).subs(trig)
     sol_v = sp.solve(list(vel), list(rates[1:]), dict=True)[0]
     sol_a = sp.solve(list(acc), list(accelerations[1:]), dict=True)[0]
-    return {rates[1]: sp.factor(sol_v[rates[1]]), rates[2]: sp.factor(sol_v[rates[2]]),
-            accelerations[1]: sol_a[accelerations[1]], accelerations[2]: sol_a[accelerations[2]]}
+    return {
+        rates[1]: sp.factor(sol_v[rates[1]]),
+        rates[2]: sp.factor(sol_v[rates[2]]),
+        accelerations[1]: sol_a[accelerations[1]],
+        accelerations[2]: sol_a[accelerations[2]],
+    }
 
 
 def rates():
@@ -108,8 +114,9 @@ def rates():
         The acceleration expressions use ``dth2``, ``dth3`` as symbols, so the
         code evaluates velocities first.
     """
-    return closure_rates(loop_closure, ("theta1", "theta2", "theta3"), (th1, th2, th3),
-                         (dth1, dth2, dth3), (ddth1, ddth2, ddth3), TRIG)
+    return closure_rates(
+        loop_closure, ("theta1", "theta2", "theta3"), (th1, th2, th3), (dth1, dth2, dth3), (ddth1, ddth2, ddth3), TRIG
+    )
 
 
 def positions():

@@ -24,6 +24,7 @@ A linkage with a mass that the balancing does not change (the slider-crank's pis
 m3, its ``FIXED_MASSES``) has that mass as a last column: its coefficient times the
 fixed mass is the regressor's constant term.
 """
+
 import sympy as sp
 
 from .codegen import DeriveError, alpha_trig
@@ -32,22 +33,24 @@ from .linkages import fourbar
 
 def links(linkage=fourbar):
     """(m_p, d_p, alpha_p, J_p, u_p, v_p, I_p) of every rigid link."""
-    return tuple((m, d, a, J, sp.Symbol(f"u{k}", real=True), sp.Symbol(f"v{k}", real=True),
-                  sp.Symbol(f"I{k}", positive=True))
-                 for k, (m, d, a, J) in enumerate(linkage.LINKS, 1))
+    return tuple(
+        (m, d, a, J, sp.Symbol(f"u{k}", real=True), sp.Symbol(f"v{k}", real=True), sp.Symbol(f"I{k}", positive=True))
+        for k, (m, d, a, J) in enumerate(linkage.LINKS, 1)
+    )
 
 
 def inertial(linkage=fourbar):
     """phi, in the order of the regressor's columns, then the fixed masses."""
-    return (*(s for m, _, _, _, u, v, I in links(linkage) for s in (m, u, v, I)),
-            *linkage.FIXED_MASSES)
+    return (*(s for m, _, _, _, u, v, I in links(linkage) for s in (m, u, v, I)), *linkage.FIXED_MASSES)
 
 
 def inertial_of_design(linkage=fourbar):
     """phi as functions of the design variables (kg, kg*m, kg*m, kg*m^2)."""
-    return {s: e for m, d, a, J, u, v, I in links(linkage)
-            for s, e in ((m, m), (u, m * d * sp.cos(a)), (v, m * d * sp.sin(a)),
-                         (I, J + m * d**2))}
+    return {
+        s: e
+        for m, d, a, J, u, v, I in links(linkage)
+        for s, e in ((m, m), (u, m * d * sp.cos(a)), (v, m * d * sp.sin(a)), (I, J + m * d**2))
+    }
 
 
 INERTIAL = inertial()
@@ -111,8 +114,9 @@ def regressor(derivation, linkage=fourbar) -> dict:
     In the symbols c_p, s_p, th_p', th_p'', the lengths and g (N per unit of each
     parameter).
     """
-    return {r: regressor_row(in_inertial_parameters(derivation.responses[r], linkage), linkage)
-            for r in linkage.RESPONSES}
+    return {
+        r: regressor_row(in_inertial_parameters(derivation.responses[r], linkage), linkage) for r in linkage.RESPONSES
+    }
 
 
 def open_regressor(derivation, linkage=fourbar) -> dict:
@@ -131,11 +135,9 @@ def open_regressor(derivation, linkage=fourbar) -> dict:
     rows = {}
     for r in linkage.RESPONSES:
         if r in (X.name, Y.name):
-            rows[r] = regressor_row(in_inertial_parameters(derivation.responses[r], linkage),
-                                    linkage)
+            rows[r] = regressor_row(in_inertial_parameters(derivation.responses[r], linkage), linkage)
             continue
-        e = in_inertial_parameters(derivation.open_form.get(r, derivation.responses[r]),
-                                   linkage)
+        e = in_inertial_parameters(derivation.open_form.get(r, derivation.responses[r]), linkage)
         a, b = sp.diff(e, X), sp.diff(e, Y)
         if (a.free_symbols | b.free_symbols) & phi:
             raise DeriveError(f"the cut force enters {r} with an inertial coefficient")

@@ -11,12 +11,21 @@ chain rule in forward mode through every statement of the program (positions,
 rates, the O3 rows), dY/dL_k = dY/dL_k (explicit) + sum_v dY/dv dv/dL_k over the
 statements v.
 """
+
 import sympy as sp
 
 from . import codegen
-from .codegen import (SAMPLE_INPUTS, Hoister, KernelStatements, check_defined,
-                      order_statements, raw_position_statements, reciprocals,
-                      reduce_statements, to_kernel_symbols)
+from .codegen import (
+    SAMPLE_INPUTS,
+    Hoister,
+    KernelStatements,
+    check_defined,
+    order_statements,
+    raw_position_statements,
+    reciprocals,
+    reduce_statements,
+    to_kernel_symbols,
+)
 from .linkages import fourbar
 from .regressor import inertial, open_regressor
 from .symbols import g
@@ -66,8 +75,7 @@ def row_statements(derivation, linkage=fourbar):
                 e = o3[r, p]
             else:
                 row, a, b = rows[r]
-                e = reciprocals(to_kernel_symbols(row[j] + a * o3[X, p] + b * o3[Y, p], linkage),
-                                linkage=linkage)
+                e = reciprocals(to_kernel_symbols(row[j] + a * o3[X, p] + b * o3[Y, p], linkage), linkage=linkage)
             if e != 0:
                 entries[i, j] = e
     return named, entries
@@ -102,9 +110,9 @@ def differentiate(chain, wrt):
     for sym, e in chain:
         of_statement = e.is_Pow and e.base in derivatives
         if of_statement and e.exp == -1:
-            d = -sym**2 * derivatives[e.base]       # a reciprocal: d(1/x) = -(1/x)^2 dx
+            d = -(sym**2) * derivatives[e.base]  # a reciprocal: d(1/x) = -(1/x)^2 dx
         elif of_statement and e.exp == sp.Rational(1, 2):
-            d = derivatives[e.base] / (2 * sym)     # a square root: d sqrt(x) = dx / (2 sqrt(x))
+            d = derivatives[e.base] / (2 * sym)  # a square root: d sqrt(x) = dx / (2 sqrt(x))
         else:
             d = _derivative(e, wrt, derivatives)
         if d == 0:
@@ -147,13 +155,14 @@ def regressor_statements(derivation, linkage=fourbar):
                 named.append((sym, d))
                 outputs[sym] = d
                 derivative_entries.append((k, i, j, sym.name))
-    design, sample, reduced = reduce_statements(named, hoist, design_syms, set(outputs),
-                                                linkage)
-    known = (design_syms | {s for s, _ in design} | set(SAMPLE_INPUTS)
-             | {s for s, _ in position})
+    design, sample, reduced = reduce_statements(named, hoist, design_syms, set(outputs), linkage)
+    known = design_syms | {s for s, _ in design} | set(SAMPLE_INPUTS) | {s for s, _ in position}
     statements = KernelStatements(
-        design=design, position=position, sample=order_statements(sample, known),
-        outputs={s.name: reduced[s] for s in outputs})
+        design=design,
+        position=position,
+        sample=order_statements(sample, known),
+        outputs={s.name: reduced[s] for s in outputs},
+    )
     check_defined(statements, inputs, SAMPLE_INPUTS)
     plain = [(i, j, entry_symbol(responses[i], phi[j]).name) for i, j in entries]
     return statements, plain, derivative_entries
@@ -174,5 +183,4 @@ def pruned(statements: KernelStatements, outputs) -> KernelStatements:
         if sym in needed:
             design.append((sym, e))
             needed |= e.free_symbols
-    return KernelStatements(design=design[::-1], position=statements.position,
-                            sample=sample[::-1], outputs=kept)
+    return KernelStatements(design=design[::-1], position=statements.position, sample=sample[::-1], outputs=kept)

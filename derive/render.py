@@ -1,4 +1,5 @@
 """Render the kernel modules and the equations document from templates (strings only)."""
+
 import hashlib
 import json
 from pathlib import Path
@@ -32,15 +33,19 @@ def input_hash() -> str:
 def _env():
     return jinja2.Environment(
         loader=jinja2.FileSystemLoader(HERE / "templates"),
-        trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
+        trim_blocks=True,
+        lstrip_blocks=True,
+        keep_trailing_newline=True,
         undefined=jinja2.StrictUndefined,
     )
 
 
 def header(comment: str, digest: str) -> str:
-    return (f"{comment} GENERATED FILE - do not edit by hand.\n"
-            f"{comment} Written by `{COMMAND}` from derive/ (inputs sha256 {digest}).\n"
-            f"{comment} Regenerate with `{COMMAND}`; `{COMMAND} --check` tells whether it is stale.")
+    return (
+        f"{comment} GENERATED FILE - do not edit by hand.\n"
+        f"{comment} Written by `{COMMAND}` from derive/ (inputs sha256 {digest}).\n"
+        f"{comment} Regenerate with `{COMMAND}`; `{COMMAND} --check` tells whether it is stale."
+    )
 
 
 #: What the templates say differently per linkage.
@@ -53,11 +58,21 @@ _WORDING = {
 def render_kernels(derivation: Derivation, digest: str, linkage=fourbar) -> str:
     """generated/kernels.py: the response and objective kernels."""
     blocks = kernel_blocks(derivation, linkage)
-    kin_lines = [k if isinstance(k, str) else blocks["outputs"][k.name]
-                 for k in linkage.KIN_OUTPUTS]
-    return _env().get_template("kernels.py.j2").render(
-        header=header("#", digest), input_hash=digest, **design_context(linkage), **blocks,
-        title=linkage.TITLE, kin=kin_lines, kin_doc=linkage.KIN_DOC, **_WORDING[linkage])
+    kin_lines = [k if isinstance(k, str) else blocks["outputs"][k.name] for k in linkage.KIN_OUTPUTS]
+    return (
+        _env()
+        .get_template("kernels.py.j2")
+        .render(
+            header=header("#", digest),
+            input_hash=digest,
+            **design_context(linkage),
+            **blocks,
+            title=linkage.TITLE,
+            kin=kin_lines,
+            kin_doc=linkage.KIN_DOC,
+            **_WORDING[linkage],
+        )
+    )
 
 
 #: Designs per block of generated/batch.py: a multiple of every vector width (8 doubles).
@@ -72,11 +87,21 @@ def render_batch(derivation: Derivation, digest: str, linkage=fourbar) -> str:
     blocks = kernel_blocks(derivation, linkage)
     context = design_context(linkage)
     rows = context["design_names"] + [name for name, _ in blocks["design"]]
-    return _env().get_template("batch.py.j2").render(
-        header=header("#", digest), input_hash=digest, block=BATCH_BLOCK, rows=rows,
-        widths_tuple=repr(BATCH_WIDTHS),
-        blocks=[("objective_block" if w == BATCH_BLOCK else f"objective_block{w}", w) for w in BATCH_WIDTHS],
-        rows_tuple=repr(tuple(rows)), **context, **blocks)
+    return (
+        _env()
+        .get_template("batch.py.j2")
+        .render(
+            header=header("#", digest),
+            input_hash=digest,
+            block=BATCH_BLOCK,
+            rows=rows,
+            widths_tuple=repr(BATCH_WIDTHS),
+            blocks=[("objective_block" if w == BATCH_BLOCK else f"objective_block{w}", w) for w in BATCH_WIDTHS],
+            rows_tuple=repr(tuple(rows)),
+            **context,
+            **blocks,
+        )
+    )
 
 
 def design_context(linkage=fourbar) -> dict:
@@ -87,10 +112,14 @@ def design_context(linkage=fourbar) -> dict:
     positive = [k for k, s in enumerate(design) if s.is_positive]
     nonnegative = [k for k, s in enumerate(design) if s.is_nonnegative and not s.is_positive]
     return {
-        "n_design": len(design), "n_responses": len(responses),
-        "design_names": names, "responses": list(responses),
-        "positive_index": positive, "nonnegative_index": nonnegative,
-        "design_tuple": repr(tuple(names)), "responses_tuple": repr(tuple(responses)),
+        "n_design": len(design),
+        "n_responses": len(responses),
+        "design_names": names,
+        "responses": list(responses),
+        "positive_index": positive,
+        "nonnegative_index": nonnegative,
+        "design_tuple": repr(tuple(names)),
+        "responses_tuple": repr(tuple(responses)),
         "positive_tuple": repr(tuple(names[k] for k in positive)),
         "nonnegative_tuple": repr(tuple(names[k] for k in nonnegative)),
     }
@@ -102,15 +131,26 @@ def render_regressor(derivation: Derivation, digest: str, linkage=fourbar) -> st
     plain = pruned(statements, [name for *_, name in entries])
     phi = [s.name for s in inertial(linkage)]
     responses = linkage.RESPONSES
-    return _env().get_template("regressor.py.j2").render(
-        header=header("#", digest), input_hash=digest,
-        inertial=phi, inertial_tuple=repr(tuple(phi)),
-        n_inertial=len(phi) - len(linkage.FIXED_MASSES),
-        fixed=[m.name for m in linkage.FIXED_MASSES],
-        geometry=[s.name for s in linkage.GEOMETRY], **_WORDING[linkage],
-        responses=list(responses), responses_tuple=repr(tuple(responses)),
-        entries=entries, derivative_entries=derivative_entries,
-        plain=print_statements(plain), full=print_statements(statements))
+    return (
+        _env()
+        .get_template("regressor.py.j2")
+        .render(
+            header=header("#", digest),
+            input_hash=digest,
+            inertial=phi,
+            inertial_tuple=repr(tuple(phi)),
+            n_inertial=len(phi) - len(linkage.FIXED_MASSES),
+            fixed=[m.name for m in linkage.FIXED_MASSES],
+            geometry=[s.name for s in linkage.GEOMETRY],
+            **_WORDING[linkage],
+            responses=list(responses),
+            responses_tuple=repr(tuple(responses)),
+            entries=entries,
+            derivative_entries=derivative_entries,
+            plain=print_statements(plain),
+            full=print_statements(statements),
+        )
+    )
 
 
 def _tidy(expr, linkage=fourbar):
@@ -130,19 +170,26 @@ def render_equations(derivation: Derivation, digest: str, linkage=fourbar) -> st
     acc = derivation.accelerations
     ctx = {
         "header": header("<!--", digest).replace("\n<!--", " -->\n<!--") + " -->",
-        **{k: doc[k] for k in ("title", "intro", "symbols", "branch", "cut_heading",
-                               "multipliers_heading", "reactions_heading")},
+        **{
+            k: doc[k]
+            for k in ("title", "intro", "symbols", "branch", "cut_heading", "multipliers_heading", "reactions_heading")
+        },
         "design_source": _WORDING[linkage]["design_source"],
         "position": [(latex(s), latex(e)) for s, e in linkage.position_closed_form()],
         "rates": [(latex(k), latex(v)) for k, v in linkage.rates().items()],
-        "accelerations": [(f"\\ddot {c}_{{{point}}}", latex(sp.trigsimp(acc[f"{c}{key}"])))
-                          for key, point in doc["points"] for c in "xy"],
+        "accelerations": [
+            (f"\\ddot {c}_{{{point}}}", latex(sp.trigsimp(acc[f"{c}{key}"])))
+            for key, point in doc["points"]
+            for c in "xy"
+        ],
         "multipliers": [(k, latex(v)) for k, v in derivation.multipliers.items()],
         "cut": [(tex[n], latex(_tidy(derivation.responses[n], linkage))) for n in cut],
-        "open_form": [(tex[k], latex(sp.collect(sp.trigsimp(sp.expand(v)), list(linkage.CUT))))
-                      for k, v in derivation.open_form.items() if k not in cut],
-        "shaking": [(tex[k], latex(sp.trigsimp(derivation.responses[k])))
-                    for k in ("F_shx", "F_shy", "M_sh")],
+        "open_form": [
+            (tex[k], latex(sp.collect(sp.trigsimp(sp.expand(v)), list(linkage.CUT))))
+            for k, v in derivation.open_form.items()
+            if k not in cut
+        ],
+        "shaking": [(tex[k], latex(sp.trigsimp(derivation.responses[k]))) for k in ("F_shx", "F_shy", "M_sh")],
     }
     return _env().get_template("equations.md.j2").render(**ctx)
 
@@ -150,11 +197,13 @@ def render_equations(derivation: Derivation, digest: str, linkage=fourbar) -> st
 _SYMBOL_NAMES = {
     sp.Symbol(f"{p}{i}", **a): f"{t}_{{{i}}}"
     for i in (1, 2, 3)
-    for p, t, a in (("th", r"\theta", {"real": True}), ("dth", r"\dot\theta", {"real": True}),
-                    ("ddth", r"\ddot\theta", {"real": True}))
+    for p, t, a in (
+        ("th", r"\theta", {"real": True}),
+        ("dth", r"\dot\theta", {"real": True}),
+        ("ddth", r"\ddot\theta", {"real": True}),
+    )
 }
-_SYMBOL_NAMES.update({s: n for s, n in zip(sp.symbols("J1 J2 J3", positive=True),
-                                           ("J_{C_1}", "J_{C_2}", "J_{C_3}"))})
+_SYMBOL_NAMES.update({s: n for s, n in zip(sp.symbols("J1 J2 J3", positive=True), ("J_{C_1}", "J_{C_2}", "J_{C_3}"))})
 
 
 def render_all() -> dict:
@@ -177,6 +226,6 @@ def render_all() -> dict:
         prefix + "regressor.py": render_regressor(sc, digest, slider_crank),
         slider_crank.DOC["file"]: render_equations(sc, digest, slider_crank),
         "__init__.py": header("#", digest) + "\n" + '"""Code generated by derive/: see kernels.py."""\n',
-        "manifest.json": json.dumps({"inputs_sha256": digest, "command": COMMAND,
-                                     "sympy": sp.__version__}, indent=2) + "\n",
+        "manifest.json": json.dumps({"inputs_sha256": digest, "command": COMMAND, "sympy": sp.__version__}, indent=2)
+        + "\n",
     }

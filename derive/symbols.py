@@ -7,6 +7,7 @@ once and evaluated at any state the loop-closure block provides.
 
 Units: m, rad, kg, kg*m^2, m/s^2; rad/s and rad/s^2 for the state rates.
 """
+
 import sympy as sp
 
 L1, L2, L3, L4 = sp.symbols("L1 L2 L3 L4", positive=True)
@@ -26,5 +27,4 @@ ddth1, ddth2, ddth3 = sp.symbols("ddth1 ddth2 ddth3", real=True)
 STATE = (th1, th2, th3, dth1, dth2, dth3, ddth1, ddth2, ddth3)
 
 #: Names of the 12 responses, in the order of the brief.
-RESPONSES = ("X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4",
-             "M1", "F_shx", "F_shy", "M_sh")
+RESPONSES = ("X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4", "M1", "F_shx", "F_shy", "M_sh")

@@ -5,6 +5,7 @@ installed copy of fourbar: see ``tests/_checkout/sitecustomize.py``. Subprocesse
 started by the tests inherit ``PYTHONPATH`` with that folder first, so they import
 the checkout too.
 """
+
 import importlib.util
 import os
 from pathlib import Path
@@ -14,7 +15,8 @@ _spec = importlib.util.spec_from_file_location("_fourbar_checkout", _CHECKOUT / 
 checkout = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(checkout)  # puts src/ and generated/ first, before anything imports fourbar
 os.environ["PYTHONPATH"] = os.pathsep.join(
-    [str(_CHECKOUT), str(checkout.ROOT)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])
+    [str(_CHECKOUT), str(checkout.ROOT)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]
+)
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
@@ -39,6 +41,7 @@ def amplitude_error(a, b):
 @pytest.fixture(scope="session")
 def derivation():
     from derive.kane import derive
+
     return derive()
 
 
@@ -67,6 +70,7 @@ def one_line_error(code, err, match):
 
 # --- Under mutmut (tools/mutation.sh) only: mutmut sets MUTANT_UNDER_TEST in every run. ---
 
+
 def _under_mutmut():
     return "MUTANT_UNDER_TEST" in os.environ
 
@@ -88,11 +92,13 @@ def pytest_sessionfinish(session):
         return
     if os.environ.get("MUTANT_UNDER_TEST") == "stats" and _setup_durations:
         import json
+
         Path(_SETUP_TIMES).write_text(json.dumps(_setup_durations))
     # mutmut forks one worker per mutant from this process: freezing the heap keeps each
     # worker's garbage collector off the parent's objects (a full collection of numba's and
     # scipy's objects cost more than most tests)
     import gc
+
     gc.freeze()
 
 
@@ -112,30 +118,49 @@ MUTATION_SCOPE = {
     # reproduce() of the paper's Table-3 columns (a module fixture of 10 runs)
     "table3_folder": ("fourbar.reproduce.", "fourbar.cases."),
     "tests/test_cases_and_table3.py::test_a_run_minimises_the_cases_objectives": (
-        "fourbar.cases.", "fourbar.optim.problem."),
+        "fourbar.cases.",
+        "fourbar.optim.problem.",
+    ),
     # two optimisation runs, then the exact front's cone programs
     "tests/test_report.py::test_exact_front_section_with_fixed_lengths_bounds_every_archive": (
-        "fourbar.report.x_exact_front_lines",),
+        "fourbar.report.x_exact_front_lines",
+    ),
     # two optimisation runs (Case 1 and 2, 1500 evaluations): about hvapprox on real archives
     # and the run's reported hypervolume; the optimisers and the archive have their own tests
     "tests/test_hvapprox.py::test_same_double_as_moocore_on_run_archives": (
-        "fourbar.quality.", "fourbar.hvapprox.x_smax", "fourbar.hvapprox.x_outward", "fourbar.hvapprox.x_hv_"),
+        "fourbar.quality.",
+        "fourbar.hvapprox.x_smax",
+        "fourbar.hvapprox.x_outward",
+        "fourbar.hvapprox.x_hv_",
+    ),
     # matplotlib figures
     "tests/test_report.py::test_missing_value_shows_as_n_a_and_figures_are_drawn": (
-        "fourbar.report.x_draw_case_figures", "fourbar.report.x_convergence_curves", "fourbar.report.x_step_curve",
-        "fourbar.report.x_write_report", "fourbar.report.x_format", "fourbar.report.x_median_iqr",
-        "fourbar.statistics.x_pointwise_quartiles", "fourbar.statistics.x_quartiles"),
+        "fourbar.report.x_draw_case_figures",
+        "fourbar.report.x_convergence_curves",
+        "fourbar.report.x_step_curve",
+        "fourbar.report.x_write_report",
+        "fourbar.report.x_format",
+        "fourbar.report.x_median_iqr",
+        "fourbar.statistics.x_pointwise_quartiles",
+        "fourbar.statistics.x_quartiles",
+    ),
 }
 #: A mutant of optim/kernels.py runs that module as plain Python (FOURBAR_OPTIM_KERNELS=mutation,
 #: 10-30 x slower than compiled): it runs the tests written for the kernels (against NumPy
 #: re-statements, and the populations by hand), not every optimiser test that calls them.
 #: hvapprox's functions that compute the directions it caches per process (see
 #: :func:`_hvapprox_directions_computed_in_the_test`)
-_DIRECTIONS_CODE = tuple(f"fourbar.hvapprox.x_{f}__mutmut_" for f in (
-    "_to_longdouble", "_recip_phi", "_rphi_sequence", "directions", "_row_directions"))
+_DIRECTIONS_CODE = tuple(
+    f"fourbar.hvapprox.x_{f}__mutmut_"
+    for f in ("_to_longdouble", "_recip_phi", "_rphi_sequence", "directions", "_row_directions")
+)
 MUTATION_TESTS_OF_MODULE = {
-    "fourbar.optim.kernels.": ("tests/test_optim_kernels.py", "tests/test_algorithms_by_hand.py",
-                               "tests/test_optim_contracts.py", "tests/test_optim_loop_costs.py"),
+    "fourbar.optim.kernels.": (
+        "tests/test_optim_kernels.py",
+        "tests/test_algorithms_by_hand.py",
+        "tests/test_optim_contracts.py",
+        "tests/test_optim_loop_costs.py",
+    ),
     # hvapprox's own tests (against moocore, bit for bit) and the hypervolume's
     "fourbar.hvapprox.": ("tests/test_hvapprox.py", "tests/test_quality.py"),
     # the directions: against moocore's values in 2 to 16 objectives
@@ -145,6 +170,7 @@ MUTATION_TESTS_OF_MODULE = {
 
 def _clear_hvapprox_directions():
     from fourbar import hvapprox
+
     with hvapprox._LOCK:
         hvapprox._CACHE.clear()
         hvapprox._ROWS.clear()
@@ -156,12 +182,12 @@ def _hvapprox_directions_computed_in_the_test(request):
     tests, so that mutmut sees every one of them reach the code that computes them (else
     only the first test per number of objectives would, and a mutant of that code would
     get only that test). See also :func:`pytest_collection_modifyitems`."""
-    if os.environ.get("MUTANT_UNDER_TEST") == "stats" and \
-            request.node.nodeid.split("::")[0] in MUTATION_TESTS_OF_MODULE["fourbar.hvapprox."]:
+    if (
+        os.environ.get("MUTANT_UNDER_TEST") == "stats"
+        and request.node.nodeid.split("::")[0] in MUTATION_TESTS_OF_MODULE["fourbar.hvapprox."]
+    ):
         _clear_hvapprox_directions()
     yield
-
-
 
 
 def _in_mutation_scope(item, mutant):
@@ -225,6 +251,7 @@ def pytest_collection_modifyitems(config, items):
         config.hook.pytest_deselected(items=[it for it in items if it not in kept])
         items[:] = kept
     import json
+
     calls = json.loads(Path("mutmut-stats.json").read_text()).get("duration_by_test", {})
     setups = json.loads(Path(_SETUP_TIMES).read_text()) if Path(_SETUP_TIMES).exists() else {}
     cost = {it.nodeid: calls.get(it.nodeid, 1.0) for it in items}
@@ -233,7 +260,9 @@ def pytest_collection_modifyitems(config, items):
     for it in items:
         shared = _module_fixtures(it)
         groups.setdefault((it.module.__name__, shared) if shared else (it.nodeid,), []).append(it)
+
     def group_cost(members):
         return min(cost[m.nodeid] for m in members) + max(setups.get(m.nodeid, 0.0) for m in members)
+
     ordered = sorted(groups.values(), key=group_cost)
     items[:] = [m for g in ordered for m in sorted(g, key=lambda m: cost[m.nodeid])]

@@ -5,9 +5,10 @@ made: the situation that hung fork pools), then MODE's pool evaluates chunks of 
 designs of a case problem (above the kernel's serial threshold of 50) and the script
 checks them against the parent's values bit for bit and prints "ok".
 """
+
+import multiprocessing as mp
 import sys
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
-import multiprocessing as mp
 
 import numpy as np
 
@@ -27,8 +28,8 @@ def evaluate(args):
 def main(mode):
     problem = fourbar.problem(1, bounds="b1-wide")
     X = designs()
-    want = problem(X)                      # the parent uses the threads
-    chunks = [(problem, X[k:k + 100]) for k in range(0, len(X), 100)]
+    want = problem(X)  # the parent uses the threads
+    chunks = [(problem, X[k : k + 100]) for k in range(0, len(X), 100)]
     if mode in ("fork", "spawn", "forkserver"):
         with mp.get_context(mode).Pool(2) as pool:
             got = pool.map(evaluate, chunks)
@@ -48,6 +49,7 @@ def main(mode):
     assert np.isinf(F).any() and np.isfinite(F).any()
     guarded = {g[1] for g in got}
     import numba
+
     print("ok", "serial-guard" if guarded == {True} else "threads", numba.threading_layer())
 
 

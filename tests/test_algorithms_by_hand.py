@@ -9,19 +9,28 @@ random numbers in the same order (the order is part of the bit-for-bit promise:
 same seed, same result) and the test compares every population passed to the
 evaluator, so any change of a formula, a parameter or a step shows up.
 """
+
 import math
 
 import numpy as np
 import pytest
 
 from fourbar.optim import (
-    CuckooSearch, FireflyAlgorithm, HybridCSFA, Problem, Termination, levy_steps, mantegna_sigma, minimize,
+    CuckooSearch,
+    FireflyAlgorithm,
+    HybridCSFA,
+    Problem,
+    Termination,
+    levy_steps,
+    mantegna_sigma,
+    minimize,
 )
 
 BETA = 1.5  # Yang's Levy index
 # Mantegna (1994): sigma_u = [Gamma(1+b) sin(pi b/2) / (Gamma((1+b)/2) b 2^((b-1)/2))]^(1/b)
-SIGMA = (math.gamma(1 + BETA) * math.sin(math.pi * BETA / 2)
-         / (math.gamma((1 + BETA) / 2) * BETA * 2 ** ((BETA - 1) / 2))) ** (1 / BETA)
+SIGMA = (
+    math.gamma(1 + BETA) * math.sin(math.pi * BETA / 2) / (math.gamma((1 + BETA) / 2) * BETA * 2 ** ((BETA - 1) / 2))
+) ** (1 / BETA)
 STEP = 0.01  # Yang's step size
 PA = 0.25
 ALPHA0, DELTA, GAMMA, BETA0, BETA_MIN = 0.5, 0.97, 1.0, 1.0, 0.2
@@ -140,18 +149,21 @@ def library_run(f, n_obj, algorithm, n, generations, seed):
         return f(X)
 
     d = 3
-    res = minimize(Problem(np.zeros(d), np.ones(d), record, n_obj), algorithm, Termination(iterations=generations),
-                   seed=seed)
+    res = minimize(
+        Problem(np.zeros(d), np.ones(d), record, n_obj), algorithm, Termination(iterations=generations), seed=seed
+    )
     return res, calls
 
 
 CASES = [(bowl, 1), (two_targets, 2)]
 
 
-@pytest.mark.parametrize("f,n_obj", CASES + [("infeasible first", 1)],
-                         ids=["one objective", "two objectives", "infeasible first population"])
-@pytest.mark.parametrize("name,algorithm", [("cs", CuckooSearch(n=6)), ("hcsfa", HybridCSFA(n=6)),
-                                            ("fa", FireflyAlgorithm(n=6))])
+@pytest.mark.parametrize(
+    "f,n_obj", CASES + [("infeasible first", 1)], ids=["one objective", "two objectives", "infeasible first population"]
+)
+@pytest.mark.parametrize(
+    "name,algorithm", [("cs", CuckooSearch(n=6)), ("hcsfa", HybridCSFA(n=6)), ("fa", FireflyAlgorithm(n=6))]
+)
 def test_every_evaluated_population_matches_the_documented_algorithm(f, n_obj, name, algorithm):
     generations = 4  # > 1: the decay of alpha and the moving best are exercised
     mine, theirs = (InfeasibleFirst(), InfeasibleFirst()) if f == "infeasible first" else (f, f)
@@ -195,7 +207,9 @@ def test_mantegna_sigma_and_levy_steps_follow_the_formula():
     assert mantegna_sigma(1.5) == pytest.approx(SIGMA, rel=1e-15)
     assert SIGMA == pytest.approx(0.696575, abs=1e-6)  # the value quoted by Yang's codes (0.6966)
     for b in (1.0, 1.3, 1.9):
-        s = (math.gamma(1 + b) * math.sin(math.pi * b / 2) / (math.gamma((1 + b) / 2) * b * 2 ** ((b - 1) / 2))) ** (1 / b)
+        s = (math.gamma(1 + b) * math.sin(math.pi * b / 2) / (math.gamma((1 + b) / 2) * b * 2 ** ((b - 1) / 2))) ** (
+            1 / b
+        )
         assert mantegna_sigma(b) == pytest.approx(s, rel=1e-15)
     assert mantegna_sigma(1.0) == pytest.approx(1.0, rel=1e-15)  # beta = 1: Cauchy steps, sigma = 1
     rng = np.random.default_rng(9)
@@ -206,39 +220,62 @@ def test_mantegna_sigma_and_levy_steps_follow_the_formula():
 def test_default_parameters_are_the_papers_and_yangs():
     cs, fa, hy = CuckooSearch(), FireflyAlgorithm(), HybridCSFA()
     assert (cs.n, cs.pa, cs.beta, cs.step_scale) == (25, 0.25, 1.5, 0.01)
-    assert (fa.n, fa.alpha, fa.gamma, fa.beta0, fa.beta_min, fa.alpha_decay, fa.walk_unattracted) == \
-        (40, 0.5, 1.0, 1.0, 0.2, 0.97, True)
-    assert (hy.n, hy.pa, hy.alpha, hy.gamma, hy.beta0, hy.beta_min, hy.alpha_decay, hy.beta, hy.step_scale) == \
-        (25, 0.25, 0.5, 1.0, 1.0, 0.2, 0.97, 1.5, 0.01)
+    assert (fa.n, fa.alpha, fa.gamma, fa.beta0, fa.beta_min, fa.alpha_decay, fa.walk_unattracted) == (
+        40,
+        0.5,
+        1.0,
+        1.0,
+        0.2,
+        0.97,
+        True,
+    )
+    assert (hy.n, hy.pa, hy.alpha, hy.gamma, hy.beta0, hy.beta_min, hy.alpha_decay, hy.beta, hy.step_scale) == (
+        25,
+        0.25,
+        0.5,
+        1.0,
+        1.0,
+        0.2,
+        0.97,
+        1.5,
+        0.01,
+    )
     assert (cs.name, fa.name, hy.name) == ("cs", "fa", "hcsfa")
 
 
-@pytest.mark.parametrize("make,match", [
-    (lambda: CuckooSearch(n=1), "n must be >= 2, got 1"),
-    (lambda: CuckooSearch(pa=-0.01), r"pa must be a finite number in \[0, 1\], got -0.01"),
-    (lambda: CuckooSearch(pa=1.01), r"pa must be a finite number in \[0, 1\], got 1.01"),
-    (lambda: CuckooSearch(beta=0.0), r"beta must be a finite number in \(0, 2\), got 0.0"),
-    (lambda: CuckooSearch(beta=2.0), r"beta must be a finite number in \(0, 2\), got 2.0"),
-    (lambda: HybridCSFA(n=1), "n must be >= 2, got 1"),
-    (lambda: HybridCSFA(alpha_decay=0.0), r"alpha_decay must be in \(0, 1\]"),
-    (lambda: HybridCSFA(alpha_decay=1.01), r"alpha_decay must be in \(0, 1\]"),
-    (lambda: FireflyAlgorithm(n=1), "n must be >= 2, got 1"),
-    (lambda: FireflyAlgorithm(alpha_decay=0.0), r"alpha_decay must be in \(0, 1\]"),
-    (lambda: FireflyAlgorithm(alpha_decay=1.01), r"alpha_decay must be in \(0, 1\]"),
-    (lambda: FireflyAlgorithm(alpha=-0.5), "alpha, gamma and beta_min must be >= 0"),   # each one alone
-    (lambda: FireflyAlgorithm(gamma=-1.0), "alpha, gamma and beta_min must be >= 0"),
-    (lambda: HybridCSFA(beta_min=-0.1), "alpha, gamma and beta_min must be >= 0"),
-    (lambda: CuckooSearch(step_scale=0.0), r"step_scale must be a finite number in \(0, inf\], got 0.0"),
-    (lambda: CuckooSearch(step_scale=-1), r"step_scale must be a finite number in \(0, inf\], got -1.0"),
-])
+@pytest.mark.parametrize(
+    "make,match",
+    [
+        (lambda: CuckooSearch(n=1), "n must be >= 2, got 1"),
+        (lambda: CuckooSearch(pa=-0.01), r"pa must be a finite number in \[0, 1\], got -0.01"),
+        (lambda: CuckooSearch(pa=1.01), r"pa must be a finite number in \[0, 1\], got 1.01"),
+        (lambda: CuckooSearch(beta=0.0), r"beta must be a finite number in \(0, 2\), got 0.0"),
+        (lambda: CuckooSearch(beta=2.0), r"beta must be a finite number in \(0, 2\), got 2.0"),
+        (lambda: HybridCSFA(n=1), "n must be >= 2, got 1"),
+        (lambda: HybridCSFA(alpha_decay=0.0), r"alpha_decay must be in \(0, 1\]"),
+        (lambda: HybridCSFA(alpha_decay=1.01), r"alpha_decay must be in \(0, 1\]"),
+        (lambda: FireflyAlgorithm(n=1), "n must be >= 2, got 1"),
+        (lambda: FireflyAlgorithm(alpha_decay=0.0), r"alpha_decay must be in \(0, 1\]"),
+        (lambda: FireflyAlgorithm(alpha_decay=1.01), r"alpha_decay must be in \(0, 1\]"),
+        (lambda: FireflyAlgorithm(alpha=-0.5), "alpha, gamma and beta_min must be >= 0"),  # each one alone
+        (lambda: FireflyAlgorithm(gamma=-1.0), "alpha, gamma and beta_min must be >= 0"),
+        (lambda: HybridCSFA(beta_min=-0.1), "alpha, gamma and beta_min must be >= 0"),
+        (lambda: CuckooSearch(step_scale=0.0), r"step_scale must be a finite number in \(0, inf\], got 0.0"),
+        (lambda: CuckooSearch(step_scale=-1), r"step_scale must be a finite number in \(0, inf\], got -1.0"),
+    ],
+)
 def test_bad_parameters_are_refused(make, match):
     with pytest.raises(ValueError, match=f"^{match}$"):
         make()
 
 
 def test_parameters_on_the_edges_are_accepted():
-    for a in (CuckooSearch(n=2, pa=0.0, beta=1.99), CuckooSearch(pa=1.0, beta=0.01), HybridCSFA(n=2, alpha_decay=1.0),
-              FireflyAlgorithm(n=2, alpha_decay=1.0)):
+    for a in (
+        CuckooSearch(n=2, pa=0.0, beta=1.99),
+        CuckooSearch(pa=1.0, beta=0.01),
+        HybridCSFA(n=2, alpha_decay=1.0),
+        FireflyAlgorithm(n=2, alpha_decay=1.0),
+    ):
         assert a.n in (2, 25)
 
 
@@ -257,7 +294,9 @@ def test_fa_without_the_random_walk_leaves_the_brightest_in_place():
     assert np.max(np.abs(moved[b] - U[b])) > 1e-3
 
 
-@pytest.mark.parametrize("name,algorithm", [("fa", FireflyAlgorithm(n=6, gamma=3.0)), ("hcsfa", HybridCSFA(n=6, gamma=3.0))])
+@pytest.mark.parametrize(
+    "name,algorithm", [("fa", FireflyAlgorithm(n=6, gamma=3.0)), ("hcsfa", HybridCSFA(n=6, gamma=3.0))]
+)
 def test_the_absorption_coefficient_reaches_the_move(name, algorithm):
     res, calls = library_run(bowl, 1, algorithm, 6, 2, seed=4)
     ref = Reference(bowl, 6, 3, seed=4, gamma=3.0).run(name, 2)
@@ -271,6 +310,7 @@ def test_hybrid_passes_its_cs_parameters_on():
 
 
 # --- firefly_move's defaults and its argument checks, by hand ---
+
 
 def test_firefly_move_defaults_are_yangs_parameters_by_hand():
     """One firefly at 0.2 moved toward a brighter one at 0.7, noise 0.5 (no random term):
@@ -302,13 +342,15 @@ def test_firefly_move_walks_only_when_asked_and_needs_noise_for_each_walk():
     with pytest.raises(IndexError, match=r"^the random walk of firefly i uses noise\[i, i\]: it needs k >= n$"):
         firefly_move(U, A, M, noise, alpha=0.4)
     # (numpy types other than float64 are read as numbers: long double noise is converted)
-    got = firefly_move(U, A, M, noise.astype(np.longdouble), alpha=0.4, beta0=beta0, beta_min=beta0,
-                       walk_unattracted=False)
+    got = firefly_move(
+        U, A, M, noise.astype(np.longdouble), alpha=0.4, beta0=beta0, beta_min=beta0, walk_unattracted=False
+    )
     np.testing.assert_allclose(got[:, 0], [0.6, 0.7, 0.6, 0.4], rtol=1e-15)
 
 
-@pytest.mark.parametrize("name,algorithm", [("cs", CuckooSearch(n=6, step_scale=0.05)),
-                                            ("hcsfa", HybridCSFA(n=6, step_scale=0.05))])
+@pytest.mark.parametrize(
+    "name,algorithm", [("cs", CuckooSearch(n=6, step_scale=0.05)), ("hcsfa", HybridCSFA(n=6, step_scale=0.05))]
+)
 def test_the_step_size_reaches_the_levy_eggs(name, algorithm):
     res, calls = library_run(bowl, 1, algorithm, 6, 2, seed=5)
     ref = Reference(bowl, 6, 3, seed=5, step=0.05).run(name, 2)
@@ -364,9 +406,11 @@ def test_firefly_step_defaults_and_its_draws_by_hand():
     draws = np.random.default_rng(6).random((3, 1))
     alpha = 0.3
     beta = lambda r2: 0.8 * math.exp(-r2) + 0.2  # noqa: E731
-    want = [0.2 + beta(0.25) * 0.5 + alpha * (draws[0, 0] - 0.5),
-            0.5 + alpha * (draws[1, 0] - 0.5),
-            0.9 + beta(0.36) * (0.3 - 0.9) + alpha * (draws[2, 0] - 0.5)]
+    want = [
+        0.2 + beta(0.25) * 0.5 + alpha * (draws[0, 0] - 0.5),
+        0.5 + alpha * (draws[1, 0] - 0.5),
+        0.9 + beta(0.36) * (0.3 - 0.9) + alpha * (draws[2, 0] - 0.5),
+    ]
     got = firefly_step(U, A, M, np.random.default_rng(6), alpha)
     np.testing.assert_allclose(got[:, 0], np.clip(want, 0, 1), rtol=0, atol=1e-15)
 
@@ -390,10 +434,10 @@ def test_firefly_step_takes_the_given_order_and_converts_long_double_positions()
     e = e + beta((0.7 - e) ** 2) * (0.7 - e) + alpha * (d[1] - 0.5)  # then toward 0
     got = firefly_step(U, A, M, np.random.default_rng(8), alpha, order=[1, 0])
     assert got[0, 0] == pytest.approx(e, abs=1e-15)
-    got = firefly_step(U.astype(np.longdouble), A.astype(np.longdouble), M, np.random.default_rng(8), alpha,
-                       order=[1, 0])
+    got = firefly_step(
+        U.astype(np.longdouble), A.astype(np.longdouble), M, np.random.default_rng(8), alpha, order=[1, 0]
+    )
     assert got[0, 0] == pytest.approx(e, abs=1e-15)
     noise = np.full((1, 2, 1), 0.5)
     want = firefly_move(U, A, M, noise, alpha)
-    np.testing.assert_array_equal(firefly_move(U.astype(np.longdouble), A.astype(np.longdouble), M, noise, alpha),
-                                  want)
+    np.testing.assert_array_equal(firefly_move(U.astype(np.longdouble), A.astype(np.longdouble), M, noise, alpha), want)

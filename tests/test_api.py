@@ -1,4 +1,5 @@
 """The evaluation API's contract: names, shapes, input checks, inf (never NaN)."""
+
 import subprocess
 import sys
 
@@ -10,10 +11,38 @@ from fourbar import benchmark
 
 
 def test_names_in_the_briefs_order():
-    assert fourbar.DESIGN_VARIABLES == ("L1", "L2", "L3", "L4", "alpha1", "alpha2", "alpha3",
-                                        "m1", "m2", "m3", "J1", "J2", "J3", "d1", "d2", "d3")
-    assert fourbar.RESPONSES == ("X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4",
-                                 "M1", "F_shx", "F_shy", "M_sh")
+    assert fourbar.DESIGN_VARIABLES == (
+        "L1",
+        "L2",
+        "L3",
+        "L4",
+        "alpha1",
+        "alpha2",
+        "alpha3",
+        "m1",
+        "m2",
+        "m3",
+        "J1",
+        "J2",
+        "J3",
+        "d1",
+        "d2",
+        "d3",
+    )
+    assert fourbar.RESPONSES == (
+        "X_O1",
+        "Y_O1",
+        "X_O2",
+        "Y_O2",
+        "X_O3",
+        "Y_O3",
+        "X_O4",
+        "Y_O4",
+        "M1",
+        "F_shx",
+        "F_shy",
+        "M_sh",
+    )
 
 
 def test_benchmark_b1_is_uniform_steel_bars():
@@ -47,12 +76,15 @@ def test_objective_is_papers_eq_51():
     np.testing.assert_allclose(F, want, rtol=1e-13)
 
 
-@pytest.mark.parametrize("bad, error, match", [
-    ({"L1": 0.1}, ValueError, "missing design variable"),
-    ({**benchmark.original(), "L5": 1.0}, ValueError, "unknown design variable"),
-    ({**benchmark.original(), "m2": "heavy"}, TypeError, "m2 must be a real number"),
-    ([1.0] * 15, ValueError, r"\(16,\)"),
-])
+@pytest.mark.parametrize(
+    "bad, error, match",
+    [
+        ({"L1": 0.1}, ValueError, "missing design variable"),
+        ({**benchmark.original(), "L5": 1.0}, ValueError, "unknown design variable"),
+        ({**benchmark.original(), "m2": "heavy"}, TypeError, "m2 must be a real number"),
+        ([1.0] * 15, ValueError, r"\(16,\)"),
+    ],
+)
 def test_malformed_designs_are_value_or_type_errors_not_infeasible(bad, error, match):
     # a programming error must not be swallowed by `except InfeasibleDesign`
     for call in (fourbar.responses, fourbar.objectives):
@@ -61,13 +93,16 @@ def test_malformed_designs_are_value_or_type_errors_not_infeasible(bad, error, m
         assert not isinstance(info.value, fourbar.InfeasibleDesign)
 
 
-@pytest.mark.parametrize("bad, match", [
-    ({**benchmark.original(), "J1": float("nan")}, "J1 = nan is not a finite"),
-    ({**benchmark.original(), "m1": -1.0}, "m1 = -1.0 kg must be positive"),
-    ({**benchmark.original(), "L2": 0.0}, "L2 = 0.0 m must be positive"),
-    ({**benchmark.original(), "d3": -0.1}, "d3 = -0.1 m must be non-negative"),
-    ({**benchmark.original(), "L1": 0.3}, "cannot be assembled over a whole revolution: at theta1 = 0 deg"),
-])
+@pytest.mark.parametrize(
+    "bad, match",
+    [
+        ({**benchmark.original(), "J1": float("nan")}, "J1 = nan is not a finite"),
+        ({**benchmark.original(), "m1": -1.0}, "m1 = -1.0 kg must be positive"),
+        ({**benchmark.original(), "L2": 0.0}, "L2 = 0.0 m must be positive"),
+        ({**benchmark.original(), "d3": -0.1}, "d3 = -0.1 m must be non-negative"),
+        ({**benchmark.original(), "L1": 0.3}, "cannot be assembled over a whole revolution: at theta1 = 0 deg"),
+    ],
+)
 def test_bad_designs_raise_with_reason(bad, match):
     with pytest.raises(fourbar.InfeasibleDesign, match=match):
         fourbar.responses(bad)
@@ -76,9 +111,9 @@ def test_bad_designs_raise_with_reason(bad, match):
 
 def test_objectives_inf_rows_never_nan():
     X = np.tile(benchmark.ORIGINAL, (6, 1))
-    X[1, 0] = 0.3          # cannot be assembled
-    X[2, 8] = np.nan       # NaN mass
-    X[3, 11] = -1.0        # negative inertia
+    X[1, 0] = 0.3  # cannot be assembled
+    X[2, 8] = np.nan  # NaN mass
+    X[3, 11] = -1.0  # negative inertia
     X[4, 5] = np.inf
     F = fourbar.objectives(X)
     assert not np.isnan(F).any()
@@ -94,6 +129,7 @@ def test_objectives_rejects_bad_shapes():
 def test_same_input_same_bits():
     rng = np.random.default_rng(0)
     from tests.conftest import random_designs
+
     X = random_designs(rng, 500, "b1-wide")
     assert np.array_equal(fourbar.objectives(X), fourbar.objectives(X.copy()), equal_nan=True)
 
@@ -117,16 +153,19 @@ def test_objectives_and_responses_accept_the_same_designs():
     assert fourbar.objectives(np.ones((0, 16))).shape == (0, 12)
 
 
-@pytest.mark.parametrize("bad, error, match", [
-    ([None] * 16, TypeError, "L1 must be a real number, got None"),
-    (np.ones(16, dtype=bool), TypeError, "booleans are not designs"),
-    (np.ones((2, 16), dtype=complex), TypeError, "real numbers"),
-    ([["0.1"] * 16], TypeError, "real numbers"),
-    ([[1.0] * 16, [1.0] * 15], ValueError, r"shape \(n, 16\) or \(16,\)"),
-    (np.zeros((2, 3, 16)), ValueError, r"got \(2, 3, 16\)"),
-    (np.zeros(15), ValueError, r"shape \(n, 16\) or \(16,\), got \(15,\)"),
-    (3.0, TypeError, "array of shape"),
-])
+@pytest.mark.parametrize(
+    "bad, error, match",
+    [
+        ([None] * 16, TypeError, "L1 must be a real number, got None"),
+        (np.ones(16, dtype=bool), TypeError, "booleans are not designs"),
+        (np.ones((2, 16), dtype=complex), TypeError, "real numbers"),
+        ([["0.1"] * 16], TypeError, "real numbers"),
+        ([[1.0] * 16, [1.0] * 15], ValueError, r"shape \(n, 16\) or \(16,\)"),
+        (np.zeros((2, 3, 16)), ValueError, r"got \(2, 3, 16\)"),
+        (np.zeros(15), ValueError, r"shape \(n, 16\) or \(16,\), got \(15,\)"),
+        (3.0, TypeError, "array of shape"),
+    ],
+)
 def test_objectives_refuses_what_is_not_a_design(bad, error, match):
     with pytest.raises(error, match=match):
         fourbar.objectives(bad)

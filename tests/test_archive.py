@@ -1,4 +1,5 @@
 """The non-dominated archive: exact while under its cap, bounded and still sound above it."""
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -122,9 +123,9 @@ def test_large_batches_are_chunked_and_still_exact():
 def test_dominated_members_leave_and_equal_vectors_are_kept_once():
     arch = ParetoArchive(2, 1, cap=None)
     assert arch.add([[0], [1]], [[1, 3], [3, 1]]) == 2
-    assert arch.add([[2]], [[1, 3]]) == 0          # equal to a member: not added
-    assert arch.add([[3]], [[2, 2]]) == 1          # incomparable: added
-    assert arch.add([[4]], [[1, 1]]) == 1          # dominates all three
+    assert arch.add([[2]], [[1, 3]]) == 0  # equal to a member: not added
+    assert arch.add([[3]], [[2, 2]]) == 1  # incomparable: added
+    assert arch.add([[4]], [[1, 1]]) == 1  # dominates all three
     assert arch.F.tolist() == [[1, 1]] and arch.X.tolist() == [[4]]
     assert arch.add([[5]], [[np.nan, 0]]) == 0 and len(arch) == 1
 

@@ -1,6 +1,7 @@
 """The archive's reference rules by hand: NSGA-II's crowding distance and the non-dominated
 mask (fourbar.archive.crowding_distance, nondominated_mask), the definitions the archive's
 pruning and its exactness are tested against."""
+
 import numpy as np
 import pytest
 
@@ -95,12 +96,13 @@ def test_discarded_counts_every_pruning():
 def test_pruning_a_front_with_many_ties_follows_the_rule():
     # the 91 integer points of i + j + k = 12 (mutually non-dominated), each objective taking
     # 13 values: the order of tied members decides the crowding ends and the pruning
-    from fourbar.archive import ParetoArchive
     from test_archive import _reference_archive
+
+    from fourbar.archive import ParetoArchive
 
     pts = np.array([(i, j, 12 - i - j) for i in range(13) for j in range(13 - i)], dtype=float)
     pts = pts[np.random.default_rng(4).permutation(len(pts))]
-    batches = [pts[s:s + 20] for s in range(0, len(pts), 20)]
+    batches = [pts[s : s + 20] for s in range(0, len(pts), 20)]
     arch = ParetoArchive(3, 1, cap=30)
     for F in batches:
         arch.add(np.zeros((len(F), 1)), F)
@@ -116,8 +118,9 @@ def _front(n, m, rng):
 def test_a_pruned_archive_that_outgrows_its_buffers_keeps_following_the_rule():
     # cap 100: the first offer (150) grows the buffers and is pruned (the per-objective
     # orders start); the second (200 at once, two chunks) grows them again with the orders
-    from fourbar.archive import ParetoArchive
     from test_archive import _reference_archive
+
+    from fourbar.archive import ParetoArchive
 
     rng = np.random.default_rng(9)
     batches = [_front(150, 3, rng), _front(200, 3, rng), _front(40, 3, rng)]

@@ -6,6 +6,7 @@ own per-sample assembly test and loop closure (derived by derive/), the law of
 cosines by hand, and the geometric fact that a dyad of reach L2 + L3 cannot span
 a distance L1 + L4 > L2 + L3.
 """
+
 import math
 
 import numpy as np
@@ -25,7 +26,7 @@ unit = st.floats(0.0, 1.0)
 
 
 @st.composite
-def turning(draw, double_crank=st.booleans(), gap=1e-3):
+def turning(draw, double_crank=st.booleans(), gap=1e-3):  # noqa: B008 (a strategy, drawn below)
     """Lengths (m) whose crank turns: |L2 - L3| and L2 + L3 at least ``gap`` inside."""
     short = 0.02 + 0.2 * draw(unit)
     ground = short + 0.05 + 0.9 * draw(unit)
@@ -57,9 +58,12 @@ def grid_resolves(L, n=N_DENSE):
     L1, L2, L3, L4 = L
     r = lambda t: math.sqrt(L1**2 + L4**2 - 2 * L1 * L4 * math.cos(t))  # noqa: E731
     near0, nearpi = r(math.pi / n), r(math.pi - math.pi / n)
-    return (margin(L) > 1e-9 and min(abs(near0 - abs(L2 - L3)), abs(nearpi - L2 - L3)) > 1e-9
-            and (abs(L2 - L3) < near0) == (abs(L2 - L3) < abs(L4 - L1))
-            and (nearpi < L2 + L3) == (L1 + L4 < L2 + L3))
+    return (
+        margin(L) > 1e-9
+        and min(abs(near0 - abs(L2 - L3)), abs(nearpi - L2 - L3)) > 1e-9
+        and (abs(L2 - L3) < near0) == (abs(L2 - L3) < abs(L4 - L1))
+        and (nearpi < L2 + L3) == (L1 + L4 < L2 + L3)
+    )
 
 
 def kernel_turns(x, n=N_DENSE):
@@ -222,8 +226,7 @@ def test_min_transmission_angle_constraint():
     worst = math.degrees(math.acos((0.4**2 + 0.3**2 - 0.25**2) / (2 * 0.4 * 0.3)))  # 38.62 deg
     assert np.all(np.isfinite(fourbar.objectives(ORIGINAL, min_transmission_angle=worst - 1e-6)))
     assert np.all(np.isinf(fourbar.objectives(ORIGINAL, min_transmission_angle=worst + 1e-6)))
-    assert np.array_equal(fourbar.objectives(ORIGINAL, min_transmission_angle=0),
-                          fourbar.objectives(ORIGINAL))
+    assert np.array_equal(fourbar.objectives(ORIGINAL, min_transmission_angle=0), fourbar.objectives(ORIGINAL))
     with pytest.raises(fourbar.InfeasibleDesign, match="transmission angle must stay within \\[40, 140\\]"):
         fourbar.responses(ORIGINAL, min_transmission_angle=40)
     fourbar.responses(ORIGINAL, min_transmission_angle=38)

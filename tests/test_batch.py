@@ -8,6 +8,7 @@ the population around it (the serial and the parallel branch of the kernel) nor
 on the thread count; those tests compare the kernel with itself under a change
 that must not matter, never with values it produced as the expected ones.
 """
+
 import subprocess
 import sys
 from pathlib import Path
@@ -40,8 +41,7 @@ def probes():
     """Designs of every kind: feasible B1 and B1-wide ones, some that cannot be
     assembled, and rows that are not physical (NaN, a negative mass, a zero length)."""
     rng = np.random.default_rng(141)
-    X = np.vstack([fourbar.benchmark.ORIGINAL, random_designs(rng, 9, "b1"),
-                   random_designs(rng, 10, "b1-wide")])
+    X = np.vstack([fourbar.benchmark.ORIGINAL, random_designs(rng, 9, "b1"), random_designs(rng, 10, "b1-wide")])
     bad = X[:3].copy()
     bad[0, 4] = np.nan
     bad[1, 8] = -0.1
@@ -85,11 +85,9 @@ def test_a_design_has_the_same_bits_in_any_block_and_lane(probes):
     alone = np.vstack([kernel(x[None, :]) for x in probes])
     assert np.isinf(alone).any() and np.isfinite(alone).any()
     big = batch.PARALLEL_MIN_SAMPLES // 201 + 2 * batch.BLOCK
-    for offset, after in [(0, 0), (1, 2), (3, 0), (batch.BLOCK - 1, 5), (batch.BLOCK + 2, 1),
-                          (17, big)]:
-        X = np.vstack([random_designs(rng, offset, "b1-wide"), probes,
-                       random_designs(rng, after, "b1-wide")])
-        np.testing.assert_array_equal(kernel(X)[offset:offset + len(probes)], alone)
+    for offset, after in [(0, 0), (1, 2), (3, 0), (batch.BLOCK - 1, 5), (batch.BLOCK + 2, 1), (17, big)]:
+        X = np.vstack([random_designs(rng, offset, "b1-wide"), probes, random_designs(rng, after, "b1-wide")])
+        np.testing.assert_array_equal(kernel(X)[offset : offset + len(probes)], alone)
     # through the library: each probe alone and in the population
     F = fourbar.objectives(probes)
     for x, f in zip(probes, F):
@@ -100,8 +98,7 @@ def test_every_block_width_gives_the_same_bits(probes):
     """The narrow blocks (the rest of a population after its full blocks, a lone
     design) against the full block, design by design: the same bits, inf where inf."""
     rng = np.random.default_rng(145)
-    X = np.ascontiguousarray(np.vstack([probes, random_designs(rng, 500, "b1-wide"),
-                                        random_designs(rng, 300, "b1")]))
+    X = np.ascontiguousarray(np.vstack([probes, random_designs(rng, 500, "b1-wide"), random_designs(rng, 300, "b1")]))
     _, _, c1, s1, omega = GRID
     full = np.full((len(X), 12), np.nan)
     for k0 in range(0, len(X), batch.BLOCK):
@@ -141,21 +138,26 @@ def _cpu_flags():
         text = Path("/proc/cpuinfo").read_text()
     except OSError:
         return set()
-    return set(next((l.split(":", 1)[1].split() for l in text.splitlines()
-                     if l.startswith("flags")), []))
+    return set(next((l.split(":", 1)[1].split() for l in text.splitlines() if l.startswith("flags")), []))
 
 
-@pytest.mark.skipif("avx2" not in _cpu_flags() or "fma" not in _cpu_flags(),
-                    reason="needs an x86 CPU with AVX2 and FMA")
+@pytest.mark.skipif(
+    "avx2" not in _cpu_flags() or "fma" not in _cpu_flags(), reason="needs an x86 CPU with AVX2 and FMA"
+)
 def test_the_hot_loop_is_packed_vector_code():
     """The disassembly of the batch kernel's sample loop: packed FMA, division and
     square root (tools/inspect_vectorisation.py), and no scalar arithmetic."""
     # the environment as conftest leaves it: its PYTHONPATH maps the checkout's src/ and
     # generated/ (src/ alone has no fourbar.generated when the package is not installed editable)
-    r = subprocess.run([sys.executable, str(ROOT / "tools" / "inspect_vectorisation.py"), "--json"],
-                       capture_output=True, text=True, timeout=600)
+    r = subprocess.run(
+        [sys.executable, str(ROOT / "tools" / "inspect_vectorisation.py"), "--json"],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert r.returncode == 0, r.stderr
     import json
+
     counts = json.loads(r.stdout)["batch"]["counts"]
     wide = "zmm" if "avx512f" in _cpu_flags() else "ymm"
     for kind in ("fma", "mul", "div", "sqrt"):

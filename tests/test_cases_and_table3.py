@@ -4,6 +4,7 @@ Expected values are written here literally from ``docs/conventions.md`` (Respons
 the response order; Objective: the cases) and the paper's Table 3 layout, and recomputed from
 the Newton-Euler oracle; nothing is read from the code under test.
 """
+
 import csv
 import json
 
@@ -11,12 +12,27 @@ import numpy as np
 import pytest
 
 from fourbar.io import UsageError
-
 from tests.experiments_api import CASES, builtin, case_problem, reproduce, run_optimization
 from tests.reference import newton_euler
 
-DESIGN_VARIABLES = ["L1", "L2", "L3", "L4", "alpha1", "alpha2", "alpha3", "m1", "m2", "m3", "J1", "J2", "J3",
-                    "d1", "d2", "d3"]  # docs/conventions.md, the paper's eq. 50
+DESIGN_VARIABLES = [
+    "L1",
+    "L2",
+    "L3",
+    "L4",
+    "alpha1",
+    "alpha2",
+    "alpha3",
+    "m1",
+    "m2",
+    "m3",
+    "J1",
+    "J2",
+    "J3",
+    "d1",
+    "d2",
+    "d3",
+]  # docs/conventions.md, the paper's eq. 50
 
 # docs/conventions.md: "Response order wherever a vector of the 12 responses appears"
 RESPONSES = ["X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4", "M1", "F_shx", "F_shy", "M_sh"]
@@ -29,19 +45,25 @@ CASE_OBJECTIVES = {
 # The paper's Table 3: FA, CS, H-CS-FA for each case on the Table-1 bounds, then
 # H-CS-FA in Case 3 on the wide (Table-2) bounds.
 TABLE3_RUNS = [
-    ("case1-fa", 1, "fa", "b1", "Case 1 FA"), ("case1-cs", 1, "cs", "b1", "Case 1 CS"),
+    ("case1-fa", 1, "fa", "b1", "Case 1 FA"),
+    ("case1-cs", 1, "cs", "b1", "Case 1 CS"),
     ("case1-hcsfa", 1, "hcsfa", "b1", "Case 1 H-CS-FA"),
-    ("case2-fa", 2, "fa", "b1", "Case 2 FA"), ("case2-cs", 2, "cs", "b1", "Case 2 CS"),
+    ("case2-fa", 2, "fa", "b1", "Case 2 FA"),
+    ("case2-cs", 2, "cs", "b1", "Case 2 CS"),
     ("case2-hcsfa", 2, "hcsfa", "b1", "Case 2 H-CS-FA"),
-    ("case3-fa", 3, "fa", "b1", "Case 3 FA"), ("case3-cs", 3, "cs", "b1", "Case 3 CS"),
+    ("case3-fa", 3, "fa", "b1", "Case 3 FA"),
+    ("case3-cs", 3, "cs", "b1", "Case 3 CS"),
     ("case3-hcsfa", 3, "hcsfa", "b1", "Case 3 H-CS-FA"),
     ("case3-hcsfa-b1-wide", 3, "hcsfa", "b1-wide", "Case 3 H-CS-FA (wide)"),
 ]
 
 
 CERTIFICATE_KEYS = ["design_percent", "bound_percent", "gap_points"]
-CERTIFICATE_TITLES = ["certificate: design D %", "certificate: best possible at its lengths B %",
-                      "certificate: gap B - D [points]"]
+CERTIFICATE_TITLES = [
+    "certificate: design D %",
+    "certificate: best possible at its lengths B %",
+    "certificate: gap B - D [points]",
+]
 
 
 def test_the_cases_are_the_briefs():
@@ -117,8 +139,8 @@ def test_table3_md_cells_are_the_run_files_reductions(table3_folder):
     start = next(i for i, line in enumerate(lines) if line.startswith("| quantity |"))
     header = lines[start]
     assert [c.strip() for c in header.strip("|").split("|")][1:] == [h for *_, h in TABLE3_RUNS]
-    table = lines[start + 2:]
-    table = table[:table.index("")] if "" in table else table  # the first table only (more may follow)
+    table = lines[start + 2 :]
+    table = table[: table.index("")] if "" in table else table  # the first table only (more may follow)
     body = {line.split("|")[1].strip(): [c.strip() for c in line.strip("|").split("|")[1:]] for line in table}
     assert [k for k in body if k in RESPONSES] == RESPONSES
     for n in RESPONSES:
@@ -157,8 +179,9 @@ def _check_table3_csv(folder):
     results = _results(folder)
     rows = list(csv.reader((folder / "table3.csv").read_text().splitlines()))
     assert rows[0] == ["quantity"] + [f for f, *_ in TABLE3_RUNS]
-    assert [row[0] for row in rows[1:]] == (RESPONSES + [f"certificate {k}" for k in CERTIFICATE_KEYS]
-                                            + ["buildable by counterweights", "evaluations"])
+    assert [row[0] for row in rows[1:]] == (
+        RESPONSES + [f"certificate {k}" for k in CERTIFICATE_KEYS] + ["buildable by counterweights", "evaluations"]
+    )
     for row in rows[1:13]:
         for f, cell in zip(rows[0][1:], row[1:], strict=True):
             # a number (a fresh run once wrote 'np.float64(...)' here), the run file's exactly
@@ -186,9 +209,16 @@ def test_table3_csv_cells_of_resumed_runs_are_the_run_files_reductions(table3_fo
 
 
 def _fake_result(case, alg, bounds, reductions, cert, evaluations):
-    return {"case": case, "algorithm": alg, "bounds": bounds, "objective_names": CASE_OBJECTIVES[case],
-            "reduction_percent": dict(zip(RESPONSES, reductions)), "certificate": cert,
-            "evaluations": evaluations, "wall_time_s": 1.234}
+    return {
+        "case": case,
+        "algorithm": alg,
+        "bounds": bounds,
+        "objective_names": CASE_OBJECTIVES[case],
+        "reduction_percent": dict(zip(RESPONSES, reductions)),
+        "certificate": cert,
+        "evaluations": evaluations,
+        "wall_time_s": 1.234,
+    }
 
 
 def test_table3_of_given_results_by_hand():
@@ -196,16 +226,22 @@ def test_table3_of_given_results_by_hand():
 
     red1 = [10.0 + k + 0.00049 for k in range(12)]
     red3 = [-5.5, None] + [np.float64(1.0 / 3.0)] * 10
-    results = [("case1-fa", _fake_result(1, "fa", "b1", red1, {"design_percent": 10.0, "bound_percent": 12.5,
-                                                               "gap_points": 2.5}, 20040)),
-               ("case3-hcsfa-b1-wide", _fake_result(3, "hcsfa", "b1-wide", red3, None, 25025))]
+    results = [
+        (
+            "case1-fa",
+            _fake_result(
+                1, "fa", "b1", red1, {"design_percent": 10.0, "bound_percent": 12.5, "gap_points": 2.5}, 20040
+            ),
+        ),
+        ("case3-hcsfa-b1-wide", _fake_result(3, "hcsfa", "b1-wide", red3, None, 25025)),
+    ]
     md, text = table3(results)
     lines = md.splitlines()
     assert lines[0] == "# Percentage decrease relative to the original design (B1)"
     assert "| quantity | Case 1 FA | Case 3 H-CS-FA (wide) |" in lines
-    assert "| X_O1 | **10.000** | -5.500 |" in lines          # bold: minimised by case 1 only
+    assert "| X_O1 | **10.000** | -5.500 |" in lines  # bold: minimised by case 1 only
     assert "| Y_O1 | **11.000** | n/a |" in lines
-    assert "| M1 | 18.000 | 0.333 |" in lines                  # case 2's objective, minimised by neither
+    assert "| M1 | 18.000 | 0.333 |" in lines  # case 2's objective, minimised by neither
     assert "| F_shx | 19.000 | **0.333** |" in lines
     assert "| certificate: design D % | 10.000 | n/a |" in lines
     assert "| certificate: best possible at its lengths B % | 12.500 | n/a |" in lines
@@ -217,9 +253,13 @@ def test_table3_of_given_results_by_hand():
     assert rows[1] == ["X_O1", repr(10.00049), "-5.5"]
     assert rows[2] == ["Y_O1", repr(11.00049), ""]
     assert rows[10] == ["F_shx", repr(19.00049), repr(1.0 / 3.0)]
-    assert rows[13:] == [["certificate design_percent", "10.0", ""], ["certificate bound_percent", "12.5", ""],
-                         ["certificate gap_points", "2.5", ""], ["buildable by counterweights", "n/a", "n/a"],
-                         ["evaluations", "20040", "25025"]]
+    assert rows[13:] == [
+        ["certificate design_percent", "10.0", ""],
+        ["certificate bound_percent", "12.5", ""],
+        ["certificate gap_points", "2.5", ""],
+        ["buildable by counterweights", "n/a", "n/a"],
+        ["evaluations", "20040", "25025"],
+    ]
 
 
 def test_reproduce_runs_are_the_papers_columns():
@@ -236,15 +276,17 @@ def test_reproduce_resumes_only_runs_with_the_same_settings(table3_folder, tmp_p
     stamp = lambda f: (out / f / "result.json").stat().st_mtime_ns
     before = {f: stamp(f) for f, *_ in TABLE3_RUNS}
     edited = json.loads((out / "case2-cs" / "result.json").read_text())
-    edited["seed"] = 3                       # another run's file: not this study's
+    edited["seed"] = 3  # another run's file: not this study's
     (out / "case2-cs" / "result.json").write_text(json.dumps(edited))
-    (out / "case3-fa" / "result.json").write_text("{")           # damaged: not trusted
-    (out / "case1-hcsfa" / "result.json").unlink()               # missing
+    (out / "case3-fa" / "result.json").write_text("{")  # damaged: not trusted
+    (out / "case1-hcsfa" / "result.json").unlink()  # missing
     capsys.readouterr()
     with pytest.raises(UsageError, match="case2-cs holds another run .*seed 3.*--force"):
         reproduce(out, seed=2, iterations=3, figures=False, quiet=False)  # refused: another run is there
-    assert {f for f, *_ in TABLE3_RUNS if (out / f / "result.json").exists() and stamp(f) != before.get(f)} \
-        == {"case2-cs", "case3-fa"}  # the two edited by hand above, nothing run
+    assert {f for f, *_ in TABLE3_RUNS if (out / f / "result.json").exists() and stamp(f) != before.get(f)} == {
+        "case2-cs",
+        "case3-fa",
+    }  # the two edited by hand above, nothing run
     reproduce(out, seed=2, iterations=3, figures=False, quiet=False, force=True)  # --force replaces it
     rerun = {f for f, *_ in TABLE3_RUNS if stamp(f) != before.get(f)}
     assert rerun == {"case2-cs", "case3-fa", "case1-hcsfa"}
@@ -252,7 +294,8 @@ def test_reproduce_resumes_only_runs_with_the_same_settings(table3_folder, tmp_p
     for f in rerun:
         r = json.loads((out / f / "result.json").read_text())
         assert r["seed"] == 2 and r == json.loads((table3_folder / f / "result.json").read_text()) | {
-            k: r[k] for k in ("wall_time_s", "archive_time_s", "run_time_s") if k in r}
+            k: r[k] for k in ("wall_time_s", "archive_time_s", "run_time_s") if k in r
+        }
     fresh = tmp_path / "a" / "b"
     reproduce(fresh, seed=2, evaluations=45, figures=False)  # a budget instead of generations
     r = json.loads((fresh / "case1-fa" / "result.json").read_text())
@@ -265,31 +308,41 @@ def test_table3_caption_buildable_row_and_peak_table_by_hand():
 
     red = [1.0] * 12
     ok = _fake_result(1, "fa", "b1", red, None, 100) | {"buildability": {"buildable": True, "links": {}}}
-    no = _fake_result(3, "cs", "b1", red, None, 100) | {"buildability": {
-        "buildable": False, "ground_length_changed": True,
-        "links": {"link 1": {"why": []}, "link 2": {"why": ["mass", "inertia"]}}}}
+    no = _fake_result(3, "cs", "b1", red, None, 100) | {
+        "buildability": {
+            "buildable": False,
+            "ground_length_changed": True,
+            "links": {"link 1": {"why": []}, "link 2": {"why": ["mass", "inertia"]}},
+        }
+    }
     peaks = {n: {"peak": 12.3456 * (j + 1)} for j, n in enumerate(RESPONSES)}
     ok |= {"original_measures": peaks, "measures": {n: {"peak": 1.23456} for n in RESPONSES}}
     md, text = table3([("case1-fa", ok), ("case3-cs", no)])
     lines = md.splitlines()
-    assert lines[2] == ("Bold: the quantities the run's case minimises. Runs by `fourbar reproduce`. "
-                        "Certificate rows: the design's smallest reduction over its case's objectives (D), "
-                        "the largest smallest reduction any mass distribution within the bounds reaches at "
-                        "the design's lengths (B, a certified bound), and B - D in percentage points.")
+    assert lines[2] == (
+        "Bold: the quantities the run's case minimises. Runs by `fourbar reproduce`. "
+        "Certificate rows: the design's smallest reduction over its case's objectives (D), "
+        "the largest smallest reduction any mass distribution within the bounds reaches at "
+        "the design's lengths (B, a certified bound), and B - D in percentage points."
+    )
     assert "| buildable by counterweights | yes | no (link 2: mass, inertia; L4) |" in lines
-    assert ["buildable by counterweights", "yes", "no (link 2: mass, inertia; L4)"] in list(csv.reader(text.splitlines()))
+    assert ["buildable by counterweights", "yes", "no (link 2: mass, inertia; L4)"] in list(
+        csv.reader(text.splitlines())
+    )
     peak = lines.index("| quantity | unit | original | Case 1 FA | Case 3 CS |")
-    assert lines[peak - 2].startswith("Peak |f| over the revolution, the figure parts are sized with "
-                                      "(the reductions above are of F_j: ")
-    assert lines[peak + 2] == "| X_O1 | N | 12.35 | 1.235 | n/a |"      # 4 significant digits; no measures: n/a
-    assert lines[peak + 10] == "| M1 | N m | 111.1 | 1.235 | n/a |"    # 9 x 12.3456 = 111.1104
+    assert lines[peak - 2].startswith(
+        "Peak |f| over the revolution, the figure parts are sized with (the reductions above are of F_j: "
+    )
+    assert lines[peak + 2] == "| X_O1 | N | 12.35 | 1.235 | n/a |"  # 4 significant digits; no measures: n/a
+    assert lines[peak + 10] == "| M1 | N m | 111.1 | 1.235 | n/a |"  # 9 x 12.3456 = 111.1104
 
 
 def test_case_problem_repr_names_a_transmission_rule():
     mech = builtin("b1").replace(min_transmission_angle=30.0)
     assert repr(case_problem(mech, 3)) == (
         "CaseProblem(case=3, mechanism='B1', bounds='b1', rpm=300, min_transmission_angle=30, "
-        "objectives=['F_shx', 'F_shy', 'M_sh'])")
+        "objectives=['F_shx', 'F_shy', 'M_sh'])"
+    )
 
 
 def test_problem_with_a_transmission_rule_makes_the_original_infeasible_above_its_worst_angle():
@@ -331,11 +384,19 @@ def test_reproduce_budget_defaults_to_the_papers_500_iterations_and_names_the_ru
     import fourbar.reproduce as reproduce_module
 
     calls, wants = [], []
-    monkeypatch.setattr(reproduce_module, "run_optimization", lambda mech, case, alg, seed, **kw: calls.append(kw) or
-                        _fake_result(case, alg, mech.bounds_name, [10.0] * 12, None, 100))
+    monkeypatch.setattr(
+        reproduce_module,
+        "run_optimization",
+        lambda mech, case, alg, seed, **kw: (
+            calls.append(kw) or _fake_result(case, alg, mech.bounds_name, [10.0] * 12, None, 100)
+        ),
+    )
     real_existing = reproduce_module.existing_run
-    monkeypatch.setattr(reproduce_module, "existing_run", lambda out, want, cap, force: wants.append(want) or
-                        real_existing(out, want, cap, force))
+    monkeypatch.setattr(
+        reproduce_module,
+        "existing_run",
+        lambda out, want, cap, force: wants.append(want) or real_existing(out, want, cap, force),
+    )
     reproduce(tmp_path / "a", seed=1)
     assert {c["iterations"] for c in calls} == {500} and {c["evaluations"] for c in calls} == {None}
     assert {w["termination"]["iterations"] for w in wants} == {500}

@@ -6,6 +6,7 @@ here), from a physical law (case 3's shaking force and moment are inertial, so a
 constant crank speed they scale as omega^2: 4 x at 600 rpm against 300), and from the
 problem's own definition (1 at the original design).
 """
+
 import numpy as np
 import pytest
 
@@ -36,15 +37,17 @@ def test_slider_crank_problem_is_b2s_case_normalised_by_its_original():
     np.testing.assert_array_equal(p.original_objectives, F0)
     x = p.original_design.copy()
     x[9] *= 1.5  # J2 half as large again: another design, other reactions
-    np.testing.assert_allclose(p(x)[0], fourbar.linkage.of("slider-crank").objectives(x, **p.grid)[:7] / F0[:7],
-                               rtol=1e-12)
+    np.testing.assert_allclose(
+        p(x)[0], fourbar.linkage.of("slider-crank").objectives(x, **p.grid)[:7] / F0[:7], rtol=1e-12
+    )
     assert not np.allclose(p(x), 1.0)
 
 
 def test_case3_objectives_scale_as_the_crank_speed_squared():
     slow, fast = fourbar.problem(3), fourbar.problem(3, rpm=600)
-    np.testing.assert_allclose(fast.original_objectives[fast.indices], 4 * slow.original_objectives[slow.indices],
-                               rtol=1e-9)
+    np.testing.assert_allclose(
+        fast.original_objectives[fast.indices], 4 * slow.original_objectives[slow.indices], rtol=1e-9
+    )
     assert fast(fast.original_design).tolist() == [[1.0, 1.0, 1.0]]  # normalised at its own speed
     x = slow.original_design.copy()
     x[8] *= 1.2  # m2 20 % heavier
@@ -72,7 +75,9 @@ def test_case_problem_is_multi_objective_unless_asked():
 
 def test_an_original_with_a_zero_objective_is_refused(monkeypatch):
     monkeypatch.setattr(CaseProblem, "_objectives", lambda self, X, **grid: np.array([1.0] * 9 + [0.0, 1.0, 1.0]))
-    with pytest.raises(UsageError, match=r"^B1: the original design has a zero objective in case 3; nothing to reduce$"):
+    with pytest.raises(
+        UsageError, match=r"^B1: the original design has a zero objective in case 3; nothing to reduce$"
+    ):
         CaseProblem(builtin("b1"), 3)
     assert CaseProblem(builtin("b1"), 2).scale.tolist() == [1.0] * 9  # case 2 does not read F_shx
 
@@ -82,8 +87,9 @@ def test_problem_of_a_mechanism_file_and_the_linkage_it_says(tmp_path):
 
     b2 = builtin("b2", "slider-crank")
     path = tmp_path / "mine.toml"
-    path.write_text(mechanism_toml(b2.original, b2.bounds, b2.rpm, None, "B2 as a file", b2.spec.design_variables,
-                                   "slider-crank"))
+    path.write_text(
+        mechanism_toml(b2.original, b2.bounds, b2.rpm, None, "B2 as a file", b2.spec.design_variables, "slider-crank")
+    )
     p = fourbar.problem(3, mechanism=path)
     assert p.mechanism.linkage == "slider-crank" and p.objective_names == B2_CASES[3]
     np.testing.assert_array_equal(p.original_design, b2.original)

@@ -1,7 +1,9 @@
 """The certificate of a design at its lengths: D from the Newton-Euler oracle, B >= D."""
+
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from fourbar import mechanism
 from fourbar.certificate import mechanism_certificate

@@ -1,4 +1,5 @@
 """The suite tests the checkout it lives in, in process and in subprocesses."""
+
 import subprocess
 import sys
 from pathlib import Path

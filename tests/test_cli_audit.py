@@ -4,13 +4,13 @@ Negative, zero, huge, non-finite, wrong type, unknown names, a path that is a fo
 or a file where a folder goes; and mechanism/design files with unknown tables or keys
 (named with the closest valid name) or implausible magnitudes (a warning, one line).
 """
+
 import json
 
 import pytest
+from conftest import one_line_error, run_cli
 
 from fourbar import benchmark
-
-from conftest import one_line_error, run_cli
 
 
 @pytest.fixture
@@ -25,8 +25,13 @@ def files(tmp_path):
     (tmp_path / "b1.json").write_text(json.dumps(x))
     x["alpa1"] = x.pop("alpha1")
     (tmp_path / "typo.json").write_text(json.dumps(x))
-    return {"dir": str(d), "file": str(f), "typo": str(tmp_path / "typo.json"), "json": str(tmp_path / "b1.json"),
-            "out": str(tmp_path / "out")}
+    return {
+        "dir": str(d),
+        "file": str(f),
+        "typo": str(tmp_path / "typo.json"),
+        "json": str(tmp_path / "b1.json"),
+        "out": str(tmp_path / "out"),
+    }
 
 
 OPT = ["optimize", "--case", "3", "--out", "{out}"]
@@ -86,8 +91,24 @@ BAD = [
     (["study", "--evaluations", "-1", "--out", "{out}"], "argument --evaluations"),
     (["study", "--cases", "7", "--out", "{out}"], "argument --cases: invalid choice"),
     (["study", "--out", "{file}"], "is a file, not a folder"),
-    (["study", "--scheduler", "nonsense", "--seeds", "1", "--evaluations", "1000", "--cases", "3",
-      "--algorithms", "cs", "--out", "{out}"], "cannot reach the Dask scheduler at nonsense"),
+    (
+        [
+            "study",
+            "--scheduler",
+            "nonsense",
+            "--seeds",
+            "1",
+            "--evaluations",
+            "1000",
+            "--cases",
+            "3",
+            "--algorithms",
+            "cs",
+            "--out",
+            "{out}",
+        ],
+        "cannot reach the Dask scheduler at nonsense",
+    ),
     # the command line itself
     ([], "the following arguments are required: command"),
     (["fly"], "invalid choice: 'fly'"),
@@ -103,24 +124,34 @@ def test_bad_argument(files, capsys, argv, match):
 
 def _b1_toml(tmp_path, edit=lambda text: text):
     from pathlib import Path
+
     text = (Path(__file__).resolve().parents[1] / "examples" / "b1.toml").read_text()
     f = tmp_path / "m.toml"
     f.write_text(edit(text))
     return f
 
 
-@pytest.mark.parametrize("edit, match", [
-    (lambda t: t.replace("[motion]", "[motion]\nspeed = 600"), "[motion] has an unknown key 'speed'; did you mean 'rpm'?"),
-    (lambda t: t.replace("[bounds]", "[bound]"), "unknown table [bound]; did you mean 'bounds'?"),
-    (lambda t: t.replace("[motion]", "[moton]"), "unknown table [moton]; did you mean 'motion'?"),
-    (lambda t: t.replace("L1 = [", "L_1 = ["), "[bounds] names an unknown variable 'L_1'; did you mean 'L1'?"),
-    (lambda t: t.replace("m2 = 0.785", "mass2 = 0.785"), "[design]: unknown design variable(s): mass2; did you mean 'm2'?"),
-    (lambda t: t + "[constraints]\nmin_transmision_angle = 40\n", "did you mean 'min_transmission_angle'?"),
-    (lambda t: "rpm = 600\n" + t, "unknown table [rpm]"),
-    (lambda t: t.replace("rpm = 300.0", "rpm = 0"), "[motion]: rpm must be a positive number"),
-    (lambda t: t.replace("rpm = 300.0", "rpm = 1e9"), "rpm must be within [0.001, 1e+06]"),
-    (lambda t: t.replace("rpm = 300.0", 'rpm = "300"'), "rpm must be a positive number, got '300'"),
-])
+@pytest.mark.parametrize(
+    "edit, match",
+    [
+        (
+            lambda t: t.replace("[motion]", "[motion]\nspeed = 600"),
+            "[motion] has an unknown key 'speed'; did you mean 'rpm'?",
+        ),
+        (lambda t: t.replace("[bounds]", "[bound]"), "unknown table [bound]; did you mean 'bounds'?"),
+        (lambda t: t.replace("[motion]", "[moton]"), "unknown table [moton]; did you mean 'motion'?"),
+        (lambda t: t.replace("L1 = [", "L_1 = ["), "[bounds] names an unknown variable 'L_1'; did you mean 'L1'?"),
+        (
+            lambda t: t.replace("m2 = 0.785", "mass2 = 0.785"),
+            "[design]: unknown design variable(s): mass2; did you mean 'm2'?",
+        ),
+        (lambda t: t + "[constraints]\nmin_transmision_angle = 40\n", "did you mean 'min_transmission_angle'?"),
+        (lambda t: "rpm = 600\n" + t, "unknown table [rpm]"),
+        (lambda t: t.replace("rpm = 300.0", "rpm = 0"), "[motion]: rpm must be a positive number"),
+        (lambda t: t.replace("rpm = 300.0", "rpm = 1e9"), "rpm must be within [0.001, 1e+06]"),
+        (lambda t: t.replace("rpm = 300.0", 'rpm = "300"'), "rpm must be a positive number, got '300'"),
+    ],
+)
 def test_mechanism_file_mistakes(tmp_path, capsys, edit, match):
     code, _, err = run_cli(capsys, "simulate", "--mechanism", _b1_toml(tmp_path, edit))
     one_line_error(code, err, match)
@@ -141,8 +172,11 @@ def test_millimetres_and_degrees_are_warned(tmp_path, capsys):
     assert err.startswith("fourbar: warning: ") and "L1 = 100, L2 = 400" in err and "millimetres" in err
     f = _b1_toml(tmp_path, lambda t: t.replace("alpha1 = 0.0", "alpha1 = 180"))
     code, out, err = run_cli(capsys, "simulate", "--mechanism", f)  # a valid angle, in radians
-    assert code == 0 and err == "fourbar: warning: " + str(f) + ": alpha1 = 180: beyond 2 pi; angles are in " \
-        "radians (degrees given?)\n"
+    assert (
+        code == 0
+        and err
+        == "fourbar: warning: " + str(f) + ": alpha1 = 180: beyond 2 pi; angles are in radians (degrees given?)\n"
+    )
     # a design file is read the same way
     x = benchmark.original()
     x["alpha1"] = 180
@@ -155,8 +189,9 @@ def test_millimetres_and_degrees_are_warned(tmp_path, capsys):
         code, _, err = run_cli(capsys, "optimize", "--case", 3, *argv, "--out", tmp_path / "o")
         warning, error = err.splitlines()
         assert "alpha1 = 180: beyond 2 pi" in warning
-        one_line_error(code, error, "original alpha1 = 180 is outside its bounds [-3.14159, 3.14159] "
-                                    "(angles are in radians)")
+        one_line_error(
+            code, error, "original alpha1 = 180 is outside its bounds [-3.14159, 3.14159] (angles are in radians)"
+        )
 
 
 def test_plausible_designs_are_not_warned(tmp_path, capsys):

@@ -1,18 +1,18 @@
 """Designs travel between commands: result.json wherever a design goes, design.json and
 mechanism.toml written by optimize, numbers that are the shortest that round-trip."""
+
 import json
 import re
 from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import one_line_error, run_cli
 
 import fourbar
 from fourbar import benchmark
 from fourbar.evaluate import grid_for
 from fourbar.mechanism import load_mechanism
-
-from conftest import one_line_error, run_cli
 
 ROOT = Path(__file__).resolve().parents[1]
 NUMBER = re.compile(r"(?<![\w.])-?\d+\.\d+(?:e-?\d+)?|(?<![\w.])-?\d+e-?\d+")
@@ -24,8 +24,27 @@ def run450(tmp_path_factory):
     from fourbar.cli import main
 
     out = tmp_path_factory.mktemp("designs") / "r"
-    assert main(["optimize", "--case", "3", "--algorithm", "cs", "--evaluations", "1025", "--rpm", "450",
-                 "--min-transmission-angle", "30", "--quiet", "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "optimize",
+                "--case",
+                "3",
+                "--algorithm",
+                "cs",
+                "--evaluations",
+                "1025",
+                "--rpm",
+                "450",
+                "--min-transmission-angle",
+                "30",
+                "--quiet",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     return out, json.loads((out / "result.json").read_text())
 
 
@@ -43,8 +62,9 @@ def shortest(text):
 def no_noise(text):
     """No float noise such as 0.09000000000000001 (0.9 * 0.1): at most 15 digits, pi aside."""
     values = "\n".join(line.split("#")[0] for line in text.splitlines())
-    digits = [t for t in NUMBER.findall(values) if abs(float(t)) != np.pi
-              and len(re.sub(r"e.*|[-.]", "", t).strip("0")) > 15]
+    digits = [
+        t for t in NUMBER.findall(values) if abs(float(t)) != np.pi and len(re.sub(r"e.*|[-.]", "", t).strip("0")) > 15
+    ]
     assert not digits, digits
 
 
@@ -97,14 +117,42 @@ def test_draw_takes_a_result_as_a_design(run450, capsys, tmp_path):
 
 def test_optimize_from_a_result_as_original_and_as_start(run450, capsys, tmp_path):
     out, r = run450
-    code, text, _ = run_cli(capsys, "optimize", "--case", 3, "--algorithm", "cs", "--evaluations", 1025, "--quiet",
-                            "--design", out / "result.json", "--out", tmp_path / "a")
+    code, text, _ = run_cli(
+        capsys,
+        "optimize",
+        "--case",
+        3,
+        "--algorithm",
+        "cs",
+        "--evaluations",
+        1025,
+        "--quiet",
+        "--design",
+        out / "result.json",
+        "--out",
+        tmp_path / "a",
+    )
     assert code == 0 and "at 450 rpm" in text
     a = json.loads((tmp_path / "a" / "result.json").read_text())
     assert np.array_equal(_x(a["original_design"]), _x(r["design"])) and a["rpm"] == 450.0
     # as the start: under the paper's rule the reported design is the start or better in every objective
-    code, text, _ = run_cli(capsys, "optimize", "--case", 3, "--algorithm", "hcsfa", "--evaluations", 1025,
-                            "--quiet", "--rpm", 450, "--start", out / "result.json", "--out", tmp_path / "b")
+    code, text, _ = run_cli(
+        capsys,
+        "optimize",
+        "--case",
+        3,
+        "--algorithm",
+        "hcsfa",
+        "--evaluations",
+        1025,
+        "--quiet",
+        "--rpm",
+        450,
+        "--start",
+        out / "result.json",
+        "--out",
+        tmp_path / "b",
+    )
     assert code == 0 and "started from the given design" in text
     b = json.loads((tmp_path / "b" / "result.json").read_text())
     assert np.array_equal(_x(b["start_design"]), _x(r["design"]))
@@ -125,7 +173,15 @@ def test_start_outside_the_bounds(tmp_path, capsys):
 
 def test_a_result_without_a_feasible_design(tmp_path, capsys):
     f = tmp_path / "result.json"
-    f.write_text(json.dumps({"design": {n: None for n in fourbar.DESIGN_VARIABLES},
-                             "original_design": benchmark.original(), "feasible": False, "rpm": 300}))
+    f.write_text(
+        json.dumps(
+            {
+                "design": {n: None for n in fourbar.DESIGN_VARIABLES},
+                "original_design": benchmark.original(),
+                "feasible": False,
+                "rpm": 300,
+            }
+        )
+    )
     code, _, err = run_cli(capsys, "simulate", "--design", f)
     one_line_error(code, err, "the run found no feasible design")

@@ -1,12 +1,13 @@
 """Bad input found in review: unwritable outputs, odd mechanism files, budgets that do
 not cover a population, zero iterations, an edited mechanism under an old study."""
+
 import pytest
 
 from fourbar import benchmark, study
-from fourbar.reproduce import reproduce
-from fourbar.run import run_optimization
 from fourbar.cli import main
 from fourbar.mechanism import builtin
+from fourbar.reproduce import reproduce
+from fourbar.run import run_optimization
 
 
 def error_line(capsys, argv, match):
@@ -16,18 +17,27 @@ def error_line(capsys, argv, match):
     assert match in err[0], err[0]
 
 
-@pytest.mark.parametrize("argv, match", [
-    (["simulate", "--csv", "/proc/fourbar/x.csv"], "/proc/fourbar/x.csv: cannot write here"),
-    (["simulate", "--plot", "/proc/fourbar/x.png"], "/proc/fourbar/x.png: cannot write here"),
-    (["optimize", "--case", "3", "--out", "/proc/fourbar"], "/proc/fourbar"),
-    (["reproduce", "--iterations", "1", "--out", "/proc/fourbar"], "/proc/fourbar"),
-    (["optimize", "--case", "3", "--evaluations", "3", "--out", "unused"],
-     "budget of 3 does not cover the initial population (25)"),
-    (["optimize", "--case", "3", "--algorithm", "nsga2", "--evaluations", "50", "--out", "unused"],
-     "does not cover the initial population (100)"),
-    (["study", "--algorithms", "nsga2", "--evaluations", "50", "--seeds", "1", "--out", "unused"],
-     "does not cover the initial population (100)"),
-])
+@pytest.mark.parametrize(
+    "argv, match",
+    [
+        (["simulate", "--csv", "/proc/fourbar/x.csv"], "/proc/fourbar/x.csv: cannot write here"),
+        (["simulate", "--plot", "/proc/fourbar/x.png"], "/proc/fourbar/x.png: cannot write here"),
+        (["optimize", "--case", "3", "--out", "/proc/fourbar"], "/proc/fourbar"),
+        (["reproduce", "--iterations", "1", "--out", "/proc/fourbar"], "/proc/fourbar"),
+        (
+            ["optimize", "--case", "3", "--evaluations", "3", "--out", "unused"],
+            "budget of 3 does not cover the initial population (25)",
+        ),
+        (
+            ["optimize", "--case", "3", "--algorithm", "nsga2", "--evaluations", "50", "--out", "unused"],
+            "does not cover the initial population (100)",
+        ),
+        (
+            ["study", "--algorithms", "nsga2", "--evaluations", "50", "--seeds", "1", "--out", "unused"],
+            "does not cover the initial population (100)",
+        ),
+    ],
+)
 def test_one_line_errors(capsys, argv, match):
     error_line(capsys, argv, match)
 

@@ -2,6 +2,7 @@
 facts and the peak and RMS figures of `simulate` and `optimize` (mechanism.png,
 result.json), checked against the Newton-Euler oracle and closed forms, not
 against the library."""
+
 import json
 import math
 
@@ -10,9 +11,8 @@ import pytest
 from PIL import Image
 
 from fourbar import benchmark, drawing
-from fourbar.cli import main
-from tests.reference import newton_euler
 from tests.conftest import one_line_error, run_cli
+from tests.reference import newton_euler
 
 B1 = benchmark.ORIGINAL
 NAMES = ("L1 L2 L3 L4 alpha1 alpha2 alpha3 m1 m2 m3 J1 J2 J3 d1 d2 d3").split()
@@ -33,7 +33,9 @@ def spy(monkeypatch):
         def f(*a, **k):
             calls[name] = (a, k, real(*a, **k))
             return calls[name][2]
+
         monkeypatch.setattr(drawing, name, f)
+
     wrap("comparison_figure")
     wrap("animate_revolution")
     return calls
@@ -43,8 +45,7 @@ def test_draw_a_result_side_by_side_and_animated(capsys, tmp_path, spy):
     opt = B1.copy()
     opt[[4, 7, 13]] = math.pi, 0.4, 0.06  # a counterweighted crank
     res = tmp_path / "result.json"
-    res.write_text(json.dumps({"design": dict(zip(NAMES, opt)), "original_design": dict(zip(NAMES, B1)),
-                               "rpm": 450.0}))
+    res.write_text(json.dumps({"design": dict(zip(NAMES, opt)), "original_design": dict(zip(NAMES, B1)), "rpm": 450.0}))
     png, gif = tmp_path / "m.png", tmp_path / "m.gif"
     code, out, err = run(capsys, "draw", res, "--angle", 30, "--out", png, "--animate", gif, "--frames", 4)
     assert code == 0, err
@@ -56,17 +57,20 @@ def test_draw_a_result_side_by_side_and_animated(capsys, tmp_path, spy):
     assert theta1 == pytest.approx(math.radians(30))
     ref = newton_euler.kinematics(opt, np.array([math.radians(30)]), 1.0)
     O3 = opt[0] * np.array([math.cos(theta1), math.sin(theta1)]) + opt[1] * np.array(
-        [math.cos(ref["theta2"][0]), math.sin(ref["theta2"][0])])
+        [math.cos(ref["theta2"][0]), math.sin(ref["theta2"][0])]
+    )
     np.testing.assert_allclose(drawn[1]["O3"], O3, atol=1e-9)
-    np.testing.assert_allclose(drawn[1]["C1"], 0.06 * np.array([math.cos(theta1 + math.pi),
-                                                                math.sin(theta1 + math.pi)]), atol=1e-12)
+    np.testing.assert_allclose(
+        drawn[1]["C1"], 0.06 * np.array([math.cos(theta1 + math.pi), math.sin(theta1 + math.pi)]), atol=1e-12
+    )
     (gpath, x), kw, anim = spy["animate_revolution"]
     np.testing.assert_array_equal(x, opt)
     assert kw["rpm"] == 450.0 and kw["frames"] == 4
     # the arrow's scale is the original's: 0.4 L4 per its largest shaking force
     ref0 = newton_euler.responses(B1, rpm=450.0, samples=5, duration=60 / 450.0)
     assert anim["arrow_scale"] == pytest.approx(
-        0.4 * opt[3] / np.hypot(ref0["F_shx"][:-1], ref0["F_shy"][:-1]).max(), rel=1e-9)
+        0.4 * opt[3] / np.hypot(ref0["F_shx"][:-1], ref0["F_shy"][:-1]).max(), rel=1e-9
+    )
     with Image.open(gif) as im:
         assert im.n_frames == 4
     assert png.read_bytes()[:4] == b"\x89PNG"
@@ -82,18 +86,21 @@ def test_draw_defaults_to_b1_and_mechanism_png(capsys, tmp_path, monkeypatch, sp
     assert "transmission angle 38.62..78.58 deg" in out
 
 
-@pytest.mark.parametrize("argv, match", [
-    (["--design", "d.json", "--mechanism", "m.toml"], "give one of"),
-    (["--out", "m.jpg2"], "--out must end in"),
-    (["--animate", "m.png"], "--animate must end in .gif"),
-    (["--angle", "inf"], "must be a finite number"),
-    (["--frames", "1"], "must be an integer >= 2"),
-    (["--rpm", "-3"], "must be a positive number"),
-    (["nothere.json"], "result file not found"),
-    (["."], "is a folder"),
-    (["bad_result.json"], "not a fourbar result"),
-    (["--design", "unassemblable.json"], "cannot be assembled over a whole revolution"),
-])
+@pytest.mark.parametrize(
+    "argv, match",
+    [
+        (["--design", "d.json", "--mechanism", "m.toml"], "give one of"),
+        (["--out", "m.jpg2"], "--out must end in"),
+        (["--animate", "m.png"], "--animate must end in .gif"),
+        (["--angle", "inf"], "must be a finite number"),
+        (["--frames", "1"], "must be an integer >= 2"),
+        (["--rpm", "-3"], "must be a positive number"),
+        (["nothere.json"], "result file not found"),
+        (["."], "is a folder"),
+        (["bad_result.json"], "not a fourbar result"),
+        (["--design", "unassemblable.json"], "cannot be assembled over a whole revolution"),
+    ],
+)
 def test_draw_bad_input(capsys, tmp_path, monkeypatch, argv, match):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "bad_result.json").write_text(json.dumps({"design": {}}))
@@ -107,8 +114,9 @@ def test_draw_bad_input(capsys, tmp_path, monkeypatch, argv, match):
 
 def test_optimize_writes_the_linkage_and_its_facts(capsys, tmp_path):
     out = tmp_path / "run"
-    code, printed, err = run(capsys, "optimize", "--case", 3, "--algorithm", "cs", "--evaluations", 500,
-                             "--quiet", "--out", out)
+    code, printed, err = run(
+        capsys, "optimize", "--case", 3, "--algorithm", "cs", "--evaluations", 500, "--quiet", "--out", out
+    )
     assert code == 0, err
     assert "B1 at 300 rpm, bounds b1" in printed and "original:  crank-rocker" in printed
     assert (out / "mechanism.png").read_bytes()[:4] == b"\x89PNG"
@@ -123,7 +131,8 @@ def test_optimize_writes_the_linkage_and_its_facts(capsys, tmp_path):
     th3 = np.degrees(ref["theta3"])
     assert k["rocker_swing_deg"] == pytest.approx(th3.max() - th3.min(), abs=1e-3)
     assert r["original_kinematics"]["transmission_angle_min_deg"] == pytest.approx(
-        math.degrees(math.acos((0.4**2 + 0.3**2 - 0.25**2) / (2 * 0.4 * 0.3))), rel=1e-12)
+        math.degrees(math.acos((0.4**2 + 0.3**2 - 0.25**2) / (2 * 0.4 * 0.3))), rel=1e-12
+    )
     # peak and RMS on the run's grid, from the oracle; the summary prints both peaks
     ref = newton_euler.responses(x)
     ref0 = newton_euler.responses(B1)

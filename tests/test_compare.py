@@ -1,5 +1,6 @@
 """Comparison rules a user defines (fourbar.optim.compare): the NumPy path of update_best and
 brighter_matrix, which the built-in rules' compiled kernels bypass, checked by hand."""
+
 import numpy as np
 import pytest
 
@@ -29,14 +30,17 @@ def test_user_rules_take_the_numpy_path():
     assert rule_code(STRICT_ALL, F[0], F) == 1
 
 
-@pytest.mark.parametrize("best, F, expected", [
-    # Algorithm 2's pass by hand, objective 0 only, from a best of 5: 4 < 5, then 3 < 4
-    ([5.0, 5.0], [[4.0, 9.0], [3.0, 9.0]], 1),
-    ([5.0, 5.0], [[2.0, 9.0], [3.0, 9.0]], 0),                 # 3 is not below the replaced best 2
-    ([5.0, 5.0], [[4.0, 9.0], [6.0, 0.0], [3.0, 9.0], [3.5, 0.0]], 2),
-    ([5.0, 5.0], [[6.0, 0.0], [5.0, 0.0]], -1),                # none below 5
-    ([5.0, 5.0], [[np.nan, 0.0], [4.5, 1.0]], 1),              # NaN never wins
-])
+@pytest.mark.parametrize(
+    "best, F, expected",
+    [
+        # Algorithm 2's pass by hand, objective 0 only, from a best of 5: 4 < 5, then 3 < 4
+        ([5.0, 5.0], [[4.0, 9.0], [3.0, 9.0]], 1),
+        ([5.0, 5.0], [[2.0, 9.0], [3.0, 9.0]], 0),  # 3 is not below the replaced best 2
+        ([5.0, 5.0], [[4.0, 9.0], [6.0, 0.0], [3.0, 9.0], [3.5, 0.0]], 2),
+        ([5.0, 5.0], [[6.0, 0.0], [5.0, 0.0]], -1),  # none below 5
+        ([5.0, 5.0], [[np.nan, 0.0], [4.5, 1.0]], 1),  # NaN never wins
+    ],
+)
 def test_update_best_with_a_users_rule_by_hand(best, F, expected):
     # (the built-in balanced member rule, what the compiled kernel does for an unknown code,
     # gives -1, -1, 3, 1, 1 here)

@@ -4,6 +4,7 @@ Expected values from the Newton-Euler oracle (tests/reference) and from the cert
 definition (B >= D, D the smallest reduction of the reported design), not from the code
 under test.
 """
+
 import json
 
 import numpy as np
@@ -26,8 +27,21 @@ def _design(r):
 @pytest.fixture(scope="module")
 def convex_case3(tmp_path_factory):
     out = tmp_path_factory.mktemp("convex")
-    code = main(["optimize", "--case", "3", "--balanced", "--algorithm", "convex", "--iterations", "1",
-                 "--quiet", "--out", str(out)])
+    code = main(
+        [
+            "optimize",
+            "--case",
+            "3",
+            "--balanced",
+            "--algorithm",
+            "convex",
+            "--iterations",
+            "1",
+            "--quiet",
+            "--out",
+            str(out),
+        ]
+    )
     assert code == 0
     return json.loads((out / "result.json").read_text())
 
@@ -85,14 +99,37 @@ def test_convex_bad_input_is_one_line_and_writes_nothing(tmp_path, capsys):
     narrow = tmp_path / "narrow.toml"  # alpha bounds narrower than the circle: not a convex set
     narrow.write_text("[bounds]\nalpha1 = [-0.5, 0.5]\n")
     out = tmp_path / "run"
-    code = main(["optimize", "--case", "3", "--balanced", "--algorithm", "convex", "--iterations", "1",
-                 "--bounds", str(narrow), "--quiet", "--out", str(out)])
+    code = main(
+        [
+            "optimize",
+            "--case",
+            "3",
+            "--balanced",
+            "--algorithm",
+            "convex",
+            "--iterations",
+            "1",
+            "--bounds",
+            str(narrow),
+            "--quiet",
+            "--out",
+            str(out),
+        ]
+    )
     err = capsys.readouterr().err
     assert code == 2 and err.startswith("fourbar: error: convex:") and len(err.strip().splitlines()) == 1
     assert not (out / "result.json").exists()
     # any other algorithm still runs there, and says why its result has no certificate
-    r = run_optimization(builtin("b1").__class__("B1", builtin("b1").original,
-                                                  np.where(np.arange(16)[:, None] == 4, [-0.5, 0.5],
-                                                           builtin("b1").bounds), "narrow"),
-                         3, "cs", 1, evaluations=200)
+    r = run_optimization(
+        builtin("b1").__class__(
+            "B1",
+            builtin("b1").original,
+            np.where(np.arange(16)[:, None] == 4, [-0.5, 0.5], builtin("b1").bounds),
+            "narrow",
+        ),
+        3,
+        "cs",
+        1,
+        evaluations=200,
+    )
     assert set(r["certificate"]) == {"error"} and "alpha" in r["certificate"]["error"]

@@ -5,15 +5,17 @@ from the Berkof-Lowen force-balance conditions (closed form), from the moments o
 solid discs written out here, and from random counterweights; never from the code
 under test.
 """
+
 import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import fourbar
 from fourbar import mechanism
-from fourbar.counterweights import (CounterweightSpec, buildability, counterweight_spec, solve_counterweights)
+from fourbar.counterweights import CounterweightSpec, buildability, counterweight_spec, solve_counterweights
 from fourbar.io import UsageError
 from tests.reference import newton_euler as ne
 from tests.reference.numeric_regressor import library_or_reference
@@ -32,13 +34,13 @@ def _idx(names):
 def _phi(x):
     """(m, u, v, I about the base joint) per link (3, 4), written out from the design's definition."""
     a, m, J, d = x[4:7], x[7:10], x[10:13], x[13:16]
-    return np.column_stack([m, m * d * np.cos(a), m * d * np.sin(a), J + m * d ** 2])
+    return np.column_stack([m, m * d * np.cos(a), m * d * np.sin(a), J + m * d**2])
 
 
 def _design(phi):
     m, u, v, inertia = phi.T
     d = np.hypot(u, v) / m
-    return np.concatenate([MECH.original[:4], np.arctan2(v, u), m, inertia - m * d ** 2, d])
+    return np.concatenate([MECH.original[:4], np.arctan2(v, u), m, inertia - m * d**2, d])
 
 
 def _disc_moments(parts):
@@ -156,6 +158,7 @@ def test_weighted_mode_minimises_the_weighted_sum():
 
 # ---------------------------------------------------------------- the [counterweights] table
 
+
 def test_table_defaults_are_all_links_their_lengths_and_one_and_a_half_masses():
     s = counterweight_spec(MECH, {})
     assert s.links == (1, 2, 3)
@@ -178,6 +181,7 @@ def test_table_values_and_errors():
 
 
 # ---------------------------------------------------------------- buildability
+
 
 def _with_link(phi_link, p):
     phi = _phi(MECH.original)
@@ -224,10 +228,20 @@ def test_table3_row_says_which_links_are_not_buildable_and_why():
 
     lighter = MECH.original.copy()
     lighter[9] *= 0.5  # m3 halved, J3 and d3 kept
-    base = {"case": 3, "algorithm": "cs", "bounds": "b1", "objective_names": list(CASES[3]),
-            "reduction_percent": {n: 0.0 for n in fourbar.RESPONSES}, "evaluations": 1, "wall_time_s": 0.0}
-    results = [("a", {**base, "buildability": buildability(MECH.original, MECH)}),
-               ("b", {**base, "buildability": buildability(lighter, MECH)}), ("c", base)]
+    base = {
+        "case": 3,
+        "algorithm": "cs",
+        "bounds": "b1",
+        "objective_names": list(CASES[3]),
+        "reduction_percent": {n: 0.0 for n in fourbar.RESPONSES},
+        "evaluations": 1,
+        "wall_time_s": 0.0,
+    }
+    results = [
+        ("a", {**base, "buildability": buildability(MECH.original, MECH)}),
+        ("b", {**base, "buildability": buildability(lighter, MECH)}),
+        ("c", base),
+    ]
     md, csv_text = table3(results)
     row = next(line for line in md.splitlines() if line.startswith("| buildable by counterweights"))
     assert row == "| buildable by counterweights | yes | no (3: lighter) | n/a |"

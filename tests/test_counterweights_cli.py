@@ -1,4 +1,5 @@
 """``fourbar optimize --counterweights``: result.json, the printed parts, one-line errors."""
+
 import json
 import math
 from pathlib import Path
@@ -47,8 +48,9 @@ def test_counterweights_case3_writes_the_result_and_prints_the_parts(capsys, tmp
 def test_counterweights_table_from_the_mechanism_file(capsys, tmp_path):
     f = tmp_path / "m.toml"
     f.write_text(EXAMPLE.read_text() + "\n[counterweights]\nlinks = [3]\nmax_mass = 0.2\n")
-    code, out, err = _run(capsys, "optimize", "--counterweights", "--case", "3", "--mechanism", str(f),
-                          "--out", str(tmp_path / "o"))
+    code, out, err = _run(
+        capsys, "optimize", "--counterweights", "--case", "3", "--mechanism", str(f), "--out", str(tmp_path / "o")
+    )
     assert code == 0, err
     r = json.loads((tmp_path / "o" / "result.json").read_text())
     assert r["balanced"] is False and r["weights"] == [1 / 3] * 3
@@ -62,8 +64,9 @@ def test_counterweights_table_from_the_mechanism_file(capsys, tmp_path):
 def test_counterweights_unknown_key_is_one_line_naming_the_closest(capsys, tmp_path):
     f = tmp_path / "m.toml"
     f.write_text(EXAMPLE.read_text() + "\n[counterweights]\nmax_mas = 0.2\n")
-    code, _, err = _run(capsys, "optimize", "--counterweights", "--case", "3", "--mechanism", str(f),
-                        "--out", str(tmp_path / "o"))
+    code, _, err = _run(
+        capsys, "optimize", "--counterweights", "--case", "3", "--mechanism", str(f), "--out", str(tmp_path / "o")
+    )
     assert code == 2 and len(err.strip().splitlines()) == 1
     assert "unknown key 'max_mas'" in err and "'max_mass'" in err
 
@@ -80,8 +83,10 @@ def test_the_linkage_picture_draws_the_parts_where_they_are(tmp_path):
     parts = {int(p): link["parts"] for p, link in r["counterweights"]["links"].items()}
     assert sum(map(len, parts.values())) > 0
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     fig, ax = plt.subplots()
     theta1 = 0.7
     drawn = draw_linkage(ax, x, theta1, parts=parts)
@@ -89,8 +94,15 @@ def test_the_linkage_picture_draws_the_parts_where_they_are(tmp_path):
     k = ne.kinematics(x, theta1, 10 * math.pi)
     th = {1: theta1, 2: float(k["theta2"][0]), 3: float(k["theta3"][0])}
     base = {1: np.zeros(2), 2: x[0] * np.array([math.cos(theta1), math.sin(theta1)]), 3: np.array([x[3], 0.0])}
-    want = [(p, base[p] + q["radius"] * np.array([math.cos(th[p] + q["angle"]), math.sin(th[p] + q["angle"])]),
-             q["diameter"] / 2) for p in (1, 2, 3) for q in parts.get(p, [])]
+    want = [
+        (
+            p,
+            base[p] + q["radius"] * np.array([math.cos(th[p] + q["angle"]), math.sin(th[p] + q["angle"])]),
+            q["diameter"] / 2,
+        )
+        for p in (1, 2, 3)
+        for q in parts.get(p, [])
+    ]
     assert len(drawn["parts"]) == len(want)
     for (p, c, a), (pw, cw, aw) in zip(drawn["parts"], want):
         assert p == pw and a == pytest.approx(aw)

@@ -4,6 +4,7 @@ Oracles: sympy.physics.mechanics' KanesMethod with auxiliary speeds and a plain
 Newton-Euler solve (tests/reference/, which share no code with derive/), and the
 paper's printed eqs. (23)-(24) and (41)-(48).
 """
+
 import math
 
 import numpy as np
@@ -27,8 +28,7 @@ def derived_fn(derivation):
 def random_states(rng, n):
     """Independent random (theta, dtheta, ddtheta) triples, for algebraic identities
     between two closed forms (not assembled states)."""
-    return (rng.uniform(-np.pi, np.pi, (n, 3)), rng.uniform(-40, 40, (n, 3)),
-            rng.uniform(-800, 800, (n, 3)))
+    return (rng.uniform(-np.pi, np.pi, (n, 3)), rng.uniform(-40, 40, (n, 3)), rng.uniform(-800, 800, (n, 3)))
 
 
 def test_kane_agrees_with_sympy_mechanics_and_newton_euler(derived_fn):
@@ -38,8 +38,7 @@ def test_kane_agrees_with_sympy_mechanics_and_newton_euler(derived_fn):
     for x in X:
         # an assembled state from the reference kinematics, with a random crank rate
         th1 = rng.uniform(0, 2 * np.pi)
-        k = newton_euler.kinematics(x, np.array([th1]), rng.uniform(-40, 40),
-                                    alpha1_dd=rng.uniform(-300, 300))
+        k = newton_euler.kinematics(x, np.array([th1]), rng.uniform(-40, 40), alpha1_dd=rng.uniform(-300, 300))
         th = np.array([k[f"theta{i}"][0] for i in (1, 2, 3)])
         dth = np.array([k[f"dtheta{i}"][0] for i in (1, 2, 3)])
         ddth = np.array([k[f"ddtheta{i}"][0] for i in (1, 2, 3)])
@@ -63,24 +62,27 @@ def test_O3_force_is_papers_eq_23_24_with_sine_denominator(derived_fn):
     for x, (t1, t2, t3), (w1, _, _), (e1, e2, e3) in zip(X, th, dth, ddth):
         L1, L2, L3, L4, a1, a2, a3, m1, m2, m3, J1, J2, J3, d1, d2, d3 = x
         cos, sin = math.cos, math.sin
-        num_x = (d2 * L1 * L3 * m2 * (cos(a2 - t1 + t2 - t3) + cos(a2 - t1 + t2 + t3)) * e1
-                 + 2 * (d2**2 * L3 * m2 + J2 * L3) * e2 * cos(t3)
-                 + 2 * L2 * (J3 + m3 * d3**2) * e3 * cos(t2)
-                 + d2 * L1 * L3 * m2 * w1**2 * (sin(a2 - t1 + t2 - t3) + sin(a2 - t1 + t2 + t3))
-                 + d2 * G * L3 * m2 * (cos(a2 + t2 - t3) + cos(a2 + t2 + t3))
-                 + d3 * G * L2 * m3 * (cos(a3 - t2 + t3) + cos(a3 + t2 + t3)))
-        num_y = (d2 * L1 * L3 * m2 * (sin(a2 - t1 + t2 + t3) - sin(a2 - t1 + t2 - t3)) * e1
-                 + 2 * (d2**2 * L3 * m2 + J2 * L3) * e2 * sin(t3)
-                 + 2 * L2 * (J3 + m3 * d3**2) * e3 * sin(t2)
-                 + d2 * L1 * L3 * m2 * w1**2 * (cos(a2 - t1 + t2 - t3) - cos(a2 - t1 + t2 + t3))
-                 + d2 * G * L3 * m2 * (sin(a2 + t2 + t3) - sin(a2 + t2 - t3))
-                 + d3 * G * L2 * m3 * (sin(a3 + t2 + t3) - sin(a3 - t2 + t3)))
+        num_x = (
+            d2 * L1 * L3 * m2 * (cos(a2 - t1 + t2 - t3) + cos(a2 - t1 + t2 + t3)) * e1
+            + 2 * (d2**2 * L3 * m2 + J2 * L3) * e2 * cos(t3)
+            + 2 * L2 * (J3 + m3 * d3**2) * e3 * cos(t2)
+            + d2 * L1 * L3 * m2 * w1**2 * (sin(a2 - t1 + t2 - t3) + sin(a2 - t1 + t2 + t3))
+            + d2 * G * L3 * m2 * (cos(a2 + t2 - t3) + cos(a2 + t2 + t3))
+            + d3 * G * L2 * m3 * (cos(a3 - t2 + t3) + cos(a3 + t2 + t3))
+        )
+        num_y = (
+            d2 * L1 * L3 * m2 * (sin(a2 - t1 + t2 + t3) - sin(a2 - t1 + t2 - t3)) * e1
+            + 2 * (d2**2 * L3 * m2 + J2 * L3) * e2 * sin(t3)
+            + 2 * L2 * (J3 + m3 * d3**2) * e3 * sin(t2)
+            + d2 * L1 * L3 * m2 * w1**2 * (cos(a2 - t1 + t2 - t3) - cos(a2 - t1 + t2 + t3))
+            + d2 * G * L3 * m2 * (sin(a2 + t2 + t3) - sin(a2 + t2 - t3))
+            + d3 * G * L2 * m3 * (sin(a3 + t2 + t3) - sin(a3 - t2 + t3))
+        )
         den = 2 * L2 * L3 * sin(t2 - t3)
         if abs(den) < 1e-3:
             continue
         ours = derived_fn(x, [t1, t2, t3, w1, 0.0, 0.0, e1, e2, e3], G)
-        np.testing.assert_allclose([ours[4], ours[5]], [-num_x / den, -num_y / den],
-                                   rtol=1e-10, atol=1e-12)
+        np.testing.assert_allclose([ours[4], ours[5]], [-num_x / den, -num_y / den], rtol=1e-10, atol=1e-12)
 
 
 def test_positions_match_papers_half_angle_formulas():
@@ -119,9 +121,21 @@ def test_closed_form_positions_satisfy_loop_closure_symbolically():
     for _ in range(5):
         t = sp.Rational(int(rng.integers(1, 99)), 100)
         c, s = (1 - t**2) / (1 + t**2), 2 * t / (1 + t**2)  # a rational point on the circle
-        vals = {L1: sp.Rational(1, 10), L2: sp.Rational(2, 5), L3: sp.Rational(3, 10),
-                L4: sp.Rational(7, 20), kin.c1: c, kin.s1: s}
-        r = [sp.nsimplify(sp.simplify(e.subs(vals)))
-             for e in (L1 * kin.c1 + L2 * c2 - L3 * c3 - L4, L1 * kin.s1 + L2 * s2 - L3 * s3,
-                       c3**2 + s3**2 - 1, c2**2 + s2**2 - 1)]
+        vals = {
+            L1: sp.Rational(1, 10),
+            L2: sp.Rational(2, 5),
+            L3: sp.Rational(3, 10),
+            L4: sp.Rational(7, 20),
+            kin.c1: c,
+            kin.s1: s,
+        }
+        r = [
+            sp.nsimplify(sp.simplify(e.subs(vals)))
+            for e in (
+                L1 * kin.c1 + L2 * c2 - L3 * c3 - L4,
+                L1 * kin.s1 + L2 * s2 - L3 * s3,
+                c3**2 + s3**2 - 1,
+                c2**2 + s2**2 - 1,
+            )
+        ]
         assert all(sp.simplify(v.subs(vals)) == 0 for v in r)

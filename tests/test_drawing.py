@@ -2,6 +2,7 @@
 and shaking-force arrow equal the kinematics and loads of the independent
 Newton-Euler oracle (tests/reference/newton_euler.py), placed by the conventions
 of docs/conventions.md (C_p at d_p, alpha_p from the base joint O1, O2, O4)."""
+
 import numpy as np
 import pytest
 from PIL import Image
@@ -25,14 +26,27 @@ def expected_points(x, th1, th2, th3):
     d1, d2, d3 = x[13:16]
     O2 = L1 * e(th1)
     O4 = np.array([L4, 0.0])
-    return {"O1": np.zeros(2), "O2": O2, "O3": O2 + L2 * e(th2), "O4": O4,
-            "C1": d1 * e(th1 + a1), "C2": O2 + d2 * e(th2 + a2), "C3": O4 + d3 * e(th3 + a3),
-            "O3_from_rocker": O4 + L3 * e(th3)}
+    return {
+        "O1": np.zeros(2),
+        "O2": O2,
+        "O3": O2 + L2 * e(th2),
+        "O4": O4,
+        "C1": d1 * e(th1 + a1),
+        "C2": O2 + d2 * e(th2 + a2),
+        "C3": O4 + d3 * e(th3 + a3),
+        "O3_from_rocker": O4 + L3 * e(th3),
+    }
 
 
 #: every drawn bar and arm: (gid, start point, end point)
-SEGMENTS = (("link1", "O1", "O2"), ("link2", "O2", "O3"), ("link3", "O4", "O3_from_rocker"),
-            ("arm1", "O1", "C1"), ("arm2", "O2", "C2"), ("arm3", "O4", "C3"))
+SEGMENTS = (
+    ("link1", "O1", "O2"),
+    ("link2", "O2", "O3"),
+    ("link3", "O4", "O3_from_rocker"),
+    ("arm1", "O1", "C1"),
+    ("arm2", "O2", "C2"),
+    ("arm3", "O4", "C3"),
+)
 
 
 def check_drawn(artists, want):
@@ -48,8 +62,10 @@ def check_drawn(artists, want):
 
 def test_comparison_picture_shows_the_true_joints_and_mass_centres(tmp_path):
     k, n = 2, 12  # theta1 = 60 deg on a 12-step revolution
-    ref = {name: newton_euler.responses(x, samples=n + 1, duration=0.2)
-           for name, x in (("original", ORIGINAL), ("counterweighted", COUNTERWEIGHTED))}
+    ref = {
+        name: newton_euler.responses(x, samples=n + 1, duration=0.2)
+        for name, x in (("original", ORIGINAL), ("counterweighted", COUNTERWEIGHTED))
+    }
     th1 = ref["original"]["theta1"][k]
     out = tmp_path / "cmp.png"
     drawn = drawing.comparison_figure(out, [("original", ORIGINAL), ("counterweighted", COUNTERWEIGHTED)], th1)
@@ -83,8 +99,7 @@ def test_animation_frames_and_shaking_force_arrow(tmp_path):
             np.testing.assert_allclose(d[p][k], want[p], atol=1e-9)
     # the artists hold the last frame: linkage and arrow (from O1, force times the scale)
     k = frames - 1
-    check_drawn(d["artists"], expected_points(COUNTERWEIGHTED, r["theta1"][k], r["theta2"][k],
-                                              r["theta3"][k]))
+    check_drawn(d["artists"], expected_points(COUNTERWEIGHTED, r["theta1"][k], r["theta2"][k], r["theta3"][k]))
     q = d["artists"]["shaking"]
     np.testing.assert_allclose(q.get_offsets()[0], [0.0, 0.0])
     np.testing.assert_allclose([q.U[0], q.V[0]], d["arrow_scale"] * F[k], rtol=1e-9)

@@ -1,4 +1,5 @@
 """The exact Pareto front of Case 3 at B1's lengths, checked with the Newton-Euler oracle."""
+
 import numpy as np
 import pytest
 
@@ -15,8 +16,7 @@ F0 = ne.objectives(MECH.original)[IDX]
 
 @pytest.fixture(scope="module")
 def front():
-    return exact_front(MECH.original[:4], IDX, F0, MECH.bounds, points=7,
-                       regressor=library_or_reference(), **MECH.grid)
+    return exact_front(MECH.original[:4], IDX, F0, MECH.bounds, points=7, regressor=library_or_reference(), **MECH.grid)
 
 
 def test_every_point_is_the_oracle_value_of_its_design_inside_the_bounds(front):
@@ -53,14 +53,15 @@ def test_no_set_of_designs_at_these_lengths_exceeds_the_upper_hypervolume(front)
 def test_bounds_from_two_different_grids_bracket_each_other(front):
     # Each grid's points are feasible designs (a lower bound of the true hypervolume),
     # each grid's cell sum an upper bound: every lower must lie below every upper.
-    other = exact_front(MECH.original[:4], IDX, F0, MECH.bounds, points=6, spacing=1.0,
-                        regressor=library_or_reference(), **MECH.grid)
+    other = exact_front(
+        MECH.original[:4], IDX, F0, MECH.bounds, points=6, spacing=1.0, regressor=library_or_reference(), **MECH.grid
+    )
     assert other.hypervolume <= front.hypervolume_upper
     assert front.hypervolume <= other.hypervolume_upper
 
 
 def test_unassemblable_lengths_are_one_clear_error():
     from fourbar.mass_distribution import UnassemblableLengths
+
     with pytest.raises(UnassemblableLengths, match="cannot be assembled"):
-        exact_front([0.1, 0.1, 0.1, 0.5], IDX, F0, MECH.bounds, points=2,
-                    regressor=library_or_reference(), **MECH.grid)
+        exact_front([0.1, 0.1, 0.1, 0.5], IDX, F0, MECH.bounds, points=2, regressor=library_or_reference(), **MECH.grid)

@@ -4,6 +4,7 @@ The docs promise results that repeat bit for bit whatever the thread count; the
 kernels go parallel for populations of 50 designs or more, so the populations
 here are larger than that.
 """
+
 import numba
 import numpy as np
 import pytest

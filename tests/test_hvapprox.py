@@ -4,6 +4,7 @@ moocore.hv_approx (its C code) is an independent implementation of the same meth
 the values must be the same double. The exact hypervolume (moocore.hypervolume) bounds
 the method's error on small fronts; the constants are checked against their definitions.
 """
+
 import math
 
 import numpy as np
@@ -33,7 +34,7 @@ def front(rng, k, m, spread=0.6):
 def test_same_double_as_moocore_on_random_fronts(m):
     rng = np.random.default_rng(m)
     ref = np.full(m, 1.1)
-    for k, n in [(1, 1), (3, 7), (40, 1000), (300, 2 ** 13), (400, 2 ** 16)]:
+    for k, n in [(1, 1), (3, 7), (40, 1000), (300, 2**13), (400, 2**16)]:
         for P in (front(rng, k, m), rng.random((k, m)) * 1.2):  # spherical, and uniform with dominated rows
             assert hvapprox.hv_rphi(P, ref, n) == moocore_value(P, ref, n), (m, k, n)
 
@@ -50,14 +51,14 @@ def test_same_double_as_moocore_on_run_archives():
         V = F / np.array([r["original_objectives"][n] for n in names])
         assert len(V) == 120 and r["archive_info"]["pruned"]
         ref = np.full(len(names), 1.1)
-        for n in (2 ** 13, 2 ** 16):
+        for n in (2**13, 2**16):
             assert hvapprox.hv_rphi(V, ref, n) == moocore_value(V, ref, n)
-        assert r["hypervolume"] == moocore_value(V, ref, 2 ** 16)  # the run's reported value
+        assert r["hypervolume"] == moocore_value(V, ref, 2**16)  # the run's reported value
 
 
 def test_duplicates_ties_boundary_and_non_finite_rows():
     rng = np.random.default_rng(5)
-    m, ref, n = 8, np.full(8, 1.1), 2 ** 13
+    m, ref, n = 8, np.full(8, 1.1), 2**13
     P = front(rng, 200, m)
     P[10] = P[11]  # a duplicate
     P[20, 3] = P[21, 3]  # a tie in one objective
@@ -80,7 +81,7 @@ def test_within_the_methods_error_of_the_exact_hypervolume():
         for k in (1, 5, 30, 120):
             P = front(rng, k, m)
             exact = moocore.hypervolume(P, ref=ref)
-            assert hvapprox.hv_rphi(P, ref, 2 ** 16) == pytest.approx(exact, rel=5e-3)
+            assert hvapprox.hv_rphi(P, ref, 2**16) == pytest.approx(exact, rel=5e-3)
 
 
 def test_one_point_is_its_box():
@@ -88,17 +89,17 @@ def test_one_point_is_its_box():
     for m in (5, 8, 9):
         p = np.linspace(0.2, 0.9, m)
         box = float(np.prod(1.1 - p))
-        assert hvapprox.hv_rphi(p[None, :], np.full(m, 1.1), 2 ** 16) == pytest.approx(box, rel=5e-3)
+        assert hvapprox.hv_rphi(p[None, :], np.full(m, 1.1), 2**16) == pytest.approx(box, rel=5e-3)
 
 
 def test_directions_are_unit_vectors_of_the_positive_orthant_and_a_prefix():
     for m in (2, 5, 8, 9):
-        W = hvapprox.directions(m, 2 ** 13)
+        W = hvapprox.directions(m, 2**13)
         w = 1.0 / W
-        assert W.shape == (m, 2 ** 13) and np.all(np.isfinite(W)) and np.all(w > 0)
+        assert W.shape == (m, 2**13) and np.all(np.isfinite(W)) and np.all(w > 0)
         np.testing.assert_allclose(np.linalg.norm(w, axis=0), 1.0, rtol=1e-13)
-        longer = hvapprox.directions(m, 2 ** 16)
-        assert np.array_equal(longer[:, :2 ** 13], W)  # the first n of a longer set are the n-set
+        longer = hvapprox.directions(m, 2**16)
+        assert np.array_equal(longer[:, : 2**13], W)  # the first n of a longer set are the n-set
     with pytest.raises(ValueError):
         hvapprox.directions(1, 10)
     with pytest.raises(ValueError, match="read-only"):  # the cache is shared: no caller may write it
@@ -115,18 +116,19 @@ def test_without_x87_long_double_moocore_computes_it(monkeypatch):
     rng = np.random.default_rng(5)
     P = front(rng, 30, 6, spread=0.55)
     monkeypatch.setattr(hvapprox, "AVAILABLE", False)
-    with pytest.raises(RuntimeError, match="^numpy.longdouble is not the x87 80-bit format that moocore's C uses here$"):
+    with pytest.raises(
+        RuntimeError, match="^numpy.longdouble is not the x87 80-bit format that moocore's C uses here$"
+    ):
         hvapprox._to_longdouble(Fraction(1, 3))
-    assert hypervolume(P, samples=3000) == moocore.hv_approx(P, ref=np.full(6, 1.1), nsamples=3000,
-                                                             method="Rphi-FWE+")
+    assert hypervolume(P, samples=3000) == moocore.hv_approx(P, ref=np.full(6, 1.1), nsamples=3000, method="Rphi-FWE+")
 
 
 def test_constants_against_their_definitions():
     for d in range(1, 16):
         y = float(hvapprox._recip_phi(d))
-        assert abs(y ** (d + 1) + y ** d - 1) < 1e-15  # 1/phi_d: phi_d^(d+1) = phi_d + 1
+        assert abs(y ** (d + 1) + y**d - 1) < 1e-15  # 1/phi_d: phi_d^(d+1) = phi_d + 1
     for m in range(2, 17):
-        want = 2 * math.pi ** (m / 2) / math.gamma(m / 2) / (m * 2 ** m)  # S_{m-1} / (m 2^m)
+        want = 2 * math.pi ** (m / 2) / math.gamma(m / 2) / (m * 2**m)  # S_{m-1} / (m 2^m)
         assert float(hvapprox._sphere_constant(m)) == pytest.approx(want, rel=1e-14)
 
 
@@ -143,18 +145,28 @@ def test_nearest_long_double_of_a_fraction_is_glibcs():
             return np.longdouble(str(Decimal(x.numerator) / Decimal(x.denominator)))
 
     one = Fraction(1)
-    cases = [one, Fraction(1, 3), Fraction(2, 3), Fraction(1, 10), Fraction(7, 5), Fraction(355, 113),
-             Fraction(10 ** 20, 7), Fraction(1, 7 * 10 ** 20), Fraction(2 ** 70), Fraction(1, 2 ** 40),
-             one + Fraction(1, 2 ** 64),        # halfway between 1 and its successor: to even, 1
-             one + Fraction(3, 2 ** 64),        # halfway, odd below: up
-             one + Fraction(5, 2 ** 65),        # just above a quarter-way: down
-             one + Fraction(2 ** 64 - 1, 2 ** 128)]  # just below halfway: down
-    cases += [Fraction(int(a), int(b)) for a, b in np.random.default_rng(8).integers(1, 10 ** 15, (40, 2))]
+    cases = [
+        one,
+        Fraction(1, 3),
+        Fraction(2, 3),
+        Fraction(1, 10),
+        Fraction(7, 5),
+        Fraction(355, 113),
+        Fraction(10**20, 7),
+        Fraction(1, 7 * 10**20),
+        Fraction(2**70),
+        Fraction(1, 2**40),
+        one + Fraction(1, 2**64),  # halfway between 1 and its successor: to even, 1
+        one + Fraction(3, 2**64),  # halfway, odd below: up
+        one + Fraction(5, 2**65),  # just above a quarter-way: down
+        one + Fraction(2**64 - 1, 2**128),
+    ]  # just below halfway: down
+    cases += [Fraction(int(a), int(b)) for a, b in np.random.default_rng(8).integers(1, 10**15, (40, 2))]
     for x in cases:
         got = hvapprox._to_longdouble(x)
         assert got == strtold(x), x
-    assert hvapprox._to_longdouble(one + Fraction(1, 2 ** 64)) == 1
-    assert hvapprox._to_longdouble(one + Fraction(3, 2 ** 64)) == 1 + np.ldexp(np.longdouble(1), -62)
+    assert hvapprox._to_longdouble(one + Fraction(1, 2**64)) == 1
+    assert hvapprox._to_longdouble(one + Fraction(3, 2**64)) == 1 + np.ldexp(np.longdouble(1), -62)
 
 
 def test_smax_writes_only_its_directions():
@@ -165,7 +177,7 @@ def test_smax_writes_only_its_directions():
     D = hvapprox.outward(front(rng, 50, m), np.full(m, 1.1))
     for lo in (0, 100):
         big = np.zeros(n + 1 - lo)
-        hvapprox.smax(D, lo, n, big[:n - lo])
+        hvapprox.smax(D, lo, n, big[: n - lo])
         assert big[-1] == 0.0 and np.all(big[:-1] > 0)
 
 
@@ -203,8 +215,8 @@ def test_bad_arguments():
 def test_samples_count_at_its_bounds():
     # moocore's nsamples is a C int: 1 .. 2^31 - 1 directions
     assert hvapprox.samples_count(1) == 1 and hvapprox.samples_count(3.0) == 3
-    assert hvapprox.samples_count(2 ** 31 - 1) == 2 ** 31 - 1
-    for bad in (0, -5, 2 ** 31, 2.5):
+    assert hvapprox.samples_count(2**31 - 1) == 2**31 - 1
+    for bad in (0, -5, 2**31, 2.5):
         with pytest.raises(ValueError, match=r"^spam must be an integer in \[1, 2\^31\), got "):
             hvapprox.samples_count(bad, "spam")
     with pytest.raises(ValueError, match="^nsamples must"):
@@ -221,7 +233,7 @@ def test_incremental_checkpoints_are_the_hypervolume_of_each_front():
     from fourbar.quality import IncrementalHypervolume, hypervolume
 
     rng = np.random.default_rng(4)
-    sizes = [2 ** 13, 2 ** 13, 2 ** 16, 2 ** 16, 2 ** 13, 2 ** 16, 2 ** 16, 2 ** 10]
+    sizes = [2**13, 2**13, 2**16, 2**16, 2**13, 2**16, 2**16, 2**10]
     inc = IncrementalHypervolume()
     for m in (3, 8, 9, 4, 8, 16, 17):
         F = front(rng, 60, m, spread=0.5)
@@ -232,7 +244,7 @@ def test_incremental_checkpoints_are_the_hypervolume_of_each_front():
             best = np.flatnonzero(np.all(F == F[np.argmin(F.max(axis=1))], axis=1))
             keep[best] = step % 2 == 1  # sometimes the point that matters, with its duplicate
             F = np.vstack([F[keep], front(rng, 40, m, spread=0.45), [[np.inf] * m]])
-        assert inc(F[:0], samples=2 ** 13) == 0.0
+        assert inc(F[:0], samples=2**13) == 0.0
     with pytest.raises(ValueError, match="^samples must be an integer"):
         inc(F, samples=0)
 
@@ -244,7 +256,7 @@ def test_incremental_checkpoints_redo_only_the_directions_whose_point_left(monke
     # left and no new point exceeds s(w); directions beyond the previous call's are new
     from fourbar.quality import REFERENCE, IncrementalHypervolume
 
-    m, n0, n1 = 6, 2 ** 11, 2 ** 12
+    m, n0, n1 = 6, 2**11, 2**12
     W = hvapprox.directions(m, n1)
     calls = []
     real = hvapprox.smax

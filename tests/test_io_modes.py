@@ -1,5 +1,6 @@
 """Written files get the mode of an ordinary new file under the user's umask (not
 mkstemp's 0600), whichever writer made them."""
+
 import os
 import stat
 

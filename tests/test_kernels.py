@@ -1,5 +1,6 @@
 """The generated Numba kernels against the SymPy expressions they were printed from,
 and against the independent Newton-Euler solve; generated/ must not be stale."""
+
 import os
 import subprocess
 import sys
@@ -11,7 +12,7 @@ import sympy as sp
 
 import fourbar
 from derive import kinematics as kin
-from derive.symbols import DESIGN, RESPONSES, STATE, dth1, ddth1, g
+from derive.symbols import DESIGN, RESPONSES, STATE, ddth1, dth1, g
 from tests.conftest import amplitude_error, random_designs
 from tests.reference import newton_euler
 
@@ -26,8 +27,7 @@ def sympy_chain(derivation):
     rates = kin.rates()
     syms = [kin.c1, kin.s1, kin.c2, kin.s2, kin.c3, kin.s3]
     f_vel = sp.lambdify([DESIGN, syms, dth1], [rates[s] for s in STATE[4:6]])
-    f_acc = sp.lambdify([DESIGN, syms, dth1, ddth1, STATE[4], STATE[5]],
-                        [rates[s] for s in STATE[7:9]])
+    f_acc = sp.lambdify([DESIGN, syms, dth1, ddth1, STATE[4], STATE[5]], [rates[s] for s in STATE[7:9]])
     f_dyn = sp.lambdify([DESIGN, STATE, g], [derivation.responses[r] for r in RESPONSES])
 
     def run(x, t1, w1, gg=9.81):
@@ -40,6 +40,7 @@ def sympy_chain(derivation):
         z = np.zeros_like(t1)
         out = f_dyn(x, [t1, th2, th3, w1 + z, w2, w3, z, e2, e3], gg)
         return np.array([np.broadcast_to(o, t1.shape) for o in out]), np.array([w2, w3, e2, e3])
+
     return run
 
 
@@ -56,8 +57,11 @@ def test_kernels_match_lambdified_sympy(sympy_chain):
             checked += 1
             want, rates = sympy_chain(x, got["theta1"], 10 * np.pi)
             have = np.array([got[r] for r in RESPONSES])
-            worst = max(worst, amplitude_error(have, want).max(),
-                        amplitude_error(np.array([got[k] for k in ("omega2", "omega3", "epsilon2", "epsilon3")]), rates).max())
+            worst = max(
+                worst,
+                amplitude_error(have, want).max(),
+                amplitude_error(np.array([got[k] for k in ("omega2", "omega3", "epsilon2", "epsilon3")]), rates).max(),
+            )
     assert checked >= 15  # most of the 20 designs assemble; skipping them all must fail
     assert worst < 1e-12
 
@@ -80,8 +84,7 @@ def test_responses_match_newton_euler_reference():
             for k in ("theta2", "theta3"):
                 np.testing.assert_allclose(np.cos(got[k]), np.cos(ref[k]), atol=1e-12)
                 np.testing.assert_allclose(np.sin(got[k]), np.sin(ref[k]), atol=1e-12)
-            err = amplitude_error(np.array([got[r] for r in RESPONSES]),
-                                  np.array([ref[r] for r in RESPONSES]))
+            err = amplitude_error(np.array([got[r] for r in RESPONSES]), np.array([ref[r] for r in RESPONSES]))
             assert err.max() < 1e-9, dict(zip(RESPONSES, err))
             F = fourbar.objectives(x)
             np.testing.assert_allclose(F, newton_euler.objectives(x), rtol=1e-9)
@@ -100,31 +103,34 @@ def test_objectives_population_equals_row_by_row():
 
 
 def test_generated_is_not_stale_quick():
-    r = subprocess.run([sys.executable, "-m", "derive", "--check"], cwd=ROOT,
-                       capture_output=True, text=True)
+    r = subprocess.run([sys.executable, "-m", "derive", "--check"], cwd=ROOT, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
 
 
 def test_generated_is_byte_identical_on_regeneration(tmp_path):
     # A different hash seed too: the output must not depend on set ordering.
     env = dict(os.environ, PYTHONHASHSEED="12345")
-    r = subprocess.run([sys.executable, "-m", "derive", "--out", str(tmp_path)], cwd=ROOT,
-                       capture_output=True, text=True, env=env)
+    r = subprocess.run(
+        [sys.executable, "-m", "derive", "--out", str(tmp_path)], cwd=ROOT, capture_output=True, text=True, env=env
+    )
     assert r.returncode == 0, r.stderr
     names = sorted(p.name for p in tmp_path.iterdir())
-    assert names == sorted(p.name for p in (ROOT / "generated").iterdir()
-                           if p.is_file() and not p.name.endswith((".nbi", ".nbc")))
+    assert names == sorted(
+        p.name for p in (ROOT / "generated").iterdir() if p.is_file() and not p.name.endswith((".nbi", ".nbc"))
+    )
     for name in names:
         assert (tmp_path / name).read_bytes() == (ROOT / "generated" / name).read_bytes(), name
 
 
 def test_check_detects_stale_output(tmp_path):
     import shutil
+
     out = tmp_path / "gen"
     shutil.copytree(ROOT / "generated", out, ignore=shutil.ignore_patterns("__pycache__"))
     (out / "manifest.json").write_text('{"inputs_sha256": "0"}')
-    r = subprocess.run([sys.executable, "-m", "derive", "--check", "--out", str(out)], cwd=ROOT,
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [sys.executable, "-m", "derive", "--check", "--out", str(out)], cwd=ROOT, capture_output=True, text=True
+    )
     assert r.returncode == 1 and "stale" in r.stderr
     before = (out / "manifest.json").read_text()
     assert before == '{"inputs_sha256": "0"}'  # --check never rewrites
@@ -133,6 +139,7 @@ def test_check_detects_stale_output(tmp_path):
 def _derivation_with(expr_of_response):
     """A stand-in derivation whose responses are ``expr_of_response(name)``."""
     from derive.kane import Derivation
+
     responses = {r: expr_of_response(r) for r in RESPONSES}
     return Derivation(responses=responses, open_form={})
 
@@ -145,8 +152,7 @@ def test_derive_fails_naming_a_symbol_the_kernel_does_not_define(monkeypatch, tm
     from derive.__main__ import main
 
     m1, zeta = DESIGN[7], sp.Symbol("zeta_unknown", real=True)
-    monkeypatch.setattr(derive.kane, "derive", lambda: _derivation_with(
-        lambda r: zeta * m1 if r == "M_sh" else m1 * g))
+    monkeypatch.setattr(derive.kane, "derive", lambda: _derivation_with(lambda r: zeta * m1 if r == "M_sh" else m1 * g))
     out = tmp_path / "gen"
     assert main(["--out", str(out)]) == 1
     err = capsys.readouterr().err
@@ -156,6 +162,7 @@ def test_derive_fails_naming_a_symbol_the_kernel_does_not_define(monkeypatch, tm
 
 def test_statement_order_rejects_unknown_symbols_and_cycles():
     from derive.codegen import DeriveError, order_statements
+
     a, b, c, u = sp.symbols("a b c u_unknown")
     assert order_statements([(b, a + c), (c, 2 * a)], {a}) == [(c, 2 * a), (b, a + c)]
     with pytest.raises(DeriveError, match="u_unknown"):

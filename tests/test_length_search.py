@@ -1,4 +1,5 @@
 """The outer search over L1..L4: exact gradient, determinism, budget, the B1 targets."""
+
 import numpy as np
 import pytest
 

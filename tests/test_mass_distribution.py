@@ -4,16 +4,23 @@ Expected values come from the Newton-Euler oracle (tests/reference/newton_euler.
 from the Berkof-Lowen force-balance conditions (a closed form), and from a closed-form
 trade-off for the J_max method; never from the code under test.
 """
+
 import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import fourbar
 from fourbar import mechanism
-from fourbar.mass_distribution import (BalancingError, NoFeasibleMassDistribution, SolverFailure,
-                                       UnassemblableLengths, solve_mass_distribution)
+from fourbar.mass_distribution import (
+    BalancingError,
+    NoFeasibleMassDistribution,
+    SolverFailure,
+    UnassemblableLengths,
+    solve_mass_distribution,
+)
 from tests.reference import newton_euler as ne
 from tests.reference.numeric_regressor import library_or_reference
 
@@ -94,9 +101,15 @@ def _local_minimax(x0, idx, bounds):
         return z[12] - fourbar.objectives(design(z))[idx] / F0[idx]
 
     z0 = np.append((x0[4:] - lo) / (hi - lo), np.max(fourbar.objectives(x0)[idx] / F0[idx]))
-    res = minimize(lambda z: z[12], z0, jac=lambda z: np.eye(13)[12], method="SLSQP",
-                   constraints=[{"type": "ineq", "fun": gaps}],
-                   bounds=[(0, 1)] * 12 + [(0, None)], options={"maxiter": 200, "ftol": 1e-12})
+    res = minimize(
+        lambda z: z[12],
+        z0,
+        jac=lambda z: np.eye(13)[12],
+        method="SLSQP",
+        constraints=[{"type": "ineq", "fun": gaps}],
+        bounds=[(0, 1)] * 12 + [(0, None)],
+        options={"maxiter": 200, "ftol": 1e-12},
+    )
     return design(res.x)
 
 
@@ -127,7 +140,7 @@ def berkof_lowen(L, m, d2):
 
 def test_force_only_problem_reaches_100_percent_where_berkof_lowen_balance_is_in_the_box():
     x = berkof_lowen(MECH.original[:4], [0.4, 0.785, 0.58875], 0.2)
-    assert _inside(x, MECH.bounds)              # the closed form says 100 % is reachable
+    assert _inside(x, MECH.bounds)  # the closed form says 100 % is reachable
     shaking = ne.objectives(x)[[9, 10]]
     assert np.all(shaking < 1e-12 * F0[[9, 10]])  # and the oracle agrees: F_sh = 0
     r = _solve(("F_shx", "F_shy"))
@@ -152,11 +165,13 @@ def test_weights_and_caps_give_an_epsilon_constraint_solution():
 
 def _synthetic_regressor(kappa):
     """Y with F_1 ~ |kappa m2 - I2| (sample 0) and F_2 ~ m2 d2 (samples 1, 2); all else 0."""
+
     def regressor(lengths, *, rpm, samples, duration, g, derivatives):
         Y = np.zeros((12, samples, 12))
         Y[0, 0, 4], Y[0, 0, 7] = kappa, -1.0
         Y[1, 1, 5], Y[1, 2, 6] = 1.0, 1.0
         return (Y, np.zeros((4,) + Y.shape)) if derivatives else Y
+
     return regressor
 
 
@@ -165,8 +180,15 @@ SYNTHETIC_BOUNDS[[8, 11, 14]] = [(1.0, 1.0), (0.01, 0.02), (0.0, 0.5)]  # m2, J2
 
 
 def _synthetic_problem(**kw):
-    return solve_mass_distribution(MECH.original[:4], [0, 1], np.full(2, 1.0 / 200), SYNTHETIC_BOUNDS,
-                                   regressor=_synthetic_regressor(0.2), **kw, **MECH.grid)
+    return solve_mass_distribution(
+        MECH.original[:4],
+        [0, 1],
+        np.full(2, 1.0 / 200),
+        SYNTHETIC_BOUNDS,
+        regressor=_synthetic_regressor(0.2),
+        **kw,
+        **MECH.grid,
+    )
 
 
 def test_jmax_method_finds_the_closed_form_tradeoff_and_reports_the_open_gap():
@@ -188,10 +210,13 @@ def test_unassemblable_lengths_raise_one_clear_error():
         _solve(CASES[3], lengths=[0.1, 0.1, 0.1, 0.5])
 
 
-@pytest.mark.parametrize("row, pair, message", [
-    ("alpha2", (-1.0, 1.0), "full circle"),
-    ("d3", (0.01, 0.3), "d_min = 0"),
-])
+@pytest.mark.parametrize(
+    "row, pair, message",
+    [
+        ("alpha2", (-1.0, 1.0), "full circle"),
+        ("d3", (0.01, 0.3), "d_min = 0"),
+    ],
+)
 def test_bounds_the_convex_problem_cannot_represent_are_refused(row, pair, message):
     b = MECH.bounds.copy()
     b[fourbar.DESIGN_VARIABLES.index(row)] = pair
@@ -211,8 +236,7 @@ def test_no_feasible_mass_distribution_and_solver_time_out():
 
 
 def test_errors_are_one_line():
-    for call in (lambda: _solve(CASES[3], lengths=[0.1, 0.1, 0.1, 0.5]),
-                 lambda: _solve(CASES[3], time_limit=1e-7)):
+    for call in (lambda: _solve(CASES[3], lengths=[0.1, 0.1, 0.1, 0.5]), lambda: _solve(CASES[3], time_limit=1e-7)):
         with pytest.raises(BalancingError) as e:
             call()
         assert "\n" not in str(e.value)

@@ -1,4 +1,5 @@
 """Peak, RMS and F_j of the responses (fourbar.measures) against closed forms."""
+
 import numpy as np
 import pytest
 

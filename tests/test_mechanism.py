@@ -1,4 +1,5 @@
 """Mechanism files: the shipped example, defaults, and the scaled B1 box."""
+
 from pathlib import Path
 
 import numpy as np
@@ -23,17 +24,20 @@ def test_unlisted_bounds_follow_b1_rules_scaled_to_the_design(tmp_path):
     x = benchmark.original()
     x.update(L1=0.2, L2=0.8, L3=0.6, L4=0.7, m2=1.57, d2=0.4)  # B1 at twice the size
     f = tmp_path / "big.toml"
-    f.write_text("[design]\n" + "\n".join(f"{k} = {v!r}" for k, v in x.items())
-                 + "\n[bounds]\nm1 = [0.1, 0.3]\n[motion]\nrpm = 120\n")
+    f.write_text(
+        "[design]\n"
+        + "\n".join(f"{k} = {v!r}" for k, v in x.items())
+        + "\n[bounds]\nm1 = [0.1, 0.3]\n[motion]\nrpm = 120\n"
+    )
     m = load_mechanism(f)
     assert m.rpm == 120 and m.grid["duration"] == pytest.approx(0.5)
     b = dict(zip(["L1", "L2", "alpha1", "m1", "m2", "d2"], m.bounds[[0, 1, 4, 7, 8, 14]]))
     np.testing.assert_allclose(b["L1"], [0.18, 0.22])
     np.testing.assert_allclose(b["L2"], [0.72, 0.88])
     np.testing.assert_allclose(b["alpha1"], [-np.pi, np.pi])
-    np.testing.assert_allclose(b["m1"], [0.1, 0.3])       # given
-    np.testing.assert_allclose(b["m2"], [0.785, 3.925])   # 0.5 .. 2.5 x 1.57
-    np.testing.assert_allclose(b["d2"], [0.0, 0.96])      # 0 .. 1.2 x L2
+    np.testing.assert_allclose(b["m1"], [0.1, 0.3])  # given
+    np.testing.assert_allclose(b["m2"], [0.785, 3.925])  # 0.5 .. 2.5 x 1.57
+    np.testing.assert_allclose(b["d2"], [0.0, 0.96])  # 0 .. 1.2 x L2
 
 
 def test_builtin_boxes_and_bad_names():

@@ -1,11 +1,13 @@
 """The driver's bookkeeping (fourbar.optim.minimize): the archive's objectives and its time,
 the history of extra outputs, the default rule, seeds, stops and argument messages."""
+
+import importlib
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 
-from fourbar.optim import CuckooSearch, NSGA2, Problem, Termination, minimize
-import importlib
-from types import SimpleNamespace
+from fourbar.optim import NSGA2, CuckooSearch, Problem, Termination, minimize
 
 driver = importlib.import_module("fourbar.optim.minimize")  # the module (the package exports the function)
 
@@ -29,8 +31,12 @@ def _with_outputs(n_infeasible_calls=0):
         F = X.copy()
         if len(calls) <= n_infeasible_calls:
             F[:] = np.inf
-        return {"F": F, "objectives": 10 * X, "g": np.column_stack([X.sum(axis=1), np.full(len(X), 7)]),
-                "n": np.full(len(X), 7)}
+        return {
+            "F": F,
+            "objectives": 10 * X,
+            "g": np.column_stack([X.sum(axis=1), np.full(len(X), 7)]),
+            "n": np.full(len(X), 7),
+        }
 
     return Problem([0, 0], [1, 1], evaluate, 2)
 
@@ -48,8 +54,13 @@ def test_the_archive_gets_the_objectives_output_and_the_time_it_took(monkeypatch
 
 def test_history_outputs_are_the_best_so_fars_and_inf_before_any_feasible_design():
     seen = []
-    res = minimize(_with_outputs(n_infeasible_calls=2), CuckooSearch(n=4), Termination(iterations=4), seed=2,
-                   callback=lambda s: seen.append(s.outputs))
+    res = minimize(
+        _with_outputs(n_infeasible_calls=2),
+        CuckooSearch(n=4),
+        Termination(iterations=4),
+        seed=2,
+        callback=lambda s: seen.append(s.outputs),
+    )
     g = res.history.outputs["g"]
     assert g.dtype == np.float64 and g.shape == (5, 2)
     # CS evaluates its initial nests (call 1), then two calls per generation: row 0 (call 1
@@ -86,8 +97,7 @@ def test_a_seed_sequence_is_the_seed_itself():
 @pytest.mark.parametrize("stop_at, early", [(4, True), (5, False)])
 def test_a_stop_in_the_last_generation_is_a_normal_end(stop_at, early):
     p = Problem([0, 0], [1, 1], lambda X: X.copy(), 2)
-    res = minimize(p, CuckooSearch(n=4), Termination(iterations=5), seed=1,
-                   callback=lambda s: s.iteration == stop_at)
+    res = minimize(p, CuckooSearch(n=4), Termination(iterations=5), seed=1, callback=lambda s: s.iteration == stop_at)
     assert res.iterations == stop_at and res.stopped_early is early
     assert res.interrupted is False
 

@@ -1,4 +1,5 @@
 """NSGA-II from pymoo as an Algorithm of the common driver, and `fourbar optimize --algorithm nsga2`."""
+
 import json
 
 import numpy as np
@@ -25,10 +26,16 @@ def test_nsga2_driver_budget_calls_history_and_seed():
     base = case_problem(mech, 3)
     p, calls = _counting(base)
     seen = []
-    res = minimize(p, "nsga2", Termination(evaluations=1050), seed=4, x0=mech.original,
-                   callback=lambda s: seen.append((s.iteration, len(s.X), s.evaluations)))
-    assert res.evaluations == 1000 <= 1050             # (1050 - 100) // 100 = 9 generations
-    assert calls == [100] * 10                          # one call per generation
+    res = minimize(
+        p,
+        "nsga2",
+        Termination(evaluations=1050),
+        seed=4,
+        x0=mech.original,
+        callback=lambda s: seen.append((s.iteration, len(s.X), s.evaluations)),
+    )
+    assert res.evaluations == 1000 <= 1050  # (1050 - 100) // 100 = 9 generations
+    assert calls == [100] * 10  # one call per generation
     assert [s[0] for s in seen] == list(range(10)) and all(s[1] == 100 for s in seen)
     assert res.iterations == 9 and res.history.f.shape == (10, 3)
     # the balanced member never gets worse, and the original (1,1,1) bounds it
@@ -55,7 +62,7 @@ def _pymoo_reference(evaluate, d, n_obj, pop_size, gens, seed, x0=None):
     ss = np.random.SeedSequence(seed)
     U0 = np.random.default_rng(ss.spawn(1)[0]).random((pop_size, d))
     if x0 is not None:
-        U0[:len(x0)] = x0
+        U0[: len(x0)] = x0
 
     class Static(PymooProblem):  # no constraint: the driver gives infeasible designs a penalty instead
         def __init__(self):
@@ -65,8 +72,13 @@ def _pymoo_reference(evaluate, d, n_obj, pop_size, gens, seed, x0=None):
             F = np.asarray(evaluate(X), dtype=np.float64).reshape(len(X), n_obj)
             out["F"] = np.where(np.all(np.isfinite(F), axis=1)[:, None], F, PENALTY)
 
-    ref = pymoo_minimize(Static(), PymooNSGA2(pop_size=pop_size, sampling=U0), ("n_gen", gens + 1),
-                         seed=int(ss.generate_state(1)[0] % (2 ** 31 - 1)), verbose=False)
+    ref = pymoo_minimize(
+        Static(),
+        PymooNSGA2(pop_size=pop_size, sampling=U0),
+        ("n_gen", gens + 1),
+        seed=int(ss.generate_state(1)[0] % (2**31 - 1)),
+        verbose=False,
+    )
     return ref.algorithm.pop.get("X"), ref.algorithm.pop.get("F")
 
 
@@ -85,11 +97,15 @@ def _coarse(X):
 
 
 # seed 6: its first state word, 3060664978, is above 2**31 + 1, where the reduction modulo 2**31 - 1 matters
-@pytest.mark.parametrize("name, d, n_obj, pop, gens, seed", [
-    ("zdt1", 5, 2, 20, 12, 3), ("zdt1", 5, 2, 20, 12, 6),
-    ("coarse", 3, 3, 24, 15, 2),  # ties, the penalty, and duplicates (3 variables: unchanged copies of parents)
-    ("case1", 16, 8, 30, 6, 1),   # the study's 8 objectives on B1, the original design first
-])
+@pytest.mark.parametrize(
+    "name, d, n_obj, pop, gens, seed",
+    [
+        ("zdt1", 5, 2, 20, 12, 3),
+        ("zdt1", 5, 2, 20, 12, 6),
+        ("coarse", 3, 3, 24, 15, 2),  # ties, the penalty, and duplicates (3 variables: unchanged copies of parents)
+        ("case1", 16, 8, 30, 6, 1),  # the study's 8 objectives on B1, the original design first
+    ],
+)
 def test_nsga2_is_pymoos_algorithm(name, d, n_obj, pop, gens, seed, monkeypatch):
     """The driver's array loop gives exactly the population of pymoo's own minimize(), every generation."""
     from fourbar.optim import nsga2
@@ -102,8 +118,11 @@ def test_nsga2_is_pymoos_algorithm(name, d, n_obj, pop, gens, seed, monkeypatch)
         x0_unit = base.to_unit(base.check_designs(x0))[0]  # as minimize() maps it
     else:
         evaluate = {"zdt1": _zdt1, "coarse": _coarse}[name]
-        problem, x0, x0_unit = Problem(np.zeros(d), np.ones(d), lambda X: seen.append(evaluate(X)) or seen[-1],
-                                       n_obj), None, None
+        problem, x0, x0_unit = (
+            Problem(np.zeros(d), np.ones(d), lambda X: seen.append(evaluate(X)) or seen[-1], n_obj),
+            None,
+            None,
+        )
     rounds, seen = [], []
     mate = nsga2._ArrayNSGA2._mate
     monkeypatch.setattr(nsga2._ArrayNSGA2, "_mate", lambda self, n: rounds.append(n) or mate(self, n))
@@ -131,7 +150,7 @@ def test_nsga2_never_reports_an_infeasible_design():
 
 
 def test_nsga2_single_objective_and_stop_by_callback():
-    p = Problem([-5] * 3, [5] * 3, lambda X: (X ** 2).sum(axis=1), 1)
+    p = Problem([-5] * 3, [5] * 3, lambda X: (X**2).sum(axis=1), 1)
     res = minimize(p, "nsga2", Termination(iterations=60), seed=1)
     assert res.f[0] < 1e-2 and res.evaluations == 100 * 61
     stop = minimize(p, "nsga2", Termination(iterations=60), seed=1, callback=lambda s: s.iteration == 3)
@@ -145,8 +164,20 @@ def test_nsga2_single_objective_and_stop_by_callback():
 def test_optimize_nsga2_writes_the_same_fields(tmp_path, capsys):
     runs = {}
     for alg in ("hcsfa", "nsga2"):
-        code = main(["optimize", "--case", "3", "--algorithm", alg, "--evaluations", "600", "--quiet",
-                     "--out", str(tmp_path / alg)])
+        code = main(
+            [
+                "optimize",
+                "--case",
+                "3",
+                "--algorithm",
+                alg,
+                "--evaluations",
+                "600",
+                "--quiet",
+                "--out",
+                str(tmp_path / alg),
+            ]
+        )
         assert code == 0, capsys.readouterr().err
         runs[alg] = json.loads((tmp_path / alg / "result.json").read_text())
     assert set(runs["nsga2"]) == set(runs["hcsfa"])
@@ -155,7 +186,8 @@ def test_optimize_nsga2_writes_the_same_fields(tmp_path, capsys):
     # its design is the archive's balanced member
     assert r["design"] == r["balanced_member"]["design"]
     assert min(r["reduction_percent"][n] for n in r["objective_names"]) == pytest.approx(
-        r["balanced_reduction_percent"], abs=1e-9)
+        r["balanced_reduction_percent"], abs=1e-9
+    )
     assert "NSGA-II" in capsys.readouterr().out
 
 
@@ -168,13 +200,13 @@ def test_nsga2_population_size_is_checked():
 
 
 def test_nsga2_prints_nothing(capsys):
-    minimize(Problem(np.zeros(2), np.ones(2), lambda X: X ** 2, 2), NSGA2(pop_size=10), Termination(iterations=3),
-             seed=1)
+    minimize(Problem(np.zeros(2), np.ones(2), lambda X: X**2, 2), NSGA2(pop_size=10), Termination(iterations=3), seed=1)
     assert capsys.readouterr() == ("", "")
 
 
 def test_nsga2_population_keeps_infeasible_rows_infinite():
     """pymoo sees a penalty and a violated constraint; the driver's population shows inf, never the penalty."""
+
     def evaluate(X):  # x0 < 0.5 infeasible
         F = X[:, :2].copy()
         F[X[:, 0] < 0.5] = np.inf

@@ -5,6 +5,7 @@ cases those runs rarely or never draw: near-duplicates whose coordinate sums rou
 duplicates between mating rounds, a collapsed population, a crossover draw equal to the
 crossover probability, and the guards against pymoo operators the loop does not implement.
 """
+
 from types import SimpleNamespace
 
 import numpy as np
@@ -30,20 +31,20 @@ def _rows_with_sums_that_round_apart(lead):
     even one, below; the next double after v, v + 2**-54, rounds above. So the sums of the
     two rows differ by one spacing, 2**-28 ~ 3.7e-9, far above the rows' distance.
     """
-    a = np.array([*lead, 2.0 ** 24, 0.25 + 2.0 ** -29])
+    a = np.array([*lead, 2.0**24, 0.25 + 2.0**-29])
     b = a.copy()
     b[-1] = np.nextafter(a[-1], 1.0)
     return a, b
 
 
 # 18 zeros ahead: many coordinates; +-2**80 ahead: coordinates far larger than the sums
-@pytest.mark.parametrize("lead", [[0.0] * 18, [2.0 ** 80, -2.0 ** 80]])
+@pytest.mark.parametrize("lead", [[0.0] * 18, [2.0**80, -(2.0**80)]])
 def test_duplicates_found_when_the_sums_of_equal_rows_round_apart(lead):
     a, b = _rows_with_sums_that_round_apart(lead)
     X = np.array([a, b])
     s = X.sum(axis=1)
-    assert s[1] - s[0] == 2.0 ** -28                       # the construction: the sums round apart
-    assert np.linalg.norm(a - b) == 2.0 ** -54 <= 1e-16      # and pymoo calls the rows duplicates
+    assert s[1] - s[0] == 2.0**-28  # the construction: the sums round apart
+    assert np.linalg.norm(a - b) == 2.0**-54 <= 1e-16  # and pymoo calls the rows duplicates
     assert len(_pymoo_duplicates(X)) == 1
     np.testing.assert_array_equal(_Duplicates().do(X), X[:1])
     # against another population (the parents): b is a copy of a parent
@@ -92,9 +93,13 @@ def test_offspring_that_repeat_an_earlier_mating_round_are_dropped():
     the offspring of the earlier rounds (``eliminate_duplicates.do(_off, pop, off)``)."""
     ga = _ga()
     c = [np.full(3, v) for v in (0.11, 0.22, 0.33, 0.44, 0.55, 0.66, 0.77)]
-    rounds = iter([np.array([c[0], c[1], c[1]]),                 # 2 new offspring
-                   np.array([c[1], ga.X[0], c[2], c[0], c[3]]),  # 2 more: c[1], c[0] seen, X[0] a parent
-                   np.array([c[4], c[5], c[6]])])                # the last 2 of 6
+    rounds = iter(
+        [
+            np.array([c[0], c[1], c[1]]),  # 2 new offspring
+            np.array([c[1], ga.X[0], c[2], c[0], c[3]]),  # 2 more: c[1], c[0] seen, X[0] a parent
+            np.array([c[4], c[5], c[6]]),
+        ]
+    )  # the last 2 of 6
     asked = []
     ga._mate = lambda n: asked.append(n) or next(rounds)
     off = ga.ask()
@@ -105,8 +110,11 @@ def test_offspring_that_repeat_an_earlier_mating_round_are_dropped():
 def test_a_population_that_only_mates_copies_of_itself_stops_the_run_with_a_message():
     ga = _ga()
     ga._mate = lambda n: ga.X[:n].copy()
-    with pytest.raises(RuntimeError, match=r"^NSGA-II: pymoo's mating produced no new offspring "
-                                           r"\(the population has collapsed\)$"):
+    with pytest.raises(
+        RuntimeError,
+        match=r"^NSGA-II: pymoo's mating produced no new offspring "
+        r"\(the population has collapsed\)$",
+    ):
         ga.ask()
 
 
@@ -179,13 +187,15 @@ def test_infeasible_designs_reach_pymoo_without_infinities():
 
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        res = minimize(Problem(np.zeros(3), np.ones(3), evaluate, 2), NSGA2(pop_size=24),
-                       Termination(iterations=5), seed=2)
+        res = minimize(
+            Problem(np.zeros(3), np.ones(3), evaluate, 2), NSGA2(pop_size=24), Termination(iterations=5), seed=2
+        )
     assert sum(infeasible) > 0 and res.feasible
 
 
 def test_operators_the_loop_does_not_implement_are_refused(monkeypatch):
-    from pymoo.algorithms.moo.nsga2 import NSGA2 as PymooNSGA2, binary_tournament
+    from pymoo.algorithms.moo.nsga2 import NSGA2 as PymooNSGA2
+    from pymoo.algorithms.moo.nsga2 import binary_tournament
     from pymoo.operators.crossover.sbx import SBX
 
     ga = _ga()

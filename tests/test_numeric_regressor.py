@@ -1,5 +1,6 @@
 """The numerical regressor of tests/reference against the Newton-Euler oracle, and
 ``fourbar.regressor`` (issue 10, item 1) against it once that exists."""
+
 import numpy as np
 import pytest
 

@@ -13,6 +13,7 @@ when the tests were written):
   23/50 seeds at this budget): ``f < 0.1`` (the nearest non-global minimum has
   f ≈ 1) and ``|x - x*|_inf < 0.05``, 20 000 evaluations.
 """
+
 import math
 
 import numpy as np
@@ -22,8 +23,20 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from fourbar.optim import (
-    ALGORITHMS, PARETO, SCALAR, STRICT_ALL, CuckooSearch, FireflyAlgorithm, HybridCSFA,
-    OptimizationInterrupted, Problem, Termination, firefly_move, levy_steps, minimize, sanitize,
+    ALGORITHMS,
+    PARETO,
+    SCALAR,
+    STRICT_ALL,
+    CuckooSearch,
+    FireflyAlgorithm,
+    HybridCSFA,
+    OptimizationInterrupted,
+    Problem,
+    Termination,
+    firefly_move,
+    levy_steps,
+    minimize,
+    sanitize,
     update_best,
 )
 from fourbar.optim.compare import brighter_matrix
@@ -42,7 +55,7 @@ def rosenbrock(X):
 
 def rastrigin(X, c=0.5):
     Z = X - c
-    return (10.0 * Z.shape[1] + (Z ** 2 - 10.0 * np.cos(2.0 * np.pi * Z)).sum(axis=1))[:, None]
+    return (10.0 * Z.shape[1] + (Z**2 - 10.0 * np.cos(2.0 * np.pi * Z)).sum(axis=1))[:, None]
 
 
 def box(d, lo, hi, f, n_obj=1):
@@ -132,10 +145,10 @@ def test_firefly_move_matches_hand_computation():
     F = np.array([[3.0], [2.0], [1.0]])
     M = brighter_matrix(F, SCALAR)
     assert M.tolist() == [[False, True, True], [False, False, True], [False, False, False]]
-    noise = np.full((3, 3, 2), 0.5)          # 0.5 -> no random term
-    noise[0, 2] = [1.0, 0.5]                 # alpha*(1.0-0.5) = +0.25 in x
-    noise[1, 2] = [0.5, 0.0]                 # -0.25 in y
-    noise[2, 2] = [0.7, 0.5]                 # random walk of the brightest: +0.1 in x
+    noise = np.full((3, 3, 2), 0.5)  # 0.5 -> no random term
+    noise[0, 2] = [1.0, 0.5]  # alpha*(1.0-0.5) = +0.25 in x
+    noise[1, 2] = [0.5, 0.0]  # -0.25 in y
+    noise[2, 2] = [0.7, 0.5]  # random walk of the brightest: +0.1 in x
     new = firefly_move(U, U.copy(), M, noise, alpha=0.5, beta0=1.0, beta_min=0.2, gamma=1.0)
     # Hand computation, beta = (1 - 0.2) exp(-r^2) + 0.2:
     # firefly 0 toward (0,1): r^2 = 1, beta = 0.8/e + 0.2 = 0.4943035529371539,
@@ -147,11 +160,13 @@ def test_firefly_move_matches_hand_computation():
     # firefly 1 toward (0,1): r^2 = 2, beta = 0.8/e^2 + 0.2 = 0.3082682265892902,
     #   x1 = (1 - beta, beta - 0.25) = (0.6917317734107098, 0.0582682265892902).
     # firefly 2: (0,1) + (0.1, 0) = (0.1, 1.0).
-    expected = np.array([
-        [0.6677606950701915, 0.21896942513623302],
-        [0.6917317734107098, 0.0582682265892902],
-        [0.1, 1.0],
-    ])
+    expected = np.array(
+        [
+            [0.6677606950701915, 0.21896942513623302],
+            [0.6917317734107098, 0.0582682265892902],
+            [0.1, 1.0],
+        ]
+    )
     np.testing.assert_allclose(new, expected, rtol=0, atol=1e-15)
     assert math.isclose(0.8 * math.exp(-1.0) + 0.2, 0.4943035529371539, rel_tol=1e-15)
 
@@ -174,7 +189,7 @@ def test_rules_on_examples():
     assert SCALAR.better(np.array([[1.0], [np.inf], [np.nan]]), np.array([np.inf])).tolist() == [True, False, False]
     # A NaN incumbent behaves as +inf: any finite value beats it.
     assert SCALAR.better(np.array([[5.0]]), np.array([np.nan])).tolist() == [True]
-    assert SCALAR.accept(np.array([[1.0]]), np.array([1.0])).tolist() == [True]   # Yang's <=
+    assert SCALAR.accept(np.array([[1.0]]), np.array([1.0])).tolist() == [True]  # Yang's <=
     assert not STRICT_ALL.accept(np.array([[1.0, 1.0]]), np.array([1.0, 2.0]))[0]
 
 
@@ -240,7 +255,11 @@ def test_evaluator_called_once_per_population(alg):
     n = algo.n
     per_gen = 1 if alg == "fa" else 2  # CS and H-CS-FA: eggs, then discovery
     assert calls == [(n, 3)] * (1 + per_gen * gens)
-    assert res.evaluations == n + per_gen * n * gens == algo.initial_evaluations() + gens * algo.evaluations_per_generation()
+    assert (
+        res.evaluations
+        == n + per_gen * n * gens
+        == algo.initial_evaluations() + gens * algo.evaluations_per_generation()
+    )
     assert res.iterations == gens and res.history.f.shape == (gens + 1, 1)
     np.testing.assert_array_equal(np.diff(res.history.evaluations), per_gen * n)
 
@@ -266,8 +285,7 @@ def test_budget_below_initial_population_rejected():
 def test_hybrid_best_never_worsens_multiobjective():
     p = box(4, 0, 1, toy3, n_obj=3)
     seen = []
-    res = minimize(p, HybridCSFA(), Termination(iterations=150), seed=5,
-                   callback=lambda s: seen.append(s.best_f))
+    res = minimize(p, HybridCSFA(), Termination(iterations=150), seed=5, callback=lambda s: seen.append(s.best_f))
     H = res.history.f
     assert H.shape == (151, 3) and np.all(np.isfinite(H))
     assert np.all(np.diff(H, axis=0) <= 0)
@@ -282,8 +300,9 @@ def test_hybrid_best_never_worsens_multiobjective():
 @pytest.mark.parametrize("alg", ["cs", "hcsfa"])
 def test_nests_are_replaced_greedily(alg):
     pops = []
-    minimize(box(3, -5, 5, rastrigin), alg, Termination(iterations=30), seed=2,
-             callback=lambda s: pops.append(s.pop_F[:, 0]))
+    minimize(
+        box(3, -5, 5, rastrigin), alg, Termination(iterations=30), seed=2, callback=lambda s: pops.append(s.pop_F[:, 0])
+    )
     assert np.all(np.diff(np.array(pops), axis=0) <= 0)
 
 
@@ -309,7 +328,7 @@ def test_infeasible_never_best(alg, bad):
 def test_partially_nan_rows_never_best_multiobjective(alg):
     def f(X):
         F = toy3(X)
-        F[X[:, 0] < 0.5, 0] = np.nan   # "good" in objectives 2 and 3, broken in 1
+        F[X[:, 0] < 0.5, 0] = np.nan  # "good" in objectives 2 and 3, broken in 1
         F[X[:, 1] < 0.3, 2] = -np.inf
         return F
 

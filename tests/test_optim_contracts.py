@@ -4,12 +4,26 @@ checks and their messages, rule selection, the fields a callback and a result ca
 Found by mutation testing (tools/mutation.sh, docs/testing.md): each test here fails
 for at least one change of the code that the rest of the suite let through.
 """
+
 import numpy as np
 import pytest
 
 from fourbar.optim import (
-    PARETO, SCALAR, STRICT_ALL, CuckooSearch, FireflyAlgorithm, HybridCSFA, OptimizationInterrupted, Problem,
-    Result, Termination, get_algorithm, get_rule, minimize, sanitize, update_best,
+    PARETO,
+    SCALAR,
+    STRICT_ALL,
+    CuckooSearch,
+    FireflyAlgorithm,
+    HybridCSFA,
+    OptimizationInterrupted,
+    Problem,
+    Result,
+    Termination,
+    get_algorithm,
+    get_rule,
+    minimize,
+    sanitize,
+    update_best,
 )
 from fourbar.optim.compare import brighter_matrix
 
@@ -23,13 +37,16 @@ def unit(d=2, f=sphere, n_obj=1):
 
 
 # ---------------------------------------------------------------- Problem
-@pytest.mark.parametrize("args,match", [
-    (([0, 0], [1]), r"^lower and upper must have the same shape \(d,\), got \(2,\) and \(1,\)$"),
-    (([], []), r"^lower and upper must have the same shape \(d,\), got \(0,\) and \(0,\)$"),
-    (([0, -np.inf], [1, 1]), "^bounds must be finite$"),
-    (([0, 0], [1, np.nan]), "^bounds must be finite$"),
-    (([0, 2], [1, 1]), "^every upper bound must be >= its lower bound$"),
-])
+@pytest.mark.parametrize(
+    "args,match",
+    [
+        (([0, 0], [1]), r"^lower and upper must have the same shape \(d,\), got \(2,\) and \(1,\)$"),
+        (([], []), r"^lower and upper must have the same shape \(d,\), got \(0,\) and \(0,\)$"),
+        (([0, -np.inf], [1, 1]), "^bounds must be finite$"),
+        (([0, 0], [1, np.nan]), "^bounds must be finite$"),
+        (([0, 2], [1, 1]), "^every upper bound must be >= its lower bound$"),
+    ],
+)
 def test_problem_refuses_bad_bounds(args, match):
     with pytest.raises(ValueError, match=match):
         Problem(*args, sphere, 1)
@@ -98,8 +115,11 @@ def test_termination_arguments_and_generations():
     assert Termination(evaluations=25).max_generations(25, 50) == 0  # exactly the initial population
     assert Termination(evaluations=124).max_generations(25, 50) == 1
     assert Termination(evaluations=125).max_generations(25, 50) == 2
-    with pytest.raises(ValueError, match="^an evaluation budget of 24 does not cover the initial population "
-                                         r"\(25\)$"):
+    with pytest.raises(
+        ValueError,
+        match="^an evaluation budget of 24 does not cover the initial population "
+        r"\(25\)$",
+    ):
         Termination(evaluations=24).max_generations(25, 50)
     assert repr(Termination(iterations=3)) == "Termination(iterations=3)"
     assert repr(Termination(evaluations=300)) == "Termination(evaluations=300)"
@@ -110,8 +130,11 @@ def test_get_rule_defaults_names_and_errors():
     assert get_rule(None, 1) is SCALAR and get_rule(None, 2) is STRICT_ALL and get_rule(None, 9) is STRICT_ALL
     assert get_rule("pareto", 3) is PARETO and get_rule(PARETO, 3) is PARETO and get_rule("scalar", 1) is SCALAR
     assert get_rule("strict-all", 1) is STRICT_ALL
-    with pytest.raises(ValueError, match=r"^unknown comparison rule 'best'; known: \['balanced-member', "
-                                         r"'pareto', 'scalar', 'strict-all'\]$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^unknown comparison rule 'best'; known: \['balanced-member', "
+        r"'pareto', 'scalar', 'strict-all'\]$",
+    ):
         get_rule("best", 2)
     for rule in ("scalar", SCALAR):
         with pytest.raises(ValueError, match="^the scalar rule needs exactly one objective$"):
@@ -226,8 +249,14 @@ def test_result_fields():
     fa = minimize(unit(3, lambda X: np.column_stack([sphere(X)[:, 0], X[:, 0]]), 2), "fa", 2, seed=1)
     assert (fa.algorithm, fa.rule, fa.seed) == ("fa", "strict-all", 1)
     r = Result(x=np.zeros(1), f=np.zeros(1), evaluations=0, iterations=0, history=None)
-    assert (r.stopped_early, r.interrupted, r.feasible, r.algorithm, r.seed, r.rule) == \
-        (False, False, True, "", None, "")
+    assert (r.stopped_early, r.interrupted, r.feasible, r.algorithm, r.seed, r.rule) == (
+        False,
+        False,
+        True,
+        "",
+        None,
+        "",
+    )
     assert r.pop_X.shape == (0, 0) and r.pop_F.shape == (0, 0) and r.archive_seconds == 0.0
 
 
@@ -307,19 +336,25 @@ def test_pareto_rule_is_ordinary_dominance():
     assert PARETO.better(a, b).tolist() == [False, False, False, True, True]
     # broadcasting (n, m) against (k, 1, m), the shape the firefly's brightness needs
     A = np.array([[0.5, 0.5], [1.0, 0.5], [np.inf, 0.0]])
-    assert PARETO.better(A[None, :, :], A[:, None, :]).tolist() == \
-        [[False, False, False], [True, False, False], [True, True, False]]
+    assert PARETO.better(A[None, :, :], A[:, None, :]).tolist() == [
+        [False, False, False],
+        [True, False, False],
+        [True, True, False],
+    ]
     assert brighter_matrix(A, PARETO).tolist() == [[False, False, False], [True, False, False], [True, True, False]]
 
 
 def test_attractiveness_is_yangs():
     from fourbar.optim import attractiveness
 
-    assert attractiveness(0.0) == pytest.approx(1.0, rel=1e-15)              # beta0 at r = 0
-    assert attractiveness(1e6) == pytest.approx(0.2, rel=1e-15)              # beta_min far away
+    assert attractiveness(0.0) == pytest.approx(1.0, rel=1e-15)  # beta0 at r = 0
+    assert attractiveness(1e6) == pytest.approx(0.2, rel=1e-15)  # beta_min far away
     assert attractiveness(1.0) == pytest.approx(0.8 / np.e + 0.2, rel=1e-15)
-    np.testing.assert_allclose(attractiveness([0.5, 2.0], beta0=2.0, beta_min=0.5, gamma=3.0),
-                               [1.5 * np.exp(-1.5) + 0.5, 1.5 * np.exp(-6.0) + 0.5], rtol=1e-15)
+    np.testing.assert_allclose(
+        attractiveness([0.5, 2.0], beta0=2.0, beta_min=0.5, gamma=3.0),
+        [1.5 * np.exp(-1.5) + 0.5, 1.5 * np.exp(-6.0) + 0.5],
+        rtol=1e-15,
+    )
     assert attractiveness(np.array([1], dtype=np.int64)).dtype == np.float64
 
 
@@ -345,8 +380,7 @@ def test_a_generation_that_evaluates_nothing_shows_empty_arrays():
             pass
 
     states = []
-    res = minimize(unit(2, lambda X: np.column_stack([X[:, 0], X[:, 1]]), 2), Idle(), 2, seed=0,
-                   callback=states.append)
+    res = minimize(unit(2, lambda X: np.column_stack([X[:, 0], X[:, 1]]), 2), Idle(), 2, seed=0, callback=states.append)
     assert [s.X.shape for s in states] == [(3, 2), (0, 2), (0, 2)]
     assert [s.F.shape for s in states] == [(3, 2), (0, 2), (0, 2)]
     assert res.evaluations == 3 and repr(Idle()) == "Idle()"
@@ -354,8 +388,9 @@ def test_a_generation_that_evaluates_nothing_shows_empty_arrays():
 
 def test_to_unit_with_widths_below_one_and_fixed_variables():
     p = Problem([0.0, 5.0, 1.0], [0.5, 5.0, 1.25], sphere, 1)
-    np.testing.assert_allclose(p.to_unit([[0.25, 5.0, 1.0], [0.5, 7.0, 1.25]]), [[0.5, 0.0, 0.0], [1.0, 0.0, 1.0]],
-                               rtol=0, atol=1e-15)  # a fixed variable maps to 0 whatever its value
+    np.testing.assert_allclose(
+        p.to_unit([[0.25, 5.0, 1.0], [0.5, 7.0, 1.25]]), [[0.5, 0.0, 0.0], [1.0, 0.0, 1.0]], rtol=0, atol=1e-15
+    )  # a fixed variable maps to 0 whatever its value
     assert p.check_designs([0, 5, 1]).dtype == np.float64
 
 
@@ -456,8 +491,9 @@ def test_only_the_objectives_output_is_sanitised():
 
     seen = []
     arch = Archive()
-    minimize(Problem([0, 0], [1, 1], evaluate, 2), "cs", 0, seed=1, archive=arch,
-             callback=lambda s: seen.append(s.outputs))
+    minimize(
+        Problem([0, 0], [1, 1], evaluate, 2), "cs", 0, seed=1, archive=arch, callback=lambda s: seen.append(s.outputs)
+    )
     assert arch.rows[0][0].tolist() == [np.inf, np.inf] and np.isfinite(arch.rows[0][1:]).all()
     assert seen[0]["objectives"][0].tolist() == [np.inf, np.inf]
     assert np.isnan(seen[0]["g"][0, 0]) and np.isfinite(seen[0]["g"][1:]).all()

@@ -6,6 +6,7 @@ infeasible (inf, NaN, -inf) rows. The firefly step with drawn noise is checked
 against ``firefly_move`` with the same draws placed by hand at ``noise[i, j]`` in the
 documented order (fireflies by index, attractors brightest first, then the walk).
 """
+
 import numpy as np
 import pytest
 
@@ -125,10 +126,15 @@ def test_firefly_move_refuses_arrays_that_do_not_fit():
         firefly_move(U, U[:2], np.zeros((3, 2), dtype=bool), np.zeros((3, 2, 2)), 0.1)
 
 
-@pytest.mark.parametrize("shapes", [((9, 3), (9, 3), (9, 2), (5, 2)),   # fewer trials than nests
-                                    ((9, 3), (9, 4), (9, 2), (9, 2)),   # trials of another dimension
-                                    ((4, 9), (4, 9), (9, 2), (9, 2)),   # 4 nests, 9 values
-                                    ((2, 3), (2, 3), (9, 2), (9, 2))])  # 2 nests, 9 values of 2 objectives
+@pytest.mark.parametrize(
+    "shapes",
+    [
+        ((9, 3), (9, 3), (9, 2), (5, 2)),  # fewer trials than nests
+        ((9, 3), (9, 4), (9, 2), (9, 2)),  # trials of another dimension
+        ((4, 9), (4, 9), (9, 2), (9, 2)),  # 4 nests, 9 values
+        ((2, 3), (2, 3), (9, 2), (9, 2)),
+    ],
+)  # 2 nests, 9 values of 2 objectives
 def test_greedy_replace_refuses_arrays_that_do_not_fit(shapes):
     """Only arrays that fit reach the compiled kernel (which reads them unchecked); the others
     take the NumPy path, whose broadcasting refuses them."""
@@ -145,11 +151,14 @@ def test_move_order_of_a_relation_that_is_not_square_by_hand():
     np.testing.assert_array_equal(kernels.move_order(M), [1, 2, 0])
 
 
-@pytest.mark.parametrize("U, A, brighter, order, match", [
-    (np.zeros((3, 2)), np.zeros((2, 2)), np.zeros((2, 2), bool), None, "shapes do not match"),  # 3 movers, 2 rows
-    (np.zeros((2, 2)), np.zeros((2, 2)), np.zeros(2, bool), None, "shapes do not match"),  # a relation of 1-D
-    (np.zeros((2, 2)), np.zeros((2, 2)), np.zeros((2, 2), bool), [5], r"order must hold attractor indices 0\.\.1$"),
-])
+@pytest.mark.parametrize(
+    "U, A, brighter, order, match",
+    [
+        (np.zeros((3, 2)), np.zeros((2, 2)), np.zeros((2, 2), bool), None, "shapes do not match"),  # 3 movers, 2 rows
+        (np.zeros((2, 2)), np.zeros((2, 2)), np.zeros(2, bool), None, "shapes do not match"),  # a relation of 1-D
+        (np.zeros((2, 2)), np.zeros((2, 2)), np.zeros((2, 2), bool), [5], r"order must hold attractor indices 0\.\.1$"),
+    ],
+)
 def test_firefly_move_names_what_does_not_fit(U, A, brighter, order, match):
     with pytest.raises(ValueError, match=match):
         firefly_move(U, A, brighter, np.zeros((U.shape[0], A.shape[0], 2)), 0.1, order=order)
@@ -227,8 +236,9 @@ def test_attracted_eggs_are_the_levy_eggs_moved_by_firefly_move(seed):
         for j in js:
             dense[i, j] = noise[row]
             row += 1
-    want = firefly_move(kernels.lay_eggs(U, best, a, b, z, sigma, beta, scale), U, M, dense, 0.4, 1.0, 0.2, 1.0,
-                        order=order)
+    want = firefly_move(
+        kernels.lay_eggs(U, best, a, b, z, sigma, beta, scale), U, M, dense, 0.4, 1.0, 0.2, 1.0, order=order
+    )
     got = kernels.attracted_eggs(U, best, a, b, z, sigma, beta, scale, M, order, noise, 0.4, 1.0, 0.2, 1.0)
     np.testing.assert_array_equal(got, want)
     assert np.all((got >= 0) & (got <= 1))
@@ -242,10 +252,16 @@ def _two_objectives(X):
 
 def _algorithms():
     from fourbar.optim import FireflyAlgorithm, HybridCSFA
+
     # the registered ones, and FA/H-CS-FA with parameters off their defaults (the NumPy
     # path passes them on by keyword, the compiled one by position)
-    return ["cs", "fa", "hcsfa", FireflyAlgorithm(n=12, gamma=0.4, beta_min=0.1, walk_unattracted=False),
-            HybridCSFA(n=10, gamma=0.4, beta_min=0.1)]
+    return [
+        "cs",
+        "fa",
+        "hcsfa",
+        FireflyAlgorithm(n=12, gamma=0.4, beta_min=0.1, walk_unattracted=False),
+        HybridCSFA(n=10, gamma=0.4, beta_min=0.1),
+    ]
 
 
 @pytest.mark.parametrize("algorithm", _algorithms(), ids=["cs", "fa", "hcsfa", "fa-no-walk", "hcsfa-gamma"])
@@ -277,15 +293,23 @@ def test_a_builtin_rule_runs_the_compiled_steps_only(monkeypatch, rule, algorith
         def counted(*args, **kwargs):
             calls.append(f"{module.__name__}.{name}")
             return f(*args, **kwargs)
+
         monkeypatch.setattr(module, name, counted)
 
-    for module, name in ((context, "sanitize"), (context, "update_best"), (cuckoo, "greedy_replace"),
-                         (firefly, "brighter_matrix"), (firefly, "firefly_step"),
-                         (hybrid, "brighter_matrix"), (hybrid, "firefly_step")):
+    for module, name in (
+        (context, "sanitize"),
+        (context, "update_best"),
+        (cuckoo, "greedy_replace"),
+        (firefly, "brighter_matrix"),
+        (firefly, "firefly_step"),
+        (hybrid, "brighter_matrix"),
+        (hybrid, "firefly_step"),
+    ):
         spy(module, name)
     one = rule is SCALAR
-    p = Problem([-1.0] * 4, [1.0] * 4, (lambda X: _two_objectives(X)[:, :1]) if one else _two_objectives,
-                n_obj=1 if one else 2)
+    p = Problem(
+        [-1.0] * 4, [1.0] * 4, (lambda X: _two_objectives(X)[:, :1]) if one else _two_objectives, n_obj=1 if one else 2
+    )
     minimize(p, algorithm, Termination(iterations=3), seed=2, rule=rule)
     assert calls == []
     minimize(p, algorithm, Termination(iterations=3), seed=2, rule=NumpyOnly(rule))

@@ -7,6 +7,7 @@ stacking a generation's designs when neither an archive nor a callback reads the
 (``Context.take_generation(stack=False)``), and maps the history's best to the bounds
 once at the end: the history equals the best-so-far the callback sees.
 """
+
 import numpy as np
 
 from fourbar.optim import Problem, Termination, minimize, sanitize

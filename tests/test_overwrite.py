@@ -1,14 +1,14 @@
 """What optimize and reproduce do with an output folder that already holds a run:
 reuse the same finished run, run an interrupted one again, refuse another run unless
 --force replaces it; and the time printed is the whole run's."""
+
 import json
 
 import pytest
+from conftest import one_line_error, run_cli
 
 from fourbar.io import UsageError
 from fourbar.reproduce import reproduce
-
-from conftest import one_line_error, run_cli
 
 RUN = ["optimize", "--case", "3", "--algorithm", "cs", "--evaluations", "1025", "--quiet"]
 
@@ -37,8 +37,22 @@ def test_another_run_is_refused_then_replaced_with_force(first, capsys):
     assert (out / "result.json").read_bytes() == before  # untouched
     assert (out / "convergence.png").exists()
     # --force replaces it; a file the new run does not write does not linger
-    code, text, _ = run_cli(capsys, "optimize", "--case", 3, "--algorithm", "cs", "--iterations", 0, "--quiet",
-                            "--seed", 2, "--force", "--out", out)
+    code, text, _ = run_cli(
+        capsys,
+        "optimize",
+        "--case",
+        3,
+        "--algorithm",
+        "cs",
+        "--iterations",
+        0,
+        "--quiet",
+        "--seed",
+        2,
+        "--force",
+        "--out",
+        out,
+    )
     assert code == 0
     r = json.loads((out / "result.json").read_text())
     assert r["seed"] == 2 and r["termination"] == {"iterations": 0, "evaluations": None}

@@ -4,6 +4,7 @@ The rest of the suite imports the checkout (tests/conftest.py); this test builds
 wheel from a copy of the checkout's packaging inputs, installs it into an empty
 folder and imports it from there, with nothing of the checkout on the path.
 """
+
 import os
 import shutil
 import subprocess
@@ -39,9 +40,16 @@ def _clean_env():
 
 def test_wheel_carries_the_package_and_generated(wheel):
     names = set(zipfile.ZipFile(wheel).namelist())
-    for f in ("fourbar/__init__.py", "fourbar/cli.py", "fourbar/optim/__init__.py", "fourbar/optim/hybrid.py",
-              "fourbar/generated/__init__.py", "fourbar/generated/kernels.py",
-              "fourbar/generated/equations.md", "fourbar/generated/manifest.json"):
+    for f in (
+        "fourbar/__init__.py",
+        "fourbar/cli.py",
+        "fourbar/optim/__init__.py",
+        "fourbar/optim/hybrid.py",
+        "fourbar/generated/__init__.py",
+        "fourbar/generated/kernels.py",
+        "fourbar/generated/equations.md",
+        "fourbar/generated/manifest.json",
+    ):
         assert f in names, f
     assert not any(n.startswith(("tests/", "derive/", "generated/")) for n in names)
     with zipfile.ZipFile(wheel) as z:
@@ -51,13 +59,19 @@ def test_wheel_carries_the_package_and_generated(wheel):
 
 def test_installed_wheel_imports_on_its_own(wheel, tmp_path):
     target = tmp_path / "site"
-    r = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--no-index",
-                        "--target", str(target), str(wheel)], capture_output=True, text=True, env=_clean_env())
+    r = subprocess.run(
+        [sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--no-index", "--target", str(target), str(wheel)],
+        capture_output=True,
+        text=True,
+        env=_clean_env(),
+    )
     assert r.returncode == 0, r.stderr[-2000:]
     # importing is enough here: evaluating would compile the kernels afresh (slow);
     # the rest of the suite evaluates the same kernels.py, checked byte-equal above
-    code = ("import fourbar, fourbar.generated.kernels as k, fourbar.cli, fourbar.optim; "
-            "print(fourbar.__file__); print(k.__file__); print(callable(k.objectives))")
+    code = (
+        "import fourbar, fourbar.generated.kernels as k, fourbar.cli, fourbar.optim; "
+        "print(fourbar.__file__); print(k.__file__); print(callable(k.objectives))"
+    )
     env = _clean_env()
     env["PYTHONPATH"] = str(target)
     r = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, env=env)

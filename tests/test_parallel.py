@@ -4,6 +4,7 @@ Each case runs in a fresh interpreter with a timeout, so a hung pool fails the t
 instead of blocking the suite; before the fork guard (fourbar.threads) the fork cases
 died with "fork() called from a process already using GNU OpenMP" and hung.
 """
+
 import subprocess
 import sys
 from pathlib import Path
@@ -16,8 +17,9 @@ TIMEOUT = 240  # s; a healthy run takes a few seconds (more on a loaded machine)
 
 def run(mode):
     try:
-        p = subprocess.run([sys.executable, str(SCRIPT), mode], capture_output=True, text=True,
-                           timeout=TIMEOUT, cwd=SCRIPT.parents[1])
+        p = subprocess.run(
+            [sys.executable, str(SCRIPT), mode], capture_output=True, text=True, timeout=TIMEOUT, cwd=SCRIPT.parents[1]
+        )
     except subprocess.TimeoutExpired:
         pytest.fail(f"{mode}: no answer in {TIMEOUT} s (a hung pool)")
     assert p.returncode == 0, p.stderr[-2000:]
@@ -62,9 +64,11 @@ def test_set_threads_applies_to_fourbar_only_and_keeps_the_bits():
 
 
 def test_import_leaves_the_environment_alone():
-    code = ("import os; before = dict(os.environ); import fourbar; "
-            "fourbar.objectives(fourbar.benchmark.BOUNDS['b1'][:, [0]].T.repeat(100, 0)); "
-            "print(dict(os.environ) == before)")
+    code = (
+        "import os; before = dict(os.environ); import fourbar; "
+        "fourbar.objectives(fourbar.benchmark.BOUNDS['b1'][:, [0]].T.repeat(100, 0)); "
+        "print(dict(os.environ) == before)"
+    )
     env = {k: v for k, v in __import__("os").environ.items() if k != "OMP_WAIT_POLICY"}
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=TIMEOUT, env=env)
     assert p.stdout.strip() == "True", p.stderr[-2000:]

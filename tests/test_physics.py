@@ -1,5 +1,4 @@
 """Physical laws the evaluator must obey (expected values from the laws, not the code)."""
-import math
 
 import numpy as np
 import pytest

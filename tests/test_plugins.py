@@ -1,4 +1,5 @@
 """A user's algorithm, registered in their own file, runs through `fourbar optimize` and `fourbar study`."""
+
 import json
 import subprocess
 import sys
@@ -8,7 +9,7 @@ import pytest
 
 import fourbar
 
-PLUGIN = textwrap.dedent('''
+PLUGIN = textwrap.dedent("""
     import numpy as np
     from types import SimpleNamespace
     from fourbar.optim import Algorithm, register
@@ -33,12 +34,13 @@ PLUGIN = textwrap.dedent('''
         def step(self, ctx, state, generation):
             U = ctx.rng.random((self.n, ctx.d))
             state.U, state.F = U, ctx.evaluate(U)
-''')
+""")
 
 
 def fourbar_cli(*argv, cwd, timeout=600):
-    return subprocess.run([sys.executable, "-m", "fourbar.cli", *argv], capture_output=True, text=True,
-                          cwd=cwd, timeout=timeout)
+    return subprocess.run(
+        [sys.executable, "-m", "fourbar.cli", *argv], capture_output=True, text=True, cwd=cwd, timeout=timeout
+    )
 
 
 @pytest.fixture
@@ -51,8 +53,21 @@ def plugin(tmp_path):
 
 
 def test_user_algorithm_through_optimize(plugin, tmp_path):
-    p = fourbar_cli("optimize", "--plugin", str(plugin), "--case", "3", "--algorithm", "userrs",
-                    "--evaluations", "200", "--quiet", "--out", str(tmp_path / "run"), cwd=tmp_path)
+    p = fourbar_cli(
+        "optimize",
+        "--plugin",
+        str(plugin),
+        "--case",
+        "3",
+        "--algorithm",
+        "userrs",
+        "--evaluations",
+        "200",
+        "--quiet",
+        "--out",
+        str(tmp_path / "run"),
+        cwd=tmp_path,
+    )
     assert p.returncode == 0, p.stderr
     r = fourbar.load_result(tmp_path / "run" / "result.json")  # the archive is in the .npz beside it
     assert r["algorithm"] == "userrs" and r["evaluations"] == 200 and r["archive"] and r["hypervolume"] > 0
@@ -61,9 +76,26 @@ def test_user_algorithm_through_optimize(plugin, tmp_path):
 
 def test_user_algorithm_through_study_on_dask_workers(plugin, tmp_path):
     out = tmp_path / "study"
-    p = fourbar_cli("study", "--plugin", str(plugin), "--cases", "3", "--algorithms", "userrs", "cs",
-                    "--seeds", "2", "--evaluations", "200", "--workers", "1", "--quiet", "--out", str(out),
-                    cwd=tmp_path)
+    p = fourbar_cli(
+        "study",
+        "--plugin",
+        str(plugin),
+        "--cases",
+        "3",
+        "--algorithms",
+        "userrs",
+        "cs",
+        "--seeds",
+        "2",
+        "--evaluations",
+        "200",
+        "--workers",
+        "1",
+        "--quiet",
+        "--out",
+        str(out),
+        cwd=tmp_path,
+    )
     assert p.returncode == 0, p.stderr
     for seed in (1, 2):
         r = json.loads((out / "runs" / "case3" / "userrs" / f"seed{seed:03d}.json").read_text())
@@ -71,8 +103,9 @@ def test_user_algorithm_through_study_on_dask_workers(plugin, tmp_path):
     assert (out / "report.md").exists()
 
 
-@pytest.mark.parametrize("spec, match", [("missing.py", "plugin file not found"),
-                                         ("no_such_module_xyz", "No module named")])
+@pytest.mark.parametrize(
+    "spec, match", [("missing.py", "plugin file not found"), ("no_such_module_xyz", "No module named")]
+)
 def test_bad_plugin_is_one_line(tmp_path, spec, match):
     p = fourbar_cli("optimize", "--plugin", spec, "--case", "3", "--out", str(tmp_path / "o"), cwd=tmp_path)
     assert p.returncode == 2 and match in p.stderr and len(p.stderr.strip().splitlines()) == 1

@@ -1,4 +1,5 @@
 """fourbar.problem: the public case problems, and their pymoo adapter."""
+
 import pickle
 import re
 
@@ -89,8 +90,11 @@ def test_pymoo_algorithms_run(name, bounds):
     if name == "moead" and bounds == "b1-wide":
         pytest.skip("MOEA/D has no constraint handling (pymoo refuses it): B1's box is unconstrained")
     ref = get_reference_directions("das-dennis", 3, n_partitions=4)
-    alg = {"nsga3": lambda: NSGA3(ref), "smsemoa": lambda: SMSEMOA(pop_size=20),
-           "moead": lambda: MOEAD(ref, n_neighbors=5)}[name]()
+    alg = {
+        "nsga3": lambda: NSGA3(ref),
+        "smsemoa": lambda: SMSEMOA(pop_size=20),
+        "moead": lambda: MOEAD(ref, n_neighbors=5),
+    }[name]()
     res = minimize(p.to_pymoo(), alg, ("n_evals", 300), seed=1)
     F = np.atleast_2d(res.F)
     assert F.shape[1] == 3 and np.all(F < PENALTY)
@@ -100,10 +104,12 @@ def test_pymoo_algorithms_run(name, bounds):
 def test_case_problem_repr_names_case_mechanism_bounds_speed_and_objectives():
     # docs/conventions.md: benchmark B1 at 300 rpm, case 3 = F_shx, F_shy, M_sh, case 2 = the 8 reactions and M1
     assert repr(fourbar.problem(3, balanced=True)) == (
-        "CaseProblem(case=3, balanced, mechanism='B1', bounds='b1', rpm=300, objectives=['F_shx', 'F_shy', 'M_sh'])")
+        "CaseProblem(case=3, balanced, mechanism='B1', bounds='b1', rpm=300, objectives=['F_shx', 'F_shy', 'M_sh'])"
+    )
     assert repr(fourbar.problem(2, bounds="b1-wide", rpm=450.5)) == (
         "CaseProblem(case=2, mechanism='B1', bounds='b1-wide', rpm=450.5, objectives=['X_O1', 'Y_O1', 'X_O2', "
-        "'Y_O2', 'X_O3', 'Y_O3', 'X_O4', 'Y_O4', 'M1'])")
+        "'Y_O2', 'X_O3', 'Y_O3', 'X_O4', 'Y_O4', 'M1'])"
+    )
 
 
 def test_scipy_objective_refuses_other_shapes_and_several_objectives():
@@ -111,8 +117,11 @@ def test_scipy_objective_refuses_other_shapes_and_several_objectives():
     for shape in [(5, 16), (16, 2, 1), ()]:  # rows instead of columns, 3-d, a scalar
         with pytest.raises(ValueError, match=rf"^x must have shape \(16,\) or \(16, S\), got {re.escape(str(shape))}$"):
             p.scipy_objective(np.zeros(shape))
-    with pytest.raises(ValueError, match=r"^scipy minimises one objective; case 2 has 9: use "
-                                         r"fourbar\.problem\(case, balanced=True\)$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^scipy minimises one objective; case 2 has 9: use "
+        r"fourbar\.problem\(case, balanced=True\)$",
+    ):
         fourbar.problem(2).scipy_objective(benchmark.ORIGINAL)
     assert p.scipy_objective(benchmark.ORIGINAL) == 1.0  # the original design: every ratio 1
     assert p.scipy_objective(np.array(benchmark.ORIGINAL)[:, None]).tolist() == [1.0]

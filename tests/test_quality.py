@@ -1,4 +1,5 @@
 """Hypervolume of small fronts computed by hand, and the balanced reduction."""
+
 import itertools
 
 import numpy as np
@@ -28,9 +29,9 @@ def test_three_dimensional_union_of_two_boxes_by_hand():
 
 
 def test_single_points_and_the_original_design():
-    assert hypervolume([[0.5, 0.5, 0.5]]) == pytest.approx(0.6 ** 3)
+    assert hypervolume([[0.5, 0.5, 0.5]]) == pytest.approx(0.6**3)
     for m in (1, 2, 3, 4):
-        assert hypervolume(np.ones((1, m))) == pytest.approx(0.1 ** m)  # the original design alone
+        assert hypervolume(np.ones((1, m))) == pytest.approx(0.1**m)  # the original design alone
     assert hypervolume(np.empty((0, 3))) == 0.0
     assert hypervolume([[1.1, 0.0, 0.0]]) == 0.0  # on the reference box's face
     assert hypervolume([[0.5, 0.5]], ref=[1.0, 2.0]) == pytest.approx(0.5 * 1.5)
@@ -89,7 +90,7 @@ def test_method_strings_of_the_result_files():
         assert quality.hypervolume_method(m) == "exact (moocore.hypervolume)"
     for m in (5, 8, 9):
         assert quality.hypervolume_method(m) == "approximate (moocore.hv_approx, Rphi-FWE+, 65536 directions)"
-    assert quality.REFERENCE == 1.1 and quality.EXACT_MAX_OBJECTIVES == 4 and quality.APPROX_SAMPLES == 2 ** 16
+    assert quality.REFERENCE == 1.1 and quality.EXACT_MAX_OBJECTIVES == 4 and quality.APPROX_SAMPLES == 2**16
 
 
 def test_approximation_is_moocores_rphi_fwe_with_65536_directions():
@@ -99,7 +100,7 @@ def test_approximation_is_moocores_rphi_fwe_with_65536_directions():
     rng = np.random.default_rng(11)
     P = rng.random((30, 8)) ** 0.5
     P = P / np.linalg.norm(P, axis=1, keepdims=True) * 0.9
-    want = moocore.hv_approx(P, ref=np.full(8, 1.1), nsamples=2 ** 16, method="Rphi-FWE+")
+    want = moocore.hv_approx(P, ref=np.full(8, 1.1), nsamples=2**16, method="Rphi-FWE+")
     assert hypervolume(P) == want
     assert want != moocore.hv_approx(P, ref=np.full(8, 1.1), method="Rphi-FWE+")  # the directions matter
 
@@ -110,7 +111,7 @@ def test_minus_infinity_and_nan_rows_are_ignored(m):
     good = np.full((1, m), 0.5)
     bad = np.vstack([np.r_[-np.inf, np.full(m - 1, 0.5)], np.r_[np.nan, np.full(m - 1, 0.1)]])
     assert hypervolume(np.vstack([good, bad])) == hypervolume(good)
-    assert hypervolume(good) == pytest.approx(0.6 ** m, rel=5e-3)
+    assert hypervolume(good) == pytest.approx(0.6**m, rel=5e-3)
 
 
 def test_bad_shape_is_refused_with_its_shape():
@@ -125,15 +126,18 @@ def test_hypervolume_of_raw_objectives_with_the_reference_values():
     raw = normalised * original
     assert hypervolume(raw, original=original) == pytest.approx(hypervolume(normalised), rel=1e-15)
     # the same front: 0.6^3 + the part of the second box outside the first
-    assert hypervolume(normalised) == pytest.approx(0.6 ** 3 + 0.9 * 0.2 * 0.8 - 0.6 * 0.2 * 0.6, abs=1e-12)
+    assert hypervolume(normalised) == pytest.approx(0.6**3 + 0.9 * 0.2 * 0.8 - 0.6 * 0.2 * 0.6, abs=1e-12)
 
 
-@pytest.mark.parametrize("F, original, match", [
-    ([[1.0, -0.1]], None, "negative"),
-    ([[1.0, 1.0]], [1.0], "2 finite positive"),
-    ([[1.0, 1.0]], [1.0, 0.0], "finite positive"),
-    ([[1.0, 1.0]], [1.0, np.nan], "finite positive"),
-])
+@pytest.mark.parametrize(
+    "F, original, match",
+    [
+        ([[1.0, -0.1]], None, "negative"),
+        ([[1.0, 1.0]], [1.0], "2 finite positive"),
+        ([[1.0, 1.0]], [1.0, 0.0], "finite positive"),
+        ([[1.0, 1.0]], [1.0, np.nan], "finite positive"),
+    ],
+)
 def test_hypervolume_refuses_what_cannot_be_objectives(F, original, match):
     with pytest.raises(ValueError, match=match):
         hypervolume(F, original=original)

@@ -1,4 +1,5 @@
 """What hypervolume() tells a user who passes values it cannot use (fourbar.quality)."""
+
 import numpy as np
 import pytest
 
@@ -12,5 +13,7 @@ def test_a_negative_objective_is_refused_in_one_line_that_says_why():
 
 @pytest.mark.parametrize("original", [[4.0, -2.0], [4.0, 0.0], [4.0, np.inf]])
 def test_a_bad_original_is_refused_with_the_values_given(original):
-    with pytest.raises(ValueError, match=r"original must be 2 finite positive values .*, got \[4\.0, (-2\.0|0\.0|inf)\]$"):
+    with pytest.raises(
+        ValueError, match=r"original must be 2 finite positive values .*, got \[4\.0, (-2\.0|0\.0|inf)\]$"
+    ):
         hypervolume([[1.0, 1.0]], original=original)

@@ -1,4 +1,5 @@
 """The README's "From Python" section: every code block runs as written."""
+
 import re
 from pathlib import Path
 

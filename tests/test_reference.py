@@ -6,6 +6,7 @@ with auxiliary speeds) share no code; agreement between them to ~1e-10
 relative is evidence that both are right, and they then serve as oracles for
 the library.
 """
+
 import math
 
 import numpy as np
@@ -35,14 +36,14 @@ def random_design(rng):
 
 def states(k):
     """Stack a kinematics dict into (th, dth, ddth), each shape (3, n)."""
-    return tuple(np.array([k[f"{pre}theta{i}"] for i in (1, 2, 3)])
-                 for pre in ("", "d", "dd"))
+    return tuple(np.array([k[f"{pre}theta{i}"] for i in (1, 2, 3)]) for pre in ("", "d", "dd"))
 
 
 def kane_matrix(x, th, dth, ddth, g=G):
     """Kane responses at each column of the states, shape (12, n)."""
-    return np.array([[mk.evaluate(x, th[:, i], dth[:, i], ddth[:, i], g=g)[r]
-                      for i in range(th.shape[1])] for r in ne.RESPONSES])
+    return np.array(
+        [[mk.evaluate(x, th[:, i], dth[:, i], ddth[:, i], g=g)[r] for i in range(th.shape[1])] for r in ne.RESPONSES]
+    )
 
 
 def relative_error(a, b):
@@ -53,6 +54,7 @@ def relative_error(a, b):
 
 
 # ---------------------------------------------------------------- kinematics
+
 
 def test_loop_closure_residuals_vanish():
     rng = np.random.default_rng(1)
@@ -75,7 +77,7 @@ def test_rates_match_finite_differences():
         return ne.kinematics(x, w0 * tt + 0.5 * e * tt**2, w0 + e * tt, e)
 
     k0 = at(t)
-    hv, ha = 1e-6, 1e-4           # balance truncation against rounding
+    hv, ha = 1e-6, 1e-4  # balance truncation against rounding
     kp, km = at(t + hv), at(t - hv)
     Kp, Km = at(t + ha), at(t - ha)
     for i in (2, 3):
@@ -95,12 +97,12 @@ def test_assembly_branch_is_left_of_O2_O4():
     o4 = np.array([L4, 0.0])[:, None]
     c = (o4 - o2)[0] * (o3 - o2)[1] - (o4 - o2)[1] * (o3 - o2)[0]
     assert np.all(c > 0)
-    assert o3[1, 0] > 0                      # y_O3 > 0 at theta1 = 0
+    assert o3[1, 0] > 0  # y_O3 > 0 at theta1 = 0
 
 
 def test_unassemblable_design_raises():
     x = B1.copy()
-    x[0] = 0.5                               # crank longer than the rest allows
+    x[0] = 0.5  # crank longer than the rest allows
     with pytest.raises(ValueError, match="cannot be assembled"):
         ne.kinematics(x, np.linspace(0, 2 * np.pi, 50), 1.0)
     with pytest.raises(ValueError):
@@ -109,13 +111,13 @@ def test_unassemblable_design_raises():
 
 # ------------------------------------------------------------------- statics
 
+
 def static_parallelogram():
     """Parallelogram at theta1 = 90 deg: hand statics (see the test)."""
     L, b = 0.2, 0.5
     m1, m2, m3 = 0.3, 1.1, 0.7
     d1, d2, d3 = 0.07, 0.18, 0.12
-    x = np.array([L, b, L, b, math.pi / 2, 0.0, 0.0, m1, m2, m3,
-                  1e-3, 2e-2, 3e-3, d1, d2, d3])
+    x = np.array([L, b, L, b, math.pi / 2, 0.0, 0.0, m1, m2, m3, 1e-3, 2e-2, 3e-3, d1, d2, d3])
     return x, (L, b, m1, m2, m3, d1, d2, d3)
 
 
@@ -133,11 +135,20 @@ def test_static_case_matches_hand_statics():
     assert k["theta2"][0] == pytest.approx(0.0, abs=1e-14)
     assert k["theta3"][0] == pytest.approx(math.pi / 2, abs=1e-14)
     th, dth, ddth = states(k)
-    expect = {"X_O1": 0.0, "Y_O1": m1 * G + m2 * G * (1 - d2 / b),
-              "X_O2": 0.0, "Y_O2": m2 * G * (1 - d2 / b),
-              "X_O3": 0.0, "Y_O3": m2 * G * d2 / b,
-              "X_O4": 0.0, "Y_O4": m3 * G + m2 * G * d2 / b,
-              "M1": -m1 * G * d1, "F_shx": 0.0, "F_shy": 0.0, "M_sh": 0.0}
+    expect = {
+        "X_O1": 0.0,
+        "Y_O1": m1 * G + m2 * G * (1 - d2 / b),
+        "X_O2": 0.0,
+        "Y_O2": m2 * G * (1 - d2 / b),
+        "X_O3": 0.0,
+        "Y_O3": m2 * G * d2 / b,
+        "X_O4": 0.0,
+        "Y_O4": m3 * G + m2 * G * d2 / b,
+        "M1": -m1 * G * d1,
+        "F_shx": 0.0,
+        "F_shy": 0.0,
+        "M_sh": 0.0,
+    }
     got_ne = dict(zip(ne.RESPONSES, ne.solve_dynamics(x, th, dth, ddth)[:, 0]))
     got_mk = mk.evaluate(x, th[:, 0], dth[:, 0], ddth[:, 0])
     for name, val in expect.items():
@@ -159,7 +170,7 @@ def test_static_total_weight_and_virtual_work():
 
     def potential(tt):
         kk = ne.kinematics(x, tt, 0.0)
-        L1, L2 = x[0], x[1]
+        L1 = x[0]
         al, m, d = x[4:7], x[7:10], x[13:16]
         y1 = d[0] * np.sin(tt + al[0])
         y2 = L1 * np.sin(tt) + d[1] * np.sin(kk["theta2"] + al[1])
@@ -172,6 +183,7 @@ def test_static_total_weight_and_virtual_work():
 
 
 # ------------------------------------------------------- dynamics identities
+
 
 def test_shaking_equals_frame_loads():
     # Momentum balance of the whole moving system: the shaking force is minus
@@ -186,32 +198,35 @@ def test_shaking_equals_frame_loads():
     k = ne.kinematics(x, r["theta1"], 10 * np.pi)
     L1, L4 = x[0], x[3]
     al, d = x[4:7], x[13:16]
-    xc = np.array([d[0] * np.cos(r["theta1"] + al[0]),
-                   L1 * np.cos(r["theta1"]) + d[1] * np.cos(k["theta2"] + al[1]),
-                   L4 + d[2] * np.cos(k["theta3"] + al[2])])
+    xc = np.array(
+        [
+            d[0] * np.cos(r["theta1"] + al[0]),
+            L1 * np.cos(r["theta1"]) + d[1] * np.cos(k["theta2"] + al[1]),
+            L4 + d[2] * np.cos(k["theta3"] + al[2]),
+        ]
+    )
     Mw = -G * (m[:, None] * xc).sum(axis=0)
-    np.testing.assert_allclose(r["M_sh"], -(r["M1"] + L4 * r["Y_O4"] + Mw),
-                               atol=1e-10)
+    np.testing.assert_allclose(r["M_sh"], -(r["M1"] + L4 * r["Y_O4"] + Mw), atol=1e-10)
 
 
 def test_objectives_definition():
     r = ne.responses(B1, samples=51, duration=0.2)
     F = ne.objectives(B1, samples=51, duration=0.2)
     for j, name in enumerate(ne.RESPONSES):
-        assert F[j] == pytest.approx(np.sqrt(np.sum(r[name]**2)) / 50, rel=1e-14)
+        assert F[j] == pytest.approx(np.sqrt(np.sum(r[name] ** 2)) / 50, rel=1e-14)
     assert r["t"][1] == pytest.approx(0.004)
     assert r["theta1"][-1] == pytest.approx(2 * np.pi)
 
 
 # --------------------------------------------------- NE versus Kane (SymPy)
 
+
 def test_kane_model_builds_and_closes_the_loop():
     mk.build()
     k = ne.kinematics(B1, [0.3, 2.0, 4.0], 5.0)
     th, dth, _ = states(k)
     for i in range(3):
-        assert np.max(np.abs(mk.velocity_constraint_residual(
-            B1, th[:, i], dth[:, i]))) < 1e-13
+        assert np.max(np.abs(mk.velocity_constraint_residual(B1, th[:, i], dth[:, i]))) < 1e-13
 
 
 def test_references_agree_on_benchmark_revolution():
@@ -227,7 +242,7 @@ def test_references_agree_at_random_designs_and_states():
     tested, worst = 0, 0.0
     while tested < 20:
         x = random_design(rng)
-        try:                                 # must assemble over a revolution
+        try:  # must assemble over a revolution
             ne.responses(x, rpm=rng.uniform(50, 600), samples=37)
         except ValueError:
             continue
@@ -235,7 +250,7 @@ def test_references_agree_at_random_designs_and_states():
         t1 = rng.uniform(0, 2 * np.pi, 6)
         w1 = rng.uniform(-60, 60, 6)
         e1 = rng.uniform(-500, 500, 6)
-        e1[0] = 0.0                          # the paper's constant-speed case
+        e1[0] = 0.0  # the paper's constant-speed case
         k = ne.kinematics(x, t1, w1, e1)
         g = rng.choice([G, 0.0, 3.7])
         a = ne.solve_dynamics(x, *states(k), g=g)

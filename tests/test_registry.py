@@ -1,4 +1,5 @@
 """The algorithm registry: the guide's example algorithm runs through minimize and a whole run."""
+
 import re
 from pathlib import Path
 
@@ -31,7 +32,7 @@ def test_guide_example_is_short_and_registered(random_search):
 
 
 def test_registered_algorithm_runs_through_minimize_and_run_optimization(random_search):
-    p = Problem([-1, -1], [1, 1], lambda X: (X ** 2).sum(axis=1), 1)
+    p = Problem([-1, -1], [1, 1], lambda X: (X**2).sum(axis=1), 1)
     res = minimize(p, "rs", Termination(evaluations=500), seed=3)
     assert res.evaluations == 500 and res.f[0] < 0.05  # P(no draw of 500 within 0.22 of 0) ~ 4e-9
     again = minimize(p, "rs", Termination(evaluations=500), seed=3)
@@ -58,11 +59,13 @@ def test_register_names_are_lower_case_identifiers_with_their_messages():
         with pytest.raises(TypeError, match=r"^register\(\) takes a subclass of fourbar\.optim\.Algorithm$"):
             register(int)
         for bad in ["", "Walk", "two words", "1st", 3]:
-            with pytest.raises(ValueError, match=r"^an algorithm's name must be a lower-case identifier, got "
-                                                 + re.escape(repr(bad)) + "$"):
+            with pytest.raises(
+                ValueError,
+                match=r"^an algorithm's name must be a lower-case identifier, got " + re.escape(repr(bad)) + "$",
+            ):
                 register(Walk, bad)
         assert "walk" not in ALGORITHMS and "" not in ALGORITHMS
-        assert register(Walk) is Walk and ALGORITHMS["walk"] is Walk          # its own name by default
+        assert register(Walk) is Walk and ALGORITHMS["walk"] is Walk  # its own name by default
         assert register(Walk, "walk_2") is Walk and ALGORITHMS["walk_2"] is Walk  # a given name wins
     finally:
         ALGORITHMS.pop("walk", None)

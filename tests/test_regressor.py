@@ -5,6 +5,7 @@ tests/reference/, central differences for the length derivatives, the inertia of
 uniform bar about its end (m L^2 / 3), and a symbolic proof that the derived responses
 equal Y phi.
 """
+
 import numpy as np
 import pytest
 import sympy as sp
@@ -15,14 +16,13 @@ from derive.symbols import RESPONSES, alpha1, alpha2, alpha3
 from tests.conftest import amplitude_error, random_designs
 from tests.reference import newton_euler
 
-GRIDS = [dict(), dict(rpm=600.0, g=0.0), dict(rpm=90.0, g=1.62),
-         dict(rpm=300.0, samples=57, duration=0.05)]
+GRIDS = [dict(), dict(rpm=600.0, g=0.0), dict(rpm=90.0, g=1.62), dict(rpm=300.0, samples=57, duration=0.05)]
 
 
 def test_public_names():
-    assert fourbar.INERTIAL_PARAMETERS == ("m1", "u1", "v1", "I1", "m2", "u2", "v2", "I2",
-                                           "m3", "u3", "v3", "I3")
+    assert fourbar.INERTIAL_PARAMETERS == ("m1", "u1", "v1", "I1", "m2", "u2", "v2", "I2", "m3", "u3", "v3", "I3")
     from fourbar.generated import regressor as generated
+
     assert generated.RESPONSES == fourbar.RESPONSES
 
 
@@ -79,13 +79,11 @@ def test_length_derivatives_equal_central_differences():
         L = x[:4]
         Y, dY = fourbar.regressor(L, derivatives=True, rpm=450.0)
         assert dY.shape == (4, 12, 201, 12)
-        np.testing.assert_allclose(Y, fourbar.regressor(L, rpm=450.0),
-                                   rtol=0, atol=1e-12 * np.abs(Y).max())
+        np.testing.assert_allclose(Y, fourbar.regressor(L, rpm=450.0), rtol=0, atol=1e-12 * np.abs(Y).max())
         for k in range(4):
             step = np.zeros(4)
             step[k] = h
-            central = (fourbar.regressor(L + step, rpm=450.0)
-                       - fourbar.regressor(L - step, rpm=450.0)) / (2 * h)
+            central = (fourbar.regressor(L + step, rpm=450.0) - fourbar.regressor(L - step, rpm=450.0)) / (2 * h)
             # per response: relative to the largest derivative of that response
             scale = np.abs(dY[k]).max(axis=(1, 2), keepdims=True)
             assert scale.max() > 0
@@ -110,32 +108,33 @@ def test_bad_lengths():
 
 # --- symbolic proof that the derived responses are Y phi --------------------------------
 
+
 def _circle_normal_form(poly_expr, c, s):
     """The remainder of a polynomial modulo c^2 + s^2 - 1 (even powers of s replaced)."""
     P = sp.Poly(poly_expr, s)
-    return sp.expand(sum(coef * s**(k % 2) * (1 - c**2)**(k // 2) for (k,), coef in P.terms()))
+    return sp.expand(sum(coef * s ** (k % 2) * (1 - c**2) ** (k // 2) for (k,), coef in P.terms()))
 
 
 @pytest.fixture(scope="module")
 def symbolic_regressor(derivation):
     from derive import regressor
+
     return regressor.regressor(derivation)
 
 
 _FAST = ("X_O2", "F_shx", "F_shy")
 
 
-@pytest.mark.parametrize("response", [
-    r if r in _FAST else pytest.param(r, marks=pytest.mark.slow) for r in RESPONSES])
+@pytest.mark.parametrize("response", [r if r in _FAST else pytest.param(r, marks=pytest.mark.slow) for r in RESPONSES])
 def test_responses_are_Y_phi_symbolically(derivation, symbolic_regressor, response):
     """response(design) - Y . phi(design) is zero as a rational function of the
     design variables and of cos/sin of the angles, modulo cos^2 + sin^2 = 1."""
     from derive.regressor import INERTIAL, INERTIAL_OF_DESIGN
+
     row = symbolic_regressor[response]
     kinematic = set(kin.TRIG.values())
     allowed = kinematic | set(sp.symbols("L1 L2 L3 L4 g", positive=True))
-    allowed |= {s for s in derivation.responses[response].free_symbols
-                if s.name[:2] in ("dt", "dd")}  # the rates
+    allowed |= {s for s in derivation.responses[response].free_symbols if s.name[:2] in ("dt", "dd")}  # the rates
     assert set().union(*(e.free_symbols for e in row)) <= allowed  # Y: no mass distribution
     assert any(e != 0 for e in row)
     linear = sum(e * INERTIAL_OF_DESIGN[p] for e, p in zip(row, INERTIAL))

@@ -4,6 +4,7 @@ Expected values are recomputed here from the run dicts with numpy (quartiles of 
 right field) or counted by hand (exact Mann-Whitney p of separated samples), never
 taken from fourbar.report itself.
 """
+
 import csv
 import io
 import math
@@ -17,8 +18,14 @@ from fourbar.report import write_report
 # Case 3's objectives, from docs/conventions.md, Objective (not from the code under test)
 CASE3 = ("F_shx", "F_shy", "M_sh")
 # the metric names the report and summary.csv must share, case 3
-CASE3_METRICS = {"hypervolume", "best balanced reduction %", "smallest reduction of the reported design %",
-                 "F_shx reduction %", "F_shy reduction %", "M_sh reduction %"}
+CASE3_METRICS = {
+    "hypervolume",
+    "best balanced reduction %",
+    "smallest reduction of the reported design %",
+    "F_shx reduction %",
+    "F_shy reduction %",
+    "M_sh reduction %",
+}
 
 
 def fake_run(algorithm, seed, hypervolume, balanced, reductions, evaluations=100, case=3):
@@ -26,14 +33,27 @@ def fake_run(algorithm, seed, hypervolume, balanced, reductions, evaluations=100
     names = CASE3 if case == 3 else ("X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4")
     ratio = None if balanced is None else 1 - balanced / 100
     return {
-        "case": case, "algorithm": algorithm, "seed": seed, "objective_names": list(names),
-        "reduction_percent": dict(zip(names, reductions)), "hypervolume": hypervolume,
-        "balanced_reduction_percent": balanced, "evaluations": evaluations, "balanced": False,
-        "archive_info": {"size": 4 + seed, "pruned": seed == 1, "cap": 2000}, "wall_time_s": 0.1 * seed,
-        "mechanism": "B1", "bounds": "b1",
-        "convergence": {"evaluations": [10, evaluations], "balanced_ratio": [1.0, ratio],
-                        "hypervolume": [{"evaluations": 0, "hypervolume": 0.0},
-                                        {"evaluations": evaluations, "hypervolume": hypervolume}]},
+        "case": case,
+        "algorithm": algorithm,
+        "seed": seed,
+        "objective_names": list(names),
+        "reduction_percent": dict(zip(names, reductions)),
+        "hypervolume": hypervolume,
+        "balanced_reduction_percent": balanced,
+        "evaluations": evaluations,
+        "balanced": False,
+        "archive_info": {"size": 4 + seed, "pruned": seed == 1, "cap": 2000},
+        "wall_time_s": 0.1 * seed,
+        "mechanism": "B1",
+        "bounds": "b1",
+        "convergence": {
+            "evaluations": [10, evaluations],
+            "balanced_ratio": [1.0, ratio],
+            "hypervolume": [
+                {"evaluations": 0, "hypervolume": 0.0},
+                {"evaluations": evaluations, "hypervolume": hypervolume},
+            ],
+        },
     }
 
 
@@ -44,8 +64,15 @@ def sample_runs(seeds, better="hcsfa", worse="cs"):
     for alg, base in ((better, 1.0), (worse, 0.0)):
         for s in range(1, seeds + 1):
             u = rng.uniform(0, 0.9, size=5)  # below the gap of 1 between the two groups
-            runs.append(fake_run(alg, s, hypervolume=0.5 + 0.2 * (base + u[0]), balanced=40 + 10 * (base + u[1]),
-                                 reductions=[30 + 10 * (base + x) for x in u[2:]]))
+            runs.append(
+                fake_run(
+                    alg,
+                    s,
+                    hypervolume=0.5 + 0.2 * (base + u[0]),
+                    balanced=40 + 10 * (base + u[1]),
+                    reductions=[30 + 10 * (base + x) for x in u[2:]],
+                )
+            )
     return runs
 
 
@@ -69,7 +96,7 @@ def read_csv(path):
 
 def table_row(text, heading_start, label):
     """The cells of the row ``label`` in the first table after a line starting with ``heading_start``."""
-    block = text[text.index(heading_start):]
+    block = text[text.index(heading_start) :]
     for line in block.splitlines():
         if line.startswith(f"| {label} |"):
             return [c.strip() for c in line.strip("|").split("|")]
@@ -77,7 +104,7 @@ def table_row(text, heading_start, label):
 
 
 def parse_cell(cell):
-    """"median [q25, q75]" -> (q25, median, q75)."""
+    """ "median [q25, q75]" -> (q25, median, q75)."""
     med, lo, hi = map(float, re.fullmatch(r"(\S+) \[(\S+), (\S+)\]", cell).groups())
     return lo, med, hi
 
@@ -106,18 +133,21 @@ def test_report_cells_are_the_medians_and_iqr_of_the_right_field(tmp_path):
     for alg, label in (("hcsfa", "H-CS-FA"), ("cs", "CS")):
         cells = table_row(text, "## Case 3", label)
         assert cells[1] == "5" and cells[2] == "100"  # runs, evaluations
-        for k, metric in enumerate(("hypervolume", "best balanced reduction %",
-                                    "smallest reduction of the reported design %"), start=3):
-            np.testing.assert_allclose(parse_cell(cells[k]),
-                                       np.percentile(metric_values(runs, alg, metric), [25, 50, 75]),
-                                       atol=0.51e-4)  # 4 decimals
+        for k, metric in enumerate(
+            ("hypervolume", "best balanced reduction %", "smallest reduction of the reported design %"), start=3
+        ):
+            np.testing.assert_allclose(
+                parse_cell(cells[k]), np.percentile(metric_values(runs, alg, metric), [25, 50, 75]), atol=0.51e-4
+            )  # 4 decimals
         archive = [r["archive_info"]["size"] for r in runs if r["algorithm"] == alg]
         assert float(cells[6]) == np.median(archive) and cells[7] == "1"  # one pruned run (seed 1)
         reductions = table_row(text, "Reduction (%) of each objective", label)
         for k, name in enumerate(CASE3, start=1):
-            np.testing.assert_allclose(parse_cell(reductions[k]),
-                                       np.percentile(metric_values(runs, alg, f"{name} reduction %"), [25, 50, 75]),
-                                       atol=0.51e-3)  # 3 decimals
+            np.testing.assert_allclose(
+                parse_cell(reductions[k]),
+                np.percentile(metric_values(runs, alg, f"{name} reduction %"), [25, 50, 75]),
+                atol=0.51e-3,
+            )  # 3 decimals
 
 
 @pytest.mark.parametrize("better, worse, outcome", [("hcsfa", "cs", "better"), ("cs", "hcsfa", "worse")])
@@ -151,10 +181,13 @@ def test_three_seeds_say_plainly_that_nothing_can_be_significant(tmp_path):
     assert "**No difference can be significant in case 3**" in text
     assert "significantly better than" not in text
     # the highest median stands apart from the significance block, and says it is no test
-    short = text[text.index("**In short**"):text.index("**Case 3**")]
-    assert short.index("not a test") < short.index("- hypervolume: H-CS-FA in case 3.") \
+    short = text[text.index("**In short**") : text.index("**Case 3**")]
+    assert (
+        short.index("not a test")
+        < short.index("- hypervolume: H-CS-FA in case 3.")
         < short.index("Significant differences")
-    assert "Holm" not in short[:short.index("Significant differences")]
+    )
+    assert "Holm" not in short[: short.index("Significant differences")]
 
 
 def test_title_names_only_the_algorithms_run_and_no_tests_without_the_reference(tmp_path):
@@ -182,8 +215,10 @@ def test_four_seeds_raw_p_below_alpha_but_holm_makes_nothing_significant(tmp_pat
     text = write_report(tmp_path, sample_runs(4), figures=False)
     # 4 vs 4 separated: p = 2 / C(8, 4) = 0.029 < 0.05 in every test, but Holm over the
     # case's 6 tests gives at least 6 x 0.029 = 0.17; 5 runs: 6 x 2 / C(10, 5) = 0.048
-    assert ("smallest two-sided p any test here can give is 0.029, and 0.17 after Holm's adjustment "
-            "over the case's 6 tests: **no difference can be significant") in text
+    assert (
+        "smallest two-sided p any test here can give is 0.029, and 0.17 after Holm's adjustment "
+        "over the case's 6 tests: **no difference can be significant"
+    ) in text
     assert "that takes at least 5 runs of each algorithm" in text
     rows = read_csv(tmp_path / "tests.csv")
     assert all(float(r["p"]) < 0.05 and r["significant"] == "False" for r in rows)
@@ -197,14 +232,12 @@ def test_certificate_table_and_sentence_are_the_runs_medians():
     for alg, values in gaps.items():
         for seed, gap in enumerate(values, start=1):
             r = fake_run(alg, seed, 0.5, 90.0, [90.0, 90.0, 90.0])
-            r["certificate"] = {"lengths": {}, "bound_percent": 95.0, "design_percent": 95.0 - gap,
-                                "gap_points": gap}
+            r["certificate"] = {"lengths": {}, "bound_percent": 95.0, "design_percent": 95.0 - gap, "gap_points": gap}
             results.append(r)
     md = render_markdown(analyse(results))
     assert "H-CS-FA's Case-3 design is a median 4 points below the best possible" in md
     assert "CS's Case-3 design is a median 1.5 points below" in md
-    row = next(line for line in md.splitlines() if line.startswith("| H-CS-FA |") and "[" in line
-               and "95" in line)
+    row = next(line for line in md.splitlines() if line.startswith("| H-CS-FA |") and "[" in line and "95" in line)
     assert row.split("|")[2].strip() == "4 [3.5, 6]"  # numpy's linear quartiles of 3, 4, 8
 
 
@@ -275,10 +308,14 @@ def test_case_figures_are_drawn_with_their_titles_labels_and_medians(tmp_path, m
     from fourbar.report import analyse, draw_case_figures
 
     calls = {}
-    monkeypatch.setattr(plots, "box_plots_figure", lambda path, data, labels, title: calls.update(
-        box=(path, data, labels, title)))
-    monkeypatch.setattr(plots, "bands_figure", lambda path, grid, panels, xlabel, title: calls.update(
-        bands=(path, grid, panels, xlabel, title)))
+    monkeypatch.setattr(
+        plots, "box_plots_figure", lambda path, data, labels, title: calls.update(box=(path, data, labels, title))
+    )
+    monkeypatch.setattr(
+        plots,
+        "bands_figure",
+        lambda path, grid, panels, xlabel, title: calls.update(bands=(path, grid, panels, xlabel, title)),
+    )
     runs = [fake_run("cs", s, hv, 40.0, [30.0, 30.0, 30.0]) for s, hv in ((1, 0.5), (2, 0.6), (3, 0.7))]
     (case,) = analyse(runs).cases
     names = draw_case_figures(tmp_path, case, 100)
@@ -290,9 +327,11 @@ def test_case_figures_are_drawn_with_their_titles_labels_and_medians(tmp_path, m
     assert path == tmp_path / "figures" / "convergence_case3.png"
     assert (xlabel, title) == ("objective evaluations", "Case 3: convergence")
     np.testing.assert_array_equal(grid, np.linspace(0, 100, 201))
-    assert [h for h, _ in panels] == ["archive hypervolume (median, IQR band)",
-                                      "best balanced reduction % (median, IQR band)"]
-    (label, lo, med, hi), = panels[0][1]
+    assert [h for h, _ in panels] == [
+        "archive hypervolume (median, IQR band)",
+        "best balanced reduction % (median, IQR band)",
+    ]
+    ((label, lo, med, hi),) = panels[0][1]
     assert label == "CS"
     # hypervolume 0 until the runs' last record at 100 evaluations, then 0.5, 0.6, 0.7
     np.testing.assert_allclose([lo[-1], med[-1], hi[-1]], [0.55, 0.6, 0.65], rtol=1e-12)
@@ -308,18 +347,41 @@ def test_five_separated_seeds_give_significant_verdicts_by_hand(tmp_path, better
     lines = text.splitlines()
     assert "## Verdict" in lines
     a12 = "1" if better == "hcsfa" else "0"
-    assert (f"- single objectives of the reported design: H-CS-FA significantly better / worse in {wins} of 3 "
-            "against CS.") in lines
+    assert (
+        f"- single objectives of the reported design: H-CS-FA significantly better / worse in {wins} of 3 against CS."
+    ) in lines
     assert f"| F_shx reduction % | p=0.0079, p_Holm=0.048, A12={a12}: **{word}** |" in lines
     assert f"is significantly {word} than CS (p_Holm=0.048, A12={a12})." in text
     n_better, n_worse = ("3", "0") if word == "better" else ("0", "3")
-    assert (f"significantly better in {n_better}" + (" (case 3 hypervolume; case 3 best balanced reduction %; "
-            "case 3 smallest reduction of the reported design %)" if word == "better" else "")
-            + f", significantly worse in {n_worse}") in text
+    assert (
+        f"significantly better in {n_better}"
+        + (
+            " (case 3 hypervolume; case 3 best balanced reduction %; "
+            "case 3 smallest reduction of the reported design %)"
+            if word == "better"
+            else ""
+        )
+        + f", significantly worse in {n_worse}"
+    ) in text
     rows = list(csv.reader(io.StringIO((tmp_path / "tests.csv").read_text())))
     # docs/study.md: sizes, medians, U, p, adjusted p, A12, direction, significance, outcome
-    assert rows[0] == ["case", "metric", "algorithm", "other", "n", "n_other", "median", "median_other", "U", "p",
-                       "p_holm", "a12", "direction", "significant", "outcome"]
+    assert rows[0] == [
+        "case",
+        "metric",
+        "algorithm",
+        "other",
+        "n",
+        "n_other",
+        "median",
+        "median_other",
+        "U",
+        "p",
+        "p_holm",
+        "a12",
+        "direction",
+        "significant",
+        "outcome",
+    ]
     assert len(rows) == 7
     for row in rows[1:]:
         assert row[:6] == ["3", row[1], "hcsfa", "cs", "5", "5"]
@@ -344,19 +406,26 @@ def test_unequal_run_counts_and_a_powerless_case_by_hand(tmp_path):
     runs = [r for r in sample_runs(5) if not (r["algorithm"] == "cs" and r["seed"] == 5)]
     runs += [fake_run("fa", s, 0.1, 10.0, [5.0, 5.0, 5.0]) for s in (1, 2, 3)]
     lines = write_report(tmp_path, runs, figures=False).splitlines()
-    assert ("- With 3 to 5 runs per algorithm the smallest two-sided p any test here can give is 0.016, and 0.19 "
-            "after Holm's adjustment over the case's 12 tests: **no difference can be significant at alpha = 0.05 "
-            "in this case, whatever the runs**; that takes at least 6 runs of each algorithm.") in lines
+    assert (
+        "- With 3 to 5 runs per algorithm the smallest two-sided p any test here can give is 0.016, and 0.19 "
+        "after Holm's adjustment over the case's 12 tests: **no difference can be significant at alpha = 0.05 "
+        "in this case, whatever the runs**; that takes at least 6 runs of each algorithm."
+    ) in lines
     assert any(line.startswith("- **No difference can be significant in case 3**") for line in lines)
     for other in ("FA", "CS"):
-        assert (f"- H-CS-FA against {other} (3 case x measure comparisons): significantly better in 0, "
-                "significantly worse in 0, no significant difference in 3.") in lines
+        assert (
+            f"- H-CS-FA against {other} (3 case x measure comparisons): significantly better in 0, "
+            "significantly worse in 0, no significant difference in 3."
+        ) in lines
     assert "- Mode: multi-objective (the paper rule, Algorithm 2, for FA/CS/H-CS-FA)." in lines
-    assert ("- single objectives of the reported design: H-CS-FA significantly better / worse in 0 / 0 of 3 "
-            "against FA; 0 / 0 of 3 against CS.") in lines
+    assert (
+        "- single objectives of the reported design: H-CS-FA significantly better / worse in 0 / 0 of 3 "
+        "against FA; 0 / 0 of 3 against CS."
+    ) in lines
 
 
 # --- The report's sentences as docs/study.md §6 describes them; every number in them by hand. ---
+
 
 def _header(runs, settings=None):
     from fourbar.report import analyse, render_markdown
@@ -368,17 +437,23 @@ def test_header_states_mechanism_bounds_runs_seeds_and_budget_from_the_settings(
     runs = sample_runs(3)  # seeds 1..3 of H-CS-FA and CS: 6 runs, each of 100 evaluations
     lines = _header(runs, {"evaluations": 500, "mechanism": "B9", "bounds": "b1-wide", "balanced": False})
     assert lines[0] == "# Study: CS and H-CS-FA at equal budgets" and lines[1] == ""
-    assert lines[2] == ("- Mechanism B9, bounds b1-wide; 6 runs, seeds 1..3 (3 seeds); budget 500 objective "
-                        "evaluations per run (never exceeded; the evaluations each algorithm actually used are in "
-                        "the tables).")
+    assert lines[2] == (
+        "- Mechanism B9, bounds b1-wide; 6 runs, seeds 1..3 (3 seeds); budget 500 objective "
+        "evaluations per run (never exceeded; the evaluations each algorithm actually used are in "
+        "the tables)."
+    )
     # without settings: the first run's mechanism and bounds, the largest evaluations used as the budget
     runs[2]["evaluations"] = 120
     lines = _header(runs)
     assert lines[2].startswith("- Mechanism B1, bounds b1; 6 runs, seeds 1..3 (3 seeds); budget 120 objective ")
-    assert ("- Best balanced reduction: max over the archive of the smallest reduction of the case's objectives, "
-            "i.e. 100 (1 - min over designs of max_j F_j/F_j(original)).") in lines
-    assert ("- Cells are median [25th percentile, 75th percentile] over the seeds (n/a when a run has no value); "
-            "larger is better everywhere.") in lines
+    assert (
+        "- Best balanced reduction: max over the archive of the smallest reduction of the case's objectives, "
+        "i.e. 100 (1 - min over designs of max_j F_j/F_j(original))."
+    ) in lines
+    assert (
+        "- Cells are median [25th percentile, 75th percentile] over the seeds (n/a when a run has no value); "
+        "larger is better everywhere."
+    ) in lines
     assert lines[-1] == ""
 
 
@@ -386,11 +461,12 @@ def test_mode_lines_name_each_rule_and_the_reported_design():
     runs = sample_runs(3) + [fake_run("nsga2", s, 0.6, 45.0, [35.0, 35.0, 35.0]) for s in (1, 2, 3)]
     lines = _header(runs)
     assert lines[0] == "# Study: CS, H-CS-FA and NSGA-II at equal budgets"
-    assert "- Mode: multi-objective (the paper rule, Algorithm 2, for CS/H-CS-FA; Pareto ranking for NSGA-II)." \
-        in lines
-    assert ("- Reported design: CS/H-CS-FA: the best-so-far under Algorithm 2 (strict improvement in every "
-            "objective); NSGA-II: the balanced member of everything it evaluated (smallest largest normalised "
-            "objective).") in lines
+    assert "- Mode: multi-objective (the paper rule, Algorithm 2, for CS/H-CS-FA; Pareto ranking for NSGA-II)." in lines
+    assert (
+        "- Reported design: CS/H-CS-FA: the best-so-far under Algorithm 2 (strict improvement in every "
+        "objective); NSGA-II: the balanced member of everything it evaluated (smallest largest normalised "
+        "objective)."
+    ) in lines
     only_nsga2 = _header([r for r in runs if r["algorithm"] == "nsga2"])
     assert "- Mode: multi-objective (Pareto ranking for NSGA-II)." in only_nsga2
     # the balanced mode, taken from the runs when the settings do not say
@@ -400,15 +476,19 @@ def test_mode_lines_name_each_rule_and_the_reported_design():
     lines = _header(paper)
     assert "- Mode: **balanced** (each run minimises max_j F_j/F_j(original), one objective)." in lines
     assert "- Reported design: CS/H-CS-FA: the best-so-far (the smallest max ratio)." in lines
-    assert "- Mode: multi-objective (the paper rule, Algorithm 2, for CS/H-CS-FA)." in _header(paper, {"balanced": False})
+    assert "- Mode: multi-objective (the paper rule, Algorithm 2, for CS/H-CS-FA)." in _header(
+        paper, {"balanced": False}
+    )
 
 
 def test_tests_line_says_how_the_reference_is_tested_or_why_not():
     lines = _header(sample_runs(3))
-    assert ("- Tests: two-sided Mann-Whitney U (scipy.stats; exact when an algorithm has at most 8 runs), H-CS-FA "
-            "against each algorithm; A12 = P(H-CS-FA > other) (+ ties/2; 0.5 = no tendency); a difference is "
-            "called significant when its Holm-adjusted p (over all tests of the case) is below alpha = 0.05. The "
-            "highest median is a description of the runs, not a test.") in lines
+    assert (
+        "- Tests: two-sided Mann-Whitney U (scipy.stats; exact when an algorithm has at most 8 runs), H-CS-FA "
+        "against each algorithm; A12 = P(H-CS-FA > other) (+ ties/2; 0.5 = no tendency); a difference is "
+        "called significant when its Holm-adjusted p (over all tests of the case) is below alpha = 0.05. The "
+        "highest median is a description of the runs, not a test."
+    ) in lines
     alone = _header([r for r in sample_runs(3) if r["algorithm"] == "hcsfa"])
     assert "- Tests: none; they compare H-CS-FA with each other algorithm, and H-CS-FA ran alone." in alone
 
@@ -416,24 +496,27 @@ def test_tests_line_says_how_the_reference_is_tested_or_why_not():
 def test_algorithm_table_row_by_hand():
     from fourbar.report import analyse, render_markdown
 
-    runs = [fake_run("cs", s, hv, 40.0 + s, [30.0, 31.0, 32.0], evaluations=e)
-            for s, hv, e in ((1, 0.5, 100), (2, 0.6, 120), (3, 0.7, 100))]
+    runs = [
+        fake_run("cs", s, hv, 40.0 + s, [30.0, 31.0, 32.0], evaluations=e)
+        for s, hv, e in ((1, 0.5, 100), (2, 0.6, 120), (3, 0.7, 100))
+    ]
     for r, t in zip(runs, (1.23456, 9.0, 0.5)):
         r["wall_time_s"] = t
     text = render_markdown(analyse(runs))
-    header = ("| algorithm | runs | evaluations | hypervolume | best balanced reduction % | smallest reduction of the "
-              "reported design % | archive size | pruned runs | wall time [s] |")
+    header = (
+        "| algorithm | runs | evaluations | hypervolume | best balanced reduction % | smallest reduction of the "
+        "reported design % | archive size | pruned runs | wall time [s] |"
+    )
     lines = text.splitlines()
     k = lines.index(header)
     assert lines[k + 1] == "|---|---|---|---|---|---|---|---|---|"
     # evaluations used 100 and 120; quartiles of 0.5, 0.6, 0.7 and of 41, 42, 43; smallest reduction 30;
     # archive sizes 5, 6, 7; seed 1 pruned; wall times' median 1.23456 to 3 decimals
-    assert lines[k + 2] == ("| CS | 3 | 100, 120 | 0.6 [0.55, 0.65] | 42 [41.5, 42.5] | 30 [30, 30] | 6 | 1 "
-                            "| 1.235 |")
+    assert lines[k + 2] == ("| CS | 3 | 100, 120 | 0.6 [0.55, 0.65] | 42 [41.5, 42.5] | 30 [30, 30] | 6 | 1 | 1.235 |")
     assert lines[k + 3] == ""
     assert "Reduction (%) of each objective by the run's reported design:" in lines
     k = lines.index("| algorithm | F_shx | F_shy | M_sh |")
-    assert lines[k + 1:k + 3] == ["|---|---|---|---|", "| CS | 30 [30, 30] | 31 [31, 31] | 32 [32, 32] |"]
+    assert lines[k + 1 : k + 3] == ["|---|---|---|---|", "| CS | 30 [30, 30] | 31 [31, 31] | 32 [32, 32] |"]
 
 
 def test_reduction_cells_have_three_decimals_and_headline_cells_four():
@@ -441,8 +524,10 @@ def test_reduction_cells_have_three_decimals_and_headline_cells_four():
 
     runs = [fake_run("cs", s, 0.123456789, 41.23456789, [30.123456, 31.0, 32.0]) for s in (1, 2, 3)]
     lines = render_markdown(analyse(runs)).splitlines()
-    assert next(line for line in lines if line.startswith("| CS | 3 |")).split(" | ")[3:5] == \
-        ["0.1235 [0.1235, 0.1235]", "41.2346 [41.2346, 41.2346]"]
+    assert next(line for line in lines if line.startswith("| CS | 3 |")).split(" | ")[3:5] == [
+        "0.1235 [0.1235, 0.1235]",
+        "41.2346 [41.2346, 41.2346]",
+    ]
     assert "| CS | 30.123 [30.123, 30.123] | 31 [31, 31] | 32 [32, 32] |" in lines
 
 
@@ -454,16 +539,23 @@ def test_no_value_anywhere_gives_n_a_as_the_highest_median():
         r["balanced_reduction_percent"] = None
     lines = render_markdown(analyse(runs)).splitlines()
     assert "- best balanced reduction %: n/a." in lines  # In short
-    assert any(line.startswith("- best balanced reduction %: highest median n/a; H-CS-FA (median n/a) is "
-                               "not distinguishable from CS (p_Holm=") for line in lines)
+    assert any(
+        line.startswith(
+            "- best balanced reduction %: highest median n/a; H-CS-FA (median n/a) is "
+            "not distinguishable from CS (p_Holm="
+        )
+        for line in lines
+    )
 
 
 def test_tests_table_header_and_rows_by_hand(tmp_path):
     text = write_report(tmp_path, sample_runs(5), figures=False)
     lines = text.splitlines()
-    k = lines.index("Mann-Whitney U, H-CS-FA against each algorithm (p, Holm-adjusted p, A12; "
-                    "**better** / **worse** only when p_Holm < 0.05):")
-    assert lines[k + 1:k + 4] == ["", "| metric | vs CS |", "|---|---|"]
+    k = lines.index(
+        "Mann-Whitney U, H-CS-FA against each algorithm (p, Holm-adjusted p, A12; "
+        "**better** / **worse** only when p_Holm < 0.05):"
+    )
+    assert lines[k + 1 : k + 4] == ["", "| metric | vs CS |", "|---|---|"]
     # 5 against 5 separated: p = 2/252 = 0.0079, Holm over 6 tests 12/252 = 0.048, A12 = 1
     assert lines[k + 4] == "| hypervolume | p=0.0079, p_Holm=0.048, A12=1: **better** |"
     # 6 metrics, and the table ends the file (no figures, no exact front)
@@ -477,12 +569,21 @@ def test_case_verdict_heading_names_the_case_objectives_and_the_in_short_block()
     lines = render_markdown(analyse(sample_runs(5))).splitlines()
     assert "**Case 3** (F_shx, F_shy, M_sh):" in lines
     assert "## Case 3: F_shx, F_shy, M_sh" in lines
-    k = lines.index("**In short**: highest median over the seeds of hypervolume, best balanced reduction % and "
-                    "smallest reduction of the reported design % (a description of these runs, not a test):")
-    assert lines[k + 1:k + 6] == ["", "- hypervolume: H-CS-FA in case 3.", "- best balanced reduction %: H-CS-FA in "
-                                  "case 3.", "- smallest reduction of the reported design %: H-CS-FA in case 3.", ""]
-    assert lines[k + 6] == ("Significant differences (H-CS-FA against each algorithm on these measures; two-sided "
-                            "Mann-Whitney U, Holm-adjusted p < 0.05):")
+    k = lines.index(
+        "**In short**: highest median over the seeds of hypervolume, best balanced reduction % and "
+        "smallest reduction of the reported design % (a description of these runs, not a test):"
+    )
+    assert lines[k + 1 : k + 6] == [
+        "",
+        "- hypervolume: H-CS-FA in case 3.",
+        "- best balanced reduction %: H-CS-FA in case 3.",
+        "- smallest reduction of the reported design %: H-CS-FA in case 3.",
+        "",
+    ]
+    assert lines[k + 6] == (
+        "Significant differences (H-CS-FA against each algorithm on these measures; two-sided "
+        "Mann-Whitney U, Holm-adjusted p < 0.05):"
+    )
     assert lines[k + 7] == ""
 
 
@@ -496,9 +597,11 @@ def test_several_cases_are_named_together():
         r.update(case=1, objective_names=list(names), reduction_percent=dict.fromkeys(names, 20.0))
     lines = render_markdown(analyse(runs + other)).splitlines()
     assert "- hypervolume: H-CS-FA in cases 1, 3." in lines
-    assert ("- **No difference can be significant in cases 1, 3**: with these numbers of runs the smallest attainable "
-            "Holm-adjusted p is at least alpha (see the case below); the counts below are zero there whatever the "
-            "runs.") in lines
+    assert (
+        "- **No difference can be significant in cases 1, 3**: with these numbers of runs the smallest attainable "
+        "Holm-adjusted p is at least alpha (see the case below); the counts below are zero there whatever the "
+        "runs."
+    ) in lines
 
 
 def test_exact_front_section_digits_by_hand(monkeypatch):
@@ -526,10 +629,12 @@ def test_exact_front_section_digits_by_hand(monkeypatch):
     assert seen["points"] == 7
     np.testing.assert_array_equal(seen["lengths"], benchmark.ORIGINAL[:4])
     assert lines[:2] == ["## Case 3 against the exact front at the fixed lengths", ""]
-    assert ("The lengths are fixed, so the exact Pareto front of (F_shx, F_shy, M_sh) is computed by "
-            "epsilon-constraint cone programs (7 x 7 grid, docs/balancing.md): its hypervolume lies in "
-            "[0.5, 0.617284] (same normalisation as the archives'). Each algorithm's median archive hypervolume as "
-            "a fraction of the lower value (at most upper/lower):") == lines[2]
+    assert (
+        "The lengths are fixed, so the exact Pareto front of (F_shx, F_shy, M_sh) is computed by "
+        "epsilon-constraint cone programs (7 x 7 grid, docs/balancing.md): its hypervolume lies in "
+        "[0.5, 0.617284] (same normalisation as the archives'). Each algorithm's median archive hypervolume as "
+        "a fraction of the lower value (at most upper/lower):"
+    ) == lines[2]
     assert lines[3:6] == ["", "| algorithm | median hypervolume | fraction of the exact front |", "|---|---|---|"]
     # median 0.30864 / 0.5 = 0.61728 to 4 decimals
     assert lines[6:] == ["| CS | 0.30864 | 0.6173 |", ""]
@@ -554,12 +659,21 @@ def test_certificate_and_buildable_blocks_line_by_line():
         r["buildability"] = {"buildable": seed != 2, "links": {}}
         results.append(r)
     lines = render_markdown(analyse(results)).splitlines()
-    k = lines.index("Certificate of the reported design at its own lengths: D its smallest reduction over the "
-                    "case's objectives, B the largest that any mass distribution within the bounds reaches at "
-                    "those lengths (a certified bound, docs/balancing.md), gap = B - D:")
+    k = lines.index(
+        "Certificate of the reported design at its own lengths: D its smallest reduction over the "
+        "case's objectives, B the largest that any mass distribution within the bounds reaches at "
+        "those lengths (a certified bound, docs/balancing.md), gap = B - D:"
+    )
     # quartiles of the gaps 1, 2, 4 (numpy's linear rule): 1.5, 2, 3; of D = 95, 94, 92: 93, 94, 94.5
-    assert lines[k + 1:k + 6] == ["", "| algorithm | gap B - D [points] | best possible B % | design D % |",
-                                  "|---|---|---|---|", "| CS | 2 [1.5, 3] | 96 [96, 96] | 94 [93, 94.5] |", ""]
-    assert lines[k + 6:] == ["Reported designs buildable as the original links plus counterweights in their "
-                             "regions (`buildability` of each result.json, docs/counterweights.md): CS 2 of 3."]
+    assert lines[k + 1 : k + 6] == [
+        "",
+        "| algorithm | gap B - D [points] | best possible B % | design D % |",
+        "|---|---|---|---|",
+        "| CS | 2 [1.5, 3] | 96 [96, 96] | 94 [93, 94.5] |",
+        "",
+    ]
+    assert lines[k + 6 :] == [
+        "Reported designs buildable as the original links plus counterweights in their "
+        "regions (`buildability` of each result.json, docs/counterweights.md): CS 2 of 3."
+    ]
     assert "- Certificate: CS's Case-3 design is a median 2 points below the best possible at its lengths." in lines

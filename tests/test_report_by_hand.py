@@ -8,14 +8,27 @@ Exact Mann-Whitney p-values are counted by hand: two samples of n and m values h
 C(n + m, n) equally likely orderings under the null; the two-sided p of U is twice the
 share of orderings at least as extreme.
 """
+
 import math
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
-from fourbar.report import (analyse, analyse_case, case_metrics, convergence_curves, exact_front_lines, format_number,
-                            format_p, render_markdown, render_summary_csv, render_tests_csv, run_metrics, write_report)
+from fourbar.report import (
+    analyse,
+    analyse_case,
+    case_metrics,
+    convergence_curves,
+    exact_front_lines,
+    format_number,
+    format_p,
+    render_markdown,
+    render_summary_csv,
+    render_tests_csv,
+    run_metrics,
+    write_report,
+)
 from tests.test_report import CASE3, fake_run, read_csv, sample_runs
 
 HEADLINE = ("hypervolume", "best balanced reduction %", "smallest reduction of the reported design %")
@@ -26,6 +39,7 @@ def _lines(runs, **kw):
 
 
 # --- two others: each cell is its own comparison -----------------------------------------------
+
 
 def _three_algorithms():
     """6 runs each. Hypervolume: FA above H-CS-FA, separated, and CS below but for one; balanced reduction: FA below
@@ -60,16 +74,23 @@ def test_each_cell_is_the_comparison_of_its_metric_and_algorithm():
     assert balanced[2] == f"p={2 / 924:.2g}, p_Holm={12 * 2 / 924:.2g}, A12=1: **better** |"
     # the verdict sentence names both, in the registry's order, with their own words
     line = next(x for x in lines if x.startswith("- best balanced reduction %: highest median"))
-    assert line == (f"- best balanced reduction %: highest median H-CS-FA (53.5); H-CS-FA (median 53.5) is "
-                    f"significantly better than FA (p_Holm={12 * 2 / 924:.2g}, A12=1), significantly better than CS "
-                    f"(p_Holm={12 * 2 / 924:.2g}, A12=1).")
+    assert line == (
+        f"- best balanced reduction %: highest median H-CS-FA (53.5); H-CS-FA (median 53.5) is "
+        f"significantly better than FA (p_Holm={12 * 2 / 924:.2g}, A12=1), significantly better than CS "
+        f"(p_Holm={12 * 2 / 924:.2g}, A12=1)."
+    )
     line = next(x for x in lines if x.startswith("- hypervolume: highest median"))
-    assert line.startswith(f"- hypervolume: highest median FA (0.735); H-CS-FA (median 0.535) is significantly worse "
-                           f"than FA (p_Holm={12 * 2 / 924:.2g}, A12=0), ")
+    assert line.startswith(
+        f"- hypervolume: highest median FA (0.735); H-CS-FA (median 0.535) is significantly worse "
+        f"than FA (p_Holm={12 * 2 / 924:.2g}, A12=0), "
+    )
     rows = read_csv_text(render_tests_csv(analyse(runs)))
-    assert [(r["metric"], r["other"]) for r in rows[:4]] == [("hypervolume", "fa"), ("hypervolume", "cs"),
-                                                             ("best balanced reduction %", "fa"),
-                                                             ("best balanced reduction %", "cs")]
+    assert [(r["metric"], r["other"]) for r in rows[:4]] == [
+        ("hypervolume", "fa"),
+        ("hypervolume", "cs"),
+        ("best balanced reduction %", "fa"),
+        ("best balanced reduction %", "cs"),
+    ]
     hv_fa = rows[0]
     assert float(hv_fa["median"]) == np.median(hv("hcsfa")) and float(hv_fa["median_other"]) == np.median(hv("fa"))
 
@@ -91,20 +112,25 @@ def test_a12_is_given_to_two_digits_in_the_sentence_and_the_table():
         runs.append(fake_run("hcsfa", s, 0.50 + 0.01 * s, 50.0 + s, [50.0 + s] * 3))
         runs.append(fake_run("cs", s, 0.40 + 0.01 * s + (0.055 if s == 6 else 0.0), 40.0 + s, [40.0 + s] * 3))
     lines = _lines(runs)  # CS 0.41..0.45 and 0.515, H-CS-FA 0.51..0.56: only (0.51, 0.515) reversed
-    assert (f"- hypervolume: highest median H-CS-FA (0.535); H-CS-FA (median 0.535) is significantly better than CS "
-            f"(p_Holm={12 / 924:.2g}, A12=0.97).") in lines
+    assert (
+        f"- hypervolume: highest median H-CS-FA (0.535); H-CS-FA (median 0.535) is significantly better than CS "
+        f"(p_Holm={12 / 924:.2g}, A12=0.97)."
+    ) in lines
     assert f"| hypervolume | p={4 / 924:.2g}, p_Holm={12 / 924:.2g}, A12=0.97: **better** |" in lines
 
 
 # --- sentences and their structure --------------------------------------------------------------
+
 
 @pytest.mark.parametrize("better, worse, outcome", [("hcsfa", "cs", "better"), ("cs", "hcsfa", "worse")])
 def test_significance_line_counts_each_outcome(better, worse, outcome):
     lines = _lines(sample_runs(8, better, worse))
     found = "(case 3 hypervolume; case 3 best balanced reduction %; case 3 smallest reduction of the reported design %)"
     counts = {"better": f"3 {found}", "worse": "0"} if outcome == "better" else {"better": "0", "worse": f"3 {found}"}
-    assert (f"- H-CS-FA against CS (3 case x measure comparisons): significantly better in {counts['better']}, "
-            f"significantly worse in {counts['worse']}, no significant difference in 0.") in lines
+    assert (
+        f"- H-CS-FA against CS (3 case x measure comparisons): significantly better in {counts['better']}, "
+        f"significantly worse in {counts['worse']}, no significant difference in 0."
+    ) in lines
     k = next(i for i, x in enumerate(lines) if x.startswith("- H-CS-FA against CS ("))
     assert lines[k + 1] == ""  # the block ends with a blank line
 
@@ -116,14 +142,20 @@ def test_the_report_is_laid_out_line_by_line_with_its_figures():
     assert lines[k + 1] == "" and lines[k + 2].startswith("**In short**")
     k = lines.index("**Case 3** (F_shx, F_shy, M_sh):")
     # 5 vs 5: 2/252 = 0.0079, Holm over 6 tests 12/252 = 0.048 < 0.05: differences can be significant
-    assert lines[k + 1] == ("- With 5 runs of each algorithm the smallest two-sided p any test here can give is "
-                            "0.0079, and 0.048 after Holm's adjustment over the case's 6 tests.")
+    assert lines[k + 1] == (
+        "- With 5 runs of each algorithm the smallest two-sided p any test here can give is "
+        "0.0079, and 0.048 after Holm's adjustment over the case's 6 tests."
+    )
     assert lines[k + 5].startswith("- single objectives of the reported design") and lines[k + 6] == ""
     k = lines.index("## Case 3: F_shx, F_shy, M_sh")
     assert lines[k + 1] == "" and lines[k + 2].startswith("| algorithm | runs |")
     r = lines.index("Reduction (%) of each objective by the run's reported design:")
     assert lines[r - 1] == "" and lines[r + 1] == "" and lines[r + 2] == "| algorithm | F_shx | F_shy | M_sh |"
-    assert lines[r + 3] == "|---|---|---|---|" and lines[r + 6] == "" and lines[r + 7].startswith("Mann-Whitney U, H-CS-FA against each algorithm")
+    assert (
+        lines[r + 3] == "|---|---|---|---|"
+        and lines[r + 6] == ""
+        and lines[r + 7].startswith("Mann-Whitney U, H-CS-FA against each algorithm")
+    )
     assert lines[-3:] == ["![box plots, case 3](figures/b3.png)", "", "![convergence, case 3](figures/c3.png)"]
     assert lines.count("## Case 3: F_shx, F_shy, M_sh") == 1
 
@@ -147,8 +179,10 @@ def test_certificate_sentence_of_two_algorithms_and_three_decimals():
             r["buildability"] = {"buildable": (alg == "cs") == (seed == 1), "links": {}}
             results.append(r)
     lines = _lines(results)
-    assert ("- Certificate: CS's Case-3 design is a median 1.235 points below the best possible at its lengths; "
-            "H-CS-FA's Case-3 design is a median 0.5 points below the best possible at its lengths.") in lines
+    assert (
+        "- Certificate: CS's Case-3 design is a median 1.235 points below the best possible at its lengths; "
+        "H-CS-FA's Case-3 design is a median 0.5 points below the best possible at its lengths."
+    ) in lines
     assert any(x.endswith("docs/counterweights.md): CS 1 of 3; H-CS-FA 2 of 3.") for x in lines)
     assert not any(x.startswith("- Certificate") for x in _lines(sample_runs(3)))  # no certificate: no sentence
 
@@ -191,8 +225,10 @@ def test_an_empty_study_and_runs_without_names():
     study = analyse([])
     assert study.cases == () and study.runs == 0 and study.budget == 1
     lines = render_markdown(study).splitlines()
-    assert lines[2] == ("- Mechanism ?, bounds ?; 0 runs, seeds - (0 seeds); budget 1 objective evaluations per run "
-                        "(never exceeded; the evaluations each algorithm actually used are in the tables).")
+    assert lines[2] == (
+        "- Mechanism ?, bounds ?; 0 runs, seeds - (0 seeds); budget 1 objective evaluations per run "
+        "(never exceeded; the evaluations each algorithm actually used are in the tables)."
+    )
     runs = sample_runs(3)
     for r in runs:
         del r["mechanism"], r["bounds"]
@@ -201,9 +237,11 @@ def test_an_empty_study_and_runs_without_names():
 
 
 def test_header_states_how_the_hypervolume_is_computed():
-    assert ("- Hypervolume: of each run's non-dominated archive, objectives divided by the original design's, "
-            "reference point 1.1 in every objective (points outside contribute nothing); exact in 3 objectives, "
-            "moocore's deterministic approximation in 8-9 (docs/study.md).") in _lines(sample_runs(3))
+    assert (
+        "- Hypervolume: of each run's non-dominated archive, objectives divided by the original design's, "
+        "reference point 1.1 in every objective (points outside contribute nothing); exact in 3 objectives, "
+        "moocore's deterministic approximation in 8-9 (docs/study.md)."
+    ) in _lines(sample_runs(3))
 
 
 # --- a slider-crank study ------------------------------------------------------------------------
@@ -215,15 +253,23 @@ B2_CASE1 = ("X_O1", "Y_O1", "X_A", "Y_A", "X_B", "Y_B", "N")
 def test_a_slider_crank_study_names_its_linkage_and_its_case_objectives(tmp_path):
     runs = sample_runs(3)
     for r in runs:
-        r.update(case=1, linkage="slider-crank", mechanism="B2", bounds="b2", objective_names=list(B2_CASE1),
-                 reduction_percent={n: 20.0 + k for k, n in enumerate(B2_CASE1)})
+        r.update(
+            case=1,
+            linkage="slider-crank",
+            mechanism="B2",
+            bounds="b2",
+            objective_names=list(B2_CASE1),
+            reduction_percent={n: 20.0 + k for k, n in enumerate(B2_CASE1)},
+        )
     text = write_report(tmp_path, runs, figures=False)
     lines = text.splitlines()
     assert lines[2].startswith("- Mechanism B2 (slider-crank), bounds b2; 6 runs")
     assert "**Case 1** (X_O1, Y_O1, X_A, Y_A, X_B, Y_B, N):" in lines
     assert "| algorithm | X_O1 | Y_O1 | X_A | Y_A | X_B | Y_B | N |" in lines
-    assert {r["metric"] for r in read_csv(tmp_path / "summary.csv")} == {*HEADLINE,
-                                                                         *(f"{n} reduction %" for n in B2_CASE1)}
+    assert {r["metric"] for r in read_csv(tmp_path / "summary.csv")} == {
+        *HEADLINE,
+        *(f"{n} reduction %" for n in B2_CASE1),
+    }
     # smallest reduction of the reported design: X_O1's 20
     assert "30 [30, 30]" not in text and "| CS | 3 | 100 |" in text
     # the linkage from the settings (study.json) when the runs do not say
@@ -270,6 +316,7 @@ def test_write_report_appends_the_exact_front_section(tmp_path, monkeypatch):
 
 
 # --- numbers, metrics and curves -----------------------------------------------------------------
+
 
 def test_number_formats_at_their_thresholds():
     assert format_number(1.23456789) == "1.2346"  # 4 decimals by default

@@ -1,4 +1,5 @@
 """Result files: result.json with its archive and history in an .npz beside it; both layouts load."""
+
 import json
 
 import numpy as np
@@ -82,7 +83,7 @@ def test_float32_archive_is_the_rounded_archive_inside_the_box(result, tmp_path)
             lo, hi = result["bounds_box"][n]
             # the nearest float32 (NumPy's rounding), then onto the bound if it stepped over it
             assert got["design"][n] == min(max(float(np.float32(v)), lo), hi)
-            assert got["design"][n] == pytest.approx(v, rel=2 ** -24, abs=0)
+            assert got["design"][n] == pytest.approx(v, rel=2**-24, abs=0)
         for n, v in want["objectives"].items():
             assert got["objectives"][n] == float(np.float32(v))
     on_bound = [(m["design"][n], result["bounds_box"][n]) for m in back["archive"] for n in m["design"]]

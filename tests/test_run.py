@@ -1,4 +1,5 @@
 """Optimisation runs end to end: reported figures, files, Ctrl-C, reproduce."""
+
 import json
 import os
 
@@ -7,9 +8,9 @@ import pytest
 
 import fourbar
 from fourbar import cases, run
-from fourbar.reproduce import CERTIFICATE_ROWS, reproduce, reproduce_runs
 from fourbar.cli import main
 from fourbar.mechanism import builtin
+from fourbar.reproduce import CERTIFICATE_ROWS, reproduce, reproduce_runs
 from tests.reference import newton_euler
 
 # The paper's Table 3, H-CS-FA, Case 3 with the Table 1 bounds (published figures),
@@ -52,8 +53,19 @@ def test_reported_figures_agree_with_independent_recomputation(case3_run):
         assert on_disk["objectives"][name] == pytest.approx(F[j], rel=1e-9)
         assert on_disk["original_objectives"][name] == pytest.approx(F0[j], rel=1e-9)
         assert on_disk["reduction_percent"][name] == pytest.approx(100 * (1 - F[j] / F0[j]), abs=1e-7)
-    for key in ("case", "algorithm", "seed", "bounds", "design", "objectives", "original_objectives",
-                "reduction_percent", "evaluations", "wall_time_s", "history"):
+    for key in (
+        "case",
+        "algorithm",
+        "seed",
+        "bounds",
+        "design",
+        "objectives",
+        "original_objectives",
+        "reduction_percent",
+        "evaluations",
+        "wall_time_s",
+        "history",
+    ):
         assert key in on_disk
     for f in ("responses.csv", "responses.png", "convergence.png"):
         assert (out / f).stat().st_size > 0
@@ -115,6 +127,7 @@ def test_reproduce_writes_table_and_resumes(tmp_path):
 
 # ---------------------------------------------------------------- archive, hypervolume, balanced mode
 
+
 def _archive_arrays(r):
     names = r["objective_names"]
     scale = np.array([r["original_objectives"][n] for n in names])
@@ -138,8 +151,7 @@ def test_archive_is_the_front_of_every_evaluated_design(monkeypatch, case, alg, 
         return F
 
     monkeypatch.setattr(cases, "objectives", recording)
-    r = run.run_optimization(builtin("b1"), case, alg, 2, evaluations=700, balanced=balanced,
-                                     archive_cap=10 ** 6)
+    r = run.run_optimization(builtin("b1"), case, alg, 2, evaluations=700, balanced=balanced, archive_cap=10**6)
     idx = [fourbar.RESPONSES.index(n) for n in cases.CASES[case]]
     allF = np.vstack(seen)[:, idx]
     assert len(allF) == r["evaluations"]  # every design evaluated once: no re-evaluation for the history
@@ -151,8 +163,13 @@ def test_archive_is_the_front_of_every_evaluated_design(monkeypatch, case, alg, 
     assert len(V) == len(front)
     key = lambda A: A[np.lexsort(A.T[::-1])]
     np.testing.assert_allclose(key(V), key(front), rtol=1e-14)
-    assert r["archive_info"] == {"size": len(front), "cap": 10 ** 6, "offered": r["evaluations"],
-                                 "pruned": False, "discarded": 0}
+    assert r["archive_info"] == {
+        "size": len(front),
+        "cap": 10**6,
+        "offered": r["evaluations"],
+        "pruned": False,
+        "discarded": 0,
+    }
     # archive values are the paper's F_j of the archive's designs
     np.testing.assert_allclose(real(X)[:, idx], F, rtol=1e-12)
     assert r["hypervolume"] == pytest.approx(hypervolume(V), rel=1e-9)
@@ -194,9 +211,12 @@ def test_small_archive_cap_prunes_and_says_so():
 def test_import_fourbar_stays_light():
     import subprocess
     import sys
-    code = ("import sys, fourbar, fourbar.cli, fourbar.run, fourbar.cases, fourbar.reproduce, fourbar.study, fourbar.report, "
-            "fourbar.archive, fourbar.quality; heavy = [m for m in ('pymoo', 'dask', 'distributed', "
-            "'moocore') if m in sys.modules]; print(heavy); assert not heavy")
+
+    code = (
+        "import sys, fourbar, fourbar.cli, fourbar.run, fourbar.cases, fourbar.reproduce, fourbar.study, fourbar.report, "
+        "fourbar.archive, fourbar.quality; heavy = [m for m in ('pymoo', 'dask', 'distributed', "
+        "'moocore') if m in sys.modules]; print(heavy); assert not heavy"
+    )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
 
@@ -206,10 +226,10 @@ def test_same_run_by_its_identity_fields():
     done = {"case": 3, "algorithm": "cs", "seed": 2, "rpm": 300.0, "archive": []}  # written before 'balanced' existed
     assert run.same_run(done, want)
     assert run.same_run({k: v for k, v in done.items() if k != "archive"} | {"arrays": "run.npz"}, want)
-    assert not run.same_run({k: v for k, v in done.items() if k != "archive"}, want)   # no archive: unfinished
+    assert not run.same_run({k: v for k, v in done.items() if k != "archive"}, want)  # no archive: unfinished
     assert not run.same_run(done | {"interrupted": True}, want)
     assert not run.same_run(done, want | {"balanced": True})
-    assert not run.same_run({k: v for k, v in done.items() if k != "rpm"}, want)        # a field missing
+    assert not run.same_run({k: v for k, v in done.items() if k != "rpm"}, want)  # a field missing
     assert not run.same_run(done | {"seed": 3}, want)
     assert not run.same_run([done], want) and not run.same_run(None, want)
     capped = done | {"archive_info": {"cap": 2000}}

@@ -2,6 +2,7 @@
 Newton-Euler oracle tests/reference/slider_crank_newton_euler.py, the frame's
 balance of forces and moments, the power balance and a closed form of the slider's
 inertia force."""
+
 import math
 
 import numpy as np
@@ -27,7 +28,7 @@ def test_b2_is_the_brief_design_and_its_bounds():
     assert sc.RESPONSES == ne.RESPONSES
     np.testing.assert_array_equal(sc.ORIGINAL, ne.B2)
     lo, hi = sc.BOUNDS["b2"].T
-    assert lo[7] == hi[7] == 0.5                      # the piston is given
+    assert lo[7] == hi[7] == 0.5  # the piston is given
     assert (lo[2], hi[2]) == (-0.005, 0.005)
     np.testing.assert_allclose(hi[10:], [0.06, 0.24])
 
@@ -109,7 +110,7 @@ def test_regressor_reproduces_the_oracle():
 def test_a_rod_too_short_for_the_guide_is_infeasible():
     x = sc.ORIGINAL.copy()
     x[1] = x[0] + 0.004
-    x[2] = 0.005                                      # L2 < L1 + |e|
+    x[2] = 0.005  # L2 < L1 + |e|
     assert np.all(np.isinf(fourbar.objectives(x, linkage="slider-crank")))
     with pytest.raises(fourbar.InfeasibleDesign, match="cannot reach the guide"):
         fourbar.responses(x, linkage="slider-crank")
@@ -124,10 +125,10 @@ def test_counterweights_on_crank_and_rod_can_cancel_the_shaking_force():
     instant, while the shaking moment grows."""
     x = sc.ORIGINAL.copy()
     L1, L2, m2, m3 = x[0], x[1], x[6], x[7]
-    x[3] = x[4] = math.pi                              # alpha1, alpha2: beyond O1, beyond A
-    x[11] = m3 * L2 / m2                               # d2
-    x[10] = 0.05                                       # d1
-    x[5] = (m2 + m3) * L1 / x[10]                      # m1
+    x[3] = x[4] = math.pi  # alpha1, alpha2: beyond O1, beyond A
+    x[11] = m3 * L2 / m2  # d2
+    x[10] = 0.05  # d1
+    x[5] = (m2 + m3) * L1 / x[10]  # m1
     F, F0 = fourbar.objectives(x, linkage="slider-crank"), fourbar.objectives(sc.ORIGINAL, linkage="slider-crank")
     i = sc.RESPONSES.index
     assert F[i("F_shx")] < 1e-12 * F0[i("F_shx")] and F[i("F_shy")] < 1e-12 * F0[i("F_shx")]
@@ -145,8 +146,7 @@ def test_the_crank_enters_no_shaking_moment_at_constant_speed():
 def test_a_linkage_object_selects_the_slider_crank():
     link = fourbar.linkage.slider_crank()
     assert isinstance(link, fourbar.Linkage) and link.cases[1] == ne.RESPONSES[:7]
-    np.testing.assert_allclose(fourbar.objectives(link.original, linkage=link), ne.objectives(ne.B2),
-                               rtol=1e-9)
+    np.testing.assert_allclose(fourbar.objectives(link.original, linkage=link), ne.objectives(ne.B2), rtol=1e-9)
 
 
 def test_loads_agree_with_kanes_method_with_auxiliary_speeds():
@@ -158,8 +158,17 @@ def test_loads_agree_with_kanes_method_with_auxiliary_speeds():
         r = fourbar.responses(x, linkage="slider-crank")
         k = ne.kinematics(x, r["theta1"], OMEGA)
         for i in range(0, 201, 20):
-            s = (k["th1"][i], k["th2"][i], k["B"][0][0][i], OMEGA, k["dth2"][i], k["B"][1][0][i],
-                 0.0, k["ddth2"][i], k["B"][2][0][i])
+            s = (
+                k["th1"][i],
+                k["th2"][i],
+                k["B"][0][0][i],
+                OMEGA,
+                k["dth2"][i],
+                k["B"][1][0][i],
+                0.0,
+                k["ddth2"][i],
+                k["B"][2][0][i],
+            )
             want = kane.evaluate(x, s)
             scale = max(abs(v) for v in want.values())
             for name, v in want.items():

@@ -1,11 +1,13 @@
 """The slider-crank on the command line and its certificate, checked against the
 Newton-Euler oracle (tests/reference/slider_crank_newton_euler.py), not the library."""
+
 import json
 
 import numpy as np
 import pytest
 
-from fourbar import slider_balancing, slider_crank as sc
+from fourbar import slider_balancing
+from fourbar import slider_crank as sc
 from tests.conftest import one_line_error, run_cli
 from tests.reference import slider_crank_newton_euler as ne
 
@@ -31,7 +33,7 @@ def test_simulate_prints_b2s_eleven_objectives(capsys):
 
 def test_a_mechanism_file_selects_the_slider_crank(capsys, tmp_path):
     x = ne.B2.copy()
-    x[2] = 0.004                                       # an offset guide
+    x[2] = 0.004  # an offset guide
     design = "\n".join(f"{n} = {float(v)!r}" for n, v in zip(sc.DESIGN_VARIABLES, x))
     f = tmp_path / "engine.toml"
     f.write_text(f'[linkage]\ntype = "slider-crank"\n[design]\n{design}\n[motion]\nrpm = 1200\n')
@@ -46,8 +48,21 @@ def test_a_mechanism_file_selects_the_slider_crank(capsys, tmp_path):
 
 def test_optimize_balanced_case3_result_and_certificate(capsys, tmp_path):
     out = tmp_path / "c3"
-    code, text, err = run_cli(capsys, "optimize", "--linkage", "slider-crank", "--case", "3", "--balanced",
-                              "--algorithm", "cs", "--evaluations", "300", "--out", out)
+    code, text, err = run_cli(
+        capsys,
+        "optimize",
+        "--linkage",
+        "slider-crank",
+        "--case",
+        "3",
+        "--balanced",
+        "--algorithm",
+        "cs",
+        "--evaluations",
+        "300",
+        "--out",
+        out,
+    )
     assert code == 0, err
     r = json.loads((out / "result.json").read_text())
     x = np.array([r["design"][n] for n in sc.DESIGN_VARIABLES])
@@ -81,16 +96,29 @@ def test_no_mass_distribution_beats_the_certificate_at_b2s_geometry():
         x[:3] = ne.B2[:3]
         best = max(best, 100 * (1 - np.max(ne.objectives(x)[CASE3] / F0)))
     assert best <= c["bound_percent"]
-    assert c["bound_percent"] < 100                   # the slider's force cannot be cancelled
+    assert c["bound_percent"] < 100  # the slider's force cannot be cancelled
 
 
 def test_convex_gives_a_certified_design(capsys, tmp_path):
     out = tmp_path / "cv"
-    code, _, err = run_cli(capsys, "optimize", "--linkage", "slider-crank", "--case", "3", "--balanced",
-                           "--algorithm", "convex", "--iterations", "1", "--out", out)
+    code, _, err = run_cli(
+        capsys,
+        "optimize",
+        "--linkage",
+        "slider-crank",
+        "--case",
+        "3",
+        "--balanced",
+        "--algorithm",
+        "convex",
+        "--iterations",
+        "1",
+        "--out",
+        out,
+    )
     assert code == 0, err
     r = json.loads((out / "result.json").read_text())
-    assert r["evaluations"] <= 61                     # the original, then one start of at most 60 solves
+    assert r["evaluations"] <= 61  # the original, then one start of at most 60 solves
     assert r["certificate"]["gap_points"] < 1e-3
     x = np.array([r["design"][n] for n in sc.DESIGN_VARIABLES])
     F, F0 = ne.objectives(x), ne.objectives(ne.B2)
@@ -98,8 +126,9 @@ def test_convex_gives_a_certified_design(capsys, tmp_path):
 
 
 def test_bad_slider_input_is_one_line(capsys, tmp_path):
-    code, _, err = run_cli(capsys, "optimize", "--linkage", "slider-crank", "--case", "3",
-                           "--algorithm", "convex", "--out", tmp_path / "x")
+    code, _, err = run_cli(
+        capsys, "optimize", "--linkage", "slider-crank", "--case", "3", "--algorithm", "convex", "--out", tmp_path / "x"
+    )
     one_line_error(code, err, "--balanced")
     code, _, err = run_cli(capsys, "simulate", "--linkage", "slider-crank", "--design", "x.json")
     one_line_error(code, err, "x.json")
@@ -107,10 +136,33 @@ def test_bad_slider_input_is_one_line(capsys, tmp_path):
 
 def test_a_four_bar_file_without_linkage_table_stays_a_four_bar(capsys, tmp_path):
     f = tmp_path / "fb.toml"
-    f.write_text("[design]\n" + "\n".join(
-        f"{n} = {v!r}" for n, v in zip("L1 L2 L3 L4 alpha1 alpha2 alpha3 m1 m2 m3 J1 J2 J3 d1 d2 d3".split(),
-                                        [0.1, 0.4, 0.3, 0.35, 0.0, 0.0, 0.0, 0.19625, 0.785, 0.58875,
-                                         1.635417e-4, 1.046667e-2, 4.415625e-3, 0.05, 0.2, 0.15])))
+    f.write_text(
+        "[design]\n"
+        + "\n".join(
+            f"{n} = {v!r}"
+            for n, v in zip(
+                "L1 L2 L3 L4 alpha1 alpha2 alpha3 m1 m2 m3 J1 J2 J3 d1 d2 d3".split(),
+                [
+                    0.1,
+                    0.4,
+                    0.3,
+                    0.35,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.19625,
+                    0.785,
+                    0.58875,
+                    1.635417e-4,
+                    1.046667e-2,
+                    4.415625e-3,
+                    0.05,
+                    0.2,
+                    0.15,
+                ],
+            )
+        )
+    )
     code, out, err = run_cli(capsys, "simulate", "--mechanism", f)
     assert code == 0, err
     assert "X_O4" in out
@@ -120,17 +172,18 @@ def test_a_four_bar_file_without_linkage_table_stays_a_four_bar(capsys, tmp_path
 
 def test_reproduce_table_for_the_slider_crank(capsys, tmp_path):
     out = tmp_path / "rep"
-    code, text, err = run_cli(capsys, "reproduce", "--linkage", "slider-crank", "--evaluations", "300",
-                              "--out", out, "--quiet")
+    code, text, err = run_cli(
+        capsys, "reproduce", "--linkage", "slider-crank", "--evaluations", "300", "--out", out, "--quiet"
+    )
     assert code == 0, err
-    table = text.split("Peak |f|")[0]                  # the reductions, before the table of peaks
+    table = text.split("Peak |f|")[0]  # the reductions, before the table of peaks
     rows = {ln.split("|")[1].strip(): ln.split("|")[2:-1] for ln in table.splitlines() if ln.startswith("| ")}
     assert len(rows["X_O1"]) == 10
     assert rows["quantity"][9].strip() == "Case 3 convex balanced"
     r = json.loads((out / "case3-cs" / "result.json").read_text())
     x = np.array([r["design"][n] for n in sc.DESIGN_VARIABLES])
     red = 100 * (1 - ne.objectives(x) / ne.objectives(ne.B2))
-    col = 7                                            # case 3 cs
+    col = 7  # case 3 cs
     for j, n in enumerate(ne.RESPONSES):
         assert abs(float(rows[n][col].strip().strip("*")) - red[j]) < 0.0006, n
     # X_B = -m3 x_B'' is fixed by the geometry: no mass distribution reduces every
@@ -143,8 +196,9 @@ def test_reproduce_table_for_the_slider_crank(capsys, tmp_path):
     assert convex["balanced"] and convex["evaluations"] <= 300
     before = (out / "case1-fa" / "result.json").stat().st_mtime_ns
     table_before = (out / "table3.md").read_bytes()
-    code, text2, _ = run_cli(capsys, "reproduce", "--linkage", "slider-crank", "--evaluations", "300",
-                             "--out", out, "--quiet")
+    code, text2, _ = run_cli(
+        capsys, "reproduce", "--linkage", "slider-crank", "--evaluations", "300", "--out", out, "--quiet"
+    )
     assert code == 0 and (out / "table3.md").read_bytes() == table_before
     assert (out / "case1-fa" / "result.json").stat().st_mtime_ns == before
 
@@ -181,14 +235,49 @@ def test_four_bar_only_options_are_refused_for_the_slider_crank(capsys, tmp_path
     code, _, err = run_cli(capsys, "simulate", "--linkage", "slider-crank", "--min-transmission-angle", "40")
     one_line_error(code, err, "--min-transmission-angle is for the four-bar")
     four_bar = tmp_path / "x.json"
-    four_bar.write_text(json.dumps(dict(zip(
-        "L1 L2 L3 L4 alpha1 alpha2 alpha3 m1 m2 m3 J1 J2 J3 d1 d2 d3".split(),
-        [0.1, 0.4, 0.3, 0.35, 0.0, 0.0, 0.0, 0.19625, 0.785, 0.58875, 1.635417e-4, 1.046667e-2,
-         4.415625e-3, 0.05, 0.2, 0.15]))))
-    code, _, err = run_cli(capsys, "optimize", "--linkage", "slider-crank", "--case", "3", "--balanced",
-                           "--start", four_bar, "--out", tmp_path / "o")
+    four_bar.write_text(
+        json.dumps(
+            dict(
+                zip(
+                    "L1 L2 L3 L4 alpha1 alpha2 alpha3 m1 m2 m3 J1 J2 J3 d1 d2 d3".split(),
+                    [
+                        0.1,
+                        0.4,
+                        0.3,
+                        0.35,
+                        0.0,
+                        0.0,
+                        0.0,
+                        0.19625,
+                        0.785,
+                        0.58875,
+                        1.635417e-4,
+                        1.046667e-2,
+                        4.415625e-3,
+                        0.05,
+                        0.2,
+                        0.15,
+                    ],
+                )
+            )
+        )
+    )
+    code, _, err = run_cli(
+        capsys,
+        "optimize",
+        "--linkage",
+        "slider-crank",
+        "--case",
+        "3",
+        "--balanced",
+        "--start",
+        four_bar,
+        "--out",
+        tmp_path / "o",
+    )
     one_line_error(code, err, f"{four_bar} is a four-bar but --linkage says slider-crank")
-    code, _, err = run_cli(capsys, "optimize", "--linkage", "slider-crank", "--case", "3", "--counterweights",
-                           "--out", tmp_path / "o")
+    code, _, err = run_cli(
+        capsys, "optimize", "--linkage", "slider-crank", "--case", "3", "--counterweights", "--out", tmp_path / "o"
+    )
     one_line_error(code, err, "--counterweights is for the four-bar")
     assert not (tmp_path / "o").exists()

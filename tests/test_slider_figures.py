@@ -2,6 +2,7 @@
 Newton-Euler oracle (tests/reference/slider_crank_newton_euler.py), not the library:
 the animated revolution (every frame's drawn joints, block, guide and shaking-force
 arrow), ``simulate --plot`` (the plotted curves) and ``simulate --csv`` (the columns)."""
+
 import csv
 import json
 
@@ -40,20 +41,21 @@ def _check_frame(drawn, x, p, F, scale):
     for c in ("C1", "C2"):
         np.testing.assert_allclose(drawn[c], [p[c]], atol=1e-12, err_msg=c)
     corner, size = drawn["slider"]
-    np.testing.assert_allclose(corner + size / 2, p["B"], atol=1e-12)   # the block is centred on B
+    np.testing.assert_allclose(corner + size / 2, p["B"], atol=1e-12)  # the block is centred on B
     assert np.all(drawn["guide"][:, 1] == e) and drawn["guide"][0, 0] < p["B"][0] < drawn["guide"][1, 0]
-    np.testing.assert_allclose(drawn["offset"][:, 1], [0.0, e])           # the offset e, from y = 0
+    np.testing.assert_allclose(drawn["offset"][:, 1], [0.0, e])  # the offset e, from y = 0
     assert drawn["offset_label"] == {0.0: "e = 0 mm", 0.004: "e = 4 mm"}[e]
     assert np.all(drawn["axis"][:, 1] == 0.0)
-    if F is not None:                                                      # the arrow from O1
+    if F is not None:  # the arrow from O1
         np.testing.assert_allclose(drawn["shaking"], [scale * F], rtol=1e-9, atol=1e-12)
 
 
 def test_every_frame_of_the_animation_is_the_oracles_revolution(tmp_path):
     frames, rpm = 7, 1200.0
     out = tmp_path / "sc.gif"
-    d = slider_drawing.animate_revolution(out, [("original", ne.B2), ("balanced", BALANCED)], rpm=rpm,
-                                          frames=frames, dpi=30)
+    d = slider_drawing.animate_revolution(
+        out, [("original", ne.B2), ("balanced", BALANCED)], rpm=rpm, frames=frames, dpi=30
+    )
     with Image.open(out) as im:
         assert im.n_frames == frames
     th, _, F0 = _oracle_frames(ne.B2, rpm, frames)
@@ -91,9 +93,17 @@ def test_bad_frames(tmp_path, frames):
 
 def _slider_result(tmp_path, x, x0=ne.B2, rpm=900.0):
     res = tmp_path / "result.json"
-    res.write_text(json.dumps({"linkage": "slider-crank", "design": dict(zip(NAMES, map(float, x))),
-                               "original_design": dict(zip(NAMES, map(float, x0))), "rpm": rpm,
-                               "mechanism": "b2"}))
+    res.write_text(
+        json.dumps(
+            {
+                "linkage": "slider-crank",
+                "design": dict(zip(NAMES, map(float, x))),
+                "original_design": dict(zip(NAMES, map(float, x0))),
+                "rpm": rpm,
+                "mechanism": "b2",
+            }
+        )
+    )
     return res
 
 
@@ -104,6 +114,7 @@ def test_draw_a_slider_result_animated_original_vs_optimised(capsys, tmp_path, m
     def spy(*a, **k):
         calls["anim"] = (a, k, real(*a, **k))
         return calls["anim"][2]
+
     monkeypatch.setattr(slider_drawing, "animate_revolution", spy)
     res = _slider_result(tmp_path, BALANCED)
     gif, png = tmp_path / "sc.gif", tmp_path / "sc.png"
@@ -125,24 +136,33 @@ def test_draw_the_builtin_b2_animated_only(capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     code, out, err = run_cli(capsys, "draw", "--linkage", "slider-crank", "--animate", "b2.gif", "--frames", 3)
     assert code == 0, err
-    assert "1500 rpm" in out and not (tmp_path / "mechanism.png").exists()   # --animate alone: no picture
+    assert "1500 rpm" in out and not (tmp_path / "mechanism.png").exists()  # --animate alone: no picture
     with Image.open(tmp_path / "b2.gif") as im:
         assert im.n_frames == 3
 
 
-@pytest.mark.parametrize("argv, match", [
-    (["--linkage", "slider-crank", "--animate", "x.gif", "--frames", "1"], "must be an integer >= 2"),
-    (["--linkage", "slider-crank", "--animate", "x.gif", "--frames", "many"], "invalid int value"),
-    (["--linkage", "slider-crank", "--animate", "x.png"], "--animate must end in .gif"),
-    (["--linkage", "slider-crank", "--animate", "sub"], "--animate must end in .gif"),
-    (["--linkage", "slider-crank", "--animate", "folder.gif"], "--animate folder.gif is a folder"),
-    (["--linkage", "slider-crank", "--out", "m.jpg2"], "--out must end in"),
-    (["--linkage", "slider-crank", "--animate", "/proc/fourbar/x.gif"], "/proc/fourbar"),
-    (["four.json", "--linkage", "slider-crank", "--animate", "x.gif"], "is a four-bar but --linkage says slider-crank"),
-    (["slider.json", "--linkage", "four-bar", "--animate", "x.gif"], "is a slider-crank but --linkage says four-bar"),
-    (["short.json", "--animate", "x.gif"], "optimised: the rod cannot reach the guide"),
-    (["nothere.json", "--linkage", "slider-crank"], "result file not found"),
-])
+@pytest.mark.parametrize(
+    "argv, match",
+    [
+        (["--linkage", "slider-crank", "--animate", "x.gif", "--frames", "1"], "must be an integer >= 2"),
+        (["--linkage", "slider-crank", "--animate", "x.gif", "--frames", "many"], "invalid int value"),
+        (["--linkage", "slider-crank", "--animate", "x.png"], "--animate must end in .gif"),
+        (["--linkage", "slider-crank", "--animate", "sub"], "--animate must end in .gif"),
+        (["--linkage", "slider-crank", "--animate", "folder.gif"], "--animate folder.gif is a folder"),
+        (["--linkage", "slider-crank", "--out", "m.jpg2"], "--out must end in"),
+        (["--linkage", "slider-crank", "--animate", "/proc/fourbar/x.gif"], "/proc/fourbar"),
+        (
+            ["four.json", "--linkage", "slider-crank", "--animate", "x.gif"],
+            "is a four-bar but --linkage says slider-crank",
+        ),
+        (
+            ["slider.json", "--linkage", "four-bar", "--animate", "x.gif"],
+            "is a slider-crank but --linkage says four-bar",
+        ),
+        (["short.json", "--animate", "x.gif"], "optimised: the rod cannot reach the guide"),
+        (["nothere.json", "--linkage", "slider-crank"], "result file not found"),
+    ],
+)
 def test_draw_slider_bad_input_is_one_line(capsys, tmp_path, monkeypatch, argv, match):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "sub").mkdir()
@@ -150,7 +170,7 @@ def test_draw_slider_bad_input_is_one_line(capsys, tmp_path, monkeypatch, argv, 
     (tmp_path / "four.json").write_text(json.dumps({"design": {"L1": 1.0}, "original_design": {}}))
     _slider_result(tmp_path, BALANCED).rename(tmp_path / "slider.json")
     short = BALANCED.copy()
-    short[1] = short[0] + abs(short[2])            # L2 = L1 + |e|: B cannot stay on the guide at 270 deg
+    short[1] = short[0] + abs(short[2])  # L2 = L1 + |e|: B cannot stay on the guide at 270 deg
     _slider_result(tmp_path, short).rename(tmp_path / "short.json")
     code, _, err = run_cli(capsys, "draw", *argv)
     one_line_error(code, err, match)
@@ -164,6 +184,7 @@ def test_simulate_plot_draws_the_oracles_curves(capsys, tmp_path, monkeypatch):
     def spy(*a, **k):
         calls["plot"] = real(*a, **k)
         return calls["plot"]
+
     monkeypatch.setattr(plots, "responses_figure", spy)
     png = tmp_path / "r.png"
     code, out, err = run_cli(capsys, "simulate", "--linkage", "slider-crank", "--rpm", "1200", "--plot", png)
@@ -171,7 +192,7 @@ def test_simulate_plot_draws_the_oracles_curves(capsys, tmp_path, monkeypatch):
     assert png.read_bytes()[:4] == b"\x89PNG" and f"wrote {png}" in out
     r = ne.responses(ne.B2, rpm=1200.0)
     drawn = calls["plot"]
-    assert sorted(name for name, _ in drawn) == sorted(ne.RESPONSES)      # every response, once
+    assert sorted(name for name, _ in drawn) == sorted(ne.RESPONSES)  # every response, once
     for (name, _), (deg, values) in drawn.items():
         np.testing.assert_allclose(deg, np.degrees(r["theta1"]), atol=1e-12)
         np.testing.assert_allclose(values, r[name], rtol=1e-9, atol=1e-9 * np.abs(r[name]).max(), err_msg=name)
@@ -181,7 +202,7 @@ def test_the_slider_panels_are_the_four_bars_layout_with_units():
     four, slider = plots.PANELS["four-bar"], plots.PANELS["slider-crank"]
     assert len(four) == len(slider) == 4
     assert sorted(n for _, names, _ in slider for n in names) == sorted(ne.RESPONSES)
-    assert [h for h, _, _ in four][2:] == [h for h, _, _ in slider][2:]           # shaking panels alike
+    assert [h for h, _, _ in four][2:] == [h for h, _, _ in slider][2:]  # shaking panels alike
     for _, names, unit in slider:
         assert unit == ("moment [N m]" if set(names) <= {"M1", "M_sh"} else "force [N]")
 
@@ -201,10 +222,14 @@ def test_simulate_csv_columns_with_units_equal_the_oracle(capsys, tmp_path):
         np.testing.assert_allclose(col[h], r[name], rtol=1e-9, atol=1e-9 * np.abs(r[name]).max(), err_msg=h)
     # the slider's velocity and acceleration, by differentiating the oracle's x_B over the grid
     dt = r["t"][1]
-    np.testing.assert_allclose(col["vB [m/s]"][1:-1], (r["xB"][2:] - r["xB"][:-2]) / (2 * dt),
-                               atol=2e-3 * np.abs(col["vB [m/s]"]).max())
-    np.testing.assert_allclose(col["aB [m/s^2]"][1:-1], (r["xB"][2:] - 2 * r["xB"][1:-1] + r["xB"][:-2]) / dt**2,
-                               atol=2e-3 * np.abs(col["aB [m/s^2]"]).max())
+    np.testing.assert_allclose(
+        col["vB [m/s]"][1:-1], (r["xB"][2:] - r["xB"][:-2]) / (2 * dt), atol=2e-3 * np.abs(col["vB [m/s]"]).max()
+    )
+    np.testing.assert_allclose(
+        col["aB [m/s^2]"][1:-1],
+        (r["xB"][2:] - 2 * r["xB"][1:-1] + r["xB"][:-2]) / dt**2,
+        atol=2e-3 * np.abs(col["aB [m/s^2]"]).max(),
+    )
 
 
 @pytest.mark.parametrize("option", ["--plot", "--csv"])

@@ -3,13 +3,15 @@ as a four-bar run, its results accepted where a result is read, the overwrite po
 Ctrl-C and its kinematic facts. Expected values come from the Newton-Euler oracle
 (tests/reference/slider_crank_newton_euler.py), brute-force geometry and plain
 definitions (the hypervolume of a few boxes by counting grid cells), not from fourbar."""
+
 import json
 
 import numpy as np
 import pytest
 
 import fourbar
-from fourbar import slider_assembly, slider_crank as sc
+from fourbar import slider_assembly
+from fourbar import slider_crank as sc
 from fourbar.run import RUN_FILES
 from tests.conftest import one_line_error, run_cli
 from tests.reference import slider_crank_newton_euler as ne
@@ -55,9 +57,22 @@ def test_a_slider_run_has_the_four_bar_runs_keys_and_files(runs):
     a, b = (json.loads((d / "result.json").read_text()) for d in runs)
     # the same fields, two levels deep where they do not name a linkage's own variables;
     # the slider-crank's result names its linkage (a four-bar's, as before, does not)
-    own = ("design", "original_design", "objectives", "original_objectives", "reduction_percent", "kinematics",
-           "original_kinematics", "measures", "original_measures", "bounds_box", "balanced_member", "certificate",
-           "buildability", "start_design")
+    own = (
+        "design",
+        "original_design",
+        "objectives",
+        "original_objectives",
+        "reduction_percent",
+        "kinematics",
+        "original_kinematics",
+        "measures",
+        "original_measures",
+        "bounds_box",
+        "balanced_member",
+        "certificate",
+        "buildability",
+        "start_design",
+    )
     assert set(b) == set(a) | {"linkage"} and b["linkage"] == "slider-crank" and "linkage" not in a
     strip = {k for k in _keys(a) if k.split(".")[0] in own and "." in k}
     assert _keys(b) - {k for k in _keys(b) if k.split(".")[0] in own and "." in k} == _keys(a) - strip | {"linkage"}
@@ -65,7 +80,7 @@ def test_a_slider_run_has_the_four_bar_runs_keys_and_files(runs):
     for name in ("responses.png", "convergence.png", "mechanism.png"):
         assert (slider / name).stat().st_size > 10_000
     assert list(b["design"]) == list(sc.DESIGN_VARIABLES) and list(b["objectives"]) == list(ne.RESPONSES)
-    assert b["buildability"] is None                  # counterweights are the four-bar's
+    assert b["buildability"] is None  # counterweights are the four-bar's
 
 
 def test_a_slider_runs_numbers_agree_with_the_oracle(runs):
@@ -88,7 +103,7 @@ def test_a_slider_runs_numbers_agree_with_the_oracle(runs):
     assert header[:4] == ["t [s]", "theta1 [rad]", "theta2 [rad]", "xB [m]"]
     for n in r["objective_names"]:
         f = table[:, header.index(f"{n} [{'N m' if n == 'M_sh' else 'N'}]")]
-        assert np.sqrt(np.sum(f ** 2)) / (len(f) - 1) == pytest.approx(r["objectives"][n], rel=1e-12)
+        assert np.sqrt(np.sum(f**2)) / (len(f) - 1) == pytest.approx(r["objectives"][n], rel=1e-12)
     # the certificate's own best design attains its bound (the oracle says)
     c = r["certificate"]
     best = np.array([c["best_design"][n] for n in sc.DESIGN_VARIABLES])
@@ -104,30 +119,49 @@ def test_slider_results_are_read_where_a_result_is(runs, capsys, tmp_path):
     # simulate --design RESULT: the optimised design, at the result's speed
     code, out, err = run_cli(capsys, "simulate", "--design", slider / "result.json")
     assert code == 0, err
-    printed = {ln.split()[0]: float(ln.split()[1]) for ln in out.splitlines() if ln.split()[:1] in
-               [[n] for n in ne.RESPONSES]}
+    printed = {
+        ln.split()[0]: float(ln.split()[1]) for ln in out.splitlines() if ln.split()[:1] in [[n] for n in ne.RESPONSES]
+    }
     np.testing.assert_allclose([printed[n] for n in ne.RESPONSES], ne.objectives(x), rtol=1e-5)
     # optimize --design RESULT: its design is the original the reductions are against
-    code, _, err = run_cli(capsys, "optimize", "--design", slider, "--case", "3", "--algorithm", "cs",
-                           "--iterations", "2", "--quiet", "--out", tmp_path / "d")
+    code, _, err = run_cli(
+        capsys,
+        "optimize",
+        "--design",
+        slider,
+        "--case",
+        "3",
+        "--algorithm",
+        "cs",
+        "--iterations",
+        "2",
+        "--quiet",
+        "--out",
+        tmp_path / "d",
+    )
     assert code == 0, err
     d = json.loads((tmp_path / "d" / "result.json").read_text())
     assert d["linkage"] == "slider-crank" and d["original_design"] == r["design"]
     np.testing.assert_allclose([d["original_objectives"][n] for n in ne.RESPONSES], ne.objectives(x), rtol=1e-9)
     # optimize --start RESULT on B2
-    code, _, err = run_cli(capsys, *SLIDER[:-3], "--iterations", "1", "--start", slider, "--quiet",
-                           "--out", tmp_path / "s")
+    code, _, err = run_cli(
+        capsys, *SLIDER[:-3], "--iterations", "1", "--start", slider, "--quiet", "--out", tmp_path / "s"
+    )
     assert code == 0, err
     s = json.loads((tmp_path / "s" / "result.json").read_text())
     assert s["start_design"] == r["design"] and s["original_design"] == dict(zip(sc.DESIGN_VARIABLES, ne.B2))
     # a linkage that does not match is one line, nothing written
     for argv, match in (
-            (["optimize", "--linkage", "four-bar", "--design", slider / "result.json"],
-             "is a slider-crank but --linkage says four-bar"),
-            (["optimize", "--linkage", "slider-crank", "--start", fb / "result.json"],
-             "is a four-bar but --linkage says slider-crank"),
-            (["optimize", "--design", fb / "result.json", "--start", slider / "result.json"],
-             "is a four-bar but")):
+        (
+            ["optimize", "--linkage", "four-bar", "--design", slider / "result.json"],
+            "is a slider-crank but --linkage says four-bar",
+        ),
+        (
+            ["optimize", "--linkage", "slider-crank", "--start", fb / "result.json"],
+            "is a four-bar but --linkage says slider-crank",
+        ),
+        (["optimize", "--design", fb / "result.json", "--start", slider / "result.json"], "is a four-bar but"),
+    ):
         code, _, err = run_cli(capsys, *argv, "--case", "3", "--out", tmp_path / "no")
         one_line_error(code, err, match)
     assert not (tmp_path / "no").exists()
@@ -168,8 +202,14 @@ def test_the_overwrite_policy_and_ctrl_c_hold_for_the_slider_crank(runs, capsys,
     assert json.loads((out / "result.json").read_text())["interrupted"] is False
 
 
-@pytest.mark.parametrize("x", [ne.B2, np.array([0.047, 0.21, 0.004, 1.0, -2.0, 0.1, 0.4, 0.5, 2e-5, 1e-3, 0.03, 0.15]),
-                               np.array([0.05, 0.18, -0.005, 0, 0, 0.1, 0.4, 0.5, 2e-5, 1e-3, 0.03, 0.1])])
+@pytest.mark.parametrize(
+    "x",
+    [
+        ne.B2,
+        np.array([0.047, 0.21, 0.004, 1.0, -2.0, 0.1, 0.4, 0.5, 2e-5, 1e-3, 0.03, 0.15]),
+        np.array([0.05, 0.18, -0.005, 0, 0, 0.1, 0.4, 0.5, 2e-5, 1e-3, 0.03, 0.1]),
+    ],
+)
 def test_kinematic_facts_by_the_oracles_positions(x):
     """Stroke, dead centres, rod angle and time ratio against B and theta2 of the
     Newton-Euler oracle on a fine grid of crank angles."""

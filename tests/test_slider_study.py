@@ -3,6 +3,7 @@
 The report's numbers are recomputed here from the run files on disk (quartiles by
 numpy, the tests by scipy.stats.mannwhitneyu, A12 by counting, Holm by its
 definition, the hypervolume by counting grid cells), not by fourbar.report."""
+
 import csv
 import io
 import itertools
@@ -19,15 +20,32 @@ from tests.reference import slider_crank_newton_euler as ne
 from tests.test_slider_run import _hypervolume_by_cells
 
 ALGORITHMS, SEEDS, BUDGET = ("cs", "hcsfa"), (1, 2, 3), 200
-ARGV = ["study", "--linkage", "slider-crank", "--cases", "3", "--algorithms", *ALGORITHMS, "--seeds", "3",
-        "--evaluations", str(BUDGET), "--workers", "2", "--quiet"]
+ARGV = [
+    "study",
+    "--linkage",
+    "slider-crank",
+    "--cases",
+    "3",
+    "--algorithms",
+    *ALGORITHMS,
+    "--seeds",
+    "3",
+    "--evaluations",
+    str(BUDGET),
+    "--workers",
+    "2",
+    "--quiet",
+]
 
 
 def _metrics(r):
     red = {n: r["reduction_percent"][n] for n in r["objective_names"]}
-    return {"hypervolume": r["hypervolume"], "best balanced reduction %": r["balanced_reduction_percent"],
-            "smallest reduction of the reported design %": min(red.values()),
-            **{f"{n} reduction %": v for n, v in red.items()}}
+    return {
+        "hypervolume": r["hypervolume"],
+        "best balanced reduction %": r["balanced_reduction_percent"],
+        "smallest reduction of the reported design %": min(red.values()),
+        **{f"{n} reduction %": v for n, v in red.items()},
+    }
 
 
 def _holm(p):
@@ -57,20 +75,22 @@ def test_a_tiny_slider_crank_study_and_its_report(tmp_path, capsys):
         # a study stores its archives in float32: a stored value s = fl32(v) has |s - v| <= u |v|,
         # u = 2^-24, so the run's float64 archive lies between V / (1 + u) and V / (1 - u); the
         # hypervolume falls as any objective grows, so the reported value lies between theirs
-        u = 2.0 ** -24
+        u = 2.0**-24
         low, high = (_hypervolume_by_cells(V / (1 - k * u) / F0, 1.1) for k in (1, -1))
         assert low * (1 - 1e-12) <= r["hypervolume"] <= high * (1 + 1e-12)
         assert high - low <= 1e-5 * r["hypervolume"]  # the bracket is narrow enough to mean something
         runs[a, s] = r
-    values = {a: {m: np.array([_metrics(runs[a, s])[m] for s in SEEDS]) for m in _metrics(runs[a, 1])}
-              for a in ALGORITHMS}
+    values = {
+        a: {m: np.array([_metrics(runs[a, s])[m] for s in SEEDS]) for m in _metrics(runs[a, 1])} for a in ALGORITHMS
+    }
     # summary.csv: the quartiles over the seeds of every metric
     summary = list(csv.DictReader(io.StringIO((out / "summary.csv").read_text())))
     assert {(row["algorithm"], row["metric"]) for row in summary} == {(a, m) for a in ALGORITHMS for m in values[a]}
     for row in summary:
         assert row["case"] == "3" and row["runs"] == "3"
         assert [float(row[k]) for k in ("q25", "median", "q75")] == pytest.approx(
-            np.percentile(values[row["algorithm"]][row["metric"]], [25, 50, 75]), rel=1e-12, abs=0)
+            np.percentile(values[row["algorithm"]][row["metric"]], [25, 50, 75]), rel=1e-12, abs=0
+        )
     # tests.csv: H-CS-FA against CS on every metric, Holm over the case's tests
     tests = list(csv.DictReader(io.StringIO((out / "tests.csv").read_text())))
     assert [(t["algorithm"], t["other"]) for t in tests] == [("hcsfa", "cs")] * len(values["cs"])
@@ -101,8 +121,8 @@ def test_a_tiny_slider_crank_study_and_its_report(tmp_path, capsys):
 
 
 def test_a_slider_crank_mechanism_file_selects_the_study_linkage(tmp_path, capsys):
-    from fourbar.cli import _mechanism_from_args, build_parser
     from fourbar import slider_crank as sc
+    from fourbar.cli import _mechanism_from_args, build_parser
 
     f = tmp_path / "engine.toml"
     design = "\n".join(f"{n} = {float(v)!r}" for n, v in zip(sc.DESIGN_VARIABLES, ne.B2))
@@ -115,8 +135,9 @@ def test_a_slider_crank_mechanism_file_selects_the_study_linkage(tmp_path, capsy
     assert settings["linkage"] == "slider-crank" and list(settings["original_design"]) == list(sc.DESIGN_VARIABLES)
     code, _, err = run_cli(capsys, "study", "--mechanism", f, "--linkage", "four-bar", "--out", tmp_path / "s")
     one_line_error(code, err, "is a slider-crank but --linkage says four-bar")
-    code, _, err = run_cli(capsys, "study", "--linkage", "slider-crank", "--min-transmission-angle", "40",
-                           "--out", tmp_path / "s")
+    code, _, err = run_cli(
+        capsys, "study", "--linkage", "slider-crank", "--min-transmission-angle", "40", "--out", tmp_path / "s"
+    )
     one_line_error(code, err, "--min-transmission-angle is for the four-bar")
     code, _, err = run_cli(capsys, "study", "--linkage", "slider-crank", "--bounds", "b1", "--out", tmp_path / "s")
     one_line_error(code, err, "bounds b1 are the four-bar's")

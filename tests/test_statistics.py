@@ -3,24 +3,37 @@
 Every expected value here is counted or computed on paper: pairs for A12 and U,
 2 / C(n + m, n) for the smallest exact two-sided p, Holm's step-down rule by hand.
 """
+
 import itertools
 import math
 
 import numpy as np
 import pytest
 
-from fourbar.statistics import (compare, holm, holm_family, mann_whitney, pointwise_quartiles, quartiles,
-                                runs_needed, smallest_p, vargha_delaney_a12)
+from fourbar.statistics import (
+    compare,
+    holm,
+    holm_family,
+    mann_whitney,
+    pointwise_quartiles,
+    quartiles,
+    runs_needed,
+    smallest_p,
+    vargha_delaney_a12,
+)
 
 HIGH = [10.0, 11.0, 12.0, 13.0]
 LOW = [1.0, 2.0, 3.0, 4.0]
 P_SEPARATED_4_4 = 2 / math.comb(8, 4)  # both tails of the exact U distribution: 2/70
 
 
-@pytest.mark.parametrize("first, second, direction, a12, u", [
-    (HIGH, LOW, +1, 1.0, 16.0),  # every pair a > b: U = n m
-    (LOW, HIGH, -1, 0.0, 0.0),
-])
+@pytest.mark.parametrize(
+    "first, second, direction, a12, u",
+    [
+        (HIGH, LOW, +1, 1.0, 16.0),  # every pair a > b: U = n m
+        (LOW, HIGH, -1, 0.0, 0.0),
+    ],
+)
 def test_direction_of_clearly_separated_samples_both_ways(first, second, direction, a12, u):
     (c,) = holm_family([compare("hypervolume", "hcsfa", first, "cs", second)], alpha=0.05)
     assert c.direction == direction and c.a12 == a12 and c.u == u
@@ -43,13 +56,16 @@ def test_missing_values_rank_last():
     assert np.isnan(c.median) and c.median_other == 2.0
 
 
-@pytest.mark.parametrize("a, b, expected", [
-    # a=1: no pair won; a=2: ties with 2, 2; a=3: beats 2, 2 -> (2 + 2/2) / 9
-    ([1.0, 2.0, 3.0], [2.0, 2.0, 4.0], 3 / 9),
-    # a=5: beats 1; a=6: beats 1, ties 6; a=7, 8: beat 1, 6 -> (6 + 1/2) / 12
-    ([5.0, 6.0, 7.0, 8.0], [1.0, 6.0, 9.0], 6.5 / 12),
-    ([1.0, 1.0], [1.0, 1.0, 1.0], 0.5),
-])
+@pytest.mark.parametrize(
+    "a, b, expected",
+    [
+        # a=1: no pair won; a=2: ties with 2, 2; a=3: beats 2, 2 -> (2 + 2/2) / 9
+        ([1.0, 2.0, 3.0], [2.0, 2.0, 4.0], 3 / 9),
+        # a=5: beats 1; a=6: beats 1, ties 6; a=7, 8: beat 1, 6 -> (6 + 1/2) / 12
+        ([5.0, 6.0, 7.0, 8.0], [1.0, 6.0, 9.0], 6.5 / 12),
+        ([1.0, 1.0], [1.0, 1.0, 1.0], 0.5),
+    ],
+)
 def test_a12_counted_by_hand_and_u_is_a12_times_nm(a, b, expected):
     assert vargha_delaney_a12(a, b) == pytest.approx(expected, abs=1e-15)
     assert vargha_delaney_a12(b, a) == pytest.approx(1 - expected, abs=1e-15)
@@ -86,8 +102,9 @@ def test_an_adjusted_p_equal_to_alpha_is_not_significant():
     """docs/study.md: significant when the adjusted p is below alpha; 2 x 0.025 = 0.05 exactly."""
     from fourbar.statistics import Comparison
 
-    family = holm_family([Comparison("m", "x", o, 5, 5, 1.0, 0.0, 25.0, p, 1.0, 1) for o, p in
-                          (("y", 0.025), ("z", 0.5))], alpha=0.05)
+    family = holm_family(
+        [Comparison("m", "x", o, 5, 5, 1.0, 0.0, 25.0, p, 1.0, 1) for o, p in (("y", 0.025), ("z", 0.5))], alpha=0.05
+    )
     assert [c.p_holm for c in family] == [0.05, 0.5]
     assert [c.significant for c in family] == [False, False]
     (c,) = holm_family([Comparison("m", "x", "y", 5, 5, 1.0, 0.0, 25.0, 0.0499, 1.0, 1)], alpha=0.05)
@@ -103,21 +120,26 @@ def test_holm_family_flags_only_adjusted_p_below_alpha():
     assert all(c.outcome == "n.s." and c.direction == 1 for c in family)
 
 
-@pytest.mark.parametrize("n, m, expected", [
-    (3, 3, 2 / 20),     # 0.1: nothing is significant at 0.05 with 3 runs against 3
-    (2, 3, 2 / 10),
-    (5, 5, 2 / 252),
-    (1, 1, 1.0),        # 2 / C(2, 1) = 1
-    (8, 3, 2 / 165),
-])
+@pytest.mark.parametrize(
+    "n, m, expected",
+    [
+        (3, 3, 2 / 20),  # 0.1: nothing is significant at 0.05 with 3 runs against 3
+        (2, 3, 2 / 10),
+        (5, 5, 2 / 252),
+        (1, 1, 1.0),  # 2 / C(2, 1) = 1
+        (8, 3, 2 / 165),
+    ],
+)
 def test_smallest_attainable_p_is_two_over_n_plus_m_choose_n(n, m, expected):
     assert smallest_p(n, m) == pytest.approx(expected, rel=1e-12)
 
 
 def test_no_3_vs_3_sample_beats_the_bound_even_with_ties():
     # every way of giving 3 of the ranks 1..6 to a: the smallest p is 0.1
-    ps = [mann_whitney([float(r) for r in a], [float(r) for r in range(1, 7) if r not in a])[1]
-          for a in itertools.combinations(range(1, 7), 3)]
+    ps = [
+        mann_whitney([float(r) for r in a], [float(r) for r in range(1, 7) if r not in a])[1]
+        for a in itertools.combinations(range(1, 7), 3)
+    ]
     assert min(ps) == pytest.approx(0.1, rel=1e-12)
     # ties within each sample: scipy's "auto" would give 0.047 here (normal approximation)
     assert mann_whitney([1.0, 1.0, 1.0], [2.0, 2.0, 2.0])[1] == pytest.approx(0.1, rel=1e-12)
@@ -142,7 +164,7 @@ def _separated_p_normal(n):
 
 
 def test_runs_needed_at_the_ends_of_its_search():
-    assert runs_needed(1, 0.5) == 2            # two runs each: 2 / C(4, 2) = 1/3 < 0.5
+    assert runs_needed(1, 0.5) == 2  # two runs each: 2 / C(4, 2) = 1/3 < 0.5
     # a bound equal to alpha is not below it: 3 x 1/3 = 1 is not < 1; three runs: 3 x 2 / C(6, 3) = 0.3
     assert runs_needed(3, 1.0) == 3
     assert runs_needed(1, 0.05, largest=3) is None and runs_needed(1, 0.05, largest=4) == 4

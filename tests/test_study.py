@@ -1,4 +1,5 @@
 """`fourbar study` on a Dask LocalCluster: files, resume after an interruption, report."""
+
 import csv
 import io
 import json
@@ -64,14 +65,23 @@ def test_tiny_study_on_a_local_cluster_resumes_after_an_interruption(tmp_path, m
     for p in first[:2]:
         assert p.stat().st_mtime_ns == stamps[p]  # finished runs were not run again
     assert json.loads(damaged.read_text())["evaluations"] > 0  # the damaged one was
-    for (case, alg, seed), r in results.items():
+    for case, alg, seed in results:
         on_disk = fourbar.load_result(study.run_path(out, case, alg, seed))
         assert (on_disk["case"], on_disk["algorithm"], on_disk["seed"]) == (case, alg, seed)
         assert on_disk["termination"] == {"iterations": None, "evaluations": 300}
         assert on_disk["evaluations"] <= 300 and on_disk["archive"] and not on_disk["balanced"]
     report = (out / "report.md").read_text()
-    for text in ("## Verdict", "## Case 1", "## Case 3", "Mann-Whitney", "H-CS-FA", "NSGA-II",
-                 "best balanced reduction", "figures/box_case3.png", "figures/convergence_case1.png"):
+    for text in (
+        "## Verdict",
+        "## Case 1",
+        "## Case 3",
+        "Mann-Whitney",
+        "H-CS-FA",
+        "NSGA-II",
+        "best balanced reduction",
+        "figures/box_case3.png",
+        "figures/convergence_case1.png",
+    ):
         assert text in report
     for f in ("box_case1.png", "box_case3.png", "convergence_case1.png", "convergence_case3.png"):
         assert (out / "figures" / f).stat().st_size > 0
@@ -79,37 +89,54 @@ def test_tiny_study_on_a_local_cluster_resumes_after_an_interruption(tmp_path, m
     assert report.count("smallest two-sided p any test here can give is 0.33") == 2
     assert report.count("**no difference can be significant at alpha = 0.05 in this case") == 2
     # summary.csv recomputed from the run files on disk
-    summary = {(r["case"], r["algorithm"], r["metric"]): r for r in csv.DictReader(io.StringIO(
-        (out / "summary.csv").read_text()))}
+    summary = {
+        (r["case"], r["algorithm"], r["metric"]): r
+        for r in csv.DictReader(io.StringIO((out / "summary.csv").read_text()))
+    }
     for case, alg, _ in results:
         runs = [json.loads(study.run_path(out, case, alg, s).read_text()) for s in (1, 2)]
-        for metric, values in (("hypervolume", [r["hypervolume"] for r in runs]),
-                               ("best balanced reduction %", [r["balanced_reduction_percent"] for r in runs]),
-                               ("smallest reduction of the reported design %",
-                                [min(r["reduction_percent"][n] for n in r["objective_names"]) for r in runs])):
+        for metric, values in (
+            ("hypervolume", [r["hypervolume"] for r in runs]),
+            ("best balanced reduction %", [r["balanced_reduction_percent"] for r in runs]),
+            (
+                "smallest reduction of the reported design %",
+                [min(r["reduction_percent"][n] for n in r["objective_names"]) for r in runs],
+            ),
+        ):
             row = summary[(str(case), alg, metric)]
             assert row["runs"] == "2"
             assert [float(row[k]) for k in ("q25", "median", "q75")] == pytest.approx(
-                np.percentile(values, [25, 50, 75]), rel=1e-12, abs=0)
+                np.percentile(values, [25, 50, 75]), rel=1e-12, abs=0
+            )
     assert json.loads((out / "study.json").read_text())["settings"]["evaluations"] == 300
 
 
 def test_a_folder_with_other_settings_is_refused(tmp_path):
     out = tmp_path / "s"
     out.mkdir()
-    (out / "study.json").write_text(json.dumps({"settings": {**study.study_settings(
-        __import__("fourbar.mechanism").mechanism.builtin("b1"), 100, False, 2000)}}))
+    (out / "study.json").write_text(
+        json.dumps(
+            {
+                "settings": {
+                    **study.study_settings(__import__("fourbar.mechanism").mechanism.builtin("b1"), 100, False, 2000)
+                }
+            }
+        )
+    )
     with pytest.raises(UsageError, match="other settings .*evaluations 100 -> 200"):
         study.run_study(out, cases=(3,), algorithms=("cs",), seeds=1, evaluations=200)
 
 
-@pytest.mark.parametrize("argv, match", [
-    (["study", "--cases", "4", "--out", "x"], "invalid choice"),
-    (["study", "--algorithms", "pso", "--out", "x"], "invalid choice"),
-    (["study", "--seeds", "0", "--out", "x"], "must be a positive integer"),
-    (["study", "--evaluations", "ten", "--out", "x"], "invalid int value"),
-    (["study", "--cases", "3"], "required: --out"),
-])
+@pytest.mark.parametrize(
+    "argv, match",
+    [
+        (["study", "--cases", "4", "--out", "x"], "invalid choice"),
+        (["study", "--algorithms", "pso", "--out", "x"], "invalid choice"),
+        (["study", "--seeds", "0", "--out", "x"], "must be a positive integer"),
+        (["study", "--evaluations", "ten", "--out", "x"], "invalid int value"),
+        (["study", "--cases", "3"], "required: --out"),
+    ],
+)
 def test_study_usage_errors(capsys, argv, match):
     code = main(argv)
     err = capsys.readouterr().err.strip().splitlines()
@@ -117,6 +144,7 @@ def test_study_usage_errors(capsys, argv, match):
 
 
 # ---------------------------------------------------------------- slow: real processes
+
 
 def _fourbar(*args):
     return [sys.executable, "-m", "fourbar.cli", *args]
@@ -126,8 +154,21 @@ def _fourbar(*args):
 def test_killed_study_resumes(tmp_path):
     """SIGKILL of `fourbar study` in the middle; the rerun finishes the rest only."""
     out = tmp_path / "study"
-    argv = _fourbar("study", "--cases", "3", "--algorithms", "cs", "fa", "--seeds", "12",
-                    "--evaluations", "6000", "--out", str(out), "--quiet")
+    argv = _fourbar(
+        "study",
+        "--cases",
+        "3",
+        "--algorithms",
+        "cs",
+        "fa",
+        "--seeds",
+        "12",
+        "--evaluations",
+        "6000",
+        "--out",
+        str(out),
+        "--quiet",
+    )
     proc = subprocess.Popen(argv, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     deadline = time.time() + 120
     while len(_runs(out)) < 4 and time.time() < deadline:
@@ -151,16 +192,51 @@ def test_study_on_a_separately_started_dask_cluster(tmp_path):
     if dask is None:
         pytest.skip("no dask command next to this Python")
     port = 18786
-    sched = subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port),
-                              "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    worker = subprocess.Popen([dask, "worker", f"tcp://127.0.0.1:{port}", "--nworkers", "2", "--nthreads", "1",
-                               "--host", "127.0.0.1", "--no-dashboard"],
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    sched = subprocess.Popen(
+        [dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    worker = subprocess.Popen(
+        [
+            dask,
+            "worker",
+            f"tcp://127.0.0.1:{port}",
+            "--nworkers",
+            "2",
+            "--nthreads",
+            "1",
+            "--host",
+            "127.0.0.1",
+            "--no-dashboard",
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     try:
         out = tmp_path / "ext"
-        r = subprocess.run(_fourbar("study", "--cases", "3", "--algorithms", "hcsfa", "nsga2", "--seeds", "2",
-                                    "--evaluations", "500", "--scheduler", f"tcp://127.0.0.1:{port}",
-                                    "--out", str(out), "--quiet"), capture_output=True, text=True, timeout=180)
+        r = subprocess.run(
+            _fourbar(
+                "study",
+                "--cases",
+                "3",
+                "--algorithms",
+                "hcsfa",
+                "nsga2",
+                "--seeds",
+                "2",
+                "--evaluations",
+                "500",
+                "--scheduler",
+                f"tcp://127.0.0.1:{port}",
+                "--out",
+                str(out),
+                "--quiet",
+            ),
+            capture_output=True,
+            text=True,
+            timeout=180,
+        )
         assert r.returncode == 0, r.stderr
         assert len(_runs(out)) == 4 and (out / "report.md").exists()
     finally:

@@ -5,18 +5,18 @@ the law of cosines in the triangle O2 O3 O4, cos mu = (L2^2 + L3^2 - |O2O4|^2) /
 (2 L2 L3) with |O2O4|^2 = L1^2 + L4^2 - 2 L1 L4 cos theta1, on a dense sampling of the
 revolution (the conventions are in docs/conventions.md).
 """
+
 import json
 import math
 
 import numpy as np
 import pytest
+from conftest import one_line_error, random_designs, run_cli
 
 import fourbar
 from fourbar import benchmark
 from fourbar.mechanism import builtin
 from fourbar.run import run_optimization
-
-from conftest import one_line_error, random_designs, run_cli
 
 RULE = 40.0
 
@@ -96,8 +96,21 @@ def _mechanism_file(tmp_path, extra=""):
 
 def test_cli_optimize_with_the_rule(tmp_path, capsys):
     out = tmp_path / "run"
-    code, text, _ = run_cli(capsys, "optimize", "--case", 3, "--algorithm", "cs", "--evaluations", 1025,
-                            "--min-transmission-angle", RULE, "--quiet", "--out", out)
+    code, text, _ = run_cli(
+        capsys,
+        "optimize",
+        "--case",
+        3,
+        "--algorithm",
+        "cs",
+        "--evaluations",
+        1025,
+        "--min-transmission-angle",
+        RULE,
+        "--quiet",
+        "--out",
+        out,
+    )
     assert code == 0
     assert "the original does NOT meet it (worst 38.62 deg)" in text
     assert "the optimised design meets it" in text
@@ -131,8 +144,9 @@ def test_bad_rule_in_a_mechanism_file(tmp_path, capsys, bad):
 
 
 def test_counterweights_refuse_a_rule_the_lengths_break(tmp_path, capsys):
-    code, _, err = run_cli(capsys, "optimize", "--case", 3, "--counterweights", "--min-transmission-angle", RULE,
-                           "--out", tmp_path)
+    code, _, err = run_cli(
+        capsys, "optimize", "--case", 3, "--counterweights", "--min-transmission-angle", RULE, "--out", tmp_path
+    )
     one_line_error(code, err, "--counterweights keeps the lengths, and rule: transmission angle within [40, 140]")
 
 
@@ -142,8 +156,16 @@ def test_length_search_treats_rule_breaking_lengths_as_unassemblable():
 
     idx = case_indices(3)
     scale = fourbar.objectives(benchmark.ORIGINAL)[idx]
-    found = search_lengths(idx, scale, benchmark.BOUNDS["b1"], seed=1, evaluations=80, restarts=6,
-                           original_lengths=benchmark.ORIGINAL[:4], min_transmission_angle=RULE)
+    found = search_lengths(
+        idx,
+        scale,
+        benchmark.BOUNDS["b1"],
+        seed=1,
+        evaluations=80,
+        restarts=6,
+        original_lengths=benchmark.ORIGINAL[:4],
+        min_transmission_angle=RULE,
+    )
     tried = [(h["lengths"], h["value"]) for h in found.history]
     worst = [dense_worst_mu(list(L) + [0.0] * 12) for L, _ in tried]
     assert any(w < RULE for w in worst)  # rule-breaking lengths were tried (B1's among them) ...
@@ -158,8 +180,25 @@ def test_a_rule_no_design_in_the_box_meets_is_one_line_and_writes_no_result(tmp_
     # [89, 91] deg allows a span of 2 sin(1 deg) = 0.035: no design of the box meets an 89 deg rule.
     assert 2 * 0.09 * 0.315 / (0.44 * 0.33) > 2 * math.sin(math.radians(1.0))
     out = tmp_path / "run"
-    code, _, err = run_cli(capsys, "optimize", "--case", 2, "--balanced", "--algorithm", algorithm,
-                           "--evaluations", budget, "--min-transmission-angle", 89, "--out", out, "--quiet")
-    one_line_error(code, err, "found no design in the bounds that turned a whole revolution with the "
-                              "transmission angle in [89, 91] deg")
+    code, _, err = run_cli(
+        capsys,
+        "optimize",
+        "--case",
+        2,
+        "--balanced",
+        "--algorithm",
+        algorithm,
+        "--evaluations",
+        budget,
+        "--min-transmission-angle",
+        89,
+        "--out",
+        out,
+        "--quiet",
+    )
+    one_line_error(
+        code,
+        err,
+        "found no design in the bounds that turned a whole revolution with the transmission angle in [89, 91] deg",
+    )
     assert not (out / "result.json").exists()

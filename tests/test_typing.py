@@ -1,4 +1,5 @@
 """mypy passes on src/fourbar with the configuration in pyproject.toml, and py.typed ships."""
+
 from pathlib import Path
 
 from mypy import api

@@ -1,4 +1,5 @@
 """What machine a benchmark ran on (shared by the tools/ benchmarks)."""
+
 import platform
 from pathlib import Path
 

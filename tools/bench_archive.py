@@ -11,6 +11,7 @@ cap, where every generation adds members and prunes. Printed: µs per offered ro
 With ``--baseline REV`` the archive.py of git revision REV (e.g. ``06c865e``, before
 this rewrite) is timed on the same streams in the same run, one more column.
 """
+
 import argparse
 import importlib.util
 import statistics
@@ -22,7 +23,6 @@ from pathlib import Path
 
 import numba
 import numpy as np
-
 from _machine import cpu_model
 
 import fourbar
@@ -53,8 +53,9 @@ def evaluation_us(reps=50):
 def baseline_class(rev):
     """ParetoArchive of ``src/fourbar/archive.py`` at git revision ``rev``."""
     root = Path(__file__).resolve().parent.parent
-    text = subprocess.run(["git", "show", f"{rev}:src/fourbar/archive.py"], cwd=root, check=True,
-                          capture_output=True, text=True).stdout
+    text = subprocess.run(
+        ["git", "show", f"{rev}:src/fourbar/archive.py"], cwd=root, check=True, capture_output=True, text=True
+    ).stdout
     path = Path(tempfile.mkdtemp()) / "archive_baseline.py"
     path.write_text(text)
     spec = importlib.util.spec_from_file_location("archive_baseline", path)
@@ -72,7 +73,7 @@ def archive_us(m, size, gens, seed=0, cls=ParetoArchive):
         arch.add(rng.random((50, 16)), stream(rng, m, g % 200))
         g += 1
     t = []
-    for k in range(gens):
+    for _ in range(gens):
         F = stream(rng, m, g % 200)
         X = rng.random((50, 16))
         t0 = time.perf_counter()

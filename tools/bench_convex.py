@@ -13,12 +13,12 @@
 The regressor is ``fourbar.regressor`` when it exists, else the numerical one of
 tests/reference (named in the output). Timings are of this machine at this moment.
 """
+
 import argparse
 import statistics
 import sys
 import time
 from pathlib import Path
-
 
 from _machine import cpu_model  # tools/ is on sys.path when a tool runs
 
@@ -39,6 +39,7 @@ def regressor():
     if reg is not None:
         return reg, "fourbar.regressor"
     from tests.reference.numeric_regressor import regressor as numeric
+
     return numeric, "tests/reference/numeric_regressor.py"
 
 
@@ -50,11 +51,12 @@ def inner_rows(mech, F0, reg, reps):
         times = []
         for _ in range(reps + 1):
             t = time.perf_counter()
-            r = solve_mass_distribution(mech.original[:4], idx, F0[idx], mech.bounds,
-                                        regressor=reg, **mech.grid)
+            r = solve_mass_distribution(mech.original[:4], idx, F0[idx], mech.bounds, regressor=reg, **mech.grid)
             times.append(time.perf_counter() - t)
-        print(f"| {case} | {100 * (1 - r.bound):.4f} | {100 * (1 - r.value):.4f} | "
-              f"{100 * r.gap:.2e} | {times[0]:.3f} | {statistics.median(times[1:]):.3f} |")
+        print(
+            f"| {case} | {100 * (1 - r.bound):.4f} | {100 * (1 - r.value):.4f} | "
+            f"{100 * r.gap:.2e} | {times[0]:.3f} | {statistics.median(times[1:]):.3f} |"
+        )
 
 
 def search_rows(mech, F0, reg, seed):
@@ -63,13 +65,16 @@ def search_rows(mech, F0, reg, seed):
     for case, names in CASES.items():
         idx = [fourbar.RESPONSES.index(n) for n in names]
         t = time.perf_counter()
-        r = search_lengths(idx, F0[idx], mech.bounds, seed=seed, original_lengths=mech.original[:4],
-                           regressor=reg, **mech.grid)
+        r = search_lengths(
+            idx, F0[idx], mech.bounds, seed=seed, original_lengths=mech.original[:4], regressor=reg, **mech.grid
+        )
         wall = time.perf_counter() - t
         c = mechanism_certificate(r.design, names, mech, regressor=reg)
         L = " ".join(f"{v:.5g}" for v in r.design[:4])
-        print(f"| {case} | {100 * (1 - r.value):.4f} | {L} | {c['bound_percent']:.4f} | "
-              f"{c['gap_points']:.1e} | {r.evaluations} | {wall:.1f} |")
+        print(
+            f"| {case} | {100 * (1 - r.value):.4f} | {L} | {c['bound_percent']:.4f} | "
+            f"{c['gap_points']:.1e} | {r.evaluations} | {wall:.1f} |"
+        )
 
 
 def main():
@@ -88,11 +93,14 @@ def main():
     search_rows(mech, F0, reg, a.seed)
     print()
     t = time.perf_counter()
-    fr = exact_front(mech.original[:4], [9, 10, 11], F0[[9, 10, 11]], mech.bounds,
-                     points=a.front_points, regressor=reg, **mech.grid)
-    print(f"exact Case-3 front at the original lengths, {a.front_points}^2 grid: {len(fr.points)} "
-          f"points, hypervolume in [{fr.hypervolume:.5f}, {fr.hypervolume_upper:.5f}] "
-          f"(reference 1.1), {time.perf_counter() - t:.1f} s")
+    fr = exact_front(
+        mech.original[:4], [9, 10, 11], F0[[9, 10, 11]], mech.bounds, points=a.front_points, regressor=reg, **mech.grid
+    )
+    print(
+        f"exact Case-3 front at the original lengths, {a.front_points}^2 grid: {len(fr.points)} "
+        f"points, hypervolume in [{fr.hypervolume:.5f}, {fr.hypervolume_upper:.5f}] "
+        f"(reference 1.1), {time.perf_counter() - t:.1f} s"
+    )
 
 
 if __name__ == "__main__":

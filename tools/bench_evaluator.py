@@ -44,6 +44,7 @@ units per core (Skylake-SP and later server cores; an assumption the tool states
 the clock from the "@ x GHz" of the model name (else "cpu MHz"). Each row's
 fraction of peak is (flops per sample x samples x feasible designs) / its time.
 """
+
 import argparse
 import ctypes
 import os
@@ -57,7 +58,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-
 from _machine import cpu_model  # tools/ is on sys.path when a tool runs
 
 
@@ -68,7 +68,8 @@ def _without_avx512():
     ll.initialize_native_target()
     feats = ll.get_host_cpu_features()
     os.environ["NUMBA_CPU_FEATURES"] = ",".join(
-        ("-" if k.startswith("avx512") else "+" if v else "-") + k for k, v in feats.items())
+        ("-" if k.startswith("avx512") else "+" if v else "-") + k for k, v in feats.items()
+    )
     os.environ["NUMBA_CACHE_DIR"] = str(Path(tempfile.gettempdir()) / "fourbar-numba-no-avx512")
 
 
@@ -76,10 +77,10 @@ if "--no-avx512" in sys.argv[1:]:
     _without_avx512()
 
 import fourbar
-from fourbar.generated import kernels
 from fourbar.assembly import full_rotation, worst_transmission_angle
 from fourbar.benchmark import BOUNDS
 from fourbar.evaluate import G, time_grid
+from fourbar.generated import kernels
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))  # derive/ lives at the repository root
@@ -121,8 +122,9 @@ def core_peak():
         mhz = re.search(r"cpu MHz\s*:\s*([0-9.]+)", text)
         clock, src = (float(mhz.group(1)) / 1000, "cpu MHz") if mhz else (float("nan"), "unknown")
     width = {8: "avx512f", 4: "avx2", 2: "sse2"}[lanes]
-    return clock * lanes * 2 * 2, (f"{clock:.2f} GHz ({src}) x {lanes} doubles ({width}) x 2 (FMA) "
-                                   f"x 2 FMA units (assumed)")
+    return clock * lanes * 2 * 2, (
+        f"{clock:.2f} GHz ({src}) x {lanes} doubles ({width}) x 2 (FMA) x 2 FMA units (assumed)"
+    )
 
 
 def population(n, seed):
@@ -147,12 +149,14 @@ def build_c(tmp, source=C_SOURCE, flags=()):
         p = lambda a: a.ctypes.data_as(dp)  # noqa: E731
         f(p(X), X.shape[0], p(c1), p(s1), c1.shape[0], omega, g, p(out))
         return out
-    return objectives, " ".join(cmd[:3 + len(flags)])
+
+    return objectives, " ".join(cmd[: 3 + len(flags)])
 
 
 def lambdify_evaluator():
     """SymPy lambdify of the derivation, NumPy backend, vectorised over the time grid."""
     import sympy as sp
+
     from derive import kinematics as kin
     from derive.kane import derive
     from derive.symbols import DESIGN, RESPONSES, STATE, ddth1, dth1, g
@@ -162,11 +166,9 @@ def lambdify_evaluator():
     pos = kin.positions()
     rates = kin.rates()
     syms = [kin.c1, kin.s1, kin.c2, kin.s2, kin.c3, kin.s3]
-    f_pos = sp.lambdify([DESIGN, kin.c1, kin.s1],
-                        [pos[k] for k in ("disc", "c2", "s2", "c3", "s3")], "numpy")
+    f_pos = sp.lambdify([DESIGN, kin.c1, kin.s1], [pos[k] for k in ("disc", "c2", "s2", "c3", "s3")], "numpy")
     f_vel = sp.lambdify([DESIGN, syms, dth1], [rates[s] for s in STATE[4:6]], "numpy")
-    f_acc = sp.lambdify([DESIGN, syms, dth1, ddth1, STATE[4], STATE[5]],
-                        [rates[s] for s in STATE[7:9]], "numpy")
+    f_acc = sp.lambdify([DESIGN, syms, dth1, ddth1, STATE[4], STATE[5]], [rates[s] for s in STATE[7:9]], "numpy")
     f_dyn = sp.lambdify([DESIGN, STATE, g], [d.responses[r] for r in RESPONSES], "numpy")
     setup = time.perf_counter() - t0
 
@@ -187,6 +189,7 @@ def lambdify_evaluator():
             f = np.array([np.broadcast_to(v, th1.shape) for v in f])
             out[k] = np.sqrt(np.sum(f * f, axis=1)) / (len(t) - 1)
         return out
+
     return objectives, setup
 
 
@@ -212,13 +215,14 @@ def main(argv=None):
     args = ap.parse_args(argv)
 
     import numba
+
     X = population(args.n, args.seed)
     t, th1, c1, s1, omega = time_grid(300.0, args.samples, 0.2)
     kw = {"samples": args.samples}
     threads = numba.config.NUMBA_NUM_THREADS
 
     t0 = time.perf_counter()
-    F = fourbar.objectives(X, **kw)                      # compile / load the cache
+    F = fourbar.objectives(X, **kw)  # compile / load the cache
     first = time.perf_counter() - t0
     feasible = int(np.isfinite(F[:, 0]).sum())
 
@@ -226,8 +230,11 @@ def main(argv=None):
         c_obj, c_cmd = build_c(tmp)
         Fc = c_obj(X, c1, s1, omega)
         err_c = rel_err(Fc, F)
-        print(f"C reference vs fourbar.objectives: max relative difference {err_c:.2e} "
-              f"over {feasible} feasible of {args.n} designs (infeasible rows identical)", flush=True)
+        print(
+            f"C reference vs fourbar.objectives: max relative difference {err_c:.2e} "
+            f"over {feasible} feasible of {args.n} designs (infeasible rows identical)",
+            flush=True,
+        )
         if not err_c <= 1e-9:
             sys.exit("C reference disagrees with fourbar.objectives beyond 1e-9")
         soa_obj, soa_cmd = build_c(tmp, C_SOA_SOURCE, ["-fno-math-errno"])
@@ -242,6 +249,7 @@ def main(argv=None):
                 t0 = time.perf_counter()
                 fourbar.objectives(X, **kw)
                 return time.perf_counter() - t0
+
             return f
 
         out_scalar = np.empty((args.n, 12))
@@ -249,8 +257,11 @@ def main(argv=None):
         fin = np.isfinite(F)
         same = np.all((out_scalar == F) | (~fin & ~np.isfinite(out_scalar)), axis=1)
         err_s = rel_err(np.where(full_rotation(X)[:, None], out_scalar, np.inf), F)
-        print(f"scalar kernel vs fourbar.objectives: {same.sum()} of {args.n} rows bit-identical, "
-              f"max relative difference {err_s:.2e}", flush=True)
+        print(
+            f"scalar kernel vs fourbar.objectives: {same.sum()} of {args.n} rows bit-identical, "
+            f"max relative difference {err_s:.2e}",
+            flush=True,
+        )
 
         def run_scalar():
             numba.set_num_threads(1)
@@ -286,10 +297,19 @@ def main(argv=None):
                 t0 = time.perf_counter()
                 f(X)
                 return time.perf_counter() - t0
+
             return g
 
-        runs = {"a": run_numba(threads), "b": run_numba(1), "b2": run_scalar, "c": run_c, "c3": run_soa, "c2": run_c_threads,
-                "e": run_numpy(full_rotation), "f": run_numpy(worst_transmission_angle)}
+        runs = {
+            "a": run_numba(threads),
+            "b": run_numba(1),
+            "b2": run_scalar,
+            "c": run_c,
+            "c3": run_soa,
+            "c2": run_c_threads,
+            "e": run_numpy(full_rotation),
+            "f": run_numpy(worst_transmission_angle),
+        }
         rows = {k: [] for k in runs}
         for f in runs.values():  # warm-up
             f()
@@ -303,13 +323,16 @@ def main(argv=None):
     Xs = X[: args.lambdify_n]
     Fl = lam(Xs, t, th1, c1, s1, omega)
     err_l = rel_err(Fl, F[: args.lambdify_n])
-    print(f"lambdify vs fourbar.objectives: max relative difference {err_l:.2e} "
-          f"(derive + lambdify setup {setup:.1f} s, not timed below)")
+    print(
+        f"lambdify vs fourbar.objectives: max relative difference {err_l:.2e} "
+        f"(derive + lambdify setup {setup:.1f} s, not timed below)"
+    )
 
     def run_l():
         t0 = time.perf_counter()
         lam(Xs, t, th1, c1, s1, omega)
         return time.perf_counter() - t0
+
     tl = median_time(run_l, args.lambdify_reps)
 
     per = {k: statistics.median(v) / args.n * 1e6 for k, v in rows.items()}
@@ -326,15 +349,21 @@ def main(argv=None):
         "f": "worst transmission angle alone (`assembly.worst_transmission_angle`, NumPy)",
     }
     print()
-    print("Machine:", cpu_model(), f"| {os.cpu_count()} cores |",
-          f"Python {platform.python_version()}, numba {numba.__version__}, "
-          f"NumPy {np.__version__} | numba threading layer: {layer}, "
-          f"NUMBA_NUM_THREADS={threads}, OMP_WAIT_POLICY={os.environ.get('OMP_WAIT_POLICY')}"
-          f"{', AVX-512 off (--no-avx512)' if args.no_avx512 else ''} | load average "
-          f"{' '.join(f'{v:.2f}' for v in os.getloadavg())}")
-    print(f"Population: {args.n} random B1 designs (seed {args.seed}, {feasible} feasible), "
-          f"{args.samples} samples; medians of {args.reps} repetitions "
-          f"({args.lambdify_reps} for lambdify); first call (cache load) {first:.2f} s")
+    print(
+        "Machine:",
+        cpu_model(),
+        f"| {os.cpu_count()} cores |",
+        f"Python {platform.python_version()}, numba {numba.__version__}, "
+        f"NumPy {np.__version__} | numba threading layer: {layer}, "
+        f"NUMBA_NUM_THREADS={threads}, OMP_WAIT_POLICY={os.environ.get('OMP_WAIT_POLICY')}"
+        f"{', AVX-512 off (--no-avx512)' if args.no_avx512 else ''} | load average "
+        f"{' '.join(f'{v:.2f}' for v in os.getloadavg())}",
+    )
+    print(
+        f"Population: {args.n} random B1 designs (seed {args.seed}, {feasible} feasible), "
+        f"{args.samples} samples; medians of {args.reps} repetitions "
+        f"({args.lambdify_reps} for lambdify); first call (cache load) {first:.2f} s"
+    )
     print()
     flops = kernel_flops_per_sample()
     peak, how = core_peak()
@@ -342,23 +371,34 @@ def main(argv=None):
     print("| evaluator | µs per design | time / row 1 | GFLOP/s | fraction of peak |")
     print("|---|---:|---:|---:|---:|")
     for k in ("a", "b", "b2", "c", "c3", "c2", "d", "e", "f"):
-        gf = (flops * args.samples * feasible / args.n / (per[k] * 1e-6) / 1e9 if flops and k not in ("e", "f")
-              else float("nan"))  # (e), (f) are not the kernel
+        gf = (
+            flops * args.samples * feasible / args.n / (per[k] * 1e-6) / 1e9
+            if flops and k not in ("e", "f")
+            else float("nan")
+        )  # (e), (f) are not the kernel
         frac = gf / (peak * nthreads.get(k, 1))
         print(f"| ({k}) {labels[k]} | {per[k]:.2f} | {per[k] / per['a']:.2f} | {gf:.2f} | {100 * frac:.1f} % |")
     print()
-    print(f"Roofline: {flops} floating-point operations per sample (counted in {KERNELS.name}: "
-          f"+ - * / sqrt, FMA = 2); peak of one core {peak:.0f} GFLOP/s = {how}; rows (a) and (c2) "
-          f"against {threads} cores; work counted for the {feasible} feasible designs only")
-    print(f"1 thread of fourbar.objectives / scalar C: {per['b'] / per['c']:.2f}x (target <= 0.35x);  "
-          f"/ C structure-of-arrays: {per['b'] / per['c3']:.2f}x (target <= 1);  "
-          f"/ the one-design-at-a-time kernel: {per['b'] / per['b2']:.2f}x")
-    print(f"C structure-of-arrays / scalar C: {per['c3'] / per['c']:.2f}x;  "
-          f"1 thread / C structure-of-arrays: {per['b'] / per['c3']:.2f}x")
+    print(
+        f"Roofline: {flops} floating-point operations per sample (counted in {KERNELS.name}: "
+        f"+ - * / sqrt, FMA = 2); peak of one core {peak:.0f} GFLOP/s = {how}; rows (a) and (c2) "
+        f"against {threads} cores; work counted for the {feasible} feasible designs only"
+    )
+    print(
+        f"1 thread of fourbar.objectives / scalar C: {per['b'] / per['c']:.2f}x (target <= 0.35x);  "
+        f"/ C structure-of-arrays: {per['b'] / per['c3']:.2f}x (target <= 1);  "
+        f"/ the one-design-at-a-time kernel: {per['b'] / per['b2']:.2f}x"
+    )
+    print(
+        f"C structure-of-arrays / scalar C: {per['c3'] / per['c']:.2f}x;  "
+        f"1 thread / C structure-of-arrays: {per['b'] / per['c3']:.2f}x"
+    )
     print()
-    print(f"1 thread / C: {per['b'] / per['c']:.2f}x;  1 thread / {threads} threads: "
-          f"{per['b'] / per['a']:.2f}x (C: {per['c'] / per['c2']:.2f}x);  lambdify / 1 thread: "
-          f"{per['d'] / per['b']:.0f}x;  lambdify / {threads} threads: {per['d'] / per['a']:.0f}x")
+    print(
+        f"1 thread / C: {per['b'] / per['c']:.2f}x;  1 thread / {threads} threads: "
+        f"{per['b'] / per['a']:.2f}x (C: {per['c'] / per['c2']:.2f}x);  lambdify / 1 thread: "
+        f"{per['d'] / per['b']:.0f}x;  lambdify / {threads} threads: {per['d'] / per['a']:.0f}x"
+    )
 
 
 if __name__ == "__main__":

@@ -16,6 +16,7 @@ in the same run, with their ratio, and whether the two values are the same doubl
 near-spherical fronts of 2000 points in 8 and 9 objectives. Also printed: the time to
 generate a set of directions once (the first call of a process).
 """
+
 import argparse
 import glob
 import statistics
@@ -23,7 +24,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-
 from _machine import cpu_model  # tools/ is on sys.path when a tool runs
 
 
@@ -81,7 +81,7 @@ def main(argv=None):
     print(f"# {cpu_model()}")
     for m in (8, 9):
         t = time.perf_counter()
-        hvapprox.directions(m, 2 ** 16)
+        hvapprox.directions(m, 2**16)
         print(f"directions, {m} objectives, 2^16: generated in {time.perf_counter() - t:.2f} s (once per process)")
     if a.fronts:
         fronts = study_fronts(a.fronts, a.max)
@@ -91,17 +91,21 @@ def main(argv=None):
     hypervolume(fronts[0][1][:50])  # compile / load the kernels before timing
     print("| front | points | directions | moocore s | fourbar s | ratio | same bits |")
     print("|---|---:|---:|---:|---:|---:|---|")
-    ratios = {2 ** 16: [], 2 ** 13: []}
+    ratios = {2**16: [], 2**13: []}
     for name, F in fronts:
-        for samples in (2 ** 16, 2 ** 13):
-            t0, v0 = cpu(lambda: before(F, samples), a.repeats)
-            t1, v1 = cpu(lambda: hypervolume(F, samples=samples), a.repeats)
+        for samples in (2**16, 2**13):
+            t0, v0 = cpu(lambda F=F, samples=samples: before(F, samples), a.repeats)
+            t1, v1 = cpu(lambda F=F, samples=samples: hypervolume(F, samples=samples), a.repeats)
             ratios[samples].append(t0 / t1)
-            print(f"| {name} | {len(F)} | 2^{samples.bit_length() - 1} | {t0:.3f} | {t1:.3f} | {t0 / t1:.1f} | "
-                  f"{'yes' if v0 == v1 else f'NO ({v0!r} vs {v1!r})'} |")
+            print(
+                f"| {name} | {len(F)} | 2^{samples.bit_length() - 1} | {t0:.3f} | {t1:.3f} | {t0 / t1:.1f} | "
+                f"{'yes' if v0 == v1 else f'NO ({v0!r} vs {v1!r})'} |"
+            )
     for samples, r in ratios.items():
-        print(f"2^{samples.bit_length() - 1} directions: moocore / fourbar CPU time, median over {len(r)} fronts "
-              f"{statistics.median(r):.1f} (min {min(r):.1f}, max {max(r):.1f})")
+        print(
+            f"2^{samples.bit_length() - 1} directions: moocore / fourbar CPU time, median over {len(r)} fronts "
+            f"{statistics.median(r):.1f} (min {min(r):.1f}, max {max(r):.1f})"
+        )
 
 
 if __name__ == "__main__":

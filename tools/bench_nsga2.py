@@ -11,6 +11,7 @@ jobs on a shared machine count less); the algorithm's own time is the rest of th
 run's CPU time (the driver's history included, no archive). Before timing, the final populations and best designs
 of the two are checked to be equal bit for bit (the baseline is pymoo's own loop).
 """
+
 import argparse
 import importlib.util
 import platform
@@ -22,7 +23,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-
 from _machine import cpu_model  # tools/ is on sys.path when a tool runs
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -30,8 +30,9 @@ ROOT = Path(__file__).resolve().parent.parent
 
 def baseline_class(rev):
     """NSGA2 of ``src/fourbar/optim/nsga2.py`` at git revision ``rev`` (as a module of fourbar.optim)."""
-    text = subprocess.run(["git", "show", f"{rev}:src/fourbar/optim/nsga2.py"], cwd=ROOT, check=True,
-                          capture_output=True, text=True).stdout
+    text = subprocess.run(
+        ["git", "show", f"{rev}:src/fourbar/optim/nsga2.py"], cwd=ROOT, check=True, capture_output=True, text=True
+    ).stdout
     path = Path(tempfile.mkdtemp()) / "nsga2_baseline.py"
     path.write_text(text)
     name = "fourbar.optim._nsga2_baseline"
@@ -82,10 +83,12 @@ def main(argv=None):
 
     set_threads(1)  # as in a study's worker
     base = baseline_class(a.baseline)
-    print(f"# {cpu_model()}, Python {platform.python_version()}, load average "
-          f"{' '.join(f'{x:.1f}' for x in __import__('os').getloadavg())}; {a.evaluations} evaluations, "
-          f"seed 1, 1 thread, medians of {a.reps}")
-    print(f"| case | loop | wall s | cpu s | evaluator cpu s | own cpu s | own / evaluator |")
+    print(
+        f"# {cpu_model()}, Python {platform.python_version()}, load average "
+        f"{' '.join(f'{x:.1f}' for x in __import__('os').getloadavg())}; {a.evaluations} evaluations, "
+        f"seed 1, 1 thread, medians of {a.reps}"
+    )
+    print("| case | loop | wall s | cpu s | evaluator cpu s | own cpu s | own / evaluator |")
     print("|---|---|---:|---:|---:|---:|---:|")
     for case in a.cases:
         ref, new = one_run(base, case, 1025)[3], one_run(NSGA2, case, 1025)[3]  # warm, and the check
@@ -93,6 +96,7 @@ def main(argv=None):
             if not np.array_equal(getattr(ref, name), getattr(new, name)):
                 sys.exit(f"case {case}: {name} differs from the baseline's")
         rows = {"pymoo Population": [], "arrays": []}
+        last = None  # the baseline loop's run of the same rep, checked against the arrays run
         for _ in range(a.reps):
             for label, cls in (("pymoo Population", base), ("arrays", NSGA2)):
                 wall, cpu, ev, res = one_run(cls, case, a.evaluations)

@@ -22,13 +22,13 @@ One run prints one table (medians of repetitions):
 
 ``--profile`` adds a cProfile listing of the optimiser's own functions.
 """
+
 import argparse
 import cProfile
 import json
 import os
 import platform
 import pstats
-import shutil
 import statistics
 import subprocess
 import sys
@@ -38,7 +38,6 @@ import types
 from pathlib import Path
 
 import numpy as np
-
 from _machine import cpu_model  # tools/ is on sys.path when a tool runs
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -124,7 +123,9 @@ def main(argv=None):
     run_kw = {"case": args.case, "algorithm": args.algorithm, "seed": args.seed}
 
     import numba
+
     import fourbar
+
     fourbar.objectives(fourbar.benchmark.ORIGINAL[None, :])  # load the kernels from the cache
     py = sys.executable
     bindir = Path(py).parent
@@ -132,7 +133,9 @@ def main(argv=None):
 
     # 1. paper-sized run, in process, each followed by one scalar C evaluation of 20 000 designs
     from bench_evaluator import build_c, population
+
     from fourbar.evaluate import time_grid
+
     X_c = population(20000, 20240)
     _, _, c1, s1, omega = time_grid(300.0, 201, 0.2)
     runs, c_times = [], []
@@ -158,8 +161,7 @@ def main(argv=None):
         with tempfile.TemporaryDirectory() as tmp:
             cli = fourbar_cmd + ["optimize", "--case", "3", "--algorithm", "hcsfa", "--quiet"]
             timed_subprocess(cli + ["--out", str(Path(tmp) / "warm")])  # warm the cache
-            cli_t = [timed_subprocess(cli + ["--out", str(Path(tmp) / f"r{k}")])[0]
-                     for k in range(args.cli_reps)]
+            cli_t = [timed_subprocess(cli + ["--out", str(Path(tmp) / f"r{k}")])[0] for k in range(args.cli_reps)]
             result = json.loads((Path(tmp) / "r0" / "result.json").read_text())
         imp_t = [timed_subprocess([py, "-c", "import fourbar"])[0] for _ in range(args.cli_reps)]
 
@@ -177,33 +179,53 @@ def main(argv=None):
         with tempfile.TemporaryDirectory() as tmp:
             derive_t, _ = timed_subprocess([py, "-m", "derive", "--out", tmp])
 
-    print("Machine:", cpu_model(), f"| {os.cpu_count()} cores |",
-          f"Python {platform.python_version()}, numba {numba.__version__}, NumPy {np.__version__}"
-          f" | numba threading layer: {numba.threading_layer()}, "
-          f"NUMBA_NUM_THREADS={numba.config.NUMBA_NUM_THREADS}")
-    print(f"Paper-sized run: {args.algorithm}, Case {args.case}, B1, 500 generations, seed {args.seed}: {rows} evaluations "
-          f"in {calls} evaluator calls ({rows / calls:.0f} designs per call); medians of "
-          f"{args.reps} runs; best F/F0 = {np.array2string(res.f, precision=4)}")
+    print(
+        "Machine:",
+        cpu_model(),
+        f"| {os.cpu_count()} cores |",
+        f"Python {platform.python_version()}, numba {numba.__version__}, NumPy {np.__version__}"
+        f" | numba threading layer: {numba.threading_layer()}, "
+        f"NUMBA_NUM_THREADS={numba.config.NUMBA_NUM_THREADS}",
+    )
+    print(
+        f"Paper-sized run: {args.algorithm}, Case {args.case}, B1, 500 generations, seed {args.seed}: {rows} evaluations "
+        f"in {calls} evaluator calls ({rows / calls:.0f} designs per call); medians of "
+        f"{args.reps} runs; best F/F0 = {np.array2string(res.f, precision=4)}"
+    )
     print()
     print("| measurement | time | note |")
     print("|---|---:|---|")
-    print(f"| paper-sized run, wall (in process) | {wall:.3f} s | {wall / rows * 1e6:.1f} µs per evaluation: "
-          f"**{wall / rows * 1e6 / c_us:.2f}x one scalar C evaluation** |")
-    print(f"| … in the problem's evaluator | {evalt:.3f} s | {evalt / wall * 100:.0f} % of wall; "
-          f"{evalt / calls * 1e6:.0f} µs per call |")
+    print(
+        f"| paper-sized run, wall (in process) | {wall:.3f} s | {wall / rows * 1e6:.1f} µs per evaluation: "
+        f"**{wall / rows * 1e6 / c_us:.2f}x one scalar C evaluation** |"
+    )
+    print(
+        f"| … in the problem's evaluator | {evalt:.3f} s | {evalt / wall * 100:.0f} % of wall; "
+        f"{evalt / calls * 1e6:.0f} µs per call |"
+    )
     print(f"| … … of which in the Numba kernel | {kern:.3f} s | {kern / rows * 1e6:.2f} µs per design |")
-    print(f"| … optimiser's own time (wall − evaluator) | {own:.3f} s | **{own / evalt * 100:.0f} % of "
-          f"the evaluation time**; {own / max(res.iterations, 1) * 1e6:.0f} µs per generation |")
-    print(f"| one scalar evaluation of the hand-written C (`tools/c/fourbar_ref.c`, gcc -O3 -march=native) | "
-          f"{c_us:.1f} µs | per design, 20 000 random B1 designs in one call, median of {args.reps}, "
-          f"between the runs |")
+    print(
+        f"| … optimiser's own time (wall − evaluator) | {own:.3f} s | **{own / evalt * 100:.0f} % of "
+        f"the evaluation time**; {own / max(res.iterations, 1) * 1e6:.0f} µs per generation |"
+    )
+    print(
+        f"| one scalar evaluation of the hand-written C (`tools/c/fourbar_ref.c`, gcc -O3 -march=native) | "
+        f"{c_us:.1f} µs | per design, 20 000 random B1 designs in one call, median of {args.reps}, "
+        f"between the runs |"
+    )
     if cli_t:
-        print(f"| `fourbar optimize --case 3 --algorithm hcsfa --quiet`, warm cache, start to result | "
-              f"{statistics.median(cli_t):.2f} s | median of {args.cli_reps}; min {min(cli_t):.2f} s; "
-              f"the run inside: {result['wall_time_s']:.2f} s |")
-        print(f"| `python -c 'import fourbar'` (process) | {statistics.median(imp_t):.2f} s | median of {args.cli_reps} |")
+        print(
+            f"| `fourbar optimize --case 3 --algorithm hcsfa --quiet`, warm cache, start to result | "
+            f"{statistics.median(cli_t):.2f} s | median of {args.cli_reps}; min {min(cli_t):.2f} s; "
+            f"the run inside: {result['wall_time_s']:.2f} s |"
+        )
+        print(
+            f"| `python -c 'import fourbar'` (process) | {statistics.median(imp_t):.2f} s | median of {args.cli_reps} |"
+        )
     if cold_med:
-        print(f"| cold cache: `import fourbar` | {cold_med['import']:.2f} s | NUMBA_CACHE_DIR empty; median of {args.cold_reps} |")
+        print(
+            f"| cold cache: `import fourbar` | {cold_med['import']:.2f} s | NUMBA_CACHE_DIR empty; median of {args.cold_reps} |"
+        )
         print(f"| cold cache: first `fourbar.objectives` call (compile) | {cold_med['objectives']:.2f} s | |")
         print(f"| cold cache: first `fourbar.responses` call (compile) | {cold_med['responses']:.2f} s | |")
         print(f"| cold cache: whole process | {cold_med['process']:.2f} s | |")

@@ -20,6 +20,7 @@ Rows are interleaved within each repetition (the machine is shared and noisy: ev
 row sees the same noise); printed are medians and ratios against (b2) in the same run.
 Before timing, (a) and (p) must agree bit for bit on every size.
 """
+
 import argparse
 import platform
 import statistics
@@ -27,7 +28,6 @@ import time
 
 import numba
 import numpy as np
-
 from _machine import cpu_model  # tools/ is on sys.path when a tool runs
 
 import fourbar
@@ -81,10 +81,11 @@ def main(argv=None):
         for k, f in rows.items():
             times[k].append(per_call(f, args.calls))
     med = {k: statistics.median(v) for k, v in times.items()}
-    print(f"# {cpu_model()}, {platform.python_version()}, numba {numba.__version__}, 1 thread, "
-          f"201 samples, medians of {args.reps} x {args.calls} calls; ratio = time / (b2)")
-    print(f"{'n':>4s} {'(a) narrow rest':>18s} {'(p) 8-lane only':>18s} {'(b2) one at a time':>20s}"
-          f" {'(a)/(p)':>8s}")
+    print(
+        f"# {cpu_model()}, {platform.python_version()}, numba {numba.__version__}, 1 thread, "
+        f"201 samples, medians of {args.reps} x {args.calls} calls; ratio = time / (b2)"
+    )
+    print(f"{'n':>4s} {'(a) narrow rest':>18s} {'(p) 8-lane only':>18s} {'(b2) one at a time':>20s} {'(a)/(p)':>8s}")
     for n in args.sizes:
         base = med[n, "b2"]
         cells = [f"{med[n, r]:9.2f} us x{med[n, r] / base:4.2f}" for r in ("a", "p")]

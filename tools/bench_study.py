@@ -30,6 +30,7 @@ The folder is removed afterwards unless ``--keep`` or ``--out`` is given.
 (``fourbar.generated`` still comes from this checkout: compare revisions with the same
 ``generated/``.)
 """
+
 import argparse
 import collections
 import json
@@ -43,7 +44,6 @@ import time
 from pathlib import Path
 
 import psutil
-
 from _machine import cpu_model  # tools/ is on sys.path when a tool runs
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -97,8 +97,26 @@ def main(argv=None):
     if out.exists() and any(out.iterdir()):
         sys.exit(f"{out} is not empty: the benchmark times a study from scratch")
     exe = Path(sys.executable).with_name("fourbar")
-    cmd = [str(exe), "study", "--cases", "1", "2", "3", "--algorithms", "fa", "cs", "hcsfa", "nsga2",
-           "--seeds", str(a.seeds), "--evaluations", str(a.evaluations), "--out", str(out), "--quiet"]
+    cmd = [
+        str(exe),
+        "study",
+        "--cases",
+        "1",
+        "2",
+        "3",
+        "--algorithms",
+        "fa",
+        "cs",
+        "hcsfa",
+        "nsga2",
+        "--seeds",
+        str(a.seeds),
+        "--evaluations",
+        str(a.evaluations),
+        "--out",
+        str(out),
+        "--quiet",
+    ]
     load0 = os.getloadavg()[0]
     seen, loads = {}, []
     t0 = time.perf_counter()
@@ -121,13 +139,18 @@ def main(argv=None):
     cores = psutil.cpu_count()
     print(f"# {' '.join(cmd[1:])}" + (f"  (PYTHONPATH {env['PYTHONPATH']})" if a.src else ""))
     print(f"# {cpu_model()}, {cores} logical cores")
-    print(f"wall {wall:.0f} s; CPU (process tree) {cpu:.0f} s; quiet-machine estimate CPU/{cores} = "
-          f"{cpu / cores:.0f} s")
-    print(f"load average (1 min): {load0:.1f} at the start, median {statistics.median(loads):.1f}, "
-          f"max {max(loads):.1f} while running")
+    print(
+        f"wall {wall:.0f} s; CPU (process tree) {cpu:.0f} s; quiet-machine estimate CPU/{cores} = {cpu / cores:.0f} s"
+    )
+    print(
+        f"load average (1 min): {load0:.1f} at the start, median {statistics.median(loads):.1f}, "
+        f"max {max(loads):.1f} while running"
+    )
     total, archive, count = run_times(out)
-    print(f"runs: {sum(count.values())}; their own times (run_time_s) sum to {sum(total.values()):.0f} s, "
-          f"of which archive and hypervolume {sum(archive.values()):.0f} s")
+    print(
+        f"runs: {sum(count.values())}; their own times (run_time_s) sum to {sum(total.values()):.0f} s, "
+        f"of which archive and hypervolume {sum(archive.values()):.0f} s"
+    )
     print("| algorithm | case 1 s | case 2 s | case 3 s | total s | archive+hv s |")
     print("|---|---:|---:|---:|---:|---:|")
     for alg in sorted({k[1] for k in total}):

@@ -17,6 +17,7 @@ used to abort).
 ``<venv>/lib``, which is not on the loader's path: the child gets it through
 ``LD_LIBRARY_PATH``).
 """
+
 import argparse
 import json
 import os
@@ -26,8 +27,10 @@ import sys
 import time
 
 LAYERS = {  # label -> environment of the child
-    "omp, OMP_WAIT_POLICY=PASSIVE in the environment (old)": {"NUMBA_THREADING_LAYER": "omp",
-                                                              "OMP_WAIT_POLICY": "PASSIVE"},
+    "omp, OMP_WAIT_POLICY=PASSIVE in the environment (old)": {
+        "NUMBA_THREADING_LAYER": "omp",
+        "OMP_WAIT_POLICY": "PASSIVE",
+    },
     "omp, nothing set (now: passive while the layer loads)": {"NUMBA_THREADING_LAYER": "omp"},
     "omp, OMP_WAIT_POLICY=ACTIVE": {"NUMBA_THREADING_LAYER": "omp", "OMP_WAIT_POLICY": "ACTIVE"},
     "workqueue": {"NUMBA_THREADING_LAYER": "workqueue"},
@@ -64,6 +67,7 @@ def child(reps):
     # a process forked after this one used the layer (a multiprocessing "fork" pool's
     # worker): fourbar's fork guard runs it in serial chunks under GNU OpenMP
     import multiprocessing as mp
+
     with mp.get_context("fork").Pool(1) as pool:
         out["forked"], out["guarded"] = pool.apply(_forked_timing, (X, reps))
     print(json.dumps(out))
@@ -86,8 +90,9 @@ def run_child(label, reps):
     env.update(LAYERS[label])
     if env["NUMBA_THREADING_LAYER"] == "tbb":
         env["LD_LIBRARY_PATH"] = os.path.join(sys.prefix, "lib") + os.pathsep + env.get("LD_LIBRARY_PATH", "")
-    p = subprocess.run([sys.executable, __file__, "--child", "--reps", str(reps)], env=env,
-                       capture_output=True, text=True)
+    p = subprocess.run(
+        [sys.executable, __file__, "--child", "--reps", str(reps)], env=env, capture_output=True, text=True
+    )
     if p.returncode != 0:
         return None
     return json.loads(p.stdout.strip().splitlines()[-1])
@@ -109,14 +114,20 @@ def main(argv=None):
             if r is not None:
                 results[label].append(r)
     results = {k: v for k, v in results.items() if v}
+    import platform
+
     import numba
     import numpy as np
-    import platform
+
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     from _machine import cpu_model
 
-    print("Machine:", cpu_model(), f"| {os.cpu_count()} cores | Python {platform.python_version()}, "
-          f"numba {numba.__version__}, NumPy {np.__version__} | {args.rounds} rounds x {args.reps} reps")
+    print(
+        "Machine:",
+        cpu_model(),
+        f"| {os.cpu_count()} cores | Python {platform.python_version()}, "
+        f"numba {numba.__version__}, NumPy {np.__version__} | {args.rounds} rounds x {args.reps} reps",
+    )
     missing = [k for k in LAYERS if k not in results]
     if missing:
         print("not loadable here:", ", ".join(missing))

@@ -13,6 +13,7 @@
 The regressor is ``fourbar.regressor`` when it exists, else the numerical one of
 tests/reference (named in the output). Timings are of this machine at this moment.
 """
+
 import argparse
 import statistics
 import sys
@@ -36,6 +37,7 @@ def regressor():
     if reg is not None:
         return reg, "fourbar.regressor"
     from tests.reference.numeric_regressor import regressor as numeric
+
     fourbar.regressor = numeric  # run_counterweights looks it up there
     return numeric, "tests/reference/numeric_regressor.py"
 
@@ -53,14 +55,18 @@ def timings(mech, reps):
             r = run_counterweights(mech, case)
             warm.append(time.perf_counter() - t0)
         c = r["certificate"]
-        print(f"| {case} | {c['design_percent']:.3f} | {c['ideal_limit_percent']:.3f} | {c['gap_points']:.1f} | "
-              f"{cold:.2f} | {statistics.median(warm):.3f} |")
+        print(
+            f"| {case} | {c['design_percent']:.3f} | {c['ideal_limit_percent']:.3f} | {c['gap_points']:.1f} | "
+            f"{cold:.2f} | {statistics.median(warm):.3f} |"
+        )
 
 
 def tradeoff(mech, reg):
     print(f"\nroomier table: radius {ROOMY_RADIUS} m, 10 mm steel, M_p = k x m_p\n")
-    print("| k | added mass at most [kg] | balanced Case 3 (plate) % | F_shx / F_shy / M_sh % | ideal limit % "
-          "| force only % | moment only % |")
+    print(
+        "| k | added mass at most [kg] | balanced Case 3 (plate) % | F_shx / F_shy / M_sh % | ideal limit % "
+        "| force only % | moment only % |"
+    )
     print("|---|---|---|---|---|---|---|")
     for k in FACTORS:
         spec = CounterweightSpec((1, 2, 3), ROOMY_RADIUS, tuple(k * m for m in mech.original[7:10]))
@@ -69,8 +75,10 @@ def tradeoff(mech, reg):
         force = solve_counterweights(mech, ("F_shx", "F_shy"), spec=spec, regressor=reg)
         moment = solve_counterweights(mech, ("M_sh",), spec=spec, regressor=reg)
         each = " / ".join(f"{v:.1f}" for v in bal.reduction_percent.values())
-        print(f"| {k:g} | {sum(spec.max_mass):.3f} | {100 * (1 - bal.value):.2f} | {each} | {100 * (1 - ideal.bound):.2f} "
-              f"| {100 * (1 - force.value):.2f} | {100 * (1 - moment.value):.2f} |")
+        print(
+            f"| {k:g} | {sum(spec.max_mass):.3f} | {100 * (1 - bal.value):.2f} | {each} | {100 * (1 - ideal.bound):.2f} "
+            f"| {100 * (1 - force.value):.2f} | {100 * (1 - moment.value):.2f} |"
+        )
 
 
 def main():

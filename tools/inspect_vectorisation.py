@@ -15,6 +15,7 @@ scalar (``...sd``, one double).
 (``NUMBA_CPU_FEATURES``), as for a CPU that has AVX2 only.  ``--asm FILE`` writes the
 batch kernel's whole assembly to FILE.
 """
+
 import argparse
 import collections
 import json
@@ -24,9 +25,13 @@ import sys
 import tempfile
 from pathlib import Path
 
-KINDS = (("fma", re.compile(r"vf(n?)m(add|sub)\d{3}")), ("mul", re.compile(r"vmul")),
-         ("add/sub", re.compile(r"v(add|sub)")), ("div", re.compile(r"vdiv")),
-         ("sqrt", re.compile(r"vsqrt")))
+KINDS = (
+    ("fma", re.compile(r"vf(n?)m(add|sub)\d{3}")),
+    ("mul", re.compile(r"vmul")),
+    ("add/sub", re.compile(r"v(add|sub)")),
+    ("div", re.compile(r"vdiv")),
+    ("sqrt", re.compile(r"vsqrt")),
+)
 _LABEL = re.compile(r"^(\.LBB\w+):")
 _JUMP = re.compile(r"^\s+j\w+\s+(\.LBB\w+)")
 _INSN = re.compile(r"^\s+(v\w+)\s+(.*)")
@@ -45,12 +50,11 @@ def hot_loop(asm: str) -> list:
         m = _JUMP.match(line)
         if m and m.group(1) in labels:  # a jump back: a loop from the label to here
             loops.append((labels[m.group(1)], k))
-    loops = [(a, b) for a, b in loops
-             if not any(a <= c and d <= b and (c, d) != (a, b) for c, d in loops)]
+    loops = [(a, b) for a, b in loops if not any(a <= c and d <= b and (c, d) != (a, b) for c, d in loops)]
     if not loops:
         return []
-    a, b = max(loops, key=lambda ab: sum(sum(c.values()) for c in count(lines[ab[0]:ab[1] + 1]).values()))
-    return lines[a:b + 1]
+    a, b = max(loops, key=lambda ab: sum(sum(c.values()) for c in count(lines[ab[0] : ab[1] + 1]).values()))
+    return lines[a : b + 1]
 
 
 def count(lines) -> dict:
@@ -64,8 +68,7 @@ def count(lines) -> dict:
         kind = next((k for k, rx in KINDS if rx.match(op)), None)
         if kind is None or not op.endswith(("pd", "sd")):
             continue
-        reg = ("scalar" if op.endswith("sd") else
-               "zmm" if "zmm" in args else "ymm" if "ymm" in args else "xmm")
+        reg = "scalar" if op.endswith("sd") else "zmm" if "zmm" in args else "ymm" if "ymm" in args else "xmm"
         out[kind][reg] += 1
     return {k: dict(v) for k, v in out.items()}
 
@@ -100,17 +103,22 @@ def inspect(asm_file=None) -> dict:
     import numba
 
     loop_b, loop_r = hot_loop(asm_batch), hot_loop(asm_row)
-    return {"cpu": numba.config.CPU_NAME or "host", "features": os.environ.get("NUMBA_CPU_FEATURES", "host"),
-            "block": batch.BLOCK,
-            "batch": {"lines": len(loop_b), "counts": count(loop_b)},
-            "scalar": {"lines": len(loop_r), "counts": count(loop_r)}}
+    return {
+        "cpu": numba.config.CPU_NAME or "host",
+        "features": os.environ.get("NUMBA_CPU_FEATURES", "host"),
+        "block": batch.BLOCK,
+        "batch": {"lines": len(loop_b), "counts": count(loop_b)},
+        "scalar": {"lines": len(loop_r), "counts": count(loop_r)},
+    }
 
 
 def _table(result) -> str:
     regs = ("zmm", "ymm", "xmm", "scalar")
     rows = ["| hot loop | kind | " + " | ".join(regs) + " |", "|---|---|" + "---:|" * len(regs)]
-    for name, label in (("batch", f"batch.objective_block (block of {result['block']} designs)"),
-                        ("scalar", "kernels.objective_row (one design)")):
+    for name, label in (
+        ("batch", f"batch.objective_block (block of {result['block']} designs)"),
+        ("scalar", "kernels.objective_row (one design)"),
+    ):
         for kind, _ in KINDS:
             c = result[name]["counts"][kind]
             rows.append(f"| {label} | {kind} | " + " | ".join(str(c.get(r, 0)) for r in regs) + " |")
@@ -134,8 +142,10 @@ def main(argv=None):
         print(json.dumps(result, indent=1))
         return
     b, s = result["batch"], result["scalar"]
-    print(f"CPU {result['cpu']}{' without AVX-512' if args.no_avx512 else ''}; hot loops: "
-          f"batch {b['lines']} lines, scalar {s['lines']} lines of assembly")
+    print(
+        f"CPU {result['cpu']}{' without AVX-512' if args.no_avx512 else ''}; hot loops: "
+        f"batch {b['lines']} lines, scalar {s['lines']} lines of assembly"
+    )
     print()
     print(_table(result))
     packed = sum(n for c in b["counts"].values() for r, n in c.items() if r != "scalar")

@@ -16,6 +16,7 @@ It uses two pytest internals (``_pytest.config._prepareconfig`` and
 ``Config._do_configure``, stable since pytest 7) and mutmut's runner classes (pinned below
 4 in pyproject.toml).
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -50,8 +51,11 @@ class CollectedOnceRunner(PytestRunner):
 
         # --capture=sys: a worker's captured output stays in its own memory (the default,
         # fd capture, would share one temporary file among the parent and every worker)
-        args = (["--rootdir=.", "--tb=native", "-x", "-q", "-p", "no:randomly", "-p", "no:random-order",
-                 "--capture=sys"] + self._pytest_add_cli_args_test_selection + self._pytest_add_cli_args)
+        args = (
+            ["--rootdir=.", "--tb=native", "-x", "-q", "-p", "no:randomly", "-p", "no:random-order", "--capture=sys"]
+            + self._pytest_add_cli_args_test_selection
+            + self._pytest_add_cli_args
+        )
         # pytest's terminal writer and capture keep the streams they find here: a worker
         # must write to nowhere (as mutmut's own workers do), not into mutmut's display
         quiet = open(os.devnull, "w")
@@ -62,8 +66,10 @@ class CollectedOnceRunner(PytestRunner):
             config.hook.pytest_sessionstart(session=session)
             config.hook.pytest_collection(session=session)
         if session.testsfailed or not session.items:
-            raise SystemExit(f"mutation_run.py: collecting the selected tests failed ({session.testsfailed} "
-                             f"errors, {len(session.items)} tests): run pytest on them to see why")
+            raise SystemExit(
+                f"mutation_run.py: collecting the selected tests failed ({session.testsfailed} "
+                f"errors, {len(session.items)} tests): run pytest on them to see why"
+            )
         self._session = session
         self._items = {item.nodeid: item for item in session.items}
 

@@ -7,6 +7,7 @@ names from ``mutants/**/*.py.meta`` (mutmut writes them when it generates the mu
 
     python tools/mutation_sample.py N [--seed S] [--mutants mutants]
 """
+
 import argparse
 import json
 import random
@@ -38,8 +39,13 @@ def sample(by_module, n, seed):
 
 def generate(jobs=2):
     """Let mutmut write ``mutants/`` (the first steps of ``mutmut run``, no test run)."""
-    from mutmut.__main__ import (copy_also_copy_files, copy_src_dir, create_mutants, setup_source_paths,
-                                 store_lines_covered_by_tests)
+    from mutmut.__main__ import (
+        copy_also_copy_files,
+        copy_src_dir,
+        create_mutants,
+        setup_source_paths,
+        store_lines_covered_by_tests,
+    )
     from mutmut.configuration import config, get_mutants_dir
     from mutmut.mutation.trampoline import set_mutant_under_test
 

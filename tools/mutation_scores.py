@@ -9,6 +9,7 @@ another copy of it (an earlier run of the same sources; a new test cannot un-kil
 
     python tools/mutation_scores.py [--mutants mutants] [--fallback DIR]
 """
+
 import argparse
 import json
 import re
@@ -52,12 +53,19 @@ def main():
         elif code in SURVIVED or code in NO_TESTS:
             c["survived" if code in SURVIVED else "no tests"] += 1
             why = reason_for(key, reasons)
-            c["equivalent" if why.startswith("equivalent") else
-              "killed later" if why.startswith("killed by") else "unexplained"] += 1
+            c[
+                "equivalent"
+                if why.startswith("equivalent")
+                else "killed later"
+                if why.startswith("killed by")
+                else "unexplained"
+            ] += 1
         else:
             c["other"] += 1
-    print("| module | mutants | checked | killed | survived | no tests | equivalent | killed later "
-          "| unexplained | killed / checked | of the non-equivalent, with the later tests |")
+    print(
+        "| module | mutants | checked | killed | survived | no tests | equivalent | killed later "
+        "| unexplained | killed / checked | of the non-equivalent, with the later tests |"
+    )
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     total = Counter()
     for module in sorted(rows) + ["all"]:
@@ -69,8 +77,10 @@ def main():
         score = f"{100 * c['killed'] / checked:.1f} %" if checked else "–"
         after = f"{100 * (c['killed'] + c['killed later']) / non_equivalent:.1f} %" if non_equivalent else "–"
         name = "**all**" if module == "all" else f"`{module}`"
-        print(f"| {name} | {c['mutants']} | {checked} | {c['killed']} | {c['survived']} | {c['no tests']} "
-              f"| {c['equivalent']} | {c['killed later']} | {c['unexplained']} | {score} | {after} |")
+        print(
+            f"| {name} | {c['mutants']} | {checked} | {c['killed']} | {c['survived']} | {c['no tests']} "
+            f"| {c['equivalent']} | {c['killed later']} | {c['unexplained']} | {score} | {after} |"
+        )
 
 
 if __name__ == "__main__":

@@ -10,6 +10,7 @@ fnmatch pattern or a list of them, fits the mutant's name; "UNEXPLAINED" otherwi
 
     python tools/mutation_survivors.py [--status survived,"no tests"] [--fallback DIR] [--update docs/testing.md]
 """
+
 import argparse
 import ast
 import difflib
@@ -29,7 +30,7 @@ def functions(path):
     out = {}
     for node in ast.walk(ast.parse(text)):
         if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)) and "__mutmut_" in node.name:
-            out[node.name] = "\n".join(lines[node.lineno - 1:node.end_lineno])
+            out[node.name] = "\n".join(lines[node.lineno - 1 : node.end_lineno])
     return out
 
 
@@ -94,8 +95,9 @@ def main():
     ap.add_argument("--reasons", default=str(Path(__file__).with_name("mutation_reasons.toml")))
     ap.add_argument("--update", metavar="MARKDOWN", help="write the table into this file between its markers")
     args = ap.parse_args()
-    rows = list(survivors(Path(args.mutants), set(args.status.split(",")),
-                          Path(args.fallback) if args.fallback else None))
+    rows = list(
+        survivors(Path(args.mutants), set(args.status.split(",")), Path(args.fallback) if args.fallback else None)
+    )
     lines = table(rows, load_reasons(args.reasons))
     unexplained = sum("UNEXPLAINED" in line for line in lines)
     if not args.update:

@@ -13,6 +13,7 @@ best seed's design.  The reductions are against the original B1 without the rule
 B1 itself (worst transmission angle 38.6 deg) breaks a 40 deg rule, so under it the
 original in the population is infeasible and loses to any feasible design.
 """
+
 import argparse
 import math
 import statistics
@@ -26,8 +27,7 @@ from fourbar.optim import Termination, minimize
 
 def run(case, limit, algorithm, evaluations, seed):
     p = fourbar.problem(case, balanced=True, min_transmission_angle=limit or None)
-    r = minimize(p, algorithm, Termination(evaluations=evaluations), seed=seed,
-                 x0=p.original_design, rule="scalar")
+    r = minimize(p, algorithm, Termination(evaluations=evaluations), seed=seed, x0=p.original_design, rule="scalar")
     return 100 * (1 - float(r.f[0])), r.x
 
 
@@ -40,8 +40,7 @@ def main(argv=None):
     ap.add_argument("--cases", type=int, nargs="+", default=[1, 3])
     a = ap.parse_args(argv)
     print(f"B1, balanced mode, {a.algorithm}, {a.evaluations} evaluations, seeds 1..{a.seeds}")
-    print("| case | rule | balanced reduction %, median (min..max) | best design: worst mu, "
-          "mu range, rocker swing |")
+    print("| case | rule | balanced reduction %, median (min..max) | best design: worst mu, mu range, rocker swing |")
     print("|---|---|---|---|")
     for case in a.cases:
         for limit in a.limits:
@@ -55,13 +54,18 @@ def main(argv=None):
             f = kinematic_facts(best[1])
             swing = "n/a" if f["rocker_swing_deg"] is None else f"{f['rocker_swing_deg']:.2f} deg"
             few = "" if len(red) == len(runs) else f", {len(red)} of {len(runs)} seeds found a feasible design"
-            print(f"| {case} | {rule} | {statistics.median(red):.2f} ({min(red):.2f}..{max(red):.2f}){few} | "
-                  f"{f['worst_transmission_angle_deg']:.2f} deg, {f['transmission_angle_min_deg']:.2f}.."
-                  f"{f['transmission_angle_max_deg']:.2f} deg, {swing} |", flush=True)
+            print(
+                f"| {case} | {rule} | {statistics.median(red):.2f} ({min(red):.2f}..{max(red):.2f}){few} | "
+                f"{f['worst_transmission_angle_deg']:.2f} deg, {f['transmission_angle_min_deg']:.2f}.."
+                f"{f['transmission_angle_max_deg']:.2f} deg, {swing} |",
+                flush=True,
+            )
     f = kinematic_facts(ORIGINAL)
-    print(f"original B1: worst mu {f['worst_transmission_angle_deg']:.2f} deg, mu "
-          f"{f['transmission_angle_min_deg']:.2f}..{f['transmission_angle_max_deg']:.2f} deg, "
-          f"rocker swing {f['rocker_swing_deg']:.2f} deg")
+    print(
+        f"original B1: worst mu {f['worst_transmission_angle_deg']:.2f} deg, mu "
+        f"{f['transmission_angle_min_deg']:.2f}..{f['transmission_angle_max_deg']:.2f} deg, "
+        f"rocker swing {f['rocker_swing_deg']:.2f} deg"
+    )
 
 
 if __name__ == "__main__":

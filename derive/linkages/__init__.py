@@ -36,6 +36,7 @@ Document
     which mass centres it lists, TeX names of the linkage's own state symbols
     (:func:`derive.render.render_equations`, one template for every linkage).
 """
+
 from . import fourbar, slider_crank
 
 #: Every linkage by its user-facing name.

@@ -6,12 +6,40 @@ Mechanism I: the links with mass, torques M*_1..3; mechanism II: massless, the O
 force pair (on link 2; its opposite on link 3), torques M**_1..3.  The loop closure
 is :mod:`derive.kinematics`.
 """
+
 import sympy as sp
 
 from .. import kinematics as kin
-from ..symbols import (DESIGN, J1, J2, J3, L1, L2, L3, L4, RESPONSES, alpha1, alpha2,
-                       alpha3, d1, d2, d3, ddth1, ddth2, ddth3, dth1, dth2, dth3, g, m1, m2,
-                       m3, th1, th2, th3)
+from ..symbols import DESIGN as DESIGN  # its interface, with RESPONSES: codegen and render read them here
+from ..symbols import (
+    J1,
+    J2,
+    J3,
+    L1,
+    L2,
+    L3,
+    L4,
+    alpha1,
+    alpha2,
+    alpha3,
+    d1,
+    d2,
+    d3,
+    ddth1,
+    ddth2,
+    ddth3,
+    dth1,
+    dth2,
+    dth3,
+    g,
+    m1,
+    m2,
+    m3,
+    th1,
+    th2,
+    th3,
+)
+from ..symbols import RESPONSES as RESPONSES
 
 NAME, TITLE = "", "four-bar"
 GEOMETRY = LENGTHS = (L1, L2, L3, L4)
@@ -25,7 +53,7 @@ INERTIAS = (J1, J2, J3)
 ROTATIONS = (0, 1, 2)
 
 X_O3, Y_O3 = sp.symbols("X_O3 Y_O3", real=True)
-M1s, M2s, M3s = sp.symbols("M1^* M2^* M3^*", real=True)        # mechanism I torques
+M1s, M2s, M3s = sp.symbols("M1^* M2^* M3^*", real=True)  # mechanism I torques
 M1ss, M2ss, M3ss = sp.symbols("M1^** M2^** M3^**", real=True)  # mechanism II torques
 ACTUATORS_I, ACTUATORS_II = (M1s, M2s, M3s), (M1ss, M2ss, M3ss)
 CUT = (X_O3, Y_O3)
@@ -38,16 +66,23 @@ def mass_centres(q):
     q1, q2, q3, s1, s2, s3, s4, s5, s6 = q
     return [
         sp.Matrix([s1 + d1 * sp.cos(q1 + alpha1), s2 + d1 * sp.sin(q1 + alpha1), 0]),
-        sp.Matrix([s1 + L1 * sp.cos(q1) + s3 + d2 * sp.cos(q2 + alpha2),
-                   s2 + L1 * sp.sin(q1) + s4 + d2 * sp.sin(q2 + alpha2), 0]),
+        sp.Matrix(
+            [
+                s1 + L1 * sp.cos(q1) + s3 + d2 * sp.cos(q2 + alpha2),
+                s2 + L1 * sp.sin(q1) + s4 + d2 * sp.sin(q2 + alpha2),
+                0,
+            ]
+        ),
         sp.Matrix([L4 + s5 + d3 * sp.cos(q3 + alpha3), s6 + d3 * sp.sin(q3 + alpha3), 0]),
     ]
 
 
 def loads_I():
     """Gravity through the mass centres and the joint torques M*_p (eqs. 3-6)."""
-    return ([sp.Matrix([0, -mp * g, 0]) for mp in MASSES],
-            [sp.Matrix([0, 0, M1s - M2s]), sp.Matrix([0, 0, M2s]), sp.Matrix([0, 0, M3s])])
+    return (
+        [sp.Matrix([0, -mp * g, 0]) for mp in MASSES],
+        [sp.Matrix([0, 0, M1s - M2s]), sp.Matrix([0, 0, M2s]), sp.Matrix([0, 0, M3s])],
+    )
 
 
 def loads_II(q):
@@ -57,10 +92,24 @@ def loads_II(q):
         [sp.zeros(3, 1), sp.Matrix([X_O3, Y_O3, 0]), sp.Matrix([-X_O3, -Y_O3, 0])],
         [
             sp.Matrix([0, 0, M1ss - M2ss]),
-            sp.Matrix([0, 0, M2ss + X_O3 * (d2 * sp.sin(q2 + alpha2) - L2 * sp.sin(q2))
-                       + Y_O3 * (-d2 * sp.cos(q2 + alpha2) + L2 * sp.cos(q2))]),
-            sp.Matrix([0, 0, M3ss + X_O3 * (-d3 * sp.sin(q3 + alpha3) + L3 * sp.sin(q3))
-                       - Y_O3 * (-d3 * sp.cos(q3 + alpha3) + L3 * sp.cos(q3))]),
+            sp.Matrix(
+                [
+                    0,
+                    0,
+                    M2ss
+                    + X_O3 * (d2 * sp.sin(q2 + alpha2) - L2 * sp.sin(q2))
+                    + Y_O3 * (-d2 * sp.cos(q2 + alpha2) + L2 * sp.cos(q2)),
+                ]
+            ),
+            sp.Matrix(
+                [
+                    0,
+                    0,
+                    M3ss
+                    + X_O3 * (-d3 * sp.sin(q3 + alpha3) + L3 * sp.sin(q3))
+                    - Y_O3 * (-d3 * sp.cos(q3 + alpha3) + L3 * sp.cos(q3)),
+                ]
+            ),
         ],
     )
 
@@ -71,11 +120,10 @@ position_closed_form = kin.position_closed_form
 rates = kin.rates
 POSITION_RECIPROCALS = {"rho2": "irho2"}
 #: sin(th2 - th3), the determinant of every 2x2 system of the linkage.
-DETERMINANT = (sp.Symbol("s23", real=True), kin.c3 * kin.s2 - kin.c2 * kin.s3,
-               sp.Symbol("is23", real=True))
+DETERMINANT = (sp.Symbol("s23", real=True), kin.c3 * kin.s2 - kin.c2 * kin.s3, sp.Symbol("is23", real=True))
 #: What the responses kernel writes into ``kin`` (m, 6) per sample: code or output names.
 KIN_OUTPUTS = ("atan2(s2, c2)", "atan2(s3, c3)", dth2, dth3, ddth2, ddth3)
-KIN_DOC = ("th2, th3\n    (rad, in (-pi, pi]), dth2, dth3 (rad/s), ddth2, ddth3 (rad/s^2)")
+KIN_DOC = "th2, th3\n    (rad, in (-pi, pi]), dth2, dth3 (rad/s), ddth2, ddth3 (rad/s^2)"
 
 LINKS = ((m1, d1, alpha1, J1), (m2, d2, alpha2, J2), (m3, d3, alpha3, J3))
 FIXED_MASSES = ()
@@ -86,15 +134,25 @@ DOC = {
     "file": "equations.md",
     "title": "Derived equations",
     "intro": "`docs/derivation.md` for the steps, and for where it differs from the paper's text).",
-    "symbols": ("link angles $\\theta_p$ (absolute, from $+x$), their rates\n"
-                "$\\dot\\theta_p$, $\\ddot\\theta_p$"),
+    "symbols": ("link angles $\\theta_p$ (absolute, from $+x$), their rates\n$\\dot\\theta_p$, $\\ddot\\theta_p$"),
     "branch": "the assembly branch (O3 on the left of O2 -> O4)",
     "cut_heading": "Force at $O_3$ (paper's eqs. 23-24)",
     "multipliers_heading": "Multipliers (paper's eqs. 25-34)",
     "reactions_heading": "Reactions at $O_1$, $O_2$, $O_4$ and the driving torque (eqs. 35-40)",
-    "tex": {"X_O1": "X_{O_1}", "Y_O1": "Y_{O_1}", "X_O2": "X_{O_2}", "Y_O2": "Y_{O_2}",
-            "X_O3": "X_{O_3}", "Y_O3": "Y_{O_3}", "X_O4": "X_{O_4}", "Y_O4": "Y_{O_4}",
-            "M1": "M_1", "F_shx": "F_{sh,x}", "F_shy": "F_{sh,y}", "M_sh": "M_{sh}"},
+    "tex": {
+        "X_O1": "X_{O_1}",
+        "Y_O1": "Y_{O_1}",
+        "X_O2": "X_{O_2}",
+        "Y_O2": "Y_{O_2}",
+        "X_O3": "X_{O_3}",
+        "Y_O3": "Y_{O_3}",
+        "X_O4": "X_{O_4}",
+        "Y_O4": "Y_{O_4}",
+        "M1": "M_1",
+        "F_shx": "F_{sh,x}",
+        "F_shy": "F_{sh,y}",
+        "M_sh": "M_{sh}",
+    },
     "points": (("C1", "C_1"), ("C2", "C_2"), ("C3", "C_3")),
     "symbol_names": {},
 }

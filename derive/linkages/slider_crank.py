@@ -13,6 +13,7 @@ Closure: L1 e(th1) + L2 e(th2) = (x_B, e), so sin th2 = (e - L1 s1)/L2 and
 cos th2 = +sqrt(L2^2 - (e - L1 s1)^2)/L2 on the branch right of O1: one square
 root per sample, no trigonometric call.
 """
+
 import sympy as sp
 
 from ..kinematics import closure_rates
@@ -44,7 +45,7 @@ INERTIAS = (J1, J2, 0)
 ROTATIONS = (0, 1, None)
 
 X_B, Y_B = sp.symbols("X_B Y_B", real=True)
-M1s, M2s, P3s = sp.symbols("M1^* M2^* P3^*", real=True)        # mechanism I
+M1s, M2s, P3s = sp.symbols("M1^* M2^* P3^*", real=True)  # mechanism I
 M1ss, M2ss, P3ss = sp.symbols("M1^** M2^** P3^**", real=True)  # mechanism II
 ACTUATORS_I, ACTUATORS_II = (M1s, M2s, P3s), (M1ss, M2ss, P3ss)
 CUT = (X_B, Y_B)
@@ -57,17 +58,23 @@ def mass_centres(q):
     q1, q2, q3, s1, s2, s3, s4, s5 = q
     return [
         sp.Matrix([s1 + d1 * sp.cos(q1 + alpha1), s2 + d1 * sp.sin(q1 + alpha1), 0]),
-        sp.Matrix([s1 + L1 * sp.cos(q1) + s3 + d2 * sp.cos(q2 + alpha2),
-                   s2 + L1 * sp.sin(q1) + s4 + d2 * sp.sin(q2 + alpha2), 0]),
+        sp.Matrix(
+            [
+                s1 + L1 * sp.cos(q1) + s3 + d2 * sp.cos(q2 + alpha2),
+                s2 + L1 * sp.sin(q1) + s4 + d2 * sp.sin(q2 + alpha2),
+                0,
+            ]
+        ),
         sp.Matrix([q3, e + s5, 0]),
     ]
 
 
 def loads_I():
     """Gravity, the joint torques M*_1 at O1 and M*_2 at A, the guide-wise force P*_3."""
-    return ([sp.Matrix([0, -m1 * g, 0]), sp.Matrix([0, -m2 * g, 0]),
-             sp.Matrix([P3s, -m3 * g, 0])],
-            [sp.Matrix([0, 0, M1s - M2s]), sp.Matrix([0, 0, M2s]), sp.zeros(3, 1)])
+    return (
+        [sp.Matrix([0, -m1 * g, 0]), sp.Matrix([0, -m2 * g, 0]), sp.Matrix([P3s, -m3 * g, 0])],
+        [sp.Matrix([0, 0, M1s - M2s]), sp.Matrix([0, 0, M2s]), sp.zeros(3, 1)],
+    )
 
 
 def loads_II(q):
@@ -75,10 +82,19 @@ def loads_II(q):
     q2 = q[1]
     return (
         [sp.zeros(3, 1), sp.Matrix([X_B, Y_B, 0]), sp.Matrix([-X_B + P3ss, -Y_B, 0])],
-        [sp.Matrix([0, 0, M1ss - M2ss]),
-         sp.Matrix([0, 0, M2ss + X_B * (d2 * sp.sin(q2 + alpha2) - L2 * sp.sin(q2))
-                    + Y_B * (-d2 * sp.cos(q2 + alpha2) + L2 * sp.cos(q2))]),
-         sp.zeros(3, 1)],
+        [
+            sp.Matrix([0, 0, M1ss - M2ss]),
+            sp.Matrix(
+                [
+                    0,
+                    0,
+                    M2ss
+                    + X_B * (d2 * sp.sin(q2 + alpha2) - L2 * sp.sin(q2))
+                    + Y_B * (-d2 * sp.cos(q2 + alpha2) + L2 * sp.cos(q2)),
+                ]
+            ),
+            sp.zeros(3, 1),
+        ],
     )
 
 
@@ -88,28 +104,25 @@ POSITION_RECIPROCALS = {}
 #: The rate equations' determinant is L2 cos th2; cos th2 > 0 on the branch.
 DETERMINANT = (None, c2, sp.Symbol("ic2", real=True))
 KIN_OUTPUTS = ("atan2(s2, c2)", "xB", dth2, dxB, ddth2, ddxB)
-KIN_DOC = ("th2 (rad),\n    x_B (m), dth2 (rad/s), dx_B (m/s), ddth2 (rad/s^2), ddx_B (m/s^2)")
+KIN_DOC = "th2 (rad),\n    x_B (m), dth2 (rad/s), dx_B (m/s), ddth2 (rad/s^2), ddx_B (m/s^2)"
 
 
 def position_closed_form():
     """``h = e - L1 s1``, ``disc = L2^2 - h^2`` (assembles iff > 0), ``S``, ``s2``,
     ``c2``, ``xB`` (m): assignments in evaluation order."""
     h, disc, S = sp.symbols("h disc S", real=True)
-    return [(h, e - L1 * s1), (disc, L2**2 - h**2), (S, sp.sqrt(disc)),
-            (s2, h / L2), (c2, S / L2), (xB, L1 * c1 + S)]
+    return [(h, e - L1 * s1), (disc, L2**2 - h**2), (S, sp.sqrt(disc)), (s2, h / L2), (c2, S / L2), (xB, L1 * c1 + S)]
 
 
 def loop_closure(theta1, theta2, x_b):
     """The two loop-closure residuals (x, y) (m)."""
-    return sp.Matrix([L1 * sp.cos(theta1) + L2 * sp.cos(theta2) - x_b,
-                      L1 * sp.sin(theta1) + L2 * sp.sin(theta2) - e])
+    return sp.Matrix([L1 * sp.cos(theta1) + L2 * sp.cos(theta2) - x_b, L1 * sp.sin(theta1) + L2 * sp.sin(theta2) - e])
 
 
 def rates():
     """``{dth2, dxB, ddth2, ddxB}`` from the differentiated closure, in c1..s2, dth1,
     ddth1 and the lengths (the accelerations use dth2 as a symbol)."""
-    return closure_rates(loop_closure, ("theta1", "theta2", "x_B"), POSITIONS, RATES,
-                         ACCELERATIONS, TRIG)
+    return closure_rates(loop_closure, ("theta1", "theta2", "x_B"), POSITIONS, RATES, ACCELERATIONS, TRIG)
 
 
 LINKS = ((m1, d1, alpha1, J1), (m2, d2, alpha2, J2))
@@ -119,19 +132,29 @@ FIXED_MASSES = (m3,)
 DOC = {
     "file": NAME + "_equations.md",
     "title": "Derived equations of the offset slider-crank",
-    "intro": ("`docs/derivation.md` for the steps, and `docs/slider_crank.md` for what changes from\n"
-              "the four-bar)."),
-    "symbols": ("crank and rod angles $\\theta_1$, $\\theta_2$ (absolute, from $+x$), the slider's\n"
-                "position $x_B$ along the guide $y = e$, their rates $\\dot\\theta_p$, $\\dot x_B$,\n"
-                "$\\ddot\\theta_p$, $\\ddot x_B$"),
+    "intro": ("`docs/derivation.md` for the steps, and `docs/slider_crank.md` for what changes from\nthe four-bar)."),
+    "symbols": (
+        "crank and rod angles $\\theta_1$, $\\theta_2$ (absolute, from $+x$), the slider's\n"
+        "position $x_B$ along the guide $y = e$, their rates $\\dot\\theta_p$, $\\dot x_B$,\n"
+        "$\\ddot\\theta_p$, $\\ddot x_B$"
+    ),
     "branch": "the branch with B right of A ($\\cos\\theta_2 > 0$)",
     "cut_heading": "Force at $B$ (the cut: $P^*_3 + P^{**}_3 = 0$ along the guide)",
-    "multipliers_heading": ("Multipliers ($s_1$, $s_2$ at $O_1$, $s_3$, $s_4$ at $A$, "
-                            "$s_5$ off the guide)"),
+    "multipliers_heading": ("Multipliers ($s_1$, $s_2$ at $O_1$, $s_3$, $s_4$ at $A$, $s_5$ off the guide)"),
     "reactions_heading": "Reactions at $O_1$, $A$, the guide force $N$ and the driving torque",
-    "tex": {"X_O1": "X_{O_1}", "Y_O1": "Y_{O_1}", "X_A": "X_{A}", "Y_A": "Y_{A}",
-            "X_B": "X_{B}", "Y_B": "Y_{B}", "N": "N", "M1": "M_1", "F_shx": "F_{sh,x}",
-            "F_shy": "F_{sh,y}", "M_sh": "M_{sh}"},
-    "points": (("C1", "C_1"), ("C2", "C_2")),   # the slider's: x_B'' above, 0 along y
+    "tex": {
+        "X_O1": "X_{O_1}",
+        "Y_O1": "Y_{O_1}",
+        "X_A": "X_{A}",
+        "Y_A": "Y_{A}",
+        "X_B": "X_{B}",
+        "Y_B": "Y_{B}",
+        "N": "N",
+        "M1": "M_1",
+        "F_shx": "F_{sh,x}",
+        "F_shy": "F_{sh,y}",
+        "M_sh": "M_{sh}",
+    },
+    "points": (("C1", "C_1"), ("C2", "C_2")),  # the slider's: x_B'' above, 0 along y
     "symbol_names": {xB: "x_{B}", dxB: "\\dot x_{B}", ddxB: "\\ddot x_{B}"},
 }

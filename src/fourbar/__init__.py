@@ -6,6 +6,7 @@ and their minimisation by Cuckoo Search, Firefly and the hybrid H-CS-FA.
 >>> F.shape
 (12,)
 """
+
 from . import benchmark
 from .cases import CaseProblem, problem
 from .design import DESIGN_VARIABLES, RESPONSES, InfeasibleDesign
@@ -15,7 +16,21 @@ from .regressor import INERTIAL_PARAMETERS, inertial_parameters, regressor
 from .results import load_result
 from .threads import get_threads, set_threads
 
-__all__ = ["DESIGN_VARIABLES", "INERTIAL_PARAMETERS", "RESPONSES", "InfeasibleDesign", "Linkage", "benchmark",
-           "inertial_parameters", "load_result", "objectives", "regressor", "responses", "problem",
-           "CaseProblem", "set_threads", "get_threads"]
+__all__ = [
+    "DESIGN_VARIABLES",
+    "INERTIAL_PARAMETERS",
+    "RESPONSES",
+    "InfeasibleDesign",
+    "Linkage",
+    "benchmark",
+    "inertial_parameters",
+    "load_result",
+    "objectives",
+    "regressor",
+    "responses",
+    "problem",
+    "CaseProblem",
+    "set_threads",
+    "get_threads",
+]
 __version__ = "0.1.0"

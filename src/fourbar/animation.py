@@ -6,11 +6,12 @@ crank angle and |F_sh|, runs the frames through matplotlib's Pillow writer (no
 external program) into a temporary file renamed into place, and records what every
 frame drew (each artist's data as it held it), so a GIF can be checked by its content.
 """
+
 import os
 import tempfile
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 
@@ -29,6 +30,7 @@ class Panel:
     F_sh : (frames, 2) shaking force of each frame, N (drawn at O1 = (0, 0))
     label : str, the title's prefix ('' for none)
     """
+
     ax: object
     move: Callable
     theta1: np.ndarray
@@ -79,8 +81,19 @@ def write_revolution(path, fig, panels, scale, *, rpm, fps=24, dpi=80) -> list:
     views = []
     for p in panels:
         F = np.asarray(p.F_sh, dtype=float)
-        arrow = p.ax.quiver([0.0], [0.0], [scale * F[0, 0]], [scale * F[0, 1]], angles="xy",
-                            scale_units="xy", scale=1.0, color="C3", width=0.008, gid="shaking", zorder=7)
+        arrow = p.ax.quiver(
+            [0.0],
+            [0.0],
+            [scale * F[0, 0]],
+            [scale * F[0, 1]],
+            angles="xy",
+            scale_units="xy",
+            scale=1.0,
+            color="C3",
+            width=0.008,
+            gid="shaking",
+            zorder=7,
+        )
         views.append({"arrow": arrow, "title": p.ax.set_title(""), "drawn": [None] * n})
 
     def update(k):
@@ -90,15 +103,15 @@ def write_revolution(path, fig, panels, scale, *, rpm, fps=24, dpi=80) -> list:
             artists = dict(p.move(k))
             v["arrow"].set_UVC([scale * F[0]], [scale * F[1]])
             head = f"{p.label}\n" if p.label else ""
-            v["title"].set_text(f"{head}theta1 = {np.degrees(p.theta1[k]):5.1f} deg   |F_sh| = "
-                                f"{np.hypot(*F):8.2f} N  (at {rpm:g} rpm)")
+            v["title"].set_text(
+                f"{head}theta1 = {np.degrees(p.theta1[k]):5.1f} deg   |F_sh| = {np.hypot(*F):8.2f} N  (at {rpm:g} rpm)"
+            )
             artists.update(shaking=v["arrow"], title=v["title"])
             v["drawn"][k] = {gid: _data(a) for gid, a in artists.items()}
             changed += artists.values()
         return changed
 
-    _atomic_save(lambda: FuncAnimation(fig, update, frames=n, blit=False), Path(path),
-                 PillowWriter(fps=fps), dpi)
+    _atomic_save(lambda: FuncAnimation(fig, update, frames=n, blit=False), Path(path), PillowWriter(fps=fps), dpi)
     return views
 
 

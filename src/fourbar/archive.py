@@ -40,6 +40,7 @@ Cost
     O(size * m) instead of m sorts (``tools/bench_archive.py`` times it against one
     evaluation).
 """
+
 from __future__ import annotations
 
 import numba
@@ -390,11 +391,11 @@ class ParetoArchive:
 
     @property
     def _X(self):
-        return self._Xb[:self._n]
+        return self._Xb[: self._n]
 
     @property
     def _F(self):
-        return self._Fb[:self._n]
+        return self._Fb[: self._n]
 
     @property
     def X(self):
@@ -427,7 +428,7 @@ class ParetoArchive:
             X, F = X[ok], F[ok]
         added = 0
         for s in range(0, len(F), _CHUNK):
-            added += self._add_chunk(np.ascontiguousarray(X[s:s + _CHUNK]), np.ascontiguousarray(F[s:s + _CHUNK]))
+            added += self._add_chunk(np.ascontiguousarray(X[s : s + _CHUNK]), np.ascontiguousarray(F[s : s + _CHUNK]))
         return added
 
     def _add_chunk(self, X, F) -> int:
@@ -440,7 +441,7 @@ class ParetoArchive:
             # member dominated by a new row leaves
             covered = np.zeros(len(F), dtype=np.bool_)
             beaten = np.zeros(self._n, dtype=np.bool_)
-            _compare(np.ascontiguousarray(self._Fb[:self._n].T), F, covered, beaten)
+            _compare(np.ascontiguousarray(self._Fb[: self._n].T), F, covered, beaten)
             X, F = X[~covered], F[~covered]
             if len(F) == 0:
                 return 0
@@ -458,8 +459,9 @@ class ParetoArchive:
             self._Xb = np.concatenate([self._Xb[:n0], np.empty((size - n0, self.n_var))])
             self._Fb = np.concatenate([self._Fb[:n0], np.empty((size - n0, self.n_obj))])
             if self._order is not None:
-                self._order = np.concatenate([self._order, np.empty((self.n_obj, size - self._order.shape[1]),
-                                                                    dtype=np.int64)], axis=1)
+                self._order = np.concatenate(
+                    [self._order, np.empty((self.n_obj, size - self._order.shape[1]), dtype=np.int64)], axis=1
+                )
         self._Xb[n0:n] = X
         self._Fb[n0:n] = F
         self._n = n
@@ -481,7 +483,7 @@ class ParetoArchive:
     def _prune(self):
         if self._order is None:
             order = np.empty((self.n_obj, len(self._Fb)), dtype=np.int64)
-            order[:, :self._n] = np.argsort(self._F, axis=0, kind="stable").T
+            order[:, : self._n] = np.argsort(self._F, axis=0, kind="stable").T
             self._order = order
         prot = _protected_mask(self._F)
         n = _prune_rounds(self._Xb, self._Fb, self._order, prot, self._n, self.cap, _ROUND)
@@ -497,5 +499,10 @@ class ParetoArchive:
 
     def info(self) -> dict:
         """Size, cap and pruning state, for result files."""
-        return {"size": len(self), "cap": self.cap, "offered": self.offered,
-                "pruned": self.pruned, "discarded": self.discarded}
+        return {
+            "size": len(self),
+            "cap": self.cap,
+            "offered": self.offered,
+            "pruned": self.pruned,
+            "discarded": self.discarded,
+        }

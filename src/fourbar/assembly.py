@@ -13,6 +13,7 @@ True
 >>> f["grashof"], round(f["transmission_angle_min_deg"], 3), round(f["transmission_angle_max_deg"], 3)
 ('crank-rocker', 38.625, 78.585)
 """
+
 import math
 
 import numba
@@ -20,8 +21,17 @@ import numpy as np
 
 from .design import InfeasibleDesign, as_vector
 
-__all__ = ["full_rotation", "inf_unless_full_rotation", "assembly_failure", "transmission_angle_range",
-           "worst_transmission_angle", "positions", "grashof_type", "kinematic_facts", "facts_line"]
+__all__ = [
+    "full_rotation",
+    "inf_unless_full_rotation",
+    "assembly_failure",
+    "transmission_angle_range",
+    "worst_transmission_angle",
+    "positions",
+    "grashof_type",
+    "kinematic_facts",
+    "facts_line",
+]
 
 
 def _lengths(X):
@@ -75,11 +85,15 @@ def assembly_failure(x):
     L1, L2, L3, L4 = (float(v) for v in as_vector(x)[:4])
     head = "the linkage cannot be assembled over a whole revolution"
     if not L1 + L4 < L2 + L3:
-        return (f"{head}: at theta1 = 180 deg |O2O4| = L1 + L4 = {L1 + L4:.9g} m, the coupler "
-                f"and rocker reach only L2 + L3 = {L2 + L3:.9g} m (L1 + L4 < L2 + L3 is required)")
+        return (
+            f"{head}: at theta1 = 180 deg |O2O4| = L1 + L4 = {L1 + L4:.9g} m, the coupler "
+            f"and rocker reach only L2 + L3 = {L2 + L3:.9g} m (L1 + L4 < L2 + L3 is required)"
+        )
     if not abs(L2 - L3) < abs(L4 - L1):
-        return (f"{head}: at theta1 = 0 deg |O2O4| = |L4 - L1| = {abs(L4 - L1):.9g} m is not "
-                f"longer than |L2 - L3| = {abs(L2 - L3):.9g} m (|L2 - L3| < |L4 - L1| is required)")
+        return (
+            f"{head}: at theta1 = 0 deg |O2O4| = |L4 - L1| = {abs(L4 - L1):.9g} m is not "
+            f"longer than |L2 - L3| = {abs(L2 - L3):.9g} m (|L2 - L3| < |L4 - L1| is required)"
+        )
     return None
 
 
@@ -159,8 +173,10 @@ def positions(x, theta1) -> dict:
     D = O4 - O2
     r = np.hypot(D[..., 0], D[..., 1])
     if not np.all((r > abs(L2 - L3)) & (r < L2 + L3)):
-        raise InfeasibleDesign("the coupler and rocker cannot close the loop at every given "
-                               "crank angle (|O2O4| outside (|L2 - L3|, L2 + L3))")
+        raise InfeasibleDesign(
+            "the coupler and rocker cannot close the loop at every given "
+            "crank angle (|O2O4| outside (|L2 - L3|, L2 + L3))"
+        )
     e = D / r[..., None]
     n = np.stack([-e[..., 1], e[..., 0]], axis=-1)
     a = (L2 * L2 - L3 * L3 + r * r) / (2.0 * r)
@@ -173,9 +189,17 @@ def positions(x, theta1) -> dict:
         return base + d * np.stack([np.cos(angle), np.sin(angle)], axis=-1)
 
     O1 = np.zeros_like(O2)
-    return {"O1": O1, "O2": O2, "O3": O3, "O4": np.array(O4),
-            "C1": at(O1, d1, th1 + a1), "C2": at(O2, d2, th2 + a2), "C3": at(O4, d3, th3 + a3),
-            "theta2": th2, "theta3": th3}
+    return {
+        "O1": O1,
+        "O2": O2,
+        "O3": O3,
+        "O4": np.array(O4),
+        "C1": at(O1, d1, th1 + a1),
+        "C2": at(O2, d2, th2 + a2),
+        "C3": at(O4, d3, th3 + a3),
+        "theta2": th2,
+        "theta3": th3,
+    }
 
 
 def grashof_type(x) -> str:
@@ -242,25 +266,37 @@ def kinematic_facts(x) -> dict:
     L1, L2, L3, L4 = (float(a) for a in v[:4])
     ok = bool(full_rotation(v))
     mu_min, mu_max = (float(a) for a in transmission_angle_range(v))
-    facts = {"grashof": grashof_type(v), "full_rotation": ok,
-             "transmission_angle_min_deg": math.degrees(mu_min) if ok else None,
-             "transmission_angle_max_deg": math.degrees(mu_max) if ok else None,
-             "worst_transmission_angle_deg": (math.degrees(min(mu_min, math.pi - mu_max))
-                                              if ok else None)}
-    rocker = dict.fromkeys(("rocker_min_deg", "rocker_max_deg", "rocker_swing_deg",
-                            "crank_at_rocker_min_deg", "crank_at_rocker_max_deg", "time_ratio"))
+    facts = {
+        "grashof": grashof_type(v),
+        "full_rotation": ok,
+        "transmission_angle_min_deg": math.degrees(mu_min) if ok else None,
+        "transmission_angle_max_deg": math.degrees(mu_max) if ok else None,
+        "worst_transmission_angle_deg": (math.degrees(min(mu_min, math.pi - mu_max)) if ok else None),
+    }
+    rocker = dict.fromkeys(
+        (
+            "rocker_min_deg",
+            "rocker_max_deg",
+            "rocker_swing_deg",
+            "crank_at_rocker_min_deg",
+            "crank_at_rocker_max_deg",
+            "time_ratio",
+        )
+    )
     ext = _rocker_extremes(L1, L2, L3, L4) if ok and L1 < L4 else None
     if ext is not None:
         # a crank-rocker's O3 stays on one side of O1O4 (docs/assembly.md): no wrap at +-pi
         (t_s, r_s), (t_f, r_f) = ext
         (t_lo, r_lo), (t_hi, r_hi) = sorted(ext, key=lambda p: p[1])
         forward = t_s - t_f  # crank turn (ccw) from folded to stretched, through theta1 = 0
-        rocker.update(rocker_min_deg=math.degrees(r_lo), rocker_max_deg=math.degrees(r_hi),
-                      rocker_swing_deg=math.degrees(r_hi - r_lo),
-                      crank_at_rocker_min_deg=math.degrees(t_lo),
-                      crank_at_rocker_max_deg=math.degrees(t_hi),
-                      time_ratio=max(forward, 2 * math.pi - forward)
-                      / min(forward, 2 * math.pi - forward))
+        rocker.update(
+            rocker_min_deg=math.degrees(r_lo),
+            rocker_max_deg=math.degrees(r_hi),
+            rocker_swing_deg=math.degrees(r_hi - r_lo),
+            crank_at_rocker_min_deg=math.degrees(t_lo),
+            crank_at_rocker_max_deg=math.degrees(t_hi),
+            time_ratio=max(forward, 2 * math.pi - forward) / min(forward, 2 * math.pi - forward),
+        )
     facts.update(rocker)
     return facts
 
@@ -269,9 +305,13 @@ def facts_line(facts: dict) -> str:
     """:func:`kinematic_facts` in one line, for printed outputs."""
     if not facts["full_rotation"]:
         return f"{facts['grashof']}: the crank cannot turn a whole revolution"
-    line = (f"{facts['grashof']}, transmission angle {facts['transmission_angle_min_deg']:.2f}.."
-            f"{facts['transmission_angle_max_deg']:.2f} deg (worst {facts['worst_transmission_angle_deg']:.2f})")
+    line = (
+        f"{facts['grashof']}, transmission angle {facts['transmission_angle_min_deg']:.2f}.."
+        f"{facts['transmission_angle_max_deg']:.2f} deg (worst {facts['worst_transmission_angle_deg']:.2f})"
+    )
     if facts["rocker_swing_deg"] is None:
         return line + ", the rocker turns fully"
-    return (line + f", rocker swing {facts['rocker_swing_deg']:.2f} deg ({facts['rocker_min_deg']:.2f}.."
-            f"{facts['rocker_max_deg']:.2f}), time ratio {facts['time_ratio']:.3f}")
+    return (
+        line + f", rocker swing {facts['rocker_swing_deg']:.2f} deg ({facts['rocker_min_deg']:.2f}.."
+        f"{facts['rocker_max_deg']:.2f}), time ratio {facts['time_ratio']:.3f}"
+    )

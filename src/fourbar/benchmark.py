@@ -5,15 +5,33 @@ at mid-length, J = m L^2 / 12.  ``ORIGINAL`` is the design of the brief's table;
 ``BOUNDS`` holds the boxes "b1" (like the paper's Table 1) and "b1-wide" (like its
 Table 2, expanded), each an array of shape (16, 2) of [low, high] per variable.
 """
+
 import math
 
 import numpy as np
 
 from .design import DESIGN_VARIABLES, as_dict
 
-ORIGINAL = np.array([0.10, 0.40, 0.30, 0.35, 0.0, 0.0, 0.0,
-                     0.19625, 0.785, 0.58875, 1.635417e-4, 1.046667e-2, 4.415625e-3,
-                     0.05, 0.20, 0.15])
+ORIGINAL = np.array(
+    [
+        0.10,
+        0.40,
+        0.30,
+        0.35,
+        0.0,
+        0.0,
+        0.0,
+        0.19625,
+        0.785,
+        0.58875,
+        1.635417e-4,
+        1.046667e-2,
+        4.415625e-3,
+        0.05,
+        0.20,
+        0.15,
+    ]
+)
 RPM = 300.0
 
 

@@ -10,6 +10,7 @@ the whole vector beside it as the ``"objectives"`` output, which the run's archi
 >>> CASES[3]
 ('F_shx', 'F_shy', 'M_sh')
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -116,11 +117,11 @@ class CaseProblem(Problem):
         self.original_objectives = self._objectives(mech.original, **self.grid)  # the rule does not apply
         self.scale = self.original_objectives[self.indices]
         if not np.all(self.scale > 0):
-            raise UsageError(f"{mech.name}: the original design has a zero objective in case {case}; "
-                             "nothing to reduce")
+            raise UsageError(f"{mech.name}: the original design has a zero objective in case {case}; nothing to reduce")
         n_obj = 1 if self.balanced else len(self.objective_names)
-        super().__init__(mech.bounds[:, 0], mech.bounds[:, 1], self._evaluate_case, n_obj,
-                         self.linkage.design_variables)
+        super().__init__(
+            mech.bounds[:, 0], mech.bounds[:, 1], self._evaluate_case, n_obj, self.linkage.design_variables
+        )
 
     def _objectives(self, X: np.ndarray, **grid: Any) -> np.ndarray:
         """F_j of designs: :func:`fourbar.objectives` (this module's, for the four-bar), or
@@ -147,8 +148,11 @@ class CaseProblem(Problem):
         breaks the mechanism's transmission-angle rule.
         """
         # as_designs gives (n, d), one design too
-        return _scaled_columns(self._objectives(self.linkage.as_designs(X)[0], **self.grid, **self.mechanism.rule),
-                               self.indices, self.scale)
+        return _scaled_columns(
+            self._objectives(self.linkage.as_designs(X)[0], **self.grid, **self.mechanism.rule),
+            self.indices,
+            self.scale,
+        )
 
     def __call__(self, X: ArrayLike) -> np.ndarray:
         """The problem's values ``F`` for designs ``X`` (n, 16): shape (n, n_obj).
@@ -181,8 +185,10 @@ class CaseProblem(Problem):
             one number.
         """
         if self.n_obj != 1:
-            raise ValueError(f"scipy minimises one objective; case {self.case} has {self.n_obj}: "
-                             "use fourbar.problem(case, balanced=True)")
+            raise ValueError(
+                f"scipy minimises one objective; case {self.case} has {self.n_obj}: "
+                "use fourbar.problem(case, balanced=True)"
+            )
         A = np.asarray(x)
         if A.ndim == 2 and A.shape[0] == self.d:
             return self.evaluate(self.linkage.as_designs(A.T)[0])[:, 0]
@@ -204,11 +210,14 @@ class CaseProblem(Problem):
 
     def __repr__(self) -> str:
         mode = ", balanced" if self.balanced else ""
-        rule = "" if self.min_transmission_angle is None else \
-            f", min_transmission_angle={self.min_transmission_angle:g}"
-        return (f"CaseProblem(case={self.case}{mode}, mechanism={self.mechanism.name!r}, "
-                f"bounds={self.mechanism.bounds_name!r}, rpm={self.mechanism.rpm:g}{rule}, "
-                f"objectives={list(self.objective_names)})")
+        rule = (
+            "" if self.min_transmission_angle is None else f", min_transmission_angle={self.min_transmission_angle:g}"
+        )
+        return (
+            f"CaseProblem(case={self.case}{mode}, mechanism={self.mechanism.name!r}, "
+            f"bounds={self.mechanism.bounds_name!r}, rpm={self.mechanism.rpm:g}{rule}, "
+            f"objectives={list(self.objective_names)})"
+        )
 
 
 def case_problem(mech: Mechanism, case: int, *, balanced: bool = False) -> CaseProblem:
@@ -216,10 +225,16 @@ def case_problem(mech: Mechanism, case: int, *, balanced: bool = False) -> CaseP
     return CaseProblem(mech, case, balanced)
 
 
-def problem(case: int, *, bounds: str | os.PathLike | None = None,
-            mechanism: Mechanism | str | os.PathLike | None = None, balanced: bool = False,
-            rpm: float | None = None, min_transmission_angle: float | None = None,
-            linkage: str | None = None) -> CaseProblem:
+def problem(
+    case: int,
+    *,
+    bounds: str | os.PathLike | None = None,
+    mechanism: Mechanism | str | os.PathLike | None = None,
+    balanced: bool = False,
+    rpm: float | None = None,
+    min_transmission_angle: float | None = None,
+    linkage: str | None = None,
+) -> CaseProblem:
     """The paper's optimisation problem of ``case``, ready for fourbar, scipy and pymoo.
 
     Parameters
@@ -265,7 +280,8 @@ def problem(case: int, *, bounds: str | os.PathLike | None = None,
     >>> p(p.original_design).tolist()
     [[1.0, 1.0, 1.0]]
     """
-    from .mechanism import Mechanism as Mech, builtin, load_bounds, load_mechanism
+    from .mechanism import Mechanism as Mech
+    from .mechanism import builtin, load_bounds, load_mechanism
 
     if mechanism is None:
         mech = builtin(bounds, linkage or "four-bar")

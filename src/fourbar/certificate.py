@@ -18,6 +18,7 @@ exceeds it by at most :data:`BOUND_TOLERANCE_POINTS` (a design that is itself th
 optimum), B is reported as D, so ``gap_points`` is never negative; a larger excess
 would mean an unsound bound and raises :class:`BalancingError` instead of being hidden.
 """
+
 from __future__ import annotations
 
 import math
@@ -35,8 +36,19 @@ __all__ = ["certificate", "mechanism_certificate", "BOUND_TOLERANCE_POINTS"]
 BOUND_TOLERANCE_POINTS = 1e-4
 
 
-def certificate(design, case_indices, scale, bounds, *, rpm=300.0, samples=201, duration=0.2,
-                g=9.81, regressor=None, time_limit=10.0) -> dict:
+def certificate(
+    design,
+    case_indices,
+    scale,
+    bounds,
+    *,
+    rpm=300.0,
+    samples=201,
+    duration=0.2,
+    g=9.81,
+    regressor=None,
+    time_limit=10.0,
+) -> dict:
     """The certificate of ``design`` (16,) for a case.
 
     Parameters
@@ -71,15 +83,20 @@ def certificate(design, case_indices, scale, bounds, *, rpm=300.0, samples=201, 
     if not np.all(np.isfinite(F)):
         raise BalancingError("the design is not physical or cannot be assembled: no certificate")
     D = 100.0 * (1.0 - float(np.max(F / sc)))
-    inner = solve_mass_distribution(x[:4], idx, sc, bounds, regressor=regressor,
-                                    time_limit=time_limit, **grid)
+    inner = solve_mass_distribution(x[:4], idx, sc, bounds, regressor=regressor, time_limit=time_limit, **grid)
     B = 100.0 * (1.0 - inner.bound)
     if D > B + BOUND_TOLERANCE_POINTS:  # a bound below a feasible design: never hide it
-        raise BalancingError(f"the relaxation's bound ({B:.6f} %) is below the design's own reduction "
-                             f"({D:.6f} %): the solver's answer is not accurate enough to certify")
+        raise BalancingError(
+            f"the relaxation's bound ({B:.6f} %) is below the design's own reduction "
+            f"({D:.6f} %): the solver's answer is not accurate enough to certify"
+        )
     B = max(B, D)  # within the solver's tolerance: the design is the optimum
-    return {"lengths": {n: float(v) for n, v in zip(DESIGN_VARIABLES[:4], x[:4])},
-            "bound_percent": B, "design_percent": D, "gap_points": B - D}
+    return {
+        "lengths": {n: float(v) for n, v in zip(DESIGN_VARIABLES[:4], x[:4])},
+        "bound_percent": B,
+        "design_percent": D,
+        "gap_points": B - D,
+    }
 
 
 def mechanism_certificate(design, names, mech, *, regressor=None, time_limit=10.0) -> dict:
@@ -90,5 +107,4 @@ def mechanism_certificate(design, names, mech, *, regressor=None, time_limit=10.
     F0 = objectives(mech.original, **mech.grid)[idx]
     if not np.all(F0 > 0) or not all(math.isfinite(f) for f in F0):
         raise BalancingError("the original design has a zero objective in this case: no certificate")
-    return certificate(design, idx, F0, mech.bounds, regressor=regressor, time_limit=time_limit,
-                       **mech.grid)
+    return certificate(design, idx, F0, mech.bounds, regressor=regressor, time_limit=time_limit, **mech.grid)

@@ -4,22 +4,23 @@ Every argument is defined here; the commands call the library (:mod:`fourbar.run
 :mod:`fourbar.reproduce`, :mod:`fourbar.study`). Every user error ends in one line on
 stderr and exit status 2; never a traceback.
 """
+
 from __future__ import annotations
 
 import argparse
 import math
 import os
 import signal
-import warnings
 import sys
+import warnings
 from pathlib import Path
 
 from .archive import DEFAULT_CAP
-from .design import RESPONSES, UNITS, InfeasibleDesign
+from .design import RESPONSES, InfeasibleDesign
 from .io import InputWarning, UsageError
 
 DEFAULT_ALGORITHM = "hcsfa"
-MAX_FRAMES = 3600           # a GIF of more frames than this is a typo, not a wish
+MAX_FRAMES = 3600  # a GIF of more frames than this is a typo, not a wish
 MAX_SEEDS = 10_000
 MAX_WORKERS = 4 * (os.cpu_count() or 1)  # worker processes of a local Dask cluster
 
@@ -66,8 +67,10 @@ def _seed(text):
 
 def _at_most(hi):
     """A positive integer up to ``hi``, as an argparse type."""
+
     def check(text):
         return _integer(text, 1, hi)
+
     return check
 
 
@@ -99,6 +102,7 @@ def _output_folder(path, option="--out"):
 def _algorithm_names():
     from . import convex  # noqa: F401  (registers "convex")
     from .optim import ALGORITHMS
+
     return list(ALGORITHMS)
 
 
@@ -107,9 +111,13 @@ def _transmission_degrees(text):
 
 
 def _add_rule_option(p):
-    p.add_argument("--min-transmission-angle", type=_transmission_degrees, metavar="DEG",
-                   help="the transmission angle must stay within [DEG, 180 - DEG] over the revolution "
-                        "(default the mechanism's [constraints], else no rule); designers often ask 40")
+    p.add_argument(
+        "--min-transmission-angle",
+        type=_transmission_degrees,
+        metavar="DEG",
+        help="the transmission angle must stay within [DEG, 180 - DEG] over the revolution "
+        "(default the mechanism's [constraints], else no rule); designers often ask 40",
+    )
 
 
 def _with_rule(mech, args):
@@ -156,8 +164,13 @@ def _with_original(mech, path, bounds, linkage="four-bar"):
     else:
         kind = of(linkage)
         box, box_name = kind.box(src.design), f"{kind.default_bounds} (scaled)"
-    return base.replace(name=src.label, original=src.design, bounds=box, bounds_name=box_name,
-                        rpm=base.rpm if src.rpm is None else src.rpm)
+    return base.replace(
+        name=src.label,
+        original=src.design,
+        bounds=box,
+        bounds_name=box_name,
+        rpm=base.rpm if src.rpm is None else src.rpm,
+    )
 
 
 def _rule_line(deg, facts, who="the design") -> str:
@@ -165,12 +178,15 @@ def _rule_line(deg, facts, who="the design") -> str:
     (:func:`fourbar.assembly.kinematic_facts`) meet it."""
     worst = facts["worst_transmission_angle_deg"]
     met = worst is not None and worst >= deg
-    return (f"rule: transmission angle within [{deg:g}, {180 - deg:g}] deg: {who} "
-            + ("meets it" if met else "does NOT meet it")
-            + (f" (worst {worst:.2f} deg)" if worst is not None else " (no full revolution)"))
+    return (
+        f"rule: transmission angle within [{deg:g}, {180 - deg:g}] deg: {who} "
+        + ("meets it" if met else "does NOT meet it")
+        + (f" (worst {worst:.2f} deg)" if worst is not None else " (no full revolution)")
+    )
 
 
 # ---------------------------------------------------------------- simulate
+
 
 def _print_measures(series):
     """F_j, peak and RMS of the 12 responses, one line each (F_j second: scripts read it)."""
@@ -255,8 +271,10 @@ def _simulate_slider(args):
         series = sc.responses(mech.original, **grid)
     except ValueError as e:
         raise UsageError(str(e)) from None
-    print(f"slider-crank {mech.name} at {rpm:g} rpm: one revolution in {grid['samples'] - 1} steps of "
-          f"{grid['duration'] / (grid['samples'] - 1):.6g} s")
+    print(
+        f"slider-crank {mech.name} at {rpm:g} rpm: one revolution in {grid['samples'] - 1} steps of "
+        f"{grid['duration'] / (grid['samples'] - 1):.6g} s"
+    )
     F = sc.objectives(mech.original, **grid)
     print(f"{'response':8s} {'F_j':>12s} {'peak':>12s} unit")
     for j, n in enumerate(sc.RESPONSES):
@@ -268,8 +286,7 @@ def _simulate_slider(args):
         write_series_csv(args.csv, series, cols, header=[f"{c} [{sc.SERIES_UNITS[c]}]" for c in cols])
         print(f"wrote {args.csv} ({label}, {rpm:g} rpm)")
     if args.plot:
-        plots.responses_figure(args.plot, [(label, series)], title=f"{label}, {rpm:g} rpm",
-                               linkage="slider-crank")
+        plots.responses_figure(args.plot, [(label, series)], title=f"{label}, {rpm:g} rpm", linkage="slider-crank")
         print(f"wrote {args.plot}")
     return 0
 
@@ -314,8 +331,10 @@ def cmd_simulate(args):
     x, rpm, label, rule = _one_design(args)
     grid = evaluate.grid_for(rpm)
     series = evaluate.responses(x, **grid)  # raises InfeasibleDesign with the reason
-    print(f"{label} at {rpm:g} rpm: one revolution in {grid['samples'] - 1} steps of "
-          f"{grid['duration'] / (grid['samples'] - 1):.6g} s")
+    print(
+        f"{label} at {rpm:g} rpm: one revolution in {grid['samples'] - 1} steps of "
+        f"{grid['duration'] / (grid['samples'] - 1):.6g} s"
+    )
     facts = kinematic_facts(x)
     print(f"kinematics: {facts_line(facts)}")
     if rule is not None:
@@ -359,8 +378,10 @@ def _slider_result(path):
 
     path, r = _read_json(path, "result")
     try:
-        designs = [(k, np.array([float(r[f][n]) for n in sc.DESIGN_VARIABLES]))
-                   for k, f in (("original", "original_design"), ("optimised", "design"))]
+        designs = [
+            (k, np.array([float(r[f][n]) for n in sc.DESIGN_VARIABLES]))
+            for k, f in (("original", "original_design"), ("optimised", "design"))
+        ]
         rpm = None if r.get("rpm") is None else float(r["rpm"])
     except (ValueError, KeyError, TypeError) as e:
         raise UsageError(f"{path}: not a slider-crank result.json (no {e})") from None
@@ -425,6 +446,7 @@ def cmd_draw(args):
 
 # ---------------------------------------------------------------- optimize, reproduce
 
+
 def _print_run_summary(r, out):
     from .linkage import of
     from .optim import label
@@ -433,23 +455,29 @@ def _print_run_summary(r, out):
 
     mode = ", balanced (min max F_j/F_j0)" if r["balanced"] else ""
     whole = r.get("run_time_s", r["wall_time_s"])
-    print(f"case {r['case']}, {label(r['algorithm'])}{mode}, seed {r['seed']}: "
-          f"{r['evaluations']} evaluations; the whole run took {whole:.2f} s "
-          f"(the optimiser {r['wall_time_s']:.2f} s, its archive included; then the certificate and files)")
+    print(
+        f"case {r['case']}, {label(r['algorithm'])}{mode}, seed {r['seed']}: "
+        f"{r['evaluations']} evaluations; the whole run took {whole:.2f} s "
+        f"(the optimiser {r['wall_time_s']:.2f} s, its archive included; then the certificate and files)"
+    )
     print(f"{r['mechanism']} at {r['rpm']:g} rpm, bounds {r['bounds']}")
     if r.get("start_design"):
         print("started from the given design (--start); reductions against the original")
     print(f"{'':8s} {'F_j':>25s} {'':12s} {'peak':>25s}")
-    print(f"{'response':8s} {'original':>12s} {'optimised':>12s} {'reduction %':>12s} "
-          f"{'original':>12s} {'optimised':>12s} unit")
+    print(
+        f"{'response':8s} {'original':>12s} {'optimised':>12s} {'reduction %':>12s} "
+        f"{'original':>12s} {'optimised':>12s} unit"
+    )
     peak0 = {n: m["peak"] for n, m in r["original_measures"].items()}
     peak = {n: m["peak"] for n, m in (r["measures"] or {}).items()}
     for n in kind.responses:
         mark = "*" if n in r["objective_names"] else " "
         red = r["reduction_percent"][n]
         red = f"{'n/a':>12s}" if red is None else f"{red:12.3f}"
-        print(f"{n:8s} {r['original_objectives'][n]:12.6g} {r['objectives'][n]:12.6g} {red}{mark}"
-              f"{peak0[n]:12.6g} {peak.get(n, math.inf):12.6g} {kind.units[n]}")
+        print(
+            f"{n:8s} {r['original_objectives'][n]:12.6g} {r['objectives'][n]:12.6g} {red}{mark}"
+            f"{peak0[n]:12.6g} {peak.get(n, math.inf):12.6g} {kind.units[n]}"
+        )
     print(f"original:  {kind.facts_line(r['original_kinematics'])}")
     print(f"optimised: {kind.facts_line(r['kinematics'])}")
     rule = r.get("min_transmission_angle")
@@ -459,14 +487,18 @@ def _print_run_summary(r, out):
     a = r["archive_info"]
     worst = min(r["reduction_percent"][n] for n in r["objective_names"])
     print(f"(* minimised in case {r['case']}) smallest reduction of the design: {worst:.3f} %")
-    print(f"archive: {a['size']} non-dominated designs{' (pruned to the cap)' if a['pruned'] else ''}, "
-          f"hypervolume {r['hypervolume']:.6g} (ref 1.1), "
-          f"best balanced reduction {r['balanced_reduction_percent']:.3f} %")
+    print(
+        f"archive: {a['size']} non-dominated designs{' (pruned to the cap)' if a['pruned'] else ''}, "
+        f"hypervolume {r['hypervolume']:.6g} (ref 1.1), "
+        f"best balanced reduction {r['balanced_reduction_percent']:.3f} %"
+    )
     cert = r.get("certificate") or {}
     if "gap_points" in cert:
-        print(f"certificate: at its lengths no mass distribution within the bounds reduces every "
-              f"objective by more than {cert['bound_percent']:.3f} %; this design {cert['design_percent']:.3f} %, "
-              f"{cert['gap_points']:.3f} points below")
+        print(
+            f"certificate: at its lengths no mass distribution within the bounds reduces every "
+            f"objective by more than {cert['bound_percent']:.3f} %; this design {cert['design_percent']:.3f} %, "
+            f"{cert['gap_points']:.3f} points below"
+        )
     elif "error" in cert:
         print(f"certificate: none ({cert['error']})")
     print(f"results in {out}/ (design.json and mechanism.toml: the optimised design, to pass on)")
@@ -501,8 +533,16 @@ def _existing_run(args, mech, out, start):
     if iterations is None and evaluations is None:
         iterations = default_iterations(args.algorithm)
     termination(args.algorithm, iterations, evaluations)  # a bad budget first, in one line
-    want = run_identity(mech, args.case, args.algorithm, args.seed, iterations=iterations,
-                        evaluations=evaluations, balanced=args.balanced, start=start)
+    want = run_identity(
+        mech,
+        args.case,
+        args.algorithm,
+        args.seed,
+        iterations=iterations,
+        evaluations=evaluations,
+        balanced=args.balanced,
+        start=start,
+    )
     return existing_run(out, want, args.archive_cap, args.force)
 
 
@@ -511,18 +551,22 @@ def cmd_optimize(args):
 
     _output_folder(args.out)
     if args.counterweights and _linkage(args) != "four-bar":
-        raise UsageError(f"--counterweights is for the four-bar; for the {_linkage(args)} a --balanced run's "
-                         "certificate says what crank and rod masses can reach")
+        raise UsageError(
+            f"--counterweights is for the four-bar; for the {_linkage(args)} a --balanced run's "
+            "certificate says what crank and rod masses can reach"
+        )
     mech = _mechanism_from_args(args)
     out = Path(args.out)
     if args.counterweights:
         from .counterweights import cli_counterweights
+
         _check_rule_at_fixed_lengths(mech)
         _check_counterweights_folder(out, args.force)
         return cli_counterweights(mech, args.case, args.balanced, args.mechanism, out)
     start = None
     if args.start:  # of the run's linkage (_linkage checked it)
         from .io import read_design_source
+
         start = read_design_source(args.start).design
     done = _existing_run(args, mech, out, start)
     if done is not None:
@@ -530,9 +574,19 @@ def cmd_optimize(args):
         _print_run_summary(done, out)
         return 0
     try:
-        r = run_optimization(mech, args.case, args.algorithm, args.seed, iterations=args.iterations,
-                             evaluations=args.evaluations, out=out, quiet=args.quiet,
-                             balanced=args.balanced, archive_cap=args.archive_cap, start=start)
+        r = run_optimization(
+            mech,
+            args.case,
+            args.algorithm,
+            args.seed,
+            iterations=args.iterations,
+            evaluations=args.evaluations,
+            out=out,
+            quiet=args.quiet,
+            balanced=args.balanced,
+            archive_cap=args.archive_cap,
+            start=start,
+        )
     except KeyboardInterrupt:
         print(f"fourbar: interrupted; best result so far written to {out / 'result.json'}", file=sys.stderr)
         return 130
@@ -551,20 +605,30 @@ def cmd_reproduce(args):
     kind = args.linkage or "four-bar"
     _refuse_four_bar_options(args, kind)
     try:
-        results = reproduce(out, args.seed, iterations=args.iterations, evaluations=args.evaluations,
-                            quiet=args.quiet, min_transmission_angle=args.min_transmission_angle, force=args.force,
-                            linkage=kind)
+        results = reproduce(
+            out,
+            args.seed,
+            iterations=args.iterations,
+            evaluations=args.evaluations,
+            quiet=args.quiet,
+            min_transmission_angle=args.min_transmission_angle,
+            force=args.force,
+            linkage=kind,
+        )
     except KeyboardInterrupt:
         print(f"fourbar: interrupted; finished runs are kept in {out}/ and a rerun resumes", file=sys.stderr)
         return 130
     print((out / "table3.md").read_text())
     first = results[0][1]
-    print(f"{first['mechanism']} at {first['rpm']:g} rpm, {len(results)} runs in {out}/; this command took "
-          f"{time.perf_counter() - t0:.2f} s (finished runs found there are reused, not run again)")
+    print(
+        f"{first['mechanism']} at {first['rpm']:g} rpm, {len(results)} runs in {out}/; this command took "
+        f"{time.perf_counter() - t0:.2f} s (finished runs found there are reused, not run again)"
+    )
     return 0
 
 
 # ---------------------------------------------------------------- study
+
 
 def _sigterm_as_interrupt(signum, frame):
     raise KeyboardInterrupt
@@ -578,10 +642,20 @@ def cmd_study(args):
     mech = _mechanism_from_args(args)
     old = signal.signal(signal.SIGTERM, _sigterm_as_interrupt)  # `kill` stops cleanly too
     try:
-        run_study(out, cases=args.cases, algorithms=args.algorithms, seeds=args.seeds,
-                  evaluations=args.evaluations, mech=mech, balanced=args.balanced,
-                  archive_cap=args.archive_cap, scheduler=args.scheduler, workers=args.workers,
-                  quiet=args.quiet, log=sys.stderr)
+        run_study(
+            out,
+            cases=args.cases,
+            algorithms=args.algorithms,
+            seeds=args.seeds,
+            evaluations=args.evaluations,
+            mech=mech,
+            balanced=args.balanced,
+            archive_cap=args.archive_cap,
+            scheduler=args.scheduler,
+            workers=args.workers,
+            quiet=args.quiet,
+            log=sys.stderr,
+        )
     except KeyboardInterrupt:
         print(f"fourbar: interrupted; finished runs are kept in {out}/runs and a rerun resumes", file=sys.stderr)
         return 130
@@ -593,10 +667,15 @@ def cmd_study(args):
 
 # ---------------------------------------------------------------- the parser
 
+
 def _add_simulate(sub):
     s = sub.add_parser("simulate", help="responses of one design over a revolution")
-    s.add_argument("--design", metavar="FILE.json", help="JSON object of the 16 design variables, or a run's "
-                   "result.json (its optimised design and rpm) (default: B1 original)")
+    s.add_argument(
+        "--design",
+        metavar="FILE.json",
+        help="JSON object of the 16 design variables, or a run's "
+        "result.json (its optimised design and rpm) (default: B1 original)",
+    )
     s.add_argument("--mechanism", metavar="FILE.toml", help="mechanism file; its [design] and [motion] are used")
     s.add_argument("--csv", metavar="OUT.csv", help="write the time series")
     s.add_argument("--plot", metavar="OUT.png", help="draw the responses over the revolution")
@@ -607,47 +686,78 @@ def _add_simulate(sub):
 
 
 def _add_linkage(p):
-    p.add_argument("--linkage", choices=["four-bar", "slider-crank"],
-                   help="four-bar (default, B1) or slider-crank (B2 at 1500 rpm, bounds b2)")
+    p.add_argument(
+        "--linkage",
+        choices=["four-bar", "slider-crank"],
+        help="four-bar (default, B1) or slider-crank (B2 at 1500 rpm, bounds b2)",
+    )
 
 
 def _add_draw(sub):
     d = sub.add_parser("draw", help="picture of the linkage (and an animated revolution)")
-    d.add_argument("result", nargs="?", metavar="RESULT.json",
-                   help="a run's result.json: the original and the optimised design side by side")
-    d.add_argument("--design", metavar="FILE.json", help="JSON object of the 16 design variables, or a "
-                   "result.json (its optimised design alone)")
+    d.add_argument(
+        "result",
+        nargs="?",
+        metavar="RESULT.json",
+        help="a run's result.json: the original and the optimised design side by side",
+    )
+    d.add_argument(
+        "--design",
+        metavar="FILE.json",
+        help="JSON object of the 16 design variables, or a result.json (its optimised design alone)",
+    )
     d.add_argument("--mechanism", metavar="FILE.toml", help="mechanism file; its [design] and [motion]")
-    d.add_argument("--angle", type=_finite_float, default=0.0, metavar="DEG",
-                   help="crank angle theta1 in degrees (default 0)")
-    d.add_argument("--out", metavar="FILE.png", help="picture, .png, .svg or .pdf (default mechanism.png "
-                   "unless only --animate is given)")
-    d.add_argument("--animate", metavar="FILE.gif",
-                   help="a GIF of one revolution (the optimised design for a result), shaking force at O1")
-    d.add_argument("--frames", type=_frames, default=72,
-                   help=f"frames of the GIF (default 72, at least 2, at most {MAX_FRAMES})")
+    d.add_argument(
+        "--angle", type=_finite_float, default=0.0, metavar="DEG", help="crank angle theta1 in degrees (default 0)"
+    )
+    d.add_argument(
+        "--out",
+        metavar="FILE.png",
+        help="picture, .png, .svg or .pdf (default mechanism.png unless only --animate is given)",
+    )
+    d.add_argument(
+        "--animate",
+        metavar="FILE.gif",
+        help="a GIF of one revolution (the optimised design for a result), shaking force at O1",
+    )
+    d.add_argument(
+        "--frames", type=_frames, default=72, help=f"frames of the GIF (default 72, at least 2, at most {MAX_FRAMES})"
+    )
     _add_linkage(d)
-    d.add_argument("--rpm", type=_rpm, help="crank speed for the shaking force (default the "
-                   "result's or mechanism's, else 300)")
+    d.add_argument(
+        "--rpm", type=_rpm, help="crank speed for the shaking force (default the result's or mechanism's, else 300)"
+    )
     d.set_defaults(func=cmd_draw)
 
 
 def _add_mechanism_options(p):
-    p.add_argument("--bounds", help="b1 | b1-wide | FILE.toml with a [bounds] table (default b1; "
-                   "b2 | FILE.toml for the slider-crank)")
-    p.add_argument("--mechanism", metavar="FILE.toml",
-                   help="your own mechanism: [design], [bounds], [motion], [constraints]")
+    p.add_argument(
+        "--bounds",
+        help="b1 | b1-wide | FILE.toml with a [bounds] table (default b1; b2 | FILE.toml for the slider-crank)",
+    )
+    p.add_argument(
+        "--mechanism", metavar="FILE.toml", help="your own mechanism: [design], [bounds], [motion], [constraints]"
+    )
     p.add_argument("--rpm", type=_rpm, help="crank speed (default the mechanism's or result's, else 300)")
-    p.add_argument("--balanced", action="store_true",
-                   help="minimise the largest F_j/F_j(original) of the case (one objective)")
+    p.add_argument(
+        "--balanced", action="store_true", help="minimise the largest F_j/F_j(original) of the case (one objective)"
+    )
     _add_rule_option(p)
-    p.add_argument("--archive-cap", type=positive_int, default=DEFAULT_CAP, metavar="N",
-                   help=f"most non-dominated designs kept (default {DEFAULT_CAP})")
+    p.add_argument(
+        "--archive-cap",
+        type=positive_int,
+        default=DEFAULT_CAP,
+        metavar="N",
+        help=f"most non-dominated designs kept (default {DEFAULT_CAP})",
+    )
     p.add_argument("--out", required=True, metavar="DIR")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
-    p.add_argument("--plugin", action="append", metavar="MODULE",
-                   help="import MODULE (a module name or a .py file) first; its registered "
-                        "algorithms become choices (repeatable)")
+    p.add_argument(
+        "--plugin",
+        action="append",
+        metavar="MODULE",
+        help="import MODULE (a module name or a .py file) first; its registered algorithms become choices (repeatable)",
+    )
 
 
 def _add_force(p, policy):
@@ -667,23 +777,37 @@ def _add_optimize(sub):
 
     o = sub.add_parser("optimize", help="minimise the objectives of one case")
     o.add_argument("--case", type=int, choices=sorted(CASES), required=True)
-    o.add_argument("--algorithm", choices=_algorithm_names(), default=DEFAULT_ALGORITHM,
-                   help="fa | cs | hcsfa (default) | nsga2 (pymoo's NSGA-II) | convex (the certified "
-                        "length search, with --balanced) | a registered one")
+    o.add_argument(
+        "--algorithm",
+        choices=_algorithm_names(),
+        default=DEFAULT_ALGORITHM,
+        help="fa | cs | hcsfa (default) | nsga2 (pymoo's NSGA-II) | convex (the certified "
+        "length search, with --balanced) | a registered one",
+    )
     o.add_argument("--seed", type=_seed, default=1, help="seed of the run's random numbers (>= 0, default 1)")
-    o.add_argument("--design", metavar="FILE.json",
-                   help="the original design (reductions are against it) instead of the mechanism's: a "
-                        "design file or a result.json (its optimised design and rpm); bounds from --bounds, "
-                        "else the mechanism file's, else the b1 rules scaled to it")
-    o.add_argument("--start", metavar="FILE.json",
-                   help="a design (file or result.json) placed in the initial population instead of the original")
-    o.add_argument("--counterweights", action="store_true",
-                   help="keep the lengths and links, add counterweights (the mechanism's [counterweights] "
-                        "table): the exact optimum and the parts")
+    o.add_argument(
+        "--design",
+        metavar="FILE.json",
+        help="the original design (reductions are against it) instead of the mechanism's: a "
+        "design file or a result.json (its optimised design and rpm); bounds from --bounds, "
+        "else the mechanism file's, else the b1 rules scaled to it",
+    )
+    o.add_argument(
+        "--start",
+        metavar="FILE.json",
+        help="a design (file or result.json) placed in the initial population instead of the original",
+    )
+    o.add_argument(
+        "--counterweights",
+        action="store_true",
+        help="keep the lengths and links, add counterweights (the mechanism's [counterweights] "
+        "table): the exact optimum and the parts",
+    )
     _add_budget(o)
     _add_mechanism_options(o)
-    _add_force(o, "a finished identical run in --out is reused; another run there is an error unless --force "
-                  "replaces it")
+    _add_force(
+        o, "a finished identical run in --out is reused; another run there is an error unless --force replaces it"
+    )
     _add_linkage(o)
     o.set_defaults(func=cmd_optimize)
 
@@ -695,8 +819,11 @@ def _add_reproduce(sub):
     _add_rule_option(r)
     r.add_argument("--out", required=True, metavar="DIR")
     r.add_argument("--quiet", action="store_true")
-    _add_force(r, "finished identical runs in --out are reused; other runs there (another seed, budget or rule) "
-                  "are an error unless --force replaces them")
+    _add_force(
+        r,
+        "finished identical runs in --out are reused; other runs there (another seed, budget or rule) "
+        "are an error unless --force replaces them",
+    )
     _add_linkage(r)
     r.set_defaults(func=cmd_reproduce)
 
@@ -707,16 +834,31 @@ def _add_study(sub):
 
     p = sub.add_parser("study", help="many seeds of each (case, algorithm) at equal budgets, on Dask")
     p.add_argument("--cases", type=int, nargs="+", choices=sorted(CASES), default=[1, 2, 3], metavar="CASE")
-    p.add_argument("--algorithms", nargs="+", choices=_algorithm_names(), default=["fa", "cs", "hcsfa", "nsga2"],
-                   metavar="ALG", help="fa cs hcsfa nsga2 (default: these four) or registered ones")
-    p.add_argument("--seeds", type=_at_most(MAX_SEEDS), default=DEFAULT_SEEDS,
-                   help=f"seeds 1..N (default 30, at most {MAX_SEEDS})")
-    p.add_argument("--evaluations", type=positive_int, default=DEFAULT_EVALUATIONS,
-                   help=f"budget of every run (default {DEFAULT_EVALUATIONS}, the paper's CS budget)")
+    p.add_argument(
+        "--algorithms",
+        nargs="+",
+        choices=_algorithm_names(),
+        default=["fa", "cs", "hcsfa", "nsga2"],
+        metavar="ALG",
+        help="fa cs hcsfa nsga2 (default: these four) or registered ones",
+    )
+    p.add_argument(
+        "--seeds", type=_at_most(MAX_SEEDS), default=DEFAULT_SEEDS, help=f"seeds 1..N (default 30, at most {MAX_SEEDS})"
+    )
+    p.add_argument(
+        "--evaluations",
+        type=positive_int,
+        default=DEFAULT_EVALUATIONS,
+        help=f"budget of every run (default {DEFAULT_EVALUATIONS}, the paper's CS budget)",
+    )
     _add_mechanism_options(p)
     p.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler, e.g. tcp://host:8786")
-    p.add_argument("--workers", type=_at_most(MAX_WORKERS), default=DEFAULT_WORKERS,
-                   help=f"worker processes of the local cluster (default {DEFAULT_WORKERS})")
+    p.add_argument(
+        "--workers",
+        type=_at_most(MAX_WORKERS),
+        default=DEFAULT_WORKERS,
+        help=f"worker processes of the local cluster (default {DEFAULT_WORKERS})",
+    )
     _add_linkage(p)
     p.set_defaults(func=cmd_study)
 

@@ -24,6 +24,7 @@ slots (``search_bounds``, ``to_search``, ``from_search``, ``search_regressor``: 
 slider-crank's L1, L2, e, :mod:`fourbar.slider_balancing`); for the four-bar they are
 its own.
 """
+
 from __future__ import annotations
 
 from types import SimpleNamespace
@@ -84,8 +85,10 @@ class ConvexSearch(Algorithm):
 
         problem = ctx.problem
         if not (isinstance(problem, CaseProblem) and problem.balanced):
-            raise ValueError("the convex search minimises the balanced objective of a case: "
-                             "give it fourbar.cases.case_problem(mech, case, balanced=True)")
+            raise ValueError(
+                "the convex search minimises the balanced objective of a case: "
+                "give it fourbar.cases.case_problem(mech, case, balanced=True)"
+            )
         U = ctx.initial_population(1)
         return SimpleNamespace(U=U, F=ctx.evaluate(U), original=problem.to_bounds(U)[0])
 
@@ -121,10 +124,19 @@ class ConvexSearch(Algorithm):
         original = kind.to_search(state.original)
         start = self._start(ctx, original, bounds, generation)
         try:
-            found = search_lengths(problem.indices, problem.scale, bounds, restarts=1, original_lengths=start,
-                                   evaluations=self.solves_per_start, iterations_per_start=self.solves_per_start,
-                                   time_limit=self.time_limit, regressor=kind.search_regressor,
-                                   min_transmission_angle=problem.min_transmission_angle, **problem.grid)
+            found = search_lengths(
+                problem.indices,
+                problem.scale,
+                bounds,
+                restarts=1,
+                original_lengths=start,
+                evaluations=self.solves_per_start,
+                iterations_per_start=self.solves_per_start,
+                time_limit=self.time_limit,
+                regressor=kind.search_regressor,
+                min_transmission_angle=problem.min_transmission_angle,
+                **problem.grid,
+            )
         except UnassemblableLengths:
             # no length tried assembles: L-BFGS-B stopped at its start (zero gradient), one solve
             U = problem.to_unit(kind.from_search(np.concatenate([start, original[4:]]))[None, :])

@@ -29,6 +29,7 @@ pair inside the region (:func:`plate_parts`). :func:`solve_counterweights` solve
 PLATE (``ideal=False``, the default: what you can make) or IDEAL (the limit of any
 counterweight in the regions).
 """
+
 from __future__ import annotations
 
 import difflib
@@ -45,10 +46,21 @@ from .io import UsageError, read_toml
 from .mass_distribution import BalancingError, SolverFailure, default_regressor, design_from_parameters
 from .regressor import inertial_parameters as parameters_of
 
-__all__ = ["CounterweightSpec", "CounterweightResult", "counterweight_spec", "load_counterweights",
-           "solve_counterweights", "plate_parts", "parts_moments", "buildability", "run_counterweights",
-           "summary_lines", "cli_counterweights", "STEEL_DENSITY",
-           "PLATE_THICKNESS"]
+__all__ = [
+    "CounterweightSpec",
+    "CounterweightResult",
+    "counterweight_spec",
+    "load_counterweights",
+    "solve_counterweights",
+    "plate_parts",
+    "parts_moments",
+    "buildability",
+    "run_counterweights",
+    "summary_lines",
+    "cli_counterweights",
+    "STEEL_DENSITY",
+    "PLATE_THICKNESS",
+]
 
 #: Default plate: steel, 10 mm.
 STEEL_DENSITY = 7850.0
@@ -68,6 +80,7 @@ class CounterweightSpec:
     ``links``: the links that may carry a counterweight; ``radius`` R_p (m), ``max_mass``
     M_p (kg); ``density`` (kg/m^3) and ``thickness`` (m) of the plate the discs are cut from.
     """
+
     links: tuple
     radius: tuple
     max_mass: tuple
@@ -84,17 +97,26 @@ class CounterweightSpec:
         return min(self.max_mass[p], 2 * math.pi * self.sigma * (self.radius[p] / 2) ** 2)
 
     def to_dict(self) -> dict:
-        return {"links": list(self.links), "radius": list(self.radius), "max_mass": list(self.max_mass),
-                "density": self.density, "thickness": self.thickness}
+        return {
+            "links": list(self.links),
+            "radius": list(self.radius),
+            "max_mass": list(self.max_mass),
+            "density": self.density,
+            "thickness": self.thickness,
+        }
 
 
 def _per_link(value, name, where):
     if isinstance(value, (int, float)) and not isinstance(value, bool):
         value = [value] * 3
-    if not (isinstance(value, list) and len(value) == 3
-            and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)):
-        raise UsageError(f"{where}: [counterweights] {name} must be a number or a list of 3 numbers "
-                         f"(links 1, 2, 3), got {value!r}")
+    if not (
+        isinstance(value, list)
+        and len(value) == 3
+        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+    ):
+        raise UsageError(
+            f"{where}: [counterweights] {name} must be a number or a list of 3 numbers (links 1, 2, 3), got {value!r}"
+        )
     if not all(math.isfinite(v) and v >= 0 for v in value):
         raise UsageError(f"{where}: [counterweights] {name} must be finite and >= 0, got {value!r}")
     return tuple(float(v) for v in value)
@@ -121,17 +143,27 @@ def counterweight_spec(mech, table=None, where="[counterweights]") -> Counterwei
             close = difflib.get_close_matches(str(key), KEYS, n=1, cutoff=0.0)
             raise UsageError(f"{where}: [counterweights] has an unknown key {key!r}; did you mean {close[0]!r}?")
     links = table.get("links", [1, 2, 3])
-    if not (isinstance(links, list) and links and all(isinstance(p, int) and not isinstance(p, bool)
-                                                      and p in (1, 2, 3) for p in links)
-            and len(set(links)) == len(links)):
-        raise UsageError(f"{where}: [counterweights] links must be a list of distinct links among 1, 2, 3, "
-                         f"got {links!r}")
+    if not (
+        isinstance(links, list)
+        and links
+        and all(isinstance(p, int) and not isinstance(p, bool) and p in (1, 2, 3) for p in links)
+        and len(set(links)) == len(links)
+    ):
+        raise UsageError(
+            f"{where}: [counterweights] links must be a list of distinct links among 1, 2, 3, got {links!r}"
+        )
     x = mech.original
-    radius = _per_link(table.get("radius", [float(x[DESIGN_VARIABLES.index(_LINK_LENGTH[p])]) for p in (1, 2, 3)]),
-                       "radius", where)
+    radius = _per_link(
+        table.get("radius", [float(x[DESIGN_VARIABLES.index(_LINK_LENGTH[p])]) for p in (1, 2, 3)]), "radius", where
+    )
     max_mass = _per_link(table.get("max_mass", [1.5 * float(m) for m in x[7:10]]), "max_mass", where)
-    return CounterweightSpec(tuple(sorted(links)), radius, max_mass, _positive(table, "density", STEEL_DENSITY, where),
-                             _positive(table, "thickness", PLATE_THICKNESS, where))
+    return CounterweightSpec(
+        tuple(sorted(links)),
+        radius,
+        max_mass,
+        _positive(table, "density", STEEL_DENSITY, where),
+        _positive(table, "thickness", PLATE_THICKNESS, where),
+    )
 
 
 def load_counterweights(path, mech) -> CounterweightSpec:
@@ -140,6 +172,7 @@ def load_counterweights(path, mech) -> CounterweightSpec:
 
 
 # ---------------------------------------------------------------- the cone program
+
 
 def _scales(spec: CounterweightSpec) -> np.ndarray:
     """Scale of each added moment (12,): the solver works on dphi / scale (order 1)."""
@@ -180,7 +213,7 @@ class _Program:
         for p in range(3):
             m, u, v, inertia = (self.S[4 * p + i] * self.z[4 * p + i] for i in range(4))
             if p + 1 not in spec.links:
-                out.append(self.z[4 * p: 4 * p + 4] == 0)
+                out.append(self.z[4 * p : 4 * p + 4] == 0)
                 continue
             R, uv = spec.radius[p], cp.hstack([u, v])
             if ideal:
@@ -188,9 +221,12 @@ class _Program:
             else:
                 cap = spec.plate_mass_cap(p)
                 reach = R - math.sqrt(cap / (2 * math.pi * spec.sigma))
-                out += [m >= 0, m <= cap,
-                        cp.quad_over_lin(uv, m) + cp.square(m) / (4 * math.pi * spec.sigma) <= inertia,
-                        inertia <= reach * reach * m]
+                out += [
+                    m >= 0,
+                    m <= cap,
+                    cp.quad_over_lin(uv, m) + cp.square(m) / (4 * math.pi * spec.sigma) <= inertia,
+                    inertia <= reach * reach * m,
+                ]
         return out
 
     def solve(self, time_limit):
@@ -256,6 +292,7 @@ class CounterweightResult:
     parts : dict
         Per link "1", "2", "3" with mass: :func:`plate_parts` of ``added`` (``ideal=False``).
     """
+
     design: np.ndarray
     added: np.ndarray
     values: np.ndarray
@@ -269,6 +306,7 @@ class CounterweightResult:
 def _case(case):
     """(names, indices) of a case number or of a tuple of response names."""
     from .cases import case_indices, case_names
+
     if isinstance(case, (tuple, list)):
         unknown = [n for n in case if n not in RESPONSES]
         if unknown or not case:
@@ -277,8 +315,9 @@ def _case(case):
     return list(case_names(case)), case_indices(case)
 
 
-def solve_counterweights(mech, case, *, balanced=True, weights=None, spec=None, ideal=False,
-                         regressor=None, time_limit=10.0) -> CounterweightResult:
+def solve_counterweights(
+    mech, case, *, balanced=True, weights=None, spec=None, ideal=False, regressor=None, time_limit=10.0
+) -> CounterweightResult:
     """The globally best counterweights for ``case`` on ``mech`` (see the module doc).
 
     ``case``: 1, 2, 3 or a tuple of response names (e.g. ``("F_shx", "F_shy")``).
@@ -314,8 +353,13 @@ def solve_counterweights(mech, case, *, balanced=True, weights=None, spec=None, 
     added = dphi.reshape(3, 4).copy()
     # the solver's round-off: links without counterweights, or with less than 1e-9 M_p
     # (no part; its moments' ratios would be noise)
-    added[[p - 1 for p in (1, 2, 3) if p not in spec.links
-           or not added[p - 1, 0] > 1e-9 * max(spec.max_mass[p - 1], 1e-12)]] = 0.0
+    added[
+        [
+            p - 1
+            for p in (1, 2, 3)
+            if p not in spec.links or not added[p - 1, 0] > 1e-9 * max(spec.max_mass[p - 1], 1e-12)
+        ]
+    ] = 0.0
     parts = {}
     if not ideal:
         for p in spec.links:
@@ -330,8 +374,8 @@ def solve_counterweights(mech, case, *, balanced=True, weights=None, spec=None, 
     return CounterweightResult(x, added, values, value, bound, reductions, parts, bool(ideal))
 
 
-
 # ---------------------------------------------------------------- the parts
+
 
 def plate_parts(added, spec: CounterweightSpec, link: int) -> list:
     """A pair of identical plate discs with the moments ``added`` (4,) = (dm, du, dv, dI) on ``link``.
@@ -352,10 +396,19 @@ def plate_parts(added, spec: CounterweightSpec, link: int) -> list:
     reach = max(spec.radius[p] - a, 0.0)
     D = min(math.hypot(du, dv) / dm, reach)
     angle = math.atan2(dv, du) if D > 0 else 0.0
-    w = math.sqrt(min(max((dI - dm * D * D - dm * dm / (4 * math.pi * spec.sigma)) / dm, 0.0), reach ** 2 - D * D))
+    w = math.sqrt(min(max((dI - dm * D * D - dm * dm / (4 * math.pi * spec.sigma)) / dm, 0.0), reach**2 - D * D))
     r, spread = math.hypot(D, w), math.atan2(w, D)
-    return [{"mass": dm / 2, "radius": r, "angle": angle + sign * spread, "diameter": 2 * a,
-             "thickness": spec.thickness, "face": face} for sign, face in ((1, "front"), (-1, "back"))]
+    return [
+        {
+            "mass": dm / 2,
+            "radius": r,
+            "angle": angle + sign * spread,
+            "diameter": 2 * a,
+            "thickness": spec.thickness,
+            "face": face,
+        }
+        for sign, face in ((1, "front"), (-1, "back"))
+    ]
 
 
 def parts_moments(parts) -> np.ndarray:
@@ -369,13 +422,17 @@ def parts_moments(parts) -> np.ndarray:
 
 # ---------------------------------------------------------------- buildability of any design
 
+
 def _link_verdict(delta, p, spec):
     """(code, reason) of why the moments ``delta`` (4,) cannot be added to link ``p``, or (None, None)."""
     dm, du, dv, dI = delta
     p0 = p - 1
     scale_m, scale_i = max(spec.max_mass[p0], 1e-9), max(spec.max_mass[p0] * spec.radius[p0] ** 2, 1e-12)
-    if abs(dm) <= _REL_TOL * scale_m and math.hypot(du, dv) <= _REL_TOL * scale_m * spec.radius[p0] \
-            and abs(dI) <= _REL_TOL * scale_i:
+    if (
+        abs(dm) <= _REL_TOL * scale_m
+        and math.hypot(du, dv) <= _REL_TOL * scale_m * spec.radius[p0]
+        and abs(dI) <= _REL_TOL * scale_i
+    ):
         return None, None
     if p not in spec.links:
         return "not allowed", "this link may not carry a counterweight"
@@ -385,11 +442,15 @@ def _link_verdict(delta, p, spec):
         return "too heavy", f"needs {dm:.4g} kg added, more than max_mass {spec.max_mass[p0]:.4g} kg"
     least = (du * du + dv * dv) / dm if dm > 0 else (math.inf if (du or dv) else 0.0)
     if dI < least - _REL_TOL * scale_i:
-        return "inertia", (f"an inertia below what its mass and mass centre imply (added I about the base "
-                           f"joint {dI:.4g} < {least:.4g} kg m^2)")
+        return "inertia", (
+            f"an inertia below what its mass and mass centre imply (added I about the base "
+            f"joint {dI:.4g} < {least:.4g} kg m^2)"
+        )
     if dI > spec.radius[p0] ** 2 * dm + _REL_TOL * scale_i:
-        return "outside", (f"outside the region: the added mass would lie {math.sqrt(dI / dm):.4g} m from the "
-                           f"joint on average (rms), beyond the radius {spec.radius[p0]:.4g} m")
+        return "outside", (
+            f"outside the region: the added mass would lie {math.sqrt(dI / dm):.4g} m from the "
+            f"joint on average (rms), beyond the radius {spec.radius[p0]:.4g} m"
+        )
     return None, None
 
 
@@ -431,16 +492,25 @@ def buildability(design, mech, spec=None) -> dict:
         if code:
             why.append(code)
             reasons.append(reason)
-        entry = {"buildable": not why, "why": why, "reason": "; ".join(reasons) or None,
-                 "added": dict(zip(("dm", "du", "dv", "dI"), map(float, delta[p - 1]))), "parts": []}
+        entry = {
+            "buildable": not why,
+            "why": why,
+            "reason": "; ".join(reasons) or None,
+            "added": dict(zip(("dm", "du", "dv", "dI"), map(float, delta[p - 1]))),
+            "parts": [],
+        }
         if not why and delta[p - 1, 0] > 1e-9 * max(spec.max_mass[p - 1], 1e-12):
             entry["plate_reason"] = _plate_verdict(delta[p - 1], p, spec)
             if entry["plate_reason"] is None:
                 entry["parts"] = plate_parts(delta[p - 1], spec, p)
         links[str(p)] = entry
     ground = bool(abs(x[3] - mech.original[3]) > 1e-9 * mech.original[3])
-    return {"buildable": bool(not ground and all(v["buildable"] for v in links.values())),
-            "ground_length_changed": ground, "spec": spec.to_dict(), "links": links}
+    return {
+        "buildable": bool(not ground and all(v["buildable"] for v in links.values())),
+        "ground_length_changed": ground,
+        "spec": spec.to_dict(),
+        "links": links,
+    }
 
 
 # ---------------------------------------------------------------- the run and its result
@@ -453,11 +523,18 @@ GAP_TOLERANCE_POINTS = 1e-4
 def _certificate(res: CounterweightResult, limit: CounterweightResult) -> dict:
     B, D = 100.0 * (1.0 - res.bound), 100.0 * (1.0 - res.value)
     if abs(B - D) > GAP_TOLERANCE_POINTS:
-        raise SolverFailure(f"the cone program's optimum ({B:.6f} %) and its design's re-evaluated value "
-                            f"({D:.6f} %) disagree: the solver's answer is not accurate enough")
-    return {"kind": "counterweights: exact cone program (no relaxation)", "bound_percent": B,
-            "design_percent": D, "gap_points": 0.0, "solver_residual_points": B - D,
-            "ideal_limit_percent": 100.0 * (1.0 - limit.bound)}
+        raise SolverFailure(
+            f"the cone program's optimum ({B:.6f} %) and its design's re-evaluated value "
+            f"({D:.6f} %) disagree: the solver's answer is not accurate enough"
+        )
+    return {
+        "kind": "counterweights: exact cone program (no relaxation)",
+        "bound_percent": B,
+        "design_percent": D,
+        "gap_points": 0.0,
+        "solver_residual_points": B - D,
+        "ideal_limit_percent": 100.0 * (1.0 - limit.bound),
+    }
 
 
 def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, regressor=None) -> dict:
@@ -475,28 +552,50 @@ def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, regres
     limit = solve_counterweights(mech, case, balanced=balanced, spec=spec, ideal=True, regressor=regressor)
     wall = time.perf_counter() - t0
     F, F0 = objectives(res.design, **mech.grid), objectives(mech.original, **mech.grid)
-    links = {str(p): {"added": dict(zip(("dm", "du", "dv", "dI"), map(float, res.added[p - 1]))),
-                      "parts": res.parts.get(str(p), [])} for p in spec.links}
-    result = {"fourbar_version": __version__, "case": int(case), "objective_names": names,
-              "algorithm": "counterweights", "balanced": bool(balanced),
-              "weights": None if balanced else [1.0 / len(names)] * len(names), "seed": None,
-              "mechanism": mech.name, "rpm": mech.rpm, "design": as_dict(res.design),
-              "original_design": as_dict(mech.original), "objectives": dict(zip(RESPONSES, map(float, F))),
-              "original_objectives": dict(zip(RESPONSES, map(float, F0))),
-              "reduction_percent": reduction_percent(F, F0), "wall_time_s": wall,
-              "certificate": _certificate(res, limit),
-              "counterweights": {"spec": spec.to_dict(), "links": links,
-                                 "ideal_limit_reduction_percent": {n: 100.0 * (1.0 - float(v))
-                                                                   for n, v in zip(names, limit.values)}},
-              "buildability": buildability(res.design, mech, spec)}
+    links = {
+        str(p): {
+            "added": dict(zip(("dm", "du", "dv", "dI"), map(float, res.added[p - 1]))),
+            "parts": res.parts.get(str(p), []),
+        }
+        for p in spec.links
+    }
+    result = {
+        "fourbar_version": __version__,
+        "case": int(case),
+        "objective_names": names,
+        "algorithm": "counterweights",
+        "balanced": bool(balanced),
+        "weights": None if balanced else [1.0 / len(names)] * len(names),
+        "seed": None,
+        "mechanism": mech.name,
+        "rpm": mech.rpm,
+        "design": as_dict(res.design),
+        "original_design": as_dict(mech.original),
+        "objectives": dict(zip(RESPONSES, map(float, F))),
+        "original_objectives": dict(zip(RESPONSES, map(float, F0))),
+        "reduction_percent": reduction_percent(F, F0),
+        "wall_time_s": wall,
+        "certificate": _certificate(res, limit),
+        "counterweights": {
+            "spec": spec.to_dict(),
+            "links": links,
+            "ideal_limit_reduction_percent": {n: 100.0 * (1.0 - float(v)) for n, v in zip(names, limit.values)},
+        },
+        "buildability": buildability(res.design, mech, spec),
+    }
     if out is not None:
         from pathlib import Path
 
         from .drawing import comparison_figure
+
         write_run(Path(out), result, mech, figures=False)
-        comparison_figure(Path(out) / "mechanism.png", [("original", mech.original), ("with counterweights", res.design)],
-                          0.0, title=f"Case {case}, counterweights ({mech.name})",
-                          parts={int(p): link["parts"] for p, link in links.items()})
+        comparison_figure(
+            Path(out) / "mechanism.png",
+            [("original", mech.original), ("with counterweights", res.design)],
+            0.0,
+            title=f"Case {case}, counterweights ({mech.name})",
+            parts={int(p): link["parts"] for p, link in links.items()},
+        )
     return result
 
 
@@ -504,26 +603,36 @@ def summary_lines(r: dict) -> list:
     """The printed summary of a counterweight result (lines of text)."""
     mode = "balanced (min max F_j/F_j0)" if r["balanced"] else "weighted (equal weights)"
     c = r["certificate"]
-    lines = [f"case {r['case']}, counterweights, {mode}: global optimum in {r['wall_time_s']:.2f} s",
-             f"{'response':8s} {'original':>12s} {'optimised':>12s} {'reduction %':>12s}"]
+    lines = [
+        f"case {r['case']}, counterweights, {mode}: global optimum in {r['wall_time_s']:.2f} s",
+        f"{'response':8s} {'original':>12s} {'optimised':>12s} {'reduction %':>12s}",
+    ]
     for n in RESPONSES:
         red = r["reduction_percent"][n]
-        lines.append(f"{n:8s} {r['original_objectives'][n]:12.6g} {r['objectives'][n]:12.6g} "
-                     f"{'n/a' if red is None else f'{red:12.3f}'}{'*' if n in r['objective_names'] else ' '}")
-    lines.append(f"certificate: exact (no relaxation), gap {c['gap_points']:.3f} points; objective "
-                 f"{c['design_percent']:.3f} %; any counterweight of any shape in the regions: at most "
-                 f"{c['ideal_limit_percent']:.3f} %")
+        lines.append(
+            f"{n:8s} {r['original_objectives'][n]:12.6g} {r['objectives'][n]:12.6g} "
+            f"{'n/a' if red is None else f'{red:12.3f}'}{'*' if n in r['objective_names'] else ' '}"
+        )
+    lines.append(
+        f"certificate: exact (no relaxation), gap {c['gap_points']:.3f} points; objective "
+        f"{c['design_percent']:.3f} %; any counterweight of any shape in the regions: at most "
+        f"{c['ideal_limit_percent']:.3f} %"
+    )
     for p, link in r["counterweights"]["links"].items():
         a = link["added"]
         if not link["parts"]:
             lines.append(f"link {p}: no counterweight")
             continue
-        lines.append(f"link {p}: add {a['dm']:.4g} kg (two discs of {r['counterweights']['spec']['thickness'] * 1e3:g} mm "
-                     f"plate, one per face):")
+        lines.append(
+            f"link {p}: add {a['dm']:.4g} kg (two discs of {r['counterweights']['spec']['thickness'] * 1e3:g} mm "
+            f"plate, one per face):"
+        )
         for q in link["parts"]:
-            lines.append(f"  {q['face']:5s} disc {q['mass']:.4g} kg, diameter {q['diameter'] * 1e3:.1f} mm, "
-                         f"centre {q['radius'] * 1e3:.1f} mm from the joint at {math.degrees(q['angle']):.1f} deg "
-                         "from the link line")
+            lines.append(
+                f"  {q['face']:5s} disc {q['mass']:.4g} kg, diameter {q['diameter'] * 1e3:.1f} mm, "
+                f"centre {q['radius'] * 1e3:.1f} mm from the joint at {math.degrees(q['angle']):.1f} deg "
+                "from the link line"
+            )
     return lines
 
 

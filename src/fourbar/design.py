@@ -4,6 +4,7 @@ The names of the design variables and of the responses, and which variables must
 positive or non-negative, come from the generated kernels (``python -m derive``
 writes them from the SymPy symbols of derive/): one source of truth.
 """
+
 from __future__ import annotations
 
 import difflib
@@ -14,14 +15,21 @@ from typing import Any
 import numpy as np
 
 from .generated.kernels import (  # noqa: F401  (re-exported)
-    DESIGN_VARIABLES, NONNEGATIVE_VARIABLES, POSITIVE_VARIABLES, RESPONSES,
+    DESIGN_VARIABLES,
+    NONNEGATIVE_VARIABLES,
+    POSITIVE_VARIABLES,
+    RESPONSES,
 )
 
-UNITS = {**{n: "m" for n in ("L1", "L2", "L3", "L4", "d1", "d2", "d3")},
-         **{n: "rad" for n in ("alpha1", "alpha2", "alpha3")},
-         **{n: "kg" for n in ("m1", "m2", "m3")},
-         **{n: "kg m^2" for n in ("J1", "J2", "J3")},
-         **{n: "N" for n in RESPONSES}, "M1": "N m", "M_sh": "N m"}
+UNITS = {
+    **{n: "m" for n in ("L1", "L2", "L3", "L4", "d1", "d2", "d3")},
+    **{n: "rad" for n in ("alpha1", "alpha2", "alpha3")},
+    **{n: "kg" for n in ("m1", "m2", "m3")},
+    **{n: "kg m^2" for n in ("J1", "J2", "J3")},
+    **{n: "N" for n in RESPONSES},
+    "M1": "N m",
+    "M_sh": "N m",
+}
 
 
 class InfeasibleDesign(ValueError):
@@ -29,7 +37,7 @@ class InfeasibleDesign(ValueError):
 
 
 def closest_hint(name: str, valid: Any) -> str:
-    """"; did you mean 'x'?" for the valid name closest to ``name`` (difflib), or the list."""
+    """ "; did you mean 'x'?" for the valid name closest to ``name`` (difflib), or the list."""
     valid = list(valid)
     close = difflib.get_close_matches(str(name), valid, n=1, cutoff=0.5) or (valid if len(valid) == 1 else [])
     return f"; did you mean {close[0]!r}?" if close else f"; valid: {', '.join(valid)}"
@@ -49,16 +57,21 @@ def plausibility_warnings(x: np.ndarray) -> list[str]:
     out = []
     lengths = [n for n in ("L1", "L2", "L3", "L4", "d1", "d2", "d3") if abs(v[n]) > PLAUSIBLE["length"]]
     if lengths:
-        out.append(f"{', '.join(f'{n} = {v[n]:g}' for n in lengths)} m: over {PLAUSIBLE['length']:g} m; "
-                   "lengths are in metres (millimetres given?)")
+        out.append(
+            f"{', '.join(f'{n} = {v[n]:g}' for n in lengths)} m: over {PLAUSIBLE['length']:g} m; "
+            "lengths are in metres (millimetres given?)"
+        )
     masses = [n for n in ("m1", "m2", "m3") if abs(v[n]) > PLAUSIBLE["mass"]]
     if masses:
-        out.append(f"{', '.join(f'{n} = {v[n]:g}' for n in masses)} kg: over {PLAUSIBLE['mass']:g} kg; "
-                   "masses are in kg (grams given?)")
+        out.append(
+            f"{', '.join(f'{n} = {v[n]:g}' for n in masses)} kg: over {PLAUSIBLE['mass']:g} kg; "
+            "masses are in kg (grams given?)"
+        )
     angles = [n for n in ("alpha1", "alpha2", "alpha3") if abs(v[n]) > 2 * math.pi]
     if angles:
-        out.append(f"{', '.join(f'{n} = {v[n]:g}' for n in angles)}: beyond 2 pi; angles are in radians "
-                   "(degrees given?)")
+        out.append(
+            f"{', '.join(f'{n} = {v[n]:g}' for n in angles)}: beyond 2 pi; angles are in radians (degrees given?)"
+        )
     return out
 
 
@@ -103,19 +116,19 @@ def as_vector(x: Any, names: tuple = DESIGN_VARIABLES) -> np.ndarray:
         unknown = sorted(map(str, set(x) - set(names)))
         missing = [n for n in names if n not in x]
         if unknown:
-            raise ValueError(f"unknown design variable(s): {', '.join(unknown)}"
-                             f"{closest_hint(unknown[0], names)}")
+            raise ValueError(f"unknown design variable(s): {', '.join(unknown)}{closest_hint(unknown[0], names)}")
         if missing:
             raise ValueError(f"missing design variable(s): {', '.join(missing)}")
         return np.array([_number(n, x[n]) for n in names])
     if isinstance(x, (str, bytes)) or not hasattr(x, "__len__"):
-        raise TypeError(f"a design is a sequence of {len(names)} numbers or a mapping of "
-                        f"the {len(names)} names, got {type(x).__name__}")
+        raise TypeError(
+            f"a design is a sequence of {len(names)} numbers or a mapping of "
+            f"the {len(names)} names, got {type(x).__name__}"
+        )
     if isinstance(x, np.ndarray) and x.ndim != 1:
         raise ValueError(f"a design has shape ({len(names)},), got {x.shape}")
     if len(x) != len(names):
-        raise ValueError(f"a design has {len(names)} entries, shape ({len(names)},), "
-                         f"got {len(x)}")
+        raise ValueError(f"a design has {len(names)} entries, shape ({len(names)},), got {len(x)}")
     return np.array([_number(n, v) for n, v in zip(names, x)])
 
 
@@ -153,11 +166,14 @@ def as_designs(X: Any, names: tuple = DESIGN_VARIABLES) -> tuple[np.ndarray, boo
         except ValueError:  # ragged nesting
             raise ValueError(f"X must have shape (n, {d}) or ({d},); got rows of different lengths") from None
     if X.dtype.kind not in "iuf" and not (X.dtype.kind == "O" and X.ndim == 1):
-        raise TypeError(f"X must hold real numbers, got dtype {X.dtype}"
-                        + (" (booleans are not designs)" if X.dtype.kind == "b" else ""))
+        raise TypeError(
+            f"X must hold real numbers, got dtype {X.dtype}"
+            + (" (booleans are not designs)" if X.dtype.kind == "b" else "")
+        )
     if X.ndim == 1 and X.shape[0] == d:
-        return as_vector(X, names)[None, :] if X.dtype.kind == "O" else \
-            np.ascontiguousarray(X, dtype=np.float64)[None, :], True
+        return as_vector(X, names)[None, :] if X.dtype.kind == "O" else np.ascontiguousarray(X, dtype=np.float64)[
+            None, :
+        ], True
     if X.ndim != 2 or X.shape[1] != d:
         raise ValueError(f"X must have shape (n, {d}) or ({d},), got {X.shape}")
     return np.ascontiguousarray(X, dtype=np.float64), False

@@ -6,6 +6,7 @@ force arrows, N) so that a picture can be checked by its content.  The artists
 carry gids (``link1 link2 link3 ground pivots joints arm1..3 C1..C3 shaking``)
 for the same purpose.  matplotlib is imported lazily and draws off-screen.
 """
+
 import math
 
 import numpy as np
@@ -25,8 +26,10 @@ _POINTS = ("O1", "O2", "O3", "O4", "C1", "C2", "C3")
 
 def _pyplot():
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     return plt
 
 
@@ -77,20 +80,30 @@ def draw_linkage(ax, x, theta1=0.0, *, colour="C0", names=True, parts=None) -> d
     """
     p = {k: np.asarray(v) for k, v in positions(x, float(theta1)).items()}
     art = {}
-    (art["ground"],) = ax.plot(*np.array([p["O1"], p["O4"]]).T, ls="--", color="0.5", lw=1,
-                               gid="ground", zorder=1)
+    (art["ground"],) = ax.plot(*np.array([p["O1"], p["O4"]]).T, ls="--", color="0.5", lw=1, gid="ground", zorder=1)
     for gid, a, b in _LINKS:
-        (art[gid],) = ax.plot(*np.array([p[a], p[b]]).T, color=colour, lw=5, alpha=0.8,
-                              solid_capstyle="round", gid=gid, zorder=2)
+        (art[gid],) = ax.plot(
+            *np.array([p[a], p[b]]).T, color=colour, lw=5, alpha=0.8, solid_capstyle="round", gid=gid, zorder=2
+        )
     for gid, a, b in _ARMS:
         (art[gid],) = ax.plot(*np.array([p[a], p[b]]).T, ls=":", color="k", lw=1, gid=gid, zorder=3)
-    (art["pivots"],) = ax.plot(*np.array([p["O1"], p["O4"]]).T, "^", ms=12, color="0.3",
-                               ls="none", gid="pivots", zorder=4)
-    (art["joints"],) = ax.plot(*np.array([p["O1"], p["O2"], p["O3"], p["O4"]]).T, "o", ms=6,
-                               mfc="white", mec="k", ls="none", gid="joints", zorder=5)
+    (art["pivots"],) = ax.plot(
+        *np.array([p["O1"], p["O4"]]).T, "^", ms=12, color="0.3", ls="none", gid="pivots", zorder=4
+    )
+    (art["joints"],) = ax.plot(
+        *np.array([p["O1"], p["O2"], p["O3"], p["O4"]]).T,
+        "o",
+        ms=6,
+        mfc="white",
+        mec="k",
+        ls="none",
+        gid="joints",
+        zorder=5,
+    )
     for k in (1, 2, 3):
-        (art[f"C{k}"],) = ax.plot(*p[f"C{k}"], marker="o", ms=8, color="k", mfc="gold",
-                                  ls="none", gid=f"C{k}", zorder=6)
+        (art[f"C{k}"],) = ax.plot(
+            *p[f"C{k}"], marker="o", ms=8, color="k", mfc="gold", ls="none", gid=f"C{k}", zorder=6
+        )
     discs = part_centres(x, theta1, parts)
     for k, (link, centre, radius) in enumerate(discs):
         art[f"part{k}"] = ax.add_patch(plt_circle(centre, radius, gid=f"part{link}-{k}"))
@@ -114,6 +127,7 @@ def linkage_figure(path, x, theta1=0.0, title=None) -> dict:
 
 def plt_circle(centre, radius, gid):
     from matplotlib.patches import Circle
+
     return Circle(tuple(centre), radius, facecolor="0.6", edgecolor="k", alpha=0.6, zorder=4, gid=gid)
 
 
@@ -209,8 +223,15 @@ def animate_revolution(path, x, *, rpm=300.0, frames=72, fps=24, dpi=80, g=G, re
             art[f"C{c}"].set_data([q[f"C{c}"][0]], [q[f"C{c}"][1]])
         return art
 
-    (view,) = animation.write_revolution(path, fig, [animation.Panel(ax, move, th, F)], scale,
-                                         rpm=rpm, fps=fps, dpi=dpi)
+    (view,) = animation.write_revolution(
+        path, fig, [animation.Panel(ax, move, th, F)], scale, rpm=rpm, fps=fps, dpi=dpi
+    )
     plt.close(fig)
-    return {"theta1": th, **{n: p[n] for n in _POINTS}, "F_sh": F, "arrow_scale": scale,
-            "drawn": view["drawn"], "artists": {**art, "shaking": view["arrow"]}}
+    return {
+        "theta1": th,
+        **{n: p[n] for n in _POINTS},
+        "F_sh": F,
+        "arrow_scale": scale,
+        "drawn": view["drawn"],
+        "artists": {**art, "shaking": view["arrow"]},
+    }

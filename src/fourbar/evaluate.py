@@ -9,13 +9,13 @@ turns a whole revolution on the branch (the closed form of
 :func:`fourbar.assembly.full_rotation`) and, if asked, when its transmission angle
 stays within [min_transmission_angle, 180 deg - min_transmission_angle] throughout.
 """
+
 import functools
 import math
 
 import numpy as np
 
-from .assembly import (assembly_failure, inf_unless_full_rotation, transmission_angle_range,
-                       worst_transmission_angle)
+from .assembly import assembly_failure, inf_unless_full_rotation, transmission_angle_range, worst_transmission_angle
 from .design import RESPONSES, InfeasibleDesign, as_designs, as_vector, check_physical
 from .generated import batch, kernels
 from .linkage import get as get_linkage
@@ -50,8 +50,7 @@ def _transmission_limit(min_transmission_angle):
     if min_transmission_angle is None:
         return None
     d = min_transmission_angle
-    if isinstance(d, bool) or not isinstance(d, (int, float, np.integer, np.floating)) \
-            or not 0.0 <= d <= 90.0:
+    if isinstance(d, bool) or not isinstance(d, (int, float, np.integer, np.floating)) or not 0.0 <= d <= 90.0:
         raise ValueError(f"min_transmission_angle must be a number of degrees in [0, 90], got {d!r}")
     return math.radians(d)
 
@@ -61,14 +60,24 @@ def _infeasible_reason(v, limit):
     reason = assembly_failure(v)
     if reason is None and limit is not None and not worst_transmission_angle(v) >= limit:
         lo, hi = (math.degrees(float(a)) for a in transmission_angle_range(v))
-        reason = (f"the transmission angle must stay within [{math.degrees(limit):.6g}, "
-                  f"{180 - math.degrees(limit):.6g}] deg, but over the revolution it ranges "
-                  f"over [{lo:.6g}, {hi:.6g}] deg")
+        reason = (
+            f"the transmission angle must stay within [{math.degrees(limit):.6g}, "
+            f"{180 - math.degrees(limit):.6g}] deg, but over the revolution it ranges "
+            f"over [{lo:.6g}, {hi:.6g}] deg"
+        )
     return reason
 
 
-def responses(x, *, rpm: float | None = None, samples: int = 201, duration: float | None = None,
-              g: float = G, min_transmission_angle=None, linkage=None) -> dict:
+def responses(
+    x,
+    *,
+    rpm: float | None = None,
+    samples: int = 201,
+    duration: float | None = None,
+    g: float = G,
+    min_transmission_angle=None,
+    linkage=None,
+) -> dict:
     """Time series of one design over the time grid.
 
     Parameters
@@ -126,17 +135,32 @@ def responses(x, *, rpm: float | None = None, samples: int = 201, duration: floa
         raise InfeasibleDesign(
             f"the linkage cannot be assembled at t = {t[i]:.6g} s (theta1 = "
             f"{math.degrees(th1[i]):.2f} deg): |O2O4| = {reach:.6g} m is outside "
-            f"[|L2 - L3|, L2 + L3] = [{abs(L2 - L3):.6g}, {L2 + L3:.6g}] m")
-    result = {"t": np.array(t), "theta1": np.array(th1),
-              "theta2": np.unwrap(kin[:, 0]), "theta3": np.unwrap(kin[:, 1]),
-              "omega2": kin[:, 2], "omega3": kin[:, 3],
-              "epsilon2": kin[:, 4], "epsilon3": kin[:, 5]}
+            f"[|L2 - L3|, L2 + L3] = [{abs(L2 - L3):.6g}, {L2 + L3:.6g}] m"
+        )
+    result = {
+        "t": np.array(t),
+        "theta1": np.array(th1),
+        "theta2": np.unwrap(kin[:, 0]),
+        "theta3": np.unwrap(kin[:, 1]),
+        "omega2": kin[:, 2],
+        "omega3": kin[:, 3],
+        "epsilon2": kin[:, 4],
+        "epsilon3": kin[:, 5],
+    }
     result.update({name: out[:, j] for j, name in enumerate(RESPONSES)})
     return result
 
 
-def objectives(X, *, rpm: float | None = None, samples: int = 201, duration: float | None = None,
-               g: float = G, min_transmission_angle=None, linkage=None) -> np.ndarray:
+def objectives(
+    X,
+    *,
+    rpm: float | None = None,
+    samples: int = 201,
+    duration: float | None = None,
+    g: float = G,
+    min_transmission_angle=None,
+    linkage=None,
+) -> np.ndarray:
     """The paper's objective F_j (eq. 51) for a population, in one parallel kernel call.
 
     F_j = sqrt(sum_i f_j(t_i)^2) / (samples - 1), for the 12 :data:`RESPONSES`.

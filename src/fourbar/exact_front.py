@@ -24,6 +24,7 @@ original's, reference point 1.1 in each):
 The true front's hypervolume lies between the two; the interval shrinks as ``points``
 grows (see docs/balancing.md for the measured figures at B1's lengths).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -31,8 +32,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from .design import InfeasibleDesign
-from .mass_distribution import (NoFeasibleMassDistribution, UnassemblableLengths, default_regressor,
-                                solve_mass_distribution)
+from .mass_distribution import (
+    NoFeasibleMassDistribution,
+    UnassemblableLengths,
+    default_regressor,
+    solve_mass_distribution,
+)
 from .quality import REFERENCE, hypervolume
 
 __all__ = ["ExactFront", "exact_front"]
@@ -55,6 +60,7 @@ class ExactFront:
     solves : int
         Epsilon-constraint problems solved (infeasible ones included).
     """
+
     points: np.ndarray
     designs: np.ndarray
     hypervolume: float
@@ -69,8 +75,21 @@ def _axis(low, points, spacing):
     return low + (REFERENCE - low) * np.linspace(0.0, 1.0, points) ** spacing
 
 
-def exact_front(lengths, case_indices, scale, bounds, *, points=21, spacing=3.0, rpm=300.0, samples=201,
-                duration=0.2, g=9.81, regressor=None, time_limit=10.0) -> ExactFront:
+def exact_front(
+    lengths,
+    case_indices,
+    scale,
+    bounds,
+    *,
+    points=21,
+    spacing=3.0,
+    rpm=300.0,
+    samples=201,
+    duration=0.2,
+    g=9.81,
+    regressor=None,
+    time_limit=10.0,
+) -> ExactFront:
     """The exact Pareto front of 3 objectives at ``lengths`` (4,) m (see the module doc).
 
     Parameters
@@ -103,9 +122,17 @@ def exact_front(lengths, case_indices, scale, bounds, *, points=21, spacing=3.0,
         raise UnassemblableLengths(f"no front at these lengths: {e}") from None
 
     def solve(weights, caps=None):
-        return solve_mass_distribution(lengths, case_indices, scale, bounds, weights=weights,
-                                       caps=caps, regressor=lambda *a, **k: Y,
-                                       time_limit=time_limit, **grid)
+        return solve_mass_distribution(
+            lengths,
+            case_indices,
+            scale,
+            bounds,
+            weights=weights,
+            caps=caps,
+            regressor=lambda *a, **k: Y,
+            time_limit=time_limit,
+            **grid,
+        )
 
     low = [solve(np.eye(3)[j]).bound for j in (0, 1)]
     a, b = (_axis(max(lo, 0.0), points, spacing) for lo in low)

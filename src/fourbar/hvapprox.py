@@ -32,6 +32,7 @@ in long double. So the value is moocore's bit for bit (checked on many fronts by
 The first ``n`` directions of a longer set are the set of ``n`` directions (the
 sequence does not depend on its length), so 2^13 directions are a prefix of 2^16.
 """
+
 from __future__ import annotations
 
 import math
@@ -41,7 +42,17 @@ from fractions import Fraction
 import numba
 import numpy as np
 
-__all__ = ["AVAILABLE", "MAX_OBJECTIVES", "MAX_SAMPLES", "samples_count", "directions", "hv_rphi", "smax", "hv_from_smax", "outward"]
+__all__ = [
+    "AVAILABLE",
+    "MAX_OBJECTIVES",
+    "MAX_SAMPLES",
+    "samples_count",
+    "directions",
+    "hv_rphi",
+    "smax",
+    "hv_from_smax",
+    "outward",
+]
 
 #: NumPy's long double is the x87 80-bit format of moocore's C on x86-64 Linux and macOS
 #: (elsewhere :func:`fourbar.quality.hypervolume` calls moocore itself).
@@ -49,12 +60,12 @@ AVAILABLE = np.finfo(np.longdouble).nmant == 63
 #: Largest number of objectives (the powers of :func:`_pow_sum`).
 MAX_OBJECTIVES = 16
 #: Most directions: moocore's ``nsamples`` is a C ``int``.
-MAX_SAMPLES = 2 ** 31 - 1
+MAX_SAMPLES = 2**31 - 1
 
 _LOCK = threading.Lock()
 _CACHE: dict[int, tuple[np.ndarray, np.ndarray]] = {}  # m -> (W (m, n) reciprocals, last u (m-1,))
 # pi to 50 digits (more than the 64-bit significand of a long double needs)
-_PI = Fraction(31415926535897932384626433832795028841971693993751, 10 ** 49)
+_PI = Fraction(31415926535897932384626433832795028841971693993751, 10**49)
 
 
 def _to_longdouble(x: Fraction) -> np.longdouble:
@@ -71,7 +82,7 @@ def _to_longdouble(x: Fraction) -> np.longdouble:
     if twice > scaled.denominator or (twice == scaled.denominator and M & 1):
         M += 1
     hi, lo = M >> 32, M & 0xFFFFFFFF
-    return np.ldexp(np.longdouble(hi) * np.longdouble(2 ** 32) + np.longdouble(lo), e - 63)
+    return np.ldexp(np.longdouble(hi) * np.longdouble(2**32) + np.longdouble(lo), e - 63)
 
 
 def _recip_phi(d: int) -> np.longdouble:
@@ -80,7 +91,7 @@ def _recip_phi(d: int) -> np.longdouble:
     lo, hi = Fraction(0), Fraction(1)
     for _ in range(100):
         mid = (lo + hi) / 2
-        if mid ** (d + 1) + mid ** d < 1:
+        if mid ** (d + 1) + mid**d < 1:
             lo = mid
         else:
             hi = mid
@@ -94,10 +105,10 @@ def _sphere_constant(m: int) -> np.longdouble:
     m = 2h + 1 (Gamma(h + 1/2) = (2h)! sqrt(pi) / (4^h h!))."""
     h = m // 2
     if m % 2 == 0:
-        ratio = _PI ** h / math.factorial(h - 1)
+        ratio = _PI**h / math.factorial(h - 1)
     else:
-        ratio = _PI ** h * 4 ** h * math.factorial(h) / math.factorial(2 * h)
-    return _to_longdouble(2 * ratio / (m * 2 ** m))
+        ratio = _PI**h * 4**h * math.factorial(h) / math.factorial(2 * h)
+    return _to_longdouble(2 * ratio / (m * 2**m))
 
 
 def _rphi_sequence(m: int, n: int, u: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
@@ -260,8 +271,15 @@ def outward(P, ref) -> np.ndarray:
     return D[keep]
 
 
-def smax(D: np.ndarray, lo: int, hi: int, s: np.ndarray | None = None, *, arg: np.ndarray | None = None,
-         only: np.ndarray | None = None) -> np.ndarray:
+def smax(
+    D: np.ndarray,
+    lo: int,
+    hi: int,
+    s: np.ndarray | None = None,
+    *,
+    arg: np.ndarray | None = None,
+    only: np.ndarray | None = None,
+) -> np.ndarray:
     """s(w) = max over the rows p of ``D`` (k, m) (``r - p``, all > 0) of min_j p_j / w_j
     for the directions ``lo .. hi-1`` of :func:`directions`; shape (hi - lo,).
 

@@ -1,4 +1,5 @@
 """Reading user files and writing results atomically (never a half-written file)."""
+
 from __future__ import annotations
 
 import csv
@@ -155,8 +156,11 @@ def _read_json(path, what: str):
 
 def is_result(data) -> bool:
     """Is this JSON object a run's result (it has ``design`` and ``original_design``)?"""
-    return isinstance(data, dict) and isinstance(data.get("design"), dict) \
+    return (
+        isinstance(data, dict)
+        and isinstance(data.get("design"), dict)
         and isinstance(data.get("original_design"), dict)
+    )
 
 
 def _vector(data, path, what="design", names=DESIGN_VARIABLES) -> np.ndarray:
@@ -187,6 +191,7 @@ def read_design_json(path) -> np.ndarray:
 
 class DesignSource(NamedTuple):
     """What :func:`read_design_source` read."""
+
     design: np.ndarray
     rpm: float | None
     label: str
@@ -215,11 +220,14 @@ def read_design_source(path) -> DesignSource:
         except ValueError as e:
             raise UsageError(f"{path}: {e}") from None
         label = f"{data.get('mechanism', 'result')} optimised ({path})"
-        return DesignSource(_result_design(data, path, kind.design_variables), _result_rpm(data, path, kind.rpm),
-                            label, kind.name)
+        return DesignSource(
+            _result_design(data, path, kind.design_variables), _result_rpm(data, path, kind.rpm), label, kind.name
+        )
     if not isinstance(data, dict):
-        raise UsageError(f"{path}: expected a JSON object mapping the 16 design variables "
-                         f"({' '.join(DESIGN_VARIABLES)}) to numbers, or a run's result.json")
+        raise UsageError(
+            f"{path}: expected a JSON object mapping the 16 design variables "
+            f"({' '.join(DESIGN_VARIABLES)}) to numbers, or a run's result.json"
+        )
     kind = of(name_of_design(data, exact=False))
     x = _vector(data, path, names=kind.design_variables)
     if kind.name == "four-bar":
@@ -248,8 +256,12 @@ def read_result_json(path):
     path, data = _read_json(path, "result")
     if not is_result(data):
         raise UsageError(f"{path}: not a fourbar result (no 'design' and 'original_design' objects)")
-    return (_result_design(data, path), _vector(data["original_design"], path, "original_design"),
-            _result_rpm(data, path), str(data.get("mechanism", path)))
+    return (
+        _result_design(data, path),
+        _vector(data["original_design"], path, "original_design"),
+        _result_rpm(data, path),
+        str(data.get("mechanism", path)),
+    )
 
 
 def toml_number(v: float) -> str:
@@ -260,8 +272,9 @@ def toml_number(v: float) -> str:
     return repr(v)
 
 
-def mechanism_toml(design, bounds=None, rpm=None, constraints=None, comment="", names=DESIGN_VARIABLES,
-                   linkage="four-bar") -> str:
+def mechanism_toml(
+    design, bounds=None, rpm=None, constraints=None, comment="", names=DESIGN_VARIABLES, linkage="four-bar"
+) -> str:
     """A mechanism file's text: ``[linkage]`` (not for the four-bar), ``[design]``,
     ``[bounds]``, ``[motion]``, ``[constraints]``.
 

@@ -17,6 +17,7 @@ Every inner solve is one *evaluation*; the budget ``evaluations`` is never excee
 Lengths that cannot be assembled count as an evaluation too and return the value
 :data:`UNASSEMBLABLE_VALUE` with a zero gradient, so the line search backs off.
 """
+
 from __future__ import annotations
 
 import math
@@ -58,6 +59,7 @@ class LengthSearchResult:
     interrupted : bool
         True when Ctrl-C or the callback stopped the search (the best so far is kept).
     """
+
     design: np.ndarray
     value: float
     inner: InnerResult
@@ -105,8 +107,9 @@ class _Search:
 
     def _record(self, L, value):
         best = self.best.value if self.best is not None else math.inf
-        self.history.append({"evaluations": self.count, "start": self.start,
-                             "lengths": L.tolist(), "value": value, "best": best})
+        self.history.append(
+            {"evaluations": self.count, "start": self.start, "lengths": L.tolist(), "value": value, "best": best}
+        )
 
 
 def _starts(lo, hi, original, restarts, rng):
@@ -119,10 +122,25 @@ def _starts(lo, hi, original, restarts, rng):
     return out
 
 
-def search_lengths(case_indices, scale, bounds, *, seed=1, evaluations=600, restarts=8,
-                   original_lengths=None, rpm=300.0, samples=201, duration=0.2, g=9.81,
-                   regressor=None, callback=None, iterations_per_start=60,
-                   time_limit=10.0, min_transmission_angle=None) -> LengthSearchResult:
+def search_lengths(
+    case_indices,
+    scale,
+    bounds,
+    *,
+    seed=1,
+    evaluations=600,
+    restarts=8,
+    original_lengths=None,
+    rpm=300.0,
+    samples=201,
+    duration=0.2,
+    g=9.81,
+    regressor=None,
+    callback=None,
+    iterations_per_start=60,
+    time_limit=10.0,
+    min_transmission_angle=None,
+) -> LengthSearchResult:
     """Minimise the balanced objective over L1..L4 and the mass distribution.
 
     Parameters
@@ -173,9 +191,19 @@ def search_lengths(case_indices, scale, bounds, *, seed=1, evaluations=600, rest
     def solve(L):
         if limit is not None and not worst_transmission_angle(np.concatenate([L, b[4:, 0]])) >= limit:
             raise UnassemblableLengths("the lengths break the transmission-angle rule")
-        return solve_mass_distribution(L, case_indices, scale, b, rpm=rpm, samples=samples,
-                                       duration=duration, g=g, regressor=regressor,
-                                       gradient=True, time_limit=time_limit)
+        return solve_mass_distribution(
+            L,
+            case_indices,
+            scale,
+            b,
+            rpm=rpm,
+            samples=samples,
+            duration=duration,
+            g=g,
+            regressor=regressor,
+            gradient=True,
+            time_limit=time_limit,
+        )
 
     search = _Search(lo, hi, solve, int(evaluations), callback)
     starts = _starts(lo, hi, original_lengths, max(1, int(restarts)), np.random.default_rng(seed))
@@ -189,8 +217,14 @@ def search_lengths(case_indices, scale, bounds, *, seed=1, evaluations=600, rest
                 search(y0)
                 break
             box = [(0.0, 0.0) if f else (0.0, 1.0) for f in fixed]
-            minimize(search, y0, jac=True, method="L-BFGS-B", bounds=box,
-                     options={"maxiter": int(iterations_per_start), "ftol": 1e-12, "gtol": 1e-9})
+            minimize(
+                search,
+                y0,
+                jac=True,
+                method="L-BFGS-B",
+                bounds=box,
+                options={"maxiter": int(iterations_per_start), "ftol": 1e-12, "gtol": 1e-9},
+            )
     except _Budget:
         pass
     except KeyboardInterrupt:
@@ -200,5 +234,14 @@ def search_lengths(case_indices, scale, bounds, *, seed=1, evaluations=600, rest
             raise KeyboardInterrupt
         raise UnassemblableLengths("no lengths tried in the bounds can be assembled over the revolution")
     best = search.best
-    return LengthSearchResult(best.design, best.value, best, search.count, search.history,
-                              run, np.array(search.designs), np.array(search.values), interrupted)
+    return LengthSearchResult(
+        best.design,
+        best.value,
+        best,
+        search.count,
+        search.history,
+        run,
+        np.array(search.designs),
+        np.array(search.values),
+        interrupted,
+    )

@@ -15,6 +15,7 @@ the result files, the study and the reproduction are written once over it
 >>> of("four-bar").benchmark, len(of("four-bar").design_variables)
 ('B1', 16)
 """
+
 from __future__ import annotations
 
 import functools
@@ -64,6 +65,7 @@ class Linkage:
     hooks : SimpleNamespace
         The functions that differ between linkages (see :func:`_four_bar`).
     """
+
     name: str
     design_variables: tuple
     responses: tuple
@@ -127,33 +129,60 @@ def _four_bar() -> Linkage:
 
     def certificate(x, indices, scale, bounds, grid):
         from .certificate import certificate
+
         return certificate(x, indices, scale, bounds, **grid)
 
     def buildability(x, mech):
         from .counterweights import buildability
+
         return buildability(x, mech)
 
     def comparison_figure(path, designs, theta1, title=None):
         from .drawing import comparison_figure
+
         return comparison_figure(path, designs, theta1, title=title)
 
-
     hooks = SimpleNamespace(
-        box=lambda x: benchmark.box(x, **benchmark.BOX_RULES["b1"]), kinematic_facts=kinematic_facts,
-        facts_line=facts_line, certificate=certificate, buildability=buildability,
-        comparison_figure=comparison_figure, responses_figure=_responses_figure("four-bar"), picture_angle=0.0,
+        box=lambda x: benchmark.box(x, **benchmark.BOX_RULES["b1"]),
+        kinematic_facts=kinematic_facts,
+        facts_line=facts_line,
+        certificate=certificate,
+        buildability=buildability,
+        comparison_figure=comparison_figure,
+        responses_figure=_responses_figure("four-bar"),
+        picture_angle=0.0,
         # the certified length search works on the four-bar's own design vector
-        search_bounds=_identity, to_search=_identity, from_search=_identity, search_regressor=None)
-    return Linkage("four-bar", DESIGN_VARIABLES, RESPONSES, benchmark.ORIGINAL, benchmark.RPM, benchmark.BOUNDS,
-                   {1: RESPONSES[:8], 2: RESPONSES[:9], 3: ("F_shx", "F_shy", "M_sh")}, evaluate,
-                   "B1", "b1", UNITS, ("theta2", "theta3"), SERIES_UNITS, hooks)
+        search_bounds=_identity,
+        to_search=_identity,
+        from_search=_identity,
+        search_regressor=None,
+    )
+    return Linkage(
+        "four-bar",
+        DESIGN_VARIABLES,
+        RESPONSES,
+        benchmark.ORIGINAL,
+        benchmark.RPM,
+        benchmark.BOUNDS,
+        {1: RESPONSES[:8], 2: RESPONSES[:9], 3: ("F_shx", "F_shy", "M_sh")},
+        evaluate,
+        "B1",
+        "b1",
+        UNITS,
+        ("theta2", "theta3"),
+        SERIES_UNITS,
+        hooks,
+    )
 
 
 def _responses_figure(name: str):
     """``responses.png`` of a run: :func:`fourbar.plots.responses_figure` with the linkage's panels."""
+
     def draw(path, runs, title=None):
         from .plots import responses_figure
+
         return responses_figure(path, runs, title=title, linkage=name)
+
     return draw
 
 
@@ -163,42 +192,75 @@ def _slider_crank() -> Linkage:
 
     def certificate(x, indices, scale, bounds, grid):
         from .slider_balancing import certificate
+
         return certificate(x, indices, scale, bounds, grid)
 
     def comparison_figure(path, designs, theta1, title=None):
         from .slider_drawing import figure  # the one call of the slider's picture (H2's module)
+
         return figure(path, designs, theta1, title=title)
 
     def search_regressor(*args, **kwargs):
         from .slider_balancing import embedded_regressor
+
         return embedded_regressor(*args, **kwargs)
 
     def embedding(name):
         def call(x):
             from . import slider_balancing
+
             return getattr(slider_balancing, name)(x)
+
         return call
 
     r = sc.RESPONSES
     angles = {n: "rad" for n in ("theta1", "theta2")}
     hooks = SimpleNamespace(
-        box=sc.b2_bounds, kinematic_facts=slider_assembly.kinematic_facts, facts_line=slider_assembly.facts_line,
-        certificate=certificate, buildability=lambda x, mech: None,  # counterweights: the four-bar's
-        comparison_figure=comparison_figure, responses_figure=_responses_figure("slider-crank"),
+        box=sc.b2_bounds,
+        kinematic_facts=slider_assembly.kinematic_facts,
+        facts_line=slider_assembly.facts_line,
+        certificate=certificate,
+        buildability=lambda x, mech: None,  # counterweights: the four-bar's
+        comparison_figure=comparison_figure,
+        responses_figure=_responses_figure("slider-crank"),
         picture_angle=1.0471975511965976,  # mechanism.png at 60 deg: at 0 the links lie on the guide
         # the length search sees a slider-crank design embedded in the four-bar's 16 slots
-        search_bounds=embedding("embed_bounds"), to_search=embedding("embed"), from_search=embedding("unembed"),
-        search_regressor=search_regressor)
-    return Linkage("slider-crank", sc.DESIGN_VARIABLES, r, sc.ORIGINAL, sc.RPM, sc.BOUNDS,
-                   {1: r[:7], 2: r[:8], 3: r[8:]}, sc, "B2", "b2", sc.UNITS, ("theta2", "xB"),
-                   {"t": "s", **angles, "xB": "m", "omega2": "rad/s", "vB": "m/s", "epsilon2": "rad/s^2",
-                    "aB": "m/s^2", **{n: sc.UNITS[n] for n in r}}, hooks)
+        search_bounds=embedding("embed_bounds"),
+        to_search=embedding("embed"),
+        from_search=embedding("unembed"),
+        search_regressor=search_regressor,
+    )
+    return Linkage(
+        "slider-crank",
+        sc.DESIGN_VARIABLES,
+        r,
+        sc.ORIGINAL,
+        sc.RPM,
+        sc.BOUNDS,
+        {1: r[:7], 2: r[:8], 3: r[8:]},
+        sc,
+        "B2",
+        "b2",
+        sc.UNITS,
+        ("theta2", "xB"),
+        {
+            "t": "s",
+            **angles,
+            "xB": "m",
+            "omega2": "rad/s",
+            "vB": "m/s",
+            "epsilon2": "rad/s^2",
+            "aB": "m/s^2",
+            **{n: sc.UNITS[n] for n in r},
+        },
+        hooks,
+    )
 
 
 _BUILDERS = {"four-bar": _four_bar, "slider-crank": _slider_crank}
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _built(name: str) -> Linkage:
     return _BUILDERS[name]()
 
@@ -250,4 +312,3 @@ def name_of_design(names, exact: bool = True) -> str | None:
         if set(names) == set(of(name).design_variables):
             return name
     return None if exact else max(LINKAGE_NAMES, key=lambda n: (shared[n], n == "four-bar"))
-

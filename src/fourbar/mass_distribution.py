@@ -34,6 +34,7 @@ Problems are built once per (number of objectives, bounds, mode) with cvxpy
 Parameters (DPP) and reused: only Y changes between solves. Not thread-safe (one
 cached problem per process is shared); processes are fine.
 """
+
 from __future__ import annotations
 
 import functools
@@ -47,9 +48,16 @@ from .design import DESIGN_VARIABLES, InfeasibleDesign
 from .evaluate import G
 from .regressor import inertial_parameters
 
-__all__ = ["BalancingError", "UnassemblableLengths", "NoFeasibleMassDistribution",
-           "SolverFailure", "MassBox", "InnerResult", "solve_mass_distribution",
-           "design_from_parameters"]
+__all__ = [
+    "BalancingError",
+    "UnassemblableLengths",
+    "NoFeasibleMassDistribution",
+    "SolverFailure",
+    "MassBox",
+    "InnerResult",
+    "solve_mass_distribution",
+    "design_from_parameters",
+]
 
 #: A gap below this (normalised objective units, 1e-6 = 1e-4 percentage points) counts as closed.
 GAP_TOL = 1e-6
@@ -90,6 +98,7 @@ class MassBox:
 
     ``m_lo, m_hi`` kg; ``J_lo, J_hi`` kg m^2 (centroidal); ``d_max`` m.
     """
+
     m_lo: tuple
     m_hi: tuple
     J_lo: tuple
@@ -97,7 +106,7 @@ class MassBox:
     d_max: tuple
 
     @classmethod
-    def from_bounds(cls, bounds) -> "MassBox":
+    def from_bounds(cls, bounds) -> MassBox:
         """From a (16, 2) box of [low, high]; refuse what the convex problem cannot represent."""
         b = np.asarray(bounds, dtype=np.float64)
         if b.shape != (16, 2) or not np.all(np.isfinite(b)):
@@ -109,19 +118,19 @@ class MassBox:
             if lo > -math.pi + 1e-9 or hi < math.pi - 1e-9:
                 raise BalancingError(
                     f"alpha{p} bounds [{lo:g}, {hi:g}] restrict the angle: the convex balancing "
-                    "problem needs alpha over the full circle [-pi, pi]")
+                    "problem needs alpha over the full circle [-pi, pi]"
+                )
         for p, (lo, _) in enumerate(rows["d"], 1):
             if lo > 0:
-                raise BalancingError(f"d{p} bounds start at {lo:g} m > 0: the convex balancing "
-                                     "problem needs d_min = 0")
+                raise BalancingError(f"d{p} bounds start at {lo:g} m > 0: the convex balancing problem needs d_min = 0")
         for key in ("m", "J", "d"):
             for p, (lo, hi) in enumerate(rows[key], 1):
                 if lo > hi:
                     raise NoFeasibleMassDistribution(f"{key}{p} bounds are empty: [{lo:g}, {hi:g}]")
                 if key != "d" and not lo > 0:
                     raise NoFeasibleMassDistribution(
-                        f"{key}{p} bounds [{lo:g}, {hi:g}] admit non-physical values: the low "
-                        "bound must be positive")
+                        f"{key}{p} bounds [{lo:g}, {hi:g}] admit non-physical values: the low bound must be positive"
+                    )
         m, J, d = rows["m"], rows["J"], rows["d"]
         return cls(tuple(m[:, 0]), tuple(m[:, 1]), tuple(J[:, 0]), tuple(J[:, 1]), tuple(d[:, 1]))
 
@@ -142,8 +151,7 @@ def design_from_parameters(lengths, phi, bounds=None) -> np.ndarray:
     """
     m, u, v, inertia = np.asarray(phi, dtype=np.float64).reshape(3, 4).T
     d = np.hypot(u, v) / m
-    x = np.concatenate([np.asarray(lengths, dtype=np.float64), np.arctan2(v, u), m,
-                        inertia - m * d * d, d])
+    x = np.concatenate([np.asarray(lengths, dtype=np.float64), np.arctan2(v, u), m, inertia - m * d * d, d])
     if bounds is not None:
         b = np.asarray(bounds, dtype=np.float64)
         x[4:] = np.clip(x[4:], b[4:, 0], b[4:, 1])
@@ -182,6 +190,7 @@ class InnerResult:
     solves : int
         Conic solves used.
     """
+
     design: np.ndarray
     values: np.ndarray
     value: float
@@ -233,11 +242,14 @@ class _Conic:
         for p in range(3):
             m, u, v, inertia = (S[4 * p + i] * z[4 * p + i] for i in range(4))
             uv = cp.hstack([u, v])
-            out += [m >= b.m_lo[p], m <= b.m_hi[p], cp.SOC(b.d_max[p] * m, uv),
-                    cp.quad_over_lin(uv, m) <= inertia - b.J_lo[p],
-                    inertia <= b.J_hi[p] + b.d_max[p] ** 2 * m,
-                    self.lin[p, 0] * u + self.lin[p, 1] * v + self.lin[p, 2] * m
-                    >= inertia - b.J_hi[p]]
+            out += [
+                m >= b.m_lo[p],
+                m <= b.m_hi[p],
+                cp.SOC(b.d_max[p] * m, uv),
+                cp.quad_over_lin(uv, m) <= inertia - b.J_lo[p],
+                inertia <= b.J_hi[p] + b.d_max[p] ** 2 * m,
+                self.lin[p, 0] * u + self.lin[p, 1] * v + self.lin[p, 2] * m >= inertia - b.J_hi[p],
+            ]
         return out
 
     def release(self, links=(0, 1, 2)):
@@ -268,20 +280,19 @@ class _Conic:
                     warnings.simplefilter("ignore", UserWarning)
                     # warm_start=False: a fresh Clarabel each time (cvxpy would otherwise reuse
                     # the previous solver and its settings), so a result depends on its data only
-                    self.problem.solve(solver=cp.CLARABEL, warm_start=False, time_limit=float(time_limit),
-                                       **tolerances)
+                    self.problem.solve(solver=cp.CLARABEL, warm_start=False, time_limit=float(time_limit), **tolerances)
             except cp.SolverError as e:
                 failure = f"the conic solver (Clarabel) failed: {str(e).splitlines()[0]}"
                 continue
             status = self.problem.status
             if status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
                 raise NoFeasibleMassDistribution(
-                    "no mass distribution inside the bounds meets the constraints at these lengths")
+                    "no mass distribution inside the bounds meets the constraints at these lengths"
+                )
             if status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
                 duals = np.array([float(np.ravel(c.dual_value[0])[0]) for c in self.cones])
                 return self.S * self.z.value, float(self.problem.value), duals
-            failure = (f"the conic solver (Clarabel) stopped with status {status!r} "
-                       f"(time limit {time_limit:g} s)")
+            failure = f"the conic solver (Clarabel) stopped with status {status!r} (time limit {time_limit:g} s)"
             if status == cp.USER_LIMIT:
                 break
         raise SolverFailure(failure)
@@ -295,6 +306,7 @@ def _conic(k, box: MassBox, weighted: bool, capped: bool) -> _Conic:
 def default_regressor():
     """:func:`fourbar.regressor` (the generated kernels of Y and dY/dL)."""
     from .regressor import regressor
+
     return regressor
 
 
@@ -328,7 +340,7 @@ def _j_excess(phi, box):
 
 def _lower_inertia(phi, box, p):
     """Lower I_p until J_p = J_max,p, keeping m, d, alpha: a point that satisfies J_max."""
-    m, u, v = phi[4 * p: 4 * p + 3]
+    m, u, v = phi[4 * p : 4 * p + 3]
     phi[4 * p + 3] = box.J_hi[p] + (u * u + v * v) / m
 
 
@@ -337,10 +349,10 @@ def _raise_distance(phi, box, p):
 
     Reachable with d <= d_max because the relaxation keeps the cut I <= J_max + d_max^2 m.
     """
-    m, u, v, inertia = phi[4 * p: 4 * p + 4]
+    m, u, v, inertia = phi[4 * p : 4 * p + 4]
     d = math.sqrt(max(inertia - box.J_hi[p], 0.0) / m)
     angle = math.atan2(v, u) if u or v else 0.0
-    phi[4 * p + 1: 4 * p + 3] = m * d * math.cos(angle), m * d * math.sin(angle)
+    phi[4 * p + 1 : 4 * p + 3] = m * d * math.cos(angle), m * d * math.sin(angle)
 
 
 def _violated(phi, box, links=(0, 1, 2)):
@@ -403,27 +415,42 @@ def _enforce_jmax(conic, phi, value, duals, time_limit, score):
 
 def _scorer(A, S, weights, caps):
     """The scalar objective of phi (12,) from the normalised regressors A (k, samples, 12)."""
+
     def score(phi):
         values = np.linalg.norm(A @ (phi / S), axis=1)
         if caps is not None and np.any(values > np.asarray(caps) + 1e-9):
             return math.inf
         return float(values.max() if weights is None else np.asarray(weights) @ values)
+
     return score
 
 
 def _gradient(Y, dY, idx, S, sc, delta, z, duals):
     """Envelope theorem: d(value)/dL_k = sum_j lambda_j d||A_j(L) z*|| / dL_k, shape (4,)."""
-    A = Y[idx] @ (S * z) / (delta * sc[:, None])            # (k, samples)
-    dA = dY[:, idx] @ (S * z) / (delta * sc[None, :, None])        # (4, k, samples)
+    A = Y[idx] @ (S * z) / (delta * sc[:, None])  # (k, samples)
+    dA = dY[:, idx] @ (S * z) / (delta * sc[None, :, None])  # (4, k, samples)
     norms = np.linalg.norm(A, axis=1)
     safe = np.where(norms > 0, norms, 1.0)
-    dnorm = np.einsum("js,kjs->kj", A, dA) / safe                   # (4, k)
+    dnorm = np.einsum("js,kjs->kj", A, dA) / safe  # (4, k)
     return dnorm @ duals
 
 
-def solve_mass_distribution(lengths, case_indices, scale, bounds, *, weights=None, caps=None,
-                            rpm=300.0, samples=201, duration=0.2, g=G, regressor=None,
-                            gradient=False, time_limit=10.0) -> InnerResult:
+def solve_mass_distribution(
+    lengths,
+    case_indices,
+    scale,
+    bounds,
+    *,
+    weights=None,
+    caps=None,
+    rpm=300.0,
+    samples=201,
+    duration=0.2,
+    g=G,
+    regressor=None,
+    gradient=False,
+    time_limit=10.0,
+) -> InnerResult:
     """The globally optimal mass distribution at fixed lengths (see the module doc).
 
     Parameters
@@ -473,8 +500,7 @@ def solve_mass_distribution(lengths, case_indices, scale, bounds, *, weights=Non
         conic.caps.value = np.minimum(np.asarray(caps, dtype=np.float64), 1e6)
     conic.release()  # a CCP stopped by an error or Ctrl-C may have left tangent rows
     relaxed, bound, duals = conic.solve(time_limit)
-    phi, _, duals, iterations = _enforce_jmax(conic, relaxed, bound, duals, time_limit,
-                                              _scorer(A, S, weights, caps))
+    phi, _, duals, iterations = _enforce_jmax(conic, relaxed, bound, duals, time_limit, _scorer(A, S, weights, caps))
     design = design_from_parameters(lengths, phi, bounds)
     # The returned design's own objectives (after clipping), from the regressor: equal to
     # fourbar.objectives(design) to round-off for the symbolic or numerical regressor.
@@ -482,5 +508,17 @@ def solve_mass_distribution(lengths, case_indices, scale, bounds, *, weights=Non
     value = float(values.max() if weights is None else np.asarray(weights) @ values)
     gap = value - bound
     grad = _gradient(Y, dY, idx, S, sc, delta, phi / S, duals) if gradient else None
-    return InnerResult(design, values, value, bound, gap, "optimal" if gap <= GAP_TOL else "gap_open",
-                       duals, grad, phi, relaxed, iterations, 1 + iterations)
+    return InnerResult(
+        design,
+        values,
+        value,
+        bound,
+        gap,
+        "optimal" if gap <= GAP_TOL else "gap_open",
+        duals,
+        grad,
+        phi,
+        relaxed,
+        iterations,
+        1 + iterations,
+    )

@@ -12,6 +12,7 @@ RMS_j / 14.1, so ``F_shx = 2.62 N`` stands for a shaking force of about 37 N RMS
 >>> column("F_shx"), column("M_sh", "peak")
 ('F_shx [N]', 'M_sh peak [N m]')
 """
+
 import numpy as np
 
 from .design import RESPONSES, UNITS
@@ -19,13 +20,23 @@ from .design import RESPONSES, UNITS
 __all__ = ["F_J_MEANING", "SERIES_UNITS", "response_measures", "column", "series_header"]
 
 #: Units of every time series of :func:`fourbar.responses`.
-SERIES_UNITS = {"t": "s", "theta1": "rad", "theta2": "rad", "theta3": "rad", "omega2": "rad/s",
-                "omega3": "rad/s", "epsilon2": "rad/s^2", "epsilon3": "rad/s^2",
-                **{n: UNITS[n] for n in RESPONSES}}
+SERIES_UNITS = {
+    "t": "s",
+    "theta1": "rad",
+    "theta2": "rad",
+    "theta3": "rad",
+    "omega2": "rad/s",
+    "omega3": "rad/s",
+    "epsilon2": "rad/s^2",
+    "epsilon3": "rad/s^2",
+    **{n: UNITS[n] for n in RESPONSES},
+}
 
 #: One line saying what F_j is, for outputs that show it.
-F_J_MEANING = ("F_j = sqrt(sum of f_j(t_i)^2 over the samples) / (samples - 1), the paper's "
-               "eq. 51; about RMS / 14.1 on 201 samples")
+F_J_MEANING = (
+    "F_j = sqrt(sum of f_j(t_i)^2 over the samples) / (samples - 1), the paper's "
+    "eq. 51; about RMS / 14.1 on 201 samples"
+)
 
 
 def response_measures(series: dict, names=RESPONSES, units=UNITS) -> dict:
@@ -56,8 +67,12 @@ def response_measures(series: dict, names=RESPONSES, units=UNITS) -> dict:
         f = np.asarray(series[n], dtype=np.float64)
         f2 = f * f
         rms = np.sqrt(np.sum((f2[1:] + f2[:-1]) * np.diff(t)) / (2.0 * T))
-        out[n] = {"F_j": float(np.sqrt(np.sum(f2)) / (f.size - 1)), "peak": float(np.max(np.abs(f))),
-                  "rms": float(rms), "unit": units[n]}
+        out[n] = {
+            "F_j": float(np.sqrt(np.sum(f2)) / (f.size - 1)),
+            "peak": float(np.max(np.abs(f))),
+            "rms": float(rms),
+            "unit": units[n],
+        }
     return out
 
 

@@ -22,6 +22,7 @@ unlisted bounds follow the "b2" rules, the default speed is 1500 rpm, and it has
 
 Bounds alone may also come from a TOML file with only a ``[bounds]`` table.
 """
+
 import dataclasses
 import math
 from dataclasses import dataclass
@@ -38,8 +39,14 @@ from .linkage import LINKAGE_NAMES, Linkage, of
 #: The tables of a mechanism file and the keys each holds (None: checked by its reader:
 #: the design variables by :func:`fourbar.design.as_vector` and :func:`_bounds_table`,
 #: ``[counterweights]`` by :mod:`fourbar.counterweights`).
-TABLES = {"design": None, "bounds": None, "motion": ("rpm",),
-          "constraints": ("min_transmission_angle",), "counterweights": None, "linkage": ("type",)}
+TABLES = {
+    "design": None,
+    "bounds": None,
+    "motion": ("rpm",),
+    "constraints": ("min_transmission_angle",),
+    "counterweights": None,
+    "linkage": ("type",),
+}
 #: The tables only a four-bar's file may have.
 FOUR_BAR_TABLES = ("constraints", "counterweights")
 
@@ -62,6 +69,7 @@ class Mechanism:
     optimisers' rule: the least transmission angle in degrees (None: no rule; the
     four-bar's only), and the linkage's name (d = 16 for the four-bar, 12 for the
     slider-crank: ``spec.design_variables``)."""
+
     name: str
     original: np.ndarray
     bounds: np.ndarray
@@ -109,10 +117,12 @@ def _bounds_table(table, base: np.ndarray, where: str, names=benchmark.DESIGN_VA
     out = base.copy()
     for name, pair in table.items():
         if name not in names:
-            raise UsageError(f"{where}: [bounds] names an unknown variable {name!r}"
-                             f"{closest_hint(name, names)}")
-        if not (isinstance(pair, list) and len(pair) == 2
-                and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in pair)):
+            raise UsageError(f"{where}: [bounds] names an unknown variable {name!r}{closest_hint(name, names)}")
+        if not (
+            isinstance(pair, list)
+            and len(pair) == 2
+            and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in pair)
+        ):
             raise UsageError(f"{where}: bounds of {name} must be [low, high] numbers, got {pair!r}")
         lo, hi = float(pair[0]), float(pair[1])
         if not (math.isfinite(lo) and math.isfinite(hi)):
@@ -131,14 +141,18 @@ def load_bounds(spec, linkage="four-bar") -> tuple[np.ndarray, str]:
         return kind.bounds[spec].copy(), spec
     for other in LINKAGE_NAMES if kind.name != "four-bar" else ():  # (the four-bar's message as before)
         if spec in of(other).bounds:
-            raise UsageError(f"bounds {spec} are the {other}'s; the {kind.name}'s are "
-                             f"{' / '.join(kind.bounds)} or a file with a [bounds] table")
+            raise UsageError(
+                f"bounds {spec} are the {other}'s; the {kind.name}'s are "
+                f"{' / '.join(kind.bounds)} or a file with a [bounds] table"
+            )
     data = read_toml(spec)
     check_tables(data, str(spec))
     if "bounds" not in data:
         raise UsageError(f"{spec}: no [bounds] table (or use {' / '.join(kind.bounds)})")
-    return (_bounds_table(data["bounds"], kind.bounds[kind.default_bounds], str(spec), kind.design_variables),
-            str(spec))
+    return (
+        _bounds_table(data["bounds"], kind.bounds[kind.default_bounds], str(spec), kind.design_variables),
+        str(spec),
+    )
 
 
 def linkage_of_file(path) -> str:
@@ -150,8 +164,9 @@ def _linkage_type(data: dict, where: str) -> str:
     table = data.get("linkage", {})
     kind = table.get("type", "four-bar") if isinstance(table, dict) else None
     if kind not in LINKAGE_NAMES:
-        raise UsageError(f"{where}: [linkage] type must be " + " or ".join(f'"{n}"' for n in LINKAGE_NAMES)
-                         + f", got {kind!r}")
+        raise UsageError(
+            f"{where}: [linkage] type must be " + " or ".join(f'"{n}"' for n in LINKAGE_NAMES) + f", got {kind!r}"
+        )
     return kind
 
 
@@ -184,8 +199,15 @@ def load_mechanism(path) -> Mechanism:
     # Unlisted bounds follow the "b1" ("b2") rules around this design (a non-physical
     # design is rejected by validate() before its odd box could matter).
     bounds = _bounds_table(data.get("bounds", {}), kind.box(x), where, kind.design_variables)
-    mech = Mechanism(Path(path).stem, x, bounds, where if "bounds" in data else f"{kind.default_bounds} (scaled)",
-                     float(rpm), limit, kind.name)
+    mech = Mechanism(
+        Path(path).stem,
+        x,
+        bounds,
+        where if "bounds" in data else f"{kind.default_bounds} (scaled)",
+        float(rpm),
+        limit,
+        kind.name,
+    )
     validate(mech, inside=False)
     return mech
 
@@ -214,8 +236,10 @@ def validate(mech: Mechanism, inside: bool = True) -> None:
     for k, name in enumerate(kind.design_variables):
         if not lo[k] <= mech.original[k] <= hi[k]:
             unit = " (angles are in radians)" if name.startswith("alpha") else ""
-            raise UsageError(f"{mech.name}: original {name} = {mech.original[k]:g} is outside "
-                             f"its bounds [{lo[k]:g}, {hi[k]:g}]{unit}")
+            raise UsageError(
+                f"{mech.name}: original {name} = {mech.original[k]:g} is outside "
+                f"its bounds [{lo[k]:g}, {hi[k]:g}]{unit}"
+            )
 
 
 def builtin(bounds=None, linkage="four-bar") -> Mechanism:

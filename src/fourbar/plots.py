@@ -1,5 +1,6 @@
 """Figures: responses over a revolution (like the paper's Figs. 4-12) and convergence
 (like Figs. 13-15).  matplotlib is imported lazily and drawn off-screen."""
+
 import numpy as np
 
 from .io import atomic_savefig
@@ -23,8 +24,10 @@ PANELS = {
 
 def _pyplot():
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     return plt
 
 
@@ -69,8 +72,14 @@ def responses_figure(path, runs, title=None, linkage=None) -> dict:
         for k, name in enumerate(names):
             for r, (label, s) in enumerate(runs):
                 style = "--" if (len(runs) > 1 and r == 0) else "-"
-                (line,) = ax.plot(np.degrees(s["theta1"]), s[name], style, color=colours[k % len(colours)],
-                                  lw=1.2, label=f"{name} ({label})" if len(runs) > 1 else name)
+                (line,) = ax.plot(
+                    np.degrees(s["theta1"]),
+                    s[name],
+                    style,
+                    color=colours[k % len(colours)],
+                    lw=1.2,
+                    label=f"{name} ({label})" if len(runs) > 1 else name,
+                )
                 drawn[name, label] = (np.array(line.get_xdata()), np.array(line.get_ydata()))
         ax.set_title(heading)
         ax.set_ylabel(unit)
@@ -130,7 +139,7 @@ def box_plots_figure(path, panels, labels, title=None, columns=4):
         ax.set_title(heading, fontsize=9)
         ax.tick_params(axis="x", labelsize=8, rotation=30)
         ax.grid(alpha=0.3, axis="y")
-    _finish(plt, fig, path, title, list(axes.flat)[len(panels):])
+    _finish(plt, fig, path, title, list(axes.flat)[len(panels) :])
 
 
 def bands_figure(path, x, panels, xlabel, title=None):

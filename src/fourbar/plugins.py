@@ -11,6 +11,7 @@ and what the plugin itself imports).
 The command line reads ``--plugin`` before it builds its parser
 (:func:`plugins_in_argv`), because the ``--algorithm`` choices come from the registry.
 """
+
 from __future__ import annotations
 
 import importlib

@@ -3,6 +3,7 @@
 Silent when asked (``quiet``) or when stderr is not a terminal, so logs and pipes
 stay clean.
 """
+
 from __future__ import annotations
 
 import sys
@@ -13,11 +14,13 @@ __all__ = ["ProgressBar"]
 class ProgressBar:
     """tqdm bar of ``total`` steps (``None``: set later with :meth:`set_total`)."""
 
-    def __init__(self, desc: str, unit: str, total: int | None = None, initial: int = 0, quiet: bool = False,
-                 leave: bool = True):
+    def __init__(
+        self, desc: str, unit: str, total: int | None = None, initial: int = 0, quiet: bool = False, leave: bool = True
+    ):
         self.bar = None
         if not quiet and sys.stderr.isatty():
             from tqdm import tqdm
+
             self.bar = tqdm(total=total, initial=initial, desc=desc, unit=unit, leave=leave, dynamic_ncols=True)
 
     @property

@@ -22,6 +22,7 @@ With a transmission-angle rule (``case_problem.min_transmission_angle``, degrees
 there is always a constraint: ``G = max(assembly, rule)``, the rule's part being
 ``radians(limit) - worst transmission angle`` in rad (1 where the crank cannot turn).
 """
+
 from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
@@ -65,9 +66,9 @@ def can_be_infeasible(bounds: np.ndarray) -> bool:
     if np.any(lo[_POSITIVE] <= 0) or np.any(lo[_D] < 0):
         return True
     (l1, h1), (l2, h2), (l3, h3), (l4, h4) = ((lo[k], hi[k]) for k in _L)
-    longest = h1 + h4 - (l2 + l3)                                     # max of L1 + L4 - L2 - L3
+    longest = h1 + h4 - (l2 + l3)  # max of L1 + L4 - L2 - L3
     gap = 0.0 if (l4 <= h1 and l1 <= h4) else max(l4 - h1, l1 - h4)  # min of |L4 - L1|
-    spread = max(abs(h2 - l3), abs(h3 - l2))                          # max of |L2 - L3|
+    spread = max(abs(h2 - l3), abs(h3 - l2))  # max of |L2 - L3|
     return not (longest < 0 and spread < gap)
 
 
@@ -90,10 +91,16 @@ class PymooCaseProblem(Problem):
         self.case_problem = case_problem
         # the constraint is the four-bar's assembly; another linkage's infeasible designs get PENALTY alone
         self.constrained = case_problem.mechanism.linkage == "four-bar" and (
-            can_be_infeasible(case_problem.bounds) or case_problem.min_transmission_angle is not None)
-        super().__init__(n_var=case_problem.d, n_obj=case_problem.n_obj,
-                         n_ieq_constr=1 if self.constrained else 0,
-                         xl=case_problem.lower.copy(), xu=case_problem.upper.copy(), vtype=float)
+            can_be_infeasible(case_problem.bounds) or case_problem.min_transmission_angle is not None
+        )
+        super().__init__(
+            n_var=case_problem.d,
+            n_obj=case_problem.n_obj,
+            n_ieq_constr=1 if self.constrained else 0,
+            xl=case_problem.lower.copy(),
+            xu=case_problem.upper.copy(),
+            vtype=float,
+        )
 
     def _evaluate(self, X: np.ndarray, out: dict[str, Any], *args: Any, **kwargs: Any) -> None:
         X = np.ascontiguousarray(X, dtype=np.float64)

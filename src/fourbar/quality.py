@@ -26,21 +26,30 @@ Computation, by moocore (Lopez-Ibanez et al.):
   visits only the points that can matter for each direction, 4-9x less CPU;
   moocore itself above 16 objectives or where NumPy's long double is not x87's.
 """
+
 from __future__ import annotations
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-__all__ = ["REFERENCE", "EXACT_MAX_OBJECTIVES", "APPROX_SAMPLES", "hypervolume", "hypervolume_method",
-           "IncrementalHypervolume",
-           "worst_ratios", "balanced_ratio", "balanced_reduction_percent"]
+__all__ = [
+    "REFERENCE",
+    "EXACT_MAX_OBJECTIVES",
+    "APPROX_SAMPLES",
+    "hypervolume",
+    "hypervolume_method",
+    "IncrementalHypervolume",
+    "worst_ratios",
+    "balanced_ratio",
+    "balanced_reduction_percent",
+]
 
 #: Reference point in every normalised objective.
 REFERENCE = 1.1
 #: Largest number of objectives computed exactly.
 EXACT_MAX_OBJECTIVES = 4
 #: Directions of moocore.hv_approx above that.
-APPROX_SAMPLES = 2 ** 16
+APPROX_SAMPLES = 2**16
 
 
 def hypervolume_method(n_obj: int) -> str:
@@ -50,8 +59,13 @@ def hypervolume_method(n_obj: int) -> str:
     return f"approximate (moocore.hv_approx, Rphi-FWE+, {APPROX_SAMPLES} directions)"
 
 
-def hypervolume(F: ArrayLike, ref: float | ArrayLike = REFERENCE, *,
-                original: ArrayLike | None = None, samples: int = APPROX_SAMPLES) -> float:
+def hypervolume(
+    F: ArrayLike,
+    ref: float | ArrayLike = REFERENCE,
+    *,
+    original: ArrayLike | None = None,
+    samples: int = APPROX_SAMPLES,
+) -> float:
     """Hypervolume of objective vectors ``F`` (k, m) against ``ref``, in normalised objectives.
 
     Parameters
@@ -100,8 +114,7 @@ def hypervolume(F: ArrayLike, ref: float | ArrayLike = REFERENCE, *,
     return hvapprox.hv_rphi(P, r, int(samples))
 
 
-def _inside(F: ArrayLike, ref: float | ArrayLike,
-            original: ArrayLike | None) -> tuple[np.ndarray, np.ndarray]:
+def _inside(F: ArrayLike, ref: float | ArrayLike, original: ArrayLike | None) -> tuple[np.ndarray, np.ndarray]:
     """The rows of ``F`` inside the reference box, normalised, (k', m), and the reference (m,);
     the checks of :func:`hypervolume`."""
     F = np.asarray(F, dtype=np.float64)
@@ -113,8 +126,10 @@ def _inside(F: ArrayLike, ref: float | ArrayLike,
     if original is not None:
         scale = np.asarray(original, dtype=np.float64)
         if scale.shape != (m,) or not np.all(np.isfinite(scale) & (scale > 0)):
-            raise ValueError(f"original must be {m} finite positive values (the original design's "
-                             f"objectives), got {np.asarray(original).tolist()!r}")
+            raise ValueError(
+                f"original must be {m} finite positive values (the original design's "
+                f"objectives), got {np.asarray(original).tolist()!r}"
+            )
         F = F / scale
     r = np.broadcast_to(np.asarray(ref, dtype=np.float64), (m,))
     inside = np.all(np.isfinite(F), axis=1) & np.all(F < r, axis=1)

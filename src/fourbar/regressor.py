@@ -20,6 +20,7 @@ and its exact length derivatives dY/dL_k.
 >>> bool(np.allclose(Y[0] @ fourbar.inertial_parameters(x), r["X_O1"], rtol=1e-12, atol=1e-12))
 True
 """
+
 import math
 
 import numpy as np
@@ -32,8 +33,10 @@ from .generated import regressor as kernels
 INERTIAL_PARAMETERS = kernels.INERTIAL_PARAMETERS
 
 _LENGTHS = ("L1", "L2", "L3", "L4")
-_COLUMNS = {n: DESIGN_VARIABLES.index(n) for n in
-            ("alpha1", "alpha2", "alpha3", "m1", "m2", "m3", "J1", "J2", "J3", "d1", "d2", "d3")}
+_COLUMNS = {
+    n: DESIGN_VARIABLES.index(n)
+    for n in ("alpha1", "alpha2", "alpha3", "m1", "m2", "m3", "J1", "J2", "J3", "d1", "d2", "d3")
+}
 
 
 def inertial_parameters(x) -> np.ndarray:
@@ -80,11 +83,13 @@ def _not_assembled(L, t, th1, c1, s1, i) -> InfeasibleDesign:
     return InfeasibleDesign(
         f"the linkage cannot be assembled at t = {t[i]:.6g} s (theta1 = "
         f"{math.degrees(th1[i]):.2f} deg): |O2O4| = {reach:.6g} m is outside "
-        f"[|L2 - L3|, L2 + L3] = [{abs(L2 - L3):.6g}, {L2 + L3:.6g}] m")
+        f"[|L2 - L3|, L2 + L3] = [{abs(L2 - L3):.6g}, {L2 + L3:.6g}] m"
+    )
 
 
-def regressor(lengths, *, rpm: float = 300.0, samples: int = 201, duration: float = 0.2,
-              g: float = G, derivatives: bool = False):
+def regressor(
+    lengths, *, rpm: float = 300.0, samples: int = 201, duration: float = 0.2, g: float = G, derivatives: bool = False
+):
     """The regressor Y(t_i; L) over the time grid, and optionally dY/dL_k.
 
     Parameters

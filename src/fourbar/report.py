@@ -15,6 +15,7 @@ First the data, then the text: :func:`analyse` turns the result dicts into recor
 records; :func:`write_report` draws the figures and writes the files. A metric has
 one name, the same in ``report.md``, ``summary.csv`` and ``tests.csv``.
 """
+
 from __future__ import annotations
 
 import csv
@@ -27,8 +28,7 @@ import numpy as np
 from .cases import CASES
 from .io import atomic_write_text
 from .optim import label
-from .statistics import (Comparison, compare, holm_family, pointwise_quartiles, quartiles, runs_needed,
-                         smallest_p)
+from .statistics import Comparison, compare, holm_family, pointwise_quartiles, quartiles, runs_needed, smallest_p
 
 ALPHA = 0.05
 REFERENCE_ALGORITHM = "hcsfa"
@@ -58,14 +58,17 @@ def run_metrics(result: dict) -> dict[str, float]:
     reductions = {n: result["reduction_percent"][n] for n in result["objective_names"]}
     reductions = {n: np.nan if v is None else float(v) for n, v in reductions.items()}
     balanced = result["balanced_reduction_percent"]
-    values = {HYPERVOLUME: float(result["hypervolume"]),
-              BALANCED_REDUCTION: np.nan if balanced is None else float(balanced),
-              SMALLEST_REDUCTION: float(np.min(list(reductions.values())))}
+    values = {
+        HYPERVOLUME: float(result["hypervolume"]),
+        BALANCED_REDUCTION: np.nan if balanced is None else float(balanced),
+        SMALLEST_REDUCTION: float(np.min(list(reductions.values()))),
+    }
     values.update({reduction_metric(n): v for n, v in reductions.items()})
     return values
 
 
 # ---------------------------------------------------------------- records
+
 
 @dataclass(frozen=True)
 class RunGroup:
@@ -174,6 +177,7 @@ class StudyAnalysis:
 
 # ---------------------------------------------------------------- analysis
 
+
 def algorithm_order(present) -> tuple:
     """The algorithms ``present`` in the registry's order (others after them, by name)."""
     from .optim import ALGORITHMS
@@ -188,8 +192,9 @@ def group_runs(results) -> dict[int, tuple[RunGroup, ...]]:
     for case in sorted({r["case"] for r in results}):
         groups = []
         for algorithm in order:
-            runs = sorted((r for r in results if r["case"] == case and r["algorithm"] == algorithm),
-                          key=lambda r: r["seed"])
+            runs = sorted(
+                (r for r in results if r["case"] == case and r["algorithm"] == algorithm), key=lambda r: r["seed"]
+            )
             if runs:
                 per_run = [run_metrics(r) for r in runs]
                 metrics = case_metrics(case, runs[0]["objective_names"])
@@ -211,22 +216,35 @@ def analyse_case(case, groups, reference=REFERENCE_ALGORITHM, alpha=ALPHA) -> Ca
     """Summaries and the Holm family of tests (``reference`` against each other algorithm) of one case."""
     objectives = tuple(groups[0].runs[0]["objective_names"]) if groups else tuple(CASES[case])
     metrics = case_metrics(case, objectives)
-    summaries = tuple(MetricSummary(case, g.algorithm, m, len(g.runs), *quartiles(g.values[m]))
-                      for g in groups for m in metrics)
+    summaries = tuple(
+        MetricSummary(case, g.algorithm, m, len(g.runs), *quartiles(g.values[m])) for g in groups for m in metrics
+    )
     by_algorithm = {g.algorithm: g for g in groups}
     comparisons, floors = [], []
     if reference in by_algorithm:
         ref = by_algorithm[reference]
         others = [g for g in groups if g.algorithm != reference]
-        comparisons = holm_family([compare(m, reference, ref.values[m], other.algorithm, other.values[m])
-                                   for m in metrics for other in others], alpha)
+        comparisons = holm_family(
+            [
+                compare(m, reference, ref.values[m], other.algorithm, other.values[m])
+                for m in metrics
+                for other in others
+            ],
+            alpha,
+        )
         floors = [smallest_p(len(ref.runs), len(other.runs)) for other in others]
     floor = min(floors) if floors else np.nan
     floor_holm = min(1.0, len(comparisons) * floor) if floors else np.nan
-    return CaseAnalysis(case=case, objectives=objectives, groups=tuple(groups), summaries=summaries,
-                        comparisons=tuple(comparisons),
-                        highest_median={m: _highest_median(summaries, m) for m in metrics},
-                        smallest_p=floor, smallest_p_holm=floor_holm)
+    return CaseAnalysis(
+        case=case,
+        objectives=objectives,
+        groups=tuple(groups),
+        summaries=summaries,
+        comparisons=tuple(comparisons),
+        highest_median={m: _highest_median(summaries, m) for m in metrics},
+        smallest_p=floor,
+        smallest_p_holm=floor_holm,
+    )
 
 
 def analyse(results, settings=None, reference=REFERENCE_ALGORITHM, alpha=ALPHA) -> StudyAnalysis:
@@ -244,10 +262,13 @@ def analyse(results, settings=None, reference=REFERENCE_ALGORITHM, alpha=ALPHA) 
         mechanism=str(settings.get("mechanism", first.get("mechanism", "?")))
         + (lambda k: "" if k == "four-bar" else f" ({k})")(settings.get("linkage", first.get("linkage", "four-bar"))),
         bounds=str(settings.get("bounds", first.get("bounds", "?"))),
-        reference=reference, alpha=alpha)
+        reference=reference,
+        alpha=alpha,
+    )
 
 
 # ---------------------------------------------------------------- numbers as text
+
 
 def format_number(x, digits=4) -> str:
     """``digits`` decimals without trailing zeros; scientific when tiny or huge; "n/a" if not finite."""
@@ -266,9 +287,11 @@ def format_p(p) -> str:
 
 
 def median_iqr(summary: MetricSummary, digits=4) -> str:
-    """"median [25th percentile, 75th percentile]"."""
-    return (f"{format_number(summary.median, digits)} "
-            f"[{format_number(summary.q25, digits)}, {format_number(summary.q75, digits)}]")
+    """ "median [25th percentile, 75th percentile]"."""
+    return (
+        f"{format_number(summary.median, digits)} "
+        f"[{format_number(summary.q25, digits)}, {format_number(summary.q75, digits)}]"
+    )
 
 
 def _label(algorithm: str) -> str:
@@ -276,7 +299,7 @@ def _label(algorithm: str) -> str:
 
 
 def _enumerate(words) -> str:
-    """"a", "a and b", "a, b and c"."""
+    """ "a", "a and b", "a, b and c"."""
     words = list(words)
     return " and ".join(words) if len(words) < 3 else ", ".join(words[:-1]) + " and " + words[-1]
 
@@ -293,42 +316,53 @@ def _sizes_phrase(case: CaseAnalysis) -> str:
 
 # ---------------------------------------------------------------- report.md
 
+
 def _mode_lines(study: StudyAnalysis) -> list[str]:
     paper_rule = [_label(a) for a in study.algorithms if a != "nsga2"]
     nsga2 = "nsga2" in study.algorithms
     if study.balanced:
         mode = "**balanced** (each run minimises max_j F_j/F_j(original), one objective)"
     else:
-        parts = ([f"the paper rule, Algorithm 2, for {'/'.join(paper_rule)}"] if paper_rule else []) + \
-                (["Pareto ranking for NSGA-II"] if nsga2 else [])
+        parts = ([f"the paper rule, Algorithm 2, for {'/'.join(paper_rule)}"] if paper_rule else []) + (
+            ["Pareto ranking for NSGA-II"] if nsga2 else []
+        )
         mode = f"multi-objective ({'; '.join(parts)})"
     reported = []
     if paper_rule:
-        rule = ("(the smallest max ratio)" if study.balanced
-                else "under Algorithm 2 (strict improvement in every objective)")
+        rule = (
+            "(the smallest max ratio)"
+            if study.balanced
+            else "under Algorithm 2 (strict improvement in every objective)"
+        )
         reported.append(f"{'/'.join(paper_rule)}: the best-so-far {rule}")
     if nsga2:
-        reported.append("NSGA-II: the balanced member of everything it evaluated "
-                        "(smallest largest normalised objective)")
+        reported.append(
+            "NSGA-II: the balanced member of everything it evaluated (smallest largest normalised objective)"
+        )
     return [f"- Mode: {mode}.", f"- Reported design: {'; '.join(reported)}."]
 
 
 def _tests_line(study: StudyAnalysis) -> str:
     ref = _label(study.reference)
     if not any(c.comparisons for c in study.cases):
-        return (f"- Tests: none; they compare {ref} with each other algorithm, and {ref} "
-                f"{'was not run' if study.reference not in study.algorithms else 'ran alone'}.")
-    return (f"- Tests: two-sided Mann-Whitney U (scipy.stats; exact when an algorithm has at most 8 runs), "
-            f"{ref} against each algorithm; A12 = P({ref} > other) (+ ties/2; 0.5 = no tendency); "
-            f"a difference is called significant when its Holm-adjusted p (over all tests of the case) "
-            f"is below alpha = {study.alpha}. The highest median is a description of the runs, not a test.")
+        return (
+            f"- Tests: none; they compare {ref} with each other algorithm, and {ref} "
+            f"{'was not run' if study.reference not in study.algorithms else 'ran alone'}."
+        )
+    return (
+        f"- Tests: two-sided Mann-Whitney U (scipy.stats; exact when an algorithm has at most 8 runs), "
+        f"{ref} against each algorithm; A12 = P({ref} > other) (+ ties/2; 0.5 = no tendency); "
+        f"a difference is called significant when its Holm-adjusted p (over all tests of the case) "
+        f"is below alpha = {study.alpha}. The highest median is a description of the runs, not a test."
+    )
 
 
 def _header_lines(study: StudyAnalysis) -> list[str]:
     seeds = study.seeds
     seed_range = f"{seeds[0]}..{seeds[-1]}" if seeds else "-"
     return [
-        f"# Study: {_enumerate(_label(a) for a in study.algorithms)} at equal budgets", "",
+        f"# Study: {_enumerate(_label(a) for a in study.algorithms)} at equal budgets",
+        "",
         f"- Mechanism {study.mechanism}, bounds {study.bounds}; {study.runs} runs, seeds {seed_range} "
         f"({len(seeds)} seeds); budget {study.budget} objective evaluations per run (never exceeded; "
         "the evaluations each algorithm actually used are in the tables).",
@@ -348,9 +382,11 @@ def _header_lines(study: StudyAnalysis) -> list[str]:
 def _floor_sentence(case: CaseAnalysis, alpha: float) -> str:
     """What the numbers of runs allow; plainly that nothing can be significant when so."""
     tests = len(case.comparisons)
-    text = (f"With {_sizes_phrase(case)} the smallest two-sided p any test here can give is "
-            f"{format_p(case.smallest_p)}, and {format_p(case.smallest_p_holm)} after Holm's adjustment "
-            f"over the case's {tests} tests")
+    text = (
+        f"With {_sizes_phrase(case)} the smallest two-sided p any test here can give is "
+        f"{format_p(case.smallest_p)}, and {format_p(case.smallest_p_holm)} after Holm's adjustment "
+        f"over the case's {tests} tests"
+    )
     if case.smallest_p_holm < alpha:
         return text + "."
     needed = runs_needed(tests, alpha)
@@ -382,18 +418,23 @@ def _case_verdict_lines(case: CaseAnalysis, study: StudyAnalysis) -> list[str]:
         text = f"- {metric}: highest median {_highest_phrase(case, metric)}"
         if case.comparisons:
             against = [_against_phrase(case.comparison(metric, other)) for other in case.others]
-            text += (f"; {_label(ref)} (median {format_number(case.summary(ref, metric).median)}) is "
-                     + ", ".join(against))
+            text += f"; {_label(ref)} (median {format_number(case.summary(ref, metric).median)}) is " + ", ".join(
+                against
+            )
         lines.append(text + ".")
     if case.comparisons:
         singles = [reduction_metric(n) for n in case.objectives]
         counts = []
         for other in case.others:
             outcomes = [case.comparison(m, other).outcome for m in singles]
-            counts.append(f"{outcomes.count('better')} / {outcomes.count('worse')} of {len(singles)} "
-                          f"against {_label(other)}")
-        lines.append(f"- single objectives of the reported design: {_label(ref)} significantly better / worse in "
-                     + "; ".join(counts) + ".")
+            counts.append(
+                f"{outcomes.count('better')} / {outcomes.count('worse')} of {len(singles)} against {_label(other)}"
+            )
+        lines.append(
+            f"- single objectives of the reported design: {_label(ref)} significantly better / worse in "
+            + "; ".join(counts)
+            + "."
+        )
     return lines + _certificate_sentence(case) + [""]
 
 
@@ -415,9 +456,11 @@ def _significance_lines(study: StudyAnalysis) -> list[str]:
     powerless = [case.case for case in tested if not case.smallest_p_holm < study.alpha]
     lines = []
     if powerless:
-        lines.append(f"- **No difference can be significant in {_cases_phrase(powerless)}**: with these numbers "
-                     "of runs the smallest attainable Holm-adjusted p is at least alpha (see the case below); "
-                     "the counts below are zero there whatever the runs.")
+        lines.append(
+            f"- **No difference can be significant in {_cases_phrase(powerless)}**: with these numbers "
+            "of runs the smallest attainable Holm-adjusted p is at least alpha (see the case below); "
+            "the counts below are zero there whatever the runs."
+        )
     others = list(dict.fromkeys(other for case in tested for other in case.others))
     for other in others:
         found = {"better": [], "worse": []}
@@ -434,36 +477,56 @@ def _significance_lines(study: StudyAnalysis) -> list[str]:
             f"- {ref} against {_label(other)} ({total} case x measure comparisons): "
             f"significantly better in {len(better)}{' (' + '; '.join(better) + ')' if better else ''}, "
             f"significantly worse in {len(worse)}{' (' + '; '.join(worse) + ')' if worse else ''}, "
-            f"no significant difference in {total - len(better) - len(worse)}.")
+            f"no significant difference in {total - len(better) - len(worse)}."
+        )
     return lines
 
 
 def _in_short_lines(study: StudyAnalysis) -> list[str]:
     if not study.cases:
         return []
-    lines = [f"**In short**: highest median over the seeds of {_enumerate(HEADLINE_METRICS)} "
-             "(a description of these runs, not a test):", "", *_highest_median_lines(study), ""]
+    lines = [
+        f"**In short**: highest median over the seeds of {_enumerate(HEADLINE_METRICS)} "
+        "(a description of these runs, not a test):",
+        "",
+        *_highest_median_lines(study),
+        "",
+    ]
     significance = _significance_lines(study)
     if significance:
-        lines += [f"Significant differences ({_label(study.reference)} against each algorithm on these measures; "
-                  f"two-sided Mann-Whitney U, Holm-adjusted p < {study.alpha}):", "", *significance, ""]
+        lines += [
+            f"Significant differences ({_label(study.reference)} against each algorithm on these measures; "
+            f"two-sided Mann-Whitney U, Holm-adjusted p < {study.alpha}):",
+            "",
+            *significance,
+            "",
+        ]
     return lines
 
 
 def _algorithm_table(case: CaseAnalysis) -> list[str]:
-    lines = [f"| algorithm | runs | evaluations | {' | '.join(HEADLINE_METRICS)} | archive size | pruned runs "
-             "| wall time [s] |", "|---|" + "---|" * (5 + len(HEADLINE_METRICS))]
+    lines = [
+        f"| algorithm | runs | evaluations | {' | '.join(HEADLINE_METRICS)} | archive size | pruned runs "
+        "| wall time [s] |",
+        "|---|" + "---|" * (5 + len(HEADLINE_METRICS)),
+    ]
     for g in case.groups:
         cells = [median_iqr(case.summary(g.algorithm, m)) for m in HEADLINE_METRICS]
-        lines.append(f"| {_label(g.algorithm)} | {len(g.runs)} | {', '.join(map(str, g.evaluations_used))} "
-                     f"| {' | '.join(cells)} | {format_number(g.median_archive_size)} | {g.pruned_runs} "
-                     f"| {format_number(g.median_wall_time_s, 3)} |")
+        lines.append(
+            f"| {_label(g.algorithm)} | {len(g.runs)} | {', '.join(map(str, g.evaluations_used))} "
+            f"| {' | '.join(cells)} | {format_number(g.median_archive_size)} | {g.pruned_runs} "
+            f"| {format_number(g.median_wall_time_s, 3)} |"
+        )
     return lines
 
 
 def _reduction_table(case: CaseAnalysis) -> list[str]:
-    lines = ["Reduction (%) of each objective by the run's reported design:", "",
-             "| algorithm | " + " | ".join(case.objectives) + " |", "|---|" + "---|" * len(case.objectives)]
+    lines = [
+        "Reduction (%) of each objective by the run's reported design:",
+        "",
+        "| algorithm | " + " | ".join(case.objectives) + " |",
+        "|---|" + "---|" * len(case.objectives),
+    ]
     for g in case.groups:
         cells = [median_iqr(case.summary(g.algorithm, reduction_metric(n)), 3) for n in case.objectives]
         lines.append(f"| {_label(g.algorithm)} | " + " | ".join(cells) + " |")
@@ -474,20 +537,28 @@ def _tests_table(case: CaseAnalysis, study: StudyAnalysis) -> list[str]:
     if not case.comparisons:
         return []
     ref = _label(study.reference)
-    lines = [f"Mann-Whitney U, {ref} against each algorithm (p, Holm-adjusted p, A12; "
-             f"**better** / **worse** only when p_Holm < {study.alpha}):", "",
-             "| metric | " + " | ".join(f"vs {_label(other)}" for other in case.others) + " |",
-             "|---|" + "---|" * len(case.others)]
+    lines = [
+        f"Mann-Whitney U, {ref} against each algorithm (p, Holm-adjusted p, A12; "
+        f"**better** / **worse** only when p_Holm < {study.alpha}):",
+        "",
+        "| metric | " + " | ".join(f"vs {_label(other)}" for other in case.others) + " |",
+        "|---|" + "---|" * len(case.others),
+    ]
     for metric in case.metrics:
-        cells = [f"p={format_p(c.p)}, p_Holm={format_p(c.p_holm)}, A12={format_number(c.a12, 2)}: **{c.outcome}**"
-                 for c in (case.comparison(metric, other) for other in case.others)]
+        cells = [
+            f"p={format_p(c.p)}, p_Holm={format_p(c.p_holm)}, A12={format_number(c.a12, 2)}: **{c.outcome}**"
+            for c in (case.comparison(metric, other) for other in case.others)
+        ]
         lines.append(f"| {metric} | " + " | ".join(cells) + " |")
     return lines + [""]
 
 
 #: (certificate key, column title) of the certificate table.
-CERTIFICATE_COLUMNS = (("gap_points", "gap B - D [points]"), ("bound_percent", "best possible B %"),
-                       ("design_percent", "design D %"))
+CERTIFICATE_COLUMNS = (
+    ("gap_points", "gap B - D [points]"),
+    ("bound_percent", "best possible B %"),
+    ("design_percent", "design D %"),
+)
 
 
 def _quartile_text(values, digits=3) -> str:
@@ -498,14 +569,20 @@ def _quartile_text(values, digits=3) -> str:
 def _certificate_table(case: CaseAnalysis) -> list[str]:
     if not any(np.isfinite(g.certificate_values("gap_points")).any() for g in case.groups):
         return []
-    lines = ["Certificate of the reported design at its own lengths: D its smallest reduction over the case's "
-             "objectives, B the largest that any mass distribution within the bounds reaches at those lengths "
-             "(a certified bound, docs/balancing.md), gap = B - D:", "",
-             "| algorithm | " + " | ".join(t for _, t in CERTIFICATE_COLUMNS) + " |",
-             "|---|" + "---|" * len(CERTIFICATE_COLUMNS)]
+    lines = [
+        "Certificate of the reported design at its own lengths: D its smallest reduction over the case's "
+        "objectives, B the largest that any mass distribution within the bounds reaches at those lengths "
+        "(a certified bound, docs/balancing.md), gap = B - D:",
+        "",
+        "| algorithm | " + " | ".join(t for _, t in CERTIFICATE_COLUMNS) + " |",
+        "|---|" + "---|" * len(CERTIFICATE_COLUMNS),
+    ]
     for g in case.groups:
-        lines.append(f"| {_label(g.algorithm)} | "
-                     + " | ".join(_quartile_text(g.certificate_values(k)) for k, _ in CERTIFICATE_COLUMNS) + " |")
+        lines.append(
+            f"| {_label(g.algorithm)} | "
+            + " | ".join(_quartile_text(g.certificate_values(k)) for k, _ in CERTIFICATE_COLUMNS)
+            + " |"
+        )
     return lines + [""]
 
 
@@ -514,8 +591,10 @@ def _certificate_sentence(case: CaseAnalysis) -> list[str]:
     for g in case.groups:
         median = quartiles(g.certificate_values("gap_points"))[1]
         if np.isfinite(median):
-            parts.append(f"{_label(g.algorithm)}'s Case-{case.case} design is a median "
-                         f"{format_number(median, 3)} points below the best possible at its lengths")
+            parts.append(
+                f"{_label(g.algorithm)}'s Case-{case.case} design is a median "
+                f"{format_number(median, 3)} points below the best possible at its lengths"
+            )
     return [f"- Certificate: {'; '.join(parts)}."] if parts else []
 
 
@@ -528,17 +607,32 @@ def _buildable_lines(case: CaseAnalysis) -> list[str]:
             counts.append(f"{_label(g.algorithm)} {sum(map(bool, known))} of {len(known)}")
     if not counts:
         return []
-    return ["Reported designs buildable as the original links plus counterweights in their regions "
-            "(`buildability` of each result.json, docs/counterweights.md): " + "; ".join(counts) + ".", ""]
+    return [
+        "Reported designs buildable as the original links plus counterweights in their regions "
+        "(`buildability` of each result.json, docs/counterweights.md): " + "; ".join(counts) + ".",
+        "",
+    ]
 
 
 def _case_section(case: CaseAnalysis, study: StudyAnalysis, figures: dict | None) -> list[str]:
-    lines = [f"## Case {case.case}: {', '.join(case.objectives)}", "", *_algorithm_table(case), "",
-             *_reduction_table(case), "", *_certificate_table(case), *_buildable_lines(case),
-             *_tests_table(case, study)]
+    lines = [
+        f"## Case {case.case}: {', '.join(case.objectives)}",
+        "",
+        *_algorithm_table(case),
+        "",
+        *_reduction_table(case),
+        "",
+        *_certificate_table(case),
+        *_buildable_lines(case),
+        *_tests_table(case, study),
+    ]
     if figures:
-        lines += [f"![box plots, case {case.case}](figures/{figures['box']})", "",
-                  f"![convergence, case {case.case}](figures/{figures['convergence']})", ""]
+        lines += [
+            f"![box plots, case {case.case}](figures/{figures['box']})",
+            "",
+            f"![convergence, case {case.case}](figures/{figures['convergence']})",
+            "",
+        ]
     return lines
 
 
@@ -573,23 +667,31 @@ def exact_front_lines(study: StudyAnalysis, points: int = 21) -> list[str]:
     bounds = np.array([box[n] for n in DESIGN_VARIABLES], dtype=np.float64)
     names = runs[0]["objective_names"]
     scale = [runs[0]["original_objectives"][n] for n in names]
-    front = exact_front(bounds[:4, 0], [RESPONSES.index(n) for n in names], scale, bounds, points=points,
-                        **grid_for(runs[0]["rpm"]))
-    lines = ["## Case 3 against the exact front at the fixed lengths", "",
-             f"The lengths are fixed, so the exact Pareto front of (F_shx, F_shy, M_sh) is computed by "
-             f"epsilon-constraint cone programs ({points} x {points} grid, docs/balancing.md): its hypervolume "
-             f"lies in [{format_number(front.hypervolume, 6)}, {format_number(front.hypervolume_upper, 6)}] "
-             "(same normalisation as the archives'). Each algorithm's median archive hypervolume as a fraction "
-             "of the lower value (at most upper/lower):", "",
-             "| algorithm | median hypervolume | fraction of the exact front |", "|---|---|---|"]
+    front = exact_front(
+        bounds[:4, 0], [RESPONSES.index(n) for n in names], scale, bounds, points=points, **grid_for(runs[0]["rpm"])
+    )
+    lines = [
+        "## Case 3 against the exact front at the fixed lengths",
+        "",
+        f"The lengths are fixed, so the exact Pareto front of (F_shx, F_shy, M_sh) is computed by "
+        f"epsilon-constraint cone programs ({points} x {points} grid, docs/balancing.md): its hypervolume "
+        f"lies in [{format_number(front.hypervolume, 6)}, {format_number(front.hypervolume_upper, 6)}] "
+        "(same normalisation as the archives'). Each algorithm's median archive hypervolume as a fraction "
+        "of the lower value (at most upper/lower):",
+        "",
+        "| algorithm | median hypervolume | fraction of the exact front |",
+        "|---|---|---|",
+    ]
     for g in case.groups:
         median = case.summary(g.algorithm, HYPERVOLUME).median
-        lines.append(f"| {_label(g.algorithm)} | {format_number(median, 6)} | "
-                     f"{format_number(median / front.hypervolume, 4)} |")
+        lines.append(
+            f"| {_label(g.algorithm)} | {format_number(median, 6)} | {format_number(median / front.hypervolume, 4)} |"
+        )
     return lines + [""]
 
 
 # ---------------------------------------------------------------- CSV
+
 
 def _csv(header, rows) -> str:
     buffer = io.StringIO()
@@ -601,21 +703,63 @@ def _csv(header, rows) -> str:
 
 def render_summary_csv(study: StudyAnalysis) -> str:
     """``summary.csv``: one row per case, algorithm and metric; quartiles as Python floats ("nan": no value)."""
-    return _csv(["case", "algorithm", "metric", "runs", "q25", "median", "q75"],
-                ([s.case, s.algorithm, s.metric, s.runs, repr(s.q25), repr(s.median), repr(s.q75)]
-                 for case in study.cases for s in case.summaries))
+    return _csv(
+        ["case", "algorithm", "metric", "runs", "q25", "median", "q75"],
+        (
+            [s.case, s.algorithm, s.metric, s.runs, repr(s.q25), repr(s.median), repr(s.q75)]
+            for case in study.cases
+            for s in case.summaries
+        ),
+    )
 
 
 def render_tests_csv(study: StudyAnalysis) -> str:
     """``tests.csv``: every comparison with all its fields (``direction``: +1 = ``algorithm`` larger)."""
-    header = ["case", "metric", "algorithm", "other", "n", "n_other", "median", "median_other", "U", "p",
-              "p_holm", "a12", "direction", "significant", "outcome"]
-    return _csv(header, ([case.case, c.metric, c.algorithm, c.other, c.n, c.n_other, repr(c.median),
-                          repr(c.median_other), repr(c.u), repr(c.p), repr(c.p_holm), repr(c.a12), c.direction,
-                          c.significant, c.outcome] for case in study.cases for c in case.comparisons))
+    header = [
+        "case",
+        "metric",
+        "algorithm",
+        "other",
+        "n",
+        "n_other",
+        "median",
+        "median_other",
+        "U",
+        "p",
+        "p_holm",
+        "a12",
+        "direction",
+        "significant",
+        "outcome",
+    ]
+    return _csv(
+        header,
+        (
+            [
+                case.case,
+                c.metric,
+                c.algorithm,
+                c.other,
+                c.n,
+                c.n_other,
+                repr(c.median),
+                repr(c.median_other),
+                repr(c.u),
+                repr(c.p),
+                repr(c.p_holm),
+                repr(c.a12),
+                c.direction,
+                c.significant,
+                c.outcome,
+            ]
+            for case in study.cases
+            for c in case.comparisons
+        ),
+    )
 
 
 # ---------------------------------------------------------------- figures and files
+
 
 def step_curve(evaluations, values, grid) -> np.ndarray:
     """The value of the last record at or before each grid point; NaN before the first.
@@ -632,10 +776,16 @@ def convergence_curves(group: RunGroup, grid) -> dict[str, list[np.ndarray]]:
     hypervolume, balanced = [], []
     for r in group.runs:
         conv = r["convergence"]
-        hypervolume.append(step_curve([h["evaluations"] for h in conv["hypervolume"]],
-                                      [h["hypervolume"] for h in conv["hypervolume"]], grid))
-        balanced.append(step_curve(conv["evaluations"],
-                                   [np.nan if x is None else 100 * (1 - x) for x in conv["balanced_ratio"]], grid))
+        hypervolume.append(
+            step_curve(
+                [h["evaluations"] for h in conv["hypervolume"]], [h["hypervolume"] for h in conv["hypervolume"]], grid
+            )
+        )
+        balanced.append(
+            step_curve(
+                conv["evaluations"], [np.nan if x is None else 100 * (1 - x) for x in conv["balanced_ratio"]], grid
+            )
+        )
     return {HYPERVOLUME: hypervolume, BALANCED_REDUCTION: balanced}
 
 
@@ -645,16 +795,28 @@ def draw_case_figures(out: Path, case: CaseAnalysis, budget: int) -> dict[str, s
 
     names = {"box": f"box_case{case.case}.png", "convergence": f"convergence_case{case.case}.png"}
     labels = [_label(a) for a in case.algorithms]
-    box_plots_figure(out / "figures" / names["box"],
-                     [(m, [g.values[m] for g in case.groups]) for m in case.metrics], labels,
-                     title=f"Case {case.case}: across seeds (larger is better)")
+    box_plots_figure(
+        out / "figures" / names["box"],
+        [(m, [g.values[m] for g in case.groups]) for m in case.metrics],
+        labels,
+        title=f"Case {case.case}: across seeds (larger is better)",
+    )
     grid = np.linspace(0, budget, 201)
     curves = {g.algorithm: convergence_curves(g, grid) for g in case.groups}
-    panels = [(f"{heading} (median, IQR band)",
-               [(_label(a), *pointwise_quartiles(curves[a][metric])) for a in case.algorithms])
-              for metric, heading in ((HYPERVOLUME, "archive hypervolume"), (BALANCED_REDUCTION, BALANCED_REDUCTION))]
-    bands_figure(out / "figures" / names["convergence"], grid, panels, "objective evaluations",
-                 title=f"Case {case.case}: convergence")
+    panels = [
+        (
+            f"{heading} (median, IQR band)",
+            [(_label(a), *pointwise_quartiles(curves[a][metric])) for a in case.algorithms],
+        )
+        for metric, heading in ((HYPERVOLUME, "archive hypervolume"), (BALANCED_REDUCTION, BALANCED_REDUCTION))
+    ]
+    bands_figure(
+        out / "figures" / names["convergence"],
+        grid,
+        panels,
+        "objective evaluations",
+        title=f"Case {case.case}: convergence",
+    )
     return names
 
 

@@ -8,6 +8,7 @@ reduction per run, laid out like the paper's Table 3.
 ``linkage="slider-crank"``: the same table for B2 (Cases 1-3 with FA, CS and H-CS-FA
 on "b2", and Case 3 by the certified ``convex``, balanced), through the same driver.
 """
+
 from __future__ import annotations
 
 import csv
@@ -29,8 +30,9 @@ def reproduce_runs(linkage="four-bar"):
     slider-crank B2's, the last by the certified method (a balanced run, as every
     run of a ``balanced_only`` algorithm)."""
     if of(linkage).name == "slider-crank":
-        return [(f"case{c}-{a}", c, a, "b2") for c in (1, 2, 3) for a in ("fa", "cs", "hcsfa")] + \
-            [("case3-convex", 3, "convex", "b2")]
+        return [(f"case{c}-{a}", c, a, "b2") for c in (1, 2, 3) for a in ("fa", "cs", "hcsfa")] + [
+            ("case3-convex", 3, "convex", "b2")
+        ]
     runs = [(f"case{c}-{a}", c, a, "b1") for c in (1, 2, 3) for a in ("fa", "cs", "hcsfa")]
     runs.append(("case3-hcsfa-b1-wide", 3, "hcsfa", "b1-wide"))
     return runs
@@ -38,11 +40,21 @@ def reproduce_runs(linkage="four-bar"):
 
 def _balanced(algorithm: str) -> bool:
     from .run import _algorithm
+
     return bool(getattr(type(_algorithm(algorithm)), "balanced_only", False))
 
 
-def reproduce(out: Path, seed: int, iterations=None, evaluations=None, quiet=True, figures=True,
-              min_transmission_angle=None, force=False, linkage="four-bar"):
+def reproduce(
+    out: Path,
+    seed: int,
+    iterations=None,
+    evaluations=None,
+    quiet=True,
+    figures=True,
+    min_transmission_angle=None,
+    force=False,
+    linkage="four-bar",
+):
     """Run the 10 runs of Table 3 and write table3.md/.csv.
 
     A run folder that holds the same run, finished, is reused (an interrupted study
@@ -60,16 +72,27 @@ def reproduce(out: Path, seed: int, iterations=None, evaluations=None, quiet=Tru
     runs = []
     for folder, case, alg, bounds in reproduce_runs(linkage):  # every folder checked before anything runs
         mech = builtin(bounds, linkage).replace(min_transmission_angle=min_transmission_angle)
-        want = run_identity(mech, case, alg, seed, iterations=iterations, evaluations=evaluations,
-                            balanced=_balanced(alg))
+        want = run_identity(
+            mech, case, alg, seed, iterations=iterations, evaluations=evaluations, balanced=_balanced(alg)
+        )
         runs.append((folder, case, alg, mech, existing_run(out / folder, want, DEFAULT_CAP, force)))
     results = []
     for folder, case, alg, mech, done in runs:
         if done is None:
             if not quiet:
                 print(f"running {folder} ...", file=sys.stderr, flush=True)
-            done = run_optimization(mech, case, alg, seed, iterations=iterations, evaluations=evaluations,
-                                    out=out / folder, quiet=quiet, figures=figures, balanced=_balanced(alg))
+            done = run_optimization(
+                mech,
+                case,
+                alg,
+                seed,
+                iterations=iterations,
+                evaluations=evaluations,
+                out=out / folder,
+                quiet=quiet,
+                figures=figures,
+                balanced=_balanced(alg),
+            )
         results.append((folder, done))
     md, table_csv = table3(results)
     atomic_write_text(out / "table3.md", md)
@@ -78,9 +101,11 @@ def reproduce(out: Path, seed: int, iterations=None, evaluations=None, quiet=Tru
 
 
 #: (certificate key, row title) of the certificate rows.
-CERTIFICATE_ROWS = (("design_percent", "certificate: design D %"),
-                    ("bound_percent", "certificate: best possible at its lengths B %"),
-                    ("gap_points", "certificate: gap B - D [points]"))
+CERTIFICATE_ROWS = (
+    ("design_percent", "certificate: design D %"),
+    ("bound_percent", "certificate: best possible at its lengths B %"),
+    ("gap_points", "certificate: gap B - D [points]"),
+)
 
 
 def _certificate_cell(r: dict, key: str):
@@ -90,7 +115,7 @@ def _certificate_cell(r: dict, key: str):
 
 
 def buildable_cell(b) -> str:
-    """"yes", "n/a", or "no (link: why codes; ...)" of a result's buildability
+    """ "yes", "n/a", or "no (link: why codes; ...)" of a result's buildability
     (:func:`fourbar.counterweights.buildability`)."""
     if not b:
         return "n/a"
@@ -107,8 +132,12 @@ def _rule_note(results) -> str:
 
 def _column_title(r: dict) -> str:
     from .optim import label
-    return (f"Case {r['case']} {label(r['algorithm'])}" + (" (wide)" if r["bounds"] == "b1-wide" else "")
-            + (" balanced" if r.get("balanced") else ""))
+
+    return (
+        f"Case {r['case']} {label(r['algorithm'])}"
+        + (" (wide)" if r["bounds"] == "b1-wide" else "")
+        + (" balanced" if r.get("balanced") else "")
+    )
 
 
 def table3(results):
@@ -118,14 +147,17 @@ def table3(results):
     """
     kind = of(results[0][1].get("linkage") if results else None)
     RESPONSES = kind.responses  # noqa: N806
-    lines = [f"# Percentage decrease relative to the original design ({kind.benchmark})", "",
-             "Bold: the quantities the run's case minimises. Runs by `fourbar reproduce`"
-             + _rule_note(results) + ". "
-             "Certificate rows: the design's smallest reduction over its case's objectives (D), "
-             "the largest smallest reduction any mass distribution within the bounds reaches at "
-             "the design's lengths (B, a certified bound), and B - D in percentage points.", "",
-             "| quantity | " + " | ".join(_column_title(r) for _, r in results) + " |",
-             "|---|" + "---|" * len(results)]
+    lines = [
+        f"# Percentage decrease relative to the original design ({kind.benchmark})",
+        "",
+        "Bold: the quantities the run's case minimises. Runs by `fourbar reproduce`" + _rule_note(results) + ". "
+        "Certificate rows: the design's smallest reduction over its case's objectives (D), "
+        "the largest smallest reduction any mass distribution within the bounds reaches at "
+        "the design's lengths (B, a certified bound), and B - D in percentage points.",
+        "",
+        "| quantity | " + " | ".join(_column_title(r) for _, r in results) + " |",
+        "|---|" + "---|" * len(results),
+    ]
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(["quantity", *[f"{f}" for f, _ in results]])
@@ -146,8 +178,9 @@ def table3(results):
     lines.append("| buildable by counterweights | " + " | ".join(cells) + " |")
     w.writerow(["buildable by counterweights", *cells])
     lines.append("| evaluations | " + " | ".join(str(r["evaluations"]) for _, r in results) + " |")
-    lines.append("| wall time [s] | " + " | ".join(
-        f"{r.get('run_time_s', r['wall_time_s']):.2f}" for _, r in results) + " |")
+    lines.append(
+        "| wall time [s] | " + " | ".join(f"{r.get('run_time_s', r['wall_time_s']):.2f}" for _, r in results) + " |"
+    )
     w.writerow(["evaluations", *[r["evaluations"] for _, r in results]])
     lines += _peak_table(results)
     return "\n".join(lines) + "\n", buf.getvalue()
@@ -163,12 +196,17 @@ def _peak_table(results) -> list:
     first = next((r for _, r in results if r.get("original_measures")), None)
     if first is None:
         return []
-    lines = ["", "Peak |f| over the revolution, the figure parts are sized with "
-             f"(the reductions above are of F_j: {F_J_MEANING}):", "",
-             "| quantity | unit | original | " + " | ".join(_column_title(r) for _, r in results) + " |",
-             "|---|---|---|" + "---|" * len(results)]
+    lines = [
+        "",
+        "Peak |f| over the revolution, the figure parts are sized with "
+        f"(the reductions above are of F_j: {F_J_MEANING}):",
+        "",
+        "| quantity | unit | original | " + " | ".join(_column_title(r) for _, r in results) + " |",
+        "|---|---|---|" + "---|" * len(results),
+    ]
     for name in RESPONSES:
         cells = [f"{r['measures'][name]['peak']:.4g}" if r.get("measures") else "n/a" for _, r in results]
-        lines.append(f"| {name} | {UNITS[name]} | {first['original_measures'][name]['peak']:.4g} | "
-                     + " | ".join(cells) + " |")
+        lines.append(
+            f"| {name} | {UNITS[name]} | {first['original_measures'][name]['peak']:.4g} | " + " | ".join(cells) + " |"
+        )
     return lines

@@ -22,6 +22,7 @@ strings. (A slider-crank result, ``"linkage": "slider-crank"``, has its 12 desig
 variables in place of the 16.) Files written before the convergence lists moved here
 hold them in the JSON, and their archives in float64; both load the same way.
 """
+
 from __future__ import annotations
 
 import io
@@ -52,24 +53,32 @@ def _tables(result: dict, archive_dtype=np.float64) -> dict:
     names = list(result["objective_names"])
     archive = result.get("archive") or []
     history = result.get("history") or []
+
     def num(v):
         return np.inf if v is None else float(v)
+
     conv = result.get("convergence") or {}
     lists = {}
     if all(k in conv for k in CONVERGENCE_LISTS):
-        lists = {"convergence_evaluations": np.array(conv["evaluations"], dtype=np.int64),
-                 "convergence_balanced_ratio": np.array([num(v) for v in conv["balanced_ratio"]], dtype=np.float64)}
+        lists = {
+            "convergence_evaluations": np.array(conv["evaluations"], dtype=np.int64),
+            "convergence_balanced_ratio": np.array([num(v) for v in conv["balanced_ratio"]], dtype=np.float64),
+        }
     return {
         **lists,
         # rounded to the nearest float32 when asked (from the float64 values)
-        "archive_design": np.array([[m["design"][n] for n in DESIGN_VARIABLES] for m in archive],
-                                   dtype=np.float64).reshape(len(archive), len(DESIGN_VARIABLES)).astype(archive_dtype),
-        "archive_objectives": np.array([[num(m["objectives"][n]) for n in names] for m in archive],
-                                       dtype=np.float64).reshape(len(archive), len(names)).astype(archive_dtype),
+        "archive_design": np.array([[m["design"][n] for n in DESIGN_VARIABLES] for m in archive], dtype=np.float64)
+        .reshape(len(archive), len(DESIGN_VARIABLES))
+        .astype(archive_dtype),
+        "archive_objectives": np.array([[num(m["objectives"][n]) for n in names] for m in archive], dtype=np.float64)
+        .reshape(len(archive), len(names))
+        .astype(archive_dtype),
         "history_evaluations": np.array([h["evaluations"] for h in history], dtype=np.int64),
-        "history_objectives": np.array([[num(h[n]) for n in names] for h in history],
-                                       dtype=np.float64).reshape(len(history), len(names)),
-        "design_names": np.array(DESIGN_VARIABLES), "objective_names": np.array(names),
+        "history_objectives": np.array([[num(h[n]) for n in names] for h in history], dtype=np.float64).reshape(
+            len(history), len(names)
+        ),
+        "design_names": np.array(DESIGN_VARIABLES),
+        "objective_names": np.array(names),
     }
 
 
@@ -119,11 +128,14 @@ def _fields(z, names, bounds_box=None) -> dict:
         # float32 rounding may step a design on its bound just outside: back onto it
         box = np.array([bounds_box[n] for n in design_names], dtype=np.float64)
         X = np.clip(X, box[:, 0], box[:, 1])
-    archive = [{"design": dict(zip(design_names, map(float, x))),
-                "objectives": {n: val(v) for n, v in zip(names, f)}}
-               for x, f in zip(X, z["archive_objectives"])]
-    history = [{"evaluations": int(e), **{n: val(v) for n, v in zip(names, f)}}
-               for e, f in zip(z["history_evaluations"], z["history_objectives"])]
+    archive = [
+        {"design": dict(zip(design_names, map(float, x))), "objectives": {n: val(v) for n, v in zip(names, f)}}
+        for x, f in zip(X, z["archive_objectives"])
+    ]
+    history = [
+        {"evaluations": int(e), **{n: val(v) for n, v in zip(names, f)}}
+        for e, f in zip(z["history_evaluations"], z["history_objectives"])
+    ]
     return {"archive": archive, "history": history}
 
 
@@ -154,7 +166,8 @@ def load_result(path, arrays: bool = True) -> dict:
             result["convergence"] = {
                 "evaluations": [int(e) for e in z["convergence_evaluations"]],
                 "balanced_ratio": [_val(v) for v in z["convergence_balanced_ratio"]],
-                **(result.get("convergence") or {})}
+                **(result.get("convergence") or {}),
+            }
         if not arrays:
             return result
         result.update(_fields(z, result["objective_names"], result.get("bounds_box")))

@@ -15,6 +15,7 @@ responses, kinematic facts, certificate, pictures) comes from the mechanism's
 :class:`fourbar.linkage.Linkage` (``mech.spec``). A result of another linkage than the
 four-bar says so in its ``"linkage"`` field (absent: the four-bar).
 """
+
 from __future__ import annotations
 
 import math
@@ -27,17 +28,29 @@ from . import __version__
 from .archive import DEFAULT_CAP, ParetoArchive
 from .cases import case_names, case_problem
 from .io import UsageError, atomic_write_json, atomic_write_text, mechanism_toml, write_series_csv
-from .measures import F_J_MEANING, response_measures, series_header
 from .linkage import of
+from .measures import F_J_MEANING, response_measures, series_header
 from .mechanism import Mechanism
 from .progress import ProgressBar
 from .quality import APPROX_SAMPLES, REFERENCE, IncrementalHypervolume, balanced_ratio, hypervolume, hypervolume_method
 from .results import write_result
 
-__all__ = ["DEFAULT_ITERATIONS", "HV_CHECKPOINTS", "HV_CHECKPOINT_SAMPLES", "RUN_FILES", "termination",
-           "run_optimization", "run_settings", "same_run", "run_identity", "existing_run", "reduction_percent",
-           "linkage_field", "bounds_box",
-           "write_run"]
+__all__ = [
+    "DEFAULT_ITERATIONS",
+    "HV_CHECKPOINTS",
+    "HV_CHECKPOINT_SAMPLES",
+    "RUN_FILES",
+    "termination",
+    "run_optimization",
+    "run_settings",
+    "same_run",
+    "run_identity",
+    "existing_run",
+    "reduction_percent",
+    "linkage_field",
+    "bounds_box",
+    "write_run",
+]
 
 DEFAULT_ITERATIONS = 500  # the paper's iter_max
 #: Generations (fractions of the run) at which the archive's hypervolume is recorded.
@@ -46,23 +59,45 @@ HV_CHECKPOINTS = 10
 #: the last: 8x cheaper than the final value's APPROX_SAMPLES and within 0.3 % of it on
 #: Case 1-2 archives of 1200-2000 members (docs/study.md); the last checkpoint is the
 #: reported hypervolume, with all of them.
-HV_CHECKPOINT_SAMPLES = 2 ** 13
+HV_CHECKPOINT_SAMPLES = 2**13
 #: The fields of a result that say which run it is: a finished run with the same
 #: values (and the same archive cap) need not run again.
-IDENTITY = ("case", "algorithm", "balanced", "seed", "mechanism", "bounds", "bounds_box", "rpm",
-            "min_transmission_angle", "termination", "original_design", "start_design", "linkage")
+IDENTITY = (
+    "case",
+    "algorithm",
+    "balanced",
+    "seed",
+    "mechanism",
+    "bounds",
+    "bounds_box",
+    "rpm",
+    "min_transmission_angle",
+    "termination",
+    "original_design",
+    "start_design",
+    "linkage",
+)
 #: Identity fields a result may lack, and what their absence means.
 IDENTITY_DEFAULTS = {"balanced": False, "linkage": "four-bar"}
 
 
 #: The files :func:`write_run` writes into a run's folder.
-RUN_FILES = ("result.json", "result.npz", "design.json", "mechanism.toml", "responses.csv", "responses.png",
-             "convergence.png", "mechanism.png")
+RUN_FILES = (
+    "result.json",
+    "result.npz",
+    "design.json",
+    "mechanism.toml",
+    "responses.csv",
+    "responses.png",
+    "convergence.png",
+    "mechanism.png",
+)
 
 
 def _algorithm(name: str):
     from . import convex  # noqa: F401  (registers "convex")
     from .optim import ALGORITHMS
+
     try:
         return ALGORITHMS[name]()
     except KeyError:
@@ -116,8 +151,7 @@ class Convergence:
         self.seconds += time.perf_counter() - t0
 
     def record(self) -> dict:
-        return {"evaluations": self.evaluations, "balanced_ratio": self.balanced_ratio,
-                "hypervolume": self.hypervolume}
+        return {"evaluations": self.evaluations, "balanced_ratio": self.balanced_ratio, "hypervolume": self.hypervolume}
 
 
 def _progress_callback(bar: ProgressBar):
@@ -126,12 +160,25 @@ def _progress_callback(bar: ProgressBar):
             bar.set_total(state.max_iterations)
         worst = state.best_f.max()
         bar.update(1 if state.iteration else 0, f"worst ratio {worst:.4f}" if math.isfinite(worst) else None)
+
     return show
 
 
-def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, iterations=None,
-                     evaluations=None, out=None, quiet=True, figures=True, balanced=False,
-                     archive_cap=DEFAULT_CAP, start=None) -> dict:
+def run_optimization(
+    mech: Mechanism,
+    case: int,
+    algorithm: str,
+    seed: int,
+    *,
+    iterations=None,
+    evaluations=None,
+    out=None,
+    quiet=True,
+    figures=True,
+    balanced=False,
+    archive_cap=DEFAULT_CAP,
+    start=None,
+) -> dict:
     """Run one optimisation and (with ``out``) write its files; return the result dict.
 
     ``start`` (16,): a design placed in the initial population instead of the original
@@ -163,8 +210,9 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
     except ValueError as e:
         raise UsageError(f"archive cap: {e}") from None
     convergence = Convergence(archive)
-    bar = ProgressBar(f"case {case} {label(algorithm)}{' balanced' if balanced else ''} seed {seed}", "gen",
-                      quiet=quiet, leave=False)
+    bar = ProgressBar(
+        f"case {case} {label(algorithm)}{' balanced' if balanced else ''} seed {seed}", "gen", quiet=quiet, leave=False
+    )
     show = _progress_callback(bar)
 
     def callback(state):
@@ -173,8 +221,16 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
 
     try:
         t0 = time.perf_counter()
-        res = minimize(problem, algorithm, term, seed=seed, x0=x0, callback=callback,
-                       rule="scalar" if balanced else None, archive=archive)
+        res = minimize(
+            problem,
+            algorithm,
+            term,
+            seed=seed,
+            x0=x0,
+            callback=callback,
+            rule="scalar" if balanced else None,
+            archive=archive,
+        )
         wall = time.perf_counter() - t0  # the whole run's, archive and convergence included
         bookkeeping = res.archive_seconds + convergence.seconds
     except BalancingError as e:  # a solver failure or a box the convex problem cannot hold
@@ -183,20 +239,34 @@ def run_optimization(mech: Mechanism, case: int, algorithm: str, seed: int, *, i
         bar.close()
     if not res.feasible:  # no design to report, draw or write
         rule = mech.min_transmission_angle
-        why = (f"turned a whole revolution with the transmission angle in [{rule:g}, {180 - rule:g}] deg"
-               if rule is not None else "turned a whole revolution")
-        raise UsageError(f"{label(algorithm)} found no design in the bounds that {why} "
-                         f"({res.evaluations} evaluations, seed {seed}); nothing written")
-    result = {**run_settings(mech, problem, algorithm, seed, {"iterations": iterations, "evaluations": evaluations},
-                             res.rule),
-              "start_design": None if start is None else kind.as_dict(x0),
-              **_outcome(res, problem, mech), "evaluations": int(res.evaluations), "iterations": int(res.iterations),
-              "wall_time_s": wall, "archive_time_s": bookkeeping, "interrupted": bool(res.interrupted),
-              "feasible": bool(res.feasible), **_archive_fields(archive, problem, convergence.final),
-              "certificate": run_certificate(res, problem, mech),
-              "buildability": kind.buildability(res.x, mech) if res.feasible else None,
-              "convergence": convergence.record(), "history": _history(res, problem),
-              "archive": _members(archive, problem)}
+        why = (
+            f"turned a whole revolution with the transmission angle in [{rule:g}, {180 - rule:g}] deg"
+            if rule is not None
+            else "turned a whole revolution"
+        )
+        raise UsageError(
+            f"{label(algorithm)} found no design in the bounds that {why} "
+            f"({res.evaluations} evaluations, seed {seed}); nothing written"
+        )
+    result = {
+        **run_settings(
+            mech, problem, algorithm, seed, {"iterations": iterations, "evaluations": evaluations}, res.rule
+        ),
+        "start_design": None if start is None else kind.as_dict(x0),
+        **_outcome(res, problem, mech),
+        "evaluations": int(res.evaluations),
+        "iterations": int(res.iterations),
+        "wall_time_s": wall,
+        "archive_time_s": bookkeeping,
+        "interrupted": bool(res.interrupted),
+        "feasible": bool(res.feasible),
+        **_archive_fields(archive, problem, convergence.final),
+        "certificate": run_certificate(res, problem, mech),
+        "buildability": kind.buildability(res.x, mech) if res.feasible else None,
+        "convergence": convergence.record(),
+        "history": _history(res, problem),
+        "archive": _members(archive, problem),
+    }
     if out is not None:
         write_run(Path(out), result, mech, figures=figures, started=started)
     else:
@@ -213,8 +283,9 @@ def _start_design(problem, x) -> np.ndarray:
         raise UsageError(f"start design: {x.size} variables, but a {problem.linkage.name} design has {problem.d}")
     for k, name in enumerate(problem.names):
         if not problem.lower[k] <= x[k] <= problem.upper[k]:
-            raise UsageError(f"start design: {name} = {x[k]:g} is outside its bounds "
-                             f"[{problem.lower[k]:g}, {problem.upper[k]:g}]")
+            raise UsageError(
+                f"start design: {name} = {x[k]:g} is outside its bounds [{problem.lower[k]:g}, {problem.upper[k]:g}]"
+            )
     return problem.check_designs(x)[0]
 
 
@@ -227,20 +298,31 @@ def run_certificate(res, problem, mech) -> dict | None:
     if not res.feasible:
         return None
     try:
-        return mech.spec.certificate(res.x, problem.indices, problem.scale,
-                                     np.column_stack([problem.lower, problem.upper]), problem.grid)
+        return mech.spec.certificate(
+            res.x, problem.indices, problem.scale, np.column_stack([problem.lower, problem.upper]), problem.grid
+        )
     except BalancingError as e:
         return {"error": str(e)}
 
 
 def run_settings(mech: Mechanism, problem, algorithm: str, seed: int, termination_args: dict, rule: str) -> dict:
     """The fields of a result that describe the run asked for (not its outcome)."""
-    return {"fourbar_version": __version__, **linkage_field(mech), "case": problem.case,
-            "objective_names": list(problem.objective_names),
-            "algorithm": algorithm, "balanced": problem.balanced, "rule": rule, "seed": seed,
-            "mechanism": mech.name, "bounds": mech.bounds_name, "bounds_box": bounds_box(mech),
-            "rpm": mech.rpm, "min_transmission_angle": mech.min_transmission_angle,
-            "termination": dict(termination_args)}
+    return {
+        "fourbar_version": __version__,
+        **linkage_field(mech),
+        "case": problem.case,
+        "objective_names": list(problem.objective_names),
+        "algorithm": algorithm,
+        "balanced": problem.balanced,
+        "rule": rule,
+        "seed": seed,
+        "mechanism": mech.name,
+        "bounds": mech.bounds_name,
+        "bounds_box": bounds_box(mech),
+        "rpm": mech.rpm,
+        "min_transmission_angle": mech.min_transmission_angle,
+        "termination": dict(termination_args),
+    }
 
 
 def linkage_field(mech: Mechanism) -> dict:
@@ -267,18 +349,36 @@ def same_run(result, want: dict, archive_cap: int | None = None) -> bool:
     return all(result.get(k, IDENTITY_DEFAULTS.get(k)) == want[k] for k in IDENTITY if k in want)
 
 
-def run_identity(mech: Mechanism, case: int, algorithm: str, seed: int, *, iterations=None, evaluations=None,
-                 balanced=False, start=None) -> dict:
+def run_identity(
+    mech: Mechanism,
+    case: int,
+    algorithm: str,
+    seed: int,
+    *,
+    iterations=None,
+    evaluations=None,
+    balanced=False,
+    start=None,
+) -> dict:
     """The :data:`IDENTITY` fields a run with these arguments will have (for :func:`same_run`)."""
     if iterations is None and evaluations is None:
         iterations = default_iterations(algorithm)
     kind = mech.spec
-    return {"case": int(case), "algorithm": algorithm, "balanced": bool(balanced), "seed": seed,
-            "mechanism": mech.name, "bounds": mech.bounds_name, "bounds_box": bounds_box(mech),
-            "rpm": mech.rpm, "min_transmission_angle": mech.min_transmission_angle,
-            "termination": {"iterations": iterations, "evaluations": evaluations},
-            "original_design": kind.as_dict(mech.original),
-            "start_design": None if start is None else kind.as_dict(start), "linkage": mech.linkage}
+    return {
+        "case": int(case),
+        "algorithm": algorithm,
+        "balanced": bool(balanced),
+        "seed": seed,
+        "mechanism": mech.name,
+        "bounds": mech.bounds_name,
+        "bounds_box": bounds_box(mech),
+        "rpm": mech.rpm,
+        "min_transmission_angle": mech.min_transmission_angle,
+        "termination": {"iterations": iterations, "evaluations": evaluations},
+        "original_design": kind.as_dict(mech.original),
+        "start_design": None if start is None else kind.as_dict(start),
+        "linkage": mech.linkage,
+    }
 
 
 def existing_run(out, want: dict, archive_cap: int, force: bool = False) -> dict | None:
@@ -309,10 +409,12 @@ def existing_run(out, want: dict, archive_cap: int, force: bool = False) -> dict
     if old.get("interrupted") and same_run({**old, "interrupted": False}, want, archive_cap):
         return None
     if not force:
-        raise UsageError(f"{out} holds another run (case {old.get('case')}, {label(str(old.get('algorithm')))}, "
-                         f"seed {old.get('seed')}, {old.get('mechanism')} at {old.get('rpm')} rpm, bounds "
-                         f"{old.get('bounds')}, termination {old.get('termination')}); give another --out, "
-                         "or --force to replace it")
+        raise UsageError(
+            f"{out} holds another run (case {old.get('case')}, {label(str(old.get('algorithm')))}, "
+            f"seed {old.get('seed')}, {old.get('mechanism')} at {old.get('rpm')} rpm, bounds "
+            f"{old.get('bounds')}, termination {old.get('termination')}); give another --out, "
+            "or --force to replace it"
+        )
     for name in RUN_FILES:
         (Path(out) / name).unlink(missing_ok=True)
     return None
@@ -334,12 +436,19 @@ def _outcome(res, problem, mech) -> dict:
 
     def measures(x):
         return response_measures(kind.response_series(x, **mech.grid), names, kind.units)
-    return {"design": kind.as_dict(res.x), "original_design": kind.as_dict(mech.original),
-            "objectives": dict(zip(names, map(float, F))), "original_objectives": dict(zip(names, map(float, F0))),
-            "reduction_percent": reduction_percent(F, F0, names),
-            "kinematics": kind.kinematic_facts(res.x), "original_kinematics": kind.kinematic_facts(mech.original),
-            "measures": measures(res.x) if res.feasible else None, "original_measures": measures(mech.original),
-            "measures_info": F_J_MEANING + "; peak = max |f| over the samples, rms over one revolution"}
+
+    return {
+        "design": kind.as_dict(res.x),
+        "original_design": kind.as_dict(mech.original),
+        "objectives": dict(zip(names, map(float, F))),
+        "original_objectives": dict(zip(names, map(float, F0))),
+        "reduction_percent": reduction_percent(F, F0, names),
+        "kinematics": kind.kinematic_facts(res.x),
+        "original_kinematics": kind.kinematic_facts(mech.original),
+        "measures": measures(res.x) if res.feasible else None,
+        "original_measures": measures(mech.original),
+        "measures_info": F_J_MEANING + "; peak = max |f| over the samples, rms over one revolution",
+    }
 
 
 def _history(res, problem) -> list:
@@ -347,14 +456,18 @@ def _history(res, problem) -> list:
     normalised = res.history.outputs.get("objectives", []) if problem.balanced else res.history.f
     if problem.balanced and not len(normalised):  # nothing feasible was ever found
         normalised = np.full((len(res.history.evaluations), len(problem.objective_names)), np.inf)
-    return [{"evaluations": int(e), **{n: float(v) * s for n, v, s in zip(problem.objective_names, f, problem.scale)}}
-            for e, f in zip(res.history.evaluations, normalised)]
+    return [
+        {"evaluations": int(e), **{n: float(v) * s for n, v, s in zip(problem.objective_names, f, problem.scale)}}
+        for e, f in zip(res.history.evaluations, normalised)
+    ]
 
 
 def _members(archive, problem) -> list:
     as_dict = problem.linkage.as_dict
-    return [{"design": as_dict(x), "objectives": {n: float(v) for n, v in zip(problem.objective_names, f * problem.scale)}}
-            for x, f in zip(archive.X, archive.F)]
+    return [
+        {"design": as_dict(x), "objectives": {n: float(v) for n, v in zip(problem.objective_names, f * problem.scale)}}
+        for x, f in zip(archive.X, archive.F)
+    ]
 
 
 def _archive_fields(archive, problem, known: tuple[int, float] | None = None) -> dict:
@@ -364,18 +477,25 @@ def _archive_fields(archive, problem, known: tuple[int, float] | None = None) ->
     balanced_member = None
     if members:
         k = archive.balanced_index()
-        balanced_member = {"design": problem.linkage.as_dict(archive.X[k]),
-                           "objectives": {n: float(v) for n, v in zip(problem.objective_names,
-                                                                      archive.F[k] * problem.scale)}}
+        balanced_member = {
+            "design": problem.linkage.as_dict(archive.X[k]),
+            "objectives": {n: float(v) for n, v in zip(problem.objective_names, archive.F[k] * problem.scale)},
+        }
     if known is not None and known[0] == archive.offered:  # nothing offered since the last checkpoint
         hv = known[1]
     else:
         hv = hypervolume(archive.F) if members else 0.0
-    return {"hypervolume": hv,
-            "hypervolume_info": {"reference": REFERENCE, "objectives": "F_j / F_j(original design)",
-                                 "method": hypervolume_method(len(problem.objective_names))},
-            "balanced_reduction_percent": 100.0 * (1.0 - ratio) if math.isfinite(ratio) else None,
-            "balanced_member": balanced_member, "archive_info": archive.info()}
+    return {
+        "hypervolume": hv,
+        "hypervolume_info": {
+            "reference": REFERENCE,
+            "objectives": "F_j / F_j(original design)",
+            "method": hypervolume_method(len(problem.objective_names)),
+        },
+        "balanced_reduction_percent": 100.0 * (1.0 - ratio) if math.isfinite(ratio) else None,
+        "balanced_member": balanced_member,
+        "archive_info": archive.info(),
+    }
 
 
 def _write_design_files(out: Path, result: dict, mech: Mechanism, x: np.ndarray) -> None:
@@ -385,11 +505,15 @@ def _write_design_files(out: Path, result: dict, mech: Mechanism, x: np.ndarray)
 
     kind = mech.spec
     atomic_write_json(out / "design.json", kind.as_dict(x))
-    comment = (f"The optimised design of fourbar optimize (case {result['case']}, {label(result['algorithm'])}"
-               f"{', balanced' if result.get('balanced') else ''}, seed {result['seed']}) on {mech.name},\n"
-               f"with the run's bounds ({mech.bounds_name}) and motion.")
-    atomic_write_text(out / "mechanism.toml", mechanism_toml(x, mech.bounds, mech.rpm, mech.rule, comment,
-                                                             kind.design_variables, kind.name))
+    comment = (
+        f"The optimised design of fourbar optimize (case {result['case']}, {label(result['algorithm'])}"
+        f"{', balanced' if result.get('balanced') else ''}, seed {result['seed']}) on {mech.name},\n"
+        f"with the run's bounds ({mech.bounds_name}) and motion."
+    )
+    atomic_write_text(
+        out / "mechanism.toml",
+        mechanism_toml(x, mech.bounds, mech.rpm, mech.rule, comment, kind.design_variables, kind.name),
+    )
 
 
 def write_run(out: Path, result: dict, mech: Mechanism, figures=True, started=None):
@@ -415,19 +539,28 @@ def write_run(out: Path, result: dict, mech: Mechanism, figures=True, started=No
     _write_design_files(out, result, mech, x)
     if figures:
         from .plots import convergence_figure
-        title = (f"Case {result['case']}, {label(result['algorithm'])}"
-                 f"{' balanced' if result.get('balanced') else ''}, seed {result['seed']}"
-                 f" ({mech.name}, {mech.rpm:g} rpm, bounds {result['bounds']})")
+
+        title = (
+            f"Case {result['case']}, {label(result['algorithm'])}"
+            f"{' balanced' if result.get('balanced') else ''}, seed {result['seed']}"
+            f" ({mech.name}, {mech.rpm:g} rpm, bounds {result['bounds']})"
+        )
         kind.responses_figure(out / "responses.png", [("original", s_orig), ("optimised", s_opt)], title=title)
-        kind.comparison_figure(out / "mechanism.png", [("original", mech.original), ("optimised", x)],
-                               kind.picture_angle,
-                               title=title)
+        kind.comparison_figure(
+            out / "mechanism.png", [("original", mech.original), ("optimised", x)], kind.picture_angle, title=title
+        )
         names = result["objective_names"]
         ev = np.array([h["evaluations"] for h in result["history"]])
         H = np.array([[h[n] for n in names] for h in result["history"]])
         if len(ev) > 1:  # a curve needs two points (not so with --iterations 0)
-            convergence_figure(out / "convergence.png", ev, H, names,
-                               original=[result["original_objectives"][n] for n in names], title=title)
+            convergence_figure(
+                out / "convergence.png",
+                ev,
+                H,
+                names,
+                original=[result["original_objectives"][n] for n in names],
+                title=title,
+            )
     if started is not None:
         result["run_time_s"] = time.perf_counter() - started
     write_result(out / "result.json", result)  # last: its presence marks a finished run

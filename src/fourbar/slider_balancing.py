@@ -14,6 +14,7 @@ regressor adapter (:func:`embedded_regressor`) reads e back.  Nothing of the
 solvers is copied: :func:`fourbar.mass_distribution.solve_mass_distribution` and
 :func:`fourbar.length_search.search_lengths` run unchanged with that regressor.
 """
+
 from __future__ import annotations
 
 import math
@@ -24,11 +25,10 @@ from . import slider_crank as sc
 from .evaluate import time_grid
 from .mass_distribution import BalancingError, UnassemblableLengths, solve_mass_distribution
 
-__all__ = ["SHIFT", "embed", "embed_bounds", "unembed", "embedded_regressor", "certificate",
-           "search_geometry"]
+__all__ = ["SHIFT", "embed", "embed_bounds", "unembed", "embedded_regressor", "certificate", "search_geometry"]
 
 SHIFT = 1.0  # m
-_I3 = 1.0    # kg m^2: the slider's pinned, irrelevant inertia slot
+_I3 = 1.0  # kg m^2: the slider's pinned, irrelevant inertia slot
 _SLOTS = [0, 1, 2, 4, 5, 7, 8, 9, 10, 11, 13, 14]  # where the 12 slider variables go
 
 
@@ -61,14 +61,16 @@ def embed_bounds(bounds) -> np.ndarray:
 def embedded_regressor(lengths, *, rpm, samples, duration, g, derivatives=False):
     """Y (11, samples, 12) (and dY (4, 11, samples, 12)) of the embedded slider-crank:
     columns 0-7 the crank's and rod's, 8 the slider's mass, 9-11 zero."""
-    from .generated import slider_crank_regressor as kernels
     from .design import InfeasibleDesign
+    from .generated import slider_crank_regressor as kernels
 
     L = np.asarray(lengths, dtype=np.float64)
     geometry = np.array([L[0], L[1], L[2] - SHIFT])
     if not geometry[1] > geometry[0] + abs(geometry[2]):
-        raise InfeasibleDesign(f"the rod cannot reach the guide: L2 = {geometry[1]:.6g} m <= "
-                               f"L1 + |e| = {geometry[0] + abs(geometry[2]):.6g} m")
+        raise InfeasibleDesign(
+            f"the rod cannot reach the guide: L2 = {geometry[1]:.6g} m <= "
+            f"L1 + |e| = {geometry[0] + abs(geometry[2]):.6g} m"
+        )
     _, _, c1, s1, omega = time_grid(float(rpm), int(samples), float(duration))
     shape = (len(sc.RESPONSES), int(samples), 9)
     Y9 = np.zeros(shape)
@@ -97,20 +99,28 @@ def certificate(design, case_indices, scale, bounds, grid, time_limit=10.0) -> d
     if not np.all(np.isfinite(F)):
         raise BalancingError("the design is not physical or cannot reach the guide: no certificate")
     D = 100.0 * (1.0 - float(np.max(F / s)))
-    inner = solve_mass_distribution(embed(x)[:4], idx, s, embed_bounds(bounds),
-                                    regressor=embedded_regressor, time_limit=time_limit, **grid)
+    inner = solve_mass_distribution(
+        embed(x)[:4], idx, s, embed_bounds(bounds), regressor=embedded_regressor, time_limit=time_limit, **grid
+    )
     B = 100.0 * (1.0 - inner.bound)
     if D > B + BOUND_TOLERANCE_POINTS:
-        raise BalancingError(f"the relaxation's bound ({B:.6f} %) is below the design's own reduction "
-                             f"({D:.6f} %): not accurate enough to certify")
+        raise BalancingError(
+            f"the relaxation's bound ({B:.6f} %) is below the design's own reduction "
+            f"({D:.6f} %): not accurate enough to certify"
+        )
     B = max(B, D)
-    return {"geometry": {n: float(v) for n, v in zip(("L1", "L2", "e"), x[:3])},
-            "bound_percent": B, "design_percent": D, "gap_points": B - D,
-            "best_design": dict(zip(sc.DESIGN_VARIABLES, map(float, unembed(inner.design))))}
+    return {
+        "geometry": {n: float(v) for n, v in zip(("L1", "L2", "e"), x[:3])},
+        "bound_percent": B,
+        "design_percent": D,
+        "gap_points": B - D,
+        "best_design": dict(zip(sc.DESIGN_VARIABLES, map(float, unembed(inner.design)))),
+    }
 
 
-def search_geometry(case_indices, scale, bounds, grid, *, original, seed=1, evaluations=600,
-                    restarts=8, time_limit=10.0):
+def search_geometry(
+    case_indices, scale, bounds, grid, *, original, seed=1, evaluations=600, restarts=8, time_limit=10.0
+):
     """The certified method on the slider-crank: L-BFGS-B over (L1, L2, e) with the
     globally optimal crank and rod mass distribution at each geometry
     (:func:`fourbar.length_search.search_lengths`).  Returns (best design (12,), its
@@ -118,10 +128,18 @@ def search_geometry(case_indices, scale, bounds, grid, *, original, seed=1, eval
     from .length_search import search_lengths
 
     try:
-        found = search_lengths(case_indices, scale, embed_bounds(bounds), seed=seed,
-                               evaluations=evaluations, restarts=restarts,
-                               original_lengths=embed(original)[:4], regressor=embedded_regressor,
-                               time_limit=time_limit, **grid)
+        found = search_lengths(
+            case_indices,
+            scale,
+            embed_bounds(bounds),
+            seed=seed,
+            evaluations=evaluations,
+            restarts=restarts,
+            original_lengths=embed(original)[:4],
+            regressor=embedded_regressor,
+            time_limit=time_limit,
+            **grid,
+        )
     except UnassemblableLengths as e:
         raise BalancingError(str(e)) from None
     return unembed(found.design), found.value, found

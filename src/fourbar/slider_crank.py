@@ -10,6 +10,7 @@ The default time grid is one revolution at 1500 rpm in 200 intervals.  A design 
 feasible when the rod reaches the guide at every crank angle with B right of A:
 L2 > L1 + |e| (exact, whatever the grid).
 """
+
 import math
 
 import numpy as np
@@ -26,15 +27,31 @@ RESPONSES = kernels.RESPONSES
 INERTIAL_PARAMETERS = regressor_kernels.INERTIAL_PARAMETERS[:-1]
 RPM = 1500.0
 #: B2 (steel bars as B1, a 0.5 kg piston), docs/slider_crank.md.
-ORIGINAL = np.array([0.05, 0.20, 0.0, 0.0, 0.0, 0.098125, 0.3925, 0.5,
-                     2.044271e-5, 1.308333e-3, 0.025, 0.10])
+ORIGINAL = np.array([0.05, 0.20, 0.0, 0.0, 0.0, 0.098125, 0.3925, 0.5, 2.044271e-5, 1.308333e-3, 0.025, 0.10])
 _IDX = {n: k for k, n in enumerate(DESIGN_VARIABLES)}
-UNITS = {**{n: "m" for n in ("L1", "L2", "e", "d1", "d2")}, "alpha1": "rad", "alpha2": "rad",
-         **{n: "kg" for n in ("m1", "m2", "m3")}, "J1": "kg m^2", "J2": "kg m^2",
-         **{n: "N" for n in RESPONSES}, "M1": "N m", "M_sh": "N m"}
+UNITS = {
+    **{n: "m" for n in ("L1", "L2", "e", "d1", "d2")},
+    "alpha1": "rad",
+    "alpha2": "rad",
+    **{n: "kg" for n in ("m1", "m2", "m3")},
+    "J1": "kg m^2",
+    "J2": "kg m^2",
+    **{n: "N" for n in RESPONSES},
+    "M1": "N m",
+    "M_sh": "N m",
+}
 #: Units of the time series of :func:`responses` (e.g. CSV headers).
-SERIES_UNITS = {"t": "s", "theta1": "rad", "theta2": "rad", "xB": "m", "omega2": "rad/s", "vB": "m/s",
-                "epsilon2": "rad/s^2", "aB": "m/s^2", **{n: UNITS[n] for n in RESPONSES}}
+SERIES_UNITS = {
+    "t": "s",
+    "theta1": "rad",
+    "theta2": "rad",
+    "xB": "m",
+    "omega2": "rad/s",
+    "vB": "m/s",
+    "epsilon2": "rad/s^2",
+    "aB": "m/s^2",
+    **{n: UNITS[n] for n in RESPONSES},
+}
 
 
 def b2_bounds(original=ORIGINAL) -> np.ndarray:
@@ -122,17 +139,28 @@ def responses(x, *, rpm=None, samples: int = 201, duration=None, g: float = G) -
     A, _ = _designs(x)
     v = A[0]
     if not kernels.physical(v):
-        raise InfeasibleDesign("the design is not physical: every entry finite, lengths, masses "
-                               "and inertias positive, d_p non-negative")
+        raise InfeasibleDesign(
+            "the design is not physical: every entry finite, lengths, masses and inertias positive, d_p non-negative"
+        )
     if not reaches(v)[0]:
-        raise InfeasibleDesign(f"the rod cannot reach the guide at every crank angle: L2 = {v[1]:.6g} m "
-                               f"must exceed L1 + |e| = {v[0] + abs(v[2]):.6g} m")
+        raise InfeasibleDesign(
+            f"the rod cannot reach the guide at every crank angle: L2 = {v[1]:.6g} m "
+            f"must exceed L1 + |e| = {v[0] + abs(v[2]):.6g} m"
+        )
     t, th1, c1, s1, omega = time_grid(*_grid(rpm, samples, duration))
     out = np.empty((samples, len(RESPONSES)))
     kin = np.empty((samples, 6))
     kernels.responses(v, c1, s1, omega, float(g), out, kin)
-    result = {"t": np.array(t), "theta1": np.array(th1), "theta2": kin[:, 0], "xB": kin[:, 1],
-              "omega2": kin[:, 2], "vB": kin[:, 3], "epsilon2": kin[:, 4], "aB": kin[:, 5]}
+    result = {
+        "t": np.array(t),
+        "theta1": np.array(th1),
+        "theta2": kin[:, 0],
+        "xB": kin[:, 1],
+        "omega2": kin[:, 2],
+        "vB": kin[:, 3],
+        "epsilon2": kin[:, 4],
+        "aB": kin[:, 5],
+    }
     result.update({n: out[:, j] for j, n in enumerate(RESPONSES)})
     return result
 

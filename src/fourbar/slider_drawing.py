@@ -6,6 +6,7 @@ carry gids (``crank rod slider guide axis offset joints pivot arm1 arm2 C1 C2``)
 picture can be checked by content.  The animation's machinery (arrow, titles, frames,
 writing) is the four-bar's, :mod:`fourbar.animation`.
 """
+
 import math
 
 import numpy as np
@@ -22,8 +23,10 @@ _POINTS = ("O1", "A", "B", "C1", "C2")
 
 def _pyplot():
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     return plt
 
 
@@ -32,7 +35,7 @@ def points(x, theta1) -> dict:
     L1, L2, e, a1, a2 = (float(v) for v in x[:5])
     d1, d2 = float(x[10]), float(x[11])
     A = L1 * np.array([math.cos(theta1), math.sin(theta1)])
-    t2 = math.asin((e - A[1]) / L2)                   # B right of A, on y = e
+    t2 = math.asin((e - A[1]) / L2)  # B right of A, on y = e
     B = A + L2 * np.array([math.cos(t2), math.sin(t2)])
     C1 = d1 * np.array([math.cos(theta1 + a1), math.sin(theta1 + a1)])
     C2 = A + d2 * np.array([math.cos(t2 + a2), math.sin(t2 + a2)])
@@ -61,14 +64,18 @@ def _artists(ax, x, colour):
     art = {}
     (art["axis"],) = ax.plot([g0, g1], [0.0, 0.0], ":", color="0.6", lw=1, gid="axis", zorder=1)
     (art["guide"],) = ax.plot([g0, g1], [e, e], "k--", lw=1, gid="guide", zorder=1)
-    (art["offset"],) = ax.plot([g1, g1], [0.0, e], "-", color="0.3", lw=1, marker="_", ms=8,
-                               gid="offset", zorder=1)
-    label = round(1e3 * e, 2) + 0.0                 # to 0.01 mm, never "-0"
-    art["offset_label"] = ax.annotate(f"e = {label:g} mm", (g1, e), xytext=(4, 4 if e >= 0 else -12),
-                                      textcoords="offset points", fontsize=8, gid="offset_label")
+    (art["offset"],) = ax.plot([g1, g1], [0.0, e], "-", color="0.3", lw=1, marker="_", ms=8, gid="offset", zorder=1)
+    label = round(1e3 * e, 2) + 0.0  # to 0.01 mm, never "-0"
+    art["offset_label"] = ax.annotate(
+        f"e = {label:g} mm",
+        (g1, e),
+        xytext=(4, 4 if e >= 0 else -12),
+        textcoords="offset points",
+        fontsize=8,
+        gid="offset_label",
+    )
     for gid, _, _ in _BARS:
-        (art[gid],) = ax.plot([], [], "-", color=colour, lw=4, alpha=0.85, solid_capstyle="round",
-                              gid=gid, zorder=2)
+        (art[gid],) = ax.plot([], [], "-", color=colour, lw=4, alpha=0.85, solid_capstyle="round", gid=gid, zorder=2)
     for gid, _, _ in _ARMS:
         (art[gid],) = ax.plot([], [], ":", color="k", lw=1, gid=gid, zorder=3)
     w, h = _block(x)
@@ -88,7 +95,7 @@ def _place(art, x, p):
     for n in ("C1", "C2"):
         art[n].set_data([p[n][0]], [p[n][1]])
     w, h = _block(x)
-    art["slider"].set_xy((p["B"][0] - w, float(x[2]) - h))   # centred on B
+    art["slider"].set_xy((p["B"][0] - w, float(x[2]) - h))  # centred on B
     return art
 
 
@@ -102,8 +109,7 @@ def _extent(designs, margin=0.0, frames=73):
         xy = np.vstack([xy, [[_guide(x)[0], x[2] - h], [_guide(x)[1], x[2] + h]]])
     lo, hi = xy.min(axis=0), xy.max(axis=0)
     pad = 0.06 * float(np.max(hi - lo))
-    return (min(lo[0] - pad, -margin), max(hi[0] + pad, margin),
-            min(lo[1] - pad, -margin), max(hi[1] + pad, margin))
+    return (min(lo[0] - pad, -margin), max(hi[0] + pad, margin), min(lo[1] - pad, -margin), max(hi[1] + pad, margin))
 
 
 def draw(ax, x, theta1=0.0, colour="C0") -> dict:
@@ -172,7 +178,7 @@ def animate_revolution(path, designs, *, rpm=None, frames=72, fps=24, dpi=80, g=
     rpm = sc.RPM if rpm is None else float(rpm)
     plt = _pyplot()
     vs = [np.asarray(x, dtype=float) for _, x in designs]
-    grid = sc.grid_for(rpm, samples=frames + 1)                  # the last sample is the first
+    grid = sc.grid_for(rpm, samples=frames + 1)  # the last sample is the first
     series = [sc.responses(v, **grid, g=G if g is None else g) for v in vs]
     th = series[0]["theta1"][:-1]
     F = [np.stack([s["F_shx"][:-1], s["F_shy"][:-1]], axis=-1) for s in series]
@@ -189,9 +195,9 @@ def animate_revolution(path, designs, *, rpm=None, frames=72, fps=24, dpi=80, g=
 
         def move(k, art=art, v=v, q=path_points):
             return _place(art, v, q[k])
+
         panels.append(animation.Panel(ax, move, th, Fv, label if len(vs) > 1 else ""))
-        motion.append({"label": label, **{n: np.array([q[n] for q in path_points]) for n in _POINTS},
-                       "F_sh": Fv})
+        motion.append({"label": label, **{n: np.array([q[n] for q in path_points]) for n in _POINTS}, "F_sh": Fv})
     fig.tight_layout()
     views = animation.write_revolution(path, fig, panels, scale, rpm=rpm, fps=fps, dpi=dpi)
     plt.close(fig)

@@ -17,6 +17,7 @@ losing its bad runs.
 
 scipy is imported when a test is computed, not when this module is imported.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -154,7 +155,7 @@ class Comparison:
 
     @property
     def outcome(self) -> str:
-        """"better" or "worse" (``algorithm`` than ``other``) when significant, else "n.s."."""
+        """ "better" or "worse" (``algorithm`` than ``other``) when significant, else "n.s."."""
         if not self.significant or self.direction == 0:
             return "n.s."
         return "better" if self.direction > 0 else "worse"
@@ -165,17 +166,29 @@ def compare(metric: str, algorithm: str, values, other: str, other_values) -> Co
     u, p = mann_whitney(values, other_values)
     a12 = vargha_delaney_a12(values, other_values)
     direction = 0 if not np.isfinite(a12) else int(np.sign(a12 - 0.5))
-    return Comparison(metric=metric, algorithm=algorithm, other=other, n=len(values), n_other=len(other_values),
-                      median=quartiles(values)[1], median_other=quartiles(other_values)[1],
-                      u=u, p=p, a12=a12, direction=direction)
+    return Comparison(
+        metric=metric,
+        algorithm=algorithm,
+        other=other,
+        n=len(values),
+        n_other=len(other_values),
+        median=quartiles(values)[1],
+        median_other=quartiles(other_values)[1],
+        u=u,
+        p=p,
+        a12=a12,
+        direction=direction,
+    )
 
 
 def holm_family(comparisons, alpha: float) -> list[Comparison]:
     """The comparisons of one family with ``p_holm`` and ``significant`` set (same order)."""
     comparisons = list(comparisons)
     adjusted = holm([c.p for c in comparisons])
-    return [dataclasses.replace(c, p_holm=float(pa), significant=bool(np.isfinite(pa) and pa < alpha))
-            for c, pa in zip(comparisons, adjusted)]
+    return [
+        dataclasses.replace(c, p_holm=float(pa), significant=bool(np.isfinite(pa) and pa < alpha))
+        for c, pa in zip(comparisons, adjusted)
+    ]
 
 
 def pointwise_quartiles(curves) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

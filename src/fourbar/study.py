@@ -15,6 +15,7 @@ a command with other settings is refused. Every linkage runs through the same dr
 At the end ``DIR/report.md`` and ``DIR/figures/`` are written (:mod:`fourbar.report`).
 See ``docs/study.md``.
 """
+
 from __future__ import annotations
 
 import json
@@ -22,8 +23,8 @@ import pickle
 import sys
 import uuid
 from collections.abc import Iterable, Sequence
-from typing import Any, TextIO
 from pathlib import Path
+from typing import Any, TextIO
 
 from .archive import DEFAULT_CAP
 from .cases import case_names
@@ -60,24 +61,46 @@ def run_task(spec: dict) -> dict:
         if ALGORITHMS.get(spec["algorithm"]) is not cls:
             register(cls, spec["algorithm"])
     set_threads(1)
-    return run_optimization(spec["mechanism"], spec["case"], spec["algorithm"], spec["seed"],
-                            evaluations=spec["evaluations"], balanced=spec["balanced"],
-                            archive_cap=spec["archive_cap"], out=None, quiet=True, figures=False)
+    return run_optimization(
+        spec["mechanism"],
+        spec["case"],
+        spec["algorithm"],
+        spec["seed"],
+        evaluations=spec["evaluations"],
+        balanced=spec["balanced"],
+        archive_cap=spec["archive_cap"],
+        out=None,
+        quiet=True,
+        figures=False,
+    )
 
 
 def study_settings(mech: Mechanism, evaluations: int, balanced: bool, archive_cap: int) -> dict:
-    return {"evaluations": int(evaluations), "balanced": bool(balanced), "mechanism": mech.name,
-            "bounds": mech.bounds_name, "rpm": float(mech.rpm), "archive_cap": int(archive_cap),
-            "min_transmission_angle": mech.min_transmission_angle,
-            # the numbers, not only the file names: an edited mechanism file is another study
-            "original_design": mech.spec.as_dict(mech.original), "bounds_box": bounds_box(mech),
-            **linkage_field(mech)}
+    return {
+        "evaluations": int(evaluations),
+        "balanced": bool(balanced),
+        "mechanism": mech.name,
+        "bounds": mech.bounds_name,
+        "rpm": float(mech.rpm),
+        "archive_cap": int(archive_cap),
+        "min_transmission_angle": mech.min_transmission_angle,
+        # the numbers, not only the file names: an edited mechanism file is another study
+        "original_design": mech.spec.as_dict(mech.original),
+        "bounds_box": bounds_box(mech),
+        **linkage_field(mech),
+    }
 
 
 def matches(result: dict, case: int, algorithm: str, seed: int, settings: dict) -> bool:
     """Is ``result`` the finished run (case, algorithm, seed) of a study with ``settings``?"""
-    want = {"linkage": "four-bar", **settings, "case": case, "algorithm": algorithm, "seed": seed,
-            "termination": {"iterations": None, "evaluations": settings["evaluations"]}}
+    want = {
+        "linkage": "four-bar",
+        **settings,
+        "case": case,
+        "algorithm": algorithm,
+        "seed": seed,
+        "termination": {"iterations": None, "evaluations": settings["evaluations"]},
+    }
     return same_run(result, want, settings["archive_cap"])
 
 
@@ -98,9 +121,11 @@ def _check_settings(out: Path, settings: dict) -> None:
         except ValueError:
             old = None
         if isinstance(old, dict) and old.get("settings") not in (None, settings):
-            diff = ", ".join(f"{k} changed" if isinstance(v, dict) else
-                             f"{k} {old['settings'].get(k)!r} -> {v!r}" for k, v in settings.items()
-                             if old["settings"].get(k) != v)
+            diff = ", ".join(
+                f"{k} changed" if isinstance(v, dict) else f"{k} {old['settings'].get(k)!r} -> {v!r}"
+                for k, v in settings.items()
+                if old["settings"].get(k) != v
+            )
             raise UsageError(f"{out} holds a study with other settings ({diff}); use another --out")
     atomic_write_json(path, {"settings": settings})
 
@@ -116,17 +141,34 @@ def _client(scheduler: str | None, workers: int) -> tuple[Any, Any]:
             return Client(scheduler, timeout="20s"), None
         except (OSError, TimeoutError, ValueError) as e:  # ValueError: a malformed address
             raise UsageError(f"cannot reach the Dask scheduler at {scheduler}: {e}") from None
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           dashboard_address="127.0.0.1:0", worker_dashboard_address="127.0.0.1:0",
-                           silence_logs=logging.ERROR)
+    cluster = LocalCluster(
+        n_workers=workers,
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",
+        dashboard_address="127.0.0.1:0",
+        worker_dashboard_address="127.0.0.1:0",
+        silence_logs=logging.ERROR,
+    )
     return Client(cluster), cluster
 
 
-def run_study(out: str | Path, cases: Sequence[int] = (1, 2, 3),
-              algorithms: Sequence[str] = ("fa", "cs", "hcsfa", "nsga2"), seeds: int | Sequence[int] = DEFAULT_SEEDS,
-              evaluations: int = DEFAULT_EVALUATIONS, *, mech: Mechanism | None = None, balanced: bool = False,
-              archive_cap: int = DEFAULT_CAP, scheduler: str | None = None, workers: int = DEFAULT_WORKERS,
-              quiet: bool = True, report: bool = True, log: TextIO | None = None) -> dict[tuple[int, str, int], dict]:
+def run_study(
+    out: str | Path,
+    cases: Sequence[int] = (1, 2, 3),
+    algorithms: Sequence[str] = ("fa", "cs", "hcsfa", "nsga2"),
+    seeds: int | Sequence[int] = DEFAULT_SEEDS,
+    evaluations: int = DEFAULT_EVALUATIONS,
+    *,
+    mech: Mechanism | None = None,
+    balanced: bool = False,
+    archive_cap: int = DEFAULT_CAP,
+    scheduler: str | None = None,
+    workers: int = DEFAULT_WORKERS,
+    quiet: bool = True,
+    report: bool = True,
+    log: TextIO | None = None,
+) -> dict[tuple[int, str, int], dict]:
     """Run (or finish) a study and write its report; return {(case, alg, seed): result}.
 
     ``seeds`` is a number n (seeds 1..n) or a sequence of seeds. Runs already in
@@ -163,10 +205,13 @@ def run_study(out: str | Path, cases: Sequence[int] = (1, 2, 3),
         _run_tasks(out, mech, settings, todo, results, failures, len(grid), scheduler, workers, quiet, log)
     if report:
         from .report import write_report
+
         write_report(out, [results[k] for k in grid if k in results], settings)
     if failures:
-        raise UsageError(f"{len(failures)} run(s) failed (e.g. case {failures[0][0][0]} "
-                         f"{failures[0][0][1]} seed {failures[0][0][2]}: {failures[0][1]}); rerun to retry")
+        raise UsageError(
+            f"{len(failures)} run(s) failed (e.g. case {failures[0][0][0]} "
+            f"{failures[0][0][1]} seed {failures[0][0][2]}: {failures[0][1]}); rerun to retry"
+        )
     return results
 
 
@@ -194,9 +239,19 @@ def algorithm_classes(names: Iterable[str]) -> dict[str, bytes | None]:
     return out
 
 
-def _run_tasks(out: Path, mech: Mechanism, settings: dict, todo: list[tuple[int, str, int]], results: dict,
-               failures: list[tuple[tuple[int, str, int], str]], total: int, scheduler: str | None, workers: int,
-               quiet: bool, log: TextIO | None) -> None:
+def _run_tasks(
+    out: Path,
+    mech: Mechanism,
+    settings: dict,
+    todo: list[tuple[int, str, int]],
+    results: dict,
+    failures: list[tuple[tuple[int, str, int], str]],
+    total: int,
+    scheduler: str | None,
+    workers: int,
+    quiet: bool,
+    log: TextIO | None,
+) -> None:
     from dask.distributed import as_completed
 
     client, cluster = _client(scheduler, workers)
@@ -208,9 +263,16 @@ def _run_tasks(out: Path, mech: Mechanism, settings: dict, todo: list[tuple[int,
     try:
         for key in todo:
             c, a, s = key
-            spec = {"mechanism": mech, "case": c, "algorithm": a, "algorithm_class": classes[a], "seed": s,
-                    "evaluations": settings["evaluations"], "balanced": settings["balanced"],
-                    "archive_cap": settings["archive_cap"]}
+            spec = {
+                "mechanism": mech,
+                "case": c,
+                "algorithm": a,
+                "algorithm_class": classes[a],
+                "seed": s,
+                "evaluations": settings["evaluations"],
+                "balanced": settings["balanced"],
+                "archive_cap": settings["archive_cap"],
+            }
             tag = f"fourbar-{'bal-' if settings['balanced'] else ''}case{c}-{a}-seed{s}"
             futures[client.submit(run_task, spec, key=f"{tag}-{uuid.uuid4().hex[:8]}", pure=False)] = key
         for fut in as_completed(futures):

@@ -28,6 +28,7 @@ optimiser on a busy 2-core machine. ``os.environ`` is left as it was, so child
 processes and the user's other programs see no change; other OpenMP code in this
 process that shares numba's libgomp waits passively too.
 """
+
 from __future__ import annotations
 
 import os
@@ -42,8 +43,8 @@ from .generated.kernels import PARALLEL_MIN_SAMPLES
 
 __all__ = ["set_threads", "get_threads", "serial_only", "run_objectives"]
 
-_threads: int | None = None     # set_threads(); None: numba's own setting of the thread
-_serial_only = False            # forked from a process that had loaded GNU OpenMP
+_threads: int | None = None  # set_threads(); None: numba's own setting of the thread
+_serial_only = False  # forked from a process that had loaded GNU OpenMP
 _layer_loaded = False
 _load_lock = threading.Lock()
 
@@ -72,7 +73,7 @@ def set_threads(n: int | None) -> int | None:
     """
     global _threads
     if n is not None:
-        limit = int(getattr(numba.config, "NUMBA_NUM_THREADS"))  # untyped in numba
+        limit = int(numba.config.NUMBA_NUM_THREADS)  # untyped in numba
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
             raise TypeError(f"set_threads takes an int or None, got {type(n).__name__}")
         if not 1 <= n <= limit:
@@ -153,7 +154,7 @@ def _run(kernel: Callable[..., None], X: np.ndarray, c1: np.ndarray, args: tuple
         step = max(1, (PARALLEL_MIN_SAMPLES - 1) // samples)
         *rest, out = args
         for k in range(0, n, step):
-            kernel(X[k:k + step], c1, *rest, out[k:k + step])
+            kernel(X[k : k + step], c1, *rest, out[k : k + step])
     else:
         _parallel(kernel, X, c1, args)
 

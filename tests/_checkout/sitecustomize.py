@@ -9,6 +9,7 @@ does for an installed package (``[tool.setuptools.package-dir]``).
 Without it, ``pytest`` would test whatever ``pip install .`` copied into
 site-packages last, while the staleness test of ``generated/`` reads the checkout.
 """
+
 import importlib.abc
 import importlib.util
 import sys
@@ -26,7 +27,8 @@ class GeneratedFinder(importlib.abc.MetaPathFinder):
         if name != "fourbar.generated":
             return None
         return importlib.util.spec_from_file_location(
-            name, GENERATED / "__init__.py", submodule_search_locations=[str(GENERATED)])
+            name, GENERATED / "__init__.py", submodule_search_locations=[str(GENERATED)]
+        )
 
 
 def use_checkout():
@@ -36,8 +38,11 @@ def use_checkout():
     sys.path.insert(0, str(SRC))
     if not any(type(f).__name__ == "GeneratedFinder" for f in sys.meta_path):
         sys.meta_path.insert(0, GeneratedFinder())
-    stale = [m for m, mod in sys.modules.items() if m.split(".")[0] == "fourbar"
-             and not str(getattr(mod, "__file__", "") or "").startswith(str(ROOT))]
+    stale = [
+        m
+        for m, mod in sys.modules.items()
+        if m.split(".")[0] == "fourbar" and not str(getattr(mod, "__file__", "") or "").startswith(str(ROOT))
+    ]
     if stale:
         raise RuntimeError(f"fourbar was imported from outside {ROOT} before the checkout was put first: {stale}")
 

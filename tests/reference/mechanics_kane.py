@@ -32,17 +32,16 @@ the prescribed ``theta1''`` (any value; 0 in the paper).
 The symbolic model is built once (:func:`build`, cached) and the linear
 system ``A z = b`` is lambdified; :func:`evaluate` solves it numerically.
 """
+
 import functools
 
 import numpy as np
 import sympy as sp
-from sympy.physics.mechanics import (KanesMethod, Point, ReferenceFrame,
-                                     RigidBody, dynamicsymbols, inertia)
+from sympy.physics.mechanics import KanesMethod, Point, ReferenceFrame, RigidBody, dynamicsymbols, inertia
 
 __all__ = ["RESPONSES", "build", "evaluate"]
 
-RESPONSES = ("X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4",
-             "M1", "F_shx", "F_shy", "M_sh")
+RESPONSES = ("X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4", "M1", "F_shx", "F_shy", "M_sh")
 
 
 def _adjugate_solve(A, rhs):
@@ -58,7 +57,7 @@ def _adjugate_solve(A, rhs):
     return A.adjugate() * rhs / A.det()
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def build():
     """Build the Kane model and lambdify it (cached; a few seconds).
 
@@ -101,7 +100,7 @@ def build():
         P.set_vel(N, base.vel(N) + frame.ang_vel_in(N).cross(r))
         return P
 
-    O = Point("O")                       # fixed origin = ground's O1
+    O = Point("O")  # fixed origin = ground's O1
     O.set_vel(N, 0)
     # Link 1: O1 carries the auxiliary velocity w1, w2.
     O1 = O.locatenew("O1", 0)
@@ -123,26 +122,39 @@ def build():
     rel = O3b.vel(N) - O3c.vel(N) - (w[4] * N.x + w[5] * N.y)
     vel_con = [rel.dot(N.x), rel.dot(N.y)]
 
-    bodies = [RigidBody(f"link{p + 1}", C, A[p], mp, (inertia(A[p], 0, 0, Jp), C))
-              for p, (C, mp, Jp) in enumerate(((C1, m1, J1), (C2, m2, J2),
-                                                (C3, m3, J3)))]
+    bodies = [
+        RigidBody(f"link{p + 1}", C, A[p], mp, (inertia(A[p], 0, 0, Jp), C))
+        for p, (C, mp, Jp) in enumerate(((C1, m1, J1), (C2, m2, J2), (C3, m3, J3)))
+    ]
     F1 = X1 * N.x + Y1 * N.y
     F2 = X2 * N.x + Y2 * N.y
     F3 = X3 * N.x + Y3 * N.y
     F4 = X4 * N.x + Y4 * N.y
-    loads = [(O1, F1),                    # ground on link 1
-             (O2b, F2), (O2a, -F2),       # link 1 on link 2, and reaction
-             (O3b, F3), (O3c, -F3),       # link 3 on link 2, and reaction
-             (O4, F4),                    # ground on link 3
-             (A[0], M1 * N.z),            # motor torque on the crank
-             (C1, -m1 * g * N.y), (C2, -m2 * g * N.y), (C3, -m3 * g * N.y)]
+    loads = [
+        (O1, F1),  # ground on link 1
+        (O2b, F2),
+        (O2a, -F2),  # link 1 on link 2, and reaction
+        (O3b, F3),
+        (O3c, -F3),  # link 3 on link 2, and reaction
+        (O4, F4),  # ground on link 3
+        (A[0], M1 * N.z),  # motor torque on the crank
+        (C1, -m1 * g * N.y),
+        (C2, -m2 * g * N.y),
+        (C3, -m3 * g * N.y),
+    ]
 
-    kane = KanesMethod(N, q_ind=q, u_ind=[u[0]], u_dependent=u[1:],
-                       kd_eqs=[q[p].diff(t) - u[p] for p in range(3)],
-                       velocity_constraints=vel_con, u_auxiliary=w,
-                       constraint_solver=_adjugate_solve)
+    kane = KanesMethod(
+        N,
+        q_ind=q,
+        u_ind=[u[0]],
+        u_dependent=u[1:],
+        kd_eqs=[q[p].diff(t) - u[p] for p in range(3)],
+        velocity_constraints=vel_con,
+        u_auxiliary=w,
+        constraint_solver=_adjugate_solve,
+    )
     fr, frstar = kane.kanes_equations(bodies, loads)
-    eqs = fr + frstar                    # 1 Kane equation + 8 auxiliary ones
+    eqs = fr + frstar  # 1 Kane equation + 8 auxiliary ones
 
     # Replace the time functions by plain state symbols.
     th = sp.symbols("th1:4")
@@ -155,8 +167,7 @@ def build():
         to_state[q[p].diff(t)] = dth[p]
     zero_w = {wi: 0 for wi in w}
     zero_w.update({wi.diff(t): 0 for wi in w})
-    to_plain = {**{u[p]: dth[p] for p in range(3)},
-                **{q[p]: th[p] for p in range(3)}}
+    to_plain = {**{u[p]: dth[p] for p in range(3)}, **{q[p]: th[p] for p in range(3)}}
 
     def plain(expr):
         return expr.xreplace(to_state).xreplace(zero_w).xreplace(to_plain)
@@ -207,8 +218,7 @@ def evaluate(x, th, dth, ddth, g=9.81):
     """
     model = build()
     p = tuple(np.asarray(x, dtype=float)) + (float(g),)
-    s = tuple(np.concatenate([np.asarray(v, dtype=float).reshape(3)
-                              for v in (th, dth, ddth)]))
+    s = tuple(np.concatenate([np.asarray(v, dtype=float).reshape(3) for v in (th, dth, ddth)]))
     A = np.asarray(model["A"](p, s), dtype=float)
     b = np.asarray(model["b"](p, s), dtype=float).reshape(9)
     z = np.linalg.solve(A, b)
@@ -220,6 +230,5 @@ def velocity_constraint_residual(x, th, dth):
     """Residual of the model's velocity constraints, shape (2,), m/s."""
     model = build()
     p = tuple(np.asarray(x, dtype=float)) + (0.0,)
-    s = tuple(np.concatenate([np.asarray(th, float).reshape(3),
-                              np.asarray(dth, float).reshape(3), np.zeros(3)]))
+    s = tuple(np.concatenate([np.asarray(th, float).reshape(3), np.asarray(dth, float).reshape(3), np.zeros(3)]))
     return np.asarray(model["constraints"](p, s), dtype=float).reshape(2)

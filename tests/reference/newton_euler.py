@@ -21,22 +21,37 @@ Conventions (``docs/conventions.md`` of this repository)
   excluded.
 * Assembly branch: O3 on the left of the directed line O2 -> O4.
 """
+
 import numpy as np
 
-__all__ = ["RESPONSES", "B1", "kinematics", "solve_dynamics", "responses",
-           "objectives"]
+__all__ = ["RESPONSES", "B1", "kinematics", "solve_dynamics", "responses", "objectives"]
 
 #: Names of the 12 responses, in the project's order.
-RESPONSES = ("X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4",
-             "M1", "F_shx", "F_shy", "M_sh")
+RESPONSES = ("X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4", "M1", "F_shx", "F_shy", "M_sh")
 
 #: Benchmark B1, original design (uniform steel bars, as fourbar.benchmark), shape (16,).
-B1 = np.array([0.10, 0.40, 0.30, 0.35, 0.0, 0.0, 0.0,
-               0.19625, 0.785, 0.58875,
-               1.635417e-4, 1.046667e-2, 4.415625e-3,
-               0.05, 0.20, 0.15])
+B1 = np.array(
+    [
+        0.10,
+        0.40,
+        0.30,
+        0.35,
+        0.0,
+        0.0,
+        0.0,
+        0.19625,
+        0.785,
+        0.58875,
+        1.635417e-4,
+        1.046667e-2,
+        4.415625e-3,
+        0.05,
+        0.20,
+        0.15,
+    ]
+)
 
-_NEWTON_TOL = 1e-14   # loop-closure residual, relative to the link lengths
+_NEWTON_TOL = 1e-14  # loop-closure residual, relative to the link lengths
 _NEWTON_MAXIT = 50
 _SINGULAR_TOL = 1e-12  # |sin(theta3 - theta2)| below this: toggle position
 
@@ -111,17 +126,18 @@ def kinematics(x, theta1, omega1, alpha1_dd=0.0):
     # --- geometric starting point: two-circle intersection ---------------
     o2x, o2y = L1 * np.cos(t1), L1 * np.sin(t1)
     ux, uy = L4 - o2x, -o2y
-    s = np.hypot(ux, uy)                       # |O2 O4|
+    s = np.hypot(ux, uy)  # |O2 O4|
     if np.any(s <= 0.0):
         raise ValueError("O2 coincides with O4: linkage cannot be assembled")
     ux, uy = ux / s, uy / s
-    a = (L2**2 - L3**2 + s**2) / (2.0 * s)     # foot of O3 along O2->O4
+    a = (L2**2 - L3**2 + s**2) / (2.0 * s)  # foot of O3 along O2->O4
     h2 = L2**2 - a**2
     bad = h2 < 0.0
     if np.any(bad):
         i = int(np.flatnonzero(bad)[0])
-        raise ValueError(f"linkage cannot be assembled at theta1={t1[i]!r} rad "
-                         f"(|O2O4|={s[i]!r} m outside [|L2-L3|, L2+L3])")
+        raise ValueError(
+            f"linkage cannot be assembled at theta1={t1[i]!r} rad (|O2O4|={s[i]!r} m outside [|L2-L3|, L2+L3])"
+        )
     h = np.sqrt(h2)
     # Left normal of O2->O4 is (-uy, ux): cross(u, n) = +1 > 0.
     o3x = o2x + a * ux - h * uy
@@ -146,8 +162,7 @@ def kinematics(x, theta1, omega1, alpha1_dd=0.0):
     sing = np.abs(np.sin(t3 - t2)) < _SINGULAR_TOL
     if np.any(sing):
         i = int(np.flatnonzero(sing)[0])
-        raise ValueError(f"toggle position at theta1={t1[i]!r} rad: coupler and "
-                         "rocker are aligned, rates undefined")
+        raise ValueError(f"toggle position at theta1={t1[i]!r} rad: coupler and rocker are aligned, rates undefined")
 
     # d/dt loop closure:  L2 w2 p2 - L3 w3 p3 = -L1 w1 p1,  p_k = (-s_k, c_k)
     A11, A12, A21, A22 = -L2 * s2, L3 * s3, L2 * c2, -L3 * c3
@@ -156,16 +171,23 @@ def kinematics(x, theta1, omega1, alpha1_dd=0.0):
     b1 = L1 * a1 * s1 + L1 * w1**2 * c1 + L2 * w2**2 * c2 - L3 * w3**2 * c3
     b2 = -L1 * a1 * c1 + L1 * w1**2 * s1 + L2 * w2**2 * s2 - L3 * w3**2 * s3
     e2, e3 = _solve2(A11, A12, A21, A22, b1, b2)
-    return {"theta1": t1, "theta2": t2, "theta3": t3,
-            "dtheta1": w1, "dtheta2": w2, "dtheta3": w3,
-            "ddtheta1": a1, "ddtheta2": e2, "ddtheta3": e3}
+    return {
+        "theta1": t1,
+        "theta2": t2,
+        "theta3": t3,
+        "dtheta1": w1,
+        "dtheta2": w2,
+        "dtheta3": w3,
+        "ddtheta1": a1,
+        "ddtheta2": e2,
+        "ddtheta3": e3,
+    }
 
 
 def loop_residual(x, theta1, theta2, theta3):
     """Loop-closure residual vector, shape (2, n), m (zero when assembled)."""
     x = _unpack(x)
-    return _loop_residual(*x[:4], np.asarray(theta1, float),
-                          np.asarray(theta2, float), np.asarray(theta3, float))
+    return _loop_residual(*x[:4], np.asarray(theta1, float), np.asarray(theta2, float), np.asarray(theta3, float))
 
 
 def _mass_centre_kinematics(x, th, dth, ddth):
@@ -182,10 +204,10 @@ def _mass_centre_kinematics(x, th, dth, ddth):
         # rigid rotation about a fixed-or-moving base: e z x r - w^2 r
         return np.array([-e * r[1] - w**2 * r[0], e * r[0] - w**2 * r[1]])
 
-    r1 = rel(d1, t1 + al1)                      # O1 -> C1
-    o2 = rel(L1, t1)                            # O1 -> O2
-    r2 = rel(d2, t2 + al2)                      # O2 -> C2
-    r3 = rel(d3, t3 + al3)                      # O4 -> C3
+    r1 = rel(d1, t1 + al1)  # O1 -> C1
+    o2 = rel(L1, t1)  # O1 -> O2
+    r2 = rel(d2, t2 + al2)  # O2 -> C2
+    r3 = rel(d3, t3 + al3)  # O4 -> C3
     o4 = np.array([L4 + 0.0 * t1, 0.0 * t1])
     aC1 = acc(r1, w1, e1)
     aC2 = acc(o2, w1, e1) + acc(r2, w2, e2)
@@ -239,8 +261,7 @@ def solve_dynamics(x, th, dth, ddth, g=9.81):
     t1, t2, t3 = th
 
     pos, aC = _mass_centre_kinematics(x, th, dth, ddth)
-    P = {"O1": np.zeros((2, n)),
-         "O2": np.array([L1 * np.cos(t1), L1 * np.sin(t1)])}
+    P = {"O1": np.zeros((2, n)), "O2": np.array([L1 * np.cos(t1), L1 * np.sin(t1)])}
     P["O3"] = P["O2"] + np.array([L2 * np.cos(t2), L2 * np.sin(t2)])
     P["O4"] = np.array([np.full(n, L4), np.zeros(n)])
 
@@ -258,22 +279,21 @@ def solve_dynamics(x, th, dth, ddth, g=9.81):
         for name, col, sgn in joints:
             A[:, rfx, col] += sgn
             A[:, rfy, col + 1] += sgn
-            rx, ry = P[name] - C                # lever arm from C_p
+            rx, ry = P[name] - C  # lever arm from C_p
             # (r x F)_z = rx Fy - ry Fx
             A[:, rm, col] += -sgn * ry
             A[:, rm, col + 1] += sgn * rx
         if p == 0:
-            A[:, rm, 8] = 1.0                   # motor torque on the crank
+            A[:, rm, 8] = 1.0  # motor torque on the crank
         b[:, rfx] = m[p] * aC[p, 0]
         b[:, rfy] = m[p] * aC[p, 1] + m[p] * g  # weight moved to the rhs
-        b[:, rm] = J[p] * ddth[p]               # gravity acts at C_p: no moment
-    z = np.linalg.solve(A, b[..., None])[..., 0].T   # (9, n)
+        b[:, rm] = J[p] * ddth[p]  # gravity acts at C_p: no moment
+    z = np.linalg.solve(A, b[..., None])[..., 0].T  # (9, n)
 
     # Shaking force and moment: inertia of the moving links, gravity excluded.
-    ma = m[:, None, None] * aC                  # (3, 2, n)
+    ma = m[:, None, None] * aC  # (3, 2, n)
     Fsh = -ma.sum(axis=0)
-    Msh = -np.sum(J[:, None] * ddth + _cross(pos[:, 0], pos[:, 1],
-                                             ma[:, 0], ma[:, 1]), axis=0)
+    Msh = -np.sum(J[:, None] * ddth + _cross(pos[:, 0], pos[:, 1], ma[:, 0], ma[:, 1]), axis=0)
     out = np.vstack([z, Fsh, Msh[None]])
     return out[:, 0] if scalar else out
 

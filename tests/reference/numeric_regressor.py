@@ -13,10 +13,10 @@ design physical (m > 0, J > 0, d >= 0). Length derivatives by central difference
 
 Shapes: Y (12 responses, samples, 12 parameters); dY (4, 12, samples, 12).
 """
+
 import numpy as np
 
-RESPONSES = ("X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4",
-             "M1", "F_shx", "F_shy", "M_sh")
+RESPONSES = ("X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4", "M1", "F_shx", "F_shy", "M_sh")
 _BASE = np.tile([1.0, 0.0, 0.0, 2.0], 3)
 #: Relative step of the central differences in L_k (truncation ~1e-10, rounding ~1e-11).
 _STEP = 1e-5
@@ -54,11 +54,11 @@ def _kernel_responses():
         if kernels.responses(np.asarray(x, dtype=float), c1, s1, omega, float(g), out, kin) >= 0:
             raise fourbar.InfeasibleDesign(f"lengths {list(x[:4])} cannot be assembled")
         return dict(zip(RESPONSES, out.T))
+
     return responses
 
 
-def regressor(lengths, *, rpm=300.0, samples=201, duration=0.2, g=9.81,
-              derivatives=False, responses=None):
+def regressor(lengths, *, rpm=300.0, samples=201, duration=0.2, g=9.81, derivatives=False, responses=None):
     """Y (12, samples, 12) at ``lengths`` (4,), m; with ``derivatives`` also dY/dL (4, 12, samples, 12).
 
     ``responses`` is the evaluator (default: fourbar's generated kernel, called
@@ -94,4 +94,5 @@ def regressor(lengths, *, rpm=300.0, samples=201, duration=0.2, g=9.81,
 def library_or_reference():
     """``fourbar.regressor`` once it exists (the production path), else :func:`regressor`."""
     import fourbar
+
     return getattr(fourbar, "regressor", None) or regressor

@@ -12,19 +12,19 @@ at B (rod's B relative to the slider, in the loop constraint); w7 the slider's
 motion off its guide (+y, ground -> slider: its multiplier is N). Unknowns X_O1 Y_O1
 X_A Y_A X_B Y_B N M1: one Kane equation and seven auxiliary ones.
 """
+
 import functools
 
 import numpy as np
 import sympy as sp
-from sympy.physics.mechanics import (KanesMethod, Particle, Point, ReferenceFrame, RigidBody,
-                                     dynamicsymbols, inertia)
+from sympy.physics.mechanics import KanesMethod, Particle, Point, ReferenceFrame, RigidBody, dynamicsymbols, inertia
 
 __all__ = ["RESPONSES", "build", "evaluate"]
 
 RESPONSES = ("X_O1", "Y_O1", "X_A", "Y_A", "X_B", "Y_B", "N", "M1")
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def build():
     """The lambdified linear system ``A(p, s) z = b(p, s)`` of the 8 unknowns; ``p`` the
     design (12,) then g, ``s`` = (th1, th2, xB, dth1, dth2, dxB, ddth1, ddth2, ddxB)."""
@@ -61,20 +61,38 @@ def build():
     Ab.set_vel(N, Aa.vel(N) + w[2] * N.x + w[3] * N.y)
     C2 = on_body(Ab, "C2", A2, d2 * (sp.cos(a2) * A2.x + sp.sin(a2) * A2.y))
     Bb = on_body(Ab, "Bb", A2, L2 * A2.x)
-    Bs = O.locatenew("Bs", q[2] * N.x + e * N.y)        # the slider's pin
+    Bs = O.locatenew("Bs", q[2] * N.x + e * N.y)  # the slider's pin
     Bs.set_vel(N, u[2] * N.x + w[6] * N.y)
     rel = Bb.vel(N) - Bs.vel(N) - (w[4] * N.x + w[5] * N.y)
 
-    bodies = [RigidBody("crank", C1, A1, m1, (inertia(A1, 0, 0, J1), C1)),
-              RigidBody("rod", C2, A2, m2, (inertia(A2, 0, 0, J2), C2)),
-              Particle("slider", Bs, m3)]
+    bodies = [
+        RigidBody("crank", C1, A1, m1, (inertia(A1, 0, 0, J1), C1)),
+        RigidBody("rod", C2, A2, m2, (inertia(A2, 0, 0, J2), C2)),
+        Particle("slider", Bs, m3),
+    ]
     F1, F2, F3 = X1 * N.x + Y1 * N.y, X2 * N.x + Y2 * N.y, X3 * N.x + Y3 * N.y
-    loads = [(O1, F1), (Ab, F2), (Aa, -F2), (Bb, F3), (Bs, -F3), (Bs, Ng * N.y),
-             (A1, M1 * N.z), (C1, -m1 * g * N.y), (C2, -m2 * g * N.y), (Bs, -m3 * g * N.y)]
-    kane = KanesMethod(N, q_ind=q, u_ind=[u[0]], u_dependent=u[1:],
-                       kd_eqs=[q[p].diff(t) - u[p] for p in range(3)],
-                       velocity_constraints=[rel.dot(N.x), rel.dot(N.y)], u_auxiliary=w,
-                       constraint_solver=lambda M, r: M.adjugate() * r / M.det())
+    loads = [
+        (O1, F1),
+        (Ab, F2),
+        (Aa, -F2),
+        (Bb, F3),
+        (Bs, -F3),
+        (Bs, Ng * N.y),
+        (A1, M1 * N.z),
+        (C1, -m1 * g * N.y),
+        (C2, -m2 * g * N.y),
+        (Bs, -m3 * g * N.y),
+    ]
+    kane = KanesMethod(
+        N,
+        q_ind=q,
+        u_ind=[u[0]],
+        u_dependent=u[1:],
+        kd_eqs=[q[p].diff(t) - u[p] for p in range(3)],
+        velocity_constraints=[rel.dot(N.x), rel.dot(N.y)],
+        u_auxiliary=w,
+        constraint_solver=lambda M, r: M.adjugate() * r / M.det(),
+    )
     fr, frstar = kane.kanes_equations(bodies, loads)
 
     state = sp.symbols("th1 th2 xB dth1 dth2 dxB ddth1 ddth2 ddxB")
@@ -85,8 +103,10 @@ def build():
     eqs = [(e_.xreplace(to_state).xreplace(zero_w).xreplace(to_plain)) for e_ in fr + frstar]
     Amat, bvec = sp.linear_eq_to_matrix(eqs, list(unknowns))
     args = (params, state)
-    return {"A": sp.lambdify(args, Amat, modules="numpy", cse=True),
-            "b": sp.lambdify(args, bvec, modules="numpy", cse=True)}
+    return {
+        "A": sp.lambdify(args, Amat, modules="numpy", cse=True),
+        "b": sp.lambdify(args, bvec, modules="numpy", cse=True),
+    }
 
 
 def evaluate(x, state, g=9.81):
@@ -95,6 +115,5 @@ def evaluate(x, state, g=9.81):
     model = build()
     p = tuple(np.asarray(x, dtype=float)) + (float(g),)
     s = tuple(np.asarray(state, dtype=float))
-    z = np.linalg.solve(np.asarray(model["A"](p, s), dtype=float),
-                        np.asarray(model["b"](p, s), dtype=float).reshape(8))
+    z = np.linalg.solve(np.asarray(model["A"](p, s), dtype=float), np.asarray(model["b"](p, s), dtype=float).reshape(8))
     return dict(zip(RESPONSES, z.tolist()))

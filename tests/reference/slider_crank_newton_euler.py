@@ -17,6 +17,7 @@ Conventions
   crank, ``F_sh = -sum m_p a_Cp``, ``M_sh = -sum (J_p theta_p'' + (r_Cp x m_p
   a_Cp)_z)`` about O1.
 """
+
 import numpy as np
 
 __all__ = ["RESPONSES", "B2", "kinematics", "responses", "objectives", "energy"]
@@ -24,8 +25,7 @@ __all__ = ["RESPONSES", "B2", "kinematics", "responses", "objectives", "energy"]
 RESPONSES = ("X_O1", "Y_O1", "X_A", "Y_A", "X_B", "Y_B", "N", "M1", "F_shx", "F_shy", "M_sh")
 
 #: Benchmark B2, original design, shape (12,).
-B2 = np.array([0.05, 0.20, 0.0, 0.0, 0.0, 0.098125, 0.3925, 0.5,
-               2.044271e-5, 1.308333e-3, 0.025, 0.10])
+B2 = np.array([0.05, 0.20, 0.0, 0.0, 0.0, 0.098125, 0.3925, 0.5, 2.044271e-5, 1.308333e-3, 0.025, 0.10])
 
 
 def _unpack(x):
@@ -69,10 +69,10 @@ def kinematics(x, theta1, omega1):
     L1, L2, e, a1, a2, m1, m2, m3, J1, J2, d1, d2 = _unpack(x)
     t1 = np.asarray(theta1, dtype=float)
     w1 = float(omega1)
-    sin2 = (e - L1 * np.sin(t1)) / L2          # B on y = e
+    sin2 = (e - L1 * np.sin(t1)) / L2  # B on y = e
     if np.any(np.abs(sin2) >= 1.0):
         raise ValueError("the rod cannot reach the guide at some crank angle")
-    t2 = np.arcsin(sin2)                       # cos theta2 > 0: B right of A
+    t2 = np.arcsin(sin2)  # cos theta2 > 0: B right of A
     w2 = -L1 * np.cos(t1) * w1 / (L2 * np.cos(t2))
     dw2 = (L1 * np.sin(t1) * w1**2 + L2 * np.sin(t2) * w2**2) / (L2 * np.cos(t2))
     zero = np.zeros((2, t1.size))
@@ -93,8 +93,8 @@ def _solve(x, k, g):
     L1, L2, e, a1, a2, m1, m2, m3, J1, J2, d1, d2 = _unpack(x)
     (A, _, _), (B, _, aB), (C1, _, aC1), (C2, _, aC2) = k["A"], k["B"], k["C1"], k["C2"]
     n = A.shape[1]
-    rO1 = -C1               # O1 - C1
-    rA1 = A - C1            # A - C1
+    rO1 = -C1  # O1 - C1
+    rA1 = A - C1  # A - C1
     rA2 = A - C2
     rB2 = B - C2
     out = np.empty((8, n))
@@ -109,7 +109,7 @@ def _solve(x, k, g):
         M[2, 0], M[2, 1] = -rO1[1, i], rO1[0, i]
         M[2, 2], M[2, 3] = rA1[1, i], -rA1[0, i]
         M[2, 7] = 1.0
-        b[2] = 0.0                                # J1 * ddtheta1 = 0
+        b[2] = 0.0  # J1 * ddtheta1 = 0
         # rod: (X_A, Y_A) at A, (X_B, Y_B) at B
         M[3, [2, 4]] = 1.0, 1.0
         b[3] = m2 * aC2[0, i]
@@ -157,7 +157,7 @@ def responses(x, rpm=1500.0, samples=201, duration=None, g=9.81):
 def objectives(x, rpm=1500.0, samples=201, g=9.81):
     """F_j = sqrt(sum_i f_j(t_i)^2) / (samples - 1), shape (11,)."""
     r = responses(x, rpm=rpm, samples=samples, g=g)
-    return np.sqrt(np.sum(np.array([r[n] for n in RESPONSES])**2, axis=1)) / (samples - 1)
+    return np.sqrt(np.sum(np.array([r[n] for n in RESPONSES]) ** 2, axis=1)) / (samples - 1)
 
 
 def energy(x, theta1, omega1, g=9.81):
@@ -165,8 +165,12 @@ def energy(x, theta1, omega1, g=9.81):
     x = _unpack(x)
     k = kinematics(x, theta1, omega1)
     m1, m2, m3, J1, J2 = x[5], x[6], x[7], x[8], x[9]
-    T = 0.5 * (m1 * np.sum(k["C1"][1]**2, axis=0) + J1 * omega1**2
-               + m2 * np.sum(k["C2"][1]**2, axis=0) + J2 * k["dth2"]**2
-               + m3 * np.sum(k["B"][1]**2, axis=0))
+    T = 0.5 * (
+        m1 * np.sum(k["C1"][1] ** 2, axis=0)
+        + J1 * omega1**2
+        + m2 * np.sum(k["C2"][1] ** 2, axis=0)
+        + J2 * k["dth2"] ** 2
+        + m3 * np.sum(k["B"][1] ** 2, axis=0)
+    )
     V = g * (m1 * k["C1"][0][1] + m2 * k["C2"][0][1] + m3 * k["B"][0][1])
     return T + V

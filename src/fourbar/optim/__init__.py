@@ -6,8 +6,8 @@ by the paper's Algorithm 2 rule, all driven by one loop, :func:`minimize`. See
 
 >>> from fourbar.optim import Problem, Termination, minimize, HybridCSFA
 """
-from .compare import (BALANCED_MEMBER, PARETO, RULES, SCALAR, STRICT_ALL, Rule, get_rule, sanitize,
-                      update_best)
+
+from .compare import BALANCED_MEMBER, PARETO, RULES, SCALAR, STRICT_ALL, Rule, get_rule, sanitize, update_best
 from .context import Context
 from .cuckoo import CuckooSearch, levy_steps, mantegna_sigma
 from .firefly import FireflyAlgorithm, attractiveness, firefly_move
@@ -18,9 +18,34 @@ from .problem import Algorithm, History, OptimizationInterrupted, Problem, Resul
 from .registry import ALGORITHMS, get_algorithm, label, register
 
 __all__ = [
-    "Problem", "Termination", "Result", "History", "State", "OptimizationInterrupted", "Algorithm",
-    "Context", "CuckooSearch", "FireflyAlgorithm", "HybridCSFA", "NSGA2", "ALGORITHMS", "get_algorithm",
-    "register", "label", "minimize",
-    "Rule", "RULES", "SCALAR", "STRICT_ALL", "PARETO", "BALANCED_MEMBER", "get_rule", "sanitize",
-    "update_best", "levy_steps", "mantegna_sigma", "attractiveness", "firefly_move",
+    "Problem",
+    "Termination",
+    "Result",
+    "History",
+    "State",
+    "OptimizationInterrupted",
+    "Algorithm",
+    "Context",
+    "CuckooSearch",
+    "FireflyAlgorithm",
+    "HybridCSFA",
+    "NSGA2",
+    "ALGORITHMS",
+    "get_algorithm",
+    "register",
+    "label",
+    "minimize",
+    "Rule",
+    "RULES",
+    "SCALAR",
+    "STRICT_ALL",
+    "PARETO",
+    "BALANCED_MEMBER",
+    "get_rule",
+    "sanitize",
+    "update_best",
+    "levy_steps",
+    "mantegna_sigma",
+    "attractiveness",
+    "firefly_move",
 ]

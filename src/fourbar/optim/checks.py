@@ -4,6 +4,7 @@ Each returns the value converted (``int`` or ``float``) or raises ``TypeError`` 
 value of the wrong type (a ``bool``, a string, ``2.5`` where an integer is expected)
 and ``ValueError`` for one outside its range, naming the parameter.
 """
+
 from __future__ import annotations
 
 import math
@@ -26,8 +27,15 @@ def integer(name: str, v: Any, minimum: int | None = None) -> int:
     return v
 
 
-def real(name: str, v: Any, low: float = -math.inf, high: float = math.inf, *,
-         low_open: bool = False, high_open: bool = False) -> float:
+def real(
+    name: str,
+    v: Any,
+    low: float = -math.inf,
+    high: float = math.inf,
+    *,
+    low_open: bool = False,
+    high_open: bool = False,
+) -> float:
     """``v`` as a finite float inside ``[low, high]`` (``(`` / ``)`` with ``*_open``)."""
     if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, float, np.integer, np.floating)):
         raise TypeError(f"{name} must be a real number, got {v!r}")

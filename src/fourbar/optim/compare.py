@@ -32,6 +32,7 @@ The rules also treat NaN as ``+inf`` by themselves, and a row containing a
 non-finite value can never be ``better`` than anything, so an infeasible design can
 never win a comparison, whatever the rule, even on un-sanitised input.
 """
+
 from __future__ import annotations
 
 import numpy as np

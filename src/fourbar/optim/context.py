@@ -10,11 +10,12 @@ The context is the only place where designs are evaluated, so it is also where t
 evaluation counter, the best-so-far (Algorithm 2 after every call) and the designs of
 the current generation (for the archive and the callback) are kept.
 """
+
 from __future__ import annotations
 
-import numpy as np
-
 from typing import TYPE_CHECKING, Any
+
+import numpy as np
 
 from . import kernels
 from .compare import Rule, rule_code, sanitize, update_best
@@ -47,8 +48,9 @@ class Context:
         The evaluator's extra outputs (see :class:`Problem`) for the best-so-far.
     """
 
-    def __init__(self, problem: Problem, rule: Rule, seed_sequence: np.random.SeedSequence,
-                 x0_unit: np.ndarray | None = None):
+    def __init__(
+        self, problem: Problem, rule: Rule, seed_sequence: np.random.SeedSequence, x0_unit: np.ndarray | None = None
+    ):
         self.problem = problem
         self.rule = rule
         self._code = rule_code(rule, np.empty((0, problem.n_obj)))  # the compiled rule, or -1
@@ -61,7 +63,9 @@ class Context:
         self.best_outputs: dict[str, np.ndarray] | None = None  # the evaluator's extra outputs of the best-so-far
         self._best_u: np.ndarray | None = None
         self._x0_unit = x0_unit
-        self._generation: list[tuple[np.ndarray, np.ndarray, dict[str, Any]]] = []  # (X, F, outputs) of each call since the last take
+        self._generation: list[
+            tuple[np.ndarray, np.ndarray, dict[str, Any]]
+        ] = []  # (X, F, outputs) of each call since the last take
 
     @property
     def best_u(self) -> np.ndarray:

@@ -14,6 +14,7 @@ One generation (``2 n`` objective evaluations, in two calls of the evaluator):
 The initial population costs ``n`` evaluations. Everything runs in the unit cube
 (see ``docs/algorithms.md``).
 """
+
 from __future__ import annotations
 
 from math import gamma, pi, sin
@@ -69,8 +70,9 @@ def levy_steps(rng: np.random.Generator, shape: tuple[int, ...], beta: float = 1
     return u / np.abs(v) ** (1.0 / beta)
 
 
-def lay_eggs(U: np.ndarray, best: np.ndarray, rng: np.random.Generator, beta: float = 1.5,
-             step_scale: float = 0.01) -> np.ndarray:
+def lay_eggs(
+    U: np.ndarray, best: np.ndarray, rng: np.random.Generator, beta: float = 1.5, step_scale: float = 0.01
+) -> np.ndarray:
     """Yang's ``get_cuckoos``: one Lévy-flight egg per nest, clipped to the unit cube.
 
     Parameters
@@ -140,8 +142,14 @@ def greedy_replace(U: np.ndarray, F: np.ndarray, U_new: np.ndarray, F_new: np.nd
         Which nests were replaced.
     """
     code = rule_code(rule, F, F_new)
-    if (code >= 0 and F.ndim == 2 and F.shape == F_new.shape and U.shape == U_new.shape and U.shape[0] == F.shape[0]
-            and U.dtype == U_new.dtype == np.float64):
+    if (
+        code >= 0
+        and F.ndim == 2
+        and F.shape == F_new.shape
+        and U.shape == U_new.shape
+        and U.shape[0] == F.shape[0]
+        and U.dtype == U_new.dtype == np.float64
+    ):
         return kernels.greedy_replace(code, U, F, U_new, F_new)
     ok = rule.accept(F_new, F)
     np.copyto(U, U_new, where=ok[:, None])

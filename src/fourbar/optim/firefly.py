@@ -25,6 +25,7 @@ One generation (``n`` objective evaluations, one call of the evaluator):
 (Yang's ``alpha = alpha*delta``), which does not depend on the budget, so a run
 with a larger budget repeats the shorter run exactly as its prefix.
 """
+
 from __future__ import annotations
 
 from types import SimpleNamespace
@@ -34,13 +35,12 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import kernels
+from .checks import integer, real
 from .compare import brighter_matrix, rule_code
 from .context import Context
-from .checks import integer, real
 from .problem import Algorithm
 
-__all__ = ["FireflyAlgorithm", "attractiveness", "firefly_move", "firefly_step", "move_order",
-           "set_firefly_parameters"]
+__all__ = ["FireflyAlgorithm", "attractiveness", "firefly_move", "firefly_step", "move_order", "set_firefly_parameters"]
 
 
 def attractiveness(r2: ArrayLike, beta0: float = 1.0, beta_min: float = 0.2, gamma: float = 1.0) -> np.ndarray:
@@ -76,14 +76,22 @@ def move_order(brighter: np.ndarray) -> np.ndarray:
     return kernels.move_order(np.asarray(brighter, dtype=np.bool_))
 
 
-def _move_arguments(U: ArrayLike, A: ArrayLike, brighter: ArrayLike,
-                    order: ArrayLike | None) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def _move_arguments(
+    U: ArrayLike, A: ArrayLike, brighter: ArrayLike, order: ArrayLike | None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The arrays of a firefly move, checked (the kernel reads them unchecked), and its order."""
     U = np.asarray(U, dtype=np.float64)
     A = np.asarray(A, dtype=np.float64)
     brighter = np.asarray(brighter, dtype=np.bool_)
-    if brighter.ndim != 2 or U.ndim != 2 or U.shape[0] != brighter.shape[0] or A.shape != (brighter.shape[1], U.shape[1]):
-        raise ValueError(f"shapes do not match: U {U.shape} (n, d), A {A.shape} (k, d), brighter {brighter.shape} (n, k)")
+    if (
+        brighter.ndim != 2
+        or U.ndim != 2
+        or U.shape[0] != brighter.shape[0]
+        or A.shape != (brighter.shape[1], U.shape[1])
+    ):
+        raise ValueError(
+            f"shapes do not match: U {U.shape} (n, d), A {A.shape} (k, d), brighter {brighter.shape} (n, k)"
+        )
     n, k = brighter.shape
     if order is None:
         order = move_order(brighter) if n == k else np.arange(k)
@@ -93,9 +101,18 @@ def _move_arguments(U: ArrayLike, A: ArrayLike, brighter: ArrayLike,
     return U, A, brighter, order
 
 
-def firefly_move(U: np.ndarray, A: np.ndarray, brighter: np.ndarray, noise: np.ndarray, alpha: float,
-                 beta0: float = 1.0, beta_min: float = 0.2, gamma: float = 1.0, order: ArrayLike | None = None,
-                 walk_unattracted: bool = True) -> np.ndarray:
+def firefly_move(
+    U: np.ndarray,
+    A: np.ndarray,
+    brighter: np.ndarray,
+    noise: np.ndarray,
+    alpha: float,
+    beta0: float = 1.0,
+    beta_min: float = 0.2,
+    gamma: float = 1.0,
+    order: ArrayLike | None = None,
+    walk_unattracted: bool = True,
+) -> np.ndarray:
     """Move fireflies ``U`` toward brighter attractors ``A`` (Yang's ``ffa_move``).
 
     Parameters
@@ -136,13 +153,33 @@ def firefly_move(U: np.ndarray, A: np.ndarray, brighter: np.ndarray, noise: np.n
         raise IndexError("the random walk of firefly i uses noise[i, i]: it needs k >= n")
     # Yang's sequential update: the position of i after moving toward j is the start of
     # its move toward the next j; a mover's moves do not depend on other movers.
-    return kernels.firefly_move(U, A, brighter, noise.reshape(n * k, d), float(alpha), float(beta0), float(beta_min),
-                                float(gamma), order, bool(walk_unattracted), True)
+    return kernels.firefly_move(
+        U,
+        A,
+        brighter,
+        noise.reshape(n * k, d),
+        float(alpha),
+        float(beta0),
+        float(beta_min),
+        float(gamma),
+        order,
+        bool(walk_unattracted),
+        True,
+    )
 
 
-def firefly_step(U: np.ndarray, A: np.ndarray, brighter: np.ndarray, rng: np.random.Generator, alpha: float,
-                 beta0: float = 1.0, beta_min: float = 0.2, gamma: float = 1.0, order: ArrayLike | None = None,
-                 walk_unattracted: bool = True) -> np.ndarray:
+def firefly_step(
+    U: np.ndarray,
+    A: np.ndarray,
+    brighter: np.ndarray,
+    rng: np.random.Generator,
+    alpha: float,
+    beta0: float = 1.0,
+    beta_min: float = 0.2,
+    gamma: float = 1.0,
+    order: ArrayLike | None = None,
+    walk_unattracted: bool = True,
+) -> np.ndarray:
     """:func:`firefly_move` with its random terms drawn from ``rng``, one ``rand(d)`` per move.
 
     As in Yang's ``ffa_move`` (``rand(1, nd)`` inside the double loop), each move of a
@@ -168,18 +205,29 @@ def firefly_step(U: np.ndarray, A: np.ndarray, brighter: np.ndarray, rng: np.ran
     """
     U, A, brighter, order = _move_arguments(U, A, brighter, order)
     draws = rng.random((kernels.move_count(brighter, bool(walk_unattracted)), U.shape[1]))
-    return kernels.firefly_move(U, A, brighter, draws, float(alpha), float(beta0), float(beta_min), float(gamma),
-                                order, bool(walk_unattracted), False)
+    return kernels.firefly_move(
+        U,
+        A,
+        brighter,
+        draws,
+        float(alpha),
+        float(beta0),
+        float(beta_min),
+        float(gamma),
+        order,
+        bool(walk_unattracted),
+        False,
+    )
 
 
-def set_firefly_parameters(obj: object, alpha: float, gamma: float, beta0: float, beta_min: float,
-                           alpha_decay: float) -> None:
+def set_firefly_parameters(
+    obj: object, alpha: float, gamma: float, beta0: float, beta_min: float, alpha_decay: float
+) -> None:
     """Check the firefly parameters (see :class:`FireflyAlgorithm`) and set them on ``obj``.
 
     Shared by the FA and H-CS-FA, so both accept exactly the same values.
     """
-    values = {"alpha": alpha, "gamma": gamma, "beta0": beta0, "beta_min": beta_min,
-              "alpha_decay": alpha_decay}
+    values = {"alpha": alpha, "gamma": gamma, "beta0": beta0, "beta_min": beta_min, "alpha_decay": alpha_decay}
     for key, v in values.items():
         real(key, v)  # a TypeError for a non-number, a ValueError for NaN or inf
     if alpha < 0 or gamma < 0 or beta_min < 0:
@@ -227,8 +275,16 @@ class FireflyAlgorithm(Algorithm):
     name = "fa"
     label = "FA"
 
-    def __init__(self, n: int = 40, alpha: float = 0.5, gamma: float = 1.0, beta0: float = 1.0,
-                 beta_min: float = 0.2, alpha_decay: float = 0.97, walk_unattracted: bool = True):
+    def __init__(
+        self,
+        n: int = 40,
+        alpha: float = 0.5,
+        gamma: float = 1.0,
+        beta0: float = 1.0,
+        beta_min: float = 0.2,
+        alpha_decay: float = 0.97,
+        walk_unattracted: bool = True,
+    ):
         self.n = integer("n", n, 2)
         set_firefly_parameters(self, alpha, gamma, beta0, beta_min, alpha_decay)
         self.walk_unattracted = bool(walk_unattracted)
@@ -249,10 +305,31 @@ class FireflyAlgorithm(Algorithm):
         alpha = self.alpha * self.alpha_decay ** (generation - 1)
         if state.code < 0:  # a user's rule: the NumPy path of its methods (the same draws)
             M = brighter_matrix(state.F, ctx.rule)
-            U = firefly_step(state.U, state.U, M, ctx.rng, alpha, self.beta0, self.beta_min, self.gamma,
-                             order=move_order(M), walk_unattracted=self.walk_unattracted)
+            U = firefly_step(
+                state.U,
+                state.U,
+                M,
+                ctx.rng,
+                alpha,
+                self.beta0,
+                self.beta_min,
+                self.gamma,
+                order=move_order(M),
+                walk_unattracted=self.walk_unattracted,
+            )
         else:  # firefly_step on the driver's own arrays: no checks, two compiled calls
             M, order, moves = kernels.attraction(state.code, state.F, self.walk_unattracted)
-            U = kernels.firefly_move(state.U, state.U, M, ctx.rng.random((moves, ctx.d)), alpha, self.beta0,
-                                     self.beta_min, self.gamma, order, self.walk_unattracted, False)
+            U = kernels.firefly_move(
+                state.U,
+                state.U,
+                M,
+                ctx.rng.random((moves, ctx.d)),
+                alpha,
+                self.beta0,
+                self.beta_min,
+                self.gamma,
+                order,
+                self.walk_unattracted,
+                False,
+            )
         state.U, state.F = U, ctx.evaluate(U)

@@ -19,6 +19,7 @@ images missing from the text. This is the project's reconstruction (reasons in
 
 The best-so-far is updated by Algorithm 2 after every call.
 """
+
 from __future__ import annotations
 
 from typing import Any
@@ -74,8 +75,18 @@ class HybridCSFA(CuckooSearch):
     name = "hcsfa"
     label = "H-CS-FA"
 
-    def __init__(self, n: int = 25, pa: float = 0.25, alpha: float = 0.5, gamma: float = 1.0, beta0: float = 1.0,
-                 beta_min: float = 0.2, alpha_decay: float = 0.97, beta: float = 1.5, step_scale: float = 0.01):
+    def __init__(
+        self,
+        n: int = 25,
+        pa: float = 0.25,
+        alpha: float = 0.5,
+        gamma: float = 1.0,
+        beta0: float = 1.0,
+        beta_min: float = 0.2,
+        alpha_decay: float = 0.97,
+        beta: float = 1.5,
+        step_scale: float = 0.01,
+    ):
         # the CS backbone: nests, discovery, Levy steps, evaluation counts, set-up, step
         super().__init__(n=n, pa=pa, beta=beta, step_scale=step_scale)
         set_firefly_parameters(self, alpha, gamma, beta0, beta_min, alpha_decay)
@@ -87,12 +98,37 @@ class HybridCSFA(CuckooSearch):
             eggs = super().new_eggs(ctx, state, generation)
             # Brightness of the nests, known without evaluating: M[i, j] = nest j brighter than nest i.
             M = brighter_matrix(state.F, ctx.rule)
-            return firefly_step(eggs, state.U, M, ctx.rng, alpha, self.beta0, self.beta_min, self.gamma,
-                                order=move_order(M), walk_unattracted=True)
+            return firefly_step(
+                eggs,
+                state.U,
+                M,
+                ctx.rng,
+                alpha,
+                self.beta0,
+                self.beta_min,
+                self.gamma,
+                order=move_order(M),
+                walk_unattracted=True,
+            )
         # the same steps in two compiled calls: brightness, order and number of moves; then,
         # with lay_eggs' Gaussian draws and firefly_step's uniforms, in that order, the eggs
         M, order, moves = kernels.attraction(state.code, state.F, True)
         a, b, z = ctx.rng.standard_normal((3, *state.U.shape))
         noise = ctx.rng.random((moves, ctx.d))
-        return kernels.attracted_eggs(state.U, ctx.best_u, a, b, z, mantegna_sigma(self.beta), self.beta,
-                                      self.step_scale, M, order, noise, alpha, self.beta0, self.beta_min, self.gamma)
+        return kernels.attracted_eggs(
+            state.U,
+            ctx.best_u,
+            a,
+            b,
+            z,
+            mantegna_sigma(self.beta),
+            self.beta,
+            self.step_scale,
+            M,
+            order,
+            noise,
+            alpha,
+            self.beta0,
+            self.beta_min,
+            self.gamma,
+        )

@@ -24,18 +24,33 @@ only) each kernel runs as plain Python while a mutant of this module is under te
 in mutmut's stats run, which must see the calls), and otherwise as a compiled copy of its
 original code; the project itself always uses the compiled kernels.
 """
+
 from __future__ import annotations
 
 import math
 import os
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numba
 import numpy as np
 
-__all__ = ["to_bounds", "infeasible_to_inf", "accept_rows", "brighter", "greedy_replace", "move_order",
-           "update_best", "sanitize_and_best", "move_count",
-           "lay_eggs", "discover", "firefly_move", "attraction", "attracted_eggs"]
+__all__ = [
+    "to_bounds",
+    "infeasible_to_inf",
+    "accept_rows",
+    "brighter",
+    "greedy_replace",
+    "move_order",
+    "update_best",
+    "sanitize_and_best",
+    "move_count",
+    "lay_eggs",
+    "discover",
+    "firefly_move",
+    "attraction",
+    "attracted_eggs",
+]
 
 _MUTATION = os.environ.get("FOURBAR_OPTIM_KERNELS") == "mutation"
 _COMPILED = {"math": math, "np": np}  # the globals of the compiled copies (mutation run)
@@ -62,6 +77,8 @@ def _kernel(function: Callable[..., Any], **options: Any) -> Callable[..., Any]:
 
     kernel.__wrapped__ = function  # type: ignore[attr-defined]
     return kernel
+
+
 # pragma: no mutate end
 
 
@@ -74,6 +91,8 @@ def _finite_rows(A: np.ndarray) -> np.ndarray:
                 ok[i] = False
                 break
     return ok
+
+
 _finite_rows = _kernel(_finite_rows)
 
 
@@ -85,6 +104,8 @@ def to_bounds(lower: np.ndarray, width: np.ndarray, U: np.ndarray) -> np.ndarray
         for c in range(d):
             out[i, c] = lower[c] + U[i, c] * width[c]
     return out
+
+
 to_bounds = _kernel(to_bounds)
 
 
@@ -94,6 +115,8 @@ def infeasible_to_inf(F: np.ndarray) -> None:
     for i in range(F.shape[0]):
         if not ok[i]:
             F[i, :] = np.inf
+
+
 infeasible_to_inf = _kernel(infeasible_to_inf)
 
 
@@ -127,6 +150,8 @@ def _compare(code: int, A: np.ndarray, i: int, a_ok: bool, B: np.ndarray, j: int
         sa += A[i, c]
         sb += B[j, c]
     return wa < wb or (wa == wb and sa < sb)
+
+
 _compare = _kernel(_compare, inline="always")
 
 
@@ -137,6 +162,8 @@ def accept_rows(code: int, A: np.ndarray, B: np.ndarray) -> np.ndarray:
     for i in range(A.shape[0]):
         out[i] = _compare(code, A, i, a_ok[i], B, i, b_ok[i], True)
     return out
+
+
 accept_rows = _kernel(accept_rows)
 
 
@@ -149,6 +176,8 @@ def brighter(code: int, F: np.ndarray, G: np.ndarray) -> np.ndarray:
         for j in range(k):
             M[i, j] = _compare(code, G, j, g_ok[j], F, i, f_ok[i], False)
     return M
+
+
 brighter = _kernel(brighter)
 
 
@@ -161,6 +190,8 @@ def greedy_replace(code: int, U: np.ndarray, F: np.ndarray, U_new: np.ndarray, F
             U[i] = U_new[i]
             F[i] = F_new[i]
     return ok
+
+
 greedy_replace = _kernel(greedy_replace)
 
 
@@ -183,6 +214,8 @@ def move_order(M: np.ndarray) -> np.ndarray:
             b -= 1
         order[b + 1] = v
     return order
+
+
 move_order = _kernel(move_order)
 
 
@@ -202,6 +235,8 @@ def update_best(code: int, best_f: np.ndarray, F: np.ndarray) -> int:
         elif _compare(code, F, i, ok[i], F, k, ok[k], False):
             k = i
     return k
+
+
 update_best = _kernel(update_best)
 
 
@@ -217,6 +252,8 @@ def sanitize_and_best(code: int, best_f: np.ndarray, F: np.ndarray) -> tuple[np.
             G[i, c] = F[i, c]
     infeasible_to_inf(G)
     return G, update_best(code, best_f, G)
+
+
 sanitize_and_best = _kernel(sanitize_and_best)
 
 
@@ -227,11 +264,21 @@ def _clip01(x: float) -> float:
     if x > 1.0:
         return 1.0
     return x
+
+
 _clip01 = _kernel(_clip01)
 
 
-def lay_eggs(U: np.ndarray, best: np.ndarray, a: np.ndarray, b: np.ndarray, z: np.ndarray, sigma: float, beta: float,
-             step_scale: float) -> np.ndarray:
+def lay_eggs(
+    U: np.ndarray,
+    best: np.ndarray,
+    a: np.ndarray,
+    b: np.ndarray,
+    z: np.ndarray,
+    sigma: float,
+    beta: float,
+    step_scale: float,
+) -> np.ndarray:
     """Lévy-flight eggs ``clip(U + step_scale * L * (U - best) * z)``, ``L = sigma a / |b|^(1/beta)``.
 
     U, a, b, z (n, d) (a, b, z standard normal draws), best (d,) -> (n, d).
@@ -245,6 +292,8 @@ def lay_eggs(U: np.ndarray, best: np.ndarray, a: np.ndarray, b: np.ndarray, z: n
             step = step_scale * L * (U[i, c] - best[c])
             out[i, c] = _clip01(U[i, c] + step * z[i, c])
     return out
+
+
 lay_eggs = _kernel(lay_eggs)
 
 
@@ -260,6 +309,8 @@ def discover(U: np.ndarray, keep_draw: np.ndarray, pa: float, r: float, p1: np.n
             step = r * (U[p1[i], c] - U[p2[i], c])
             out[i, c] = _clip01(U[i, c] + step * (1.0 if keep_draw[i, c] > pa else 0.0))
     return out
+
+
 discover = _kernel(discover)
 
 
@@ -272,11 +323,24 @@ def move_count(M: np.ndarray, walk_unattracted: bool) -> int:
             row += M[i, j]
         count += row if row or not walk_unattracted else 1
     return count
+
+
 move_count = _kernel(move_count)
 
 
-def firefly_move(U: np.ndarray, A: np.ndarray, M: np.ndarray, noise: np.ndarray, alpha: float, beta0: float, beta_min: float,
-                 gamma: float, order: np.ndarray, walk_unattracted: bool, dense: bool) -> np.ndarray:
+def firefly_move(
+    U: np.ndarray,
+    A: np.ndarray,
+    M: np.ndarray,
+    noise: np.ndarray,
+    alpha: float,
+    beta0: float,
+    beta_min: float,
+    gamma: float,
+    order: np.ndarray,
+    walk_unattracted: bool,
+    dense: bool,
+) -> np.ndarray:
     """Yang's sequential firefly move of every mover (see :func:`fourbar.optim.firefly_move`).
 
     U (n, d) movers, A (k, d) attractors, M (n, k) bool, order (t,) int -> (n, d),
@@ -315,6 +379,8 @@ def firefly_move(U: np.ndarray, A: np.ndarray, M: np.ndarray, noise: np.ndarray,
         for c in range(d):
             out[i, c] = _clip01(e[c])
     return out
+
+
 firefly_move = _kernel(firefly_move)
 
 
@@ -326,12 +392,28 @@ def attraction(code: int, F: np.ndarray, walk_unattracted: bool) -> tuple[np.nda
     """
     M = brighter(code, F, F)
     return M, move_order(M), move_count(M, walk_unattracted)
+
+
 attraction = _kernel(attraction)
 
 
-def attracted_eggs(U: np.ndarray, best: np.ndarray, a: np.ndarray, b: np.ndarray, z: np.ndarray, sigma: float,
-                   beta: float, step_scale: float, M: np.ndarray, order: np.ndarray, noise: np.ndarray, alpha: float,
-                   beta0: float, beta_min: float, gamma: float) -> np.ndarray:
+def attracted_eggs(
+    U: np.ndarray,
+    best: np.ndarray,
+    a: np.ndarray,
+    b: np.ndarray,
+    z: np.ndarray,
+    sigma: float,
+    beta: float,
+    step_scale: float,
+    M: np.ndarray,
+    order: np.ndarray,
+    noise: np.ndarray,
+    alpha: float,
+    beta0: float,
+    beta_min: float,
+    gamma: float,
+) -> np.ndarray:
     """H-CS-FA's eggs: :func:`lay_eggs`, then :func:`firefly_move` of them toward the nests U, in one call.
 
     U, a, b, z (n, d), best (d,), M (n, n) bool, order (n,) int, noise (R, d) uniform
@@ -339,4 +421,6 @@ def attracted_eggs(U: np.ndarray, best: np.ndarray, a: np.ndarray, b: np.ndarray
     """
     eggs = lay_eggs(U, best, a, b, z, sigma, beta, step_scale)
     return firefly_move(eggs, U, M, noise, alpha, beta0, beta_min, gamma, order, True, False)
+
+
 attracted_eggs = _kernel(attracted_eggs)

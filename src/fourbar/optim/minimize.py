@@ -6,13 +6,14 @@ the best-so-far (updated by the comparison rule after every evaluator call, as i
 the paper's Algorithm 2; see :class:`fourbar.optim.Context`), the archive, the
 history, the callback, the termination and Ctrl-C.
 """
+
 from __future__ import annotations
 
 import time
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
-
 from numpy.typing import ArrayLike
 
 from .compare import Rule, get_rule
@@ -26,8 +27,9 @@ __all__ = ["minimize"]
 class _Run:
     """The loop's bookkeeping: history rows, the archive and the callback's states."""
 
-    def __init__(self, ctx: Context, algorithm: Algorithm, max_gen: int, callback: Callable[[State], Any] | None,
-                 archive: Any):
+    def __init__(
+        self, ctx: Context, algorithm: Algorithm, max_gen: int, callback: Callable[[State], Any] | None, archive: Any
+    ):
         self.ctx, self.algorithm, self.max_gen = ctx, algorithm, max_gen
         self.callback, self.archive = callback, archive
         self.best_f: list[np.ndarray] = []
@@ -59,36 +61,61 @@ class _Run:
         X, F, outputs = self.feed_archive()
         if self.callback is None:
             return False
-        state = State(algorithm=self.algorithm.name, iteration=iteration, max_iterations=self.max_gen,
-                      evaluations=ctx.evaluations, X=X, F=F, best_x=ctx.best_x(), best_f=ctx.best_f.copy(),
-                      pop_X=ctx.problem.to_bounds(population.U), pop_F=population.F.copy(), outputs=outputs)
+        state = State(
+            algorithm=self.algorithm.name,
+            iteration=iteration,
+            max_iterations=self.max_gen,
+            evaluations=ctx.evaluations,
+            X=X,
+            F=F,
+            best_x=ctx.best_x(),
+            best_f=ctx.best_f.copy(),
+            pop_X=ctx.problem.to_bounds(population.U),
+            pop_F=population.F.copy(),
+            outputs=outputs,
+        )
         return bool(self.callback(state))
 
     def history(self, problem: Problem) -> History:
         n = len(self.best_f)
-        best_u = np.array([np.full(problem.d, np.nan) if u is None else u for u in self.best_u],
-                          dtype=np.float64).reshape(n, problem.d)
-        return History(f=np.array(self.best_f, dtype=np.float64).reshape(n, problem.n_obj),
-                       x=problem.to_bounds(best_u),  # NaN rows stay NaN
-                       evaluations=np.array(self.evaluations, dtype=np.int64),
-                       outputs=self._output_history())
+        best_u = np.array(
+            [np.full(problem.d, np.nan) if u is None else u for u in self.best_u], dtype=np.float64
+        ).reshape(n, problem.d)
+        return History(
+            f=np.array(self.best_f, dtype=np.float64).reshape(n, problem.n_obj),
+            x=problem.to_bounds(best_u),  # NaN rows stay NaN
+            evaluations=np.array(self.evaluations, dtype=np.int64),
+            outputs=self._output_history(),
+        )
 
     def _output_history(self) -> dict[str, np.ndarray]:
         """Extra outputs of the best-so-far per history row (``inf`` while nothing is feasible)."""
         known = next((o for o in self.best_outputs if o is not None), None)
         if known is None:
             return {}
-        return {key: np.array([np.full(np.shape(v), np.inf) if o is None else o[key] for o in self.best_outputs],
-                              dtype=np.float64) for key, v in known.items()}
+        return {
+            key: np.array(
+                [np.full(np.shape(v), np.inf) if o is None else o[key] for o in self.best_outputs], dtype=np.float64
+            )
+            for key, v in known.items()
+        }
 
 
 def _seed_sequence(seed: Any) -> np.random.SeedSequence:
     return seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
 
 
-def minimize(problem: Problem, algorithm: str | Algorithm, termination: Termination | int, seed: Any = None,
-             callback: Callable[[State], Any] | None = None, rule: str | Rule | None = None,
-             x0: ArrayLike | None = None, on_interrupt: str = "return", archive: Any = None) -> Result:
+def minimize(
+    problem: Problem,
+    algorithm: str | Algorithm,
+    termination: Termination | int,
+    seed: Any = None,
+    callback: Callable[[State], Any] | None = None,
+    rule: str | Rule | None = None,
+    x0: ArrayLike | None = None,
+    on_interrupt: str = "return",
+    archive: Any = None,
+) -> Result:
     """Minimise ``problem`` with a registered or given algorithm.
 
     Parameters
@@ -188,9 +215,17 @@ def minimize(problem: Problem, algorithm: str | Algorithm, termination: Terminat
     # generation interrupted after its history row was written (in the callback)
     # counts as completed.
     result = Result(
-        x=ctx.best_x(), f=ctx.best_f.copy(), evaluations=ctx.evaluations, iterations=max(n_hist - 1, 0),
-        history=history, stopped_early=interrupted or (stopped and n_hist - 1 < max_gen),
-        interrupted=interrupted, feasible=ctx.has_best, algorithm=algorithm.name, seed=seed, rule=rule.name,
+        x=ctx.best_x(),
+        f=ctx.best_f.copy(),
+        evaluations=ctx.evaluations,
+        iterations=max(n_hist - 1, 0),
+        history=history,
+        stopped_early=interrupted or (stopped and n_hist - 1 < max_gen),
+        interrupted=interrupted,
+        feasible=ctx.has_best,
+        algorithm=algorithm.name,
+        seed=seed,
+        rule=rule.name,
         pop_X=problem.to_bounds(state.U) if state is not None else np.empty((0, problem.d)),
         pop_F=state.F.copy() if state is not None else np.empty((0, problem.n_obj)),
         archive_seconds=run.archive_seconds,

@@ -37,6 +37,7 @@ H-CS-FA (budget, history, archive, callback, Ctrl-C). See ``docs/study.md``.
   that is simply the best value, and NSGA-II's non-dominated sorting reduces to
   sorting: an elitist real-coded GA.
 """
+
 from __future__ import annotations
 
 import math
@@ -45,9 +46,9 @@ from typing import Any
 
 import numpy as np
 
+from .checks import integer
 from .compare import BALANCED_MEMBER, Rule
 from .context import Context
-from .checks import integer
 from .problem import Algorithm
 
 __all__ = ["NSGA2", "PENALTY"]
@@ -144,7 +145,7 @@ class _ArrayNSGA2:
                 break
             new = self._mate(self.n_offsprings - len(off))
             new = self.duplicates.do(new, self.X, off)
-            off = np.concatenate([off, new[:self.n_offsprings - len(off)]])
+            off = np.concatenate([off, new[: self.n_offsprings - len(off)]])
         if len(off) == 0:
             raise RuntimeError("NSGA-II: pymoo's mating produced no new offspring (the population has collapsed)")
         return off
@@ -230,8 +231,12 @@ class _ArrayNSGA2:
             if count + len(I) > n_survive:
                 n_remove = count + len(front) - n_survive
                 cd = sv.crowding_func.do(F[front, :], n_remove=n_remove)
-                I = randomized_argsort(cd, order="descending", method="numpy",  # noqa: E741
-                                       random_state=self.random_state)[:-n_remove]
+                I = randomized_argsort(
+                    cd,
+                    order="descending",
+                    method="numpy",  # noqa: E741
+                    random_state=self.random_state,
+                )[:-n_remove]
             else:
                 cd = sv.crowding_func.do(F[front, :], n_remove=0)
             rank[front] = k
@@ -273,7 +278,7 @@ class NSGA2(Algorithm):
     def setup(self, ctx: Context) -> SimpleNamespace:
         ss = ctx.seed_sequence
         sampling_rng = np.random.default_rng(ss.spawn(1)[0])
-        pymoo_seed = int(ss.generate_state(1)[0] % (2 ** 31 - 1))
+        pymoo_seed = int(ss.generate_state(1)[0] % (2**31 - 1))
         U0 = ctx.initial_population(self.pop_size, rng=sampling_rng)
         state = SimpleNamespace(U=U0, F=None, nsga2=_ArrayNSGA2(self.pop_size, ctx.d, ctx.n_obj, U0, pymoo_seed))
         self._evaluate_and_tell(ctx, state)

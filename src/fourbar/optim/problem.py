@@ -4,11 +4,12 @@ The optimisers work in the unit cube ``[0, 1]^d`` and map to the bounds only to
 evaluate (see ``docs/algorithms.md``); the objects here speak in the user's
 variables (bounds space) throughout.
 """
+
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any, Callable, Optional, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -62,8 +63,14 @@ class Problem:
         Number of design variables.
     """
 
-    def __init__(self, lower: ArrayLike, upper: ArrayLike, evaluate: Callable[[np.ndarray], Any], n_obj: int,
-                 names: Optional[Sequence[str]] = None):
+    def __init__(
+        self,
+        lower: ArrayLike,
+        upper: ArrayLike,
+        evaluate: Callable[[np.ndarray], Any],
+        n_obj: int,
+        names: Sequence[str] | None = None,
+    ):
         lower = np.array(lower, dtype=np.float64).reshape(-1)
         upper = np.array(upper, dtype=np.float64).reshape(-1)
         if lower.shape != upper.shape or lower.size == 0:
@@ -211,7 +218,7 @@ class Termination:
         initial population.
     """
 
-    def __init__(self, iterations: Optional[int] = None, evaluations: Optional[int] = None):
+    def __init__(self, iterations: int | None = None, evaluations: int | None = None):
         if (iterations is None) == (evaluations is None):
             raise ValueError("give exactly one of iterations= or evaluations=")
         self.iterations = None if iterations is None else integer("iterations", iterations, 0)

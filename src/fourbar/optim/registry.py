@@ -4,6 +4,7 @@
 >>> sorted(ALGORITHMS)
 ['cs', 'fa', 'hcsfa', 'nsga2']
 """
+
 from __future__ import annotations
 
 from typing import Any
