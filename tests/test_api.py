@@ -128,7 +128,7 @@ def test_objectives_rejects_bad_shapes():
 
 def test_same_input_same_bits():
     rng = np.random.default_rng(0)
-    from tests.conftest import random_designs
+    from tests.helpers import random_designs
 
     X = random_designs(rng, 500, "b1-wide")
     assert np.array_equal(fourbar.objectives(X), fourbar.objectives(X.copy()), equal_nan=True)

@@ -6,7 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fourbar.archive import ParetoArchive, crowding_distance, nondominated_mask
-from tests.conftest import examples
+from tests.helpers import examples
 
 
 def dominates(a, b):

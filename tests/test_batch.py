@@ -20,7 +20,7 @@ import pytest
 import fourbar
 from fourbar.evaluate import G, time_grid
 from fourbar.generated import batch
-from tests.conftest import random_designs
+from tests.helpers import random_designs
 from tests.reference import newton_euler
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -10,7 +10,7 @@ import pytest
 
 import fourbar
 from fourbar import benchmark
-from tests.conftest import one_line_error, run_cli
+from tests.helpers import one_line_error, run_cli
 from tests.reference import newton_euler
 
 

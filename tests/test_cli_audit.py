@@ -8,9 +8,9 @@ or a file where a folder goes; and mechanism/design files with unknown tables or
 import json
 
 import pytest
-from conftest import one_line_error, run_cli
 
 from fourbar import benchmark
+from tests.helpers import one_line_error, run_cli
 
 
 @pytest.fixture

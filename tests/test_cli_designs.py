@@ -7,12 +7,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import one_line_error, run_cli
 
 import fourbar
 from fourbar import benchmark
 from fourbar.evaluate import grid_for
 from fourbar.mechanism import load_mechanism
+from tests.helpers import one_line_error, run_cli
 
 ROOT = Path(__file__).resolve().parents[1]
 NUMBER = re.compile(r"(?<![\w.])-?\d+\.\d+(?:e-?\d+)?|(?<![\w.])-?\d+e-?\d+")

@@ -11,7 +11,7 @@ import pytest
 from PIL import Image
 
 from fourbar import benchmark, drawing
-from tests.conftest import one_line_error, run_cli
+from tests.helpers import one_line_error, run_cli
 from tests.reference import newton_euler
 
 B1 = benchmark.ORIGINAL

@@ -46,6 +46,7 @@ def convex_case3(tmp_path_factory):
     return json.loads((out / "result.json").read_text())
 
 
+@pytest.mark.slow
 def test_convex_run_is_certified_and_recomputed_by_the_oracle(convex_case3):
     r = convex_case3
     x = _design(r)

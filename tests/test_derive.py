@@ -13,7 +13,7 @@ import sympy as sp
 
 from derive import kinematics as kin
 from derive.symbols import DESIGN, RESPONSES, STATE, g
-from tests.conftest import random_designs
+from tests.helpers import random_designs
 from tests.reference import mechanics_kane, newton_euler
 
 G = 9.81

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import fourbar
-from tests.conftest import amplitude_error, random_designs
+from tests.helpers import amplitude_error, random_designs
 from tests.reference import newton_euler
 
 GRAVITIES = [0.0, 1.62, 24.79]  # none, the Moon's, Jupiter's (m/s^2)

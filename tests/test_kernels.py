@@ -13,7 +13,7 @@ import sympy as sp
 import fourbar
 from derive import kinematics as kin
 from derive.symbols import DESIGN, RESPONSES, STATE, ddth1, dth1, g
-from tests.conftest import amplitude_error, random_designs
+from tests.helpers import amplitude_error, random_designs
 from tests.reference import newton_euler
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -107,6 +107,7 @@ def test_generated_is_not_stale_quick():
     assert r.returncode == 0, r.stderr
 
 
+@pytest.mark.slow
 def test_generated_is_byte_identical_on_regeneration(tmp_path):
     # A different hash seed too: the output must not depend on set ordering.
     env = dict(os.environ, PYTHONHASHSEED="12345")

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import fourbar
-from tests.conftest import random_designs
+from tests.helpers import random_designs
 from tests.reference import newton_euler as ne
 from tests.reference import numeric_regressor as nr
 

@@ -41,7 +41,7 @@ from fourbar.optim import (
 )
 from fourbar.optim.compare import brighter_matrix
 from fourbar.optim.cuckoo import discover, lay_eggs
-from tests.conftest import examples
+from tests.helpers import examples
 
 
 # ---------------------------------------------------------------- test functions

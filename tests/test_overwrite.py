@@ -5,10 +5,10 @@ reuse the same finished run, run an interrupted one again, refuse another run un
 import json
 
 import pytest
-from conftest import one_line_error, run_cli
 
 from fourbar.io import UsageError
 from fourbar.reproduce import reproduce
+from tests.helpers import one_line_error, run_cli
 
 RUN = ["optimize", "--case", "3", "--algorithm", "cs", "--evaluations", "1025", "--quiet"]
 

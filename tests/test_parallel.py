@@ -45,7 +45,7 @@ def test_set_threads_applies_to_fourbar_only_and_keeps_the_bits():
     import numpy as np
 
     import fourbar
-    from tests.conftest import random_designs
+    from tests.helpers import random_designs
 
     X = random_designs(np.random.default_rng(5), 300, "b1")
     want = fourbar.objectives(X)

@@ -5,7 +5,7 @@ import pytest
 
 import fourbar
 from fourbar import benchmark
-from tests.conftest import random_designs
+from tests.helpers import random_designs
 
 G = 9.81
 

@@ -9,7 +9,7 @@ import pytest
 import fourbar
 from fourbar import benchmark
 from fourbar.pymoo_adapter import PENALTY, assembly_violation, can_be_infeasible
-from tests.conftest import random_designs
+from tests.helpers import random_designs
 
 
 def test_problem_describes_itself():

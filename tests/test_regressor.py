@@ -13,7 +13,7 @@ import sympy as sp
 import fourbar
 from derive import kinematics as kin
 from derive.symbols import RESPONSES, alpha1, alpha2, alpha3
-from tests.conftest import amplitude_error, random_designs
+from tests.helpers import amplitude_error, random_designs
 from tests.reference import newton_euler
 
 GRIDS = [dict(), dict(rpm=600.0, g=0.0), dict(rpm=90.0, g=1.62), dict(rpm=300.0, samples=57, duration=0.05)]

@@ -10,7 +10,7 @@ import pytest
 
 import fourbar
 from fourbar import slider_crank as sc
-from tests.conftest import amplitude_error
+from tests.helpers import amplitude_error
 from tests.reference import slider_crank_newton_euler as ne
 
 G = 9.81

@@ -8,7 +8,7 @@ import pytest
 
 from fourbar import slider_balancing
 from fourbar import slider_crank as sc
-from tests.conftest import one_line_error, run_cli
+from tests.helpers import one_line_error, run_cli
 from tests.reference import slider_crank_newton_euler as ne
 
 CASE3 = [8, 9, 10]
@@ -170,6 +170,7 @@ def test_a_four_bar_file_without_linkage_table_stays_a_four_bar(capsys, tmp_path
     assert code == 2
 
 
+@pytest.mark.slow
 def test_reproduce_table_for_the_slider_crank(capsys, tmp_path):
     out = tmp_path / "rep"
     code, text, err = run_cli(

@@ -12,7 +12,7 @@ from PIL import Image
 
 from fourbar import plots, slider_drawing
 from fourbar.animation import _data
-from tests.conftest import one_line_error, run_cli
+from tests.helpers import one_line_error, run_cli
 from tests.reference import slider_crank_newton_euler as ne
 
 NAMES = "L1 L2 e alpha1 alpha2 m1 m2 m3 J1 J2 d1 d2".split()

@@ -13,7 +13,7 @@ import fourbar
 from fourbar import slider_assembly
 from fourbar import slider_crank as sc
 from fourbar.run import RUN_FILES
-from tests.conftest import one_line_error, run_cli
+from tests.helpers import one_line_error, run_cli
 from tests.reference import slider_crank_newton_euler as ne
 
 SMALL = ["--case", "3", "--algorithm", "cs", "--evaluations", "150", "--quiet"]

@@ -15,7 +15,7 @@ from scipy.stats import mannwhitneyu
 
 import fourbar
 from fourbar import study
-from tests.conftest import one_line_error, run_cli
+from tests.helpers import one_line_error, run_cli
 from tests.reference import slider_crank_newton_euler as ne
 from tests.test_slider_run import _hypervolume_by_cells
 

@@ -25,6 +25,7 @@ def _runs(out):
     return sorted((out / "runs").rglob("seed*.json"))
 
 
+@pytest.mark.slow
 def test_tiny_study_on_a_local_cluster_resumes_after_an_interruption(tmp_path, monkeypatch):
     out = tmp_path / "study"
     real = study.write_result

@@ -11,12 +11,12 @@ import math
 
 import numpy as np
 import pytest
-from conftest import one_line_error, random_designs, run_cli
 
 import fourbar
 from fourbar import benchmark
 from fourbar.mechanism import builtin
 from fourbar.run import run_optimization
+from tests.helpers import one_line_error, random_designs, run_cli
 
 RULE = 40.0
 

@@ -2,11 +2,13 @@
 
 from pathlib import Path
 
+import pytest
 from mypy import api
 
 ROOT = Path(__file__).parents[1]
 
 
+@pytest.mark.slow
 def test_mypy_passes_on_src():
     out, err, status = api.run(["--config-file", str(ROOT / "pyproject.toml"), str(ROOT / "src" / "fourbar")])
     assert status == 0, out + err

@@ -7,7 +7,7 @@ configuration, plugin registration and the collection of every selected test fil
 tests took 0.05 s). Here the main process collects the selected tests once, right before
 the first fork, into a pytest session that is configured and never finished; a worker then
 runs its mutant's tests through that session's own ``pytest_runtest_protocol``, in the
-order and scope tests/conftest.py gives them, stopping at the first failure as ``-x``
+order and scope tests/mutation_plugin.py gives them, stopping at the first failure as ``-x``
 does. mutmut's scheduling, timeouts, verdicts and result files are its own; only the
 worker's test call changes. Each worker is a fork of the collected, never-run session, so
 fixtures and module state start fresh for every mutant, as before.

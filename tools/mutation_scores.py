@@ -7,7 +7,10 @@ in the last column (a test added after the measured run, watched failing on it).
 ``--fallback DIR`` takes the verdicts of mutants that ``mutants/`` has not checked from
 another copy of it (an earlier run of the same sources; a new test cannot un-kill).
 
-    python tools/mutation_scores.py [--mutants mutants] [--fallback DIR]
+    python tools/mutation_scores.py [--mutants mutants] [--fallback DIR] [--update docs/testing.md]
+
+``--update`` writes the table between the file's ``<!-- scores -->`` and ``<!-- /scores -->``
+lines instead of printing it.
 """
 
 import argparse
@@ -16,7 +19,7 @@ import re
 from collections import Counter, defaultdict
 from pathlib import Path
 
-from mutation_survivors import load_reasons, reason_for
+from mutation_survivors import load_reasons, reason_for, write_between_markers
 
 KILLED = {1, 3, 36, 24, -24, 152, 255, -11, -9}  # killed, timeouts (SIGXCPU) and crashes count as killed
 SURVIVED = {0}
@@ -36,6 +39,7 @@ def main():
     ap.add_argument("--mutants", default="mutants")
     ap.add_argument("--fallback", help="another mutants/ folder for the mutants this one has not checked")
     ap.add_argument("--reasons", default=str(here / "mutation_reasons.toml"))
+    ap.add_argument("--update", metavar="MARKDOWN", help="write the table into this file between its markers")
     args = ap.parse_args()
     codes = verdicts(args.mutants)
     if args.fallback:
@@ -62,11 +66,11 @@ def main():
             ] += 1
         else:
             c["other"] += 1
-    print(
+    lines = [
         "| module | mutants | checked | killed | survived | no tests | equivalent | killed later "
-        "| unexplained | killed / checked | of the non-equivalent, with the later tests |"
-    )
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+        "| unexplained | killed / checked | of the non-equivalent, with the later tests |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
     total = Counter()
     for module in sorted(rows) + ["all"]:
         c = total if module == "all" else rows[module]
@@ -77,10 +81,14 @@ def main():
         score = f"{100 * c['killed'] / checked:.1f} %" if checked else "–"
         after = f"{100 * (c['killed'] + c['killed later']) / non_equivalent:.1f} %" if non_equivalent else "–"
         name = "**all**" if module == "all" else f"`{module}`"
-        print(
+        lines.append(
             f"| {name} | {c['mutants']} | {checked} | {c['killed']} | {c['survived']} | {c['no tests']} "
             f"| {c['equivalent']} | {c['killed later']} | {c['unexplained']} | {score} | {after} |"
         )
+    if args.update:
+        write_between_markers(Path(args.update), "scores", lines)
+    else:
+        print("\n".join(lines))
 
 
 if __name__ == "__main__":

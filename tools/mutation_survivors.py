@@ -87,6 +87,16 @@ def table(rows, reasons):
     return lines
 
 
+def write_between_markers(doc, name, lines):
+    """Replace what stands between ``<!-- name -->`` and ``<!-- /name -->`` in ``doc`` by ``lines``."""
+    text = doc.read_text()
+    start, end = f"<!-- {name} -->", f"<!-- /{name} -->"
+    if start not in text or end not in text:
+        sys.exit(f"{Path(sys.argv[0]).name}: {doc} has no {start} ... {end} lines")
+    head, rest = text.split(start, 1)
+    doc.write_text(head + start + "\n" + "\n".join(lines) + "\n" + end + rest.split(end, 1)[1])
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--mutants", default="mutants", help="mutmut's folder (default: mutants)")
@@ -103,13 +113,7 @@ def main():
     if not args.update:
         print("\n".join(lines))
     else:
-        doc = Path(args.update)
-        text = doc.read_text()
-        start, end = "<!-- survivors -->", "<!-- /survivors -->"
-        if start not in text or end not in text:
-            sys.exit(f"mutation_survivors.py: {doc} has no {start} ... {end} lines")
-        head, rest = text.split(start, 1)
-        doc.write_text(head + start + "\n" + "\n".join(lines) + "\n" + end + rest.split(end, 1)[1])
+        write_between_markers(Path(args.update), "survivors", lines)
     print(f"{len(rows)} survivors, {unexplained} unexplained", file=sys.stderr)
 
 

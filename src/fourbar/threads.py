@@ -73,7 +73,7 @@ def set_threads(n: int | None) -> int | None:
     """
     global _threads
     if n is not None:
-        limit = int(numba.config.NUMBA_NUM_THREADS)  # untyped in numba
+        limit = int(getattr(numba.config, "NUMBA_NUM_THREADS"))  # noqa: B009 (mypy: numba.config has no stubs for it)
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
             raise TypeError(f"set_threads takes an int or None, got {type(n).__name__}")
         if not 1 <= n <= limit:
