@@ -49,7 +49,7 @@ def test_convex_run_is_certified_and_recomputed_by_the_oracle(convex_case3):
     assert np.all(lo <= x) and np.all(x <= hi)
     # one start: the original (1 evaluation), then at most 60 inner solves
     assert 2 <= r["evaluations"] <= 61 and r["iterations"] == 1
-    assert D > 95  # CS needs 150 025 evaluations to pass 99 % on this case (README)
+    assert D > 95  # CS needs 150 025 evaluations to pass 99 % on this case (docs/study.md §7)
 
 
 def test_convex_needs_the_balanced_mode(tmp_path, capsys):

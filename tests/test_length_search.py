@@ -52,7 +52,7 @@ def test_result_is_inside_the_bounds_and_its_value_is_the_oracles():
 
 
 def test_balanced_case3_on_b1_beats_cuckoo_search_at_150025_evaluations():
-    # CS, seed 1, 150 025 evaluations: 99.014 % (README; fourbar optimize --case 3
+    # CS, seed 1, 150 025 evaluations: 99.014 % (docs/balancing.md; fourbar optimize --case 3
     # --balanced --algorithm cs --evaluations 150025 --seed 1).
     r = _search(CASE3, evaluations=60, restarts=2)
     reduction = 100 * (1 - np.max(ne.objectives(r.design)[CASE3] / F0[CASE3]))

@@ -1,16 +1,30 @@
-"""The README's "From Python" section: every code block runs as written."""
+"""The Python examples run as written: the README's one, and the evaluator, optimiser,
+scipy and pymoo blocks of docs/python.md."""
 import re
 from pathlib import Path
 
 import numpy as np
 
-README = Path(__file__).parents[1] / "README.md"
+ROOT = Path(__file__).parents[1]
+README = ROOT / "README.md"
+GUIDE = ROOT / "docs" / "python.md"
+
+
+def readme_blocks():
+    section = re.search(r"^## From Python\n(.*?)^## ", README.read_text(), re.S | re.M).group(1)
+    return re.findall(r"```python\n(.*?)```", section, re.S)
 
 
 def blocks():
-    text = README.read_text()
-    section = re.search(r"^## From Python\n(.*?)^## ", text, re.S | re.M).group(1)
-    return re.findall(r"```python\n(.*?)```", section, re.S)
+    return re.findall(r"```python\n(.*?)```", GUIDE.read_text(), re.S)
+
+
+def test_readme_has_one_example_and_it_runs(capsys):
+    code = readme_blocks()
+    assert len(code) == 1
+    ns = {"__name__": "__readme__"}
+    exec(compile(code[0], "README.md", "exec"), ns)
+    assert ns["F"].shape == (2, 12) and capsys.readouterr().out.strip()
 
 
 def test_section_has_the_examples():
@@ -22,7 +36,7 @@ def test_section_has_the_examples():
 
 def run(k):
     ns = {"__name__": "__readme__"}
-    exec(compile(blocks()[k], f"README.md block {k}", "exec"), ns)
+    exec(compile(blocks()[k], f"docs/python.md block {k}", "exec"), ns)
     return ns
 
 
