@@ -33,12 +33,12 @@ def test_slider_crank_problem_is_b2s_case_normalised_by_its_original():
     assert p.bounds.shape == (12, 2) and p.mechanism.name == "B2" and p.mechanism.bounds_name == "b2"
     assert p(p.original_design).tolist() == [[1.0] * 7]
     # the problem's scale is the slider-crank's own F_j of B2 (not the four-bar's function)
-    F0 = fourbar.linkage.of("slider-crank").objectives(p.original_design, **p.grid)
+    F0 = fourbar.registry.get("slider-crank").objectives(p.original_design, **p.grid)
     np.testing.assert_array_equal(p.original_objectives, F0)
     x = p.original_design.copy()
     x[9] *= 1.5  # J2 half as large again: another design, other reactions
     np.testing.assert_allclose(
-        p(x)[0], fourbar.linkage.of("slider-crank").objectives(x, **p.grid)[:7] / F0[:7], rtol=1e-12
+        p(x)[0], fourbar.registry.get("slider-crank").objectives(x, **p.grid)[:7] / F0[:7], rtol=1e-12
     )
     assert not np.allclose(p(x), 1.0)
 
@@ -87,9 +87,7 @@ def test_problem_of_a_mechanism_file_and_the_linkage_it_says(tmp_path):
 
     b2 = builtin("b2", "slider-crank")
     path = tmp_path / "mine.toml"
-    path.write_text(
-        mechanism_toml(b2.original, b2.bounds, b2.rpm, None, "B2 as a file", b2.spec.design_variables, "slider-crank")
-    )
+    path.write_text(mechanism_toml(b2.original, b2.bounds, b2.rpm, None, "B2 as a file", "slider-crank"))
     p = fourbar.problem(3, mechanism=path)
     assert p.mechanism.linkage == "slider-crank" and p.objective_names == B2_CASES[3]
     np.testing.assert_array_equal(p.original_design, b2.original)

@@ -70,7 +70,7 @@ BAD = [
     ([*OPT, "--archive-cap", "2"], "archive cap"),
     ([*OPT, "--rpm", "nan"], "argument --rpm"),
     ([*OPT, "--min-transmission-angle", "91"], "argument --min-transmission-angle"),
-    ([*OPT, "--bounds", "b2"], "file not found: b2"),
+    ([*OPT, "--bounds", "b2"], "bounds b2 are the slider-crank's; the four-bar's are b1 / b1-wide"),
     ([*OPT, "--bounds", "{dir}"], "Is a directory"),
     ([*OPT, "--design", "{typo}"], "did you mean 'alpha1'?"),
     ([*OPT, "--start", "{dir}"], "is a folder without a result.json"),

@@ -42,5 +42,7 @@ def test_unlisted_bounds_follow_b1_rules_scaled_to_the_design(tmp_path):
 
 def test_builtin_boxes_and_bad_names():
     assert builtin("b1-wide").bounds_name == "b1-wide"
-    with pytest.raises(UsageError, match="file not found"):
+    with pytest.raises(UsageError, match="bounds b2 are the slider-crank's; the four-bar's are b1 / b1-wide"):
         load_bounds("b2")
+    with pytest.raises(UsageError, match="file not found"):
+        load_bounds("b3")

@@ -21,7 +21,7 @@ setuptools = pytest.importorskip("setuptools", reason="building the wheel needs 
 @pytest.fixture(scope="module")
 def wheel(tmp_path_factory):
     src = tmp_path_factory.mktemp("sdist")
-    for name in ("pyproject.toml", "README.md"):
+    for name in ("pyproject.toml", "setup.py", "README.md"):
         shutil.copy2(ROOT / name, src / name)
     for name in ("src", "generated"):
         shutil.copytree(ROOT / name, src / name, ignore=shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc"))
@@ -45,6 +45,8 @@ def test_wheel_carries_the_package_and_generated(wheel):
         "fourbar/cli.py",
         "fourbar/optim/__init__.py",
         "fourbar/optim/hybrid.py",
+        "fourbar/linkages/fourbar/__init__.py",
+        "fourbar/linkages/slider_crank/__init__.py",
         "fourbar/generated/__init__.py",
         "fourbar/generated/kernels.py",
         "fourbar/generated/equations.md",
@@ -70,6 +72,7 @@ def test_installed_wheel_imports_on_its_own(wheel, tmp_path):
     # the rest of the suite evaluates the same kernels.py, checked byte-equal above
     code = (
         "import fourbar, fourbar.generated.kernels as k, fourbar.cli, fourbar.optim; "
+        "[fourbar.registry.get(n) for n in fourbar.registry.names()]; "
         "print(fourbar.__file__); print(k.__file__); print(callable(k.objectives))"
     )
     env = _clean_env()

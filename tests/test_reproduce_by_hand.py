@@ -15,6 +15,7 @@ import csv
 import pytest
 
 import fourbar.reproduce as reproduce_module
+from fourbar import registry
 from fourbar.reproduce import buildable_cell, reproduce, reproduce_runs, table3
 from tests.test_cases_and_table3 import _fake_result  # a four-bar result dict with the fields table3 reads
 
@@ -38,9 +39,8 @@ B2_CASES = {1: B2_RESPONSES[:7], 2: B2_RESPONSES[:8], 3: ("F_shx", "F_shy", "M_s
 
 def test_slider_crank_reproduce_runs_are_b2s_columns():
     assert reproduce_runs("slider-crank") == B2_RUNS
-    from fourbar.linkage import of
 
-    assert reproduce_runs(of("slider-crank")) == B2_RUNS  # a Linkage as well as its name
+    assert reproduce_runs(registry.get("slider-crank")) == B2_RUNS  # a model as well as its name
 
 
 def _slider_result(case, alg, reductions, **extra):

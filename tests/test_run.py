@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import fourbar
-from fourbar import cases, run
+from fourbar import cases, evaluate, run
 from fourbar.cli import main
 from fourbar.mechanism import builtin
 from fourbar.reproduce import CERTIFICATE_ROWS, reproduce, reproduce_runs
@@ -89,7 +89,7 @@ def test_same_seed_same_result():
 
 
 def test_ctrl_c_keeps_best_so_far(tmp_path, monkeypatch, capsys):
-    real = cases.objectives
+    real = evaluate.objectives
     calls = {"n": 0}
 
     def interrupting(X, **kw):
@@ -99,7 +99,7 @@ def test_ctrl_c_keeps_best_so_far(tmp_path, monkeypatch, capsys):
                 raise KeyboardInterrupt
         return real(X, **kw)
 
-    monkeypatch.setattr(cases, "objectives", interrupting)
+    monkeypatch.setattr(evaluate, "objectives", interrupting)
     code = main(["optimize", "--case", "3", "--algorithm", "cs", "--out", str(tmp_path), "--quiet"])
     assert code == 130
     assert "interrupted" in capsys.readouterr().err
@@ -141,7 +141,7 @@ def test_archive_is_the_front_of_every_evaluated_design(monkeypatch, case, alg, 
     from fourbar.archive import nondominated_mask
     from fourbar.quality import hypervolume
 
-    real = cases.objectives
+    real = evaluate.objectives
     seen = []
 
     def recording(X, **kw):
@@ -150,7 +150,7 @@ def test_archive_is_the_front_of_every_evaluated_design(monkeypatch, case, alg, 
             seen.append(F)
         return F
 
-    monkeypatch.setattr(cases, "objectives", recording)
+    monkeypatch.setattr(evaluate, "objectives", recording)
     r = run.run_optimization(builtin("b1"), case, alg, 2, evaluations=700, balanced=balanced, archive_cap=10**6)
     idx = [fourbar.RESPONSES.index(n) for n in cases.CASES[case]]
     allF = np.vstack(seen)[:, idx]

@@ -144,8 +144,8 @@ def test_the_crank_enters_no_shaking_moment_at_constant_speed():
 
 
 def test_a_linkage_object_selects_the_slider_crank():
-    link = fourbar.linkage.slider_crank()
-    assert isinstance(link, fourbar.Linkage) and link.cases[1] == ne.RESPONSES[:7]
+    link = fourbar.registry.get("slider-crank")
+    assert isinstance(link, fourbar.LinkageModel) and link.cases[1] == ne.RESPONSES[:7]
     np.testing.assert_allclose(fourbar.objectives(link.original, linkage=link), ne.objectives(ne.B2), rtol=1e-9)
 
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from fourbar import plots, slider_drawing
+from fourbar import plots, registry, slider_drawing
 from fourbar.animation import _data
 from tests.helpers import one_line_error, run_cli
 from tests.reference import slider_crank_newton_euler as ne
@@ -199,7 +199,7 @@ def test_simulate_plot_draws_the_oracles_curves(capsys, tmp_path, monkeypatch):
 
 
 def test_the_slider_panels_are_the_four_bars_layout_with_units():
-    four, slider = plots.PANELS["four-bar"], plots.PANELS["slider-crank"]
+    four, slider = registry.get("four-bar").panels, registry.get("slider-crank").panels
     assert len(four) == len(slider) == 4
     assert sorted(n for _, names, _ in slider for n in names) == sorted(ne.RESPONSES)
     assert [h for h, _, _ in four][2:] == [h for h, _, _ in slider][2:]  # shaking panels alike

@@ -7,11 +7,11 @@ and their minimisation by Cuckoo Search, Firefly and the hybrid H-CS-FA.
 (12,)
 """
 
-from . import benchmark
+from . import benchmark, registry
+from .api import objectives, responses
 from .cases import CaseProblem, problem
 from .design import DESIGN_VARIABLES, RESPONSES, InfeasibleDesign
-from .evaluate import objectives, responses
-from .linkage import Linkage
+from .model import LinkageModel
 from .regressor import INERTIAL_PARAMETERS, inertial_parameters, regressor
 from .results import load_result
 from .threads import get_threads, set_threads
@@ -21,8 +21,9 @@ __all__ = [
     "INERTIAL_PARAMETERS",
     "RESPONSES",
     "InfeasibleDesign",
-    "Linkage",
+    "LinkageModel",
     "benchmark",
+    "registry",
     "inertial_parameters",
     "load_result",
     "objectives",

@@ -19,6 +19,7 @@ import math
 import numba
 import numpy as np
 
+from .design import DESIGN_VARIABLES as _NAMES
 from .design import InfeasibleDesign, as_vector
 
 __all__ = [
@@ -31,7 +32,52 @@ __all__ = [
     "grashof_type",
     "kinematic_facts",
     "facts_line",
+    "assembly_violation",
+    "can_be_infeasible",
+    "constraint_violation",
 ]
+
+
+_L = [_NAMES.index(n) for n in ("L1", "L2", "L3", "L4")]
+_POSITIVE = [_NAMES.index(n) for n in ("L1", "L2", "L3", "L4", "m1", "m2", "m3", "J1", "J2", "J3")]
+_D = [_NAMES.index(n) for n in ("d1", "d2", "d3")]
+
+
+def assembly_violation(X: np.ndarray) -> np.ndarray:
+    """``max(L1 + L4 - L2 - L3, |L2 - L3| - |L4 - L1|)`` of designs ``X`` (n, 16), m: shape (n,).
+
+    ``<= 0`` iff the linkage assembles over the whole revolution.
+    """
+    L1, L2, L3, L4 = (X[:, k] for k in _L)
+    return np.maximum(L1 + L4 - L2 - L3, np.abs(L2 - L3) - np.abs(L4 - L1))
+
+
+def can_be_infeasible(bounds: np.ndarray) -> bool:
+    """Does the box ``bounds`` (16, 2) hold a design that is not physical or does not assemble?
+
+    Exact for the assembly conditions (their extremes over a box are at its corners
+    or where ``|L4 - L1|`` is 0); strict, so a box touching the boundary counts as
+    possibly infeasible.
+    """
+    lo, hi = bounds[:, 0], bounds[:, 1]
+    if np.any(lo[_POSITIVE] <= 0) or np.any(lo[_D] < 0):
+        return True
+    (l1, h1), (l2, h2), (l3, h3), (l4, h4) = ((lo[k], hi[k]) for k in _L)
+    longest = h1 + h4 - (l2 + l3)  # max of L1 + L4 - L2 - L3
+    gap = 0.0 if (l4 <= h1 and l1 <= h4) else max(l4 - h1, l1 - h4)  # min of |L4 - L1|
+    spread = max(abs(h2 - l3), abs(h3 - l2))  # max of |L2 - L3|
+    return not (longest < 0 and spread < gap)
+
+
+def constraint_violation(X: np.ndarray, min_transmission_angle: float | None = None) -> np.ndarray:
+    """pymoo's ``G`` of designs ``X`` (n, 16): :func:`assembly_violation` (m) and, with a
+    transmission-angle rule (degrees), ``radians(limit) - worst transmission angle`` (rad; 1
+    where the crank cannot turn), the larger of the two; shape (n,), <= 0 where feasible."""
+    G = assembly_violation(X)
+    if min_transmission_angle is not None:
+        mu = worst_transmission_angle(X)
+        G = np.maximum(G, np.where(np.isnan(mu), 1.0, np.radians(min_transmission_angle) - mu))
+    return G
 
 
 def _lengths(X):

@@ -21,11 +21,11 @@ import numba
 import numpy as np
 from numpy.typing import ArrayLike
 
+from . import registry
 from .design import RESPONSES
-from .evaluate import objectives
 from .io import UsageError
-from .linkage import Linkage, of
-from .mechanism import Mechanism, validate
+from .mechanism import Mechanism, builtin, load_bounds, load_mechanism, validate
+from .model import LinkageModel
 from .optim import Problem
 from .quality import worst_ratios
 
@@ -40,9 +40,10 @@ CASES = {
 
 
 def case_names(case: int, linkage: Any = None) -> tuple[str, ...]:
-    """Names of the case's objectives (of the four-bar, or of ``linkage``: a name or a
-    :class:`fourbar.linkage.Linkage`); :class:`UsageError` (a ValueError) for an unknown case."""
-    cases = of(linkage).cases
+    """Names of the case's objectives (of ``linkage``: a name or a
+    :class:`fourbar.model.LinkageModel`, default the four-bar); :class:`UsageError` (a
+    ValueError) for an unknown case."""
+    cases = registry.get(linkage).cases
     if isinstance(case, (bool, np.bool_)) or not isinstance(case, (int, np.integer)) or int(case) not in cases:
         raise UsageError(f"unknown case {case!r}; choose {', '.join(map(str, cases))}")
     return cases[int(case)]
@@ -50,7 +51,7 @@ def case_names(case: int, linkage: Any = None) -> tuple[str, ...]:
 
 def case_indices(case: int, linkage: Any = None) -> np.ndarray:
     """Positions of the case's objectives in :data:`fourbar.RESPONSES` (the linkage's), shape (m,)."""
-    return np.array([of(linkage).responses.index(n) for n in case_names(case, linkage)])
+    return np.array([registry.get(linkage).responses.index(n) for n in case_names(case, linkage)])
 
 
 @numba.njit(cache=True, nogil=True)
@@ -73,7 +74,7 @@ class CaseProblem(Problem):
     Parameters
     ----------
     mech : Mechanism
-        Original design, bounds and crank speed; its linkage (``mech.spec``) gives the
+        Original design, bounds and crank speed; its linkage (``mech.model``) gives the
         design variables, responses and cases (the four-bar's are written below).
     case : int
         1, 2 or 3.
@@ -119,19 +120,16 @@ class CaseProblem(Problem):
         if not np.all(self.scale > 0):
             raise UsageError(f"{mech.name}: the original design has a zero objective in case {case}; nothing to reduce")
         n_obj = 1 if self.balanced else len(self.objective_names)
-        super().__init__(
-            mech.bounds[:, 0], mech.bounds[:, 1], self._evaluate_case, n_obj, self.linkage.design_variables
-        )
+        super().__init__(mech.bounds[:, 0], mech.bounds[:, 1], self._evaluate_case, n_obj, self.model.design_variables)
 
     def _objectives(self, X: np.ndarray, **grid: Any) -> np.ndarray:
-        """F_j of designs: :func:`fourbar.objectives` (this module's, for the four-bar), or
-        the linkage's."""
-        return objectives(X, **grid) if self.mechanism.linkage == "four-bar" else self.linkage.objectives(X, **grid)
+        """F_j of designs (n, d): the linkage's evaluator."""
+        return self.model.objectives(X, **grid)
 
     @property
-    def linkage(self) -> Linkage:
-        """The mechanism's :class:`fourbar.linkage.Linkage` (not stored: the problem pickles)."""
-        return self.mechanism.spec
+    def model(self) -> LinkageModel:
+        """The mechanism's :class:`fourbar.model.LinkageModel`."""
+        return self.mechanism.model
 
     @property
     def original_design(self) -> np.ndarray:
@@ -149,7 +147,7 @@ class CaseProblem(Problem):
         """
         # as_designs gives (n, d), one design too
         return _scaled_columns(
-            self._objectives(self.linkage.as_designs(X)[0], **self.grid, **self.mechanism.rule),
+            self._objectives(self.model.as_designs(X)[0], **self.grid, **self.mechanism.rule),
             self.indices,
             self.scale,
         )
@@ -160,7 +158,7 @@ class CaseProblem(Problem):
         The normalised objectives, or for a balanced problem their largest, (n, 1);
         rows of ``inf`` for infeasible designs.
         """
-        return self.evaluate(self.linkage.as_designs(X)[0])
+        return self.evaluate(self.model.as_designs(X)[0])
 
     def scipy_objective(self, x: ArrayLike) -> float | np.ndarray:
         """The balanced problem's value in scipy's conventions (``scipy.optimize``).
@@ -191,9 +189,9 @@ class CaseProblem(Problem):
             )
         A = np.asarray(x)
         if A.ndim == 2 and A.shape[0] == self.d:
-            return self.evaluate(self.linkage.as_designs(A.T)[0])[:, 0]
+            return self.evaluate(self.model.as_designs(A.T)[0])[:, 0]
         if A.ndim == 1:
-            return float(self.evaluate(self.linkage.as_designs(A)[0])[0, 0])
+            return float(self.evaluate(self.model.as_designs(A)[0])[0, 0])
         raise ValueError(f"x must have shape ({self.d},) or ({self.d}, S), got {A.shape}")
 
     def to_pymoo(self) -> Any:
@@ -280,13 +278,10 @@ def problem(
     >>> p(p.original_design).tolist()
     [[1.0, 1.0, 1.0]]
     """
-    from .mechanism import Mechanism as Mech
-    from .mechanism import builtin, load_bounds, load_mechanism
-
     if mechanism is None:
-        mech = builtin(bounds, linkage or "four-bar")
+        mech = builtin(bounds, linkage)
     else:
-        mech = mechanism if isinstance(mechanism, Mech) else load_mechanism(mechanism)
+        mech = mechanism if isinstance(mechanism, Mechanism) else load_mechanism(mechanism)
         if linkage is not None and linkage != mech.linkage:
             raise UsageError(f"{mech.name} is a {mech.linkage}, not a {linkage}")
         if bounds is not None:

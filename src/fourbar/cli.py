@@ -15,9 +15,19 @@ import sys
 import warnings
 from pathlib import Path
 
+from . import registry
 from .archive import DEFAULT_CAP
-from .design import RESPONSES, InfeasibleDesign
-from .io import InputWarning, UsageError
+from .design import InfeasibleDesign
+from .io import (
+    InputWarning,
+    UsageError,
+    design_linkage,
+    read_design_source,
+    read_result_json,
+    write_series_csv,
+)
+from .measures import F_J_MEANING, response_measures, series_header
+from .mechanism import builtin, linkage_of_file, load_bounds, load_mechanism
 
 DEFAULT_ALGORITHM = "hcsfa"
 MAX_FRAMES = 3600  # a GIF of more frames than this is a typo, not a wish
@@ -129,10 +139,8 @@ def _with_rule(mech, args):
 def _mechanism_from_args(args):
     """The run's mechanism: --mechanism or the linkage's benchmark (B1, B2), with --design
     as its original (optimize), --bounds, --rpm and --min-transmission-angle applied."""
-    from .mechanism import builtin, load_bounds, load_mechanism
-
     kind = _linkage(args)
-    _refuse_four_bar_options(args, kind)
+    _refuse_options(args, registry.get(kind))
     mech = load_mechanism(args.mechanism) if args.mechanism else None
     design = getattr(args, "design", None)
     if design:
@@ -147,14 +155,10 @@ def _mechanism_from_args(args):
     return _with_rule(mech, args)
 
 
-def _with_original(mech, path, bounds, linkage="four-bar"):
+def _with_original(mech, path, bounds, linkage=None):
     """``mech`` (None: the linkage's benchmark) with the design of ``path`` (a design file
     or a result.json) as its original; bounds from --bounds, else the mechanism file's,
-    else the "b1" ("b2") rules scaled to the design."""
-    from .io import read_design_source
-    from .linkage import of
-    from .mechanism import builtin, load_bounds
-
+    else the linkage's default rules scaled to the design."""
     src = read_design_source(path)
     base = mech if mech is not None else builtin(linkage=linkage)
     if bounds:
@@ -162,8 +166,8 @@ def _with_original(mech, path, bounds, linkage="four-bar"):
     elif mech is not None:
         box, box_name = mech.bounds, mech.bounds_name
     else:
-        kind = of(linkage)
-        box, box_name = kind.box(src.design), f"{kind.default_bounds} (scaled)"
+        model = registry.get(linkage)
+        box, box_name = model.box(src.design), f"{model.default_bounds} (scaled)"
     return base.replace(
         name=src.label,
         original=src.design,
@@ -188,12 +192,10 @@ def _rule_line(deg, facts, who="the design") -> str:
 # ---------------------------------------------------------------- simulate
 
 
-def _print_measures(series):
-    """F_j, peak and RMS of the 12 responses, one line each (F_j second: scripts read it)."""
-    from .measures import F_J_MEANING, response_measures
-
+def _print_measures(series, model):
+    """F_j, peak and RMS of the linkage's responses, one line each (F_j second: scripts read it)."""
     print(f"{'response':8s} {'F_j':>12s} {'peak':>12s} {'RMS':>12s} unit")
-    for name, m in response_measures(series).items():
+    for name, m in response_measures(series, model.responses, model.units).items():
         print(f"{name:8s} {m['F_j']:12.6g} {m['peak']:12.6g} {m['rms']:12.6g} {m['unit']}")
     print(f"({F_J_MEANING}; peak = max |f| over the samples, RMS over one revolution)")
 
@@ -201,10 +203,8 @@ def _print_measures(series):
 def _linkage(args) -> str:
     """The command's linkage: what --linkage, a --mechanism file's ``[linkage]`` table and
     the linkage of a --design, --start or RESULT file say (they must agree), else the
-    four-bar. A file that cannot be read is left to the command's own checks."""
-    from .io import design_linkage
-    from .mechanism import linkage_of_file
-
+    default (:data:`fourbar.registry.DEFAULT`). A file that cannot be read is left to the
+    command's own checks."""
     said = {}
     if getattr(args, "linkage", None):
         said["--linkage"] = args.linkage
@@ -213,92 +213,28 @@ def _linkage(args) -> str:
         said[str(mech)] = linkage_of_file(mech)
     for option in ("design", "start", "result"):
         path = getattr(args, option, None)
-        kind = design_linkage(path) if path else None
-        if kind is not None:
-            said[str(path)] = kind
+        name = design_linkage(path) if path else None
+        if name is not None:
+            said[str(path)] = name
     for (a, ka), (b, kb) in zip(said.items(), list(said.items())[1:]):
         if ka != kb:
             if a == "--linkage":
                 raise UsageError(f"{b} is a {kb} but --linkage says {ka}")
             raise UsageError(f"{a} is a {ka} but {b} is a {kb}")
-    return next(iter(said.values()), "four-bar")
+    return next(iter(said.values()), registry.DEFAULT)
 
 
-def _is_slider(args) -> bool:
-    """``--linkage slider-crank``, a mechanism file with ``[linkage] type = "slider-crank"``,
-    or a slider-crank design or result (:func:`_linkage`)."""
-    return _linkage(args) == "slider-crank"
+def _refuse_options(args, model):
+    """One line for an option the linkage does not have."""
+    if not model.transmission_rule and getattr(args, "min_transmission_angle", None) is not None:
+        having = " and ".join(registry.names_with(lambda m: m.transmission_rule))
+        raise UsageError(f"--min-transmission-angle is for the {having}")
 
 
-def _refuse_four_bar_options(args, kind):
-    """One line for an option the ``kind`` linkage does not have."""
-    if kind != "four-bar" and getattr(args, "min_transmission_angle", None) is not None:
-        raise UsageError("--min-transmission-angle is for the four-bar")
-
-
-def _slider_mechanism(args):
-    """The slider-crank design ``simulate`` and ``draw`` show: --mechanism, --design (a
-    design file or a result: its optimised design and rpm), else B2; --rpm wins. Its
-    bounds do not matter here (not checked)."""
-    import dataclasses
-
-    from .io import read_design_source
-    from .mechanism import builtin, load_mechanism
-
-    _refuse_four_bar_options(args, "slider-crank")
-    if getattr(args, "design", None) and args.mechanism:
-        raise UsageError("give --design or --mechanism, not both")
-    mech = load_mechanism(args.mechanism) if args.mechanism else builtin(linkage="slider-crank")
-    if getattr(args, "design", None):
-        src = read_design_source(args.design)
-        mech = dataclasses.replace(mech, name=src.label, original=src.design, rpm=src.rpm or mech.rpm)
-    if getattr(args, "rpm", None) is not None:
-        mech = dataclasses.replace(mech, rpm=args.rpm)
-    return mech
-
-
-def _simulate_slider(args):
-    from . import plots
-    from . import slider_crank as sc
-    from .io import write_series_csv
-
-    _output_file(args.csv, "--csv")
-    _output_file(args.plot, "--plot")
-    mech = _slider_mechanism(args)
-    rpm = mech.rpm if args.rpm is None else args.rpm
-    grid = sc.grid_for(rpm)
-    try:
-        series = sc.responses(mech.original, **grid)
-    except ValueError as e:
-        raise UsageError(str(e)) from None
-    print(
-        f"slider-crank {mech.name} at {rpm:g} rpm: one revolution in {grid['samples'] - 1} steps of "
-        f"{grid['duration'] / (grid['samples'] - 1):.6g} s"
-    )
-    F = sc.objectives(mech.original, **grid)
-    print(f"{'response':8s} {'F_j':>12s} {'peak':>12s} unit")
-    for j, n in enumerate(sc.RESPONSES):
-        print(f"{n:8s} {F[j]:12.6g} {abs(series[n]).max():12.6g} {sc.UNITS[n]}")
-    print("(F_j = sqrt(sum_i f_j(t_i)^2) / 200, the paper's eq. 51; peak = max |f| over the samples)")
-    label = f"slider-crank {mech.name}"
-    if args.csv:
-        cols = ["t", "theta1", "theta2", "xB", "omega2", "vB", "epsilon2", "aB", *sc.RESPONSES]
-        write_series_csv(args.csv, series, cols, header=[f"{c} [{sc.SERIES_UNITS[c]}]" for c in cols])
-        print(f"wrote {args.csv} ({label}, {rpm:g} rpm)")
-    if args.plot:
-        plots.responses_figure(args.plot, [(label, series)], title=f"{label}, {rpm:g} rpm", linkage="slider-crank")
-        print(f"wrote {args.plot}")
-    return 0
-
-
-def _one_design(args):
-    """(design (16,), rpm, label, rule) from --mechanism or --design (a design file or a
-    result.json: its optimised design and rpm), default B1; --rpm and
+def _one_design(args, model):
+    """(design (d,), rpm, label, rule) from --mechanism or --design (a design file or a
+    result.json: its optimised design and rpm), default the linkage's benchmark; --rpm and
     --min-transmission-angle (where the command has them) win."""
-    from . import benchmark
-    from .io import read_design_source
-    from .mechanism import load_mechanism
-
     if args.design and args.mechanism:
         raise UsageError("give --design or --mechanism, not both")
     rule = None
@@ -309,8 +245,8 @@ def _one_design(args):
         src = read_design_source(args.design)
         x, rpm, label = src.design, src.rpm, src.label
     else:
-        x, rpm, label = benchmark.ORIGINAL, None, "B1 original"
-    rpm = args.rpm if args.rpm is not None else (benchmark.RPM if rpm is None else rpm)
+        x, rpm, label = model.original, None, f"{model.benchmark} original"
+    rpm = args.rpm if args.rpm is not None else (model.rpm if rpm is None else rpm)
     if getattr(args, "min_transmission_angle", None) is not None:
         rule = args.min_transmission_angle
     return x, rpm, label, rule
@@ -319,33 +255,28 @@ def _one_design(args):
 def cmd_simulate(args):
     if args.design and args.mechanism:  # before reading either file
         raise UsageError("give --design or --mechanism, not both")
-    if _is_slider(args):
-        return _simulate_slider(args)
-    from . import evaluate, plots
-    from .assembly import facts_line, kinematic_facts
-    from .io import write_series_csv
-    from .measures import series_header
-
+    model = registry.get(_linkage(args))
+    _refuse_options(args, model)
     _output_file(args.csv, "--csv")
     _output_file(args.plot, "--plot")
-    x, rpm, label, rule = _one_design(args)
-    grid = evaluate.grid_for(rpm)
-    series = evaluate.responses(x, **grid)  # raises InfeasibleDesign with the reason
+    x, rpm, label, rule = _one_design(args, model)
+    grid = model.grid_for(rpm)
+    series = model.response_series(x, **grid)  # raises InfeasibleDesign with the reason
     print(
         f"{label} at {rpm:g} rpm: one revolution in {grid['samples'] - 1} steps of "
         f"{grid['duration'] / (grid['samples'] - 1):.6g} s"
     )
-    facts = kinematic_facts(x)
-    print(f"kinematics: {facts_line(facts)}")
+    facts = model.kinematic_facts(x)
+    print(f"kinematics: {model.facts_line(facts)}")
     if rule is not None:
         print(_rule_line(rule, facts))
-    _print_measures(series)
+    _print_measures(series, model)
     if args.csv:
-        cols = ["t", "theta1", "theta2", "theta3", *RESPONSES]
-        write_series_csv(args.csv, series, cols, header=[series_header(c) for c in cols])
+        cols = ["t", "theta1", *model.simulate_columns, *model.responses]
+        write_series_csv(args.csv, series, cols, header=[series_header(c, model.series_units) for c in cols])
         print(f"wrote {args.csv} ({label}, {rpm:g} rpm)")
     if args.plot:
-        plots.responses_figure(args.plot, [(label, series)], title=f"{label}, {rpm:g} rpm")
+        model.responses_figure(args.plot, [(label, series)], title=f"{label}, {rpm:g} rpm")
         print(f"wrote {args.plot}")
     return 0
 
@@ -355,71 +286,19 @@ def cmd_simulate(args):
 _PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
 
 
-def _designs_to_draw(args):
+def _designs_to_draw(args, model):
     """([(label, x)], rpm, title) from RESULT.json, else :func:`_one_design`."""
-    from .io import read_result_json
-
     if sum(bool(a) for a in (args.result, args.mechanism, args.design)) > 1:
         raise UsageError("give one of RESULT.json, --mechanism or --design")
     if args.result:
-        x, x0, rpm, name = read_result_json(args.result)
+        x, x0, rpm, name, _ = read_result_json(args.result)
         rpm = args.rpm if args.rpm is not None else rpm
         return [("original", x0), ("optimised", x)], rpm, name
-    x, rpm, label, _ = _one_design(args)
+    x, rpm, label, _ = _one_design(args, model)
     return [(label, x)], rpm, label
 
 
-def _slider_result(path):
-    """([("original", x0), ("optimised", x)], rpm or None, name) of a slider-crank result.json."""
-    import numpy as np
-
-    from . import slider_crank as sc
-    from .io import _read_json
-
-    path, r = _read_json(path, "result")
-    try:
-        designs = [
-            (k, np.array([float(r[f][n]) for n in sc.DESIGN_VARIABLES]))
-            for k, f in (("original", "original_design"), ("optimised", "design"))
-        ]
-        rpm = None if r.get("rpm") is None else float(r["rpm"])
-    except (ValueError, KeyError, TypeError) as e:
-        raise UsageError(f"{path}: not a slider-crank result.json (no {e})") from None
-    return designs, rpm, str(r.get("mechanism", path))
-
-
-def _draw_slider(args, out):
-    from . import slider_crank as sc
-    from . import slider_drawing
-
-    if args.result and (args.mechanism or args.design):
-        raise UsageError("give one of RESULT.json, --mechanism or --design")
-    if args.result:
-        designs, rpm, name = _slider_result(args.result)
-    else:
-        mech = _slider_mechanism(args)
-        designs, rpm, name = [(mech.name, mech.original)], mech.rpm, f"slider-crank {mech.name}"
-    rpm = args.rpm if args.rpm is not None else (sc.RPM if rpm is None else rpm)
-    print(f"{name} at {rpm:g} rpm, crank at {args.angle:g} deg")
-    for label, x in designs:  # one line on why not
-        try:
-            sc.responses(x, **sc.grid_for(rpm, samples=2))
-        except ValueError as e:
-            raise UsageError(f"{label}: {e}") from None
-    if out is not None:
-        slider_drawing.figure(out, designs, math.radians(args.angle), title=f"{name}, {rpm:g} rpm")
-        print(f"wrote {out}")
-    if args.animate:
-        slider_drawing.animate_revolution(args.animate, designs, rpm=rpm, frames=args.frames)
-        what = " and ".join(label for label, _ in designs)
-        print(f"wrote {args.animate} ({what}, {args.frames} frames, {rpm:g} rpm)")
-    return 0
-
-
 def cmd_draw(args):
-    from . import drawing, evaluate
-    from .assembly import facts_line, kinematic_facts
-
     out = Path(args.out) if args.out else (None if args.animate else Path("mechanism.png"))
     if out is not None and out.suffix.lower() not in _PICTURE_SUFFIXES:
         raise UsageError(f"--out must end in {', '.join(_PICTURE_SUFFIXES)}, got {out.name!r}")
@@ -427,20 +306,21 @@ def cmd_draw(args):
         raise UsageError(f"--animate must end in .gif, got {Path(args.animate).name!r}")
     _output_file(out, "--out")
     _output_file(args.animate, "--animate")
-    if _is_slider(args):  # --linkage, --mechanism, --design and RESULT must agree
-        return _draw_slider(args, out)
-    designs, rpm, name = _designs_to_draw(args)
+    model = registry.get(_linkage(args))  # --linkage, --mechanism, --design and RESULT must agree
+    designs, rpm, name = _designs_to_draw(args, model)
     print(f"{name} at {rpm:g} rpm, crank at {args.angle:g} deg")
     for label, x in designs:
-        evaluate.check_design(x, **evaluate.grid_for(rpm))  # one line on why not
-        print(f"{label}: {facts_line(kinematic_facts(x))}")
+        try:
+            model.check_design(x, **model.grid_for(rpm))
+        except InfeasibleDesign as e:  # one line on why not, naming the design
+            raise UsageError(f"{label}: {e}") from None
+        print(f"{label}: {model.facts_line(model.kinematic_facts(x))}")
     if out is not None:
-        drawing.comparison_figure(out, designs, math.radians(args.angle), title=f"{name}, {rpm:g} rpm")
+        model.comparison_figure(out, designs, math.radians(args.angle), title=f"{name}, {rpm:g} rpm")
         print(f"wrote {out}")
     if args.animate:
-        label, x = designs[-1]  # the arrow to the original's scale: the balancing shows
-        drawing.animate_revolution(args.animate, x, rpm=rpm, frames=args.frames, reference=designs[0][1])
-        print(f"wrote {args.animate} ({label}, {args.frames} frames, {rpm:g} rpm)")
+        shown = model.animate(args.animate, designs, rpm=rpm, frames=args.frames)
+        print(f"wrote {args.animate} ({' and '.join(shown)}, {args.frames} frames, {rpm:g} rpm)")
     return 0
 
 
@@ -448,10 +328,9 @@ def cmd_draw(args):
 
 
 def _print_run_summary(r, out):
-    from .linkage import of
     from .optim import label
 
-    kind = of(r.get("linkage"))
+    kind = registry.get(r.get("linkage"))
 
     mode = ", balanced (min max F_j/F_j0)" if r["balanced"] else ""
     whole = r.get("run_time_s", r["wall_time_s"])
@@ -506,10 +385,8 @@ def _print_run_summary(r, out):
 
 def _check_rule_at_fixed_lengths(mech):
     """Counterweights keep the lengths: a rule they break cannot be met (one line)."""
-    from .assembly import kinematic_facts
-
     deg = mech.min_transmission_angle
-    facts = kinematic_facts(mech.original)
+    facts = mech.model.kinematic_facts(mech.original)
     if deg is not None and not (facts["worst_transmission_angle_deg"] or 0.0) >= deg:
         raise UsageError(f"--counterweights keeps the lengths, and {_rule_line(deg, facts, mech.name)}")
 
@@ -550,10 +427,12 @@ def cmd_optimize(args):
     from .run import run_optimization
 
     _output_folder(args.out)
-    if args.counterweights and _linkage(args) != "four-bar":
+    model = registry.get(_linkage(args))
+    if args.counterweights and "counterweights" not in model.file_tables:
+        having = " and ".join(registry.names_with(lambda m: "counterweights" in m.file_tables))
         raise UsageError(
-            f"--counterweights is for the four-bar; for the {_linkage(args)} a --balanced run's "
-            "certificate says what crank and rod masses can reach"
+            f"--counterweights is for the {having}; for the {model.name} a --balanced run's "
+            "certificate says what its link masses can reach"
         )
     mech = _mechanism_from_args(args)
     out = Path(args.out)
@@ -565,8 +444,6 @@ def cmd_optimize(args):
         return cli_counterweights(mech, args.case, args.balanced, args.mechanism, out)
     start = None
     if args.start:  # of the run's linkage (_linkage checked it)
-        from .io import read_design_source
-
         start = read_design_source(args.start).design
     done = _existing_run(args, mech, out, start)
     if done is not None:
@@ -602,8 +479,8 @@ def cmd_reproduce(args):
     _output_folder(args.out)
     out = Path(args.out)
     t0 = time.perf_counter()
-    kind = args.linkage or "four-bar"
-    _refuse_four_bar_options(args, kind)
+    kind = args.linkage or registry.DEFAULT
+    _refuse_options(args, registry.get(kind))
     try:
         results = reproduce(
             out,
@@ -688,7 +565,7 @@ def _add_simulate(sub):
 def _add_linkage(p):
     p.add_argument(
         "--linkage",
-        choices=["four-bar", "slider-crank"],
+        choices=registry.names(),
         help="four-bar (default, B1) or slider-crank (B2 at 1500 rpm, bounds b2)",
     )
 

@@ -19,7 +19,7 @@ later start) uniform draws, redrawn until one meets the rule (at most
 
 It needs the balanced problem of a case (:class:`fourbar.cases.CaseProblem` with
 ``balanced=True``): it optimises the largest F_j / F_j(original). On another linkage
-the search sees the case's designs as its Linkage embeds them in the four-bar's 16
+the search sees the case's designs as its LinkageModel embeds them in the four-bar's 16
 slots (``search_bounds``, ``to_search``, ``from_search``, ``search_regressor``: the
 slider-crank's L1, L2, e, :mod:`fourbar.slider_balancing`); for the four-bar they are
 its own.
@@ -119,7 +119,7 @@ class ConvexSearch(Algorithm):
         from .mass_distribution import UnassemblableLengths
 
         problem = ctx.problem
-        kind = problem.linkage
+        kind = problem.model
         bounds = kind.search_bounds(np.column_stack([problem.lower, problem.upper]))
         original = kind.to_search(state.original)
         start = self._start(ctx, original, bounds, generation)

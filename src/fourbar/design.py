@@ -98,7 +98,7 @@ def as_vector(x: Any, names: tuple = DESIGN_VARIABLES) -> np.ndarray:
         with exactly the 16 names.
     names : tuple of str
         The design variables (default the four-bar's 16; a
-        :class:`fourbar.linkage.Linkage` passes its own).
+        :class:`fourbar.model.LinkageModel` passes its own).
 
     Returns
     -------

@@ -1,4 +1,6 @@
-"""Evaluation of designs by the generated kernels: time series and objectives.
+"""Evaluation of four-bar designs by the generated kernels: time series and objectives.
+
+(:func:`fourbar.objectives` and :func:`fourbar.responses` take any linkage: :mod:`fourbar.api`.)
 
 The time grid of the paper (eqs. 51-56): t_i = duration * i / (samples - 1),
 i = 0..samples-1; with the defaults t_i = 0.001 i s, one revolution at 300 rpm.
@@ -18,7 +20,6 @@ import numpy as np
 from .assembly import assembly_failure, inf_unless_full_rotation, transmission_angle_range, worst_transmission_angle
 from .design import RESPONSES, InfeasibleDesign, as_designs, as_vector, check_physical
 from .generated import batch, kernels
-from .linkage import get as get_linkage
 from .threads import run_objectives
 
 G = 9.81  # m/s^2, along -y
@@ -76,7 +77,6 @@ def responses(
     duration: float | None = None,
     g: float = G,
     min_transmission_angle=None,
-    linkage=None,
 ) -> dict:
     """Time series of one design over the time grid.
 
@@ -93,10 +93,6 @@ def responses(
     min_transmission_angle : float, optional
         Degrees in [0, 90]: the design must keep its transmission angle within
         [this, 180 - this] over the whole revolution (exact, not at the samples).
-    linkage : str or Linkage, optional
-        ``"slider-crank"`` evaluates a slider-crank design (12,) instead
-        (:func:`fourbar.slider_crank.responses`; default grid 1500 rpm, one
-        revolution); default the four-bar (300 rpm, 0.2 s).
 
     Returns
     -------
@@ -114,9 +110,6 @@ def responses(
         For a wrong shape or an entry that is not a number
         (:func:`fourbar.design.as_vector`).
     """
-    other = get_linkage(linkage)
-    if other is not None:
-        return other.response_series(x, rpm=rpm, samples=samples, duration=duration, g=g)
     rpm, duration = 300.0 if rpm is None else rpm, 0.2 if duration is None else duration
     v = as_vector(x)
     check_physical(v)
@@ -159,7 +152,6 @@ def objectives(
     duration: float | None = None,
     g: float = G,
     min_transmission_angle=None,
-    linkage=None,
 ) -> np.ndarray:
     """The paper's objective F_j (eq. 51) for a population, in one parallel kernel call.
 
@@ -176,9 +168,6 @@ def objectives(
         that are not real numbers a ``TypeError``).
     min_transmission_angle : float, optional
         Degrees in [0, 90], as in :func:`responses`.
-    linkage : str or Linkage, optional
-        ``"slider-crank"``: designs (n, 12) of the slider-crank, 11 responses
-        (:func:`fourbar.slider_crank.objectives`); default the four-bar.
 
     Returns
     -------
@@ -187,9 +176,6 @@ def objectives(
         cannot turn a whole revolution, or that breaks ``min_transmission_angle``
         (never NaN).
     """
-    other = get_linkage(linkage)
-    if other is not None:
-        return other.objectives(X, rpm=rpm, samples=samples, duration=duration, g=g)
     rpm, duration = 300.0 if rpm is None else rpm, 0.2 if duration is None else duration
     A, one = as_designs(X)
     limit = _transmission_limit(min_transmission_angle)

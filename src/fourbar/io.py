@@ -9,12 +9,14 @@ import math
 import os
 import tempfile
 import tomllib
+import warnings
 from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
 
-from .design import DESIGN_VARIABLES, as_vector
+from . import registry
+from .design import as_vector
 
 
 class UsageError(ValueError):
@@ -40,13 +42,10 @@ def check_rpm(rpm, where: str) -> float:
     return float(rpm)
 
 
-def warn_implausible(x, where: str) -> None:
-    """Warn (:class:`InputWarning`) about implausible magnitudes of design ``x`` (16,)."""
-    import warnings
-
-    from .design import plausibility_warnings
-
-    for w in plausibility_warnings(x):
+def warn_implausible(lines, where: str) -> None:
+    """Warn (:class:`InputWarning`), one warning per line of ``lines`` (a linkage's
+    :meth:`~fourbar.model.LinkageModel.plausibility_warnings` of a design), about ``where``."""
+    for w in lines:
         warnings.warn(f"{where}: {w}", InputWarning, stacklevel=3)
 
 
@@ -163,18 +162,18 @@ def is_result(data) -> bool:
     )
 
 
-def _vector(data, path, what="design", names=DESIGN_VARIABLES) -> np.ndarray:
+def _vector(data, path, what, names) -> np.ndarray:
     try:
         return as_vector(data, names)
     except (ValueError, TypeError) as e:  # names or types (as_vector)
         raise UsageError(f"{path}: {what}: {e}" if what != "design" else f"{path}: {e}") from None
 
 
-def _result_rpm(data, path, default=300.0) -> float:
+def _result_rpm(data, path, default) -> float:
     return check_rpm(data.get("rpm", default), str(path))
 
 
-def _result_design(data, path, names=DESIGN_VARIABLES) -> np.ndarray:
+def _result_design(data, path, names) -> np.ndarray:
     if data.get("feasible") is False:
         raise UsageError(f"{path}: the run found no feasible design")
     return _vector(data["design"], path, "design", names)
@@ -195,7 +194,7 @@ class DesignSource(NamedTuple):
     design: np.ndarray
     rpm: float | None
     label: str
-    linkage: str = "four-bar"
+    linkage: str = registry.DEFAULT
 
 
 def read_design_source(path) -> DesignSource:
@@ -211,56 +210,60 @@ def read_design_source(path) -> DesignSource:
         names it holds (the slider-crank's 12, else the four-bar; a misspelt file is
         read as the linkage it shares the most names with).
     """
-    from .linkage import name_of_design, of
-
     path, data = _read_json(path, "design")
     if is_result(data):
-        try:
-            kind = of(data.get("linkage"))
-        except ValueError as e:
-            raise UsageError(f"{path}: {e}") from None
+        model = _result_model(data, path)
         label = f"{data.get('mechanism', 'result')} optimised ({path})"
         return DesignSource(
-            _result_design(data, path, kind.design_variables), _result_rpm(data, path, kind.rpm), label, kind.name
+            _result_design(data, path, model.design_variables), _result_rpm(data, path, model.rpm), label, model.name
         )
     if not isinstance(data, dict):
+        names = registry.get(None).design_variables
         raise UsageError(
-            f"{path}: expected a JSON object mapping the 16 design variables "
-            f"({' '.join(DESIGN_VARIABLES)}) to numbers, or a run's result.json"
+            f"{path}: expected a JSON object mapping the {len(names)} design variables "
+            f"({' '.join(names)}) to numbers, or a run's result.json"
         )
-    kind = of(name_of_design(data, exact=False))
-    x = _vector(data, path, names=kind.design_variables)
-    if kind.name == "four-bar":
-        warn_implausible(x, str(path))
-    return DesignSource(x, None, path.stem, kind.name)
+    model = registry.get(registry.name_of_design(data, exact=False))
+    x = _vector(data, path, "design", model.design_variables)
+    warn_implausible(model.plausibility_warnings(x), str(path))
+    return DesignSource(x, None, path.stem, model.name)
+
+
+def _result_model(data, path):
+    """The :class:`fourbar.model.LinkageModel` of a result (its ``"linkage"``, absent: the default)."""
+    try:
+        return registry.get(data.get("linkage"))
+    except ValueError as e:
+        raise UsageError(f"{path}: {e}") from None
 
 
 def design_linkage(path) -> str | None:
     """The linkage of a design file or result (as :func:`read_design_source` would read
     it), without checking or warning about its values; None when it cannot be read
     (the command's own reading then says why)."""
-    from .linkage import name_of_design
-
     try:
         _, data = _read_json(path, "design")
     except UsageError:
         return None
     if is_result(data):
-        return str(data.get("linkage", "four-bar"))
-    return name_of_design(data) if isinstance(data, dict) else None
+        return str(data.get("linkage", registry.DEFAULT))
+    return registry.name_of_design(data) if isinstance(data, dict) else None
 
 
 def read_result_json(path):
-    """A run's ``result.json`` (or its folder) -> (optimised design (16,), original
-    design (16,), rpm, the mechanism's name)."""
+    """A run's ``result.json`` (or its folder) -> (optimised design (d,), original
+    design (d,), rpm, the mechanism's name, the linkage's name)."""
     path, data = _read_json(path, "result")
     if not is_result(data):
         raise UsageError(f"{path}: not a fourbar result (no 'design' and 'original_design' objects)")
+    model = _result_model(data, path)
+    names = model.design_variables
     return (
-        _result_design(data, path),
-        _vector(data["original_design"], path, "original_design"),
-        _result_rpm(data, path),
+        _result_design(data, path, names),
+        _vector(data["original_design"], path, "original_design", names),
+        _result_rpm(data, path, model.rpm),
         str(data.get("mechanism", path)),
+        model.name,
     )
 
 
@@ -272,21 +275,21 @@ def toml_number(v: float) -> str:
     return repr(v)
 
 
-def mechanism_toml(
-    design, bounds=None, rpm=None, constraints=None, comment="", names=DESIGN_VARIABLES, linkage="four-bar"
-) -> str:
-    """A mechanism file's text: ``[linkage]`` (not for the four-bar), ``[design]``,
+def mechanism_toml(design, bounds=None, rpm=None, constraints=None, comment="", linkage=None) -> str:
+    """A mechanism file's text: ``[linkage]`` (not for :data:`fourbar.registry.DEFAULT`), ``[design]``,
     ``[bounds]``, ``[motion]``, ``[constraints]``.
 
-    ``design`` (16,) and ``bounds`` (16, 2) in SI units, :data:`DESIGN_VARIABLES`
-    order (``names``: a linkage's own); ``constraints`` a dict of numbers (e.g.
+    ``design`` (d,) and ``bounds`` (d, 2) in SI units, in the linkage's design-variable
+    order; ``constraints`` a dict of numbers (e.g.
     ``{"min_transmission_angle": 40}``, degrees). Numbers are the shortest that
     round-trip (:func:`toml_number`).
     """
     lines = [f"# {c}" if c else "#" for c in comment.splitlines()]
     lines += ["# SI units: m, rad, kg, kg m^2; rpm; transmission angle in degrees.", ""]
-    if linkage != "four-bar":
-        lines += ["[linkage]", f'type = "{linkage}"', ""]
+    model = registry.get(linkage)
+    names = model.design_variables
+    if model.name != registry.DEFAULT:  # a file without [linkage] is the default's
+        lines += ["[linkage]", f'type = "{model.name}"', ""]
     lines += ["[design]"]
     lines += [f"{n} = {toml_number(v)}" for n, v in zip(names, design)]
     if bounds is not None:

@@ -30,11 +30,11 @@ from pathlib import Path
 
 import numpy as np
 
-from . import benchmark
+from . import benchmark, registry
 from .design import InfeasibleDesign, closest_hint
 from .evaluate import grid_for
 from .io import UsageError, check_rpm, read_toml, warn_implausible
-from .linkage import LINKAGE_NAMES, Linkage, of
+from .model import LinkageModel
 
 #: The tables of a mechanism file and the keys each holds (None: checked by its reader:
 #: the design variables by :func:`fourbar.design.as_vector` and :func:`_bounds_table`,
@@ -47,8 +47,8 @@ TABLES = {
     "counterweights": None,
     "linkage": ("type",),
 }
-#: The tables only a four-bar's file may have.
-FOUR_BAR_TABLES = ("constraints", "counterweights")
+#: The tables a linkage's file has only if its model lists them (LinkageModel.file_tables).
+OPTIONAL_TABLES = ("constraints", "counterweights")
 
 
 def check_tables(data: dict, where: str) -> None:
@@ -68,7 +68,7 @@ class Mechanism:
     """Original design (d,), bounds (d, 2) as [low, high], crank speed in rpm, the
     optimisers' rule: the least transmission angle in degrees (None: no rule; the
     four-bar's only), and the linkage's name (d = 16 for the four-bar, 12 for the
-    slider-crank: ``spec.design_variables``)."""
+    slider-crank: ``model.design_variables``)."""
 
     name: str
     original: np.ndarray
@@ -76,12 +76,12 @@ class Mechanism:
     bounds_name: str
     rpm: float = benchmark.RPM
     min_transmission_angle: float | None = None
-    linkage: str = "four-bar"
+    linkage: str = registry.DEFAULT
 
     @property
-    def spec(self) -> Linkage:
-        """The :class:`fourbar.linkage.Linkage` of :attr:`linkage`."""
-        return of(self.linkage)
+    def model(self) -> LinkageModel:
+        """The :class:`fourbar.model.LinkageModel` of :attr:`linkage`."""
+        return registry.get(self.linkage)
 
     @property
     def grid(self) -> dict:
@@ -133,41 +133,41 @@ def _bounds_table(table, base: np.ndarray, where: str, names=benchmark.DESIGN_VA
     return out
 
 
-def load_bounds(spec, linkage="four-bar") -> tuple[np.ndarray, str]:
-    """``"b1"``, ``"b1-wide"`` or a TOML file with a [bounds] table (over "b1"); for the
-    slider-crank ``"b2"`` or a file over "b2"."""
-    kind = of(linkage)
-    if spec in kind.bounds:
-        return kind.bounds[spec].copy(), spec
-    for other in LINKAGE_NAMES if kind.name != "four-bar" else ():  # (the four-bar's message as before)
-        if spec in of(other).bounds:
+def load_bounds(spec, linkage=None) -> tuple[np.ndarray, str]:
+    """A named box of the linkage (``"b1"``, ``"b1-wide"``; the slider-crank's ``"b2"``) or a
+    TOML file with a [bounds] table (over the linkage's default box)."""
+    model = registry.get(linkage)
+    if spec in model.bounds:
+        return model.bounds[spec].copy(), spec
+    for other in registry.names():
+        if other != model.name and spec in registry.get(other).bounds:
             raise UsageError(
-                f"bounds {spec} are the {other}'s; the {kind.name}'s are "
-                f"{' / '.join(kind.bounds)} or a file with a [bounds] table"
+                f"bounds {spec} are the {other}'s; the {model.name}'s are "
+                f"{' / '.join(model.bounds)} or a file with a [bounds] table"
             )
     data = read_toml(spec)
     check_tables(data, str(spec))
     if "bounds" not in data:
-        raise UsageError(f"{spec}: no [bounds] table (or use {' / '.join(kind.bounds)})")
+        raise UsageError(f"{spec}: no [bounds] table (or use {' / '.join(model.bounds)})")
     return (
-        _bounds_table(data["bounds"], kind.bounds[kind.default_bounds], str(spec), kind.design_variables),
+        _bounds_table(data["bounds"], model.bounds[model.default_bounds], str(spec), model.design_variables),
         str(spec),
     )
 
 
 def linkage_of_file(path) -> str:
-    """The linkage a mechanism file's ``[linkage] type`` names ("four-bar" without the table)."""
+    """The linkage a mechanism file's ``[linkage] type`` names (:data:`fourbar.registry.DEFAULT` without the table)."""
     return _linkage_type(read_toml(path), str(path))
 
 
 def _linkage_type(data: dict, where: str) -> str:
     table = data.get("linkage", {})
-    kind = table.get("type", "four-bar") if isinstance(table, dict) else None
-    if kind not in LINKAGE_NAMES:
+    name = table.get("type", registry.DEFAULT) if isinstance(table, dict) else None
+    if name not in registry.names():
         raise UsageError(
-            f"{where}: [linkage] type must be " + " or ".join(f'"{n}"' for n in LINKAGE_NAMES) + f", got {kind!r}"
+            f"{where}: [linkage] type must be " + " or ".join(f'"{n}"' for n in registry.names()) + f", got {name!r}"
         )
-    return kind
+    return name
 
 
 def load_mechanism(path) -> Mechanism:
@@ -175,38 +175,37 @@ def load_mechanism(path) -> Mechanism:
     data = read_toml(path)
     where = str(path)
     check_tables(data, where)
-    kind = of(_linkage_type(data, where))
-    four_bar = kind.name == "four-bar"
-    for table in FOUR_BAR_TABLES if not four_bar else ():
-        if table in data:
-            raise UsageError(f"{where}: [{table}] is for the four-bar, not the {kind.name}")
+    model = registry.get(_linkage_type(data, where))
+    for table in OPTIONAL_TABLES:
+        if table in data and table not in model.file_tables:
+            having = " and ".join(registry.names_with(lambda m, t=table: t in m.file_tables))
+            raise UsageError(f"{where}: [{table}] is for the {having}, not the {model.name}")
     if "design" not in data or not isinstance(data["design"], dict):
-        raise UsageError(f"{where}: no [design] table with the {len(kind.design_variables)} design variables")
+        raise UsageError(f"{where}: no [design] table with the {len(model.design_variables)} design variables")
     try:
-        x = kind.as_vector(data["design"])
+        x = model.as_vector(data["design"])
     except (ValueError, TypeError) as e:  # shape, names or types (as_vector)
         raise UsageError(f"{where}: [design]: {e}") from None
     motion = data.get("motion", {})
     if not isinstance(motion, dict):
-        raise UsageError(f"{where}: [motion] must be a table (e.g. rpm = {kind.rpm:g})")
-    rpm = check_rpm(motion.get("rpm", kind.rpm), f"{where}: [motion]")
-    if four_bar:  # its magnitudes are the four-bar's names
-        warn_implausible(x, where)
+        raise UsageError(f"{where}: [motion] must be a table (e.g. rpm = {model.rpm:g})")
+    rpm = check_rpm(motion.get("rpm", model.rpm), f"{where}: [motion]")
+    warn_implausible(model.plausibility_warnings(x), where)
     constraints = data.get("constraints", {})
     if not isinstance(constraints, dict):
         raise UsageError(f"{where}: [constraints] must be a table (e.g. min_transmission_angle = 40)")
     limit = check_transmission_limit(constraints.get("min_transmission_angle"), f"{where}: [constraints]")
     # Unlisted bounds follow the "b1" ("b2") rules around this design (a non-physical
     # design is rejected by validate() before its odd box could matter).
-    bounds = _bounds_table(data.get("bounds", {}), kind.box(x), where, kind.design_variables)
+    bounds = _bounds_table(data.get("bounds", {}), model.box(x), where, model.design_variables)
     mech = Mechanism(
         Path(path).stem,
         x,
         bounds,
-        where if "bounds" in data else f"{kind.default_bounds} (scaled)",
+        where if "bounds" in data else f"{model.default_bounds} (scaled)",
         float(rpm),
         limit,
-        kind.name,
+        model.name,
     )
     validate(mech, inside=False)
     return mech
@@ -222,18 +221,19 @@ def validate(mech: Mechanism, inside: bool = True) -> None:
     optimisation checks it too.
     """
     check_transmission_limit(mech.min_transmission_angle, mech.name)
-    if mech.min_transmission_angle is not None and mech.linkage != "four-bar":
-        raise UsageError(f"{mech.name}: the transmission-angle rule is for the four-bar, not the {mech.linkage}")
+    if mech.min_transmission_angle is not None and not mech.model.transmission_rule:
+        having = " and ".join(registry.names_with(lambda m: m.transmission_rule))
+        raise UsageError(f"{mech.name}: the transmission-angle rule is for the {having}, not the {mech.linkage}")
     check_rpm(mech.rpm, mech.name)
-    kind = mech.spec
+    model = mech.model
     try:
-        kind.check_design(mech.original, **mech.grid)
+        model.check_design(mech.original, **mech.grid)
     except InfeasibleDesign as e:
         raise UsageError(f"{mech.name}: original design: {e}") from None
     if not inside:
         return
     lo, hi = mech.bounds[:, 0], mech.bounds[:, 1]
-    for k, name in enumerate(kind.design_variables):
+    for k, name in enumerate(model.design_variables):
         if not lo[k] <= mech.original[k] <= hi[k]:
             unit = " (angles are in radians)" if name.startswith("alpha") else ""
             raise UsageError(
@@ -242,11 +242,11 @@ def validate(mech: Mechanism, inside: bool = True) -> None:
             )
 
 
-def builtin(bounds=None, linkage="four-bar") -> Mechanism:
-    """B1 with the named bounds or a bounds file (default "b1"); for the slider-crank B2
-    (default "b2")."""
-    kind = of(linkage)
-    box, name = load_bounds(kind.default_bounds if bounds is None else bounds, kind.name)
-    mech = Mechanism(kind.benchmark, kind.original.copy(), box, name, kind.rpm, None, kind.name)
+def builtin(bounds=None, linkage=None) -> Mechanism:
+    """The linkage's benchmark (B1; the slider-crank's B2) with the named bounds or a
+    bounds file (default its default box, "b1" or "b2")."""
+    model = registry.get(linkage)
+    box, name = load_bounds(model.default_bounds if bounds is None else bounds, model.name)
+    mech = Mechanism(model.benchmark, model.original.copy(), box, name, model.rpm, None, model.name)
     validate(mech)
     return mech

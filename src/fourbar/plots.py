@@ -5,22 +5,6 @@ import numpy as np
 
 from .io import atomic_savefig
 
-#: The 2 x 2 panels of :func:`responses_figure` per linkage: (heading, responses, unit).
-PANELS = {
-    "four-bar": (
-        ("Ground joints O1, O4", ("X_O1", "Y_O1", "X_O4", "Y_O4"), "force [N]"),
-        ("Moving joints O2, O3", ("X_O2", "Y_O2", "X_O3", "Y_O3"), "force [N]"),
-        ("Shaking force", ("F_shx", "F_shy"), "force [N]"),
-        ("Shaking moment and driving torque", ("M_sh", "M1"), "moment [N m]"),
-    ),
-    "slider-crank": (
-        ("Ground: joint O1 and the guide's force N", ("X_O1", "Y_O1", "N"), "force [N]"),
-        ("Moving joints A, B", ("X_A", "Y_A", "X_B", "Y_B"), "force [N]"),
-        ("Shaking force", ("F_shx", "F_shy"), "force [N]"),
-        ("Shaking moment and driving torque", ("M_sh", "M1"), "moment [N m]"),
-    ),
-}
-
 
 def _pyplot():
     import matplotlib
@@ -42,8 +26,8 @@ def _finish(plt, fig, path, title=None, unused_axes=()):
     plt.close(fig)
 
 
-def responses_figure(path, runs, title=None, linkage=None) -> dict:
-    """Plot the responses against the crank angle, in the 2 x 2 :data:`PANELS`.
+def responses_figure(path, runs, title=None, *, panels) -> dict:
+    """Plot the responses against the crank angle, in 2 x 2 panels.
 
     Parameters
     ----------
@@ -53,8 +37,8 @@ def responses_figure(path, runs, title=None, linkage=None) -> dict:
         ``series`` as returned by :func:`fourbar.responses` (or the slider-crank's
         :func:`fourbar.slider_crank.responses`); the first run is drawn dashed when
         several are given (the original design), the others solid.
-    linkage : "four-bar" or "slider-crank", optional
-        The panels; by default the linkage whose responses the series hold.
+    panels : sequence of (heading, responses, unit)
+        A linkage's :attr:`~fourbar.model.LinkageModel.panels` (at most 4).
 
     Returns
     -------
@@ -63,12 +47,10 @@ def responses_figure(path, runs, title=None, linkage=None) -> dict:
         as the plotted lines hold them.
     """
     plt = _pyplot()
-    if linkage is None:
-        linkage = "slider-crank" if "N" in runs[0][1] else "four-bar"
     fig, axes = plt.subplots(2, 2, figsize=(12, 8), sharex=True)
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     drawn = {}
-    for ax, (heading, names, unit) in zip(axes.flat, PANELS[linkage]):
+    for ax, (heading, names, unit) in zip(axes.flat, panels):
         for k, name in enumerate(names):
             for r, (label, s) in enumerate(runs):
                 style = "--" if (len(runs) > 1 and r == 0) else "-"

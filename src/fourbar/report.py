@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import registry
 from .cases import CASES
 from .io import atomic_write_text
 from .optim import label
@@ -260,7 +261,7 @@ def analyse(results, settings=None, reference=REFERENCE_ALGORITHM, alpha=ALPHA) 
         budget=int(settings.get("evaluations") or max((r["evaluations"] for r in results), default=1)),
         balanced=bool(settings.get("balanced", any(r.get("balanced") for r in results))),
         mechanism=str(settings.get("mechanism", first.get("mechanism", "?")))
-        + (lambda k: "" if k == "four-bar" else f" ({k})")(settings.get("linkage", first.get("linkage", "four-bar"))),
+        + _linkage_label(settings.get("linkage", first.get("linkage", registry.DEFAULT))),
         bounds=str(settings.get("bounds", first.get("bounds", "?"))),
         reference=reference,
         alpha=alpha,
@@ -834,3 +835,8 @@ def write_report(out, results, settings=None, figures=True) -> str:
     atomic_write_text(out / "summary.csv", render_summary_csv(study))
     atomic_write_text(out / "tests.csv", render_tests_csv(study))
     return text
+
+
+def _linkage_label(name: str) -> str:
+    """ " (slider-crank)" after a study's mechanism, nothing for the default linkage's."""
+    return "" if name == registry.DEFAULT else f" ({name})"

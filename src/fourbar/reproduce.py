@@ -16,26 +16,20 @@ import io
 import sys
 from pathlib import Path
 
+from . import registry
 from .archive import DEFAULT_CAP
 from .io import atomic_write_text
-from .linkage import of
 from .mechanism import builtin
 from .run import DEFAULT_ITERATIONS, existing_run, run_identity, run_optimization, termination
 
 __all__ = ["reproduce_runs", "reproduce", "table3"]
 
 
-def reproduce_runs(linkage="four-bar"):
-    """The paper's Table 3 columns: (folder, case, algorithm, bounds); for the
-    slider-crank B2's, the last by the certified method (a balanced run, as every
-    run of a ``balanced_only`` algorithm)."""
-    if of(linkage).name == "slider-crank":
-        return [(f"case{c}-{a}", c, a, "b2") for c in (1, 2, 3) for a in ("fa", "cs", "hcsfa")] + [
-            ("case3-convex", 3, "convex", "b2")
-        ]
-    runs = [(f"case{c}-{a}", c, a, "b1") for c in (1, 2, 3) for a in ("fa", "cs", "hcsfa")]
-    runs.append(("case3-hcsfa-b1-wide", 3, "hcsfa", "b1-wide"))
-    return runs
+def reproduce_runs(linkage=None):
+    """The paper's Table 3 columns of the linkage: (folder, case, algorithm, bounds)
+    (:attr:`fourbar.model.LinkageModel.reproduce_runs`; a run of a ``balanced_only``
+    algorithm, as the slider-crank's certified one, is balanced)."""
+    return list(registry.get(linkage).reproduce_runs)
 
 
 def _balanced(algorithm: str) -> bool:
@@ -53,7 +47,7 @@ def reproduce(
     figures=True,
     min_transmission_angle=None,
     force=False,
-    linkage="four-bar",
+    linkage=None,
 ):
     """Run the 10 runs of Table 3 and write table3.md/.csv.
 
@@ -145,7 +139,7 @@ def table3(results):
 
     ``results`` is a list of (folder, result dict); returns (markdown, csv) texts.
     """
-    kind = of(results[0][1].get("linkage") if results else None)
+    kind = registry.get(results[0][1].get("linkage") if results else None)
     RESPONSES = kind.responses  # noqa: N806
     lines = [
         f"# Percentage decrease relative to the original design ({kind.benchmark})",
@@ -190,7 +184,7 @@ def _peak_table(results) -> list:
     """Markdown lines: the peak |f| of each quantity, original and each run's design."""
     from .measures import F_J_MEANING
 
-    kind = of(results[0][1].get("linkage") if results else None)
+    kind = registry.get(results[0][1].get("linkage") if results else None)
     RESPONSES, UNITS = kind.responses, kind.units  # noqa: N806
 
     first = next((r for _, r in results if r.get("original_measures")), None)

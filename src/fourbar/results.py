@@ -31,6 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import registry
 from .io import atomic_write_bytes, atomic_write_json
 
 __all__ = ["load_result", "write_result", "arrays_path"]
@@ -47,9 +48,7 @@ def arrays_path(json_path) -> Path:
 
 
 def _tables(result: dict, archive_dtype=np.float64) -> dict:
-    from .linkage import of
-
-    DESIGN_VARIABLES = of(result.get("linkage")).design_variables  # noqa: N806  (the result's linkage's)
+    DESIGN_VARIABLES = registry.get(result.get("linkage")).design_variables  # noqa: N806  (the result's linkage's)
     names = list(result["objective_names"])
     archive = result.get("archive") or []
     history = result.get("history") or []

@@ -12,8 +12,8 @@ Ctrl-C keeps the best result found so far. See ``docs/study.md``.
 
 The driver is the same for every linkage: what differs (design variables,
 responses, kinematic facts, certificate, pictures) comes from the mechanism's
-:class:`fourbar.linkage.Linkage` (``mech.spec``). A result of another linkage than the
-four-bar says so in its ``"linkage"`` field (absent: the four-bar).
+:class:`fourbar.model.LinkageModel` (``mech.model``). A result of another linkage than
+:data:`fourbar.registry.DEFAULT` says so in its ``"linkage"`` field (absent: the default).
 """
 
 from __future__ import annotations
@@ -24,11 +24,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__
+from . import __version__, registry
 from .archive import DEFAULT_CAP, ParetoArchive
 from .cases import case_names, case_problem
 from .io import UsageError, atomic_write_json, atomic_write_text, mechanism_toml, write_series_csv
-from .linkage import of
 from .measures import F_J_MEANING, response_measures, series_header
 from .mechanism import Mechanism
 from .progress import ProgressBar
@@ -78,7 +77,7 @@ IDENTITY = (
     "linkage",
 )
 #: Identity fields a result may lack, and what their absence means.
-IDENTITY_DEFAULTS = {"balanced": False, "linkage": "four-bar"}
+IDENTITY_DEFAULTS = {"balanced": False, "linkage": registry.DEFAULT}
 
 
 #: The files :func:`write_run` writes into a run's folder.
@@ -194,7 +193,7 @@ def run_optimization(
     from .optim import label, minimize
 
     started = time.perf_counter()
-    kind = mech.spec
+    kind = mech.model
     case_names(case, kind)
     if iterations is None and evaluations is None:
         iterations = default_iterations(algorithm)
@@ -280,7 +279,7 @@ def _start_design(problem, x) -> np.ndarray:
     """The start design (d,), checked: a real design inside the bounds (one line otherwise)."""
     x = np.asarray(x, dtype=np.float64)
     if x.shape != (problem.d,):
-        raise UsageError(f"start design: {x.size} variables, but a {problem.linkage.name} design has {problem.d}")
+        raise UsageError(f"start design: {x.size} variables, but a {problem.model.name} design has {problem.d}")
     for k, name in enumerate(problem.names):
         if not problem.lower[k] <= x[k] <= problem.upper[k]:
             raise UsageError(
@@ -298,7 +297,7 @@ def run_certificate(res, problem, mech) -> dict | None:
     if not res.feasible:
         return None
     try:
-        return mech.spec.certificate(
+        return mech.model.certificate(
             res.x, problem.indices, problem.scale, np.column_stack([problem.lower, problem.upper]), problem.grid
         )
     except BalancingError as e:
@@ -328,12 +327,12 @@ def run_settings(mech: Mechanism, problem, algorithm: str, seed: int, terminatio
 def linkage_field(mech: Mechanism) -> dict:
     """``{"linkage": name}`` for a linkage other than the four-bar; empty for the four-bar
     (whose results and studies predate the field and read the same without it)."""
-    return {} if mech.linkage == "four-bar" else {"linkage": mech.linkage}
+    return {} if mech.linkage == registry.DEFAULT else {"linkage": mech.linkage}
 
 
 def bounds_box(mech: Mechanism) -> dict:
     """The mechanism's bounds as {name: [low, high]}."""
-    return {n: [float(lo), float(hi)] for n, (lo, hi) in zip(mech.spec.design_variables, mech.bounds)}
+    return {n: [float(lo), float(hi)] for n, (lo, hi) in zip(mech.model.design_variables, mech.bounds)}
 
 
 def same_run(result, want: dict, archive_cap: int | None = None) -> bool:
@@ -363,7 +362,7 @@ def run_identity(
     """The :data:`IDENTITY` fields a run with these arguments will have (for :func:`same_run`)."""
     if iterations is None and evaluations is None:
         iterations = default_iterations(algorithm)
-    kind = mech.spec
+    kind = mech.model
     return {
         "case": int(case),
         "algorithm": algorithm,
@@ -424,12 +423,12 @@ def reduction_percent(F, F0, names=None) -> dict:
     """100 (1 - F/F0) per response; (12,) arrays in, dict by name out (None where F0 = 0).
 
     ``names``: the responses (default the four-bar's :data:`fourbar.RESPONSES`)."""
-    names = of(None).responses if names is None else names
+    names = registry.get(None).responses if names is None else names
     return {n: (100.0 * (1.0 - f / f0) if f0 > 0 else None) for n, f, f0 in zip(names, F, F0)}
 
 
 def _outcome(res, problem, mech) -> dict:
-    kind = mech.spec
+    kind = mech.model
     names = kind.responses
     F0 = problem.original_objectives
     F = kind.objectives(res.x, **mech.grid) if res.feasible else np.full(len(names), np.inf)
@@ -463,7 +462,7 @@ def _history(res, problem) -> list:
 
 
 def _members(archive, problem) -> list:
-    as_dict = problem.linkage.as_dict
+    as_dict = problem.model.as_dict
     return [
         {"design": as_dict(x), "objectives": {n: float(v) for n, v in zip(problem.objective_names, f * problem.scale)}}
         for x, f in zip(archive.X, archive.F)
@@ -478,7 +477,7 @@ def _archive_fields(archive, problem, known: tuple[int, float] | None = None) ->
     if members:
         k = archive.balanced_index()
         balanced_member = {
-            "design": problem.linkage.as_dict(archive.X[k]),
+            "design": problem.model.as_dict(archive.X[k]),
             "objectives": {n: float(v) for n, v in zip(problem.objective_names, archive.F[k] * problem.scale)},
         }
     if known is not None and known[0] == archive.offered:  # nothing offered since the last checkpoint
@@ -503,7 +502,7 @@ def _write_design_files(out: Path, result: dict, mech: Mechanism, x: np.ndarray)
     rpm and rule: ``fourbar optimize --mechanism`` goes on from there)."""
     from .optim import label
 
-    kind = mech.spec
+    kind = mech.model
     atomic_write_json(out / "design.json", kind.as_dict(x))
     comment = (
         f"The optimised design of fourbar optimize (case {result['case']}, {label(result['algorithm'])}"
@@ -512,7 +511,7 @@ def _write_design_files(out: Path, result: dict, mech: Mechanism, x: np.ndarray)
     )
     atomic_write_text(
         out / "mechanism.toml",
-        mechanism_toml(x, mech.bounds, mech.rpm, mech.rule, comment, kind.design_variables, kind.name),
+        mechanism_toml(x, mech.bounds, mech.rpm, mech.rule, comment, kind.name),
     )
 
 
@@ -527,7 +526,7 @@ def write_run(out: Path, result: dict, mech: Mechanism, figures=True, started=No
     from .optim import label
 
     out.mkdir(parents=True, exist_ok=True)
-    kind = mech.spec
+    kind = mech.model
     x = np.array([result["design"][n] for n in kind.design_variables])
     s_opt = kind.response_series(x, **mech.grid)
     s_orig = kind.response_series(mech.original, **mech.grid)

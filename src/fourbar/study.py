@@ -26,6 +26,7 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
+from . import registry
 from .archive import DEFAULT_CAP
 from .cases import case_names
 from .io import UsageError, atomic_write_json
@@ -85,7 +86,7 @@ def study_settings(mech: Mechanism, evaluations: int, balanced: bool, archive_ca
         "archive_cap": int(archive_cap),
         "min_transmission_angle": mech.min_transmission_angle,
         # the numbers, not only the file names: an edited mechanism file is another study
-        "original_design": mech.spec.as_dict(mech.original),
+        "original_design": mech.model.as_dict(mech.original),
         "bounds_box": bounds_box(mech),
         **linkage_field(mech),
     }
@@ -94,7 +95,7 @@ def study_settings(mech: Mechanism, evaluations: int, balanced: bool, archive_ca
 def matches(result: dict, case: int, algorithm: str, seed: int, settings: dict) -> bool:
     """Is ``result`` the finished run (case, algorithm, seed) of a study with ``settings``?"""
     want = {
-        "linkage": "four-bar",
+        "linkage": registry.DEFAULT,
         **settings,
         "case": case,
         "algorithm": algorithm,
