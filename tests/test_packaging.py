@@ -42,7 +42,8 @@ def test_wheel_carries_the_package_and_generated(wheel):
     names = set(zipfile.ZipFile(wheel).namelist())
     for f in (
         "fourbar/__init__.py",
-        "fourbar/cli.py",
+        "fourbar/cli/__init__.py",
+        "fourbar/cli/simulate.py",
         "fourbar/optim/__init__.py",
         "fourbar/optim/hybrid.py",
         "fourbar/linkages/fourbar/__init__.py",

@@ -12,8 +12,9 @@ any evaluation shows at any budget). What counts as equal:
   depth) and ``fourbar_version``;
 - ``.csv``: equal cell for cell, columns whose header names a time removed;
 - ``.npz``: the same arrays (names, dtypes, shapes, values bit for bit, NaN equal to NaN);
-- ``.md``, ``.toml``, ``.txt`` and each command's stdout: equal line for line, numbers of
-  seconds (``12.3 s``) masked;
+- ``.md``, ``.toml``, ``.txt`` and each command's stdout: equal line for line, with the
+  output folder's path, numbers of seconds (``12.3 s``) and the cells of table columns and
+  rows about time masked;
 - pictures (``.png``, ``.gif``, ``.svg``, ``.pdf``): listed when their bytes differ, not
   counted as a difference (matplotlib embeds its version; the numbers behind them are in the
   CSV and JSON files).
@@ -236,7 +237,26 @@ def _same_npz(a: Path, b: Path) -> bool:
     return True
 
 
-def same(a: Path, b: Path) -> bool:
+def _masked(text: str, root: Path) -> str:
+    """``text`` with what differs between two runs of the same commands masked: the output
+    folder, seconds, and the cells of a Markdown table's columns and rows that name a time."""
+    lines = [SECONDS.sub("<s>", line) for line in text.replace(str(root), "<out>").splitlines()]
+    header = None  # the cells of the current table's first row
+    for k, line in enumerate(lines):
+        if not line.startswith("|"):
+            header = None
+            continue
+        cells = line.split("|")
+        header = cells if header is None else header
+        timed = {i for i, c in enumerate(header) if "time" in c or "[s]" in c}
+        if len(cells) > 1 and "time" in cells[1]:  # a row about time: all its values
+            timed |= set(range(2, len(cells) - 1))
+        if cells is not header:
+            lines[k] = "|".join("<t>" if i in timed else c for i, c in enumerate(cells))
+    return "\n".join(lines)
+
+
+def same(a: Path, b: Path, roots: tuple[Path, Path]) -> bool:
     suffix = a.suffix
     if suffix == ".json":
         return _strip_times(json.loads(a.read_text())) == _strip_times(json.loads(b.read_text()))
@@ -245,7 +265,7 @@ def same(a: Path, b: Path) -> bool:
     if suffix == ".npz":
         return _same_npz(a, b)
     if suffix in (".md", ".toml", ".txt", ".log"):
-        return SECONDS.sub("<s>", a.read_text()) == SECONDS.sub("<s>", b.read_text())
+        return _masked(a.read_text(), roots[0]) == _masked(b.read_text(), roots[1])
     return a.read_bytes() == b.read_bytes()
 
 
@@ -256,7 +276,7 @@ def compare(a: Path, b: Path) -> int:
     for rel in sorted(files_a ^ files_b):
         differ.append(f"only in {'A' if rel in files_a else 'B'}: {rel}")
     for rel in sorted(files_a & files_b):
-        if not same(a / rel, b / rel):
+        if not same(a / rel, b / rel, (a, b)):
             (pictures if rel.suffix in PICTURES else differ).append(str(rel))
     counted = len(files_a & files_b)
     for line in differ:

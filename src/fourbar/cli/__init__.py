@@ -1,0 +1,58 @@
+"""The ``fourbar`` command line: simulate, draw, optimize, reproduce, study.
+
+The parser (:mod:`fourbar.cli.parser`) holds every argument; each command is a module of
+this package with a ``run(args)``, imported when that command runs. Every user error ends
+in one line on stderr and exit status 2; never a traceback.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+import warnings
+
+from ..design import InfeasibleDesign
+from ..io import InputWarning, UsageError
+from ..plugins import load_plugin, plugins_in_argv
+from .parser import build_parser
+
+__all__ = ["build_parser", "main"]
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """Input warnings as one line on stderr; others as Python shows them."""
+    if issubclass(category, InputWarning):
+        print(f"fourbar: warning: {message}", file=sys.stderr)
+    else:
+        _PYTHON_SHOWWARNING(message, category, filename, lineno, file, line)
+
+
+_PYTHON_SHOWWARNING = warnings.showwarning
+
+
+def main(argv=None):
+    with warnings.catch_warnings():
+        warnings.showwarning = _show_warning
+        warnings.simplefilter("always", InputWarning)
+        return _main(argv)
+
+
+def _main(argv):
+    try:
+        for plugin in plugins_in_argv(sys.argv[1:] if argv is None else argv):
+            load_plugin(plugin)  # before the parser: it reads the registry's names
+        args = build_parser().parse_args(argv)
+        return importlib.import_module(f"{__name__}.{args.command}").run(args)
+    except (UsageError, InfeasibleDesign) as e:
+        print(f"fourbar: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("fourbar: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:  # e.g. piped into `head`
+        sys.stderr.close()
+        return 0
+    except OSError as e:  # an output that cannot be written, a folder that cannot be made
+        where = f"{e.filename}: " if e.filename else ""
+        print(f"fourbar: error: {where}{e.strerror or e}", file=sys.stderr)
+        return 2

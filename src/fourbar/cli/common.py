@@ -1,0 +1,132 @@
+"""What the commands share: their linkage, mechanism and design from the arguments, and
+the one-line checks of output paths."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .. import registry
+from ..io import UsageError, design_linkage, read_design_source
+from ..mechanism import builtin, linkage_of_file, load_bounds, load_mechanism
+
+
+def _output_file(path, option):
+    """Fail now, not after the work, when an output file names a folder."""
+    if path and Path(path).is_dir():
+        raise UsageError(f"{option} {path} is a folder; give a file name")
+
+
+def _output_folder(path, option="--out"):
+    if Path(path).exists() and not Path(path).is_dir():
+        raise UsageError(f"{option} {path} is a file, not a folder")
+
+
+def _with_rule(mech, args):
+    """``mech`` with the command line's --min-transmission-angle, if given (it wins over the file's)."""
+    deg = getattr(args, "min_transmission_angle", None)
+    return mech if deg is None else mech.replace(min_transmission_angle=deg)
+
+
+def _mechanism_from_args(args):
+    """The run's mechanism: --mechanism or the linkage's benchmark (B1, B2), with --design
+    as its original (optimize), --bounds, --rpm and --min-transmission-angle applied."""
+    kind = _linkage(args)
+    _refuse_options(args, registry.get(kind))
+    mech = load_mechanism(args.mechanism) if args.mechanism else None
+    design = getattr(args, "design", None)
+    if design:
+        mech = _with_original(mech, design, args.bounds, kind)
+    elif mech is None:
+        mech = builtin(args.bounds, kind)
+    elif args.bounds:
+        box, name = load_bounds(args.bounds, kind)
+        mech = mech.replace(bounds=box, bounds_name=name)
+    if getattr(args, "rpm", None) is not None:
+        mech = mech.replace(rpm=args.rpm)
+    return _with_rule(mech, args)
+
+
+def _with_original(mech, path, bounds, linkage=None):
+    """``mech`` (None: the linkage's benchmark) with the design of ``path`` (a design file
+    or a result.json) as its original; bounds from --bounds, else the mechanism file's,
+    else the linkage's default rules scaled to the design."""
+    src = read_design_source(path)
+    base = mech if mech is not None else builtin(linkage=linkage)
+    if bounds:
+        box, box_name = load_bounds(bounds, linkage)
+    elif mech is not None:
+        box, box_name = mech.bounds, mech.bounds_name
+    else:
+        model = registry.get(linkage)
+        box, box_name = model.box(src.design), f"{model.default_bounds} (scaled)"
+    return base.replace(
+        name=src.label,
+        original=src.design,
+        bounds=box,
+        bounds_name=box_name,
+        rpm=base.rpm if src.rpm is None else src.rpm,
+    )
+
+
+def _rule_line(deg, facts, who="the design") -> str:
+    """One line on the transmission-angle rule ``deg`` and whether ``facts``
+    (:func:`fourbar.assembly.kinematic_facts`) meet it."""
+    worst = facts["worst_transmission_angle_deg"]
+    met = worst is not None and worst >= deg
+    return (
+        f"rule: transmission angle within [{deg:g}, {180 - deg:g}] deg: {who} "
+        + ("meets it" if met else "does NOT meet it")
+        + (f" (worst {worst:.2f} deg)" if worst is not None else " (no full revolution)")
+    )
+
+
+def _linkage(args) -> str:
+    """The command's linkage: what --linkage, a --mechanism file's ``[linkage]`` table and
+    the linkage of a --design, --start or RESULT file say (they must agree), else the
+    default (:data:`fourbar.registry.DEFAULT`). A file that cannot be read is left to the
+    command's own checks."""
+    said = {}
+    if getattr(args, "linkage", None):
+        said["--linkage"] = args.linkage
+    mech = getattr(args, "mechanism", None)
+    if mech is not None and Path(mech).is_file():
+        said[str(mech)] = linkage_of_file(mech)
+    for option in ("design", "start", "result"):
+        path = getattr(args, option, None)
+        name = design_linkage(path) if path else None
+        if name is not None:
+            said[str(path)] = name
+    for (a, ka), (b, kb) in zip(said.items(), list(said.items())[1:]):
+        if ka != kb:
+            if a == "--linkage":
+                raise UsageError(f"{b} is a {kb} but --linkage says {ka}")
+            raise UsageError(f"{a} is a {ka} but {b} is a {kb}")
+    return next(iter(said.values()), registry.DEFAULT)
+
+
+def _refuse_options(args, model):
+    """One line for an option the linkage does not have."""
+    if not model.transmission_rule and getattr(args, "min_transmission_angle", None) is not None:
+        having = " and ".join(registry.names_with(lambda m: m.transmission_rule))
+        raise UsageError(f"--min-transmission-angle is for the {having}")
+
+
+def _one_design(args, model):
+    """(design (d,), rpm, label, rule) from --mechanism or --design (a design file or a
+    result.json: its optimised design and rpm), default the linkage's benchmark; --rpm and
+    --min-transmission-angle (where the command has them) win."""
+    if args.design and args.mechanism:
+        raise UsageError("give --design or --mechanism, not both")
+    rule = None
+    if args.mechanism:
+        mech = load_mechanism(args.mechanism)
+        x, rpm, label, rule = mech.original, mech.rpm, mech.name, mech.min_transmission_angle
+    elif args.design:
+        src = read_design_source(args.design)
+        x, rpm, label = src.design, src.rpm, src.label
+    else:
+        x, rpm, label = model.original, None, f"{model.benchmark} original"
+    rpm = args.rpm if args.rpm is not None else (model.rpm if rpm is None else rpm)
+    if getattr(args, "min_transmission_angle", None) is not None:
+        rule = args.min_transmission_angle
+    return x, rpm, label, rule

@@ -1,0 +1,51 @@
+"""``fourbar draw``: the linkage at one crank angle, and an animated revolution."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from .. import registry
+from ..design import InfeasibleDesign
+from ..io import UsageError, read_result_json
+from .common import _linkage, _one_design, _output_file
+
+_PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
+
+
+def _designs_to_draw(args, model):
+    """([(label, x)], rpm, title) from RESULT.json, else :func:`_one_design`."""
+    if sum(bool(a) for a in (args.result, args.mechanism, args.design)) > 1:
+        raise UsageError("give one of RESULT.json, --mechanism or --design")
+    if args.result:
+        x, x0, rpm, name, _ = read_result_json(args.result)
+        rpm = args.rpm if args.rpm is not None else rpm
+        return [("original", x0), ("optimised", x)], rpm, name
+    x, rpm, label, _ = _one_design(args, model)
+    return [(label, x)], rpm, label
+
+
+def run(args):
+    out = Path(args.out) if args.out else (None if args.animate else Path("mechanism.png"))
+    if out is not None and out.suffix.lower() not in _PICTURE_SUFFIXES:
+        raise UsageError(f"--out must end in {', '.join(_PICTURE_SUFFIXES)}, got {out.name!r}")
+    if args.animate and Path(args.animate).suffix.lower() != ".gif":
+        raise UsageError(f"--animate must end in .gif, got {Path(args.animate).name!r}")
+    _output_file(out, "--out")
+    _output_file(args.animate, "--animate")
+    model = registry.get(_linkage(args))  # --linkage, --mechanism, --design and RESULT must agree
+    designs, rpm, name = _designs_to_draw(args, model)
+    print(f"{name} at {rpm:g} rpm, crank at {args.angle:g} deg")
+    for label, x in designs:
+        try:
+            model.check_design(x, **model.grid_for(rpm))
+        except InfeasibleDesign as e:  # one line on why not, naming the design
+            raise UsageError(f"{label}: {e}") from None
+        print(f"{label}: {model.facts_line(model.kinematic_facts(x))}")
+    if out is not None:
+        model.comparison_figure(out, designs, math.radians(args.angle), title=f"{name}, {rpm:g} rpm")
+        print(f"wrote {out}")
+    if args.animate:
+        shown = model.animate(args.animate, designs, rpm=rpm, frames=args.frames)
+        print(f"wrote {args.animate} ({' and '.join(shown)}, {args.frames} frames, {rpm:g} rpm)")
+    return 0

@@ -1,0 +1,148 @@
+"""``fourbar optimize``: one run of a case, its files and its summary."""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+from .. import registry
+from ..counterweights import cli_counterweights
+from ..io import UsageError, read_design_source
+from ..optim import label
+from ..run import RUN_FILES, default_iterations, existing_run, run_identity, run_optimization, termination
+from .common import _linkage, _mechanism_from_args, _output_folder, _rule_line
+
+
+def _print_run_summary(r, out):
+    kind = registry.get(r.get("linkage"))
+
+    mode = ", balanced (min max F_j/F_j0)" if r["balanced"] else ""
+    whole = r.get("run_time_s", r["wall_time_s"])
+    print(
+        f"case {r['case']}, {label(r['algorithm'])}{mode}, seed {r['seed']}: "
+        f"{r['evaluations']} evaluations; the whole run took {whole:.2f} s "
+        f"(the optimiser {r['wall_time_s']:.2f} s, its archive included; then the certificate and files)"
+    )
+    print(f"{r['mechanism']} at {r['rpm']:g} rpm, bounds {r['bounds']}")
+    if r.get("start_design"):
+        print("started from the given design (--start); reductions against the original")
+    print(f"{'':8s} {'F_j':>25s} {'':12s} {'peak':>25s}")
+    print(
+        f"{'response':8s} {'original':>12s} {'optimised':>12s} {'reduction %':>12s} "
+        f"{'original':>12s} {'optimised':>12s} unit"
+    )
+    peak0 = {n: m["peak"] for n, m in r["original_measures"].items()}
+    peak = {n: m["peak"] for n, m in (r["measures"] or {}).items()}
+    for n in kind.responses:
+        mark = "*" if n in r["objective_names"] else " "
+        red = r["reduction_percent"][n]
+        red = f"{'n/a':>12s}" if red is None else f"{red:12.3f}"
+        print(
+            f"{n:8s} {r['original_objectives'][n]:12.6g} {r['objectives'][n]:12.6g} {red}{mark}"
+            f"{peak0[n]:12.6g} {peak.get(n, math.inf):12.6g} {kind.units[n]}"
+        )
+    print(f"original:  {kind.facts_line(r['original_kinematics'])}")
+    print(f"optimised: {kind.facts_line(r['kinematics'])}")
+    rule = r.get("min_transmission_angle")
+    if rule is not None:
+        print(_rule_line(rule, r["original_kinematics"], "the original"))
+        print(_rule_line(rule, r["kinematics"], "the optimised design"))
+    a = r["archive_info"]
+    worst = min(r["reduction_percent"][n] for n in r["objective_names"])
+    print(f"(* minimised in case {r['case']}) smallest reduction of the design: {worst:.3f} %")
+    print(
+        f"archive: {a['size']} non-dominated designs{' (pruned to the cap)' if a['pruned'] else ''}, "
+        f"hypervolume {r['hypervolume']:.6g} (ref 1.1), "
+        f"best balanced reduction {r['balanced_reduction_percent']:.3f} %"
+    )
+    cert = r.get("certificate") or {}
+    if "gap_points" in cert:
+        print(
+            f"certificate: at its lengths no mass distribution within the bounds reduces every "
+            f"objective by more than {cert['bound_percent']:.3f} %; this design {cert['design_percent']:.3f} %, "
+            f"{cert['gap_points']:.3f} points below"
+        )
+    elif "error" in cert:
+        print(f"certificate: none ({cert['error']})")
+    print(f"results in {out}/ (design.json and mechanism.toml: the optimised design, to pass on)")
+
+
+def _check_rule_at_fixed_lengths(mech):
+    """Counterweights keep the lengths: a rule they break cannot be met (one line)."""
+    deg = mech.min_transmission_angle
+    facts = mech.model.kinematic_facts(mech.original)
+    if deg is not None and not (facts["worst_transmission_angle_deg"] or 0.0) >= deg:
+        raise UsageError(f"--counterweights keeps the lengths, and {_rule_line(deg, facts, mech.name)}")
+
+
+def _check_counterweights_folder(out, force):
+    """A counterweights run never reuses a folder's result: it replaces it only with --force."""
+    if (out / "result.json").exists() and not force:
+        raise UsageError(f"{out} holds a result; give another --out, or --force to replace it")
+    if force:
+        for name in RUN_FILES:
+            (out / name).unlink(missing_ok=True)
+
+
+def _existing_run(args, mech, out, start):
+    """The finished identical run in ``out``, None to run; an error for another run (--force)."""
+    iterations, evaluations = args.iterations, args.evaluations
+    if iterations is None and evaluations is None:
+        iterations = default_iterations(args.algorithm)
+    termination(args.algorithm, iterations, evaluations)  # a bad budget first, in one line
+    want = run_identity(
+        mech,
+        args.case,
+        args.algorithm,
+        args.seed,
+        iterations=iterations,
+        evaluations=evaluations,
+        balanced=args.balanced,
+        start=start,
+    )
+    return existing_run(out, want, args.archive_cap, args.force)
+
+
+def run(args):
+    _output_folder(args.out)
+    model = registry.get(_linkage(args))
+    if args.counterweights and "counterweights" not in model.file_tables:
+        having = " and ".join(registry.names_with(lambda m: "counterweights" in m.file_tables))
+        raise UsageError(
+            f"--counterweights is for the {having}; for the {model.name} a --balanced run's "
+            "certificate says what its link masses can reach"
+        )
+    mech = _mechanism_from_args(args)
+    out = Path(args.out)
+    if args.counterweights:
+        _check_rule_at_fixed_lengths(mech)
+        _check_counterweights_folder(out, args.force)
+        return cli_counterweights(mech, args.case, args.balanced, args.mechanism, out)
+    start = None
+    if args.start:  # of the run's linkage (_linkage checked it)
+        start = read_design_source(args.start).design
+    done = _existing_run(args, mech, out, start)
+    if done is not None:
+        print(f"{out}/ holds this run, finished: not run again (--force runs it anew)")
+        _print_run_summary(done, out)
+        return 0
+    try:
+        r = run_optimization(
+            mech,
+            args.case,
+            args.algorithm,
+            args.seed,
+            iterations=args.iterations,
+            evaluations=args.evaluations,
+            out=out,
+            quiet=args.quiet,
+            balanced=args.balanced,
+            archive_cap=args.archive_cap,
+            start=start,
+        )
+    except KeyboardInterrupt:
+        print(f"fourbar: interrupted; best result so far written to {out / 'result.json'}", file=sys.stderr)
+        return 130
+    _print_run_summary(r, out)
+    return 0

@@ -1,0 +1,308 @@
+"""The command line's parser: every argument of every command.
+
+Each command's ``run(args)`` lives in its own module (``fourbar.cli.<command>``), which
+:func:`fourbar.cli.main` imports only when that command runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+
+from .. import (
+    convex,  # noqa: F401  (registers "convex")
+    registry,
+)
+from ..archive import DEFAULT_CAP
+from ..cases import CASES
+from ..io import RPM_RANGE, UsageError
+from ..optim import ALGORITHMS
+from ..run import DEFAULT_ITERATIONS
+from ..study import DEFAULT_EVALUATIONS, DEFAULT_SEEDS, DEFAULT_WORKERS
+
+DEFAULT_ALGORITHM = "hcsfa"
+
+
+MAX_FRAMES = 3600  # a GIF of more frames than this is a typo, not a wish
+
+
+MAX_SEEDS = 10_000
+
+
+MAX_WORKERS = 4 * (os.cpu_count() or 1)  # worker processes of a local Dask cluster
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, not argparse's usage block
+        raise UsageError(message)
+
+
+def _number(text, ok, what):
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not (math.isfinite(v) and ok(v)):
+        raise argparse.ArgumentTypeError(f"must be a {what}, got {text!r}")
+    return v
+
+
+def _finite_float(text):
+    return _number(text, lambda v: True, "finite number")
+
+
+def _integer(text, lo, hi=None):
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid int value: {text!r}") from None
+    if v < lo:
+        what = "a positive integer" if lo == 1 else f"an integer >= {lo}"
+        raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}")
+    if hi is not None and v > hi:
+        raise argparse.ArgumentTypeError(f"must be an integer <= {hi}, got {text!r}")
+    return v
+
+
+def positive_int(text):
+    return _integer(text, 1)
+
+
+def _seed(text):
+    return _integer(text, 0)  # numpy's SeedSequence takes non-negative integers
+
+
+def _at_most(hi):
+    """A positive integer up to ``hi``, as an argparse type."""
+
+    def check(text):
+        return _integer(text, 1, hi)
+
+    return check
+
+
+def _frames(text):
+    return _integer(text, 2, MAX_FRAMES)  # one revolution needs two pictures
+
+
+def _rpm(text):
+    lo, hi = RPM_RANGE
+    v = _number(text, lambda v: v > 0, "positive number")
+    if not lo <= v <= hi:
+        raise argparse.ArgumentTypeError(f"must be a crank speed within [{lo:g}, {hi:g}] rpm, got {text!r}")
+    return v
+
+
+def _algorithm_names():
+    return list(ALGORITHMS)  # with "convex" (imported above) and a --plugin's
+
+
+def _transmission_degrees(text):
+    return _number(text, lambda v: 0 <= v <= 90, "number of degrees in [0, 90]")
+
+
+def _add_rule_option(p):
+    p.add_argument(
+        "--min-transmission-angle",
+        type=_transmission_degrees,
+        metavar="DEG",
+        help="the transmission angle must stay within [DEG, 180 - DEG] over the revolution "
+        "(default the mechanism's [constraints], else no rule); designers often ask 40",
+    )
+
+
+def _add_simulate(sub):
+    s = sub.add_parser("simulate", help="responses of one design over a revolution")
+    s.add_argument(
+        "--design",
+        metavar="FILE.json",
+        help="JSON object of the 16 design variables, or a run's "
+        "result.json (its optimised design and rpm) (default: B1 original)",
+    )
+    s.add_argument("--mechanism", metavar="FILE.toml", help="mechanism file; its [design] and [motion] are used")
+    s.add_argument("--csv", metavar="OUT.csv", help="write the time series")
+    s.add_argument("--plot", metavar="OUT.png", help="draw the responses over the revolution")
+    s.add_argument("--rpm", type=_rpm, help="crank speed (default 300, or the mechanism's)")
+    _add_rule_option(s)
+    _add_linkage(s)
+    s.set_defaults(command="simulate")
+
+
+def _add_linkage(p):
+    p.add_argument(
+        "--linkage",
+        choices=registry.names(),
+        help="four-bar (default, B1) or slider-crank (B2 at 1500 rpm, bounds b2)",
+    )
+
+
+def _add_draw(sub):
+    d = sub.add_parser("draw", help="picture of the linkage (and an animated revolution)")
+    d.add_argument(
+        "result",
+        nargs="?",
+        metavar="RESULT.json",
+        help="a run's result.json: the original and the optimised design side by side",
+    )
+    d.add_argument(
+        "--design",
+        metavar="FILE.json",
+        help="JSON object of the 16 design variables, or a result.json (its optimised design alone)",
+    )
+    d.add_argument("--mechanism", metavar="FILE.toml", help="mechanism file; its [design] and [motion]")
+    d.add_argument(
+        "--angle", type=_finite_float, default=0.0, metavar="DEG", help="crank angle theta1 in degrees (default 0)"
+    )
+    d.add_argument(
+        "--out",
+        metavar="FILE.png",
+        help="picture, .png, .svg or .pdf (default mechanism.png unless only --animate is given)",
+    )
+    d.add_argument(
+        "--animate",
+        metavar="FILE.gif",
+        help="a GIF of one revolution (the optimised design for a result), shaking force at O1",
+    )
+    d.add_argument(
+        "--frames", type=_frames, default=72, help=f"frames of the GIF (default 72, at least 2, at most {MAX_FRAMES})"
+    )
+    _add_linkage(d)
+    d.add_argument(
+        "--rpm", type=_rpm, help="crank speed for the shaking force (default the result's or mechanism's, else 300)"
+    )
+    d.set_defaults(command="draw")
+
+
+def _add_mechanism_options(p):
+    p.add_argument(
+        "--bounds",
+        help="b1 | b1-wide | FILE.toml with a [bounds] table (default b1; b2 | FILE.toml for the slider-crank)",
+    )
+    p.add_argument(
+        "--mechanism", metavar="FILE.toml", help="your own mechanism: [design], [bounds], [motion], [constraints]"
+    )
+    p.add_argument("--rpm", type=_rpm, help="crank speed (default the mechanism's or result's, else 300)")
+    p.add_argument(
+        "--balanced", action="store_true", help="minimise the largest F_j/F_j(original) of the case (one objective)"
+    )
+    _add_rule_option(p)
+    p.add_argument(
+        "--archive-cap",
+        type=positive_int,
+        default=DEFAULT_CAP,
+        metavar="N",
+        help=f"most non-dominated designs kept (default {DEFAULT_CAP})",
+    )
+    p.add_argument("--out", required=True, metavar="DIR")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument(
+        "--plugin",
+        action="append",
+        metavar="MODULE",
+        help="import MODULE (a module name or a .py file) first; its registered algorithms become choices (repeatable)",
+    )
+
+
+def _add_force(p, policy):
+    p.add_argument("--force", action="store_true", help=f"replace what --out holds ({policy})")
+
+
+def _add_budget(p):
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--iterations", type=int, help=f"generations (default {DEFAULT_ITERATIONS}, the paper's)")
+    g.add_argument("--evaluations", type=int, help="budget of objective evaluations instead")
+
+
+def _add_optimize(sub):
+    o = sub.add_parser("optimize", help="minimise the objectives of one case")
+    o.add_argument("--case", type=int, choices=sorted(CASES), required=True)
+    o.add_argument(
+        "--algorithm",
+        choices=_algorithm_names(),
+        default=DEFAULT_ALGORITHM,
+        help="fa | cs | hcsfa (default) | nsga2 (pymoo's NSGA-II) | convex (the certified "
+        "length search, with --balanced) | a registered one",
+    )
+    o.add_argument("--seed", type=_seed, default=1, help="seed of the run's random numbers (>= 0, default 1)")
+    o.add_argument(
+        "--design",
+        metavar="FILE.json",
+        help="the original design (reductions are against it) instead of the mechanism's: a "
+        "design file or a result.json (its optimised design and rpm); bounds from --bounds, "
+        "else the mechanism file's, else the b1 rules scaled to it",
+    )
+    o.add_argument(
+        "--start",
+        metavar="FILE.json",
+        help="a design (file or result.json) placed in the initial population instead of the original",
+    )
+    o.add_argument(
+        "--counterweights",
+        action="store_true",
+        help="keep the lengths and links, add counterweights (the mechanism's [counterweights] "
+        "table): the exact optimum and the parts",
+    )
+    _add_budget(o)
+    _add_mechanism_options(o)
+    _add_force(
+        o, "a finished identical run in --out is reused; another run there is an error unless --force replaces it"
+    )
+    _add_linkage(o)
+    o.set_defaults(command="optimize")
+
+
+def _add_reproduce(sub):
+    r = sub.add_parser("reproduce", help="the paper's Table 3 study on B1 (10 runs; B2 with --linkage slider-crank)")
+    r.add_argument("--seed", type=_seed, default=1, help="seed of every run (>= 0, default 1)")
+    _add_budget(r)
+    _add_rule_option(r)
+    r.add_argument("--out", required=True, metavar="DIR")
+    r.add_argument("--quiet", action="store_true")
+    _add_force(
+        r,
+        "finished identical runs in --out are reused; other runs there (another seed, budget or rule) "
+        "are an error unless --force replaces them",
+    )
+    _add_linkage(r)
+    r.set_defaults(command="reproduce")
+
+
+def _add_study(sub):
+    p = sub.add_parser("study", help="many seeds of each (case, algorithm) at equal budgets, on Dask")
+    p.add_argument("--cases", type=int, nargs="+", choices=sorted(CASES), default=[1, 2, 3], metavar="CASE")
+    p.add_argument(
+        "--algorithms",
+        nargs="+",
+        choices=_algorithm_names(),
+        default=["fa", "cs", "hcsfa", "nsga2"],
+        metavar="ALG",
+        help="fa cs hcsfa nsga2 (default: these four) or registered ones",
+    )
+    p.add_argument(
+        "--seeds", type=_at_most(MAX_SEEDS), default=DEFAULT_SEEDS, help=f"seeds 1..N (default 30, at most {MAX_SEEDS})"
+    )
+    p.add_argument(
+        "--evaluations",
+        type=positive_int,
+        default=DEFAULT_EVALUATIONS,
+        help=f"budget of every run (default {DEFAULT_EVALUATIONS}, the paper's CS budget)",
+    )
+    _add_mechanism_options(p)
+    p.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler, e.g. tcp://host:8786")
+    p.add_argument(
+        "--workers",
+        type=_at_most(MAX_WORKERS),
+        default=DEFAULT_WORKERS,
+        help=f"worker processes of the local cluster (default {DEFAULT_WORKERS})",
+    )
+    _add_linkage(p)
+    p.set_defaults(command="study")
+
+
+def build_parser():
+    p = _Parser(prog="fourbar", description="Dynamics and dynamic balancing of planar four-bar linkages.")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    for add in (_add_simulate, _add_draw, _add_optimize, _add_reproduce, _add_study):
+        add(sub)
+    return p

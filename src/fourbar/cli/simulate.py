@@ -1,0 +1,45 @@
+"""``fourbar simulate``: the responses of one design over a revolution."""
+
+from __future__ import annotations
+
+from .. import registry
+from ..io import write_series_csv
+from ..measures import F_J_MEANING, response_measures, series_header
+from .common import UsageError, _linkage, _one_design, _output_file, _refuse_options, _rule_line
+
+
+def _print_measures(series, model):
+    """F_j, peak and RMS of the linkage's responses, one line each (F_j second: scripts read it)."""
+    print(f"{'response':8s} {'F_j':>12s} {'peak':>12s} {'RMS':>12s} unit")
+    for name, m in response_measures(series, model.responses, model.units).items():
+        print(f"{name:8s} {m['F_j']:12.6g} {m['peak']:12.6g} {m['rms']:12.6g} {m['unit']}")
+    print(f"({F_J_MEANING}; peak = max |f| over the samples, RMS over one revolution)")
+
+
+def run(args):
+    if args.design and args.mechanism:  # before reading either file
+        raise UsageError("give --design or --mechanism, not both")
+    model = registry.get(_linkage(args))
+    _refuse_options(args, model)
+    _output_file(args.csv, "--csv")
+    _output_file(args.plot, "--plot")
+    x, rpm, label, rule = _one_design(args, model)
+    grid = model.grid_for(rpm)
+    series = model.response_series(x, **grid)  # raises InfeasibleDesign with the reason
+    print(
+        f"{label} at {rpm:g} rpm: one revolution in {grid['samples'] - 1} steps of "
+        f"{grid['duration'] / (grid['samples'] - 1):.6g} s"
+    )
+    facts = model.kinematic_facts(x)
+    print(f"kinematics: {model.facts_line(facts)}")
+    if rule is not None:
+        print(_rule_line(rule, facts))
+    _print_measures(series, model)
+    if args.csv:
+        cols = ["t", "theta1", *model.simulate_columns, *model.responses]
+        write_series_csv(args.csv, series, cols, header=[series_header(c, model.series_units) for c in cols])
+        print(f"wrote {args.csv} ({label}, {rpm:g} rpm)")
+    if args.plot:
+        model.responses_figure(args.plot, [(label, series)], title=f"{label}, {rpm:g} rpm")
+        print(f"wrote {args.plot}")
+    return 0
