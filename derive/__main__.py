@@ -41,7 +41,7 @@ def main(argv=None) -> int:
         print("generated/ is up to date")
         return 0
 
-    from .codegen import DeriveError
+    from . import DeriveError
     from .render import render_all
 
     t0 = time.perf_counter()

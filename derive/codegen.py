@@ -3,27 +3,26 @@
 Generating strings, rendering templates and writing files are separate steps
 (as in PyDy's codegen), so that ``--check`` can compare without writing.
 
-The kernel sees, per design, the 16 design variables and cos/sin of alpha_p; per
+The kernel sees, per design, the design variables and cos/sin of alpha_p; per
 time sample, cos/sin of th1 (precomputed for the time grid, since they depend on no
 design variable) and the crank speed.  The constant-speed drive of the brief
 (th1'' = 0) is substituted here.
 
 The statements are laid out the way one would write them by hand, and the kernel
-evaluates them in that order, each once per sample:
+evaluates them in that order, each once per sample (four-bar's names):
 
-1. positions (closed form of :mod:`derive.kinematics`), with the feasibility check;
+1. positions (the linkage's closed form), with the feasibility check;
 2. cos/sin of the mass-centre line angles phi_p = th_p + alpha_p (two products and
    a sum each: angle sums are expanded, never computed by trigonometric calls), and
-   sin(th2 - th3), the determinant of every 2x2 system of the linkage, with its
-   reciprocal;
+   the determinant of each loop's 2x2 systems (sin(th2 - th3)) with its reciprocal;
 3. the rates dth2, dth3, then ddth2, ddth3 (which use dth2, dth3 as variables);
-4. the O3 force X_O3, Y_O3 (paper's eqs. 23-24), in the state variables;
+4. the cut forces X_O3, Y_O3 (paper's eqs. 23-24), in the state variables;
 5. the other responses in their open form (eqs. 35-40, M1, shaking loads), which
-   use X_O3, Y_O3 as variables.
+   use the cut forces as variables.
 
 The response expressions are trigonometrically simplified in the link angles first
 (cos^2 + sin^2 = 1 of the squared lever arms, products to angle sums).  Every
-division by a design variable or by sin(th2 - th3) becomes a product with a
+division by a design variable or by a loop's determinant becomes a product with a
 reciprocal computed once (per design, or per sample).  One common-subexpression
 elimination runs over all the per-sample expressions together; every subexpression
 that depends on design variables only is hoisted into the per-design block.
@@ -34,19 +33,15 @@ from dataclasses import dataclass
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
-from . import kinematics as kin
-from .linkages import fourbar
-from .symbols import g
-
-
-class DeriveError(RuntimeError):
-    """A derivation step produced a statement the kernels could not execute."""
-
+from . import DeriveError as DeriveError  # raised here, caught by __main__
+from . import kinematics
+from .kane import cut_forces
+from .symbols import c1, g, s1
 
 omega = sp.Symbol("omega", real=True)
 
 
-def alpha_trig(linkage=fourbar):
+def alpha_trig(linkage):
     """(alpha_p, ca_p, sa_p) per rigid link: its offset angle and the symbols of its
     cos and sin, known once per design."""
     return tuple(
@@ -54,7 +49,7 @@ def alpha_trig(linkage=fourbar):
     )
 
 
-def centre_lines(linkage=fourbar):
+def centre_lines(linkage):
     """(th_p, phi_p, cb_p, sb_p) per rigid link: its angle, phi_p = th_p + alpha_p
     (the line from the base joint to C_p) and the symbols of cos/sin phi_p."""
     return tuple(
@@ -66,9 +61,6 @@ def centre_lines(linkage=fourbar):
         )
         for k, r in enumerate((r for r in linkage.ROTATIONS if r is not None), 1)
     )
-
-
-ALPHA_TRIG = alpha_trig()
 
 
 class KernelPrinter(PythonCodePrinter):
@@ -100,7 +92,7 @@ class KernelPrinter(PythonCodePrinter):
         return repr(float(expr))
 
 
-def to_kernel_symbols(expr, linkage=fourbar):
+def to_kernel_symbols(expr, linkage):
     """Angles -> cos/sin symbols of th_p and phi_p = th_p + alpha_p; th1'' = 0; th1' = omega."""
     lines = centre_lines(linkage)
     expr = sp.sympify(expr).subs({a: p - th for a, (th, p, _, _) in zip(linkage.ALPHAS, lines)})
@@ -116,12 +108,12 @@ def to_kernel_symbols(expr, linkage=fourbar):
     return expr
 
 
-def reciprocals(expr, extra=None, linkage=fourbar):
+def reciprocals(expr, linkage, extra=None):
     """num/den -> num * (product of reciprocal symbols); den must factor into
-    numbers, lengths, the linkage's determinant (four-bar: sin(th2 - th3)) and the
-    symbols of ``extra`` ({sym: 1/sym})."""
-    _, det, inverse = linkage.DETERMINANT
-    recip = {**{L: 1 / L for L in linkage.LENGTHS}, det: inverse, **(extra or {})}
+    numbers, lengths, the linkage's loop determinants (four-bar: sin(th2 - th3)) and
+    the symbols of ``extra`` ({sym: 1/sym})."""
+    dets = {det: inverse for _, det, inverse in linkage.DETERMINANTS}
+    recip = {**{L: 1 / L for L in linkage.LENGTHS}, **dets, **(extra or {})}
     num, den = sp.fraction(sp.together(expr))
     if den == 1:
         return expr
@@ -212,14 +204,13 @@ def _horner(e, design):
     return f * _horner(sp.Add(*inner), design) + _horner(sp.Add(*rest), design)
 
 
-def design_inputs(linkage=fourbar):
+def design_inputs(linkage):
     """Per design, given to the kernel: the design vector's entries, gravity, crank speed."""
     return (*linkage.DESIGN, g, omega)
 
 
-DESIGN_INPUTS = design_inputs()
 #: Per time sample, given to the kernel: cos and sin of the crank angle.
-SAMPLE_INPUTS = (kin.c1, kin.s1)
+SAMPLE_INPUTS = (c1, s1)
 
 
 @dataclass
@@ -229,7 +220,7 @@ class KernelStatements:
     Attributes
     ----------
     design : list of (Symbol, Expr)
-        Evaluated once per design, from :data:`DESIGN_INPUTS`.
+        Evaluated once per design, from :func:`design_inputs`.
     position : list of (Symbol, Expr)
         Per sample, the closed-form positions from :data:`SAMPLE_INPUTS`; the
         kernel tests ``disc > 0`` before it takes ``S = sqrt(disc)``.
@@ -255,7 +246,7 @@ class KernelStatements:
         ]
 
 
-def check_defined(statements: KernelStatements, design_inputs=DESIGN_INPUTS, sample_inputs=SAMPLE_INPUTS):
+def check_defined(statements: KernelStatements, design_inputs, sample_inputs=SAMPLE_INPUTS):
     """Fail unless every free symbol of every statement is a kernel input or an
     earlier statement (the check PyDy's code generators make before printing).
 
@@ -311,12 +302,12 @@ def order_statements(statements, known):
     return ordered
 
 
-def alpha_statements(linkage=fourbar):
+def alpha_statements(linkage):
     """cos and sin of the mass-centre offset angles alpha_p, once per design."""
     return [stmt for a, ca, sa in alpha_trig(linkage) for stmt in ((ca, sp.cos(a)), (sa, sp.sin(a)))]
 
 
-def raw_position_statements(linkage=fourbar):
+def raw_position_statements(linkage):
     """The linkage's closed-form positions, in its order, with the divisions by
     lengths and by its ``POSITION_RECIPROCALS`` (four-bar: rho2) as products with
     reciprocals."""
@@ -328,7 +319,7 @@ def raw_position_statements(linkage=fourbar):
     }
     position = []
     for sym, e in steps:
-        e = reciprocals(e, extra, linkage)
+        e = reciprocals(e, linkage, extra)
         for base, inverse in extra.items():
             if inverse in e.free_symbols and all(s != inverse for s, _ in position):
                 position.append((inverse, 1 / base))
@@ -336,12 +327,12 @@ def raw_position_statements(linkage=fourbar):
     return position
 
 
-def position_statements(hoist, linkage=fourbar):
+def position_statements(hoist, linkage):
     """:func:`raw_position_statements` with the per-design subexpressions hoisted."""
     return [(sym, hoist(e)) for sym, e in raw_position_statements(linkage)]
 
 
-def mass_centre_line_statements(linkage=fourbar):
+def mass_centre_line_statements(linkage):
     """cos/sin of phi_p = th_p + alpha_p as angle sums of the known cos/sin."""
     pairs = []
     for (theta, _, c, s), (_, ca, sa) in zip(centre_lines(linkage), alpha_trig(linkage)):
@@ -350,33 +341,33 @@ def mass_centre_line_statements(linkage=fourbar):
     return pairs
 
 
-def rate_statements(linkage=fourbar):
-    """The determinant of the rate equations (four-bar: sin(th2 - th3)) and its
-    reciprocal, then the rates and accelerations of q2, q3 (the accelerations use
-    the rates as variables)."""
-    rates = linkage.rates()
-    det_sym, det, inverse = linkage.DETERMINANT
-    pairs = [(inverse, 1 / det)] if det_sym is None else [(det_sym, det), (inverse, 1 / det_sym)]
+def rate_statements(linkage):
+    """Each loop's determinant of the rate equations (four-bar: sin(th2 - th3)) and
+    its reciprocal, then the rates and accelerations of q2..qn (the accelerations
+    use the rates as variables)."""
+    rates = kinematics.rates(linkage)
+    pairs = []
+    for det_sym, det, inverse in linkage.DETERMINANTS:
+        pairs += [(inverse, 1 / det)] if det_sym is None else [(det_sym, det), (inverse, 1 / det_sym)]
     angles = {v: k for k, v in linkage.TRIG.items()}
     for k in (*linkage.RATES[1:], *linkage.ACCELERATIONS[1:]):
         num, den = sp.fraction(sp.together(rates[k]))
         num = sp.trigsimp(sp.expand(num.subs(angles)))
-        pairs.append((k, reciprocals(to_kernel_symbols(num, linkage) / den, linkage=linkage)))
+        pairs.append((k, reciprocals(to_kernel_symbols(num, linkage) / den, linkage)))
     return pairs
 
 
-def response_statements(derivation, linkage=fourbar):
-    """The cut force (four-bar: X_O3, Y_O3, eqs. 23-24), then the other responses in
-    their open form (eqs. 35-40, M1, shaking loads), which use the cut force as
+def response_statements(derivation, linkage):
+    """The cut forces (four-bar: X_O3, Y_O3, eqs. 23-24), then the other responses in
+    their open form (eqs. 35-40, M1, shaking loads), which use the cut forces as
     variables."""
     pairs = []
-    cut_names = [k.name for k in linkage.CUT]
-    for k in linkage.CUT:
+    cut = cut_forces(linkage)
+    cut_names = [k.name for k in cut]
+    for k in cut:
         num, den = sp.fraction(sp.together(derivation.responses[k.name]))
         num = sp.trigsimp(sp.expand(num))
-        pairs.append(
-            (k, reciprocals(to_kernel_symbols(num, linkage) / to_kernel_symbols(den, linkage), linkage=linkage))
-        )
+        pairs.append((k, reciprocals(to_kernel_symbols(num, linkage) / to_kernel_symbols(den, linkage), linkage)))
     for r in linkage.RESPONSES:
         if r not in cut_names:
             e = derivation.open_form.get(r, derivation.responses[r])  # shaking: no cut force
@@ -384,7 +375,7 @@ def response_statements(derivation, linkage=fourbar):
     return pairs
 
 
-def reduce_statements(named, hoist, design_syms, outputs, linkage=fourbar):
+def reduce_statements(named, hoist, design_syms, outputs, linkage):
     """One CSE over all named per-sample quantities, after hoisting and Horner.
 
     Parameters
@@ -405,8 +396,8 @@ def reduce_statements(named, hoist, design_syms, outputs, linkage=fourbar):
     reduced_outputs : dict
         Output Symbol -> Expr in the statements' symbols.
     """
-    inverse = linkage.DETERMINANT[2]
-    exprs = [_horner(hoist(e), design_syms | set(hoist.defs.values())) if s != inverse else e for s, e in named]
+    inverses = {inverse for *_, inverse in linkage.DETERMINANTS}
+    exprs = [_horner(hoist(e), design_syms | set(hoist.defs.values())) if s not in inverses else e for s, e in named]
     temps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"), order="canonical", ignore=())
     design = list(hoist.order)
     design_temps = {s for s, _ in design}
@@ -426,7 +417,7 @@ def reduce_statements(named, hoist, design_syms, outputs, linkage=fourbar):
     return design, sample, reduced_outputs
 
 
-def kernel_statements(derivation, linkage=fourbar) -> KernelStatements:
+def kernel_statements(derivation, linkage) -> KernelStatements:
     """Every statement of the response and objective kernels, checked, unprinted."""
     inputs = design_inputs(linkage)
     design_syms = set(inputs) | {s for _, ca, sa in alpha_trig(linkage) for s in (ca, sa)}
@@ -434,13 +425,14 @@ def kernel_statements(derivation, linkage=fourbar) -> KernelStatements:
     position = position_statements(hoist, linkage)
     responses = response_statements(derivation, linkage)
     named = mass_centre_line_statements(linkage) + rate_statements(linkage) + responses
-    response_syms = {s for s, _ in responses if s not in linkage.CUT}
+    cut = cut_forces(linkage)
+    response_syms = {s for s, _ in responses if s not in cut}
     design, sample, outputs = reduce_statements(named, hoist, design_syms, response_syms, linkage)
     known = design_syms | {s for s, _ in design} | set(SAMPLE_INPUTS) | {s for s, _ in position}
     sample = order_statements(sample, known)
     by_name = {s.name: e for s, e in outputs.items()}
     state = (*linkage.RATES[1:], *linkage.ACCELERATIONS[1:])
-    by_name.update({k.name: k for k in (*state, *linkage.CUT)})
+    by_name.update({k.name: k for k in (*state, *cut)})
     statements = KernelStatements(
         design=alpha_statements(linkage) + design,
         position=position,
@@ -463,6 +455,6 @@ def print_statements(statements: KernelStatements) -> dict:
     }
 
 
-def kernel_blocks(derivation, linkage=fourbar) -> dict:
+def kernel_blocks(derivation, linkage) -> dict:
     """Printed statements of the kernels (see :func:`print_statements`)."""
     return print_statements(kernel_statements(derivation, linkage))

@@ -1,21 +1,25 @@
 """Kane's equations with undetermined multipliers for a cut linkage (paper, Sec. 2).
 
-Cutting one joint splits the linkage into mechanism I (the links with their masses,
-loaded by gravity and the generalized forces M*_1..3 along the three motion
-coordinates) and mechanism II (the same links massless, loaded by the cut joint's
-force pair and M**_1..3).  Open-constraint coordinates s_r are the prohibited
-motions at the other joints (for the four-bar the translations at O1, O2 and O4;
-for the slider-crank at O1, A and off the slider's guide); with q1..q3 the motion
-coordinates and q4.. the s_r, the generalized active and inertia forces (eqs.
-19-22) are formed for both mechanisms, the equations (15)-(18) are written, and
-only then s = s' = s'' = 0.
+Cutting one joint of every loop leaves an open tree and splits the linkage into
+mechanism I (the links with their masses, loaded by gravity and the generalized
+forces M*_1..n along the n motion coordinates of the tree) and mechanism II (the
+same links massless, loaded by the cut joints' force pairs and M**_1..n).  A
+one-degree-of-freedom linkage with k loops cut at k pin (or slider) joints has
+n = 1 + 2k motion coordinates: the driven crank q1 and 2k passive ones, whose
+joints carry no actuator, M*_p + M**_p = 0, which gives the 2k cut force components.
+Open-constraint coordinates s_r are the prohibited motions at the other joints (for
+the four-bar the translations at O1, O2 and O4; for the slider-crank at O1, A and off
+the slider's guide); with q1..qn the motion coordinates and q_{n+1}.. the s_r, the
+generalized active and inertia forces (eqs. 19-22) are formed for both mechanisms,
+the equations (15)-(18) are written, and only then s = s' = s'' = 0.
 
 The steps follow the paper's Section 2 and the organisation of SymPy's
 ``KanesMethod``: link kinematics and partial velocities, loads, generalized active
 forces, generalized inertia forces, then the solves (passive joint actions, the cut
-force, the multipliers, the driving torque) and the shaking loads.  Each is one
+forces, the multipliers, the driving torque) and the shaking loads.  Each is one
 function and is written once; what a linkage is (coordinates, bodies, loads, the
-cut) comes from its module in :mod:`derive.linkages` (default: the four-bar).
+cuts) comes from its module in :mod:`derive.linkages`, checked by
+:func:`check_linkage` before anything is derived.
 
 The result is a set of expressions in the linkage's plain state symbols: the joint
 reactions, the driving torque M1 and the shaking force and moment.  Nothing here is
@@ -26,16 +30,12 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from .linkages import fourbar
-from .linkages.fourbar import X_O3, Y_O3, M1s, M1ss, M2s, M2ss, M3s, M3ss  # noqa: F401
+from . import DeriveError
 
 t = sp.Symbol("t", real=True)
 
-MASSES = fourbar.MASSES
-#: Centroidal moments of inertia J_Cp.
-INERTIAS = fourbar.INERTIAS
-#: Number of generalized coordinates: th1..th3 and the open-constraint s1..s6.
-N_COORDINATES = 9
+#: The last three responses of every linkage: the shaking force and moment.
+SHAKING = ("F_shx", "F_shy", "M_sh")
 
 
 @dataclass
@@ -52,11 +52,12 @@ class Derivation:
         per open-constraint coordinate -> Expr (eqs. 25-34).
     torques : dict
         The solved passive joint actions (four-bar: ``M2^*, M3^*, M2^**, M3^**``),
-        functions of the cut force.
+        functions of the cut forces.
     accelerations : dict
-        ``"xC1"`` to ``"yC3"`` -> the mass-centre accelerations at s = 0 (m/s^2).
+        ``"xC1"``, ``"yC1"``, ... -> the mass-centre accelerations at s = 0 (m/s^2).
     open_form : dict
-        The responses with the cut force left as symbols (the form of eqs. 35-40).
+        The reactions and the driving torque with the cut forces left as symbols
+        (the form of eqs. 35-40).
     """
 
     responses: dict = field(default_factory=dict)
@@ -68,9 +69,9 @@ class Derivation:
 
 @dataclass(frozen=True)
 class LinkKinematics:
-    """Mass-centre motion of the three bodies in the generalized coordinates.
+    """Mass-centre motion of the bodies in the generalized coordinates.
 
-    Every list has one entry per body p = 1, 2, 3 (3x1 matrices); the partial
+    Every list has one entry per body p = 1, 2, ... (3x1 matrices); the partial
     velocities have one further index j over the generalized speeds q'_j.
     """
 
@@ -85,24 +86,62 @@ class LinkKinematics:
 
 @dataclass(frozen=True)
 class Loads:
-    """Forces through and torques on the three bodies' mass centres (3x1 matrices)."""
+    """Forces through and torques on the bodies' mass centres (3x1 matrices)."""
 
     forces: list
     torques: list
 
 
-def n_coordinates(linkage=fourbar) -> int:
+def cut_forces(linkage) -> tuple:
+    """The cut force components, flat: (X, Y) of each cut joint in turn."""
+    return tuple(s for pair in linkage.CUTS for s in pair)
+
+
+def check_linkage(linkage) -> None:
+    """Fail unless the linkage module's parts fit together (the checks KanesMethod
+    makes of its inputs): one generalized force per motion coordinate and
+    mechanism, one passive joint equation per cut force component, every cut
+    force and multiplier placed once among the reactions, and the responses laid
+    out as reactions, the driving torque, then :data:`SHAKING`.
+
+    Raises
+    ------
+    DeriveError
+        Naming what does not fit.
+    """
+    n, cut = len(linkage.POSITIONS), cut_forces(linkage)
+    problems = []
+    if {len(x) for x in (linkage.RATES, linkage.ACCELERATIONS, linkage.ACTUATORS_I, linkage.ACTUATORS_II)} != {n}:
+        problems.append(f"{n} motion coordinates need as many rates, accelerations and ACTUATORS_I/II")
+    if any(len(pair) != 2 for pair in linkage.CUTS):
+        problems.append("every cut joint has a force pair (X, Y)")
+    if len(cut) != n - 1:
+        problems.append(f"{n - 1} passive joint equations for {len(cut)} cut force components")
+    if not len(linkage.MASSES) == len(linkage.INERTIAS) == len(linkage.ROTATIONS):
+        problems.append("one mass, inertia and rotation per body")
+    placed = [k for k in linkage.REACTIONS if isinstance(k, sp.Symbol)]
+    if sorted(placed, key=str) != sorted(cut, key=str):
+        problems.append("REACTIONS must place every cut force component once")
+    if sorted(k for k in linkage.REACTIONS if not isinstance(k, sp.Symbol)) != list(range(linkage.N_OPEN)):
+        problems.append(f"REACTIONS must place every multiplier 0..{linkage.N_OPEN - 1} once")
+    if len(linkage.RESPONSES) != len(linkage.REACTIONS) + 1 + len(SHAKING) or linkage.RESPONSES[-3:] != SHAKING:
+        problems.append("RESPONSES: the reactions, the driving torque, then " + " ".join(SHAKING))
+    if problems:
+        raise DeriveError(f"linkage {linkage.TITLE}: " + "; ".join(problems))
+
+
+def n_coordinates(linkage) -> int:
     """The motion coordinates and the open-constraint ones."""
     return len(linkage.POSITIONS) + linkage.N_OPEN
 
 
-def generalized_coordinates(linkage=fourbar):
-    """q1..q3 (the motion coordinates: rad, or m for a slider) and q4.. = s1.. (m),
-    as functions of ``t``."""
+def generalized_coordinates(linkage):
+    """q1..qn (the motion coordinates: rad, or m for a slider) and q_{n+1}.. = s1..
+    (m), as functions of ``t``."""
     return [sp.Function(f"q{j}")(t) for j in range(1, n_coordinates(linkage) + 1)]
 
 
-def link_kinematics(q, linkage=fourbar) -> LinkKinematics:
+def link_kinematics(q, linkage) -> LinkKinematics:
     """Mass-centre positions (paper's Appendix), their derivatives, partial velocities."""
     speeds = [qj.diff(t) for qj in q]
     positions = linkage.mass_centres(q)
@@ -119,13 +158,13 @@ def link_kinematics(q, linkage=fourbar) -> LinkKinematics:
     )
 
 
-def mechanism_I_loads(linkage=fourbar) -> Loads:
+def mechanism_I_loads(linkage) -> Loads:
     """Gravity through the mass centres and the generalized forces M*_p (eqs. 3-6)."""
     return Loads(*linkage.loads_I())
 
 
-def mechanism_II_loads(q, linkage=fourbar) -> Loads:
-    """The cut force pair moved to the mass centres with its couples, M**_p (eqs. 7-12)."""
+def mechanism_II_loads(q, linkage) -> Loads:
+    """The cut force pairs moved to the mass centres with their couples, M**_p (eqs. 7-12)."""
     return Loads(*linkage.loads_II(q))
 
 
@@ -142,7 +181,7 @@ def generalized_active_forces(loads: Loads, kin: LinkKinematics) -> list:
     ]
 
 
-def generalized_inertia_forces(kin: LinkKinematics, linkage=fourbar) -> list:
+def generalized_inertia_forces(kin: LinkKinematics, linkage) -> list:
     """Q^in_j = -sum_p m_p a_Cp . dV_Cp/dq'_j + J_p eps_p . dw_p/dq'_j (eq. 21).
 
     Mechanism II is massless: its inertia forces are zero (eq. 22).
@@ -159,9 +198,9 @@ def generalized_inertia_forces(kin: LinkKinematics, linkage=fourbar) -> list:
     ]
 
 
-def closed_constraints(q, linkage=fourbar):
+def closed_constraints(q, linkage):
     """The paper's (.)_0 (eq. 14): a function that sets s = s' = s'' = 0 in an
-    expression and writes q_p, q_p', q_p'' (p = 1..3) as the plain state symbols."""
+    expression and writes q_p, q_p', q_p'' (p = 1..n) as the plain state symbols."""
     n = len(linkage.POSITIONS)
     derivatives = {}
     for j in range(n):
@@ -179,21 +218,25 @@ def closed_constraints(q, linkage=fourbar):
     return at_zero, values
 
 
-def solve_joint_torques(eq15, eq17, linkage=fourbar):
+def solve_joint_torques(eq15, eq17, linkage):
     """The passive joints' actions: from eqs. (15) for mechanism I's and from eqs.
-    (17) for mechanism II's, i = 2, 3 (four-bar: M*_2, M*_3, M**_2, M**_3)."""
+    (17) for mechanism II's, i = 2..n (four-bar: M*_2, M*_3, M**_2, M**_3)."""
     sol_I = sp.solve(list(eq15[1:]), list(linkage.ACTUATORS_I[1:]), dict=True)[0]
     sol_II = sp.solve(list(eq17[1:]), list(linkage.ACTUATORS_II[1:]), dict=True)[0]
     return sol_I, sol_II
 
 
-def solve_O3_force(sol_I, sol_II, linkage=fourbar) -> dict:
-    """The cut force from the passive joints (eqs. 1, 2): M*_p + M**_p = 0."""
+def solve_cut_forces(sol_I, sol_II, linkage) -> dict:
+    """The cut forces from the passive joints (eqs. 1, 2): M*_p + M**_p = 0 for
+    p = 2..n, linear in the 2k cut force components (four-bar: X_O3, Y_O3)."""
     passive = [sp.expand(sol_I[a] + sol_II[b]) for a, b in zip(linkage.ACTUATORS_I[1:], linkage.ACTUATORS_II[1:])]
-    return sp.solve(passive, list(linkage.CUT), dict=True)[0]
+    solutions = sp.solve(passive, list(cut_forces(linkage)), dict=True)
+    if len(solutions) != 1 or len(solutions[0]) != len(passive):
+        raise DeriveError(f"linkage {linkage.TITLE}: the passive joints do not determine the cut forces")
+    return solutions[0]
 
 
-def multipliers(active_I, inertia_I, active_II, at_zero, linkage=fourbar):
+def multipliers(active_I, inertia_I, active_II, at_zero, linkage):
     """lambda_r = -(Q^a + Q^in) of the s_r equation, eqs. (16) and (18), every r."""
     n = len(linkage.POSITIONS)
     lam_I = [-at_zero(active_I[n + r] + inertia_I[n + r]) for r in range(linkage.N_OPEN)]
@@ -201,18 +244,18 @@ def multipliers(active_I, inertia_I, active_II, at_zero, linkage=fourbar):
     return lam_I, lam_II
 
 
-def driving_torque(eq15, eq17, sol_I, sol_II, linkage=fourbar):
-    """M1 = M*_1 + M**_1 from the i = 1 equations of (15) and (17)."""
-    (M1_, M2_), (M1__, M2__) = linkage.ACTUATORS_I[:2], linkage.ACTUATORS_II[:2]
-    M1_I = sp.solve(eq15[0], M1_)[0].subs(M2_, sol_I[M2_])
-    M1_II = sp.solve(eq17[0], M1__)[0].subs(M2__, sol_II[M2__])
+def driving_torque(eq15, eq17, sol_I, sol_II, linkage):
+    """M1 = M*_1 + M**_1 from the i = 1 equations of (15) and (17), with the solved
+    actions of whichever passive joints the crank's equation involves (four-bar: M_2)."""
+    M1_I = sp.solve(eq15[0], linkage.ACTUATORS_I[0])[0].subs(sol_I)
+    M1_II = sp.solve(eq17[0], linkage.ACTUATORS_II[0])[0].subs(sol_II)
     return M1_I + M1_II
 
 
-def shaking_loads(kin: LinkKinematics, at_zero, closed_values, linkage=fourbar):
+def shaking_loads(kin: LinkKinematics, at_zero, closed_values, linkage):
     """F_sh = -sum m_p a_Cp and M_sh about O1, gravity excluded (the brief's definition).
 
-    Returns the mass-centre accelerations at s = 0 (``"xC1"`` to ``"yC3"``) and
+    Returns the mass-centre accelerations at s = 0 (``"xC1"``, ``"yC1"``, ...) and
     ``[F_shx, F_shy, M_sh]``.
     """
     masses, inertias, n = linkage.MASSES, linkage.INERTIAS, len(linkage.MASSES)
@@ -227,8 +270,9 @@ def shaking_loads(kin: LinkKinematics, at_zero, closed_values, linkage=fourbar):
     return acc, [*force, moment]
 
 
-def derive(linkage=fourbar) -> Derivation:
+def derive(linkage) -> Derivation:
     """Run the paper's Section 2 on ``linkage`` and return every expression it produces."""
+    check_linkage(linkage)
     q = generalized_coordinates(linkage)
     kin = link_kinematics(q, linkage)
     active_I = generalized_active_forces(mechanism_I_loads(linkage), kin)
@@ -236,17 +280,18 @@ def derive(linkage=fourbar) -> Derivation:
     inertia_I = generalized_inertia_forces(kin, linkage)
     at_zero, closed_values = closed_constraints(q, linkage)
 
-    # Eqs. (15) and (17) for i = 1, 2, 3 (Q^in of mechanism II is zero, eq. 22).
+    # Eqs. (15) and (17) for i = 1..n (Q^in of mechanism II is zero, eq. 22).
     n = len(linkage.POSITIONS)
     eq15 = [at_zero(active_I[i] + inertia_I[i]) for i in range(n)]
     eq17 = [at_zero(active_II[i]) for i in range(n)]
     sol_I, sol_II = solve_joint_torques(eq15, eq17, linkage)
-    cut = solve_O3_force(sol_I, sol_II, linkage)
+    cut = solve_cut_forces(sol_I, sol_II, linkage)
     lam_I, lam_II = multipliers(active_I, inertia_I, active_II, at_zero, linkage)
     M1 = driving_torque(eq15, eq17, sol_I, sol_II, linkage)
     acc, shaking = shaking_loads(kin, at_zero, closed_values, linkage)
 
-    # Reactions (35-40): the sums of the two mechanisms' multipliers, and the cut force.
+    # Reactions (35-40): the sums of the two mechanisms' multipliers, and the cut forces;
+    # the driving torque follows them in RESPONSES (check_linkage).
     react_open = [sp.sympify(lam_I[r] + lam_II[r]) for r in range(linkage.N_OPEN)]
     layout = [k if isinstance(k, sp.Symbol) else react_open[k] for k in linkage.REACTIONS]
     values = [sp.sympify(e).subs(cut) for e in layout]

@@ -1,10 +1,10 @@
-"""The regressor form: at fixed lengths every response is linear in 12 inertial parameters.
+"""The regressor form: at fixed lengths every response is linear in the inertial parameters.
 
 With the mass centre of link p at distance d_p and angle alpha_p from the link line
-(measured at its base joint O1, O2 or O4), the responses depend on the mass
-distribution only through
+(measured at its base joint: O1, O2 or O4 for the four-bar), the responses depend on
+the mass distribution only through
 
-    phi = (m_p, u_p, v_p, I_p),  p = 1, 2, 3,
+    phi = (m_p, u_p, v_p, I_p),  p = 1, 2, ... (four-bar: 12 parameters),
     u_p = m_p d_p cos(alpha_p),  v_p = m_p d_p sin(alpha_p),  I_p = J_p + m_p d_p^2,
 
 the mass, the first moments in the link frame and the moment of inertia about the
@@ -17,8 +17,8 @@ loads, so every response f_j(t_i) = Y_j(t_i; L) . phi, with no constant term.
 
 :func:`regressor` extracts Y from the derived responses (substitution of phi, then
 the Jacobian); tests/test_regressor.py proves ``responses - Y phi == 0``
-symbolically.  Expressions are in the cos/sin symbols of the link angles of
-:mod:`derive.kinematics` and the plain rate symbols of :mod:`derive.symbols`.
+symbolically.  Expressions are in the cos/sin symbols of the link angles (the
+linkage's ``TRIG``) and its plain rate symbols.
 
 A linkage with a mass that the balancing does not change (the slider-crank's piston
 m3, its ``FIXED_MASSES``) has that mass as a last column: its coefficient times the
@@ -27,11 +27,12 @@ fixed mass is the regressor's constant term.
 
 import sympy as sp
 
-from .codegen import DeriveError, alpha_trig
-from .linkages import fourbar
+from . import DeriveError
+from .codegen import alpha_trig
+from .kane import cut_forces
 
 
-def links(linkage=fourbar):
+def links(linkage):
     """(m_p, d_p, alpha_p, J_p, u_p, v_p, I_p) of every rigid link."""
     return tuple(
         (m, d, a, J, sp.Symbol(f"u{k}", real=True), sp.Symbol(f"v{k}", real=True), sp.Symbol(f"I{k}", positive=True))
@@ -39,22 +40,18 @@ def links(linkage=fourbar):
     )
 
 
-def inertial(linkage=fourbar):
+def inertial(linkage):
     """phi, in the order of the regressor's columns, then the fixed masses."""
     return (*(s for m, _, _, _, u, v, I in links(linkage) for s in (m, u, v, I)), *linkage.FIXED_MASSES)
 
 
-def inertial_of_design(linkage=fourbar):
+def inertial_of_design(linkage):
     """phi as functions of the design variables (kg, kg*m, kg*m, kg*m^2)."""
     return {
         s: e
         for m, d, a, J, u, v, I in links(linkage)
         for s, e in ((m, m), (u, m * d * sp.cos(a)), (v, m * d * sp.sin(a)), (I, J + m * d**2))
     }
-
-
-INERTIAL = inertial()
-INERTIAL_OF_DESIGN = inertial_of_design()
 
 
 def _reference_point(linkage):
@@ -66,7 +63,7 @@ def _reference_point(linkage):
     return point
 
 
-def in_trig_symbols(expr, linkage=fourbar):
+def in_trig_symbols(expr, linkage):
     """cos/sin of the link angles -> c_p, s_p; of alpha_p -> ca_p, sa_p (angle sums
     expanded)."""
     alpha = {}
@@ -76,7 +73,7 @@ def in_trig_symbols(expr, linkage=fourbar):
     return sp.expand(sp.expand_trig(sp.sympify(expr))).subs(linkage.TRIG).subs(alpha)
 
 
-def in_inertial_parameters(expr, linkage=fourbar):
+def in_inertial_parameters(expr, linkage):
     """A response in the design symbols -> the same response in phi.
 
     cos(alpha_p) = u_p/(m_p d_p), sin(alpha_p) = v_p/(m_p d_p), d_p^2 = (u_p^2 +
@@ -101,14 +98,14 @@ def in_inertial_parameters(expr, linkage=fourbar):
     return e
 
 
-def regressor_row(expr_in_phi, linkage=fourbar):
+def regressor_row(expr_in_phi, linkage):
     """The coefficients of phi (and of the fixed masses) in a response written in
     phi (its Jacobian)."""
     point = _reference_point(linkage)
     return tuple(sp.diff(expr_in_phi, s).subs(point) for s in inertial(linkage))
 
 
-def regressor(derivation, linkage=fourbar) -> dict:
+def regressor(derivation, linkage) -> dict:
     """Y of every response: name -> Exprs (the coefficients of :func:`inertial`).
 
     In the symbols c_p, s_p, th_p', th_p'', the lengths and g (N per unit of each
@@ -119,27 +116,28 @@ def regressor(derivation, linkage=fourbar) -> dict:
     }
 
 
-def open_regressor(derivation, linkage=fourbar) -> dict:
+def open_regressor(derivation, linkage) -> dict:
     """Y in the open form of eqs. (35-40), for code generation.
 
     Returns
     -------
     dict
-        The cut force's components (four-bar ``"X_O3"``, ``"Y_O3"``) -> their rows;
-        every other response -> ``(row, a, b)``, where the response's row is
-        ``row + a * Y[X_cut] + b * Y[Y_cut]`` (``a``, ``b``: the coefficients of the
-        cut force in its open form, which carry no inertial parameter).
+        The cut forces' components (four-bar ``"X_O3"``, ``"Y_O3"``) -> their rows;
+        every other response -> ``(row, coefficients)``, where the response's row is
+        ``row + sum_k coefficients[k] * Y[cut_k]`` over the cut force components
+        (the coefficients of the cut forces in its open form, which carry no
+        inertial parameter).
     """
-    X, Y = linkage.CUT
+    cut = cut_forces(linkage)
     phi = set(inertial(linkage))
     rows = {}
     for r in linkage.RESPONSES:
-        if r in (X.name, Y.name):
+        if r in {k.name for k in cut}:
             rows[r] = regressor_row(in_inertial_parameters(derivation.responses[r], linkage), linkage)
             continue
         e = in_inertial_parameters(derivation.open_form.get(r, derivation.responses[r]), linkage)
-        a, b = sp.diff(e, X), sp.diff(e, Y)
-        if (a.free_symbols | b.free_symbols) & phi:
-            raise DeriveError(f"the cut force enters {r} with an inertial coefficient")
-        rows[r] = (regressor_row(e.subs({X: 0, Y: 0}), linkage), a, b)
+        coefficients = tuple(sp.diff(e, k) for k in cut)
+        if set().union(*(c.free_symbols for c in coefficients)) & phi:
+            raise DeriveError(f"the cut forces enter {r} with an inertial coefficient")
+        rows[r] = (regressor_row(e.subs({k: 0 for k in cut}), linkage), coefficients)
     return rows

@@ -4,12 +4,12 @@ The same pipeline as the response kernels (:mod:`derive.codegen`): closed-form
 positions, rates, per-design hoisting, one CSE, statements checked and printed once.
 Per design the kernel sees only the lengths, gravity and the crank speed.
 
-The rows of X_O3 and Y_O3 are named per-sample quantities; every other row is
-printed in the open form ``row + a Y[X_O3] + b Y[Y_O3]`` of
-:func:`derive.regressor.open_regressor`.  The length derivatives are exact: the
-chain rule in forward mode through every statement of the program (positions,
-rates, the O3 rows), dY/dL_k = dY/dL_k (explicit) + sum_v dY/dv dv/dL_k over the
-statements v.
+The rows of the cut forces (four-bar: X_O3, Y_O3) are named per-sample quantities;
+every other row is printed in the open form ``row + a Y[X_O3] + b Y[Y_O3]`` of
+:func:`derive.regressor.open_regressor`, one term per cut force component.  The
+length derivatives are exact: the chain rule in forward mode through every
+statement of the program (positions, rates, the cut force rows), dY/dL_k = dY/dL_k
+(explicit) + sum_v dY/dv dv/dL_k over the statements v.
 """
 
 import sympy as sp
@@ -26,19 +26,14 @@ from .codegen import (
     reduce_statements,
     to_kernel_symbols,
 )
-from .linkages import fourbar
+from .kane import cut_forces
 from .regressor import inertial, open_regressor
 from .symbols import g
 
-LENGTHS = fourbar.GEOMETRY
 
-
-def regressor_inputs(linkage=fourbar):
+def regressor_inputs(linkage):
     """Per design, given to the regressor kernels: the geometry, gravity, crank speed."""
     return (*linkage.GEOMETRY, g, codegen.omega)
-
-
-REGRESSOR_INPUTS = regressor_inputs()
 
 
 def entry_symbol(response, parameter, length=None):
@@ -47,8 +42,8 @@ def entry_symbol(response, parameter, length=None):
     return sp.Symbol(f"{prefix}_{response}_{parameter}")
 
 
-def row_statements(derivation, linkage=fourbar):
-    """Named rows of the cut force (four-bar: X_O3, Y_O3) and the regressor's
+def row_statements(derivation, linkage):
+    """Named rows of the cut forces (four-bar: X_O3, Y_O3) and the regressor's
     non-zero entries.
 
     Returns
@@ -60,22 +55,23 @@ def row_statements(derivation, linkage=fourbar):
     """
     rows = open_regressor(derivation, linkage)
     phi = inertial(linkage)
-    X, Y = (k.name for k in linkage.CUT)
-    named, o3 = [], {}
-    for r in (X, Y):
+    cut = [k.name for k in cut_forces(linkage)]
+    named, cut_rows = [], {}
+    for r in cut:
         for p, e in zip(phi, rows[r]):
-            e = reciprocals(to_kernel_symbols(e, linkage), linkage=linkage)
-            o3[r, p] = 0 if e == 0 else sp.Symbol(f"row_{r}_{p}")
+            e = reciprocals(to_kernel_symbols(e, linkage), linkage)
+            cut_rows[r, p] = 0 if e == 0 else sp.Symbol(f"row_{r}_{p}")
             if e != 0:
-                named.append((o3[r, p], e))
+                named.append((cut_rows[r, p], e))
     entries = {}
     for i, r in enumerate(linkage.RESPONSES):
         for j, p in enumerate(phi):
-            if r in (X, Y):
-                e = o3[r, p]
+            if r in cut:
+                e = cut_rows[r, p]
             else:
-                row, a, b = rows[r]
-                e = reciprocals(to_kernel_symbols(row[j] + a * o3[X, p] + b * o3[Y, p], linkage), linkage=linkage)
+                row, coefficients = rows[r]
+                e = row[j] + sp.Add(*(c * cut_rows[k, p] for k, c in zip(cut, coefficients)))
+                e = reciprocals(to_kernel_symbols(e, linkage), linkage)
             if e != 0:
                 entries[i, j] = e
     return named, entries
@@ -123,7 +119,7 @@ def differentiate(chain, wrt):
     return statements, derivatives
 
 
-def regressor_statements(derivation, linkage=fourbar):
+def regressor_statements(derivation, linkage):
     """Every statement of the regressor kernels, checked, unprinted.
 
     Returns

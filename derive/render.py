@@ -7,8 +7,9 @@ from pathlib import Path
 import jinja2
 import sympy as sp
 
+from . import kinematics
 from .codegen import kernel_blocks, print_statements
-from .kane import Derivation
+from .kane import Derivation, cut_forces
 from .linkages import fourbar, slider_crank
 from .regressor import inertial
 from .regressor_codegen import pruned, regressor_statements
@@ -55,7 +56,7 @@ _WORDING = {
 }
 
 
-def render_kernels(derivation: Derivation, digest: str, linkage=fourbar) -> str:
+def render_kernels(derivation: Derivation, digest: str, linkage) -> str:
     """generated/kernels.py: the response and objective kernels."""
     blocks = kernel_blocks(derivation, linkage)
     kin_lines = [k if isinstance(k, str) else blocks["outputs"][k.name] for k in linkage.KIN_OUTPUTS]
@@ -81,7 +82,7 @@ BATCH_BLOCK = 8
 BATCH_WIDTHS = (1, 2, 4, BATCH_BLOCK)
 
 
-def render_batch(derivation: Derivation, digest: str, linkage=fourbar) -> str:
+def render_batch(derivation: Derivation, digest: str, linkage) -> str:
     """generated/batch.py: the objective kernel vectorised across blocks of designs
     (the four-bar's: the slider-crank's objectives stay one design at a time)."""
     blocks = kernel_blocks(derivation, linkage)
@@ -104,7 +105,7 @@ def render_batch(derivation: Derivation, digest: str, linkage=fourbar) -> str:
     )
 
 
-def design_context(linkage=fourbar) -> dict:
+def design_context(linkage) -> dict:
     """Names of the design variables and responses, and which variables must be
     positive or non-negative: read from the SymPy symbols' assumptions."""
     design, responses = linkage.DESIGN, linkage.RESPONSES
@@ -125,7 +126,7 @@ def design_context(linkage=fourbar) -> dict:
     }
 
 
-def render_regressor(derivation: Derivation, digest: str, linkage=fourbar) -> str:
+def render_regressor(derivation: Derivation, digest: str, linkage) -> str:
     """generated/regressor.py: Y and dY/dL kernels (plain: the statements Y needs)."""
     statements, entries, derivative_entries = regressor_statements(derivation, linkage)
     plain = pruned(statements, [name for *_, name in entries])
@@ -153,7 +154,7 @@ def render_regressor(derivation: Derivation, digest: str, linkage=fourbar) -> st
     )
 
 
-def _tidy(expr, linkage=fourbar):
+def _tidy(expr, linkage):
     """A readable form for the document: rational function with a trig-simplified
     numerator and denominator, grouped by the state rates."""
     num, den = sp.fraction(sp.together(sp.sympify(expr)))
@@ -161,12 +162,12 @@ def _tidy(expr, linkage=fourbar):
     return num / sp.trigsimp(den)
 
 
-def render_equations(derivation: Derivation, digest: str, linkage=fourbar) -> str:
+def render_equations(derivation: Derivation, digest: str, linkage) -> str:
     """generated/equations.md (the linkage's ``DOC["file"]``): the derivation in LaTeX."""
     doc = linkage.DOC
     names = {**_SYMBOL_NAMES, **doc["symbol_names"]}
     latex = lambda e: sp.latex(e, symbol_names=names)  # noqa: E731
-    tex, cut = doc["tex"], [s.name for s in linkage.CUT]
+    tex, cut = doc["tex"], [s.name for s in cut_forces(linkage)]
     acc = derivation.accelerations
     ctx = {
         "header": header("<!--", digest).replace("\n<!--", " -->\n<!--") + " -->",
@@ -176,7 +177,7 @@ def render_equations(derivation: Derivation, digest: str, linkage=fourbar) -> st
         },
         "design_source": _WORDING[linkage]["design_source"],
         "position": [(latex(s), latex(e)) for s, e in linkage.position_closed_form()],
-        "rates": [(latex(k), latex(v)) for k, v in linkage.rates().items()],
+        "rates": [(latex(k), latex(v)) for k, v in kinematics.rates(linkage).items()],
         "accelerations": [
             (f"\\ddot {c}_{{{point}}}", latex(sp.trigsimp(acc[f"{c}{key}"])))
             for key, point in doc["points"]
@@ -185,7 +186,7 @@ def render_equations(derivation: Derivation, digest: str, linkage=fourbar) -> st
         "multipliers": [(k, latex(v)) for k, v in derivation.multipliers.items()],
         "cut": [(tex[n], latex(_tidy(derivation.responses[n], linkage))) for n in cut],
         "open_form": [
-            (tex[k], latex(sp.collect(sp.trigsimp(sp.expand(v)), list(linkage.CUT))))
+            (tex[k], latex(sp.collect(sp.trigsimp(sp.expand(v)), list(cut_forces(linkage)))))
             for k, v in derivation.open_form.items()
             if k not in cut
         ],
@@ -211,12 +212,12 @@ def render_all() -> dict:
     from .kane import derive
 
     digest = input_hash()
-    d = derive()
+    d = derive(fourbar)
     files = {
-        "kernels.py": render_kernels(d, digest),
-        "batch.py": render_batch(d, digest),
-        "regressor.py": render_regressor(d, digest),
-        fourbar.DOC["file"]: render_equations(d, digest),
+        "kernels.py": render_kernels(d, digest, fourbar),
+        "batch.py": render_batch(d, digest, fourbar),
+        "regressor.py": render_regressor(d, digest, fourbar),
+        fourbar.DOC["file"]: render_equations(d, digest, fourbar),
     }
     sc = derive(slider_crank)
     prefix = slider_crank.NAME + "_"

@@ -1,9 +1,10 @@
-"""The symbols every derivation step shares.
+"""The four-bar's symbols, and the crank's that every linkage shares.
 
 Parameters are the 16 design variables of the paper's eq. (50) plus gravity ``g``.
 The kinematic state of the three links at one instant is written with plain symbols
 (angle, angular velocity, angular acceleration), so that the dynamics can be derived
-once and evaluated at any state the loop-closure block provides.
+once and evaluated at any state the loop-closure block provides.  Every linkage's
+crank angle th1 enters the kernels through ``c1``, ``s1``, its cos and sin.
 
 Units: m, rad, kg, kg*m^2, m/s^2; rad/s and rad/s^2 for the state rates.
 """
@@ -25,6 +26,9 @@ th1, th2, th3 = sp.symbols("th1 th2 th3", real=True)
 dth1, dth2, dth3 = sp.symbols("dth1 dth2 dth3", real=True)
 ddth1, ddth2, ddth3 = sp.symbols("ddth1 ddth2 ddth3", real=True)
 STATE = (th1, th2, th3, dth1, dth2, dth3, ddth1, ddth2, ddth3)
+
+#: cos and sin of the crank angle th1 of every linkage: the kernels' per-sample inputs.
+c1, s1 = sp.symbols("c1 s1", real=True)
 
 #: Names of the 12 responses, in the order of the brief.
 RESPONSES = ("X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4", "M1", "F_shx", "F_shy", "M_sh")

@@ -27,5 +27,6 @@ import pytest  # noqa: E402
 @pytest.fixture(scope="session")
 def derivation():
     from derive.kane import derive
+    from derive.linkages import fourbar
 
-    return derive()
+    return derive(fourbar)

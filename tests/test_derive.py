@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from derive import kinematics as kin
+from derive.linkages import fourbar as linkage
 from derive.symbols import DESIGN, RESPONSES, STATE, g
 from tests.helpers import random_designs
 from tests.reference import mechanics_kane, newton_euler
@@ -87,9 +87,9 @@ def test_O3_force_is_papers_eq_23_24_with_sine_denominator(derived_fn):
 
 def test_positions_match_papers_half_angle_formulas():
     """Eqs. (41)-(48) (Norton's form) with the minus root give the brief's branch."""
-    pos = kin.positions()
+    pos = linkage.positions()
     names = list(pos)
-    lam = sp.lambdify([*DESIGN[:4], kin.c1, kin.s1], list(pos.values()), modules="math")
+    lam = sp.lambdify([*DESIGN[:4], linkage.c1, linkage.s1], list(pos.values()), modules="math")
     rng = np.random.default_rng(11)
     for x in random_designs(rng, 20):
         L1, L2, L3, L4 = x[:4]
@@ -113,7 +113,7 @@ def test_positions_match_papers_half_angle_formulas():
 
 
 def test_closed_form_positions_satisfy_loop_closure_symbolically():
-    pos = kin.positions()
+    pos = linkage.positions()
     c2, s2, c3, s3 = (pos[s] for s in ("c2", "s2", "c3", "s3"))
     L1, L2, L3, L4 = DESIGN[:4]
     # use s1^2 = 1 - c1^2 and check at random rational points to keep it exact but fast
@@ -126,14 +126,14 @@ def test_closed_form_positions_satisfy_loop_closure_symbolically():
             L2: sp.Rational(2, 5),
             L3: sp.Rational(3, 10),
             L4: sp.Rational(7, 20),
-            kin.c1: c,
-            kin.s1: s,
+            linkage.c1: c,
+            linkage.s1: s,
         }
         r = [
             sp.nsimplify(sp.simplify(e.subs(vals)))
             for e in (
-                L1 * kin.c1 + L2 * c2 - L3 * c3 - L4,
-                L1 * kin.s1 + L2 * s2 - L3 * s3,
+                L1 * linkage.c1 + L2 * c2 - L3 * c3 - L4,
+                L1 * linkage.s1 + L2 * s2 - L3 * s3,
                 c3**2 + s3**2 - 1,
                 c2**2 + s2**2 - 1,
             )

@@ -11,7 +11,8 @@ import pytest
 import sympy as sp
 
 import fourbar
-from derive import kinematics as kin
+from derive import kinematics
+from derive.linkages import fourbar as linkage
 from derive.symbols import DESIGN, RESPONSES, STATE, ddth1, dth1, g
 from tests.helpers import amplitude_error, random_designs
 from tests.reference import newton_euler
@@ -22,10 +23,10 @@ ROOT = Path(__file__).resolve().parent.parent
 @pytest.fixture(scope="module")
 def sympy_chain(derivation):
     """The whole chain lambdified with NumPy: positions, rates, responses."""
-    pos = kin.positions()
-    f_pos = sp.lambdify([DESIGN, kin.c1, kin.s1], [pos[k] for k in ("c2", "s2", "c3", "s3")])
-    rates = kin.rates()
-    syms = [kin.c1, kin.s1, kin.c2, kin.s2, kin.c3, kin.s3]
+    pos = linkage.positions()
+    f_pos = sp.lambdify([DESIGN, linkage.c1, linkage.s1], [pos[k] for k in ("c2", "s2", "c3", "s3")])
+    rates = kinematics.rates(linkage)
+    syms = [linkage.c1, linkage.s1, linkage.c2, linkage.s2, linkage.c3, linkage.s3]
     f_vel = sp.lambdify([DESIGN, syms, dth1], [rates[s] for s in STATE[4:6]])
     f_acc = sp.lambdify([DESIGN, syms, dth1, ddth1, STATE[4], STATE[5]], [rates[s] for s in STATE[7:9]])
     f_dyn = sp.lambdify([DESIGN, STATE, g], [derivation.responses[r] for r in RESPONSES])
@@ -153,7 +154,8 @@ def test_derive_fails_naming_a_symbol_the_kernel_does_not_define(monkeypatch, tm
     from derive.__main__ import main
 
     m1, zeta = DESIGN[7], sp.Symbol("zeta_unknown", real=True)
-    monkeypatch.setattr(derive.kane, "derive", lambda: _derivation_with(lambda r: zeta * m1 if r == "M_sh" else m1 * g))
+    fake = _derivation_with(lambda r: zeta * m1 if r == "M_sh" else m1 * g)
+    monkeypatch.setattr(derive.kane, "derive", lambda linkage: fake)
     out = tmp_path / "gen"
     assert main(["--out", str(out)]) == 1
     err = capsys.readouterr().err

@@ -11,7 +11,7 @@ import pytest
 import sympy as sp
 
 import fourbar
-from derive import kinematics as kin
+from derive.linkages import fourbar as linkage
 from derive.symbols import RESPONSES, alpha1, alpha2, alpha3
 from tests.helpers import amplitude_error, random_designs
 from tests.reference import newton_euler
@@ -119,7 +119,7 @@ def _circle_normal_form(poly_expr, c, s):
 def symbolic_regressor(derivation):
     from derive import regressor
 
-    return regressor.regressor(derivation)
+    return regressor.regressor(derivation, linkage)
 
 
 _FAST = ("X_O2", "F_shx", "F_shy")
@@ -129,10 +129,12 @@ _FAST = ("X_O2", "F_shx", "F_shy")
 def test_responses_are_Y_phi_symbolically(derivation, symbolic_regressor, response):
     """response(design) - Y . phi(design) is zero as a rational function of the
     design variables and of cos/sin of the angles, modulo cos^2 + sin^2 = 1."""
-    from derive.regressor import INERTIAL, INERTIAL_OF_DESIGN
+    from derive.regressor import inertial, inertial_of_design
+
+    INERTIAL, INERTIAL_OF_DESIGN = inertial(linkage), inertial_of_design(linkage)
 
     row = symbolic_regressor[response]
-    kinematic = set(kin.TRIG.values())
+    kinematic = set(linkage.TRIG.values())
     allowed = kinematic | set(sp.symbols("L1 L2 L3 L4 g", positive=True))
     allowed |= {s for s in derivation.responses[response].free_symbols if s.name[:2] in ("dt", "dd")}  # the rates
     assert set().union(*(e.free_symbols for e in row)) <= allowed  # Y: no mass distribution
@@ -143,9 +145,9 @@ def test_responses_are_Y_phi_symbolically(derivation, symbolic_regressor, respon
     for a, name in ((alpha1, "1"), (alpha2, "2"), (alpha3, "3")):
         alpha_trig[sp.cos(a)] = sp.Symbol("ca" + name)
         alpha_trig[sp.sin(a)] = sp.Symbol("sa" + name)
-    residual = sp.expand(sp.expand_trig(residual)).subs(kin.TRIG).subs(alpha_trig)
+    residual = sp.expand(sp.expand_trig(residual)).subs(linkage.TRIG).subs(alpha_trig)
     numerator = sp.expand(sp.numer(sp.together(residual)))
-    pairs = [(kin.c1, kin.s1), (kin.c2, kin.s2), (kin.c3, kin.s3)]
+    pairs = [(linkage.c1, linkage.s1), (linkage.c2, linkage.s2), (linkage.c3, linkage.s3)]
     pairs += [(sp.Symbol("ca" + n), sp.Symbol("sa" + n)) for n in "123"]
     for c, s in pairs:
         numerator = _circle_normal_form(numerator, c, s)

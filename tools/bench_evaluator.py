@@ -31,9 +31,10 @@ noise of a shared machine hits every row alike; ratios are times against row 1):
 (f) ``fourbar.assembly.worst_transmission_angle`` alone, what
     ``min_transmission_angle=`` adds to row (a);
 (d) what a user would write without this tool: SymPy ``lambdify`` (NumPy backend)
-    of the derived expressions (``derive.kane.derive()`` responses and
-    ``derive.kinematics``), vectorised over the time grid, a Python loop over the
-    designs; timed on a subsample of ``--lambdify-n`` designs.
+    of the derived expressions (``derive.kane.derive`` responses, the closed-form
+    positions of ``derive.linkages.fourbar``, the rates of ``derive.kinematics``),
+    vectorised over the time grid, a Python loop over the designs; timed on a
+    subsample of ``--lambdify-n`` designs.
 
 Roofline: the floating-point operations per sample are counted in the per-sample
 loop of ``objective_row`` in ``generated/kernels.py`` (its AST: every binary + - * /,
@@ -157,16 +158,17 @@ def lambdify_evaluator():
     """SymPy lambdify of the derivation, NumPy backend, vectorised over the time grid."""
     import sympy as sp
 
-    from derive import kinematics as kin
+    from derive import kinematics
     from derive.kane import derive
+    from derive.linkages import fourbar as linkage
     from derive.symbols import DESIGN, RESPONSES, STATE, ddth1, dth1, g
 
     t0 = time.perf_counter()
-    d = derive()
-    pos = kin.positions()
-    rates = kin.rates()
-    syms = [kin.c1, kin.s1, kin.c2, kin.s2, kin.c3, kin.s3]
-    f_pos = sp.lambdify([DESIGN, kin.c1, kin.s1], [pos[k] for k in ("disc", "c2", "s2", "c3", "s3")], "numpy")
+    d = derive(linkage)
+    pos = linkage.positions()
+    rates = kinematics.rates(linkage)
+    syms = [linkage.c1, linkage.s1, linkage.c2, linkage.s2, linkage.c3, linkage.s3]
+    f_pos = sp.lambdify([DESIGN, linkage.c1, linkage.s1], [pos[k] for k in ("disc", "c2", "s2", "c3", "s3")], "numpy")
     f_vel = sp.lambdify([DESIGN, syms, dth1], [rates[s] for s in STATE[4:6]], "numpy")
     f_acc = sp.lambdify([DESIGN, syms, dth1, ddth1, STATE[4], STATE[5]], [rates[s] for s in STATE[7:9]], "numpy")
     f_dyn = sp.lambdify([DESIGN, STATE, g], [d.responses[r] for r in RESPONSES], "numpy")

@@ -2,32 +2,39 @@
 
 A linkage module states only what differs between mechanisms; the shared steps
 (Kane's equations with open-constraint coordinates and undetermined multipliers in
-:mod:`derive.kane`, kernel statements in :mod:`derive.codegen`, the regressor form
-in :mod:`derive.regressor`, templates in :mod:`derive.render`) read it.  A module
-provides:
+:mod:`derive.kane`, rates from the loop closure in :mod:`derive.kinematics`, kernel
+statements in :mod:`derive.codegen`, the regressor form in :mod:`derive.regressor`,
+templates in :mod:`derive.render`) read it, for any number of loops: a linkage with
+k loops is cut at k joints and has n = 1 + 2k motion coordinates
+(:func:`derive.kane.check_linkage` checks that the parts fit).  A module provides:
 
 Symbols and names
     ``NAME`` (file prefix, '' for the four-bar), ``TITLE``, ``DESIGN`` (design
-    vector symbols, in order), ``RESPONSES`` (names), ``GEOMETRY`` (the design
-    variables the regressor kernels take), ``LENGTHS`` (positive lengths that may
-    divide), ``ALPHAS`` (offset angle of each rigid link's mass centre).
+    vector symbols, in order), ``RESPONSES`` (names: the reactions, the driving
+    torque, then ``F_shx F_shy M_sh``), ``GEOMETRY`` (the design variables the
+    regressor kernels take), ``LENGTHS`` (positive lengths that may divide),
+    ``ALPHAS`` (offset angle of each rigid link's mass centre).
 Coordinates
-    ``POSITIONS``, ``RATES``, ``ACCELERATIONS``: the plain state symbols of the
-    three motion coordinates q1..q3 (q1 = th1 the crank); ``N_OPEN``: the number
-    of open-constraint coordinates s1..s_N_OPEN.
+    ``POSITIONS``, ``RATES``, ``ACCELERATIONS``: the plain state symbols of the n
+    motion coordinates q1..qn (q1 = th1 the crank); ``N_OPEN``: the number of
+    open-constraint coordinates s1..s_N_OPEN.
 Bodies and loads
     ``MASSES``, ``INERTIAS`` (0 for a point mass), ``ROTATIONS`` (index of the
     motion coordinate that is each body's angle, or None), ``mass_centres(q)``,
     ``loads_I()`` and ``loads_II(q)`` (forces through and torques on each mass
     centre of the cut mechanisms I and II), ``ACTUATORS_I``, ``ACTUATORS_II``
-    (the generalized forces along q1..q3: the driver first, then the passive
-    joints), ``CUT`` (the force pair at the cut joint), ``REACTIONS`` (the reaction
-    responses in order: a multiplier index or a cut symbol).
+    (the generalized forces along q1..qn: the driver first, then the n - 1
+    passive joints), ``CUTS`` (the force pair (X, Y) of each cut joint: 2k = n - 1
+    components), ``REACTIONS`` (the reaction responses in order: a multiplier
+    index or a cut force symbol).
 Closure
-    ``TRIG`` (cos/sin of the state angles -> symbols), ``position_closed_form()``
-    (assignments, ``disc`` > 0 when it assembles, ``S = sqrt(disc)``),
-    ``POSITION_RECIPROCALS``, ``rates()``, ``DETERMINANT`` (the determinant of the
-    rate equations: (symbol or None, expr, reciprocal symbol)), ``KIN_OUTPUTS``.
+    ``TRIG`` (cos/sin of the state angles -> symbols; th1's are
+    :data:`derive.symbols.c1`, ``s1``, the kernels' inputs),
+    ``position_closed_form()`` (assignments, ``disc`` > 0 when it assembles,
+    ``S = sqrt(disc)``), ``POSITION_RECIPROCALS``, ``loop_closure(*q)``
+    (the residuals of every loop stacked, two per loop, in functions of time),
+    ``DETERMINANTS`` (one per loop, the determinant of its 2x2 rate equations:
+    (symbol or None, expr, reciprocal symbol)), ``KIN_OUTPUTS``, ``KIN_DOC``.
 Regressor
     ``LINKS``: (m, d, alpha, J) of each rigid link; ``FIXED_MASSES``: masses that
     are not design variables of the balancing (their column is a constant term).

@@ -16,7 +16,7 @@ root per sample, no trigonometric call.
 
 import sympy as sp
 
-from ..kinematics import closure_rates
+from ..symbols import c1, s1
 
 L1, L2 = sp.symbols("L1 L2", positive=True)
 e = sp.Symbol("e", real=True)
@@ -48,7 +48,7 @@ X_B, Y_B = sp.symbols("X_B Y_B", real=True)
 M1s, M2s, P3s = sp.symbols("M1^* M2^* P3^*", real=True)  # mechanism I
 M1ss, M2ss, P3ss = sp.symbols("M1^** M2^** P3^**", real=True)  # mechanism II
 ACTUATORS_I, ACTUATORS_II = (M1s, M2s, P3s), (M1ss, M2ss, P3ss)
-CUT = (X_B, Y_B)
+CUTS = ((X_B, Y_B),)
 #: X_O1 Y_O1 X_A Y_A (lambda1..4), X_B Y_B (the cut), N (lambda5).
 REACTIONS = (0, 1, 2, 3, X_B, Y_B, 4)
 
@@ -98,11 +98,11 @@ def loads_II(q):
     )
 
 
-c1, s1, c2, s2 = sp.symbols("c1 s1 c2 s2", real=True)
+c2, s2 = sp.symbols("c2 s2", real=True)
 TRIG = {sp.cos(th1): c1, sp.sin(th1): s1, sp.cos(th2): c2, sp.sin(th2): s2}
 POSITION_RECIPROCALS = {}
 #: The rate equations' determinant is L2 cos th2; cos th2 > 0 on the branch.
-DETERMINANT = (None, c2, sp.Symbol("ic2", real=True))
+DETERMINANTS = ((None, c2, sp.Symbol("ic2", real=True)),)
 KIN_OUTPUTS = ("atan2(s2, c2)", "xB", dth2, dxB, ddth2, ddxB)
 KIN_DOC = "th2 (rad),\n    x_B (m), dth2 (rad/s), dx_B (m/s), ddth2 (rad/s^2), ddx_B (m/s^2)"
 
@@ -117,12 +117,6 @@ def position_closed_form():
 def loop_closure(theta1, theta2, x_b):
     """The two loop-closure residuals (x, y) (m)."""
     return sp.Matrix([L1 * sp.cos(theta1) + L2 * sp.cos(theta2) - x_b, L1 * sp.sin(theta1) + L2 * sp.sin(theta2) - e])
-
-
-def rates():
-    """``{dth2, dxB, ddth2, ddxB}`` from the differentiated closure, in c1..s2, dth1,
-    ddth1 and the lengths (the accelerations use dth2 as a symbol)."""
-    return closure_rates(loop_closure, ("theta1", "theta2", "x_B"), POSITIONS, RATES, ACCELERATIONS, TRIG)
 
 
 LINKS = ((m1, d1, alpha1, J1), (m2, d2, alpha2, J2))
