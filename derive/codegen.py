@@ -11,7 +11,8 @@ design variable) and the crank speed.  The constant-speed drive of the brief
 The statements are laid out the way one would write them by hand, and the kernel
 evaluates them in that order, each once per sample (four-bar's names):
 
-1. positions (the linkage's closed form), with the feasibility check;
+1. positions (the linkage's closed form), with a feasibility check before each
+   square root ``S = sqrt(disc)``: one per dyad;
 2. cos/sin of the mass-centre line angles phi_p = th_p + alpha_p (two products and
    a sum each: angle sums are expanded, never computed by trigonometric calls), and
    the determinant of each loop's 2x2 systems (sin(th2 - th3)) with its reciprocal;
@@ -223,7 +224,7 @@ class KernelStatements:
         Evaluated once per design, from :func:`design_inputs`.
     position : list of (Symbol, Expr)
         Per sample, the closed-form positions from :data:`SAMPLE_INPUTS`; the
-        kernel tests ``disc > 0`` before it takes ``S = sqrt(disc)``.
+        kernel tests ``disc > 0`` before each ``S = sqrt(disc)`` (:meth:`roots`).
     sample : list of (Symbol, Expr)
         Per sample, the named quantities and common subexpressions.
     outputs : dict
@@ -244,6 +245,23 @@ class KernelStatements:
             ("sample", self.sample),
             ("outputs", [(sp.Symbol(n), e) for n, e in self.outputs.items()]),
         ]
+
+    def roots(self) -> dict:
+        """{S: disc} by name, for every square root of the positions, in order.
+
+        Raises
+        ------
+        DeriveError
+            For a square root that is not a statement ``S = sqrt(disc)`` of its own
+            (the kernels could not test ``disc > 0`` before it).
+        """
+        roots = {}
+        for sym, e in self.position:
+            if e.is_Pow and e.exp == sp.Rational(1, 2) and e.base.is_Symbol:
+                roots[sym.name] = e.base.name
+            elif any(p.exp == sp.Rational(1, 2) for p in e.atoms(sp.Pow)):
+                raise DeriveError(f"position statement {sym} takes a square root that is not a statement of its own")
+        return roots
 
 
 def check_defined(statements: KernelStatements, design_inputs, sample_inputs=SAMPLE_INPUTS):
@@ -450,6 +468,7 @@ def print_statements(statements: KernelStatements) -> dict:
     return {
         "design": code(statements.design),
         "position": code(statements.position),
+        "roots": statements.roots(),
         "sample": code(statements.sample),
         "outputs": {n: printer.doprint(e) for n, e in statements.outputs.items()},
     }

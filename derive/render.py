@@ -9,8 +9,8 @@ import sympy as sp
 
 from . import kinematics
 from .codegen import kernel_blocks, print_statements
-from .kane import Derivation, cut_forces
-from .linkages import fourbar, slider_crank
+from .kane import SHAKING, Derivation, cut_forces
+from .linkages import LINKAGES
 from .regressor import inertial
 from .regressor_codegen import pruned, regressor_statements
 
@@ -49,11 +49,9 @@ def header(comment: str, digest: str) -> str:
     )
 
 
-#: What the templates say differently per linkage.
-_WORDING = {
-    fourbar: {"design_source": "the paper's eq. (50)", "geometry_doc": "L1..L4"},
-    slider_crank: {"design_source": "docs/slider_crank.md", "geometry_doc": "L1, L2, e"},
-}
+def prefix(linkage) -> str:
+    """The file-name prefix of the linkage's generated files ('' for the four-bar)."""
+    return linkage.NAME + "_" if linkage.NAME else ""
 
 
 def render_kernels(derivation: Derivation, digest: str, linkage) -> str:
@@ -71,7 +69,7 @@ def render_kernels(derivation: Derivation, digest: str, linkage) -> str:
             title=linkage.TITLE,
             kin=kin_lines,
             kin_doc=linkage.KIN_DOC,
-            **_WORDING[linkage],
+            design_source=linkage.DESIGN_SOURCE,
         )
     )
 
@@ -84,7 +82,7 @@ BATCH_WIDTHS = (1, 2, 4, BATCH_BLOCK)
 
 def render_batch(derivation: Derivation, digest: str, linkage) -> str:
     """generated/batch.py: the objective kernel vectorised across blocks of designs
-    (the four-bar's: the slider-crank's objectives stay one design at a time)."""
+    (for a linkage whose ``BATCH`` is set: the four-bar)."""
     blocks = kernel_blocks(derivation, linkage)
     context = design_context(linkage)
     rows = context["design_names"] + [name for name, _ in blocks["design"]]
@@ -99,6 +97,7 @@ def render_batch(derivation: Derivation, digest: str, linkage) -> str:
             widths_tuple=repr(BATCH_WIDTHS),
             blocks=[("objective_block" if w == BATCH_BLOCK else f"objective_block{w}", w) for w in BATCH_WIDTHS],
             rows_tuple=repr(tuple(rows)),
+            kernels=prefix(linkage) + "kernels",
             **context,
             **blocks,
         )
@@ -143,7 +142,8 @@ def render_regressor(derivation: Derivation, digest: str, linkage) -> str:
             n_inertial=len(phi) - len(linkage.FIXED_MASSES),
             fixed=[m.name for m in linkage.FIXED_MASSES],
             geometry=[s.name for s in linkage.GEOMETRY],
-            **_WORDING[linkage],
+            design_source=linkage.DESIGN_SOURCE,
+            geometry_doc=linkage.GEOMETRY_DOC,
             responses=list(responses),
             responses_tuple=repr(tuple(responses)),
             entries=entries,
@@ -163,9 +163,9 @@ def _tidy(expr, linkage):
 
 
 def render_equations(derivation: Derivation, digest: str, linkage) -> str:
-    """generated/equations.md (the linkage's ``DOC["file"]``): the derivation in LaTeX."""
+    """generated/equations.md (with the linkage's prefix): the derivation in LaTeX."""
     doc = linkage.DOC
-    names = {**_SYMBOL_NAMES, **doc["symbol_names"]}
+    names = _symbol_names(linkage)
     latex = lambda e: sp.latex(e, symbol_names=names)  # noqa: E731
     tex, cut = doc["tex"], [s.name for s in cut_forces(linkage)]
     acc = derivation.accelerations
@@ -175,7 +175,7 @@ def render_equations(derivation: Derivation, digest: str, linkage) -> str:
             k: doc[k]
             for k in ("title", "intro", "symbols", "branch", "cut_heading", "multipliers_heading", "reactions_heading")
         },
-        "design_source": _WORDING[linkage]["design_source"],
+        "design_source": linkage.DESIGN_SOURCE,
         "position": [(latex(s), latex(e)) for s, e in linkage.position_closed_form()],
         "rates": [(latex(k), latex(v)) for k, v in kinematics.rates(linkage).items()],
         "accelerations": [
@@ -183,28 +183,29 @@ def render_equations(derivation: Derivation, digest: str, linkage) -> str:
             for key, point in doc["points"]
             for c in "xy"
         ],
-        "multipliers": [(k, latex(v)) for k, v in derivation.multipliers.items()],
+        # "lambda12**" -> index 12, stars "**"
+        "multipliers": [(k[6:].rstrip("*"), "*" * k.count("*"), latex(v)) for k, v in derivation.multipliers.items()],
         "cut": [(tex[n], latex(_tidy(derivation.responses[n], linkage))) for n in cut],
         "open_form": [
             (tex[k], latex(sp.collect(sp.trigsimp(sp.expand(v)), list(cut_forces(linkage)))))
             for k, v in derivation.open_form.items()
             if k not in cut
         ],
-        "shaking": [(tex[k], latex(sp.trigsimp(derivation.responses[k]))) for k in ("F_shx", "F_shy", "M_sh")],
+        "shaking": [(tex[k], latex(sp.trigsimp(derivation.responses[k]))) for k in SHAKING],
     }
     return _env().get_template("equations.md.j2").render(**ctx)
 
 
-_SYMBOL_NAMES = {
-    sp.Symbol(f"{p}{i}", **a): f"{t}_{{{i}}}"
-    for i in (1, 2, 3)
-    for p, t, a in (
-        ("th", r"\theta", {"real": True}),
-        ("dth", r"\dot\theta", {"real": True}),
-        ("ddth", r"\ddot\theta", {"real": True}),
-    )
-}
-_SYMBOL_NAMES.update({s: n for s, n in zip(sp.symbols("J1 J2 J3", positive=True), ("J_{C_1}", "J_{C_2}", "J_{C_3}"))})
+def _symbol_names(linkage) -> dict:
+    """TeX names: theta_p and its rates for every motion coordinate's index p,
+    J_{C_p} for every body's inertia, then the linkage's own (``DOC``)."""
+    names = {
+        sp.Symbol(f"{p}{i}", real=True): f"{t}_{{{i}}}"
+        for i in range(1, len(linkage.POSITIONS) + 1)
+        for p, t in (("th", r"\theta"), ("dth", r"\dot\theta"), ("ddth", r"\ddot\theta"))
+    }
+    names.update({J: f"J_{{C_{k}}}" for k, J in enumerate(linkage.INERTIAS, 1) if isinstance(J, sp.Symbol)})
+    return {**names, **linkage.DOC["symbol_names"]}
 
 
 def render_all() -> dict:
@@ -212,20 +213,16 @@ def render_all() -> dict:
     from .kane import derive
 
     digest = input_hash()
-    d = derive(fourbar)
-    files = {
-        "kernels.py": render_kernels(d, digest, fourbar),
-        "batch.py": render_batch(d, digest, fourbar),
-        "regressor.py": render_regressor(d, digest, fourbar),
-        fourbar.DOC["file"]: render_equations(d, digest, fourbar),
-    }
-    sc = derive(slider_crank)
-    prefix = slider_crank.NAME + "_"
+    files = {}
+    for linkage in LINKAGES.values():
+        d, p = derive(linkage), prefix(linkage)
+        files[p + "kernels.py"] = render_kernels(d, digest, linkage)
+        if linkage.BATCH:
+            files[p + "batch.py"] = render_batch(d, digest, linkage)
+        files[p + "regressor.py"] = render_regressor(d, digest, linkage)
+        files[p + "equations.md"] = render_equations(d, digest, linkage)
     return {
         **files,
-        prefix + "kernels.py": render_kernels(sc, digest, slider_crank),
-        prefix + "regressor.py": render_regressor(sc, digest, slider_crank),
-        slider_crank.DOC["file"]: render_equations(sc, digest, slider_crank),
         "__init__.py": header("#", digest) + "\n" + '"""Code generated by derive/: see kernels.py."""\n',
         "manifest.json": json.dumps({"inputs_sha256": digest, "command": COMMAND, "sympy": sp.__version__}, indent=2)
         + "\n",

@@ -30,17 +30,20 @@ Bodies and loads
 Closure
     ``TRIG`` (cos/sin of the state angles -> symbols; th1's are
     :data:`derive.symbols.c1`, ``s1``, the kernels' inputs),
-    ``position_closed_form()`` (assignments, ``disc`` > 0 when it assembles,
-    ``S = sqrt(disc)``), ``POSITION_RECIPROCALS``, ``loop_closure(*q)``
+    ``position_closed_form()`` (assignments in evaluation order; each square root
+    a statement ``S = sqrt(disc)`` of its own, one per dyad, so that the kernels
+    test ``disc > 0`` before it), ``POSITION_RECIPROCALS``, ``loop_closure(*q)``
     (the residuals of every loop stacked, two per loop, in functions of time),
     ``DETERMINANTS`` (one per loop, the determinant of its 2x2 rate equations:
     (symbol or None, expr, reciprocal symbol)), ``KIN_OUTPUTS``, ``KIN_DOC``.
 Regressor
     ``LINKS``: (m, d, alpha, J) of each rigid link; ``FIXED_MASSES``: masses that
     are not design variables of the balancing (their column is a constant term).
-Document
-    ``DOC``: the equations file's name and wording, the TeX names of the responses,
-    which mass centres it lists, TeX names of the linkage's own state symbols
+Documents
+    ``DESIGN_SOURCE``, ``GEOMETRY_DOC`` (wording of the generated docstrings),
+    ``BATCH`` (also an objective kernel vectorised across designs), ``DOC``: the
+    equations document's wording, the TeX names of the responses, which mass
+    centres it lists, TeX names of the linkage's own state symbols
     (:func:`derive.render.render_equations`, one template for every linkage).
 """
 

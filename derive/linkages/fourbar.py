@@ -52,6 +52,9 @@ from ..symbols import (
 from ..symbols import RESPONSES as RESPONSES
 
 NAME, TITLE = "", "four-bar"
+DESIGN_SOURCE, GEOMETRY_DOC = "the paper's eq. (50)", "L1..L4"
+#: Also an objective kernel vectorised across designs (generated/batch.py).
+BATCH = True
 GEOMETRY = LENGTHS = (L1, L2, L3, L4)
 ALPHAS = (alpha1, alpha2, alpha3)
 
@@ -188,7 +191,6 @@ FIXED_MASSES = ()
 #: The equations document (generated/equations.md): its wording, the TeX names of the
 #: responses and which mass-centre accelerations it lists (key, TeX subscript).
 DOC = {
-    "file": "equations.md",
     "title": "Derived equations",
     "intro": "`docs/derivation.md` for the steps, and for where it differs from the paper's text).",
     "symbols": ("link angles $\\theta_p$ (absolute, from $+x$), their rates\n$\\dot\\theta_p$, $\\ddot\\theta_p$"),

@@ -27,6 +27,9 @@ d1, d2 = sp.symbols("d1 d2", nonnegative=True)
 g = sp.symbols("g", positive=True)
 
 NAME, TITLE = "slider_crank", "offset slider-crank"
+DESIGN_SOURCE, GEOMETRY_DOC = "docs/slider_crank.md", "L1, L2, e"
+#: Its objectives are evaluated one design at a time (no generated batch kernel).
+BATCH = False
 #: docs/slider_crank.md's order.
 DESIGN = (L1, L2, e, alpha1, alpha2, m1, m2, m3, J1, J2, d1, d2)
 RESPONSES = ("X_O1", "Y_O1", "X_A", "Y_A", "X_B", "Y_B", "N", "M1", "F_shx", "F_shy", "M_sh")
@@ -124,7 +127,6 @@ FIXED_MASSES = (m3,)
 
 #: The equations document (generated/slider_crank_equations.md), as the four-bar's DOC.
 DOC = {
-    "file": NAME + "_equations.md",
     "title": "Derived equations of the offset slider-crank",
     "intro": ("`docs/derivation.md` for the steps, and `docs/slider_crank.md` for what changes from\nthe four-bar)."),
     "symbols": (
