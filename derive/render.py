@@ -7,9 +7,10 @@ from pathlib import Path
 import jinja2
 import sympy as sp
 
+from . import kinematics
 from .codegen import kernel_blocks, print_statements
-from .kane import Derivation
-from .linkages import fourbar, slider_crank
+from .kane import SHAKING, Derivation, cut_forces
+from .linkages import LINKAGES
 from .regressor import inertial
 from .regressor_codegen import pruned, regressor_statements
 
@@ -48,14 +49,12 @@ def header(comment: str, digest: str) -> str:
     )
 
 
-#: What the templates say differently per linkage.
-_WORDING = {
-    fourbar: {"design_source": "the paper's eq. (50)", "geometry_doc": "L1..L4"},
-    slider_crank: {"design_source": "docs/slider_crank.md", "geometry_doc": "L1, L2, e"},
-}
+def prefix(linkage) -> str:
+    """The file-name prefix of the linkage's generated files ('' for the four-bar)."""
+    return linkage.NAME + "_" if linkage.NAME else ""
 
 
-def render_kernels(derivation: Derivation, digest: str, linkage=fourbar) -> str:
+def render_kernels(derivation: Derivation, digest: str, linkage) -> str:
     """generated/kernels.py: the response and objective kernels."""
     blocks = kernel_blocks(derivation, linkage)
     kin_lines = [k if isinstance(k, str) else blocks["outputs"][k.name] for k in linkage.KIN_OUTPUTS]
@@ -70,7 +69,7 @@ def render_kernels(derivation: Derivation, digest: str, linkage=fourbar) -> str:
             title=linkage.TITLE,
             kin=kin_lines,
             kin_doc=linkage.KIN_DOC,
-            **_WORDING[linkage],
+            design_source=linkage.DESIGN_SOURCE,
         )
     )
 
@@ -81,9 +80,9 @@ BATCH_BLOCK = 8
 BATCH_WIDTHS = (1, 2, 4, BATCH_BLOCK)
 
 
-def render_batch(derivation: Derivation, digest: str, linkage=fourbar) -> str:
+def render_batch(derivation: Derivation, digest: str, linkage) -> str:
     """generated/batch.py: the objective kernel vectorised across blocks of designs
-    (the four-bar's: the slider-crank's objectives stay one design at a time)."""
+    (for a linkage whose ``BATCH`` is set: the four-bar)."""
     blocks = kernel_blocks(derivation, linkage)
     context = design_context(linkage)
     rows = context["design_names"] + [name for name, _ in blocks["design"]]
@@ -98,13 +97,14 @@ def render_batch(derivation: Derivation, digest: str, linkage=fourbar) -> str:
             widths_tuple=repr(BATCH_WIDTHS),
             blocks=[("objective_block" if w == BATCH_BLOCK else f"objective_block{w}", w) for w in BATCH_WIDTHS],
             rows_tuple=repr(tuple(rows)),
+            kernels=prefix(linkage) + "kernels",
             **context,
             **blocks,
         )
     )
 
 
-def design_context(linkage=fourbar) -> dict:
+def design_context(linkage) -> dict:
     """Names of the design variables and responses, and which variables must be
     positive or non-negative: read from the SymPy symbols' assumptions."""
     design, responses = linkage.DESIGN, linkage.RESPONSES
@@ -125,7 +125,7 @@ def design_context(linkage=fourbar) -> dict:
     }
 
 
-def render_regressor(derivation: Derivation, digest: str, linkage=fourbar) -> str:
+def render_regressor(derivation: Derivation, digest: str, linkage) -> str:
     """generated/regressor.py: Y and dY/dL kernels (plain: the statements Y needs)."""
     statements, entries, derivative_entries = regressor_statements(derivation, linkage)
     plain = pruned(statements, [name for *_, name in entries])
@@ -142,7 +142,8 @@ def render_regressor(derivation: Derivation, digest: str, linkage=fourbar) -> st
             n_inertial=len(phi) - len(linkage.FIXED_MASSES),
             fixed=[m.name for m in linkage.FIXED_MASSES],
             geometry=[s.name for s in linkage.GEOMETRY],
-            **_WORDING[linkage],
+            design_source=linkage.DESIGN_SOURCE,
+            geometry_doc=linkage.GEOMETRY_DOC,
             responses=list(responses),
             responses_tuple=repr(tuple(responses)),
             entries=entries,
@@ -153,7 +154,7 @@ def render_regressor(derivation: Derivation, digest: str, linkage=fourbar) -> st
     )
 
 
-def _tidy(expr, linkage=fourbar):
+def _tidy(expr, linkage):
     """A readable form for the document: rational function with a trig-simplified
     numerator and denominator, grouped by the state rates."""
     num, den = sp.fraction(sp.together(sp.sympify(expr)))
@@ -161,12 +162,12 @@ def _tidy(expr, linkage=fourbar):
     return num / sp.trigsimp(den)
 
 
-def render_equations(derivation: Derivation, digest: str, linkage=fourbar) -> str:
-    """generated/equations.md (the linkage's ``DOC["file"]``): the derivation in LaTeX."""
+def render_equations(derivation: Derivation, digest: str, linkage) -> str:
+    """generated/equations.md (with the linkage's prefix): the derivation in LaTeX."""
     doc = linkage.DOC
-    names = {**_SYMBOL_NAMES, **doc["symbol_names"]}
+    names = _symbol_names(linkage)
     latex = lambda e: sp.latex(e, symbol_names=names)  # noqa: E731
-    tex, cut = doc["tex"], [s.name for s in linkage.CUT]
+    tex, cut = doc["tex"], [s.name for s in cut_forces(linkage)]
     acc = derivation.accelerations
     ctx = {
         "header": header("<!--", digest).replace("\n<!--", " -->\n<!--") + " -->",
@@ -174,36 +175,37 @@ def render_equations(derivation: Derivation, digest: str, linkage=fourbar) -> st
             k: doc[k]
             for k in ("title", "intro", "symbols", "branch", "cut_heading", "multipliers_heading", "reactions_heading")
         },
-        "design_source": _WORDING[linkage]["design_source"],
+        "design_source": linkage.DESIGN_SOURCE,
         "position": [(latex(s), latex(e)) for s, e in linkage.position_closed_form()],
-        "rates": [(latex(k), latex(v)) for k, v in linkage.rates().items()],
+        "rates": [(latex(k), latex(v)) for k, v in kinematics.rates(linkage).items()],
         "accelerations": [
             (f"\\ddot {c}_{{{point}}}", latex(sp.trigsimp(acc[f"{c}{key}"])))
             for key, point in doc["points"]
             for c in "xy"
         ],
-        "multipliers": [(k, latex(v)) for k, v in derivation.multipliers.items()],
+        # "lambda12**" -> index 12, stars "**"
+        "multipliers": [(k[6:].rstrip("*"), "*" * k.count("*"), latex(v)) for k, v in derivation.multipliers.items()],
         "cut": [(tex[n], latex(_tidy(derivation.responses[n], linkage))) for n in cut],
         "open_form": [
-            (tex[k], latex(sp.collect(sp.trigsimp(sp.expand(v)), list(linkage.CUT))))
+            (tex[k], latex(sp.collect(sp.trigsimp(sp.expand(v)), list(cut_forces(linkage)))))
             for k, v in derivation.open_form.items()
             if k not in cut
         ],
-        "shaking": [(tex[k], latex(sp.trigsimp(derivation.responses[k]))) for k in ("F_shx", "F_shy", "M_sh")],
+        "shaking": [(tex[k], latex(sp.trigsimp(derivation.responses[k]))) for k in SHAKING],
     }
     return _env().get_template("equations.md.j2").render(**ctx)
 
 
-_SYMBOL_NAMES = {
-    sp.Symbol(f"{p}{i}", **a): f"{t}_{{{i}}}"
-    for i in (1, 2, 3)
-    for p, t, a in (
-        ("th", r"\theta", {"real": True}),
-        ("dth", r"\dot\theta", {"real": True}),
-        ("ddth", r"\ddot\theta", {"real": True}),
-    )
-}
-_SYMBOL_NAMES.update({s: n for s, n in zip(sp.symbols("J1 J2 J3", positive=True), ("J_{C_1}", "J_{C_2}", "J_{C_3}"))})
+def _symbol_names(linkage) -> dict:
+    """TeX names: theta_p and its rates for every motion coordinate's index p,
+    J_{C_p} for every body's inertia, then the linkage's own (``DOC``)."""
+    names = {
+        sp.Symbol(f"{p}{i}", real=True): f"{t}_{{{i}}}"
+        for i in range(1, len(linkage.POSITIONS) + 1)
+        for p, t in (("th", r"\theta"), ("dth", r"\dot\theta"), ("ddth", r"\ddot\theta"))
+    }
+    names.update({J: f"J_{{C_{k}}}" for k, J in enumerate(linkage.INERTIAS, 1) if isinstance(J, sp.Symbol)})
+    return {**names, **linkage.DOC["symbol_names"]}
 
 
 def render_all() -> dict:
@@ -211,20 +213,16 @@ def render_all() -> dict:
     from .kane import derive
 
     digest = input_hash()
-    d = derive()
-    files = {
-        "kernels.py": render_kernels(d, digest),
-        "batch.py": render_batch(d, digest),
-        "regressor.py": render_regressor(d, digest),
-        fourbar.DOC["file"]: render_equations(d, digest),
-    }
-    sc = derive(slider_crank)
-    prefix = slider_crank.NAME + "_"
+    files = {}
+    for linkage in LINKAGES.values():
+        d, p = derive(linkage), prefix(linkage)
+        files[p + "kernels.py"] = render_kernels(d, digest, linkage)
+        if linkage.BATCH:
+            files[p + "batch.py"] = render_batch(d, digest, linkage)
+        files[p + "regressor.py"] = render_regressor(d, digest, linkage)
+        files[p + "equations.md"] = render_equations(d, digest, linkage)
     return {
         **files,
-        prefix + "kernels.py": render_kernels(sc, digest, slider_crank),
-        prefix + "regressor.py": render_regressor(sc, digest, slider_crank),
-        slider_crank.DOC["file"]: render_equations(sc, digest, slider_crank),
         "__init__.py": header("#", digest) + "\n" + '"""Code generated by derive/: see kernels.py."""\n',
         "manifest.json": json.dumps({"inputs_sha256": digest, "command": COMMAND, "sympy": sp.__version__}, indent=2)
         + "\n",
