@@ -6,11 +6,12 @@ from pathlib import Path
 
 import jinja2
 import sympy as sp
+from sympy.core import random as sympy_random
 
 from . import kinematics
 from .codegen import kernel_blocks, print_statements
 from .kane import SHAKING, Derivation, cut_forces
-from .linkages import LINKAGES
+from .linkages import LINKAGES, REGISTRY
 from .regressor import inertial
 from .regressor_codegen import pruned, regressor_statements
 
@@ -19,11 +20,12 @@ COMMAND = "python -m derive"
 
 
 def input_hash() -> str:
-    """sha256 over every file that determines the output: derive/**/*.py and templates."""
+    """sha256 over every file that determines the output: derive/**/*.py, the templates and
+    the library's registry of linkages (which derive/linkages/ reads)."""
     h = hashlib.sha256()
-    files = sorted(HERE.rglob("*.py")) + sorted((HERE / "templates").glob("*.j2"))
+    files = sorted(HERE.rglob("*.py")) + sorted((HERE / "templates").glob("*.j2")) + [REGISTRY]
     for f in files:
-        h.update(f.relative_to(HERE).as_posix().encode())
+        h.update(f.relative_to(HERE.parent).as_posix().encode())
         h.update(b"\0")
         h.update(f.read_bytes())
         h.update(b"\0")
@@ -212,6 +214,10 @@ def render_all() -> dict:
     """Every generated file as text: relative path -> content."""
     from .kane import derive
 
+    # SymPy's factorisation inside trigsimp (Wang's algorithm) draws random evaluation
+    # points from an unseeded generator: the output is the same, but one run took 100 s
+    # and another over 10 min. A fixed seed makes the run time repeatable too.
+    sympy_random.seed(0)
     digest = input_hash()
     files = {}
     for linkage in LINKAGES.values():

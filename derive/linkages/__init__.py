@@ -47,7 +47,16 @@ Documents
     (:func:`derive.render.render_equations`, one template for every linkage).
 """
 
-from . import fourbar, slider_crank
+import importlib
+import importlib.util
+from pathlib import Path
 
-#: Every linkage by its user-facing name.
-LINKAGES = {"four-bar": fourbar, "slider-crank": slider_crank}
+#: The library's registry (src/fourbar/registry.py), the one list of linkages: read by path,
+#: since the package it belongs to imports the kernels this derivation writes.
+REGISTRY = Path(__file__).resolve().parents[2] / "src" / "fourbar" / "registry.py"
+_spec = importlib.util.spec_from_file_location("_fourbar_registry", REGISTRY)
+_registry = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(_registry)
+
+#: Every linkage by its user-facing name: the module of this package the registry names.
+LINKAGES = {name: importlib.import_module(f"{__name__}.{module}") for name, module in _registry.LINKAGES.items()}
