@@ -17,8 +17,8 @@ from hypothesis import strategies as st
 import fourbar
 from fourbar import assembly
 from fourbar.benchmark import ORIGINAL
-from fourbar.evaluate import G
 from fourbar.generated import kernels
+from fourbar.grid import G
 
 length = st.floats(0.02, 1.0)
 lengths = st.tuples(length, length, length, length)

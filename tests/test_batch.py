@@ -18,8 +18,8 @@ import numpy as np
 import pytest
 
 import fourbar
-from fourbar.evaluate import G, time_grid
 from fourbar.generated import batch
+from fourbar.grid import G, time_grid
 from tests.helpers import random_designs
 from tests.reference import newton_euler
 

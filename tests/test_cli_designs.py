@@ -10,7 +10,7 @@ import pytest
 
 import fourbar
 from fourbar import benchmark
-from fourbar.evaluate import grid_for
+from fourbar.grid import grid_for
 from fourbar.mechanism import load_mechanism
 from tests.helpers import one_line_error, run_cli
 

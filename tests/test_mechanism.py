@@ -16,7 +16,7 @@ def test_example_mechanism_is_b1():
     m = load_mechanism(EXAMPLES / "b1.toml")
     assert np.array_equal(m.original, benchmark.ORIGINAL)
     assert np.array_equal(m.bounds, benchmark.BOUNDS["b1"])
-    assert m.rpm == 300.0 and m.grid == {"rpm": 300.0, "samples": 201, "duration": 0.2}
+    assert m.rpm == 300.0 and dict(m.grid) == {"rpm": 300.0, "samples": 201, "duration": 0.2, "g": 9.81}
     assert np.array_equal(read_design_json(EXAMPLES / "b1_design.json"), benchmark.ORIGINAL)
 
 

@@ -8,6 +8,7 @@ import pytest
 
 from fourbar import slider_balancing
 from fourbar import slider_crank as sc
+from fourbar.grid import grid_for
 from tests.helpers import one_line_error, run_cli
 from tests.reference import slider_crank_newton_euler as ne
 
@@ -85,7 +86,7 @@ def test_optimize_balanced_case3_result_and_certificate(capsys, tmp_path):
 def test_no_mass_distribution_beats_the_certificate_at_b2s_geometry():
     """Random crank and rod mass distributions inside B2, evaluated by the oracle,
     never reduce every case-3 objective by more than the certified bound."""
-    grid = {**sc.grid_for(), "g": 9.81}
+    grid = dict(grid_for(sc.RPM))
     F0 = ne.objectives(ne.B2)[CASE3]
     c = slider_balancing.certificate(ne.B2, np.array(CASE3), F0, sc.BOUNDS["b2"], grid)
     lo, hi = sc.BOUNDS["b2"].T

@@ -80,8 +80,8 @@ if "--no-avx512" in sys.argv[1:]:
 import fourbar
 from fourbar.assembly import full_rotation, worst_transmission_angle
 from fourbar.benchmark import BOUNDS
-from fourbar.evaluate import G, time_grid
 from fourbar.generated import kernels
+from fourbar.grid import G, time_grid
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))  # derive/ lives at the repository root

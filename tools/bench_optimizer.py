@@ -134,7 +134,7 @@ def main(argv=None):
     # 1. paper-sized run, in process, each followed by one scalar C evaluation of 20 000 designs
     from bench_evaluator import build_c, population
 
-    from fourbar.evaluate import time_grid
+    from fourbar.grid import time_grid
 
     X_c = population(20000, 20240)
     _, _, c1, s1, omega = time_grid(300.0, 201, 0.2)

@@ -33,8 +33,8 @@ from _machine import cpu_model  # tools/ is on sys.path when a tool runs
 import fourbar
 from fourbar.assembly import full_rotation
 from fourbar.benchmark import BOUNDS
-from fourbar.evaluate import time_grid
 from fourbar.generated import batch, kernels
+from fourbar.grid import time_grid
 
 
 def padded_blocks(X, c1, s1, omega, g, out):

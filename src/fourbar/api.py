@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from . import registry
-from .evaluate import G
+from .grid import G
 
 __all__ = ["objectives", "responses"]
 

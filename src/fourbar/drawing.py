@@ -14,7 +14,8 @@ import numpy as np
 from . import animation
 from .assembly import positions
 from .design import as_vector
-from .evaluate import G, grid_for, responses
+from .evaluate import responses
+from .grid import G, TimeGrid
 from .io import atomic_savefig
 
 __all__ = ["draw_linkage", "linkage_figure", "comparison_figure", "animate_revolution"]
@@ -169,7 +170,7 @@ def comparison_figure(path, designs, theta1=0.0, title=None, parts=None) -> list
 
 def _revolution(x, rpm, frames, g):
     """Positions and shaking force at ``frames`` equal steps of one revolution."""
-    s = responses(x, **grid_for(rpm, samples=frames + 1), g=g)  # last sample = first
+    s = responses(x, **TimeGrid(rpm, frames + 1, g=g))  # one revolution: the last sample is the first
     th = s["theta1"][:-1]
     p = positions(x, th)
     F = np.stack([s["F_shx"][:-1], s["F_shy"][:-1]], axis=-1)

@@ -12,7 +12,6 @@ turns a whole revolution on the branch (the closed form of
 stays within [min_transmission_angle, 180 deg - min_transmission_angle] throughout.
 """
 
-import functools
 import math
 
 import numpy as np
@@ -20,30 +19,8 @@ import numpy as np
 from .assembly import assembly_failure, inf_unless_full_rotation, transmission_angle_range, worst_transmission_angle
 from .design import RESPONSES, InfeasibleDesign, as_designs, as_vector, check_physical
 from .generated import batch, kernels
+from .grid import G, grid_for, time_grid  # noqa: F401  (TODO: report, counterweights, mass_distribution import them from here)
 from .threads import run_objectives
-
-G = 9.81  # m/s^2, along -y
-
-
-@functools.lru_cache(maxsize=16)
-def time_grid(rpm: float, samples: int, duration: float):
-    """(t, theta1, cos theta1, sin theta1, omega): arrays of shape (samples,), omega in rad/s.
-
-    Cached and read-only: cos/sin of the crank angle depend on no design variable.
-    """
-    if not (isinstance(samples, (int, np.integer)) and samples >= 2):
-        raise ValueError(f"samples must be an integer >= 2, got {samples!r}")
-    if not (math.isfinite(rpm) and rpm > 0):
-        raise ValueError(f"rpm must be a positive number, got {rpm!r}")
-    if not (math.isfinite(duration) and duration > 0):
-        raise ValueError(f"duration must be a positive number of seconds, got {duration!r}")
-    omega = rpm * 2.0 * math.pi / 60.0
-    t = np.linspace(0.0, duration, samples)
-    th1 = omega * t
-    arrays = (t, th1, np.cos(th1), np.sin(th1))
-    for a in arrays:
-        a.setflags(write=False)
-    return (*arrays, omega)
 
 
 def _transmission_limit(min_transmission_angle):
@@ -195,11 +172,3 @@ def check_design(x, **grid) -> np.ndarray:
     """
     responses(x, **grid)
     return as_vector(x)
-
-
-def grid_for(rpm: float, samples: int = 201) -> dict:
-    """Keyword arguments of the paper's grid for any speed: one revolution, 200 steps.
-
-    At 300 rpm this is exactly the paper's t = 0, 0.001, ..., 0.2 s.
-    """
-    return {"rpm": float(rpm), "samples": samples, "duration": 60.0 / float(rpm)}

@@ -32,7 +32,7 @@ import numpy as np
 
 from . import benchmark, registry
 from .design import InfeasibleDesign, closest_hint
-from .evaluate import grid_for
+from .grid import TimeGrid, grid_for
 from .io import UsageError, check_rpm, read_toml, warn_implausible
 from .model import LinkageModel
 
@@ -84,8 +84,8 @@ class Mechanism:
         return registry.get(self.linkage)
 
     @property
-    def grid(self) -> dict:
-        """The time grid (keywords of :func:`fourbar.objectives`), without the rule."""
+    def grid(self) -> TimeGrid:
+        """One revolution at :attr:`rpm` (``**grid``: keywords of :func:`fourbar.objectives`), without the rule."""
         return grid_for(self.rpm)
 
     @property

@@ -23,6 +23,7 @@ import numpy as np
 
 from . import plots
 from .design import as_designs, as_vector
+from .grid import TimeGrid, grid_for
 from .registry import get
 
 __all__ = ["LinkageModel", "Panel"]
@@ -130,9 +131,9 @@ class LinkageModel(abc.ABC):
 
     # -- evaluation ----------------------------------------------------------------------
 
-    @abc.abstractmethod
-    def grid_for(self, rpm: float, samples: int = 201) -> dict:
-        """Keyword arguments of one revolution in ``samples - 1`` steps at ``rpm``."""
+    def grid_for(self, rpm: float, samples: int = 201) -> TimeGrid:
+        """One revolution in ``samples - 1`` steps at ``rpm`` (:func:`fourbar.grid.grid_for`)."""
+        return grid_for(rpm, samples)
 
     @abc.abstractmethod
     def objectives(self, X: Any, **grid: Any) -> np.ndarray:

@@ -26,8 +26,8 @@ import math
 import numpy as np
 
 from .design import DESIGN_VARIABLES, RESPONSES, UNITS, InfeasibleDesign
-from .evaluate import G, time_grid
 from .generated import regressor as kernels
+from .grid import G, time_grid
 
 #: The regressor's columns, in order: m_p (kg), u_p, v_p (kg m), I_p (kg m^2).
 INERTIAL_PARAMETERS = kernels.INERTIAL_PARAMETERS
@@ -98,7 +98,7 @@ def regressor(
         L1 L2 L3 L4, m.
     rpm, samples, duration : float, int, float
         Crank speed (rev/min, counter-clockwise) and the time grid, as for
-        :func:`fourbar.responses` (:func:`fourbar.evaluate.time_grid`).
+        :func:`fourbar.responses` (:func:`fourbar.grid.time_grid`).
     g : float
         Gravity, m/s^2, along -y.
     derivatives : bool

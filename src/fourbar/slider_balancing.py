@@ -22,7 +22,7 @@ import math
 import numpy as np
 
 from . import slider_crank as sc
-from .evaluate import time_grid
+from .grid import time_grid
 from .mass_distribution import BalancingError, UnassemblableLengths, solve_mass_distribution
 
 __all__ = ["SHIFT", "embed", "embed_bounds", "unembed", "embedded_regressor", "certificate", "search_geometry"]

@@ -16,9 +16,9 @@ import math
 import numpy as np
 
 from .design import InfeasibleDesign
-from .evaluate import G, time_grid
 from .generated import slider_crank_kernels as kernels
 from .generated import slider_crank_regressor as regressor_kernels
+from .grid import G, time_grid
 from .threads import run_objectives
 
 DESIGN_VARIABLES = kernels.DESIGN_VARIABLES
@@ -77,11 +77,6 @@ def b2_bounds(original=ORIGINAL) -> np.ndarray:
 
 
 BOUNDS = {"b2": b2_bounds()}
-
-
-def grid_for(rpm: float = RPM, samples: int = 201) -> dict:
-    """One revolution at ``rpm`` in ``samples - 1`` steps."""
-    return {"rpm": float(rpm), "samples": samples, "duration": 60.0 / float(rpm)}
 
 
 def _designs(X):

@@ -12,6 +12,7 @@ import math
 import numpy as np
 
 from . import animation
+from .grid import G, TimeGrid
 from .io import atomic_savefig
 
 __all__ = ["points", "draw", "figure", "animate_revolution"]
@@ -172,14 +173,13 @@ def animate_revolution(path, designs, *, rpm=None, frames=72, fps=24, dpi=80, g=
         ``drawn`` (per frame {gid: data} as the artists held it, m, the arrow in m).
     """
     from . import slider_crank as sc
-    from .evaluate import G
 
     frames = animation.frame_count(frames)
     rpm = sc.RPM if rpm is None else float(rpm)
     plt = _pyplot()
     vs = [np.asarray(x, dtype=float) for _, x in designs]
-    grid = sc.grid_for(rpm, samples=frames + 1)  # the last sample is the first
-    series = [sc.responses(v, **grid, g=G if g is None else g) for v in vs]
+    grid = TimeGrid(rpm, frames + 1, g=G if g is None else g)  # one revolution: the last sample is the first
+    series = [sc.responses(v, **grid) for v in vs]
     th = series[0]["theta1"][:-1]
     F = [np.stack([s["F_shx"][:-1], s["F_shy"][:-1]], axis=-1) for s in series]
     reach = float(vs[0][0] + vs[0][1])

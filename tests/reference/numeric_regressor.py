@@ -45,8 +45,8 @@ def _series(x, responses, grid):
 def _kernel_responses():
     """fourbar's generated kernel called directly (8x faster than fourbar.responses)."""
     import fourbar
-    from fourbar.evaluate import time_grid
     from fourbar.generated import kernels
+    from fourbar.grid import time_grid
 
     def responses(x, *, rpm, samples, duration, g):
         _, _, c1, s1, omega = time_grid(float(rpm), samples, float(duration))

@@ -55,9 +55,6 @@ class FourBar(LinkageModel):
     def plausibility_warnings(self, x: np.ndarray) -> list[str]:
         return plausibility_warnings(x)
 
-    def grid_for(self, rpm: float, samples: int = 201) -> dict:
-        return evaluate.grid_for(rpm, samples)
-
     def objectives(self, X: Any, **grid: Any) -> np.ndarray:
         return evaluate.objectives(X, **grid)
 

@@ -60,9 +60,6 @@ class SliderCrank(LinkageModel):
     def box(self, x: np.ndarray) -> np.ndarray:
         return sc.b2_bounds(np.asarray(x, dtype=np.float64))
 
-    def grid_for(self, rpm: float, samples: int = 201) -> dict:
-        return sc.grid_for(rpm, samples)
-
     def objectives(self, X: Any, **grid: Any) -> np.ndarray:
         return sc.objectives(X, **grid)
 
