@@ -28,13 +28,88 @@ from __future__ import annotations
 import io
 import json
 from pathlib import Path
+from typing import Any, TypedDict, cast
 
 import numpy as np
 
 from . import registry
 from .io import atomic_write_bytes, atomic_write_json
 
-__all__ = ["load_result", "write_result", "arrays_path"]
+__all__ = ["RunResult", "load_result", "write_result", "arrays_path"]
+
+
+class ArchiveInfo(TypedDict):
+    """The archive of a run: its size, its cap, how many designs were offered to it,
+    whether it was pruned to the cap, how many it discarded."""
+
+    size: int
+    cap: int | None
+    offered: int
+    pruned: bool
+    discarded: int
+
+
+class RunResult(TypedDict, total=False):
+    """A run's result, as :func:`fourbar.run.run_optimization` returns it and
+    :func:`load_result` reads it (``result.json``; docs/formats.md says every field).
+
+    Designs and per-response values are mappings by name (the linkage's design variables,
+    SI units; its responses, N or N m); ``linkage`` is absent for the default linkage.
+    A counterweights run (:mod:`fourbar.counterweights`) has ``weights`` and
+    ``counterweights`` and no bounds, termination, archive or history.
+    """
+
+    # what was asked
+    fourbar_version: str
+    linkage: str
+    case: int
+    objective_names: list[str]
+    algorithm: str
+    balanced: bool
+    rule: str
+    seed: int
+    mechanism: str
+    bounds: str
+    bounds_box: dict[str, list[float]]
+    rpm: float
+    min_transmission_angle: float | None
+    termination: dict[str, int | None]
+    start_design: dict[str, float] | None
+    weights: list[float]
+    # what it found
+    design: dict[str, float]
+    original_design: dict[str, float]
+    objectives: dict[str, float]
+    original_objectives: dict[str, float]
+    reduction_percent: dict[str, float | None]
+    kinematics: dict[str, Any]
+    original_kinematics: dict[str, Any]
+    measures: dict[str, dict[str, Any]] | None
+    original_measures: dict[str, dict[str, Any]]
+    measures_info: str
+    evaluations: int
+    iterations: int
+    interrupted: bool
+    feasible: bool
+    # its archive and convergence
+    hypervolume: float
+    hypervolume_info: dict[str, Any]
+    balanced_reduction_percent: float
+    balanced_member: dict[str, Any] | None
+    archive_info: ArchiveInfo
+    convergence: dict[str, list[Any]]
+    archive: list[dict[str, Any]]
+    history: list[dict[str, Any]]
+    arrays: str
+    # its certificate and whether counterweights could build it
+    certificate: dict[str, Any] | None
+    buildability: dict[str, Any] | None
+    counterweights: dict[str, Any]
+    # times, s
+    wall_time_s: float
+    archive_time_s: float
+    run_time_s: float
+
 
 ARRAY_FIELDS = ("archive", "history")
 #: The per-generation lists of ``result["convergence"]`` kept in the ``.npz``.
@@ -138,7 +213,7 @@ def _fields(z, names, bounds_box=None) -> dict:
     return {"archive": archive, "history": history}
 
 
-def load_result(path, arrays: bool = True) -> dict:
+def load_result(path, arrays: bool = True) -> RunResult:
     """A run's result dict from ``result.json``, its folder or a study's ``seedNNN.json``.
 
     With ``arrays`` (default) the archive and history are read back from the
@@ -156,7 +231,7 @@ def load_result(path, arrays: bool = True) -> dict:
         raise ValueError(f"{p}: not a result")
     name = result.get("arrays")
     if name is None:
-        return result  # the old layout: everything in the JSON
+        return cast(RunResult, result)  # the old layout: everything in the JSON
     npz = p.parent / name
     if not npz.is_file():
         raise FileNotFoundError(f"{npz}: the arrays of {p} are missing")
@@ -168,7 +243,7 @@ def load_result(path, arrays: bool = True) -> dict:
                 **(result.get("convergence") or {}),
             }
         if not arrays:
-            return result
+            return cast(RunResult, result)
         result.update(_fields(z, result["objective_names"], result.get("bounds_box")))
     del result["arrays"]
-    return result
+    return cast(RunResult, result)

@@ -20,7 +20,9 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any, cast
 
 import numpy as np
 
@@ -32,7 +34,7 @@ from .measures import F_J_MEANING, response_measures, series_header
 from .mechanism import Mechanism
 from .progress import ProgressBar
 from .quality import APPROX_SAMPLES, REFERENCE, IncrementalHypervolume, balanced_ratio, hypervolume, hypervolume_method
-from .results import write_result
+from .results import RunResult, write_result
 
 __all__ = [
     "DEFAULT_ITERATIONS",
@@ -177,8 +179,8 @@ def run_optimization(
     balanced=False,
     archive_cap=DEFAULT_CAP,
     start=None,
-) -> dict:
-    """Run one optimisation and (with ``out``) write its files; return the result dict.
+) -> RunResult:
+    """Run one optimisation and (with ``out``) write its files; return the result (:class:`fourbar.results.RunResult`).
 
     ``start`` (16,): a design placed in the initial population instead of the original
     (inside the bounds; the reductions stay against the original).
@@ -272,7 +274,7 @@ def run_optimization(
         result["run_time_s"] = time.perf_counter() - started
     if res.interrupted:
         raise KeyboardInterrupt  # after the files: the CLI reports and exits 130
-    return result
+    return cast(RunResult, result)
 
 
 def _start_design(problem, x) -> np.ndarray:
@@ -335,7 +337,7 @@ def bounds_box(mech: Mechanism) -> dict:
     return {n: [float(lo), float(hi)] for n, (lo, hi) in zip(mech.model.design_variables, mech.bounds)}
 
 
-def same_run(result, want: dict, archive_cap: int | None = None) -> bool:
+def same_run(result: Mapping[str, Any], want: dict, archive_cap: int | None = None) -> bool:
     """Is ``result`` a finished run with the :data:`IDENTITY` fields of ``want``?
 
     ``want`` holds those fields (more are ignored); with ``archive_cap`` the
@@ -380,7 +382,7 @@ def run_identity(
     }
 
 
-def existing_run(out, want: dict, archive_cap: int, force: bool = False) -> dict | None:
+def existing_run(out, want: dict, archive_cap: int, force: bool = False) -> RunResult | None:
     """The overwrite policy of a run's folder ``out``; returns the finished result to reuse, or None.
 
     * no result.json there: None (run);

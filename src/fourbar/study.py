@@ -22,7 +22,7 @@ import json
 import pickle
 import sys
 import uuid
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -32,7 +32,7 @@ from .cases import case_names
 from .io import UsageError, atomic_write_json
 from .mechanism import Mechanism, builtin
 from .progress import ProgressBar
-from .results import load_result, write_result
+from .results import RunResult, load_result, write_result
 from .run import bounds_box, linkage_field, run_optimization, same_run, termination
 
 #: The paper's CS budget: 25 nests + 500 generations x 50.
@@ -45,7 +45,7 @@ def run_path(out: Path, case: int, algorithm: str, seed: int) -> Path:
     return Path(out) / "runs" / f"case{case}" / algorithm / f"seed{seed:03d}.json"
 
 
-def run_task(spec: dict) -> dict:
+def run_task(spec: dict) -> RunResult:
     """One run on a worker: ``spec`` holds the mechanism and the run's settings.
 
     ``spec["algorithm_class"]``, if given, is the algorithm's class pickled by
@@ -92,7 +92,7 @@ def study_settings(mech: Mechanism, evaluations: int, balanced: bool, archive_ca
     }
 
 
-def matches(result: dict, case: int, algorithm: str, seed: int, settings: dict) -> bool:
+def matches(result: Mapping[str, Any], case: int, algorithm: str, seed: int, settings: dict) -> bool:
     """Is ``result`` the finished run (case, algorithm, seed) of a study with ``settings``?"""
     want = {
         "linkage": registry.DEFAULT,
@@ -105,7 +105,7 @@ def matches(result: dict, case: int, algorithm: str, seed: int, settings: dict) 
     return same_run(result, want, settings["archive_cap"])
 
 
-def load_run(out: Path, case: int, algorithm: str, seed: int, settings: dict) -> dict | None:
+def load_run(out: Path, case: int, algorithm: str, seed: int, settings: dict) -> RunResult | None:
     """A finished run of this study from disk, or None (missing, unreadable or other settings)."""
     try:
         r = load_result(run_path(out, case, algorithm, seed), arrays=False)
@@ -169,7 +169,7 @@ def run_study(
     quiet: bool = True,
     report: bool = True,
     log: TextIO | None = None,
-) -> dict[tuple[int, str, int], dict]:
+) -> dict[tuple[int, str, int], RunResult]:
     """Run (or finish) a study and write its report; return {(case, alg, seed): result}.
 
     ``seeds`` is a number n (seeds 1..n) or a sequence of seeds. Runs already in

@@ -10,11 +10,12 @@ from .. import registry
 from ..counterweights import cli_counterweights
 from ..io import UsageError, read_design_source
 from ..optim import label
+from ..results import RunResult
 from ..run import RUN_FILES, default_iterations, existing_run, run_identity, run_optimization, termination
 from .common import _linkage, _mechanism_from_args, _output_folder, _rule_line
 
 
-def _print_run_summary(r, out):
+def _print_run_summary(r: RunResult, out: Path) -> None:
     kind = registry.get(r.get("linkage"))
 
     mode = ", balanced (min max F_j/F_j0)" if r["balanced"] else ""
@@ -36,8 +37,8 @@ def _print_run_summary(r, out):
     peak = {n: m["peak"] for n, m in (r["measures"] or {}).items()}
     for n in kind.responses:
         mark = "*" if n in r["objective_names"] else " "
-        red = r["reduction_percent"][n]
-        red = f"{'n/a':>12s}" if red is None else f"{red:12.3f}"
+        value = r["reduction_percent"][n]
+        red = f"{'n/a':>12s}" if value is None else f"{value:12.3f}"
         print(
             f"{n:8s} {r['original_objectives'][n]:12.6g} {r['objectives'][n]:12.6g} {red}{mark}"
             f"{peak0[n]:12.6g} {peak.get(n, math.inf):12.6g} {kind.units[n]}"
@@ -49,7 +50,8 @@ def _print_run_summary(r, out):
         print(_rule_line(rule, r["original_kinematics"], "the original"))
         print(_rule_line(rule, r["kinematics"], "the optimised design"))
     a = r["archive_info"]
-    worst = min(r["reduction_percent"][n] for n in r["objective_names"])
+    # a case's objectives have F_j(original) > 0 (the case problem refuses a zero), so no None here
+    worst = min(float(r["reduction_percent"][n] or 0.0) for n in r["objective_names"])
     print(f"(* minimised in case {r['case']}) smallest reduction of the design: {worst:.3f} %")
     print(
         f"archive: {a['size']} non-dominated designs{' (pruned to the cap)' if a['pruned'] else ''}, "
