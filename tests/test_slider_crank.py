@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import fourbar
-from fourbar import slider_crank as sc
+from fourbar.linkages.slider_crank import evaluate as sc
 from tests.helpers import amplitude_error
 from tests.reference import slider_crank_newton_euler as ne
 

@@ -6,9 +6,9 @@ import json
 import numpy as np
 import pytest
 
-from fourbar import slider_balancing
-from fourbar import slider_crank as sc
 from fourbar.grid import grid_for
+from fourbar.linkages.slider_crank import balancing as slider_balancing
+from fourbar.linkages.slider_crank import evaluate as sc
 from tests.helpers import one_line_error, run_cli
 from tests.reference import slider_crank_newton_euler as ne
 
@@ -206,7 +206,7 @@ def test_reproduce_table_for_the_slider_crank(capsys, tmp_path):
 
 
 def test_draw_places_joints_and_mass_centres_by_the_oracle(capsys, tmp_path):
-    from fourbar import slider_drawing
+    from fourbar.linkages.slider_crank import drawing as slider_drawing
 
     for x in (ne.B2, np.array([0.047, 0.21, 0.004, 1.0, -2.0, 0.1, 0.4, 0.5, 2e-5, 1e-3, 0.03, 0.15])):
         for th in (0.0, 1.0, 4.0):

@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from fourbar import plots, registry, slider_drawing
+from fourbar import plots, registry
 from fourbar.animation import _data
+from fourbar.linkages.slider_crank import drawing as slider_drawing
 from tests.helpers import one_line_error, run_cli
 from tests.reference import slider_crank_newton_euler as ne
 

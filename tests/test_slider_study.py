@@ -121,9 +121,9 @@ def test_a_tiny_slider_crank_study_and_its_report(tmp_path, capsys):
 
 
 def test_a_slider_crank_mechanism_file_selects_the_study_linkage(tmp_path, capsys):
-    from fourbar import slider_crank as sc
     from fourbar.cli import build_parser
     from fourbar.cli.common import _mechanism_from_args
+    from fourbar.linkages.slider_crank import evaluate as sc
 
     f = tmp_path / "engine.toml"
     design = "\n".join(f"{n} = {float(v)!r}" for n, v in zip(sc.DESIGN_VARIABLES, ne.B2))

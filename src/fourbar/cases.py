@@ -257,7 +257,7 @@ def problem(
     linkage : str, optional
         ``"slider-crank"``: without ``mechanism``, B2 with the bounds "b2" (or
         ``bounds``); its designs have the 12 variables of
-        :data:`fourbar.slider_crank.DESIGN_VARIABLES`. A mechanism file says its own.
+        :data:`fourbar.linkages.slider_crank.evaluate.DESIGN_VARIABLES`. A mechanism file says its own.
 
     Returns
     -------

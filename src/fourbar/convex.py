@@ -21,7 +21,7 @@ It needs the balanced problem of a case (:class:`fourbar.cases.CaseProblem` with
 ``balanced=True``): it optimises the largest F_j / F_j(original). On another linkage
 the search sees the case's designs as its LinkageModel embeds them in the four-bar's 16
 slots (``search_bounds``, ``to_search``, ``from_search``, ``search_regressor``: the
-slider-crank's L1, L2, e, :mod:`fourbar.slider_balancing`); for the four-bar they are
+slider-crank's L1, L2, e, :mod:`fourbar.linkages.slider_crank.balancing`); for the four-bar they are
 its own.
 """
 

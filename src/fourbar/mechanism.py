@@ -13,7 +13,7 @@ Read from the built-in benchmark or from a user's TOML file::
     min_transmission_angle = 40   # deg: mu stays within [40, 140] deg (the optimisers' rule)
 
 A slider-crank (docs/slider_crank.md) says so in a ``[linkage]`` table; its
-``[design]`` holds the 12 names of :data:`fourbar.slider_crank.DESIGN_VARIABLES`,
+``[design]`` holds the 12 names of :data:`fourbar.linkages.slider_crank.evaluate.DESIGN_VARIABLES`,
 unlisted bounds follow the "b2" rules, the default speed is 1500 rpm, and it has no
 ``[constraints]`` or ``[counterweights]``::
 

@@ -35,7 +35,7 @@ def responses_figure(path, runs, title=None, *, panels) -> dict:
         Output image (PNG).
     runs : list of (label, series)
         ``series`` as returned by :func:`fourbar.responses` (or the slider-crank's
-        :func:`fourbar.slider_crank.responses`); the first run is drawn dashed when
+        :func:`fourbar.linkages.slider_crank.evaluate.responses`); the first run is drawn dashed when
         several are given (the original design), the others solid.
     panels : sequence of (heading, responses, unit)
         A linkage's :attr:`~fourbar.model.LinkageModel.panels` (at most 4).

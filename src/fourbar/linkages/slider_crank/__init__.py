@@ -10,9 +10,9 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from ... import slider_assembly, slider_drawing
-from ... import slider_crank as sc
 from ...model import LinkageModel, Panel
+from . import assembly, drawing
+from . import evaluate as sc
 
 __all__ = ["SliderCrank", "MODEL"]
 
@@ -67,45 +67,45 @@ class SliderCrank(LinkageModel):
         return sc.responses(x, **grid)
 
     def kinematic_facts(self, x: np.ndarray) -> dict:
-        return slider_assembly.kinematic_facts(x)
+        return assembly.kinematic_facts(x)
 
     def facts_line(self, facts: dict) -> str:
-        return slider_assembly.facts_line(facts)
+        return assembly.facts_line(facts)
 
     def certificate(
         self, x: np.ndarray, indices: np.ndarray, scale: np.ndarray, bounds: np.ndarray, grid: dict
     ) -> dict:
-        from ... import slider_balancing  # cvxpy: loaded when a certificate is asked for
+        from . import balancing  # cvxpy: loaded when a certificate is asked for
 
-        return slider_balancing.certificate(x, indices, scale, bounds, grid)
+        return balancing.certificate(x, indices, scale, bounds, grid)
 
     # the certified length search sees a slider-crank design embedded in the four-bar's 16 slots
     def search_bounds(self, bounds: np.ndarray) -> np.ndarray:
-        from ... import slider_balancing
+        from . import balancing
 
-        return slider_balancing.embed_bounds(bounds)
+        return balancing.embed_bounds(bounds)
 
     def to_search(self, x: np.ndarray) -> np.ndarray:
-        from ... import slider_balancing
+        from . import balancing
 
-        return slider_balancing.embed(x)
+        return balancing.embed(x)
 
     def from_search(self, x: np.ndarray) -> np.ndarray:
-        from ... import slider_balancing
+        from . import balancing
 
-        return slider_balancing.unembed(x)
+        return balancing.unembed(x)
 
     @staticmethod
     def search_regressor(*args: Any, **kwargs: Any) -> Any:
-        from ... import slider_balancing
+        from . import balancing
 
-        return slider_balancing.embedded_regressor(*args, **kwargs)
+        return balancing.embedded_regressor(*args, **kwargs)
 
     def comparison_figure(self, path: Any, designs: list, theta1: float, title: str | None = None) -> Any:
-        return slider_drawing.figure(path, designs, theta1, title=title)
+        return drawing.figure(path, designs, theta1, title=title)
 
     def animate(self, path: Any, designs: list, **options: Any) -> list[str]:
-        slider_drawing.animate_revolution(path, designs, **options)  # side by side
+        drawing.animate_revolution(path, designs, **options)  # side by side
         return [label for label, _ in designs]
 
 

@@ -4,7 +4,7 @@ The inner problem of :mod:`fourbar.mass_distribution` holds three links of
 parameters ``(m_p, u_p, v_p, I_p)``.  The slider-crank's crank and rod are links 1
 and 2; its slider is a link 3 whose mass is fixed (bounds [m3, m3]) and whose mass
 centre is at its pin (d3 in [0, 0]), so u3 = v3 = 0 and its column in the regressor,
-times m3, is the constant term of :func:`fourbar.slider_crank.regressor`.  I3 enters
+times m3, is the constant term of :func:`fourbar.linkages.slider_crank.evaluate.regressor`.  I3 enters
 no response (its columns are zero); it is pinned at 1 kg m^2.
 
 A slider-crank design (12,) is *embedded* in the 16 slots of the four-bar's design
@@ -21,9 +21,9 @@ import math
 
 import numpy as np
 
-from . import slider_crank as sc
-from .grid import time_grid
-from .mass_distribution import BalancingError, UnassemblableLengths, solve_mass_distribution
+from ...grid import time_grid
+from ...mass_distribution import BalancingError, UnassemblableLengths, solve_mass_distribution
+from . import evaluate as sc
 
 __all__ = ["SHIFT", "embed", "embed_bounds", "unembed", "embedded_regressor", "certificate", "search_geometry"]
 
@@ -61,8 +61,8 @@ def embed_bounds(bounds) -> np.ndarray:
 def embedded_regressor(lengths, *, rpm, samples, duration, g, derivatives=False):
     """Y (11, samples, 12) (and dY (4, 11, samples, 12)) of the embedded slider-crank:
     columns 0-7 the crank's and rod's, 8 the slider's mass, 9-11 zero."""
-    from .design import InfeasibleDesign
-    from .generated import slider_crank_regressor as kernels
+    from ...design import InfeasibleDesign
+    from ...generated import slider_crank_regressor as kernels
 
     L = np.asarray(lengths, dtype=np.float64)
     geometry = np.array([L[0], L[1], L[2] - SHIFT])
@@ -91,7 +91,7 @@ def certificate(design, case_indices, scale, bounds, grid, time_limit=10.0) -> d
     its bounds (12, 2): ``bound_percent`` B (no crank and rod mass distribution in the
     bounds at this geometry reduces every objective by more), ``design_percent`` D,
     ``gap_points`` B - D."""
-    from .certificate import BOUND_TOLERANCE_POINTS
+    from ...certificate import BOUND_TOLERANCE_POINTS
 
     x = np.asarray(design, dtype=np.float64)
     idx, s = np.asarray(case_indices), np.asarray(scale, dtype=np.float64)
@@ -125,7 +125,7 @@ def search_geometry(
     globally optimal crank and rod mass distribution at each geometry
     (:func:`fourbar.length_search.search_lengths`).  Returns (best design (12,), its
     balanced value, the search result)."""
-    from .length_search import search_lengths
+    from ...length_search import search_lengths
 
     try:
         found = search_lengths(

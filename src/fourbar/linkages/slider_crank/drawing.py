@@ -11,9 +11,10 @@ import math
 
 import numpy as np
 
-from . import animation
-from .grid import G, TimeGrid
-from .io import atomic_savefig
+from ... import animation
+from ...grid import G, TimeGrid
+from ...io import atomic_savefig
+from . import evaluate as sc
 
 __all__ = ["points", "draw", "figure", "animate_revolution"]
 
@@ -172,7 +173,6 @@ def animate_revolution(path, designs, *, rpm=None, frames=72, fps=24, dpi=80, g=
         ``label``, ``O1 A B C1 C2`` (frames, 2) m, ``F_sh`` (frames, 2) N and
         ``drawn`` (per frame {gid: data} as the artists held it, m, the arrow in m).
     """
-    from . import slider_crank as sc
 
     frames = animation.frame_count(frames)
     rpm = sc.RPM if rpm is None else float(rpm)

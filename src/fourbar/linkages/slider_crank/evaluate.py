@@ -15,11 +15,11 @@ import math
 
 import numpy as np
 
-from .design import InfeasibleDesign
-from .generated import slider_crank_kernels as kernels
-from .generated import slider_crank_regressor as regressor_kernels
-from .grid import G, time_grid
-from .threads import run_objectives
+from ...design import InfeasibleDesign
+from ...generated import slider_crank_kernels as kernels
+from ...generated import slider_crank_regressor as regressor_kernels
+from ...grid import G, time_grid
+from ...threads import run_objectives
 
 DESIGN_VARIABLES = kernels.DESIGN_VARIABLES
 RESPONSES = kernels.RESPONSES
