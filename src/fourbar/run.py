@@ -26,21 +26,26 @@ from typing import Any, cast
 
 import numpy as np
 
-from . import __version__, registry
+from . import (
+    __version__,
+    convex,  # noqa: F401  (registers "convex")
+    registry,
+)
 from .archive import DEFAULT_CAP, ParetoArchive
 from .cases import case_names, case_problem
-from .io import UsageError, atomic_write_json, atomic_write_text, mechanism_toml, write_series_csv
-from .measures import F_J_MEANING, response_measures, series_header
+from .io import UsageError
+from .measures import F_J_MEANING, response_measures
 from .mechanism import Mechanism
+from .optim import ALGORITHMS, Termination, label, minimize
 from .progress import ProgressBar
 from .quality import APPROX_SAMPLES, REFERENCE, IncrementalHypervolume, balanced_ratio, hypervolume, hypervolume_method
-from .results import RunResult, write_result
+from .results import RunResult, load_result
+from .run_files import RUN_FILES, write_run
 
 __all__ = [
     "DEFAULT_ITERATIONS",
     "HV_CHECKPOINTS",
     "HV_CHECKPOINT_SAMPLES",
-    "RUN_FILES",
     "termination",
     "run_optimization",
     "run_settings",
@@ -50,7 +55,6 @@ __all__ = [
     "reduction_percent",
     "linkage_field",
     "bounds_box",
-    "write_run",
 ]
 
 DEFAULT_ITERATIONS = 500  # the paper's iter_max
@@ -82,23 +86,7 @@ IDENTITY = (
 IDENTITY_DEFAULTS = {"balanced": False, "linkage": registry.DEFAULT}
 
 
-#: The files :func:`write_run` writes into a run's folder.
-RUN_FILES = (
-    "result.json",
-    "result.npz",
-    "design.json",
-    "mechanism.toml",
-    "responses.csv",
-    "responses.png",
-    "convergence.png",
-    "mechanism.png",
-)
-
-
 def _algorithm(name: str):
-    from . import convex  # noqa: F401  (registers "convex")
-    from .optim import ALGORITHMS
-
     try:
         return ALGORITHMS[name]()
     except KeyError:
@@ -113,8 +101,6 @@ def default_iterations(algorithm: str) -> int:
 def termination(algorithm: str, iterations=None, evaluations=None):
     """The run's :class:`fourbar.optim.Termination`, checked against the algorithm's
     initial population before anything runs (a user error, one line, otherwise)."""
-    from .optim import Termination, label
-
     alg = _algorithm(algorithm)
     try:
         term = Termination(iterations=iterations, evaluations=evaluations)
@@ -191,8 +177,7 @@ def run_optimization(
     largest ratio F_j / F_j(original) found, and for NSGA-II the archive's balanced
     member (both at most 1, i.e. no objective worse than the original's).
     """
-    from .mass_distribution import BalancingError
-    from .optim import label, minimize
+    from .mass_distribution import BalancingError  # cvxpy: loaded when a run needs it
 
     started = time.perf_counter()
     kind = mech.model
@@ -393,9 +378,6 @@ def existing_run(out, want: dict, archive_cap: int, force: bool = False) -> RunR
     * another run: :class:`UsageError` naming it, unless ``force`` (then its files,
       :data:`RUN_FILES`, are removed and None is returned).
     """
-    from .optim import label
-    from .results import load_result
-
     path = Path(out) / "result.json"
     if not path.is_file():
         return None
@@ -497,71 +479,3 @@ def _archive_fields(archive, problem, known: tuple[int, float] | None = None) ->
         "balanced_member": balanced_member,
         "archive_info": archive.info(),
     }
-
-
-def _write_design_files(out: Path, result: dict, mech: Mechanism, x: np.ndarray) -> None:
-    """design.json (the optimised design) and mechanism.toml (it, with the run's bounds,
-    rpm and rule: ``fourbar optimize --mechanism`` goes on from there)."""
-    from .optim import label
-
-    kind = mech.model
-    atomic_write_json(out / "design.json", kind.as_dict(x))
-    comment = (
-        f"The optimised design of fourbar optimize (case {result['case']}, {label(result['algorithm'])}"
-        f"{', balanced' if result.get('balanced') else ''}, seed {result['seed']}) on {mech.name},\n"
-        f"with the run's bounds ({mech.bounds_name}) and motion."
-    )
-    atomic_write_text(
-        out / "mechanism.toml",
-        mechanism_toml(x, mech.bounds, mech.rpm, mech.rule, comment, kind.name),
-    )
-
-
-def write_run(out: Path, result: dict, mech: Mechanism, figures=True, started=None):
-    """result.json (its archive and history in result.npz beside it, :mod:`fourbar.results`),
-    design.json and mechanism.toml (the optimised design; with the run's bounds, motion
-    and rule), responses.csv (optimised and original) and figures, atomically.
-
-    ``started`` (``time.perf_counter()`` at the run's start): ``result["run_time_s"]``
-    becomes the whole run's time, files included, up to the result.json written last.
-    """
-    from .optim import label
-
-    out.mkdir(parents=True, exist_ok=True)
-    kind = mech.model
-    x = np.array([result["design"][n] for n in kind.design_variables])
-    s_opt = kind.response_series(x, **mech.grid)
-    s_orig = kind.response_series(mech.original, **mech.grid)
-    cols = ["t", "theta1", *kind.kinematics, *kind.responses]
-    series = {c: s_opt[c] for c in cols}
-    series.update({f"original_{c}": s_orig[c] for c in cols[2:]})
-    cols += [f"original_{c}" for c in cols[2:]]
-    write_series_csv(out / "responses.csv", series, cols, header=[series_header(c, kind.series_units) for c in cols])
-    _write_design_files(out, result, mech, x)
-    if figures:
-        from .plots import convergence_figure
-
-        title = (
-            f"Case {result['case']}, {label(result['algorithm'])}"
-            f"{' balanced' if result.get('balanced') else ''}, seed {result['seed']}"
-            f" ({mech.name}, {mech.rpm:g} rpm, bounds {result['bounds']})"
-        )
-        kind.responses_figure(out / "responses.png", [("original", s_orig), ("optimised", s_opt)], title=title)
-        kind.comparison_figure(
-            out / "mechanism.png", [("original", mech.original), ("optimised", x)], kind.picture_angle, title=title
-        )
-        names = result["objective_names"]
-        ev = np.array([h["evaluations"] for h in result["history"]])
-        H = np.array([[h[n] for n in names] for h in result["history"]])
-        if len(ev) > 1:  # a curve needs two points (not so with --iterations 0)
-            convergence_figure(
-                out / "convergence.png",
-                ev,
-                H,
-                names,
-                original=[result["original_objectives"][n] for n in names],
-                title=title,
-            )
-    if started is not None:
-        result["run_time_s"] = time.perf_counter() - started
-    write_result(out / "result.json", result)  # last: its presence marks a finished run

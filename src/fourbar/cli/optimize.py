@@ -11,7 +11,8 @@ from ..counterweights import cli_counterweights
 from ..io import UsageError, read_design_source
 from ..optim import label
 from ..results import RunResult
-from ..run import RUN_FILES, default_iterations, existing_run, run_identity, run_optimization, termination
+from ..run import default_iterations, existing_run, run_identity, run_optimization, termination
+from ..run_files import RUN_FILES
 from .common import _linkage, _mechanism_from_args, _output_folder, _rule_line
 
 

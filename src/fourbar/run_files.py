@@ -1,0 +1,97 @@
+"""A run's folder: the files :func:`write_run` writes, atomically, the result last.
+
+``result.json`` (its archive and history in ``result.npz``, :mod:`fourbar.results`),
+``design.json`` and ``mechanism.toml`` (the optimised design, alone and with the run's
+bounds, motion and rule), ``responses.csv`` (optimised and original) and the figures
+(docs/formats.md).
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .io import atomic_write_json, atomic_write_text, mechanism_toml, write_series_csv
+from .measures import series_header
+from .mechanism import Mechanism
+from .optim import label
+from .plots import convergence_figure
+from .results import write_result
+
+__all__ = ["RUN_FILES", "write_run"]
+
+#: The files :func:`write_run` writes into a run's folder.
+RUN_FILES = (
+    "result.json",
+    "result.npz",
+    "design.json",
+    "mechanism.toml",
+    "responses.csv",
+    "responses.png",
+    "convergence.png",
+    "mechanism.png",
+)
+
+
+def _write_design_files(out: Path, result: dict, mech: Mechanism, x: np.ndarray) -> None:
+    """design.json (the optimised design) and mechanism.toml (it, with the run's bounds,
+    rpm and rule: ``fourbar optimize --mechanism`` goes on from there)."""
+    kind = mech.model
+    atomic_write_json(out / "design.json", kind.as_dict(x))
+    comment = (
+        f"The optimised design of fourbar optimize (case {result['case']}, {label(result['algorithm'])}"
+        f"{', balanced' if result.get('balanced') else ''}, seed {result['seed']}) on {mech.name},\n"
+        f"with the run's bounds ({mech.bounds_name}) and motion."
+    )
+    atomic_write_text(
+        out / "mechanism.toml",
+        mechanism_toml(x, mech.bounds, mech.rpm, mech.rule, comment, kind.name),
+    )
+
+
+def write_run(out: Path, result: dict, mech: Mechanism, figures=True, started=None):
+    """result.json (its archive and history in result.npz beside it, :mod:`fourbar.results`),
+    design.json and mechanism.toml (the optimised design; with the run's bounds, motion
+    and rule), responses.csv (optimised and original) and figures, atomically.
+
+    ``started`` (``time.perf_counter()`` at the run's start): ``result["run_time_s"]``
+    becomes the whole run's time, files included, up to the result.json written last.
+    """
+    out.mkdir(parents=True, exist_ok=True)
+    kind = mech.model
+    x = np.array([result["design"][n] for n in kind.design_variables])
+    s_opt = kind.response_series(x, **mech.grid)
+    s_orig = kind.response_series(mech.original, **mech.grid)
+    cols = ["t", "theta1", *kind.kinematics, *kind.responses]
+    series = {c: s_opt[c] for c in cols}
+    series.update({f"original_{c}": s_orig[c] for c in cols[2:]})
+    cols += [f"original_{c}" for c in cols[2:]]
+    write_series_csv(out / "responses.csv", series, cols, header=[series_header(c, kind.series_units) for c in cols])
+    _write_design_files(out, result, mech, x)
+    if figures:
+        title = (
+            f"Case {result['case']}, {label(result['algorithm'])}"
+            f"{' balanced' if result.get('balanced') else ''}, seed {result['seed']}"
+            f" ({mech.name}, {mech.rpm:g} rpm, bounds {result['bounds']})"
+        )
+        kind.responses_figure(out / "responses.png", [("original", s_orig), ("optimised", s_opt)], title=title)
+        kind.comparison_figure(
+            out / "mechanism.png", [("original", mech.original), ("optimised", x)], kind.picture_angle, title=title
+        )
+        names = result["objective_names"]
+        ev = np.array([h["evaluations"] for h in result["history"]])
+        H = np.array([[h[n] for n in names] for h in result["history"]])
+        if len(ev) > 1:  # a curve needs two points (not so with --iterations 0)
+            convergence_figure(
+                out / "convergence.png",
+                ev,
+                H,
+                names,
+                original=[result["original_objectives"][n] for n in names],
+                title=title,
+            )
+    if started is not None:
+        result["run_time_s"] = time.perf_counter() - started
+    write_result(out / "result.json", result)  # last: its presence marks a finished run
