@@ -26,17 +26,7 @@ class SliderCrank(LinkageModel):
     design_variables = sc.DESIGN_VARIABLES
     responses = _R
     units = sc.UNITS
-    series_units: ClassVar[dict[str, str]] = {
-        "t": "s",
-        "theta1": "rad",
-        "theta2": "rad",
-        "xB": "m",
-        "omega2": "rad/s",
-        "vB": "m/s",
-        "epsilon2": "rad/s^2",
-        "aB": "m/s^2",
-        **{n: sc.UNITS[n] for n in _R},
-    }
+    series_units = sc.SERIES_UNITS
     kinematics = ("theta2", "xB")
     simulate_columns = ("theta2", "xB", "omega2", "vB", "epsilon2", "aB")
     benchmark = "B2"
