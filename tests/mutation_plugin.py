@@ -70,7 +70,7 @@ MUTATION_SCOPE = {
     ),
     # two optimisation runs, then the exact front's cone programs
     "tests/test_report.py::test_exact_front_section_with_fixed_lengths_bounds_every_archive": (
-        "fourbar.report.x_exact_front_lines",
+        "fourbar.report.markdown.x_exact_front_lines",
     ),
     # two optimisation runs (Case 1 and 2, 1500 evaluations): about hvapprox on real archives
     # and the run's reported hypervolume; the optimisers and the archive have their own tests
@@ -82,12 +82,12 @@ MUTATION_SCOPE = {
     ),
     # matplotlib figures
     "tests/test_report.py::test_missing_value_shows_as_n_a_and_figures_are_drawn": (
-        "fourbar.report.x_draw_case_figures",
-        "fourbar.report.x_convergence_curves",
-        "fourbar.report.x_step_curve",
-        "fourbar.report.x_write_report",
-        "fourbar.report.x_format",
-        "fourbar.report.x_median_iqr",
+        "fourbar.report.figures.x_draw_case_figures",
+        "fourbar.report.figures.x_convergence_curves",
+        "fourbar.report.figures.x_step_curve",
+        "fourbar.report.write.x_write_report",
+        "fourbar.report.markdown.x_format",
+        "fourbar.report.markdown.x_median_iqr",
         "fourbar.statistics.x_pointwise_quartiles",
         "fourbar.statistics.x_quartiles",
     ),

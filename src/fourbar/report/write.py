@@ -1,0 +1,27 @@
+"""The report's files: the figures, ``report.md``, ``summary.csv`` and ``tests.csv`` of a study."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..io import atomic_write_text
+from .csv_files import render_summary_csv, render_tests_csv
+from .figures import draw_case_figures
+from .markdown import exact_front_lines, render_markdown
+from .records import analyse
+
+
+def write_report(out, results, settings=None, figures=True) -> str:
+    """Write ``out/report.md``, ``out/summary.csv``, ``out/tests.csv`` and figures; return the markdown.
+
+    ``results``: the study's result dicts; ``settings``: its ``study.json`` settings
+    (``evaluations``, ``balanced``, ``mechanism``, ``bounds``), else taken from the runs.
+    """
+    out = Path(out)
+    study = analyse(results, settings)
+    drawn = {c.case: draw_case_figures(out, c, study.budget) for c in study.cases} if figures else None
+    text = render_markdown(study, drawn) + "".join(f"\n{line}" for line in exact_front_lines(study))
+    atomic_write_text(out / "report.md", text)
+    atomic_write_text(out / "summary.csv", render_summary_csv(study))
+    atomic_write_text(out / "tests.csv", render_tests_csv(study))
+    return text
