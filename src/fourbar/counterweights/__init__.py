@@ -1,0 +1,59 @@
+"""Buildable balancing: counterweights added to the real links, the exact optimum, the parts.
+
+Each link p keeps its own body (its inertial parameters phi0_p of the original design)
+and receives a non-negative mass distribution inside a disc of radius R_p about its
+base joint (O1, O2, O4) of mass at most M_p. In the moments (dm, du, dv, dI) of the
+added mass (kg, kg m, kg m, kg m^2; u, v along and across the link line, I about the
+base joint) every such distribution lies in
+
+    IDEAL_p = {0 <= dm <= M_p,  (du^2 + dv^2) / dm <= dI <= R_p^2 dm}
+
+and every point of IDEAL_p is the moment vector of one (the set is the convex hull of
+the point masses (1, x, |x|^2), |x| <= R_p, scaled by dm; docs/counterweights.md).
+The responses are linear in phi = phi0 + dphi at fixed lengths (:mod:`fourbar.regressor`),
+so the best counterweights of a case are a second-order cone program over these sets
+with no relaxation: the solver's optimum is the global one.
+
+The parts: a counterweight of mass dm is a *pair* of identical solid discs cut from a
+plate of density rho and thickness t (areal density sigma = rho t), one on each face of
+the link, centred at c +- w n (c = (du, dv)/dm the mass centre, n normal to c): each disc
+has mass dm/2 and radius a = sqrt(dm / (2 pi sigma)), so the pair has
+dI = |c|^2 dm + w^2 dm + dm^2 / (4 pi sigma). What such pairs can make is
+
+    PLATE_p = {0 <= dm <= M'_p,  (du^2 + dv^2)/dm + dm^2/(4 pi sigma) <= dI <= (R_p - a'_p)^2 dm}
+
+(a'_p the radius of a disc of mass M'_p / 2; M'_p = M_p unless that disc would be wider
+than R_p / 2, then the mass that fills R_p / 2). Both bounds are convex, so the buildable
+problem is an SOCP too; its optimum is exact for PLATE_p and every point of PLATE_p is a
+pair inside the region (:func:`plate_parts`). :func:`solve_counterweights` solves over
+PLATE (``ideal=False``, the default: what you can make) or IDEAL (the limit of any
+counterweight in the regions).
+
+The modules: :mod:`~fourbar.counterweights.spec` (the ``[counterweights]`` table),
+:mod:`~fourbar.counterweights.cone_program` (the exact optimum),
+:mod:`~fourbar.counterweights.parts` (the discs), :mod:`~fourbar.counterweights.buildable`
+(:func:`buildability` of any design) and :mod:`~fourbar.counterweights.run` (the result
+dict, its files, the summary and the command).
+"""
+
+from .buildable import buildability
+from .cone_program import CounterweightResult, solve_counterweights
+from .parts import parts_moments, plate_parts
+from .run import cli_counterweights, run_counterweights, summary_lines
+from .spec import PLATE_THICKNESS, STEEL_DENSITY, CounterweightSpec, counterweight_spec, load_counterweights
+
+__all__ = [
+    "CounterweightSpec",
+    "CounterweightResult",
+    "counterweight_spec",
+    "load_counterweights",
+    "solve_counterweights",
+    "plate_parts",
+    "parts_moments",
+    "buildability",
+    "run_counterweights",
+    "summary_lines",
+    "cli_counterweights",
+    "STEEL_DENSITY",
+    "PLATE_THICKNESS",
+]

@@ -1,0 +1,222 @@
+"""The cone program of the counterweights: their globally best moments for a case at the
+mechanism's lengths (:func:`solve_counterweights`), over the plate-disc sets PLATE_p or the
+ideal sets IDEAL_p, with no relaxation (the package's doc)."""
+
+from __future__ import annotations
+
+import functools
+import math
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..design import RESPONSES
+from ..evaluate import objectives
+from ..io import UsageError
+from ..mass_distribution import BalancingError, SolverFailure, default_regressor, design_from_parameters
+from ..regressor import inertial_parameters as parameters_of
+from .parts import parts_moments, plate_parts
+from .spec import CounterweightSpec, counterweight_spec
+
+_TOLERANCES = {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10}
+
+
+def _scales(spec: CounterweightSpec) -> np.ndarray:
+    """Scale of each added moment (12,): the solver works on dphi / scale (order 1)."""
+    s = []
+    for p in range(3):
+        m, r = max(spec.max_mass[p], 1e-6), max(spec.radius[p], 1e-3)
+        s += [m, m * r, m * r, m * r * r]
+    return np.array(s)
+
+
+class _Program:
+    """One cached DPP problem in z = dphi / scales; ``P[j]`` (12, 12) and ``b[j]`` (12,)
+    are objective j's triangular factor (times the scales) and its value at dphi = 0."""
+
+    def __init__(self, k, spec: CounterweightSpec, ideal: bool, weighted: bool):
+        import cvxpy as cp
+
+        self.S = _scales(spec)
+        self.z, s = cp.Variable(12), cp.Variable(k)
+        self.P = [cp.Parameter((12, 12)) for _ in range(k)]
+        self.b = [cp.Parameter(12) for _ in range(k)]
+        cons: list = [cp.SOC(s[j], self.P[j] @ self.z + self.b[j]) for j in range(k)]
+        cons += self._regions(cp, spec, ideal)
+        self.weights = cp.Parameter(k, nonneg=True) if weighted else None
+        self.refine = None
+        if weighted:
+            self.problem = cp.Problem(cp.Minimize(self.weights @ s), cons)
+        else:
+            t = cp.Variable()
+            self.problem = cp.Problem(cp.Minimize(t), cons + [s <= t])
+            # among the Chebyshev optima, the least sum: a Pareto-optimal one (the max alone
+            # leaves the others free, e.g. in Case 1 where the max cannot move at all)
+            self.cap = cp.Parameter(nonneg=True)
+            self.refine = cp.Problem(cp.Minimize(cp.sum(s)), cons + [s <= self.cap])
+
+    def _regions(self, cp, spec, ideal):
+        out = []
+        for p in range(3):
+            m, u, v, inertia = (self.S[4 * p + i] * self.z[4 * p + i] for i in range(4))
+            if p + 1 not in spec.links:
+                out.append(self.z[4 * p : 4 * p + 4] == 0)
+                continue
+            R, uv = spec.radius[p], cp.hstack([u, v])
+            if ideal:
+                out += [m >= 0, m <= spec.max_mass[p], cp.quad_over_lin(uv, m) <= inertia, inertia <= R * R * m]
+            else:
+                cap = spec.plate_mass_cap(p)
+                reach = R - math.sqrt(cap / (2 * math.pi * spec.sigma))
+                out += [
+                    m >= 0,
+                    m <= cap,
+                    cp.quad_over_lin(uv, m) + cp.square(m) / (4 * math.pi * spec.sigma) <= inertia,
+                    inertia <= reach * reach * m,
+                ]
+        return out
+
+    def solve(self, time_limit):
+        """(dphi (12,), optimal value); balanced: then the least sum among the optima."""
+        value = _solve(self.problem, time_limit)
+        if self.refine is not None:
+            self.cap.value = value + _REFINE_SLACK
+            _solve(self.refine, time_limit)
+        return self.S * self.z.value, value
+
+
+#: Slack of the balanced optimum allowed to the second stage (normalised units, 1e-7 points).
+_REFINE_SLACK = 1e-9
+
+
+#: Tolerances of the one retry when Clarabel fails at :data:`_TOLERANCES`: its
+#: round-off is about 1e-9, and the Case-3 program on B1 failed at 1e-10 and 3e-10
+#: for a change of one of its scale factors F0 in the last bit.
+_RETRY_TOLERANCES = {"tol_gap_abs": 1e-9, "tol_gap_rel": 1e-9, "tol_feas": 1e-9}
+
+
+def _solve(problem, time_limit) -> float:
+    import cvxpy as cp
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            try:
+                problem.solve(solver=cp.CLARABEL, time_limit=float(time_limit), **_TOLERANCES)
+            except cp.SolverError:
+                problem.solve(solver=cp.CLARABEL, time_limit=float(time_limit), **_RETRY_TOLERANCES)
+    except cp.SolverError as e:
+        raise SolverFailure(f"the conic solver (Clarabel) failed: {str(e).splitlines()[0]}") from None
+    if problem.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
+        raise SolverFailure(f"the conic solver (Clarabel) stopped with status {problem.status!r}")
+    return float(problem.value)
+
+
+@functools.lru_cache(maxsize=32)
+def _program(k, spec, ideal, weighted) -> _Program:
+    return _Program(k, spec, ideal, weighted)
+
+
+@dataclass
+class CounterweightResult:
+    """The best counterweights of a case at the mechanism's lengths.
+
+    Attributes
+    ----------
+    design : ndarray (16,)
+        The original design with the counterweights' moments added (SI units).
+    added : ndarray (3, 4)
+        Per link (dm, du, dv, dI): kg, kg m, kg m, kg m^2 (u along the link line, I about
+        the base joint). With ``ideal=False`` these are the moments of ``parts`` exactly.
+    values : ndarray (k,)
+        F_j(design) / F_j(original) of the case's objectives.
+    value : float
+        max(values) (balanced) or weights @ values.
+    bound : float
+        The cone program's optimum: no counterweight in the modelled sets does better.
+    reduction_percent : dict
+        100 (1 - values_j) by objective name.
+    parts : dict
+        Per link "1", "2", "3" with mass: :func:`plate_parts` of ``added`` (``ideal=False``).
+    """
+
+    design: np.ndarray
+    added: np.ndarray
+    values: np.ndarray
+    value: float
+    bound: float
+    reduction_percent: dict
+    parts: dict
+    ideal: bool
+
+
+def case_objectives(case):
+    """(names, indices) of a case number or of a tuple of response names."""
+    from ..cases import case_indices, case_names
+
+    if isinstance(case, (tuple, list)):
+        unknown = [n for n in case if n not in RESPONSES]
+        if unknown or not case:
+            raise UsageError(f"unknown responses {unknown!r}; choose among {', '.join(RESPONSES)}")
+        return list(case), np.array([RESPONSES.index(n) for n in case])
+    return list(case_names(case)), case_indices(case)
+
+
+def solve_counterweights(
+    mech, case, *, balanced=True, weights=None, spec=None, ideal=False, regressor=None, time_limit=10.0
+) -> CounterweightResult:
+    """The globally best counterweights for ``case`` on ``mech`` (see the module doc).
+
+    ``case``: 1, 2, 3 or a tuple of response names (e.g. ``("F_shx", "F_shy")``).
+
+    ``balanced``: minimise max_j F_j/F_j0 (Chebyshev); otherwise ``weights`` (k,) >= 0
+    (default: equal, 1/k each) on the normalised objectives. ``spec``: a
+    :class:`CounterweightSpec` (default :func:`counterweight_spec` of ``mech``).
+    ``ideal``: optimise over the exact moment sets of any distribution in the regions
+    (the limit) instead of the plate-disc pairs (what the parts realise).
+    ``regressor`` as in :func:`fourbar.mass_distribution.solve_mass_distribution`.
+    Raises :class:`fourbar.mass_distribution.BalancingError` subclasses.
+    """
+    spec = counterweight_spec(mech) if spec is None else spec
+    names, idx = case_objectives(case)
+    k, grid = len(idx), mech.grid
+    if not balanced:
+        weights = np.full(k, 1.0 / k) if weights is None else np.asarray(weights, dtype=np.float64)
+        if weights.shape != (k,) or not np.all(np.isfinite(weights) & (weights >= 0)):
+            raise BalancingError("weights must hold one non-negative finite value per objective")
+    phi0 = parameters_of(mech.original)
+    F0 = objectives(mech.original, **grid)[idx]
+    reg = regressor if regressor is not None else default_regressor()
+    Y = reg(np.asarray(mech.original[:4], dtype=np.float64), derivatives=False, **grid)
+    delta = grid["samples"] - 1
+    prog = _program(k, spec, bool(ideal), not balanced)
+    for j in range(k):
+        R = np.linalg.qr(Y[idx[j]] / (delta * F0[j]), mode="r")
+        prog.P[j].value, prog.b[j].value = R * prog.S, R @ phi0
+    if not balanced:
+        assert prog.weights is not None  # a weighted program has its weights parameter
+        prog.weights.value = weights
+    dphi, bound = prog.solve(time_limit)
+    added = dphi.reshape(3, 4).copy()
+    # the solver's round-off: links without counterweights, or with less than 1e-9 M_p
+    # (no part; its moments' ratios would be noise)
+    added[
+        [
+            p - 1
+            for p in (1, 2, 3)
+            if p not in spec.links or not added[p - 1, 0] > 1e-9 * max(spec.max_mass[p - 1], 1e-12)
+        ]
+    ] = 0.0
+    parts = {}
+    if not ideal:
+        for p in spec.links:
+            made = plate_parts(added[p - 1], spec, p)
+            if made:
+                parts[str(p)] = made
+            added[p - 1] = parts_moments(made)
+    x = design_from_parameters(mech.original[:4], phi0 + added.ravel())
+    values = objectives(x, **grid)[idx] / F0
+    value = float(values.max() if balanced else weights @ values)
+    reductions = {n: 100.0 * (1.0 - float(v)) for n, v in zip(names, values)}
+    return CounterweightResult(x, added, values, value, bound, reductions, parts, bool(ideal))

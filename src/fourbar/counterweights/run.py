@@ -1,0 +1,147 @@
+"""The counterweight run: the plate-disc optimum and the ideal limit of a case, its result
+dict and files (:func:`run_counterweights`), the printed summary and ``fourbar optimize
+--counterweights`` (:func:`cli_counterweights`)."""
+
+from __future__ import annotations
+
+import math
+
+from ..design import RESPONSES, as_dict
+from ..evaluate import objectives
+from ..io import UsageError
+from ..mass_distribution import BalancingError, SolverFailure
+from .buildable import buildability
+from .cone_program import CounterweightResult, case_objectives, solve_counterweights
+from .spec import counterweight_spec, load_counterweights
+
+#: Certificate tolerance (percentage points): the cone program's optimum and the
+#: re-evaluated design agree to the solver's tolerance, about 1e-6 points.
+GAP_TOLERANCE_POINTS = 1e-4
+
+
+def _certificate(res: CounterweightResult, limit: CounterweightResult) -> dict:
+    B, D = 100.0 * (1.0 - res.bound), 100.0 * (1.0 - res.value)
+    if abs(B - D) > GAP_TOLERANCE_POINTS:
+        raise SolverFailure(
+            f"the cone program's optimum ({B:.6f} %) and its design's re-evaluated value "
+            f"({D:.6f} %) disagree: the solver's answer is not accurate enough"
+        )
+    return {
+        "kind": "counterweights: exact cone program (no relaxation)",
+        "bound_percent": B,
+        "design_percent": D,
+        "gap_points": 0.0,
+        "solver_residual_points": B - D,
+        "ideal_limit_percent": 100.0 * (1.0 - limit.bound),
+    }
+
+
+def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, regressor=None) -> dict:
+    """Solve the counterweight problem of ``case`` on ``mech`` (plate parts and the ideal
+    limit) and return the result dict; with ``out`` write result.json and responses.csv."""
+    import time
+
+    from .. import __version__
+    from ..run import reduction_percent, write_run
+
+    spec = counterweight_spec(mech) if spec is None else spec
+    names, idx = case_objectives(case)
+    t0 = time.perf_counter()
+    res = solve_counterweights(mech, case, balanced=balanced, spec=spec, regressor=regressor)
+    limit = solve_counterweights(mech, case, balanced=balanced, spec=spec, ideal=True, regressor=regressor)
+    wall = time.perf_counter() - t0
+    F, F0 = objectives(res.design, **mech.grid), objectives(mech.original, **mech.grid)
+    links = {
+        str(p): {
+            "added": dict(zip(("dm", "du", "dv", "dI"), map(float, res.added[p - 1]))),
+            "parts": res.parts.get(str(p), []),
+        }
+        for p in spec.links
+    }
+    result = {
+        "fourbar_version": __version__,
+        "case": int(case),
+        "objective_names": names,
+        "algorithm": "counterweights",
+        "balanced": bool(balanced),
+        "weights": None if balanced else [1.0 / len(names)] * len(names),
+        "seed": None,
+        "mechanism": mech.name,
+        "rpm": mech.rpm,
+        "design": as_dict(res.design),
+        "original_design": as_dict(mech.original),
+        "objectives": dict(zip(RESPONSES, map(float, F))),
+        "original_objectives": dict(zip(RESPONSES, map(float, F0))),
+        "reduction_percent": reduction_percent(F, F0),
+        "wall_time_s": wall,
+        "certificate": _certificate(res, limit),
+        "counterweights": {
+            "spec": spec.to_dict(),
+            "links": links,
+            "ideal_limit_reduction_percent": {n: 100.0 * (1.0 - float(v)) for n, v in zip(names, limit.values)},
+        },
+        "buildability": buildability(res.design, mech, spec),
+    }
+    if out is not None:
+        from pathlib import Path
+
+        from ..drawing import comparison_figure
+
+        write_run(Path(out), result, mech, figures=False)
+        comparison_figure(
+            Path(out) / "mechanism.png",
+            [("original", mech.original), ("with counterweights", res.design)],
+            0.0,
+            title=f"Case {case}, counterweights ({mech.name})",
+            parts={int(p): link["parts"] for p, link in links.items()},
+        )
+    return result
+
+
+def summary_lines(r: dict) -> list:
+    """The printed summary of a counterweight result (lines of text)."""
+    mode = "balanced (min max F_j/F_j0)" if r["balanced"] else "weighted (equal weights)"
+    c = r["certificate"]
+    lines = [
+        f"case {r['case']}, counterweights, {mode}: global optimum in {r['wall_time_s']:.2f} s",
+        f"{'response':8s} {'original':>12s} {'optimised':>12s} {'reduction %':>12s}",
+    ]
+    for n in RESPONSES:
+        red = r["reduction_percent"][n]
+        lines.append(
+            f"{n:8s} {r['original_objectives'][n]:12.6g} {r['objectives'][n]:12.6g} "
+            f"{'n/a' if red is None else f'{red:12.3f}'}{'*' if n in r['objective_names'] else ' '}"
+        )
+    lines.append(
+        f"certificate: exact (no relaxation), gap {c['gap_points']:.3f} points; objective "
+        f"{c['design_percent']:.3f} %; any counterweight of any shape in the regions: at most "
+        f"{c['ideal_limit_percent']:.3f} %"
+    )
+    for p, link in r["counterweights"]["links"].items():
+        a = link["added"]
+        if not link["parts"]:
+            lines.append(f"link {p}: no counterweight")
+            continue
+        lines.append(
+            f"link {p}: add {a['dm']:.4g} kg (two discs of {r['counterweights']['spec']['thickness'] * 1e3:g} mm "
+            f"plate, one per face):"
+        )
+        for q in link["parts"]:
+            lines.append(
+                f"  {q['face']:5s} disc {q['mass']:.4g} kg, diameter {q['diameter'] * 1e3:.1f} mm, "
+                f"centre {q['radius'] * 1e3:.1f} mm from the joint at {math.degrees(q['angle']):.1f} deg "
+                "from the link line"
+            )
+    return lines
+
+
+def cli_counterweights(mech, case, balanced, mechanism_file, out) -> int:
+    """``fourbar optimize --counterweights``: solve, write ``out``/result.json, print the summary."""
+    spec = load_counterweights(mechanism_file, mech) if mechanism_file else counterweight_spec(mech)
+    try:
+        r = run_counterweights(mech, case, balanced=balanced, spec=spec, out=out)
+    except BalancingError as e:
+        raise UsageError(f"counterweights: {e}") from None
+    print("\n".join(summary_lines(r)))
+    print(f"results in {out}/")
+    return 0

@@ -1,0 +1,116 @@
+"""The ``[counterweights]`` table of a mechanism file: where and how much mass each link may
+receive, and the plate the discs are cut from (:class:`CounterweightSpec`)."""
+
+from __future__ import annotations
+
+import difflib
+import math
+from dataclasses import dataclass
+
+from ..design import DESIGN_VARIABLES
+from ..io import UsageError, read_toml
+
+#: Default plate: steel, 10 mm.
+STEEL_DENSITY = 7850.0
+PLATE_THICKNESS = 0.01
+#: The mechanism-file keys of the [counterweights] table.
+KEYS = ("links", "radius", "max_mass", "density", "thickness")
+_LINK_LENGTH = {1: "L1", 2: "L2", 3: "L3"}
+
+
+@dataclass(frozen=True)
+class CounterweightSpec:
+    """Where and how much mass each link may receive (tuples of 3, links 1..3).
+
+    ``links``: the links that may carry a counterweight; ``radius`` R_p (m), ``max_mass``
+    M_p (kg); ``density`` (kg/m^3) and ``thickness`` (m) of the plate the discs are cut from.
+    """
+
+    links: tuple
+    radius: tuple
+    max_mass: tuple
+    density: float = STEEL_DENSITY
+    thickness: float = PLATE_THICKNESS
+
+    @property
+    def sigma(self) -> float:
+        """Areal density of the plate, kg/m^2."""
+        return self.density * self.thickness
+
+    def plate_mass_cap(self, p: int) -> float:
+        """M'_p (kg): M_p, or less when a disc of M_p / 2 would be wider than R_p / 2."""
+        return min(self.max_mass[p], 2 * math.pi * self.sigma * (self.radius[p] / 2) ** 2)
+
+    def to_dict(self) -> dict:
+        return {
+            "links": list(self.links),
+            "radius": list(self.radius),
+            "max_mass": list(self.max_mass),
+            "density": self.density,
+            "thickness": self.thickness,
+        }
+
+
+def _per_link(value, name, where):
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        value = [value] * 3
+    if not (
+        isinstance(value, list)
+        and len(value) == 3
+        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+    ):
+        raise UsageError(
+            f"{where}: [counterweights] {name} must be a number or a list of 3 numbers (links 1, 2, 3), got {value!r}"
+        )
+    if not all(math.isfinite(v) and v >= 0 for v in value):
+        raise UsageError(f"{where}: [counterweights] {name} must be finite and >= 0, got {value!r}")
+    return tuple(float(v) for v in value)
+
+
+def _positive(table, key, default, where):
+    v = table.get(key, default)
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
+        raise UsageError(f"{where}: [counterweights] {key} must be a positive number, got {v!r}")
+    return float(v)
+
+
+def counterweight_spec(mech, table=None, where="[counterweights]") -> CounterweightSpec:
+    """The :class:`CounterweightSpec` of a ``[counterweights]`` table (dict) on ``mech``.
+
+    Defaults: all three links; R_p = the link's length; M_p = 1.5 x the link's own mass;
+    steel (7850 kg/m^3), 10 mm plate. Raises :class:`fourbar.io.UsageError` (one line).
+    """
+    table = {} if table is None else table
+    if not isinstance(table, dict):
+        raise UsageError(f"{where}: [counterweights] must be a table")
+    for key in table:
+        if key not in KEYS:
+            close = difflib.get_close_matches(str(key), KEYS, n=1, cutoff=0.0)
+            raise UsageError(f"{where}: [counterweights] has an unknown key {key!r}; did you mean {close[0]!r}?")
+    links = table.get("links", [1, 2, 3])
+    if not (
+        isinstance(links, list)
+        and links
+        and all(isinstance(p, int) and not isinstance(p, bool) and p in (1, 2, 3) for p in links)
+        and len(set(links)) == len(links)
+    ):
+        raise UsageError(
+            f"{where}: [counterweights] links must be a list of distinct links among 1, 2, 3, got {links!r}"
+        )
+    x = mech.original
+    radius = _per_link(
+        table.get("radius", [float(x[DESIGN_VARIABLES.index(_LINK_LENGTH[p])]) for p in (1, 2, 3)]), "radius", where
+    )
+    max_mass = _per_link(table.get("max_mass", [1.5 * float(m) for m in x[7:10]]), "max_mass", where)
+    return CounterweightSpec(
+        tuple(sorted(links)),
+        radius,
+        max_mass,
+        _positive(table, "density", STEEL_DENSITY, where),
+        _positive(table, "thickness", PLATE_THICKNESS, where),
+    )
+
+
+def load_counterweights(path, mech) -> CounterweightSpec:
+    """The spec of the ``[counterweights]`` table of the mechanism file ``path`` (defaults when absent)."""
+    return counterweight_spec(mech, read_toml(path).get("counterweights", {}), str(path))
