@@ -22,9 +22,9 @@ point is returned. Else a convex-concave procedure (CCP) runs: the convex functi
 (u^2 + v^2)/m is replaced by its tangent plane at the current design, which lies below
 it, so every CCP iterate satisfies J <= J_max exactly (an inner approximation). It runs
 from two repaired starts (I lowered; the mass centre moved outwards at fixed I) until
-the objective improves by less than 1e-9, and the better end is kept. The returned
-design is always inside all bounds; ``gap`` says how far it
-may be from the optimum (docs/balancing.md).
+the objective improves by less than 1e-9, and the better end is kept (:mod:`fourbar.jmax`).
+The returned design is always inside all bounds; ``gap`` says how far it may be from
+the optimum (docs/balancing.md).
 
 Only box bounds with alpha_p over the full circle [-pi, pi] and d_min = 0 are
 handled; other boxes (a restricted angle or d_min > 0 make the set non-convex) are
@@ -46,6 +46,7 @@ import numpy as np
 
 from .design import DESIGN_VARIABLES, InfeasibleDesign
 from .evaluate import G
+from .jmax import enforce_jmax
 from .regressor import inertial_parameters
 
 __all__ = [
@@ -61,15 +62,11 @@ __all__ = [
 
 #: A gap below this (normalised objective units, 1e-6 = 1e-4 percentage points) counts as closed.
 GAP_TOL = 1e-6
-#: Largest number of convex-concave iterations for the J_max constraint.
-CCP_MAX_ITERATIONS = 30
-_CCP_TOL = 1e-9
 #: Clarabel's stopping tolerances, tried in turn: tighter than its defaults, so that the
 #: bound is good to about 1e-10 in normalised units (1e-8 percentage points; Clarabel
 #: often ends such solves "almost solved", cvxpy's optimal_inaccurate, which is
 #: accepted), then its defaults (1e-8) when it cannot get there.
 _TOLERANCES: tuple[dict[str, float], ...] = ({"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10}, {})
-_J_TOL = 1e-9  # relative violation of J <= J_max accepted before the CCP starts
 
 
 class BalancingError(ValueError):
@@ -332,87 +329,6 @@ def _check_case(case_indices, scale, weights, caps):
     return idx, sc
 
 
-def _j_excess(phi, box):
-    """J_p - J_max,p per link (3,), kg m^2 (positive: the reverse-convex bound is violated)."""
-    m, u, v, inertia = phi.reshape(3, 4).T
-    return inertia - (u * u + v * v) / m - np.array(box.J_hi)
-
-
-def _lower_inertia(phi, box, p):
-    """Lower I_p until J_p = J_max,p, keeping m, d, alpha: a point that satisfies J_max."""
-    m, u, v = phi[4 * p : 4 * p + 3]
-    phi[4 * p + 3] = box.J_hi[p] + (u * u + v * v) / m
-
-
-def _raise_distance(phi, box, p):
-    """Move C_p outwards (along alpha, or +x if d = 0) until J_p = J_max,p, keeping m and I.
-
-    Reachable with d <= d_max because the relaxation keeps the cut I <= J_max + d_max^2 m.
-    """
-    m, u, v, inertia = phi[4 * p : 4 * p + 4]
-    d = math.sqrt(max(inertia - box.J_hi[p], 0.0) / m)
-    angle = math.atan2(v, u) if u or v else 0.0
-    phi[4 * p + 1 : 4 * p + 3] = m * d * math.cos(angle), m * d * math.sin(angle)
-
-
-def _violated(phi, box, links=(0, 1, 2)):
-    tol = _J_TOL * np.array(box.J_hi)
-    return {p for p in links if _j_excess(phi, box)[p] > tol[p]}
-
-
-def _ccp(conic, phi, move, time_limit):
-    """Convex-concave iterations from ``phi`` (J_max violated), repairing links with ``move``.
-
-    Every iterate satisfies J <= J_max on the links linearised so far (the tangent plane
-    lies below the convex (u^2 + v^2)/m); links that become violated are repaired by
-    ``move`` and join. Returns (phi, value, duals, solves).
-    """
-    box, active, solves, previous = conic.box, set(), 0, math.inf
-    phi, value, duals = phi.copy(), math.inf, None
-    while solves < CCP_MAX_ITERATIONS:
-        new = _violated(phi, box) - active
-        if not new and previous - value < _CCP_TOL:
-            break
-        for p in new:
-            move(phi, box, p)
-        active |= new
-        previous = value if not new else math.inf
-        for p in active:
-            conic.tangent(p, phi)
-        phi, value, duals = conic.solve(time_limit)
-        solves += 1
-    for p in _violated(phi, box):  # stopped by the iteration limit: repair, stay feasible
-        move(phi, box, p)
-    return phi, value, duals, solves
-
-
-def _enforce_jmax(conic, phi, value, duals, time_limit, score):
-    """J <= J_max on every link, by convex-concave iterations from two repaired starts.
-
-    ``score(phi)`` is the scalar objective (inf when a cap is broken). Returns (phi,
-    value, duals, iterations): the relaxation's solution when it is feasible, or when
-    lowering the excess inertia costs nothing (e.g. I1, which no reaction depends on
-    at constant crank speed).
-    """
-    violated = _violated(phi, conic.box)
-    if not violated:
-        return phi, value, duals, 0
-    repaired = phi.copy()
-    for p in violated:
-        _lower_inertia(repaired, conic.box, p)
-    if score(repaired) <= value + _CCP_TOL:
-        return repaired, value, duals, 0
-    best, iterations = None, 0
-    for move in (_lower_inertia, _raise_distance):
-        conic.release()
-        run = _ccp(conic, phi, move, time_limit)
-        iterations += run[3]
-        if best is None or run[1] < best[1]:
-            best = run
-    conic.release()
-    return best[0], best[1], best[2], iterations
-
-
 def _scorer(A, S, weights, caps):
     """The scalar objective of phi (12,) from the normalised regressors A (k, samples, 12)."""
 
@@ -500,7 +416,7 @@ def solve_mass_distribution(
         conic.caps.value = np.minimum(np.asarray(caps, dtype=np.float64), 1e6)
     conic.release()  # a CCP stopped by an error or Ctrl-C may have left tangent rows
     relaxed, bound, duals = conic.solve(time_limit)
-    phi, _, duals, iterations = _enforce_jmax(conic, relaxed, bound, duals, time_limit, _scorer(A, S, weights, caps))
+    phi, _, duals, iterations = enforce_jmax(conic, relaxed, bound, duals, time_limit, _scorer(A, S, weights, caps))
     design = design_from_parameters(lengths, phi, bounds)
     # The returned design's own objectives (after clipping), from the regressor: equal to
     # fourbar.objectives(design) to round-off for the symbolic or numerical regressor.
