@@ -58,9 +58,10 @@ def baseline_class(rev):
     ).stdout
     path = Path(tempfile.mkdtemp()) / "archive_baseline.py"
     path.write_text(text)
-    spec = importlib.util.spec_from_file_location("archive_baseline", path)
+    # loaded as a module of the package, so that its relative imports (archive_rules) resolve
+    spec = importlib.util.spec_from_file_location("fourbar.archive_baseline", path)
     mod = importlib.util.module_from_spec(spec)
-    sys.modules["archive_baseline"] = mod
+    sys.modules["fourbar.archive_baseline"] = mod
     spec.loader.exec_module(mod)
     return mod.ParetoArchive
 
