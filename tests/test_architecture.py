@@ -3,7 +3,8 @@
 - no import cycle among the library's modules, counting imports inside functions (those
   under ``if TYPE_CHECKING:`` never run and are left out);
 - no comparison with a linkage's name outside that linkage's package and the registry:
-  what differs between linkages is asked of their :class:`fourbar.model.LinkageModel`.
+  what differs between linkages is asked of their :class:`fourbar.model.LinkageModel`;
+- no module of src/ or derive/ over 500 lines.
 """
 
 import ast
@@ -131,3 +132,14 @@ def test_the_name_check_sees_a_comparison(tmp_path):
     p = tmp_path / "m.py"
     p.write_text('def f(k):\n    return 1 if k == "slider-crank" else 2\n')
     assert _name_comparisons(p) == [(2, "k == 'slider-crank'")]
+
+
+def test_no_module_over_500_lines():
+    # one concept a file (generated code, tests and docs aside): a file past this is two
+    root = SRC.parent
+    sizes = {
+        str(p.relative_to(root)): len(p.read_text().splitlines())
+        for d in ("src", "derive")
+        for p in (root / d).rglob("*.py")
+    }
+    assert sizes and {k: n for k, n in sizes.items() if n > 500} == {}

@@ -19,7 +19,7 @@ import numpy as np
 from .assembly import assembly_failure, inf_unless_full_rotation, transmission_angle_range, worst_transmission_angle
 from .design import RESPONSES, InfeasibleDesign, as_designs, as_vector, check_physical
 from .generated import batch, kernels
-from .grid import G, grid_for, time_grid  # noqa: F401  (TODO: report, counterweights, mass_distribution import them from here)
+from .grid import G, time_grid
 from .threads import run_objectives
 
 
