@@ -1,7 +1,7 @@
-"""The closed-form whole-revolution condition and kinematic facts (fourbar.assembly)
+"""The closed-form whole-revolution condition and kinematic facts (fourbar.linkages.fourbar.assembly)
 against dense sampling by the generated kernels, and their use by the evaluator.
 
-Expected values come from elsewhere than fourbar.assembly: the generated kernels'
+Expected values come from elsewhere than fourbar.linkages.fourbar.assembly: the generated kernels'
 own per-sample assembly test and loop closure (derived by derive/), the law of
 cosines by hand, and the geometric fact that a dyad of reach L2 + L3 cannot span
 a distance L1 + L4 > L2 + L3.
@@ -15,10 +15,10 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import fourbar
-from fourbar import assembly
-from fourbar.benchmark import ORIGINAL
 from fourbar.generated import kernels
 from fourbar.grid import G
+from fourbar.linkages.fourbar import assembly
+from fourbar.linkages.fourbar.benchmark import ORIGINAL
 
 length = st.floats(0.02, 1.0)
 lengths = st.tuples(length, length, length, length)

@@ -111,7 +111,7 @@ def test_draw_takes_a_result_as_a_design(run450, capsys, tmp_path):
     out, r = run450
     code, text, _ = run_cli(capsys, "draw", "--design", out / "result.json", "--out", tmp_path / "d.png")
     assert code == 0 and "at 450 rpm" in text
-    facts = fourbar.assembly.kinematic_facts(_x(r["design"]))
+    facts = fourbar.registry.get("four-bar").kinematic_facts(_x(r["design"]))
     assert f"worst {facts['worst_transmission_angle_deg']:.2f}" in text
 
 

@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from fourbar import benchmark, drawing
+from fourbar import benchmark
+from fourbar.linkages.fourbar import drawing
 from tests.helpers import one_line_error, run_cli
 from tests.reference import newton_euler
 

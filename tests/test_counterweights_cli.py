@@ -74,7 +74,7 @@ def test_counterweights_unknown_key_is_one_line_naming_the_closest(capsys, tmp_p
 def test_the_linkage_picture_draws_the_parts_where_they_are(tmp_path):
     """Each disc is drawn at base joint + radius (cos, sin)(link angle + part angle), by the
     oracle's kinematics, and the picture is written."""
-    from fourbar.drawing import draw_linkage
+    from fourbar.linkages.fourbar.drawing import draw_linkage
 
     assert main(["optimize", "--counterweights", "--case", "3", "--balanced", "--out", str(tmp_path)]) == 0
     r = json.loads((tmp_path / "result.json").read_text())

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from fourbar import drawing
-from fourbar.benchmark import ORIGINAL
+from fourbar.linkages.fourbar import drawing
+from fourbar.linkages.fourbar.benchmark import ORIGINAL
 from tests.reference import newton_euler
 
 # a counterweighted crank and rocker: C1 beyond O1, C2 and C3 off their links' lines

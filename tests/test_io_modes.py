@@ -6,9 +6,9 @@ import stat
 
 import pytest
 
-from fourbar import drawing
-from fourbar.benchmark import ORIGINAL
 from fourbar.io import atomic_write_json, atomic_write_text, write_series_csv
+from fourbar.linkages.fourbar import drawing
+from fourbar.linkages.fourbar.benchmark import ORIGINAL
 
 
 @pytest.fixture(params=[0o022, 0o077, 0o002])

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import fourbar
-from fourbar.benchmark import ORIGINAL
+from fourbar.linkages.fourbar.benchmark import ORIGINAL
 from fourbar.measures import column, response_measures
 
 

@@ -8,7 +8,7 @@ import pytest
 
 import fourbar
 from fourbar import benchmark
-from fourbar.assembly import assembly_violation, can_be_infeasible
+from fourbar.linkages.fourbar.assembly import assembly_violation, can_be_infeasible
 from fourbar.pymoo_adapter import PENALTY
 from tests.helpers import random_designs
 

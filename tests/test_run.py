@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 
 import fourbar
-from fourbar import cases, evaluate, run
+from fourbar import cases, run
 from fourbar.cli import main
+from fourbar.linkages.fourbar import evaluate
 from fourbar.mechanism import builtin
 from fourbar.reproduce import CERTIFICATE_ROWS, reproduce, reproduce_runs
 from tests.reference import newton_euler

@@ -1,6 +1,6 @@
 """The transmission-angle rule as a constraint of the case problem and of every algorithm.
 
-The oracle is independent of fourbar.assembly: the transmission angle mu at O3 from
+The oracle is independent of fourbar.linkages.fourbar.assembly: the transmission angle mu at O3 from
 the law of cosines in the triangle O2 O3 O4, cos mu = (L2^2 + L3^2 - |O2O4|^2) /
 (2 L2 L3) with |O2O4|^2 = L1^2 + L4^2 - 2 L1 L4 cos theta1, on a dense sampling of the
 revolution (the conventions are in docs/conventions.md).

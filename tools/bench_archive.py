@@ -27,7 +27,7 @@ from _machine import cpu_model
 
 import fourbar
 from fourbar.archive import ParetoArchive
-from fourbar.benchmark import BOUNDS
+from fourbar.linkages.fourbar.benchmark import BOUNDS
 
 
 def stream(rng, m, g):

@@ -26,9 +26,9 @@ noise of a shared machine hits every row alike; ratios are times against row 1):
 (c2) the same C on all threads (one ctypes call per Python thread on its share of
     the rows; ctypes releases the GIL): what the cores deliver in parallel at the
     moment of the run, the reference for the threads' speed-up of row (a);
-(e) the closed-form whole-revolution check alone (``fourbar.assembly.full_rotation``
+(e) the closed-form whole-revolution check alone (``fourbar.linkages.fourbar.assembly.full_rotation``
     on the (n, 16) array), which row (a) includes: the cost of exact feasibility;
-(f) ``fourbar.assembly.worst_transmission_angle`` alone, what
+(f) ``fourbar.linkages.fourbar.assembly.worst_transmission_angle`` alone, what
     ``min_transmission_angle=`` adds to row (a);
 (d) what a user would write without this tool: SymPy ``lambdify`` (NumPy backend)
     of the derived expressions (``derive.kane.derive`` responses, the closed-form
@@ -78,10 +78,10 @@ if "--no-avx512" in sys.argv[1:]:
     _without_avx512()
 
 import fourbar
-from fourbar.assembly import full_rotation, worst_transmission_angle
-from fourbar.benchmark import BOUNDS
 from fourbar.generated import kernels
 from fourbar.grid import G, time_grid
+from fourbar.linkages.fourbar.assembly import full_rotation, worst_transmission_angle
+from fourbar.linkages.fourbar.benchmark import BOUNDS
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))  # derive/ lives at the repository root

@@ -8,7 +8,7 @@ One run prints one table (medians of repetitions):
    generations, 25 025 evaluations, seed 1, the original design in the initial
    population; ``--case``, ``--algorithm``, ``--seed`` choose another), in process: wall
    time split into the time spent in the problem's evaluator (a timer wraps it; inside
-   it, the time in the Numba kernel, timed by a wrapper around ``fourbar.evaluate.batch``,
+   it, the time in the Numba kernel, timed by a wrapper around ``fourbar.linkages.fourbar.evaluate.batch``,
    the kernel vectorised across designs) and the optimiser's own time (the rest); and,
    between the runs, one scalar evaluation of the hand-written C (``tools/c/fourbar_ref.c``
    built as in ``bench_evaluator.py``, 20 000 random B1 designs in one call), so that the
@@ -74,7 +74,7 @@ class _Timed:
 
 def paper_run(profile=False, case=3, algorithm="hcsfa", seed=1):
     """One run (default H-CS-FA, Case 3): (wall, evaluator, kernel, calls, rows, result, profile stats)."""
-    import fourbar.evaluate as ev
+    import fourbar.linkages.fourbar.evaluate as ev
     from fourbar.cases import case_problem
     from fourbar.mechanism import builtin
     from fourbar.optim import Problem, Termination, minimize

@@ -31,10 +31,10 @@ import numpy as np
 from _machine import cpu_model  # tools/ is on sys.path when a tool runs
 
 import fourbar
-from fourbar.assembly import full_rotation
-from fourbar.benchmark import BOUNDS
 from fourbar.generated import batch, kernels
 from fourbar.grid import time_grid
+from fourbar.linkages.fourbar.assembly import full_rotation
+from fourbar.linkages.fourbar.benchmark import BOUNDS
 
 
 def padded_blocks(X, c1, s1, omega, g, out):

@@ -44,7 +44,7 @@ def child(reps):
     import numpy as np
 
     import fourbar
-    from fourbar.benchmark import BOUNDS
+    from fourbar.linkages.fourbar.benchmark import BOUNDS
 
     b = BOUNDS["b1"]
     X = b[:, 0] + np.random.default_rng(20240).random((max(SIZES), 16)) * (b[:, 1] - b[:, 0])

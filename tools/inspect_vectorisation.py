@@ -87,9 +87,9 @@ def inspect(asm_file=None) -> dict:
 
     root = Path(__file__).resolve().parent.parent
     sys.path.insert(0, str(root / "src"))
-    from fourbar.benchmark import ORIGINAL
     from fourbar.generated import batch, kernels
     from fourbar.grid import G, time_grid
+    from fourbar.linkages.fourbar.benchmark import ORIGINAL
 
     _, _, c1, s1, omega = time_grid(300.0, 201, 0.2)
     X = np.tile(ORIGINAL, (batch.BLOCK, 1))

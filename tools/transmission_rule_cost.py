@@ -20,8 +20,8 @@ import statistics
 
 import fourbar
 import fourbar.convex  # noqa: F401  (registers --algorithm convex)
-from fourbar.assembly import kinematic_facts
-from fourbar.benchmark import ORIGINAL
+from fourbar.linkages.fourbar.assembly import kinematic_facts
+from fourbar.linkages.fourbar.benchmark import ORIGINAL
 from fourbar.optim import Termination, minimize
 
 

@@ -7,12 +7,13 @@ and their minimisation by Cuckoo Search, Firefly and the hybrid H-CS-FA.
 (12,)
 """
 
-from . import benchmark, registry
+from . import registry
 from .api import objectives, responses
 from .cases import CaseProblem, problem
 from .design import DESIGN_VARIABLES, RESPONSES, InfeasibleDesign
+from .linkages.fourbar import benchmark
+from .linkages.fourbar.regressor import INERTIAL_PARAMETERS, inertial_parameters, regressor
 from .model import LinkageModel
-from .regressor import INERTIAL_PARAMETERS, inertial_parameters, regressor
 from .results import load_result
 from .threads import get_threads, set_threads
 

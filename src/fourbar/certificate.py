@@ -26,7 +26,7 @@ import math
 import numpy as np
 
 from .design import DESIGN_VARIABLES, RESPONSES
-from .evaluate import objectives
+from .linkages.fourbar.evaluate import objectives
 from .mass_distribution import BalancingError, solve_mass_distribution
 
 __all__ = ["certificate", "mechanism_certificate", "BOUND_TOLERANCE_POINTS"]

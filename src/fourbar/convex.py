@@ -97,7 +97,7 @@ class ConvexSearch(Algorithm):
         """Lengths (4,) to start from: the original's first, then uniform draws, meeting the rule.
 
         ``original`` (16,) and ``bounds`` (16, 2) as the search sees them."""
-        from .assembly import worst_transmission_angle
+        from .linkages.fourbar.assembly import worst_transmission_angle
 
         problem = ctx.problem
         limit = problem.min_transmission_angle

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .assembly import worst_transmission_angle
+from .linkages.fourbar.assembly import worst_transmission_angle
 from .mass_distribution import InnerResult, UnassemblableLengths, solve_mass_distribution
 
 __all__ = ["LengthSearchResult", "search_lengths", "UNASSEMBLABLE_VALUE"]

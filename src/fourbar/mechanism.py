@@ -30,10 +30,11 @@ from pathlib import Path
 
 import numpy as np
 
-from . import benchmark, registry
+from . import registry
 from .design import InfeasibleDesign, closest_hint
 from .grid import TimeGrid, grid_for
 from .io import UsageError, check_rpm, read_toml, warn_implausible
+from .linkages.fourbar import benchmark
 from .model import LinkageModel
 
 #: The tables of a mechanism file and the keys each holds (None: checked by its reader:

@@ -8,7 +8,7 @@ Constraint, declared only when the box holds infeasible designs: a four-bar with
 positive lengths assembles at every crank angle iff ``L1 + L4 <= L2 + L3`` and
 ``|L4 - L1| >= |L2 - L3|`` (the crank tip's distance to O4 runs over
 ``[|L4 - L1|, L4 + L1]`` in a revolution and must stay within ``[|L2 - L3|, L2 + L3]``).
-:func:`fourbar.assembly.can_be_infeasible` checks these over the box, with the positivity of the
+:func:`fourbar.linkages.fourbar.assembly.can_be_infeasible` checks these over the box, with the positivity of the
 lengths, masses and inertias; when no design of the box can fail (B1's box), the
 problem has no constraint, so algorithms without constraint handling (MOEA/D) run.
 Otherwise (e.g. "b1-wide") it has one inequality constraint ``G <= 0``,

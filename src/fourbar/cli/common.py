@@ -70,7 +70,7 @@ def _with_original(mech, path, bounds, linkage=None):
 
 def _rule_line(deg, facts, who="the design") -> str:
     """One line on the transmission-angle rule ``deg`` and whether ``facts``
-    (:func:`fourbar.assembly.kinematic_facts`) meet it."""
+    (:func:`fourbar.linkages.fourbar.assembly.kinematic_facts`) meet it."""
     worst = facts["worst_transmission_angle_deg"]
     met = worst is not None and worst >= deg
     return (

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from ..regressor import inertial_parameters as parameters_of
+from ..linkages.fourbar.regressor import inertial_parameters as parameters_of
 from .parts import plate_parts
 from .spec import counterweight_spec
 

@@ -12,10 +12,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..design import RESPONSES
-from ..evaluate import objectives
 from ..io import UsageError
+from ..linkages.fourbar.evaluate import objectives
+from ..linkages.fourbar.regressor import inertial_parameters as parameters_of
 from ..mass_distribution import BalancingError, SolverFailure, default_regressor, design_from_parameters
-from ..regressor import inertial_parameters as parameters_of
 from .parts import parts_moments, plate_parts
 from .spec import CounterweightSpec, counterweight_spec
 

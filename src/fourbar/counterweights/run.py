@@ -7,8 +7,8 @@ from __future__ import annotations
 import math
 
 from ..design import RESPONSES, as_dict
-from ..evaluate import objectives
 from ..io import UsageError
+from ..linkages.fourbar.evaluate import objectives
 from ..mass_distribution import BalancingError, SolverFailure
 from .buildable import buildability
 from .cone_program import CounterweightResult, case_objectives, solve_counterweights
@@ -86,7 +86,7 @@ def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, regres
     if out is not None:
         from pathlib import Path
 
-        from ..drawing import comparison_figure
+        from ..linkages.fourbar.drawing import comparison_figure
 
         write_run(Path(out), result, mech, figures=False)
         comparison_figure(

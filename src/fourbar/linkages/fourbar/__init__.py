@@ -11,11 +11,11 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from ... import assembly, drawing, evaluate
-from ... import benchmark as b1  # "benchmark" is the model's attribute (its name)
 from ...design import DESIGN_VARIABLES, RESPONSES, UNITS, plausibility_warnings
 from ...measures import SERIES_UNITS
 from ...model import LinkageModel, Panel
+from . import assembly, drawing, evaluate
+from . import benchmark as b1  # "benchmark" is the model's attribute (its name)
 
 __all__ = ["FourBar", "MODEL"]
 

@@ -1,5 +1,5 @@
 """Where the slider-crank is over a revolution, exactly: the kinematic facts a run reports
-(the four-bar's are :func:`fourbar.assembly.kinematic_facts`).
+(the four-bar's are :func:`fourbar.linkages.fourbar.assembly.kinematic_facts`).
 
 Closed forms of the geometry (L1, L2, e) alone, no time grid (docs/slider_crank.md):
 the rod reaches the guide at every crank angle iff L2 > L1 + |e|; the dead centres

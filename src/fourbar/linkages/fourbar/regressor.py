@@ -25,9 +25,9 @@ import math
 
 import numpy as np
 
-from .design import DESIGN_VARIABLES, RESPONSES, UNITS, InfeasibleDesign
-from .generated import regressor as kernels
-from .grid import G, time_grid
+from ...design import DESIGN_VARIABLES, RESPONSES, UNITS, InfeasibleDesign
+from ...generated import regressor as kernels
+from ...grid import G, time_grid
 
 #: The regressor's columns, in order: m_p (kg), u_p, v_p (kg m), I_p (kg m^2).
 INERTIAL_PARAMETERS = kernels.INERTIAL_PARAMETERS

@@ -8,7 +8,7 @@ The crank turns counter-clockwise at constant speed from theta1(0) = 0.
 
 Feasibility does not depend on the grid: a design is evaluated only when its crank
 turns a whole revolution on the branch (the closed form of
-:func:`fourbar.assembly.full_rotation`) and, if asked, when its transmission angle
+:func:`fourbar.linkages.fourbar.assembly.full_rotation`) and, if asked, when its transmission angle
 stays within [min_transmission_angle, 180 deg - min_transmission_angle] throughout.
 """
 
@@ -16,11 +16,11 @@ import math
 
 import numpy as np
 
+from ...design import RESPONSES, InfeasibleDesign, as_designs, as_vector, check_physical
+from ...generated import batch, kernels
+from ...grid import G, time_grid
+from ...threads import run_objectives
 from .assembly import assembly_failure, inf_unless_full_rotation, transmission_angle_range, worst_transmission_angle
-from .design import RESPONSES, InfeasibleDesign, as_designs, as_vector, check_physical
-from .generated import batch, kernels
-from .grid import G, time_grid
-from .threads import run_objectives
 
 
 def _transmission_limit(min_transmission_angle):

@@ -11,12 +11,12 @@ import math
 
 import numpy as np
 
-from . import animation
+from ... import animation
+from ...design import as_vector
+from ...grid import G, TimeGrid
+from ...io import atomic_savefig
 from .assembly import positions
-from .design import as_vector
 from .evaluate import responses
-from .grid import G, TimeGrid
-from .io import atomic_savefig
 
 __all__ = ["draw_linkage", "linkage_figure", "comparison_figure", "animate_revolution"]
 

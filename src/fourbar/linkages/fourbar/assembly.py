@@ -19,8 +19,8 @@ import math
 import numba
 import numpy as np
 
-from .design import DESIGN_VARIABLES as _NAMES
-from .design import InfeasibleDesign, as_vector
+from ...design import DESIGN_VARIABLES as _NAMES
+from ...design import InfeasibleDesign, as_vector
 
 __all__ = [
     "full_rotation",

@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from .design import DESIGN_VARIABLES, as_dict
+from ...design import DESIGN_VARIABLES, as_dict
 
 ORIGINAL = np.array(
     [
