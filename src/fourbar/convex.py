@@ -119,9 +119,9 @@ class ConvexSearch(Algorithm):
         from .mass_distribution import UnassemblableLengths
 
         problem = ctx.problem
-        kind = problem.model
-        bounds = kind.search_bounds(np.column_stack([problem.lower, problem.upper]))
-        original = kind.to_search(state.original)
+        model = problem.model
+        bounds = model.search_bounds(np.column_stack([problem.lower, problem.upper]))
+        original = model.to_search(state.original)
         start = self._start(ctx, original, bounds, generation)
         try:
             found = search_lengths(
@@ -133,13 +133,13 @@ class ConvexSearch(Algorithm):
                 evaluations=self.solves_per_start,
                 iterations_per_start=self.solves_per_start,
                 time_limit=self.time_limit,
-                regressor=kind.search_regressor,
+                regressor=model.search_regressor,
                 min_transmission_angle=problem.min_transmission_angle,
                 **problem.grid,
             )
         except UnassemblableLengths:
             # no length tried assembles: L-BFGS-B stopped at its start (zero gradient), one solve
-            U = problem.to_unit(kind.from_search(np.concatenate([start, original[4:]]))[None, :])
+            U = problem.to_unit(model.from_search(np.concatenate([start, original[4:]]))[None, :])
             state.U, state.F = U, ctx.evaluate(U)
             return
         designs = iter(found.designs)
@@ -149,7 +149,7 @@ class ConvexSearch(Algorithm):
                 rows.append(next(designs))
             else:  # lengths that cannot be assembled: an infeasible design there
                 rows.append(np.concatenate([tried["lengths"], original[4:]]))
-        U = problem.to_unit(kind.from_search(np.array(rows)))
+        U = problem.to_unit(model.from_search(np.array(rows)))
         state.U, state.F = U, ctx.evaluate(U)
         if found.interrupted:  # the search keeps its best on Ctrl-C; the run must stop too
             raise KeyboardInterrupt

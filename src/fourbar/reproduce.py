@@ -139,10 +139,10 @@ def table3(results):
 
     ``results`` is a list of (folder, result dict); returns (markdown, csv) texts.
     """
-    kind = registry.get(results[0][1].get("linkage") if results else None)
-    RESPONSES = kind.responses  # noqa: N806
+    model = registry.get(results[0][1].get("linkage") if results else None)
+    RESPONSES = model.responses  # noqa: N806
     lines = [
-        f"# Percentage decrease relative to the original design ({kind.benchmark})",
+        f"# Percentage decrease relative to the original design ({model.benchmark})",
         "",
         "Bold: the quantities the run's case minimises. Runs by `fourbar reproduce`" + _rule_note(results) + ". "
         "Certificate rows: the design's smallest reduction over its case's objectives (D), "
@@ -184,8 +184,8 @@ def _peak_table(results) -> list:
     """Markdown lines: the peak |f| of each quantity, original and each run's design."""
     from .measures import F_J_MEANING
 
-    kind = registry.get(results[0][1].get("linkage") if results else None)
-    RESPONSES, UNITS = kind.responses, kind.units  # noqa: N806
+    model = registry.get(results[0][1].get("linkage") if results else None)
+    RESPONSES, UNITS = model.responses, model.units  # noqa: N806
 
     first = next((r for _, r in results if r.get("original_measures")), None)
     if first is None:

@@ -180,8 +180,8 @@ def run_optimization(
     from .mass_distribution import BalancingError  # cvxpy: loaded when a run needs it
 
     started = time.perf_counter()
-    kind = mech.model
-    case_names(case, kind)
+    model = mech.model
+    case_names(case, model)
     if iterations is None and evaluations is None:
         iterations = default_iterations(algorithm)
     term = termination(algorithm, iterations, evaluations)
@@ -192,7 +192,7 @@ def run_optimization(
     problem = case_problem(mech, case, balanced=balanced)
     x0 = _start_design(problem, mech.original if start is None else start)
     try:
-        archive = ParetoArchive(len(problem.objective_names), len(kind.design_variables), archive_cap)
+        archive = ParetoArchive(len(problem.objective_names), len(model.design_variables), archive_cap)
     except ValueError as e:
         raise UsageError(f"archive cap: {e}") from None
     convergence = Convergence(archive)
@@ -238,7 +238,7 @@ def run_optimization(
         **run_settings(
             mech, problem, algorithm, seed, {"iterations": iterations, "evaluations": evaluations}, res.rule
         ),
-        "start_design": None if start is None else kind.as_dict(x0),
+        "start_design": None if start is None else model.as_dict(x0),
         **_outcome(res, problem, mech),
         "evaluations": int(res.evaluations),
         "iterations": int(res.iterations),
@@ -248,7 +248,7 @@ def run_optimization(
         "feasible": bool(res.feasible),
         **_archive_fields(archive, problem, convergence.final),
         "certificate": run_certificate(res, problem, mech),
-        "buildability": kind.buildability(res.x, mech) if res.feasible else None,
+        "buildability": model.buildability(res.x, mech) if res.feasible else None,
         "convergence": convergence.record(),
         "history": _history(res, problem),
         "archive": _members(archive, problem),
@@ -349,7 +349,7 @@ def run_identity(
     """The :data:`IDENTITY` fields a run with these arguments will have (for :func:`same_run`)."""
     if iterations is None and evaluations is None:
         iterations = default_iterations(algorithm)
-    kind = mech.model
+    model = mech.model
     return {
         "case": int(case),
         "algorithm": algorithm,
@@ -361,8 +361,8 @@ def run_identity(
         "rpm": mech.rpm,
         "min_transmission_angle": mech.min_transmission_angle,
         "termination": {"iterations": iterations, "evaluations": evaluations},
-        "original_design": kind.as_dict(mech.original),
-        "start_design": None if start is None else kind.as_dict(start),
+        "original_design": model.as_dict(mech.original),
+        "start_design": None if start is None else model.as_dict(start),
         "linkage": mech.linkage,
     }
 
@@ -412,22 +412,22 @@ def reduction_percent(F, F0, names=None) -> dict:
 
 
 def _outcome(res, problem, mech) -> dict:
-    kind = mech.model
-    names = kind.responses
+    model = mech.model
+    names = model.responses
     F0 = problem.original_objectives
-    F = kind.objectives(res.x, **mech.grid) if res.feasible else np.full(len(names), np.inf)
+    F = model.objectives(res.x, **mech.grid) if res.feasible else np.full(len(names), np.inf)
 
     def measures(x):
-        return response_measures(kind.response_series(x, **mech.grid), names, kind.units)
+        return response_measures(model.response_series(x, **mech.grid), names, model.units)
 
     return {
-        "design": kind.as_dict(res.x),
-        "original_design": kind.as_dict(mech.original),
+        "design": model.as_dict(res.x),
+        "original_design": model.as_dict(mech.original),
         "objectives": dict(zip(names, map(float, F))),
         "original_objectives": dict(zip(names, map(float, F0))),
         "reduction_percent": reduction_percent(F, F0, names),
-        "kinematics": kind.kinematic_facts(res.x),
-        "original_kinematics": kind.kinematic_facts(mech.original),
+        "kinematics": model.kinematic_facts(res.x),
+        "original_kinematics": model.kinematic_facts(mech.original),
         "measures": measures(res.x) if res.feasible else None,
         "original_measures": measures(mech.original),
         "measures_info": F_J_MEANING + "; peak = max |f| over the samples, rms over one revolution",

@@ -38,8 +38,8 @@ RUN_FILES = (
 def _write_design_files(out: Path, result: dict, mech: Mechanism, x: np.ndarray) -> None:
     """design.json (the optimised design) and mechanism.toml (it, with the run's bounds,
     rpm and rule: ``fourbar optimize --mechanism`` goes on from there)."""
-    kind = mech.model
-    atomic_write_json(out / "design.json", kind.as_dict(x))
+    model = mech.model
+    atomic_write_json(out / "design.json", model.as_dict(x))
     comment = (
         f"The optimised design of fourbar optimize (case {result['case']}, {label(result['algorithm'])}"
         f"{', balanced' if result.get('balanced') else ''}, seed {result['seed']}) on {mech.name},\n"
@@ -47,7 +47,7 @@ def _write_design_files(out: Path, result: dict, mech: Mechanism, x: np.ndarray)
     )
     atomic_write_text(
         out / "mechanism.toml",
-        mechanism_toml(x, mech.bounds, mech.rpm, mech.rule, comment, kind.name),
+        mechanism_toml(x, mech.bounds, mech.rpm, mech.rule, comment, model.name),
     )
 
 
@@ -60,15 +60,15 @@ def write_run(out: Path, result: dict, mech: Mechanism, figures=True, started=No
     becomes the whole run's time, files included, up to the result.json written last.
     """
     out.mkdir(parents=True, exist_ok=True)
-    kind = mech.model
-    x = np.array([result["design"][n] for n in kind.design_variables])
-    s_opt = kind.response_series(x, **mech.grid)
-    s_orig = kind.response_series(mech.original, **mech.grid)
-    cols = ["t", "theta1", *kind.kinematics, *kind.responses]
+    model = mech.model
+    x = np.array([result["design"][n] for n in model.design_variables])
+    s_opt = model.response_series(x, **mech.grid)
+    s_orig = model.response_series(mech.original, **mech.grid)
+    cols = ["t", "theta1", *model.kinematics, *model.responses]
     series = {c: s_opt[c] for c in cols}
     series.update({f"original_{c}": s_orig[c] for c in cols[2:]})
     cols += [f"original_{c}" for c in cols[2:]]
-    write_series_csv(out / "responses.csv", series, cols, header=[series_header(c, kind.series_units) for c in cols])
+    write_series_csv(out / "responses.csv", series, cols, header=[series_header(c, model.series_units) for c in cols])
     _write_design_files(out, result, mech, x)
     if figures:
         title = (
@@ -76,9 +76,9 @@ def write_run(out: Path, result: dict, mech: Mechanism, figures=True, started=No
             f"{' balanced' if result.get('balanced') else ''}, seed {result['seed']}"
             f" ({mech.name}, {mech.rpm:g} rpm, bounds {result['bounds']})"
         )
-        kind.responses_figure(out / "responses.png", [("original", s_orig), ("optimised", s_opt)], title=title)
-        kind.comparison_figure(
-            out / "mechanism.png", [("original", mech.original), ("optimised", x)], kind.picture_angle, title=title
+        model.responses_figure(out / "responses.png", [("original", s_orig), ("optimised", s_opt)], title=title)
+        model.comparison_figure(
+            out / "mechanism.png", [("original", mech.original), ("optimised", x)], model.picture_angle, title=title
         )
         names = result["objective_names"]
         ev = np.array([h["evaluations"] for h in result["history"]])

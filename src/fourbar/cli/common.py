@@ -30,16 +30,16 @@ def _with_rule(mech, args):
 def _mechanism_from_args(args):
     """The run's mechanism: --mechanism or the linkage's benchmark (B1, B2), with --design
     as its original (optimize), --bounds, --rpm and --min-transmission-angle applied."""
-    kind = _linkage(args)
-    _refuse_options(args, registry.get(kind))
+    linkage = _linkage(args)
+    _refuse_options(args, registry.get(linkage))
     mech = load_mechanism(args.mechanism) if args.mechanism else None
     design = getattr(args, "design", None)
     if design:
-        mech = _with_original(mech, design, args.bounds, kind)
+        mech = _with_original(mech, design, args.bounds, linkage)
     elif mech is None:
-        mech = builtin(args.bounds, kind)
+        mech = builtin(args.bounds, linkage)
     elif args.bounds:
-        box, name = load_bounds(args.bounds, kind)
+        box, name = load_bounds(args.bounds, linkage)
         mech = mech.replace(bounds=box, bounds_name=name)
     if getattr(args, "rpm", None) is not None:
         mech = mech.replace(rpm=args.rpm)

@@ -17,7 +17,7 @@ from .common import _linkage, _mechanism_from_args, _output_folder, _rule_line
 
 
 def _print_run_summary(r: RunResult, out: Path) -> None:
-    kind = registry.get(r.get("linkage"))
+    model = registry.get(r.get("linkage"))
 
     mode = ", balanced (min max F_j/F_j0)" if r["balanced"] else ""
     whole = r.get("run_time_s", r["wall_time_s"])
@@ -36,16 +36,16 @@ def _print_run_summary(r: RunResult, out: Path) -> None:
     )
     peak0 = {n: m["peak"] for n, m in r["original_measures"].items()}
     peak = {n: m["peak"] for n, m in (r["measures"] or {}).items()}
-    for n in kind.responses:
+    for n in model.responses:
         mark = "*" if n in r["objective_names"] else " "
         value = r["reduction_percent"][n]
         red = f"{'n/a':>12s}" if value is None else f"{value:12.3f}"
         print(
             f"{n:8s} {r['original_objectives'][n]:12.6g} {r['objectives'][n]:12.6g} {red}{mark}"
-            f"{peak0[n]:12.6g} {peak.get(n, math.inf):12.6g} {kind.units[n]}"
+            f"{peak0[n]:12.6g} {peak.get(n, math.inf):12.6g} {model.units[n]}"
         )
-    print(f"original:  {kind.facts_line(r['original_kinematics'])}")
-    print(f"optimised: {kind.facts_line(r['kinematics'])}")
+    print(f"original:  {model.facts_line(r['original_kinematics'])}")
+    print(f"optimised: {model.facts_line(r['kinematics'])}")
     rule = r.get("min_transmission_angle")
     if rule is not None:
         print(_rule_line(rule, r["original_kinematics"], "the original"))

@@ -15,8 +15,8 @@ def run(args):
     _output_folder(args.out)
     out = Path(args.out)
     t0 = time.perf_counter()
-    kind = args.linkage or registry.DEFAULT
-    _refuse_options(args, registry.get(kind))
+    linkage = args.linkage or registry.DEFAULT
+    _refuse_options(args, registry.get(linkage))
     try:
         results = reproduce(
             out,
@@ -26,7 +26,7 @@ def run(args):
             quiet=args.quiet,
             min_transmission_angle=args.min_transmission_angle,
             force=args.force,
-            linkage=kind,
+            linkage=linkage,
         )
     except KeyboardInterrupt:
         print(f"fourbar: interrupted; finished runs are kept in {out}/ and a rerun resumes", file=sys.stderr)
