@@ -133,7 +133,7 @@ def _add_linkage(p):
     p.add_argument(
         "--linkage",
         choices=registry.names(),
-        help="four-bar (default, B1) or slider-crank (B2 at 1500 rpm, bounds b2)",
+        help=_linkages_help(),
     )
 
 
@@ -177,7 +177,9 @@ def _add_draw(sub):
 def _add_mechanism_options(p):
     p.add_argument(
         "--bounds",
-        help="b1 | b1-wide | FILE.toml with a [bounds] table (default b1; b2 | FILE.toml for the slider-crank)",
+        help="a named box of the linkage ("
+        + "; ".join(f"{' | '.join(registry.get(n).bounds)} for the {n}" for n in registry.names())
+        + ") or FILE.toml with a [bounds] table (default the linkage's benchmark's box)",
     )
     p.add_argument(
         "--mechanism", metavar="FILE.toml", help="your own mechanism: [design], [bounds], [motion], [constraints]"
@@ -298,6 +300,16 @@ def _add_study(sub):
     )
     _add_linkage(p)
     p.set_defaults(command="study")
+
+
+def _linkages_help() -> str:
+    """Every registered linkage with its benchmark, speed and box, the default first."""
+    parts = []
+    for n in registry.names():
+        m = registry.get(n)
+        default = "default, " if n == registry.DEFAULT else ""
+        parts.append(f"{n} ({default}{m.benchmark} at {m.rpm:g} rpm, bounds {m.default_bounds})")
+    return ", ".join(parts)
 
 
 def build_parser():
