@@ -47,7 +47,7 @@ import numpy as np
 from .design import DESIGN_VARIABLES, InfeasibleDesign
 from .grid import G
 from .jmax import enforce_jmax
-from .linkages.fourbar.regressor import inertial_parameters
+from .linkages.fourbar.regressor import inertial_parameters, regressor
 
 __all__ = [
     "BalancingError",
@@ -302,8 +302,6 @@ def _conic(k, box: MassBox, weighted: bool, capped: bool) -> _Conic:
 
 def default_regressor():
     """:func:`fourbar.regressor` (the generated kernels of Y and dY/dL)."""
-    from .linkages.fourbar.regressor import regressor
-
     return regressor
 
 

@@ -19,8 +19,10 @@ from pathlib import Path
 from . import registry
 from .archive import DEFAULT_CAP
 from .io import atomic_write_text
+from .measures import F_J_MEANING
 from .mechanism import builtin
-from .run import DEFAULT_ITERATIONS, existing_run, run_identity, run_optimization, termination
+from .optim import label
+from .run import DEFAULT_ITERATIONS, _algorithm, existing_run, run_identity, run_optimization, termination
 
 __all__ = ["reproduce_runs", "reproduce", "table3"]
 
@@ -33,8 +35,6 @@ def reproduce_runs(linkage=None):
 
 
 def _balanced(algorithm: str) -> bool:
-    from .run import _algorithm
-
     return bool(getattr(type(_algorithm(algorithm)), "balanced_only", False))
 
 
@@ -125,8 +125,6 @@ def _rule_note(results) -> str:
 
 
 def _column_title(r: dict) -> str:
-    from .optim import label
-
     return (
         f"Case {r['case']} {label(r['algorithm'])}"
         + (" (wide)" if r["bounds"] == "b1-wide" else "")
@@ -182,8 +180,6 @@ def table3(results):
 
 def _peak_table(results) -> list:
     """Markdown lines: the peak |f| of each quantity, original and each run's design."""
-    from .measures import F_J_MEANING
-
     model = registry.get(results[0][1].get("linkage") if results else None)
     RESPONSES, UNITS = model.responses, model.units  # noqa: N806
 

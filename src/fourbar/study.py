@@ -31,9 +31,11 @@ from .archive import DEFAULT_CAP
 from .cases import case_names
 from .io import UsageError, atomic_write_json
 from .mechanism import Mechanism, builtin
+from .optim import ALGORITHMS, label, register
 from .progress import ProgressBar
 from .results import RunResult, load_result, write_result
 from .run import bounds_box, linkage_field, run_optimization, same_run, termination
+from .threads import set_threads
 
 #: The paper's CS budget: 25 nests + 500 generations x 50.
 DEFAULT_EVALUATIONS = 25025
@@ -54,9 +56,6 @@ def run_task(spec: dict) -> RunResult:
     never imported. The evaluator runs on
     one thread here: the cluster's workers are the parallelism.
     """
-    from .optim import ALGORITHMS, register
-    from .threads import set_threads
-
     if spec.get("algorithm_class") is not None:  # a user's algorithm, sent with the task
         cls = pickle.loads(spec["algorithm_class"])
         if ALGORITHMS.get(spec["algorithm"]) is not cls:
@@ -225,8 +224,6 @@ def algorithm_classes(names: Iterable[str]) -> dict[str, bytes | None]:
     """
     import cloudpickle
 
-    from .optim import ALGORITHMS
-
     out: dict[str, bytes | None] = {}
     for a in names:
         cls = ALGORITHMS[a]
@@ -256,8 +253,6 @@ def _run_tasks(
     from dask.distributed import as_completed
 
     client, cluster = _client(scheduler, workers)
-    from .optim import label
-
     bar = ProgressBar("study", "run", total=total, initial=total - len(todo), quiet=quiet)
     futures = {}
     classes = algorithm_classes({a for _, a, _ in todo})

@@ -6,10 +6,14 @@ from __future__ import annotations
 
 import math
 
+from .. import __version__
 from ..design import RESPONSES, as_dict
 from ..io import UsageError
+from ..linkages.fourbar.drawing import comparison_figure
 from ..linkages.fourbar.evaluate import objectives
 from ..mass_distribution import BalancingError, SolverFailure
+from ..run import reduction_percent
+from ..run_files import write_run
 from .buildable import buildability
 from .cone_program import CounterweightResult, case_objectives, solve_counterweights
 from .spec import counterweight_spec, load_counterweights
@@ -40,10 +44,6 @@ def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, regres
     """Solve the counterweight problem of ``case`` on ``mech`` (plate parts and the ideal
     limit) and return the result dict; with ``out`` write result.json and responses.csv."""
     import time
-
-    from .. import __version__
-    from ..run import reduction_percent
-    from ..run_files import write_run
 
     spec = counterweight_spec(mech) if spec is None else spec
     names, idx = case_objectives(case)
@@ -85,8 +85,6 @@ def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, regres
     }
     if out is not None:
         from pathlib import Path
-
-        from ..linkages.fourbar.drawing import comparison_figure
 
         write_run(Path(out), result, mech, figures=False)
         comparison_figure(

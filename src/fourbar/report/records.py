@@ -13,6 +13,7 @@ import numpy as np
 
 from .. import registry
 from ..cases import CASES
+from ..optim import ALGORITHMS
 from ..statistics import Comparison, compare, holm_family, quartiles, smallest_p
 
 ALPHA = 0.05
@@ -165,8 +166,6 @@ class StudyAnalysis:
 
 def algorithm_order(present) -> tuple:
     """The algorithms ``present`` in the registry's order (others after them, by name)."""
-    from ..optim import ALGORITHMS
-
     return tuple(a for a in ALGORITHMS if a in present) + tuple(sorted(set(present) - set(ALGORITHMS)))
 
 

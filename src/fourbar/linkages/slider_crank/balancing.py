@@ -21,7 +21,11 @@ import math
 
 import numpy as np
 
+from ...certificate import BOUND_TOLERANCE_POINTS
+from ...design import InfeasibleDesign
+from ...generated import slider_crank_regressor as kernels
 from ...grid import time_grid
+from ...length_search import search_lengths
 from ...mass_distribution import BalancingError, UnassemblableLengths, solve_mass_distribution
 from . import evaluate as sc
 
@@ -61,9 +65,6 @@ def embed_bounds(bounds) -> np.ndarray:
 def embedded_regressor(lengths, *, rpm, samples, duration, g, derivatives=False):
     """Y (11, samples, 12) (and dY (4, 11, samples, 12)) of the embedded slider-crank:
     columns 0-7 the crank's and rod's, 8 the slider's mass, 9-11 zero."""
-    from ...design import InfeasibleDesign
-    from ...generated import slider_crank_regressor as kernels
-
     L = np.asarray(lengths, dtype=np.float64)
     geometry = np.array([L[0], L[1], L[2] - SHIFT])
     if not geometry[1] > geometry[0] + abs(geometry[2]):
@@ -91,8 +92,6 @@ def certificate(design, case_indices, scale, bounds, grid, time_limit=10.0) -> d
     its bounds (12, 2): ``bound_percent`` B (no crank and rod mass distribution in the
     bounds at this geometry reduces every objective by more), ``design_percent`` D,
     ``gap_points`` B - D."""
-    from ...certificate import BOUND_TOLERANCE_POINTS
-
     x = np.asarray(design, dtype=np.float64)
     idx, s = np.asarray(case_indices), np.asarray(scale, dtype=np.float64)
     F = sc.objectives(x, **grid)[idx]
@@ -125,8 +124,6 @@ def search_geometry(
     globally optimal crank and rod mass distribution at each geometry
     (:func:`fourbar.length_search.search_lengths`).  Returns (best design (12,), its
     balanced value, the search result)."""
-    from ...length_search import search_lengths
-
     try:
         found = search_lengths(
             case_indices,
