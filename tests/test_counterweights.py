@@ -15,15 +15,15 @@ from hypothesis import strategies as st
 
 import fourbar
 from fourbar import mechanism
-from fourbar.counterweights import CounterweightSpec, buildability, counterweight_spec, solve_counterweights
+from fourbar.balancing.counterweights import CounterweightSpec, buildability, counterweight_spec, solve_counterweights
 from fourbar.io import UsageError
 from tests.reference import newton_euler as ne
-from tests.reference.numeric_regressor import library_or_reference
+from tests.reference.numeric_regressor import layout_or_reference
 
 MECH = mechanism.builtin("b1")
 CASES = {1: fourbar.RESPONSES[:8], 2: fourbar.RESPONSES[:9], 3: ("F_shx", "F_shy", "M_sh")}
 F0 = ne.objectives(MECH.original)
-REG = library_or_reference()
+LAYOUT = layout_or_reference()
 SPEC = counterweight_spec(MECH)
 
 
@@ -54,7 +54,7 @@ def _disc_moments(parts):
 
 @pytest.fixture(scope="module")
 def optima():
-    return {c: solve_counterweights(MECH, c, regressor=REG) for c in (1, 2, 3)}
+    return {c: solve_counterweights(MECH, c, layout=LAYOUT) for c in (1, 2, 3)}
 
 
 @pytest.mark.parametrize("case", [1, 2, 3])
@@ -85,7 +85,7 @@ def test_design_is_the_original_plus_the_parts_and_the_parts_fit(optima, case):
 
 def test_berkof_lowen_force_balance_is_found_with_counterweights_on_links_1_and_3():
     spec = CounterweightSpec((1, 3), (0.5, 0.5, 0.5), (3.0, 3.0, 3.0))
-    r = solve_counterweights(MECH, ("F_shx", "F_shy"), spec=spec, regressor=REG)
+    r = solve_counterweights(MECH, ("F_shx", "F_shy"), spec=spec, layout=LAYOUT)
     F = ne.objectives(r.design)[_idx(("F_shx", "F_shy"))] / F0[_idx(("F_shx", "F_shy"))]
     assert 100 * (1 - F.max()) > 100 - 1e-5
     # Berkof-Lowen with the coupler unchanged: m1 d1 e^{i a1} = m2 L1 (d2 e^{i a2} / L2 - 1),
@@ -102,13 +102,13 @@ def test_berkof_lowen_force_balance_is_found_with_counterweights_on_links_1_and_
 def test_default_counterweights_cannot_reach_berkof_lowen_on_the_rocker():
     # the rocker needs |du3| = m2 d2 L3/L2 + m3 d3 = 0.206 kg m from at most 0.883 kg within
     # 0.3 m: a point mass could (0.233 m), a pair of 10 mm steel discs cannot fit that far out
-    r = solve_counterweights(MECH, ("F_shx", "F_shy"), regressor=REG)
+    r = solve_counterweights(MECH, ("F_shx", "F_shy"), layout=LAYOUT)
     assert r.value > 1e-3
 
 
 @pytest.fixture(scope="module")
 def ideal3():
-    return solve_counterweights(MECH, 3, ideal=True, regressor=REG)
+    return solve_counterweights(MECH, 3, ideal=True, layout=LAYOUT)
 
 
 def _point_pair(dphi):
@@ -143,14 +143,14 @@ def test_no_random_point_masses_in_the_regions_beat_the_ideal_optimum(ideal3, sh
 
 def test_ideal_limit_is_at_least_as_good_as_the_plate_parts(optima):
     for c in (1, 2, 3):
-        ideal = solve_counterweights(MECH, c, ideal=True, regressor=REG)
+        ideal = solve_counterweights(MECH, c, ideal=True, layout=LAYOUT)
         assert ideal.bound <= optima[c].value + 1e-9
 
 
 def test_weighted_mode_minimises_the_weighted_sum():
     w = np.array([0.0, 0.0, 1.0])  # the shaking moment alone
-    r = solve_counterweights(MECH, 3, balanced=False, weights=w, regressor=REG)
-    b = solve_counterweights(MECH, 3, regressor=REG)
+    r = solve_counterweights(MECH, 3, balanced=False, weights=w, layout=LAYOUT)
+    b = solve_counterweights(MECH, 3, layout=LAYOUT)
     idx = _idx(CASES[3])
     assert r.value == pytest.approx((ne.objectives(r.design)[idx] / F0[idx]) @ w, rel=1e-9)
     assert r.values[2] <= b.values[2] + 1e-9

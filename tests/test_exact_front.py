@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 
 from fourbar import mechanism
-from fourbar.exact_front import exact_front
+from fourbar.balancing.exact_front import exact_front
 from fourbar.quality import hypervolume
 from tests.reference import newton_euler as ne
-from tests.reference.numeric_regressor import library_or_reference
+from tests.reference.numeric_regressor import layout_or_reference
 
 MECH = mechanism.builtin("b1")
 IDX = [9, 10, 11]
@@ -16,7 +16,7 @@ F0 = ne.objectives(MECH.original)[IDX]
 
 @pytest.fixture(scope="module")
 def front():
-    return exact_front(MECH.original[:4], IDX, F0, MECH.bounds, points=7, regressor=library_or_reference(), **MECH.grid)
+    return exact_front(layout_or_reference(), MECH.original[:4], IDX, F0, MECH.bounds, grid=MECH.grid, points=7)
 
 
 def test_every_point_is_the_oracle_value_of_its_design_inside_the_bounds(front):
@@ -54,14 +54,14 @@ def test_bounds_from_two_different_grids_bracket_each_other(front):
     # Each grid's points are feasible designs (a lower bound of the true hypervolume),
     # each grid's cell sum an upper bound: every lower must lie below every upper.
     other = exact_front(
-        MECH.original[:4], IDX, F0, MECH.bounds, points=6, spacing=1.0, regressor=library_or_reference(), **MECH.grid
+        layout_or_reference(), MECH.original[:4], IDX, F0, MECH.bounds, grid=MECH.grid, points=6, spacing=1.0
     )
     assert other.hypervolume <= front.hypervolume_upper
     assert front.hypervolume <= other.hypervolume_upper
 
 
 def test_unassemblable_lengths_are_one_clear_error():
-    from fourbar.mass_distribution import UnassemblableLengths
+    from fourbar.balancing.errors import UnassemblableLengths
 
     with pytest.raises(UnassemblableLengths, match="cannot be assembled"):
-        exact_front([0.1, 0.1, 0.1, 0.5], IDX, F0, MECH.bounds, points=2, regressor=library_or_reference(), **MECH.grid)
+        exact_front(layout_or_reference(), [0.1, 0.1, 0.1, 0.5], IDX, F0, MECH.bounds, grid=MECH.grid, points=2)

@@ -4,20 +4,23 @@ import numpy as np
 import pytest
 
 from fourbar import mechanism
-from fourbar.length_search import search_lengths
-from fourbar.mass_distribution import BalancingError, solve_mass_distribution
+from fourbar.balancing.errors import BalancingError
+from fourbar.balancing.length_search import SearchOptions, search_lengths
+from fourbar.balancing.mass_distribution import solve_mass_distribution
 from tests.reference import newton_euler as ne
-from tests.reference.numeric_regressor import library_or_reference
+from tests.reference.numeric_regressor import layout_or_reference
 
 MECH = mechanism.builtin("b1")
 F0 = ne.objectives(MECH.original)
-REG = library_or_reference()
+LAYOUT = layout_or_reference()
 CASE1, CASE3 = list(range(8)), [9, 10, 11]
+OPTIONS = ("seed", "evaluations", "restarts", "iterations_per_start", "time_limit")
 
 
 def _search(idx, bounds=MECH.bounds, **kw):
     kw.setdefault("original_lengths", MECH.original[:4])
-    return search_lengths(idx, F0[idx], bounds, regressor=REG, **kw, **MECH.grid)
+    options = SearchOptions(**{k: kw.pop(k) for k in OPTIONS if k in kw})
+    return search_lengths(LAYOUT, idx, F0[idx], bounds, grid=MECH.grid, options=options, **kw)
 
 
 @pytest.mark.parametrize("idx", [CASE1, CASE3])
@@ -25,7 +28,7 @@ def test_envelope_gradient_matches_central_differences_of_the_inner_optimum(idx)
     L = MECH.original[:4] * np.array([1.03, 0.98, 1.02, 0.99])
 
     def inner(L, **kw):
-        return solve_mass_distribution(L, idx, F0[idx], MECH.bounds, regressor=REG, **kw, **MECH.grid)
+        return solve_mass_distribution(LAYOUT, L, idx, F0[idx], MECH.bounds, grid=MECH.grid, **kw)
 
     grad = inner(L, gradient=True).gradient
     for k in range(4):

@@ -5,6 +5,7 @@ from the Berkof-Lowen force-balance conditions (a closed form), and from a close
 trade-off for the J_max method; never from the code under test.
 """
 
+import dataclasses
 import math
 
 import numpy as np
@@ -14,20 +15,15 @@ from hypothesis import strategies as st
 
 import fourbar
 from fourbar import mechanism
-from fourbar.mass_distribution import (
-    BalancingError,
-    NoFeasibleMassDistribution,
-    SolverFailure,
-    UnassemblableLengths,
-    solve_mass_distribution,
-)
+from fourbar.balancing.errors import BalancingError, NoFeasibleMassDistribution, SolverFailure, UnassemblableLengths
+from fourbar.balancing.mass_distribution import solve_mass_distribution
 from tests.reference import newton_euler as ne
-from tests.reference.numeric_regressor import library_or_reference
+from tests.reference.numeric_regressor import layout_or_reference
 
 CASES = {1: fourbar.RESPONSES[:8], 2: fourbar.RESPONSES[:9], 3: ("F_shx", "F_shy", "M_sh")}
 MECH = mechanism.builtin("b1")
 F0 = ne.objectives(MECH.original)
-REG = library_or_reference()
+LAYOUT = layout_or_reference()
 
 
 def _idx(names):
@@ -36,7 +32,7 @@ def _idx(names):
 
 def _solve(names, bounds=MECH.bounds, lengths=MECH.original[:4], **kw):
     idx = _idx(names)
-    return solve_mass_distribution(lengths, idx, F0[idx], bounds, regressor=REG, **kw, **MECH.grid)
+    return solve_mass_distribution(LAYOUT, lengths, idx, F0[idx], bounds, grid=MECH.grid, **kw)
 
 
 @pytest.fixture(scope="module")
@@ -181,13 +177,13 @@ SYNTHETIC_BOUNDS[[8, 11, 14]] = [(1.0, 1.0), (0.01, 0.02), (0.0, 0.5)]  # m2, J2
 
 def _synthetic_problem(**kw):
     return solve_mass_distribution(
+        dataclasses.replace(LAYOUT, regressor=_synthetic_regressor(0.2)),
         MECH.original[:4],
         [0, 1],
         np.full(2, 1.0 / 200),
         SYNTHETIC_BOUNDS,
-        regressor=_synthetic_regressor(0.2),
+        grid=MECH.grid,
         **kw,
-        **MECH.grid,
     )
 
 

@@ -608,13 +608,14 @@ def test_exact_front_section_digits_by_hand(monkeypatch):
     """The section's numbers with the exact front stubbed (its own tests are in test_exact_front.py)."""
     from types import SimpleNamespace
 
-    from fourbar import benchmark, exact_front
+    from fourbar import benchmark
+    from fourbar.balancing import exact_front
     from fourbar.design import DESIGN_VARIABLES
     from fourbar.report import analyse, exact_front_lines
 
     seen = {}
 
-    def front(lengths, columns, scale, bounds, points, **grid):
+    def front(layout, lengths, columns, scale, bounds, *, grid, points):
         seen.update(lengths=lengths, points=points)
         return SimpleNamespace(hypervolume=0.5, hypervolume_upper=0.123456789 * 5)
 

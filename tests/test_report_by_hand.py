@@ -288,12 +288,13 @@ def test_write_report_reads_the_settings_and_writes_plain_newlines(tmp_path):
 
 
 def test_write_report_appends_the_exact_front_section(tmp_path, monkeypatch):
-    from fourbar import benchmark, exact_front
+    from fourbar import benchmark
+    from fourbar.balancing import exact_front
     from fourbar.design import DESIGN_VARIABLES
 
     seen = {}
 
-    def front(lengths, columns, scale, bounds, points, **grid):
+    def front(layout, lengths, columns, scale, bounds, *, grid, points):
         seen.update(points=points, grid=grid, scale=scale, columns=columns)
         return SimpleNamespace(hypervolume=0.123456789, hypervolume_upper=0.5)
 

@@ -6,8 +6,8 @@ import json
 import numpy as np
 import pytest
 
+from fourbar import registry
 from fourbar.grid import grid_for
-from fourbar.linkages.slider_crank import balancing as slider_balancing
 from fourbar.linkages.slider_crank import evaluate as sc
 from tests.helpers import one_line_error, run_cli
 from tests.reference import slider_crank_newton_euler as ne
@@ -88,7 +88,7 @@ def test_no_mass_distribution_beats_the_certificate_at_b2s_geometry():
     never reduce every case-3 objective by more than the certified bound."""
     grid = dict(grid_for(sc.RPM))
     F0 = ne.objectives(ne.B2)[CASE3]
-    c = slider_balancing.certificate(ne.B2, np.array(CASE3), F0, sc.BOUNDS["b2"], grid)
+    c = registry.get("slider-crank").certificate(ne.B2, np.array(CASE3), F0, sc.BOUNDS["b2"], grid)
     lo, hi = sc.BOUNDS["b2"].T
     rng = np.random.default_rng(2)
     best = -np.inf

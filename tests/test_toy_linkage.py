@@ -1,13 +1,17 @@
 """A linkage that exists only in this file, registered through the public protocol
 (:class:`fourbar.LinkageModel`, :func:`fourbar.registry.register`), goes through
-``simulate``, ``optimize`` and the certificate without any other module knowing it.
+``simulate``, ``optimize``, the certificate and the certified convex search without any
+other module knowing it: the balancing layer sees it through its
+:class:`fourbar.balancing.InertialLayout` (one geometry number, one turning link).
 
 The toy is a single crank: a bar of mass m at distance d, angle alpha from the ground pivot
 O1, turning at constant speed. Its responses are closed forms, written here from
 Newton's laws: the mass centre r = d (cos(theta + alpha), sin(theta + alpha)) has
 a = -omega^2 r, so the ground's force on it is m a + m g y (X_O1, Y_O1), the shaking force
 -m a, the torque that holds omega constant M1 = m g x_C (gravity's moment about O1), and the
-shaking moment 0 (J theta'' = 0 and r x m a = 0 for a centripetal a).
+shaking moment 0 (J theta'' = 0 and r x m a = 0 for a centripetal a). In the inertial
+parameters u = m d cos(alpha), v = m d sin(alpha), with m x_C = u cos(omega t) - v sin(omega t)
+and m y_C = u sin(omega t) + v cos(omega t), every response is linear: :func:`by_hand_regressor`.
 """
 
 import json
@@ -47,6 +51,18 @@ def rules(x):
     [0.5, 2] x, d within [0, 1.2 x]."""
     L, _, m, J, d = x
     return np.array([[L, L], [-math.pi, math.pi], [0.5 * m, 2 * m], [0.5 * J, 2 * J], [0.0, 1.2 * d]])
+
+
+def by_hand_regressor(geometry, *, rpm, samples, duration, g, derivatives=False):
+    """Y (6, samples, 4) over (m, u, v, I) of the closed forms above; L1 enters none (dY = 0)."""
+    omega = rpm * 2 * math.pi / 60
+    t = np.linspace(0.0, duration, samples)
+    c, s = np.cos(omega * t), np.sin(omega * t)
+    Y = np.zeros((6, samples, 4))
+    mx, my = np.stack([0 * t, c, -s, 0 * t], axis=1), np.stack([0 * t, s, c, 0 * t], axis=1)  # m x_C, m y_C
+    Y[0], Y[1], Y[2], Y[3], Y[4] = -(omega**2) * mx, -(omega**2) * my, g * mx, omega**2 * mx, omega**2 * my
+    Y[1, :, 0] += g
+    return (Y, np.zeros((1, *Y.shape))) if derivatives else Y
 
 
 UNITS = {"L1": "m", "alpha1": "rad", "m1": "kg", "J1": "kg m^2", "d1": "m", "M1": "N m", "M_sh": "N m"}
@@ -102,15 +118,11 @@ class Crank(fourbar.LinkageModel):
     def facts_line(self, facts):
         return f"mass centre {facts['radius_m']:.4g} m from O1"
 
-    def certificate(self, x, indices, scale, bounds, grid):
-        # the shaking force is m d omega^2: its least over the box is at the least m d
-        best = bounds[2, 0] * bounds[4, 0] / (ORIGINAL[2] * ORIGINAL[4])
-        mine = x[2] * x[4] / (ORIGINAL[2] * ORIGINAL[4])
-        return {
-            "bound_percent": 100 * (1 - best),
-            "design_percent": 100 * (1 - mine),
-            "gap_points": 100 * (mine - best),
-        }
+    def inertial_layout(self):
+        from fourbar.balancing import InertialLayout, InertialLink
+
+        crank = InertialLink("crank", m=2, J=3, d=4, alpha=1)
+        return InertialLayout(NAMES, (0,), (crank,), by_hand_regressor, positive=(True,))
 
     def comparison_figure(self, path, designs, theta1, title=None):
         import matplotlib
@@ -170,8 +182,10 @@ def test_simulate_optimize_and_the_certificate_of_the_registered_linkage(toy, ca
     for j, n in enumerate(RESPONSES[3:5], start=3):
         assert r["objectives"][n] == pytest.approx(Crank().objectives(x)[j], rel=1e-12)
         assert r["reduction_percent"][n] == pytest.approx(100 * (1 - r["objectives"][n] / F0[j]), rel=1e-9)
-    # the certificate the model gave: the least m d of the box is 0 (d may be 0), so 100 %
+    # the certificate: the shaking force is m d omega^2, its least over the box at the least
+    # m d, which is 0 (d may be 0): a bound of 100 %
     assert r["certificate"]["bound_percent"] == pytest.approx(100.0)
+    assert r["certificate"]["geometry"] == {"L1": 0.1}
     assert r["certificate"]["design_percent"] == pytest.approx(100 * (1 - x[2] * x[4] / (0.2 * 0.05)))
     assert "certificate: at its lengths" in out
     for name in ("responses.csv", "responses.png", "mechanism.png", "mechanism.toml", "design.json"):
@@ -180,3 +194,28 @@ def test_simulate_optimize_and_the_certificate_of_the_registered_linkage(toy, ca
     # and the run folder reads back as the toy's: an identical run is reused
     code, out, err = run_cli(capsys, *argv, "--seed", 4, "--out", run, "--quiet")
     assert code == 0 and "not run again" in out, err
+
+
+def test_the_convex_search_balances_the_registered_linkage(toy, capsys, tmp_path):
+    # F_shx, F_shy are m d omega^2 (cos, sin): d = 0 in the box cancels both, a reduction
+    # of 100 %; the case's largest ratio is what the balanced search minimises
+    run = tmp_path / "convex"
+    argv = ("optimize", "--linkage", "toy-crank", "--case", "3", "--balanced", "--algorithm", "convex")
+    code, out, err = run_cli(capsys, *argv, "--iterations", 2, "--out", run, "--quiet")
+    assert code == 0, err
+    r = json.loads((run / "result.json").read_text())
+    x = np.array([r["design"][n] for n in NAMES])
+    assert x[2] * x[4] < 1e-6 * ORIGINAL[2] * ORIGINAL[4]  # the mass centre at O1
+    for n in ("F_shx", "F_shy"):
+        assert r["reduction_percent"][n] == pytest.approx(100.0, abs=1e-4)
+    assert r["certificate"]["gap_points"] == pytest.approx(0.0, abs=1e-4)
+
+
+def test_the_by_hand_regressor_is_the_closed_form(toy):
+    # the layout's parameters of a design times Y: the closed forms' series, sample by sample
+    x = ORIGINAL * [1, 1, 1.5, 1, 0.8] + [0, 0.7, 0, 0, 0]
+    layout = toy.inertial_layout()
+    Y = by_hand_regressor(x[:1], rpm=300.0, samples=201, duration=0.2, g=G)
+    ref = closed_form(x, np.linspace(0, 0.2, 201), 10 * math.pi, G)
+    for j, n in enumerate(RESPONSES):
+        np.testing.assert_allclose(Y[j] @ layout.parameters(x), ref[n], rtol=1e-12, atol=1e-12)

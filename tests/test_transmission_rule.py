@@ -151,18 +151,18 @@ def test_counterweights_refuse_a_rule_the_lengths_break(tmp_path, capsys):
 
 
 def test_length_search_treats_rule_breaking_lengths_as_unassemblable():
+    from fourbar.balancing.length_search import SearchOptions, search_lengths
     from fourbar.cases import case_indices
-    from fourbar.length_search import search_lengths
 
     idx = case_indices(3)
     scale = fourbar.objectives(benchmark.ORIGINAL)[idx]
     found = search_lengths(
+        fourbar.registry.get("four-bar").inertial_layout(),
         idx,
         scale,
         benchmark.BOUNDS["b1"],
-        seed=1,
-        evaluations=80,
-        restarts=6,
+        grid=fourbar.grid.grid_for(benchmark.RPM),
+        options=SearchOptions(seed=1, evaluations=80, restarts=6),
         original_lengths=benchmark.ORIGINAL[:4],
         min_transmission_angle=RULE,
     )

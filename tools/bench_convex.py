@@ -6,7 +6,7 @@
     optimum (bound and the design's value, in percent), the gap in percentage points and
     the warm wall time per solve (median of ``--reps``; the first, cold solve builds the
     cvxpy problem and is reported apart);
-(b) the length search (fourbar.length_search, default settings), balanced Cases 1, 2, 3:
+(b) the length search (fourbar.balancing.length_search, default settings), balanced Cases 1, 2, 3:
     reduction, lengths, certificate, inner solves and wall time, in a warm process;
 (c) the exact Case-3 front at B1's lengths: hypervolume bounds and wall time.
 
@@ -26,21 +26,24 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import fourbar  # noqa: E402
 from fourbar import mechanism  # noqa: E402
-from fourbar.certificate import mechanism_certificate  # noqa: E402
-from fourbar.exact_front import exact_front  # noqa: E402
-from fourbar.length_search import search_lengths  # noqa: E402
-from fourbar.mass_distribution import solve_mass_distribution  # noqa: E402
+from fourbar.balancing.certificate import mechanism_certificate  # noqa: E402
+from fourbar.balancing.exact_front import exact_front  # noqa: E402
+from fourbar.balancing.length_search import SearchOptions, search_lengths  # noqa: E402
+from fourbar.balancing.mass_distribution import solve_mass_distribution  # noqa: E402
 
 CASES = {1: fourbar.RESPONSES[:8], 2: fourbar.RESPONSES[:9], 3: ("F_shx", "F_shy", "M_sh")}
 
 
 def regressor():
-    reg = getattr(fourbar, "regressor", None)
-    if reg is not None:
-        return reg, "fourbar.regressor"
+    """The four-bar's inertial layout, with the generated regressor (or the numerical one)."""
+    layout = fourbar.registry.get("four-bar").inertial_layout()
+    if getattr(fourbar, "regressor", None) is not None:
+        return layout, "fourbar.regressor"
+    import dataclasses
+
     from tests.reference.numeric_regressor import regressor as numeric
 
-    return numeric, "tests/reference/numeric_regressor.py"
+    return dataclasses.replace(layout, regressor=numeric), "tests/reference/numeric_regressor.py"
 
 
 def inner_rows(mech, F0, reg, reps):
@@ -51,7 +54,7 @@ def inner_rows(mech, F0, reg, reps):
         times = []
         for _ in range(reps + 1):
             t = time.perf_counter()
-            r = solve_mass_distribution(mech.original[:4], idx, F0[idx], mech.bounds, regressor=reg, **mech.grid)
+            r = solve_mass_distribution(reg, mech.original[:4], idx, F0[idx], mech.bounds, grid=mech.grid)
             times.append(time.perf_counter() - t)
         print(
             f"| {case} | {100 * (1 - r.bound):.4f} | {100 * (1 - r.value):.4f} | "
@@ -66,10 +69,16 @@ def search_rows(mech, F0, reg, seed):
         idx = [fourbar.RESPONSES.index(n) for n in names]
         t = time.perf_counter()
         r = search_lengths(
-            idx, F0[idx], mech.bounds, seed=seed, original_lengths=mech.original[:4], regressor=reg, **mech.grid
+            reg,
+            idx,
+            F0[idx],
+            mech.bounds,
+            grid=mech.grid,
+            options=SearchOptions(seed=seed),
+            original_lengths=mech.original[:4],
         )
         wall = time.perf_counter() - t
-        c = mechanism_certificate(r.design, names, mech, regressor=reg)
+        c = mechanism_certificate(r.design, names, mech, layout=reg)
         L = " ".join(f"{v:.5g}" for v in r.design[:4])
         print(
             f"| {case} | {100 * (1 - r.value):.4f} | {L} | {c['bound_percent']:.4f} | "
@@ -94,7 +103,7 @@ def main():
     print()
     t = time.perf_counter()
     fr = exact_front(
-        mech.original[:4], [9, 10, 11], F0[[9, 10, 11]], mech.bounds, points=a.front_points, regressor=reg, **mech.grid
+        reg, mech.original[:4], [9, 10, 11], F0[[9, 10, 11]], mech.bounds, grid=mech.grid, points=a.front_points
     )
     print(
         f"exact Case-3 front at the original lengths, {a.front_points}^2 grid: {len(fr.points)} "

@@ -10,8 +10,8 @@
     balanced Case-3 reduction (plate discs; ideal limit), the best shaking-force-only
     reduction (max over F_shx, F_shy) and the best shaking-moment-only reduction.
 
-The regressor is ``fourbar.regressor`` when it exists, else the numerical one of
-tests/reference (named in the output). Timings are of this machine at this moment.
+The regressor is the four-bar's generated one (``fourbar.regressor``, named in the
+output). Timings are of this machine at this moment.
 """
 
 import argparse
@@ -26,20 +26,15 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import fourbar  # noqa: E402
 from fourbar import mechanism  # noqa: E402
-from fourbar.counterweights import CounterweightSpec, run_counterweights, solve_counterweights  # noqa: E402
+from fourbar.balancing.counterweights import CounterweightSpec, run_counterweights, solve_counterweights  # noqa: E402
 
 ROOMY_RADIUS = (0.2, 0.4, 0.4)
 FACTORS = (0.5, 1.5, 3.0, 6.0, 12.0)
 
 
 def regressor():
-    reg = getattr(fourbar, "regressor", None)
-    if reg is not None:
-        return reg, "fourbar.regressor"
-    from tests.reference.numeric_regressor import regressor as numeric
-
-    fourbar.regressor = numeric  # run_counterweights looks it up there
-    return numeric, "tests/reference/numeric_regressor.py"
+    """The four-bar's inertial layout (its generated regressor) and the regressor's name."""
+    return fourbar.registry.get("four-bar").inertial_layout(), "fourbar.regressor"
 
 
 def timings(mech, reps):
@@ -70,10 +65,10 @@ def tradeoff(mech, reg):
     print("|---|---|---|---|---|---|---|")
     for k in FACTORS:
         spec = CounterweightSpec((1, 2, 3), ROOMY_RADIUS, tuple(k * m for m in mech.original[7:10]))
-        bal = solve_counterweights(mech, 3, spec=spec, regressor=reg)
-        ideal = solve_counterweights(mech, 3, spec=spec, ideal=True, regressor=reg)
-        force = solve_counterweights(mech, ("F_shx", "F_shy"), spec=spec, regressor=reg)
-        moment = solve_counterweights(mech, ("M_sh",), spec=spec, regressor=reg)
+        bal = solve_counterweights(mech, 3, spec=spec, layout=reg)
+        ideal = solve_counterweights(mech, 3, spec=spec, ideal=True, layout=reg)
+        force = solve_counterweights(mech, ("F_shx", "F_shy"), spec=spec, layout=reg)
+        moment = solve_counterweights(mech, ("M_sh",), spec=spec, layout=reg)
         each = " / ".join(f"{v:.1f}" for v in bal.reduction_percent.values())
         print(
             f"| {k:g} | {sum(spec.max_mass):.3f} | {100 * (1 - bal.value):.2f} | {each} | {100 * (1 - ideal.bound):.2f} "

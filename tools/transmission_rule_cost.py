@@ -19,7 +19,7 @@ import math
 import statistics
 
 import fourbar
-import fourbar.convex  # noqa: F401  (registers --algorithm convex)
+import fourbar.balancing.convex  # noqa: F401  (registers --algorithm convex)
 from fourbar.linkages.fourbar.assembly import kinematic_facts
 from fourbar.linkages.fourbar.benchmark import ORIGINAL
 from fourbar.optim import Termination, minimize

@@ -39,7 +39,7 @@ from .model import LinkageModel
 
 #: The tables of a mechanism file and the keys each holds (None: checked by its reader:
 #: the design variables by :func:`fourbar.design.as_vector` and :func:`_bounds_table`,
-#: ``[counterweights]`` by :mod:`fourbar.counterweights`).
+#: ``[counterweights]`` by :mod:`fourbar.balancing.counterweights`).
 TABLES = {
     "design": None,
     "bounds": None,

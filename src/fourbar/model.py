@@ -163,32 +163,29 @@ class LinkageModel(abc.ABC):
     def facts_line(self, facts: dict) -> str:
         """:meth:`kinematic_facts` in one line."""
 
-    @abc.abstractmethod
+    def inertial_layout(self) -> Any:
+        """Its geometry and links as the balancing layer sees them
+        (:class:`fourbar.balancing.layout.InertialLayout`), or None when it has no regressor
+        (then no convex balancing: the default :meth:`certificate` is None)."""
+        return None
+
     def certificate(
         self, x: np.ndarray, indices: np.ndarray, scale: np.ndarray, bounds: np.ndarray, grid: dict
-    ) -> dict:
-        """How far design ``x`` is from the best balanced design at its lengths (docs/balancing.md)."""
+    ) -> dict | None:
+        """How far design ``x`` is from the best balanced design at its geometry
+        (docs/balancing.md): :func:`fourbar.balancing.certificate.certificate` over
+        :meth:`inertial_layout`, None without one."""
+        layout = self.inertial_layout()
+        if layout is None:
+            return None
+        from .balancing.certificate import certificate  # cvxpy: loaded when a certificate is asked for
+
+        return certificate(layout, self.objectives, x, indices, scale, bounds, grid=grid)
 
     def buildability(self, x: np.ndarray, mech: Any) -> dict | None:
         """Whether counterweights could build design ``x`` from ``mech``'s links; None when
         the linkage has none."""
         return None
-
-    # -- the length search's view of a design (docs/balancing.md) -------------------------
-
-    def search_bounds(self, bounds: np.ndarray) -> np.ndarray:
-        """Bounds (d, 2) in the search's 16-slot design vector."""
-        return bounds
-
-    def to_search(self, x: np.ndarray) -> np.ndarray:
-        """Design(s) in the search's 16-slot vector."""
-        return x
-
-    def from_search(self, x: np.ndarray) -> np.ndarray:
-        """The inverse of :meth:`to_search`."""
-        return x
-
-    search_regressor: Any = None  # the search's regressor; None: the four-bar's
 
     # -- pictures ------------------------------------------------------------------------
 

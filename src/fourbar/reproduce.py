@@ -110,7 +110,7 @@ def _certificate_cell(r: dict, key: str):
 
 def buildable_cell(b) -> str:
     """ "yes", "n/a", or "no (link: why codes; ...)" of a result's buildability
-    (:func:`fourbar.counterweights.buildability`)."""
+    (:func:`fourbar.balancing.counterweights.buildability`)."""
     if not b:
         return "n/a"
     if b["buildable"]:

@@ -55,7 +55,7 @@ class RunResult(TypedDict, total=False):
 
     Designs and per-response values are mappings by name (the linkage's design variables,
     SI units; its responses, N or N m); ``linkage`` is absent for the default linkage.
-    A counterweights run (:mod:`fourbar.counterweights`) has ``weights`` and
+    A counterweights run (:mod:`fourbar.balancing.counterweights`) has ``weights`` and
     ``counterweights`` and no bounds, termination, archive or history.
     """
 

@@ -26,12 +26,10 @@ from typing import Any, cast
 
 import numpy as np
 
-from . import (
-    __version__,
-    convex,  # noqa: F401  (registers "convex")
-    registry,
-)
+from . import __version__, registry
 from .archive import DEFAULT_CAP, ParetoArchive
+from .balancing import convex  # noqa: F401  (registers "convex")
+from .balancing.errors import BalancingError
 from .cases import case_names, case_problem
 from .io import UsageError
 from .measures import F_J_MEANING, response_measures
@@ -177,8 +175,6 @@ def run_optimization(
     largest ratio F_j / F_j(original) found, and for NSGA-II the archive's balanced
     member (both at most 1, i.e. no objective worse than the original's).
     """
-    from .mass_distribution import BalancingError  # cvxpy: loaded when a run needs it
-
     started = time.perf_counter()
     model = mech.model
     case_names(case, model)
@@ -277,10 +273,8 @@ def _start_design(problem, x) -> np.ndarray:
 
 def run_certificate(res, problem, mech) -> dict | None:
     """How far the reported design is from the best mass distribution at its lengths
-    (:func:`fourbar.certificate.certificate`); None without a feasible design. A box the
+    (:meth:`fourbar.LinkageModel.certificate`); None without a feasible design. A box the
     convex problem cannot represent gives ``{"error": reason}`` instead."""
-    from .mass_distribution import BalancingError
-
     if not res.feasible:
         return None
     try:

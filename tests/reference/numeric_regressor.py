@@ -96,3 +96,14 @@ def library_or_reference():
     import fourbar
 
     return getattr(fourbar, "regressor", None) or regressor
+
+
+def layout_or_reference():
+    """The four-bar's :class:`fourbar.balancing.InertialLayout`, with the regressor of
+    :func:`library_or_reference`."""
+    import dataclasses
+
+    import fourbar
+
+    layout = fourbar.registry.get("four-bar").inertial_layout()
+    return dataclasses.replace(layout, regressor=library_or_reference())

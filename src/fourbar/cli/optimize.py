@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from .. import registry
-from ..counterweights import cli_counterweights
+from ..balancing.counterweights import cli_counterweights
 from ..io import UsageError, read_design_source
 from ..optim import label
 from ..results import RunResult

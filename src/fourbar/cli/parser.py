@@ -10,11 +10,9 @@ import argparse
 import math
 import os
 
-from .. import (
-    convex,  # noqa: F401  (registers "convex")
-    registry,
-)
+from .. import registry
 from ..archive import DEFAULT_CAP
+from ..balancing import convex  # noqa: F401  (registers "convex")
 from ..cases import CASES
 from ..io import RPM_RANGE, UsageError
 from ..optim import ALGORITHMS

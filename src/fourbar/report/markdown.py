@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import registry
 from ..optim import label
 from ..statistics import Comparison, quartiles, runs_needed
 from .records import HEADLINE_METRICS, HYPERVOLUME, CaseAnalysis, MetricSummary, StudyAnalysis, reduction_metric
@@ -393,26 +394,36 @@ def render_markdown(study: StudyAnalysis, figures: dict | None = None) -> str:
 
 def exact_front_lines(study: StudyAnalysis, points: int = 21) -> list[str]:
     """Case 3 with the lengths held fixed: each algorithm's median archive hypervolume as a
-    fraction of the exact front's at those lengths (:func:`fourbar.exact_front.exact_front`).
+    fraction of the exact front's at those lengths (:func:`fourbar.balancing.exact_front.exact_front`).
 
-    Empty unless the study has Case 3 and every run's bounds fix L1..L4 (equal low and high).
+    Empty unless the study has a Case 3 of three objectives on a linkage with an inertial
+    layout, and every run's bounds fix its geometry (equal low and high).
     """
     case = next((c for c in study.cases if c.case == 3), None)
     if case is None:
         return []
     runs = [r for g in case.groups for r in g.runs]
     box = runs[0].get("bounds_box") if runs else None
-    if not box or any(n not in box or box[n][0] != box[n][1] for n in ("L1", "L2", "L3", "L4")):  # four-bar's
+    if not runs or not box:
         return []
-    from ..design import DESIGN_VARIABLES, RESPONSES
-    from ..exact_front import exact_front
-    from ..grid import grid_for
+    model = registry.get(runs[0].get("linkage"))
+    layout, names = model.inertial_layout(), runs[0]["objective_names"]
+    if layout is None or len(names) != 3:
+        return []
+    if any(n not in box or box[n][0] != box[n][1] for n in layout.geometry_names):
+        return []
+    from ..balancing.exact_front import exact_front  # cvxpy and moocore: loaded when a front is asked for
 
-    bounds = np.array([box[n] for n in DESIGN_VARIABLES], dtype=np.float64)
-    names = runs[0]["objective_names"]
+    bounds = np.array([box[n] for n in model.design_variables], dtype=np.float64)
     scale = [runs[0]["original_objectives"][n] for n in names]
     front = exact_front(
-        bounds[:4, 0], [RESPONSES.index(n) for n in names], scale, bounds, points=points, **grid_for(runs[0]["rpm"])
+        layout,
+        bounds[list(layout.geometry), 0],
+        [model.responses.index(n) for n in names],
+        scale,
+        bounds,
+        grid=model.grid_for(runs[0]["rpm"]),
+        points=points,
     )
     lines = [
         "## Case 3 against the exact front at the fixed lengths",

@@ -73,15 +73,24 @@ class FourBar(LinkageModel):
     def facts_line(self, facts: dict) -> str:
         return assembly.facts_line(facts)
 
+    def inertial_layout(self) -> Any:
+        from .regressor import LAYOUT
+
+        return LAYOUT
+
     def certificate(
         self, x: np.ndarray, indices: np.ndarray, scale: np.ndarray, bounds: np.ndarray, grid: dict
-    ) -> dict:
-        from ... import certificate  # cvxpy: loaded when a certificate is asked for
-
-        return certificate.certificate(x, indices, scale, bounds, **grid)
+    ) -> dict | None:
+        found = super().certificate(x, indices, scale, bounds, grid)
+        assert found is not None  # the four-bar has a layout
+        # the four-bar's result files name its geometry "lengths" and have no "best_design"
+        return {
+            "lengths": found["geometry"],
+            **{k: found[k] for k in ("bound_percent", "design_percent", "gap_points")},
+        }
 
     def buildability(self, x: np.ndarray, mech: Any) -> dict | None:
-        from ... import counterweights  # cvxpy: loaded when a run's result is written
+        from ...balancing import counterweights  # cvxpy: loaded when a run's result is written
 
         return counterweights.buildability(x, mech)
 

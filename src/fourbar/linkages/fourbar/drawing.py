@@ -50,7 +50,7 @@ def _at(p, k):
 def part_centres(x, theta1, parts) -> list:
     """Where counterweight discs sit at crank angle ``theta1`` (rad).
 
-    ``parts`` maps a link (1, 2, 3) to its discs as :func:`fourbar.counterweights.plate_parts`
+    ``parts`` maps a link (1, 2, 3) to its discs as :func:`fourbar.balancing.counterweights.plate_parts`
     gives them (``radius`` from the base joint, ``angle`` from the link line, ``diameter``).
     Returns a list of (link, centre (2,) in m, disc radius in m).
     """

@@ -25,18 +25,16 @@ import math
 
 import numpy as np
 
+from ...balancing.layout import InertialLayout, InertialLink
 from ...design import DESIGN_VARIABLES, RESPONSES, UNITS, InfeasibleDesign
 from ...generated import regressor as kernels
 from ...grid import G, time_grid
+from .assembly import worst_transmission_angle
 
 #: The regressor's columns, in order: m_p (kg), u_p, v_p (kg m), I_p (kg m^2).
 INERTIAL_PARAMETERS = kernels.INERTIAL_PARAMETERS
 
 _LENGTHS = ("L1", "L2", "L3", "L4")
-_COLUMNS = {
-    n: DESIGN_VARIABLES.index(n)
-    for n in ("alpha1", "alpha2", "alpha3", "m1", "m2", "m3", "J1", "J2", "J3", "d1", "d2", "d3")
-}
 
 
 def inertial_parameters(x) -> np.ndarray:
@@ -53,18 +51,7 @@ def inertial_parameters(x) -> np.ndarray:
         ``m1 u1 v1 I1 m2 u2 v2 I2 m3 u3 v3 I3`` (:data:`INERTIAL_PARAMETERS`):
         kg, kg m, kg m, kg m^2.
     """
-    X = np.asarray(x, dtype=np.float64)
-    if X.shape[-1:] != (len(DESIGN_VARIABLES),) or X.ndim not in (1, 2):
-        raise ValueError(f"x must have shape (16,) or (n, 16), got {X.shape}")
-    phi = np.empty(X.shape[:-1] + (len(INERTIAL_PARAMETERS),))
-    for p in (1, 2, 3):
-        m, d, a, J = (X[..., _COLUMNS[f"{n}{p}"]] for n in ("m", "d", "alpha", "J"))
-        k = 4 * (p - 1)
-        phi[..., k] = m
-        phi[..., k + 1] = m * d * np.cos(a)
-        phi[..., k + 2] = m * d * np.sin(a)
-        phi[..., k + 3] = J + m * d * d
-    return phi
+    return LAYOUT.parameters(x)
 
 
 def _checked_lengths(lengths) -> np.ndarray:
@@ -133,3 +120,23 @@ def regressor(
     if status >= 0:
         raise _not_assembled(L, t, th1, c1, s1, status)
     return (Y, dY) if derivatives else Y
+
+
+def _lengths_transmission_angle(lengths) -> float:
+    """The worst transmission angle (rad) of lengths L1..L4 (it depends on nothing else)."""
+    return worst_transmission_angle(np.concatenate([np.asarray(lengths, dtype=np.float64), np.zeros(12)]))
+
+
+def _link(p: int, name: str) -> InertialLink:
+    return InertialLink(name, *(DESIGN_VARIABLES.index(f"{n}{p}") for n in ("m", "J", "d", "alpha")))
+
+
+#: The four-bar as the balancing layer sees it: L1..L4 and the crank, coupler and rocker.
+LAYOUT = InertialLayout(
+    DESIGN_VARIABLES,
+    geometry=tuple(DESIGN_VARIABLES.index(n) for n in _LENGTHS),
+    links=(_link(1, "crank"), _link(2, "coupler"), _link(3, "rocker")),
+    regressor=regressor,
+    positive=(True, True, True, True),
+    worst_transmission_angle=_lengths_transmission_angle,
+)

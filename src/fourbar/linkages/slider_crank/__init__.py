@@ -62,34 +62,10 @@ class SliderCrank(LinkageModel):
     def facts_line(self, facts: dict) -> str:
         return assembly.facts_line(facts)
 
-    def certificate(
-        self, x: np.ndarray, indices: np.ndarray, scale: np.ndarray, bounds: np.ndarray, grid: dict
-    ) -> dict:
-        from . import balancing  # cvxpy: loaded when a certificate is asked for
+    def inertial_layout(self) -> Any:
+        from .regressor import LAYOUT
 
-        return balancing.certificate(x, indices, scale, bounds, grid)
-
-    # the certified length search sees a slider-crank design embedded in the four-bar's 16 slots
-    def search_bounds(self, bounds: np.ndarray) -> np.ndarray:
-        from . import balancing
-
-        return balancing.embed_bounds(bounds)
-
-    def to_search(self, x: np.ndarray) -> np.ndarray:
-        from . import balancing
-
-        return balancing.embed(x)
-
-    def from_search(self, x: np.ndarray) -> np.ndarray:
-        from . import balancing
-
-        return balancing.unembed(x)
-
-    @staticmethod
-    def search_regressor(*args: Any, **kwargs: Any) -> Any:
-        from . import balancing
-
-        return balancing.embedded_regressor(*args, **kwargs)
+        return LAYOUT
 
     def comparison_figure(self, path: Any, designs: list, theta1: float, title: str | None = None) -> Any:
         return drawing.figure(path, designs, theta1, title=title)

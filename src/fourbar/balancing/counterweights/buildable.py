@@ -7,7 +7,6 @@ import math
 
 import numpy as np
 
-from ..linkages.fourbar.regressor import inertial_parameters as parameters_of
 from .parts import plate_parts
 from .spec import counterweight_spec
 
@@ -73,7 +72,8 @@ def buildability(design, mech, spec=None) -> dict:
     """
     spec = counterweight_spec(mech) if spec is None else spec
     x = np.asarray(design, dtype=np.float64)
-    delta = (parameters_of(x) - parameters_of(mech.original)).reshape(3, 4)
+    layout = mech.model.inertial_layout()
+    delta = (layout.parameters(x) - layout.parameters(mech.original)).reshape(3, 4)
     links = {}
     for p in (1, 2, 3):
         why, reasons = [], []

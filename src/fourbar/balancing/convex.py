@@ -1,9 +1,9 @@
 """The certified method as an algorithm of the driver: ``--algorithm convex``.
 
-Each generation is one start of the outer search over L1..L4
-(:func:`fourbar.length_search.search_lengths`, L-BFGS-B with the exact envelope
-gradient), with the globally optimal mass distribution at every length tried
-(:func:`fourbar.mass_distribution.solve_mass_distribution`). The first start is the
+Each generation is one start of the outer search over the linkage's geometry (the
+four-bar's L1..L4; :func:`fourbar.balancing.length_search.search_lengths`, L-BFGS-B with
+the exact envelope gradient), with the globally optimal mass distribution at every
+geometry tried (:func:`fourbar.balancing.mass_distribution.solve_mass_distribution`). The first start is the
 original design's lengths, later ones are drawn uniformly in the length box by the
 run's generator. Every inner solve is one *evaluation*: its optimum (or, for lengths
 that cannot be assembled, an infeasible design at those lengths) is evaluated by the
@@ -12,17 +12,14 @@ best-so-far, the archive and the history are those of every other algorithm.
 
 The case's transmission-angle rule (``min_transmission_angle``) depends on the
 lengths only: lengths that break it count as lengths that cannot be assembled
-(:func:`fourbar.length_search.search_lengths`), so the search backs off them; and
+(:func:`fourbar.balancing.length_search.search_lengths`), so the search backs off them; and
 the starts are lengths that meet it: the original's when they do, else (and for every
 later start) uniform draws, redrawn until one meets the rule (at most
 :data:`START_DRAWS` draws; without a rule the first draw is taken, as before).
 
 It needs the balanced problem of a case (:class:`fourbar.cases.CaseProblem` with
-``balanced=True``): it optimises the largest F_j / F_j(original). On another linkage
-the search sees the case's designs as its LinkageModel embeds them in the four-bar's 16
-slots (``search_bounds``, ``to_search``, ``from_search``, ``search_regressor``: the
-slider-crank's L1, L2, e, :mod:`fourbar.linkages.slider_crank.balancing`); for the four-bar they are
-its own.
+``balanced=True``): it optimises the largest F_j / F_j(original), over the links and
+geometry the case's linkage declares (``model.inertial_layout()``).
 """
 
 from __future__ import annotations
@@ -31,7 +28,9 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from .optim import Algorithm, register
+from ..optim import Algorithm, register
+from .errors import UnassemblableLengths
+from .length_search import SearchOptions, search_lengths
 
 __all__ = ["ConvexSearch", "START_DRAWS"]
 
@@ -81,7 +80,7 @@ class ConvexSearch(Algorithm):
         return "scalar"
 
     def setup(self, ctx):
-        from .cases import CaseProblem
+        from ..cases import CaseProblem
 
         problem = ctx.problem
         if not (isinstance(problem, CaseProblem) and problem.balanced):
@@ -93,53 +92,50 @@ class ConvexSearch(Algorithm):
         return SimpleNamespace(U=U, F=ctx.evaluate(U), original=problem.to_bounds(U)[0])
 
     @staticmethod
-    def _start(ctx, original, bounds, generation):
-        """Lengths (4,) to start from: the original's first, then uniform draws, meeting the rule.
+    def _start(ctx, layout, original, bounds, generation):
+        """Geometry (k,) to start from: the original's first, then uniform draws, meeting the rule.
 
-        ``original`` (16,) and ``bounds`` (16, 2) as the search sees them."""
-        from .linkages.fourbar.assembly import worst_transmission_angle
-
-        problem = ctx.problem
-        limit = problem.min_transmission_angle
+        ``original`` (d,) and ``bounds`` (d, 2) of the case's linkage."""
+        limit = ctx.problem.min_transmission_angle
+        rows = list(layout.geometry)
 
         def meets(L):
-            return limit is None or worst_transmission_angle(np.concatenate([L, original[4:]])) >= np.radians(limit)
+            return limit is None or layout.worst_transmission_angle(L) >= np.radians(limit)
 
-        if generation == 1 and meets(original[:4]):
-            return original[:4]
-        lower, width = bounds[:4, 0], bounds[:4, 1] - bounds[:4, 0]
+        if generation == 1 and meets(original[rows]):
+            return original[rows]
+        lower, width = bounds[rows, 0], bounds[rows, 1] - bounds[rows, 0]
         for _ in range(START_DRAWS):
-            L = lower + ctx.rng.random(4) * width
+            L = lower + ctx.rng.random(len(rows)) * width
             if meets(L):
                 break
         return L
 
     def step(self, ctx, state, generation):
-        from .length_search import search_lengths
-        from .mass_distribution import UnassemblableLengths
-
         problem = ctx.problem
-        model = problem.model
-        bounds = model.search_bounds(np.column_stack([problem.lower, problem.upper]))
-        original = model.to_search(state.original)
-        start = self._start(ctx, original, bounds, generation)
+        layout = problem.model.inertial_layout()
+        bounds = np.column_stack([problem.lower, problem.upper])
+        start = self._start(ctx, layout, state.original, bounds, generation)
+        options = SearchOptions(
+            evaluations=self.solves_per_start,
+            restarts=1,
+            iterations_per_start=self.solves_per_start,
+            time_limit=self.time_limit,
+        )
         try:
             found = search_lengths(
+                layout,
                 problem.indices,
                 problem.scale,
                 bounds,
-                restarts=1,
+                grid=problem.grid,
+                options=options,
                 original_lengths=start,
-                evaluations=self.solves_per_start,
-                iterations_per_start=self.solves_per_start,
-                time_limit=self.time_limit,
-                regressor=model.search_regressor,
                 min_transmission_angle=problem.min_transmission_angle,
-                **problem.grid,
             )
         except UnassemblableLengths:
-            # no length tried assembles: L-BFGS-B stopped at its start (zero gradient), one solve
-            U = problem.to_unit(model.from_search(np.concatenate([start, original[4:]]))[None, :])
+            # no geometry tried assembles: L-BFGS-B stopped at its start (zero gradient), one solve
+            U = problem.to_unit(layout.with_geometry(state.original, start)[None, :])
             state.U, state.F = U, ctx.evaluate(U)
             return
         designs = iter(found.designs)
@@ -147,9 +143,9 @@ class ConvexSearch(Algorithm):
         for tried in found.history:  # one row per inner solve, in the order they ran
             if np.isfinite(tried["value"]):
                 rows.append(next(designs))
-            else:  # lengths that cannot be assembled: an infeasible design there
-                rows.append(np.concatenate([tried["lengths"], original[4:]]))
-        U = problem.to_unit(model.from_search(np.array(rows)))
+            else:  # geometry that cannot be assembled: an infeasible design there
+                rows.append(layout.with_geometry(state.original, tried["lengths"]))
+        U = problem.to_unit(np.array(rows))
         state.U, state.F = U, ctx.evaluate(U)
         if found.interrupted:  # the search keeps its best on Ctrl-C; the run must stop too
             raise KeyboardInterrupt

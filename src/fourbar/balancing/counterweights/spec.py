@@ -7,8 +7,8 @@ import difflib
 import math
 from dataclasses import dataclass
 
-from ..design import DESIGN_VARIABLES
-from ..io import UsageError, read_toml
+from ...design import DESIGN_VARIABLES
+from ...io import UsageError, read_toml
 
 #: Default plate: steel, 10 mm.
 STEEL_DENSITY = 7850.0

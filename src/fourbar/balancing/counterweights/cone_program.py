@@ -11,11 +11,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..design import RESPONSES
-from ..io import UsageError
-from ..linkages.fourbar.evaluate import objectives
-from ..linkages.fourbar.regressor import inertial_parameters as parameters_of
-from ..mass_distribution import BalancingError, SolverFailure, default_regressor, design_from_parameters
+from ...design import RESPONSES
+from ...io import UsageError
+from ..errors import BalancingError, SolverFailure
 from .parts import parts_moments, plate_parts
 from .spec import CounterweightSpec, counterweight_spec
 
@@ -153,7 +151,7 @@ class CounterweightResult:
 
 def case_objectives(case):
     """(names, indices) of a case number or of a tuple of response names."""
-    from ..cases import case_indices, case_names
+    from ...cases import case_indices, case_names
 
     if isinstance(case, (tuple, list)):
         unknown = [n for n in case if n not in RESPONSES]
@@ -164,7 +162,7 @@ def case_objectives(case):
 
 
 def solve_counterweights(
-    mech, case, *, balanced=True, weights=None, spec=None, ideal=False, regressor=None, time_limit=10.0
+    mech, case, *, balanced=True, weights=None, spec=None, ideal=False, layout=None, time_limit=10.0
 ) -> CounterweightResult:
     """The globally best counterweights for ``case`` on ``mech`` (see the module doc).
 
@@ -175,8 +173,9 @@ def solve_counterweights(
     :class:`CounterweightSpec` (default :func:`counterweight_spec` of ``mech``).
     ``ideal``: optimise over the exact moment sets of any distribution in the regions
     (the limit) instead of the plate-disc pairs (what the parts realise).
-    ``regressor`` as in :func:`fourbar.mass_distribution.solve_mass_distribution`.
-    Raises :class:`fourbar.mass_distribution.BalancingError` subclasses.
+    ``layout``: the :class:`fourbar.balancing.layout.InertialLayout` (default the
+    mechanism's linkage's; e.g. one with another regressor).
+    Raises :class:`fourbar.balancing.BalancingError` subclasses.
     """
     spec = counterweight_spec(mech) if spec is None else spec
     names, idx = case_objectives(case)
@@ -185,10 +184,11 @@ def solve_counterweights(
         weights = np.full(k, 1.0 / k) if weights is None else np.asarray(weights, dtype=np.float64)
         if weights.shape != (k,) or not np.all(np.isfinite(weights) & (weights >= 0)):
             raise BalancingError("weights must hold one non-negative finite value per objective")
-    phi0 = parameters_of(mech.original)
-    F0 = objectives(mech.original, **grid)[idx]
-    reg = regressor if regressor is not None else default_regressor()
-    Y = reg(np.asarray(mech.original[:4], dtype=np.float64), derivatives=False, **grid)
+    layout = mech.model.inertial_layout() if layout is None else layout
+    geometry = mech.original[list(layout.geometry)]
+    phi0 = layout.parameters(mech.original)
+    F0 = mech.model.objectives(mech.original, **grid)[idx]
+    Y = layout.regressor(np.asarray(geometry, dtype=np.float64), derivatives=False, **grid)
     delta = grid["samples"] - 1
     prog = _program(k, spec, bool(ideal), not balanced)
     for j in range(k):
@@ -215,8 +215,8 @@ def solve_counterweights(
             if made:
                 parts[str(p)] = made
             added[p - 1] = parts_moments(made)
-    x = design_from_parameters(mech.original[:4], phi0 + added.ravel())
-    values = objectives(x, **grid)[idx] / F0
+    x = layout.design(geometry, phi0 + added.ravel())
+    values = mech.model.objectives(x, **grid)[idx] / F0
     value = float(values.max() if balanced else weights @ values)
     reductions = {n: 100.0 * (1.0 - float(v)) for n, v in zip(names, values)}
     return CounterweightResult(x, added, values, value, bound, reductions, parts, bool(ideal))

@@ -1,7 +1,7 @@
-"""The exact Pareto front of three objectives at fixed lengths, by epsilon-constraint problems.
+"""The exact Pareto front of three objectives at fixed geometry, by epsilon-constraint problems.
 
-With the lengths fixed, each objective f_j = F_j / F_j(original) is convex in the inertial
-parameters (:mod:`fourbar.mass_distribution`), so every point of the Pareto front of
+With the geometry fixed, each objective f_j = F_j / F_j(original) is convex in the inertial
+parameters (:mod:`fourbar.balancing.mass_distribution`), so every point of the Pareto front of
 (f1, f2, f3) is the solution of a convex epsilon-constraint problem
 
     g(a, b) = min f3  subject to  f1 <= a, f2 <= b      (mass distribution in the bounds).
@@ -27,18 +27,18 @@ grows (see docs/balancing.md for the measured figures at B1's lengths).
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
-from .design import InfeasibleDesign
-from .mass_distribution import (
-    NoFeasibleMassDistribution,
-    UnassemblableLengths,
-    default_regressor,
-    solve_mass_distribution,
-)
-from .quality import REFERENCE, hypervolume
+from ..design import InfeasibleDesign
+from ..quality import REFERENCE, hypervolume
+from .errors import NoFeasibleMassDistribution, UnassemblableLengths
+from .layout import InertialLayout
+from .mass_distribution import solve_mass_distribution
 
 __all__ = ["ExactFront", "exact_front"]
 
@@ -51,7 +51,7 @@ class ExactFront:
     ----------
     points : ndarray (n, 3)
         Normalised objective vectors f_j = F_j / F_j(original) of the front's designs.
-    designs : ndarray (n, 16)
+    designs : ndarray (n, d)
         The designs (inside the bounds, SI units).
     hypervolume, hypervolume_upper : float
         Lower and upper bounds of the true front's hypervolume (reference 1.1).
@@ -76,62 +76,54 @@ def _axis(low, points, spacing):
 
 
 def exact_front(
+    layout: InertialLayout,
     lengths,
     case_indices,
     scale,
     bounds,
     *,
+    grid: Mapping[str, Any],
     points=21,
     spacing=3.0,
-    rpm=300.0,
-    samples=201,
-    duration=0.2,
-    g=9.81,
-    regressor=None,
     time_limit=10.0,
 ) -> ExactFront:
-    """The exact Pareto front of 3 objectives at ``lengths`` (4,) m (see the module doc).
+    """The exact Pareto front of 3 objectives at geometry ``lengths`` (k,) m (see the module doc).
 
     Parameters
     ----------
+    layout : InertialLayout
+        The linkage's geometry and links (``model.inertial_layout()``).
     case_indices : array_like of int (3,)
-        Indices into :data:`fourbar.RESPONSES` (Case 3: F_shx, F_shy, M_sh = 9, 10, 11).
+        Indices into the linkage's responses (the four-bar's Case 3: F_shx, F_shy, M_sh = 9, 10, 11).
     scale : array_like (3,)
         F_j of the original design (N or N m).
-    bounds : array_like (16, 2)
+    bounds : array_like (d, 2)
         The design box.
+    grid : TimeGrid or mapping
+        The time grid and gravity.
     points : int
         Grid points per epsilon axis (>= 2).
     spacing : float
         Exponent of the grid spacing (1: even).
+    time_limit : float
+        Seconds per conic solve.
 
     Raises
     ------
-    fourbar.mass_distribution.BalancingError
-        As :func:`~fourbar.mass_distribution.solve_mass_distribution`.
-    rpm, samples, duration, g, regressor, time_limit
-        As in :func:`fourbar.mass_distribution.solve_mass_distribution`.
+    fourbar.balancing.BalancingError
+        As :func:`~fourbar.balancing.mass_distribution.solve_mass_distribution`.
     """
     if len(case_indices) != 3 or points < 2:
         raise ValueError("exact_front needs 3 objectives and points >= 2")
-    grid = {"rpm": rpm, "samples": samples, "duration": duration, "g": g}
-    reg = regressor if regressor is not None else default_regressor()
     try:
-        Y = reg(np.asarray(lengths, dtype=np.float64), derivatives=False, **grid)
+        Y = layout.regressor(np.asarray(lengths, dtype=np.float64), derivatives=False, **grid)
     except InfeasibleDesign as e:
         raise UnassemblableLengths(f"no front at these lengths: {e}") from None
+    fixed = dataclasses.replace(layout, regressor=lambda *a, **k: Y)  # one regressor for all the solves
 
     def solve(weights, caps=None):
         return solve_mass_distribution(
-            lengths,
-            case_indices,
-            scale,
-            bounds,
-            weights=weights,
-            caps=caps,
-            regressor=lambda *a, **k: Y,
-            time_limit=time_limit,
-            **grid,
+            fixed, lengths, case_indices, scale, bounds, grid=grid, weights=weights, caps=caps, time_limit=time_limit
         )
 
     low = [solve(np.eye(3)[j]).bound for j in (0, 1)]
@@ -147,7 +139,7 @@ def exact_front(
             relaxed[i, k] = r.bound
             found.append(r.values)
             designs.append(r.design)
-    P, X = np.array(found).reshape(-1, 3), np.array(designs).reshape(-1, 16)
+    P, X = np.array(found).reshape(-1, 3), np.array(designs).reshape(-1, len(layout.variables))
     import moocore
 
     keep = moocore.is_nondominated(P, keep_weakly=False)

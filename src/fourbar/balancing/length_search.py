@@ -1,8 +1,10 @@
-"""Outer search over the link lengths, with the globally optimal mass distribution at each point.
+"""Outer search over a linkage's geometry, with the globally optimal mass distribution at each point.
 
 The balanced objective of a design splits into an exact inner problem over the mass
-distribution at fixed lengths (:func:`fourbar.mass_distribution.solve_mass_distribution`,
-a convex cone program) and a non-convex search over the 4 lengths L1..L4 only:
+distribution at fixed geometry (:func:`fourbar.balancing.mass_distribution.solve_mass_distribution`,
+a convex cone program) and a non-convex search over the k geometry numbers L only
+(:class:`fourbar.balancing.layout.InertialLayout`; the four-bar's L1..L4, the
+slider-crank's L1, L2, e):
 
     v(L) = min over the mass distribution in the box of max_j F_j(L, phi) / F_j(original).
 
@@ -21,14 +23,17 @@ Lengths that cannot be assembled count as an evaluation too and return the value
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
-from .linkages.fourbar.assembly import worst_transmission_angle
-from .mass_distribution import InnerResult, UnassemblableLengths, solve_mass_distribution
+from .errors import UnassemblableLengths
+from .layout import InertialLayout
+from .mass_distribution import InnerResult, solve_mass_distribution
 
-__all__ = ["LengthSearchResult", "search_lengths", "UNASSEMBLABLE_VALUE"]
+__all__ = ["LengthSearchResult", "SearchOptions", "search_lengths", "UNASSEMBLABLE_VALUE"]
 
 #: Value returned to L-BFGS-B for lengths that cannot be assembled (the original design is 1).
 UNASSEMBLABLE_VALUE = 10.0
@@ -40,7 +45,7 @@ class LengthSearchResult:
 
     Attributes
     ----------
-    design : ndarray (16,)
+    design : ndarray (d,)
         Best design found (inside the bounds), SI units.
     value : float
         Its balanced objective max_j F_j / scale_j (reduction: 100 (1 - value) percent).
@@ -49,11 +54,11 @@ class LengthSearchResult:
     evaluations : int
         Inner solves used (including unassemblable lengths tried).
     history : list of dict
-        One entry per evaluation: ``evaluations``, ``start``, ``lengths`` (4,),
+        One entry per evaluation: ``evaluations``, ``start``, ``lengths`` (k,) (the geometry),
         ``value`` (inf when unassemblable) and ``best`` (best value so far).
-    starts : list of ndarray (4,)
-        Starting lengths of the restarts actually run.
-    designs, values : ndarray (n, 16), ndarray (n, k)
+    starts : list of ndarray (k,)
+        Starting geometry of the restarts actually run.
+    designs, values : ndarray (n, d), ndarray (n, k)
         Every inner optimum found (one row per successful evaluation) and its
         normalised objectives F_j / scale_j: what a run's archive is fed with.
     interrupted : bool
@@ -69,6 +74,31 @@ class LengthSearchResult:
     designs: np.ndarray | None = None
     values: np.ndarray | None = None
     interrupted: bool = False
+
+
+@dataclass(frozen=True)
+class SearchOptions:
+    """How the outer search runs.
+
+    Attributes
+    ----------
+    seed : int
+        Seed of the restart points.
+    evaluations : int
+        Budget of inner solves (never exceeded).
+    restarts : int
+        Number of L-BFGS-B starts (the original geometry counts as one when given).
+    iterations_per_start : int
+        L-BFGS-B iteration limit of each start.
+    time_limit : float
+        Seconds per conic solve.
+    """
+
+    seed: int = 1
+    evaluations: int = 600
+    restarts: int = 8
+    iterations_per_start: int = 60
+    time_limit: float = 10.0
 
 
 class _Budget(Exception):
@@ -95,7 +125,7 @@ class _Search:
             r = self.solve(L)
         except UnassemblableLengths:
             self._record(L, math.inf)
-            return UNASSEMBLABLE_VALUE, np.zeros(4)
+            return UNASSEMBLABLE_VALUE, np.zeros(len(L))
         if self.best is None or r.value < self.best.value:
             self.best = r
         self.designs.append(r.design)
@@ -113,100 +143,82 @@ class _Search:
 
 
 def _starts(lo, hi, original, restarts, rng):
-    """Restart points in the unit box: the original lengths first, then uniform draws."""
+    """Restart points in the unit box: the original geometry first, then uniform draws."""
     out, width = [], np.where(hi > lo, hi - lo, 1.0)
     if original is not None:
         out.append(np.clip((np.asarray(original, dtype=np.float64) - lo) / width, 0.0, 1.0))
     while len(out) < restarts:
-        out.append(rng.random(4))
+        out.append(rng.random(len(lo)))
     return out
 
 
 def search_lengths(
+    layout: InertialLayout,
     case_indices,
     scale,
     bounds,
     *,
-    seed=1,
-    evaluations=600,
-    restarts=8,
+    grid: Mapping[str, Any],
+    options: SearchOptions = SearchOptions(),
     original_lengths=None,
-    rpm=300.0,
-    samples=201,
-    duration=0.2,
-    g=9.81,
-    regressor=None,
     callback=None,
-    iterations_per_start=60,
-    time_limit=10.0,
     min_transmission_angle=None,
 ) -> LengthSearchResult:
-    """Minimise the balanced objective over L1..L4 and the mass distribution.
+    """Minimise the balanced objective over the geometry and the mass distribution.
 
     Parameters
     ----------
+    layout : InertialLayout
+        The linkage's geometry and links (``model.inertial_layout()``).
     case_indices : array_like of int (k,)
-        Indices into :data:`fourbar.RESPONSES` of the case's objectives.
+        Indices into the linkage's responses of the case's objectives.
     scale : array_like (k,)
         F_j of the original design (N or N m).
-    bounds : array_like (16, 2)
-        The design box (lengths: rows L1..L4, m; the rest as in
-        :class:`fourbar.mass_distribution.MassBox`).
-    seed : int
-        Seed of the restart points.
-    evaluations : int
-        Budget of inner solves (never exceeded).
-    restarts : int
-        Number of L-BFGS-B starts (the original lengths count as one when given).
-    original_lengths : array_like (4,) or None
-        Tried as the first start (m).
-    rpm, samples, duration, g
+    bounds : array_like (d, 2)
+        The design box (its geometry rows bound the search; the rest as in
+        :class:`fourbar.balancing.layout.MassBox`).
+    grid : TimeGrid or mapping
         Time grid and gravity as in :func:`fourbar.responses`.
-    regressor : callable or None
-        As in :func:`fourbar.mass_distribution.solve_mass_distribution`.
+    options : SearchOptions
+        Seed, budget, restarts, iteration limit and solver time limit.
+    original_lengths : array_like (k,) or None
+        The geometry tried as the first start (m).
     callback : callable or None
         ``callback(evaluations, best: InnerResult)`` after every successful inner solve;
         a true return value stops the search (the best so far is returned).
-    iterations_per_start : int
-        L-BFGS-B iteration limit of each start.
     min_transmission_angle : float or None
-        Degrees: lengths whose transmission angle leaves [this, 180 - this] over the
-        revolution are treated as lengths that cannot be assembled (one evaluation,
-        value :data:`UNASSEMBLABLE_VALUE`, zero gradient).
+        Degrees: geometry whose transmission angle leaves [this, 180 - this] over the
+        revolution is treated as geometry that cannot be assembled (one evaluation,
+        value :data:`UNASSEMBLABLE_VALUE`, zero gradient). Only for a layout with
+        ``worst_transmission_angle``.
 
     Raises
     ------
-    fourbar.mass_distribution.BalancingError
-        When no length tried can be assembled, or the inner problem fails.
+    fourbar.balancing.BalancingError
+        When no geometry tried can be assembled, or the inner problem fails.
     """
     from scipy.optimize import minimize
 
     b = np.asarray(bounds, dtype=np.float64)
-    lo, hi = b[:4, 0], b[:4, 1]
-    if not (np.all(np.isfinite(lo)) and np.all(hi >= lo) and np.all(lo > 0)):
-        raise ValueError("length bounds must be finite, positive and low <= high")
+    rows = list(layout.geometry)
+    lo, hi = b[rows, 0], b[rows, 1]
+    positive = np.array(layout.positive)
+    if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi)) and np.all(hi >= lo) and np.all(lo[positive] > 0)):
+        raise ValueError("geometry bounds must be finite, low <= high, and positive for lengths")
+    if min_transmission_angle is not None and layout.worst_transmission_angle is None:
+        raise ValueError("a transmission-angle rule needs a linkage with a transmission angle")
 
     limit = None if min_transmission_angle is None else math.radians(min_transmission_angle)
 
     def solve(L):
-        if limit is not None and not worst_transmission_angle(np.concatenate([L, b[4:, 0]])) >= limit:
+        if limit is not None and not layout.worst_transmission_angle(L) >= limit:
             raise UnassemblableLengths("the lengths break the transmission-angle rule")
         return solve_mass_distribution(
-            L,
-            case_indices,
-            scale,
-            b,
-            rpm=rpm,
-            samples=samples,
-            duration=duration,
-            g=g,
-            regressor=regressor,
-            gradient=True,
-            time_limit=time_limit,
+            layout, L, case_indices, scale, b, grid=grid, gradient=True, time_limit=options.time_limit
         )
 
-    search = _Search(lo, hi, solve, int(evaluations), callback)
-    starts = _starts(lo, hi, original_lengths, max(1, int(restarts)), np.random.default_rng(seed))
+    search = _Search(lo, hi, solve, int(options.evaluations), callback)
+    starts = _starts(lo, hi, original_lengths, max(1, int(options.restarts)), np.random.default_rng(options.seed))
     fixed = hi - lo <= 0
     run, interrupted = [], False
     try:
@@ -223,7 +235,7 @@ def search_lengths(
                 jac=True,
                 method="L-BFGS-B",
                 bounds=box,
-                options={"maxiter": int(iterations_per_start), "ftol": 1e-12, "gtol": 1e-9},
+                options={"maxiter": int(options.iterations_per_start), "ftol": 1e-12, "gtol": 1e-9},
             )
     except _Budget:
         pass

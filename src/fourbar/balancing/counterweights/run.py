@@ -6,14 +6,14 @@ from __future__ import annotations
 
 import math
 
-from .. import __version__
-from ..design import RESPONSES, as_dict
-from ..io import UsageError
-from ..linkages.fourbar.drawing import comparison_figure
-from ..linkages.fourbar.evaluate import objectives
-from ..mass_distribution import BalancingError, SolverFailure
-from ..run import reduction_percent
-from ..run_files import write_run
+from ... import __version__
+from ...design import RESPONSES, as_dict
+from ...io import UsageError
+from ...linkages.fourbar.drawing import comparison_figure
+from ...linkages.fourbar.evaluate import objectives
+from ...run import reduction_percent
+from ...run_files import write_run
+from ..errors import BalancingError, SolverFailure
 from .buildable import buildability
 from .cone_program import CounterweightResult, case_objectives, solve_counterweights
 from .spec import counterweight_spec, load_counterweights
@@ -40,7 +40,7 @@ def _certificate(res: CounterweightResult, limit: CounterweightResult) -> dict:
     }
 
 
-def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, regressor=None) -> dict:
+def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, layout=None) -> dict:
     """Solve the counterweight problem of ``case`` on ``mech`` (plate parts and the ideal
     limit) and return the result dict; with ``out`` write result.json and responses.csv."""
     import time
@@ -48,8 +48,8 @@ def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, regres
     spec = counterweight_spec(mech) if spec is None else spec
     names, idx = case_objectives(case)
     t0 = time.perf_counter()
-    res = solve_counterweights(mech, case, balanced=balanced, spec=spec, regressor=regressor)
-    limit = solve_counterweights(mech, case, balanced=balanced, spec=spec, ideal=True, regressor=regressor)
+    res = solve_counterweights(mech, case, balanced=balanced, spec=spec, layout=layout)
+    limit = solve_counterweights(mech, case, balanced=balanced, spec=spec, ideal=True, layout=layout)
     wall = time.perf_counter() - t0
     F, F0 = objectives(res.design, **mech.grid), objectives(mech.original, **mech.grid)
     links = {
