@@ -63,33 +63,33 @@ def _module_fixtures(item):
 #: layer has its own unit tests (docs/testing.md).
 MUTATION_SCOPE = {
     # reproduce() of the paper's Table-3 columns (a module fixture of 10 runs)
-    "table3_folder": ("fourbar.reproduce.", "fourbar.cases."),
+    "table3_folder": ("fourbar.experiments.reproduce.", "fourbar.experiments.cases."),
     "tests/test_cases_and_table3.py::test_a_run_minimises_the_cases_objectives": (
-        "fourbar.cases.",
+        "fourbar.experiments.cases.",
         "fourbar.optim.problem.",
     ),
     # two optimisation runs, then the exact front's cone programs
     "tests/test_report.py::test_exact_front_section_with_fixed_lengths_bounds_every_archive": (
-        "fourbar.report.markdown.x_exact_front_lines",
+        "fourbar.experiments.report.markdown.x_exact_front_lines",
     ),
     # two optimisation runs (Case 1 and 2, 1500 evaluations): about hvapprox on real archives
     # and the run's reported hypervolume; the optimisers and the archive have their own tests
     "tests/test_hvapprox.py::test_same_double_as_moocore_on_run_archives": (
-        "fourbar.quality.",
-        "fourbar.hvapprox.x_smax",
-        "fourbar.hvapprox.x_outward",
-        "fourbar.hvapprox.x_hv_",
+        "fourbar.experiments.quality.",
+        "fourbar.experiments.hvapprox.x_smax",
+        "fourbar.experiments.hvapprox.x_outward",
+        "fourbar.experiments.hvapprox.x_hv_",
     ),
     # matplotlib figures
     "tests/test_report.py::test_missing_value_shows_as_n_a_and_figures_are_drawn": (
-        "fourbar.report.figures.x_draw_case_figures",
-        "fourbar.report.figures.x_convergence_curves",
-        "fourbar.report.figures.x_step_curve",
-        "fourbar.report.write.x_write_report",
-        "fourbar.report.markdown.x_format",
-        "fourbar.report.markdown.x_median_iqr",
-        "fourbar.statistics.x_pointwise_quartiles",
-        "fourbar.statistics.x_quartiles",
+        "fourbar.experiments.report.figures.x_draw_case_figures",
+        "fourbar.experiments.report.figures.x_convergence_curves",
+        "fourbar.experiments.report.figures.x_step_curve",
+        "fourbar.experiments.report.write.x_write_report",
+        "fourbar.experiments.report.markdown.x_format",
+        "fourbar.experiments.report.markdown.x_median_iqr",
+        "fourbar.experiments.statistics.x_pointwise_quartiles",
+        "fourbar.experiments.statistics.x_quartiles",
     ),
 }
 #: A mutant of optim/kernels.py runs that module as plain Python (FOURBAR_OPTIM_KERNELS=mutation,
@@ -98,7 +98,7 @@ MUTATION_SCOPE = {
 #: hvapprox's functions that compute the directions it caches per process (see
 #: :func:`_hvapprox_directions_computed_in_the_test`)
 _DIRECTIONS_CODE = tuple(
-    f"fourbar.hvapprox.x_{f}__mutmut_"
+    f"fourbar.experiments.hvapprox.x_{f}__mutmut_"
     for f in ("_to_longdouble", "_recip_phi", "_rphi_sequence", "directions", "_row_directions")
 )
 MUTATION_TESTS_OF_MODULE = {
@@ -109,7 +109,7 @@ MUTATION_TESTS_OF_MODULE = {
         "tests/test_optim_loop_costs.py",
     ),
     # hvapprox's own tests (against moocore, bit for bit) and the hypervolume's
-    "fourbar.hvapprox.": ("tests/test_hvapprox.py", "tests/test_quality.py"),
+    "fourbar.experiments.hvapprox.": ("tests/test_hvapprox.py", "tests/test_quality.py"),
     # the directions: against moocore's values in 2 to 16 objectives
     **{code: ("tests/test_hvapprox.py",) for code in _DIRECTIONS_CODE},
 }
@@ -117,7 +117,7 @@ MUTATION_TESTS_OF_MODULE = {
 
 def _clear_hvapprox_directions():
     # imported here: this plugin loads before tests/conftest.py puts the checkout on sys.path
-    from fourbar import hvapprox
+    from fourbar.experiments import hvapprox
 
     with hvapprox._LOCK:
         hvapprox._CACHE.clear()
@@ -132,7 +132,7 @@ def _hvapprox_directions_computed_in_the_test(request):
     get only that test). See also :func:`pytest_collection_modifyitems`."""
     if (
         os.environ.get("MUTANT_UNDER_TEST") == "stats"
-        and request.node.nodeid.split("::")[0] in MUTATION_TESTS_OF_MODULE["fourbar.hvapprox."]
+        and request.node.nodeid.split("::")[0] in MUTATION_TESTS_OF_MODULE["fourbar.experiments.hvapprox."]
     ):
         _clear_hvapprox_directions()
     yield

@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fourbar.archive import ParetoArchive, crowding_distance, nondominated_mask
+from fourbar.experiments.archive import ParetoArchive, crowding_distance, nondominated_mask
 from tests.helpers import examples
 
 

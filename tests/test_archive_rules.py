@@ -1,11 +1,11 @@
 """The archive's reference rules by hand: NSGA-II's crowding distance and the non-dominated
-mask (fourbar.archive.crowding_distance, nondominated_mask), the definitions the archive's
+mask (fourbar.experiments.archive.crowding_distance, nondominated_mask), the definitions the archive's
 pruning and its exactness are tested against."""
 
 import numpy as np
 import pytest
 
-from fourbar.archive import crowding_distance, nondominated_mask
+from fourbar.experiments.archive import crowding_distance, nondominated_mask
 
 
 def _crowding_by_definition(F):
@@ -74,7 +74,7 @@ def test_nondominated_mask_keeps_the_first_of_equal_rows_by_hand():
 
 
 def test_balanced_index_breaks_a_tie_of_the_largest_objective_by_the_sum():
-    from fourbar.archive import ParetoArchive
+    from fourbar.experiments.archive import ParetoArchive
 
     arch = ParetoArchive(3, 1, cap=None)
     # both have largest objective 2 and neither dominates the other; sums 3 and 2.5
@@ -85,7 +85,7 @@ def test_balanced_index_breaks_a_tie_of_the_largest_objective_by_the_sum():
 
 
 def test_discarded_counts_every_pruning():
-    from fourbar.archive import ParetoArchive
+    from fourbar.experiments.archive import ParetoArchive
 
     arch = ParetoArchive(2, 1, cap=3)
     for i in range(7):  # the front x + y = 6: each offer after the third prunes one member
@@ -98,7 +98,7 @@ def test_pruning_a_front_with_many_ties_follows_the_rule():
     # 13 values: the order of tied members decides the crowding ends and the pruning
     from test_archive import _reference_archive
 
-    from fourbar.archive import ParetoArchive
+    from fourbar.experiments.archive import ParetoArchive
 
     pts = np.array([(i, j, 12 - i - j) for i in range(13) for j in range(13 - i)], dtype=float)
     pts = pts[np.random.default_rng(4).permutation(len(pts))]
@@ -120,7 +120,7 @@ def test_a_pruned_archive_that_outgrows_its_buffers_keeps_following_the_rule():
     # orders start); the second (200 at once, two chunks) grows them again with the orders
     from test_archive import _reference_archive
 
-    from fourbar.archive import ParetoArchive
+    from fourbar.experiments.archive import ParetoArchive
 
     rng = np.random.default_rng(9)
     batches = [_front(150, 3, rng), _front(200, 3, rng), _front(40, 3, rng)]
@@ -131,7 +131,7 @@ def test_a_pruned_archive_that_outgrows_its_buffers_keeps_following_the_rule():
 
 
 def test_archive_arguments_are_checked_with_their_messages():
-    from fourbar.archive import ParetoArchive
+    from fourbar.experiments.archive import ParetoArchive
 
     for n_obj, n_var in ((0, 2), (2, 0)):
         with pytest.raises(ValueError, match="^n_obj and n_var must be >= 1$"):
@@ -143,7 +143,7 @@ def test_archive_arguments_are_checked_with_their_messages():
 def test_add_returns_every_member_it_added_across_its_chunks():
     # 700 points of the line f0 + f1 = 1 (none dominates another) in one call: all 700 enter,
     # the count includes every block of rows compared at once (archive._CHUNK is 256)
-    from fourbar.archive import ParetoArchive
+    from fourbar.experiments.archive import ParetoArchive
 
     t = np.linspace(0.0, 1.0, 700)
     F = np.column_stack([t, 1.0 - t])
@@ -154,7 +154,7 @@ def test_add_returns_every_member_it_added_across_its_chunks():
 
 def test_an_archive_filled_to_its_cap_has_not_pruned():
     # exactly cap members: nothing was discarded, so the result files must not say "pruned"
-    from fourbar.archive import ParetoArchive
+    from fourbar.experiments.archive import ParetoArchive
 
     arch = ParetoArchive(2, 1, cap=3)
     arch.add([[0.0], [1.0], [2.0]], [[0.0, 6.0], [1.0, 5.0], [2.0, 4.0]])

@@ -361,7 +361,7 @@ def test_problem_with_a_transmission_rule_makes_the_original_infeasible_above_it
 
 
 def test_reproduce_runs_quietly_and_draws_the_run_figures_by_default(tmp_path, monkeypatch, capsys):
-    import fourbar.reproduce as reproduce_module
+    import fourbar.experiments.reproduce as reproduce_module
 
     calls = []
 
@@ -381,7 +381,7 @@ def test_reproduce_runs_quietly_and_draws_the_run_figures_by_default(tmp_path, m
 def test_reproduce_budget_defaults_to_the_papers_500_iterations_and_names_the_runs_by_it(tmp_path, monkeypatch):
     """design.md: the paper's control parameters include 500 iterations; a budget given in
     evaluations is part of each run's identity (what a resumed study compares)."""
-    import fourbar.reproduce as reproduce_module
+    import fourbar.experiments.reproduce as reproduce_module
 
     calls, wants = [], []
     monkeypatch.setattr(

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import fourbar
-from fourbar.cases import CaseProblem, case_indices, case_names, case_problem
+from fourbar.experiments.cases import CaseProblem, case_indices, case_names, case_problem
 from fourbar.io import UsageError
 from fourbar.mechanism import builtin
 

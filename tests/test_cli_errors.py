@@ -3,11 +3,12 @@ not cover a population, zero iterations, an edited mechanism under an old study.
 
 import pytest
 
-from fourbar import benchmark, study
+from fourbar import benchmark
 from fourbar.cli import main
+from fourbar.experiments import study
+from fourbar.experiments.reproduce import reproduce
+from fourbar.experiments.run import run_optimization
 from fourbar.mechanism import builtin
-from fourbar.reproduce import reproduce
-from fourbar.run import run_optimization
 
 
 def error_line(capsys, argv, match):

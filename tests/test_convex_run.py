@@ -12,9 +12,9 @@ import pytest
 
 import fourbar
 from fourbar.cli import main
+from fourbar.experiments.reproduce import table3
+from fourbar.experiments.run import run_optimization
 from fourbar.mechanism import builtin
-from fourbar.reproduce import table3
-from fourbar.run import run_optimization
 from tests.reference import newton_euler as ne
 
 CASE3 = [fourbar.RESPONSES.index(n) for n in ("F_shx", "F_shy", "M_sh")]

@@ -224,7 +224,7 @@ def test_buildability_of_a_disc_pair_gives_parts_that_rebuild_it():
 
 
 def test_table3_row_says_which_links_are_not_buildable_and_why():
-    from fourbar.reproduce import table3
+    from fourbar.experiments.reproduce import table3
 
     lighter = MECH.original.copy()
     lighter[9] *= 0.5  # m3 halved, J3 and d3 kept

@@ -5,7 +5,7 @@ import pytest
 
 from fourbar import mechanism
 from fourbar.balancing.exact_front import exact_front
-from fourbar.quality import hypervolume
+from fourbar.experiments.quality import hypervolume
 from tests.reference import newton_euler as ne
 from tests.reference.numeric_regressor import layout_or_reference
 

@@ -1,4 +1,4 @@
-"""fourbar.hvapprox: moocore's Rphi-FWE+ hypervolume recomputed, against moocore itself.
+"""fourbar.experiments.hvapprox: moocore's Rphi-FWE+ hypervolume recomputed, against moocore itself.
 
 moocore.hv_approx (its C code) is an independent implementation of the same method:
 the values must be the same double. The exact hypervolume (moocore.hypervolume) bounds
@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from fourbar import hvapprox
+from fourbar.experiments import hvapprox
 
 moocore = pytest.importorskip("moocore")
 
@@ -41,8 +41,8 @@ def test_same_double_as_moocore_on_random_fronts(m):
 
 def test_same_double_as_moocore_on_run_archives():
     # Case 1-2 archives of real runs (8 and 9 objectives, pruned to 120 members)
+    from fourbar.experiments.run import run_optimization
     from fourbar.mechanism import builtin
-    from fourbar.run import run_optimization
 
     for case, alg in ((1, "fa"), (2, "hcsfa")):
         r = run_optimization(builtin("b1"), case, alg, 3, evaluations=1500, archive_cap=120)
@@ -111,7 +111,7 @@ def test_without_x87_long_double_moocore_computes_it(monkeypatch):
     # refused with the reason, and quality.hypervolume calls moocore itself
     from fractions import Fraction
 
-    from fourbar.quality import hypervolume
+    from fourbar.experiments.quality import hypervolume
 
     rng = np.random.default_rng(5)
     P = front(rng, 30, 6, spread=0.55)
@@ -230,7 +230,7 @@ def test_incremental_checkpoints_are_the_hypervolume_of_each_front():
     # number of directions grows and shrinks (2^13 as the checkpoints, 2^16 at the end)
     # and the number of objectives changes on the same object (4 and 16 are the edges of
     # the approximation; 17 goes to moocore)
-    from fourbar.quality import IncrementalHypervolume, hypervolume
+    from fourbar.experiments.quality import IncrementalHypervolume, hypervolume
 
     rng = np.random.default_rng(4)
     sizes = [2**13, 2**13, 2**16, 2**16, 2**13, 2**16, 2**16, 2**10]
@@ -254,7 +254,7 @@ def test_incremental_checkpoints_redo_only_the_directions_whose_point_left(monke
     # for the directions it had, only the new points are scanned, and a direction is
     # scanned over the whole front again exactly when the point that gave its s(w) has
     # left and no new point exceeds s(w); directions beyond the previous call's are new
-    from fourbar.quality import REFERENCE, IncrementalHypervolume
+    from fourbar.experiments.quality import REFERENCE, IncrementalHypervolume
 
     m, n0, n1 = 6, 2**11, 2**12
     W = hvapprox.directions(m, n1)
@@ -309,7 +309,7 @@ def test_incremental_checkpoints_redo_only_the_directions_whose_point_left(monke
 
 def test_above_sixteen_objectives_moocore_computes_it():
     # no x87 power table beyond 16 objectives: moocore's own hv_approx, with the samples asked
-    from fourbar.quality import hypervolume
+    from fourbar.experiments.quality import hypervolume
 
     rng = np.random.default_rng(17)
     P = front(rng, 25, 17, spread=0.55)

@@ -5,8 +5,8 @@ import json
 import numpy as np
 import pytest
 
-from fourbar.cases import case_problem
 from fourbar.cli import main
+from fourbar.experiments.cases import case_problem
 from fourbar.mechanism import builtin
 from fourbar.optim import NSGA2, Problem, Termination, minimize
 

@@ -424,7 +424,7 @@ def test_normalisation_handles_badly_scaled_variables():
 
 
 def test_registry_and_defaults():
-    # "convex" registers itself when fourbar.balancing.convex is first imported (by fourbar.run or
+    # "convex" registers itself when fourbar.balancing.convex is first imported (by fourbar.experiments.run or
     # the CLI), so whether it is there depends on what ran before in the session
     assert {"cs", "fa", "hcsfa", "nsga2"} <= set(ALGORITHMS) <= {"cs", "fa", "hcsfa", "nsga2", "convex"}
     cs, fa, hy = CuckooSearch(), FireflyAlgorithm(), HybridCSFA()

@@ -6,8 +6,8 @@ import json
 
 import pytest
 
+from fourbar.experiments.reproduce import reproduce
 from fourbar.io import UsageError
-from fourbar.reproduce import reproduce
 from tests.helpers import one_line_error, run_cli
 
 RUN = ["optimize", "--case", "3", "--algorithm", "cs", "--evaluations", "1025", "--quiet"]

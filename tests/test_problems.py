@@ -148,7 +148,7 @@ def test_problem_of_a_given_mechanism_keeps_its_bounds_unless_others_are_named()
 
 
 def test_scaled_columns_is_numpys_selection_and_division_bit_for_bit():
-    from fourbar.cases import _scaled_columns
+    from fourbar.experiments.cases import _scaled_columns
 
     rng = np.random.default_rng(3)
     F = rng.random((7, 12)) * 10.0 ** rng.integers(-3, 4, size=(7, 12))

@@ -5,8 +5,8 @@ import itertools
 import numpy as np
 import pytest
 
-from fourbar import quality
-from fourbar.quality import balanced_ratio, balanced_reduction_percent, hypervolume
+from fourbar.experiments import quality
+from fourbar.experiments.quality import balanced_ratio, balanced_reduction_percent, hypervolume
 
 
 def test_two_dimensional_staircase_by_hand():

@@ -1,9 +1,9 @@
-"""What hypervolume() tells a user who passes values it cannot use (fourbar.quality)."""
+"""What hypervolume() tells a user who passes values it cannot use (fourbar.experiments.quality)."""
 
 import numpy as np
 import pytest
 
-from fourbar.quality import hypervolume
+from fourbar.experiments.quality import hypervolume
 
 
 def test_a_negative_objective_is_refused_in_one_line_that_says_why():

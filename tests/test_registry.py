@@ -6,9 +6,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fourbar.experiments.run import run_optimization
 from fourbar.mechanism import builtin
 from fourbar.optim import ALGORITHMS, Problem, Termination, minimize, register
-from fourbar.run import run_optimization
 
 GUIDE = Path(__file__).parents[1] / "docs" / "algorithms.md"
 

@@ -2,7 +2,7 @@
 
 Expected values are recomputed here from the run dicts with numpy (quartiles of the
 right field) or counted by hand (exact Mann-Whitney p of separated samples), never
-taken from fourbar.report itself.
+taken from fourbar.experiments.report itself.
 """
 
 import csv
@@ -13,7 +13,7 @@ import re
 import numpy as np
 import pytest
 
-from fourbar.report import write_report
+from fourbar.experiments.report import write_report
 
 # Case 3's objectives, from docs/conventions.md, Objective (not from the code under test)
 CASE3 = ("F_shx", "F_shy", "M_sh")
@@ -29,7 +29,7 @@ CASE3_METRICS = {
 
 
 def fake_run(algorithm, seed, hypervolume, balanced, reductions, evaluations=100, case=3):
-    """A result dict with the fields the report reads (as fourbar.run.run_optimization writes them)."""
+    """A result dict with the fields the report reads (as fourbar.experiments.run.run_optimization writes them)."""
     names = CASE3 if case == 3 else ("X_O1", "Y_O1", "X_O2", "Y_O2", "X_O3", "Y_O3", "X_O4", "Y_O4")
     ratio = None if balanced is None else 1 - balanced / 100
     return {
@@ -225,7 +225,7 @@ def test_four_seeds_raw_p_below_alpha_but_holm_makes_nothing_significant(tmp_pat
 
 
 def test_certificate_table_and_sentence_are_the_runs_medians():
-    from fourbar.report import analyse, render_markdown
+    from fourbar.experiments.report import analyse, render_markdown
 
     gaps = {"cs": [0.5, 1.5, 2.5], "hcsfa": [3.0, 4.0, 8.0]}
     results = []
@@ -246,9 +246,9 @@ def test_exact_front_section_with_fixed_lengths_bounds_every_archive():
     import re
 
     from fourbar import benchmark
+    from fourbar.experiments.report import analyse, exact_front_lines
+    from fourbar.experiments.run import run_optimization
     from fourbar.mechanism import Mechanism
-    from fourbar.report import analyse, exact_front_lines
-    from fourbar.run import run_optimization
 
     box = benchmark.BOUNDS["b1"].copy()
     box[:4] = np.column_stack([benchmark.ORIGINAL[:4]] * 2)
@@ -266,7 +266,7 @@ def test_exact_front_section_with_fixed_lengths_bounds_every_archive():
 
 
 def test_buildable_counts_are_the_runs():
-    from fourbar.report import analyse, render_markdown
+    from fourbar.experiments.report import analyse, render_markdown
 
     results = []
     for seed, ok in enumerate([True, False, False], start=1):
@@ -278,7 +278,7 @@ def test_buildable_counts_are_the_runs():
 
 
 def test_certificate_quartiles_are_given_to_three_decimals():
-    from fourbar.report import analyse, render_markdown
+    from fourbar.experiments.report import analyse, render_markdown
 
     results = []
     for seed, gap in enumerate([0.12344, 1.23456, 2.5], start=1):
@@ -297,7 +297,7 @@ def test_certificate_quartiles_are_given_to_three_decimals():
 
 
 def test_step_curve_by_hand():
-    from fourbar.report import step_curve
+    from fourbar.experiments.report import step_curve
 
     got = step_curve([10, 20], [1.0, 2.0], [0, 9, 10, 15, 20, 30])
     np.testing.assert_array_equal(got, [np.nan, np.nan, 1.0, 1.0, 2.0, 2.0])  # NaN before the first record
@@ -305,7 +305,7 @@ def test_step_curve_by_hand():
 
 def test_case_figures_are_drawn_with_their_titles_labels_and_medians(tmp_path, monkeypatch):
     from fourbar import plots
-    from fourbar.report import analyse, draw_case_figures
+    from fourbar.experiments.report import analyse, draw_case_figures
 
     calls = {}
     monkeypatch.setattr(
@@ -392,7 +392,7 @@ def test_five_separated_seeds_give_significant_verdicts_by_hand(tmp_path, better
 
 
 def test_missing_numbers_show_as_n_a():
-    from fourbar.report import format_number, format_p
+    from fourbar.experiments.report import format_number, format_p
 
     assert [format_p(None), format_p(math.nan), format_p(math.inf)] == ["n/a"] * 3
     assert [format_number(None), format_number(math.nan)] == ["n/a"] * 2
@@ -428,7 +428,7 @@ def test_unequal_run_counts_and_a_powerless_case_by_hand(tmp_path):
 
 
 def _header(runs, settings=None):
-    from fourbar.report import analyse, render_markdown
+    from fourbar.experiments.report import analyse, render_markdown
 
     return render_markdown(analyse(runs, settings)).split("## Verdict")[0].splitlines()
 
@@ -494,7 +494,7 @@ def test_tests_line_says_how_the_reference_is_tested_or_why_not():
 
 
 def test_algorithm_table_row_by_hand():
-    from fourbar.report import analyse, render_markdown
+    from fourbar.experiments.report import analyse, render_markdown
 
     runs = [
         fake_run("cs", s, hv, 40.0 + s, [30.0, 31.0, 32.0], evaluations=e)
@@ -520,7 +520,7 @@ def test_algorithm_table_row_by_hand():
 
 
 def test_reduction_cells_have_three_decimals_and_headline_cells_four():
-    from fourbar.report import analyse, render_markdown
+    from fourbar.experiments.report import analyse, render_markdown
 
     runs = [fake_run("cs", s, 0.123456789, 41.23456789, [30.123456, 31.0, 32.0]) for s in (1, 2, 3)]
     lines = render_markdown(analyse(runs)).splitlines()
@@ -532,7 +532,7 @@ def test_reduction_cells_have_three_decimals_and_headline_cells_four():
 
 
 def test_no_value_anywhere_gives_n_a_as_the_highest_median():
-    from fourbar.report import analyse, render_markdown
+    from fourbar.experiments.report import analyse, render_markdown
 
     runs = sample_runs(3)
     for r in runs:
@@ -564,7 +564,7 @@ def test_tests_table_header_and_rows_by_hand(tmp_path):
 
 
 def test_case_verdict_heading_names_the_case_objectives_and_the_in_short_block():
-    from fourbar.report import analyse, render_markdown
+    from fourbar.experiments.report import analyse, render_markdown
 
     lines = render_markdown(analyse(sample_runs(5))).splitlines()
     assert "**Case 3** (F_shx, F_shy, M_sh):" in lines
@@ -588,7 +588,7 @@ def test_case_verdict_heading_names_the_case_objectives_and_the_in_short_block()
 
 
 def test_several_cases_are_named_together():
-    from fourbar.report import analyse, render_markdown
+    from fourbar.experiments.report import analyse, render_markdown
 
     runs = sample_runs(3)
     other = sample_runs(3)
@@ -611,7 +611,7 @@ def test_exact_front_section_digits_by_hand(monkeypatch):
     from fourbar import benchmark
     from fourbar.balancing import exact_front
     from fourbar.design import DESIGN_VARIABLES
-    from fourbar.report import analyse, exact_front_lines
+    from fourbar.experiments.report import analyse, exact_front_lines
 
     seen = {}
 
@@ -651,7 +651,7 @@ def test_a_study_of_one_run_takes_its_mechanism_and_bounds():
 
 
 def test_certificate_and_buildable_blocks_line_by_line():
-    from fourbar.report import analyse, render_markdown
+    from fourbar.experiments.report import analyse, render_markdown
 
     results = []
     for seed, gap in enumerate([1.0, 2.0, 4.0], start=1):

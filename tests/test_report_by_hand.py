@@ -15,7 +15,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from fourbar.report import (
+from fourbar.experiments.report import (
     analyse,
     analyse_case,
     case_metrics,

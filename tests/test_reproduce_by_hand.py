@@ -14,9 +14,9 @@ import csv
 
 import pytest
 
-import fourbar.reproduce as reproduce_module
+import fourbar.experiments.reproduce as reproduce_module
 from fourbar import registry
-from fourbar.reproduce import buildable_cell, reproduce, reproduce_runs, table3
+from fourbar.experiments.reproduce import buildable_cell, reproduce, reproduce_runs, table3
 from tests.test_cases_and_table3 import _fake_result  # a four-bar result dict with the fields table3 reads
 
 # docs/slider_crank.md: cases 1-3 x FA, CS, H-CS-FA on the bounds "b2", then case 3 by convex

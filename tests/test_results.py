@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 import fourbar
-from fourbar import run
+from fourbar.experiments import run
+from fourbar.experiments.results import arrays_path, write_result
 from fourbar.io import atomic_write_json
 from fourbar.mechanism import builtin
-from fourbar.results import arrays_path, write_result
 
 
 @pytest.fixture(scope="module")
@@ -92,8 +92,8 @@ def test_float32_archive_is_the_rounded_archive_inside_the_box(result, tmp_path)
 
 def test_a_result_written_before_the_convergence_moved_still_loads(result, tmp_path):
     """The layout of the first .npz files: float64 archive, convergence lists in the JSON."""
+    from fourbar.experiments.results import _npz_bytes, _tables
     from fourbar.io import atomic_write_bytes
-    from fourbar.results import _npz_bytes, _tables
 
     tables = _tables(result)
     old = {k: v for k, v in tables.items() if not k.startswith("convergence_")}

@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 
 import fourbar
-from fourbar import cases, run
 from fourbar.cli import main
+from fourbar.experiments import cases, run
+from fourbar.experiments.reproduce import CERTIFICATE_ROWS, reproduce, reproduce_runs
 from fourbar.linkages.fourbar import evaluate
 from fourbar.mechanism import builtin
-from fourbar.reproduce import CERTIFICATE_ROWS, reproduce, reproduce_runs
 from tests.reference import newton_euler
 
 # The paper's Table 3, H-CS-FA, Case 3 with the Table 1 bounds (published figures),
@@ -139,8 +139,8 @@ def _archive_arrays(r):
 
 @pytest.mark.parametrize("case,alg,balanced", [(1, "cs", False), (3, "fa", True), (2, "nsga2", False)])
 def test_archive_is_the_front_of_every_evaluated_design(monkeypatch, case, alg, balanced):
-    from fourbar.archive import nondominated_mask
-    from fourbar.quality import hypervolume
+    from fourbar.experiments.archive import nondominated_mask
+    from fourbar.experiments.quality import hypervolume
 
     real = evaluate.objectives
     seen = []
@@ -214,8 +214,8 @@ def test_import_fourbar_stays_light():
     import sys
 
     code = (
-        "import sys, fourbar, fourbar.cli, fourbar.run, fourbar.cases, fourbar.reproduce, fourbar.study, fourbar.report, "
-        "fourbar.archive, fourbar.quality; heavy = [m for m in ('pymoo', 'dask', 'distributed', "
+        "import sys, fourbar, fourbar.cli, fourbar.experiments.run, fourbar.experiments.cases, fourbar.experiments.reproduce, fourbar.experiments.study, fourbar.experiments.report, "
+        "fourbar.experiments.archive, fourbar.experiments.quality; heavy = [m for m in ('pymoo', 'dask', 'distributed', "
         "'moocore') if m in sys.modules]; print(heavy); assert not heavy"
     )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)

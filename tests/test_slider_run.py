@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 import fourbar
+from fourbar.experiments.run_files import RUN_FILES
 from fourbar.linkages.slider_crank import assembly as slider_assembly
 from fourbar.linkages.slider_crank import evaluate as sc
-from fourbar.run_files import RUN_FILES
 from tests.helpers import one_line_error, run_cli
 from tests.reference import slider_crank_newton_euler as ne
 

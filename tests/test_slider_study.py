@@ -2,7 +2,7 @@
 
 The report's numbers are recomputed here from the run files on disk (quartiles by
 numpy, the tests by scipy.stats.mannwhitneyu, A12 by counting, Holm by its
-definition, the hypervolume by counting grid cells), not by fourbar.report."""
+definition, the hypervolume by counting grid cells), not by fourbar.experiments.report."""
 
 import csv
 import io
@@ -14,7 +14,7 @@ import pytest
 from scipy.stats import mannwhitneyu
 
 import fourbar
-from fourbar import study
+from fourbar.experiments import study
 from tests.helpers import one_line_error, run_cli
 from tests.reference import slider_crank_newton_euler as ne
 from tests.test_slider_run import _hypervolume_by_cells

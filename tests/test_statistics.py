@@ -1,4 +1,4 @@
-"""The study's statistics against answers computed by hand (fourbar.statistics).
+"""The study's statistics against answers computed by hand (fourbar.experiments.statistics).
 
 Every expected value here is counted or computed on paper: pairs for A12 and U,
 2 / C(n + m, n) for the smallest exact two-sided p, Holm's step-down rule by hand.
@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from fourbar.statistics import (
+from fourbar.experiments.statistics import (
     compare,
     holm,
     holm_family,
@@ -100,7 +100,7 @@ def test_holm_adjustment_by_hand():
 
 def test_an_adjusted_p_equal_to_alpha_is_not_significant():
     """docs/study.md: significant when the adjusted p is below alpha; 2 x 0.025 = 0.05 exactly."""
-    from fourbar.statistics import Comparison
+    from fourbar.experiments.statistics import Comparison
 
     family = holm_family(
         [Comparison("m", "x", o, 5, 5, 1.0, 0.0, 25.0, p, 1.0, 1) for o, p in (("y", 0.025), ("z", 0.5))], alpha=0.05
@@ -194,7 +194,7 @@ def test_a_comparison_with_an_empty_sample_has_no_direction():
 def test_one_run_against_others_and_an_empty_sample_by_hand():
     import warnings
 
-    from fourbar.statistics import vargha_delaney_a12
+    from fourbar.experiments.statistics import vargha_delaney_a12
 
     # A12 = P(a > b) + ties / 2 over all pairs: 3 beats both of 1, 2; 1.5 beats 1 and loses to 2
     assert vargha_delaney_a12([3.0], [1.0, 2.0]) == 1.0

@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 import fourbar
-from fourbar import study
 from fourbar.cli import main
+from fourbar.experiments import study
 from fourbar.io import UsageError
 
 TINY = dict(cases=(1, 3), algorithms=("fa", "cs", "hcsfa", "nsga2"), seeds=2, evaluations=300)

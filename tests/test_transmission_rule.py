@@ -14,8 +14,8 @@ import pytest
 
 import fourbar
 from fourbar import benchmark
+from fourbar.experiments.run import run_optimization
 from fourbar.mechanism import builtin
-from fourbar.run import run_optimization
 from tests.helpers import one_line_error, random_designs, run_cli
 
 RULE = 40.0
@@ -152,7 +152,7 @@ def test_counterweights_refuse_a_rule_the_lengths_break(tmp_path, capsys):
 
 def test_length_search_treats_rule_breaking_lengths_as_unassemblable():
     from fourbar.balancing.length_search import SearchOptions, search_lengths
-    from fourbar.cases import case_indices
+    from fourbar.experiments.cases import case_indices
 
     idx = case_indices(3)
     scale = fourbar.objectives(benchmark.ORIGINAL)[idx]

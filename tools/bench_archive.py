@@ -26,7 +26,7 @@ import numpy as np
 from _machine import cpu_model
 
 import fourbar
-from fourbar.archive import ParetoArchive
+from fourbar.experiments.archive import ParetoArchive
 from fourbar.linkages.fourbar.benchmark import BOUNDS
 
 
@@ -51,10 +51,14 @@ def evaluation_us(reps=50):
 
 
 def baseline_class(rev):
-    """ParetoArchive of ``src/fourbar/archive.py`` at git revision ``rev``."""
+    """ParetoArchive of ``src/fourbar/experiments/archive.py`` at git revision ``rev``."""
     root = Path(__file__).resolve().parent.parent
     text = subprocess.run(
-        ["git", "show", f"{rev}:src/fourbar/archive.py"], cwd=root, check=True, capture_output=True, text=True
+        ["git", "show", f"{rev}:src/fourbar/experiments/archive.py"],
+        cwd=root,
+        check=True,
+        capture_output=True,
+        text=True,
     ).stdout
     path = Path(tempfile.mkdtemp()) / "archive_baseline.py"
     path.write_text(text)

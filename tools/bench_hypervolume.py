@@ -1,12 +1,12 @@
-"""Benchmark of the 8-9-objective hypervolume: fourbar.hvapprox against moocore.hv_approx.
+"""Benchmark of the 8-9-objective hypervolume: fourbar.experiments.hvapprox against moocore.hv_approx.
 
     .venv/bin/python tools/bench_hypervolume.py [--fronts STUDY_DIR] [--repeats 5]
 
 For every front, the CPU time (``time.process_time``, median of ``--repeats``) of
 
-* ``moocore``: what ``fourbar.quality.hypervolume`` did before (moocore's
+* ``moocore``: what ``fourbar.experiments.quality.hypervolume`` did before (moocore's
   non-dominated filter, then ``moocore.hv_approx(method="Rphi-FWE+")``);
-* ``fourbar``: ``fourbar.quality.hypervolume`` now (``fourbar.hvapprox``, directions
+* ``fourbar``: ``fourbar.experiments.quality.hypervolume`` now (``fourbar.experiments.hvapprox``, directions
   cached in the process);
 
 at 2^16 directions (the reported value) and 2^13 (the convergence checkpoints), both
@@ -36,7 +36,7 @@ def synthetic(rng, n, m):
 
 
 def study_fronts(folder, most):
-    from fourbar.results import load_result
+    from fourbar.experiments.results import load_result
 
     out = []
     for f in sorted(glob.glob(str(Path(folder) / "runs" / "case[12]" / "*" / "seed*.json")))[:most]:
@@ -48,7 +48,7 @@ def study_fronts(folder, most):
 
 
 def before(F, samples):
-    """fourbar.quality.hypervolume before fourbar.hvapprox (main c8d3440), m >= 5."""
+    """fourbar.experiments.quality.hypervolume before fourbar.experiments.hvapprox (main c8d3440), m >= 5."""
     import moocore
 
     r = np.full(F.shape[1], 1.1)
@@ -75,8 +75,8 @@ def main(argv=None):
     ap.add_argument("--repeats", type=int, default=5)
     a = ap.parse_args(argv)
 
-    from fourbar import hvapprox
-    from fourbar.quality import hypervolume
+    from fourbar.experiments import hvapprox
+    from fourbar.experiments.quality import hypervolume
 
     print(f"# {cpu_model()}")
     for m in (8, 9):

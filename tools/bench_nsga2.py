@@ -57,7 +57,7 @@ class _Timed:
 
 def one_run(cls, case, evaluations):
     """(wall s, cpu s, evaluator cpu s, result) of one run."""
-    from fourbar.cases import case_problem
+    from fourbar.experiments.cases import case_problem
     from fourbar.mechanism import builtin
     from fourbar.optim import Problem, Termination, minimize
 

@@ -75,7 +75,7 @@ class _Timed:
 def paper_run(profile=False, case=3, algorithm="hcsfa", seed=1):
     """One run (default H-CS-FA, Case 3): (wall, evaluator, kernel, calls, rows, result, profile stats)."""
     import fourbar.linkages.fourbar.evaluate as ev
-    from fourbar.cases import case_problem
+    from fourbar.experiments.cases import case_problem
     from fourbar.mechanism import builtin
     from fourbar.optim import Problem, Termination, minimize
 

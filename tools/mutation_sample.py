@@ -17,7 +17,7 @@ from pathlib import Path
 
 
 def mutant_names(root):
-    """Every mutant name under ``root``, by module (``fourbar.quality`` ...)."""
+    """Every mutant name under ``root``, by module (``fourbar.experiments.quality`` ...)."""
     by_module = defaultdict(list)
     for meta in sorted(Path(root).rglob("*.py.meta")):
         for key in json.loads(meta.read_text())["exit_code_by_key"]:

@@ -9,12 +9,12 @@ and their minimisation by Cuckoo Search, Firefly and the hybrid H-CS-FA.
 
 from . import registry
 from .api import objectives, responses
-from .cases import CaseProblem, problem
 from .design import DESIGN_VARIABLES, RESPONSES, InfeasibleDesign
+from .experiments.cases import CaseProblem, problem
+from .experiments.results import load_result
 from .linkages.fourbar import benchmark
 from .linkages.fourbar.regressor import INERTIAL_PARAMETERS, inertial_parameters, regressor
 from .model import LinkageModel
-from .results import load_result
 from .threads import get_threads, set_threads
 
 __all__ = [

@@ -31,7 +31,7 @@ import numpy as np
 from pymoo.core.problem import Problem
 
 if TYPE_CHECKING:
-    from .cases import CaseProblem
+    from .experiments.cases import CaseProblem
 
 __all__ = ["PymooCaseProblem", "PENALTY"]
 
@@ -40,7 +40,7 @@ PENALTY = 1e6
 
 
 class PymooCaseProblem(Problem):
-    """pymoo ``Problem`` of a :class:`fourbar.cases.CaseProblem` (vectorised, picklable).
+    """pymoo ``Problem`` of a :class:`fourbar.experiments.cases.CaseProblem` (vectorised, picklable).
 
     Parameters
     ----------

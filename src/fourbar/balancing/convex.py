@@ -17,7 +17,7 @@ the starts are lengths that meet it: the original's when they do, else (and for 
 later start) uniform draws, redrawn until one meets the rule (at most
 :data:`START_DRAWS` draws; without a rule the first draw is taken, as before).
 
-It needs the balanced problem of a case (:class:`fourbar.cases.CaseProblem` with
+It needs the balanced problem of a case (:class:`fourbar.experiments.cases.CaseProblem` with
 ``balanced=True``): it optimises the largest F_j / F_j(original), over the links and
 geometry the case's linkage declares (``model.inertial_layout()``).
 """
@@ -80,13 +80,13 @@ class ConvexSearch(Algorithm):
         return "scalar"
 
     def setup(self, ctx):
-        from ..cases import CaseProblem
+        from ..experiments.cases import CaseProblem
 
         problem = ctx.problem
         if not (isinstance(problem, CaseProblem) and problem.balanced):
             raise ValueError(
                 "the convex search minimises the balanced objective of a case: "
-                "give it fourbar.cases.case_problem(mech, case, balanced=True)"
+                "give it fourbar.experiments.cases.case_problem(mech, case, balanced=True)"
             )
         U = ctx.initial_population(1)
         return SimpleNamespace(U=U, F=ctx.evaluate(U), original=problem.to_bounds(U)[0])

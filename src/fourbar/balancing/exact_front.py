@@ -12,7 +12,7 @@ s evenly spaced in [0, 1] (``spacing=3``: denser near the ideal point, where the
 bends most); ``points**2`` problems in all. Each solved design is evaluated and kept
 when non-dominated.
 
-Hypervolume, in the archives' normalisation (:mod:`fourbar.quality`: objectives over the
+Hypervolume, in the archives' normalisation (:mod:`fourbar.experiments.quality`: objectives over the
 original's, reference point 1.1 in each):
 
 * ``hypervolume``: that of the front's points, exact (moocore). They are feasible
@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 
 from ..design import InfeasibleDesign
-from ..quality import REFERENCE, hypervolume
+from ..experiments.quality import REFERENCE, hypervolume
 from .errors import NoFeasibleMassDistribution, UnassemblableLengths
 from .layout import InertialLayout
 from .mass_distribution import solve_mass_distribution

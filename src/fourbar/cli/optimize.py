@@ -8,11 +8,11 @@ from pathlib import Path
 
 from .. import registry
 from ..balancing.counterweights import cli_counterweights
+from ..experiments.results import RunResult
+from ..experiments.run import default_iterations, existing_run, run_identity, run_optimization, termination
+from ..experiments.run_files import RUN_FILES
 from ..io import UsageError, read_design_source
 from ..optim import label
-from ..results import RunResult
-from ..run import default_iterations, existing_run, run_identity, run_optimization, termination
-from ..run_files import RUN_FILES
 from .common import _linkage, _mechanism_from_args, _output_folder, _rule_line
 
 

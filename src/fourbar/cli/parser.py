@@ -11,13 +11,13 @@ import math
 import os
 
 from .. import registry
-from ..archive import DEFAULT_CAP
 from ..balancing import convex  # noqa: F401  (registers "convex")
-from ..cases import CASES
+from ..experiments.archive import DEFAULT_CAP
+from ..experiments.cases import CASES
+from ..experiments.run import DEFAULT_ITERATIONS
+from ..experiments.study import DEFAULT_EVALUATIONS, DEFAULT_SEEDS, DEFAULT_WORKERS
 from ..io import RPM_RANGE, UsageError
 from ..optim import ALGORITHMS
-from ..run import DEFAULT_ITERATIONS
-from ..study import DEFAULT_EVALUATIONS, DEFAULT_SEEDS, DEFAULT_WORKERS
 
 DEFAULT_ALGORITHM = "hcsfa"
 

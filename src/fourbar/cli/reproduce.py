@@ -7,7 +7,7 @@ import time
 from pathlib import Path
 
 from .. import registry
-from ..reproduce import reproduce
+from ..experiments.reproduce import reproduce
 from .common import _output_folder, _refuse_options
 
 

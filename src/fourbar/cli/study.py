@@ -6,7 +6,7 @@ import signal
 import sys
 from pathlib import Path
 
-from ..study import run_study
+from ..experiments.study import run_study
 from .common import _mechanism_from_args, _output_folder
 
 

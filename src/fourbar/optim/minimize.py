@@ -152,7 +152,7 @@ def minimize(
     archive : object with ``add(X, F)``, optional
         Receives, after every generation, every design evaluated in it (bounds
         space, (k, d)) with its objective vectors: the evaluator's ``"objectives"``
-        output if it gives one, else ``F`` (e.g. a :class:`fourbar.archive.ParetoArchive`).
+        output if it gives one, else ``F`` (e.g. a :class:`fourbar.experiments.archive.ParetoArchive`).
 
     Returns
     -------

@@ -151,7 +151,7 @@ class CounterweightResult:
 
 def case_objectives(case):
     """(names, indices) of a case number or of a tuple of response names."""
-    from ...cases import case_indices, case_names
+    from ...experiments.cases import case_indices, case_names
 
     if isinstance(case, (tuple, list)):
         unknown = [n for n in case if n not in RESPONSES]

@@ -8,11 +8,11 @@ import math
 
 from ... import __version__
 from ...design import RESPONSES, as_dict
+from ...experiments.run import reduction_percent
+from ...experiments.run_files import write_run
 from ...io import UsageError
 from ...linkages.fourbar.drawing import comparison_figure
 from ...linkages.fourbar.evaluate import objectives
-from ...run import reduction_percent
-from ...run_files import write_run
 from ..errors import BalancingError, SolverFailure
 from .buildable import buildability
 from .cone_program import CounterweightResult, case_objectives, solve_counterweights

@@ -1,6 +1,6 @@
 """A run's folder: the files :func:`write_run` writes, atomically, the result last.
 
-``result.json`` (its archive and history in ``result.npz``, :mod:`fourbar.results`),
+``result.json`` (its archive and history in ``result.npz``, :mod:`fourbar.experiments.results`),
 ``design.json`` and ``mechanism.toml`` (the optimised design, alone and with the run's
 bounds, motion and rule), ``responses.csv`` (optimised and original) and the figures
 (docs/formats.md).
@@ -13,11 +13,11 @@ from pathlib import Path
 
 import numpy as np
 
-from .io import atomic_write_json, atomic_write_text, mechanism_toml, write_series_csv
-from .measures import series_header
-from .mechanism import Mechanism
-from .optim import label
-from .plots import convergence_figure
+from ..io import atomic_write_json, atomic_write_text, mechanism_toml, write_series_csv
+from ..measures import series_header
+from ..mechanism import Mechanism
+from ..optim import label
+from ..plots import convergence_figure
 from .results import write_result
 
 __all__ = ["RUN_FILES", "write_run"]
@@ -52,7 +52,7 @@ def _write_design_files(out: Path, result: dict, mech: Mechanism, x: np.ndarray)
 
 
 def write_run(out: Path, result: dict, mech: Mechanism, figures=True, started=None):
-    """result.json (its archive and history in result.npz beside it, :mod:`fourbar.results`),
+    """result.json (its archive and history in result.npz beside it, :mod:`fourbar.experiments.results`),
     design.json and mechanism.toml (the optimised design; with the run's bounds, motion
     and rule), responses.csv (optimised and original) and figures, atomically.
 

@@ -11,9 +11,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import registry
+from ... import registry
+from ...optim import ALGORITHMS
 from ..cases import CASES
-from ..optim import ALGORITHMS
 from ..statistics import Comparison, compare, holm_family, quartiles, smallest_p
 
 ALPHA = 0.05

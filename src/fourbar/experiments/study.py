@@ -5,14 +5,14 @@ the tasks run on a :class:`distributed.LocalCluster` of this machine (processes,
 ``workers`` x 1 thread, numba at 1 thread inside each task), or on an existing
 cluster given by its scheduler address. The client writes each finished run to
 ``DIR/runs/case{c}/{algorithm}/seed{NNN}.json`` (its archive and history in
-``seed{NNN}.npz`` beside it, :mod:`fourbar.results`) as soon as it arrives, atomically,
+``seed{NNN}.npz`` beside it, :mod:`fourbar.experiments.results`) as soon as it arrives, atomically,
 so the workers need no shared file system and an interrupted (even killed) study
 loses only the runs in flight; a rerun of the same command skips the runs already
 there. ``DIR/study.json`` holds the settings that every run of the folder shares
 (budget, mode, mechanism, archive cap, and the linkage when it is not the four-bar);
 a command with other settings is refused. Every linkage runs through the same driver
 (a slider-crank study: ``mech`` from ``builtin(linkage="slider-crank")``).
-At the end ``DIR/report.md`` and ``DIR/figures/`` are written (:mod:`fourbar.report`).
+At the end ``DIR/report.md`` and ``DIR/figures/`` are written (:mod:`fourbar.experiments.report`).
 See ``docs/study.md``.
 """
 
@@ -26,16 +26,16 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
-from . import registry
+from .. import registry
+from ..io import UsageError, atomic_write_json
+from ..mechanism import Mechanism, builtin
+from ..optim import ALGORITHMS, label, register
+from ..progress import ProgressBar
+from ..threads import set_threads
 from .archive import DEFAULT_CAP
 from .cases import case_names
-from .io import UsageError, atomic_write_json
-from .mechanism import Mechanism, builtin
-from .optim import ALGORITHMS, label, register
-from .progress import ProgressBar
 from .results import RunResult, load_result, write_result
 from .run import bounds_box, linkage_field, run_optimization, same_run, termination
-from .threads import set_threads
 
 #: The paper's CS budget: 25 nests + 500 generations x 50.
 DEFAULT_EVALUATIONS = 25025

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..io import atomic_write_text
+from ...io import atomic_write_text
 from .csv_files import render_summary_csv, render_tests_csv
 from .figures import draw_case_figures
 from .markdown import exact_front_lines, render_markdown

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..optim import label
+from ...optim import label
 from ..statistics import pointwise_quartiles
 from .records import BALANCED_REDUCTION, HYPERVOLUME, CaseAnalysis, RunGroup
 
@@ -41,7 +41,7 @@ def convergence_curves(group: RunGroup, grid) -> dict[str, list[np.ndarray]]:
 
 def draw_case_figures(out: Path, case: CaseAnalysis, budget: int) -> dict[str, str]:
     """``figures/box_case{c}.png`` and ``figures/convergence_case{c}.png``; their file names."""
-    from ..plots import bands_figure, box_plots_figure
+    from ...plots import bands_figure, box_plots_figure
 
     names = {"box": f"box_case{case.case}.png", "convergence": f"convergence_case{case.case}.png"}
     labels = [label(a) for a in case.algorithms]

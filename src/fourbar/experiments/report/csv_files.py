@@ -1,4 +1,4 @@
-"""``summary.csv`` and ``tests.csv``: the records of :mod:`fourbar.report.records` as rows."""
+"""``summary.csv`` and ``tests.csv``: the records of :mod:`fourbar.experiments.report.records` as rows."""
 
 from __future__ import annotations
 

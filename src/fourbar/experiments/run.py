@@ -2,7 +2,7 @@
 
 :func:`run_optimization` runs one (case, algorithm, seed) through
 :func:`fourbar.optim.minimize`, keeps the non-dominated archive of the case's
-objectives (:mod:`fourbar.archive`, fed by the driver with every design evaluated),
+objectives (:mod:`fourbar.experiments.archive`, fed by the driver with every design evaluated),
 records convergence, and returns the result as a dict; with ``out`` it writes
 ``result.json``, ``responses.csv`` and figures (``mechanism.png``: the original and
 the optimised linkage side by side), atomically (:func:`write_run`).
@@ -26,16 +26,16 @@ from typing import Any, cast
 
 import numpy as np
 
-from . import __version__, registry
+from .. import __version__, registry
+from ..balancing import convex  # noqa: F401  (registers "convex")
+from ..balancing.errors import BalancingError
+from ..io import UsageError
+from ..measures import F_J_MEANING, response_measures
+from ..mechanism import Mechanism
+from ..optim import ALGORITHMS, Termination, label, minimize
+from ..progress import ProgressBar
 from .archive import DEFAULT_CAP, ParetoArchive
-from .balancing import convex  # noqa: F401  (registers "convex")
-from .balancing.errors import BalancingError
 from .cases import case_names, case_problem
-from .io import UsageError
-from .measures import F_J_MEANING, response_measures
-from .mechanism import Mechanism
-from .optim import ALGORITHMS, Termination, label, minimize
-from .progress import ProgressBar
 from .quality import APPROX_SAMPLES, REFERENCE, IncrementalHypervolume, balanced_ratio, hypervolume, hypervolume_method
 from .results import RunResult, load_result
 from .run_files import RUN_FILES, write_run
@@ -164,7 +164,7 @@ def run_optimization(
     archive_cap=DEFAULT_CAP,
     start=None,
 ) -> RunResult:
-    """Run one optimisation and (with ``out``) write its files; return the result (:class:`fourbar.results.RunResult`).
+    """Run one optimisation and (with ``out``) write its files; return the result (:class:`fourbar.experiments.results.RunResult`).
 
     ``start`` (16,): a design placed in the initial population instead of the original
     (inside the bounds; the reductions stay against the original).

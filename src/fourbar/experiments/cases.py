@@ -6,7 +6,7 @@ design and the reduction in percent is 100 (1 - value); in the balanced mode it
 minimises the largest of them (a Chebyshev scalarisation, one objective) and carries
 the whole vector beside it as the ``"objectives"`` output, which the run's archive keeps.
 
->>> from fourbar.cases import CASES
+>>> from fourbar.experiments.cases import CASES
 >>> CASES[3]
 ('F_shx', 'F_shy', 'M_sh')
 """
@@ -21,12 +21,12 @@ import numba
 import numpy as np
 from numpy.typing import ArrayLike
 
-from . import registry
-from .design import RESPONSES
-from .io import UsageError
-from .mechanism import Mechanism, builtin, load_bounds, load_mechanism, validate
-from .model import LinkageModel
-from .optim import Problem
+from .. import registry
+from ..design import RESPONSES
+from ..io import UsageError
+from ..mechanism import Mechanism, builtin, load_bounds, load_mechanism, validate
+from ..model import LinkageModel
+from ..optim import Problem
 from .quality import worst_ratios
 
 __all__ = ["CASES", "case_names", "case_indices", "CaseProblem", "case_problem", "problem"]
@@ -196,7 +196,7 @@ class CaseProblem(Problem):
 
     def to_pymoo(self) -> Any:
         """This problem as a pymoo ``Problem`` (see :class:`fourbar.pymoo_adapter.PymooCaseProblem`)."""
-        from .pymoo_adapter import PymooCaseProblem
+        from ..pymoo_adapter import PymooCaseProblem
 
         return PymooCaseProblem(self)
 

@@ -32,8 +32,8 @@ from typing import Any, TypedDict, cast
 
 import numpy as np
 
-from . import registry
-from .io import atomic_write_bytes, atomic_write_json
+from .. import registry
+from ..io import atomic_write_bytes, atomic_write_json
 
 __all__ = ["RunResult", "load_result", "write_result", "arrays_path"]
 
@@ -50,7 +50,7 @@ class ArchiveInfo(TypedDict):
 
 
 class RunResult(TypedDict, total=False):
-    """A run's result, as :func:`fourbar.run.run_optimization` returns it and
+    """A run's result, as :func:`fourbar.experiments.run.run_optimization` returns it and
     :func:`load_result` reads it (``result.json``; docs/formats.md says every field).
 
     Designs and per-response values are mappings by name (the linkage's design variables,

@@ -6,19 +6,19 @@ smallest reduction of the case's objectives), of the smallest reduction of the
 run's reported design and of each objective's reduction by that design; box plots
 across seeds; median convergence curves against evaluations; two-sided
 Mann-Whitney U tests of H-CS-FA against every other algorithm, with Vargha-Delaney
-A12 and Holm-adjusted p-values (:mod:`fourbar.statistics`); and a plain verdict.
+A12 and Holm-adjusted p-values (:mod:`fourbar.experiments.statistics`); and a plain verdict.
 
 First the data, then the text: :func:`analyse` turns the result dicts into records
-(:class:`RunGroup`, :class:`MetricSummary`, :class:`~fourbar.statistics.Comparison`,
+(:class:`RunGroup`, :class:`MetricSummary`, :class:`~fourbar.experiments.statistics.Comparison`,
 :class:`CaseAnalysis`, :class:`StudyAnalysis`); :func:`render_markdown`,
 :func:`render_summary_csv` and :func:`render_tests_csv` are pure functions of those
 records; :func:`write_report` draws the figures and writes the files. A metric has
 one name, the same in ``report.md``, ``summary.csv`` and ``tests.csv``.
 
-The modules: :mod:`~fourbar.report.records` (the metrics, the records and the analysis),
-:mod:`~fourbar.report.markdown` (``report.md``), :mod:`~fourbar.report.csv_files`
-(``summary.csv``, ``tests.csv``), :mod:`~fourbar.report.figures` (``figures/``) and
-:mod:`~fourbar.report.write` (:func:`write_report`, the files of a study).
+The modules: :mod:`~fourbar.experiments.report.records` (the metrics, the records and the analysis),
+:mod:`~fourbar.experiments.report.markdown` (``report.md``), :mod:`~fourbar.experiments.report.csv_files`
+(``summary.csv``, ``tests.csv``), :mod:`~fourbar.experiments.report.figures` (``figures/``) and
+:mod:`~fourbar.experiments.report.write` (:func:`write_report`, the files of a study).
 """
 
 from .csv_files import render_summary_csv, render_tests_csv

@@ -55,7 +55,7 @@ __all__ = [
 ]
 
 #: NumPy's long double is the x87 80-bit format of moocore's C on x86-64 Linux and macOS
-#: (elsewhere :func:`fourbar.quality.hypervolume` calls moocore itself).
+#: (elsewhere :func:`fourbar.experiments.quality.hypervolume` calls moocore itself).
 AVAILABLE = np.finfo(np.longdouble).nmant == 63
 #: Largest number of objectives (the powers of :func:`_pow_sum`).
 MAX_OBJECTIVES = 16

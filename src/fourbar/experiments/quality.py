@@ -20,7 +20,7 @@ Computation, by moocore (Lopez-Ibanez et al.):
   this project's Case-1 runs (8 objectives) it was 0.13 % and 0.24 % above the
   exact value. The same
   directions are used for every front, so differences between fronts are more
-  accurate than that. The value is computed by :mod:`fourbar.hvapprox`, which
+  accurate than that. The value is computed by :mod:`fourbar.experiments.hvapprox`, which
   recomputes moocore's method bit for bit (the same double, tested against
   moocore.hv_approx) with its directions cached per process and a kernel that
   visits only the points that can matter for each direction, 4-9x less CPU;
@@ -110,7 +110,7 @@ def hypervolume(
     if m > hvapprox.MAX_OBJECTIVES or not hvapprox.AVAILABLE:
         return float(moocore.hv_approx(P, ref=r, nsamples=int(samples), method="Rphi-FWE+"))
     # moocore's method, recomputed bit for bit by a vectorised kernel with cached directions
-    # (fourbar.hvapprox); dominated points add nothing to it, so they need no filter
+    # (fourbar.experiments.hvapprox); dominated points add nothing to it, so they need no filter
     return hvapprox.hv_rphi(P, r, int(samples))
 
 

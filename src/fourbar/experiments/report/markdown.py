@@ -1,14 +1,14 @@
 """``report.md``: the numbers as text, the header, the verdict and the sections of each case,
 and the Case-3 section against the exact front; pure functions of the records of
-:mod:`fourbar.report.records`.
+:mod:`fourbar.experiments.report.records`.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .. import registry
-from ..optim import label
+from ... import registry
+from ...optim import label
 from ..statistics import Comparison, quartiles, runs_needed
 from .records import HEADLINE_METRICS, HYPERVOLUME, CaseAnalysis, MetricSummary, StudyAnalysis, reduction_metric
 
@@ -412,7 +412,7 @@ def exact_front_lines(study: StudyAnalysis, points: int = 21) -> list[str]:
         return []
     if any(n not in box or box[n][0] != box[n][1] for n in layout.geometry_names):
         return []
-    from ..balancing.exact_front import exact_front  # cvxpy and moocore: loaded when a front is asked for
+    from ...balancing.exact_front import exact_front  # cvxpy and moocore: loaded when a front is asked for
 
     bounds = np.array([box[n] for n in model.design_variables], dtype=np.float64)
     scale = [runs[0]["original_objectives"][n] for n in names]

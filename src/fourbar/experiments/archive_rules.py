@@ -1,4 +1,4 @@
-"""The archive's reference rules (:mod:`fourbar.archive`): the non-dominated mask and NSGA-II's
+"""The archive's reference rules (:mod:`fourbar.experiments.archive`): the non-dominated mask and NSGA-II's
 crowding distance, written plainly in NumPy. The archive's compiled kernels follow the same
 rules, and its exactness and pruning are tested against these.
 """
