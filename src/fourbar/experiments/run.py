@@ -103,7 +103,7 @@ def termination(algorithm: str, iterations=None, evaluations=None):
     try:
         term = Termination(iterations=iterations, evaluations=evaluations)
         term.max_generations(alg.initial_evaluations(), alg.evaluations_per_generation())
-    except ValueError as e:
+    except (TypeError, ValueError) as e:  # TypeError: a plugin's evaluations_per_generation() of NaN or 2.5
         raise UsageError(f"{label(algorithm)}: {e}") from None
     return term
 

@@ -238,6 +238,8 @@ class Termination:
         -------
         int
         """
+        initial = integer("initial_evaluations()", initial, 0)  # an algorithm's (a plugin's) own numbers
+        per_generation = integer("evaluations_per_generation()", per_generation, 0)
         if self.iterations is not None:
             return self.iterations
         assert self.evaluations is not None

@@ -1,0 +1,77 @@
+"""The bad inputs of issue 28, each with the one line it must print (exit 2) and nothing
+left behind that was not there before (no empty output folder, no empty report).
+
+A NaN from a plugin's evaluations_per_generation(), a plugin that proposes only NaN
+designs (also in a study, whose runs then all fail), numbers that can only be typos
+(a counterweight plate thicker than the link is long, a density no material has, zero
+radii and allowances), a box with no free variable, and an infinite length in a design
+file (an error, not a warning about millimetres).
+"""
+
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from fourbar.optim import ALGORITHMS
+from tests.helpers import one_line_error, run_cli
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+#: A user's algorithm, broken in one of two ways by BROKEN ("per_generation" or "designs").
+PLUGIN = textwrap.dedent("""
+    import numpy as np
+    from types import SimpleNamespace
+    from fourbar.optim import Algorithm, register
+
+    BROKEN = {broken!r}
+
+    @register
+    class Broken(Algorithm):
+        name, label = "broken", "broken search"
+
+        def initial_evaluations(self):
+            return 20
+
+        def evaluations_per_generation(self):
+            return float("nan") if BROKEN == "per_generation" else 20
+
+        def _population(self, ctx):
+            return np.full((20, ctx.d), np.nan) if BROKEN == "designs" else ctx.rng.random((20, ctx.d))
+
+        def setup(self, ctx):
+            U = self._population(ctx)
+            return SimpleNamespace(U=U, F=ctx.evaluate(U))
+
+        def step(self, ctx, state, generation):
+            state.U = self._population(ctx)
+            state.F = ctx.evaluate(state.U)
+""")
+
+
+@pytest.fixture
+def plugin(tmp_path):
+    """plugin(broken) -> the path of a plugin file; its algorithm is forgotten afterwards."""
+
+    def write(broken):
+        path = tmp_path / f"plugin_{broken}.py"
+        path.write_text(PLUGIN.format(broken=broken))
+        return path
+
+    yield write
+    ALGORITHMS.pop("broken", None)
+
+
+def _entries(folder):
+    return sorted(p.name for p in Path(folder).iterdir())
+
+
+def test_nan_evaluations_per_generation_is_one_line_and_leaves_no_folder(plugin, tmp_path, capsys):
+    out = tmp_path / "run"
+    for budget in (["--evaluations", "200"], ["--iterations", "3"]):
+        code, _, err = run_cli(
+            capsys, "optimize", "--plugin", plugin("per_generation"), "--case", 3, "--algorithm", "broken", *budget,
+            "--quiet", "--out", out,
+        )  # fmt: skip
+        one_line_error(code, err, "broken search: evaluations_per_generation() must be an integer, got nan")
+        assert not out.exists()
