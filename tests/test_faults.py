@@ -75,3 +75,25 @@ def test_nan_evaluations_per_generation_is_one_line_and_leaves_no_folder(plugin,
         )  # fmt: skip
         one_line_error(code, err, "broken search: evaluations_per_generation() must be an integer, got nan")
         assert not out.exists()
+
+
+def test_a_plugin_proposing_only_nan_designs_is_told_so_and_leaves_no_folder(plugin, tmp_path, capsys):
+    out = tmp_path / "run"
+    code, _, err = run_cli(
+        capsys, "optimize", "--plugin", plugin("designs"), "--case", 3, "--algorithm", "broken",
+        "--evaluations", 200, "--quiet", "--out", out,
+    )  # fmt: skip
+    one_line_error(code, err, "broken search proposed no design that could be evaluated: each had a NaN")
+    assert "turned a whole revolution" not in err  # the bounds are not at fault
+    assert not out.exists()
+
+
+def test_an_existing_output_folder_is_left_as_it_was(plugin, tmp_path, capsys):
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    code, _, err = run_cli(
+        capsys, "optimize", "--plugin", plugin("designs"), "--case", 3, "--algorithm", "broken",
+        "--evaluations", 200, "--quiet", "--out", out,
+    )  # fmt: skip
+    assert code == 2 and _entries(out) == ["notes.txt"]

@@ -18,7 +18,9 @@ responses, kinematic facts, certificate, pictures) comes from the mechanism's
 
 from __future__ import annotations
 
+import errno
 import math
+import os
 import time
 from collections.abc import Mapping
 from pathlib import Path
@@ -116,12 +118,14 @@ class Convergence:
         self.best_ratio = math.inf
         self.evaluations, self.balanced_ratio, self.hypervolume = [], [], []
         self.seconds = 0.0  # spent here, not in the optimiser
+        self.not_numbers = 0  # designs proposed with a NaN or infinite variable
         self.final: tuple[int, float] | None = None  # (rows offered to the archive, its hypervolume)
         self._hypervolume = IncrementalHypervolume()  # each checkpoint reuses the previous one's work
 
     def __call__(self, state):
         t0 = time.perf_counter()
         V = state.outputs.get("objectives", state.F)
+        self.not_numbers += int(np.count_nonzero(~np.isfinite(state.X).all(axis=1)))
         if len(V):
             self.best_ratio = min(self.best_ratio, balanced_ratio(V))
         self.evaluations.append(int(state.evaluations))
@@ -184,7 +188,7 @@ def run_optimization(
     if getattr(type(_algorithm(algorithm)), "balanced_only", False) and not balanced:
         raise UsageError(f"{label(algorithm)} minimises the balanced objective only: add --balanced")
     if out is not None:  # fail on an unwritable folder now, not after the run
-        Path(out).mkdir(parents=True, exist_ok=True)
+        _check_writable(Path(out))
     problem = case_problem(mech, case, balanced=balanced)
     x0 = _start_design(problem, mech.original if start is None else start)
     try:
@@ -226,10 +230,10 @@ def run_optimization(
             if rule is not None
             else "turned a whole revolution"
         )
-        raise UsageError(
-            f"{label(algorithm)} found no design in the bounds that {why} "
-            f"({res.evaluations} evaluations, seed {seed}); nothing written"
-        )
+        found = f"found no design in the bounds that {why}"
+        if convergence.not_numbers == res.evaluations:  # a fault of the algorithm, not of the bounds
+            found = "proposed no design that could be evaluated: each had a NaN or infinite variable"
+        raise UsageError(f"{label(algorithm)} {found} ({res.evaluations} evaluations, seed {seed}); nothing written")
     result = {
         **run_settings(
             mech, problem, algorithm, seed, {"iterations": iterations, "evaluations": evaluations}, res.rule
@@ -256,6 +260,18 @@ def run_optimization(
     if res.interrupted:
         raise KeyboardInterrupt  # after the files: the CLI reports and exits 130
     return cast(RunResult, result)
+
+
+def _check_writable(out: Path) -> None:
+    """Fail now, not after the run, on an output folder that cannot be made or written to;
+    :func:`write_run` makes it, so a run that fails leaves no empty folder behind."""
+    base = out
+    while not base.exists() and base.parent != base:
+        base = base.parent
+    if not base.is_dir():
+        raise NotADirectoryError(errno.ENOTDIR, os.strerror(errno.ENOTDIR), str(base))
+    if not os.access(base, os.W_OK | os.X_OK):
+        raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), str(base))
 
 
 def _start_design(problem, x) -> np.ndarray:
