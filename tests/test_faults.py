@@ -8,6 +8,8 @@ radii and allowances), a box with no free variable, and an infinite length in a 
 file (an error, not a warning about millimetres).
 """
 
+import subprocess
+import sys
 import textwrap
 from pathlib import Path
 
@@ -97,3 +99,21 @@ def test_an_existing_output_folder_is_left_as_it_was(plugin, tmp_path, capsys):
         "--evaluations", 200, "--quiet", "--out", out,
     )  # fmt: skip
     assert code == 2 and _entries(out) == ["notes.txt"]
+
+
+def test_a_study_whose_runs_all_fail_says_so_in_one_line_and_writes_no_report(plugin, tmp_path):
+    out = tmp_path / "study"
+    p = subprocess.run(
+        [sys.executable, "-m", "fourbar.cli", "study", "--plugin", str(plugin("designs")), "--cases", "3",
+         "--algorithms", "broken", "--seeds", "2", "--evaluations", "200", "--workers", "1", "--quiet",
+         "--out", str(out)],
+        capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert p.returncode == 2, p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert lines[-1].startswith("fourbar: error: all 2 run(s) failed (e.g. case 3 broken seed ")
+    assert lines[-1].endswith("; no report written")
+    # before it only our own one-line notes of each failed run: no Dask log, no traceback
+    assert all(line.startswith("fourbar: run case 3 broken seed ") for line in lines[:-1]), p.stderr
+    assert "Traceback" not in p.stderr and "Compute Failed" not in p.stderr
+    assert not out.exists()  # no report.md, summary.csv, tests.csv, nor the folder made for them

@@ -18,6 +18,7 @@ See ``docs/study.md``.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import pickle
 import sys
@@ -148,7 +149,7 @@ def _client(scheduler: str | None, workers: int) -> tuple[Any, Any]:
         host="127.0.0.1",
         dashboard_address="127.0.0.1:0",
         worker_dashboard_address="127.0.0.1:0",
-        silence_logs=logging.ERROR,
+        silence_logs=logging.CRITICAL,  # a failed run is one line of ours, not Dask's log with its traceback
     )
     return Client(cluster), cluster
 
@@ -186,6 +187,7 @@ def run_study(
     for a in algorithms:  # an unknown name or a budget below a population fails here, not in every task
         termination(a, evaluations=evaluations)
     settings = study_settings(mech, evaluations, balanced, archive_cap)
+    made = not out.exists()
     out.mkdir(parents=True, exist_ok=True)
     _check_settings(out, settings)
 
@@ -202,7 +204,19 @@ def run_study(
     if log is not None and results:
         print(f"{len(results)} of {len(grid)} runs already in {out}; running {len(todo)}", file=log, flush=True)
     if todo:
-        _run_tasks(out, mech, settings, todo, results, failures, len(grid), scheduler, workers, quiet, log)
+        try:
+            _run_tasks(out, mech, settings, todo, results, failures, len(grid), scheduler, workers, quiet, log)
+            if failures and not results:  # nothing to report
+                (c, a, s), why = failures[0]
+                raise UsageError(
+                    f"all {len(failures)} run(s) failed (e.g. case {c} {a} seed {s}: {why}); no report written"
+                )
+        except UsageError:  # e.g. no scheduler there: a folder made for nothing is not left behind
+            if made and not results:
+                (out / "study.json").unlink(missing_ok=True)
+                with contextlib.suppress(OSError):
+                    out.rmdir()
+            raise
     if report:
         from .report import write_report
 
