@@ -117,3 +117,49 @@ def test_a_study_whose_runs_all_fail_says_so_in_one_line_and_writes_no_report(pl
     assert all(line.startswith("fourbar: run case 3 broken seed ") for line in lines[:-1]), p.stderr
     assert "Traceback" not in p.stderr and "Compute Failed" not in p.stderr
     assert not out.exists()  # no report.md, summary.csv, tests.csv, nor the folder made for them
+
+
+# ------------------------------------------------------------ numbers that can only be typos
+
+
+def _counterweights_file(tmp_path, **keys):
+    """examples/b1_counterweights.toml with ``keys`` of its [counterweights] table replaced."""
+    text = (EXAMPLES / "b1_counterweights.toml").read_text()
+    head, table = text.split("[counterweights]")
+    lines = [line for line in table.splitlines() if line.split("=")[0].strip() not in keys]
+    lines += [f"{k} = {v}" for k, v in keys.items()]
+    f = tmp_path / "cw.toml"
+    f.write_text(head + "[counterweights]" + "\n".join(lines) + "\n")
+    return f
+
+
+TYPOS = [
+    # L1 = 0.1 m is the shortest link of B1 (links 1, 2, 3 carry counterweights)
+    ({"thickness": "1e9"}, "thickness = 1e+09 m: a plate thicker than link 1 is long (L1 = 0.1 m)"),
+    ({"thickness": "0.2"}, "thickness = 0.2 m: a plate thicker than link 1 is long (L1 = 0.1 m)"),
+    ({"density": "7.85e6"}, "density = 7.85e+06 kg/m^3: no material has it"),
+    ({"density": "1e-3"}, "density = 0.001 kg/m^3: no material has it"),
+    ({"radius": "[0.2, 0.0, 0.4]"}, "radius of link 2 must be > 0, got 0.0"),
+    ({"radius": "0"}, "radius of link 1 must be > 0, got 0.0"),
+    ({"radius": "-0.1"}, "radius must be finite and >= 0"),
+    ({"max_mass": "[0.5, 0, 1.0]"}, "max_mass of link 2 must be > 0, got 0.0"),
+    ({"max_mass": "-1"}, "max_mass must be finite and >= 0"),
+]
+
+
+@pytest.mark.parametrize("keys, match", TYPOS, ids=[next(iter(k.items()))[1] for k, _ in TYPOS])
+def test_counterweight_numbers_that_can_only_be_typos_are_refused(tmp_path, capsys, keys, match):
+    out = tmp_path / "run"
+    f = _counterweights_file(tmp_path, **keys)
+    code, _, err = run_cli(
+        capsys, "optimize", "--counterweights", "--case", 3, "--balanced", "--mechanism", f, "--out", out
+    )
+    one_line_error(code, err, f"{f}: [counterweights] {match}")
+    assert not out.exists()
+
+
+def test_plausible_counterweight_numbers_are_accepted(tmp_path, capsys):
+    # aluminium, a plate as thick as the crank is long, and no allowance for a link that takes none
+    f = _counterweights_file(tmp_path, links="[1, 3]", density=2700, thickness=0.1, max_mass="[0.5, 0, 1.0]")
+    code, _, err = run_cli(capsys, "optimize", "--counterweights", "--case", 3, "--mechanism", f, "--out", tmp_path)
+    assert code == 0, err

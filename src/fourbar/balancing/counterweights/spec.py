@@ -13,6 +13,8 @@ from ...io import UsageError, read_toml
 #: Default plate: steel, 10 mm.
 STEEL_DENSITY = 7850.0
 PLATE_THICKNESS = 0.01
+#: Densities of materials, kg/m^3: from aerographene to osmium; outside them only a typo.
+MATERIAL_DENSITY = (0.16, 22590.0)
 #: The mechanism-file keys of the [counterweights] table.
 KEYS = ("links", "radius", "max_mass", "density", "thickness")
 _LINK_LENGTH = {1: "L1", 2: "L2", 3: "L3"}
@@ -102,13 +104,26 @@ def counterweight_spec(mech, table=None, where="[counterweights]") -> Counterwei
         table.get("radius", [float(x[DESIGN_VARIABLES.index(_LINK_LENGTH[p])]) for p in (1, 2, 3)]), "radius", where
     )
     max_mass = _per_link(table.get("max_mass", [1.5 * float(m) for m in x[7:10]]), "max_mass", where)
-    return CounterweightSpec(
-        tuple(sorted(links)),
-        radius,
-        max_mass,
-        _positive(table, "density", STEEL_DENSITY, where),
-        _positive(table, "thickness", PLATE_THICKNESS, where),
-    )
+    for name, values in (("radius", radius), ("max_mass", max_mass)):  # a link that may carry one needs room
+        for p in links:
+            if not values[p - 1] > 0:
+                raise UsageError(f"{where}: [counterweights] {name} of link {p} must be > 0, got {values[p - 1]!r}")
+    density = _positive(table, "density", STEEL_DENSITY, where)
+    lo, hi = MATERIAL_DENSITY
+    if not lo <= density <= hi:
+        raise UsageError(
+            f"{where}: [counterweights] density = {density:g} kg/m^3: no material has it "
+            f"(they span {lo:g} to {hi:g} kg/m^3, aerographene to osmium)"
+        )
+    thickness = _positive(table, "thickness", PLATE_THICKNESS, where)
+    shortest = min(links, key=lambda p: float(x[DESIGN_VARIABLES.index(_LINK_LENGTH[p])]))
+    length = float(x[DESIGN_VARIABLES.index(_LINK_LENGTH[shortest])])
+    if thickness > length:
+        raise UsageError(
+            f"{where}: [counterweights] thickness = {thickness:g} m: a plate thicker than link {shortest} "
+            f"is long ({_LINK_LENGTH[shortest]} = {length:g} m); thickness is in metres"
+        )
+    return CounterweightSpec(tuple(sorted(links)), radius, max_mass, density, thickness)
 
 
 def load_counterweights(path, mech) -> CounterweightSpec:
