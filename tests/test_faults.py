@@ -15,6 +15,7 @@ from pathlib import Path
 
 import pytest
 
+from fourbar import benchmark
 from fourbar.optim import ALGORITHMS
 from tests.helpers import one_line_error, run_cli
 
@@ -163,3 +164,23 @@ def test_plausible_counterweight_numbers_are_accepted(tmp_path, capsys):
     f = _counterweights_file(tmp_path, links="[1, 3]", density=2700, thickness=0.1, max_mass="[0.5, 0, 1.0]")
     code, _, err = run_cli(capsys, "optimize", "--counterweights", "--case", 3, "--mechanism", f, "--out", tmp_path)
     assert code == 0, err
+
+
+def _fixed_box_file(tmp_path):
+    """examples/b1.toml with every bound [v, v] at the value of its design."""
+    text = (EXAMPLES / "b1.toml").read_text()
+    head, rest = text.split("[bounds]")
+    motion = rest[rest.index("[motion]") :]
+    x = benchmark.original()
+    f = tmp_path / "fixed.toml"
+    f.write_text(head + "[bounds]\n" + "".join(f"{k} = [{v!r}, {v!r}]\n" for k, v in x.items()) + "\n" + motion)
+    return f
+
+
+@pytest.mark.parametrize("command", [["optimize", "--case", "3", "--evaluations", "200"], ["study", "--cases", "3"]])
+def test_a_box_with_no_free_variable_is_refused_before_any_run(tmp_path, capsys, command):
+    f = _fixed_box_file(tmp_path)
+    out = tmp_path / "out"
+    code, _, err = run_cli(capsys, *command, "--mechanism", f, "--quiet", "--out", out)
+    one_line_error(code, err, f"bounds {f}: every design variable is fixed (low = high); nothing to optimise")
+    assert not out.exists()

@@ -46,6 +46,12 @@ def _mechanism_from_args(args):
     return _with_rule(mech, args)
 
 
+def _refuse_fixed_box(mech):
+    """One line, before any run, for bounds that leave nothing to optimise."""
+    if all(low == high for low, high in mech.bounds):
+        raise UsageError(f"bounds {mech.bounds_name}: every design variable is fixed (low = high); nothing to optimise")
+
+
 def _with_original(mech, path, bounds, linkage=None):
     """``mech`` (None: the linkage's benchmark) with the design of ``path`` (a design file
     or a result.json) as its original; bounds from --bounds, else the mechanism file's,

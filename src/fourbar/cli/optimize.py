@@ -13,7 +13,7 @@ from ..experiments.run import default_iterations, existing_run, run_identity, ru
 from ..experiments.run_files import RUN_FILES
 from ..io import UsageError, read_design_source
 from ..optim import label
-from .common import _linkage, _mechanism_from_args, _output_folder, _rule_line
+from .common import _linkage, _mechanism_from_args, _output_folder, _refuse_fixed_box, _rule_line
 
 
 def _print_run_summary(r: RunResult, out: Path) -> None:
@@ -122,6 +122,7 @@ def run(args):
         _check_rule_at_fixed_lengths(mech)
         _check_counterweights_folder(out, args.force)
         return cli_counterweights(mech, args.case, args.balanced, args.mechanism, out)
+    _refuse_fixed_box(mech)
     start = None
     if args.start:  # of the run's linkage (_linkage checked it)
         start = read_design_source(args.start).design

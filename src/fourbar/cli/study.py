@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from ..experiments.study import run_study
-from .common import _mechanism_from_args, _output_folder
+from .common import _mechanism_from_args, _output_folder, _refuse_fixed_box
 
 
 def _sigterm_as_interrupt(signum, frame):
@@ -18,6 +18,7 @@ def run(args):
     _output_folder(args.out)
     out = Path(args.out)
     mech = _mechanism_from_args(args)
+    _refuse_fixed_box(mech)
     old = signal.signal(signal.SIGTERM, _sigterm_as_interrupt)  # `kill` stops cleanly too
     try:
         run_study(
