@@ -8,6 +8,7 @@ radii and allowances), a box with no free variable, and an infinite length in a 
 file (an error, not a warning about millimetres).
 """
 
+import json
 import subprocess
 import sys
 import textwrap
@@ -184,3 +185,15 @@ def test_a_box_with_no_free_variable_is_refused_before_any_run(tmp_path, capsys,
     code, _, err = run_cli(capsys, *command, "--mechanism", f, "--quiet", "--out", out)
     one_line_error(code, err, f"bounds {f}: every design variable is fixed (low = high); nothing to optimise")
     assert not out.exists()
+
+
+def test_an_infinite_length_is_an_error_without_a_warning_about_millimetres(tmp_path, capsys):
+    f = tmp_path / "inf.json"
+    f.write_text(json.dumps({**benchmark.original(), "L2": "INF"}).replace('"INF"', "Infinity"))
+    m = tmp_path / "inf.toml"
+    m.write_text((EXAMPLES / "b1.toml").read_text().replace("L2 = 0.4\n", "L2 = inf\n"))
+    for argv in (["simulate", "--design", f], ["optimize", "--case", 3, "--design", f, "--out", tmp_path / "o"],
+                 ["simulate", "--mechanism", m]):  # fmt: skip
+        code, _, err = run_cli(capsys, *argv)
+        one_line_error(code, err, "L2 = inf is not a finite number")
+    assert not (tmp_path / "o").exists()

@@ -53,6 +53,8 @@ def plausibility_warnings(x: np.ndarray) -> list[str]:
     Lengths and offsets over 10 m (millimetres read as metres?), masses over 1000 kg
     (grams?), link angles alpha_p beyond 2 pi (degrees read as radians?).
     """
+    if not np.all(np.isfinite(x)):
+        return []  # not a number in other units: an error, said by the caller's check
     v = dict(zip(DESIGN_VARIABLES, map(float, x)))
     out = []
     lengths = [n for n in ("L1", "L2", "L3", "L4", "d1", "d2", "d3") if abs(v[n]) > PLAUSIBLE["length"]]
