@@ -11,6 +11,7 @@ import importlib
 import sys
 import warnings
 
+from .. import interrupts
 from ..design import InfeasibleDesign
 from ..io import InputWarning, UsageError
 from ..plugins import load_plugin, plugins_in_argv
@@ -31,10 +32,18 @@ _PYTHON_SHOWWARNING = warnings.showwarning
 
 
 def main(argv=None):
-    with warnings.catch_warnings():
-        warnings.showwarning = _show_warning
-        warnings.simplefilter("always", InputWarning)
-        return _main(argv)
+    previous = interrupts.install()  # a Ctrl-C that Python swallows (in a callback) still ends the command
+    try:
+        with warnings.catch_warnings():
+            warnings.showwarning = _show_warning
+            warnings.simplefilter("always", InputWarning)
+            code = _main(argv)
+        if code == 0 and interrupts.received():  # swallowed after the command's last safe point
+            print("fourbar: interrupted", file=sys.stderr)
+            code = 130
+        return code
+    finally:
+        interrupts.uninstall(previous, late=argv is None)  # the process's command: exit 130 if one comes now
 
 
 def _main(argv):

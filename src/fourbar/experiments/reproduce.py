@@ -16,7 +16,7 @@ import io
 import sys
 from pathlib import Path
 
-from .. import registry
+from .. import interrupts, registry
 from ..io import atomic_write_text
 from ..measures import F_J_MEANING
 from ..mechanism import builtin
@@ -72,6 +72,7 @@ def reproduce(
         runs.append((folder, case, alg, mech, existing_run(out / folder, want, DEFAULT_CAP, force)))
     results = []
     for folder, case, alg, mech, done in runs:
+        interrupts.check()  # between runs: a Ctrl-C swallowed in the last one's files stops here
         if done is None:
             if not quiet:
                 print(f"running {folder} ...", file=sys.stderr, flush=True)

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .. import interrupts
 from .compare import Rule, get_rule
 from .context import Context
 from .problem import Algorithm, History, OptimizationInterrupted, Problem, Result, State, Termination
@@ -202,6 +203,7 @@ def minimize(
         state = algorithm.setup(ctx)
         stopped = run.record(iteration, state)
         while not stopped and iteration < max_gen:
+            interrupts.check()  # a Ctrl-C the command line saw but Python swallowed (in a callback)
             algorithm.step(ctx, state, iteration + 1)
             iteration += 1
             stopped = run.record(iteration, state)
