@@ -220,6 +220,67 @@ def test_reproduce_interrupted_after_its_first_run_resumes(tmp_path):
     assert all((out / name / "result.json").stat().st_mtime_ns == t for name, t in finished.items())
 
 
+# --------------------------------------------------------------------------------------- study
+
+
+def _study(out, *extra):
+    return ["study", "--cases", 3, "--algorithms", "cs", "--seeds", 3, "--evaluations", 1000, "--workers", 1,
+            "--quiet", "--out", out, *extra]  # fmt: skip
+
+
+#: Imported before the command line: the file FOURBAR_TEST_READY once Dask has started a
+#: worker process (which then still imports its modules).
+WORKER_STARTED = textwrap.dedent("""
+    import multiprocessing.process, os
+
+    _start = multiprocessing.process.BaseProcess.start
+
+    def start(self):
+        _start(self)
+        if "Dask Worker" in str(self.name):
+            open(os.environ["FOURBAR_TEST_READY"], "w").close()
+
+    multiprocessing.process.BaseProcess.start = start
+""")
+
+
+@pytest.mark.parametrize(
+    "moment, hook",
+    [
+        ("study/study.json", None),  # written just before the Dask cluster starts
+        ("ready", WORKER_STARTED),  # while the cluster starts: its worker process is importing
+        ("study/runs/case3/cs/seed001.json", None),  # the first run is in, the second running on the worker
+    ],
+    ids=["before the cluster", "while the cluster starts", "in a run"],
+)
+def test_study_interrupted_from_the_terminal(tmp_path, moment, hook):
+    out = tmp_path / "study"
+    proc = _start(_study(out), tmp_path, hook=hook, FOURBAR_TEST_READY=tmp_path / "ready")
+    _wait_for(proc, moment, tmp_path)
+    os.killpg(proc.pid, signal.SIGINT)  # a terminal's Ctrl-C: this process and its Dask workers
+    code, _, err = _finish(proc)
+    _interrupted(code, err, f"fourbar: interrupted; finished runs are kept in {out}/runs and a rerun resumes")
+    assert not (out / "report.md").exists()
+    _nothing_half_written(out)
+
+
+@pytest.mark.slow
+def test_study_interrupted_in_a_run_resumes(tmp_path):
+    out = tmp_path / "study"
+    proc = _start(_study(out), tmp_path)
+    _wait_for(proc, "runs/case3/cs/seed001.json", out)
+    os.killpg(proc.pid, signal.SIGINT)
+    code, _, err = _finish(proc)
+    assert code == 130, err
+    kept = {p.name: p.stat().st_mtime_ns for p in (out / "runs").rglob("*.json")}
+    assert "seed001.json" in kept
+    code, _, err = _finish(_start(_study(out), tmp_path))
+    assert code == 0, err
+    assert err.strip().splitlines()[0].startswith(f"{len(kept)} of 3 runs already in {out}; running")
+    assert (out / "report.md").exists() and len(list((out / "runs").rglob("*.json"))) == 3
+    assert all((out / "runs" / "case3" / "cs" / n).stat().st_mtime_ns == t for n, t in kept.items())
+
+
 def test_a_late_interrupt_in_an_atexit_hook_ends_in_130_without_a_traceback(tmp_path):
     hook = textwrap.dedent("""
         import atexit, signal

@@ -21,13 +21,15 @@ from __future__ import annotations
 import contextlib
 import json
 import pickle
+import signal
 import sys
+import time
 import uuid
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
-from .. import registry
+from .. import interrupts, registry
 from ..io import UsageError, atomic_write_json
 from ..mechanism import Mechanism, builtin
 from ..optim import ALGORITHMS, label, register
@@ -204,8 +206,13 @@ def run_study(
     if log is not None and results:
         print(f"{len(results)} of {len(grid)} runs already in {out}; running {len(todo)}", file=log, flush=True)
     if todo:
+        # Ctrl-C (and `kill`) only recorded while Dask runs, and polled: raised inside a
+        # client call it leaves tracebacks from Dask's threads
         try:
-            _run_tasks(out, mech, settings, todo, results, failures, len(grid), scheduler, workers, quiet, log)
+            with interrupts.deferred(signal.SIGINT, signal.SIGTERM) as stop:
+                _run_tasks(
+                    out, mech, settings, todo, results, failures, len(grid), scheduler, workers, quiet, log, stop
+                )
             if failures and not results:  # nothing to report
                 (c, a, s), why = failures[0]
                 raise UsageError(
@@ -251,6 +258,17 @@ def algorithm_classes(names: Iterable[str]) -> dict[str, bytes | None]:
     return out
 
 
+def _completed(done: Any, futures: dict, stop: interrupts.deferred) -> Iterator[Any]:
+    """The futures of ``done`` (a ``dask.distributed.as_completed``) as they finish, while
+    ``futures`` (popped by the caller) holds any; every 50 ms a Ctrl-C is polled (``stop``)."""
+    while futures:
+        stop.check()
+        batch = done.next_batch(block=False)
+        if not batch:
+            time.sleep(0.05)
+        yield from batch
+
+
 def _run_tasks(
     out: Path,
     mech: Mechanism,
@@ -263,14 +281,17 @@ def _run_tasks(
     workers: int,
     quiet: bool,
     log: TextIO | None,
+    stop: interrupts.deferred,
 ) -> None:
     from dask.distributed import as_completed
 
-    client, cluster = _client(scheduler, workers)
+    with interrupts.sigint_blocked():  # inherited by the cluster's processes: a terminal's Ctrl-C is left to us
+        client, cluster = _client(scheduler, workers)
     bar = ProgressBar("study", "run", total=total, initial=total - len(todo), quiet=quiet)
     futures = {}
     classes = algorithm_classes({a for _, a, _ in todo})
     try:
+        stop.check()  # a Ctrl-C while the cluster started: nothing submitted
         for key in todo:
             c, a, s = key
             spec = {
@@ -285,7 +306,7 @@ def _run_tasks(
             }
             tag = f"fourbar-{'bal-' if settings['balanced'] else ''}case{c}-{a}-seed{s}"
             futures[client.submit(run_task, spec, key=f"{tag}-{uuid.uuid4().hex[:8]}", pure=False)] = key
-        for fut in as_completed(futures):
+        for fut in _completed(as_completed(futures), futures, stop):
             key = futures.pop(fut)
             c, a, s = key
             try:
