@@ -1,5 +1,5 @@
 """The convex search (``--algorithm convex``): its starting lengths under a transmission-angle
-rule (issue 28).
+rule, and Ctrl-C between its solves (issue 28).
 
 docs/balancing.md and the convex module promise: every start meets the rule; the original
 lengths are the first start when they meet it. A start is the first lengths a generation
@@ -8,7 +8,10 @@ generation evaluates, as the driver's callback sees it. The oracle of the rule i
 of cosines on a dense sampling of the revolution (as in tests/test_transmission_rule.py).
 """
 
+import importlib
 import math
+import signal
+import sys
 
 import numpy as np
 import pytest
@@ -69,3 +72,39 @@ def test_the_original_is_the_first_start_when_it_meets_the_rule():
 
 def test_the_original_is_not_a_start_when_it_breaks_the_rule():
     assert all(not np.allclose(L, benchmark.ORIGINAL[:4]) for L in starts(BREAKS_B1))
+
+
+# ----------------------------------------------------------------- Ctrl-C between solves
+
+
+def _length_search():
+    """The module whose ``solve_mass_distribution`` the convex search calls for each solve
+    (found from the convex algorithm, so that it follows the module when it moves)."""
+    convex = sys.modules[ALGORITHMS["convex"].__module__]
+    return importlib.import_module(convex.__name__.rpartition(".")[0] + ".length_search")
+
+
+@pytest.fixture
+def python_sigint():
+    """Python's own SIGINT handler (a KeyboardInterrupt), whatever the test runner set."""
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, old)
+
+
+def test_the_convex_search_polls_for_the_interrupt_between_solves(monkeypatch, python_sigint):
+    module = _length_search()
+    solve, calls = module.solve_mass_distribution, []
+
+    def interrupted_in_the_third(*args, **kwargs):
+        calls.append(args[0])
+        if len(calls) == 3:
+            signal.raise_signal(signal.SIGINT)  # Ctrl-C while the third solve runs
+        return solve(*args, **kwargs)
+
+    monkeypatch.setattr(module, "solve_mass_distribution", interrupted_in_the_third)
+    problem = fourbar.problem(3, balanced=True)
+    res = minimize(problem, "convex", Termination(iterations=2), seed=1, x0=problem.original_design)
+    assert res.interrupted
+    assert len(calls) == 3  # no solve after it ...
+    assert res.evaluations == 1 + 3  # ... and the one it came in finished and counts (1: the original)

@@ -186,6 +186,31 @@ def test_an_interrupt_swallowed_while_the_files_are_written_still_ends_in_130(tm
     _nothing_half_written(out)
 
 
+def test_the_convex_search_interrupted_inside_a_cone_program(tmp_path):
+    # the fifth cone program of the run sends SIGINT from inside cvxpy's solve
+    hook = textwrap.dedent("""
+        import signal
+        import cvxpy
+
+        _solve, _calls = cvxpy.Problem.solve, []
+
+        def solve(self, *args, **kwargs):
+            _calls.append(1)
+            if len(_calls) == 5:
+                signal.raise_signal(signal.SIGINT)
+            return _solve(self, *args, **kwargs)
+
+        cvxpy.Problem.solve = solve
+    """)
+    out = tmp_path / "run"
+    argv = ["optimize", "--case", 3, "--algorithm", "convex", "--balanced", "--iterations", 3, "--quiet", "--out", out]
+    code, _, err = _finish(_start(argv, tmp_path, hook=hook))
+    _interrupted(code, err, f"fourbar: interrupted; best result so far written to {out / 'result.json'}")
+    r = load_result(out / "result.json")
+    assert r["interrupted"] is True and r["feasible"] is True
+    _nothing_half_written(out)
+
+
 # ----------------------------------------------------------------------------------- reproduce
 
 

@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import interrupts
 from .errors import UnassemblableLengths
 from .layout import InertialLayout
 from .mass_distribution import InnerResult, solve_mass_distribution
@@ -120,17 +121,18 @@ class _Search:
         if self.count >= self.budget:
             raise _Budget
         L = self.lengths(y)
-        self.count += 1
-        try:
-            r = self.solve(L)
-        except UnassemblableLengths:
-            self._record(L, math.inf)
-            return UNASSEMBLABLE_VALUE, np.zeros(len(L))
-        if self.best is None or r.value < self.best.value:
-            self.best = r
-        self.designs.append(r.design)
-        self.values.append(r.values)
-        self._record(L, r.value)
+        with interrupts.deferred():  # Ctrl-C between solves, not in one: the solve and its record are kept
+            self.count += 1
+            try:
+                r = self.solve(L)
+            except UnassemblableLengths:
+                self._record(L, math.inf)
+                return UNASSEMBLABLE_VALUE, np.zeros(len(L))
+            if self.best is None or r.value < self.best.value:
+                self.best = r
+            self.designs.append(r.design)
+            self.values.append(r.values)
+            self._record(L, r.value)
         if self.callback is not None and self.callback(self.count, self.best):
             raise KeyboardInterrupt
         return r.value, r.gradient * (self.hi - self.lo)
