@@ -6,32 +6,81 @@ or a file where a folder goes; and mechanism/design files with unknown tables or
 """
 
 import json
+from pathlib import Path
 
 import pytest
 
 from fourbar import benchmark
+from fourbar.optim import ALGORITHMS
 from tests.helpers import one_line_error, run_cli
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+#: A plugin algorithm "bad" whose evaluations_per_generation() is {per_generation} and
+#: whose designs are all {value} (issue 28).
+BAD_PLUGIN = """
+import numpy as np
+from types import SimpleNamespace
+from fourbar.optim import Algorithm, register
+
+@register
+class Bad(Algorithm):
+    name, label = "bad", "bad search"
+    def initial_evaluations(self):
+        return 20
+    def evaluations_per_generation(self):
+        return {per_generation}
+    def setup(self, ctx):
+        U = np.full((20, ctx.d), {value})
+        return SimpleNamespace(U=U, F=ctx.evaluate(U))
+    def step(self, ctx, state, generation):
+        state.U = np.full((20, ctx.d), {value})
+        state.F = ctx.evaluate(state.U)
+"""
 
 
 @pytest.fixture
 def files(tmp_path):
     """Placeholders of the table below: {dir} a folder, {file} a file, {typo} a design
-    file with a misspelt name, {json} a design file of B1."""
+    file with a misspelt name, {json} a design file of B1; {nan_per_generation} and
+    {nan_designs} plugin files, {cw_*} mechanism files with counterweight typos, {fixed}
+    one whose bounds fix every variable, {inf} a design file with "L2": Infinity. The
+    plugins' algorithms are forgotten afterwards."""
     d = tmp_path / "folder"
     d.mkdir()
     f = tmp_path / "plain.txt"
     f.write_text("x")
     x = benchmark.original()
     (tmp_path / "b1.json").write_text(json.dumps(x))
+    (tmp_path / "inf.json").write_text(json.dumps({**x, "L2": "INF"}).replace('"INF"', "Infinity"))
     x["alpa1"] = x.pop("alpha1")
     (tmp_path / "typo.json").write_text(json.dumps(x))
-    return {
+    (tmp_path / "nan_per_generation.py").write_text(BAD_PLUGIN.format(per_generation="float('nan')", value="0.5"))
+    (tmp_path / "nan_designs.py").write_text(BAD_PLUGIN.format(per_generation="20", value="np.nan"))
+    cw = (EXAMPLES / "b1_counterweights.toml").read_text()
+    for name, old, new in [
+        ("thick", "thickness = 0.01 ", "thickness = 1e9 "),
+        ("density", "density = 7850 ", "density = 7.85e6 "),
+        ("radius", "radius = [0.2, 0.4, 0.4]", "radius = [0.2, 0.0, 0.4]"),
+        ("allowance", "max_mass = [0.58875, 2.355, 1.76625]", "max_mass = [0.0, 2.355, 1.76625]"),
+    ]:
+        assert old in cw
+        (tmp_path / f"cw_{name}.toml").write_text(cw.replace(old, new))
+    b1 = (EXAMPLES / "b1.toml").read_text()
+    box = "".join(f"{k} = [{v!r}, {v!r}]\n" for k, v in benchmark.original().items())
+    (tmp_path / "fixed.toml").write_text(b1[: b1.index("[bounds]")] + "[bounds]\n" + box + b1[b1.index("[motion]") :])
+    yield {
         "dir": str(d),
         "file": str(f),
         "typo": str(tmp_path / "typo.json"),
         "json": str(tmp_path / "b1.json"),
         "out": str(tmp_path / "out"),
+        "inf": str(tmp_path / "inf.json"),
+        "fixed": str(tmp_path / "fixed.toml"),
+        **{p: str(tmp_path / f"{p}.py") for p in ("nan_per_generation", "nan_designs")},
+        **{f"cw_{n}": str(tmp_path / f"cw_{n}.toml") for n in ("thick", "density", "radius", "allowance")},
     }
+    ALGORITHMS.pop("bad", None)
 
 
 OPT = ["optimize", "--case", "3", "--out", "{out}"]
@@ -109,6 +158,30 @@ BAD = [
         ],
         "cannot reach the Dask scheduler at nonsense",
     ),
+    # issue 28: numbers that can only be typos, a plugin's NaN, a box with nothing free
+    (
+        [*OPT, "--plugin", "{nan_per_generation}", "--algorithm", "bad"],
+        "bad search: evaluations_per_generation() must be an integer, got nan",
+    ),
+    (
+        [*OPT, "--plugin", "{nan_designs}", "--algorithm", "bad", "--evaluations", "100"],
+        "bad search proposed no design that could be evaluated: each had a NaN or infinite variable "
+        "(100 evaluations, seed 1); nothing written",
+    ),
+    (
+        [*OPT, "--counterweights", "--mechanism", "{cw_thick}"],
+        "{cw_thick}: [counterweights] thickness = 1e+09 m: a plate thicker than link 1 is long (L1 = 0.1 m)",
+    ),
+    ([*OPT, "--counterweights", "--mechanism", "{cw_density}"], "density = 7.85e+06 kg/m^3: no material has it"),
+    ([*OPT, "--counterweights", "--mechanism", "{cw_radius}"], "radius of link 2 must be > 0, got 0.0"),
+    ([*OPT, "--counterweights", "--mechanism", "{cw_allowance}"], "max_mass of link 1 must be > 0, got 0.0"),
+    (
+        [*OPT, "--mechanism", "{fixed}"],
+        "bounds {fixed}: every design variable is fixed (low = high); nothing to optimise",
+    ),
+    (["study", "--mechanism", "{fixed}", "--out", "{out}"], "bounds {fixed}: every design variable is fixed"),
+    (["simulate", "--design", "{inf}"], "fourbar: error: L2 = inf is not a finite number"),
+    ([*OPT, "--design", "{inf}"], "original design: L2 = inf is not a finite number"),
     # the command line itself
     ([], "the following arguments are required: command"),
     (["fly"], "invalid choice: 'fly'"),
@@ -120,6 +193,7 @@ BAD = [
 def test_bad_argument(files, capsys, argv, match):
     code, _, err = run_cli(capsys, *[a.format(**files) for a in argv])
     one_line_error(code, err, match.format(**files))
+    assert not __import__("os").path.exists(files["out"])  # bad input leaves no folder behind
 
 
 def _b1_toml(tmp_path, edit=lambda text: text):
