@@ -61,7 +61,7 @@ PLUGIN = textwrap.dedent("""
 """)
 
 #: Imported before the command line: the first figure saved drops an object whose __del__
-#: sends SIGINT (an interrupt Python swallows while the run's files are written).
+#: sends SIGINT (an interrupt Python would swallow while the run's files are written).
 SWALLOW_IN_FIGURES = textwrap.dedent("""
     import signal
     import matplotlib.figure
@@ -177,12 +177,52 @@ def test_an_interrupt_python_swallows_in_a_del_is_not_lost(plugin, tmp_path):
     _nothing_half_written(out)
 
 
-def test_an_interrupt_swallowed_while_the_files_are_written_still_ends_in_130(tmp_path):
+def test_an_interrupt_swallowed_after_the_last_safe_point_still_ends_in_130(tmp_path):
+    # simulate's first print drops an object whose __del__ sends SIGINT: nothing polls after it
+    hook = textwrap.dedent("""
+        import builtins, signal
+
+        class Swallowed:
+            def __del__(self):
+                signal.raise_signal(signal.SIGINT)
+
+        _print, _done = builtins.print, []
+
+        def print(*args, **kwargs):
+            if not _done:
+                _done.append(True)
+                Swallowed()
+            return _print(*args, **kwargs)
+
+        builtins.print = print
+    """)
+    code, out, err = _finish(_start(["simulate"], tmp_path, hook=hook))
+    assert "F_shx" in out  # the command's output is all there
+    _interrupted(code, err, "fourbar: interrupted")
+
+
+def test_an_interrupt_while_the_files_are_written_keeps_them(tmp_path):
+    # the first figure saved sends SIGINT (not swallowed): the run itself had finished
+    hook = textwrap.dedent("""
+        import signal
+        import matplotlib.figure
+
+        _savefig, _done = matplotlib.figure.Figure.savefig, []
+
+        def savefig(self, *args, **kwargs):
+            if not _done:
+                _done.append(True)
+                signal.raise_signal(signal.SIGINT)
+            return _savefig(self, *args, **kwargs)
+
+        matplotlib.figure.Figure.savefig = savefig
+    """)
     out = tmp_path / "run"
     argv = ["optimize", "--case", 3, "--algorithm", "cs", "--iterations", 2, "--quiet", "--out", out]
-    code, stdout, err = _finish(_start(argv, tmp_path, hook=SWALLOW_IN_FIGURES))
-    _interrupted(code, err, "fourbar: interrupted")
-    assert load_result(out / "result.json")["interrupted"] is False  # the run itself had finished
+    code, _, err = _finish(_start(argv, tmp_path, hook=hook))
+    _interrupted(code, err, f"fourbar: interrupted; best result so far written to {out / 'result.json'}")
+    assert load_result(out / "result.json")["interrupted"] is False  # as it says: written, and whole
+    assert {"responses.png", "mechanism.png", "convergence.png", "design.json"} <= {p.name for p in out.iterdir()}
     _nothing_half_written(out)
 
 

@@ -28,7 +28,7 @@ from typing import Any, cast
 
 import numpy as np
 
-from .. import __version__, registry
+from .. import __version__, interrupts, registry
 from ..balancing import convex  # noqa: F401  (registers "convex")
 from ..balancing.errors import BalancingError
 from ..io import UsageError
@@ -234,29 +234,30 @@ def run_optimization(
         if convergence.not_numbers == res.evaluations:  # a fault of the algorithm, not of the bounds
             found = "proposed no design that could be evaluated: each had a NaN or infinite variable"
         raise UsageError(f"{label(algorithm)} {found} ({res.evaluations} evaluations, seed {seed}); nothing written")
-    result = {
-        **run_settings(
-            mech, problem, algorithm, seed, {"iterations": iterations, "evaluations": evaluations}, res.rule
-        ),
-        "start_design": None if start is None else model.as_dict(x0),
-        **_outcome(res, problem, mech),
-        "evaluations": int(res.evaluations),
-        "iterations": int(res.iterations),
-        "wall_time_s": wall,
-        "archive_time_s": bookkeeping,
-        "interrupted": bool(res.interrupted),
-        "feasible": bool(res.feasible),
-        **_archive_fields(archive, problem, convergence.final),
-        "certificate": run_certificate(res, problem, mech),
-        "buildability": model.buildability(res.x, mech) if res.feasible else None,
-        "convergence": convergence.record(),
-        "history": _history(res, problem),
-        "archive": _members(archive, problem),
-    }
-    if out is not None:
-        write_run(Path(out), result, mech, figures=figures, started=started)
-    else:
-        result["run_time_s"] = time.perf_counter() - started
+    with interrupts.deferred():  # a Ctrl-C now: the result and its files first, then the interrupt
+        result = {
+            **run_settings(
+                mech, problem, algorithm, seed, {"iterations": iterations, "evaluations": evaluations}, res.rule
+            ),
+            "start_design": None if start is None else model.as_dict(x0),
+            **_outcome(res, problem, mech),
+            "evaluations": int(res.evaluations),
+            "iterations": int(res.iterations),
+            "wall_time_s": wall,
+            "archive_time_s": bookkeeping,
+            "interrupted": bool(res.interrupted),
+            "feasible": bool(res.feasible),
+            **_archive_fields(archive, problem, convergence.final),
+            "certificate": run_certificate(res, problem, mech),
+            "buildability": model.buildability(res.x, mech) if res.feasible else None,
+            "convergence": convergence.record(),
+            "history": _history(res, problem),
+            "archive": _members(archive, problem),
+        }
+        if out is not None:
+            write_run(Path(out), result, mech, figures=figures, started=started)
+        else:
+            result["run_time_s"] = time.perf_counter() - started
     if res.interrupted:
         raise KeyboardInterrupt  # after the files: the CLI reports and exits 130
     return cast(RunResult, result)
