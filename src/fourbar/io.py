@@ -195,6 +195,7 @@ class DesignSource(NamedTuple):
     rpm: float | None
     label: str
     linkage: str = registry.DEFAULT
+    parts: tuple = ()  # a result's fixed parts, as its "parts" records (fourbar.fixed_parts.parse_parts reads them)
 
 
 def read_design_source(path) -> DesignSource:
@@ -208,14 +209,19 @@ def read_design_source(path) -> DesignSource:
         result ``"<mechanism> optimised (<path>)"``; ``linkage``: a result's
         ``"linkage"`` (absent: the four-bar), for a design file the linkage whose
         names it holds (the slider-crank's 12, else the four-bar; a misspelt file is
-        read as the linkage it shares the most names with).
+        read as the linkage it shares the most names with); ``parts``: a result's fixed
+        parts (its design is then the bars'), empty for a design file.
     """
     path, data = _read_json(path, "design")
     if is_result(data):
         model = _result_model(data, path)
         label = f"{data.get('mechanism', 'result')} optimised ({path})"
         return DesignSource(
-            _result_design(data, path, model.design_variables), _result_rpm(data, path, model.rpm), label, model.name
+            _result_design(data, path, model.design_variables),
+            _result_rpm(data, path, model.rpm),
+            label,
+            model.name,
+            tuple(data.get("parts") or ()),
         )
     if not isinstance(data, dict):
         names = registry.get(None).design_variables
@@ -275,9 +281,9 @@ def toml_number(v: float) -> str:
     return repr(v)
 
 
-def mechanism_toml(design, bounds=None, rpm=None, constraints=None, comment="", linkage=None) -> str:
+def mechanism_toml(design, bounds=None, rpm=None, constraints=None, comment="", linkage=None, parts=()) -> str:
     """A mechanism file's text: ``[linkage]`` (not for :data:`fourbar.registry.DEFAULT`), ``[design]``,
-    ``[bounds]``, ``[motion]``, ``[constraints]``.
+    ``[bounds]``, ``[motion]``, ``[constraints]``, ``[[parts]]`` (:class:`fourbar.fixed_parts.FixedPart`).
 
     ``design`` (d,) and ``bounds`` (d, 2) in SI units, in the linkage's design-variable
     order; ``constraints`` a dict of numbers (e.g.
@@ -299,6 +305,14 @@ def mechanism_toml(design, bounds=None, rpm=None, constraints=None, comment="", 
         lines += ["", "[motion]", f"rpm = {toml_number(rpm)}"]
     if constraints:
         lines += ["", "[constraints]"] + [f"{k} = {toml_number(v)}" for k, v in constraints.items()]
+    for part in parts:
+        lines += ["", "[[parts]]", f"link = {part.link}", f"mass = {toml_number(part.mass)}"]
+        lines += [
+            f"at = [{toml_number(part.at[0])}, {toml_number(part.at[1])}]",
+            f"inertia = {toml_number(part.inertia)}",
+        ]
+        if part.name:
+            lines += [f"name = {json.dumps(part.name)}"]
     return "\n".join(lines) + "\n"
 
 

@@ -20,6 +20,14 @@ unlisted bounds follow the "b2" rules, the default speed is 1500 rpm, and it has
     [linkage]
     type = "slider-crank"
 
+Fixed parts (a tool, a bearing; :mod:`fourbar.fixed_parts`) are ``[[parts]]`` tables; the
+``[design]`` then describes the bars, and every evaluation adds the parts::
+
+    [[parts]]
+    link = 3
+    mass = 0.4
+    at = [0.20, 0.0]
+
 Bounds alone may also come from a TOML file with only a ``[bounds]`` table.
 """
 
@@ -32,6 +40,7 @@ import numpy as np
 
 from . import registry
 from .design import InfeasibleDesign, closest_hint
+from .fixed_parts import FixedPart, WithFixedParts, parse_parts
 from .grid import TimeGrid, grid_for
 from .io import UsageError, check_rpm, read_toml, warn_implausible
 from .linkages.fourbar import benchmark
@@ -47,6 +56,7 @@ TABLES = {
     "constraints": ("min_transmission_angle",),
     "counterweights": None,
     "linkage": ("type",),
+    "parts": None,
 }
 #: The tables a linkage's file has only if its model lists them (LinkageModel.file_tables).
 OPTIONAL_TABLES = ("constraints", "counterweights")
@@ -78,11 +88,14 @@ class Mechanism:
     rpm: float = benchmark.RPM
     min_transmission_angle: float | None = None
     linkage: str = registry.DEFAULT
+    parts: tuple[FixedPart, ...] = ()
 
     @property
     def model(self) -> LinkageModel:
-        """The :class:`fourbar.model.LinkageModel` of :attr:`linkage`."""
-        return registry.get(self.linkage)
+        """The :class:`fourbar.model.LinkageModel` of :attr:`linkage`; with :attr:`parts`, one
+        that adds them to every evaluation (:class:`fourbar.fixed_parts.WithFixedParts`)."""
+        model = registry.get(self.linkage)
+        return WithFixedParts(model, self.parts) if self.parts else model
 
     @property
     def grid(self) -> TimeGrid:
@@ -196,6 +209,7 @@ def load_mechanism(path) -> Mechanism:
     if not isinstance(constraints, dict):
         raise UsageError(f"{where}: [constraints] must be a table (e.g. min_transmission_angle = 40)")
     limit = check_transmission_limit(constraints.get("min_transmission_angle"), f"{where}: [constraints]")
+    parts = parse_parts(data["parts"], model, where) if "parts" in data else ()
     # Unlisted bounds follow the "b1" ("b2") rules around this design (a non-physical
     # design is rejected by validate() before its odd box could matter).
     bounds = _bounds_table(data.get("bounds", {}), model.box(x), where, model.design_variables)
@@ -207,6 +221,7 @@ def load_mechanism(path) -> Mechanism:
         float(rpm),
         limit,
         model.name,
+        parts,
     )
     validate(mech, inside=False)
     return mech

@@ -180,7 +180,11 @@ class LinkageModel(abc.ABC):
             return None
         from .balancing.certificate import certificate  # cvxpy: loaded when a certificate is asked for
 
-        return certificate(layout, self.objectives, x, indices, scale, bounds, grid=grid)
+        return self.certificate_record(certificate(layout, self.objectives, x, indices, scale, bounds, grid=grid))
+
+    def certificate_record(self, found: dict) -> dict:
+        """The certificate as this linkage's result files hold it (default: as found)."""
+        return found
 
     def buildability(self, x: np.ndarray, mech: Any) -> dict | None:
         """Whether counterweights could build design ``x`` from ``mech``'s links; None when

@@ -33,17 +33,27 @@ class Conic:
     which is the valid cut I <= J_max + d_max^2 m when released, a tangent plane in the
     CCP (a translating link's row is unused); ``weights`` and ``caps`` (k,) when the mode
     has them. ``offsets[p]`` is link p's first column in phi.
+
+    With ``fixed`` (fixed parts on the links: every response is Y (phi + phi_fixed)), each
+    cone is ||R_j z + r_j|| with (R_j, r_j) the factor (P + 1, P + 1) of [A_j | c_j],
+    c_j the fixed parts' share; ``r[j]`` holds r_j.
     """
 
-    def __init__(self, k, box: MassBox, weighted: bool, capped: bool):
+    def __init__(self, k, box: MassBox, weighted: bool, capped: bool, fixed: bool = False):
         import cvxpy as cp
 
         self.box, self.S = box, box.scales()
         self.offsets = tuple(int(o) for o in np.cumsum([0] + [4 if t else 1 for t in box.turns])[:-1])
         n, P = len(box.turns), len(self.S)
         self.z, s = cp.Variable(P), cp.Variable(k)
-        self.R = [cp.Parameter((P, P)) for _ in range(k)]
-        self.cones = [cp.SOC(s[j], self.R[j] @ self.z) for j in range(k)]
+        if fixed:
+            self.R = [cp.Parameter((P + 1, P)) for _ in range(k)]
+            self.r = [cp.Parameter(P + 1) for _ in range(k)]
+            self.cones = [cp.SOC(s[j], self.R[j] @ self.z + self.r[j]) for j in range(k)]
+        else:
+            self.R = [cp.Parameter((P, P)) for _ in range(k)]
+            self.r = None
+            self.cones = [cp.SOC(s[j], self.R[j] @ self.z) for j in range(k)]
         self.lin = cp.Parameter((n, 3))
         cons = list(self.cones) + self._box_constraints(cp)
         self.weights = cp.Parameter(k, nonneg=True) if weighted else None
@@ -130,8 +140,18 @@ class Conic:
                 break
         raise SolverFailure(failure)
 
+    def set_objectives(self, A, c=None):
+        """Objective j's normalised regressor ``A[j]`` (samples, P) and, with fixed parts,
+        its constant ``c[j]`` (samples,): the cones' factors."""
+        for j in range(len(self.R)):
+            if self.r is None:
+                self.R[j].value = np.linalg.qr(A[j], mode="r")
+            else:
+                R = np.linalg.qr(np.column_stack([A[j], c[j]]), mode="r")
+                self.R[j].value, self.r[j].value = R[:, :-1], R[:, -1]
+
 
 @functools.lru_cache(maxsize=32)
-def conic_program(k, box: MassBox, weighted: bool, capped: bool) -> Conic:
-    """The cached :class:`Conic` of ``k`` objectives over ``box``."""
-    return Conic(k, box, weighted, capped)
+def conic_program(k, box: MassBox, weighted: bool, capped: bool, fixed: bool = False) -> Conic:
+    """The cached :class:`Conic` of ``k`` objectives over ``box`` (``fixed``: with the fixed parts' constant)."""
+    return Conic(k, box, weighted, capped, fixed)

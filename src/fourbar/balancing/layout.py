@@ -84,6 +84,11 @@ class InertialLayout:
     worst_transmission_angle : callable or None
         ``f(geometry (k,))`` -> the transmission angle's worst value over a revolution
         (rad), for linkages with a transmission-angle rule.
+    fixed : tuple of float or None
+        Inertial parameters (P,) that every design carries and no optimisation changes:
+        the fixed parts on the links (a tool, a bearing; :mod:`fourbar.fixed_parts`).
+        The design vector then describes the bars alone: its bounds, caps and the J
+        bounds are the bars'; every response is Y (phi(x) + fixed).
     """
 
     variables: tuple[str, ...]
@@ -92,6 +97,7 @@ class InertialLayout:
     regressor: Callable
     positive: tuple[bool, ...]
     worst_transmission_angle: Callable | None = None
+    fixed: tuple[float, ...] | None = None
 
     def __post_init__(self) -> None:
         used = list(self.geometry)
@@ -101,6 +107,8 @@ class InertialLayout:
             raise ValueError("an inertial layout must place every design variable exactly once")
         if len(self.positive) != len(self.geometry):
             raise ValueError("positive needs one flag per geometry number")
+        if self.fixed is not None and len(self.fixed) != self.width:
+            raise ValueError(f"fixed needs one value per inertial parameter ({self.width})")
 
     @property
     def geometry_names(self) -> tuple[str, ...]:
@@ -137,30 +145,45 @@ class InertialLayout:
                 phi[..., k + 3] = J + m * d * d
         return phi
 
+    def total(self, x) -> np.ndarray:
+        """The inertial parameters designs ``x`` (d,) or (n, d) carry with the fixed parts: (P,) or (n, P)."""
+        phi = self.parameters(x)
+        return phi if self.fixed is None else phi + np.asarray(self.fixed)
+
     def design(self, geometry, phi, bounds=None) -> np.ndarray:
-        """The design (d,) of ``geometry`` (k,) and inertial parameters ``phi`` (P,).
+        """The design (d,) of ``geometry`` (k,) and inertial parameters ``phi`` (P,);
+        (n, d) for ``geometry`` (n, k) and ``phi`` (n, P).
 
         With ``bounds`` (d, 2), every mass number is clipped into its box (this removes
         the solver's round-off, about 1e-9 relative; callers re-evaluate the design).
         """
         phi = np.asarray(phi, dtype=np.float64)
-        x = np.empty(len(self.variables))
-        x[list(self.geometry)] = np.asarray(geometry, dtype=np.float64)
+        x = np.empty(phi.shape[:-1] + (len(self.variables),))
+        x[..., list(self.geometry)] = np.asarray(geometry, dtype=np.float64)
         mass = []
         for link, k in zip(self.links, self.offsets):
-            m = phi[k]
-            x[link.m] = m
+            m = phi[..., k]
+            x[..., link.m] = m
             mass.append(link.m)
             if link.turns:
-                u, v, inertia = phi[k + 1 : k + 4]
+                u, v, inertia = phi[..., k + 1], phi[..., k + 2], phi[..., k + 3]
                 d = np.hypot(u, v) / m
                 ia, iJ, id_ = link.rotation
-                x[ia], x[iJ], x[id_] = np.arctan2(v, u), inertia - m * d * d, d
+                x[..., ia], x[..., iJ], x[..., id_] = np.arctan2(v, u), inertia - m * d * d, d
                 mass += [ia, iJ, id_]
         if bounds is not None:
             b = np.asarray(bounds, dtype=np.float64)
-            x[mass] = np.clip(x[mass], b[mass, 0], b[mass, 1])
+            x[..., mass] = np.clip(x[..., mass], b[mass, 0], b[mass, 1])
         return x
+
+    def with_fixed(self, X) -> np.ndarray:
+        """Designs ``X`` (d,) or (n, d) of the bars as the designs of the whole links (bar and
+        fixed parts): same geometry, the mass numbers of phi(x) + fixed."""
+        X = np.asarray(X, dtype=np.float64)
+        if self.fixed is None:
+            return X
+        with np.errstate(invalid="ignore", divide="ignore"):  # an infeasible bar stays infeasible
+            return self.design(X[..., list(self.geometry)], self.total(X))
 
     def with_geometry(self, x, geometry) -> np.ndarray:
         """Design ``x`` (d,) with its geometry replaced by ``geometry`` (k,)."""

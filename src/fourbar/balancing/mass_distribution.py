@@ -26,7 +26,8 @@ it, so every CCP iterate satisfies J <= J_max exactly (an inner approximation). 
 from two repaired starts (I lowered; the mass centre moved outwards at fixed I) until
 the objective improves by less than 1e-9, and the better end is kept (:mod:`fourbar.jmax`).
 The returned design is always inside all bounds; ``gap`` says how far it may be from
-the optimum (docs/balancing.md).
+the optimum (docs/balancing.md). A layout with fixed parts (``layout.fixed``: a tool on a
+link) optimises the bars' phi under the bars' bounds, with every response Y (phi + fixed).
 
 Only box bounds with alpha_p over the full circle [-pi, pi] and d_min = 0 are
 handled; other boxes (a restricted angle or d_min > 0 make the set non-convex) are
@@ -136,11 +137,13 @@ def _check_case(case_indices, scale, weights, caps):
     return idx, sc
 
 
-def _scorer(A, S, weights, caps):
-    """The scalar objective of phi (P,) from the normalised regressors A (k, samples, P)."""
+def _scorer(A, S, weights, caps, c=None):
+    """The scalar objective of phi (P,) from the normalised regressors A (k, samples, P)
+    (and the fixed parts' constant c (k, samples))."""
 
     def score(phi):
-        values = np.linalg.norm(A @ (phi / S), axis=1)
+        f = A @ (phi / S)
+        values = np.linalg.norm(f if c is None else f + c, axis=1)
         if caps is not None and np.any(values > np.asarray(caps) + 1e-9):
             return math.inf
         return float(values.max() if weights is None else np.asarray(weights) @ values)
@@ -148,10 +151,11 @@ def _scorer(A, S, weights, caps):
     return score
 
 
-def _gradient(Y, dY, idx, S, sc, delta, z, duals):
-    """Envelope theorem: d(value)/dL_k = sum_j lambda_j d||A_j(L) z*|| / dL_k, shape (k,)."""
-    A = Y[idx] @ (S * z) / (delta * sc[:, None])  # (k, samples)
-    dA = dY[:, idx] @ (S * z) / (delta * sc[None, :, None])  # (k geometry, k, samples)
+def _gradient(Y, dY, idx, S, sc, delta, z, duals, fixed=None):
+    """Envelope theorem: d(value)/dL_k = sum_j lambda_j d||A_j(L) z* + c_j(L)|| / dL_k, shape (k,)."""
+    phi = S * z if fixed is None else S * z + fixed
+    A = Y[idx] @ phi / (delta * sc[:, None])  # (k, samples)
+    dA = dY[:, idx] @ phi / (delta * sc[None, :, None])  # (k geometry, k, samples)
     norms = np.linalg.norm(A, axis=1)
     safe = np.where(norms > 0, norms, 1.0)
     dnorm = np.einsum("js,kjs->kj", A, dA) / safe  # (k geometry, k)
@@ -206,11 +210,12 @@ def solve_mass_distribution(
     grid = TimeGrid(float(grid["rpm"]), int(grid["samples"]), float(grid["duration"]), float(grid["g"]))
     reg = regress(layout, geometry, grid, gradient)
     Y, dY = reg if gradient else (reg, None)
-    conic = conic_program(len(idx), box, weights is not None, caps is not None)
+    fixed = None if layout.fixed is None else np.asarray(layout.fixed, dtype=np.float64)
+    conic = conic_program(len(idx), box, weights is not None, caps is not None, fixed is not None)
     S, delta = conic.S, grid.samples - 1
     A = Y[idx] * S / (delta * sc[:, None, None])
-    for j in range(len(idx)):
-        conic.R[j].value = np.linalg.qr(A[j], mode="r")
+    c = None if fixed is None else Y[idx] @ fixed / (delta * sc[:, None])  # the fixed parts' share (k, samples)
+    conic.set_objectives(A, c)
     if weights is not None:
         assert conic.weights is not None  # built with weights: the same key of the cache
         conic.weights.value = np.asarray(weights, dtype=np.float64)
@@ -219,14 +224,14 @@ def solve_mass_distribution(
         conic.caps.value = np.minimum(np.asarray(caps, dtype=np.float64), 1e6)
     conic.release()  # a CCP stopped by an error or Ctrl-C may have left tangent rows
     relaxed, bound, duals = conic.solve(time_limit)
-    phi, _, duals, iterations = enforce_jmax(conic, relaxed, bound, duals, time_limit, _scorer(A, S, weights, caps))
+    phi, _, duals, iterations = enforce_jmax(conic, relaxed, bound, duals, time_limit, _scorer(A, S, weights, caps, c))
     design = layout.design(geometry, phi, bounds)
     # The returned design's own objectives (after clipping), from the regressor: equal to
     # the linkage's objectives(design) to round-off.
-    values = np.linalg.norm(Y[idx] @ layout.parameters(design), axis=1) / (delta * sc)
+    values = np.linalg.norm(Y[idx] @ layout.total(design), axis=1) / (delta * sc)
     value = float(values.max() if weights is None else np.asarray(weights) @ values)
     gap = value - bound
-    grad = _gradient(Y, dY, idx, S, sc, delta, phi / S, duals) if gradient else None
+    grad = _gradient(Y, dY, idx, S, sc, delta, phi / S, duals, fixed) if gradient else None
     return InnerResult(
         design,
         values,

@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from .. import registry
+from ..fixed_parts import WithFixedParts, parse_parts
 from ..io import UsageError, design_linkage, read_design_source
 from ..mechanism import builtin, linkage_of_file, load_bounds, load_mechanism
 
@@ -71,6 +72,7 @@ def _with_original(mech, path, bounds, linkage=None):
         bounds=box,
         bounds_name=box_name,
         rpm=base.rpm if src.rpm is None else src.rpm,
+        parts=parse_parts(list(src.parts), base.model, str(path)) if src.parts else base.parts,
     )
 
 
@@ -118,21 +120,39 @@ def _refuse_options(args, model):
 
 
 def _one_design(args, model):
-    """(design (d,), rpm, label, rule) from --mechanism or --design (a design file or a
+    """(design (d,), rpm, label, rule, model) from --mechanism or --design (a design file or a
     result.json: its optimised design and rpm), default the linkage's benchmark; --rpm and
-    --min-transmission-angle (where the command has them) win."""
+    --min-transmission-angle (where the command has them) win. ``model`` is the mechanism
+    file's (with its fixed parts) or the one given."""
     if args.design and args.mechanism:
         raise UsageError("give --design or --mechanism, not both")
     rule = None
     if args.mechanism:
         mech = load_mechanism(args.mechanism)
-        x, rpm, label, rule = mech.original, mech.rpm, mech.name, mech.min_transmission_angle
+        x, rpm, label, rule, model = mech.original, mech.rpm, mech.name, mech.min_transmission_angle, mech.model
     elif args.design:
         src = read_design_source(args.design)
         x, rpm, label = src.design, src.rpm, src.label
+        if src.parts:  # a result's design is its bars: its parts come with it
+            model = WithFixedParts(model, parse_parts(list(src.parts), model, str(args.design)))
     else:
         x, rpm, label = model.original, None, f"{model.benchmark} original"
     rpm = args.rpm if args.rpm is not None else (model.rpm if rpm is None else rpm)
     if getattr(args, "min_transmission_angle", None) is not None:
         rule = args.min_transmission_angle
-    return x, rpm, label, rule
+    return x, rpm, label, rule, model
+
+
+def parts_lines(model) -> list[str]:
+    """One line per fixed part of ``model`` (none without): what it adds to which link."""
+    parts = getattr(model, "parts", ())
+    layout = model.inertial_layout() if parts else None
+    out = []
+    for p in parts:
+        link = layout.links[p.link - 1].name
+        what = f"{p.name} " if p.name else ""
+        out.append(
+            f"fixed part: {what}{p.mass:g} kg on the {link} (link {p.link}) at ({p.at[0]:g}, {p.at[1]:g}) m, "
+            f"{p.inertia:g} kg m^2 about its centre; the design is the bars'"
+        )
+    return out

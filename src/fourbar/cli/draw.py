@@ -7,22 +7,26 @@ from pathlib import Path
 
 from .. import registry
 from ..design import InfeasibleDesign
-from ..io import UsageError, read_result_json
-from .common import _linkage, _one_design, _output_file
+from ..fixed_parts import WithFixedParts, parse_parts
+from ..io import UsageError, read_design_source, read_result_json
+from .common import _linkage, _one_design, _output_file, parts_lines
 
 _PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
 
 
 def _designs_to_draw(args, model):
-    """([(label, x)], rpm, title) from RESULT.json, else :func:`_one_design`."""
+    """([(label, x)], rpm, title, model) from RESULT.json, else :func:`_one_design`."""
     if sum(bool(a) for a in (args.result, args.mechanism, args.design)) > 1:
         raise UsageError("give one of RESULT.json, --mechanism or --design")
     if args.result:
         x, x0, rpm, name, _ = read_result_json(args.result)
         rpm = args.rpm if args.rpm is not None else rpm
-        return [("original", x0), ("optimised", x)], rpm, name
-    x, rpm, label, _ = _one_design(args, model)
-    return [(label, x)], rpm, label
+        parts = read_design_source(args.result).parts
+        if parts:  # a result's designs are its bars
+            model = WithFixedParts(model, parse_parts(list(parts), model, str(args.result)))
+        return [("original", x0), ("optimised", x)], rpm, name, model
+    x, rpm, label, _, model = _one_design(args, model)
+    return [(label, x)], rpm, label, model
 
 
 def run(args):
@@ -34,8 +38,10 @@ def run(args):
     _output_file(out, "--out")
     _output_file(args.animate, "--animate")
     model = registry.get(_linkage(args))  # --linkage, --mechanism, --design and RESULT must agree
-    designs, rpm, name = _designs_to_draw(args, model)
+    designs, rpm, name, model = _designs_to_draw(args, model)
     print(f"{name} at {rpm:g} rpm, crank at {args.angle:g} deg")
+    for line in parts_lines(model):
+        print(line)
     for label, x in designs:
         try:
             model.check_design(x, **model.grid_for(rpm))

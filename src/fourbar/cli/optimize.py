@@ -11,9 +11,10 @@ from ..balancing.counterweights import cli_counterweights
 from ..experiments.results import RunResult
 from ..experiments.run import default_iterations, existing_run, run_identity, run_optimization, termination
 from ..experiments.run_files import RUN_FILES
+from ..fixed_parts import WithFixedParts, parse_parts
 from ..io import UsageError, read_design_source
 from ..optim import label
-from .common import _linkage, _mechanism_from_args, _output_folder, _refuse_fixed_box, _rule_line
+from .common import _linkage, _mechanism_from_args, _output_folder, _refuse_fixed_box, _rule_line, parts_lines
 
 
 def _print_run_summary(r: RunResult, out: Path) -> None:
@@ -27,6 +28,9 @@ def _print_run_summary(r: RunResult, out: Path) -> None:
         f"(the optimiser {r['wall_time_s']:.2f} s, its archive included; then the certificate and files)"
     )
     print(f"{r['mechanism']} at {r['rpm']:g} rpm, bounds {r['bounds']}")
+    if r.get("parts"):
+        for line in parts_lines(WithFixedParts(model, parse_parts(r["parts"], model, "result"))):
+            print(line)
     if r.get("start_design"):
         print("started from the given design (--start); reductions against the original")
     print(f"{'':8s} {'F_j':>25s} {'':12s} {'peak':>25s}")

@@ -5,7 +5,7 @@ from __future__ import annotations
 from .. import registry
 from ..io import write_series_csv
 from ..measures import F_J_MEANING, response_measures, series_header
-from .common import UsageError, _linkage, _one_design, _output_file, _refuse_options, _rule_line
+from .common import UsageError, _linkage, _one_design, _output_file, _refuse_options, _rule_line, parts_lines
 
 
 def _print_measures(series, model):
@@ -23,7 +23,7 @@ def run(args):
     _refuse_options(args, model)
     _output_file(args.csv, "--csv")
     _output_file(args.plot, "--plot")
-    x, rpm, label, rule = _one_design(args, model)
+    x, rpm, label, rule, model = _one_design(args, model)
     grid = model.grid_for(rpm)
     series = model.response_series(x, **grid)  # raises InfeasibleDesign with the reason
     print(
@@ -32,6 +32,8 @@ def run(args):
     )
     facts = model.kinematic_facts(x)
     print(f"kinematics: {model.facts_line(facts)}")
+    for line in parts_lines(model):
+        print(line)
     if rule is not None:
         print(_rule_line(rule, facts))
     _print_measures(series, model)

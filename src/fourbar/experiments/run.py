@@ -81,9 +81,10 @@ IDENTITY = (
     "original_design",
     "start_design",
     "linkage",
+    "parts",
 )
 #: Identity fields a result may lack, and what their absence means.
-IDENTITY_DEFAULTS = {"balanced": False, "linkage": registry.DEFAULT}
+IDENTITY_DEFAULTS = {"balanced": False, "linkage": registry.DEFAULT, "parts": []}
 
 
 def _algorithm(name: str):
@@ -319,6 +320,7 @@ def run_settings(mech: Mechanism, problem, algorithm: str, seed: int, terminatio
         "rpm": mech.rpm,
         "min_transmission_angle": mech.min_transmission_angle,
         "termination": dict(termination_args),
+        **parts_field(mech),
     }
 
 
@@ -326,6 +328,12 @@ def linkage_field(mech: Mechanism) -> dict:
     """``{"linkage": name}`` for a linkage other than the four-bar; empty for the four-bar
     (whose results and studies predate the field and read the same without it)."""
     return {} if mech.linkage == registry.DEFAULT else {"linkage": mech.linkage}
+
+
+def parts_field(mech: Mechanism) -> dict:
+    """``{"parts": [...]}`` for a mechanism with fixed parts (:mod:`fourbar.fixed_parts`);
+    empty without (results without the field have none)."""
+    return {"parts": [p.to_dict() for p in mech.parts]} if mech.parts else {}
 
 
 def bounds_box(mech: Mechanism) -> dict:
@@ -375,6 +383,7 @@ def run_identity(
         "original_design": model.as_dict(mech.original),
         "start_design": None if start is None else model.as_dict(start),
         "linkage": mech.linkage,
+        "parts": [p.to_dict() for p in mech.parts],
     }
 
 

@@ -47,7 +47,7 @@ def _write_design_files(out: Path, result: dict, mech: Mechanism, x: np.ndarray)
     )
     atomic_write_text(
         out / "mechanism.toml",
-        mechanism_toml(x, mech.bounds, mech.rpm, mech.rule, comment, model.name),
+        mechanism_toml(x, mech.bounds, mech.rpm, mech.rule, comment, model.name, mech.parts),
     )
 
 

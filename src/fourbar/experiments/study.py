@@ -38,7 +38,7 @@ from ..threads import set_threads
 from .archive import DEFAULT_CAP
 from .cases import case_names
 from .results import RunResult, load_result, write_result
-from .run import bounds_box, linkage_field, run_optimization, same_run, termination
+from .run import bounds_box, linkage_field, parts_field, run_optimization, same_run, termination
 
 #: The paper's CS budget: 25 nests + 500 generations x 50.
 DEFAULT_EVALUATIONS = 25025
@@ -91,6 +91,7 @@ def study_settings(mech: Mechanism, evaluations: int, balanced: bool, archive_ca
         "original_design": mech.model.as_dict(mech.original),
         "bounds_box": bounds_box(mech),
         **linkage_field(mech),
+        **parts_field(mech),
     }
 
 
@@ -98,6 +99,7 @@ def matches(result: Mapping[str, Any], case: int, algorithm: str, seed: int, set
     """Is ``result`` the finished run (case, algorithm, seed) of a study with ``settings``?"""
     want = {
         "linkage": registry.DEFAULT,
+        "parts": [],
         **settings,
         "case": case,
         "algorithm": algorithm,

@@ -186,14 +186,14 @@ def solve_counterweights(
             raise BalancingError("weights must hold one non-negative finite value per objective")
     layout = mech.model.inertial_layout() if layout is None else layout
     geometry = mech.original[list(layout.geometry)]
-    phi0 = layout.parameters(mech.original)
+    phi0 = layout.parameters(mech.original)  # the bars'; the fixed parts add layout.fixed
     F0 = mech.model.objectives(mech.original, **grid)[idx]
     Y = layout.regressor(np.asarray(geometry, dtype=np.float64), derivatives=False, **grid)
     delta = grid["samples"] - 1
     prog = _program(k, spec, bool(ideal), not balanced)
     for j in range(k):
         R = np.linalg.qr(Y[idx[j]] / (delta * F0[j]), mode="r")
-        prog.P[j].value, prog.b[j].value = R * prog.S, R @ phi0
+        prog.P[j].value, prog.b[j].value = R * prog.S, R @ layout.total(mech.original)
     if not balanced:
         assert prog.weights is not None  # a weighted program has its weights parameter
         prog.weights.value = weights

@@ -8,11 +8,10 @@ import math
 
 from ... import __version__
 from ...design import RESPONSES, as_dict
-from ...experiments.run import reduction_percent
+from ...experiments.run import parts_field, reduction_percent
 from ...experiments.run_files import write_run
 from ...io import UsageError
 from ...linkages.fourbar.drawing import comparison_figure
-from ...linkages.fourbar.evaluate import objectives
 from ..errors import BalancingError, SolverFailure
 from .buildable import buildability
 from .cone_program import CounterweightResult, case_objectives, solve_counterweights
@@ -51,7 +50,8 @@ def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, layout
     res = solve_counterweights(mech, case, balanced=balanced, spec=spec, layout=layout)
     limit = solve_counterweights(mech, case, balanced=balanced, spec=spec, ideal=True, layout=layout)
     wall = time.perf_counter() - t0
-    F, F0 = objectives(res.design, **mech.grid), objectives(mech.original, **mech.grid)
+    model = mech.model  # with the mechanism's fixed parts, if any
+    F, F0 = model.objectives(res.design, **mech.grid), model.objectives(mech.original, **mech.grid)
     links = {
         str(p): {
             "added": dict(zip(("dm", "du", "dv", "dI"), map(float, res.added[p - 1]))),
@@ -69,6 +69,7 @@ def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, layout
         "seed": None,
         "mechanism": mech.name,
         "rpm": mech.rpm,
+        **parts_field(mech),
         "design": as_dict(res.design),
         "original_design": as_dict(mech.original),
         "objectives": dict(zip(RESPONSES, map(float, F))),
@@ -87,9 +88,10 @@ def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, layout
         from pathlib import Path
 
         write_run(Path(out), result, mech, figures=False)
+        whole = model.inertial_layout().with_fixed  # the links drawn with their fixed parts
         comparison_figure(
             Path(out) / "mechanism.png",
-            [("original", mech.original), ("with counterweights", res.design)],
+            [("original", whole(mech.original)), ("with counterweights", whole(res.design))],
             0.0,
             title=f"Case {case}, counterweights ({mech.name})",
             parts={int(p): link["parts"] for p, link in links.items()},

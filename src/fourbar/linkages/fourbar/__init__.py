@@ -78,11 +78,7 @@ class FourBar(LinkageModel):
 
         return LAYOUT
 
-    def certificate(
-        self, x: np.ndarray, indices: np.ndarray, scale: np.ndarray, bounds: np.ndarray, grid: dict
-    ) -> dict | None:
-        found = super().certificate(x, indices, scale, bounds, grid)
-        assert found is not None  # the four-bar has a layout
+    def certificate_record(self, found: dict) -> dict:
         # the four-bar's result files name its geometry "lengths" and have no "best_design"
         return {
             "lengths": found["geometry"],
