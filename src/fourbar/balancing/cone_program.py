@@ -46,6 +46,7 @@ class Conic:
         self.offsets = tuple(int(o) for o in np.cumsum([0] + [4 if t else 1 for t in box.turns])[:-1])
         n, P = len(box.turns), len(self.S)
         self.z, s = cp.Variable(P), cp.Variable(k)
+        self.r: list | None
         if fixed:
             self.R = [cp.Parameter((P + 1, P)) for _ in range(k)]
             self.r = [cp.Parameter(P + 1) for _ in range(k)]

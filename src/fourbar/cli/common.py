@@ -146,8 +146,9 @@ def _one_design(args, model):
 def parts_lines(model) -> list[str]:
     """One line per fixed part of ``model`` (none without): what it adds to which link."""
     parts = getattr(model, "parts", ())
-    layout = model.inertial_layout() if parts else None
-    out = []
+    if not parts:
+        return []
+    layout, out = model.inertial_layout(), []
     for p in parts:
         link = layout.links[p.link - 1].name
         what = f"{p.name} " if p.name else ""

@@ -75,6 +75,7 @@ class RunResult(TypedDict, total=False):
     min_transmission_angle: float | None
     termination: dict[str, int | None]
     start_design: dict[str, float] | None
+    parts: list[dict[str, Any]]
     weights: list[float]
     # what it found
     design: dict[str, float]
