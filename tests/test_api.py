@@ -169,3 +169,22 @@ def test_objectives_and_responses_accept_the_same_designs():
 def test_objectives_refuses_what_is_not_a_design(bad, error, match):
     with pytest.raises(error, match=match):
         fourbar.objectives(bad)
+
+
+def test_import_fourbar_loads_no_heavy_library_until_a_name_is_used():
+    # issue 27's start-up: the public names load on first use (fourbar/__init__.py, PEP 562)
+    import subprocess
+    import sys
+
+    heavy = ("numba", "numpy", "scipy", "cvxpy", "matplotlib", "dask", "pymoo", "fourbar.generated.kernels")
+    code = "\n".join(
+        [
+            "import sys, fourbar",
+            f"print([m for m in {heavy!r} if m in sys.modules])",
+            "print(set(fourbar.__all__) <= set(dir(fourbar)))",
+            "fourbar.DESIGN_VARIABLES",
+            "print('numba' in sys.modules)",
+        ]
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
+    assert out == ["[]", "True", "True"]  # nothing heavy; every public name listed; the kernels on use
