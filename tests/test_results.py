@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import fourbar
-from fourbar.experiments import run
+from fourbar.experiments import identity, run
 from fourbar.experiments.results import arrays_path, write_result
 from fourbar.io import atomic_write_json
 from fourbar.mechanism import builtin
@@ -54,7 +54,7 @@ def test_missing_or_foreign_arrays_fail_clearly(result, tmp_path):
     arrays_path(path).unlink()
     with pytest.raises(FileNotFoundError):
         fourbar.load_result(path, arrays=False)
-    assert not run.same_run({"interrupted": False}, {})  # no arrays, no archive: not a finished run
+    assert not identity.same_run({"interrupted": False}, {})  # no arrays, no archive: not a finished run
 
 
 def test_convergence_lists_live_in_the_npz_and_come_back_without_the_archive(result, tmp_path):

@@ -8,7 +8,7 @@ import pytest
 
 import fourbar
 from fourbar.cli import main
-from fourbar.experiments import cases, run
+from fourbar.experiments import cases, identity, run
 from fourbar.experiments.reproduce import CERTIFICATE_ROWS, reproduce, reproduce_runs
 from fourbar.linkages.fourbar import evaluate
 from fourbar.mechanism import builtin
@@ -225,17 +225,17 @@ def test_import_fourbar_stays_light():
 def test_same_run_by_its_identity_fields():
     want = {"case": 3, "algorithm": "cs", "balanced": False, "seed": 2, "rpm": 300.0}
     done = {"case": 3, "algorithm": "cs", "seed": 2, "rpm": 300.0, "archive": []}  # written before 'balanced' existed
-    assert run.same_run(done, want)
-    assert run.same_run({k: v for k, v in done.items() if k != "archive"} | {"arrays": "run.npz"}, want)
-    assert not run.same_run({k: v for k, v in done.items() if k != "archive"}, want)  # no archive: unfinished
-    assert not run.same_run(done | {"interrupted": True}, want)
-    assert not run.same_run(done, want | {"balanced": True})
-    assert not run.same_run({k: v for k, v in done.items() if k != "rpm"}, want)  # a field missing
-    assert not run.same_run(done | {"seed": 3}, want)
-    assert not run.same_run([done], want) and not run.same_run(None, want)
+    assert identity.same_run(done, want)
+    assert identity.same_run({k: v for k, v in done.items() if k != "archive"} | {"arrays": "run.npz"}, want)
+    assert not identity.same_run({k: v for k, v in done.items() if k != "archive"}, want)  # no archive: unfinished
+    assert not identity.same_run(done | {"interrupted": True}, want)
+    assert not identity.same_run(done, want | {"balanced": True})
+    assert not identity.same_run({k: v for k, v in done.items() if k != "rpm"}, want)  # a field missing
+    assert not identity.same_run(done | {"seed": 3}, want)
+    assert not identity.same_run([done], want) and not identity.same_run(None, want)
     capped = done | {"archive_info": {"cap": 2000}}
-    assert run.same_run(capped, want, archive_cap=2000) and not run.same_run(capped, want, archive_cap=100)
-    assert not run.same_run(done, want, archive_cap=2000)
+    assert identity.same_run(capped, want, archive_cap=2000) and not identity.same_run(capped, want, archive_cap=100)
+    assert not identity.same_run(done, want, archive_cap=2000)
 
 
 def test_responses_csv_header_names_every_series_with_its_si_unit(tmp_path):

@@ -8,8 +8,9 @@ from pathlib import Path
 
 from .. import registry
 from ..balancing.counterweights import cli_counterweights
+from ..experiments.identity import existing_run
 from ..experiments.results import RunResult
-from ..experiments.run import default_iterations, existing_run, run_identity, run_optimization, termination
+from ..experiments.run import default_iterations, run_identity, run_optimization, termination
 from ..experiments.run_files import RUN_FILES
 from ..fixed_parts import WithFixedParts, parse_parts
 from ..io import UsageError, read_design_source

@@ -22,7 +22,8 @@ from ..measures import F_J_MEANING
 from ..mechanism import builtin
 from ..optim import label
 from .archive import DEFAULT_CAP
-from .run import DEFAULT_ITERATIONS, _algorithm, existing_run, run_identity, run_optimization, termination
+from .identity import existing_run
+from .run import DEFAULT_ITERATIONS, _algorithm, run_identity, run_optimization, termination
 
 __all__ = ["reproduce_runs", "reproduce", "table3"]
 
@@ -53,7 +54,7 @@ def reproduce(
 
     A run folder that holds the same run, finished, is reused (an interrupted study
     resumes); one that holds another run (another seed, budget or rule) is an error
-    naming it unless ``force``, which replaces it (:func:`fourbar.experiments.run.existing_run`).
+    naming it unless ``force``, which replaces it (:func:`fourbar.experiments.identity.existing_run`).
     ``min_transmission_angle`` (degrees) puts the transmission-angle rule on every run;
     the reductions stay against the original B1 (which breaks a 40 deg rule).
     ``linkage="slider-crank"``: B2's runs (:func:`reproduce_runs`).

@@ -22,9 +22,8 @@ import errno
 import math
 import os
 import time
-from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, cast
+from typing import cast
 
 import numpy as np
 
@@ -38,9 +37,10 @@ from ..optim import ALGORITHMS, Termination, label, minimize
 from ..progress import ProgressBar
 from .archive import DEFAULT_CAP, ParetoArchive
 from .cases import case_names, case_problem
+from .identity import bounds_box, linkage_field, parts_field
 from .quality import APPROX_SAMPLES, REFERENCE, IncrementalHypervolume, balanced_ratio, hypervolume, hypervolume_method
-from .results import RunResult, load_result
-from .run_files import RUN_FILES, write_run
+from .results import RunResult
+from .run_files import write_run
 
 __all__ = [
     "DEFAULT_ITERATIONS",
@@ -49,12 +49,8 @@ __all__ = [
     "termination",
     "run_optimization",
     "run_settings",
-    "same_run",
     "run_identity",
-    "existing_run",
     "reduction_percent",
-    "linkage_field",
-    "bounds_box",
 ]
 
 DEFAULT_ITERATIONS = 500  # the paper's iter_max
@@ -65,26 +61,6 @@ HV_CHECKPOINTS = 10
 #: Case 1-2 archives of 1200-2000 members (docs/study.md); the last checkpoint is the
 #: reported hypervolume, with all of them.
 HV_CHECKPOINT_SAMPLES = 2**13
-#: The fields of a result that say which run it is: a finished run with the same
-#: values (and the same archive cap) need not run again.
-IDENTITY = (
-    "case",
-    "algorithm",
-    "balanced",
-    "seed",
-    "mechanism",
-    "bounds",
-    "bounds_box",
-    "rpm",
-    "min_transmission_angle",
-    "termination",
-    "original_design",
-    "start_design",
-    "linkage",
-    "parts",
-)
-#: Identity fields a result may lack, and what their absence means.
-IDENTITY_DEFAULTS = {"balanced": False, "linkage": registry.DEFAULT, "parts": []}
 
 
 def _algorithm(name: str):
@@ -324,36 +300,6 @@ def run_settings(mech: Mechanism, problem, algorithm: str, seed: int, terminatio
     }
 
 
-def linkage_field(mech: Mechanism) -> dict:
-    """``{"linkage": name}`` for a linkage other than the four-bar; empty for the four-bar
-    (whose results and studies predate the field and read the same without it)."""
-    return {} if mech.linkage == registry.DEFAULT else {"linkage": mech.linkage}
-
-
-def parts_field(mech: Mechanism) -> dict:
-    """``{"parts": [...]}`` for a mechanism with fixed parts (:mod:`fourbar.fixed_parts`);
-    empty without (results without the field have none)."""
-    return {"parts": [p.to_dict() for p in mech.parts]} if mech.parts else {}
-
-
-def bounds_box(mech: Mechanism) -> dict:
-    """The mechanism's bounds as {name: [low, high]}."""
-    return {n: [float(lo), float(hi)] for n, (lo, hi) in zip(mech.model.design_variables, mech.bounds)}
-
-
-def same_run(result: Mapping[str, Any], want: dict, archive_cap: int | None = None) -> bool:
-    """Is ``result`` a finished run with the :data:`IDENTITY` fields of ``want``?
-
-    ``want`` holds those fields (more are ignored); with ``archive_cap`` the
-    result's archive must also have been kept with that cap.
-    """
-    if not isinstance(result, dict) or result.get("interrupted") or not ("archive" in result or "arrays" in result):
-        return False
-    if archive_cap is not None and (result.get("archive_info") or {}).get("cap") != archive_cap:
-        return False
-    return all(result.get(k, IDENTITY_DEFAULTS.get(k)) == want[k] for k in IDENTITY if k in want)
-
-
 def run_identity(
     mech: Mechanism,
     case: int,
@@ -385,42 +331,6 @@ def run_identity(
         "linkage": mech.linkage,
         "parts": [p.to_dict() for p in mech.parts],
     }
-
-
-def existing_run(out, want: dict, archive_cap: int, force: bool = False) -> RunResult | None:
-    """The overwrite policy of a run's folder ``out``; returns the finished result to reuse, or None.
-
-    * no result.json there: None (run);
-    * a finished run with the identity ``want`` (:func:`same_run`, same archive cap):
-      that result (resume: nothing to run);
-    * the same run, interrupted, or a result.json that cannot be read: None (run it
-      again over it: nothing of value is lost);
-    * another run: :class:`UsageError` naming it, unless ``force`` (then its files,
-      :data:`RUN_FILES`, are removed and None is returned).
-    """
-    path = Path(out) / "result.json"
-    if not path.is_file():
-        return None
-    try:
-        old = load_result(path)
-    except (OSError, ValueError, KeyError):
-        return None
-    if not isinstance(old, dict):
-        return None
-    if same_run(old, want, archive_cap):
-        return old
-    if old.get("interrupted") and same_run({**old, "interrupted": False}, want, archive_cap):
-        return None
-    if not force:
-        raise UsageError(
-            f"{out} holds another run (case {old.get('case')}, {label(str(old.get('algorithm')))}, "
-            f"seed {old.get('seed')}, {old.get('mechanism')} at {old.get('rpm')} rpm, bounds "
-            f"{old.get('bounds')}, termination {old.get('termination')}); give another --out, "
-            "or --force to replace it"
-        )
-    for name in RUN_FILES:
-        (Path(out) / name).unlink(missing_ok=True)
-    return None
 
 
 def reduction_percent(F, F0, names=None) -> dict:

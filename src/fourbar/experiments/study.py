@@ -37,8 +37,9 @@ from ..progress import ProgressBar
 from ..threads import set_threads
 from .archive import DEFAULT_CAP
 from .cases import case_names
+from .identity import bounds_box, linkage_field, parts_field, same_run
 from .results import RunResult, load_result, write_result
-from .run import bounds_box, linkage_field, parts_field, run_optimization, same_run, termination
+from .run import run_optimization, termination
 
 #: The paper's CS budget: 25 nests + 500 generations x 50.
 DEFAULT_EVALUATIONS = 25025

@@ -8,7 +8,8 @@ import math
 
 from ... import __version__
 from ...design import RESPONSES, as_dict
-from ...experiments.run import parts_field, reduction_percent
+from ...experiments.identity import parts_field
+from ...experiments.run import reduction_percent
 from ...experiments.run_files import write_run
 from ...io import UsageError
 from ...linkages.fourbar.drawing import comparison_figure
