@@ -67,6 +67,8 @@ def test_a_slider_run_has_the_four_bar_runs_keys_and_files(runs):
         "original_kinematics",
         "measures",
         "original_measures",
+        "resultants",
+        "original_resultants",
         "bounds_box",
         "balanced_member",
         "certificate",

@@ -134,6 +134,7 @@ _SHARED = (
     "file_tables",
     "transmission_rule",
     "reproduce_runs",
+    "resultants",
 )
 
 

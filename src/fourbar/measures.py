@@ -17,7 +17,7 @@ import numpy as np
 
 from .design import RESPONSES, UNITS
 
-__all__ = ["F_J_MEANING", "SERIES_UNITS", "response_measures", "column", "series_header"]
+__all__ = ["F_J_MEANING", "SERIES_UNITS", "response_measures", "resultant_measures", "column", "series_header"]
 
 #: Units of every time series of :func:`fourbar.responses`.
 SERIES_UNITS = {
@@ -74,6 +74,31 @@ def response_measures(series: dict, names=RESPONSES, units=UNITS) -> dict:
             "unit": units[n],
         }
     return out
+
+
+def resultant_measures(series: dict, pairs) -> dict:
+    """F_j, peak and RMS of resultant force magnitudes |F|(t) = sqrt(X(t)^2 + Y(t)^2).
+
+    Parameters
+    ----------
+    series : dict
+        As :func:`fourbar.responses` returns (``t`` and the components, (samples,) each).
+    pairs : mapping
+        Name of a resultant -> the names of its x and y components, e.g. ``{"F_O1":
+        ("X_O1", "Y_O1"), "F_sh": ("F_shx", "F_shy")}`` (a model's ``resultants``).
+
+    Returns
+    -------
+    dict
+        name -> {``F_j``, ``peak``, ``rms``, ``unit``: "N"} as :func:`response_measures`
+        gives for a response: the bearing load a pin is sized with, and the shaking
+        force's magnitude.
+    """
+    magnitudes = {
+        name: np.hypot(np.asarray(series[x], dtype=np.float64), np.asarray(series[y], dtype=np.float64))
+        for name, (x, y) in pairs.items()
+    }
+    return response_measures({"t": series["t"], **magnitudes}, tuple(pairs), dict.fromkeys(pairs, "N"))
 
 
 def column(name: str, measure: str = "") -> str:

@@ -74,6 +74,10 @@ class LinkageModel(abc.ABC):
         can bound.
     reproduce_runs : tuple
         The columns of ``fourbar reproduce``: (folder, case, algorithm, bounds).
+    resultants : mapping
+        Resultant forces a designer sizes pins and frames with: name -> (x component,
+        y component), e.g. ``{"F_O1": ("X_O1", "Y_O1"), "F_sh": ("F_shx", "F_shy")}``;
+        a run reports their peak and RMS (:func:`fourbar.measures.resultant_measures`).
     """
 
     name: ClassVar[str]
@@ -94,6 +98,7 @@ class LinkageModel(abc.ABC):
     file_tables: ClassVar[frozenset[str]] = frozenset()
     transmission_rule: ClassVar[bool] = False
     reproduce_runs: ClassVar[tuple[tuple[str, int, str, str], ...]]
+    resultants: ClassVar[Mapping[str, tuple[str, str]]] = {}
 
     def __repr__(self) -> str:
         return f"<LinkageModel {self.name!r} ({self.benchmark})>"

@@ -49,6 +49,8 @@ def _print_run_summary(r: RunResult, out: Path) -> None:
             f"{n:8s} {r['original_objectives'][n]:12.6g} {r['objectives'][n]:12.6g} {red}{mark}"
             f"{peak0[n]:12.6g} {peak.get(n, math.inf):12.6g} {model.units[n]}"
         )
+    for line in _resultant_lines(r) + _worse_lines(r, model) + [_buildable_line(r, model)]:
+        print(line)
     print(f"original:  {model.facts_line(r['original_kinematics'])}")
     print(f"optimised: {model.facts_line(r['kinematics'])}")
     rule = r.get("min_transmission_angle")
@@ -74,6 +76,61 @@ def _print_run_summary(r: RunResult, out: Path) -> None:
     elif "error" in cert:
         print(f"certificate: none ({cert['error']})")
     print(f"results in {out}/ (design.json and mechanism.toml: the optimised design, to pass on)")
+
+
+def _change(new: float, old: float) -> str:
+    return f"{100.0 * (new / old - 1.0):+.1f} %" if old > 0 else "n/a"
+
+
+def _resultant_lines(r: RunResult) -> list[str]:
+    """The resultant pin forces and the shaking force's magnitude: peak and RMS, both designs."""
+    orig, new = r.get("original_resultants"), r.get("resultants")
+    if not orig or not new:
+        return []
+    out = [
+        f"{'':8s} {'peak of |F|':>35s} {'RMS of |F|':>35s}",
+        f"{'resultant':8s} {'original':>12s} {'optimised':>12s} {'change':>9s} "
+        f"{'original':>12s} {'optimised':>12s} {'change':>9s}",
+    ]
+    for n, m0 in orig.items():
+        m = new[n]
+        out.append(
+            f"{n:8s} {m0['peak']:12.6g} {m['peak']:12.6g} {_change(m['peak'], m0['peak']):>9s} "
+            f"{m0['rms']:12.6g} {m['rms']:12.6g} {_change(m['rms'], m0['rms']):>9s} {m0['unit']}"
+        )
+    return out
+
+
+def _worse_lines(r: RunResult, model) -> list[str]:
+    """Every quantity the optimised design makes worse than the original (F_j, or a resultant's peak or RMS)."""
+    worse = [
+        f"{n} F_j {_change(r['objectives'][n], r['original_objectives'][n])}"
+        for n in model.responses
+        if (r["reduction_percent"][n] or 0.0) < 0
+    ]
+    orig, new = r.get("original_resultants") or {}, r.get("resultants") or {}
+    for n, m0 in orig.items():
+        for key in ("peak", "rms"):
+            if n in new and new[n][key] > m0[key]:
+                worse.append(f"{n} {key} {_change(new[n][key], m0[key])}")
+    return [f"worse than the original: {', '.join(worse)}"] if worse else ["worse than the original: nothing"]
+
+
+def _buildable_line(r: RunResult, model) -> str:
+    """Whether counterweights added to the original links make the design, per link."""
+    b = r.get("buildability")
+    what = "buildable by adding counterweights to the original links"
+    if b is None:
+        if "counterweights" not in model.file_tables:
+            return f"{what}: not assessed (the {model.name} has no model of counterweights)"
+        return f"{what}: no (no feasible design)"
+    if b["buildable"]:
+        return f"{what}: yes"
+    names = {str(p): link.name for p, link in enumerate(model.inertial_layout().links, 1)}
+    why = [f"{names.get(p, p)}: {', '.join(v['why']) or 'ok'}" for p, v in b["links"].items()]
+    if b.get("ground_length_changed"):
+        why.append("ground: length")
+    return f"{what}: no ({'; '.join(why)}; buildability in result.json says why)"
 
 
 def _check_rule_at_fixed_lengths(mech):

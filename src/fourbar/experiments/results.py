@@ -76,6 +76,8 @@ class RunResult(TypedDict, total=False):
     termination: dict[str, int | None]
     start_design: dict[str, float] | None
     parts: list[dict[str, Any]]
+    resultants: dict[str, dict[str, Any]] | None
+    original_resultants: dict[str, dict[str, Any]]
     weights: list[float]
     # what it found
     design: dict[str, float]

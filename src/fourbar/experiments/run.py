@@ -31,7 +31,7 @@ from .. import __version__, interrupts, registry
 from ..balancing import convex  # noqa: F401  (registers "convex")
 from ..balancing.errors import BalancingError
 from ..io import UsageError
-from ..measures import F_J_MEANING, response_measures
+from ..measures import F_J_MEANING, response_measures, resultant_measures
 from ..mechanism import Mechanism
 from ..optim import ALGORITHMS, Termination, label, minimize
 from ..progress import ProgressBar
@@ -350,6 +350,9 @@ def _outcome(res, problem, mech) -> dict:
     def measures(x):
         return response_measures(model.response_series(x, **mech.grid), names, model.units)
 
+    def resultants(x):
+        return resultant_measures(model.response_series(x, **mech.grid), model.resultants)
+
     return {
         "design": model.as_dict(res.x),
         "original_design": model.as_dict(mech.original),
@@ -361,6 +364,8 @@ def _outcome(res, problem, mech) -> dict:
         "measures": measures(res.x) if res.feasible else None,
         "original_measures": measures(mech.original),
         "measures_info": F_J_MEANING + "; peak = max |f| over the samples, rms over one revolution",
+        "resultants": resultants(res.x) if res.feasible else None,
+        "original_resultants": resultants(mech.original),
     }
 
 

@@ -43,6 +43,10 @@ class FourBar(LinkageModel):
         ("Shaking moment and driving torque", ("M_sh", "M1"), "moment [N m]"),
     )
     file_tables = frozenset({"constraints", "counterweights"})
+    resultants: ClassVar[dict[str, tuple[str, str]]] = {
+        **{f"F_O{k}": (f"X_O{k}", f"Y_O{k}") for k in (1, 2, 3, 4)},
+        "F_sh": ("F_shx", "F_shy"),
+    }
     transmission_rule = True
     reproduce_runs = (
         *((f"case{c}-{a}", c, a, "b1") for c in (1, 2, 3) for a in ("fa", "cs", "hcsfa")),

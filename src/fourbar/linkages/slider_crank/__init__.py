@@ -42,6 +42,12 @@ class SliderCrank(LinkageModel):
         ("Shaking moment and driving torque", ("M_sh", "M1"), "moment [N m]"),
     )
     picture_angle = 1.0471975511965976  # mechanism.png at 60 deg: at 0 the links lie on the guide
+    resultants: ClassVar[dict[str, tuple[str, str]]] = {
+        "F_O1": ("X_O1", "Y_O1"),
+        "F_A": ("X_A", "Y_A"),
+        "F_B": ("X_B", "Y_B"),
+        "F_sh": ("F_shx", "F_shy"),
+    }
     reproduce_runs = (
         *((f"case{c}-{a}", c, a, "b2") for c in (1, 2, 3) for a in ("fa", "cs", "hcsfa")),
         ("case3-convex", 3, "convex", "b2"),
