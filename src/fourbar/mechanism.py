@@ -184,8 +184,33 @@ def _linkage_type(data: dict, where: str) -> str:
     return name
 
 
-def load_mechanism(path) -> Mechanism:
-    """Read a mechanism TOML file; validate everything, with one-line messages."""
+def keep_lengths(model: LinkageModel, x: np.ndarray, box: np.ndarray, listed=()) -> tuple[np.ndarray, bool]:
+    """The default box of a user's design ``x``: its geometry (lengths, offsets) kept at
+    ``x``'s, the kinematics the designer chose, except the names ``listed`` in a
+    ``[bounds]`` table. The built-in benchmark's own design (B1, B2; ``examples/b1.toml``)
+    keeps the paper's box. Returns (box, whether the lengths were kept)."""
+    layout = model.inertial_layout()
+    if layout is None or np.array_equal(x, model.original):
+        return box, False
+    out = np.array(box, dtype=np.float64)
+    kept = False
+    for i in layout.geometry:
+        if model.design_variables[i] not in listed:
+            out[i] = (x[i], x[i])
+            kept = True
+    return out, kept
+
+
+def _box_name(name: str, kept: bool) -> str:
+    return f"{name}, lengths kept" if kept else name
+
+
+def load_mechanism(path, free_lengths: bool = False) -> Mechanism:
+    """Read a mechanism TOML file; validate everything, with one-line messages.
+
+    A design other than the benchmark's keeps its lengths unless ``[bounds]`` lists them or
+    ``free_lengths`` (``--free-lengths``) frees them by the default box's rules
+    (:func:`keep_lengths`)."""
     data = read_toml(path)
     where = str(path)
     check_tables(data, where)
@@ -212,12 +237,16 @@ def load_mechanism(path) -> Mechanism:
     parts = parse_parts(data["parts"], model, where) if "parts" in data else ()
     # Unlisted bounds follow the "b1" ("b2") rules around this design (a non-physical
     # design is rejected by validate() before its odd box could matter).
-    bounds = _bounds_table(data.get("bounds", {}), model.box(x), where, model.design_variables)
+    box, kept = model.box(x), False
+    if not free_lengths:
+        listed = data.get("bounds", {}) if isinstance(data.get("bounds"), dict) else {}
+        box, kept = keep_lengths(model, x, box, tuple(listed))
+    bounds = _bounds_table(data.get("bounds", {}), box, where, model.design_variables)
     mech = Mechanism(
         Path(path).stem,
         x,
         bounds,
-        where if "bounds" in data else f"{model.default_bounds} (scaled)",
+        _box_name(where if "bounds" in data else f"{model.default_bounds} (scaled)", kept),
         float(rpm),
         limit,
         model.name,

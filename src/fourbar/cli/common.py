@@ -8,7 +8,7 @@ from pathlib import Path
 from .. import registry
 from ..fixed_parts import WithFixedParts, parse_parts
 from ..io import UsageError, design_linkage, read_design_source
-from ..mechanism import builtin, linkage_of_file, load_bounds, load_mechanism
+from ..mechanism import builtin, keep_lengths, linkage_of_file, load_bounds, load_mechanism
 
 
 def _output_file(path, option):
@@ -33,10 +33,11 @@ def _mechanism_from_args(args):
     as its original (optimize), --bounds, --rpm and --min-transmission-angle applied."""
     linkage = _linkage(args)
     _refuse_options(args, registry.get(linkage))
-    mech = load_mechanism(args.mechanism) if args.mechanism else None
+    free = getattr(args, "free_lengths", False)
+    mech = load_mechanism(args.mechanism, free_lengths=free) if args.mechanism else None
     design = getattr(args, "design", None)
     if design:
-        mech = _with_original(mech, design, args.bounds, linkage)
+        mech = _with_original(mech, design, args.bounds, linkage, free)
     elif mech is None:
         mech = builtin(args.bounds, linkage)
     elif args.bounds:
@@ -53,7 +54,7 @@ def _refuse_fixed_box(mech):
         raise UsageError(f"bounds {mech.bounds_name}: every design variable is fixed (low = high); nothing to optimise")
 
 
-def _with_original(mech, path, bounds, linkage=None):
+def _with_original(mech, path, bounds, linkage=None, free_lengths=False):
     """``mech`` (None: the linkage's benchmark) with the design of ``path`` (a design file
     or a result.json) as its original; bounds from --bounds, else the mechanism file's,
     else the linkage's default rules scaled to the design."""
@@ -65,7 +66,10 @@ def _with_original(mech, path, bounds, linkage=None):
         box, box_name = mech.bounds, mech.bounds_name
     else:
         model = registry.get(linkage)
-        box, box_name = model.box(src.design), f"{model.default_bounds} (scaled)"
+        box, kept = model.box(src.design), False
+        if not free_lengths:  # a design of one's own keeps the kinematics chosen (keep_lengths)
+            box, kept = keep_lengths(model, src.design, box)
+        box_name = f"{model.default_bounds} (scaled{', lengths kept' if kept else ''})"
     return base.replace(
         name=src.label,
         original=src.design,

@@ -182,6 +182,13 @@ def _add_mechanism_options(p):
     p.add_argument(
         "--mechanism", metavar="FILE.toml", help="your own mechanism: [design], [bounds], [motion], [constraints]"
     )
+    p.add_argument(
+        "--free-lengths",
+        action="store_true",
+        help="let the lengths of your own mechanism or --design move by the default box's rules; "
+        "by default they are kept (the kinematics you chose) unless [bounds] lists them; "
+        "the built-in B1 and B2 free them as the paper does",
+    )
     p.add_argument("--rpm", type=_rpm, help="crank speed (default the mechanism's or result's, else 300)")
     p.add_argument(
         "--balanced", action="store_true", help="minimise the largest F_j/F_j(original) of the case (one objective)"
