@@ -8,6 +8,7 @@ from pathlib import Path
 
 from .. import registry
 from ..balancing.counterweights import cli_counterweights
+from ..balancing.counterweights.run import WORKSHOP_FILES
 from ..experiments.identity import existing_run
 from ..experiments.results import RunResult
 from ..experiments.run import default_iterations, run_identity, run_optimization, termination
@@ -146,7 +147,7 @@ def _check_counterweights_folder(out, force):
     if (out / "result.json").exists() and not force:
         raise UsageError(f"{out} holds a result; give another --out, or --force to replace it")
     if force:
-        for name in RUN_FILES:
+        for name in RUN_FILES + WORKSHOP_FILES:
             (out / name).unlink(missing_ok=True)
 
 

@@ -17,6 +17,10 @@ from ..errors import BalancingError, SolverFailure
 from .buildable import buildability
 from .cone_program import CounterweightResult, case_objectives, solve_counterweights
 from .spec import counterweight_spec, load_counterweights
+from .workshop import write_parts_csv, write_parts_dxf
+
+#: The files a counterweight run writes beside a run's (RUN_FILES).
+WORKSHOP_FILES = ("parts.csv", "parts.dxf")
 
 #: Certificate tolerance (percentage points): the cone program's optimum and the
 #: re-evaluated design agree to the solver's tolerance, about 1e-6 points.
@@ -42,7 +46,8 @@ def _certificate(res: CounterweightResult, limit: CounterweightResult) -> dict:
 
 def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, layout=None) -> dict:
     """Solve the counterweight problem of ``case`` on ``mech`` (plate parts and the ideal
-    limit) and return the result dict; with ``out`` write result.json and responses.csv."""
+    limit) and return the result dict; with ``out`` write result.json, responses.csv and
+    the workshop's parts.csv and parts.dxf (:mod:`.workshop`)."""
     import time
 
     spec = counterweight_spec(mech) if spec is None else spec
@@ -89,6 +94,8 @@ def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, layout
         from pathlib import Path
 
         write_run(Path(out), result, mech, figures=False)
+        write_parts_csv(Path(out) / "parts.csv", result)
+        write_parts_dxf(Path(out) / "parts.dxf", result, {p: float(mech.original[p - 1]) for p in (1, 2, 3)})
         whole = model.inertial_layout().with_fixed  # the links drawn with their fixed parts
         comparison_figure(
             Path(out) / "mechanism.png",
@@ -145,5 +152,5 @@ def cli_counterweights(mech, case, balanced, mechanism_file, out) -> int:
     except BalancingError as e:
         raise UsageError(f"counterweights: {e}") from None
     print("\n".join(summary_lines(r)))
-    print(f"results in {out}/")
+    print(f"results in {out}/ (parts.csv and parts.dxf: the discs for the workshop, in mm)")
     return 0

@@ -1,0 +1,134 @@
+"""What a workshop gets from a counterweight result: ``parts.csv`` and ``parts.dxf``.
+
+Frames and senses, stated once (docs/counterweights.md): each link's frame has its origin
+at the link's base joint (O1 crank, O2 coupler, O4 rocker), x along the link towards its
+other joint (O2, O3, O3), y normal to it, counter-clockwise *seen from the front*; the
+front face is the one a viewer of ``fourbar draw`` sees (the mechanism's plane seen from
++z), the back face the other. A disc's position is (x, y) in that frame, in mm, and also
+its distance from the joint and its angle from the link line (degrees, counter-clockwise
+seen from the front). Positions are of the disc's centre; discs are solid, cut from the
+plate of the ``[counterweights]`` table.
+
+The DXF has one block per link (``LINK1``, ``LINK2``, ``LINK3``), drawn in the link's own
+frame and inserted side by side along x: the bar as its centre line from the joint (a
+circle marks each joint) to its other joint, each disc as a circle (front face: layer
+``FRONT``, back face: layer ``BACK``), a diameter dimension on each disc and linear
+dimensions of its centre from the joint along and across the link. Units: mm.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from pathlib import Path
+
+from ...io import atomic_write_bytes, atomic_write_text
+
+__all__ = ["PARTS_COLUMNS", "parts_rows", "write_parts_csv", "write_parts_dxf", "LINK_NAMES", "JOINTS"]
+
+LINK_NAMES = {1: "crank", 2: "coupler", 3: "rocker"}
+JOINTS = {1: ("O1", "O2"), 2: ("O2", "O3"), 3: ("O4", "O3")}
+#: The columns of parts.csv, in order.
+PARTS_COLUMNS = (
+    "link",
+    "link_name",
+    "joint",
+    "part",
+    "face",
+    "material_density_kg_m3",
+    "thickness_mm",
+    "diameter_mm",
+    "mass_kg",
+    "x_mm",
+    "y_mm",
+    "distance_mm",
+    "angle_deg",
+)
+
+
+def parts_rows(result: dict) -> list[dict]:
+    """One row per disc of a counterweight result (``run_counterweights``), in the frames above."""
+    spec = result["counterweights"]["spec"]
+    rows = []
+    for p, link in result["counterweights"]["links"].items():
+        for k, q in enumerate(link["parts"], 1):
+            r, a = q["radius"], q["angle"]
+            rows.append(
+                {
+                    "link": int(p),
+                    "link_name": LINK_NAMES.get(int(p), f"link {p}"),
+                    "joint": JOINTS.get(int(p), ("", ""))[0],
+                    "part": f"disc {k}",
+                    "face": q["face"],
+                    "material_density_kg_m3": spec["density"],
+                    "thickness_mm": 1e3 * q["thickness"],
+                    "diameter_mm": 1e3 * q["diameter"],
+                    "mass_kg": q["mass"],
+                    "x_mm": 1e3 * r * math.cos(a),
+                    "y_mm": 1e3 * r * math.sin(a),
+                    "distance_mm": 1e3 * r,
+                    "angle_deg": math.degrees(a),
+                }
+            )
+    return rows
+
+
+def write_parts_csv(path: Path, result: dict) -> None:
+    """``parts.csv``: :data:`PARTS_COLUMNS`, a row per disc (full precision: ``repr`` of each float)."""
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=PARTS_COLUMNS, lineterminator="\n")
+    w.writeheader()
+    for row in parts_rows(result):
+        w.writerow({k: repr(v) if isinstance(v, float) else v for k, v in row.items()})
+    atomic_write_text(path, buf.getvalue())
+
+
+def write_parts_dxf(path: Path, result: dict, lengths: dict) -> None:
+    """``parts.dxf`` (ezdxf, mm): each link with its discs, dimensioned; ``lengths`` maps
+    a link number to its length (m)."""
+    import ezdxf  # loaded when a counterweight result is written
+
+    doc = ezdxf.new("R2010", setup=True)
+    doc.units = ezdxf.units.MM
+    for name, colour in (("LINK", 7), ("FRONT", 1), ("BACK", 5), ("DIMENSIONS", 3), ("TEXT", 7)):
+        doc.layers.add(name, color=colour)
+    msp = doc.modelspace()
+    rows = parts_rows(result)
+    x0 = 0.0
+    for p in sorted(lengths):
+        L = 1e3 * lengths[p]
+        discs = [r for r in rows if r["link"] == p]
+        left = min([0.0] + [r["x_mm"] - r["diameter_mm"] / 2 for r in discs])  # a disc behind the joint
+        right = max([L] + [r["x_mm"] + r["diameter_mm"] / 2 for r in discs])
+        x0 -= left
+        start, end = JOINTS.get(p, ("joint", "joint"))
+        blk = doc.blocks.new(f"LINK{p}")  # the link in its own frame: a workshop moves it whole
+        blk.add_line((0, 0), (L, 0), dxfattribs={"layer": "LINK"})
+        blk.add_circle((0, 0), 2.0, dxfattribs={"layer": "LINK"})
+        blk.add_circle((L, 0), 2.0, dxfattribs={"layer": "LINK"})
+        blk.add_text(
+            f"link {p} ({LINK_NAMES.get(p, '')}): {start} at the origin, {end} at {L:.1f} mm; seen from the front",
+            height=3.0,
+            dxfattribs={"layer": "TEXT", "insert": (0, -15.0)},
+        )
+        for r in discs:
+            c = (r["x_mm"], r["y_mm"])
+            blk.add_circle(c, r["diameter_mm"] / 2, dxfattribs={"layer": r["face"].upper()})
+            blk.add_text(
+                f"{r['part']} {r['face']}: {r['mass_kg']:.4g} kg, t {r['thickness_mm']:g} mm",
+                height=2.5,
+                dxfattribs={"layer": "TEXT", "insert": (c[0], c[1] + r["diameter_mm"] / 2 + 2.0)},
+            )
+            blk.add_diameter_dim(
+                c, radius=r["diameter_mm"] / 2, angle=45.0, dxfattribs={"layer": "DIMENSIONS"}
+            ).render()
+            blk.add_linear_dim(base=(0, -8.0), p1=(0, 0), p2=c, dxfattribs={"layer": "DIMENSIONS"}).render()
+            blk.add_linear_dim(
+                base=(c[0] + 8.0, 0), p1=(c[0], 0), p2=c, angle=90, dxfattribs={"layer": "DIMENSIONS"}
+            ).render()
+        msp.add_blockref(f"LINK{p}", (x0, 0))
+        x0 += right + 60.0
+    buf = io.StringIO()
+    doc.write(buf)
+    atomic_write_bytes(path, buf.getvalue().encode("utf-8"))
