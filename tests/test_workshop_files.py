@@ -12,13 +12,12 @@ import csv
 import json
 import math
 
+import ezdxf
 import numpy as np
 import pytest
 
 from tests.helpers import run_cli
 from tests.reference import newton_euler as ne
-
-ezdxf = pytest.importorskip("ezdxf")
 
 
 def _added_from_dxf(path, density, thickness):
