@@ -287,6 +287,13 @@ def _add_study(sub):
         help="fa cs hcsfa nsga2 (default: these four) or registered ones",
     )
     p.add_argument(
+        "--reference",
+        choices=_algorithm_names(),
+        metavar="ALG",
+        help="the algorithm the report tests against each other one "
+        "(default hcsfa when it runs, else the first of --algorithms)",
+    )
+    p.add_argument(
         "--seeds", type=_at_most(MAX_SEEDS), default=DEFAULT_SEEDS, help=f"seeds 1..N (default 30, at most {MAX_SEEDS})"
     )
     p.add_argument(

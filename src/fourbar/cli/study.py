@@ -34,6 +34,7 @@ def run(args):
             workers=args.workers,
             quiet=args.quiet,
             log=sys.stderr,
+            reference=args.reference,
         )
     except KeyboardInterrupt:
         print(f"fourbar: interrupted; finished runs are kept in {out}/runs and a rerun resumes", file=sys.stderr)

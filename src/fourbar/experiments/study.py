@@ -159,6 +159,12 @@ def _client(scheduler: str | None, workers: int) -> tuple[Any, Any]:
     return Client(cluster), cluster
 
 
+def default_reference(algorithms: Sequence[str]) -> str:
+    """The algorithm a study's tests compare the others with: H-CS-FA (the paper's) when it
+    runs, else the first one listed."""
+    return "hcsfa" if "hcsfa" in algorithms else algorithms[0]
+
+
 def run_study(
     out: str | Path,
     cases: Sequence[int] = (1, 2, 3),
@@ -174,18 +180,23 @@ def run_study(
     quiet: bool = True,
     report: bool = True,
     log: TextIO | None = None,
+    reference: str | None = None,
 ) -> dict[tuple[int, str, int], RunResult]:
     """Run (or finish) a study and write its report; return {(case, alg, seed): result}.
 
     ``seeds`` is a number n (seeds 1..n) or a sequence of seeds. Runs already in
     ``out`` with the same settings are not run again. Failed tasks are reported on
     ``log`` and left out; the function then raises :class:`UsageError` after the
-    other runs and the report are written.
+    other runs and the report are written. ``reference``: the algorithm the report tests
+    against each other one (default :func:`default_reference`).
     """
     out = Path(out)
     mech = mech or builtin("b1")
     for c in cases:
         case_names(c, mech.linkage)
+    reference = default_reference(algorithms) if reference is None else reference
+    if reference not in algorithms:
+        raise UsageError(f"the reference algorithm {reference!r} is not among the study's ({', '.join(algorithms)})")
     seed_list = list(range(1, seeds + 1)) if isinstance(seeds, int) else list(seeds)
     if not seed_list:
         raise UsageError("no seeds")
@@ -230,7 +241,7 @@ def run_study(
     if report:
         from .report import write_report
 
-        write_report(out, [results[k] for k in grid if k in results], settings)
+        write_report(out, [results[k] for k in grid if k in results], settings, reference=reference)
     if failures:
         raise UsageError(
             f"{len(failures)} run(s) failed (e.g. case {failures[0][0][0]} "
