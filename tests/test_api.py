@@ -188,3 +188,20 @@ def test_import_fourbar_loads_no_heavy_library_until_a_name_is_used():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
     assert out == ["[]", "True", "True"]  # nothing heavy; every public name listed; the kernels on use
+
+
+def test_a_problem_of_one_design_has_the_shape_of_objectives_and_names_its_value():
+    # issue 26: p(x) on one design is (n_obj,) like fourbar.objectives(x) is (12,); a
+    # population stays (n, n_obj); the balanced value is the largest of the named ratios
+    p, pb = fourbar.problem(3), fourbar.problem(3, balanced=True)
+    x = fourbar.benchmark.ORIGINAL * np.r_[np.ones(7), 1.2, np.ones(8)]  # m1 1.2 x: another design
+    F = fourbar.objectives(x)[[9, 10, 11]] / fourbar.objectives(fourbar.benchmark.ORIGINAL)[[9, 10, 11]]
+    assert p(x).shape == (3,) and p(x[None, :]).shape == (1, 3)
+    np.testing.assert_allclose(p(x), F, rtol=1e-12)
+    assert pb(x).shape == (1,) and pb(x)[0] == pytest.approx(F.max(), rel=1e-12)
+    assert pb.objective_names == ("F_shx", "F_shy", "M_sh") and pb.n_obj == 1
+
+
+def test_a_named_box_in_capitals_is_the_box():
+    # issue 26: bounds="B1" said "file not found: B1"
+    np.testing.assert_array_equal(fourbar.problem(3, bounds="B1").lower, fourbar.problem(3, bounds="b1").lower)

@@ -356,7 +356,7 @@ def test_problem_with_a_transmission_rule_makes_the_original_infeasible_above_it
     below = fourbar.problem(3, min_transmission_angle=worst - 1e-6)
     above = fourbar.problem(3, min_transmission_angle=worst + 1e-6)
     assert below.min_transmission_angle == worst - 1e-6 and fourbar.problem(3).min_transmission_angle is None
-    assert below(below.original_design).tolist() == [[1.0, 1.0, 1.0]]  # F_j(original) without the rule
+    assert below(below.original_design).tolist() == [1.0, 1.0, 1.0]  # F_j(original) without the rule
     assert np.all(np.isinf(above(above.original_design)))
 
 

@@ -31,14 +31,14 @@ def test_slider_crank_problem_is_b2s_case_normalised_by_its_original():
     p = fourbar.problem(1, linkage="slider-crank")
     assert p.objective_names == B2_CASES[1] and p.indices.tolist() == list(range(7))
     assert p.bounds.shape == (12, 2) and p.mechanism.name == "B2" and p.mechanism.bounds_name == "b2"
-    assert p(p.original_design).tolist() == [[1.0] * 7]
+    assert p(p.original_design).tolist() == [1.0] * 7
     # the problem's scale is the slider-crank's own F_j of B2 (not the four-bar's function)
     F0 = fourbar.registry.get("slider-crank").objectives(p.original_design, **p.grid)
     np.testing.assert_array_equal(p.original_objectives, F0)
     x = p.original_design.copy()
     x[9] *= 1.5  # J2 half as large again: another design, other reactions
     np.testing.assert_allclose(
-        p(x)[0], fourbar.registry.get("slider-crank").objectives(x, **p.grid)[:7] / F0[:7], rtol=1e-12
+        p(x), fourbar.registry.get("slider-crank").objectives(x, **p.grid)[:7] / F0[:7], rtol=1e-12
     )
     assert not np.allclose(p(x), 1.0)
 
@@ -48,14 +48,14 @@ def test_case3_objectives_scale_as_the_crank_speed_squared():
     np.testing.assert_allclose(
         fast.original_objectives[fast.indices], 4 * slow.original_objectives[slow.indices], rtol=1e-9
     )
-    assert fast(fast.original_design).tolist() == [[1.0, 1.0, 1.0]]  # normalised at its own speed
+    assert fast(fast.original_design).tolist() == [1.0, 1.0, 1.0]  # normalised at its own speed
     x = slow.original_design.copy()
     x[8] *= 1.2  # m2 20 % heavier
     np.testing.assert_allclose(fast(x), slow(x), rtol=1e-9)  # both F_j and F_j(original) scale by 4
     sc_slow = fourbar.problem(3, linkage="slider-crank")
     sc_fast = fourbar.problem(3, linkage="slider-crank", rpm=750)  # B2 runs at 1500 rpm: half the speed
     np.testing.assert_allclose(sc_fast.scale, sc_slow.scale / 4, rtol=1e-9)
-    assert sc_fast(sc_fast.original_design).tolist() == [[1.0, 1.0, 1.0]]
+    assert sc_fast(sc_fast.original_design).tolist() == [1.0, 1.0, 1.0]
 
 
 def test_case_problem_is_multi_objective_unless_asked():

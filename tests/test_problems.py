@@ -19,7 +19,7 @@ def test_problem_describes_itself():
     np.testing.assert_array_equal(p.original_design, benchmark.ORIGINAL)
     np.testing.assert_array_equal(p.bounds, benchmark.BOUNDS["b1"])
     np.testing.assert_array_equal(p.original_objectives, fourbar.objectives(benchmark.ORIGINAL))
-    np.testing.assert_array_equal(p(p.original_design), np.ones((1, 8)))
+    np.testing.assert_array_equal(p(p.original_design), np.ones(8))
     b = fourbar.problem(2, balanced=True, bounds="b1-wide", rpm=600)
     assert b.n_obj == 1 and b.mechanism.rpm == 600 and b.mechanism.bounds_name == "b1-wide"
     # omega^2 scaling without gravity: the shaking loads at 600 rpm are 4x those at 300
@@ -128,9 +128,9 @@ def test_scipy_objective_refuses_other_shapes_and_several_objectives():
     assert p.scipy_objective(np.array(benchmark.ORIGINAL)[:, None]).tolist() == [1.0]
 
 
-def test_calling_the_problem_on_one_design_gives_one_row():
+def test_calling_the_problem_on_one_design_gives_its_values_and_on_rows_a_row_each():
     p = fourbar.problem(1)
-    assert p(list(benchmark.ORIGINAL)).tolist() == [[1.0] * 8]
+    assert p(list(benchmark.ORIGINAL)).tolist() == [1.0] * 8  # as fourbar.objectives(x) is (12,)
     assert p(np.array([benchmark.ORIGINAL] * 2)).shape == (2, 8)
 
 

@@ -51,7 +51,7 @@ def test_minimize_block():
     res, p = ns["res"], ns["p"]
     # x0 = the original (all ratios 1) and the paper's strict rule: never worse than it
     assert res.evaluations <= 2525 and np.all(res.f <= 1.0)
-    np.testing.assert_array_equal(p(res.x)[0], res.f)
+    np.testing.assert_array_equal(p(res.x), res.f)
 
 
 def test_scipy_block():
@@ -59,6 +59,18 @@ def test_scipy_block():
     r, p = ns["r"], ns["p"]
     assert r.fun == p.scipy_objective(r.x) and np.isfinite(r.fun)
     assert r.nfev <= (20 + 1) * 10 * 16  # scipy's documented budget: (maxiter + 1) * popsize * d
+    # the block's count of designs (issue 26: nfev counts the vectorised calls): the columns seen
+    from scipy.optimize import differential_evolution
+
+    seen = []
+
+    def counted(X):
+        seen.append(1 if np.ndim(X) == 1 else np.shape(X)[1])
+        return p.scipy_objective(X)
+
+    again = differential_evolution(counted, p.bounds, vectorized=True, updating="deferred", maxiter=20, popsize=10,
+                                   seed=1, polish=False)  # fmt: skip
+    assert again.fun == r.fun and sum(seen) == 10 * len(p.bounds) * (r.nit + 1)
 
 
 def test_pymoo_moead_block():

@@ -151,6 +151,8 @@ def load_bounds(spec, linkage=None) -> tuple[np.ndarray, str]:
     """A named box of the linkage (``"b1"``, ``"b1-wide"``; the slider-crank's ``"b2"``) or a
     TOML file with a [bounds] table (over the linkage's default box)."""
     model = registry.get(linkage)
+    if isinstance(spec, str) and spec not in model.bounds and spec.lower() in model.bounds and not Path(spec).exists():
+        spec = spec.lower()  # "B1" is the box b1 (the names are lower case), unless a file has that name
     if spec in model.bounds:
         return model.bounds[spec].copy(), spec
     for other in registry.names():

@@ -153,12 +153,16 @@ class CaseProblem(Problem):
         )
 
     def __call__(self, X: ArrayLike) -> np.ndarray:
-        """The problem's values ``F`` for designs ``X`` (n, 16): shape (n, n_obj).
+        """The problem's values ``F`` for designs ``X`` (n, d): shape (n, n_obj); for one
+        design (d,) or a mapping of names, shape (n_obj,) (as :func:`fourbar.objectives`).
 
-        The normalised objectives, or for a balanced problem their largest, (n, 1);
-        rows of ``inf`` for infeasible designs.
+        The normalised objectives F_j / F_j(original) in :attr:`objective_names` order,
+        or for a balanced problem their largest (n_obj = 1: its one value is the largest
+        of the :attr:`objective_names`' ratios); rows of ``inf`` for infeasible designs.
         """
-        return self.evaluate(self.model.as_designs(X)[0])
+        A, one = self.model.as_designs(X)
+        F = self.evaluate(A)
+        return F[0] if one else F
 
     def scipy_objective(self, x: ArrayLike) -> float | np.ndarray:
         """The balanced problem's value in scipy's conventions (``scipy.optimize``).
