@@ -197,3 +197,20 @@ def test_an_infinite_length_is_an_error_without_a_warning_about_millimetres(tmp_
         code, _, err = run_cli(capsys, *argv)
         one_line_error(code, err, "L2 = inf is not a finite number")
     assert not (tmp_path / "o").exists()
+
+
+def test_a_flat_convergence_curve_draws_without_warnings(tmp_path):
+    # a run of one generation that finds nothing better: every point is the original's
+    # value, a log axis of zero height; matplotlib warned (divide by zero) on stderr, which
+    # broke the one-line promise of an interrupted reproduce (issue 28)
+    import warnings
+
+    import numpy as np
+
+    from fourbar.plots import convergence_figure
+
+    history = np.full((2, 3), 5.8)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        convergence_figure(tmp_path / "c.png", np.array([25, 75]), history, ["a", "b", "c"], original=[5.8] * 3)
+    assert (tmp_path / "c.png").stat().st_size > 1000

@@ -93,6 +93,12 @@ def convergence_figure(path, evaluations, history, names, original=None, title=N
         ax.set_title(name)
         ax.set_xlabel("evaluations")
         ax.set_yscale("log")
+        shown = np.asarray(history[:, j], dtype=np.float64)
+        if original is not None:
+            shown = np.append(shown, original[j])
+        shown = shown[np.isfinite(shown) & (shown > 0)]
+        if shown.size and shown.max() <= shown.min() * (1 + 1e-12):  # a flat curve: a log axis of zero height
+            ax.set_ylim(shown.min() / 2, shown.min() * 2)
         ax.grid(alpha=0.3)
     _finish(plt, fig, path, title, list(axes.flat)[n:])
 
