@@ -156,6 +156,7 @@ def _optimize(plugin, out):
 # ------------------------------------------------------------------------------------ optimize
 
 
+@pytest.mark.slow  # a subprocess run of 4-6 s: the default tier keeps under 3 min
 def test_optimize_interrupted_in_a_generation_keeps_the_best_so_far(plugin, tmp_path):
     out, ready = tmp_path / "run", tmp_path / "ready"
     proc = _start(_optimize(plugin, out), tmp_path, FOURBAR_TEST_MODE="wait", FOURBAR_TEST_READY=ready)
@@ -201,6 +202,7 @@ def test_an_interrupt_swallowed_after_the_last_safe_point_still_ends_in_130(tmp_
     _interrupted(code, err, "fourbar: interrupted")
 
 
+@pytest.mark.slow  # a subprocess run of 4-6 s: the default tier keeps under 3 min
 def test_an_interrupt_while_the_files_are_written_keeps_them(tmp_path):
     # the first figure saved sends SIGINT (not swallowed): the run itself had finished
     hook = textwrap.dedent("""
@@ -226,6 +228,7 @@ def test_an_interrupt_while_the_files_are_written_keeps_them(tmp_path):
     _nothing_half_written(out)
 
 
+@pytest.mark.slow  # a subprocess run of 4-6 s: the default tier keeps under 3 min
 def test_the_convex_search_interrupted_inside_a_cone_program(tmp_path):
     # the fifth cone program of the run sends SIGINT from inside cvxpy's solve
     hook = textwrap.dedent("""
@@ -254,6 +257,7 @@ def test_the_convex_search_interrupted_inside_a_cone_program(tmp_path):
 # ----------------------------------------------------------------------------------- reproduce
 
 
+@pytest.mark.slow  # a subprocess run of 4-6 s: the default tier keeps under 3 min
 def test_reproduce_does_not_lose_an_interrupt_swallowed_in_its_first_run(tmp_path):
     out = tmp_path / "table3"
     argv = ["reproduce", "--iterations", 1, "--quiet", "--out", out]
@@ -309,6 +313,7 @@ WORKER_STARTED = textwrap.dedent("""
 """)
 
 
+@pytest.mark.slow  # three subprocess studies of 2.5-4 s
 @pytest.mark.parametrize(
     "moment, hook",
     [

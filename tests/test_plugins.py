@@ -74,6 +74,7 @@ def test_user_algorithm_through_optimize(plugin, tmp_path):
     assert "user random search" in p.stdout
 
 
+@pytest.mark.slow  # a Dask cluster: 9 s
 def test_user_algorithm_through_study_on_dask_workers(plugin, tmp_path):
     out = tmp_path / "study"
     p = fourbar_cli(
