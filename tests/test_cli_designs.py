@@ -115,6 +115,7 @@ def test_draw_takes_a_result_as_a_design(run450, capsys, tmp_path):
     assert f"worst {facts['worst_transmission_angle_deg']:.2f}" in text
 
 
+@pytest.mark.slow  # two runs: 3.9 s
 def test_optimize_from_a_result_as_original_and_as_start(run450, capsys, tmp_path):
     out, r = run450
     code, text, _ = run_cli(

@@ -103,6 +103,7 @@ def test_an_existing_output_folder_is_left_as_it_was(plugin, tmp_path, capsys):
     assert code == 2 and _entries(out) == ["notes.txt"]
 
 
+@pytest.mark.slow  # a Dask study: 3.9 s
 def test_a_study_whose_runs_all_fail_says_so_in_one_line_and_writes_no_report(plugin, tmp_path):
     out = tmp_path / "study"
     p = subprocess.run(

@@ -161,6 +161,7 @@ def test_nsga2_single_objective_and_stop_by_callback():
         NSGA2(pop_size=1)
 
 
+@pytest.mark.slow  # a full NSGA-II run: 5.4 s
 def test_optimize_nsga2_writes_the_same_fields(tmp_path, capsys):
     runs = {}
     for alg in ("hcsfa", "nsga2"):

@@ -52,6 +52,7 @@ def plugin(tmp_path):
     return path
 
 
+@pytest.mark.slow  # a subprocess run: 6 s
 def test_user_algorithm_through_optimize(plugin, tmp_path):
     p = fourbar_cli(
         "optimize",

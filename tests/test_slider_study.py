@@ -58,6 +58,7 @@ def _holm(p):
     return adjusted
 
 
+@pytest.mark.slow  # a Dask study: 5.5 s
 def test_a_tiny_slider_crank_study_and_its_report(tmp_path, capsys):
     out = tmp_path / "study"
     code, _, err = run_cli(capsys, *ARGV, "--out", out)
