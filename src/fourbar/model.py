@@ -22,6 +22,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from . import plots
+from .balancing.certificate import certificate
 from .design import as_designs, as_vector
 from .grid import TimeGrid, grid_for
 from .registry import get
@@ -183,8 +184,6 @@ class LinkageModel(abc.ABC):
         layout = self.inertial_layout()
         if layout is None:
             return None
-        from .balancing.certificate import certificate  # cvxpy: loaded when a certificate is asked for
-
         return self.certificate_record(certificate(layout, self.objectives, x, indices, scale, bounds, grid=grid))
 
     def certificate_record(self, found: dict) -> dict:
