@@ -210,7 +210,7 @@ def _b1_toml(tmp_path, edit=lambda text: text):
     [
         (
             lambda t: t.replace("[motion]", "[motion]\nspeed = 600"),
-            "[motion] has an unknown key 'speed'; did you mean 'rpm'?",
+            "[motion] has an unknown key 'speed'; valid: rpm, g",
         ),
         (lambda t: t.replace("[bounds]", "[bound]"), "unknown table [bound]; did you mean 'bounds'?"),
         (lambda t: t.replace("[motion]", "[moton]"), "unknown table [moton]; did you mean 'motion'?"),

@@ -39,19 +39,62 @@ class InfeasibleDesign(ValueError):
 def closest_hint(name: str, valid: Any) -> str:
     """ "; did you mean 'x'?" for the valid name closest to ``name`` (difflib), or the list."""
     valid = list(valid)
-    close = difflib.get_close_matches(str(name), valid, n=1, cutoff=0.5) or (valid if len(valid) == 1 else [])
+    # case first: "D3" is d3, not m3; then difflib over the lower-case names
+    lower = {str(v).lower(): v for v in reversed(valid)}
+    same = lower.get(str(name).lower())
+    close = (
+        [same]
+        if same is not None
+        else [lower[c] for c in difflib.get_close_matches(str(name).lower(), lower, n=1, cutoff=0.5)]
+    )
+    close = close or (valid if len(valid) == 1 else [])
     return f"; did you mean {close[0]!r}?" if close else f"; valid: {', '.join(valid)}"
 
 
 #: Magnitudes beyond which a design is implausible for a linkage in SI units.
 PLAUSIBLE = {"length": 10.0, "mass": 1000.0}
+#: The physics of a link of length L (m), mass m (kg), inertia J (kg m^2) about its
+#: centre: m at most a solid osmium cube of side L (22 590 kg/m^3; grams read as kg exceed
+#: it), at least 0.01 kg per metre (a 1.3 mm steel wire; millimetres read as metres fall
+#: below), and its radius of gyration sqrt(J / m) between 0.01 L and 3 L (a bar's is 0.29 L).
+DENSEST = 22590.0
+LIGHTEST_PER_METRE = 0.01
+GYRATION = (0.01, 3.0)
+
+
+def _link_physics(v: dict, skip: set) -> list[str]:
+    """The physics rules of :data:`DENSEST`, :data:`LIGHTEST_PER_METRE` and :data:`GYRATION`,
+    one line per link that breaks one (links whose numbers ``skip`` names are left out)."""
+    out = []
+    for p in (1, 2, 3):
+        L, m, J = v[f"L{p}"], v[f"m{p}"], v[f"J{p}"]
+        if {f"L{p}", f"m{p}", f"J{p}"} & skip or not (L > 0 and m > 0 and J > 0):
+            continue  # a non-physical number is check_physical's error, not a warning
+        where = f"link {p} (L{p} = {L:g} m, m{p} = {m:g} kg, J{p} = {J:g} kg m^2)"
+        if m > DENSEST * L**3:
+            out.append(f"{where}: heavier than a solid osmium cube {L:g} m wide; masses are in kg (grams given?)")
+        elif m < LIGHTEST_PER_METRE * L:
+            out.append(
+                f"{where}: lighter than a 1.3 mm steel wire that long; lengths are in metres (millimetres given?)"
+            )
+        else:
+            k = math.sqrt(J / m)
+            lo, hi = GYRATION
+            if not lo * L <= k <= hi * L:
+                out.append(
+                    f"{where}: radius of gyration sqrt(J{p}/m{p}) = {k:.3g} m is {k / L:.3g} x the length "
+                    f"(a bar's is 0.29 x; plausible {lo:g}..{hi:g} x); SI units: kg, kg m^2, m (grams or mm given?)"
+                )
+    return out
 
 
 def plausibility_warnings(x: np.ndarray) -> list[str]:
     """Warnings (one line each) for implausible magnitudes of design ``x`` (16,), SI units.
 
     Lengths and offsets over 10 m (millimetres read as metres?), masses over 1000 kg
-    (grams?), link angles alpha_p beyond 2 pi (degrees read as radians?).
+    (grams?), link angles alpha_p beyond 2 pi (degrees read as radians?); then, for the
+    links not flagged so, the physics of each link's length, mass and inertia
+    (:func:`_link_physics`: grams and millimetres below those thresholds).
     """
     if not np.all(np.isfinite(x)):
         return []  # not a number in other units: an error, said by the caller's check
@@ -74,7 +117,7 @@ def plausibility_warnings(x: np.ndarray) -> list[str]:
         out.append(
             f"{', '.join(f'{n} = {v[n]:g}' for n in angles)}: beyond 2 pi; angles are in radians (degrees given?)"
         )
-    return out
+    return out + _link_physics(v, set(lengths) | set(masses))
 
 
 def _number(name: str, v: Any) -> float:

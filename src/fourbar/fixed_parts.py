@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 
 from .design import InfeasibleDesign, closest_hint
+from .grid import G
 from .io import UsageError
 from .model import LinkageModel
 
@@ -199,8 +200,8 @@ class WithFixedParts(LinkageModel):
     def plausibility_warnings(self, x: np.ndarray) -> list[str]:
         return self.base.plausibility_warnings(x)
 
-    def grid_for(self, rpm: float, samples: int = 201) -> Any:
-        return self.base.grid_for(rpm, samples)
+    def grid_for(self, rpm: float, samples: int = 201, g: float = G) -> Any:
+        return self.base.grid_for(rpm, samples, g)
 
     def constraint_violation(self, X: np.ndarray, min_transmission_angle: float | None = None) -> np.ndarray | None:
         return self.base.constraint_violation(X, min_transmission_angle)

@@ -79,12 +79,13 @@ class TimeGrid(Mapping[str, Any]):
 _FIELDS = ("rpm", "samples", "duration", "g")
 
 
-def grid_for(rpm: float, samples: int = 201) -> TimeGrid:
-    """The paper's grid at any speed: one revolution in ``samples - 1`` steps.
+def grid_for(rpm: float, samples: int = 201, g: float = G) -> TimeGrid:
+    """The paper's grid at any speed: one revolution in ``samples - 1`` steps; gravity
+    ``g`` m/s^2 along -y (0 for a linkage whose plane is horizontal).
 
     At 300 rpm this is exactly the paper's t = 0, 0.001, ..., 0.2 s.
     """
-    return TimeGrid(float(rpm), samples)
+    return TimeGrid(float(rpm), samples, g=float(g))
 
 
 @functools.lru_cache(maxsize=16)

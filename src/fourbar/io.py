@@ -17,6 +17,7 @@ import numpy as np
 
 from . import registry
 from .design import as_vector
+from .grid import G
 
 
 class UsageError(ValueError):
@@ -40,6 +41,23 @@ def check_rpm(rpm, where: str) -> float:
     if not lo <= rpm <= hi:
         raise UsageError(f"{where}: rpm must be within [{lo:g}, {hi:g}], got {rpm!r}")
     return float(rpm)
+
+
+#: Gravity accepted, m/s^2 along -y: 0 (a horizontal linkage) up to 10 g.
+G_RANGE = (0.0, 98.1)
+#: The motion keys a design.json may hold beside the design variables.
+MOTION_KEYS = ("rpm", "g")
+
+
+def check_g(g, where: str) -> float:
+    """Gravity ``g`` (m/s^2, along -y) as a float, or a one-line :class:`UsageError` naming ``where``."""
+    lo, hi = G_RANGE
+    if isinstance(g, bool) or not isinstance(g, (int, float)) or not (math.isfinite(g) and lo <= g <= hi):
+        raise UsageError(
+            f"{where}: g must be a number of m/s^2 within [{lo:g}, {hi:g}] "
+            f"(9.81 on Earth, 0 for a linkage in a horizontal plane), got {g!r}"
+        )
+    return float(g)
 
 
 def warn_implausible(lines, where: str) -> None:
@@ -173,6 +191,10 @@ def _result_rpm(data, path, default) -> float:
     return check_rpm(data.get("rpm", default), str(path))
 
 
+def _result_g(data, path) -> float:
+    return check_g(data.get("g", G), str(path))
+
+
 def _result_design(data, path, names) -> np.ndarray:
     if data.get("feasible") is False:
         raise UsageError(f"{path}: the run found no feasible design")
@@ -196,6 +218,7 @@ class DesignSource(NamedTuple):
     label: str
     linkage: str = registry.DEFAULT
     parts: tuple = ()  # a result's fixed parts, as its "parts" records (fourbar.fixed_parts.parse_parts reads them)
+    g: float | None = None  # m/s^2; None: the file does not say
 
 
 def read_design_source(path) -> DesignSource:
@@ -204,8 +227,9 @@ def read_design_source(path) -> DesignSource:
     Returns
     -------
     DesignSource
-        ``design`` (16,), SI units; ``rpm``: the run's crank speed for a result, None
-        for a design file (which has no speed); ``label``: the file's stem, or for a
+        ``design`` (16,), SI units; ``rpm``: the run's crank speed for a result or a
+        design file's ``"rpm"`` (a run's design.json has it), else None; ``g``: gravity,
+        m/s^2, likewise (a result without ``"g"`` ran at 9.81); ``label``: the file's stem, or for a
         result ``"<mechanism> optimised (<path>)"``; ``linkage``: a result's
         ``"linkage"`` (absent: the four-bar), for a design file the linkage whose
         names it holds (the slider-crank's 12, else the four-bar; a misspelt file is
@@ -222,6 +246,7 @@ def read_design_source(path) -> DesignSource:
             label,
             model.name,
             tuple(data.get("parts") or ()),
+            _result_g(data, path),
         )
     if not isinstance(data, dict):
         names = registry.get(None).design_variables
@@ -229,10 +254,14 @@ def read_design_source(path) -> DesignSource:
             f"{path}: expected a JSON object mapping the {len(names)} design variables "
             f"({' '.join(names)}) to numbers, or a run's result.json"
         )
+    motion = {k: data[k] for k in MOTION_KEYS if k in data}
+    data = {k: v for k, v in data.items() if k not in MOTION_KEYS}
     model = registry.get(registry.name_of_design(data, exact=False))
     x = _vector(data, path, "design", model.design_variables)
     warn_implausible(model.plausibility_warnings(x), str(path))
-    return DesignSource(x, None, path.stem, model.name)
+    rpm = check_rpm(motion["rpm"], str(path)) if "rpm" in motion else None
+    g = check_g(motion["g"], str(path)) if "g" in motion else None
+    return DesignSource(x, rpm, path.stem, model.name, (), g)
 
 
 def _result_model(data, path):
@@ -253,7 +282,9 @@ def design_linkage(path) -> str | None:
         return None
     if is_result(data):
         return str(data.get("linkage", registry.DEFAULT))
-    return registry.name_of_design(data) if isinstance(data, dict) else None
+    if not isinstance(data, dict):
+        return None
+    return registry.name_of_design({k: v for k, v in data.items() if k not in MOTION_KEYS})
 
 
 def read_result_json(path):
@@ -281,12 +312,12 @@ def toml_number(v: float) -> str:
     return repr(v)
 
 
-def mechanism_toml(design, bounds=None, rpm=None, constraints=None, comment="", linkage=None, parts=()) -> str:
+def mechanism_toml(design, bounds=None, rpm=None, constraints=None, comment="", linkage=None, parts=(), g=G) -> str:
     """A mechanism file's text: ``[linkage]`` (not for :data:`fourbar.registry.DEFAULT`), ``[design]``,
     ``[bounds]``, ``[motion]``, ``[constraints]``, ``[[parts]]`` (:class:`fourbar.fixed_parts.FixedPart`).
 
     ``design`` (d,) and ``bounds`` (d, 2) in SI units, in the linkage's design-variable
-    order; ``constraints`` a dict of numbers (e.g.
+    order; ``g`` (m/s^2) written in ``[motion]`` when not 9.81; ``constraints`` a dict of numbers (e.g.
     ``{"min_transmission_angle": 40}``, degrees). Numbers are the shortest that
     round-trip (:func:`toml_number`).
     """
@@ -301,8 +332,9 @@ def mechanism_toml(design, bounds=None, rpm=None, constraints=None, comment="", 
     if bounds is not None:
         lines += ["", "[bounds]", "# name = [low, high]"]
         lines += [f"{n} = [{toml_number(lo)}, {toml_number(hi)}]" for n, (lo, hi) in zip(names, bounds)]
-    if rpm is not None:
-        lines += ["", "[motion]", f"rpm = {toml_number(rpm)}"]
+    if rpm is not None or g != G:
+        lines += ["", "[motion]"] + ([f"rpm = {toml_number(rpm)}"] if rpm is not None else [])
+        lines += [f"g = {toml_number(g)}"] if g != G else []
     if constraints:
         lines += ["", "[constraints]"] + [f"{k} = {toml_number(v)}" for k, v in constraints.items()]
     for part in parts:

@@ -9,6 +9,7 @@ Read from the built-in benchmark or from a user's TOML file::
     L1 = [0.09, 0.11]   # base box's bounds ("b1" scaled to this design when absent)
     [motion]
     rpm = 300           # optional, default 300
+    g = 9.81            # optional, m/s^2 along -y; 0 for a linkage in a horizontal plane
     [constraints]       # optional
     min_transmission_angle = 40   # deg: mu stays within [40, 140] deg (the optimisers' rule)
 
@@ -41,8 +42,8 @@ import numpy as np
 from . import registry
 from .design import InfeasibleDesign, closest_hint
 from .fixed_parts import FixedPart, WithFixedParts, parse_parts
-from .grid import TimeGrid, grid_for
-from .io import UsageError, check_rpm, read_toml, warn_implausible
+from .grid import G, TimeGrid, grid_for
+from .io import UsageError, check_g, check_rpm, read_toml, warn_implausible
 from .linkages.fourbar import benchmark
 from .model import LinkageModel
 
@@ -52,7 +53,7 @@ from .model import LinkageModel
 TABLES = {
     "design": None,
     "bounds": None,
-    "motion": ("rpm",),
+    "motion": ("rpm", "g"),
     "constraints": ("min_transmission_angle",),
     "counterweights": None,
     "linkage": ("type",),
@@ -78,8 +79,9 @@ def check_tables(data: dict, where: str) -> None:
 class Mechanism:
     """Original design (d,), bounds (d, 2) as [low, high], crank speed in rpm, the
     optimisers' rule: the least transmission angle in degrees (None: no rule; the
-    four-bar's only), and the linkage's name (d = 16 for the four-bar, 12 for the
-    slider-crank: ``model.design_variables``)."""
+    four-bar's only), the linkage's name (d = 16 for the four-bar, 12 for the
+    slider-crank: ``model.design_variables``), its fixed parts and gravity ``g`` in m/s^2
+    along -y."""
 
     name: str
     original: np.ndarray
@@ -89,6 +91,7 @@ class Mechanism:
     min_transmission_angle: float | None = None
     linkage: str = registry.DEFAULT
     parts: tuple[FixedPart, ...] = ()
+    g: float = G
 
     @property
     def model(self) -> LinkageModel:
@@ -99,8 +102,9 @@ class Mechanism:
 
     @property
     def grid(self) -> TimeGrid:
-        """One revolution at :attr:`rpm` (``**grid``: keywords of :func:`fourbar.objectives`), without the rule."""
-        return grid_for(self.rpm)
+        """One revolution at :attr:`rpm` under :attr:`g` (``**grid``: keywords of
+        :func:`fourbar.objectives`), without the rule."""
+        return grid_for(self.rpm, g=self.g)
 
     @property
     def rule(self) -> dict:
@@ -147,9 +151,11 @@ def _bounds_table(table, base: np.ndarray, where: str, names=benchmark.DESIGN_VA
     return out
 
 
-def load_bounds(spec, linkage=None) -> tuple[np.ndarray, str]:
+def load_bounds(spec, linkage=None, base=None) -> tuple[np.ndarray, str]:
     """A named box of the linkage (``"b1"``, ``"b1-wide"``; the slider-crank's ``"b2"``) or a
-    TOML file with a [bounds] table (over the linkage's default box)."""
+    TOML file with a [bounds] table: the names it lists, the others from ``base`` (d, 2),
+    the box around the user's design (default the linkage's default box, around its
+    benchmark)."""
     model = registry.get(linkage)
     if isinstance(spec, str) and spec not in model.bounds and spec.lower() in model.bounds and not Path(spec).exists():
         spec = spec.lower()  # "B1" is the box b1 (the names are lower case), unless a file has that name
@@ -165,10 +171,8 @@ def load_bounds(spec, linkage=None) -> tuple[np.ndarray, str]:
     check_tables(data, str(spec))
     if "bounds" not in data:
         raise UsageError(f"{spec}: no [bounds] table (or use {' / '.join(model.bounds)})")
-    return (
-        _bounds_table(data["bounds"], model.bounds[model.default_bounds], str(spec), model.design_variables),
-        str(spec),
-    )
+    base = model.bounds[model.default_bounds] if base is None else np.asarray(base, dtype=np.float64)
+    return _bounds_table(data["bounds"], base, str(spec), model.design_variables), str(spec)
 
 
 def linkage_of_file(path) -> str:
@@ -231,6 +235,7 @@ def load_mechanism(path, free_lengths: bool = False) -> Mechanism:
     if not isinstance(motion, dict):
         raise UsageError(f"{where}: [motion] must be a table (e.g. rpm = {model.rpm:g})")
     rpm = check_rpm(motion.get("rpm", model.rpm), f"{where}: [motion]")
+    g = check_g(motion.get("g", G), f"{where}: [motion]")
     warn_implausible(model.plausibility_warnings(x), where)
     constraints = data.get("constraints", {})
     if not isinstance(constraints, dict):
@@ -253,6 +258,7 @@ def load_mechanism(path, free_lengths: bool = False) -> Mechanism:
         limit,
         model.name,
         parts,
+        g,
     )
     validate(mech, inside=False)
     return mech
@@ -272,6 +278,7 @@ def validate(mech: Mechanism, inside: bool = True) -> None:
         having = " and ".join(registry.names_with(lambda m: m.transmission_rule))
         raise UsageError(f"{mech.name}: the transmission-angle rule is for the {having}, not the {mech.linkage}")
     check_rpm(mech.rpm, mech.name)
+    check_g(mech.g, mech.name)
     model = mech.model
     try:
         model.check_design(mech.original, **mech.grid)

@@ -24,7 +24,7 @@ import numpy as np
 from . import plots
 from .balancing.certificate import certificate
 from .design import as_designs, as_vector
-from .grid import TimeGrid, grid_for
+from .grid import G, TimeGrid, grid_for
 from .registry import get
 
 __all__ = ["LinkageModel", "Panel"]
@@ -137,9 +137,9 @@ class LinkageModel(abc.ABC):
 
     # -- evaluation ----------------------------------------------------------------------
 
-    def grid_for(self, rpm: float, samples: int = 201) -> TimeGrid:
-        """One revolution in ``samples - 1`` steps at ``rpm`` (:func:`fourbar.grid.grid_for`)."""
-        return grid_for(rpm, samples)
+    def grid_for(self, rpm: float, samples: int = 201, g: float = G) -> TimeGrid:
+        """One revolution in ``samples - 1`` steps at ``rpm``, gravity ``g`` m/s^2 (:func:`fourbar.grid.grid_for`)."""
+        return grid_for(rpm, samples, g)
 
     @abc.abstractmethod
     def objectives(self, X: Any, **grid: Any) -> np.ndarray:

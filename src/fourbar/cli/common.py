@@ -7,6 +7,7 @@ from pathlib import Path
 
 from .. import registry
 from ..fixed_parts import WithFixedParts, parse_parts
+from ..grid import G
 from ..io import UsageError, design_linkage, read_design_source
 from ..mechanism import builtin, keep_lengths, linkage_of_file, load_bounds, load_mechanism
 
@@ -40,8 +41,8 @@ def _mechanism_from_args(args):
         mech = _with_original(mech, design, args.bounds, linkage, free)
     elif mech is None:
         mech = builtin(args.bounds, linkage)
-    elif args.bounds:
-        box, name = load_bounds(args.bounds, linkage)
+    elif args.bounds:  # a partial file fills the rest around the mechanism's design
+        box, name = load_bounds(args.bounds, linkage, base=mech.bounds)
         mech = mech.replace(bounds=box, bounds_name=name)
     if getattr(args, "rpm", None) is not None:
         mech = mech.replace(rpm=args.rpm)
@@ -60,22 +61,23 @@ def _with_original(mech, path, bounds, linkage=None, free_lengths=False):
     else the linkage's default rules scaled to the design."""
     src = read_design_source(path)
     base = mech if mech is not None else builtin(linkage=linkage)
-    if bounds:
-        box, box_name = load_bounds(bounds, linkage)
+    model = registry.get(linkage)
+    around, kept = model.box(src.design), False  # the default rules around this design
+    if not free_lengths:  # a design of one's own keeps the kinematics chosen (keep_lengths)
+        around, kept = keep_lengths(model, src.design, around)
+    if bounds:  # a partial file fills the rest around the design
+        box, box_name = load_bounds(bounds, linkage, base=around)
     elif mech is not None:
         box, box_name = mech.bounds, mech.bounds_name
     else:
-        model = registry.get(linkage)
-        box, kept = model.box(src.design), False
-        if not free_lengths:  # a design of one's own keeps the kinematics chosen (keep_lengths)
-            box, kept = keep_lengths(model, src.design, box)
-        box_name = f"{model.default_bounds} (scaled{', lengths kept' if kept else ''})"
+        box, box_name = around, f"{model.default_bounds} (scaled{', lengths kept' if kept else ''})"
     return base.replace(
         name=src.label,
         original=src.design,
         bounds=box,
         bounds_name=box_name,
         rpm=base.rpm if src.rpm is None else src.rpm,
+        g=base.g if src.g is None else src.g,
         parts=parse_parts(list(src.parts), base.model, str(path)) if src.parts else base.parts,
     )
 
@@ -124,19 +126,20 @@ def _refuse_options(args, model):
 
 
 def _one_design(args, model):
-    """(design (d,), rpm, label, rule, model) from --mechanism or --design (a design file or a
-    result.json: its optimised design and rpm), default the linkage's benchmark; --rpm and
-    --min-transmission-angle (where the command has them) win. ``model`` is the mechanism
-    file's (with its fixed parts) or the one given."""
+    """(design (d,), rpm, label, rule, model, g) from --mechanism or --design (a design file
+    or a result.json: its optimised design, rpm and g), default the linkage's benchmark;
+    --rpm and --min-transmission-angle (where the command has them) win. ``model`` is the
+    mechanism file's (with its fixed parts) or the one given; ``g`` in m/s^2."""
     if args.design and args.mechanism:
         raise UsageError("give --design or --mechanism, not both")
-    rule = None
+    rule, g = None, G
     if args.mechanism:
         mech = load_mechanism(args.mechanism)
         x, rpm, label, rule, model = mech.original, mech.rpm, mech.name, mech.min_transmission_angle, mech.model
+        g = mech.g
     elif args.design:
         src = read_design_source(args.design)
-        x, rpm, label = src.design, src.rpm, src.label
+        x, rpm, label, g = src.design, src.rpm, src.label, G if src.g is None else src.g
         if src.parts:  # a result's design is its bars: its parts come with it
             model = WithFixedParts(model, parse_parts(list(src.parts), model, str(args.design)))
     else:
@@ -144,7 +147,19 @@ def _one_design(args, model):
     rpm = args.rpm if args.rpm is not None else (model.rpm if rpm is None else rpm)
     if getattr(args, "min_transmission_angle", None) is not None:
         rule = args.min_transmission_angle
-    return x, rpm, label, rule, model
+    return x, rpm, label, rule, model, g
+
+
+def grid_of(model, rpm: float, g: float):
+    """``model.grid_for(rpm)`` with gravity ``g`` (m/s^2): a registered linkage's
+    ``grid_for`` may predate the ``g`` argument, so g is set only where it is not 9.81."""
+    grid = model.grid_for(rpm)
+    return grid if g == G else {**dict(grid), "g": float(g)}
+
+
+def motion_text(rpm: float, g: float) -> str:
+    """ "450 rpm", with ", g = 0 m/s^2" when gravity is not the default 9.81."""
+    return f"{rpm:g} rpm" + (f", g = {g:g} m/s^2" if g != G else "")
 
 
 def parts_lines(model) -> list[str]:

@@ -8,25 +8,26 @@ from pathlib import Path
 from .. import registry
 from ..design import InfeasibleDesign
 from ..fixed_parts import WithFixedParts, parse_parts
+from ..grid import G
 from ..io import UsageError, read_design_source, read_result_json
-from .common import _linkage, _one_design, _output_file, parts_lines
+from .common import _linkage, _one_design, _output_file, grid_of, motion_text, parts_lines
 
 _PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
 
 
 def _designs_to_draw(args, model):
-    """([(label, x)], rpm, title, model) from RESULT.json, else :func:`_one_design`."""
+    """([(label, x)], rpm, title, model, g) from RESULT.json, else :func:`_one_design`."""
     if sum(bool(a) for a in (args.result, args.mechanism, args.design)) > 1:
         raise UsageError("give one of RESULT.json, --mechanism or --design")
     if args.result:
         x, x0, rpm, name, _ = read_result_json(args.result)
         rpm = args.rpm if args.rpm is not None else rpm
-        parts = read_design_source(args.result).parts
-        if parts:  # a result's designs are its bars
-            model = WithFixedParts(model, parse_parts(list(parts), model, str(args.result)))
-        return [("original", x0), ("optimised", x)], rpm, name, model
-    x, rpm, label, _, model = _one_design(args, model)
-    return [(label, x)], rpm, label, model
+        src = read_design_source(args.result)
+        if src.parts:  # a result's designs are its bars
+            model = WithFixedParts(model, parse_parts(list(src.parts), model, str(args.result)))
+        return [("original", x0), ("optimised", x)], rpm, name, model, src.g
+    x, rpm, label, _, model, g = _one_design(args, model)
+    return [(label, x)], rpm, label, model, g
 
 
 def run(args):
@@ -38,13 +39,13 @@ def run(args):
     _output_file(out, "--out")
     _output_file(args.animate, "--animate")
     model = registry.get(_linkage(args))  # --linkage, --mechanism, --design and RESULT must agree
-    designs, rpm, name, model = _designs_to_draw(args, model)
-    print(f"{name} at {rpm:g} rpm, crank at {args.angle:g} deg")
+    designs, rpm, name, model, g = _designs_to_draw(args, model)
+    print(f"{name} at {motion_text(rpm, g)}, crank at {args.angle:g} deg")
     for line in parts_lines(model):
         print(line)
     for label, x in designs:
         try:
-            model.check_design(x, **model.grid_for(rpm))
+            model.check_design(x, **grid_of(model, rpm, g))
         except InfeasibleDesign as e:  # one line on why not, naming the design
             raise UsageError(f"{label}: {e}") from None
         print(f"{label}: {model.facts_line(model.kinematic_facts(x))}")
@@ -52,6 +53,7 @@ def run(args):
         model.comparison_figure(out, designs, math.radians(args.angle), title=f"{name}, {rpm:g} rpm")
         print(f"wrote {out}")
     if args.animate:
-        shown = model.animate(args.animate, designs, rpm=rpm, frames=args.frames)
+        motion = {} if g == G else {"g": g}  # a registered linkage's animate may predate g
+        shown = model.animate(args.animate, designs, rpm=rpm, frames=args.frames, **motion)
         print(f"wrote {args.animate} ({' and '.join(shown)}, {args.frames} frames, {rpm:g} rpm)")
     return 0

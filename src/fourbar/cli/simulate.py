@@ -5,7 +5,17 @@ from __future__ import annotations
 from .. import registry
 from ..io import write_series_csv
 from ..measures import F_J_MEANING, response_measures, series_header
-from .common import UsageError, _linkage, _one_design, _output_file, _refuse_options, _rule_line, parts_lines
+from .common import (
+    UsageError,
+    _linkage,
+    _one_design,
+    _output_file,
+    _refuse_options,
+    _rule_line,
+    grid_of,
+    motion_text,
+    parts_lines,
+)
 
 
 def _print_measures(series, model):
@@ -23,11 +33,11 @@ def run(args):
     _refuse_options(args, model)
     _output_file(args.csv, "--csv")
     _output_file(args.plot, "--plot")
-    x, rpm, label, rule, model = _one_design(args, model)
-    grid = model.grid_for(rpm)
+    x, rpm, label, rule, model, g = _one_design(args, model)
+    grid = grid_of(model, rpm, g)
     series = model.response_series(x, **grid)  # raises InfeasibleDesign with the reason
     print(
-        f"{label} at {rpm:g} rpm: one revolution in {grid['samples'] - 1} steps of "
+        f"{label} at {motion_text(rpm, g)}: one revolution in {grid['samples'] - 1} steps of "
         f"{grid['duration'] / (grid['samples'] - 1):.6g} s"
     )
     facts = model.kinematic_facts(x)

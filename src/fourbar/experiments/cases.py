@@ -289,7 +289,7 @@ def problem(
         if linkage is not None and linkage != mech.linkage:
             raise UsageError(f"{mech.name} is a {mech.linkage}, not a {linkage}")
         if bounds is not None:
-            box, name = load_bounds(bounds, mech.linkage)
+            box, name = load_bounds(bounds, mech.linkage, base=mech.bounds)  # a partial file: the rest around it
             mech = dataclasses.replace(mech, bounds=box, bounds_name=name)
     if rpm is not None:
         if isinstance(rpm, bool) or not isinstance(rpm, (int, float, np.integer, np.floating)):

@@ -11,13 +11,23 @@ from pathlib import Path
 from typing import Any
 
 from .. import registry
+from ..grid import G
 from ..io import UsageError
 from ..mechanism import Mechanism
 from ..optim import label
 from .results import RunResult, load_result
 from .run_files import RUN_FILES
 
-__all__ = ["IDENTITY", "IDENTITY_DEFAULTS", "same_run", "existing_run", "linkage_field", "parts_field", "bounds_box"]
+__all__ = [
+    "IDENTITY",
+    "IDENTITY_DEFAULTS",
+    "same_run",
+    "existing_run",
+    "linkage_field",
+    "parts_field",
+    "g_field",
+    "bounds_box",
+]
 
 #: The fields of a result that say which run it is: a finished run with the same
 #: values (and the same archive cap) need not run again.
@@ -36,9 +46,10 @@ IDENTITY = (
     "start_design",
     "linkage",
     "parts",
+    "g",
 )
 #: Identity fields a result may lack, and what their absence means.
-IDENTITY_DEFAULTS = {"balanced": False, "linkage": registry.DEFAULT, "parts": []}
+IDENTITY_DEFAULTS = {"balanced": False, "linkage": registry.DEFAULT, "parts": [], "g": G}
 
 
 def linkage_field(mech: Mechanism) -> dict:
@@ -51,6 +62,12 @@ def parts_field(mech: Mechanism) -> dict:
     """``{"parts": [...]}`` for a mechanism with fixed parts (:mod:`fourbar.fixed_parts`);
     empty without (results without the field have none)."""
     return {"parts": [p.to_dict() for p in mech.parts]} if mech.parts else {}
+
+
+def g_field(mech: Mechanism) -> dict:
+    """``{"g": g}`` (m/s^2) for gravity other than 9.81; empty at 9.81 (results without the
+    field ran at 9.81)."""
+    return {"g": float(mech.g)} if mech.g != G else {}
 
 
 def bounds_box(mech: Mechanism) -> dict:

@@ -37,7 +37,7 @@ from ..optim import ALGORITHMS, Termination, label, minimize
 from ..progress import ProgressBar
 from .archive import DEFAULT_CAP, ParetoArchive
 from .cases import case_names, case_problem
-from .identity import bounds_box, linkage_field, parts_field
+from .identity import bounds_box, g_field, linkage_field, parts_field
 from .quality import APPROX_SAMPLES, REFERENCE, IncrementalHypervolume, balanced_ratio, hypervolume, hypervolume_method
 from .results import RunResult
 from .run_files import write_run
@@ -297,6 +297,7 @@ def run_settings(mech: Mechanism, problem, algorithm: str, seed: int, terminatio
         "min_transmission_angle": mech.min_transmission_angle,
         "termination": dict(termination_args),
         **parts_field(mech),
+        **g_field(mech),
     }
 
 
@@ -330,6 +331,7 @@ def run_identity(
         "start_design": None if start is None else model.as_dict(start),
         "linkage": mech.linkage,
         "parts": [p.to_dict() for p in mech.parts],
+        "g": float(mech.g),
     }
 
 

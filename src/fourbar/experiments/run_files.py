@@ -15,7 +15,7 @@ import numpy as np
 
 from ..io import atomic_write_json, atomic_write_text, mechanism_toml, write_series_csv
 from ..measures import series_header
-from ..mechanism import Mechanism
+from ..mechanism import Mechanism, keep_lengths
 from ..optim import label
 from ..plots import convergence_figure
 from .results import write_result
@@ -35,19 +35,35 @@ RUN_FILES = (
 )
 
 
-def _write_design_files(out: Path, result: dict, mech: Mechanism, x: np.ndarray) -> None:
-    """design.json (the optimised design) and mechanism.toml (it, with the run's bounds,
-    rpm and rule: ``fourbar optimize --mechanism`` goes on from there)."""
+def _reusable_bounds(mech: Mechanism, x: np.ndarray) -> tuple[np.ndarray, str]:
+    """The bounds mechanism.toml carries for design ``x`` (d,): the run's when they hold
+    ``x``; else (a counterweighted design, outside the box of the design it started from)
+    the default box's rules around ``x``, its lengths kept as the run kept them, so the
+    file is a valid original of the next run."""
+    lo, hi = mech.bounds[:, 0], mech.bounds[:, 1]
+    if np.all((lo <= x) & (x <= hi)):
+        return mech.bounds, f"the run's bounds ({mech.bounds_name})"
     model = mech.model
-    atomic_write_json(out / "design.json", model.as_dict(x))
-    comment = (
-        f"The optimised design of fourbar optimize (case {result['case']}, {label(result['algorithm'])}"
-        f"{', balanced' if result.get('balanced') else ''}, seed {result['seed']}) on {mech.name},\n"
-        f"with the run's bounds ({mech.bounds_name}) and motion."
-    )
+    box = model.box(x)
+    if "lengths kept" in mech.bounds_name:
+        box = keep_lengths(model, x, box)[0]
+    return box, f"bounds by the {model.default_bounds} rules around this design (it is outside the run's)"
+
+
+def _write_design_files(out: Path, result: dict, mech: Mechanism, x: np.ndarray) -> None:
+    """design.json (the optimised design, with the run's rpm and g) and mechanism.toml (it,
+    with bounds that hold it, rpm, g and rule: ``fourbar optimize --mechanism`` goes on
+    from there)."""
+    model = mech.model
+    atomic_write_json(out / "design.json", {**model.as_dict(x), "rpm": float(mech.rpm), "g": float(mech.g)})
+    how = [f"case {result['case']}", label(result["algorithm"])] + (["balanced"] if result.get("balanced") else [])
+    if result.get("seed") is not None:  # a counterweight run has none: it is exact
+        how.append(f"seed {result['seed']}")
+    bounds, said = _reusable_bounds(mech, x)
+    comment = f"The optimised design of fourbar optimize ({', '.join(how)}) on {mech.name},\nwith {said} and the run's motion."
     atomic_write_text(
         out / "mechanism.toml",
-        mechanism_toml(x, mech.bounds, mech.rpm, mech.rule, comment, model.name, mech.parts),
+        mechanism_toml(x, bounds, mech.rpm, mech.rule, comment, model.name, mech.parts, mech.g),
     )
 
 

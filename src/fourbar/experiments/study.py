@@ -30,6 +30,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from .. import interrupts, registry
+from ..grid import G
 from ..io import UsageError, atomic_write_json
 from ..mechanism import Mechanism, builtin
 from ..optim import ALGORITHMS, label, register
@@ -37,7 +38,7 @@ from ..progress import ProgressBar
 from ..threads import set_threads
 from .archive import DEFAULT_CAP
 from .cases import case_names
-from .identity import bounds_box, linkage_field, parts_field, same_run
+from .identity import bounds_box, g_field, linkage_field, parts_field, same_run
 from .results import RunResult, load_result, write_result
 from .run import run_optimization, termination
 
@@ -93,6 +94,7 @@ def study_settings(mech: Mechanism, evaluations: int, balanced: bool, archive_ca
         "bounds_box": bounds_box(mech),
         **linkage_field(mech),
         **parts_field(mech),
+        **g_field(mech),
     }
 
 
@@ -101,6 +103,7 @@ def matches(result: Mapping[str, Any], case: int, algorithm: str, seed: int, set
     want = {
         "linkage": registry.DEFAULT,
         "parts": [],
+        "g": G,
         **settings,
         "case": case,
         "algorithm": algorithm,

@@ -8,7 +8,7 @@ import math
 
 from ... import __version__
 from ...design import RESPONSES, as_dict
-from ...experiments.identity import parts_field
+from ...experiments.identity import g_field, parts_field
 from ...experiments.run import reduction_percent
 from ...experiments.run_files import write_run
 from ...io import UsageError
@@ -76,6 +76,7 @@ def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, layout
         "mechanism": mech.name,
         "rpm": mech.rpm,
         **parts_field(mech),
+        **g_field(mech),
         "design": as_dict(res.design),
         "original_design": as_dict(mech.original),
         "objectives": dict(zip(RESPONSES, map(float, F))),

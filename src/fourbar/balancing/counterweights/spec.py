@@ -53,16 +53,26 @@ class CounterweightSpec:
         }
 
 
-def _per_link(value, name, where):
+def _per_link(value, name, where, links, default):
+    """A number (every link), a list of 3 (links 1, 2, 3) or a list as long as ``links``
+    (in their order; the others keep ``default``) -> a tuple of 3."""
+    value = default if value is None else value
     if isinstance(value, (int, float)) and not isinstance(value, bool):
         value = [value] * 3
+    if isinstance(value, list) and len(value) == len(links) != 3:
+        full = list(default)
+        for p, v in zip(links, value):
+            full[p - 1] = v
+        value = full
     if not (
         isinstance(value, list)
         and len(value) == 3
         and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
     ):
+        said = f"a list of {len(links)} (links {', '.join(map(str, links))}) or " if len(links) != 3 else ""
         raise UsageError(
-            f"{where}: [counterweights] {name} must be a number or a list of 3 numbers (links 1, 2, 3), got {value!r}"
+            f"{where}: [counterweights] {name} must be a number, {said}a list of 3 numbers "
+            f"(links 1, 2, 3), got {value!r}"
         )
     if not all(math.isfinite(v) and v >= 0 for v in value):
         raise UsageError(f"{where}: [counterweights] {name} must be finite and >= 0, got {value!r}")
@@ -100,10 +110,9 @@ def counterweight_spec(mech, table=None, where="[counterweights]") -> Counterwei
             f"{where}: [counterweights] links must be a list of distinct links among 1, 2, 3, got {links!r}"
         )
     x = mech.original
-    radius = _per_link(
-        table.get("radius", [float(x[DESIGN_VARIABLES.index(_LINK_LENGTH[p])]) for p in (1, 2, 3)]), "radius", where
-    )
-    max_mass = _per_link(table.get("max_mass", [1.5 * float(m) for m in x[7:10]]), "max_mass", where)
+    lengths = [float(x[DESIGN_VARIABLES.index(_LINK_LENGTH[p])]) for p in (1, 2, 3)]
+    radius = _per_link(table.get("radius"), "radius", where, links, lengths)
+    max_mass = _per_link(table.get("max_mass"), "max_mass", where, links, [1.5 * float(m) for m in x[7:10]])
     for name, values in (("radius", radius), ("max_mass", max_mass)):  # a link that may carry one needs room
         for p in links:
             if not values[p - 1] > 0:

@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from ... import registry
+from ...grid import G
 from ...optim import label
 from ..statistics import Comparison, quartiles, runs_needed
 from .records import HEADLINE_METRICS, HYPERVOLUME, CaseAnalysis, MetricSummary, StudyAnalysis, reduction_metric
@@ -422,7 +423,7 @@ def exact_front_lines(study: StudyAnalysis, points: int = 21) -> list[str]:
         [model.responses.index(n) for n in names],
         scale,
         bounds,
-        grid=model.grid_for(runs[0]["rpm"]),
+        grid=model.grid_for(runs[0]["rpm"], g=runs[0].get("g", G)),
         points=points,
     )
     lines = [

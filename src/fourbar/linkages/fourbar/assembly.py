@@ -127,20 +127,47 @@ def inf_unless_full_rotation(X, out):
 
 
 def assembly_failure(x):
-    """The reason, in one line, why design ``x`` (16,) cannot turn a revolution, or None."""
+    """The reason, in one line, why design ``x`` (16,) cannot turn a revolution, or None.
+
+    The line says the numbering (L1 crank, L2 coupler, L3 rocker, L4 ground) and, when
+    another order of the same four lengths turns, that order (:func:`_assembling_order`).
+    """
     L1, L2, L3, L4 = (float(v) for v in as_vector(x)[:4])
     head = "the linkage cannot be assembled over a whole revolution"
     if not L1 + L4 < L2 + L3:
-        return (
+        why = (
             f"{head}: at theta1 = 180 deg |O2O4| = L1 + L4 = {L1 + L4:.9g} m, the coupler "
             f"and rocker reach only L2 + L3 = {L2 + L3:.9g} m (L1 + L4 < L2 + L3 is required)"
         )
-    if not abs(L2 - L3) < abs(L4 - L1):
-        return (
+    elif not abs(L2 - L3) < abs(L4 - L1):
+        why = (
             f"{head}: at theta1 = 0 deg |O2O4| = |L4 - L1| = {abs(L4 - L1):.9g} m is not "
             f"longer than |L2 - L3| = {abs(L2 - L3):.9g} m (|L2 - L3| < |L4 - L1| is required)"
         )
-    return None
+    else:
+        return None
+    why += "; L1 is the crank, L2 the coupler, L3 the rocker, L4 the ground (O1O4)"
+    order = _assembling_order((L1, L2, L3, L4))
+    if order is not None:
+        why += "; in the order " + ", ".join(f"L{k + 1} = {v:g}" for k, v in enumerate(order)) + " it turns"
+    return why
+
+
+def _assembling_order(lengths):
+    """An order of the four ``lengths`` (m) in which the crank turns a revolution, or None:
+    one with the shortest as the crank (a crank-rocker) first, then the fewest lengths
+    moved from the given order (then the first of ``itertools.permutations``)."""
+    import itertools
+
+    best = None
+    for perm in itertools.permutations(range(4)):
+        L1, L2, L3, L4 = (lengths[i] for i in perm)
+        if L1 + L4 < L2 + L3 and abs(L2 - L3) < abs(L4 - L1):
+            moved = sum(i != k for k, i in enumerate(perm))
+            rank = (L1 != min(lengths), moved)  # a crank-rocker (shortest crank) first
+            if moved and (best is None or rank < best[0]):
+                best = (rank, tuple(lengths[i] for i in perm))
+    return None if best is None else best[1]
 
 
 def transmission_angle_range(X):
