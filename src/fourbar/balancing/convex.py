@@ -113,7 +113,7 @@ class ConvexSearch(Algorithm):
 
     def step(self, ctx, state, generation):
         problem = ctx.problem
-        layout = problem.model.inertial_layout()
+        layout = problem.layout  # its regressor gives every objective's rows, magnitudes included
         bounds = np.column_stack([problem.lower, problem.upper])
         start = self._start(ctx, layout, state.original, bounds, generation)
         options = SearchOptions(

@@ -9,6 +9,7 @@ from pathlib import Path
 from .. import registry
 from ..balancing.counterweights import cli_counterweights
 from ..balancing.counterweights.run import WORKSHOP_FILES
+from ..experiments.cases import case_names, case_text
 from ..experiments.identity import existing_run
 from ..experiments.results import RunResult
 from ..experiments.run import default_iterations, run_identity, run_optimization, termination
@@ -25,7 +26,7 @@ def _print_run_summary(r: RunResult, out: Path) -> None:
     mode = ", balanced (min max F_j/F_j0)" if r["balanced"] else ""
     whole = r.get("run_time_s", r["wall_time_s"])
     print(
-        f"case {r['case']}, {label(r['algorithm'])}{mode}, seed {r['seed']}: "
+        f"{case_text(r['case'], r['objective_names'])}, {label(r['algorithm'])}{mode}, seed {r['seed']}: "
         f"{r['evaluations']} evaluations; the whole run took {whole:.2f} s "
         f"(the optimiser {r['wall_time_s']:.2f} s, its archive included; then the certificate and files)"
     )
@@ -42,13 +43,15 @@ def _print_run_summary(r: RunResult, out: Path) -> None:
     )
     peak0 = {n: m["peak"] for n, m in r["original_measures"].items()}
     peak = {n: m["peak"] for n, m in (r["measures"] or {}).items()}
-    for n in model.responses:
+    peak0.update({n: m["peak"] for n, m in (r.get("original_resultants") or {}).items()})
+    peak.update({n: m["peak"] for n, m in (r.get("resultants") or {}).items()})
+    for n in r["objectives"]:  # the responses, then any magnitude that is an objective
         mark = "*" if n in r["objective_names"] else " "
         value = r["reduction_percent"][n]
         red = f"{'n/a':>12s}" if value is None else f"{value:12.3f}"
         print(
             f"{n:8s} {r['original_objectives'][n]:12.6g} {r['objectives'][n]:12.6g} {red}{mark}"
-            f"{peak0[n]:12.6g} {peak.get(n, math.inf):12.6g} {model.units[n]}"
+            f"{peak0[n]:12.6g} {peak.get(n, math.inf):12.6g} {model.units.get(n, 'N')}"
         )
     for line in _resultant_lines(r) + _worse_lines(r, model) + [_buildable_line(r, model)]:
         print(line)
@@ -61,7 +64,9 @@ def _print_run_summary(r: RunResult, out: Path) -> None:
     a = r["archive_info"]
     # a case's objectives have F_j(original) > 0 (the case problem refuses a zero), so no None here
     worst = min(float(r["reduction_percent"][n] or 0.0) for n in r["objective_names"])
-    print(f"(* minimised in case {r['case']}) smallest reduction of the design: {worst:.3f} %")
+    print(
+        f"(* minimised: {case_text(r['case'], r['objective_names'])}) smallest reduction of the design: {worst:.3f} %"
+    )
     print(
         f"archive: {a['size']} non-dominated designs{' (pruned to the cap)' if a['pruned'] else ''}, "
         f"hypervolume {r['hypervolume']:.6g} (ref 1.1), "
@@ -106,7 +111,7 @@ def _worse_lines(r: RunResult, model) -> list[str]:
     """Every quantity the optimised design makes worse than the original (F_j, or a resultant's peak or RMS)."""
     worse = [
         f"{n} F_j {_change(r['objectives'][n], r['original_objectives'][n])}"
-        for n in model.responses
+        for n in r["objectives"]
         if (r["reduction_percent"][n] or 0.0) < 0
     ]
     orig, new = r.get("original_resultants") or {}, r.get("resultants") or {}
@@ -151,7 +156,7 @@ def _check_counterweights_folder(out, force):
             (out / name).unlink(missing_ok=True)
 
 
-def _existing_run(args, mech, out, start):
+def _existing_run(args, case, mech, out, start):
     """The finished identical run in ``out``, None to run; an error for another run (--force)."""
     iterations, evaluations = args.iterations, args.evaluations
     if iterations is None and evaluations is None:
@@ -159,7 +164,7 @@ def _existing_run(args, mech, out, start):
     termination(args.algorithm, iterations, evaluations)  # a bad budget first, in one line
     want = run_identity(
         mech,
-        args.case,
+        case,
         args.algorithm,
         args.seed,
         iterations=iterations,
@@ -180,16 +185,21 @@ def run(args):
             "certificate says what its link masses can reach"
         )
     mech = _mechanism_from_args(args)
+    case = args.case if args.objectives is None else case_names(tuple(args.objectives), mech.model)
     out = Path(args.out)
     if args.counterweights:
         _check_rule_at_fixed_lengths(mech)
         _check_counterweights_folder(out, args.force)
-        return cli_counterweights(mech, args.case, args.balanced, args.mechanism, out)
+        r = cli_counterweights(mech, case, args.balanced, args.mechanism, out)
+        for line in _resultant_lines(r) + _worse_lines(r, mech.model) + [_buildable_line(r, mech.model)]:
+            print(line)
+        print(f"results in {out}/ (parts.csv and parts.dxf: the discs for the workshop, in mm)")
+        return 0
     _refuse_fixed_box(mech)
     start = None
     if args.start:  # of the run's linkage (_linkage checked it)
         start = read_design_source(args.start).design
-    done = _existing_run(args, mech, out, start)
+    done = _existing_run(args, case, mech, out, start)
     if done is not None:
         print(f"{out}/ holds this run, finished: not run again (--force runs it anew)")
         _print_run_summary(done, out)
@@ -197,7 +207,7 @@ def run(args):
     try:
         r = run_optimization(
             mech,
-            args.case,
+            case,
             args.algorithm,
             args.seed,
             iterations=args.iterations,

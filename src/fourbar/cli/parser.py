@@ -223,7 +223,20 @@ def _add_budget(p):
 
 def _add_optimize(sub):
     o = sub.add_parser("optimize", help="minimise the objectives of one case")
-    o.add_argument("--case", type=int, choices=sorted(CASES), required=True)
+    what = o.add_mutually_exclusive_group(required=True)
+    what.add_argument(
+        "--case",
+        type=int,
+        choices=sorted(CASES),
+        help="the paper's: 1 the eight reaction components, 2 those and M1, 3 F_shx F_shy M_sh",
+    )
+    what.add_argument(
+        "--objectives",
+        nargs="+",
+        metavar="NAME",
+        help="your own instead of a case: any responses (X_O1 .. M_sh) and the resultant "
+        "magnitudes F_O1 F_O2 F_O3 F_O4 (pin forces) and F_sh (the shaking force), e.g. F_sh M1",
+    )
     o.add_argument(
         "--algorithm",
         choices=_algorithm_names(),

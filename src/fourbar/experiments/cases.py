@@ -1,6 +1,8 @@
 """The paper's three cases (eqs. 51-56) and the optimisation problem of a case.
 
-A case names the responses whose objectives F_j it minimises. Its problem, on a
+A case names the responses whose objectives F_j it minimises: one of the paper's (1, 2,
+3) or a designer's own, a tuple of names among the responses and the resultant
+magnitudes (:mod:`fourbar.objective_sets`; ``--objectives F_shx F_shy``). Its problem, on a
 mechanism, evaluates F_j / F_j(original) for those responses, so 1 is the original
 design and the reduction in percent is 100 (1 - value); in the balanced mode it
 minimises the largest of them (a Chebyshev scalarisation, one objective) and carries
@@ -21,7 +23,7 @@ import numba
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .. import registry
+from .. import objective_sets, registry
 from ..design import RESPONSES
 from ..io import UsageError
 from ..mechanism import Mechanism, builtin, load_bounds, load_mechanism, validate
@@ -29,7 +31,7 @@ from ..model import LinkageModel
 from ..optim import Problem
 from .quality import worst_ratios
 
-__all__ = ["CASES", "case_names", "case_indices", "CaseProblem", "case_problem", "problem"]
+__all__ = ["CASES", "case_names", "case_indices", "case_field", "case_text", "CaseProblem", "case_problem", "problem"]
 
 #: The responses each case minimises.
 CASES = {
@@ -39,19 +41,46 @@ CASES = {
 }
 
 
-def case_names(case: int, linkage: Any = None) -> tuple[str, ...]:
+def _is_custom(case: Any) -> bool:
+    return isinstance(case, (tuple, list))
+
+
+def case_names(case: Any, linkage: Any = None) -> tuple[str, ...]:
     """Names of the case's objectives (of ``linkage``: a name or a
-    :class:`fourbar.model.LinkageModel`, default the four-bar); :class:`UsageError` (a
-    ValueError) for an unknown case."""
-    cases = registry.get(linkage).cases
+    :class:`fourbar.model.LinkageModel`, default the four-bar): a paper case's (1, 2, 3)
+    or, for a tuple of names, those names checked (:func:`fourbar.objective_sets.parse`);
+    :class:`UsageError` (a ValueError) for an unknown case or name."""
+    model = registry.get(linkage)
+    if _is_custom(case):
+        return objective_sets.parse(case, model)
+    cases = model.cases
     if isinstance(case, (bool, np.bool_)) or not isinstance(case, (int, np.integer)) or int(case) not in cases:
         raise UsageError(f"unknown case {case!r}; choose {', '.join(map(str, cases))}")
     return cases[int(case)]
 
 
-def case_indices(case: int, linkage: Any = None) -> np.ndarray:
-    """Positions of the case's objectives in :data:`fourbar.RESPONSES` (the linkage's), shape (m,)."""
-    return np.array([registry.get(linkage).responses.index(n) for n in case_names(case, linkage)])
+def case_indices(case: Any, linkage: Any = None) -> np.ndarray:
+    """Positions of the case's objectives in the extended objective vector (the linkage's
+    responses, then its resultant magnitudes: :func:`fourbar.objective_sets.choices`), shape (m,)."""
+    model = registry.get(linkage)
+    return objective_sets.indices(case_names(case, model), model)
+
+
+def case_field(case: Any) -> int | None:
+    """The ``"case"`` of a result: the paper case's number, None for a designer's own
+    objectives (then ``"objective_names"`` says which)."""
+    return None if _is_custom(case) else int(case)
+
+
+def case_text(case: Any, names: Any = None, capital: bool = False) -> str:
+    """ "case 3", or "objectives F_shx, F_shy" for a designer's own (``case`` None or a
+    tuple of names; ``names`` the objective names when ``case`` is None); ``capital``:
+    "Case 3", "Objectives F_shx, F_shy" (a title's)."""
+    if case is None or _is_custom(case):
+        text = "objectives " + ", ".join(case if _is_custom(case) else (names or ()))
+    else:
+        text = f"case {case}"
+    return text[:1].upper() + text[1:] if capital else text
 
 
 @numba.njit(cache=True, nogil=True)
@@ -76,8 +105,9 @@ class CaseProblem(Problem):
     mech : Mechanism
         Original design, bounds and crank speed; its linkage (``mech.model``) gives the
         design variables, responses and cases (the four-bar's are written below).
-    case : int
-        1, 2 or 3.
+    case : int or tuple of str
+        1, 2 or 3, or a designer's own objectives: names among the responses and the
+        resultant magnitudes ``F_O1``..``F_O4``, ``F_sh`` (:mod:`fourbar.objective_sets`).
     balanced : bool
         Minimise the largest normalised objective (one objective) instead of the
         vector of them.
@@ -94,9 +124,10 @@ class CaseProblem(Problem):
     bounds : ndarray, shape (16, 2)
         ``[low, high]`` of each design variable (``lower``, ``upper`` as columns).
     indices : ndarray, shape (m,)
-        Their positions in :data:`fourbar.RESPONSES`.
-    original_objectives : ndarray, shape (12,)
-        F_j of the original design, N or N m.
+        Their positions in the extended objective vector: :data:`fourbar.RESPONSES`,
+        then the magnitudes (:func:`fourbar.objective_sets.choices`).
+    original_objectives : ndarray, shape (12,), or (17,) with a magnitude among the objectives
+        F_j of the original design, N or N m (the extended vector when a magnitude is asked).
     scale : ndarray, shape (m,)
         ``original_objectives[indices]``: the normalisation.
     grid : dict
@@ -110,26 +141,44 @@ class CaseProblem(Problem):
     def __init__(self, mech: Mechanism, case: int, balanced: bool = False):
         self.objective_names = case_names(case, mech.linkage)
         validate(mech)  # the original inside its bounds, among the rest
-        self.case, self.balanced = int(case), bool(balanced)
+        self.case = self.objective_names if _is_custom(case) else int(case)
+        self.balanced = bool(balanced)
         self.mechanism = mech
         self.indices = case_indices(case, mech.linkage)
+        self.magnitudes = objective_sets.has_magnitudes(self.indices, self.model)
         self.grid = dict(mech.grid)
         self.min_transmission_angle = mech.min_transmission_angle
         self.original_objectives = self._objectives(mech.original, **self.grid)  # the rule does not apply
         self.scale = self.original_objectives[self.indices]
         if not np.all(self.scale > 0):
-            raise UsageError(f"{mech.name}: the original design has a zero objective in case {case}; nothing to reduce")
+            raise UsageError(
+                f"{mech.name}: the original design has a zero objective in {case_text(self.case)}; nothing to reduce"
+            )
         n_obj = 1 if self.balanced else len(self.objective_names)
         super().__init__(mech.bounds[:, 0], mech.bounds[:, 1], self._evaluate_case, n_obj, self.model.design_variables)
 
     def _objectives(self, X: np.ndarray, **grid: Any) -> np.ndarray:
-        """F_j of designs (n, d): the linkage's evaluator."""
-        return self.model.objectives(X, **grid)
+        """F_j of designs (n, d): the linkage's evaluator (with the magnitudes appended
+        when one is an objective)."""
+        F = self.model.objectives(X, **grid)
+        return objective_sets.extend(F, self.model) if self.magnitudes else F
 
     @property
     def model(self) -> LinkageModel:
         """The mechanism's :class:`fourbar.model.LinkageModel`."""
         return self.mechanism.model
+
+    @property
+    def layout(self) -> Any:
+        """The linkage's :class:`fourbar.balancing.layout.InertialLayout` (None without one),
+        its regressor giving the rows of the extended objectives when a magnitude is asked
+        (:func:`fourbar.objective_sets.stacked_layout`): what :attr:`indices` index."""
+        layout = self.model.inertial_layout()
+        return objective_sets.stacked_layout(layout, self.model) if self.magnitudes and layout else layout
+
+    def all_objectives(self, X: Any, **grid: Any) -> np.ndarray:
+        """F_j of designs ``X`` (n, d) or (d,) in the vector :attr:`indices` index (N, N m)."""
+        return self._objectives(X, **grid)
 
     @property
     def original_design(self) -> np.ndarray:
@@ -188,7 +237,7 @@ class CaseProblem(Problem):
         """
         if self.n_obj != 1:
             raise ValueError(
-                f"scipy minimises one objective; case {self.case} has {self.n_obj}: "
+                f"scipy minimises one objective; {case_text(self.case)} has {self.n_obj}: "
                 "use fourbar.problem(case, balanced=True)"
             )
         A = np.asarray(x)
@@ -216,13 +265,13 @@ class CaseProblem(Problem):
             "" if self.min_transmission_angle is None else f", min_transmission_angle={self.min_transmission_angle:g}"
         )
         return (
-            f"CaseProblem(case={self.case}{mode}, mechanism={self.mechanism.name!r}, "
+            f"CaseProblem(case={self.case!r}{mode}, mechanism={self.mechanism.name!r}, "
             f"bounds={self.mechanism.bounds_name!r}, rpm={self.mechanism.rpm:g}{rule}, "
             f"objectives={list(self.objective_names)})"
         )
 
 
-def case_problem(mech: Mechanism, case: int, *, balanced: bool = False) -> CaseProblem:
+def case_problem(mech: Mechanism, case: Any, *, balanced: bool = False) -> CaseProblem:
     """The :class:`CaseProblem` of ``case`` on ``mech`` (see there)."""
     return CaseProblem(mech, case, balanced)
 

@@ -15,6 +15,7 @@ from ..grid import G
 from ..io import UsageError
 from ..mechanism import Mechanism
 from ..optim import label
+from .cases import case_text
 from .results import RunResult, load_result
 from .run_files import RUN_FILES
 
@@ -33,6 +34,7 @@ __all__ = [
 #: values (and the same archive cap) need not run again.
 IDENTITY = (
     "case",
+    "objective_names",
     "algorithm",
     "balanced",
     "seed",
@@ -114,7 +116,8 @@ def existing_run(out, want: dict, archive_cap: int, force: bool = False) -> RunR
         return None
     if not force:
         raise UsageError(
-            f"{out} holds another run (case {old.get('case')}, {label(str(old.get('algorithm')))}, "
+            f"{out} holds another run ({case_text(old.get('case'), old.get('objective_names'))}, "
+            f"{label(str(old.get('algorithm')))}, "
             f"seed {old.get('seed')}, {old.get('mechanism')} at {old.get('rpm')} rpm, bounds "
             f"{old.get('bounds')}, termination {old.get('termination')}); give another --out, "
             "or --force to replace it"

@@ -27,7 +27,7 @@ from typing import cast
 
 import numpy as np
 
-from .. import __version__, interrupts, registry
+from .. import __version__, interrupts, objective_sets, registry
 from ..balancing import convex  # noqa: F401  (registers "convex")
 from ..balancing.errors import BalancingError
 from ..io import UsageError
@@ -36,7 +36,7 @@ from ..mechanism import Mechanism
 from ..optim import ALGORITHMS, Termination, label, minimize
 from ..progress import ProgressBar
 from .archive import DEFAULT_CAP, ParetoArchive
-from .cases import case_names, case_problem
+from .cases import case_field, case_names, case_problem, case_text
 from .identity import bounds_box, g_field, linkage_field, parts_field
 from .quality import APPROX_SAMPLES, REFERENCE, IncrementalHypervolume, balanced_ratio, hypervolume, hypervolume_method
 from .results import RunResult
@@ -132,7 +132,7 @@ def _progress_callback(bar: ProgressBar):
 
 def run_optimization(
     mech: Mechanism,
-    case: int,
+    case: int | tuple[str, ...],
     algorithm: str,
     seed: int,
     *,
@@ -174,7 +174,10 @@ def run_optimization(
         raise UsageError(f"archive cap: {e}") from None
     convergence = Convergence(archive)
     bar = ProgressBar(
-        f"case {case} {label(algorithm)}{' balanced' if balanced else ''} seed {seed}", "gen", quiet=quiet, leave=False
+        f"{case_text(problem.case)} {label(algorithm)}{' balanced' if balanced else ''} seed {seed}",
+        "gen",
+        quiet=quiet,
+        leave=False,
     )
     show = _progress_callback(bar)
 
@@ -271,10 +274,18 @@ def run_certificate(res, problem, mech) -> dict | None:
     convex problem cannot represent gives ``{"error": reason}`` instead."""
     if not res.feasible:
         return None
+    bounds = np.column_stack([problem.lower, problem.upper])
     try:
-        return mech.model.certificate(
-            res.x, problem.indices, problem.scale, np.column_stack([problem.lower, problem.upper]), problem.grid
-        )
+        if problem.magnitudes:  # the generic certificate over the stacked rows (objective_sets)
+            from ..balancing.certificate import certificate
+
+            if problem.layout is None:
+                return None
+            found = certificate(
+                problem.layout, problem.all_objectives, res.x, problem.indices, problem.scale, bounds, grid=problem.grid
+            )
+            return mech.model.certificate_record(found)
+        return mech.model.certificate(res.x, problem.indices, problem.scale, bounds, problem.grid)
     except BalancingError as e:
         return {"error": str(e)}
 
@@ -284,7 +295,7 @@ def run_settings(mech: Mechanism, problem, algorithm: str, seed: int, terminatio
     return {
         "fourbar_version": __version__,
         **linkage_field(mech),
-        "case": problem.case,
+        "case": case_field(problem.case),
         "objective_names": list(problem.objective_names),
         "algorithm": algorithm,
         "balanced": problem.balanced,
@@ -303,7 +314,7 @@ def run_settings(mech: Mechanism, problem, algorithm: str, seed: int, terminatio
 
 def run_identity(
     mech: Mechanism,
-    case: int,
+    case: int | tuple[str, ...],
     algorithm: str,
     seed: int,
     *,
@@ -317,7 +328,8 @@ def run_identity(
         iterations = default_iterations(algorithm)
     model = mech.model
     return {
-        "case": int(case),
+        "case": case_field(case),
+        "objective_names": list(case_names(case, model)),
         "algorithm": algorithm,
         "balanced": bool(balanced),
         "seed": seed,
@@ -345,12 +357,13 @@ def reduction_percent(F, F0, names=None) -> dict:
 
 def _outcome(res, problem, mech) -> dict:
     model = mech.model
-    names = model.responses
+    # the responses, then the resultant magnitudes when one is an objective (objective_sets)
+    names = objective_sets.choices(model) if problem.magnitudes else model.responses
     F0 = problem.original_objectives
-    F = model.objectives(res.x, **mech.grid) if res.feasible else np.full(len(names), np.inf)
+    F = problem.all_objectives(res.x, **mech.grid) if res.feasible else np.full(len(names), np.inf)
 
     def measures(x):
-        return response_measures(model.response_series(x, **mech.grid), names, model.units)
+        return response_measures(model.response_series(x, **mech.grid), model.responses, model.units)
 
     def resultants(x):
         return resultant_measures(model.response_series(x, **mech.grid), model.resultants)

@@ -18,6 +18,7 @@ from ..measures import series_header
 from ..mechanism import Mechanism, keep_lengths
 from ..optim import label
 from ..plots import convergence_figure
+from .cases import case_text
 from .results import write_result
 
 __all__ = ["RUN_FILES", "write_run"]
@@ -56,7 +57,8 @@ def _write_design_files(out: Path, result: dict, mech: Mechanism, x: np.ndarray)
     from there)."""
     model = mech.model
     atomic_write_json(out / "design.json", {**model.as_dict(x), "rpm": float(mech.rpm), "g": float(mech.g)})
-    how = [f"case {result['case']}", label(result["algorithm"])] + (["balanced"] if result.get("balanced") else [])
+    case = case_text(result["case"], result["objective_names"])
+    how = [case, label(result["algorithm"])] + (["balanced"] if result.get("balanced") else [])
     if result.get("seed") is not None:  # a counterweight run has none: it is exact
         how.append(f"seed {result['seed']}")
     bounds, said = _reusable_bounds(mech, x)
@@ -88,7 +90,7 @@ def write_run(out: Path, result: dict, mech: Mechanism, figures=True, started=No
     _write_design_files(out, result, mech, x)
     if figures:
         title = (
-            f"Case {result['case']}, {label(result['algorithm'])}"
+            f"{case_text(result['case'], result['objective_names'], capital=True)}, {label(result['algorithm'])}"
             f"{' balanced' if result.get('balanced') else ''}, seed {result['seed']}"
             f" ({mech.name}, {mech.rpm:g} rpm, bounds {result['bounds']})"
         )

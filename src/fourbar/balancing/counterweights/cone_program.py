@@ -11,8 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...design import RESPONSES
-from ...io import UsageError
+from ... import objective_sets
 from ..errors import BalancingError, SolverFailure
 from .parts import parts_moments, plate_parts
 from .spec import CounterweightSpec, counterweight_spec
@@ -150,14 +149,10 @@ class CounterweightResult:
 
 
 def case_objectives(case):
-    """(names, indices) of a case number or of a tuple of response names."""
+    """(names, indices) of a case number or of a tuple of objective names (responses and
+    resultant magnitudes: :mod:`fourbar.objective_sets`); indices into the extended vector."""
     from ...experiments.cases import case_indices, case_names
 
-    if isinstance(case, (tuple, list)):
-        unknown = [n for n in case if n not in RESPONSES]
-        if unknown or not case:
-            raise UsageError(f"unknown responses {unknown!r}; choose among {', '.join(RESPONSES)}")
-        return list(case), np.array([RESPONSES.index(n) for n in case])
     return list(case_names(case)), case_indices(case)
 
 
@@ -185,9 +180,13 @@ def solve_counterweights(
         if weights.shape != (k,) or not np.all(np.isfinite(weights) & (weights >= 0)):
             raise BalancingError("weights must hold one non-negative finite value per objective")
     layout = mech.model.inertial_layout() if layout is None else layout
+    magnitudes = objective_sets.has_magnitudes(idx, mech.model)
+    if magnitudes:  # the rows of every objective, a magnitude's two components stacked
+        layout = objective_sets.stacked_layout(layout, mech.model)
+    objectives = objective_sets.extended_objectives(mech.model) if magnitudes else mech.model.objectives
     geometry = mech.original[list(layout.geometry)]
     phi0 = layout.parameters(mech.original)  # the bars'; the fixed parts add layout.fixed
-    F0 = mech.model.objectives(mech.original, **grid)[idx]
+    F0 = objectives(mech.original, **grid)[idx]
     Y = layout.regressor(np.asarray(geometry, dtype=np.float64), derivatives=False, **grid)
     delta = grid["samples"] - 1
     prog = _program(k, spec, bool(ideal), not balanced)
@@ -216,7 +215,7 @@ def solve_counterweights(
                 parts[str(p)] = made
             added[p - 1] = parts_moments(made)
     x = layout.design(geometry, phi0 + added.ravel())
-    values = mech.model.objectives(x, **grid)[idx] / F0
+    values = objectives(x, **grid)[idx] / F0
     value = float(values.max() if balanced else weights @ values)
     reductions = {n: 100.0 * (1.0 - float(v)) for n, v in zip(names, values)}
     return CounterweightResult(x, added, values, value, bound, reductions, parts, bool(ideal))

@@ -6,13 +6,15 @@ from __future__ import annotations
 
 import math
 
-from ... import __version__
+from ... import __version__, objective_sets
 from ...design import RESPONSES, as_dict
+from ...experiments.cases import case_field, case_text
 from ...experiments.identity import g_field, parts_field
 from ...experiments.run import reduction_percent
 from ...experiments.run_files import write_run
 from ...io import UsageError
 from ...linkages.fourbar.drawing import comparison_figure
+from ...measures import resultant_measures
 from ..errors import BalancingError, SolverFailure
 from .buildable import buildability
 from .cone_program import CounterweightResult, case_objectives, solve_counterweights
@@ -57,7 +59,11 @@ def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, layout
     limit = solve_counterweights(mech, case, balanced=balanced, spec=spec, ideal=True, layout=layout)
     wall = time.perf_counter() - t0
     model = mech.model  # with the mechanism's fixed parts, if any
-    F, F0 = model.objectives(res.design, **mech.grid), model.objectives(mech.original, **mech.grid)
+    # the responses, then the resultant magnitudes when one is an objective (objective_sets)
+    magnitudes = objective_sets.has_magnitudes(idx, model)
+    every = objective_sets.extended_objectives(model) if magnitudes else model.objectives
+    responses = objective_sets.choices(model) if magnitudes else RESPONSES
+    F, F0 = every(res.design, **mech.grid), every(mech.original, **mech.grid)
     links = {
         str(p): {
             "added": dict(zip(("dm", "du", "dv", "dI"), map(float, res.added[p - 1]))),
@@ -67,7 +73,7 @@ def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, layout
     }
     result = {
         "fourbar_version": __version__,
-        "case": int(case),
+        "case": case_field(case),
         "objective_names": names,
         "algorithm": "counterweights",
         "balanced": bool(balanced),
@@ -79,9 +85,11 @@ def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, layout
         **g_field(mech),
         "design": as_dict(res.design),
         "original_design": as_dict(mech.original),
-        "objectives": dict(zip(RESPONSES, map(float, F))),
-        "original_objectives": dict(zip(RESPONSES, map(float, F0))),
-        "reduction_percent": reduction_percent(F, F0),
+        "objectives": dict(zip(responses, map(float, F))),
+        "original_objectives": dict(zip(responses, map(float, F0))),
+        "reduction_percent": reduction_percent(F, F0, responses),
+        "resultants": resultant_measures(model.response_series(res.design, **mech.grid), model.resultants),
+        "original_resultants": resultant_measures(model.response_series(mech.original, **mech.grid), model.resultants),
         "wall_time_s": wall,
         "certificate": _certificate(res, limit),
         "counterweights": {
@@ -102,7 +110,7 @@ def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, layout
             Path(out) / "mechanism.png",
             [("original", whole(mech.original)), ("with counterweights", whole(res.design))],
             0.0,
-            title=f"Case {case}, counterweights ({mech.name})",
+            title=f"{case_text(case, capital=True)}, counterweights ({mech.name})",
             parts={int(p): link["parts"] for p, link in links.items()},
         )
     return result
@@ -113,10 +121,10 @@ def summary_lines(r: dict) -> list:
     mode = "balanced (min max F_j/F_j0)" if r["balanced"] else "weighted (equal weights)"
     c = r["certificate"]
     lines = [
-        f"case {r['case']}, counterweights, {mode}: global optimum in {r['wall_time_s']:.2f} s",
+        f"{case_text(r['case'], r['objective_names'])}, counterweights, {mode}: global optimum in {r['wall_time_s']:.2f} s",
         f"{'response':8s} {'original':>12s} {'optimised':>12s} {'reduction %':>12s}",
     ]
-    for n in RESPONSES:
+    for n in r["objectives"]:
         red = r["reduction_percent"][n]
         lines.append(
             f"{n:8s} {r['original_objectives'][n]:12.6g} {r['objectives'][n]:12.6g} "
@@ -145,13 +153,13 @@ def summary_lines(r: dict) -> list:
     return lines
 
 
-def cli_counterweights(mech, case, balanced, mechanism_file, out) -> int:
-    """``fourbar optimize --counterweights``: solve, write ``out``/result.json, print the summary."""
+def cli_counterweights(mech, case, balanced, mechanism_file, out) -> dict:
+    """``fourbar optimize --counterweights``: solve, write ``out``/result.json, print the
+    summary (the command adds its loads, worse and buildable lines); the result."""
     spec = load_counterweights(mechanism_file, mech) if mechanism_file else counterweight_spec(mech)
     try:
         r = run_counterweights(mech, case, balanced=balanced, spec=spec, out=out)
     except BalancingError as e:
         raise UsageError(f"counterweights: {e}") from None
     print("\n".join(summary_lines(r)))
-    print(f"results in {out}/ (parts.csv and parts.dxf: the discs for the workshop, in mm)")
-    return 0
+    return r

@@ -1,0 +1,116 @@
+"""What a run minimises: one of the paper's cases, or any of a linkage's responses and
+the magnitudes of its resultant forces (``--objectives F_shx F_shy``, ``--objectives
+F_sh M1``).
+
+A magnitude's series is |F|(t_i) = sqrt(X(t_i)^2 + Y(t_i)^2) (``F_O1`` from X_O1 and
+Y_O1, ``F_sh`` from F_shx and F_shy: :attr:`fourbar.model.LinkageModel.resultants`). Its
+paper measure (eq. 51) is
+
+    F_j = (1/delta) sqrt(sum_i X_i^2 + sum_i Y_i^2) = sqrt(F_X^2 + F_Y^2),
+
+exactly, so it comes from the components' F_j; and in the regressor form (every
+response is Y_j phi) it is ||[Y_X; Y_Y] phi|| / delta, a second-order cone like a
+component's over the two components' rows stacked. :func:`stacked_layout` gives the
+balancing layer that regressor (a component's rows padded with zeros to the same
+height, which changes no norm), so the convex search, the certificate and the
+counterweights treat a magnitude as exactly as a component.
+
+The extended objective vector holds the linkage's R responses, then its M magnitudes, in
+:func:`choices` order; an objective's index is its position there.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+from typing import Any
+
+import numpy as np
+
+from .design import closest_hint
+from .io import UsageError
+
+__all__ = ["choices", "parse", "indices", "has_magnitudes", "extend", "extended_objectives", "stacked_layout"]
+
+
+def choices(model) -> tuple[str, ...]:
+    """The objectives ``model`` (a :class:`fourbar.model.LinkageModel`) can minimise: its
+    responses, then its resultant magnitudes."""
+    return tuple(model.responses) + tuple(model.resultants)
+
+
+def parse(names, model) -> tuple[str, ...]:
+    """``names`` (a sequence of str) checked: known, distinct, at least one; one-line
+    :class:`fourbar.io.UsageError` naming the closest valid name otherwise."""
+    names = tuple(names)
+    valid = choices(model)
+    if not names:
+        raise UsageError(f"give at least one objective among {', '.join(valid)}")
+    for n in names:
+        if not isinstance(n, str) or n not in valid:
+            raise UsageError(
+                f"unknown objective {n!r}{closest_hint(n, valid)} (the {model.name}'s responses and "
+                f"the resultant magnitudes {', '.join(model.resultants)})"
+            )
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise UsageError(f"objective(s) given twice: {', '.join(twice)}")
+    return names
+
+
+def indices(names, model) -> np.ndarray:
+    """Positions of ``names`` in :func:`choices` (the extended objective vector), shape (m,)."""
+    valid = choices(model)
+    return np.array([valid.index(n) for n in names], dtype=np.int64)
+
+
+def has_magnitudes(idx, model) -> bool:
+    """Whether the indices ``idx`` (:func:`indices`) name a magnitude (past the R responses)."""
+    return bool(np.any(np.asarray(idx) >= len(model.responses)))
+
+
+def _pairs(model) -> tuple[tuple[int, int], ...]:
+    r = list(model.responses)
+    return tuple((r.index(x), r.index(y)) for x, y in model.resultants.values())
+
+
+def extend(F, model) -> np.ndarray:
+    """F_j of the responses, (n, R) or (R,), with the magnitudes' F_j = sqrt(F_X^2 + F_Y^2)
+    appended: (n, R + M) or (R + M,). A row of inf (an infeasible design) stays inf."""
+    F = np.asarray(F, dtype=np.float64)
+    mags = [np.hypot(F[..., i], F[..., j]) for i, j in _pairs(model)]
+    return np.concatenate([F, np.stack(mags, axis=-1)], axis=-1) if mags else F
+
+
+def _extended(model, X, **grid):
+    return extend(model.objectives(X, **grid), model)
+
+
+def extended_objectives(model):
+    """``f(X, **grid)`` -> :func:`extend` of ``model.objectives(X, **grid)`` (picklable)."""
+    return functools.partial(_extended, model)
+
+
+def _stacked(regressor, pairs, geometry, *, derivatives=False, **grid):
+    out = regressor(geometry, derivatives=derivatives, **grid)
+    Y, dY = out if derivatives else (out, None)
+    R, S, P = Y.shape
+    Z = np.zeros((R + len(pairs), 2 * S, P))
+    Z[:R, :S] = Y
+    for m, (i, j) in enumerate(pairs):
+        Z[R + m, :S], Z[R + m, S:] = Y[i], Y[j]
+    if dY is None:
+        return Z
+    dZ = np.zeros((dY.shape[0], R + len(pairs), 2 * S, P))
+    dZ[:, :R, :S] = dY
+    for m, (i, j) in enumerate(pairs):
+        dZ[:, R + m, :S], dZ[:, R + m, S:] = dY[:, i], dY[:, j]
+    return Z, dZ
+
+
+def stacked_layout(layout, model) -> Any:
+    """``layout`` (an :class:`fourbar.balancing.layout.InertialLayout` of ``model``) whose
+    regressor gives the extended objectives' rows: (R + M, 2 samples, P), a component's
+    rows over zeros, a magnitude's two components' rows stacked (and its derivatives
+    likewise). ||row phi|| / delta is then every objective's F_j."""
+    return dataclasses.replace(layout, regressor=functools.partial(_stacked, layout.regressor, _pairs(model)))

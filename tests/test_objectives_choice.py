@@ -1,0 +1,167 @@
+"""Objectives a designer chooses (issue 24, item 5): ``--objectives NAME...`` of responses
+and resultant magnitudes instead of a paper case, through the metaheuristics, the convex
+search, the certificate and the counterweights.
+
+Expected values come from the independent Newton-Euler oracle (tests/reference/
+newton_euler.py: a magnitude's F_j from its own series, sqrt(X^2 + Y^2) at every sample)
+and from Berkof and Lowen's closed form of a force-balanced four-bar, written here.
+"""
+
+import json
+
+import numpy as np
+import pytest
+
+from fourbar import objective_sets, registry
+from fourbar.experiments.cases import case_problem
+from fourbar.io import UsageError
+from fourbar.linkages.fourbar import benchmark
+from fourbar.mechanism import builtin, load_mechanism
+from tests.helpers import one_line_error, run_cli
+from tests.reference import newton_euler as ne
+from tests.test_fixed_parts import LENGTHS, RPM, TOOL, TOOL_TABLE, _file, _fold
+
+MODEL = registry.get("four-bar")
+NAMES = MODEL.design_variables
+PAIRS = {"F_O1": ("X_O1", "Y_O1"), "F_O2": ("X_O2", "Y_O2"), "F_O3": ("X_O3", "Y_O3"), "F_O4": ("X_O4", "Y_O4")}
+PAIRS["F_sh"] = ("F_shx", "F_shy")
+
+
+def _oracle_magnitude_Fj(x, name, **grid):
+    """The paper's F_j (eq. 51) of the magnitude's own series, from the oracle."""
+    s = ne.responses(x, **grid)
+    X, Y = PAIRS[name]
+    f = np.hypot(s[X], s[Y])
+    return float(np.sqrt(np.sum(f * f)) / (len(f) - 1))
+
+
+def _random_designs(n, seed):
+    box = MODEL.bounds["b1"]
+    rng = np.random.default_rng(seed)
+    X = box[:, 0] + rng.random((n, 16)) * (box[:, 1] - box[:, 0])
+    return X[np.isfinite(MODEL.objectives(X)[:, 0])]
+
+
+def test_a_magnitudes_Fj_is_the_oracles_of_its_own_series():
+    for x in _random_designs(8, 3):
+        F = objective_sets.extend(MODEL.objectives(x), MODEL)
+        for name in PAIRS:
+            k = objective_sets.choices(MODEL).index(name)
+            assert F[k] == pytest.approx(_oracle_magnitude_Fj(x, name), rel=1e-9)
+
+
+def test_the_stacked_regressor_gives_every_objective_as_a_norm():
+    layout = objective_sets.stacked_layout(MODEL.inertial_layout(), MODEL)
+    grid = MODEL.grid_for(300.0)
+    for x in _random_designs(4, 5):
+        Z = layout.regressor(x[list(layout.geometry)], derivatives=False, **grid)
+        F = np.linalg.norm(Z @ layout.total(x), axis=1) / (grid["samples"] - 1)
+        want = list(ne.objectives(x)) + [_oracle_magnitude_Fj(x, n) for n in PAIRS]
+        np.testing.assert_allclose(F, want, rtol=1e-9)
+        # its derivatives with the lengths too: a central difference
+        _, dZ = layout.regressor(x[list(layout.geometry)], derivatives=True, **grid)
+        h = 1e-6
+        for k in range(4):
+            up, dn = x[list(layout.geometry)].copy(), x[list(layout.geometry)].copy()
+            up[k] += h
+            dn[k] -= h
+            fd = (layout.regressor(up, **grid) - layout.regressor(dn, **grid)) / (2 * h)
+            np.testing.assert_allclose(dZ[k], fd, rtol=1e-5, atol=1e-6 * np.abs(fd).max())
+
+
+def test_a_problem_of_ones_own_objectives():
+    p = case_problem(builtin(), ("F_sh", "M1"))
+    assert p.objective_names == ("F_sh", "M1") and p.n_obj == 2 and p.magnitudes
+    x = _random_designs(1, 11)[0]
+    F0 = ne.objectives(benchmark.ORIGINAL)
+    want = [_oracle_magnitude_Fj(x, "F_sh") / np.hypot(F0[9], F0[10]), ne.objectives(x)[8] / F0[8]]
+    np.testing.assert_allclose(p(x), want, rtol=1e-9)
+    np.testing.assert_allclose(p(benchmark.ORIGINAL), [1.0, 1.0], rtol=1e-12)
+    with pytest.raises(UsageError, match="unknown objective 'F_s'; did you mean 'F_sh'"):
+        case_problem(builtin(), ("F_s",))
+    with pytest.raises(UsageError, match="given twice: M1"):
+        case_problem(builtin(), ("M1", "M1"))
+
+
+def test_the_command_line_minimises_ones_own_objectives(tmp_path, capsys):
+    run = tmp_path / "run"
+    argv = ("optimize", "--objectives", "F_sh", "M1", "--algorithm", "cs", "--evaluations", 60, "--quiet")
+    code, out, err = run_cli(capsys, *argv, "--out", run)
+    assert code == 0, err
+    assert out.startswith("objectives F_sh, M1, CS, seed 1:")
+    r = json.loads((run / "result.json").read_text())
+    assert r["case"] is None and r["objective_names"] == ["F_sh", "M1"]
+    x = np.array([r["design"][n] for n in NAMES])
+    assert r["objectives"]["F_sh"] == pytest.approx(_oracle_magnitude_Fj(x, "F_sh"), rel=1e-9)
+    assert r["objectives"]["M1"] == pytest.approx(ne.objectives(x)[8], rel=1e-9)
+    line = next(line for line in out.splitlines() if line.startswith("F_sh "))
+    assert line.split()[3].endswith("*")  # marked as minimised
+    # a paper case in the same folder is another run
+    code, _, err = run_cli(capsys, "optimize", "--case", 3, *argv[4:], "--out", run)
+    one_line_error(code, err, "holds another run (objectives F_sh, M1, CS")
+    code, _, err = run_cli(capsys, "optimize", "--case", 3, "--objectives", "M1", "--out", tmp_path / "x")
+    one_line_error(code, err, "not allowed with argument")
+    code, _, err = run_cli(capsys, "optimize", "--objectives", "D3", "--out", tmp_path / "x")
+    one_line_error(code, err, "unknown objective 'D3'")
+
+
+@pytest.mark.slow
+def test_the_convex_search_certifies_a_magnitude(tmp_path, capsys):
+    """The balanced F_sh with M_sh on B1: the certificate closes, and the design's F_sh is the oracle's."""
+    run = tmp_path / "run"
+    code, out, err = run_cli(
+        capsys, "optimize", "--objectives", "F_sh", "M_sh", "--balanced", "--algorithm", "convex", "--out", run
+    )
+    assert code == 0, err
+    r = json.loads((run / "result.json").read_text())
+    cert = r["certificate"]
+    assert cert["gap_points"] < 1e-3
+    x = np.array([r["design"][n] for n in NAMES])
+    F0 = ne.objectives(benchmark.ORIGINAL)
+    got = 1 - _oracle_magnitude_Fj(x, "F_sh") / np.hypot(F0[9], F0[10])
+    assert 100 * got == pytest.approx(r["reduction_percent"]["F_sh"], abs=1e-7)
+    assert min(r["reduction_percent"][n] for n in ("F_sh", "M_sh")) == pytest.approx(cert["design_percent"], abs=1e-6)
+
+
+def _moments(x, p, parts=()):
+    """(m, m z) of link p (kg, kg m; z complex in the link frame from its base joint) from
+    the design's numbers and the fixed parts, by hand."""
+    m, d, a = (float(x[NAMES.index(f"{k}{p}")]) for k in ("m", "d", "alpha"))
+    mz = m * d * np.exp(1j * a)
+    for mass, at in parts:
+        m, mz = m + mass, mz + mass * complex(*at)
+    return m, mz
+
+
+def test_counterweights_on_the_crank_and_rocker_cancel_the_shaking_force_as_berkof_and_lowen(tmp_path, capsys):
+    """``--objectives F_shx F_shy`` with room enough on links 1 and 3: F_sh = 0, and the
+    links' first moments are the closed form (with m2, z2 the coupler's, unchanged):
+
+        m1 z1 = -(L1 / L2) (m2 L2 - m2 z2),    m3 z3 = -(L3 / L2) m2 z2.
+    """
+    table = "[counterweights]\nlinks = [1, 3]\nradius = [0.12, 0.25]\nmax_mass = [2.0, 4.0]\nthickness = 0.02\n"
+    path = _file(tmp_path, TOOL_TABLE + "\n" + table)
+    out = tmp_path / "cw"
+    code, text, err = run_cli(
+        capsys, "optimize", "--mechanism", path, "--objectives", "F_shx", "F_shy", "--balanced",
+        "--counterweights", "--out", out,
+    )  # fmt: skip
+    assert code == 0, err
+    r = json.loads((out / "result.json").read_text())
+    assert r["case"] is None and r["objective_names"] == ["F_shx", "F_shy"]
+    assert min(r["reduction_percent"]["F_shx"], r["reduction_percent"]["F_shy"]) > 99.999
+    x = np.array([r["design"][n] for n in NAMES])
+    x0 = load_mechanism(path).original
+    L1, L2, L3 = LENGTHS[:3]
+    m2, m2z2 = _moments(x0, 2)
+    _, m1z1 = _moments(x, 1)
+    _, m3z3 = _moments(x, 3, [(TOOL, (L3, 0.0))])
+    assert _moments(x, 2) == pytest.approx((m2, m2z2), rel=1e-12)  # the coupler is untouched
+    scale = abs(m2 * L2)
+    assert abs(m1z1 - (-(L1 / L2) * (m2 * L2 - m2z2))) < 1e-5 * scale
+    assert abs(m3z3 - (-(L3 / L2) * m2z2)) < 1e-5 * scale
+    # the shaking force of the result, by the oracle on the folded links: nothing left
+    s = ne.responses(_fold(x), rpm=RPM, duration=60 / RPM)
+    s0 = ne.responses(_fold(x0), rpm=RPM, duration=60 / RPM)
+    assert np.max(np.hypot(s["F_shx"], s["F_shy"])) < 1e-4 * np.max(np.hypot(s0["F_shx"], s0["F_shy"]))
+    assert "worse than the original:" in text and "buildable by adding counterweights" in text
