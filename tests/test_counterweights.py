@@ -63,7 +63,9 @@ def test_optimum_reevaluated_by_newton_euler_is_the_cone_programs_value(optima, 
     idx = _idx(CASES[case])
     oracle = ne.objectives(r.design)[idx] / F0[idx]
     np.testing.assert_allclose(r.values, oracle, rtol=1e-9)
-    assert oracle.max() == pytest.approx(r.bound, abs=1e-7)  # the parts realise the optimum: gap 0
+    assert oracle.max() == pytest.approx(r.solver_value, abs=1e-7)  # the parts realise the inner program's optimum
+    # and the branch and bound's lower bound over every pair is within its gap (0.01 points)
+    assert r.bound <= oracle.max() + 1e-9 and oracle.max() - r.bound <= 1e-4
     assert r.value <= 1.0 + 1e-8  # no counterweight (the original) is feasible: never worse than it
     np.testing.assert_array_equal(r.design[:4], MECH.original[:4])
 
@@ -246,3 +248,88 @@ def test_table3_row_says_which_links_are_not_buildable_and_why():
     row = next(line for line in md.splitlines() if line.startswith("| buildable by counterweights"))
     assert row == "| buildable by counterweights | yes | no (3: lighter) | n/a |"
     assert "buildable by counterweights,yes,no (3: lighter),n/a" in csv_text
+
+
+def test_no_plate_pair_in_the_regions_beats_the_certified_bound():
+    """B1 Case 3, the default table: random pairs of identical plate discs anywhere in the
+    regions (each disc inside R_p, as the workshop would cut them), then a local search
+    from the best, never beat the branch and bound's lower bound; and the reported design
+    beats the old inner approximation (21.611 %, the disc radius taken at the cap mass)."""
+    r = solve_counterweights(MECH, 3, layout=LAYOUT)
+    assert 100 * (1 - r.value) > 22.0 and r.value - r.bound <= 1e-4
+    sigma = SPEC.sigma
+    rng = np.random.default_rng(2024)
+    phi0 = _phi(MECH.original)
+
+    def designs(pairs):
+        """pairs (n, 3, 5): per link (pair mass, x1, y1, x2, y2) -> designs (n, 16)."""
+        out = []
+        for pr in pairs:
+            phi = phi0.copy()
+            for p in range(3):
+                m, x1, y1, x2, y2 = pr[p]
+                a2 = (m / 2) / (math.pi * sigma)
+                phi[p] += [
+                    m,
+                    m / 2 * (x1 + x2),
+                    m / 2 * (y1 + y2),
+                    m / 2 * (x1 * x1 + y1 * y1 + x2 * x2 + y2 * y2 + a2),
+                ]
+            out.append(_design(phi))
+        return np.array(out)
+
+    def draw(n):
+        pairs = np.zeros((n, 3, 5))
+        for p in range(3):
+            cap = SPEC.plate_mass_cap(p)
+            m = cap * rng.random(n)
+            reach = SPEC.radius[p] - np.sqrt((m / 2) / (math.pi * sigma))
+            for k in (1, 3):  # each disc's centre uniform in the disc of radius reach
+                rad, ang = reach * np.sqrt(rng.random(n)), 2 * math.pi * rng.random(n)
+                pairs[:, p, k], pairs[:, p, k + 1] = rad * np.cos(ang), rad * np.sin(ang)
+            pairs[:, p, 0] = m
+        return pairs
+
+    def worst(X):
+        return (fourbar.objectives(X)[:, _idx(CASES[3])] / F0[_idx(CASES[3])]).max(axis=1)
+
+    def inside(trial):
+        ok = np.ones(len(trial), bool)
+        for p in range(3):
+            m = trial[:, p, 0]
+            reach = SPEC.radius[p] - np.sqrt(np.clip(m, 0, None) / 2 / (math.pi * sigma))
+            ok &= (m >= 0) & (m <= SPEC.plate_mass_cap(p))
+            ok &= np.hypot(trial[:, p, 1], trial[:, p, 2]) <= reach
+            ok &= np.hypot(trial[:, p, 3], trial[:, p, 4]) <= reach
+        return ok
+
+    def local(best, best_value):
+        """Random moves that keep every disc inside, smaller and smaller, kept when better."""
+        scale = np.array([[SPEC.plate_mass_cap(p)] + [SPEC.radius[p]] * 4 for p in range(3)])
+        for step in np.geomspace(0.1, 1e-4, 16):
+            for _ in range(4):
+                trial = best + step * rng.standard_normal((250, 3, 5)) * scale
+                trial = trial[inside(trial)]
+                if len(trial):
+                    v = worst(designs(trial))
+                    if v.min() < best_value:
+                        best_value, best = float(v.min()), trial[int(np.argmin(v))]
+        return best, best_value
+
+    # from random pairs, and from the reported parts (their pair: both discs, as cut)
+    pairs = draw(4000)
+    values = worst(designs(pairs))
+    starts = [(pairs[int(np.argmin(values))], float(values.min()))]
+    reported = np.zeros((3, 5))
+    for p, parts in r.parts.items():
+        q1, q2 = parts
+        reported[int(p) - 1] = [
+            q1["mass"] + q2["mass"],
+            *(q["radius"] * f(q["angle"]) for q in (q1, q2) for f in (math.cos, math.sin)),
+        ]
+    starts.append((reported, float(worst(designs(reported[None]))[0])))
+    assert starts[1][1] == pytest.approx(r.value, abs=1e-9)
+    best, best_value = min((local(*s) for s in starts), key=lambda bv: bv[1])
+    oracle = (ne.objectives(designs(best[None])[0])[_idx(CASES[3])] / F0[_idx(CASES[3])]).max()
+    assert oracle == pytest.approx(best_value, rel=1e-9)
+    assert best_value >= r.bound - 1e-9  # no pair found beats the certified bound

@@ -32,7 +32,9 @@ def test_counterweights_case3_writes_the_result_and_prints_the_parts(capsys, tmp
     assert code == 0, err
     r = json.loads((tmp_path / "result.json").read_text())
     assert r["algorithm"] == "counterweights" and r["balanced"] is True and r["case"] == 3
-    assert r["certificate"]["gap_points"] == 0.0
+    c = r["certificate"]
+    # the branch and bound's gap: no pair above bound_percent, and this design within 0.01 points of it
+    assert 0.0 <= c["gap_points"] <= 0.01 and c["gap_points"] == pytest.approx(c["bound_percent"] - c["design_percent"])
     x = np.array([r["design"][n] for n in fourbar.DESIGN_VARIABLES])
     F, F0 = ne.objectives(x), ne.objectives(ne.B1)
     for j, n in enumerate(fourbar.RESPONSES):

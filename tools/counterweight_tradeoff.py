@@ -3,8 +3,8 @@
     .venv/bin/python tools/counterweight_tradeoff.py [--reps 5]
 
 (a) default [counterweights] (all links, R_p = L_p, M_p = 1.5 m_p, 10 mm steel): balanced
-    Cases 1, 2, 3 by ``run_counterweights`` (the plate-disc optimum and the ideal limit, two
-    cone programs, the result dict with buildability): reduction, certificate and the warm
+    Cases 1, 2, 3 by ``run_counterweights`` (the plate pairs' branch and bound and the
+    ideal limit's cone program, the result dict with buildability): reduction, certificate and the warm
     wall time (median of ``--reps``; the first, cold run compiles and is reported apart);
 (b) a roomier table (R = 0.2, 0.4, 0.4 m; M_p = k m_p for several k; 10 mm steel): the best
     balanced Case-3 reduction (plate discs; ideal limit), the best shaking-force-only
@@ -51,7 +51,7 @@ def timings(mech, reps):
             warm.append(time.perf_counter() - t0)
         c = r["certificate"]
         print(
-            f"| {case} | {c['design_percent']:.3f} | {c['ideal_limit_percent']:.3f} | {c['gap_points']:.1f} | "
+            f"| {case} | {c['design_percent']:.3f} | {c['ideal_limit_percent']:.3f} | {c['gap_points']:.3f} | "
             f"{cold:.2f} | {statistics.median(warm):.3f} |"
         )
 

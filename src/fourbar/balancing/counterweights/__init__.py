@@ -11,8 +11,8 @@ base joint) every such distribution lies in
 and every point of IDEAL_p is the moment vector of one (the set is the convex hull of
 the point masses (1, x, |x|^2), |x| <= R_p, scaled by dm; docs/counterweights.md).
 The responses are linear in phi = phi0 + dphi at fixed lengths (:mod:`fourbar.regressor`),
-so the best counterweights of a case are a second-order cone program over these sets
-with no relaxation: the solver's optimum is the global one.
+so the best counterweights of a case over these sets are a second-order cone program
+with no relaxation: the solver's optimum is the global one (the ideal limit).
 
 The parts: a counterweight of mass dm is a *pair* of identical solid discs cut from a
 plate of density rho and thickness t (areal density sigma = rho t), one on each face of
@@ -23,11 +23,12 @@ dI = |c|^2 dm + w^2 dm + dm^2 / (4 pi sigma). What such pairs can make is
     PLATE_p = {0 <= dm <= M'_p,  (du^2 + dv^2)/dm + dm^2/(4 pi sigma) <= dI <= (R_p - a'_p)^2 dm}
 
 (a'_p the radius of a disc of mass M'_p / 2; M'_p = M_p unless that disc would be wider
-than R_p / 2, then the mass that fills R_p / 2). Both bounds are convex, so the buildable
-problem is an SOCP too; its optimum is exact for PLATE_p and every point of PLATE_p is a
-pair inside the region (:func:`plate_parts`). :func:`solve_counterweights` solves over
-PLATE (``ideal=False``, the default: what you can make) or IDEAL (the limit of any
-counterweight in the regions).
+than R_p / 2, then the mass that fills R_p / 2): an inner approximation of what pairs
+make, whose exact upper bound dm (R_p - a(dm))^2 + dm^2/(4 pi sigma) is not concave.
+:func:`solve_counterweights` finds the best pairs by a branch and bound over their
+masses (:mod:`.branch_and_bound`: inner and outer cone programs per mass box, the gap
+reported), ``ideal=False``, the default: what you can make; or the optimum over IDEAL
+(the limit of any counterweight in the regions).
 
 The modules: :mod:`~fourbar.counterweights.spec` (the ``[counterweights]`` table),
 :mod:`~fourbar.counterweights.cone_program` (the exact optimum),

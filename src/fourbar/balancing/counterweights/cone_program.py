@@ -1,6 +1,7 @@
-"""The cone program of the counterweights: their globally best moments for a case at the
-mechanism's lengths (:func:`solve_counterweights`), over the plate-disc sets PLATE_p or the
-ideal sets IDEAL_p, with no relaxation (the package's doc)."""
+"""The cone program of the counterweights: their best moments for a case at the mechanism's
+lengths (:func:`solve_counterweights`), over the ideal sets IDEAL_p (one program, no
+relaxation) or over plate-disc pairs (a box of pair masses at a time, for the branch and
+bound of :mod:`.branch_and_bound`; the package's doc)."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ import numpy as np
 
 from ... import objective_sets
 from ..errors import BalancingError, SolverFailure
+from .branch_and_bound import best_pairs
 from .parts import parts_moments, plate_parts
 from .spec import CounterweightSpec, counterweight_spec
 
@@ -30,13 +32,21 @@ def _scales(spec: CounterweightSpec) -> np.ndarray:
 
 class _Program:
     """One cached DPP problem in z = dphi / scales; ``P[j]`` (12, 12) and ``b[j]`` (12,)
-    are objective j's triangular factor (times the scales) and its value at dphi = 0."""
+    are objective j's triangular factor (times the scales) and its value at dphi = 0.
+
+    Over the plate pairs (``ideal=False``) each link's region is that of a pair whose mass
+    lies in an interval [lo_p, hi_p] (:meth:`set_interval`): ``lo``, ``hi`` (3,) and the
+    upper bound of dI, dI <= slope_p dm + offset_p, are Parameters, so the branch and
+    bound (:mod:`.branch_and_bound`) re-solves one compiled problem."""
 
     def __init__(self, k, spec: CounterweightSpec, ideal: bool, weighted: bool):
         import cvxpy as cp
 
+        self.spec = spec
         self.S = _scales(spec)
         self.z, s = cp.Variable(12), cp.Variable(k)
+        self.lo, self.hi = cp.Parameter(3, nonneg=True), cp.Parameter(3, nonneg=True)
+        self.slope, self.offset = cp.Parameter(3, nonneg=True), cp.Parameter(3)
         self.P = [cp.Parameter((12, 12)) for _ in range(k)]
         self.b = [cp.Parameter(12) for _ in range(k)]
         cons: list = [cp.SOC(s[j], self.P[j] @ self.z + self.b[j]) for j in range(k)]
@@ -64,20 +74,29 @@ class _Program:
             if ideal:
                 out += [m >= 0, m <= spec.max_mass[p], cp.quad_over_lin(uv, m) <= inertia, inertia <= R * R * m]
             else:
-                cap = spec.plate_mass_cap(p)
-                reach = R - math.sqrt(cap / (2 * math.pi * spec.sigma))
                 out += [
-                    m >= 0,
-                    m <= cap,
+                    m >= self.lo[p],
+                    m <= self.hi[p],
                     cp.quad_over_lin(uv, m) + cp.square(m) / (4 * math.pi * spec.sigma) <= inertia,
-                    inertia <= reach * reach * m,
+                    inertia <= self.slope[p] * m + self.offset[p],
                 ]
         return out
 
-    def solve(self, time_limit):
-        """(dphi (12,), optimal value); balanced: then the least sum among the optima."""
+    def set_interval(self, lo, hi, outer: bool) -> None:
+        """Each link's pair mass in [lo_p, hi_p] (kg, (3,)); ``outer``: the relaxation (every
+        pair of such a mass lies in it: the reach of the lightest pair, the secant of
+        dm^2 over the interval), else the inner region (every point is a pair that fits:
+        the reach of the heaviest, the self-inertia at lo_p) (:func:`pair_interval_bounds`)."""
+        slope, offset = np.zeros(3), np.zeros(3)
+        for p in range(3):
+            slope[p], offset[p] = pair_interval_bounds(self.spec, p, lo[p], hi[p], outer)
+        self.lo.value, self.hi.value = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+        self.slope.value, self.offset.value = slope, offset
+
+    def solve(self, time_limit, refine=True):
+        """(dphi (12,), optimal value); balanced (and ``refine``): then the least sum among the optima."""
         value = _solve(self.problem, time_limit)
-        if self.refine is not None:
+        if self.refine is not None and refine:
             self.cap.value = value + _REFINE_SLACK
             _solve(self.refine, time_limit)
         return self.S * self.z.value, value
@@ -110,6 +129,25 @@ def _solve(problem, time_limit) -> float:
     return float(problem.value)
 
 
+def pair_interval_bounds(spec: CounterweightSpec, p: int, lo: float, hi: float, outer: bool) -> tuple[float, float]:
+    """(slope, offset) of the bound dI <= slope dm + offset of link ``p``'s (0-based) pairs
+    of mass dm in [lo, hi] (kg).
+
+    A pair of two identical discs of total mass dm has dI = dm r^2 + dm^2 / (4 pi sigma)
+    with its centres at r <= reach(dm) = R_p - a(dm), a(dm) = sqrt(dm / (2 pi sigma)) the
+    discs' radius: dI <= dm reach(dm)^2 + dm^2 / (4 pi sigma), not convex in dm. Over
+    [lo, hi] the outer bound takes reach(lo) (the largest) and the secant
+    (lo + hi) dm - lo hi >= dm^2; the inner takes reach(hi) and lo^2 <= dm^2: both are
+    linear in dm, and they meet as the interval shrinks.
+    """
+    R, k = spec.radius[p], 4 * math.pi * spec.sigma
+    a = math.sqrt(hi / (2 * math.pi * spec.sigma)) if not outer else math.sqrt(lo / (2 * math.pi * spec.sigma))
+    reach = max(R - a, 0.0)
+    if outer:
+        return reach * reach + (lo + hi) / k, -lo * hi / k
+    return reach * reach, lo * lo / k
+
+
 @functools.lru_cache(maxsize=32)
 def _program(k, spec, ideal, weighted) -> _Program:
     return _Program(k, spec, ideal, weighted)
@@ -131,7 +169,9 @@ class CounterweightResult:
     value : float
         max(values) (balanced) or weights @ values.
     bound : float
-        The cone program's optimum: no counterweight in the modelled sets does better.
+        No counterweight in the modelled sets does better: the cone program's optimum
+        (``ideal``), or the branch and bound's least lower bound over every plate pair
+        in the regions (:mod:`.branch_and_bound`; ``value - bound`` its gap).
     reduction_percent : dict
         100 (1 - values_j) by objective name.
     parts : dict
@@ -146,6 +186,9 @@ class CounterweightResult:
     reduction_percent: dict
     parts: dict
     ideal: bool
+    solver_value: float = float("nan")  # the cone program's value at the reported design
+    boxes: int | None = None  # boxes the branch and bound solved (plate pairs)
+    failed_solves: int = 0  # its cone programs the solver could not finish (the bound stays valid)
 
 
 def case_objectives(case):
@@ -196,7 +239,13 @@ def solve_counterweights(
     if not balanced:
         assert prog.weights is not None  # a weighted program has its weights parameter
         prog.weights.value = weights
-    dphi, bound = prog.solve(time_limit)
+    search = None
+    if ideal:
+        dphi, bound = prog.solve(time_limit)
+        solver_value = bound
+    else:  # the pairs' set is not convex in their mass: branch and bound, certified
+        search = best_pairs(prog, spec, time_limit)
+        dphi, solver_value, bound = search["dphi"], search["value"], search["bound"]
     added = dphi.reshape(3, 4).copy()
     # the solver's round-off: links without counterweights, or with less than 1e-9 M_p
     # (no part; its moments' ratios would be noise)
@@ -218,4 +267,16 @@ def solve_counterweights(
     values = objectives(x, **grid)[idx] / F0
     value = float(values.max() if balanced else weights @ values)
     reductions = {n: 100.0 * (1.0 - float(v)) for n, v in zip(names, values)}
-    return CounterweightResult(x, added, values, value, bound, reductions, parts, bool(ideal))
+    return CounterweightResult(
+        x,
+        added,
+        values,
+        value,
+        bound,
+        reductions,
+        parts,
+        bool(ideal),
+        solver_value,
+        None if search is None else search["boxes"],
+        0 if search is None else search["failed_solves"],
+    )

@@ -30,18 +30,20 @@ GAP_TOLERANCE_POINTS = 1e-4
 
 
 def _certificate(res: CounterweightResult, limit: CounterweightResult) -> dict:
-    B, D = 100.0 * (1.0 - res.bound), 100.0 * (1.0 - res.value)
-    if abs(B - D) > GAP_TOLERANCE_POINTS:
+    B, D, S = 100.0 * (1.0 - res.bound), 100.0 * (1.0 - res.value), 100.0 * (1.0 - res.solver_value)
+    if abs(S - D) > GAP_TOLERANCE_POINTS:
         raise SolverFailure(
-            f"the cone program's optimum ({B:.6f} %) and its design's re-evaluated value "
+            f"the cone program's optimum ({S:.6f} %) and its design's re-evaluated value "
             f"({D:.6f} %) disagree: the solver's answer is not accurate enough"
         )
     return {
-        "kind": "counterweights: exact cone program (no relaxation)",
+        "kind": "counterweights: branch and bound over the plate pairs' masses, inner and outer cone programs",
         "bound_percent": B,
         "design_percent": D,
-        "gap_points": 0.0,
-        "solver_residual_points": B - D,
+        "gap_points": max(B - D, 0.0),
+        "boxes": res.boxes,
+        "failed_solves": res.failed_solves,
+        "solver_residual_points": S - D,
         "ideal_limit_percent": 100.0 * (1.0 - limit.bound),
     }
 
@@ -121,7 +123,7 @@ def summary_lines(r: dict) -> list:
     mode = "balanced (min max F_j/F_j0)" if r["balanced"] else "weighted (equal weights)"
     c = r["certificate"]
     lines = [
-        f"{case_text(r['case'], r['objective_names'])}, counterweights, {mode}: global optimum in {r['wall_time_s']:.2f} s",
+        f"{case_text(r['case'], r['objective_names'])}, counterweights, {mode}: the best plate pairs, certified, in {r['wall_time_s']:.2f} s",
         f"{'response':8s} {'original':>12s} {'optimised':>12s} {'reduction %':>12s}",
     ]
     for n in r["objectives"]:
@@ -131,8 +133,9 @@ def summary_lines(r: dict) -> list:
             f"{'n/a' if red is None else f'{red:12.3f}'}{'*' if n in r['objective_names'] else ' '}"
         )
     lines.append(
-        f"certificate: exact (no relaxation), gap {c['gap_points']:.3f} points; objective "
-        f"{c['design_percent']:.3f} %; any counterweight of any shape in the regions: at most "
+        f"certificate: no pair of plate discs in the regions reaches more than {c['bound_percent']:.3f} % "
+        f"(branch and bound, {c['boxes']} boxes); this design {c['design_percent']:.3f} %, gap "
+        f"{c['gap_points']:.3f} points; any counterweight of any shape in the regions: at most "
         f"{c['ideal_limit_percent']:.3f} %"
     )
     for p, link in r["counterweights"]["links"].items():
