@@ -109,3 +109,48 @@ def test_animation_frames_and_shaking_force_arrow(tmp_path):
 def test_bad_frames(tmp_path):
     with pytest.raises(ValueError, match="frames"):
         drawing.animate_revolution(tmp_path / "x.gif", ORIGINAL, frames=1)
+
+
+def test_counterweight_discs_turn_with_their_links(tmp_path):
+    """Discs given in their link's frame (distance from the base joint, angle from the link
+    line, counter-clockwise) are drawn there at every frame, each on an arm from the joint;
+    frames from the oracle's angles."""
+    discs = {
+        "1": [{"mass": 0.1, "radius": 0.06, "angle": 2.8, "diameter": 0.04}],
+        "3": [
+            {"mass": 0.2, "radius": 0.09, "angle": -2.6, "diameter": 0.05},
+            {"mass": 0.2, "radius": 0.09, "angle": 2.9, "diameter": 0.05},
+        ],
+    }
+    frames, rpm = 5, 300.0
+    d = drawing.animate_revolution(tmp_path / "cw.gif", ORIGINAL, rpm=rpm, frames=frames, dpi=30, parts=discs)
+    r = newton_euler.responses(ORIGINAL, rpm=rpm, samples=frames + 1, duration=60 / rpm)
+    L4 = ORIGINAL[3]
+    for k in range(frames):
+        want = [e(r["theta1"][k] + q["angle"]) * q["radius"] for q in discs["1"]]
+        want += [np.array([L4, 0.0]) + e(r["theta3"][k] + q["angle"]) * q["radius"] for q in discs["3"]]
+        np.testing.assert_allclose(d["discs"][k], want, atol=1e-9)
+        drawn = d["drawn"][k]
+        for i, (c, q) in enumerate(zip(want, discs["1"] + discs["3"])):
+            np.testing.assert_allclose(drawn[f"part{i}"], [*c, q["diameter"] / 2], atol=1e-9)
+            joint = np.zeros(2) if i == 0 else np.array([L4, 0.0])
+            np.testing.assert_allclose(drawn[f"partarm{i}"], [joint, c], atol=1e-9)
+    # the still picture of a counterweight result: the discs inside the axes
+    drawn = drawing.comparison_figure(tmp_path / "cw.png", [("a", ORIGINAL), ("b", ORIGINAL)], 0.5, parts=discs)
+    assert len(drawn[0]["parts"]) == 0 and len(drawn[1]["parts"]) == 3
+
+
+def test_draw_of_a_counterweight_result_shows_its_discs(tmp_path, capsys):
+    from tests.helpers import run_cli
+
+    run = tmp_path / "cw"
+    code, _, err = run_cli(capsys, "optimize", "--counterweights", "--case", 3, "--balanced", "--out", run)
+    assert code == 0, err
+    code, out, err = run_cli(
+        capsys, "draw", run / "result.json", "--out", tmp_path / "p.png", "--animate", tmp_path / "a.gif", "--frames", 4
+    )
+    assert code == 0, err
+    assert "counterweight on link 1: 2 discs" in out and "counterweight on link 3: 2 discs" in out
+    assert "with counterweights:" in out
+    with Image.open(tmp_path / "a.gif") as im:
+        assert im.n_frames == 4

@@ -54,12 +54,14 @@ def arrow_scale(F_sh, length) -> float:
 
 
 def _data(artist):
-    """What an artist draws: Line2D points, a rectangle's corner and size, a quiver's
-    vector, a text."""
+    """What an artist draws: Line2D points, a circle's centre and radius, a rectangle's
+    corner and size, a quiver's vector, a text."""
     if hasattr(artist, "get_xydata"):
         return np.array(artist.get_xydata(), dtype=float)
     if hasattr(artist, "set_UVC"):
         return np.array([[artist.U[0], artist.V[0]]], dtype=float)
+    if hasattr(artist, "get_radius"):  # a disc (a counterweight)
+        return np.array([*artist.center, artist.get_radius()], dtype=float)
     if hasattr(artist, "get_width"):  # a rectangle: its corner and its size
         return np.array([artist.get_xy(), (artist.get_width(), artist.get_height())], dtype=float)
     if hasattr(artist, "get_text"):

@@ -218,10 +218,12 @@ class WithFixedParts(LinkageModel):
     def buildability(self, x: np.ndarray, mech: Any) -> dict | None:
         return self.base.buildability(x, mech)
 
-    def comparison_figure(self, path: Any, designs: list, theta1: float, title: str | None = None) -> Any:
+    def comparison_figure(
+        self, path: Any, designs: list, theta1: float, title: str | None = None, **options: Any
+    ) -> Any:
         # the whole links' mass centres (bar and parts) are the ones drawn
         whole = [(label, self._layout.with_fixed(x)) for label, x in designs]
-        return self.base.comparison_figure(path, whole, theta1, title=title)
+        return self.base.comparison_figure(path, whole, theta1, title=title, **options)
 
     def animate(self, path: Any, designs: list, **options: Any) -> list[str]:
         whole = [(label, self._layout.with_fixed(x)) for label, x in designs]

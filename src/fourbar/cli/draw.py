@@ -9,14 +9,24 @@ from .. import registry
 from ..design import InfeasibleDesign
 from ..fixed_parts import WithFixedParts, parse_parts
 from ..grid import G
-from ..io import UsageError, read_design_source, read_result_json
+from ..io import UsageError, _read_json, read_design_source, read_result_json
 from .common import _linkage, _one_design, _output_file, grid_of, motion_text, parts_lines
 
 _PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
 
 
+def _discs(path) -> dict | None:
+    """A counterweight result's discs per link ({"1": [disc, ...]}, as result.json holds
+    them), None for any other result."""
+    _, data = _read_json(path, "result")
+    links = ((data.get("counterweights") or {}).get("links") or {}) if isinstance(data, dict) else {}
+    discs = {p: link["parts"] for p, link in links.items() if link.get("parts")}
+    return discs or None
+
+
 def _designs_to_draw(args, model):
-    """([(label, x)], rpm, title, model, g) from RESULT.json, else :func:`_one_design`."""
+    """([(label, x)], rpm, title, model, g, discs) from RESULT.json (discs: a counterweight
+    result's, on the optimised design), else :func:`_one_design`."""
     if sum(bool(a) for a in (args.result, args.mechanism, args.design)) > 1:
         raise UsageError("give one of RESULT.json, --mechanism or --design")
     if args.result:
@@ -25,9 +35,10 @@ def _designs_to_draw(args, model):
         src = read_design_source(args.result)
         if src.parts:  # a result's designs are its bars
             model = WithFixedParts(model, parse_parts(list(src.parts), model, str(args.result)))
-        return [("original", x0), ("optimised", x)], rpm, name, model, src.g
+        discs = _discs(args.result)
+        return [("original", x0), ("with counterweights" if discs else "optimised", x)], rpm, name, model, src.g, discs
     x, rpm, label, _, model, g = _one_design(args, model)
-    return [(label, x)], rpm, label, model, g
+    return [(label, x)], rpm, label, model, g, None
 
 
 def run(args):
@@ -39,7 +50,7 @@ def run(args):
     _output_file(out, "--out")
     _output_file(args.animate, "--animate")
     model = registry.get(_linkage(args))  # --linkage, --mechanism, --design and RESULT must agree
-    designs, rpm, name, model, g = _designs_to_draw(args, model)
+    designs, rpm, name, model, g, discs = _designs_to_draw(args, model)
     print(f"{name} at {motion_text(rpm, g)}, crank at {args.angle:g} deg")
     for line in parts_lines(model):
         print(line)
@@ -49,11 +60,17 @@ def run(args):
         except InfeasibleDesign as e:  # one line on why not, naming the design
             raise UsageError(f"{label}: {e}") from None
         print(f"{label}: {model.facts_line(model.kinematic_facts(x))}")
+    for p, parts in (discs or {}).items():
+        print(
+            f"counterweight on link {p}: {len(parts)} discs of {sum(q['mass'] for q in parts):.4g} kg, "
+            f"diameter {parts[0]['diameter'] * 1e3:.1f} mm (drawn grey)"
+        )
+    extra = {"parts": discs} if discs else {}  # only a counterweight result has discs to draw
     if out is not None:
-        model.comparison_figure(out, designs, math.radians(args.angle), title=f"{name}, {rpm:g} rpm")
+        model.comparison_figure(out, designs, math.radians(args.angle), title=f"{name}, {rpm:g} rpm", **extra)
         print(f"wrote {out}")
     if args.animate:
         motion = {} if g == G else {"g": g}  # a registered linkage's animate may predate g
-        shown = model.animate(args.animate, designs, rpm=rpm, frames=args.frames, **motion)
+        shown = model.animate(args.animate, designs, rpm=rpm, frames=args.frames, **motion, **extra)
         print(f"wrote {args.animate} ({' and '.join(shown)}, {args.frames} frames, {rpm:g} rpm)")
     return 0

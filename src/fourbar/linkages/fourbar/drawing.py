@@ -71,7 +71,8 @@ def draw_linkage(ax, x, theta1=0.0, *, colour="C0", names=True, parts=None) -> d
     Links are bars between their joints, the ground pivots O1, O4 triangles, each
     mass centre C_p a marker at its true place with a thin arm to its base joint (so
     a counterweight beyond a joint shows), and counterweight discs (``parts``, as
-    :func:`part_centres` takes them) as grey circles.
+    :func:`part_centres` takes them) as grey circles, each on a dashed arm from its
+    link's base joint (the arm a disc off the bar needs; not yet in the mass model).
 
     Returns
     -------
@@ -106,8 +107,13 @@ def draw_linkage(ax, x, theta1=0.0, *, colour="C0", names=True, parts=None) -> d
             *p[f"C{k}"], marker="o", ms=8, color="k", mfc="gold", ls="none", gid=f"C{k}", zorder=6
         )
     discs = part_centres(x, theta1, parts)
+    base = {1: "O1", 2: "O2", 3: "O4"}
     for k, (link, centre, radius) in enumerate(discs):
         art[f"part{k}"] = ax.add_patch(plt_circle(centre, radius, gid=f"part{link}-{k}"))
+        # the arm that must carry a disc off the bar (its mass is not in the model yet)
+        (art[f"partarm{k}"],) = ax.plot(
+            *np.array([p[base[link]], centre]).T, ls="--", color="0.35", lw=1.5, gid=f"partarm{link}-{k}", zorder=3
+        )
     if names:
         for n in _POINTS:
             ax.annotate(n, p[n], xytext=(5, 5), textcoords="offset points", fontsize=8)
@@ -153,6 +159,10 @@ def comparison_figure(path, designs, theta1=0.0, title=None, parts=None) -> list
     plt = _pyplot()
     vs = [as_vector(x) for _, x in designs]
     x0, x1, y0, y1 = _extent(vs)
+    box = _disc_extent(vs[-1], [theta1], parts)
+    if box is not None:  # the discs may reach beyond the linkage (behind a joint)
+        pad = 0.05 * max(x1 - x0, y1 - y0)
+        x0, x1, y0, y1 = min(x0, box[0] - pad), max(x1, box[1] + pad), min(y0, box[2] - pad), max(y1, box[3] + pad)
     fig, axes = plt.subplots(1, len(vs), figsize=(5.5 * len(vs), 5), squeeze=False)
     drawn = []
     for k, (ax, (label, _), v, c) in enumerate(zip(axes[0], designs, vs, ("C0", "C1", "C2", "C3"))):
@@ -177,7 +187,16 @@ def _revolution(x, rpm, frames, g):
     return th, p, F
 
 
-def animate_revolution(path, x, *, rpm=300.0, frames=72, fps=24, dpi=80, g=G, reference=None) -> dict:
+def _disc_extent(x, th, parts):
+    """(x0, x1, y0, y1) m that hold every disc of ``parts`` over the crank angles ``th``, or None."""
+    boxes = [(c[0] - r, c[0] + r, c[1] - r, c[1] + r) for t in th for _, c, r in part_centres(x, t, parts)]
+    if not boxes:
+        return None
+    b = np.array(boxes)
+    return b[:, 0].min(), b[:, 1].max(), b[:, 2].min(), b[:, 3].max()
+
+
+def animate_revolution(path, x, *, rpm=300.0, frames=72, fps=24, dpi=80, g=G, reference=None, parts=None) -> dict:
     """Write a GIF of one revolution of ``x``, the shaking force an arrow at O1.
 
     Written by :func:`fourbar.animation.write_revolution` (Pillow, atomically).
@@ -194,14 +213,17 @@ def animate_revolution(path, x, *, rpm=300.0, frames=72, fps=24, dpi=80, g=G, re
         The arrow's scale is set by this design's largest shaking force (e.g. the
         original, so that a balanced design's arrow shows how much smaller its force
         is); by default by ``x``'s own.
+    parts : dict, optional
+        Counterweight discs of ``x`` (see :func:`part_centres`), turning with their links.
 
     Returns
     -------
     dict
         ``theta1`` (frames,) rad; ``O1 .. C3`` (frames, 2) m, the drawn points;
         ``F_sh`` (frames, 2) N, the drawn force; ``arrow_scale`` m per N (the arrow
-        of frame k runs from O1 to O1 + arrow_scale * F_sh[k]); ``drawn``: per frame
-        {gid: data} as the artists held it; ``artists`` (the last frame).
+        of frame k runs from O1 to O1 + arrow_scale * F_sh[k]); ``discs`` (frames, n, 2)
+        m, the discs' centres; ``drawn``: per frame {gid: data} as the artists held it;
+        ``artists`` (the last frame).
     """
     frames = animation.frame_count(frames)
     plt = _pyplot()
@@ -211,7 +233,11 @@ def animate_revolution(path, x, *, rpm=300.0, frames=72, fps=24, dpi=80, g=G, re
     Fr = F if reference is None else _revolution(as_vector(reference), rpm, frames, g)[2]
     scale = animation.arrow_scale(Fr, 0.4 * v[3])
     fig, ax = plt.subplots(figsize=(6, 5))
-    art = draw_linkage(ax, v, th[0], names=False)["artists"]
+    art = draw_linkage(ax, v, th[0], names=False, parts=parts)["artists"]
+    discs = np.array([[c for _, c, _ in part_centres(v, t, parts)] for t in th]).reshape(len(th), -1, 2)
+    box = _disc_extent(v, th, parts)
+    if box is not None:
+        x0, x1, y0, y1 = min(x0, box[0]), max(x1, box[1]), min(y0, box[2]), max(y1, box[3])
     ax.set_xlim(min(x0, -0.45 * v[3]), max(x1, 0.45 * v[3]))
     ax.set_ylim(min(y0, -0.45 * v[3]), max(y1, 0.45 * v[3]))
 
@@ -222,6 +248,10 @@ def animate_revolution(path, x, *, rpm=300.0, frames=72, fps=24, dpi=80, g=G, re
         art["joints"].set_data(*np.array([q["O1"], q["O2"], q["O3"], q["O4"]]).T)
         for c in (1, 2, 3):
             art[f"C{c}"].set_data([q[f"C{c}"][0]], [q[f"C{c}"][1]])
+        base = {1: "O1", 2: "O2", 3: "O4"}
+        for i, (link, _, _) in enumerate(part_centres(v, th[0], parts)):
+            art[f"part{i}"].center = tuple(discs[k, i])
+            art[f"partarm{i}"].set_data(*np.array([q[base[link]], discs[k, i]]).T)
         return art
 
     (view,) = animation.write_revolution(
@@ -233,6 +263,7 @@ def animate_revolution(path, x, *, rpm=300.0, frames=72, fps=24, dpi=80, g=G, re
         **{n: p[n] for n in _POINTS},
         "F_sh": F,
         "arrow_scale": scale,
+        "discs": discs,
         "drawn": view["drawn"],
         "artists": {**art, "shaking": view["arrow"]},
     }
