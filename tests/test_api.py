@@ -205,3 +205,27 @@ def test_a_problem_of_one_design_has_the_shape_of_objectives_and_names_its_value
 def test_a_named_box_in_capitals_is_the_box():
     # issue 26: bounds="B1" said "file not found: B1"
     np.testing.assert_array_equal(fourbar.problem(3, bounds="B1").lower, fourbar.problem(3, bounds="b1").lower)
+
+
+def test_fourbar_help_loads_no_heavy_library():
+    # issue 27's start-up: `fourbar --help` builds the command names alone; each command's
+    # arguments (and the modules their choices and defaults come from) only when it runs
+    import subprocess
+    import sys
+
+    heavy = ("numba", "numpy", "scipy", "cvxpy", "matplotlib", "dask", "pymoo", "fourbar.generated.kernels")
+    code = "\n".join(
+        [
+            "import contextlib, io, sys",
+            "from fourbar.cli import main",
+            "with contextlib.redirect_stdout(io.StringIO()) as out:",
+            "    try:",
+            "        code = main(['--help'])",
+            "    except SystemExit as e:  # argparse's help exits 0",
+            "        code = e.code",
+            f"print(code, [m for m in {heavy!r} if m in sys.modules])",
+            "print(all(c in out.getvalue() for c in ('simulate', 'draw', 'optimize', 'reproduce', 'study')))",
+        ]
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.splitlines() == ["0 []", "True"], done.stdout + done.stderr

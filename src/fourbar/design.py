@@ -14,6 +14,9 @@ from typing import Any
 
 import numpy as np
 
+from .errors import (
+    InfeasibleDesign as InfeasibleDesign,
+)  # re-exported (defined there: the CLI catches it without numpy)
 from .generated.kernels import (  # noqa: F401  (re-exported)
     DESIGN_VARIABLES,
     NONNEGATIVE_VARIABLES,
@@ -30,10 +33,6 @@ UNITS = {
     "M1": "N m",
     "M_sh": "N m",
 }
-
-
-class InfeasibleDesign(ValueError):
-    """A design that is not physical or cannot be assembled over the revolution."""
 
 
 def closest_hint(name: str, valid: Any) -> str:

@@ -17,17 +17,9 @@ import numpy as np
 
 from . import registry
 from .design import as_vector
+from .errors import InputWarning as InputWarning  # re-exported (defined there: the CLI catches it without numpy)
+from .errors import UsageError as UsageError
 from .grid import G
-
-
-class UsageError(ValueError):
-    """Bad user input: the CLI prints the message on one line and exits non-zero."""
-
-
-class InputWarning(UserWarning):
-    """Input that is accepted but looks wrong (e.g. lengths in millimetres); the CLI
-    prints it as one line ``fourbar: warning: ...`` on stderr."""
-
 
 #: Crank speeds accepted, rpm: beyond them the responses over- or underflow.
 RPM_RANGE = (1e-3, 1e6)

@@ -21,7 +21,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from types import ModuleType
 
-from .io import UsageError
+from .errors import UsageError
 
 __all__ = ["load_plugin", "plugins_in_argv"]
 

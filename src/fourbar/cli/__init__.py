@@ -12,10 +12,9 @@ import sys
 import warnings
 
 from .. import interrupts
-from ..design import InfeasibleDesign
-from ..io import InputWarning, UsageError
+from ..errors import InfeasibleDesign, InputWarning, UsageError
 from ..plugins import load_plugin, plugins_in_argv
-from .parser import build_parser
+from .parser import COMMANDS, build_parser
 
 __all__ = ["build_parser", "main"]
 
@@ -46,11 +45,20 @@ def main(argv=None):
         interrupts.uninstall(previous, late=argv is None)  # the process's command: exit 130 if one comes now
 
 
+def _command_in(argv):
+    """The command ``argv`` names (its arguments are the only ones built), () for none
+    (``fourbar --help``: the command names alone), None when unsure (all built)."""
+    argv = [str(a) for a in argv]
+    if not argv or argv[0] in ("-h", "--help"):
+        return ()
+    return argv[0] if argv[0] in COMMANDS else None
+
+
 def _main(argv):
     try:
         for plugin in plugins_in_argv(sys.argv[1:] if argv is None else argv):
             load_plugin(plugin)  # before the parser: it reads the registry's names
-        args = build_parser().parse_args(argv)
+        args = build_parser(_command_in(sys.argv[1:] if argv is None else argv)).parse_args(argv)
         return importlib.import_module(f"{__name__}.{args.command}").run(args)
     except (UsageError, InfeasibleDesign) as e:
         print(f"fourbar: error: {e}", file=sys.stderr)

@@ -1,7 +1,9 @@
 """The command line's parser: every argument of every command.
 
 Each command's ``run(args)`` lives in its own module (``fourbar.cli.<command>``), which
-:func:`fourbar.cli.main` imports only when that command runs.
+:func:`fourbar.cli.main` imports only when that command runs; likewise each command's
+arguments are built (and the modules their defaults and choices come from imported)
+only for the command given (:func:`build_parser`).
 """
 
 from __future__ import annotations
@@ -11,13 +13,11 @@ import math
 import os
 
 from .. import registry
-from ..balancing import convex  # noqa: F401  (registers "convex")
-from ..experiments.archive import DEFAULT_CAP
-from ..experiments.cases import CASES
-from ..experiments.run import DEFAULT_ITERATIONS
-from ..experiments.study import DEFAULT_EVALUATIONS, DEFAULT_SEEDS, DEFAULT_WORKERS
-from ..io import RPM_RANGE, UsageError
-from ..optim import ALGORITHMS
+from ..errors import UsageError
+
+# The heavy modules (numpy, Numba, the optimisers) are imported by the commands' own
+# argument builders (_fill_*), and only for the command that runs: `fourbar --help`
+# needs none of them.
 
 DEFAULT_ALGORITHM = "hcsfa"
 
@@ -85,6 +85,8 @@ def _frames(text):
 
 
 def _rpm(text):
+    from ..io import RPM_RANGE
+
     lo, hi = RPM_RANGE
     v = _number(text, lambda v: v > 0, "positive number")
     if not lo <= v <= hi:
@@ -93,7 +95,10 @@ def _rpm(text):
 
 
 def _algorithm_names():
-    return list(ALGORITHMS)  # with "convex" (imported above) and a --plugin's
+    from ..balancing import convex  # noqa: F401  (registers "convex")
+    from ..optim import ALGORITHMS
+
+    return list(ALGORITHMS)  # with "convex" and a --plugin's
 
 
 def _transmission_degrees(text):
@@ -110,8 +115,7 @@ def _add_rule_option(p):
     )
 
 
-def _add_simulate(sub):
-    s = sub.add_parser("simulate", help="responses of one design over a revolution")
+def _fill_simulate(s):
     s.add_argument(
         "--design",
         metavar="FILE.json",
@@ -124,7 +128,6 @@ def _add_simulate(sub):
     s.add_argument("--rpm", type=_rpm, help="crank speed (default 300, or the mechanism's)")
     _add_rule_option(s)
     _add_linkage(s)
-    s.set_defaults(command="simulate")
 
 
 def _add_linkage(p):
@@ -135,8 +138,7 @@ def _add_linkage(p):
     )
 
 
-def _add_draw(sub):
-    d = sub.add_parser("draw", help="picture of the linkage (and an animated revolution)")
+def _fill_draw(d):
     d.add_argument(
         "result",
         nargs="?",
@@ -169,10 +171,11 @@ def _add_draw(sub):
     d.add_argument(
         "--rpm", type=_rpm, help="crank speed for the shaking force (default the result's or mechanism's, else 300)"
     )
-    d.set_defaults(command="draw")
 
 
 def _add_mechanism_options(p):
+    from ..experiments.archive import DEFAULT_CAP
+
     p.add_argument(
         "--bounds",
         help="a named box of the linkage ("
@@ -216,13 +219,16 @@ def _add_force(p, policy):
 
 
 def _add_budget(p):
+    from ..experiments.run import DEFAULT_ITERATIONS
+
     g = p.add_mutually_exclusive_group()
     g.add_argument("--iterations", type=int, help=f"generations (default {DEFAULT_ITERATIONS}, the paper's)")
     g.add_argument("--evaluations", type=int, help="budget of objective evaluations instead")
 
 
-def _add_optimize(sub):
-    o = sub.add_parser("optimize", help="minimise the objectives of one case")
+def _fill_optimize(o):
+    from ..experiments.cases import CASES
+
     what = o.add_mutually_exclusive_group(required=True)
     what.add_argument(
         "--case",
@@ -269,11 +275,9 @@ def _add_optimize(sub):
         o, "a finished identical run in --out is reused; another run there is an error unless --force replaces it"
     )
     _add_linkage(o)
-    o.set_defaults(command="optimize")
 
 
-def _add_reproduce(sub):
-    r = sub.add_parser("reproduce", help="the paper's Table 3 study on B1 (10 runs; B2 with --linkage slider-crank)")
+def _fill_reproduce(r):
     r.add_argument("--seed", type=_seed, default=1, help="seed of every run (>= 0, default 1)")
     _add_budget(r)
     _add_rule_option(r)
@@ -285,11 +289,12 @@ def _add_reproduce(sub):
         "are an error unless --force replaces them",
     )
     _add_linkage(r)
-    r.set_defaults(command="reproduce")
 
 
-def _add_study(sub):
-    p = sub.add_parser("study", help="many seeds of each (case, algorithm) at equal budgets, on Dask")
+def _fill_study(p):
+    from ..experiments.cases import CASES
+    from ..experiments.study import DEFAULT_EVALUATIONS, DEFAULT_SEEDS, DEFAULT_WORKERS
+
     p.add_argument("--cases", type=int, nargs="+", choices=sorted(CASES), default=[1, 2, 3], metavar="CASE")
     p.add_argument(
         "--algorithms",
@@ -324,7 +329,6 @@ def _add_study(sub):
         help=f"worker processes of the local cluster (default {DEFAULT_WORKERS})",
     )
     _add_linkage(p)
-    p.set_defaults(command="study")
 
 
 def _linkages_help() -> str:
@@ -337,9 +341,26 @@ def _linkages_help() -> str:
     return ", ".join(parts)
 
 
-def build_parser():
+#: The commands: name -> (help, the builder of its arguments).
+COMMANDS = {
+    "simulate": ("responses of one design over a revolution", _fill_simulate),
+    "draw": ("picture of the linkage (and an animated revolution)", _fill_draw),
+    "optimize": ("minimise the objectives of one case", _fill_optimize),
+    "reproduce": ("the paper's Table 3 study on B1 (10 runs; B2 with --linkage slider-crank)", _fill_reproduce),
+    "study": ("many seeds of each (case, algorithm) at equal budgets, on Dask", _fill_study),
+}
+
+
+def build_parser(only=None):
+    """The ``fourbar`` parser: every command, with the arguments of the commands in
+    ``only`` (a name or names; default all). ``build_parser(())``, the names and help
+    lines alone, is what ``fourbar --help`` needs."""
+    wanted = set(COMMANDS) if only is None else {only} if isinstance(only, str) else set(only)
     p = _Parser(prog="fourbar", description="Dynamics and dynamic balancing of planar four-bar linkages.")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    for add in (_add_simulate, _add_draw, _add_optimize, _add_reproduce, _add_study):
-        add(sub)
+    for name, (text, fill) in COMMANDS.items():
+        s = sub.add_parser(name, help=text)
+        if name in wanted:
+            fill(s)
+        s.set_defaults(command=name)
     return p
