@@ -58,9 +58,10 @@ TABLES = {
     "counterweights": None,
     "linkage": ("type",),
     "parts": None,
+    "clearance": ("lowest_y", "gap"),
 }
 #: The tables a linkage's file has only if its model lists them (LinkageModel.file_tables).
-OPTIONAL_TABLES = ("constraints", "counterweights")
+OPTIONAL_TABLES = ("constraints", "counterweights", "clearance")
 
 
 def check_tables(data: dict, where: str) -> None:

@@ -17,6 +17,7 @@ from ...linkages.fourbar.drawing import comparison_figure
 from ...measures import resultant_measures
 from ..errors import BalancingError, SolverFailure
 from .buildable import buildability
+from .clearance import Clearance, clearance_check, clearance_line, load_clearance, respecting
 from .cone_program import CounterweightResult, case_objectives, solve_counterweights
 from .spec import counterweight_spec, load_counterweights
 from .workshop import write_parts_csv, write_parts_dxf
@@ -48,13 +49,17 @@ def _certificate(res: CounterweightResult, limit: CounterweightResult) -> dict:
     }
 
 
-def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, layout=None) -> dict:
+def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, layout=None, clearance=None) -> dict:
     """Solve the counterweight problem of ``case`` on ``mech`` (plate parts and the ideal
     limit) and return the result dict; with ``out`` write result.json, responses.csv and
-    the workshop's parts.csv and parts.dxf (:mod:`.workshop`)."""
+    the workshop's parts.csv and parts.dxf (:mod:`.workshop`). ``clearance``: a
+    :class:`.clearance.Clearance`, its lowest y respected (the regions shrunk) and both
+    rules checked over the revolution (``result["clearance"]``)."""
     import time
 
     spec = counterweight_spec(mech) if spec is None else spec
+    clearance = Clearance() if clearance is None else clearance
+    spec = respecting(spec, mech.original, clearance, mech.name)
     names, idx = case_objectives(case)
     t0 = time.perf_counter()
     res = solve_counterweights(mech, case, balanced=balanced, spec=spec, layout=layout)
@@ -100,6 +105,7 @@ def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, layout
             "ideal_limit_reduction_percent": {n: 100.0 * (1.0 - float(v)) for n, v in zip(names, limit.values)},
         },
         "buildability": buildability(res.design, mech, spec),
+        "clearance": clearance_check(res.design, res.parts, clearance),
     }
     if out is not None:
         from pathlib import Path
@@ -138,6 +144,8 @@ def summary_lines(r: dict) -> list:
         f"{c['gap_points']:.3f} points; any counterweight of any shape in the regions: at most "
         f"{c['ideal_limit_percent']:.3f} %"
     )
+    if r.get("clearance"):
+        lines.append(clearance_line(r["clearance"]))
     for p, link in r["counterweights"]["links"].items():
         a = link["added"]
         if not link["parts"]:
@@ -160,8 +168,9 @@ def cli_counterweights(mech, case, balanced, mechanism_file, out) -> dict:
     """``fourbar optimize --counterweights``: solve, write ``out``/result.json, print the
     summary (the command adds its loads, worse and buildable lines); the result."""
     spec = load_counterweights(mechanism_file, mech) if mechanism_file else counterweight_spec(mech)
+    clearance = load_clearance(mechanism_file) if mechanism_file else Clearance()
     try:
-        r = run_counterweights(mech, case, balanced=balanced, spec=spec, out=out)
+        r = run_counterweights(mech, case, balanced=balanced, spec=spec, out=out, clearance=clearance)
     except BalancingError as e:
         raise UsageError(f"counterweights: {e}") from None
     print("\n".join(summary_lines(r)))

@@ -42,7 +42,7 @@ class FourBar(LinkageModel):
         ("Shaking force", ("F_shx", "F_shy"), "force [N]"),
         ("Shaking moment and driving torque", ("M_sh", "M1"), "moment [N m]"),
     )
-    file_tables = frozenset({"constraints", "counterweights"})
+    file_tables = frozenset({"constraints", "counterweights", "clearance"})
     resultants: ClassVar[dict[str, tuple[str, str]]] = {
         **{f"F_O{k}": (f"X_O{k}", f"Y_O{k}") for k in (1, 2, 3, 4)},
         "F_sh": ("F_shx", "F_shy"),
