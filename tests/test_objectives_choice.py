@@ -165,3 +165,24 @@ def test_counterweights_on_the_crank_and_rocker_cancel_the_shaking_force_as_berk
     s0 = ne.responses(_fold(x0), rpm=RPM, duration=60 / RPM)
     assert np.max(np.hypot(s["F_shx"], s["F_shy"])) < 1e-4 * np.max(np.hypot(s0["F_shx"], s0["F_shy"]))
     assert "worse than the original:" in text and "buildable by adding counterweights" in text
+
+
+@pytest.mark.slow  # a Dask study: about 9 s
+def test_a_study_of_ones_own_objectives_runs_reports_and_resumes(tmp_path, capsys):
+    out = tmp_path / "study"
+    argv = ("study", "--objectives", "F_sh", "M1", "--algorithms", "cs", "nsga2", "--seeds", 2)
+    argv += ("--evaluations", 300, "--workers", 1, "--quiet", "--out", out)
+    code, _, err = run_cli(capsys, *argv)
+    assert code == 0, err
+    runs = sorted((out / "runs" / "objectives-F_sh-M1").glob("*/seed*.json"))
+    assert len(runs) == 4
+    for f in runs:
+        r = json.loads(f.read_text())
+        assert r["case"] is None and r["objective_names"] == ["F_sh", "M1"]
+        x = np.array([r["design"][n] for n in NAMES])
+        assert r["objectives"]["F_sh"] == pytest.approx(_oracle_magnitude_Fj(x, "F_sh"), rel=1e-9)
+    report = (out / "report.md").read_text()
+    assert "## Objectives F_sh, M1" in report and "Case None" not in report
+    assert (out / "figures" / "box_objectives-F_sh-M1.png").exists()
+    code, _, err = run_cli(capsys, *argv)  # every run is there: none runs again
+    assert code == 0 and "4 of 4 runs already in" in err

@@ -295,7 +295,14 @@ def _fill_study(p):
     from ..experiments.cases import CASES
     from ..experiments.study import DEFAULT_EVALUATIONS, DEFAULT_SEEDS, DEFAULT_WORKERS
 
-    p.add_argument("--cases", type=int, nargs="+", choices=sorted(CASES), default=[1, 2, 3], metavar="CASE")
+    what = p.add_mutually_exclusive_group()
+    what.add_argument("--cases", type=int, nargs="+", choices=sorted(CASES), default=[1, 2, 3], metavar="CASE")
+    what.add_argument(
+        "--objectives",
+        nargs="+",
+        metavar="NAME",
+        help="your own objectives instead of the cases (one study case): as optimize --objectives",
+    )
     p.add_argument(
         "--algorithms",
         nargs="+",

@@ -23,7 +23,7 @@ def run(args):
     try:
         run_study(
             out,
-            cases=args.cases,
+            cases=args.cases if args.objectives is None else [tuple(args.objectives)],
             algorithms=args.algorithms,
             seeds=args.seeds,
             evaluations=args.evaluations,

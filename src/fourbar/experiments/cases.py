@@ -31,7 +31,17 @@ from ..model import LinkageModel
 from ..optim import Problem
 from .quality import worst_ratios
 
-__all__ = ["CASES", "case_names", "case_indices", "case_field", "case_text", "CaseProblem", "case_problem", "problem"]
+__all__ = [
+    "CASES",
+    "case_names",
+    "case_indices",
+    "case_field",
+    "case_text",
+    "case_folder",
+    "CaseProblem",
+    "case_problem",
+    "problem",
+]
 
 #: The responses each case minimises.
 CASES = {
@@ -70,6 +80,14 @@ def case_field(case: Any) -> int | None:
     """The ``"case"`` of a result: the paper case's number, None for a designer's own
     objectives (then ``"objective_names"`` says which)."""
     return None if _is_custom(case) else int(case)
+
+
+def case_folder(case: Any, names: Any = None) -> str:
+    """A file-name part: "case3", or "objectives-F_sh-M1" for a designer's own (``case``
+    None or a tuple of names; ``names`` the objective names when ``case`` is None)."""
+    if case is None or _is_custom(case):
+        return "objectives-" + "-".join(case if _is_custom(case) else (names or ()))
+    return f"case{case}"
 
 
 def case_text(case: Any, names: Any = None, capital: bool = False) -> str:

@@ -37,7 +37,7 @@ from ..optim import ALGORITHMS, label, register
 from ..progress import ProgressBar
 from ..threads import set_threads
 from .archive import DEFAULT_CAP
-from .cases import case_names
+from .cases import case_field, case_folder, case_names, case_text
 from .identity import bounds_box, g_field, linkage_field, parts_field, same_run
 from .results import RunResult, load_result, write_result
 from .run import run_optimization, termination
@@ -48,8 +48,9 @@ DEFAULT_SEEDS = 30
 DEFAULT_WORKERS = 2
 
 
-def run_path(out: Path, case: int, algorithm: str, seed: int) -> Path:
-    return Path(out) / "runs" / f"case{case}" / algorithm / f"seed{seed:03d}.json"
+def run_path(out: Path, case: Any, algorithm: str, seed: int) -> Path:
+    """``DIR/runs/case{c}/{algorithm}/seed{NNN}.json`` (``objectives-F_sh-M1/`` for a designer's own objectives)."""
+    return Path(out) / "runs" / case_folder(case) / algorithm / f"seed{seed:03d}.json"
 
 
 def run_task(spec: dict) -> RunResult:
@@ -105,7 +106,8 @@ def matches(result: Mapping[str, Any], case: int, algorithm: str, seed: int, set
         "parts": [],
         "g": G,
         **settings,
-        "case": case,
+        "case": case_field(case),
+        **({"objective_names": list(case)} if isinstance(case, tuple) else {}),
         "algorithm": algorithm,
         "seed": seed,
         "termination": {"iterations": None, "evaluations": settings["evaluations"]},
@@ -170,7 +172,7 @@ def default_reference(algorithms: Sequence[str]) -> str:
 
 def run_study(
     out: str | Path,
-    cases: Sequence[int] = (1, 2, 3),
+    cases: Sequence[Any] = (1, 2, 3),
     algorithms: Sequence[str] = ("fa", "cs", "hcsfa", "nsga2"),
     seeds: int | Sequence[int] = DEFAULT_SEEDS,
     evaluations: int = DEFAULT_EVALUATIONS,
@@ -195,6 +197,7 @@ def run_study(
     """
     out = Path(out)
     mech = mech or builtin("b1")
+    cases = [tuple(case_names(c, mech.linkage)) if isinstance(c, (tuple, list)) else c for c in cases]
     for c in cases:
         case_names(c, mech.linkage)
     reference = default_reference(algorithms) if reference is None else reference
@@ -233,7 +236,7 @@ def run_study(
             if failures and not results:  # nothing to report
                 (c, a, s), why = failures[0]
                 raise UsageError(
-                    f"all {len(failures)} run(s) failed (e.g. case {c} {a} seed {s}: {why}); no report written"
+                    f"all {len(failures)} run(s) failed (e.g. {case_text(c)} {a} seed {s}: {why}); no report written"
                 )
         except UsageError:  # e.g. no scheduler there: a folder made for nothing is not left behind
             if made and not results:
@@ -247,7 +250,7 @@ def run_study(
         write_report(out, [results[k] for k in grid if k in results], settings, reference=reference)
     if failures:
         raise UsageError(
-            f"{len(failures)} run(s) failed (e.g. case {failures[0][0][0]} "
+            f"{len(failures)} run(s) failed (e.g. {case_text(failures[0][0][0])} "
             f"{failures[0][0][1]} seed {failures[0][0][2]}: {failures[0][1]}); rerun to retry"
         )
     return results
@@ -321,7 +324,7 @@ def _run_tasks(
                 "balanced": settings["balanced"],
                 "archive_cap": settings["archive_cap"],
             }
-            tag = f"fourbar-{'bal-' if settings['balanced'] else ''}case{c}-{a}-seed{s}"
+            tag = f"fourbar-{'bal-' if settings['balanced'] else ''}{case_folder(c)}-{a}-seed{s}"
             futures[client.submit(run_task, spec, key=f"{tag}-{uuid.uuid4().hex[:8]}", pure=False)] = key
         for fut in _completed(as_completed(futures), futures, stop):
             key = futures.pop(fut)
@@ -331,12 +334,16 @@ def _run_tasks(
             except Exception as e:  # a failed task: report it, keep the others
                 failures.append((key, f"{type(e).__name__}: {e}"))
                 if log is not None:
-                    print(f"fourbar: run case {c} {a} seed {s} failed: {type(e).__name__}: {e}", file=log, flush=True)
+                    print(
+                        f"fourbar: run {case_text(c)} {a} seed {s} failed: {type(e).__name__}: {e}",
+                        file=log,
+                        flush=True,
+                    )
                 bar.update()
                 continue
             write_result(run_path(out, c, a, s), r, archive_float32=True)  # half the size (docs/study.md)
             results[key] = r
-            bar.update(1, f"case {c} {label(a)} seed {s}")
+            bar.update(1, f"{case_text(c)} {label(a)} seed {s}")
     finally:
         bar.close()
         if futures:

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from ...optim import label
+from ..cases import case_folder, case_text
 from ..statistics import pointwise_quartiles
 from .records import BALANCED_REDUCTION, HYPERVOLUME, CaseAnalysis, RunGroup
 
@@ -43,13 +44,15 @@ def draw_case_figures(out: Path, case: CaseAnalysis, budget: int) -> dict[str, s
     """``figures/box_case{c}.png`` and ``figures/convergence_case{c}.png``; their file names."""
     from ...plots import bands_figure, box_plots_figure
 
-    names = {"box": f"box_case{case.case}.png", "convergence": f"convergence_case{case.case}.png"}
+    slug = case_folder(case.case, case.objectives)
+    title = case_text(case.case, case.objectives, capital=True)
+    names = {"box": f"box_{slug}.png", "convergence": f"convergence_{slug}.png"}
     labels = [label(a) for a in case.algorithms]
     box_plots_figure(
         out / "figures" / names["box"],
         [(m, [g.values[m] for g in case.groups]) for m in case.metrics],
         labels,
-        title=f"Case {case.case}: across seeds (larger is better)",
+        title=f"{title}: across seeds (larger is better)",
     )
     grid = np.linspace(0, budget, 201)
     curves = {g.algorithm: convergence_curves(g, grid) for g in case.groups}
@@ -65,6 +68,6 @@ def draw_case_figures(out: Path, case: CaseAnalysis, budget: int) -> dict[str, s
         grid,
         panels,
         "objective evaluations",
-        title=f"Case {case.case}: convergence",
+        title=f"{title}: convergence",
     )
     return names

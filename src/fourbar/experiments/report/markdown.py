@@ -10,6 +10,7 @@ import numpy as np
 from ... import registry
 from ...grid import G
 from ...optim import label
+from ..cases import case_text
 from ..statistics import Comparison, quartiles, runs_needed
 from .records import HEADLINE_METRICS, HYPERVOLUME, CaseAnalysis, MetricSummary, StudyAnalysis, reduction_metric
 
@@ -51,8 +52,16 @@ def _enumerate(words) -> str:
 
 
 def _cases_phrase(cases) -> str:
-    cases = [str(c) for c in cases]
-    return f"case{'s' if len(cases) > 1 else ''} {', '.join(cases)}"
+    """ "case 3", "cases 1, 2", or a designer's own objectives (:func:`_case_name`), of CaseAnalysis records."""
+    if any(c.case is None for c in cases):
+        return "; ".join(_case_name(c) for c in cases)
+    numbers = [str(c.case) for c in cases]
+    return f"case{'s' if len(numbers) > 1 else ''} {', '.join(numbers)}"
+
+
+def _case_name(case: CaseAnalysis, capital: bool = False) -> str:
+    """ "case 3", or "objectives F_sh, M1" for a study of a designer's own objectives."""
+    return case_text(case.case, case.objectives, capital=capital)
 
 
 def _sizes_phrase(case: CaseAnalysis) -> str:
@@ -156,7 +165,11 @@ def _highest_phrase(case: CaseAnalysis, metric: str) -> str:
 
 
 def _case_verdict_lines(case: CaseAnalysis, study: StudyAnalysis) -> list[str]:
-    lines = [f"**Case {case.case}** ({', '.join(case.objectives)}):"]
+    lines = [
+        f"**Case {case.case}** ({', '.join(case.objectives)}):"
+        if case.case is not None
+        else f"**{_case_name(case, capital=True)}**:"
+    ]
     if case.comparisons:
         lines.append(f"- {_floor_sentence(case, study.alpha)}")
     ref = study.reference
@@ -190,7 +203,7 @@ def _highest_median_lines(study: StudyAnalysis) -> list[str]:
         winners = {}
         for case in study.cases:
             for a in case.highest_median[metric]:
-                winners.setdefault(_label(a), []).append(case.case)
+                winners.setdefault(_label(a), []).append(case)
         found = "; ".join(f"{a} in {_cases_phrase(cs)}" for a, cs in winners.items()) or "n/a"
         lines.append(f"- {metric}: {found}.")
     return lines
@@ -199,7 +212,7 @@ def _highest_median_lines(study: StudyAnalysis) -> list[str]:
 def _significance_lines(study: StudyAnalysis) -> list[str]:
     ref = _label(study.reference)
     tested = [case for case in study.cases if case.comparisons]
-    powerless = [case.case for case in tested if not case.smallest_p_holm < study.alpha]
+    powerless = [case for case in tested if not case.smallest_p_holm < study.alpha]
     lines = []
     if powerless:
         lines.append(
@@ -217,7 +230,7 @@ def _significance_lines(study: StudyAnalysis) -> list[str]:
                     total += 1
                     outcome = case.comparison(metric, other).outcome
                     if outcome in found:
-                        found[outcome].append(f"case {case.case} {metric}")
+                        found[outcome].append(f"{_case_name(case)} {metric}")
         better, worse = found["better"], found["worse"]
         lines.append(
             f"- {ref} against {_label(other)} ({total} case x measure comparisons): "
@@ -338,7 +351,7 @@ def _certificate_sentence(case: CaseAnalysis) -> list[str]:
         median = quartiles(g.certificate_values("gap_points"))[1]
         if np.isfinite(median):
             parts.append(
-                f"{_label(g.algorithm)}'s Case-{case.case} design is a median "
+                f"{_label(g.algorithm)}'s {f'Case-{case.case}' if case.case is not None else _case_name(case)} design is a median "
                 f"{format_number(median, 3)} points below the best possible at its lengths"
             )
     return [f"- Certificate: {'; '.join(parts)}."] if parts else []
@@ -362,7 +375,9 @@ def _buildable_lines(case: CaseAnalysis) -> list[str]:
 
 def _case_section(case: CaseAnalysis, study: StudyAnalysis, figures: dict | None) -> list[str]:
     lines = [
-        f"## Case {case.case}: {', '.join(case.objectives)}",
+        f"## Case {case.case}: {', '.join(case.objectives)}"
+        if case.case is not None
+        else f"## {_case_name(case, capital=True)}",
         "",
         *_algorithm_table(case),
         "",
@@ -374,9 +389,9 @@ def _case_section(case: CaseAnalysis, study: StudyAnalysis, figures: dict | None
     ]
     if figures:
         lines += [
-            f"![box plots, case {case.case}](figures/{figures['box']})",
+            f"![box plots, {_case_name(case)}](figures/{figures['box']})",
             "",
-            f"![convergence, case {case.case}](figures/{figures['convergence']})",
+            f"![convergence, {_case_name(case)}](figures/{figures['convergence']})",
             "",
         ]
     return lines
