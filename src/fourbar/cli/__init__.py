@@ -45,6 +45,24 @@ def main(argv=None):
         interrupts.uninstall(previous, late=argv is None)  # the process's command: exit 130 if one comes now
 
 
+def _compile_notice(args) -> None:
+    """One line on stderr when the command will first compile the kernels (minutes on a
+    fresh install: say so rather than look hung; :mod:`fourbar.compile_notice`). On a
+    terminal only, as the progress bars: a script's or a test's stderr stays its own."""
+    if not sys.stderr.isatty():
+        return
+    from ..compile_notice import notice
+    from .common import _linkage
+
+    try:
+        linkage = _linkage(args)
+    except UsageError:  # a file the command itself will refuse, with its own message
+        return
+    line = notice(args.command, linkage)
+    if line:
+        print(line, file=sys.stderr, flush=True)
+
+
 def _command_in(argv):
     """The command ``argv`` names (its arguments are the only ones built), () for none
     (``fourbar --help``: the command names alone), None when unsure (all built)."""
@@ -59,6 +77,7 @@ def _main(argv):
         for plugin in plugins_in_argv(sys.argv[1:] if argv is None else argv):
             load_plugin(plugin)  # before the parser: it reads the registry's names
         args = build_parser(_command_in(sys.argv[1:] if argv is None else argv)).parse_args(argv)
+        _compile_notice(args)
         return importlib.import_module(f"{__name__}.{args.command}").run(args)
     except (UsageError, InfeasibleDesign) as e:
         print(f"fourbar: error: {e}", file=sys.stderr)
