@@ -115,7 +115,8 @@ def test_objectives_inf_rows_never_nan():
     X[2, 8] = np.nan  # NaN mass
     X[3, 11] = -1.0  # negative inertia
     X[4, 5] = np.inf
-    F = fourbar.objectives(X)
+    with pytest.warns(fourbar.errors.InputWarning, match="2 of 6 designs have NaN or infinite entries"):
+        F = fourbar.objectives(X)
     assert not np.isnan(F).any()
     assert np.all(np.isinf(F[1:5])) and np.all(np.isfinite(F[[0, 5]]))
     assert np.array_equal(F[0], F[5])
@@ -229,3 +230,17 @@ def test_fourbar_help_loads_no_heavy_library():
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert done.stdout.splitlines() == ["0 []", "True"], done.stdout + done.stderr
+
+
+def test_a_design_with_a_nan_entry_is_inf_and_said(recwarn):
+    # issue 26: a NaN entry became a row of inf silently
+    from fourbar.errors import InputWarning
+
+    X = np.array([fourbar.benchmark.ORIGINAL] * 4)
+    X[1, 2] = np.nan
+    X[3, 9] = np.inf
+    with pytest.warns(InputWarning, match=r"2 of 4 designs have NaN or infinite entries \(the first, row 1: L3\)"):
+        F = fourbar.objectives(X)
+    assert np.all(np.isinf(F[[1, 3]])) and np.all(np.isfinite(F[[0, 2]]))
+    fourbar.objectives(X[[0, 2]])  # finite designs: no warning
+    assert not [w for w in recwarn if issubclass(w.category, InputWarning)]

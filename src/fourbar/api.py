@@ -9,11 +9,13 @@
 
 from __future__ import annotations
 
+import warnings
 from typing import Any
 
 import numpy as np
 
 from . import registry
+from .errors import InputWarning
 from .grid import G
 
 __all__ = ["objectives", "responses"]
@@ -66,10 +68,29 @@ def objectives(
     -------
     ndarray, shape (n, R) (or (R,) for one design)
         N or N m, the linkage's responses in order; a row of ``inf`` for a design that
-        is not physical or cannot turn a whole revolution (never NaN).
+        is not physical or cannot turn a whole revolution (never NaN). A design with a
+        NaN or infinite entry is such a design, and a :class:`fourbar.errors.InputWarning`
+        says how many there were and names the first (an optimiser's NaN is otherwise
+        easy to take for an unassemblable design).
     """
     model = registry.get(linkage)
-    return model.objectives(X, **_grid(model, rpm, samples, duration, g, min_transmission_angle))
+    F = model.objectives(X, **_grid(model, rpm, samples, duration, g, min_transmission_angle))
+    _warn_not_numbers(X, model)
+    return F
+
+
+def _warn_not_numbers(X: Any, model: Any) -> None:
+    A = model.as_designs(X)[0]
+    bad = ~np.all(np.isfinite(A), axis=1)
+    if bad.any():
+        i = int(np.argmax(bad))
+        names = [n for n, v in zip(model.design_variables, A[i]) if not np.isfinite(v)]
+        warnings.warn(
+            f"{int(bad.sum())} of {len(A)} designs have NaN or infinite entries (the first, row {i}: "
+            f"{', '.join(names)}); their objectives are inf",
+            InputWarning,
+            stacklevel=3,
+        )
 
 
 def responses(
