@@ -165,7 +165,12 @@ def test_verdict_direction_of_clearly_separated_runs(tmp_path, better, worse, ou
         assert float(r["U"]) == (64.0 if outcome == "better" else 0.0)
         assert int(r["direction"]) == (1 if outcome == "better" else -1)
         assert r["significant"] == "True" and r["outcome"] == outcome
-    assert table_row(text, "Mann-Whitney U", "hypervolume")[1].endswith(f"**{outcome}**")
+    cell = table_row(text, "Mann-Whitney U, H-CS-FA against each", "hypervolume")[1]
+    a12 = "1 [1, 1]" if outcome == "better" else "0 [0, 0]"  # separated in every bootstrap resample too
+    assert cell.endswith(f"A12={a12}: **{outcome}**")
+    # the omnibus test over the two algorithms: Kruskal-Wallis of 8 vs 8 separated runs
+    H = table_row(text, "Kruskal-Wallis across", "hypervolume")
+    assert float(H[1]) == pytest.approx(12 / (16 * 17) * (100**2 / 8 + 36**2 / 8) - 3 * 17, rel=1e-3)
     assert "H-CS-FA (median" in text and f"is significantly {outcome} than CS" in text
     assert f"significantly {outcome} in 3 (case 3 hypervolume; case 3 best balanced reduction %" in text
     assert "no difference can be significant" not in text.lower()
@@ -350,7 +355,8 @@ def test_five_separated_seeds_give_significant_verdicts_by_hand(tmp_path, better
     assert (
         f"- single objectives of the reported design: H-CS-FA significantly better / worse in {wins} of 3 against CS."
     ) in lines
-    assert f"| F_shx reduction % | p=0.0079, p_Holm=0.048, A12={a12}: **{word}** |" in lines
+    interval = "[1, 1]" if a12 == "1" else "[0, 0]"
+    assert f"| F_shx reduction % | p=0.0079, p_Holm=0.048, A12={a12} {interval}: **{word}** |" in lines
     assert f"is significantly {word} than CS (p_Holm=0.048, A12={a12})." in text
     n_better, n_worse = ("3", "0") if word == "better" else ("0", "3")
     assert (
@@ -381,6 +387,8 @@ def test_five_separated_seeds_give_significant_verdicts_by_hand(tmp_path, better
         "direction",
         "significant",
         "outcome",
+        "a12_low",
+        "a12_high",
     ]
     assert len(rows) == 7
     for row in rows[1:]:
@@ -388,7 +396,13 @@ def test_five_separated_seeds_give_significant_verdicts_by_hand(tmp_path, better
         assert float(row[8]) == (25.0 if word == "better" else 0.0)
         assert float(row[9]) == pytest.approx(2 / 252, rel=1e-12)
         assert float(row[10]) == pytest.approx(12 / 252, rel=1e-12)
-        assert row[11:] == (["1.0", "1", "True", "better"] if word == "better" else ["0.0", "-1", "True", "worse"])
+        # A12 and its bootstrap interval: separated runs stay separated in every resample
+        want = (
+            ["1.0", "1", "True", "better", "1.0", "1.0"]
+            if word == "better"
+            else ["0.0", "-1", "True", "worse", "0.0", "0.0"]
+        )
+        assert row[11:] == want
 
 
 def test_missing_numbers_show_as_n_a():
@@ -485,9 +499,11 @@ def test_tests_line_says_how_the_reference_is_tested_or_why_not():
     lines = _header(sample_runs(3))
     assert (
         "- Tests: two-sided Mann-Whitney U (scipy.stats; exact when an algorithm has at most 8 runs), H-CS-FA "
-        "against each algorithm; A12 = P(H-CS-FA > other) (+ ties/2; 0.5 = no tendency); a difference is "
-        "called significant when its Holm-adjusted p (over all tests of the case) is below alpha = 0.05. The "
-        "highest median is a description of the runs, not a test."
+        "against each algorithm; A12 = P(H-CS-FA > other) (+ ties/2; 0.5 = no tendency) with its 95 % "
+        "percentile-bootstrap interval (2000 resamples, seeded); a difference is "
+        "called significant when its Holm-adjusted p (over all tests of the case) is below alpha = 0.05. "
+        "Before them, per case and measure, a Kruskal-Wallis test across all the algorithms (scipy.stats, "
+        "unadjusted): whether any differs. The highest median is a description of the runs, not a test."
     ) in lines
     alone = _header([r for r in sample_runs(3) if r["algorithm"] == "hcsfa"])
     assert "- Tests: none; they compare H-CS-FA with each other algorithm, and H-CS-FA ran alone." in alone
@@ -552,12 +568,17 @@ def test_tests_table_header_and_rows_by_hand(tmp_path):
     text = write_report(tmp_path, sample_runs(5), figures=False)
     lines = text.splitlines()
     k = lines.index(
-        "Mann-Whitney U, H-CS-FA against each algorithm (p, Holm-adjusted p, A12; "
+        "Mann-Whitney U, H-CS-FA against each algorithm (p, Holm-adjusted p, A12 [95 % bootstrap interval]; "
         "**better** / **worse** only when p_Holm < 0.05):"
     )
     assert lines[k + 1 : k + 4] == ["", "| metric | vs CS |", "|---|---|"]
-    # 5 against 5 separated: p = 2/252 = 0.0079, Holm over 6 tests 12/252 = 0.048, A12 = 1
-    assert lines[k + 4] == "| hypervolume | p=0.0079, p_Holm=0.048, A12=1: **better** |"
+    # 5 against 5 separated: p = 2/252 = 0.0079, Holm over 6 tests 12/252 = 0.048, A12 = 1, in every resample
+    assert lines[k + 4] == "| hypervolume | p=0.0079, p_Holm=0.048, A12=1 [1, 1]: **better** |"
+    # the omnibus table before it: ranks 6..10 against 1..5, H = 12/(10 11) (40^2/5 + 15^2/5) - 3 11
+    j = lines.index("Kruskal-Wallis across CS, H-CS-FA (does any algorithm differ on the measure? unadjusted p):")
+    assert lines[j + 2 : j + 4] == ["| metric | H | p |", "|---|---|---|"]
+    H = 12 / 110 * (40**2 / 5 + 15**2 / 5) - 33
+    assert lines[j + 4].startswith(f"| hypervolume | {H:.3f} |")
     # 6 metrics, and the table ends the file (no figures, no exact front)
     assert len(lines) == k + 4 + 6 and lines[-1].startswith("| M_sh reduction % | p=0.0079")
     assert lines[0] == "# Study: CS and H-CS-FA at equal budgets"

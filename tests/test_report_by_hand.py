@@ -66,12 +66,15 @@ def test_each_cell_is_the_comparison_of_its_metric_and_algorithm():
     p_cs = mannwhitneyu(hv("hcsfa"), hv("cs"), method="exact").pvalue
     assert lines[k + 2].startswith("| hypervolume | ")
     fa_cell, cs_cell = lines[k + 2].split(" | ")[1:3]
-    assert fa_cell == f"p={2 / 924:.2g}, p_Holm={12 * 2 / 924:.2g}, A12=0: **worse**"
-    assert cs_cell.startswith(f"p={p_cs:.2g}, ") and "A12=0.83: " in cs_cell
+    # separated runs: A12 = 0, and 0 in every bootstrap resample
+    assert fa_cell == f"p={2 / 924:.2g}, p_Holm={12 * 2 / 924:.2g}, A12=0 [0, 0]: **worse**"
+    assert cs_cell.startswith(f"p={p_cs:.2g}, ") and "A12=0.83 [" in cs_cell
+    lo, hi = map(float, cs_cell.split("A12=0.83 [")[1].split("]")[0].split(", "))
+    assert lo <= 30 / 36 <= hi and hi <= 1.0
     balanced = lines[k + 3].split(" | ")
     assert balanced[0] == "| best balanced reduction %"
-    assert balanced[1] == f"p={2 / 924:.2g}, p_Holm={12 * 2 / 924:.2g}, A12=1: **better**"
-    assert balanced[2] == f"p={2 / 924:.2g}, p_Holm={12 * 2 / 924:.2g}, A12=1: **better** |"
+    assert balanced[1] == f"p={2 / 924:.2g}, p_Holm={12 * 2 / 924:.2g}, A12=1 [1, 1]: **better**"
+    assert balanced[2] == f"p={2 / 924:.2g}, p_Holm={12 * 2 / 924:.2g}, A12=1 [1, 1]: **better** |"
     # the verdict sentence names both, in the registry's order, with their own words
     line = next(x for x in lines if x.startswith("- best balanced reduction %: highest median"))
     assert line == (
@@ -116,7 +119,11 @@ def test_a12_is_given_to_two_digits_in_the_sentence_and_the_table():
         f"- hypervolume: highest median H-CS-FA (0.535); H-CS-FA (median 0.535) is significantly better than CS "
         f"(p_Holm={12 / 924:.2g}, A12=0.97)."
     ) in lines
-    assert f"| hypervolume | p={4 / 924:.2g}, p_Holm={12 / 924:.2g}, A12=0.97: **better** |" in lines
+    row = next(line for line in lines if line.startswith("| hypervolume | p="))
+    assert row.startswith(f"| hypervolume | p={4 / 924:.2g}, p_Holm={12 / 924:.2g}, A12=0.97 [")
+    assert row.endswith("]: **better** |")
+    lo, hi = map(float, row.split("A12=0.97 [")[1].split("]")[0].split(", "))
+    assert lo <= 35 / 36 <= hi == 1.0  # the resamples without the reversed pair give 1
 
 
 # --- sentences and their structure --------------------------------------------------------------
@@ -154,7 +161,10 @@ def test_the_report_is_laid_out_line_by_line_with_its_figures():
     assert (
         lines[r + 3] == "|---|---|---|---|"
         and lines[r + 6] == ""
-        and lines[r + 7].startswith("Mann-Whitney U, H-CS-FA against each algorithm")
+        and lines[r + 7].startswith("Kruskal-Wallis across CS, H-CS-FA")  # the omnibus table: 6 metrics
+        and lines[r + 9 : r + 11] == ["| metric | H | p |", "|---|---|---|"]
+        and lines[r + 17] == ""
+        and lines[r + 18].startswith("Mann-Whitney U, H-CS-FA against each algorithm")
     )
     assert lines[-3:] == ["![box plots, case 3](figures/b3.png)", "", "![convergence, case 3](figures/c3.png)"]
     assert lines.count("## Case 3: F_shx, F_shy, M_sh") == 1

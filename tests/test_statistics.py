@@ -207,3 +207,47 @@ def test_one_run_against_others_and_an_empty_sample_by_hand():
         assert math.isnan(u) and math.isnan(p)
         u, p = mann_whitney([1.0, 2.0], [])
         assert math.isnan(u) and math.isnan(p)
+
+
+def test_kruskal_wallis_is_the_rank_formula_and_chi_square():
+    from scipy.stats import chi2
+
+    from fourbar.experiments.statistics import kruskal_wallis
+
+    rng = np.random.default_rng(5)
+    samples = [rng.normal(mu, 1.0, n) for mu, n in ((0.0, 7), (0.8, 9), (1.5, 6))]
+    values = np.concatenate(samples)
+    ranks = np.argsort(np.argsort(values)) + 1.0  # no ties in continuous draws
+    N, start, total = len(values), 0, 0.0
+    for s in samples:
+        R = ranks[start : start + len(s)].sum()
+        total += R * R / len(s)
+        start += len(s)
+    H = 12.0 / (N * (N + 1)) * total - 3 * (N + 1)
+    got = kruskal_wallis(samples)
+    assert got[0] == pytest.approx(H, rel=1e-12)
+    assert got[1] == pytest.approx(chi2.sf(H, df=2), rel=1e-12)
+    assert kruskal_wallis([[1.0, 1.0], [1.0, 1.0]]) == (0.0, 1.0)
+    # a run without a value ranks last, as in the pairwise tests
+    h_nan, _ = kruskal_wallis([[np.nan, np.nan, np.nan], [1.0, 2.0, 3.0]])
+    h_low, _ = kruskal_wallis([[-10.0, -10.0, -10.0], [1.0, 2.0, 3.0]])
+    assert h_nan == pytest.approx(h_low, rel=1e-12)
+
+
+def test_the_a12_interval_covers_the_true_effect_and_repeats_bit_for_bit():
+    from math import erf, sqrt
+
+    from fourbar.experiments.statistics import a12_interval, vargha_delaney_a12
+
+    rng = np.random.default_rng(11)
+    delta = 0.7
+    true = 0.5 * (1 + erf(delta / sqrt(2) / sqrt(2)))  # P(X > Y), X ~ N(delta, 1), Y ~ N(0, 1)
+    covered = 0
+    for _ in range(60):
+        a, b = rng.normal(delta, 1.0, 20), rng.normal(0.0, 1.0, 20)
+        lo, hi = a12_interval(a, b)
+        assert lo <= vargha_delaney_a12(a, b) <= hi
+        covered += lo <= true <= hi
+        assert a12_interval(a, b) == (lo, hi)  # seeded: the same interval again
+    assert covered >= 50  # a 95 % interval: 57 of 60 expected, 50 is 4 standard errors below
+    assert a12_interval([1.0, 2.0], [3.0, 4.0]) == (0.0, 0.0)

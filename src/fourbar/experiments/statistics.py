@@ -7,7 +7,11 @@ losing its bad runs.
 * :func:`mann_whitney`: two-sided Mann-Whitney U (``scipy.stats.mannwhitneyu``);
   the exact null distribution whenever a sample has at most 8 values (scipy's own
   threshold), the normal approximation otherwise.
-* :func:`vargha_delaney_a12`: the effect size A12 = P(a > b) + P(a = b) / 2.
+* :func:`vargha_delaney_a12`: the effect size A12 = P(a > b) + P(a = b) / 2, and
+  :func:`a12_interval` its percentile-bootstrap confidence interval (seeded: the same
+  runs give the same interval, bit for bit).
+* :func:`kruskal_wallis`: the omnibus test across every algorithm of a case and measure
+  (``scipy.stats.kruskal``): whether any differs, before the pairwise tests say which.
 * :func:`holm`: Holm-Bonferroni adjusted p-values of a family of tests.
 * :func:`smallest_p`: the smallest two-sided p a test of samples of these sizes can
   give at all: with 3 runs against 3 it is 2 / C(6, 3) = 0.1, so no difference can
@@ -61,6 +65,44 @@ def vargha_delaney_a12(a, b) -> float:
     greater = np.sum(a[:, None] > b[None, :])
     ties = np.sum(a[:, None] == b[None, :])
     return float((greater + 0.5 * ties) / (len(a) * len(b)))
+
+
+#: Resamples and seed of :func:`a12_interval`.
+BOOTSTRAP_RESAMPLES = 2000
+BOOTSTRAP_SEED = 20261220
+
+
+def a12_interval(a, b, level: float = 0.95, resamples: int = BOOTSTRAP_RESAMPLES) -> tuple[float, float]:
+    """Percentile-bootstrap ``level`` interval of :func:`vargha_delaney_a12` of ``a`` (n,)
+    against ``b`` (m,): both samples resampled with replacement, independently,
+    ``resamples`` times from a fixed seed. (nan, nan) when a sample is empty."""
+    a, b = _ranked(a), _ranked(b)
+    if len(a) == 0 or len(b) == 0:
+        return math.nan, math.nan
+    rng = np.random.default_rng(BOOTSTRAP_SEED)
+    A = a[rng.integers(0, len(a), size=(resamples, len(a)))]
+    B = b[rng.integers(0, len(b), size=(resamples, len(b)))]
+    greater = (A[:, :, None] > B[:, None, :]).sum(axis=(1, 2))
+    ties = (A[:, :, None] == B[:, None, :]).sum(axis=(1, 2))
+    values = (greater + 0.5 * ties) / (len(a) * len(b))
+    lo, hi = np.percentile(values, [50 * (1 - level), 50 * (1 + level)])
+    return float(lo), float(hi)
+
+
+def kruskal_wallis(samples) -> tuple[float, float]:
+    """Kruskal-Wallis H test of two or more samples (each (n_k,)): (H, p). NaN ranks last;
+    samples that are all one value give (0, 1); fewer than two non-empty samples (nan, nan)."""
+    from scipy.stats import kruskal
+
+    groups = [_ranked(s) for s in samples if len(s)]
+    if len(groups) < 2:
+        return math.nan, math.nan
+    values = np.concatenate(groups)
+    if np.all(values == values[0]):
+        return 0.0, 1.0
+    ranks_ok = [np.where(np.isinf(g), np.min(values[np.isfinite(values)], initial=0.0) - 1.0, g) for g in groups]
+    res = kruskal(*ranks_ok)
+    return float(res.statistic), float(res.pvalue)
 
 
 def mann_whitney(a, b) -> tuple[float, float]:
@@ -152,6 +194,8 @@ class Comparison:
     direction: int
     p_holm: float = math.nan
     significant: bool = False
+    a12_low: float = math.nan
+    a12_high: float = math.nan
 
     @property
     def outcome(self) -> str:
@@ -165,6 +209,7 @@ def compare(metric: str, algorithm: str, values, other: str, other_values) -> Co
     """Test ``values`` (n,) of ``algorithm`` against ``other_values`` (m,) of ``other``."""
     u, p = mann_whitney(values, other_values)
     a12 = vargha_delaney_a12(values, other_values)
+    a12_low, a12_high = a12_interval(values, other_values)
     direction = 0 if not np.isfinite(a12) else int(np.sign(a12 - 0.5))
     return Comparison(
         metric=metric,
@@ -178,6 +223,8 @@ def compare(metric: str, algorithm: str, values, other: str, other_values) -> Co
         p=p,
         a12=a12,
         direction=direction,
+        a12_low=a12_low,
+        a12_high=a12_high,
     )
 
 

@@ -46,6 +46,8 @@ def render_tests_csv(study: StudyAnalysis) -> str:
         "direction",
         "significant",
         "outcome",
+        "a12_low",
+        "a12_high",
     ]
     return _csv(
         header,
@@ -66,6 +68,8 @@ def render_tests_csv(study: StudyAnalysis) -> str:
                 c.direction,
                 c.significant,
                 c.outcome,
+                repr(c.a12_low),
+                repr(c.a12_high),
             ]
             for case in study.cases
             for c in case.comparisons

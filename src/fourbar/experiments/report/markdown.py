@@ -106,9 +106,12 @@ def _tests_line(study: StudyAnalysis) -> str:
         )
     return (
         f"- Tests: two-sided Mann-Whitney U (scipy.stats; exact when an algorithm has at most 8 runs), "
-        f"{ref} against each algorithm; A12 = P({ref} > other) (+ ties/2; 0.5 = no tendency); "
+        f"{ref} against each algorithm; A12 = P({ref} > other) (+ ties/2; 0.5 = no tendency) with its "
+        f"95 % percentile-bootstrap interval (2000 resamples, seeded); "
         f"a difference is called significant when its Holm-adjusted p (over all tests of the case) "
-        f"is below alpha = {study.alpha}. The highest median is a description of the runs, not a test."
+        f"is below alpha = {study.alpha}. Before them, per case and measure, a Kruskal-Wallis test across "
+        f"all the algorithms (scipy.stats, unadjusted): whether any differs. The highest median is a "
+        f"description of the runs, not a test."
     )
 
 
@@ -296,8 +299,8 @@ def _tests_table(case: CaseAnalysis, study: StudyAnalysis) -> list[str]:
     if not case.comparisons:
         return []
     ref = _label(study.reference)
-    lines = [
-        f"Mann-Whitney U, {ref} against each algorithm (p, Holm-adjusted p, A12; "
+    lines = _omnibus_lines(case) + [
+        f"Mann-Whitney U, {ref} against each algorithm (p, Holm-adjusted p, A12 [95 % bootstrap interval]; "
         f"**better** / **worse** only when p_Holm < {study.alpha}):",
         "",
         "| metric | " + " | ".join(f"vs {_label(other)}" for other in case.others) + " |",
@@ -305,10 +308,28 @@ def _tests_table(case: CaseAnalysis, study: StudyAnalysis) -> list[str]:
     ]
     for metric in case.metrics:
         cells = [
-            f"p={format_p(c.p)}, p_Holm={format_p(c.p_holm)}, A12={format_number(c.a12, 2)}: **{c.outcome}**"
+            f"p={format_p(c.p)}, p_Holm={format_p(c.p_holm)}, A12={format_number(c.a12, 2)} "
+            f"[{format_number(c.a12_low, 2)}, {format_number(c.a12_high, 2)}]: **{c.outcome}**"
             for c in (case.comparison(metric, other) for other in case.others)
         ]
         lines.append(f"| {metric} | " + " | ".join(cells) + " |")
+    return lines + [""]
+
+
+def _omnibus_lines(case: CaseAnalysis) -> list[str]:
+    """The Kruskal-Wallis test across all the case's algorithms, one row per measure."""
+    if len(case.groups) < 2 or not case.omnibus:
+        return []
+    names = ", ".join(_label(a) for a in case.algorithms)
+    lines = [
+        f"Kruskal-Wallis across {names} (does any algorithm differ on the measure? unadjusted p):",
+        "",
+        "| metric | H | p |",
+        "|---|---|---|",
+    ]
+    for metric in case.metrics:
+        H, p = case.omnibus.get(metric, (np.nan, np.nan))
+        lines.append(f"| {metric} | {format_number(H, 3)} | {format_p(p)} |")
     return lines + [""]
 
 

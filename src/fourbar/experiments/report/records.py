@@ -7,6 +7,7 @@ of tests of a case (:class:`CaseAnalysis`) and the study (:class:`StudyAnalysis`
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -14,7 +15,7 @@ import numpy as np
 from ... import registry
 from ...optim import ALGORITHMS
 from ..cases import CASES
-from ..statistics import Comparison, compare, holm_family, quartiles, smallest_p
+from ..statistics import Comparison, compare, holm_family, kruskal_wallis, quartiles, smallest_p
 
 ALPHA = 0.05
 REFERENCE_ALGORITHM = "hcsfa"
@@ -124,6 +125,7 @@ class CaseAnalysis:
     highest_median: dict[str, tuple[str, ...]]
     smallest_p: float
     smallest_p_holm: float
+    omnibus: dict[str, tuple[float, float]] = dataclasses.field(default_factory=dict)
 
     @property
     def metrics(self) -> tuple[str, ...]:
@@ -228,6 +230,8 @@ def analyse_case(case, groups, reference=REFERENCE_ALGORITHM, alpha=ALPHA) -> Ca
         highest_median={m: _highest_median(summaries, m) for m in metrics},
         smallest_p=floor,
         smallest_p_holm=floor_holm,
+        # Kruskal-Wallis across every algorithm of the case, per measure (H, p)
+        omnibus={m: kruskal_wallis([g.values[m] for g in groups]) for m in metrics} if len(groups) > 1 else {},
     )
 
 
