@@ -30,7 +30,7 @@ A study runs as ``python -m fourbar.cli study ...`` in a subprocess (the checkou
 tests' ``tests/_checkout`` first on its ``PYTHONPATH``), into ``results/quoted/`` (gitignored;
 a rerun resumes the runs already there).
 
-Cheap: every single run but the 400 000-evaluation ones (19 runs, 28 s in all on this 2-core
+Cheap: every single run but the 400 000-evaluation ones (44 runs, 40 s in all on this 2-core
 machine, Dec 20 2026, warm kernel caches). Expensive: the two studies (360 runs each: 8.5 and
 6 minutes with one worker) and three runs of 400 000 evaluations (36 s). The check compares
 the re-run results with the stored ones (to 1e-7 relative: a cone solver's last digits may
@@ -103,6 +103,23 @@ CONVEX_WIDE = {
 CS_WIDE_C3 = _opt(C3_BAL, "cs", 150025, extra="--bounds b1-wide")
 B2_CONVEX = "fourbar optimize --linkage slider-crank --case 3 --balanced --algorithm convex --out runs/sc-c3"
 COUNTERWEIGHTS_C3 = "fourbar optimize --counterweights --case 3 --balanced --out runs/c3-cw"
+SC_BASE = "fourbar optimize --linkage slider-crank --case 3 --balanced --algorithm {alg} --seed {seed}"
+SC_ROWS = (  # docs/slider_crank.md's comparison: (label, algorithm, evaluations), seeds 1-5
+    ("convex (default: 8 starts x 60 solves)", "convex", None),
+    ("CS, `--evaluations 108`", "cs", 108),
+    ("H-CS-FA, `--evaluations 108`", "hcsfa", 108),
+    ("CS, `--evaluations 25025`", "cs", 25025),
+    ("H-CS-FA, `--evaluations 25025`", "hcsfa", 25025),
+)
+SC_SEEDS = (1, 2, 3, 4, 5)
+
+
+def sc_command(alg: str, seed: int, evaluations: int | None) -> str:
+    cmd = SC_BASE.format(alg=alg, seed=seed)
+    return cmd if evaluations is None else f"{cmd} --evaluations {evaluations}"
+
+
+SC_COMMANDS = tuple(sc_command(a, seed, e) for _, a, e in SC_ROWS for seed in SC_SEEDS)
 
 
 STUDY_ARGS = "--cases 1 2 3 --algorithms fa cs hcsfa nsga2 --seeds 30 --evaluations 25025"
@@ -603,6 +620,30 @@ def block_study_archive_best(s: Sources) -> str:
     )
 
 
+def block_slider_crank(s: Sources) -> str:
+    import statistics
+
+    lines = [
+        f"`{SC_BASE.format(alg='A', seed='S')} [--evaluations E] --out DIR`, seeds 1-5:",
+        "smallest reduction of F_shx, F_shy, M_sh (median [min, max]) and the certificate's gap.",
+        "",
+        "| algorithm | evaluations | smallest reduction % | gap, points (median) |",
+        "|---|---|---|---|",
+    ]
+    for label, alg, evaluations in SC_ROWS:
+        runs = [s.run(sc_command(alg, seed, evaluations)) for seed in SC_SEEDS]
+        used = sorted(r["evaluations"] for r in runs)
+        ev = count(used[0]) if used[0] == used[-1] else f"{used[0]}-{used[-1]} (median {statistics.median(used):g})"
+        red = [r["smallest_percent"] for r in runs]
+        digits = 3 if min(red) > 50 else 2
+        cell = f"{statistics.median(red):.{digits}f} [{min(red):.{digits}f}, {max(red):.{digits}f}]"
+        gap = statistics.median(abs(r["certificate_gap_points"]) for r in runs)
+        lines.append(
+            f"| {label} | {ev} | {cell} | {gap:.1f} |" if gap >= 10 else f"| {label} | {ev} | {cell} | {gap:.3f} |"
+        )
+    return "\n".join(lines)
+
+
 class ClaimChanged(RuntimeError):
     """The results no longer support the wording of a block: its renderer must be rewritten."""
 
@@ -627,6 +668,7 @@ BLOCKS = {
     "budget-c3": Block(block_budget, (*HCSFA_C3.values(), FA_C3_400K, NSGA2_C3_400K, *CS_C3.values())),
     "case1-hcsfa": Block(block_case1, (HCSFA_C1, HCSFA_C1_5K)),
     "study-archive-best": Block(block_study_archive_best, (), ("study",)),
+    "slider-crank-comparison": Block(block_slider_crank, SC_COMMANDS),
     "balancing-other": Block(
         block_balancing_other,
         (
