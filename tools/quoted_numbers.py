@@ -205,12 +205,13 @@ def run_study(name: str, workers: int) -> None:
 
 
 def runs_csv(out: Path) -> str:
-    """Each run's best balanced reduction (its archive's), from a study folder's run files."""
+    """Each run's best balanced reduction (its archive's) and whether its archive was pruned to
+    the cap, from a study folder's run files."""
     from fourbar import load_result
 
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["case", "algorithm", "seed", "evaluations", "best balanced reduction %"])
+    writer.writerow(["case", "algorithm", "seed", "evaluations", "best balanced reduction %", "pruned"])
     rows = []
     for f in (out / "runs").glob("case*/*/seed*.json"):
         r = load_result(f, arrays=False)
@@ -221,6 +222,7 @@ def runs_csv(out: Path) -> str:
                 int(r["seed"]),
                 int(r["evaluations"]),
                 repr(float(r["balanced_reduction_percent"])),
+                bool(r["archive_info"]["pruned"]),
             )
         )
     writer.writerows(sorted(rows))
@@ -644,6 +646,21 @@ def block_slider_crank(s: Sources) -> str:
     return "\n".join(lines)
 
 
+def block_study_archives(s: Sources) -> str:
+    runs = s.study("study").runs
+    pruned = {
+        (c, a): sum(r["pruned"] == "True" for r in runs if int(r["case"]) == c and r["algorithm"] == a)
+        for c in (1, 2, 3)
+        for a in ALGS
+    }
+    n = {(c, a): sum(1 for r in runs if int(r["case"]) == c and r["algorithm"] == a) for c in (1, 2, 3) for a in ALGS}
+    each = "; ".join(f"Case {c}: " + ", ".join(f"{ALGS[a]} {pruned[(c, a)]}" for a in ALGS) for c in (1, 2, 3))
+    runs_per = sorted(set(n.values()))
+    return (
+        f"* Archives pruned to the cap of 2000 (runs of {'/'.join(map(str, runs_per))} per algorithm and case): {each}."
+    )
+
+
 class ClaimChanged(RuntimeError):
     """The results no longer support the wording of a block: its renderer must be rewritten."""
 
@@ -669,6 +686,7 @@ BLOCKS = {
     "case1-hcsfa": Block(block_case1, (HCSFA_C1, HCSFA_C1_5K)),
     "study-archive-best": Block(block_study_archive_best, (), ("study",)),
     "slider-crank-comparison": Block(block_slider_crank, SC_COMMANDS),
+    "study-archives": Block(block_study_archives, (), ("study",)),
     "balancing-other": Block(
         block_balancing_other,
         (
