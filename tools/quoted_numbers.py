@@ -8,7 +8,7 @@
     python tools/quoted_numbers.py render               rewrite the blocks from the stored results
     python tools/quoted_numbers.py check                the blocks are what the stored results give
     python tools/quoted_numbers.py check --cheap        ...and the cheap runs, re-run now, still give
-                                                        the stored results and the text (30 s)
+                                                        the stored results and the text (41 s)
     python tools/quoted_numbers.py list                 every block, its file, its commands, its cost
 
 A quoted number lives in a marked block of the markdown,
