@@ -169,6 +169,7 @@ def test_optimize_interrupted_in_a_generation_keeps_the_best_so_far(plugin, tmp_
     _nothing_half_written(out)
 
 
+@pytest.mark.slow  # a subprocess run: 6-7 s
 def test_an_interrupt_python_swallows_in_a_del_is_not_lost(plugin, tmp_path):
     out = tmp_path / "run"
     code, _, err = _finish(_start(_optimize(plugin, out), tmp_path, FOURBAR_TEST_MODE="swallow"))

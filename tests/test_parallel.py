@@ -34,7 +34,14 @@ def test_fork_pool_after_the_parent_evaluated(mode):
     assert out[1] == ("serial-guard" if out[2] == "omp" else "threads")
 
 
-@pytest.mark.parametrize("mode", ["spawn", "executor-spawn", "threads"])
+@pytest.mark.parametrize(
+    "mode",
+    [
+        pytest.param("spawn", marks=pytest.mark.slow),  # 4-5 s each: a fresh interpreter per worker
+        pytest.param("executor-spawn", marks=pytest.mark.slow),
+        "threads",
+    ],
+)
 def test_spawn_pools_and_threads(mode):
     out = run(mode)
     assert out[0] == "ok" and out[1] == "threads"
