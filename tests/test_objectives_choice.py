@@ -186,3 +186,54 @@ def test_a_study_of_ones_own_objectives_runs_reports_and_resumes(tmp_path, capsy
     assert (out / "figures" / "box_objectives-F_sh-M1.png").exists()
     code, _, err = run_cli(capsys, *argv)  # every run is there: none runs again
     assert code == 0 and "4 of 4 runs already in" in err
+
+
+def _oracle_measures(x, rpm=300.0):
+    """RMS over one period (the end sample, the start's state, once) and peak of every
+    response and magnitude, from the oracle's series, written out here."""
+    s = ne.responses(x, rpm=rpm, duration=60 / rpm)
+    series = {n: np.asarray(s[n]) for n in ne.RESPONSES}
+    series.update({m: np.hypot(series[a], series[b]) for m, (a, b) in PAIRS.items()})
+    return {n: (float(np.sqrt(np.mean(f[:-1] ** 2))), float(np.max(np.abs(f)))) for n, f in series.items()}
+
+
+def test_the_rms_and_the_peak_are_the_oracles():
+    grid = dict(MODEL.grid_for(300.0))
+    names = objective_sets.choices(MODEL)
+    X = _random_designs(5, 13)
+    R = objective_sets.measured(MODEL, X, "rms", True, grid)
+    P = objective_sets.measured(MODEL, X, "peak", True, grid)
+    for x, r, p in zip(X, R, P):
+        want = _oracle_measures(x)
+        np.testing.assert_allclose(r, [want[n][0] for n in names], rtol=1e-9)
+        np.testing.assert_allclose(p, [want[n][1] for n in names], rtol=1e-9)
+    bad = X[0].copy()
+    bad[0] = 0.3  # cannot be assembled: inf in every measure
+    for norm in ("rms", "peak"):
+        assert np.all(np.isinf(objective_sets.measured(MODEL, bad, norm, True, grid)))
+
+
+def test_the_command_line_minimises_the_peak(tmp_path, capsys):
+    run = tmp_path / "run"
+    argv = ("optimize", "--objectives", "M1", "M_sh", "--norm", "peak", "--balanced", "--algorithm", "cs")
+    argv += ("--evaluations", 80, "--quiet")
+    code, out, err = run_cli(capsys, *argv, "--out", run)
+    assert code == 0, err
+    assert "balanced (min max peak/peak0)" in out
+    r = json.loads((run / "result.json").read_text())
+    assert r["norm"] == "peak" and r["objective_names"] == ["M1", "M_sh"]
+    x = np.array([r["design"][n] for n in NAMES])
+    want = _oracle_measures(x)
+    assert r["objectives"]["M1"] == pytest.approx(want["M1"][1], rel=1e-9)
+    assert r["objectives"]["M_sh"] == pytest.approx(want["M_sh"][1], rel=1e-9)
+    assert r["certificate"]["error"].startswith("the certificate bounds the paper's F_j")
+    # the paper's measure in the same folder is another run; convex and counterweights refuse the peak
+    code, _, err = run_cli(capsys, *argv[:4], *argv[6:], "--out", run)
+    one_line_error(code, err, "holds another run")
+    code, _, err = run_cli(capsys, "optimize", "--case", 3, "--balanced", "--norm", "peak", "--algorithm", "convex",
+                           "--out", tmp_path / "c")  # fmt: skip
+    one_line_error(code, err, "--norm peak: the convex search is a cone program over the paper's F_j")
+    code, _, err = run_cli(
+        capsys, "optimize", "--case", 3, "--counterweights", "--norm", "rms", "--out", tmp_path / "w"
+    )
+    one_line_error(code, err, "--norm rms: --counterweights is a cone program over the paper's F_j")

@@ -17,6 +17,13 @@ counterweights treat a magnitude as exactly as a component.
 
 The extended objective vector holds the linkage's R responses, then its M magnitudes, in
 :func:`choices` order; an objective's index is its position there.
+
+**The measure of a series** (``--norm``, :data:`NORMS`): ``paper`` is eq. 51's F_j;
+``rms`` the RMS over one period, the duplicated end sample counted once,
+sqrt((delta^2 F_j^2 - f(0)^2) / delta) (f(0) from a two-sample grid: t = 0 and t = T, the
+same state); ``peak`` max_i |f(t_i)| (a magnitude's: max_i sqrt(X^2 + Y^2)), from each
+design's series (:func:`measured`). A magnitude's RMS is sqrt(RMS_X^2 + RMS_Y^2) exactly,
+its peak is not the components'.
 """
 
 from __future__ import annotations
@@ -30,7 +37,20 @@ import numpy as np
 from .design import closest_hint
 from .io import UsageError
 
-__all__ = ["choices", "parse", "indices", "has_magnitudes", "extend", "extended_objectives", "stacked_layout"]
+__all__ = [
+    "NORMS",
+    "choices",
+    "parse",
+    "indices",
+    "has_magnitudes",
+    "extend",
+    "extended_objectives",
+    "stacked_layout",
+    "measured",
+]
+
+#: How a series over the revolution becomes one number (module doc).
+NORMS = ("paper", "rms", "peak")
 
 
 def choices(model) -> tuple[str, ...]:
@@ -114,3 +134,52 @@ def stacked_layout(layout, model) -> Any:
     rows over zeros, a magnitude's two components' rows stacked (and its derivatives
     likewise). ||row phi|| / delta is then every objective's F_j."""
     return dataclasses.replace(layout, regressor=functools.partial(_stacked, layout.regressor, _pairs(model)))
+
+
+def _rms(model, A, grid, rule) -> np.ndarray:
+    """RMS over one period of every response of designs ``A`` (n, d): (n, R), inf where infeasible."""
+    F = np.asarray(model.objectives(A, **grid, **rule), dtype=np.float64)
+    ends = {**dict(grid), "samples": 2}  # t = 0 and t = T: the same state twice
+    F2 = np.asarray(model.objectives(A, **ends), dtype=np.float64)
+    delta = int(grid["samples"]) - 1
+    out = np.full_like(F, np.inf)
+    ok = np.all(np.isfinite(F), axis=1) & np.all(np.isfinite(F2), axis=1)
+    out[ok] = np.sqrt(np.maximum(delta * delta * F[ok] ** 2 - 0.5 * F2[ok] ** 2, 0.0) / delta)
+    return out
+
+
+def _peaks(model, A, grid, rule, pairs) -> np.ndarray:
+    """max |f| of every response (and magnitude) of designs ``A`` (n, d): (n, R + M), inf where infeasible."""
+    from .errors import InfeasibleDesign
+
+    feasible = np.all(np.isfinite(np.asarray(model.objectives(A, **grid, **rule))), axis=1)
+    R = len(model.responses)
+    out = np.full((len(A), R + len(pairs)), np.inf)
+    for k in np.flatnonzero(feasible):
+        try:
+            s = model.response_series(A[k], **grid)
+        except InfeasibleDesign:
+            continue
+        f = np.array([np.asarray(s[n], dtype=np.float64) for n in model.responses])
+        out[k, :R] = np.max(np.abs(f), axis=1)
+        for m, (i, j) in enumerate(pairs):
+            out[k, R + m] = np.max(np.hypot(f[i], f[j]))
+    return out
+
+
+def measured(model, X, norm: str, magnitudes: bool, grid, rule=None) -> np.ndarray:
+    """Every response's measure ``norm`` (:data:`NORMS`) for designs ``X`` (n, d): (n, R), or
+    (n, R + M) with the magnitudes when ``magnitudes``; a row of inf for a design that is not
+    physical, cannot be assembled or breaks ``rule`` (the keywords of the transmission rule)."""
+    rule = rule or {}
+    A = np.atleast_2d(np.asarray(X, dtype=np.float64))
+    if norm == "paper":
+        F = np.asarray(model.objectives(A, **grid, **rule), dtype=np.float64)
+        return extend(F, model) if magnitudes else F
+    if norm == "rms":
+        F = _rms(model, A, grid, rule)
+        return extend(F, model) if magnitudes else F
+    if norm == "peak":
+        P = _peaks(model, A, grid, rule, _pairs(model))
+        return P if magnitudes else P[:, : len(model.responses)]
+    raise UsageError(f"unknown norm {norm!r}; choose {' | '.join(NORMS)}")

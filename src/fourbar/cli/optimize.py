@@ -23,7 +23,8 @@ from .common import _linkage, _mechanism_from_args, _output_folder, _refuse_fixe
 def _print_run_summary(r: RunResult, out: Path) -> None:
     model = registry.get(r.get("linkage"))
 
-    mode = ", balanced (min max F_j/F_j0)" if r["balanced"] else ""
+    measure = {"paper": "F_j", "rms": "RMS", "peak": "peak"}[str(r.get("norm", "paper"))]
+    mode = f", balanced (min max {measure}/{measure}0)" if r["balanced"] else ""
     whole = r.get("run_time_s", r["wall_time_s"])
     print(
         f"{case_text(r['case'], r['objective_names'])}, {label(r['algorithm'])}{mode}, seed {r['seed']}: "
@@ -36,7 +37,7 @@ def _print_run_summary(r: RunResult, out: Path) -> None:
             print(line)
     if r.get("start_design"):
         print("started from the given design (--start); reductions against the original")
-    print(f"{'':8s} {'F_j':>25s} {'':12s} {'peak':>25s}")
+    print(f"{'':8s} {measure + (' (minimised: --norm)' if r.get('norm') else ''):>25s} {'':12s} {'peak':>25s}")
     print(
         f"{'response':8s} {'original':>12s} {'optimised':>12s} {'reduction %':>12s} "
         f"{'original':>12s} {'optimised':>12s} unit"
@@ -171,6 +172,7 @@ def _existing_run(args, case, mech, out, start):
         evaluations=evaluations,
         balanced=args.balanced,
         start=start,
+        norm=args.norm,
     )
     return existing_run(out, want, args.archive_cap, args.force)
 
@@ -187,6 +189,8 @@ def run(args):
     mech = _mechanism_from_args(args)
     case = args.case if args.objectives is None else case_names(tuple(args.objectives), mech.model)
     out = Path(args.out)
+    if args.counterweights and args.norm != "paper":
+        raise UsageError(f"--norm {args.norm}: --counterweights is a cone program over the paper's F_j")
     if args.counterweights:
         _check_rule_at_fixed_lengths(mech)
         _check_counterweights_folder(out, args.force)
@@ -217,6 +221,7 @@ def run(args):
             balanced=args.balanced,
             archive_cap=args.archive_cap,
             start=start,
+            norm=args.norm,
         )
     except KeyboardInterrupt:
         print(f"fourbar: interrupted; best result so far written to {out / 'result.json'}", file=sys.stderr)

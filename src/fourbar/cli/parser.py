@@ -244,6 +244,14 @@ def _fill_optimize(o):
         "magnitudes F_O1 F_O2 F_O3 F_O4 (pin forces) and F_sh (the shaking force), e.g. F_sh M1",
     )
     o.add_argument(
+        "--norm",
+        choices=("paper", "rms", "peak"),
+        default="paper",
+        help="how a series over the revolution becomes one number: paper (F_j, eq. 51; default), "
+        "rms (over one period) or peak (max |f|, the one that changes the optimum); rms and peak "
+        "with the metaheuristics only (not convex, the certificate or --counterweights)",
+    )
+    o.add_argument(
         "--algorithm",
         choices=_algorithm_names(),
         default=DEFAULT_ALGORITHM,

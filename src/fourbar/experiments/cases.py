@@ -126,6 +126,9 @@ class CaseProblem(Problem):
     case : int or tuple of str
         1, 2 or 3, or a designer's own objectives: names among the responses and the
         resultant magnitudes ``F_O1``..``F_O4``, ``F_sh`` (:mod:`fourbar.objective_sets`).
+    norm : str
+        How a series becomes one number (:data:`fourbar.objective_sets.NORMS`): "paper"
+        (F_j, eq. 51; the default), "rms" or "peak".
     balanced : bool
         Minimise the largest normalised objective (one objective) instead of the
         vector of them.
@@ -156,7 +159,10 @@ class CaseProblem(Problem):
         ``original_objectives`` are computed without it (the original may break it).
     """
 
-    def __init__(self, mech: Mechanism, case: int, balanced: bool = False):
+    def __init__(self, mech: Mechanism, case: int, balanced: bool = False, norm: str = "paper"):
+        if norm not in objective_sets.NORMS:
+            raise UsageError(f"unknown norm {norm!r}; choose {' | '.join(objective_sets.NORMS)}")
+        self.norm = norm
         self.objective_names = case_names(case, mech.linkage)
         validate(mech)  # the original inside its bounds, among the rest
         self.case = self.objective_names if _is_custom(case) else int(case)
@@ -176,10 +182,16 @@ class CaseProblem(Problem):
         super().__init__(mech.bounds[:, 0], mech.bounds[:, 1], self._evaluate_case, n_obj, self.model.design_variables)
 
     def _objectives(self, X: np.ndarray, **grid: Any) -> np.ndarray:
-        """F_j of designs (n, d): the linkage's evaluator (with the magnitudes appended
-        when one is an objective)."""
-        F = self.model.objectives(X, **grid)
-        return objective_sets.extend(F, self.model) if self.magnitudes else F
+        """The measure :attr:`norm` of every response of designs (n, d) or (d,): the
+        linkage's evaluator for the paper's F_j (with the magnitudes appended when one is
+        an objective), :func:`fourbar.objective_sets.measured` for the RMS or the peak."""
+        if self.norm == "paper":
+            F = self.model.objectives(X, **grid)
+            return objective_sets.extend(F, self.model) if self.magnitudes else F
+        rule = {k: grid.pop(k) for k in ("min_transmission_angle",) if k in grid}
+        one = np.ndim(X) == 1
+        M = objective_sets.measured(self.model, X, self.norm, self.magnitudes, grid, rule)
+        return M[0] if one else M
 
     @property
     def model(self) -> LinkageModel:
@@ -289,9 +301,9 @@ class CaseProblem(Problem):
         )
 
 
-def case_problem(mech: Mechanism, case: Any, *, balanced: bool = False) -> CaseProblem:
+def case_problem(mech: Mechanism, case: Any, *, balanced: bool = False, norm: str = "paper") -> CaseProblem:
     """The :class:`CaseProblem` of ``case`` on ``mech`` (see there)."""
-    return CaseProblem(mech, case, balanced)
+    return CaseProblem(mech, case, balanced, norm)
 
 
 def problem(

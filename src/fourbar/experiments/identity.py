@@ -49,9 +49,10 @@ IDENTITY = (
     "linkage",
     "parts",
     "g",
+    "norm",
 )
 #: Identity fields a result may lack, and what their absence means.
-IDENTITY_DEFAULTS = {"balanced": False, "linkage": registry.DEFAULT, "parts": [], "g": G}
+IDENTITY_DEFAULTS = {"balanced": False, "linkage": registry.DEFAULT, "parts": [], "g": G, "norm": "paper"}
 
 
 def linkage_field(mech: Mechanism) -> dict:

@@ -144,6 +144,7 @@ def run_optimization(
     balanced=False,
     archive_cap=DEFAULT_CAP,
     start=None,
+    norm="paper",
 ) -> RunResult:
     """Run one optimisation and (with ``out``) write its files; return the result (:class:`fourbar.experiments.results.RunResult`).
 
@@ -166,7 +167,12 @@ def run_optimization(
         raise UsageError(f"{label(algorithm)} minimises the balanced objective only: add --balanced")
     if out is not None:  # fail on an unwritable folder now, not after the run
         _check_writable(Path(out))
-    problem = case_problem(mech, case, balanced=balanced)
+    if norm != "paper" and algorithm == "convex":
+        raise UsageError(
+            f"--norm {norm}: the convex search is a cone program over the paper's F_j; "
+            "use a metaheuristic (cs, hcsfa, nsga2, ...) for the RMS or the peak"
+        )
+    problem = case_problem(mech, case, balanced=balanced, norm=norm)
     x0 = _start_design(problem, mech.original if start is None else start)
     try:
         archive = ParetoArchive(len(problem.objective_names), len(model.design_variables), archive_cap)
@@ -274,6 +280,8 @@ def run_certificate(res, problem, mech) -> dict | None:
     convex problem cannot represent gives ``{"error": reason}`` instead."""
     if not res.feasible:
         return None
+    if problem.norm != "paper":
+        return {"error": f"the certificate bounds the paper's F_j; this run minimised the {problem.norm}"}
     bounds = np.column_stack([problem.lower, problem.upper])
     try:
         if problem.magnitudes:  # the generic certificate over the stacked rows (objective_sets)
@@ -309,6 +317,7 @@ def run_settings(mech: Mechanism, problem, algorithm: str, seed: int, terminatio
         "termination": dict(termination_args),
         **parts_field(mech),
         **g_field(mech),
+        **({"norm": problem.norm} if problem.norm != "paper" else {}),
     }
 
 
@@ -322,6 +331,7 @@ def run_identity(
     evaluations=None,
     balanced=False,
     start=None,
+    norm="paper",
 ) -> dict:
     """The :data:`IDENTITY` fields a run with these arguments will have (for :func:`same_run`)."""
     if iterations is None and evaluations is None:
@@ -344,6 +354,7 @@ def run_identity(
         "linkage": mech.linkage,
         "parts": [p.to_dict() for p in mech.parts],
         "g": float(mech.g),
+        "norm": norm,
     }
 
 
