@@ -237,3 +237,27 @@ def test_the_command_line_minimises_the_peak(tmp_path, capsys):
         capsys, "optimize", "--case", 3, "--counterweights", "--norm", "rms", "--out", tmp_path / "w"
     )
     one_line_error(code, err, "--norm rms: --counterweights is a cone program over the paper's F_j")
+
+
+@pytest.mark.slow  # a Dask study: about 9 s
+def test_a_study_of_peaks(tmp_path, capsys):
+    out = tmp_path / "study"
+    argv = ("study", "--objectives", "M1", "M_sh", "--norm", "peak", "--balanced", "--algorithms", "cs", "nsga2")
+    argv += ("--seeds", 2, "--evaluations", 300, "--workers", 1, "--quiet", "--out", out)
+    code, _, err = run_cli(capsys, *argv)
+    assert code == 0, err
+    for f in sorted((out / "runs" / "objectives-M1-M_sh").glob("*/seed*.json")):
+        r = json.loads(f.read_text())
+        assert r["norm"] == "peak"
+        x = np.array([r["design"][n] for n in NAMES])
+        assert r["objectives"]["M_sh"] == pytest.approx(_oracle_measures(x)["M_sh"][1], rel=1e-9)
+    assert "- Measure (--norm peak): the peak max |f| over the samples" in (out / "report.md").read_text()
+    code, _, err = run_cli(capsys, *argv)
+    assert code == 0 and "4 of 4 runs already in" in err  # the same study: resumed, nothing runs
+
+
+def test_a_study_refuses_the_convex_search_for_another_norm(tmp_path, capsys):
+    code, _, err = run_cli(capsys, "study", "--norm", "rms", "--balanced", "--algorithms", "convex", "cs",
+                           "--out", tmp_path / "s")  # fmt: skip
+    one_line_error(code, err, "--norm rms: the convex search is a cone program over the paper's F_j; leave it out")
+    assert not (tmp_path / "s").exists()

@@ -312,6 +312,12 @@ def _fill_study(p):
         help="your own objectives instead of the cases (one study case): as optimize --objectives",
     )
     p.add_argument(
+        "--norm",
+        choices=("paper", "rms", "peak"),
+        default="paper",
+        help="how a series becomes one number, as optimize --norm (the metaheuristics only)",
+    )
+    p.add_argument(
         "--algorithms",
         nargs="+",
         choices=_algorithm_names(),

@@ -35,6 +35,7 @@ def run(args):
             quiet=args.quiet,
             log=sys.stderr,
             reference=args.reference,
+            norm=args.norm,
         )
     except KeyboardInterrupt:
         print(f"fourbar: interrupted; finished runs are kept in {out}/runs and a rerun resumes", file=sys.stderr)

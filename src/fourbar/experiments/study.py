@@ -78,10 +78,12 @@ def run_task(spec: dict) -> RunResult:
         out=None,
         quiet=True,
         figures=False,
+        norm=spec.get("norm", "paper"),
     )
 
 
-def study_settings(mech: Mechanism, evaluations: int, balanced: bool, archive_cap: int) -> dict:
+def study_settings(mech: Mechanism, evaluations: int, balanced: bool, archive_cap: int, norm: str = "paper") -> dict:
+    """The settings every run of a study shares (``study.json``; a study folder with others is refused)."""
     return {
         "evaluations": int(evaluations),
         "balanced": bool(balanced),
@@ -96,6 +98,7 @@ def study_settings(mech: Mechanism, evaluations: int, balanced: bool, archive_ca
         **linkage_field(mech),
         **parts_field(mech),
         **g_field(mech),
+        **({"norm": norm} if norm != "paper" else {}),
     }
 
 
@@ -105,6 +108,7 @@ def matches(result: Mapping[str, Any], case: int, algorithm: str, seed: int, set
         "linkage": registry.DEFAULT,
         "parts": [],
         "g": G,
+        "norm": "paper",
         **settings,
         "case": case_field(case),
         **({"objective_names": list(case)} if isinstance(case, tuple) else {}),
@@ -186,6 +190,7 @@ def run_study(
     report: bool = True,
     log: TextIO | None = None,
     reference: str | None = None,
+    norm: str = "paper",
 ) -> dict[tuple[int, str, int], RunResult]:
     """Run (or finish) a study and write its report; return {(case, alg, seed): result}.
 
@@ -193,7 +198,8 @@ def run_study(
     ``out`` with the same settings are not run again. Failed tasks are reported on
     ``log`` and left out; the function then raises :class:`UsageError` after the
     other runs and the report are written. ``reference``: the algorithm the report tests
-    against each other one (default :func:`default_reference`).
+    against each other one (default :func:`default_reference`). ``norm``: how each
+    series becomes one number (:data:`fourbar.objective_sets.NORMS`; the metaheuristics only).
     """
     out = Path(out)
     mech = mech or builtin("b1")
@@ -208,7 +214,9 @@ def run_study(
         raise UsageError("no seeds")
     for a in algorithms:  # an unknown name or a budget below a population fails here, not in every task
         termination(a, evaluations=evaluations)
-    settings = study_settings(mech, evaluations, balanced, archive_cap)
+    if norm != "paper" and "convex" in algorithms:
+        raise UsageError(f"--norm {norm}: the convex search is a cone program over the paper's F_j; leave it out")
+    settings = study_settings(mech, evaluations, balanced, archive_cap, norm)
     made = not out.exists()
     out.mkdir(parents=True, exist_ok=True)
     _check_settings(out, settings)
@@ -323,6 +331,7 @@ def _run_tasks(
                 "evaluations": settings["evaluations"],
                 "balanced": settings["balanced"],
                 "archive_cap": settings["archive_cap"],
+                "norm": settings.get("norm", "paper"),
             }
             tag = f"fourbar-{'bal-' if settings['balanced'] else ''}{case_folder(c)}-{a}-seed{s}"
             futures[client.submit(run_task, spec, key=f"{tag}-{uuid.uuid4().hex[:8]}", pure=False)] = key

@@ -72,6 +72,14 @@ def _sizes_phrase(case: CaseAnalysis) -> str:
 # ---------------------------------------------------------------- report.md
 
 
+def _norm_lines(study: StudyAnalysis) -> list[str]:
+    """One line for a study of another measure than the paper's F_j (--norm)."""
+    if study.norm == "paper":
+        return []
+    what = {"rms": "the RMS over one period", "peak": "the peak max |f| over the samples"}[study.norm]
+    return [f"- Measure (--norm {study.norm}): {what} of each series, in place of the paper's F_j, everywhere below."]
+
+
 def _mode_lines(study: StudyAnalysis) -> list[str]:
     paper_rule = [_label(a) for a in study.algorithms if a != "nsga2"]
     nsga2 = "nsga2" in study.algorithms
@@ -125,6 +133,7 @@ def _header_lines(study: StudyAnalysis) -> list[str]:
         f"({len(seeds)} seeds); budget {study.budget} objective evaluations per run (never exceeded; "
         "the evaluations each algorithm actually used are in the tables).",
         *_mode_lines(study),
+        *_norm_lines(study),
         "- Hypervolume: of each run's non-dominated archive, objectives divided by the original design's, "
         "reference point 1.1 in every objective (points outside contribute nothing); exact in 3 objectives, "
         "moocore's deterministic approximation in 8-9 (docs/study.md).",

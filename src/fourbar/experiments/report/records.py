@@ -161,6 +161,7 @@ class StudyAnalysis:
     bounds: str
     reference: str
     alpha: float
+    norm: str = "paper"  # how each series became one number (--norm)
 
 
 # ---------------------------------------------------------------- analysis
@@ -252,6 +253,7 @@ def analyse(results, settings=None, reference=REFERENCE_ALGORITHM, alpha=ALPHA) 
         bounds=str(settings.get("bounds", first.get("bounds", "?"))),
         reference=reference,
         alpha=alpha,
+        norm=str(settings.get("norm", first.get("norm", "paper"))),
     )
 
 
