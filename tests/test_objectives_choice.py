@@ -226,17 +226,17 @@ def test_the_command_line_minimises_the_peak(tmp_path, capsys):
     want = _oracle_measures(x)
     assert r["objectives"]["M1"] == pytest.approx(want["M1"][1], rel=1e-9)
     assert r["objectives"]["M_sh"] == pytest.approx(want["M_sh"][1], rel=1e-9)
-    assert r["certificate"]["error"].startswith("the certificate bounds the paper's F_j")
+    assert r["certificate"]["error"].startswith("the certificate bounds norms of the responses (F_j, RMS)")
     # the paper's measure in the same folder is another run; convex and counterweights refuse the peak
     code, _, err = run_cli(capsys, *argv[:4], *argv[6:], "--out", run)
     one_line_error(code, err, "holds another run")
     code, _, err = run_cli(capsys, "optimize", "--case", 3, "--balanced", "--norm", "peak", "--algorithm", "convex",
                            "--out", tmp_path / "c")  # fmt: skip
-    one_line_error(code, err, "--norm peak: the convex search is a cone program over the paper's F_j")
+    one_line_error(code, err, "--norm peak: the convex search is a cone program over norms of the responses")
     code, _, err = run_cli(
-        capsys, "optimize", "--case", 3, "--counterweights", "--norm", "rms", "--out", tmp_path / "w"
+        capsys, "optimize", "--case", 3, "--counterweights", "--norm", "peak", "--out", tmp_path / "w"
     )
-    one_line_error(code, err, "--norm rms: --counterweights is a cone program over the paper's F_j")
+    one_line_error(code, err, "--norm peak: --counterweights is a cone program over norms of the responses")
 
 
 @pytest.mark.slow  # a Dask study: about 9 s
@@ -257,7 +257,44 @@ def test_a_study_of_peaks(tmp_path, capsys):
 
 
 def test_a_study_refuses_the_convex_search_for_another_norm(tmp_path, capsys):
-    code, _, err = run_cli(capsys, "study", "--norm", "rms", "--balanced", "--algorithms", "convex", "cs",
+    code, _, err = run_cli(capsys, "study", "--norm", "peak", "--balanced", "--algorithms", "convex", "cs",
                            "--out", tmp_path / "s")  # fmt: skip
-    one_line_error(code, err, "--norm rms: the convex search is a cone program over the paper's F_j; leave it out")
+    one_line_error(code, err, "--norm peak: the convex search is a cone program over norms of the responses")
     assert not (tmp_path / "s").exists()
+
+
+def test_the_period_rows_give_every_rms_as_a_norm():
+    layout = objective_sets.norm_layout(MODEL.inertial_layout(), MODEL, "rms", True)
+    grid = MODEL.grid_for(300.0)
+    names = objective_sets.choices(MODEL)
+    for x in _random_designs(4, 17):
+        Z, dZ = layout.regressor(x[list(layout.geometry)], derivatives=True, **grid)
+        F = np.linalg.norm(Z @ layout.total(x), axis=1) / (grid["samples"] - 1)
+        want = _oracle_measures(x)
+        np.testing.assert_allclose(F, [want[n][0] for n in names], rtol=1e-9)
+        assert dZ.shape == (4, *Z.shape)
+
+
+def test_counterweights_of_the_rms_are_the_oracles():
+    from fourbar.balancing.counterweights import solve_counterweights
+
+    mech = builtin()
+    r = solve_counterweights(mech, 3, norm="rms")
+    want, want0 = _oracle_measures(r.design), _oracle_measures(mech.original)
+    ratios = [want[n][0] / want0[n][0] for n in ("F_shx", "F_shy", "M_sh")]
+    np.testing.assert_allclose(r.values, ratios, rtol=1e-9)
+    assert r.bound <= max(ratios) + 1e-9 and max(ratios) - r.bound <= 1e-4  # the branch and bound's gap
+
+
+@pytest.mark.slow  # a convex search: about 5 s
+def test_the_convex_search_certifies_the_rms(tmp_path, capsys):
+    code, _, err = run_cli(
+        capsys, "optimize", "--case", 3, "--balanced", "--norm", "rms", "--algorithm", "convex", "--out", tmp_path / "r"
+    )
+    assert code == 0, err
+    r = json.loads((tmp_path / "r" / "result.json").read_text())
+    assert r["norm"] == "rms" and r["certificate"]["gap_points"] < 1e-3
+    x = np.array([r["design"][n] for n in NAMES])
+    want, want0 = _oracle_measures(x), _oracle_measures(benchmark.ORIGINAL)
+    for n in ("F_shx", "F_shy", "M_sh"):
+        assert r["reduction_percent"][n] == pytest.approx(100 * (1 - want[n][0] / want0[n][0]), abs=1e-7)

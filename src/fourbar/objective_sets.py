@@ -47,6 +47,9 @@ __all__ = [
     "extended_objectives",
     "stacked_layout",
     "measured",
+    "period_layout",
+    "norm_layout",
+    "measure_function",
 ]
 
 #: How a series over the revolution becomes one number (module doc).
@@ -183,3 +186,41 @@ def measured(model, X, norm: str, magnitudes: bool, grid, rule=None) -> np.ndarr
         P = _peaks(model, A, grid, rule, _pairs(model))
         return P if magnitudes else P[:, : len(model.responses)]
     raise UsageError(f"unknown norm {norm!r}; choose {' | '.join(NORMS)}")
+
+
+def _period(regressor, geometry, *, derivatives=False, **grid):
+    out = regressor(geometry, derivatives=derivatives, **grid)
+    Y, dY = out if derivatives else (out, None)
+    root = np.sqrt(Y.shape[1] - 1.0)  # delta; the callers divide every norm by delta
+    Z = Y[:, :-1] * root
+    return Z if dY is None else (Z, dY[:, :, :-1] * root)
+
+
+def period_layout(layout) -> Any:
+    """``layout`` whose regressor gives the RMS's rows: the samples of one period (the end
+    sample, the start's state, left out) times sqrt(delta), so that the balancing layer's
+    ||rows phi|| / delta is every response's RMS over one period, exactly (its derivatives
+    likewise). Compose with :func:`stacked_layout` for magnitudes (this one first)."""
+    return dataclasses.replace(layout, regressor=functools.partial(_period, layout.regressor))
+
+
+def norm_layout(layout, model, norm: str, magnitudes: bool) -> Any:
+    """The layout whose rows give the measure ``norm`` of the objectives :func:`indices`
+    index: the paper's F_j or the RMS (the peak is not a norm of rows: None)."""
+    if layout is None or norm == "peak":
+        return None
+    if norm == "rms":
+        layout = period_layout(layout)
+    return stacked_layout(layout, model) if magnitudes else layout
+
+
+def _measure(model, norm, magnitudes, X, **grid):
+    one = np.ndim(X) == 1
+    rule = {k: grid.pop(k) for k in ("min_transmission_angle",) if k in grid}
+    M = measured(model, X, norm, magnitudes, grid, rule)
+    return M[0] if one else M
+
+
+def measure_function(model, norm: str, magnitudes: bool):
+    """``f(X, **grid)`` -> :func:`measured` of designs ``X`` (n, d) -> (n, .), or (d,) -> (.,) (picklable)."""
+    return functools.partial(_measure, model, norm, magnitudes)

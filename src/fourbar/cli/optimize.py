@@ -189,12 +189,12 @@ def run(args):
     mech = _mechanism_from_args(args)
     case = args.case if args.objectives is None else case_names(tuple(args.objectives), mech.model)
     out = Path(args.out)
-    if args.counterweights and args.norm != "paper":
-        raise UsageError(f"--norm {args.norm}: --counterweights is a cone program over the paper's F_j")
+    if args.counterweights and args.norm == "peak":
+        raise UsageError("--norm peak: --counterweights is a cone program over norms of the responses (F_j, RMS)")
     if args.counterweights:
         _check_rule_at_fixed_lengths(mech)
         _check_counterweights_folder(out, args.force)
-        r = cli_counterweights(mech, case, args.balanced, args.mechanism, out)
+        r = cli_counterweights(mech, case, args.balanced, args.mechanism, out, args.norm)
         for line in _resultant_lines(r) + _worse_lines(r, mech.model) + [_buildable_line(r, mech.model)]:
             print(line)
         print(f"results in {out}/ (parts.csv and parts.dxf: the discs for the workshop, in mm)")

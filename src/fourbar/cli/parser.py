@@ -248,8 +248,8 @@ def _fill_optimize(o):
         choices=("paper", "rms", "peak"),
         default="paper",
         help="how a series over the revolution becomes one number: paper (F_j, eq. 51; default), "
-        "rms (over one period) or peak (max |f|, the one that changes the optimum); rms and peak "
-        "with the metaheuristics only (not convex, the certificate or --counterweights)",
+        "rms (over one period) or peak (max |f|, the one that changes the optimum); the peak with "
+        "the metaheuristics only (not convex, the certificate or --counterweights)",
     )
     o.add_argument(
         "--algorithm",
@@ -315,7 +315,7 @@ def _fill_study(p):
         "--norm",
         choices=("paper", "rms", "peak"),
         default="paper",
-        help="how a series becomes one number, as optimize --norm (the metaheuristics only)",
+        help="how a series becomes one number, as optimize --norm (the peak not with convex)",
     )
     p.add_argument(
         "--algorithms",

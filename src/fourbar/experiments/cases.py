@@ -202,9 +202,13 @@ class CaseProblem(Problem):
     def layout(self) -> Any:
         """The linkage's :class:`fourbar.balancing.layout.InertialLayout` (None without one),
         its regressor giving the rows of the extended objectives when a magnitude is asked
-        (:func:`fourbar.objective_sets.stacked_layout`): what :attr:`indices` index."""
+        (:func:`fourbar.objective_sets.stacked_layout`) and those of one period with
+        ``norm="rms"`` (:func:`~fourbar.objective_sets.period_layout`): what :attr:`indices`
+        index. None with ``norm="peak"`` (a peak is not a norm of rows)."""
         layout = self.model.inertial_layout()
-        return objective_sets.stacked_layout(layout, self.model) if self.magnitudes and layout else layout
+        if self.norm == "paper" and not self.magnitudes:
+            return layout
+        return objective_sets.norm_layout(layout, self.model, self.norm, self.magnitudes)
 
     def all_objectives(self, X: Any, **grid: Any) -> np.ndarray:
         """F_j of designs ``X`` (n, d) or (d,) in the vector :attr:`indices` index (N, N m)."""

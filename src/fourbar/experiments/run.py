@@ -167,10 +167,10 @@ def run_optimization(
         raise UsageError(f"{label(algorithm)} minimises the balanced objective only: add --balanced")
     if out is not None:  # fail on an unwritable folder now, not after the run
         _check_writable(Path(out))
-    if norm != "paper" and algorithm == "convex":
+    if norm == "peak" and algorithm == "convex":
         raise UsageError(
-            f"--norm {norm}: the convex search is a cone program over the paper's F_j; "
-            "use a metaheuristic (cs, hcsfa, nsga2, ...) for the RMS or the peak"
+            "--norm peak: the convex search is a cone program over norms of the responses (F_j, RMS); "
+            "use a metaheuristic (cs, hcsfa, nsga2, ...) for the peak"
         )
     problem = case_problem(mech, case, balanced=balanced, norm=norm)
     x0 = _start_design(problem, mech.original if start is None else start)
@@ -280,11 +280,11 @@ def run_certificate(res, problem, mech) -> dict | None:
     convex problem cannot represent gives ``{"error": reason}`` instead."""
     if not res.feasible:
         return None
-    if problem.norm != "paper":
-        return {"error": f"the certificate bounds the paper's F_j; this run minimised the {problem.norm}"}
+    if problem.norm == "peak":
+        return {"error": "the certificate bounds norms of the responses (F_j, RMS); this run minimised the peak"}
     bounds = np.column_stack([problem.lower, problem.upper])
     try:
-        if problem.magnitudes:  # the generic certificate over the stacked rows (objective_sets)
+        if problem.magnitudes or problem.norm != "paper":  # the generic certificate over the layout's rows
             from ..balancing.certificate import certificate
 
             if problem.layout is None:

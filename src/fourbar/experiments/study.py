@@ -214,8 +214,8 @@ def run_study(
         raise UsageError("no seeds")
     for a in algorithms:  # an unknown name or a budget below a population fails here, not in every task
         termination(a, evaluations=evaluations)
-    if norm != "paper" and "convex" in algorithms:
-        raise UsageError(f"--norm {norm}: the convex search is a cone program over the paper's F_j; leave it out")
+    if norm == "peak" and "convex" in algorithms:
+        raise UsageError("--norm peak: the convex search is a cone program over norms of the responses; leave it out")
     settings = study_settings(mech, evaluations, balanced, archive_cap, norm)
     made = not out.exists()
     out.mkdir(parents=True, exist_ok=True)

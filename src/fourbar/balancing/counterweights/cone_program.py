@@ -200,7 +200,7 @@ def case_objectives(case):
 
 
 def solve_counterweights(
-    mech, case, *, balanced=True, weights=None, spec=None, ideal=False, layout=None, time_limit=10.0
+    mech, case, *, balanced=True, weights=None, spec=None, ideal=False, layout=None, time_limit=10.0, norm="paper"
 ) -> CounterweightResult:
     """The globally best counterweights for ``case`` on ``mech`` (see the module doc).
 
@@ -212,7 +212,8 @@ def solve_counterweights(
     ``ideal``: optimise over the exact moment sets of any distribution in the regions
     (the limit) instead of the plate-disc pairs (what the parts realise).
     ``layout``: the :class:`fourbar.balancing.layout.InertialLayout` (default the
-    mechanism's linkage's; e.g. one with another regressor).
+    mechanism's linkage's; e.g. one with another regressor). ``norm``: "paper" (F_j) or
+    "rms" (:mod:`fourbar.objective_sets`).
     Raises :class:`fourbar.balancing.BalancingError` subclasses.
     """
     spec = counterweight_spec(mech) if spec is None else spec
@@ -222,11 +223,17 @@ def solve_counterweights(
         weights = np.full(k, 1.0 / k) if weights is None else np.asarray(weights, dtype=np.float64)
         if weights.shape != (k,) or not np.all(np.isfinite(weights) & (weights >= 0)):
             raise BalancingError("weights must hold one non-negative finite value per objective")
+    if norm == "peak":
+        raise BalancingError("the peak is not a norm of the responses' rows: counterweights take F_j or the RMS")
     layout = mech.model.inertial_layout() if layout is None else layout
     magnitudes = objective_sets.has_magnitudes(idx, mech.model)
-    if magnitudes:  # the rows of every objective, a magnitude's two components stacked
-        layout = objective_sets.stacked_layout(layout, mech.model)
-    objectives = objective_sets.extended_objectives(mech.model) if magnitudes else mech.model.objectives
+    if magnitudes or norm != "paper":  # every objective's rows: one period (rms), a magnitude's stacked
+        layout = objective_sets.norm_layout(layout, mech.model, norm, magnitudes)
+    objectives = (
+        mech.model.objectives
+        if norm == "paper" and not magnitudes
+        else objective_sets.measure_function(mech.model, norm, magnitudes)
+    )
     geometry = mech.original[list(layout.geometry)]
     phi0 = layout.parameters(mech.original)  # the bars'; the fixed parts add layout.fixed
     F0 = objectives(mech.original, **grid)[idx]

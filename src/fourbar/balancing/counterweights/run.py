@@ -49,7 +49,9 @@ def _certificate(res: CounterweightResult, limit: CounterweightResult) -> dict:
     }
 
 
-def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, layout=None, clearance=None) -> dict:
+def run_counterweights(
+    mech, case, *, balanced=True, spec=None, out=None, layout=None, clearance=None, norm="paper"
+) -> dict:
     """Solve the counterweight problem of ``case`` on ``mech`` (plate parts and the ideal
     limit) and return the result dict; with ``out`` write result.json, responses.csv and
     the workshop's parts.csv and parts.dxf (:mod:`.workshop`). ``clearance``: a
@@ -62,13 +64,17 @@ def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, layout
     spec = respecting(spec, mech.original, clearance, mech.name)
     names, idx = case_objectives(case)
     t0 = time.perf_counter()
-    res = solve_counterweights(mech, case, balanced=balanced, spec=spec, layout=layout)
-    limit = solve_counterweights(mech, case, balanced=balanced, spec=spec, ideal=True, layout=layout)
+    res = solve_counterweights(mech, case, balanced=balanced, spec=spec, layout=layout, norm=norm)
+    limit = solve_counterweights(mech, case, balanced=balanced, spec=spec, ideal=True, layout=layout, norm=norm)
     wall = time.perf_counter() - t0
     model = mech.model  # with the mechanism's fixed parts, if any
     # the responses, then the resultant magnitudes when one is an objective (objective_sets)
     magnitudes = objective_sets.has_magnitudes(idx, model)
-    every = objective_sets.extended_objectives(model) if magnitudes else model.objectives
+    every = (
+        model.objectives
+        if norm == "paper" and not magnitudes
+        else objective_sets.measure_function(model, norm, magnitudes)
+    )
     responses = objective_sets.choices(model) if magnitudes else RESPONSES
     F, F0 = every(res.design, **mech.grid), every(mech.original, **mech.grid)
     links = {
@@ -86,6 +92,7 @@ def run_counterweights(mech, case, *, balanced=True, spec=None, out=None, layout
         "balanced": bool(balanced),
         "weights": None if balanced else [1.0 / len(names)] * len(names),
         "seed": None,
+        **({"norm": norm} if norm != "paper" else {}),
         "mechanism": mech.name,
         "rpm": mech.rpm,
         **parts_field(mech),
@@ -164,13 +171,13 @@ def summary_lines(r: dict) -> list:
     return lines
 
 
-def cli_counterweights(mech, case, balanced, mechanism_file, out) -> dict:
+def cli_counterweights(mech, case, balanced, mechanism_file, out, norm="paper") -> dict:
     """``fourbar optimize --counterweights``: solve, write ``out``/result.json, print the
     summary (the command adds its loads, worse and buildable lines); the result."""
     spec = load_counterweights(mechanism_file, mech) if mechanism_file else counterweight_spec(mech)
     clearance = load_clearance(mechanism_file) if mechanism_file else Clearance()
     try:
-        r = run_counterweights(mech, case, balanced=balanced, spec=spec, out=out, clearance=clearance)
+        r = run_counterweights(mech, case, balanced=balanced, spec=spec, out=out, clearance=clearance, norm=norm)
     except BalancingError as e:
         raise UsageError(f"counterweights: {e}") from None
     print("\n".join(summary_lines(r)))
