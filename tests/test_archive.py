@@ -43,6 +43,7 @@ def feed(archive, F, cuts):
         archive.add(X[a:b], F[a:b])
 
 
+@pytest.mark.slow  # 300 hypothesis examples: 5 s
 @settings(max_examples=examples(300), deadline=None)
 @given(offers())
 def test_uncapped_archive_is_exactly_the_front(data):

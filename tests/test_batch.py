@@ -144,6 +144,7 @@ def _cpu_flags():
 @pytest.mark.skipif(
     "avx2" not in _cpu_flags() or "fma" not in _cpu_flags(), reason="needs an x86 CPU with AVX2 and FMA"
 )
+@pytest.mark.slow  # compiles and disassembles the kernels: 7 s
 def test_the_hot_loop_is_packed_vector_code():
     """The disassembly of the batch kernel's sample loop: packed FMA, division and
     square root (tools/inspect_vectorisation.py), and no scalar arithmetic."""

@@ -114,6 +114,7 @@ def test_a_slider_runs_numbers_agree_with_the_oracle(runs):
     assert mech.count('type = "slider-crank"') == 1 and "[constraints]" not in mech
 
 
+@pytest.mark.slow  # 6 s of runs from results
 def test_slider_results_are_read_where_a_result_is(runs, capsys, tmp_path):
     fb, slider = runs
     r = json.loads((slider / "result.json").read_text())
@@ -169,6 +170,7 @@ def test_slider_results_are_read_where_a_result_is(runs, capsys, tmp_path):
     assert not (tmp_path / "no").exists()
 
 
+@pytest.mark.slow  # 4 s
 def test_the_overwrite_policy_and_ctrl_c_hold_for_the_slider_crank(runs, capsys, tmp_path, monkeypatch):
     import shutil
 
