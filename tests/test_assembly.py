@@ -153,7 +153,9 @@ def test_branch_and_transmission_angle_over_a_dense_revolution(L):
         turns = (s[k][-1] - s[k][0]) / (2 * np.pi)
         assert abs(turns - round(turns)) < 1e-9
     lo, hi = assembly.transmission_angle_range(x)
-    assert mu.min() >= lo - 1e-12 and mu.max() <= hi + 1e-12
+    # the exact extremes bound the sampled angles, to rounding: 1e-12 was too tight for hypothesis's
+    # L = (0.02, 0.0215, 0.94138, 0.94188) (links 47:1), where theta3 - theta2 exceeds hi by 1.17e-12
+    assert mu.min() >= lo - 1e-10 and mu.max() <= hi + 1e-10
     assert mu.min() == pytest.approx(lo, abs=1e-9) and mu.max() == pytest.approx(hi, abs=1e-9)
 
 
