@@ -11,26 +11,25 @@ makes: its version and the source's stamp) and gives the line to print, or None.
 
 from __future__ import annotations
 
-#: The kernel each command waits for first, per linkage: (module, dispatcher). A
-#: simulation or a picture needs the series kernel; an optimisation the population's.
-_SERIES = {"four-bar": ("fourbar.generated.kernels", "responses")}
-_SERIES["slider-crank"] = ("fourbar.generated.slider_crank_kernels", "responses")
-_POPULATION = {"four-bar": ("fourbar.generated.batch", "objectives")}
-_POPULATION["slider-crank"] = ("fourbar.generated.slider_crank_kernels", "objectives")
-KERNELS = {
-    "simulate": _SERIES,
-    "draw": _SERIES,
-    "optimize": _POPULATION,
-    "reproduce": _POPULATION,
-    "study": _POPULATION,
+import importlib
+
+from . import registry
+
+#: Which of a linkage's ``first_kernels`` (:attr:`fourbar.model.LinkageModel.first_kernels`)
+#: each command waits for first: a simulation or a picture the series kernel, an
+#: optimisation the population's.
+KERNEL_OF_COMMAND = {
+    "simulate": "series",
+    "draw": "series",
+    "optimize": "population",
+    "reproduce": "population",
+    "study": "population",
 }
 
 
 def _cached(module: str, name: str) -> bool | None:
     """Whether Numba's cache holds a compiled version of ``module.name`` for this source
     (None when that cannot be told: no cache, or Numba's internals changed)."""
-    import importlib
-
     try:
         dispatcher = getattr(importlib.import_module(module), name)
         index = dispatcher._cache._cache_file._load_index()  # Numba's own freshness test
@@ -42,7 +41,8 @@ def _cached(module: str, name: str) -> bool | None:
 def notice(command: str, linkage: str | None) -> str | None:
     """The line to print before ``command`` on ``linkage`` (a registry name) when the
     kernel it calls first is not compiled for this machine yet, else None."""
-    kernel = KERNELS.get(command, {}).get(linkage or "four-bar")
+    kind = KERNEL_OF_COMMAND.get(command)
+    kernel = registry.get(linkage).first_kernels.get(kind) if kind else None
     if kernel is None or _cached(*kernel) is not False:
         return None
     return (

@@ -136,6 +136,7 @@ _SHARED = (
     "transmission_rule",
     "reproduce_runs",
     "resultants",
+    "first_kernels",
 )
 
 

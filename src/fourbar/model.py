@@ -100,6 +100,10 @@ class LinkageModel(abc.ABC):
     transmission_rule: ClassVar[bool] = False
     reproduce_runs: ClassVar[tuple[tuple[str, int, str, str], ...]]
     resultants: ClassVar[Mapping[str, tuple[str, str]]] = {}
+    #: The generated kernel a command calls first, as (module, dispatcher): "series" (one
+    #: design's responses: simulate, draw) and "population" (the optimisers'), for the
+    #: one-line notice before Numba compiles them (:mod:`fourbar.compile_notice`).
+    first_kernels: ClassVar[Mapping[str, tuple[str, str]]] = {}
 
     def __repr__(self) -> str:
         return f"<LinkageModel {self.name!r} ({self.benchmark})>"

@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 
 from .design import closest_hint
+from .errors import InfeasibleDesign
 from .io import UsageError
 
 __all__ = [
@@ -153,8 +154,6 @@ def _rms(model, A, grid, rule) -> np.ndarray:
 
 def _peaks(model, A, grid, rule, pairs) -> np.ndarray:
     """max |f| of every response (and magnitude) of designs ``A`` (n, d): (n, R + M), inf where infeasible."""
-    from .errors import InfeasibleDesign
-
     feasible = np.all(np.isfinite(np.asarray(model.objectives(A, **grid, **rule))), axis=1)
     R = len(model.responses)
     out = np.full((len(A), R + len(pairs)), np.inf)

@@ -29,6 +29,7 @@ import numpy as np
 
 from .. import __version__, interrupts, objective_sets, registry
 from ..balancing import convex  # noqa: F401  (registers "convex")
+from ..balancing.certificate import certificate
 from ..balancing.errors import BalancingError
 from ..io import UsageError
 from ..measures import F_J_MEANING, response_measures, resultant_measures
@@ -285,8 +286,6 @@ def run_certificate(res, problem, mech) -> dict | None:
     bounds = np.column_stack([problem.lower, problem.upper])
     try:
         if problem.magnitudes or problem.norm != "paper":  # the generic certificate over the layout's rows
-            from ..balancing.certificate import certificate
-
             if problem.layout is None:
                 return None
             found = certificate(

@@ -28,7 +28,9 @@ import math
 
 import numpy as np
 
+from ...design import closest_hint
 from ...errors import UsageError
+from ...io import read_toml
 from ...linkages.fourbar.assembly import positions
 
 #: The keys of the ``[clearance]`` table.
@@ -51,8 +53,6 @@ class Clearance:
 
 def parse_clearance(table, where: str) -> Clearance:
     """The :class:`Clearance` of a ``[clearance]`` table (one-line :class:`UsageError` otherwise)."""
-    from ...design import closest_hint
-
     if not isinstance(table, dict):
         raise UsageError(f"{where}: [clearance] must be a table (e.g. lowest_y = -0.03)")
     for key in table:
@@ -73,8 +73,6 @@ def parse_clearance(table, where: str) -> Clearance:
 
 def load_clearance(path) -> Clearance:
     """The ``[clearance]`` table of the mechanism file ``path`` (no rules when absent)."""
-    from ...io import read_toml
-
     table = read_toml(path).get("clearance")
     return Clearance() if table is None else parse_clearance(table, str(path))
 

@@ -43,6 +43,10 @@ class FourBar(LinkageModel):
         ("Shaking moment and driving torque", ("M_sh", "M1"), "moment [N m]"),
     )
     file_tables = frozenset({"constraints", "counterweights", "clearance"})
+    first_kernels: ClassVar[dict[str, tuple[str, str]]] = {
+        "series": ("fourbar.generated.kernels", "responses"),
+        "population": ("fourbar.generated.batch", "objectives"),
+    }
     resultants: ClassVar[dict[str, tuple[str, str]]] = {
         **{f"F_O{k}": (f"X_O{k}", f"Y_O{k}") for k in (1, 2, 3, 4)},
         "F_sh": ("F_shx", "F_shy"),

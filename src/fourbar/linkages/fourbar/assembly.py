@@ -14,6 +14,7 @@ True
 ('crank-rocker', 38.625, 78.585)
 """
 
+import itertools
 import math
 
 import numba
@@ -157,8 +158,6 @@ def _assembling_order(lengths):
     """An order of the four ``lengths`` (m) in which the crank turns a revolution, or None:
     one with the shortest as the crank (a crank-rocker) first, then the fewest lengths
     moved from the given order (then the first of ``itertools.permutations``)."""
-    import itertools
-
     best = None
     for perm in itertools.permutations(range(4)):
         L1, L2, L3, L4 = (lengths[i] for i in perm)

@@ -42,6 +42,10 @@ class SliderCrank(LinkageModel):
         ("Shaking moment and driving torque", ("M_sh", "M1"), "moment [N m]"),
     )
     picture_angle = 1.0471975511965976  # mechanism.png at 60 deg: at 0 the links lie on the guide
+    first_kernels: ClassVar[dict[str, tuple[str, str]]] = {
+        "series": ("fourbar.generated.slider_crank_kernels", "responses"),
+        "population": ("fourbar.generated.slider_crank_kernels", "objectives"),
+    }
     resultants: ClassVar[dict[str, tuple[str, str]]] = {
         "F_O1": ("X_O1", "Y_O1"),
         "F_A": ("X_A", "Y_A"),
