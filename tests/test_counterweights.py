@@ -333,3 +333,43 @@ def test_no_plate_pair_in_the_regions_beats_the_certified_bound():
     oracle = (ne.objectives(designs(best[None])[0])[_idx(CASES[3])] / F0[_idx(CASES[3])]).max()
     assert oracle == pytest.approx(best_value, rel=1e-9)
     assert best_value >= r.bound - 1e-9  # no pair found beats the certified bound
+
+
+def _oracle_peaks(x, names):
+    """max over the samples of |f| (a magnitude's of sqrt(X^2 + Y^2)), by the Newton-Euler oracle."""
+    s = ne.responses(x)
+    pairs = {"F_sh": ("F_shx", "F_shy"), **{f"F_O{i}": (f"X_O{i}", f"Y_O{i}") for i in range(1, 5)}}
+    return np.array(
+        [np.max(np.hypot(*(s[c] for c in pairs[n]))) if n in pairs else np.max(np.abs(s[n])) for n in names]
+    )
+
+
+@pytest.mark.parametrize("case", [pytest.param(("F_shx", "F_shy", "M_sh"), marks=pytest.mark.slow), ("F_sh", "M1")])
+def test_peak_optimum_is_its_oracle_peaks_and_no_paper_optimum_has_lower_peaks(case):
+    # the peak optimum over IDEAL is the least max of peak ratios over IDEAL: the F_j
+    # optimum (also in IDEAL) cannot have a lower one, and random point masses neither
+    r = solve_counterweights(MECH, case, ideal=True, norm="peak", layout=LAYOUT)
+    p0 = _oracle_peaks(MECH.original, case)
+    assert r.values == pytest.approx(_oracle_peaks(r.design, case) / p0, rel=1e-9)
+    assert r.bound <= r.value + 1e-9 and r.value == pytest.approx(r.bound, abs=1e-7)
+    paper = solve_counterweights(MECH, case, ideal=True, norm="paper", layout=LAYOUT)
+    assert np.max(_oracle_peaks(paper.design, case) / p0) >= r.bound - 1e-9
+    rng = np.random.default_rng(7)
+    for _ in range(8):
+        phi = _phi(MECH.original)
+        for p in range(3):
+            for m, x, y in _point_pair(r.added[p]):
+                k = rng.uniform(0.9, 1.0)
+                phi[p] += [k * m, k * m * x, k * m * y, k * m * (x * x + y * y)]
+        assert np.max(_oracle_peaks(_design(phi), case) / p0) >= r.bound - 1e-9
+
+
+@pytest.mark.slow
+def test_peak_plate_pairs_are_certified_and_rebuilt_by_their_discs():
+    case = ("F_shx", "F_shy", "M_sh")
+    r = solve_counterweights(MECH, case, norm="peak", layout=LAYOUT)
+    ideal = solve_counterweights(MECH, case, ideal=True, norm="peak", layout=LAYOUT)
+    phi = _phi(MECH.original) + np.array([_disc_moments(r.parts.get(str(p), [])) for p in (1, 2, 3)])
+    v = _oracle_peaks(_design(phi), case) / _oracle_peaks(MECH.original, case)
+    assert v == pytest.approx(r.values, rel=1e-7)
+    assert ideal.bound - 1e-9 <= r.bound <= r.value <= r.bound + 1e-4 + 1e-9

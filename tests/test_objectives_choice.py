@@ -227,16 +227,27 @@ def test_the_command_line_minimises_the_peak(tmp_path, capsys):
     assert r["objectives"]["M1"] == pytest.approx(want["M1"][1], rel=1e-9)
     assert r["objectives"]["M_sh"] == pytest.approx(want["M_sh"][1], rel=1e-9)
     assert r["certificate"]["error"].startswith("the certificate bounds norms of the responses (F_j, RMS)")
-    # the paper's measure in the same folder is another run; convex and counterweights refuse the peak
+    # the paper's measure in the same folder is another run; convex refuses the peak
     code, _, err = run_cli(capsys, *argv[:4], *argv[6:], "--out", run)
     one_line_error(code, err, "holds another run")
     code, _, err = run_cli(capsys, "optimize", "--case", 3, "--balanced", "--norm", "peak", "--algorithm", "convex",
                            "--out", tmp_path / "c")  # fmt: skip
     one_line_error(code, err, "--norm peak: the convex search is a cone program over norms of the responses")
-    code, _, err = run_cli(
-        capsys, "optimize", "--case", 3, "--counterweights", "--norm", "peak", "--out", tmp_path / "w"
-    )
-    one_line_error(code, err, "--norm peak: --counterweights is a cone program over norms of the responses")
+
+
+@pytest.mark.slow  # a branch and bound of linear programs: about 4 s
+def test_counterweights_minimise_the_peak_from_the_command_line(tmp_path, capsys):
+    argv = ("optimize", "--objectives", "F_sh", "M_sh", "--counterweights", "--norm", "peak", "--balanced")
+    code, out, err = run_cli(capsys, *argv, "--out", tmp_path)
+    assert code == 0, err
+    assert "balanced (min max peak/peak0)" in out and "(the peak of each series: --norm)" in out
+    r = json.loads((tmp_path / "result.json").read_text())
+    x, x0 = (np.array([r[k][n] for n in NAMES]) for k in ("design", "original_design"))
+    got, base = _oracle_measures(x), _oracle_measures(x0)
+    for n in ("F_sh", "M_sh"):
+        assert r["objectives"][n] == pytest.approx(got[n][1], rel=1e-9)
+        assert r["reduction_percent"][n] == pytest.approx(100 * (1 - got[n][1] / base[n][1]), abs=1e-7)
+    assert r["certificate"]["design_percent"] == pytest.approx(min(r["reduction_percent"][n] for n in ("F_sh", "M_sh")))
 
 
 @pytest.mark.slow  # a Dask study: about 9 s

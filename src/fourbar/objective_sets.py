@@ -44,6 +44,7 @@ __all__ = [
     "parse",
     "indices",
     "has_magnitudes",
+    "component_rows",
     "extend",
     "extended_objectives",
     "stacked_layout",
@@ -91,6 +92,13 @@ def indices(names, model) -> np.ndarray:
 def has_magnitudes(idx, model) -> bool:
     """Whether the indices ``idx`` (:func:`indices`) name a magnitude (past the R responses)."""
     return bool(np.any(np.asarray(idx) >= len(model.responses)))
+
+
+def component_rows(idx, model) -> tuple[tuple[int, ...], ...]:
+    """Per index of ``idx`` (:func:`indices`) the responses whose series make it: (i,) for a
+    response, (i_X, i_Y) for a magnitude (positions in ``model.responses``)."""
+    R, pairs = len(model.responses), _pairs(model)
+    return tuple((int(i),) if i < R else pairs[int(i) - R] for i in idx)
 
 
 def _pairs(model) -> tuple[tuple[int, int], ...]:

@@ -189,8 +189,6 @@ def run(args):
     mech = _mechanism_from_args(args)
     case = args.case if args.objectives is None else case_names(tuple(args.objectives), mech.model)
     out = Path(args.out)
-    if args.counterweights and args.norm == "peak":
-        raise UsageError("--norm peak: --counterweights is a cone program over norms of the responses (F_j, RMS)")
     if args.counterweights:
         _check_rule_at_fixed_lengths(mech)
         _check_counterweights_folder(out, args.force)

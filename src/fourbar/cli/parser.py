@@ -249,7 +249,7 @@ def _fill_optimize(o):
         default="paper",
         help="how a series over the revolution becomes one number: paper (F_j, eq. 51; default), "
         "rms (over one period) or peak (max |f|, the one that changes the optimum); the peak with "
-        "the metaheuristics only (not convex, the certificate or --counterweights)",
+        "the metaheuristics and --counterweights (not convex or the certificate)",
     )
     o.add_argument(
         "--algorithm",

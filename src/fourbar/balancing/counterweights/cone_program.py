@@ -34,12 +34,19 @@ class _Program:
     """One cached DPP problem in z = dphi / scales; ``P[j]`` (12, 12) and ``b[j]`` (12,)
     are objective j's triangular factor (times the scales) and its value at dphi = 0.
 
+    With ``peak`` (one flag per objective: a magnitude's two components, or one
+    response) objective j is max_i |f_j(t_i)| over the ``samples`` instead: ``P[j]``
+    (samples, 12) and ``b[j]`` (samples,) its rows themselves (a peak is no norm of a
+    factor), and ``Q[j]``, ``c[j]`` a magnitude's second component; the value is then
+    the least s_j >= |P_j z + b_j| row by row (or >= the rows' 2-norms with Q_j, c_j): a
+    linear program, or one cone of three entries per sample.
+
     Over the plate pairs (``ideal=False``) each link's region is that of a pair whose mass
     lies in an interval [lo_p, hi_p] (:meth:`set_interval`): ``lo``, ``hi`` (3,) and the
     upper bound of dI, dI <= slope_p dm + offset_p, are Parameters, so the branch and
     bound (:mod:`.branch_and_bound`) re-solves one compiled problem."""
 
-    def __init__(self, k, spec: CounterweightSpec, ideal: bool, weighted: bool):
+    def __init__(self, k, spec: CounterweightSpec, ideal: bool, weighted: bool, peak=None, samples=0):
         import cvxpy as cp
 
         self.spec = spec
@@ -47,9 +54,24 @@ class _Program:
         self.z, s = cp.Variable(12), cp.Variable(k)
         self.lo, self.hi = cp.Parameter(3, nonneg=True), cp.Parameter(3, nonneg=True)
         self.slope, self.offset = cp.Parameter(3, nonneg=True), cp.Parameter(3)
-        self.P = [cp.Parameter((12, 12)) for _ in range(k)]
-        self.b = [cp.Parameter(12) for _ in range(k)]
-        cons: list = [cp.SOC(s[j], self.P[j] @ self.z + self.b[j]) for j in range(k)]
+        cons: list
+        if peak is None:
+            self.P = [cp.Parameter((12, 12)) for _ in range(k)]
+            self.b = [cp.Parameter(12) for _ in range(k)]
+            cons = [cp.SOC(s[j], self.P[j] @ self.z + self.b[j]) for j in range(k)]
+        else:
+            self.P = [cp.Parameter((samples, 12)) for _ in range(k)]
+            self.b = [cp.Parameter(samples) for _ in range(k)]
+            self.Q = [cp.Parameter((samples, 12)) if two else None for two in peak]
+            self.c = [cp.Parameter(samples) if two else None for two in peak]
+            cons = []
+            for j in range(k):
+                x = self.P[j] @ self.z + self.b[j]
+                if self.Q[j] is None:
+                    cons += [x <= s[j], -x <= s[j]]
+                else:
+                    y = self.Q[j] @ self.z + self.c[j]
+                    cons.append(cp.SOC(cp.hstack([s[j]] * samples), cp.vstack([x, y]), axis=0))
         cons += self._regions(cp, spec, ideal)
         self.weights = cp.Parameter(k, nonneg=True) if weighted else None
         self.refine = None
@@ -149,8 +171,8 @@ def pair_interval_bounds(spec: CounterweightSpec, p: int, lo: float, hi: float, 
 
 
 @functools.lru_cache(maxsize=32)
-def _program(k, spec, ideal, weighted) -> _Program:
-    return _Program(k, spec, ideal, weighted)
+def _program(k, spec, ideal, weighted, peak=None, samples=0) -> _Program:
+    return _Program(k, spec, ideal, weighted, peak, samples)
 
 
 @dataclass
@@ -212,8 +234,9 @@ def solve_counterweights(
     ``ideal``: optimise over the exact moment sets of any distribution in the regions
     (the limit) instead of the plate-disc pairs (what the parts realise).
     ``layout``: the :class:`fourbar.balancing.layout.InertialLayout` (default the
-    mechanism's linkage's; e.g. one with another regressor). ``norm``: "paper" (F_j) or
-    "rms" (:mod:`fourbar.objective_sets`).
+    mechanism's linkage's; e.g. one with another regressor). ``norm``: "paper" (F_j),
+    "rms" or "peak" (max over the samples of |f|, a magnitude's of sqrt(X^2 + Y^2))
+    (:mod:`fourbar.objective_sets`).
     Raises :class:`fourbar.balancing.BalancingError` subclasses.
     """
     spec = counterweight_spec(mech) if spec is None else spec
@@ -223,11 +246,9 @@ def solve_counterweights(
         weights = np.full(k, 1.0 / k) if weights is None else np.asarray(weights, dtype=np.float64)
         if weights.shape != (k,) or not np.all(np.isfinite(weights) & (weights >= 0)):
             raise BalancingError("weights must hold one non-negative finite value per objective")
-    if norm == "peak":
-        raise BalancingError("the peak is not a norm of the responses' rows: counterweights take F_j or the RMS")
     layout = mech.model.inertial_layout() if layout is None else layout
     magnitudes = objective_sets.has_magnitudes(idx, mech.model)
-    if magnitudes or norm != "paper":  # every objective's rows: one period (rms), a magnitude's stacked
+    if norm == "rms" or (norm == "paper" and magnitudes):  # rows: one period (rms), a magnitude's stacked
         layout = objective_sets.norm_layout(layout, mech.model, norm, magnitudes)
     objectives = (
         mech.model.objectives
@@ -239,10 +260,18 @@ def solve_counterweights(
     F0 = objectives(mech.original, **grid)[idx]
     Y = layout.regressor(np.asarray(geometry, dtype=np.float64), derivatives=False, **grid)
     delta = grid["samples"] - 1
-    prog = _program(k, spec, bool(ideal), not balanced)
-    for j in range(k):
-        R = np.linalg.qr(Y[idx[j]] / (delta * F0[j]), mode="r")
-        prog.P[j].value, prog.b[j].value = R * prog.S, R @ layout.total(mech.original)
+    total = layout.total(mech.original)
+    if norm == "peak":
+        rows = objective_sets.component_rows(idx, mech.model)
+        prog = _program(k, spec, bool(ideal), not balanced, tuple(len(r) == 2 for r in rows), Y.shape[1])
+        for j, r in enumerate(rows):
+            for A, (P, b) in zip((Y[i] / F0[j] for i in r), ((prog.P[j], prog.b[j]), (prog.Q[j], prog.c[j]))):
+                P.value, b.value = A * prog.S, A @ total
+    else:
+        prog = _program(k, spec, bool(ideal), not balanced)
+        for j in range(k):
+            R = np.linalg.qr(Y[idx[j]] / (delta * F0[j]), mode="r")
+            prog.P[j].value, prog.b[j].value = R * prog.S, R @ total
     if not balanced:
         assert prog.weights is not None  # a weighted program has its weights parameter
         prog.weights.value = weights

@@ -133,11 +133,13 @@ def run_counterweights(
 
 def summary_lines(r: dict) -> list:
     """The printed summary of a counterweight result (lines of text)."""
-    mode = "balanced (min max F_j/F_j0)" if r["balanced"] else "weighted (equal weights)"
+    m = {"paper": "F_j", "rms": "RMS", "peak": "peak"}[str(r.get("norm", "paper"))]
+    mode = f"balanced (min max {m}/{m}0)" if r["balanced"] else "weighted (equal weights)"
     c = r["certificate"]
     lines = [
         f"{case_text(r['case'], r['objective_names'])}, counterweights, {mode}: the best plate pairs, certified, in {r['wall_time_s']:.2f} s",
-        f"{'response':8s} {'original':>12s} {'optimised':>12s} {'reduction %':>12s}",
+        f"{'response':8s} {'original':>12s} {'optimised':>12s} {'reduction %':>12s}"
+        + ("" if m == "F_j" else f"   (the {m} of each series: --norm)"),
     ]
     for n in r["objectives"]:
         red = r["reduction_percent"][n]
