@@ -29,9 +29,35 @@ def _file(tmp_path, extra):
     return f
 
 
+def _point_to_segment(pt, a, b):
+    """Distance from points pt (n, 2) to the segments a-b (n, 2): the nearest point's projection."""
+    d = b - a
+    n = np.sum(d * d, axis=1)
+    t = np.clip(np.sum((pt - a) * d, axis=1) / np.where(n > 0, n, 1.0), 0.0, 1.0)
+    return np.linalg.norm(pt - a - t[:, None] * d, axis=1)
+
+
+def _capsule_gap(s1, e1, r1, s2, e2, r2):
+    """Least distance (n,) between capsules (segment s-e, radius r): along the first segment
+    the distance to the second is convex, so a golden-section search finds its minimum."""
+    lo, hi = np.zeros(len(s1)), np.ones(len(s1))
+    g = (math.sqrt(5) - 1) / 2
+
+    def f(t):
+        return _point_to_segment(s1 + t[:, None] * (e1 - s1), s2, e2)
+
+    for _ in range(80):
+        a, b = hi - g * (hi - lo), lo + g * (hi - lo)
+        left = f(a) < f(b)
+        hi, lo = np.where(left, b, hi), np.where(left, lo, a)
+    return f(0.5 * (lo + hi)) - r1 - r2
+
+
 def _lowest_and_gap(x, discs, n=20000):
-    """The lowest point of every disc and the least gap between discs of different
-    links over the revolution, from the oracle's angles, m."""
+    """The lowest point of every counterweight (each disc, and its arm: the strip of its
+    width from the joint to the disc's centre, held by the capsule of radius half its
+    width) and the least gap between counterweights of different links over the
+    revolution, from the oracle's angles, m."""
     th1 = np.linspace(0, 2 * math.pi, n, endpoint=False)
     k = ne.kinematics(x, th1, 2 * math.pi * 5)
     L4 = x[3]
@@ -42,12 +68,13 @@ def _lowest_and_gap(x, discs, n=20000):
         for q in parts:
             t = heading[int(p)] + q["angle"]
             c = base[int(p)] + q["radius"] * np.column_stack([np.cos(t), np.sin(t)])
-            paths.append((int(p), q["diameter"] / 2, c))
-    low = min(float(np.min(c[:, 1] - a)) for _, a, c in paths)
+            paths.append((int(p), q["diameter"] / 2, c, c))
+            paths.append((int(p), q["arm_width"] / 2, base[int(p)], c))
+    low = min(float(np.min(np.minimum(s[:, 1], e[:, 1]) - a)) for _, a, s, e in paths)
     gap = min(
-        float(np.min(np.hypot(*(c1 - c2).T) - a1 - a2))
-        for i, (l1, a1, c1) in enumerate(paths)
-        for (l2, a2, c2) in paths[i + 1 :]
+        float(np.min(_capsule_gap(s1, e1, a1, s2, e2, a2)))
+        for i, (l1, a1, s1, e1) in enumerate(paths)
+        for (l2, a2, s2, e2) in paths[i + 1 :]
         if l1 != l2
     )
     return low, gap
@@ -71,7 +98,7 @@ def test_the_lowest_y_is_respected_and_both_rules_are_checked(tmp_path, capsys):
     assert c["lowest_y_met"] is True and c["gap_met"] is (gap >= 0.01)
     assert c["lowest_y"]["y"] == pytest.approx(low, abs=2e-4)  # 3600 angles against 20 000
     assert c["least_gap"]["gap"] == pytest.approx(gap, abs=2e-4)
-    assert "clearance: lowest disc point" in text and "rule >= -50.0 mm: met" in text
+    assert "clearance: lowest counterweight point" in text and "rule >= -50.0 mm: met" in text
     # without the rule the rocker's disc goes below it: the rule changed the answer
     code, _, err = run_cli(capsys, "optimize", "--mechanism", _file(tmp_path / "", ""), "--counterweights", "--case", 3,
                            "--balanced", "--out", tmp_path / "free", "--force")  # fmt: skip

@@ -44,11 +44,15 @@ def _design(phi):
 
 
 def _disc_moments(parts):
-    """Solid disc of mass m, centre (r, angle), diameter 2a: (m, m x, m y, m (x^2 + y^2) + m a^2 / 2)."""
+    """Solid disc of mass m, centre (r, angle), diameter 2a: (m, m x, m y, m (x^2 + y^2) + m a^2 / 2);
+    its arm, a uniform strip of mass A and width b from the joint to the disc's centre:
+    (A, A x / 2, A y / 2, A (r^2 / 3 + b^2 / 12))."""
     out = np.zeros(4)
     for q in parts:
         x, y, a = q["radius"] * math.cos(q["angle"]), q["radius"] * math.sin(q["angle"]), q["diameter"] / 2
         out += [q["mass"], q["mass"] * x, q["mass"] * y, q["mass"] * (x * x + y * y) + q["mass"] * a * a / 2]
+        A, b, r = q.get("arm_mass", 0.0), q.get("arm_width", 0.0), q["radius"]
+        out += [A, A * x / 2, A * y / 2, A * (r * r / 3 + b * b / 12)]
     return out
 
 
@@ -74,19 +78,27 @@ def test_optimum_reevaluated_by_newton_euler_is_the_cone_programs_value(optima, 
 def test_design_is_the_original_plus_the_parts_and_the_parts_fit(optima, case):
     r = optima[case]
     added = _phi(r.design) - _phi(MECH.original)
-    assert r.parts, "B1 balancing adds mass somewhere"
+    if case == 3:
+        assert r.parts, "B1's shaking force and moment take counterweights"
     for p in (1, 2, 3):
         parts = r.parts.get(str(p), [])
         np.testing.assert_allclose(added[p - 1], _disc_moments(parts), rtol=1e-9, atol=1e-15)
-        assert sum(q["mass"] for q in parts) <= SPEC.max_mass[p - 1] * (1 + 1e-9)
+        # discs and arms within the allowance; each arm B1's bar section (25 x 10 mm steel)
+        # from the joint to its disc's centre, disc and arm inside the region
+        assert sum(q["mass"] + q["arm_mass"] for q in parts) <= SPEC.max_mass[p - 1] * (1 + 1e-9)
         for q in parts:
-            assert q["radius"] + q["diameter"] / 2 <= SPEC.radius[p - 1] * (1 + 1e-12)
+            assert q["arm_length"] == q["radius"] and q["arm_width"] == pytest.approx(0.025, rel=1e-12)
+            assert q["arm_mass"] == pytest.approx(7850 * 0.025 * 0.01 * q["radius"], rel=1e-12)
+            assert q["radius"] + max(q["diameter"], q["arm_width"]) / 2 <= SPEC.radius[p - 1] * (1 + 1e-12)
             # a disc of the plate: its diameter follows from its mass, density and thickness
             assert q["mass"] == pytest.approx(7850 * 0.01 * math.pi * q["diameter"] ** 2 / 4, rel=1e-12)
 
 
-def test_berkof_lowen_force_balance_is_found_with_counterweights_on_links_1_and_3():
-    spec = CounterweightSpec((1, 3), (0.5, 0.5, 0.5), (3.0, 3.0, 3.0))
+@pytest.mark.parametrize("arm", [0.0, 7850 * 0.025 * 0.01])  # no arms; arms of B1's bar section
+def test_berkof_lowen_force_balance_is_found_with_counterweights_on_links_1_and_3(arm):
+    spec = CounterweightSpec(
+        (1, 3), (0.5, 0.5, 0.5), (3.0, 3.0, 3.0), arm_mass_per_length=(arm,) * 3, arm_width=(0.025,) * 3
+    )
     r = solve_counterweights(MECH, ("F_shx", "F_shy"), spec=spec, layout=LAYOUT)
     F = ne.objectives(r.design)[_idx(("F_shx", "F_shy"))] / F0[_idx(("F_shx", "F_shy"))]
     assert 100 * (1 - F.max()) > 100 - 1e-5
@@ -99,13 +111,20 @@ def test_berkof_lowen_force_balance_is_found_with_counterweights_on_links_1_and_
     z2 = d2 * np.exp(1j * a2)
     assert complex(phi[0, 1], phi[0, 2]) == pytest.approx(m2 * L1 * (z2 / L2 - 1), abs=1e-6)
     assert complex(phi[2, 1], phi[2, 2]) == pytest.approx(-m2 * z2 * L3 / L2, abs=1e-6)
+    # the design is the parts': discs and, with them, their arms
+    for p in (1, 3):
+        np.testing.assert_allclose(
+            phi[p - 1] - _phi(MECH.original)[p - 1], _disc_moments(r.parts[str(p)]), rtol=1e-9, atol=1e-15
+        )
+        assert all(q["arm_mass"] == pytest.approx(arm * q["radius"], rel=1e-12) for q in r.parts[str(p)])
 
 
 def test_default_counterweights_cannot_reach_berkof_lowen_on_the_rocker():
     # the rocker needs |du3| = m2 d2 L3/L2 + m3 d3 = 0.206 kg m from at most 0.883 kg within
-    # 0.3 m: a point mass could (0.233 m), a pair of 10 mm steel discs cannot fit that far out
-    r = solve_counterweights(MECH, ("F_shx", "F_shy"), layout=LAYOUT)
-    assert r.value > 1e-3
+    # 0.3 m; the ideal limit (any counterweight of any shape in the regions, a superset of
+    # the pairs on arms) does not cancel the shaking force, so no pair of discs on arms does
+    r = solve_counterweights(MECH, ("F_shx", "F_shy"), ideal=True, layout=LAYOUT)
+    assert r.bound > 1e-3
 
 
 @pytest.fixture(scope="module")
@@ -150,9 +169,14 @@ def test_ideal_limit_is_at_least_as_good_as_the_plate_parts(optima):
 
 
 def test_weighted_mode_minimises_the_weighted_sum():
+    # discs without arms (arm_mass_per_length 0): the shaking moment alone takes 1000 boxes
+    # with arms and leaves a gap of 0.07 points; the weighted program is the same
+    import dataclasses
+
+    bare = dataclasses.replace(SPEC, arm_mass_per_length=(0.0,) * 3, arm_width=(0.0,) * 3)
     w = np.array([0.0, 0.0, 1.0])  # the shaking moment alone
-    r = solve_counterweights(MECH, 3, balanced=False, weights=w, layout=LAYOUT)
-    b = solve_counterweights(MECH, 3, layout=LAYOUT)
+    r = solve_counterweights(MECH, 3, balanced=False, weights=w, layout=LAYOUT, spec=bare)
+    b = solve_counterweights(MECH, 3, layout=LAYOUT, spec=bare)
     idx = _idx(CASES[3])
     assert r.value == pytest.approx((ne.objectives(r.design)[idx] / F0[idx]) @ w, rel=1e-9)
     assert r.values[2] <= b.values[2] + 1e-9
@@ -217,12 +241,24 @@ def test_buildability_of_the_original_and_of_hand_made_designs():
 
 def test_buildability_of_a_disc_pair_gives_parts_that_rebuild_it():
     m, a = 0.3, math.sqrt(0.15 / (math.pi * 78.5))  # two discs of 0.15 kg of 10 mm steel
-    parts = [{"mass": 0.15, "radius": 0.12, "angle": math.pi + s * 0.2, "diameter": 2 * a} for s in (1, -1)]
+    arm = 7850 * 0.025 * 0.01 * 0.12  # each on an arm of B1's bar section, 0.12 m long
+    parts = [
+        {
+            "mass": 0.15,
+            "radius": 0.12,
+            "angle": math.pi + s * 0.2,
+            "diameter": 2 * a,
+            "arm_mass": arm,
+            "arm_width": 0.025,
+        }
+        for s in (1, -1)
+    ]
     x = _with_link(_phi(MECH.original)[2] + _disc_moments(parts), 3)
     link = buildability(x, MECH)["links"]["3"]
     assert link["buildable"] and link["plate_reason"] is None
-    np.testing.assert_allclose(_disc_moments(link["parts"]), _disc_moments(parts), rtol=1e-9)
+    np.testing.assert_allclose(_disc_moments(link["parts"]), _disc_moments(parts), rtol=1e-9, atol=1e-12)
     assert sum(q["mass"] for q in link["parts"]) == pytest.approx(m)
+    assert [q["radius"] for q in link["parts"]] == pytest.approx([0.12, 0.12], rel=1e-9)
 
 
 def test_table3_row_says_which_links_are_not_buildable_and_why():
@@ -250,65 +286,58 @@ def test_table3_row_says_which_links_are_not_buildable_and_why():
     assert "buildable by counterweights,yes,no (3: lighter),n/a" in csv_text
 
 
-def test_no_plate_pair_in_the_regions_beats_the_certified_bound():
-    """B1 Case 3, the default table: random pairs of identical plate discs anywhere in the
-    regions (each disc inside R_p, as the workshop would cut them), then a local search
-    from the best, never beat the branch and bound's lower bound; and the reported design
-    beats the old inner approximation (21.611 %, the disc radius taken at the cap mass)."""
+@pytest.mark.slow  # a branch and bound, then 4000 random pairs and a local search: 5 s
+def test_no_pair_on_arms_in_the_regions_beats_the_certified_bound():
+    """B1 Case 3, the default table: random pairs of identical plate discs, each on its
+    own arm of B1's bar section from the joint (both arms as long, the discs anywhere on
+    that circle, disc and arm inside R_p, discs and arms within M_p), then a local search
+    from the best, never beat the branch and bound's lower bound; and the reported parts
+    are one such pair."""
     r = solve_counterweights(MECH, 3, layout=LAYOUT)
-    assert 100 * (1 - r.value) > 22.0 and r.value - r.bound <= 1e-4
-    sigma = SPEC.sigma
+    assert 100 * (1 - r.value) > 13.0 and r.value - r.bound <= 1e-4
+    sigma, lam, b = SPEC.sigma, 7850 * 0.025 * 0.01, 0.025
     rng = np.random.default_rng(2024)
     phi0 = _phi(MECH.original)
 
+    def parts_of(pr):
+        """(dm, r, angle 1, angle 2) -> the two discs on their arms (the dicts of result.json)."""
+        dm, rad, t1, t2 = pr
+        a = math.sqrt(max(dm, 0.0) / 2 / (math.pi * sigma))
+        return [
+            {"mass": dm / 2, "radius": rad, "angle": t, "diameter": 2 * a, "arm_mass": lam * rad, "arm_width": b}
+            for t in (t1, t2)
+        ]
+
     def designs(pairs):
-        """pairs (n, 3, 5): per link (pair mass, x1, y1, x2, y2) -> designs (n, 16)."""
-        out = []
-        for pr in pairs:
-            phi = phi0.copy()
-            for p in range(3):
-                m, x1, y1, x2, y2 = pr[p]
-                a2 = (m / 2) / (math.pi * sigma)
-                phi[p] += [
-                    m,
-                    m / 2 * (x1 + x2),
-                    m / 2 * (y1 + y2),
-                    m / 2 * (x1 * x1 + y1 * y1 + x2 * x2 + y2 * y2 + a2),
-                ]
-            out.append(_design(phi))
-        return np.array(out)
-
-    def draw(n):
-        pairs = np.zeros((n, 3, 5))
-        for p in range(3):
-            cap = SPEC.plate_mass_cap(p)
-            m = cap * rng.random(n)
-            reach = SPEC.radius[p] - np.sqrt((m / 2) / (math.pi * sigma))
-            for k in (1, 3):  # each disc's centre uniform in the disc of radius reach
-                rad, ang = reach * np.sqrt(rng.random(n)), 2 * math.pi * rng.random(n)
-                pairs[:, p, k], pairs[:, p, k + 1] = rad * np.cos(ang), rad * np.sin(ang)
-            pairs[:, p, 0] = m
-        return pairs
-
-    def worst(X):
-        return (fourbar.objectives(X)[:, _idx(CASES[3])] / F0[_idx(CASES[3])]).max(axis=1)
+        """pairs (n, 3, 4): per link (disc mass, arm length, angle 1, angle 2) -> designs (n, 16)."""
+        return np.array([_design(phi0 + np.array([_disc_moments(parts_of(pr[p])) for p in range(3)])) for pr in pairs])
 
     def inside(trial):
         ok = np.ones(len(trial), bool)
         for p in range(3):
-            m = trial[:, p, 0]
-            reach = SPEC.radius[p] - np.sqrt(np.clip(m, 0, None) / 2 / (math.pi * sigma))
-            ok &= (m >= 0) & (m <= SPEC.plate_mass_cap(p))
-            ok &= np.hypot(trial[:, p, 1], trial[:, p, 2]) <= reach
-            ok &= np.hypot(trial[:, p, 3], trial[:, p, 4]) <= reach
+            dm, rad = trial[:, p, 0], trial[:, p, 1]
+            a = np.sqrt(np.clip(dm, 0, None) / 2 / (math.pi * sigma))
+            ok &= (dm >= 0) & (rad >= 0) & (dm + 2 * lam * rad <= SPEC.max_mass[p])
+            ok &= rad + np.maximum(a, b / 2) <= SPEC.radius[p]
         return ok
 
+    def draw(n):
+        pairs = np.zeros((n, 3, 4))
+        for p in range(3):
+            pairs[:, p, 0] = SPEC.max_mass[p] * rng.random(n)
+            pairs[:, p, 1] = SPEC.radius[p] * rng.random(n)
+            pairs[:, p, 2:] = 2 * math.pi * rng.random((n, 2))
+        return pairs[inside(pairs)]
+
+    def worst(X):
+        return (fourbar.objectives(X)[:, _idx(CASES[3])] / F0[_idx(CASES[3])]).max(axis=1)
+
     def local(best, best_value):
-        """Random moves that keep every disc inside, smaller and smaller, kept when better."""
-        scale = np.array([[SPEC.plate_mass_cap(p)] + [SPEC.radius[p]] * 4 for p in range(3)])
-        for step in np.geomspace(0.1, 1e-4, 16):
+        """Random moves that keep every pair inside, smaller and smaller, kept when better."""
+        scale = np.array([[SPEC.max_mass[p], SPEC.radius[p], 1.0, 1.0] for p in range(3)])
+        for step in np.geomspace(0.1, 1e-4, 14):
             for _ in range(4):
-                trial = best + step * rng.standard_normal((250, 3, 5)) * scale
+                trial = best + step * rng.standard_normal((200, 3, 4)) * scale
                 trial = trial[inside(trial)]
                 if len(trial):
                     v = worst(designs(trial))
@@ -316,23 +345,36 @@ def test_no_plate_pair_in_the_regions_beats_the_certified_bound():
                         best_value, best = float(v.min()), trial[int(np.argmin(v))]
         return best, best_value
 
-    # from random pairs, and from the reported parts (their pair: both discs, as cut)
     pairs = draw(4000)
     values = worst(designs(pairs))
     starts = [(pairs[int(np.argmin(values))], float(values.min()))]
-    reported = np.zeros((3, 5))
+    reported = np.zeros((3, 4))
     for p, parts in r.parts.items():
         q1, q2 = parts
-        reported[int(p) - 1] = [
-            q1["mass"] + q2["mass"],
-            *(q["radius"] * f(q["angle"]) for q in (q1, q2) for f in (math.cos, math.sin)),
-        ]
+        assert q1["radius"] == q2["radius"] and q1["arm_mass"] == pytest.approx(lam * q1["radius"], rel=1e-12)
+        reported[int(p) - 1] = [q1["mass"] + q2["mass"], q1["radius"], q1["angle"], q2["angle"]]
+    assert inside(reported[None] * [1, 1 - 1e-12, 1, 1])[0]
     starts.append((reported, float(worst(designs(reported[None]))[0])))
     assert starts[1][1] == pytest.approx(r.value, abs=1e-9)
     best, best_value = min((local(*s) for s in starts), key=lambda bv: bv[1])
     oracle = (ne.objectives(designs(best[None])[0])[_idx(CASES[3])] / F0[_idx(CASES[3])]).max()
     assert oracle == pytest.approx(best_value, rel=1e-9)
     assert best_value >= r.bound - 1e-9  # no pair found beats the certified bound
+
+
+def test_without_arms_the_pairs_are_the_discs_alone():
+    """arm_mass_per_length = 0: the pairs of discs of before the arms (B1 Case 3: 22.02 %,
+    against 13.6 % with arms of B1's bar section: the arms' mass costs that much)."""
+    import dataclasses
+
+    bare = dataclasses.replace(SPEC, arm_mass_per_length=(0.0,) * 3, arm_width=(0.0,) * 3)
+    r = solve_counterweights(MECH, 3, spec=bare, layout=LAYOUT)
+    assert r.value - r.bound <= 1e-4 and 100 * (1 - r.value) > 22.0
+    for parts in r.parts.values():
+        assert all(q["arm_mass"] == 0 for q in parts)
+    phi = _phi(MECH.original) + np.array([_disc_moments(r.parts.get(str(p), [])) for p in (1, 2, 3)])
+    v = ne.objectives(_design(phi))[_idx(CASES[3])] / F0[_idx(CASES[3])]
+    assert v.max() == pytest.approx(r.value, abs=1e-9)
 
 
 def _oracle_peaks(x, names):

@@ -57,7 +57,7 @@ def test_counterweights_table_from_the_mechanism_file(capsys, tmp_path):
     r = json.loads((tmp_path / "o" / "result.json").read_text())
     assert r["balanced"] is False and r["weights"] == [1 / 3] * 3
     assert list(r["counterweights"]["links"]) == ["3"]
-    added = sum(q["mass"] for q in r["counterweights"]["links"]["3"]["parts"])
+    added = sum(q["mass"] + q["arm_mass"] for q in r["counterweights"]["links"]["3"]["parts"])  # discs, arms
     assert 0 < added <= 0.2 * (1 + 1e-9)
     assert r["design"]["m1"] == ne.B1[7] and r["design"]["m2"] == ne.B1[8]
     assert math.isclose(r["design"]["m3"], ne.B1[9] + added, rel_tol=1e-12)

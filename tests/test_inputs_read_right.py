@@ -217,6 +217,7 @@ def test_a_partial_bounds_file_fills_the_rest_around_the_users_design(tmp_path, 
     assert code == 0, err
 
 
+@pytest.mark.slow  # a counterweight run's branch and bound, then a run from its file: 8 s
 def test_a_counterweight_runs_mechanism_toml_is_a_valid_original(tmp_path, capsys):
     path = _file(tmp_path, TOOL_TABLE)
     cw = tmp_path / "cw"

@@ -414,7 +414,7 @@ def block_convex_balancing(s: Sources) -> str:
 def block_counterweights_readme(s: Sources) -> str:
     r = s.run(COUNTERWEIGHTS_C3)
     return (
-        f"Counterweights on B1's real links cut the shaking force and moment together by {pct(r['smallest_percent'], 1)}\n"
+        f"Counterweights (discs on arms) on B1's real links cut the shaking force and moment together by {pct(r['smallest_percent'], 1)}\n"
         f"({pct(r['ideal_limit_percent'], 1)} with ideal point masses; `{COUNTERWEIGHTS_C3}`) "
         "([`docs/counterweights.md`](docs/counterweights.md))."
     )

@@ -1,6 +1,6 @@
 """Why a balancing problem cannot be solved: one exception per reason, each with a one-line message."""
 
-__all__ = ["BalancingError", "UnassemblableLengths", "NoFeasibleMassDistribution", "SolverFailure"]
+__all__ = ["BalancingError", "UnassemblableLengths", "NoFeasibleMassDistribution", "SolverFailure", "EmptyRegion"]
 
 
 class BalancingError(ValueError):
@@ -17,3 +17,8 @@ class NoFeasibleMassDistribution(BalancingError):
 
 class SolverFailure(BalancingError):
     """The conic solver failed or ran out of time."""
+
+
+class EmptyRegion(SolverFailure):
+    """A region with no counterweight in it: a box of the counterweights' branch and bound
+    outside the mass cap or the reach (the solver's certificate of infeasibility)."""

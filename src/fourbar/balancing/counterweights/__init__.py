@@ -14,25 +14,24 @@ The responses are linear in phi = phi0 + dphi at fixed lengths (:mod:`fourbar.re
 so the best counterweights of a case over these sets are a second-order cone program
 with no relaxation: the solver's optimum is the global one (the ideal limit).
 
-The parts: a counterweight of mass dm is a *pair* of identical solid discs cut from a
-plate of density rho and thickness t (areal density sigma = rho t), one on each face of
-the link, centred at c +- w n (c = (du, dv)/dm the mass centre, n normal to c): each disc
-has mass dm/2 and radius a = sqrt(dm / (2 pi sigma)), so the pair has
-dI = |c|^2 dm + w^2 dm + dm^2 / (4 pi sigma). What such pairs can make is
-
-    PLATE_p = {0 <= dm <= M'_p,  (du^2 + dv^2)/dm + dm^2/(4 pi sigma) <= dI <= (R_p - a'_p)^2 dm}
-
-(a'_p the radius of a disc of mass M'_p / 2; M'_p = M_p unless that disc would be wider
-than R_p / 2, then the mass that fills R_p / 2): an inner approximation of what pairs
-make, whose exact upper bound dm (R_p - a(dm))^2 + dm^2/(4 pi sigma) is not concave.
-:func:`solve_counterweights` finds the best pairs by a branch and bound over their
-masses (:mod:`.branch_and_bound`: inner and outer cone programs per mass box, the gap
-reported), ``ideal=False``, the default: what you can make; or the optimum over IDEAL
-(the limit of any counterweight in the regions).
+The parts: a counterweight is a *pair* of identical solid discs cut from a plate of
+density rho and thickness t (areal density sigma = rho t), one on each face of the link,
+each on its own arm (a strip of lambda kg/m and width b) from the base joint to the
+disc's centre, both arms as long (r). With disc mass dm the pair adds
+dm + 2 lambda r, a first moment (dm + lambda r) c with |c| <= r, and
+dm r^2 + dm^2 / (4 pi sigma) + 2 lambda r^3 / 3 + lambda b^2 r / 6 (:mod:`.parts`), and fits
+when r + max(a, b/2) <= R_p. That set is not convex; :func:`solve_counterweights` finds
+the best pairs by a branch and bound over the disc masses and arm lengths
+(:mod:`.branch_and_bound`, the relaxation of :mod:`.pair_region`, the gap reported),
+``ideal=False``, the default: what you can make; or the optimum over IDEAL (the limit of
+any counterweight in the regions).
 
 The modules: :mod:`~fourbar.counterweights.spec` (the ``[counterweights]`` table),
 :mod:`~fourbar.counterweights.cone_program` (the exact optimum),
-:mod:`~fourbar.counterweights.parts` (the discs), :mod:`~fourbar.counterweights.buildable`
+:mod:`~fourbar.counterweights.parts` (the discs and arms), :mod:`~fourbar.counterweights.pair_region`
+and :mod:`~fourbar.counterweights.branch_and_bound` (the certified best pairs),
+:mod:`~fourbar.counterweights.clearance`, :mod:`~fourbar.counterweights.workshop` (parts.csv,
+parts.dxf), :mod:`~fourbar.counterweights.buildable`
 (:func:`buildability` of any design) and :mod:`~fourbar.counterweights.run` (the result
 dict, its files, the summary and the command).
 """

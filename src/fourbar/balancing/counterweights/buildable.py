@@ -1,5 +1,5 @@
 """Buildability of any design: can it be made from the original links by adding mass in
-their regions, link by link, and with which plate-disc pair (:func:`buildability`)."""
+their regions, link by link, and with which pair of discs on arms (:func:`buildability`)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from .parts import plate_parts
+from .parts import pair_parts
 from .spec import counterweight_spec
 
 #: Relative slack in membership tests (solver round-off is about 1e-9).
@@ -45,29 +45,15 @@ def _link_verdict(delta, p, spec):
     return None, None
 
 
-def _plate_verdict(delta, p, spec):
-    """None when a plate-disc pair makes ``delta``, else why not (ideal distribution only)."""
-    dm, du, dv, dI = delta
-    p0 = p - 1
-    a = math.sqrt(dm / (2 * math.pi * spec.sigma))
-    own = dm * dm / (4 * math.pi * spec.sigma)
-    tol = _REL_TOL * max(spec.max_mass[p0] * spec.radius[p0] ** 2, 1e-12)
-    if dI < (du * du + dv * dv) / dm + own - tol:
-        return "reachable by an ideal distribution only: a pair of discs of this plate has more own inertia"
-    if dI - own > dm * max(spec.radius[p0] - a, 0.0) ** 2 + tol:
-        return "reachable by an ideal distribution only: a pair of discs of this plate does not fit that far out"
-    return None
-
-
 def buildability(design, mech, spec=None) -> dict:
     """Per link, can ``design`` (16,) be built from ``mech``'s original link by adding mass in its region?
 
     Returns a JSON-able dict ``{"buildable": bool, "ground_length_changed": bool, "spec": {...},
     "links": {"1": {...}, ...}}``; per link: ``buildable``, ``why`` (short codes: "length",
     "not allowed", "lighter", "too heavy", "inertia", "outside"), ``reason`` (None or the
-    sentences), ``added`` (dm, du, dv, dI against the original body), ``parts`` (a
-    plate-disc pair, when one makes it) and ``plate_reason`` (why no pair does, when only
-    an ideal distribution would). A changed length is reported together with what the
+    sentences), ``added`` (dm, du, dv, dI against the original body), ``parts`` (a pair
+    of plate discs on arms, when one makes it: :func:`.parts.pair_parts`) and
+    ``plate_reason`` (why no pair does, when only an ideal distribution would). A changed length is reported together with what the
     masses would need on the original body.
     """
     spec = counterweight_spec(mech) if spec is None else spec
@@ -92,9 +78,7 @@ def buildability(design, mech, spec=None) -> dict:
             "parts": [],
         }
         if not why and delta[p - 1, 0] > 1e-9 * max(spec.max_mass[p - 1], 1e-12):
-            entry["plate_reason"] = _plate_verdict(delta[p - 1], p, spec)
-            if entry["plate_reason"] is None:
-                entry["parts"] = plate_parts(delta[p - 1], spec, p)
+            entry["parts"], entry["plate_reason"] = pair_parts(delta[p - 1], spec, p)
         links[str(p)] = entry
     ground = bool(abs(x[3] - mech.original[3]) > 1e-9 * mech.original[3])
     return {

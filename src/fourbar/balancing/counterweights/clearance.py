@@ -4,21 +4,24 @@ respects it, and the check of a result over the revolution.
 
     [clearance]
     lowest_y = -0.03   # m: no moving part below this (the frame's x axis is the ground line O1O4)
-    gap = 0.005        # m: the least distance between discs of different links
+    gap = 0.005        # m: the least distance between counterweights of different links
 
 **Respected** (``lowest_y``): a disc of radius a on link p, its centre at r from the
 link's base joint, has its lowest point at or above y_base(t) - r - a, and the search
-keeps r + a <= R_p, so the disc stays above ``lowest_y`` at every crank angle when
+keeps r + max(a, b/2) <= R_p (its arm of width b inside too), so the counterweight stays
+above ``lowest_y`` at every crank angle when
 R_p <= min_t y_base(t) - lowest_y. The base joints' lowest heights are exact: O1 and O4
 at 0, O2 at -L1 (the crank turns a full revolution). :func:`respecting` shrinks each
 R_p to that: a sufficient rule (a disc that sits above its joint could go lower), so
 what it certifies is the best pair within the smaller regions.
 
-**Checked** (both rules): :func:`clearance_check` follows every disc over the revolution
-(its centre turned with its link; 3600 crank angles, a disc moves at most
-2 pi R / 3600 between two, under 0.6 mm for R = 0.3 m) and reports the lowest point
-reached and the least gap between discs of different links, with whether each rule is
-met. The gap is not yet a constraint of the search.
+**Checked** (both rules): :func:`clearance_check` follows every disc and arm over the
+revolution (turned with its link; 3600 crank angles, a point moves at most 2 pi R / 3600
+between two, under 0.6 mm for R = 0.3 m) and reports the lowest point reached and the
+least gap between counterweights of different links, with whether each rule is met. An
+arm is taken as the capsule around its centre line (radius half its width), which holds
+the strip: its gaps are at most that much too small, never too large. The gap is a check,
+not a constraint of the search (the distance between moving parts is not convex in them).
 """
 
 from __future__ import annotations
@@ -101,9 +104,12 @@ def respecting(spec, x, clearance: Clearance, where: str):
     return dataclasses.replace(spec, radius=tuple(radius))
 
 
-def disc_paths(x, parts: dict, samples: int = SAMPLES):
-    """The discs of ``parts`` ({"1": [disc, ...]}) over the revolution: crank angles
-    (samples,) rad, and per disc (link, radius m, centres (samples, 2) m)."""
+def part_paths(x, parts: dict, samples: int = SAMPLES):
+    """The counterweights of ``parts`` ({"1": [disc, ...]}) over the revolution: crank
+    angles (samples,) rad, and per disc and per arm (link, name, radius m, start, end:
+    (samples, 2) m each), every part a capsule: the points within ``radius`` of the
+    segment from start to end (a disc: start = end = its centre; an arm: from its joint
+    to its disc's centre, radius half its width, which holds the strip)."""
     th = np.linspace(0.0, 2 * math.pi, samples, endpoint=False)
     p = {k: np.asarray(v) for k, v in positions(x, th).items()}
     ends = {1: ("O1", "O2"), 2: ("O2", "O3"), 3: ("O4", "O3")}
@@ -111,31 +117,62 @@ def disc_paths(x, parts: dict, samples: int = SAMPLES):
     for link, discs in sorted(((int(k), v) for k, v in parts.items())):
         base, end = (np.broadcast_to(p[n], (samples, 2)) for n in ends[link])
         heading = np.arctan2(end[:, 1] - base[:, 1], end[:, 0] - base[:, 0])
-        for q in discs:
+        for k, q in enumerate(discs, 1):
             t = heading + q["angle"]
             centre = base + q["radius"] * np.column_stack([np.cos(t), np.sin(t)])
-            out.append((link, q["diameter"] / 2, centre))
+            if q["diameter"] > 0:
+                out.append((link, f"disc {k}", q["diameter"] / 2, centre, centre))
+            if q.get("arm_length", 0.0) > 0:
+                out.append((link, f"arm {k}", q["arm_width"] / 2, base, centre))
     return th, out
 
 
+def _point_segment(pt, a, b):
+    """Distance (samples,) from points ``pt`` to the segments a-b (each (samples, 2))."""
+    d = b - a
+    n = np.einsum("ij,ij->i", d, d)
+    t = np.clip(np.einsum("ij,ij->i", pt - a, d) / np.where(n > 0, n, 1.0), 0.0, 1.0)
+    return np.hypot(*(pt - a - t[:, None] * d).T)
+
+
+def _segment_distance(a1, b1, a2, b2):
+    """Distance (samples,) between the segments a1-b1 and a2-b2: 0 where they cross."""
+
+    def cross(o, p, q):
+        return (p[:, 0] - o[:, 0]) * (q[:, 1] - o[:, 1]) - (p[:, 1] - o[:, 1]) * (q[:, 0] - o[:, 0])
+
+    crossing = (cross(a1, b1, a2) * cross(a1, b1, b2) < 0) & (cross(a2, b2, a1) * cross(a2, b2, b1) < 0)
+    d = np.minimum.reduce(
+        [_point_segment(a1, a2, b2), _point_segment(b1, a2, b2), _point_segment(a2, a1, b1), _point_segment(b2, a1, b1)]
+    )
+    return np.where(crossing, 0.0, d)
+
+
 def clearance_check(x, parts: dict, clearance: Clearance) -> dict:
-    """The lowest point any disc reaches and the least gap between discs of different
-    links, over the revolution (m, and the crank angle in degrees), with each rule met or
-    not (None without the rule)."""
-    th, paths = disc_paths(x, parts)
+    """The lowest point any counterweight (disc or arm) reaches and the least gap between
+    counterweights of different links, over the revolution (m, and the crank angle in
+    degrees), with each rule met or not (None without the rule)."""
+    th, paths = part_paths(x, parts)
     out: dict = {"rule": clearance.to_dict(), "samples": len(th)}
     if not paths:
         return {**out, "lowest_y": None, "least_gap": None, "lowest_y_met": None, "gap_met": None}
-    lows = [(float(np.min(c[:, 1] - a)), link, int(np.argmin(c[:, 1] - a))) for link, a, c in paths]
-    low, link, k = min(lows)
-    out["lowest_y"] = {"y": low, "link": link, "theta1_deg": math.degrees(th[k])}
-    gaps = [
-        (float(np.min(np.hypot(*(c1 - c2).T) - a1 - a2)), (l1, l2))
-        for i, (l1, a1, c1) in enumerate(paths)
-        for (l2, a2, c2) in paths[i + 1 :]
-        if l1 != l2
-    ]
-    out["least_gap"] = None if not gaps else {"gap": min(gaps)[0], "links": list(min(gaps)[1])}
+    lows = []
+    for link, name, a, s, e in paths:
+        y = np.minimum(s[:, 1], e[:, 1]) - a
+        lows.append((float(np.min(y)), link, name, int(np.argmin(y))))
+    low, link, name, k = min(lows)
+    out["lowest_y"] = {"y": low, "link": link, "part": name, "theta1_deg": math.degrees(th[k])}
+    gaps = []
+    for i, (l1, n1, a1, s1, e1) in enumerate(paths):
+        for l2, n2, a2, s2, e2 in paths[i + 1 :]:
+            if l1 != l2:
+                g = _segment_distance(s1, e1, s2, e2) - a1 - a2
+                gaps.append((float(np.min(g)), (l1, l2), (n1, n2), math.degrees(th[int(np.argmin(g))])))
+    if gaps:
+        g, links, names, at = min(gaps)
+        out["least_gap"] = {"gap": g, "links": list(links), "parts": list(names), "theta1_deg": at}
+    else:
+        out["least_gap"] = None
     out["lowest_y_met"] = None if clearance.lowest_y is None else low >= clearance.lowest_y - 1e-12
     out["gap_met"] = None if clearance.gap is None or not gaps else min(gaps)[0] >= clearance.gap
     return out
@@ -146,12 +183,15 @@ def clearance_line(check: dict) -> str:
     if check.get("lowest_y") is None:
         return "clearance: no counterweight discs"
     low, rule = check["lowest_y"], check["rule"]
-    text = f"clearance: lowest disc point y = {low['y'] * 1e3:.1f} mm (link {low['link']}, theta1 = {low['theta1_deg']:.1f} deg)"
+    text = (
+        f"clearance: lowest counterweight point y = {low['y'] * 1e3:.1f} mm (link {low['link']}'s "
+        f"{low.get('part', 'disc')}, theta1 = {low['theta1_deg']:.1f} deg)"
+    )
     if rule["lowest_y"] is not None:
         text += f", rule >= {rule['lowest_y'] * 1e3:.1f} mm: {'met' if check['lowest_y_met'] else 'NOT met'}"
     gap = check.get("least_gap")
     if gap is not None:
-        text += f"; least gap between discs of links {gap['links'][0]} and {gap['links'][1]} {gap['gap'] * 1e3:.1f} mm"
+        text += f"; least gap between counterweights of links {gap['links'][0]} and {gap['links'][1]} {gap['gap'] * 1e3:.1f} mm"
         if rule["gap"] is not None:
             text += f", rule >= {rule['gap'] * 1e3:.1f} mm: {'met' if check['gap_met'] else 'NOT met (a check only)'}"
     return text

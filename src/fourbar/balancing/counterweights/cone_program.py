@@ -1,21 +1,21 @@
 """The cone program of the counterweights: their best moments for a case at the mechanism's
 lengths (:func:`solve_counterweights`), over the ideal sets IDEAL_p (one program, no
-relaxation) or over plate-disc pairs (a box of pair masses at a time, for the branch and
+relaxation) or over pairs of discs on arms (a box of disc masses and arm lengths at a time, for the branch and
 bound of :mod:`.branch_and_bound`; the package's doc)."""
 
 from __future__ import annotations
 
 import functools
-import math
 import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 from ... import objective_sets
-from ..errors import BalancingError, SolverFailure
+from ..errors import BalancingError, EmptyRegion, SolverFailure
 from .branch_and_bound import best_pairs
-from .parts import parts_moments, plate_parts
+from .pair_region import PairRegion
+from .parts import disc_arm_parts, parts_moments
 from .spec import CounterweightSpec, counterweight_spec
 
 _TOLERANCES = {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10}
@@ -41,19 +41,18 @@ class _Program:
     the least s_j >= |P_j z + b_j| row by row (or >= the rows' 2-norms with Q_j, c_j): a
     linear program, or one cone of three entries per sample.
 
-    Over the plate pairs (``ideal=False``) each link's region is that of a pair whose mass
-    lies in an interval [lo_p, hi_p] (:meth:`set_interval`): ``lo``, ``hi`` (3,) and the
-    upper bound of dI, dI <= slope_p dm + offset_p, are Parameters, so the branch and
-    bound (:mod:`.branch_and_bound`) re-solves one compiled problem."""
+    Over the pairs of discs on arms (``ideal=False``) each link's region is the
+    relaxation of :class:`.pair_region.PairRegion` over a box of disc masses and arm
+    lengths (:meth:`set_box`; exact on a box of one point), its box a Parameter, so the
+    branch and bound (:mod:`.branch_and_bound`) re-solves one compiled problem."""
 
     def __init__(self, k, spec: CounterweightSpec, ideal: bool, weighted: bool, peak=None, samples=0):
         import cvxpy as cp
 
-        self.spec = spec
+        self.spec, self.peak = spec, peak
         self.S = _scales(spec)
         self.z, s = cp.Variable(12), cp.Variable(k)
-        self.lo, self.hi = cp.Parameter(3, nonneg=True), cp.Parameter(3, nonneg=True)
-        self.slope, self.offset = cp.Parameter(3, nonneg=True), cp.Parameter(3)
+        self.region: PairRegion | None = None
         cons: list
         if peak is None:
             self.P = [cp.Parameter((12, 12)) for _ in range(k)]
@@ -87,33 +86,23 @@ class _Program:
 
     def _regions(self, cp, spec, ideal):
         out = []
+        moments = [tuple(self.S[4 * p + i] * self.z[4 * p + i] for i in range(4)) for p in range(3)]
         for p in range(3):
-            m, u, v, inertia = (self.S[4 * p + i] * self.z[4 * p + i] for i in range(4))
             if p + 1 not in spec.links:
                 out.append(self.z[4 * p : 4 * p + 4] == 0)
-                continue
-            R, uv = spec.radius[p], cp.hstack([u, v])
-            if ideal:
+            elif ideal:
+                m, u, v, inertia = moments[p]
+                R, uv = spec.radius[p], cp.hstack([u, v])
                 out += [m >= 0, m <= spec.max_mass[p], cp.quad_over_lin(uv, m) <= inertia, inertia <= R * R * m]
-            else:
-                out += [
-                    m >= self.lo[p],
-                    m <= self.hi[p],
-                    cp.quad_over_lin(uv, m) + cp.square(m) / (4 * math.pi * spec.sigma) <= inertia,
-                    inertia <= self.slope[p] * m + self.offset[p],
-                ]
+        if not ideal:
+            self.region = PairRegion(cp, spec, moments)
+            out += self.region.constraints
         return out
 
-    def set_interval(self, lo, hi, outer: bool) -> None:
-        """Each link's pair mass in [lo_p, hi_p] (kg, (3,)); ``outer``: the relaxation (every
-        pair of such a mass lies in it: the reach of the lightest pair, the secant of
-        dm^2 over the interval), else the inner region (every point is a pair that fits:
-        the reach of the heaviest, the self-inertia at lo_p) (:func:`pair_interval_bounds`)."""
-        slope, offset = np.zeros(3), np.zeros(3)
-        for p in range(3):
-            slope[p], offset[p] = pair_interval_bounds(self.spec, p, lo[p], hi[p], outer)
-        self.lo.value, self.hi.value = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
-        self.slope.value, self.offset.value = slope, offset
+    def set_box(self, box) -> None:
+        """The pairs' box (m_lo, m_hi, r_lo, r_hi), each (3,) kg or m (:class:`.pair_region.PairRegion`)."""
+        assert self.region is not None  # a program over the pairs
+        self.region.set_box(*box)
 
     def solve(self, time_limit, refine=True):
         """(dphi (12,), optimal value); balanced (and ``refine``): then the least sum among the optima."""
@@ -122,6 +111,29 @@ class _Program:
             self.cap.value = value + _REFINE_SLACK
             _solve(self.refine, time_limit)
         return self.S * self.z.value, value
+
+    def objectives_at(self, dphi) -> np.ndarray:
+        """The normalised objectives (k,) at the added moments ``dphi`` (12,), from the
+        program's own rows (no solve): what its value would be there."""
+        z = np.asarray(dphi, dtype=np.float64) / self.S
+        out = []
+        for j, (P, b) in enumerate(zip(self.P, self.b)):
+            x = P.value @ z + b.value
+            Q = None if self.peak is None else self.Q[j]
+            if self.peak is None:
+                out.append(float(np.linalg.norm(x)))  # a cone: the factor's norm
+            elif Q is None:
+                out.append(float(np.max(np.abs(x))))  # the peak of one response
+            else:
+                c = self.c[j]
+                assert c is not None  # a magnitude has both components' rows
+                out.append(float(np.max(np.hypot(x, Q.value @ z + c.value))))  # a magnitude's peak
+        return np.array(out)
+
+    def value_at(self, dphi) -> float:
+        """The program's objective (max, or the weighted sum) at ``dphi`` (12,)."""
+        v = self.objectives_at(dphi)
+        return float(self.weights.value @ v) if self.weights is not None else float(v.max())
 
 
 #: Slack of the balanced optimum allowed to the second stage (normalised units, 1e-7 points).
@@ -146,28 +158,11 @@ def _solve(problem, time_limit) -> float:
                 problem.solve(solver=cp.CLARABEL, time_limit=float(time_limit), **_RETRY_TOLERANCES)
     except cp.SolverError as e:
         raise SolverFailure(f"the conic solver (Clarabel) failed: {str(e).splitlines()[0]}") from None
+    if problem.status == cp.INFEASIBLE:
+        raise EmptyRegion("no counterweight in this region (the solver proved it infeasible)")
     if problem.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
         raise SolverFailure(f"the conic solver (Clarabel) stopped with status {problem.status!r}")
     return float(problem.value)
-
-
-def pair_interval_bounds(spec: CounterweightSpec, p: int, lo: float, hi: float, outer: bool) -> tuple[float, float]:
-    """(slope, offset) of the bound dI <= slope dm + offset of link ``p``'s (0-based) pairs
-    of mass dm in [lo, hi] (kg).
-
-    A pair of two identical discs of total mass dm has dI = dm r^2 + dm^2 / (4 pi sigma)
-    with its centres at r <= reach(dm) = R_p - a(dm), a(dm) = sqrt(dm / (2 pi sigma)) the
-    discs' radius: dI <= dm reach(dm)^2 + dm^2 / (4 pi sigma), not convex in dm. Over
-    [lo, hi] the outer bound takes reach(lo) (the largest) and the secant
-    (lo + hi) dm - lo hi >= dm^2; the inner takes reach(hi) and lo^2 <= dm^2: both are
-    linear in dm, and they meet as the interval shrinks.
-    """
-    R, k = spec.radius[p], 4 * math.pi * spec.sigma
-    a = math.sqrt(hi / (2 * math.pi * spec.sigma)) if not outer else math.sqrt(lo / (2 * math.pi * spec.sigma))
-    reach = max(R - a, 0.0)
-    if outer:
-        return reach * reach + (lo + hi) / k, -lo * hi / k
-    return reach * reach, lo * lo / k
 
 
 @functools.lru_cache(maxsize=32)
@@ -192,12 +187,13 @@ class CounterweightResult:
         max(values) (balanced) or weights @ values.
     bound : float
         No counterweight in the modelled sets does better: the cone program's optimum
-        (``ideal``), or the branch and bound's least lower bound over every plate pair
+        (``ideal``), or the branch and bound's least lower bound over every pair on arms
         in the regions (:mod:`.branch_and_bound`; ``value - bound`` its gap).
     reduction_percent : dict
         100 (1 - values_j) by objective name.
     parts : dict
-        Per link "1", "2", "3" with mass: :func:`plate_parts` of ``added`` (``ideal=False``).
+        Per link "1", "2", "3" with mass: its two discs on arms (:func:`.parts.disc_arm_parts`,
+        ``ideal=False``).
     """
 
     design: np.ndarray
@@ -209,7 +205,7 @@ class CounterweightResult:
     parts: dict
     ideal: bool
     solver_value: float = float("nan")  # the cone program's value at the reported design
-    boxes: int | None = None  # boxes the branch and bound solved (plate pairs)
+    boxes: int | None = None  # boxes the branch and bound solved (pairs on arms)
     failed_solves: int = 0  # its cone programs the solver could not finish (the bound stays valid)
 
 
@@ -232,7 +228,7 @@ def solve_counterweights(
     (default: equal, 1/k each) on the normalised objectives. ``spec``: a
     :class:`CounterweightSpec` (default :func:`counterweight_spec` of ``mech``).
     ``ideal``: optimise over the exact moment sets of any distribution in the regions
-    (the limit) instead of the plate-disc pairs (what the parts realise).
+    (the limit) instead of the pairs of discs on arms (what the parts realise).
     ``layout``: the :class:`fourbar.balancing.layout.InertialLayout` (default the
     mechanism's linkage's; e.g. one with another regressor). ``norm``: "paper" (F_j),
     "rms" or "peak" (max over the samples of |f|, a magnitude's of sqrt(X^2 + Y^2))
@@ -266,6 +262,7 @@ def solve_counterweights(
         prog = _program(k, spec, bool(ideal), not balanced, tuple(len(r) == 2 for r in rows), Y.shape[1])
         for j, r in enumerate(rows):
             for A, (P, b) in zip((Y[i] / F0[j] for i in r), ((prog.P[j], prog.b[j]), (prog.Q[j], prog.c[j]))):
+                assert P is not None and b is not None  # a second component only for a magnitude
                 P.value, b.value = A * prog.S, A @ total
     else:
         prog = _program(k, spec, bool(ideal), not balanced)
@@ -293,9 +290,10 @@ def solve_counterweights(
         ]
     ] = 0.0
     parts = {}
-    if not ideal:
+    if search is not None:  # the pairs of the solution's disc masses and arm lengths, which make its moments
+        dm, r = search["pairs"]
         for p in spec.links:
-            made = plate_parts(added[p - 1], spec, p)
+            made = disc_arm_parts(spec, p, dm[p - 1], r[p - 1], added[p - 1, 1:3]) if added[p - 1, 0] > 0 else []
             if made:
                 parts[str(p)] = made
             added[p - 1] = parts_moments(made)

@@ -1,4 +1,4 @@
-"""The counterweight run: the plate-disc optimum and the ideal limit of a case, its result
+"""The counterweight run: the optimum of the pairs of discs on arms and the ideal limit of a case, its result
 dict and files (:func:`run_counterweights`), the printed summary and ``fourbar optimize
 --counterweights`` (:func:`cli_counterweights`)."""
 
@@ -38,7 +38,7 @@ def _certificate(res: CounterweightResult, limit: CounterweightResult) -> dict:
             f"({D:.6f} %) disagree: the solver's answer is not accurate enough"
         )
     return {
-        "kind": "counterweights: branch and bound over the plate pairs' masses, inner and outer cone programs",
+        "kind": "counterweights: branch and bound over the pairs' disc masses and arm lengths, relaxed and exact cone programs",
         "bound_percent": B,
         "design_percent": D,
         "gap_points": max(B - D, 0.0),
@@ -137,7 +137,7 @@ def summary_lines(r: dict) -> list:
     mode = f"balanced (min max {m}/{m}0)" if r["balanced"] else "weighted (equal weights)"
     c = r["certificate"]
     lines = [
-        f"{case_text(r['case'], r['objective_names'])}, counterweights, {mode}: the best plate pairs, certified, in {r['wall_time_s']:.2f} s",
+        f"{case_text(r['case'], r['objective_names'])}, counterweights, {mode}: the best pairs of discs on arms, certified, in {r['wall_time_s']:.2f} s",
         f"{'response':8s} {'original':>12s} {'optimised':>12s} {'reduction %':>12s}"
         + ("" if m == "F_j" else f"   (the {m} of each series: --norm)"),
     ]
@@ -148,7 +148,7 @@ def summary_lines(r: dict) -> list:
             f"{'n/a' if red is None else f'{red:12.3f}'}{'*' if n in r['objective_names'] else ' '}"
         )
     lines.append(
-        f"certificate: no pair of plate discs in the regions reaches more than {c['bound_percent']:.3f} % "
+        f"certificate: no pair of plate discs on arms in the regions reaches more than {c['bound_percent']:.3f} % "
         f"(branch and bound, {c['boxes']} boxes); this design {c['design_percent']:.3f} %, gap "
         f"{c['gap_points']:.3f} points; any counterweight of any shape in the regions: at most "
         f"{c['ideal_limit_percent']:.3f} %"
@@ -162,13 +162,19 @@ def summary_lines(r: dict) -> list:
             continue
         lines.append(
             f"link {p}: add {a['dm']:.4g} kg (two discs of {r['counterweights']['spec']['thickness'] * 1e3:g} mm "
-            f"plate, one per face):"
+            f"plate, one per face, each on its arm from the joint):"
         )
         for q in link["parts"]:
+            arm = q.get("arm_length", 0.0)
             lines.append(
                 f"  {q['face']:5s} disc {q['mass']:.4g} kg, diameter {q['diameter'] * 1e3:.1f} mm, "
                 f"centre {q['radius'] * 1e3:.1f} mm from the joint at {math.degrees(q['angle']):.1f} deg "
                 "from the link line"
+                + (
+                    f"; arm {arm * 1e3:.1f} x {q['arm_width'] * 1e3:.1f} mm, {q['arm_mass']:.4g} kg"
+                    if arm > 0 and q.get("arm_mass", 0.0) > 0
+                    else ""
+                )
             )
     return lines
 

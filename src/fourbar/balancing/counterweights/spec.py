@@ -16,7 +16,7 @@ PLATE_THICKNESS = 0.01
 #: Densities of materials, kg/m^3: from aerographene to osmium; outside them only a typo.
 MATERIAL_DENSITY = (0.16, 22590.0)
 #: The mechanism-file keys of the [counterweights] table.
-KEYS = ("links", "radius", "max_mass", "density", "thickness")
+KEYS = ("links", "radius", "max_mass", "density", "thickness", "arm_mass_per_length", "arm_width")
 _LINK_LENGTH = {1: "L1", 2: "L2", 3: "L3"}
 
 
@@ -25,7 +25,10 @@ class CounterweightSpec:
     """Where and how much mass each link may receive (tuples of 3, links 1..3).
 
     ``links``: the links that may carry a counterweight; ``radius`` R_p (m), ``max_mass``
-    M_p (kg); ``density`` (kg/m^3) and ``thickness`` (m) of the plate the discs are cut from.
+    M_p (kg, discs and arms together); ``density`` (kg/m^3) and ``thickness`` (m) of the
+    plate the discs are cut from; ``arm_mass_per_length`` lambda_p (kg/m) and
+    ``arm_width`` b_p (m) of the arm from the base joint that carries each disc (0: no
+    arms, the discs taken as fixed to the link where they are).
     """
 
     links: tuple
@@ -33,6 +36,8 @@ class CounterweightSpec:
     max_mass: tuple
     density: float = STEEL_DENSITY
     thickness: float = PLATE_THICKNESS
+    arm_mass_per_length: tuple = (0.0, 0.0, 0.0)
+    arm_width: tuple = (0.0, 0.0, 0.0)
 
     @property
     def sigma(self) -> float:
@@ -50,6 +55,8 @@ class CounterweightSpec:
             "max_mass": list(self.max_mass),
             "density": self.density,
             "thickness": self.thickness,
+            "arm_mass_per_length": list(self.arm_mass_per_length),
+            "arm_width": list(self.arm_width),
         }
 
 
@@ -90,7 +97,9 @@ def counterweight_spec(mech, table=None, where="[counterweights]") -> Counterwei
     """The :class:`CounterweightSpec` of a ``[counterweights]`` table (dict) on ``mech``.
 
     Defaults: all three links; R_p = the link's length; M_p = 1.5 x the link's own mass;
-    steel (7850 kg/m^3), 10 mm plate. Raises :class:`fourbar.io.UsageError` (one line).
+    steel (7850 kg/m^3), 10 mm plate; arms as heavy per metre as the link's own bar
+    (m_p / L_p of the original design, the bar without fixed parts), cut from the plate
+    (width lambda_p / (density thickness)). Raises :class:`fourbar.io.UsageError` (one line).
     """
     table = {} if table is None else table
     if not isinstance(table, dict):
@@ -132,7 +141,16 @@ def counterweight_spec(mech, table=None, where="[counterweights]") -> Counterwei
             f"{where}: [counterweights] thickness = {thickness:g} m: a plate thicker than link {shortest} "
             f"is long ({_LINK_LENGTH[shortest]} = {length:g} m); thickness is in metres"
         )
-    return CounterweightSpec(tuple(sorted(links)), radius, max_mass, density, thickness)
+    bar = [float(m) / L for m, L in zip(x[7:10], lengths)]
+    arm = _per_link(table.get("arm_mass_per_length"), "arm_mass_per_length", where, links, bar)
+    width = _per_link(table.get("arm_width"), "arm_width", where, links, [a / (density * thickness) for a in arm])
+    for p in links:
+        if width[p - 1] >= radius[p - 1]:
+            raise UsageError(
+                f"{where}: [counterweights] arm_width of link {p} = {width[p - 1]:g} m is not below its "
+                f"radius {radius[p - 1]:g} m: no arm fits (widths are in metres)"
+            )
+    return CounterweightSpec(tuple(sorted(links)), radius, max_mass, density, thickness, arm, width)
 
 
 def load_counterweights(path, mech) -> CounterweightSpec:

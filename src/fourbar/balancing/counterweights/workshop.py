@@ -7,13 +7,16 @@ front face is the one a viewer of ``fourbar draw`` sees (the mechanism's plane s
 +z), the back face the other. A disc's position is (x, y) in that frame, in mm, and also
 its distance from the joint and its angle from the link line (degrees, counter-clockwise
 seen from the front). Positions are of the disc's centre; discs are solid, cut from the
-plate of the ``[counterweights]`` table.
+plate of the ``[counterweights]`` table. Each disc hangs on its arm: a strip of the
+arm's width from the joint's centre to the disc's centre, on the disc's face (disc and
+arm one piece of plate, or the arm a bar of the ``arm_mass_per_length``).
 
 The DXF has one block per link (``LINK1``, ``LINK2``, ``LINK3``), drawn in the link's own
 frame and inserted side by side along x: the bar as its centre line from the joint (a
-circle marks each joint) to its other joint, each disc as a circle (front face: layer
-``FRONT``, back face: layer ``BACK``), a diameter dimension on each disc and linear
-dimensions of its centre from the joint along and across the link. Units: mm.
+circle marks each joint) to its other joint, each disc as a circle and its arm as the
+strip's outline (front face: layer ``FRONT``, back face: layer ``BACK``), a diameter
+dimension on each disc, an aligned dimension of its arm's length and linear dimensions
+of its centre from the joint along and across the link. Units: mm.
 """
 
 from __future__ import annotations
@@ -44,11 +47,14 @@ PARTS_COLUMNS = (
     "y_mm",
     "distance_mm",
     "angle_deg",
+    "arm_length_mm",
+    "arm_width_mm",
+    "arm_mass_kg",
 )
 
 
 def parts_rows(result: dict) -> list[dict]:
-    """One row per disc of a counterweight result (``run_counterweights``), in the frames above."""
+    """One row per disc (and its arm) of a counterweight result (``run_counterweights``), in the frames above."""
     spec = result["counterweights"]["spec"]
     rows = []
     for p, link in result["counterweights"]["links"].items():
@@ -69,6 +75,9 @@ def parts_rows(result: dict) -> list[dict]:
                     "y_mm": 1e3 * r * math.sin(a),
                     "distance_mm": 1e3 * r,
                     "angle_deg": math.degrees(a),
+                    "arm_length_mm": 1e3 * q.get("arm_length", 0.0),
+                    "arm_width_mm": 1e3 * q.get("arm_width", 0.0),
+                    "arm_mass_kg": q.get("arm_mass", 0.0),
                 }
             )
     return rows
@@ -82,6 +91,13 @@ def write_parts_csv(path: Path, result: dict) -> None:
     for row in parts_rows(result):
         w.writerow({k: repr(v) if isinstance(v, float) else v for k, v in row.items()})
     atomic_write_text(path, buf.getvalue())
+
+
+def _strip(end, length, width) -> list:
+    """The corners (mm) of an arm: a rectangle of ``width`` from the joint (0, 0) to ``end``."""
+    x, y = end
+    n = (-y / length * width / 2, x / length * width / 2)
+    return [(n[0], n[1]), (x + n[0], y + n[1]), (x - n[0], y - n[1]), (-n[0], -n[1])]
 
 
 def write_parts_dxf(path: Path, result: dict, lengths: dict) -> None:
@@ -114,7 +130,17 @@ def write_parts_dxf(path: Path, result: dict, lengths: dict) -> None:
         )
         for r in discs:
             c = (r["x_mm"], r["y_mm"])
-            blk.add_circle(c, r["diameter_mm"] / 2, dxfattribs={"layer": r["face"].upper()})
+            if r["diameter_mm"] > 0:
+                blk.add_circle(c, r["diameter_mm"] / 2, dxfattribs={"layer": r["face"].upper()})
+            if r["arm_length_mm"] > 0:
+                blk.add_lwpolyline(
+                    _strip(c, r["arm_length_mm"], r["arm_width_mm"]),
+                    close=True,
+                    dxfattribs={"layer": r["face"].upper()},
+                )
+                blk.add_aligned_dim(
+                    p1=(0, 0), p2=c, distance=r["arm_width_mm"] / 2 + 4.0, dxfattribs={"layer": "DIMENSIONS"}
+                ).render()
             blk.add_text(
                 f"{r['part']} {r['face']}: {r['mass_kg']:.4g} kg, t {r['thickness_mm']:g} mm",
                 height=2.5,

@@ -51,7 +51,8 @@ def part_centres(x, theta1, parts) -> list:
     """Where counterweight discs sit at crank angle ``theta1`` (rad).
 
     ``parts`` maps a link (1, 2, 3) to its discs as :func:`fourbar.balancing.counterweights.plate_parts`
-    gives them (``radius`` from the base joint, ``angle`` from the link line, ``diameter``).
+    gives them (``radius`` from the base joint, ``angle`` from the link line, ``diameter``;
+    each on its arm from the joint).
     Returns a list of (link, centre (2,) in m, disc radius in m).
     """
     p = {k: np.asarray(v) for k, v in positions(x, float(theta1)).items()}
@@ -71,8 +72,8 @@ def draw_linkage(ax, x, theta1=0.0, *, colour="C0", names=True, parts=None) -> d
     Links are bars between their joints, the ground pivots O1, O4 triangles, each
     mass centre C_p a marker at its true place with a thin arm to its base joint (so
     a counterweight beyond a joint shows), and counterweight discs (``parts``, as
-    :func:`part_centres` takes them) as grey circles, each on a dashed arm from its
-    link's base joint (the arm a disc off the bar needs; not yet in the mass model).
+    :func:`part_centres` takes them) as grey circles, each on its arm from its link's
+    base joint (a grey bar: part of the counterweight's mass model).
 
     Returns
     -------
@@ -110,9 +111,15 @@ def draw_linkage(ax, x, theta1=0.0, *, colour="C0", names=True, parts=None) -> d
     base = {1: "O1", 2: "O2", 3: "O4"}
     for k, (link, centre, radius) in enumerate(discs):
         art[f"part{k}"] = ax.add_patch(plt_circle(centre, radius, gid=f"part{link}-{k}"))
-        # the arm that must carry a disc off the bar (its mass is not in the model yet)
+        # the arm that carries the disc (in the mass model: docs/counterweights.md)
         (art[f"partarm{k}"],) = ax.plot(
-            *np.array([p[base[link]], centre]).T, ls="--", color="0.35", lw=1.5, gid=f"partarm{link}-{k}", zorder=3
+            *np.array([p[base[link]], centre]).T,
+            color="0.45",
+            lw=3,
+            alpha=0.8,
+            solid_capstyle="butt",
+            gid=f"partarm{link}-{k}",
+            zorder=3,
         )
     if names:
         for n in _POINTS:
