@@ -226,13 +226,57 @@ def test_the_command_line_minimises_the_peak(tmp_path, capsys):
     want = _oracle_measures(x)
     assert r["objectives"]["M1"] == pytest.approx(want["M1"][1], rel=1e-9)
     assert r["objectives"]["M_sh"] == pytest.approx(want["M_sh"][1], rel=1e-9)
-    assert r["certificate"]["error"].startswith("the certificate bounds norms of the responses (F_j, RMS)")
-    # the paper's measure in the same folder is another run; convex refuses the peak
+    # the certificate bounds the peaks too: the design's own reduction by the oracle, below the bound
+    base = _oracle_measures(np.array([r["original_design"][n] for n in NAMES]))
+    own = 100 * (1 - max(want[n][1] / base[n][1] for n in ("M1", "M_sh")))
+    assert r["certificate"]["design_percent"] == pytest.approx(own, abs=1e-7)
+    assert r["certificate"]["bound_percent"] >= own - 1e-9
+    # the paper's measure in the same folder is another run
     code, _, err = run_cli(capsys, *argv[:4], *argv[6:], "--out", run)
     one_line_error(code, err, "holds another run")
-    code, _, err = run_cli(capsys, "optimize", "--case", 3, "--balanced", "--norm", "peak", "--algorithm", "convex",
-                           "--out", tmp_path / "c")  # fmt: skip
-    one_line_error(code, err, "--norm peak: the convex search is a cone program over norms of the responses")
+
+
+@pytest.mark.slow  # a convex search of 61 inner solves and its certificate: 10 s
+def test_the_convex_search_minimises_and_certifies_the_peak(tmp_path, capsys):
+    # the peaks of F_sh (a magnitude) and M1 by the oracle are the reported ones; at the
+    # design's lengths no mass distribution in the box has lower peaks than the certified
+    # bound: not the F_j optimum there either (evaluated by its peaks)
+    from fourbar.balancing.mass_distribution import solve_mass_distribution
+
+    run = tmp_path / "c"
+    argv = ("optimize", "--objectives", "F_sh", "M1", "--norm", "peak", "--balanced", "--algorithm", "convex")
+    code, out, err = run_cli(capsys, *argv, "--evaluations", 61, "--quiet", "--out", run)
+    assert code == 0, err
+    r = json.loads((run / "result.json").read_text())
+    x, x0 = (np.array([r[k][n] for n in NAMES]) for k in ("design", "original_design"))
+    got, base = _oracle_measures(x), _oracle_measures(x0)
+    ratio = max(got[n][1] / base[n][1] for n in ("F_sh", "M1"))
+    assert 100 * (1 - ratio) == pytest.approx(r["certificate"]["design_percent"], abs=1e-7)
+    c = r["certificate"]
+    assert 0 <= c["gap_points"] <= 1e-4 and c["bound_percent"] > 90
+    mech = builtin()
+    paper = case_problem(mech, ("F_sh", "M1"), balanced=True)
+    bounds = np.column_stack([paper.lower, paper.upper])
+    other = solve_mass_distribution(paper.layout, x[:4], paper.indices, paper.scale, bounds, grid=paper.grid)
+    theirs = _oracle_measures(other.design)
+    assert max(theirs[n][1] / base[n][1] for n in ("F_sh", "M1")) >= 1 - c["bound_percent"] / 100 - 1e-9
+
+
+@pytest.mark.parametrize("case", [3, ("F_sh", "M1")])
+def test_the_peak_search_gradient_is_the_bounds_derivative(case):
+    # envelope theorem against central differences of the certified bound (h = 1e-6 m)
+    from fourbar.balancing.mass_distribution import solve_mass_distribution
+
+    p = case_problem(builtin(), case, balanced=True, norm="peak")
+    bounds = np.column_stack([p.lower, p.upper])
+    L = np.asarray(ne.B1[:4]) * np.array([1.02, 0.97, 1.01, 0.99])
+
+    def bound(L):
+        return solve_mass_distribution(p.layout, L, p.indices, p.scale, bounds, grid=p.grid).bound
+
+    g = solve_mass_distribution(p.layout, L, p.indices, p.scale, bounds, grid=p.grid, gradient=True).gradient
+    fd = [(bound(L + e) - bound(L - e)) / 2e-6 for e in np.eye(4) * 1e-6]
+    np.testing.assert_allclose(g, fd, rtol=1e-3, atol=1e-5)
 
 
 @pytest.mark.slow  # a branch and bound of linear programs: about 4 s
@@ -265,13 +309,6 @@ def test_a_study_of_peaks(tmp_path, capsys):
     assert "- Measure (--norm peak): the peak max |f| over the samples" in (out / "report.md").read_text()
     code, _, err = run_cli(capsys, *argv)
     assert code == 0 and "4 of 4 runs already in" in err  # the same study: resumed, nothing runs
-
-
-def test_a_study_refuses_the_convex_search_for_another_norm(tmp_path, capsys):
-    code, _, err = run_cli(capsys, "study", "--norm", "peak", "--balanced", "--algorithms", "convex", "cs",
-                           "--out", tmp_path / "s")  # fmt: skip
-    one_line_error(code, err, "--norm peak: the convex search is a cone program over norms of the responses")
-    assert not (tmp_path / "s").exists()
 
 
 def test_the_period_rows_give_every_rms_as_a_norm():

@@ -213,9 +213,13 @@ def period_layout(layout) -> Any:
 
 def norm_layout(layout, model, norm: str, magnitudes: bool) -> Any:
     """The layout whose rows give the measure ``norm`` of the objectives :func:`indices`
-    index: the paper's F_j or the RMS (the peak is not a norm of rows: None)."""
-    if layout is None or norm == "peak":
+    index: the paper's F_j or the RMS (norms of the rows), or the peak (the rows stacked
+    as :func:`stacked_layout`'s, each objective's value their largest absolute value or
+    two-component magnitude: ``layout.peak``)."""
+    if layout is None:
         return None
+    if norm == "peak":
+        return dataclasses.replace(stacked_layout(layout, model), peak=True)
     if norm == "rms":
         layout = period_layout(layout)
     return stacked_layout(layout, model) if magnitudes else layout

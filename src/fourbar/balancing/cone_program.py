@@ -8,6 +8,7 @@ J_max rows. Not thread-safe (one cached problem per process is shared); processe
 from __future__ import annotations
 
 import functools
+from typing import Any
 import warnings
 
 import numpy as np
@@ -37,17 +38,39 @@ class Conic:
     With ``fixed`` (fixed parts on the links: every response is Y (phi + phi_fixed)), each
     cone is ||R_j z + r_j|| with (R_j, r_j) the factor (P + 1, P + 1) of [A_j | c_j],
     c_j the fixed parts' share; ``r[j]`` holds r_j.
+
+    With ``peak`` (one flag per objective: a magnitude, or one response) objective j is
+    the peak over the ``samples``: ``R[j]`` (samples, P) and ``r[j]`` (samples,) are its
+    (first component's) rows and constant themselves, ``Rb[j]``, ``rb[j]`` a magnitude's
+    second component, and s_j >= |R_j z + r_j| row by row (or >= each sample's 2-norm):
+    a peak is no norm of a factor. ``row_duals[j]`` (samples,) after a solve: each row's
+    multiplier (signed by its side for a response), for the envelope gradient.
     """
 
-    def __init__(self, k, box: MassBox, weighted: bool, capped: bool, fixed: bool = False):
+    def __init__(self, k, box: MassBox, weighted: bool, capped: bool, fixed: bool = False, peak=None, samples=0):
         import cvxpy as cp
 
-        self.box, self.S = box, box.scales()
+        self.box, self.S, self.peak = box, box.scales(), peak
         self.offsets = tuple(int(o) for o in np.cumsum([0] + [4 if t else 1 for t in box.turns])[:-1])
         n, P = len(box.turns), len(self.S)
         self.z, s = cp.Variable(P), cp.Variable(k)
         self.r: list | None
-        if fixed:
+        self.cones: list[Any]  # a cone per objective; in the peak mode a tuple of row constraints
+        self.row_duals: list = []
+        if peak is not None:
+            self.R = [cp.Parameter((samples, P)) for _ in range(k)]
+            self.r = [cp.Parameter(samples) for _ in range(k)]
+            self.Rb = [cp.Parameter((samples, P)) if two else None for two in peak]
+            self.rb = [cp.Parameter(samples) if two else None for two in peak]
+            self.cones = []
+            for j in range(k):
+                x = self.R[j] @ self.z + self.r[j]
+                Rb, rb = self.Rb[j], self.rb[j]
+                if Rb is None or rb is None:
+                    self.cones.append((x <= s[j], -x <= s[j]))
+                else:
+                    self.cones.append((cp.SOC(cp.hstack([s[j]] * samples), cp.vstack([x, Rb @ self.z + rb]), axis=0),))
+        elif fixed:
             self.R = [cp.Parameter((P + 1, P)) for _ in range(k)]
             self.r = [cp.Parameter(P + 1) for _ in range(k)]
             self.cones = [cp.SOC(s[j], self.R[j] @ self.z + self.r[j]) for j in range(k)]
@@ -56,7 +79,8 @@ class Conic:
             self.r = None
             self.cones = [cp.SOC(s[j], self.R[j] @ self.z) for j in range(k)]
         self.lin = cp.Parameter((n, 3))
-        cons = list(self.cones) + self._box_constraints(cp)
+        cons: list[Any] = [c for cone in self.cones for c in cone] if peak is not None else list(self.cones)
+        cons += self._box_constraints(cp)
         self.weights = cp.Parameter(k, nonneg=True) if weighted else None
         self.caps = cp.Parameter(k, nonneg=True) if capped else None
         if capped:
@@ -134,16 +158,38 @@ class Conic:
                     "no mass distribution inside the bounds meets the constraints at these lengths"
                 )
             if status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
-                duals = np.array([float(np.ravel(c.dual_value[0])[0]) for c in self.cones])
-                return self.S * self.z.value, float(self.problem.value), duals
+                return self.S * self.z.value, float(self.problem.value), self._duals()
             failure = f"the conic solver (Clarabel) stopped with status {status!r} (time limit {time_limit:g} s)"
             if status == cp.USER_LIMIT:
                 break
         raise SolverFailure(failure)
 
+    def _duals(self) -> np.ndarray:
+        """Each objective's multiplier (k,); in the peak mode also each row's (``row_duals``)."""
+        if self.peak is None:
+            return np.array([float(np.ravel(c.dual_value[0])[0]) for c in self.cones])
+        self.row_duals = []
+        for cone in self.cones:
+            if len(cone) == 2:  # x <= s and -x <= s: the side that binds gives the sign
+                self.row_duals.append(np.asarray(cone[0].dual_value) - np.asarray(cone[1].dual_value))
+            else:
+                self.row_duals.append(np.ravel(np.asarray(cone[0].dual_value[0], dtype=np.float64)))
+        return np.array([float(np.sum(np.abs(w))) for w in self.row_duals])
+
     def set_objectives(self, A, c=None):
         """Objective j's normalised regressor ``A[j]`` (samples, P) and, with fixed parts,
-        its constant ``c[j]`` (samples,): the cones' factors."""
+        its constant ``c[j]`` (samples,): the cones' factors. In the peak mode ``A[j]``
+        (2 samples, P) and ``c[j]`` (2 samples,) are the stacked rows themselves (a
+        response's over zeros, a magnitude's two components)."""
+        if self.peak is not None:
+            for j in range(len(self.R)):
+                half = A[j].shape[0] // 2
+                const = np.zeros(A[j].shape[0]) if c is None else c[j]
+                self.R[j].value, self.r[j].value = A[j][:half], const[:half]
+                Rb, rb = self.Rb[j], self.rb[j]
+                if Rb is not None and rb is not None:
+                    Rb.value, rb.value = A[j][half:], const[half:]
+            return
         for j in range(len(self.R)):
             if self.r is None:
                 self.R[j].value = np.linalg.qr(A[j], mode="r")
@@ -153,6 +199,7 @@ class Conic:
 
 
 @functools.lru_cache(maxsize=32)
-def conic_program(k, box: MassBox, weighted: bool, capped: bool, fixed: bool = False) -> Conic:
-    """The cached :class:`Conic` of ``k`` objectives over ``box`` (``fixed``: with the fixed parts' constant)."""
-    return Conic(k, box, weighted, capped, fixed)
+def conic_program(k, box: MassBox, weighted: bool, capped: bool, fixed: bool = False, peak=None, samples=0) -> Conic:
+    """The cached :class:`Conic` of ``k`` objectives over ``box`` (``fixed``: with the fixed
+    parts' constant; ``peak``: per objective whether it is a magnitude, over ``samples``)."""
+    return Conic(k, box, weighted, capped, fixed, peak, samples)

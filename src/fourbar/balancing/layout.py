@@ -89,6 +89,11 @@ class InertialLayout:
         the fixed parts on the links (a tool, a bearing; :mod:`fourbar.fixed_parts`).
         The design vector then describes the bars alone: its bounds, caps and the J
         bounds are the bars'; every response is Y (phi(x) + fixed).
+    peak : bool
+        The objectives are peaks, not norms: each objective's rows (2 samples) are a
+        response's series over zeros or a magnitude's two components stacked
+        (:func:`fourbar.objective_sets.norm_layout`), and its value is max_i |f(t_i)| or
+        max_i sqrt(X(t_i)^2 + Y(t_i)^2) (:mod:`fourbar.balancing.cone_program`).
     """
 
     variables: tuple[str, ...]
@@ -98,6 +103,7 @@ class InertialLayout:
     positive: tuple[bool, ...]
     worst_transmission_angle: Callable | None = None
     fixed: tuple[float, ...] | None = None
+    peak: bool = False
 
     def __post_init__(self) -> None:
         used = list(self.geometry)

@@ -137,18 +137,47 @@ def _check_case(case_indices, scale, weights, caps):
     return idx, sc
 
 
-def _scorer(A, S, weights, caps, c=None):
+def _measure(f, peak: bool) -> np.ndarray:
+    """Each objective's value from its rows' values ``f`` (k, samples): their 2-norm, or
+    with ``peak`` (stacked rows, 2 samples) the largest sqrt(top^2 + bottom^2)."""
+    if not peak:
+        return np.linalg.norm(f, axis=1)
+    half = f.shape[1] // 2
+    return np.max(np.hypot(f[:, :half], f[:, half:]), axis=1)
+
+
+def _scorer(A, S, weights, caps, c=None, peak=False):
     """The scalar objective of phi (P,) from the normalised regressors A (k, samples, P)
     (and the fixed parts' constant c (k, samples))."""
 
     def score(phi):
         f = A @ (phi / S)
-        values = np.linalg.norm(f if c is None else f + c, axis=1)
+        values = _measure(f if c is None else f + c, peak)
         if caps is not None and np.any(values > np.asarray(caps) + 1e-9):
             return math.inf
         return float(values.max() if weights is None else np.asarray(weights) @ values)
 
     return score
+
+
+def _peak_gradient(Y, dY, idx, S, sc, z, row_duals, fixed=None):
+    """Envelope theorem for peaks: d(value)/dL_k = sum_j sum_i w_ji d f_ji / dL_k, each
+    row's multiplier w_ji signed by its side (a response) or times the unit vector of
+    (top, bottom) (a magnitude's sample), shape (k,)."""
+    phi = S * z if fixed is None else S * z + fixed
+    f = Y[idx] @ phi / sc[:, None]  # (k, 2 samples)
+    df = dY[:, idx] @ phi / sc[None, :, None]  # (k geometry, k, 2 samples)
+    half = f.shape[1] // 2
+    out = np.zeros(dY.shape[0])
+    for j, w in enumerate(row_duals):
+        top, bottom = f[j, :half], f[j, half:]
+        if not np.any(bottom) and not np.any(df[:, j, half:]):  # one response: w carries the sign
+            out += df[:, j, :half] @ w
+        else:
+            n = np.hypot(top, bottom)
+            n = np.where(n > 0, n, 1.0)
+            out += (df[:, j, :half] * (top / n) + df[:, j, half:] * (bottom / n)) @ w
+    return out
 
 
 def _gradient(Y, dY, idx, S, sc, delta, z, duals, fixed=None):
@@ -211,8 +240,14 @@ def solve_mass_distribution(
     reg = regress(layout, geometry, grid, gradient)
     Y, dY = reg if gradient else (reg, None)
     fixed = None if layout.fixed is None else np.asarray(layout.fixed, dtype=np.float64)
-    conic = conic_program(len(idx), box, weights is not None, caps is not None, fixed is not None)
-    S, delta = conic.S, grid.samples - 1
+    peak = bool(layout.peak)
+    # a peak's rows are not divided by delta (it is no norm); a response's second half is zeros
+    delta = 1 if peak else grid.samples - 1
+    flags = tuple(bool(np.any(Y[i, Y.shape[1] // 2 :])) for i in idx) if peak else None
+    conic = conic_program(
+        len(idx), box, weights is not None, caps is not None, fixed is not None, flags, Y.shape[1] // 2 if peak else 0
+    )
+    S = conic.S
     A = Y[idx] * S / (delta * sc[:, None, None])
     c = None if fixed is None else Y[idx] @ fixed / (delta * sc[:, None])  # the fixed parts' share (k, samples)
     conic.set_objectives(A, c)
@@ -224,14 +259,20 @@ def solve_mass_distribution(
         conic.caps.value = np.minimum(np.asarray(caps, dtype=np.float64), 1e6)
     conic.release()  # a CCP stopped by an error or Ctrl-C may have left tangent rows
     relaxed, bound, duals = conic.solve(time_limit)
-    phi, _, duals, iterations = enforce_jmax(conic, relaxed, bound, duals, time_limit, _scorer(A, S, weights, caps, c))
+    phi, _, duals, iterations = enforce_jmax(
+        conic, relaxed, bound, duals, time_limit, _scorer(A, S, weights, caps, c, peak)
+    )
     design = layout.design(geometry, phi, bounds)
     # The returned design's own objectives (after clipping), from the regressor: equal to
     # the linkage's objectives(design) to round-off.
-    values = np.linalg.norm(Y[idx] @ layout.total(design), axis=1) / (delta * sc)
+    values = _measure(Y[idx] @ layout.total(design), peak) / (delta * sc)
     value = float(values.max() if weights is None else np.asarray(weights) @ values)
     gap = value - bound
-    grad = _gradient(Y, dY, idx, S, sc, delta, phi / S, duals, fixed) if gradient else None
+    grad = None
+    if gradient and peak:
+        grad = _peak_gradient(Y, dY, idx, S, sc, phi / S, conic.row_duals, fixed)
+    elif gradient:
+        grad = _gradient(Y, dY, idx, S, sc, delta, phi / S, duals, fixed)
     return InnerResult(
         design,
         values,

@@ -248,8 +248,8 @@ def _fill_optimize(o):
         choices=("paper", "rms", "peak"),
         default="paper",
         help="how a series over the revolution becomes one number: paper (F_j, eq. 51; default), "
-        "rms (over one period) or peak (max |f|, the one that changes the optimum); the peak with "
-        "the metaheuristics and --counterweights (not convex or the certificate)",
+        "rms (over one period) or peak (max |f|, the one that changes the optimum); every mode and "
+        "the certificate take each",
     )
     o.add_argument(
         "--algorithm",
@@ -315,7 +315,7 @@ def _fill_study(p):
         "--norm",
         choices=("paper", "rms", "peak"),
         default="paper",
-        help="how a series becomes one number, as optimize --norm (the peak not with convex)",
+        help="how a series becomes one number, as optimize --norm",
     )
     p.add_argument(
         "--algorithms",

@@ -168,11 +168,6 @@ def run_optimization(
         raise UsageError(f"{label(algorithm)} minimises the balanced objective only: add --balanced")
     if out is not None:  # fail on an unwritable folder now, not after the run
         _check_writable(Path(out))
-    if norm == "peak" and algorithm == "convex":
-        raise UsageError(
-            "--norm peak: the convex search is a cone program over norms of the responses (F_j, RMS); "
-            "use a metaheuristic (cs, hcsfa, nsga2, ...) for the peak"
-        )
     problem = case_problem(mech, case, balanced=balanced, norm=norm)
     x0 = _start_design(problem, mech.original if start is None else start)
     try:
@@ -281,8 +276,6 @@ def run_certificate(res, problem, mech) -> dict | None:
     convex problem cannot represent gives ``{"error": reason}`` instead."""
     if not res.feasible:
         return None
-    if problem.norm == "peak":
-        return {"error": "the certificate bounds norms of the responses (F_j, RMS); this run minimised the peak"}
     bounds = np.column_stack([problem.lower, problem.upper])
     try:
         if problem.magnitudes or problem.norm != "paper":  # the generic certificate over the layout's rows

@@ -214,8 +214,6 @@ def run_study(
         raise UsageError("no seeds")
     for a in algorithms:  # an unknown name or a budget below a population fails here, not in every task
         termination(a, evaluations=evaluations)
-    if norm == "peak" and "convex" in algorithms:
-        raise UsageError("--norm peak: the convex search is a cone program over norms of the responses; leave it out")
     settings = study_settings(mech, evaluations, balanced, archive_cap, norm)
     made = not out.exists()
     out.mkdir(parents=True, exist_ok=True)
