@@ -22,9 +22,10 @@ from tests.helpers import run_cli
 from tests.reference import newton_euler as ne
 
 
-def _added_from_dxf(path, density, thickness):
+def _added_from_dxf(path, density, thickness, arm_kg_per_m=None):
     """(3, 4) moments (dm, du, dv, dI) per link from the circles (discs) and the closed
-    outlines (arms) of the FRONT and BACK layers; and the arms' (length, width) (m)."""
+    outlines (arms) of the FRONT and BACK layers; and the arms' (length, width) (m). An
+    arm is of the plate, or of ``arm_kg_per_m`` (kg/m, from parts.csv) when given."""
     added, arms = np.zeros((3, 4)), []
     doc = ezdxf.readfile(path)
     for p in (1, 2, 3):
@@ -41,7 +42,7 @@ def _added_from_dxf(path, density, thickness):
                 sides = np.hypot(*(np.roll(corners, -1, axis=0) - corners).T)
                 L, b = max(sides), min(sides)
                 c = corners.mean(axis=0)
-                m = density * thickness * L * b
+                m = density * thickness * L * b if arm_kg_per_m is None else arm_kg_per_m * L
                 added[p - 1] += m * np.array([1.0, c[0], c[1], c @ c + (L * L + b * b) / 12])
                 arms.append((p, L, b))
     return added, arms
@@ -122,8 +123,11 @@ def test_the_designers_crank_rocker_with_its_tool_gets_parts_that_rebuild_its_op
     c = r["certificate"]
     assert c["gap_points"] <= 0.01 + 1e-9 and c["bound_percent"] <= c["ideal_limit_percent"] + 1e-9
     spec = r["counterweights"]["spec"]
-    added, arms = _added_from_dxf(out / "parts.dxf", spec["density"], spec["thickness"])
-    assert arms and all(b == pytest.approx(1.884 / (7850 * 0.01), rel=1e-9) for _, _, b in arms)  # the bars' kg/m
+    rows = list(csv.DictReader((out / "parts.csv").open()))
+    # each arm a piece of the 30 x 8 mm steel bar: 1.884 kg/m
+    assert all(float(r_["arm_mass_kg"]) / (float(r_["arm_length_mm"]) / 1e3) == pytest.approx(1.884) for r_ in rows)
+    added, arms = _added_from_dxf(out / "parts.dxf", spec["density"], spec["thickness"], 7850 * 0.030 * 0.008)
+    assert arms and all(b == pytest.approx(0.030, rel=1e-9) for _, _, b in arms)  # the bars' section
     names = list(r["original_design"])
     x0 = np.array([r["original_design"][n] for n in names])  # the bars, without the tool
     x = _design_with(x0, added)

@@ -21,6 +21,15 @@ unlisted bounds follow the "b2" rules, the default speed is 1500 rpm, and it has
     [linkage]
     type = "slider-crank"
 
+A four-bar's links may be given as uniform bars of a section and a material
+(:mod:`fourbar.bars`): ``[design]`` then holds the lengths (and the m, J, d, alpha of any
+link that is not a bar)::
+
+    [bars]
+    width = 0.030
+    thickness = 0.008
+    density = 7850
+
 Fixed parts (a tool, a bearing; :mod:`fourbar.fixed_parts`) are ``[[parts]]`` tables; the
 ``[design]`` then describes the bars, and every evaluation adds the parts::
 
@@ -39,7 +48,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import registry
+from . import bars, registry
 from .design import InfeasibleDesign, closest_hint
 from .fixed_parts import FixedPart, WithFixedParts, parse_parts
 from .grid import G, TimeGrid, grid_for
@@ -59,9 +68,10 @@ TABLES = {
     "linkage": ("type",),
     "parts": None,
     "clearance": ("lowest_y", "gap"),
+    "bars": bars.KEYS,
 }
 #: The tables a linkage's file has only if its model lists them (LinkageModel.file_tables).
-OPTIONAL_TABLES = ("constraints", "counterweights", "clearance")
+OPTIONAL_TABLES = ("constraints", "counterweights", "clearance", "bars")
 
 
 def check_tables(data: dict, where: str) -> None:
@@ -228,8 +238,11 @@ def load_mechanism(path, free_lengths: bool = False) -> Mechanism:
             raise UsageError(f"{where}: [{table}] is for the {having}, not the {model.name}")
     if "design" not in data or not isinstance(data["design"], dict):
         raise UsageError(f"{where}: no [design] table with the {len(model.design_variables)} design variables")
+    design = dict(data["design"])
+    if "bars" in data:  # the bars' m, J, d, alpha from their section and material
+        design.update(bars.bar_values(data["bars"], design, where))
     try:
-        x = model.as_vector(data["design"])
+        x = model.as_vector(design)
     except (ValueError, TypeError) as e:  # shape, names or types (as_vector)
         raise UsageError(f"{where}: [design]: {e}") from None
     motion = data.get("motion", {})

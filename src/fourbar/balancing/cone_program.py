@@ -8,8 +8,8 @@ J_max rows. Not thread-safe (one cached problem per process is shared); processe
 from __future__ import annotations
 
 import functools
-from typing import Any
 import warnings
+from typing import Any
 
 import numpy as np
 

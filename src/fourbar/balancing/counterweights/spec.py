@@ -7,6 +7,7 @@ import difflib
 import math
 from dataclasses import dataclass
 
+from ...bars import bar_section
 from ...design import DESIGN_VARIABLES
 from ...io import UsageError, read_toml
 
@@ -93,13 +94,15 @@ def _positive(table, key, default, where):
     return float(v)
 
 
-def counterweight_spec(mech, table=None, where="[counterweights]") -> CounterweightSpec:
+def counterweight_spec(mech, table=None, where="[counterweights]", bars=None) -> CounterweightSpec:
     """The :class:`CounterweightSpec` of a ``[counterweights]`` table (dict) on ``mech``.
 
     Defaults: all three links; R_p = the link's length; M_p = 1.5 x the link's own mass;
     steel (7850 kg/m^3), 10 mm plate; arms as heavy per metre as the link's own bar
     (m_p / L_p of the original design, the bar without fixed parts), cut from the plate
-    (width lambda_p / (density thickness)). Raises :class:`fourbar.io.UsageError` (one line).
+    (width lambda_p / (density thickness)); for a link given as a bar (``bars``: link ->
+    (width, thickness, density), :func:`fourbar.bars.bar_section`) an arm of its section.
+    Raises :class:`fourbar.io.UsageError` (one line).
     """
     table = {} if table is None else table
     if not isinstance(table, dict):
@@ -142,8 +145,12 @@ def counterweight_spec(mech, table=None, where="[counterweights]") -> Counterwei
             f"is long ({_LINK_LENGTH[shortest]} = {length:g} m); thickness is in metres"
         )
     bar = [float(m) / L for m, L in zip(x[7:10], lengths)]
+    cut = [None, None, None]  # the bars' own widths, where the links are bars
+    for p, (w, t, rho) in (bars or {}).items():
+        bar[p - 1], cut[p - 1] = rho * w * t, w
     arm = _per_link(table.get("arm_mass_per_length"), "arm_mass_per_length", where, links, bar)
-    width = _per_link(table.get("arm_width"), "arm_width", where, links, [a / (density * thickness) for a in arm])
+    plate = [a / (density * thickness) if c is None else c for a, c in zip(arm, cut)]
+    width = _per_link(table.get("arm_width"), "arm_width", where, links, plate)
     for p in links:
         if width[p - 1] >= radius[p - 1]:
             raise UsageError(
@@ -154,5 +161,8 @@ def counterweight_spec(mech, table=None, where="[counterweights]") -> Counterwei
 
 
 def load_counterweights(path, mech) -> CounterweightSpec:
-    """The spec of the ``[counterweights]`` table of the mechanism file ``path`` (defaults when absent)."""
-    return counterweight_spec(mech, read_toml(path).get("counterweights", {}), str(path))
+    """The spec of the ``[counterweights]`` table of the mechanism file ``path`` (defaults
+    when absent; arms of the bars' section where ``[bars]`` gives the links)."""
+    data = read_toml(path)
+    bars = bar_section(data["bars"], str(path)) if "bars" in data else None
+    return counterweight_spec(mech, data.get("counterweights", {}), str(path), bars)

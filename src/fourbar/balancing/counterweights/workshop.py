@@ -141,6 +141,11 @@ def write_parts_dxf(path: Path, result: dict, lengths: dict) -> None:
                 blk.add_aligned_dim(
                     p1=(0, 0), p2=c, distance=r["arm_width_mm"] / 2 + 4.0, dxfattribs={"layer": "DIMENSIONS"}
                 ).render()
+                blk.add_text(
+                    f"arm {r['arm_length_mm']:.1f} x {r['arm_width_mm']:g} mm, {r['arm_mass_kg']:.4g} kg",
+                    height=2.5,
+                    dxfattribs={"layer": "TEXT", "insert": (c[0] / 2, c[1] / 2 - r["arm_width_mm"] / 2 - 4.0)},
+                )
             blk.add_text(
                 f"{r['part']} {r['face']}: {r['mass_kg']:.4g} kg, t {r['thickness_mm']:g} mm",
                 height=2.5,
