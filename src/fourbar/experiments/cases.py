@@ -216,10 +216,12 @@ class CaseProblem(Problem):
 
     @property
     def original_design(self) -> np.ndarray:
+        """The mechanism's original design (d,), SI units: the one every objective is normalised by."""
         return self.mechanism.original.copy()
 
     @property
     def bounds(self) -> np.ndarray:
+        """The design box (d, 2): [low, high] per design variable, SI units."""
         return np.column_stack([self.lower, self.upper])
 
     def normalised(self, X: ArrayLike) -> np.ndarray:
