@@ -37,6 +37,21 @@ def error_line(capsys, argv, match):
             ["study", "--algorithms", "nsga2", "--evaluations", "50", "--seeds", "1", "--out", "unused"],
             "does not cover the initial population (100)",
         ),
+        (  # it would return the original design, searched nothing
+            [
+                "optimize",
+                "--case",
+                "3",
+                "--balanced",
+                "--algorithm",
+                "convex",
+                "--evaluations",
+                "60",
+                "--out",
+                "unused",
+            ],
+            "convex: 60 evaluations leave no generation (the original, then 60 per start): give at least 61",
+        ),
     ],
 )
 def test_one_line_errors(capsys, argv, match):

@@ -173,7 +173,7 @@ def test_length_search_treats_rule_breaking_lengths_as_unassemblable():
     assert all(math.isfinite(v) for (_, v), w in zip(tried, worst) if w > RULE + 1e-9)
 
 
-@pytest.mark.parametrize("algorithm, budget", [("cs", "200"), ("convex", "20")])
+@pytest.mark.parametrize("algorithm, budget", [("cs", "200"), ("convex", "61")])
 def test_a_rule_no_design_in_the_box_meets_is_one_line_and_writes_no_result(tmp_path, capsys, algorithm, budget):
     # cos(mu) spans 2 L1 L4 / (L2 L3) over a revolution (law of cosines, |O2O4| from L4 - L1 to
     # L4 + L1): at least 2 * 0.09 * 0.315 / (0.44 * 0.33) = 0.39 in the b1 box, while mu in

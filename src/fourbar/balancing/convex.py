@@ -61,6 +61,9 @@ class ConvexSearch(Algorithm):
     label = "convex"
     default_iterations = 8
     balanced_only = True
+    #: Its initial "population" is the original design alone: a budget below one start
+    #: would search nothing, so the run refuses it (fourbar.experiments.run.termination).
+    needs_a_generation = True
 
     def __init__(self, solves_per_start: int = 60, time_limit: float = 10.0):
         if isinstance(solves_per_start, bool) or int(solves_per_start) != solves_per_start or solves_per_start < 1:

@@ -82,9 +82,16 @@ def termination(algorithm: str, iterations=None, evaluations=None):
     alg = _algorithm(algorithm)
     try:
         term = Termination(iterations=iterations, evaluations=evaluations)
-        term.max_generations(alg.initial_evaluations(), alg.evaluations_per_generation())
+        generations = term.max_generations(alg.initial_evaluations(), alg.evaluations_per_generation())
     except (TypeError, ValueError) as e:  # TypeError: a plugin's evaluations_per_generation() of NaN or 2.5
         raise UsageError(f"{label(algorithm)}: {e}") from None
+    if generations == 0 and getattr(type(alg), "needs_a_generation", False):
+        # its first evaluation is the original design: with no generation it would return that
+        least = alg.initial_evaluations() + alg.evaluations_per_generation()
+        raise UsageError(
+            f"{label(algorithm)}: {evaluations} evaluations leave no generation (the original, then "
+            f"{alg.evaluations_per_generation()} per start): give at least {least}, or leave --evaluations out"
+        )
     return term
 
 
