@@ -16,7 +16,7 @@ satisfies the enclosures, so the program's optimum is a lower bound for the box;
 box of one point (m_lo = m_hi, r_lo = r_hi) every enclosure is an equality and the
 program is exactly the pairs of that mass and length, so its optimum is a design made
 of parts (an upper bound). One compiled cvxpy problem: the box and the coefficients
-derived from it are Parameters (:meth:`PairRegion.set_box`).
+derived from it are one Parameter (:meth:`PairRegion.set_box`).
 """
 
 from __future__ import annotations
@@ -42,8 +42,10 @@ class PairRegion:
         n = 3
         self.dm, self.r = cp.Variable(n, nonneg=True), cp.Variable(n, nonneg=True)
         q, s1, s2 = cp.Variable(n), cp.Variable(n), cp.Variable(n)
-        c = {name: cp.Parameter(n, nonneg=name not in ("fit_rhs",)) for name in self._COEFFICIENTS}
-        self.c = c
+        # one Parameter for every coefficient: cvxpy checks each Parameter's value when it is
+        # set, and a box of 20 Parameters cost more than its solve
+        self.coefficients = cp.Parameter((len(self._COEFFICIENTS), n))
+        row = {name: i for i, name in enumerate(self._COEFFICIENTS)}
         k = 4 * math.pi * spec.sigma
         dm, r = self.dm, self.r
         out = []
@@ -54,7 +56,7 @@ class PairRegion:
             uv = cp.hstack([u, v])
 
             def coef(name, p0=p0):
-                return c[name][p0]
+                return self.coefficients[row[name], p0]
 
             m_, r_, q_, d1, d2 = dm[p0], r[p0], q[p0], s1[p0], s2[p0]
             out += [
@@ -138,8 +140,7 @@ class PairRegion:
             "fit_slope": slope,
             "fit_rhs": np.asarray(s.radius, dtype=np.float64) - a_lo + slope * m_lo,
         }
-        for name, value in values.items():
-            self.c[name].value = value
+        self.coefficients.value = np.array([values[name] for name in self._COEFFICIENTS])
 
     def point(self, dm, r) -> tuple[np.ndarray, ...]:
         """The box of one point at disc masses ``dm`` and arm lengths ``r`` (3,), each arm
