@@ -71,3 +71,21 @@ def test_counterweight_arms_take_the_bars_section():
     for p in spec.links:
         assert spec.arm_mass_per_length[p - 1] == pytest.approx(7850 * 0.030 * 0.008, rel=1e-14)
         assert spec.arm_width[p - 1] == 0.030
+
+
+@pytest.mark.slow  # a branch and bound: 3 s
+def test_counterweights_on_the_bars_alone_are_certified_within_the_ideal_limit(tmp_path):
+    # the designer's bars without the tool, counterweights on links 1 and 3: the ideal
+    # program's tie-break failed in Clarabel on it (Dec 20), which failed the whole run;
+    # the pairs on arms are one of the ideal set's distributions, so their bound is below it
+    from fourbar.balancing.counterweights import solve_counterweights
+
+    text = LENGTHS_TOML + "[bars]\nwidth = 0.030\nthickness = 0.008\n"
+    text += "[counterweights]\nlinks = [1, 3]\nmax_mass = [0.3, 0.6]\nradius = [0.08, 0.2]\n"
+    path = _file(tmp_path, text)
+    mech = load_mechanism(path)
+    spec = load_counterweights(path, mech)
+    ideal = solve_counterweights(mech, 3, spec=spec, ideal=True)
+    pairs = solve_counterweights(mech, 3, spec=spec)
+    assert ideal.bound <= pairs.bound + 1e-9 and pairs.bound <= pairs.value <= pairs.bound + 1e-4 + 1e-12
+    assert pairs.value < 1.0  # the counterweights do reduce the shaking force and moment

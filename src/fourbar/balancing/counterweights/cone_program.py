@@ -107,10 +107,15 @@ class _Program:
     def solve(self, time_limit, refine=True):
         """(dphi (12,), optimal value); balanced (and ``refine``): then the least sum among the optima."""
         value = _solve(self.problem, time_limit)
+        first = self.S * self.z.value
         if self.refine is not None and refine:
             self.cap.value = value + _REFINE_SLACK
-            _solve(self.refine, time_limit)
-        return self.S * self.z.value, value
+            try:
+                _solve(self.refine, time_limit)
+            except SolverFailure:  # only a tie-break: the Chebyshev optimum itself stands
+                return first, value
+            return self.S * self.z.value, value
+        return first, value
 
     def objectives_at(self, dphi) -> np.ndarray:
         """The normalised objectives (k,) at the added moments ``dphi`` (12,), from the
