@@ -50,7 +50,7 @@ def error_line(capsys, argv, match):
                 "--out",
                 "unused",
             ],
-            "convex: 60 evaluations leave no generation (the original, then 60 per start): give at least 61",
+            "convex: 60 evaluations leave no generation (the original, then 60 per start): give at least 61 evaluations",
         ),
     ],
 )

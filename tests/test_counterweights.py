@@ -415,3 +415,15 @@ def test_peak_plate_pairs_are_certified_and_rebuilt_by_their_discs():
     v = _oracle_peaks(_design(phi), case) / _oracle_peaks(MECH.original, case)
     assert v == pytest.approx(r.values, rel=1e-7)
     assert ideal.bound - 1e-9 <= r.bound <= r.value <= r.bound + 1e-4 + 1e-9
+
+
+@pytest.mark.slow  # three branch and bounds of up to 1000 boxes: 40 s
+def test_a_solve_depends_on_its_data_only_not_on_what_ran_before():
+    # the cached programs are re-solved from scratch (no warm start from the last answer):
+    # with warm starts, F_sh with M1 gave 0.7858 % after F_shx with F_shy and 0.7904 %
+    # without it (Dec 20), in the same process
+    first = solve_counterweights(MECH, ("F_sh", "M1"), layout=LAYOUT)
+    solve_counterweights(MECH, ("F_shx", "F_shy"), layout=LAYOUT)
+    again = solve_counterweights(MECH, ("F_sh", "M1"), layout=LAYOUT)
+    np.testing.assert_array_equal(first.design, again.design)
+    assert (first.value, first.bound, first.boxes) == (again.value, again.bound, again.boxes)

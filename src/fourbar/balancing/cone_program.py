@@ -43,8 +43,8 @@ class Conic:
     the peak over the ``samples``: ``R[j]`` (samples, P) and ``r[j]`` (samples,) are its
     (first component's) rows and constant themselves, ``Rb[j]``, ``rb[j]`` a magnitude's
     second component, and s_j >= |R_j z + r_j| row by row (or >= each sample's 2-norm):
-    a peak is no norm of a factor. ``row_duals[j]`` (samples,) after a solve: each row's
-    multiplier (signed by its side for a response), for the envelope gradient.
+    a peak is no norm of a factor. A solve's multipliers are then (per objective (k,),
+    per row: (samples,) each, signed by its side for a response), for the envelope gradient.
     """
 
     def __init__(self, k, box: MassBox, weighted: bool, capped: bool, fixed: bool = False, peak=None, samples=0):
@@ -56,7 +56,6 @@ class Conic:
         self.z, s = cp.Variable(P), cp.Variable(k)
         self.r: list | None
         self.cones: list[Any]  # a cone per objective; in the peak mode a tuple of row constraints
-        self.row_duals: list = []
         if peak is not None:
             self.R = [cp.Parameter((samples, P)) for _ in range(k)]
             self.r = [cp.Parameter(samples) for _ in range(k)]
@@ -164,17 +163,18 @@ class Conic:
                 break
         raise SolverFailure(failure)
 
-    def _duals(self) -> np.ndarray:
-        """Each objective's multiplier (k,); in the peak mode also each row's (``row_duals``)."""
+    def _duals(self) -> Any:
+        """Each objective's multiplier (k,); in the peak mode (multipliers (k,), each row's
+        (samples,) per objective), so that the rows travel with the solution they belong to."""
         if self.peak is None:
             return np.array([float(np.ravel(c.dual_value[0])[0]) for c in self.cones])
-        self.row_duals = []
+        rows = []
         for cone in self.cones:
             if len(cone) == 2:  # x <= s and -x <= s: the side that binds gives the sign
-                self.row_duals.append(np.asarray(cone[0].dual_value) - np.asarray(cone[1].dual_value))
+                rows.append(np.asarray(cone[0].dual_value) - np.asarray(cone[1].dual_value))
             else:
-                self.row_duals.append(np.ravel(np.asarray(cone[0].dual_value[0], dtype=np.float64)))
-        return np.array([float(np.sum(np.abs(w))) for w in self.row_duals])
+                rows.append(np.ravel(np.asarray(cone[0].dual_value[0], dtype=np.float64)))
+        return np.array([float(np.sum(np.abs(w))) for w in rows]), rows
 
     def set_objectives(self, A, c=None):
         """Objective j's normalised regressor ``A[j]`` (samples, P) and, with fixed parts,

@@ -160,10 +160,10 @@ def _scorer(A, S, weights, caps, c=None, peak=False):
     return score
 
 
-def _peak_gradient(Y, dY, idx, S, sc, z, row_duals, fixed=None):
+def _peak_gradient(Y, dY, idx, S, sc, z, row_duals, magnitudes, fixed=None):
     """Envelope theorem for peaks: d(value)/dL_k = sum_j sum_i w_ji d f_ji / dL_k, each
     row's multiplier w_ji signed by its side (a response) or times the unit vector of
-    (top, bottom) (a magnitude's sample), shape (k,)."""
+    (top, bottom) (a magnitude's sample: ``magnitudes[j]``), shape (k,)."""
     phi = S * z if fixed is None else S * z + fixed
     f = Y[idx] @ phi / sc[:, None]  # (k, 2 samples)
     df = dY[:, idx] @ phi / sc[None, :, None]  # (k geometry, k, 2 samples)
@@ -171,7 +171,7 @@ def _peak_gradient(Y, dY, idx, S, sc, z, row_duals, fixed=None):
     out = np.zeros(dY.shape[0])
     for j, w in enumerate(row_duals):
         top, bottom = f[j, :half], f[j, half:]
-        if not np.any(bottom) and not np.any(df[:, j, half:]):  # one response: w carries the sign
+        if not magnitudes[j]:  # one response: w carries the sign
             out += df[:, j, :half] @ w
         else:
             n = np.hypot(top, bottom)
@@ -269,8 +269,11 @@ def solve_mass_distribution(
     value = float(values.max() if weights is None else np.asarray(weights) @ values)
     gap = value - bound
     grad = None
-    if gradient and peak:
-        grad = _peak_gradient(Y, dY, idx, S, sc, phi / S, conic.row_duals, fixed)
+    if peak:  # the multipliers of the solution kept, with each row's (Conic)
+        duals, rows = duals
+        if gradient:
+            assert flags is not None
+            grad = _peak_gradient(Y, dY, idx, S, sc, phi / S, rows, flags, fixed)
     elif gradient:
         grad = _gradient(Y, dY, idx, S, sc, delta, phi / S, duals, fixed)
     return InnerResult(

@@ -204,7 +204,8 @@ class CaseProblem(Problem):
         its regressor giving the rows of the extended objectives when a magnitude is asked
         (:func:`fourbar.objective_sets.stacked_layout`) and those of one period with
         ``norm="rms"`` (:func:`~fourbar.objective_sets.period_layout`): what :attr:`indices`
-        index. None with ``norm="peak"`` (a peak is not a norm of rows)."""
+        index; with ``norm="peak"`` the stacked rows marked ``peak`` (each objective the
+        largest of its rows, :func:`~fourbar.objective_sets.norm_layout`)."""
         layout = self.model.inertial_layout()
         if self.norm == "paper" and not self.magnitudes:
             return layout

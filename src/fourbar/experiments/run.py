@@ -88,9 +88,10 @@ def termination(algorithm: str, iterations=None, evaluations=None):
     if generations == 0 and getattr(type(alg), "needs_a_generation", False):
         # its first evaluation is the original design: with no generation it would return that
         least = alg.initial_evaluations() + alg.evaluations_per_generation()
+        budget = f"{evaluations} evaluations leave" if evaluations is not None else f"{iterations} iterations leave"
         raise UsageError(
-            f"{label(algorithm)}: {evaluations} evaluations leave no generation (the original, then "
-            f"{alg.evaluations_per_generation()} per start): give at least {least}, or leave --evaluations out"
+            f"{label(algorithm)}: {budget} no generation (the original, then "
+            f"{alg.evaluations_per_generation()} per start): give at least {least} evaluations or 1 iteration"
         )
     return term
 

@@ -20,7 +20,7 @@ import time
 import numpy as np
 
 from ..errors import EmptyRegion, SolverFailure
-from .parts import disc_arm_parts, parts_moments
+from .parts import disc_arm_parts, pair_moments, parts_moments
 
 #: Stop when the best design is within this of the least lower bound (normalised units:
 #: 1e-4 is 0.01 percentage points).
@@ -168,20 +168,13 @@ def best_pairs(prog, spec, time_limit: float, gap: float = GAP, max_boxes: int |
     }
 
 
-def _exact(spec, p, dm, r):
-    """(M, |U| most, I) of link ``p``'s (0-based) pairs of disc mass ``dm`` on arms ``r``."""
-    lam, b, k = spec.arm_mass_per_length[p], spec.arm_width[p], 4 * np.pi * spec.sigma
-    M = dm + 2 * lam * r
-    return M, (dm + lam * r) * r, dm * r * r + dm * dm / k + 2 * lam * r**3 / 3 + lam * r * b * b / 6
-
-
 def _worst_link(spec, added, dm, r):
     """The link (0-based) whose relaxed moments ``added`` (3, 4) are farthest from what its
     pairs (``dm``, ``r``) make (the inertia, the first moment's excess and the discs'
     overhang past R_p, relative), or None when every link's is exact."""
     worst, link = 0.0, None
     for p in (q - 1 for q in spec.links):
-        _, reach, inertia = _exact(spec, p, dm[p], r[p])
+        _, reach, _, inertia = pair_moments(spec, p, dm[p], r[p], (r[p], 0.0))  # reach: |U| with |c| = r
         scale_i = max(spec.max_mass[p] * spec.radius[p] ** 2, 1e-300)
         scale_u = max(spec.max_mass[p] * spec.radius[p], 1e-300)
         a = np.sqrt(max(dm[p], 0.0) / (2 * np.pi * spec.sigma))

@@ -122,7 +122,7 @@ def part_paths(x, parts: dict, samples: int = SAMPLES):
             centre = base + q["radius"] * np.column_stack([np.cos(t), np.sin(t)])
             if q["diameter"] > 0:
                 out.append((link, f"disc {k}", q["diameter"] / 2, centre, centre))
-            if q.get("arm_length", 0.0) > 0:
+            if q.get("arm_length", 0.0) > 0 and q.get("arm_mass", 0.0) > 0:
                 out.append((link, f"arm {k}", q["arm_width"] / 2, base, centre))
     return th, out
 

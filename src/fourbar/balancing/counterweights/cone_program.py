@@ -158,9 +158,9 @@ def _solve(problem, time_limit) -> float:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)
             try:
-                problem.solve(solver=cp.CLARABEL, time_limit=float(time_limit), **_TOLERANCES)
+                problem.solve(solver=cp.CLARABEL, warm_start=False, time_limit=float(time_limit), **_TOLERANCES)
             except cp.SolverError:
-                problem.solve(solver=cp.CLARABEL, time_limit=float(time_limit), **_RETRY_TOLERANCES)
+                problem.solve(solver=cp.CLARABEL, warm_start=False, time_limit=float(time_limit), **_RETRY_TOLERANCES)
     except cp.SolverError as e:
         raise SolverFailure(f"the conic solver (Clarabel) failed: {str(e).splitlines()[0]}") from None
     if problem.status == cp.INFEASIBLE:

@@ -150,6 +150,11 @@ class PairRegion:
         a = np.sqrt(dm / (2 * math.pi * s.sigma))
         reach = np.asarray(s.radius) - np.maximum(a, np.asarray(s.arm_width) / 2)
         r = np.clip(np.minimum(np.asarray(r, dtype=np.float64), reach), 0.0, None)
+        # within the caps by 1e-8 (relative): Clarabel failed the one-point programs of
+        # relaxed solutions on the mass cap (B1 Case 3: 2 of 99 boxes' designs lost)
+        lam = np.asarray(s.arm_mass_per_length)
+        cap = np.minimum(np.asarray(s.max_mass) - 2 * lam * r, [s.plate_mass_cap(p) for p in range(3)])
+        dm = np.clip(np.minimum(dm, cap * (1 - 1e-8)), 0.0, None)
         return dm, dm.copy(), r, r.copy()
 
     def values(self) -> tuple[np.ndarray, np.ndarray]:

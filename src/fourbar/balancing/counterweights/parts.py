@@ -60,8 +60,8 @@ def disc_arm_parts(spec: CounterweightSpec, link: int, dm: float, r: float, firs
             "diameter": 2 * a,
             "thickness": spec.thickness,
             "face": face,
-            "arm_length": r,
-            "arm_width": spec.arm_width[p],
+            "arm_length": r if lam > 0 else 0.0,  # no arms: the discs clamped where they are
+            "arm_width": spec.arm_width[p] if lam > 0 else 0.0,
             "arm_mass": lam * r,
         }
         for sign, face in ((1, "front"), (-1, "back"))

@@ -132,7 +132,7 @@ def write_parts_dxf(path: Path, result: dict, lengths: dict) -> None:
             c = (r["x_mm"], r["y_mm"])
             if r["diameter_mm"] > 0:
                 blk.add_circle(c, r["diameter_mm"] / 2, dxfattribs={"layer": r["face"].upper()})
-            if r["arm_length_mm"] > 0:
+            if r["arm_length_mm"] > 0 and r["arm_mass_kg"] > 0:
                 blk.add_lwpolyline(
                     _strip(c, r["arm_length_mm"], r["arm_width_mm"]),
                     close=True,
@@ -146,14 +146,15 @@ def write_parts_dxf(path: Path, result: dict, lengths: dict) -> None:
                     height=2.5,
                     dxfattribs={"layer": "TEXT", "insert": (c[0] / 2, c[1] / 2 - r["arm_width_mm"] / 2 - 4.0)},
                 )
-            blk.add_text(
-                f"{r['part']} {r['face']}: {r['mass_kg']:.4g} kg, t {r['thickness_mm']:g} mm",
-                height=2.5,
-                dxfattribs={"layer": "TEXT", "insert": (c[0], c[1] + r["diameter_mm"] / 2 + 2.0)},
-            )
-            blk.add_diameter_dim(
-                c, radius=r["diameter_mm"] / 2, angle=45.0, dxfattribs={"layer": "DIMENSIONS"}
-            ).render()
+            if r["diameter_mm"] > 0:  # (a bare arm, its disc of no mass, has neither)
+                blk.add_text(
+                    f"{r['part']} {r['face']}: {r['mass_kg']:.4g} kg, t {r['thickness_mm']:g} mm",
+                    height=2.5,
+                    dxfattribs={"layer": "TEXT", "insert": (c[0], c[1] + r["diameter_mm"] / 2 + 2.0)},
+                )
+                blk.add_diameter_dim(
+                    c, radius=r["diameter_mm"] / 2, angle=45.0, dxfattribs={"layer": "DIMENSIONS"}
+                ).render()
             blk.add_linear_dim(base=(0, -8.0), p1=(0, 0), p2=c, dxfattribs={"layer": "DIMENSIONS"}).render()
             blk.add_linear_dim(
                 base=(c[0] + 8.0, 0), p1=(c[0], 0), p2=c, angle=90, dxfattribs={"layer": "DIMENSIONS"}
