@@ -28,20 +28,19 @@ def _runs(out):
 @pytest.mark.slow
 def test_tiny_study_on_a_local_cluster_resumes_after_an_interruption(tmp_path, monkeypatch):
     out = tmp_path / "study"
-    real = study.write_result
+    real = study.write_run_files
     written = []
 
-    def interrupt_after_three(path, obj, **kw):
-        if "runs" in str(path):
-            if len(written) == 3:
-                raise KeyboardInterrupt  # as Ctrl-C (or `kill`) in the middle of the study
-            written.append(path)
-        real(path, obj, **kw)
+    def interrupt_after_three(path, files):
+        if len(written) == 3:
+            raise KeyboardInterrupt  # as Ctrl-C (or `kill`) in the middle of the study
+        written.append(path)
+        real(path, files)
 
-    monkeypatch.setattr(study, "write_result", interrupt_after_three)
+    monkeypatch.setattr(study, "write_run_files", interrupt_after_three)
     with pytest.raises(KeyboardInterrupt):
         study.run_study(out, **TINY)
-    monkeypatch.setattr(study, "write_result", real)
+    monkeypatch.setattr(study, "write_run_files", real)
     first = _runs(out)
     assert first == sorted(written) and len(first) == 3
     stamps = {p: p.stat().st_mtime_ns for p in first}
@@ -244,3 +243,35 @@ def test_study_on_a_separately_started_dask_cluster(tmp_path):
         for p in (worker, sched):
             p.terminate()
             p.wait(timeout=30)
+
+
+def test_a_workers_run_files_are_what_write_result_writes(tmp_path):
+    # a study's worker sends the bytes of the run's two files; the client stores them as they are
+    from fourbar.experiments.results import load_result, write_result
+    from fourbar.mechanism import builtin
+
+    spec = {
+        "mechanism": builtin("b1"),
+        "case": 3,
+        "algorithm": "cs",
+        "algorithm_class": None,
+        "seed": 1,
+        "evaluations": 125,
+        "balanced": False,
+        "archive_cap": 2000,
+        "norm": "paper",
+    }
+    files = study.run_task_files(spec)
+    sent = tmp_path / "sent" / "seed001.json"
+    study.write_run_files(sent, files)
+    direct = tmp_path / "direct" / "seed001.json"
+    write_result(direct, study.run_task(spec), archive_float32=True)
+    assert json.loads(sent.read_text())["arrays"] == "seed001.npz"
+    runs = [load_result(p) for p in (sent, direct)]
+    for r in runs:
+        for k in ("wall_time_s", "archive_time_s", "run_time_s"):
+            r.pop(k)
+    assert runs[0] == runs[1] and len(runs[0]["archive"]) > 0
+    with np.load(sent.with_suffix(".npz")) as a, np.load(direct.with_suffix(".npz")) as b:
+        assert a.files == b.files and all(np.array_equal(a[k], b[k]) and a[k].dtype == b[k].dtype for k in a.files)
+        assert a["archive_objectives"].dtype == np.float32

@@ -5,7 +5,8 @@ the tasks run on a :class:`distributed.LocalCluster` of this machine (processes,
 ``workers`` x 1 thread, numba at 1 thread inside each task), or on an existing
 cluster given by its scheduler address. The client writes each finished run to
 ``DIR/runs/case{c}/{algorithm}/seed{NNN}.json`` (its archive and history in
-``seed{NNN}.npz`` beside it, :mod:`fourbar.experiments.results`) as soon as it arrives, atomically,
+``seed{NNN}.npz`` beside it, :mod:`fourbar.experiments.results`; the worker sends the two
+files' bytes, :func:`run_task_files`) as soon as it arrives, atomically,
 so the workers need no shared file system and an interrupted (even killed) study
 loses only the runs in flight; a rerun of the same command skips the runs already
 there. ``DIR/study.json`` holds the settings that every run of the folder shares
@@ -23,6 +24,7 @@ import json
 import pickle
 import signal
 import sys
+import tempfile
 import time
 import uuid
 from collections.abc import Iterable, Iterator, Mapping, Sequence
@@ -31,7 +33,7 @@ from typing import Any, TextIO
 
 from .. import interrupts, registry
 from ..grid import G
-from ..io import UsageError, atomic_write_json
+from ..io import UsageError, atomic_write_bytes, atomic_write_json
 from ..mechanism import Mechanism, builtin
 from ..optim import ALGORITHMS, label, register
 from ..progress import ProgressBar
@@ -39,7 +41,7 @@ from ..threads import set_threads
 from .archive import DEFAULT_CAP
 from .cases import case_field, case_folder, case_names, case_text
 from .identity import bounds_box, g_field, linkage_field, parts_field, same_run
-from .results import RunResult, load_result, write_result
+from .results import RunResult, arrays_path, load_result, write_result
 from .run import run_optimization, termination
 
 #: The paper's CS budget: 25 nests + 500 generations x 50.
@@ -80,6 +82,27 @@ def run_task(spec: dict) -> RunResult:
         figures=False,
         norm=spec.get("norm", "paper"),
     )
+
+
+def run_task_files(spec: dict) -> dict[str, bytes]:
+    """:func:`run_task`, its result as the bytes of its two files: ``{"npz": ..., "json": ...}``,
+    what :func:`write_result` writes for ``seed{NNN}.json`` (archive in float32).
+
+    The worker writes them (into a temporary folder), so the client only stores bytes:
+    a result's archive of up to 2000 members as dicts cost the client more to unpickle
+    (~80 ms) and convert to arrays again than the worker to write it (docs/study.md)."""
+    r = run_task(spec)
+    with tempfile.TemporaryDirectory(prefix="fourbar-run-") as tmp:
+        path = Path(tmp) / f"seed{spec['seed']:03d}.json"
+        write_result(path, r, archive_float32=True)  # half the size (docs/study.md)
+        return {"npz": arrays_path(path).read_bytes(), "json": path.read_bytes()}
+
+
+def write_run_files(path: Path, files: Mapping[str, bytes]) -> None:
+    """A run's files from :func:`run_task_files` at ``path`` (its ``.npz`` beside it), each
+    atomically, the ``.npz`` first: a JSON on disk always has its arrays."""
+    atomic_write_bytes(arrays_path(path), files["npz"])
+    atomic_write_bytes(path, files["json"])
 
 
 def study_settings(mech: Mechanism, evaluations: int, balanced: bool, archive_cap: int, norm: str = "paper") -> dict:
@@ -192,7 +215,9 @@ def run_study(
     reference: str | None = None,
     norm: str = "paper",
 ) -> dict[tuple[int, str, int], RunResult]:
-    """Run (or finish) a study and write its report; return {(case, alg, seed): result}.
+    """Run (or finish) a study and write its report; return {(case, alg, seed): result}
+    (each as ``load_result(path, arrays=False)`` reads it: without the archive and history
+    tables, which are in the run's ``.npz``).
 
     ``seeds`` is a number n (seeds 1..n) or a sequence of seeds. Runs already in
     ``out`` with the same settings are not run again. Failed tasks are reported on
@@ -332,12 +357,12 @@ def _run_tasks(
                 "norm": settings.get("norm", "paper"),
             }
             tag = f"fourbar-{'bal-' if settings['balanced'] else ''}{case_folder(c)}-{a}-seed{s}"
-            futures[client.submit(run_task, spec, key=f"{tag}-{uuid.uuid4().hex[:8]}", pure=False)] = key
+            futures[client.submit(run_task_files, spec, key=f"{tag}-{uuid.uuid4().hex[:8]}", pure=False)] = key
         for fut in _completed(as_completed(futures), futures, stop):
             key = futures.pop(fut)
             c, a, s = key
             try:
-                r = fut.result()
+                files = fut.result()
             except Exception as e:  # a failed task: report it, keep the others
                 failures.append((key, f"{type(e).__name__}: {e}"))
                 if log is not None:
@@ -348,8 +373,9 @@ def _run_tasks(
                     )
                 bar.update()
                 continue
-            write_result(run_path(out, c, a, s), r, archive_float32=True)  # half the size (docs/study.md)
-            results[key] = r
+            path = run_path(out, c, a, s)
+            write_run_files(path, files)
+            results[key] = load_result(path, arrays=False)  # as a resumed study has it
             bar.update(1, f"{case_text(c)} {label(a)} seed {s}")
     finally:
         bar.close()
