@@ -214,3 +214,68 @@ def test_protected_members_are_each_objectives_minimum_and_the_smallest_largest(
     assert c.protected().tolist() == [0]
     empty = ParetoArchive(2, 1).protected()
     assert empty.shape == (0,) and empty.dtype == np.int64
+
+
+def _front(rng, n, m, grid):
+    """About n mutually non-dominated rows in m objectives (on a coarse grid: many ties)."""
+    F = np.abs(rng.standard_normal((4 * n + 8, m)))
+    F /= np.linalg.norm(F, axis=1, keepdims=True)
+    if grid:
+        F = np.round(F * grid) / grid
+    F = F[nondominated_mask(F)]
+    return np.ascontiguousarray(F[:n])
+
+
+@pytest.mark.parametrize(
+    "m, n, grid", [(8, 1, 0), (3, 40, 4), (8, 63, 0), (8, 64, 0), (9, 65, 0), (8, 700, 0), (5, 300, 6)]
+)
+def test_the_comparison_by_ranks_answers_as_the_brute_force(m, n, grid):
+    # covered rows, rows that beat members, copies of members and rows on their values
+    from fourbar.experiments.archive import _compare
+    from fourbar.experiments.archive_ranks import _compare_sorted
+
+    rng = np.random.default_rng(7 * n + m)
+    A = _front(rng, n, m, grid)
+    n = len(A)
+    order = np.ascontiguousarray(np.argsort(A, axis=0, kind="stable").T)
+    vals = np.ascontiguousarray(np.take_along_axis(A, order.T, axis=0).T)
+    rows = [
+        A[rng.integers(0, n, 30)] * (1 + 0.02 * rng.standard_normal((30, m))),
+        A[rng.integers(0, n, 10)],  # copies: covered
+        A[rng.integers(0, n, 20)] * (1 - 0.3 * rng.random((20, 1))),  # beat some
+        A[rng.integers(0, n, 20)] * (1 + 0.3 * rng.random((20, 1))),  # covered
+        np.where(rng.random((20, m)) < 0.5, A[rng.integers(0, n, 20)], A[rng.integers(0, n, 20)]),  # on their values
+    ]
+    B = np.ascontiguousarray(np.vstack(rows))  # each row on its own (a chunk's front is not needed)
+    got = np.zeros(len(B), dtype=bool), np.zeros(n, dtype=bool)
+    want = np.zeros(len(B), dtype=bool), np.zeros(n, dtype=bool)
+    _compare_sorted(order, vals, A, n, B, *got)
+    _compare(np.ascontiguousarray(A.T), B, *want)
+    np.testing.assert_array_equal(got[0], want[0])
+    np.testing.assert_array_equal(got[1], want[1])
+    assert 0 < want[0].sum() < len(B) and (n < 20 or want[1].any())
+
+
+@pytest.mark.parametrize("cap", [None, 150])
+def test_the_kept_orders_are_the_members_sorted_and_change_no_member(cap, monkeypatch):
+    # from 512 members (or the first pruning) the archive keeps each objective's order of
+    # its members; the members are the same as the brute-force comparison's
+    from fourbar.experiments import archive
+
+    rng = np.random.default_rng(3)
+    batches = [_front(rng, 60, 8, 0) * (1 + 0.2 * rng.random((1, 8))) ** (-g / 30) for g in range(40)]
+    runs = []
+    for sorted_from in (archive._SORTED_FROM, 10**9):
+        monkeypatch.setattr(archive, "_SORTED_FROM", sorted_from)
+        a = ParetoArchive(8, 1, cap=cap)
+        for g, F in enumerate(batches):
+            a.add(np.full((len(F), 1), g), F)
+        runs.append(a)
+        n = len(a)
+        assert n >= archive._SORTED_SIZE or cap is not None
+        order = np.argsort(a.F, axis=0, kind="stable").T
+        np.testing.assert_array_equal(a._order[:, :n], order)
+        np.testing.assert_array_equal(a._vals[:, :n], np.take_along_axis(a.F, order.T, axis=0).T)
+    np.testing.assert_array_equal(runs[0].F, runs[1].F)
+    np.testing.assert_array_equal(runs[0].X, runs[1].X)
+    assert runs[0].info() == runs[1].info()

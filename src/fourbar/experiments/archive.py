@@ -33,12 +33,16 @@ Bound
     respect can only be discarded by a member at least as good in it).
 
 Cost
-    An offer is compared with the members in one compiled, branch-free pass over
-    the members' objective columns; the members live in preallocated rows; once the
-    archive has been pruned, each objective's order of the members is kept up to
-    date by merging (O(size) per objective per offer), so a pruning round costs
-    O(size * m) instead of m sorts (``tools/bench_archive.py`` times it against one
-    evaluation).
+    The members live in preallocated rows. Once the archive has 512 members or has
+    been pruned, each objective's order of the members and their values in that order
+    are kept up to date (merged in place on insertion, O(size) per objective per offer),
+    so a pruning round costs O(size * m) instead of m sorts, and an offer of 4 rows or
+    more is compared with the members by bit sets of their ranks: the members <= a row
+    in every objective are the intersection of one prefix of each order
+    (:func:`_compare_sorted`, O(m (size / 64 + 64)) per row); before that, in one
+    compiled, branch-free pass over the members' objective columns (O(size * m) per
+    row). Both give the same answers (``tests/test_archive.py``), so the members are
+    the same; ``tools/bench_archive.py`` times it against one evaluation.
 """
 
 from __future__ import annotations
@@ -46,6 +50,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
+from .archive_ranks import _compare_sorted
 from .archive_rules import crowding_distance, nondominated_mask
 
 __all__ = ["ParetoArchive", "DEFAULT_CAP", "nondominated_mask", "crowding_distance"]
@@ -56,6 +61,8 @@ __all__ = ["ParetoArchive", "DEFAULT_CAP", "nondominated_mask", "crowding_distan
 DEFAULT_CAP = 2000
 _CHUNK = 256  # rows compared at once: memory O(_CHUNK * max(_CHUNK, size) * m)
 _ROUND = 50  # pruning removes at most 1/_ROUND of the archive between crowding updates
+_SORTED_FROM = 4  # rows of an offer from which the orders' bit sets pay (_compare_sorted)
+_SORTED_SIZE = 512  # members from which the orders are kept (else from the first pruning)
 
 
 @numba.njit(cache=True, nogil=True)
@@ -111,40 +118,44 @@ def _chunk_front(F):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, nogil=True)
-def _merge_orders(order, F, n_old, n):  # pragma: no cover - compiled
-    """Merge members ``n_old..n-1`` into ``order[j, :n_old]`` (sorted by (F[:, j], index))."""
+def _merge_orders(order, vals, F, n_old, n):  # pragma: no cover - compiled
+    """Merge members ``n_old..n-1`` into ``order[j, :n_old]`` (sorted by (F[:, j], index))
+    and their values into ``vals[j, :n_old]`` (``vals[j, p] = F[order[j, p], j]``).
+
+    In place, from the largest new value down: each new member's place among the old
+    ones by a binary search (after the old ones of its value: ties by index), the old
+    ones above it moved up as a block."""
     m = F.shape[1]
-    tmp = np.empty(n, dtype=np.int64)
     for j in range(m):
         s = np.argsort(F[n_old:n, j], kind="mergesort")  # stable: ties by index
-        a = 0
-        b = 0
-        t = 0
-        nb = n - n_old
-        while a < n_old and b < nb:
-            ia = order[j, a]
-            ib = n_old + s[b]
-            if F[ib, j] < F[ia, j]:  # ties: the older member (smaller index) first
-                tmp[t] = ib
-                b += 1
-            else:
-                tmp[t] = ia
-                a += 1
-            t += 1
-        while a < n_old:
-            tmp[t] = order[j, a]
-            a += 1
-            t += 1
-        while b < nb:
-            tmp[t] = n_old + s[b]
-            b += 1
-            t += 1
-        order[j, :n] = tmp
+        o = order[j]
+        v = vals[j]
+        a = n_old  # old members [0, a) not yet moved
+        t = n  # positions [t, n) written
+        for q in range(n - n_old - 1, -1, -1):
+            ib = n_old + s[q]
+            fb = F[ib, j]
+            lo, hi = 0, a  # the first old position with a value > fb
+            while lo < hi:
+                mid = (lo + hi) >> 1
+                if v[mid] <= fb:
+                    lo = mid + 1
+                else:
+                    hi = mid
+            shift = t - a  # the new members still to place, >= 1
+            for p in range(a - 1, lo - 1, -1):
+                o[p + shift] = o[p]
+                v[p + shift] = v[p]
+            t -= a - lo + 1
+            o[t] = ib
+            v[t] = fb
+            a = lo
 
 
 @numba.njit(cache=True, nogil=True)
-def _compact(keep, X, F, order, n, with_order):  # pragma: no cover - compiled
-    """Remove the members with ``keep`` False (rows and orders), in place; return the size."""
+def _compact(keep, X, F, order, vals, n, with_order):  # pragma: no cover - compiled
+    """Remove the members with ``keep`` False (rows, orders and sorted values), in place;
+    return the size."""
     new = np.empty(n, dtype=np.int64)
     k = 0
     for i in range(n):
@@ -163,26 +174,29 @@ def _compact(keep, X, F, order, n, with_order):  # pragma: no cover - compiled
                 q = new[order[j, p]]
                 if q >= 0:
                     order[j, t] = q
+                    vals[j, t] = vals[j, p]
                     t += 1
     return k
 
 
 @numba.njit(cache=True, nogil=True)
-def _crowding_from_orders(F, order, n):  # pragma: no cover - compiled
-    """:func:`crowding_distance` of ``F[:n]`` from the per-objective orders, O(n m)."""
+def _crowding_from_orders(vals, order, n):  # pragma: no cover - compiled
+    """:func:`crowding_distance` of the members from the per-objective orders and their
+    sorted values, O(n m)."""
     cd = np.zeros(n)
     if n <= 2:
         cd[:] = np.inf
         return cd
-    for j in range(F.shape[1]):
+    for j in range(order.shape[0]):
         o = order[j]
-        span = F[o[n - 1], j] - F[o[0], j]
+        v = vals[j]
+        span = v[n - 1] - v[0]
         if span == 0:
             span = 1.0
         cd[o[0]] += np.inf
         cd[o[n - 1]] += np.inf
         for p in range(1, n - 1):
-            cd[o[p]] += (F[o[p + 1], j] - F[o[p - 1], j]) / span
+            cd[o[p]] += (v[p + 1] - v[p - 1]) / span
     return cd
 
 
@@ -224,11 +238,11 @@ def _drop_smallest(cd, among, k, keep):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, nogil=True)
-def _prune_rounds(X, F, order, prot, n, cap, rounds):  # pragma: no cover - compiled
+def _prune_rounds(X, F, order, vals, prot, n, cap, rounds):  # pragma: no cover - compiled
     """Remove members down to ``cap``, in rounds (see the module's Bound); return the size."""
     while n > cap:
         excess = min(n - cap, max(1, n // rounds))
-        cd = _crowding_from_orders(F, order, n)
+        cd = _crowding_from_orders(vals, order, n)
         # unprotected first, smallest distance first; ties: the most recently added first
         keep = np.ones(n, dtype=np.bool_)
         done = _drop_smallest(cd, ~prot[:n], excess, keep)
@@ -239,7 +253,7 @@ def _prune_rounds(X, F, order, prot, n, cap, rounds):  # pragma: no cover - comp
             if keep[i]:
                 prot[t] = prot[i]
                 t += 1
-        n = _compact(keep, X, F, order, n, True)
+        n = _compact(keep, X, F, order, vals, n, True)
     return n
 
 
@@ -340,9 +354,12 @@ class ParetoArchive:
         self._n = 0
         self._Xb = np.empty((64, self.n_var))
         self._Fb = np.empty((64, self.n_obj))
-        # per objective, the members sorted by (value, row): kept up to date once the
-        # archive has been pruned, so pruning costs O(size * m) instead of m sorts
+        # per objective, the members sorted by (value, row), and their values in that
+        # order: kept up to date once the archive has _SORTED_SIZE members or was pruned,
+        # so pruning costs O(size * m) instead of m sorts, and an offer is compared with
+        # the members by bit sets of their ranks (_compare_sorted)
         self._order = None
+        self._vals = None
         self.offered = 0
         self.pruned = False
         self.discarded = 0
@@ -398,11 +415,16 @@ class ParetoArchive:
         keep = _chunk_front(F)
         X, F = X[keep], F[keep]
         if self._n:
+            if self._order is None and self._n >= _SORTED_SIZE:
+                self._sort()
             # a new row dominated by or equal to a member is not added, and a
             # member dominated by a new row leaves
             covered = np.zeros(len(F), dtype=np.bool_)
             beaten = np.zeros(self._n, dtype=np.bool_)
-            _compare(np.ascontiguousarray(self._Fb[: self._n].T), F, covered, beaten)
+            if self._order is not None and len(F) >= _SORTED_FROM:  # the same answers, from the orders
+                _compare_sorted(self._order, self._vals, self._Fb, self._n, F, covered, beaten)
+            else:
+                _compare(np.ascontiguousarray(self._Fb[: self._n].T), F, covered, beaten)
             X, F = X[~covered], F[~covered]
             if len(F) == 0:
                 return 0
@@ -420,19 +442,20 @@ class ParetoArchive:
             self._Xb = np.concatenate([self._Xb[:n0], np.empty((size - n0, self.n_var))])
             self._Fb = np.concatenate([self._Fb[:n0], np.empty((size - n0, self.n_obj))])
             if self._order is not None:
-                self._order = np.concatenate(
-                    [self._order, np.empty((self.n_obj, size - self._order.shape[1]), dtype=np.int64)], axis=1
-                )
+                grow = size - self._order.shape[1]
+                self._order = np.concatenate([self._order, np.empty((self.n_obj, grow), dtype=np.int64)], axis=1)
+                self._vals = np.concatenate([self._vals, np.empty((self.n_obj, grow))], axis=1)
         self._Xb[n0:n] = X
         self._Fb[n0:n] = F
         self._n = n
         if self._order is not None:
-            _merge_orders(self._order, self._Fb, n0, n)
+            _merge_orders(self._order, self._vals, self._Fb, n0, n)
 
     def _remove(self, keep):
         with_order = self._order is not None
         order = self._order if with_order else np.empty((0, 0), dtype=np.int64)
-        self._n = _compact(keep, self._Xb, self._Fb, order, self._n, with_order)
+        vals = self._vals if with_order else np.empty((0, 0))
+        self._n = _compact(keep, self._Xb, self._Fb, order, vals, self._n, with_order)
 
     def protected(self):
         """Indices never pruned: the minimum of each objective and the balanced member."""
@@ -441,13 +464,20 @@ class ParetoArchive:
             return np.empty(0, dtype=np.int64)
         return np.flatnonzero(_protected_mask(np.ascontiguousarray(F)))
 
+    def _sort(self):
+        """Each objective's order of the members and their sorted values, from now on kept
+        up to date (merged on insertion, compacted on removal)."""
+        order = np.empty((self.n_obj, len(self._Fb)), dtype=np.int64)
+        order[:, : self._n] = np.argsort(self._F, axis=0, kind="stable").T
+        vals = np.empty((self.n_obj, len(self._Fb)))
+        vals[:, : self._n] = np.take_along_axis(self._F, order[:, : self._n].T, axis=0).T
+        self._order, self._vals = order, vals
+
     def _prune(self):
         if self._order is None:
-            order = np.empty((self.n_obj, len(self._Fb)), dtype=np.int64)
-            order[:, : self._n] = np.argsort(self._F, axis=0, kind="stable").T
-            self._order = order
+            self._sort()
         prot = _protected_mask(self._F)
-        n = _prune_rounds(self._Xb, self._Fb, self._order, prot, self._n, self.cap, _ROUND)
+        n = _prune_rounds(self._Xb, self._Fb, self._order, self._vals, prot, self._n, self.cap, _ROUND)
         self.discarded += self._n - n
         self._n = n
         self.pruned = True
