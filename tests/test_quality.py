@@ -146,3 +146,15 @@ def test_hypervolume_refuses_what_cannot_be_objectives(F, original, match):
 def test_balanced_ratio_of_no_rows_is_infinite():
     assert balanced_ratio(np.empty((0, 3))) == np.inf
     assert balanced_reduction_percent(np.empty((0, 3))) == -np.inf
+
+
+def test_balanced_ratio_is_the_smallest_worst_ratio_with_any_infeasible_rows():
+    from fourbar.experiments.quality import worst_ratios
+
+    rng = np.random.default_rng(4)
+    for k, m in [(1, 1), (5, 3), (40, 8), (100, 9)]:
+        F = rng.random((k, m)) * 2
+        F[rng.random((k, m)) < 0.05] = rng.choice([np.inf, -np.inf, np.nan])
+        assert balanced_ratio(F) == worst_ratios(F).min()
+        assert balanced_ratio(F.tolist()) == worst_ratios(F).min()
+    assert balanced_ratio(np.array([[np.nan, 0.2], [0.7, 0.4]])) == 0.7

@@ -29,6 +29,7 @@ Computation, by moocore (Lopez-Ibanez et al.):
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -206,10 +207,31 @@ def worst_ratios(F: ArrayLike) -> np.ndarray:
     return out
 
 
+@numba.njit(cache=True, nogil=True)
+def _smallest_largest(F):  # pragma: no cover - compiled
+    """min over the rows of ``F`` with every value finite of their largest value; inf if none."""
+    best = np.inf
+    for i in range(F.shape[0]):
+        top = -np.inf
+        for j in range(F.shape[1]):
+            v = F[i, j]
+            if not np.isfinite(v):
+                top = np.inf
+                break
+            if v > top:
+                top = v
+        if top < best:
+            best = top
+    return best
+
+
 def balanced_ratio(F: ArrayLike) -> float:
-    """Smallest largest normalised objective over the rows of ``F`` (k, m) (inf if none finite)."""
+    """Smallest largest normalised objective over the rows of ``F`` (k, m) (inf if none finite):
+    ``worst_ratios(F).min()``, in one compiled pass (every generation of a run calls it)."""
     F = np.asarray(F, dtype=np.float64)
-    return float(worst_ratios(F).min()) if len(F) else float("inf")
+    if F.ndim != 2 or F.shape[1] == 0:
+        return float(worst_ratios(F).min()) if len(F) else float("inf")
+    return float(_smallest_largest(F))
 
 
 def balanced_reduction_percent(F: ArrayLike) -> float:

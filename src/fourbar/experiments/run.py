@@ -107,6 +107,7 @@ class Convergence:
         self.not_numbers = 0  # designs proposed with a NaN or infinite variable
         self.final: tuple[int, float] | None = None  # (rows offered to the archive, its hypervolume)
         self._hypervolume = IncrementalHypervolume()  # each checkpoint reuses the previous one's work
+        self._checkpoints: tuple[int, frozenset[int]] = (-1, frozenset())  # (G, its checkpoint generations)
 
     def __call__(self, state):
         t0 = time.perf_counter()
@@ -117,7 +118,9 @@ class Convergence:
         self.evaluations.append(int(state.evaluations))
         self.balanced_ratio.append(self.best_ratio)
         G = max(int(state.max_iterations), 1)
-        if state.iteration in {round(G * k / HV_CHECKPOINTS) for k in range(HV_CHECKPOINTS + 1)}:
+        if self._checkpoints[0] != G:
+            self._checkpoints = (G, frozenset(round(G * k / HV_CHECKPOINTS) for k in range(HV_CHECKPOINTS + 1)))
+        if state.iteration in self._checkpoints[1]:
             last = state.iteration >= int(state.max_iterations)
             hv = self._hypervolume(self.archive.F, samples=APPROX_SAMPLES if last else HV_CHECKPOINT_SAMPLES)
             self.hypervolume.append({"evaluations": int(state.evaluations), "hypervolume": hv})
