@@ -249,6 +249,20 @@ def test_incremental_checkpoints_are_the_hypervolume_of_each_front():
         inc(F, samples=0)
 
 
+def test_incremental_checkpoints_with_colliding_row_hashes_give_the_same_value(monkeypatch):
+    # rows are matched by a hash of their bytes, then the bytes: with every hash equal
+    # (multipliers 0) a row is matched only where the bytes agree, else taken as new
+    from fourbar.experiments import quality
+
+    monkeypatch.setattr(quality, "_MIX", np.zeros(32, dtype=np.uint64))
+    rng = np.random.default_rng(8)
+    F = front(rng, 80, 8, spread=0.5)
+    inc = quality.IncrementalHypervolume()
+    for step in range(4):
+        assert inc(F, samples=2**12) == quality.hypervolume(F, samples=2**12), step
+        F = np.vstack([F[rng.random(len(F)) > 0.3][::-1], front(rng, 30, 8, spread=0.45)])
+
+
 def test_incremental_checkpoints_redo_only_the_directions_whose_point_left(monkeypatch):
     # the work IncrementalHypervolume promises to reuse, against a brute-force account:
     # for the directions it had, only the new points are scanned, and a direction is

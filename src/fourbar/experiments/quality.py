@@ -148,11 +148,13 @@ class IncrementalHypervolume:
     the point that gave s(w) is gone and no new point reaches s(w): then s(w) is
     computed again over the whole front (the cap can lower s(w)). Directions beyond the
     previous call's are computed over the whole front. Points are matched by their
-    exact objective vector. Up to 4 objectives (exact) each call is independent.
+    exact objective vector (its bytes: a hash of them, sorted, then the bytes compared;
+    a point not matched is taken as new, which costs time, never the value). Up to 4
+    objectives (exact) each call is independent.
     """
 
     def __init__(self) -> None:
-        self._state: tuple | None = None  # (m, {row bytes: row}, rows, s (n,), arg (n,))
+        self._state: tuple | None = None  # (m, row hashes sorted, their rows, rows' bytes, s (n,), arg (n,))
 
     def __call__(self, F: ArrayLike, samples: int = APPROX_SAMPLES) -> float:
         from . import hvapprox
@@ -163,21 +165,24 @@ class IncrementalHypervolume:
             self._state = None
             return hypervolume(P, samples=n)
         D = np.ascontiguousarray(r - P)
-        keys = {row.tobytes(): i for i, row in enumerate(P)}
+        U = np.ascontiguousarray(P).view(np.uint64)  # the rows' bytes
+        h = (U * _MIX[:m]).sum(axis=1)  # modulo 2^64
+        order = np.argsort(h, kind="stable")
+        hs = h[order]
         s = np.zeros(n)
         arg = np.full(n, -1, dtype=np.int64)
         old = self._state
         if old is None or old[0] != m:
             hvapprox.smax(D, 0, n, s, arg=arg)
         else:
-            _, old_keys, old_rows, s0, arg0 = old
+            _, hs0, order0, U0, s0, arg0 = old
             n0 = min(len(s0), n)
-            here = np.full(old_rows, -1, dtype=np.int64)  # old row -> its row now, -1 if gone
-            for key, i in old_keys.items():
-                here[i] = keys.get(key, -1)
-            fresh = np.ones(len(P), dtype=bool)
-            fresh[here[here >= 0]] = False
-            new_rows = np.flatnonzero(fresh)
+            at = np.minimum(np.searchsorted(hs0, h), len(hs0) - 1)
+            was = order0[at]  # the old row of the same hash, if any
+            same = (hs0[at] == h) & np.all(U0[was] == U, axis=1)
+            here = np.full(len(U0), -1, dtype=np.int64)  # old row -> its row now, -1 if gone
+            here[was[same]] = np.flatnonzero(same)
+            new_rows = np.flatnonzero(~same)
             s[:n0] = s0[:n0]
             arg[:n0] = np.where(arg0[:n0] >= 0, here[np.maximum(arg0[:n0], 0)], -1)
             gone = (arg0[:n0] >= 0) & (arg[:n0] < 0)
@@ -192,8 +197,12 @@ class IncrementalHypervolume:
                 hvapprox.smax(D, 0, n0, s[:n0], arg=arg[:n0], only=redo)
             if n > n0:
                 hvapprox.smax(D, n0, n, s[n0:], arg=arg[n0:])
-        self._state = (m, keys, len(P), s, arg)
+        self._state = (m, hs, order, U, s, arg)
         return hvapprox.hv_from_smax(s, m)
+
+
+#: Odd multipliers of the row hashes of :class:`IncrementalHypervolume` (fixed, any would do).
+_MIX = np.random.default_rng(20261220).integers(1, 2**62, size=32, dtype=np.uint64) * np.uint64(2) + np.uint64(1)
 
 
 def worst_ratios(F: ArrayLike) -> np.ndarray:
