@@ -9,7 +9,8 @@ subprocess and prints:
 * wall time, start to exit;
 * CPU time (user + system) of the whole process tree (the client, the Dask
   scheduler, nannies and workers), sampled every 0.5 s with psutil (the last sample
-  of each process; a process that lives less than 0.5 s may be missed);
+  of each process; a process that lives less than 0.5 s may be missed), and split into
+  the client's process (with the scheduler, the files and the report) and the workers';
 * the machine's load average (1 min) at the start, its median and maximum while
   the study ran, and the quiet-machine estimate ``CPU time / cores`` (what the wall
   time would be if the study had the machine's cores to itself and kept them busy);
@@ -49,8 +50,9 @@ from _machine import cpu_model  # tools/ is on sys.path when a tool runs
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def tree_cpu(proc, seen):
-    """Update ``seen`` {pid: cpu s} with ``proc`` and its descendants."""
+def tree_cpu(proc, seen, roles=None):
+    """Update ``seen`` {(pid, start): cpu s} with ``proc`` and its descendants, and ``roles``
+    {(pid, start): "client" or "worker"} (the study's own process, or one it spawned)."""
     try:
         procs = [proc] + proc.children(recursive=True)
     except psutil.Error:
@@ -58,7 +60,12 @@ def tree_cpu(proc, seen):
     for p in procs:
         try:
             t = p.cpu_times()
-            seen[(p.pid, p.create_time())] = t.user + t.system
+            key = (p.pid, p.create_time())
+            seen[key] = t.user + t.system
+            if roles is not None and key not in roles:
+                roles[key] = (
+                    "client" if p.pid == proc.pid else "worker" if "spawn_main" in " ".join(p.cmdline()) else "other"
+                )
         except psutil.Error:
             pass
 
@@ -118,7 +125,7 @@ def main(argv=None):
         "--quiet",
     ]
     load0 = os.getloadavg()[0]
-    seen, loads = {}, []
+    seen, loads, roles = {}, [], {}
     t0 = time.perf_counter()
     env = dict(os.environ)
     if a.src:
@@ -128,7 +135,7 @@ def main(argv=None):
         env["PYTHONPATH"] = os.pathsep.join([str(src)] + [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p])
     proc = psutil.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
     while proc.poll() is None:
-        tree_cpu(proc, seen)
+        tree_cpu(proc, seen, roles)
         loads.append(os.getloadavg()[0])
         time.sleep(0.5)
     wall = time.perf_counter() - t0
@@ -142,6 +149,10 @@ def main(argv=None):
     print(
         f"wall {wall:.0f} s; CPU (process tree) {cpu:.0f} s; quiet-machine estimate CPU/{cores} = {cpu / cores:.0f} s"
     )
+    by_role = collections.Counter()
+    for key, v in seen.items():
+        by_role[roles.get(key, "other")] += v
+    print("CPU by process: " + ", ".join(f"{r} {v:.0f} s" for r, v in sorted(by_role.items())))
     print(
         f"load average (1 min): {load0:.1f} at the start, median {statistics.median(loads):.1f}, "
         f"max {max(loads):.1f} while running"
