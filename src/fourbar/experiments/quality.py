@@ -217,7 +217,7 @@ def worst_ratios(F: ArrayLike) -> np.ndarray:
 
 
 @numba.njit(cache=True, nogil=True)
-def _smallest_largest(F):  # pragma: no cover - compiled
+def _smallest_largest(F: np.ndarray) -> float:  # pragma: no cover - compiled
     """min over the rows of ``F`` with every value finite of their largest value; inf if none."""
     best = np.inf
     for i in range(F.shape[0]):

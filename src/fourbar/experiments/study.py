@@ -29,7 +29,7 @@ import time
 import uuid
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any, TextIO, cast
 
 from .. import interrupts, registry
 from ..grid import G
@@ -94,7 +94,7 @@ def run_task_files(spec: dict) -> dict[str, bytes]:
     r = run_task(spec)
     with tempfile.TemporaryDirectory(prefix="fourbar-run-") as tmp:
         path = Path(tmp) / f"seed{spec['seed']:03d}.json"
-        write_result(path, r, archive_float32=True)  # half the size (docs/study.md)
+        write_result(path, cast(dict, r), archive_float32=True)  # half the size (docs/study.md)
         return {"npz": arrays_path(path).read_bytes(), "json": path.read_bytes()}
 
 
