@@ -30,6 +30,16 @@ The folder is removed afterwards unless ``--keep`` or ``--out`` is given.
 
 (``fourbar.generated`` still comes from this checkout: compare revisions with the same
 ``generated/``.)
+
+``--runs-cpu BASE`` times the runs alone instead of a study, against another tree in the
+same session: each (case, algorithm) of the study for ``--seeds`` seeds (default 2 here),
+one after the other in one process on one thread (what a study's worker does, without
+Dask, the files and the report), CPU time per run (``time.process_time``), this tree
+and ``BASE/src`` alternately for ``--rounds`` rounds; printed are the medians over the
+rounds per (case, algorithm) and of the total, and whether every run's hypervolume is
+the same double in both trees::
+
+    .venv/bin/python tools/bench_study.py --runs-cpu /tmp/base --rounds 3
 """
 
 import argparse
@@ -91,6 +101,63 @@ def run_times(out: Path):
     return total, archive, count
 
 
+RUNS = r"""
+import json, sys, time
+from fourbar.experiments.run import run_optimization
+from fourbar.mechanism import builtin
+from fourbar.threads import set_threads
+
+set_threads(1)
+seeds, evaluations = json.loads(sys.argv[1]), int(sys.argv[2])
+mech = builtin("b1")
+for c in (1, 3):  # every kernel loaded (a small cap prunes) before anything is timed
+    for a in ("fa", "cs", "hcsfa", "nsga2"):
+        run_optimization(mech, c, a, 1, evaluations=1000, archive_cap=30, figures=False)
+out = {}
+for c in (1, 2, 3):
+    for a in ("fa", "cs", "hcsfa", "nsga2"):
+        for s in seeds:
+            t = time.process_time()
+            r = run_optimization(mech, c, a, s, evaluations=evaluations, figures=False)
+            out[f"{c} {a} {s}"] = [time.process_time() - t, r["hypervolume"]]
+print(json.dumps(out))
+"""
+
+
+def runs_cpu(base, seeds, evaluations, rounds):
+    """The runs' CPU time, this tree against ``base``'s, alternately (see the module's doc)."""
+    trees = {"this tree": ROOT / "src", "base": Path(base).resolve() / "src"}
+    if not (trees["base"] / "fourbar" / "__init__.py").is_file():
+        sys.exit(f"{trees['base']} holds no fourbar package")
+    per = {name: [] for name in trees}
+    load = []
+    for k in range(rounds):
+        for name in list(trees)[:: 1 if k % 2 else -1]:  # base first in even rounds
+            env = dict(os.environ)
+            env["PYTHONPATH"] = os.pathsep.join(
+                [str(trees[name])] + [q for q in env.get("PYTHONPATH", "").split(os.pathsep) if q]
+            )
+            load.append(os.getloadavg()[0])
+            args = [sys.executable, "-c", RUNS, json.dumps(list(range(1, seeds + 1))), str(evaluations)]
+            res = subprocess.run(args, env=env, capture_output=True, text=True, check=True)
+            per[name].append(json.loads(res.stdout.strip().splitlines()[-1]))
+    keys = list(per["base"][0])
+    same = all(r[key][1] == per["base"][0][key][1] for rs in per.values() for r in rs for key in keys)
+    print(
+        f"# runs alone, {seeds} seeds x 12 (case, algorithm), {evaluations} evaluations, one thread; "
+        f"medians of {rounds} rounds, this tree and {base} alternately"
+    )
+    print(f"# {cpu_model()}; load average (1 min) {min(load):.1f}-{max(load):.1f} at the rounds' starts")
+    print("| case | algorithm | base CPU s | this tree CPU s | ratio |")
+    print("|---|---|---:|---:|---:|")
+    groups = sorted({tuple(key.split()[:2]) for key in keys})
+    for c, a in groups + [("all", "")]:
+        sel = [key for key in keys if c == "all" or key.split()[:2] == [c, a]]
+        t = {name: statistics.median(sum(r[key][0] for key in sel) for r in per[name]) for name in trees}
+        print(f"| {c} | {a} | {t['base']:.2f} | {t['this tree']:.2f} | {t['this tree'] / t['base']:.2f} |")
+    print(f"every run's hypervolume the same double in both trees: {'yes' if same else 'NO'}")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--seeds", type=int, default=30)
@@ -98,7 +165,13 @@ def main(argv=None):
     ap.add_argument("--out", help="the study's folder (kept); default a temporary one")
     ap.add_argument("--keep", action="store_true", help="keep the temporary folder")
     ap.add_argument("--src", help="time another revision's tree: DIR/src first on PYTHONPATH")
+    ap.add_argument("--runs-cpu", metavar="BASE", help="the runs alone, this tree against BASE/src (see above)")
+    ap.add_argument("--rounds", type=int, default=3, help="--runs-cpu: rounds of both trees")
     a = ap.parse_args(argv)
+    if a.runs_cpu:
+        seeds = a.seeds if "--seeds" in (argv or sys.argv) else 2
+        runs_cpu(a.runs_cpu, seeds, a.evaluations, a.rounds)
+        return
 
     out = Path(a.out) if a.out else Path(tempfile.mkdtemp(prefix="bench_study_")) / "study"
     if out.exists() and any(out.iterdir()):
