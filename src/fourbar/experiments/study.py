@@ -229,7 +229,7 @@ def run_study(
     ``log`` and left out; the function then raises :class:`UsageError` after the
     other runs and the report are written. ``reference``: the algorithm the report tests
     against each other one (default :func:`default_reference`). ``norm``: how each
-    series becomes one number (:data:`fourbar.objective_sets.NORMS`; the metaheuristics only).
+    series becomes one number (:data:`fourbar.objective_sets.NORMS`; every algorithm, convex included).
     """
     out = Path(out)
     mech = mech or builtin("b1")
