@@ -41,6 +41,9 @@ def test_counterweights_case3_writes_the_result_and_prints_the_parts(capsys, tmp
         assert r["reduction_percent"][n] == pytest.approx(100 * (1 - F[j] / F0[j]), abs=1e-6)
     worst = min(r["reduction_percent"][n] for n in r["objective_names"])
     assert worst == pytest.approx(r["certificate"]["design_percent"], abs=1e-6)
+    # the case's objectives apart: min() of them is the balanced reduction, by the oracle
+    assert list(r["case_reduction_percent"]) == ["F_shx", "F_shy", "M_sh"]
+    assert min(r["case_reduction_percent"].values()) == worst
     assert r["certificate"]["ideal_limit_percent"] >= worst - 1e-6
     parts = [q for link in r["counterweights"]["links"].values() for q in link["parts"]]
     assert parts and all(f"diameter {q['diameter'] * 1e3:.1f} mm" in out for q in parts)

@@ -230,6 +230,11 @@ def test_the_command_line_minimises_the_peak(tmp_path, capsys):
     base = _oracle_measures(np.array([r["original_design"][n] for n in NAMES]))
     own = 100 * (1 - max(want[n][1] / base[n][1] for n in ("M1", "M_sh")))
     assert r["certificate"]["design_percent"] == pytest.approx(own, abs=1e-7)
+    # the run's own objectives apart from the other quantities: their reductions by the oracle
+    assert list(r["case_reduction_percent"]) == ["M1", "M_sh"]
+    for n in ("M1", "M_sh"):
+        assert r["case_reduction_percent"][n] == pytest.approx(100 * (1 - want[n][1] / base[n][1]), abs=1e-7)
+    assert min(r["case_reduction_percent"].values()) == pytest.approx(own, abs=1e-7)
     assert r["certificate"]["bound_percent"] >= own - 1e-9
     # the paper's measure in the same folder is another run
     code, _, err = run_cli(capsys, *argv[:4], *argv[6:], "--out", run)

@@ -85,6 +85,7 @@ class RunResult(TypedDict, total=False):
     objectives: dict[str, float]
     original_objectives: dict[str, float]
     reduction_percent: dict[str, float | None]
+    case_reduction_percent: dict[str, float | None]  # the run's own objectives' (absent before Dec 20)
     kinematics: dict[str, Any]
     original_kinematics: dict[str, Any]
     measures: dict[str, dict[str, Any]] | None

@@ -369,6 +369,12 @@ def reduction_percent(F, F0, names=None) -> dict:
     return {n: (100.0 * (1.0 - f / f0) if f0 > 0 else None) for n, f, f0 in zip(names, F, F0)}
 
 
+def case_reductions(every: dict, names) -> dict:
+    """The reductions (percent) of the run's own objectives ``names`` alone, from ``every``
+    (:func:`reduction_percent` of all the quantities): what min() of a balanced run means."""
+    return {n: every[n] for n in names}
+
+
 def _outcome(res, problem, mech) -> dict:
     model = mech.model
     # the responses, then the resultant magnitudes when one is an objective (objective_sets)
@@ -382,12 +388,14 @@ def _outcome(res, problem, mech) -> dict:
     def resultants(x):
         return resultant_measures(model.response_series(x, **mech.grid), model.resultants)
 
+    every = reduction_percent(F, F0, names)
     return {
         "design": model.as_dict(res.x),
         "original_design": model.as_dict(mech.original),
         "objectives": dict(zip(names, map(float, F))),
         "original_objectives": dict(zip(names, map(float, F0))),
-        "reduction_percent": reduction_percent(F, F0, names),
+        "reduction_percent": every,
+        "case_reduction_percent": case_reductions(every, problem.objective_names),
         "kinematics": model.kinematic_facts(res.x),
         "original_kinematics": model.kinematic_facts(mech.original),
         "measures": measures(res.x) if res.feasible else None,

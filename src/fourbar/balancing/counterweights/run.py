@@ -10,7 +10,7 @@ from ... import __version__, objective_sets
 from ...design import RESPONSES, as_dict
 from ...experiments.cases import case_field, case_text
 from ...experiments.identity import g_field, parts_field
-from ...experiments.run import reduction_percent
+from ...experiments.run import case_reductions, reduction_percent
 from ...experiments.run_files import write_run
 from ...io import UsageError
 from ...linkages.fourbar.drawing import comparison_figure
@@ -102,6 +102,7 @@ def run_counterweights(
         "objectives": dict(zip(responses, map(float, F))),
         "original_objectives": dict(zip(responses, map(float, F0))),
         "reduction_percent": reduction_percent(F, F0, responses),
+        "case_reduction_percent": case_reductions(reduction_percent(F, F0, responses), names),
         "resultants": resultant_measures(model.response_series(res.design, **mech.grid), model.resultants),
         "original_resultants": resultant_measures(model.response_series(mech.original, **mech.grid), model.resultants),
         "wall_time_s": wall,
