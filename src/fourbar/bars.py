@@ -24,7 +24,7 @@ from typing import Any
 from .design import closest_hint
 from .errors import UsageError
 
-__all__ = ["KEYS", "bar_values", "bar_section"]
+__all__ = ["KEYS", "bar_values", "bar_section", "link_list"]
 
 #: The keys of a ``[bars]`` table.
 KEYS = ("width", "thickness", "density", "links")
@@ -49,7 +49,10 @@ def _per_link(value: Any, key: str, where: str, default: float | None) -> tuple[
     return (float(values[0]), float(values[1]), float(values[2]))
 
 
-def _links(table: dict, where: str) -> tuple[int, ...]:
+def link_list(table: dict, name: str, where: str) -> tuple[int, ...]:
+    """The ``links`` of the table ``[name]`` (default all three), checked: distinct links among
+    1, 2, 3 (the four-bar's moving links), in the table's order (lists as long as ``links``
+    follow it); a one-line :class:`UsageError` otherwise."""
     links = table.get("links", [1, 2, 3])
     if not (
         isinstance(links, list)
@@ -57,8 +60,8 @@ def _links(table: dict, where: str) -> tuple[int, ...]:
         and all(isinstance(p, int) and not isinstance(p, bool) and p in (1, 2, 3) for p in links)
         and len(set(links)) == len(links)
     ):
-        raise UsageError(f"{where}: [bars] links must be a list of distinct links among 1, 2, 3, got {links!r}")
-    return tuple(sorted(links))
+        raise UsageError(f"{where}: [{name}] links must be a list of distinct links among 1, 2, 3, got {links!r}")
+    return tuple(links)
 
 
 def bar_section(table: Any, where: str) -> dict[int, tuple[float, float, float]]:
@@ -71,7 +74,7 @@ def bar_section(table: Any, where: str) -> dict[int, tuple[float, float, float]]
     width = _per_link(table.get("width"), "width", where, None)
     thickness = _per_link(table.get("thickness"), "thickness", where, None)
     density = _per_link(table.get("density"), "density", where, STEEL)
-    return {p: (width[p - 1], thickness[p - 1], density[p - 1]) for p in _links(table, where)}
+    return {p: (width[p - 1], thickness[p - 1], density[p - 1]) for p in sorted(link_list(table, "bars", where))}
 
 
 def bar_values(table: Any, design: dict, where: str) -> dict[str, float]:

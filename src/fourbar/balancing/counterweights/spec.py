@@ -7,7 +7,7 @@ import difflib
 import math
 from dataclasses import dataclass
 
-from ...bars import bar_section
+from ...bars import bar_section, link_list
 from ...design import DESIGN_VARIABLES
 from ...io import UsageError, read_toml
 
@@ -111,16 +111,7 @@ def counterweight_spec(mech, table=None, where="[counterweights]", bars=None) ->
         if key not in KEYS:
             close = difflib.get_close_matches(str(key), KEYS, n=1, cutoff=0.0)
             raise UsageError(f"{where}: [counterweights] has an unknown key {key!r}; did you mean {close[0]!r}?")
-    links = table.get("links", [1, 2, 3])
-    if not (
-        isinstance(links, list)
-        and links
-        and all(isinstance(p, int) and not isinstance(p, bool) and p in (1, 2, 3) for p in links)
-        and len(set(links)) == len(links)
-    ):
-        raise UsageError(
-            f"{where}: [counterweights] links must be a list of distinct links among 1, 2, 3, got {links!r}"
-        )
+    links = link_list(table, "counterweights", where)
     x = mech.original
     lengths = [float(x[DESIGN_VARIABLES.index(_LINK_LENGTH[p])]) for p in (1, 2, 3)]
     radius = _per_link(table.get("radius"), "radius", where, links, lengths)
