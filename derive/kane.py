@@ -113,8 +113,8 @@ def check_linkage(linkage) -> None:
     problems = []
     if {len(x) for x in (linkage.RATES, linkage.ACCELERATIONS, linkage.ACTUATORS_I, linkage.ACTUATORS_II)} != {n}:
         problems.append(f"{n} motion coordinates need as many rates, accelerations and ACTUATORS_I/II")
-    if any(len(pair) != 2 for pair in linkage.CUTS):
-        problems.append("every cut joint has a force pair (X, Y)")
+    if any(len(pair) not in (1, 2) for pair in linkage.CUTS):
+        problems.append("every cut has a force pair (X, Y) at a pin, or one component at a higher pair")
     if len(cut) != n - 1:
         problems.append(f"{n - 1} passive joint equations for {len(cut)} cut force components")
     if not len(linkage.MASSES) == len(linkage.INERTIAS) == len(linkage.ROTATIONS):

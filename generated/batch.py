@@ -1,5 +1,5 @@
 # GENERATED FILE - do not edit by hand.
-# Written by `python -m derive` from derive/ (inputs sha256 b485b2d384d5abce5715b8a62bb5e6436708a485cccb49288469f688be5cf140).
+# Written by `python -m derive` from derive/ (inputs sha256 53a4794fde98a92665f53f08d495f3400e137e52c93f54f0997144afcb0b8f69).
 # Regenerate with `python -m derive`; `python -m derive --check` tells whether it is stale.
 """The paper's objective (eq. 51) for blocks of designs, vectorised across designs.
 
@@ -53,7 +53,7 @@ WIDTHS = (1, 2, 4, 8)
 DESIGN_ROWS = ('L1', 'L2', 'L3', 'L4', 'alpha1', 'alpha2', 'alpha3', 'm1', 'm2', 'm3', 'J1', 'J2', 'J3', 'd1', 'd2', 'd3', 'ca1', 'sa1', 'ca2', 'sa2', 'ca3', 'sa3', 'h0', 'h1', 'h2', 'h3', 'h4', 'h5', 'h6', 'h7', 'h8', 'h9', 'h10', 'h11', 'h12', 'h13', 'h14', 'h15', 'h16', 'h17', 'h18', 'h19', 'h20', 'h21', 'h22', 'h23', 'h24', 'h25', 'h26', 'h27', 'h28', 'h29', 'h30', 'h31', 'h32', 'h33', 'h34', 'h35')
 ROW_SUM = 58
 ROW_BAD = ROW_SUM + 12
-INPUT_SHA256 = "b485b2d384d5abce5715b8a62bb5e6436708a485cccb49288469f688be5cf140"
+INPUT_SHA256 = "53a4794fde98a92665f53f08d495f3400e137e52c93f54f0997144afcb0b8f69"
 
 
 @intrinsic

@@ -1,5 +1,5 @@
 # GENERATED FILE - do not edit by hand.
-# Written by `python -m derive` from derive/ (inputs sha256 b485b2d384d5abce5715b8a62bb5e6436708a485cccb49288469f688be5cf140).
+# Written by `python -m derive` from derive/ (inputs sha256 53a4794fde98a92665f53f08d495f3400e137e52c93f54f0997144afcb0b8f69).
 # Regenerate with `python -m derive`; `python -m derive --check` tells whether it is stale.
 """Numba kernels for the four-bar's kinematics, joint reactions and shaking loads.
 
@@ -29,7 +29,7 @@ _JIT = {"cache": True, "error_model": "numpy", "fastmath": {"contract"}}
 #: evaluated on one thread by :func:`objectives`.
 PARALLEL_MIN_SAMPLES = 10000
 
-INPUT_SHA256 = "b485b2d384d5abce5715b8a62bb5e6436708a485cccb49288469f688be5cf140"
+INPUT_SHA256 = "53a4794fde98a92665f53f08d495f3400e137e52c93f54f0997144afcb0b8f69"
 #: The design vector, the paper's eq. (50), in its order (J_p is J_Cp).
 DESIGN_VARIABLES = ('L1', 'L2', 'L3', 'L4', 'alpha1', 'alpha2', 'alpha3', 'm1', 'm2', 'm3', 'J1', 'J2', 'J3', 'd1', 'd2', 'd3')
 #: The 12 responses, in the order of every vector of them.

@@ -1,5 +1,5 @@
 # GENERATED FILE - do not edit by hand.
-# Written by `python -m derive` from derive/ (inputs sha256 b485b2d384d5abce5715b8a62bb5e6436708a485cccb49288469f688be5cf140).
+# Written by `python -m derive` from derive/ (inputs sha256 53a4794fde98a92665f53f08d495f3400e137e52c93f54f0997144afcb0b8f69).
 # Regenerate with `python -m derive`; `python -m derive --check` tells whether it is stale.
 """Numba kernels of the regressor form: Y(t_i; L) and its length derivatives dY/dL_k.
 
@@ -19,7 +19,7 @@ from numba import njit
 
 _JIT = {"cache": True, "error_model": "numpy", "fastmath": {"contract"}}
 
-INPUT_SHA256 = "b485b2d384d5abce5715b8a62bb5e6436708a485cccb49288469f688be5cf140"
+INPUT_SHA256 = "53a4794fde98a92665f53f08d495f3400e137e52c93f54f0997144afcb0b8f69"
 #: The columns of Y, in order.
 INERTIAL_PARAMETERS = ('m1', 'u1', 'v1', 'I1', 'm2', 'u2', 'v2', 'I2', 'm3', 'u3', 'v3', 'I3')
 #: The rows of Y, in order.
