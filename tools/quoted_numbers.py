@@ -103,6 +103,7 @@ CONVEX_WIDE = {
 CS_WIDE_C3 = _opt(C3_BAL, "cs", 150025, extra="--bounds b1-wide")
 B2_CONVEX = "fourbar optimize --linkage slider-crank --case 3 --balanced --algorithm convex --out runs/sc-c3"
 COUNTERWEIGHTS_C3 = "fourbar optimize --counterweights --case 3 --balanced --out runs/c3-cw"
+COUNTER_ROTOR_C3 = "fourbar optimize --counterweights --counter-rotor --case 3 --balanced --out runs/c3-rotor"
 SC_BASE = "fourbar optimize --linkage slider-crank --case 3 --balanced --algorithm {alg} --seed {seed}"
 SC_ROWS = (  # docs/slider_crank.md's comparison: (label, algorithm, evaluations), seeds 1-5
     ("convex (default: 8 starts x 60 solves)", "convex", None),
@@ -150,19 +151,27 @@ def run_command(command: str) -> dict:
     args = _parse(command)
     assert args.command == "optimize", command
     mech = _mechanism_from_args(args)
-    if args.counterweights:
+    if args.counterweights or args.counter_rotor:
+        import dataclasses
+
         from fourbar.balancing.counterweights.run import run_counterweights
         from fourbar.balancing.counterweights.spec import counterweight_spec
+        from fourbar.counter_rotor import CounterRotor
 
+        spec = counterweight_spec(mech)
+        if not args.counterweights:  # the rotor alone
+            spec = dataclasses.replace(spec, links=())
+        rotor = CounterRotor() if args.counter_rotor else None
         with tempfile.TemporaryDirectory() as tmp:
-            r = run_counterweights(
-                mech, args.case, balanced=args.balanced, spec=counterweight_spec(mech), out=Path(tmp)
-            )
-        return {
+            r = run_counterweights(mech, args.case, balanced=args.balanced, spec=spec, out=Path(tmp), rotor=rotor)
+        out = {
             "reduction_percent": {n: r["reduction_percent"][n] for n in r["objective_names"]},
             "smallest_percent": r["certificate"]["design_percent"],
             "ideal_limit_percent": r["certificate"]["ideal_limit_percent"],
         }
+        if rotor is not None:
+            out["rotor_inertia"] = r["counter_rotor"]["parts"]["inertia"]
+        return out
     r = run_optimization(
         mech,
         args.case,
@@ -417,6 +426,17 @@ def block_counterweights_readme(s: Sources) -> str:
         f"Counterweights (discs on arms) on B1's real links cut the shaking force and moment together by {pct(r['smallest_percent'], 1)}\n"
         f"({pct(r['ideal_limit_percent'], 1)} with ideal point masses; `{COUNTERWEIGHTS_C3}`) "
         "([`docs/counterweights.md`](docs/counterweights.md))."
+    )
+
+
+def block_counter_rotor_readme(s: Sources) -> str:
+    r, cw = s.run(COUNTER_ROTOR_C3), s.run(COUNTERWEIGHTS_C3)
+    return (
+        f"A counter-rotor geared to the rocker (k = -1, J_r at most 0.1 kg m^2; it takes {r['rotor_inertia']:.3f}) with\n"
+        f"the same counterweights lifts that to {pct(r['smallest_percent'], 1)} (from {pct(cw['smallest_percent'], 1)}; "
+        f"`{COUNTER_ROTOR_C3}`); with more room for\n"
+        "counterweights the shaking force and moment vanish together "
+        "([`docs/counterweights.md`](docs/counterweights.md#a-counter-rotor))."
     )
 
 
@@ -679,6 +699,7 @@ BLOCKS = {
     "convex-b1": Block(block_convex_readme, (CONVEX_C3, CONVEX_C1, CS_C3[150025], HCSFA_C1)),
     "convex-b1-balancing": Block(block_convex_balancing, (CONVEX_C3, CONVEX_C1, CS_C3[150025], HCSFA_C1)),
     "counterweights-b1": Block(block_counterweights_readme, (COUNTERWEIGHTS_C3,)),
+    "counter-rotor-b1": Block(block_counter_rotor_readme, (COUNTER_ROTOR_C3, COUNTERWEIGHTS_C3)),
     "study-table": Block(block_study_table, (), ("study",)),
     "study-tests": Block(block_study_tests, (), ("study",)),
     "study-balanced": Block(block_study_balanced, (CONVEX_C1,), ("study-balanced",)),

@@ -58,7 +58,8 @@ from .model import LinkageModel
 
 #: The tables of a mechanism file and the keys each holds (None: checked by its reader:
 #: the design variables by :func:`fourbar.design.as_vector` and :func:`_bounds_table`,
-#: ``[counterweights]`` by :mod:`fourbar.balancing.counterweights`).
+#: ``[counterweights]`` by :mod:`fourbar.balancing.counterweights`, ``[counter_rotor]`` by
+#: :mod:`fourbar.counter_rotor`).
 TABLES = {
     "design": None,
     "bounds": None,
@@ -69,9 +70,10 @@ TABLES = {
     "parts": None,
     "clearance": ("lowest_y", "gap"),
     "bars": bars.KEYS,
+    "counter_rotor": None,
 }
 #: The tables a linkage's file has only if its model lists them (LinkageModel.file_tables).
-OPTIONAL_TABLES = ("constraints", "counterweights", "clearance", "bars")
+OPTIONAL_TABLES = ("constraints", "counterweights", "clearance", "bars", "counter_rotor")
 
 
 def check_tables(data: dict, where: str) -> None:

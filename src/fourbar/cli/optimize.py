@@ -189,10 +189,13 @@ def run(args):
     mech = _mechanism_from_args(args)
     case = args.case if args.objectives is None else case_names(tuple(args.objectives), mech.model)
     out = Path(args.out)
-    if args.counterweights:
+    if args.counter_rotor and "counter_rotor" not in model.file_tables:
+        raise UsageError(f"--counter-rotor is geared to a four-bar's rocker; the {model.name} has none")
+    if args.counterweights or args.counter_rotor:
         _check_rule_at_fixed_lengths(mech)
         _check_counterweights_folder(out, args.force)
-        r = cli_counterweights(mech, case, args.balanced, args.mechanism, out, args.norm)
+        rotor = False if not args.counter_rotor else (True if args.counterweights else "alone")
+        r = cli_counterweights(mech, case, args.balanced, args.mechanism, out, args.norm, rotor)
         for line in _resultant_lines(r) + _worse_lines(r, mech.model) + [_buildable_line(r, mech.model)]:
             print(line)
         print(f"results in {out}/ (parts.csv and parts.dxf: the discs for the workshop, in mm)")

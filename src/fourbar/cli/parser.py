@@ -277,6 +277,12 @@ def _fill_optimize(o):
         help="keep the lengths and links, add counterweights (the mechanism's [counterweights] "
         "table): the exact optimum and the parts",
     )
+    o.add_argument(
+        "--counter-rotor",
+        action="store_true",
+        help="add a disc geared to the rocker (the mechanism's [counter_rotor] table, else k = -1, "
+        "J_r <= 0.1 kg m^2): its inertia chosen exactly, alone or with --counterweights; Case 3 or --objectives",
+    )
     _add_budget(o)
     _add_mechanism_options(o)
     _add_force(

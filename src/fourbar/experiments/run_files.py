@@ -69,20 +69,23 @@ def _write_design_files(out: Path, result: dict, mech: Mechanism, x: np.ndarray)
     )
 
 
-def write_run(out: Path, result: dict, mech: Mechanism, figures=True, started=None):
+def write_run(out: Path, result: dict, mech: Mechanism, figures=True, started=None, model=None, extra=()):
     """result.json (its archive and history in result.npz beside it, :mod:`fourbar.experiments.results`),
     design.json and mechanism.toml (the optimised design; with the run's bounds, motion
     and rule), responses.csv (optimised and original) and figures, atomically.
 
     ``started`` (``time.perf_counter()`` at the run's start): ``result["run_time_s"]``
     becomes the whole run's time, files included, up to the result.json written last.
+    ``model``: the optimised machine's evaluator (default ``mech.model``; e.g. one with a
+    counter-rotor), whose ``extra`` series (zero in the original) follow the responses.
     """
     out.mkdir(parents=True, exist_ok=True)
-    model = mech.model
+    model = mech.model if model is None else model
     x = np.array([result["design"][n] for n in model.design_variables])
     s_opt = model.response_series(x, **mech.grid)
-    s_orig = model.response_series(mech.original, **mech.grid)
-    cols = ["t", "theta1", *model.kinematics, *model.responses]
+    s_orig = mech.model.response_series(mech.original, **mech.grid)
+    s_orig.update({c: np.zeros_like(s_orig["t"]) for c in extra})
+    cols = ["t", "theta1", *model.kinematics, *model.responses, *extra]
     series = {c: s_opt[c] for c in cols}
     series.update({f"original_{c}": s_orig[c] for c in cols[2:]})
     cols += [f"original_{c}" for c in cols[2:]]

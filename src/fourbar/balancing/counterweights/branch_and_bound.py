@@ -37,7 +37,8 @@ ARM_SPLIT_WEIGHT = 10.0
 
 @dataclasses.dataclass
 class _Best:
-    """The best design so far: its value, its box of one point, its parts' moments (12,)."""
+    """The best design so far: its value, its box of one point, its parts' moments (12,)
+    (and a counter-rotor's inertia: (13,))."""
 
     value: float = np.inf
     point: tuple | None = None
@@ -47,7 +48,7 @@ class _Best:
 def best_pairs(prog, spec, time_limit: float, gap: float = GAP, max_boxes: int | None = None) -> dict:
     """Branch and bound on the cached pairs' program ``prog`` (its objectives set).
 
-    Returns a dict: ``dphi`` (12,), the added moments of the best design (its Chebyshev
+    Returns a dict: ``dphi`` (12,) (13,: and a counter-rotor's inertia), the added moments of the best design (its Chebyshev
     ties broken by the least sum, as the single program does); ``pairs``, its disc masses
     and arm lengths ((3,), (3,): kg, m); ``value``, its optimum (normalised objective);
     ``bound``, the least lower bound over every pair in the regions (<= value);
@@ -70,19 +71,20 @@ def best_pairs(prog, spec, time_limit: float, gap: float = GAP, max_boxes: int |
         nonlocal failures
         prog.set_box(point)
         try:
-            dphi = prog.solve(time_limit, refine=refine)[0].reshape(3, 4)
+            solution = prog.solve(time_limit, refine=refine)[0]
         except EmptyRegion:
             return None
         except SolverFailure:
             failures += 1
             return None
-        parts = np.zeros((3, 4))
+        dphi, parts = solution[:12].reshape(3, 4), np.zeros((3, 4))
         for q in spec.links:
             if dphi[q - 1, 0] > 0:
                 parts[q - 1] = parts_moments(
                     disc_arm_parts(spec, q, point[0][q - 1], point[2][q - 1], dphi[q - 1, 1:3])
                 )
-        return prog.value_at(parts.ravel()), parts.ravel()
+        moments = np.concatenate([parts.ravel(), solution[12:]])  # and a counter-rotor's inertia, if any
+        return prog.value_at(moments), moments
 
     def design(dm, r):
         """The pairs of masses ``dm`` and arms ``r`` (each fitted): kept when the best so far."""
@@ -104,7 +106,7 @@ def best_pairs(prog, spec, time_limit: float, gap: float = GAP, max_boxes: int |
             failures += 1
             return parent, None
         dm, r = region.values()
-        return low, (_worst_link(spec, (prog.S * prog.z.value).reshape(3, 4), dm, r), np.concatenate([dm, r]))
+        return low, (_worst_link(spec, (prog.S * prog.z.value)[:12].reshape(3, 4), dm, r), np.concatenate([dm, r]))
 
     design(np.zeros(3), np.zeros(3))  # no counterweight at all: the original, always a candidate
     root = region.root()

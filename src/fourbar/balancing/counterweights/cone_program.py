@@ -21,18 +21,21 @@ from .spec import CounterweightSpec, counterweight_spec
 _TOLERANCES = {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10}
 
 
-def _scales(spec: CounterweightSpec) -> np.ndarray:
-    """Scale of each added moment (12,): the solver works on dphi / scale (order 1)."""
+def _scales(spec: CounterweightSpec, rotor_max: float = 0.0) -> np.ndarray:
+    """Scale of each added moment (12,), then of the rotor's inertia when it has one
+    (``rotor_max`` kg m^2): the solver works on dphi / scale (order 1)."""
     s = []
     for p in range(3):
         m, r = max(spec.max_mass[p], 1e-6), max(spec.radius[p], 1e-3)
         s += [m, m * r, m * r, m * r * r]
-    return np.array(s)
+    return np.array(s + ([rotor_max] if rotor_max > 0 else []))
 
 
 class _Program:
-    """One cached DPP problem in z = dphi / scales; ``P[j]`` (12, 12) and ``b[j]`` (12,)
-    are objective j's triangular factor (times the scales) and its value at dphi = 0.
+    """One cached DPP problem in z = dphi / scales; ``P[j]`` (n, n) and ``b[j]`` (n,)
+    are objective j's triangular factor (times the scales) and its value at dphi = 0;
+    n = 12, or 13 with a counter-rotor (``rotor_max`` > 0: its inertia J_r the last
+    entry, in [0, rotor_max]: :mod:`fourbar.counter_rotor`).
 
     With ``peak`` (one flag per objective: a magnitude's two components, or one
     response) objective j is max_i |f_j(t_i)| over the ``samples`` instead: ``P[j]``
@@ -46,22 +49,23 @@ class _Program:
     lengths (:meth:`set_box`; exact on a box of one point), its box a Parameter, so the
     branch and bound (:mod:`.branch_and_bound`) re-solves one compiled problem."""
 
-    def __init__(self, k, spec: CounterweightSpec, ideal: bool, weighted: bool, peak=None, samples=0):
+    def __init__(self, k, spec: CounterweightSpec, ideal: bool, weighted: bool, peak=None, samples=0, rotor_max=0.0):
         import cvxpy as cp
 
         self.spec, self.peak = spec, peak
-        self.S = _scales(spec)
-        self.z, s = cp.Variable(12), cp.Variable(k)
+        self.S = _scales(spec, rotor_max)
+        n = len(self.S)
+        self.z, s = cp.Variable(n), cp.Variable(k)
         self.region: PairRegion | None = None
         cons: list
         if peak is None:
-            self.P = [cp.Parameter((12, 12)) for _ in range(k)]
-            self.b = [cp.Parameter(12) for _ in range(k)]
+            self.P = [cp.Parameter((n, n)) for _ in range(k)]
+            self.b = [cp.Parameter(n) for _ in range(k)]
             cons = [cp.SOC(s[j], self.P[j] @ self.z + self.b[j]) for j in range(k)]
         else:
-            self.P = [cp.Parameter((samples, 12)) for _ in range(k)]
+            self.P = [cp.Parameter((samples, n)) for _ in range(k)]
             self.b = [cp.Parameter(samples) for _ in range(k)]
-            self.Q = [cp.Parameter((samples, 12)) if two else None for two in peak]
+            self.Q = [cp.Parameter((samples, n)) if two else None for two in peak]
             self.c = [cp.Parameter(samples) if two else None for two in peak]
             cons = []
             for j in range(k):
@@ -72,6 +76,8 @@ class _Program:
                     y = self.Q[j] @ self.z + self.c[j]
                     cons.append(cp.SOC(cp.hstack([s[j]] * samples), cp.vstack([x, y]), axis=0))
         cons += self._regions(cp, spec, ideal)
+        if n > 12:  # the rotor's inertia, 0..rotor_max
+            cons += [self.z[12] >= 0, self.z[12] <= 1]
         self.weights = cp.Parameter(k, nonneg=True) if weighted else None
         self.refine = None
         if weighted:
@@ -105,7 +111,7 @@ class _Program:
         self.region.set_box(*box)
 
     def solve(self, time_limit, refine=True):
-        """(dphi (12,), optimal value); balanced (and ``refine``): then the least sum among the optima."""
+        """(dphi (n,), optimal value); balanced (and ``refine``): then the least sum among the optima."""
         value = _solve(self.problem, time_limit)
         first = self.S * self.z.value
         if self.refine is not None and refine:
@@ -118,7 +124,7 @@ class _Program:
         return first, value
 
     def objectives_at(self, dphi) -> np.ndarray:
-        """The normalised objectives (k,) at the added moments ``dphi`` (12,), from the
+        """The normalised objectives (k,) at the added moments ``dphi`` (n,), from the
         program's own rows (no solve): what its value would be there."""
         z = np.asarray(dphi, dtype=np.float64) / self.S
         out = []
@@ -136,7 +142,7 @@ class _Program:
         return np.array(out)
 
     def value_at(self, dphi) -> float:
-        """The program's objective (max, or the weighted sum) at ``dphi`` (12,)."""
+        """The program's objective (max, or the weighted sum) at ``dphi`` (n,)."""
         v = self.objectives_at(dphi)
         return float(self.weights.value @ v) if self.weights is not None else float(v.max())
 
@@ -151,28 +157,59 @@ _REFINE_SLACK = 1e-9
 _RETRY_TOLERANCES = {"tol_gap_abs": 1e-9, "tol_gap_rel": 1e-9, "tol_feas": 1e-9}
 
 
-def _solve(problem, time_limit) -> float:
+#: Clarabel's statuses: solved (or to reduced accuracy), proved empty, and those on which
+#: cvxpy raises SolverError (retried once at :data:`_RETRY_TOLERANCES`).
+_SOLVED, _EMPTY, _ERRORS = (
+    ("Solved", "AlmostSolved"),
+    ("PrimalInfeasible",),
+    ("NumericalError", "InsufficientProgress", "Unsolved"),
+)
+
+
+def _clarabel(problem, options):
+    """Clarabel on ``problem``'s data with its parameters applied (cvxpy's DPP map), without
+    cvxpy's inversion of the solution (every dual, every variable: half the time of a
+    branch-and-bound box). Returns (Clarabel's solution, the stuffed problem's variable
+    offsets, the objective's constant)."""
     import cvxpy as cp
 
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", UserWarning)
-            try:
-                problem.solve(solver=cp.CLARABEL, warm_start=False, time_limit=float(time_limit), **_TOLERANCES)
-            except cp.SolverError:
-                problem.solve(solver=cp.CLARABEL, warm_start=False, time_limit=float(time_limit), **_RETRY_TOLERANCES)
-    except cp.SolverError as e:
-        raise SolverFailure(f"the conic solver (Clarabel) failed: {str(e).splitlines()[0]}") from None
-    if problem.status == cp.INFEASIBLE:
+    data, chain, inverse = problem.get_problem_data(cp.CLARABEL)
+    offsets = next(i for i in reversed(inverse) if hasattr(i, "var_offsets")).var_offsets
+    for reduction, inv in zip(chain.reductions, inverse):
+        if type(reduction).__name__ == "CvxAttr2Constr" and inv:  # a nonneg variable's stand-in
+            offsets = {**offsets, **{old: offsets[new.id] for old, new in inv[0].items() if new.id in offsets}}
+    raw = chain.solver.solve_via_data(data, False, False, options)
+    return raw, offsets, float(inverse[-1].inverse_data.get("offset", 0.0))
+
+
+def _solve(problem, time_limit) -> float:
+    """Solve ``problem`` (its variables' values set) and return its optimal value.
+
+    Raises :class:`EmptyRegion` when the solver proves it infeasible, :class:`SolverFailure`
+    when it fails (after one retry at looser tolerances) or stops short."""
+    options = {"time_limit": float(time_limit), **_TOLERANCES}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        raw, offsets, constant = _clarabel(problem, options)
+        if str(raw.status) in _ERRORS:
+            raw, offsets, constant = _clarabel(problem, {**options, **_RETRY_TOLERANCES})
+    status = str(raw.status)
+    if status in _EMPTY:
         raise EmptyRegion("no counterweight in this region (the solver proved it infeasible)")
-    if problem.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
-        raise SolverFailure(f"the conic solver (Clarabel) stopped with status {problem.status!r}")
-    return float(problem.value)
+    if status in _ERRORS:
+        raise SolverFailure(f"the conic solver (Clarabel) failed: status {status}")
+    if status not in _SOLVED:
+        raise SolverFailure(f"the conic solver (Clarabel) stopped with status {status!r}")
+    x = np.asarray(raw.x)
+    for v in problem.variables():
+        k = offsets[v.id]
+        v.save_value(x[k : k + v.size].reshape(v.shape, order="F"))  # save_value: no sign check of round-off
+    return float(raw.obj_val) + constant
 
 
 @functools.lru_cache(maxsize=32)
-def _program(k, spec, ideal, weighted, peak=None, samples=0) -> _Program:
-    return _Program(k, spec, ideal, weighted, peak, samples)
+def _program(k, spec, ideal, weighted, peak=None, samples=0, rotor_max=0.0) -> _Program:
+    return _Program(k, spec, ideal, weighted, peak, samples, rotor_max)
 
 
 @dataclass
@@ -212,6 +249,7 @@ class CounterweightResult:
     solver_value: float = float("nan")  # the cone program's value at the reported design
     boxes: int | None = None  # boxes the branch and bound solved (pairs on arms)
     failed_solves: int = 0  # its cone programs the solver could not finish (the bound stays valid)
+    rotor_inertia: float | None = None  # a counter-rotor's J_r (kg m^2), when it has one
 
 
 def case_objectives(case):
@@ -223,7 +261,17 @@ def case_objectives(case):
 
 
 def solve_counterweights(
-    mech, case, *, balanced=True, weights=None, spec=None, ideal=False, layout=None, time_limit=10.0, norm="paper"
+    mech,
+    case,
+    *,
+    balanced=True,
+    weights=None,
+    spec=None,
+    ideal=False,
+    layout=None,
+    time_limit=10.0,
+    norm="paper",
+    rotor=None,
 ) -> CounterweightResult:
     """The globally best counterweights for ``case`` on ``mech`` (see the module doc).
 
@@ -237,9 +285,17 @@ def solve_counterweights(
     ``layout``: the :class:`fourbar.balancing.layout.InertialLayout` (default the
     mechanism's linkage's; e.g. one with another regressor). ``norm``: "paper" (F_j),
     "rms" or "peak" (max over the samples of |f|, a magnitude's of sqrt(X^2 + Y^2))
-    (:mod:`fourbar.objective_sets`).
+    (:mod:`fourbar.objective_sets`). ``rotor``: a :class:`fourbar.counter_rotor.CounterRotor`
+    whose inertia J_r in [0, max_inertia] is chosen in the same program (its J_r column is
+    exact: one more variable), the rocker's gear a fixed part of the rocker; the objectives
+    stay normalised by the original machine's, without rotor and gear.
     Raises :class:`fourbar.balancing.BalancingError` subclasses.
     """
+    hardware, model = mech, mech.model
+    if rotor is not None:
+        from ...counter_rotor import WithCounterRotor
+
+        hardware = mech.replace(parts=(*mech.parts, rotor.rocker_gear()))
     spec = counterweight_spec(mech) if spec is None else spec
     names, idx = case_objectives(case)
     k, grid = len(idx), mech.grid
@@ -247,30 +303,38 @@ def solve_counterweights(
         weights = np.full(k, 1.0 / k) if weights is None else np.asarray(weights, dtype=np.float64)
         if weights.shape != (k,) or not np.all(np.isfinite(weights) & (weights >= 0)):
             raise BalancingError("weights must hold one non-negative finite value per objective")
-    layout = mech.model.inertial_layout() if layout is None else layout
-    magnitudes = objective_sets.has_magnitudes(idx, mech.model)
+    layout = hardware.model.inertial_layout() if layout is None else layout
+    magnitudes = objective_sets.has_magnitudes(idx, model)
+
+    def measure(m):
+        if norm == "paper" and not magnitudes:
+            return m.objectives
+        return objective_sets.measure_function(m, norm, magnitudes)
+
+    layouts = [layout]
+    if rotor is not None:
+        from ...counter_rotor import rotor_layout
+
+        layouts.append(rotor_layout(layout, mech.original, rotor))
     if norm == "rms" or (norm == "paper" and magnitudes):  # rows: one period (rms), a magnitude's stacked
-        layout = objective_sets.norm_layout(layout, mech.model, norm, magnitudes)
-    objectives = (
-        mech.model.objectives
-        if norm == "paper" and not magnitudes
-        else objective_sets.measure_function(mech.model, norm, magnitudes)
-    )
+        layouts = [objective_sets.norm_layout(lay, model, norm, magnitudes) for lay in layouts]
     geometry = mech.original[list(layout.geometry)]
     phi0 = layout.parameters(mech.original)  # the bars'; the fixed parts add layout.fixed
-    F0 = objectives(mech.original, **grid)[idx]
-    Y = layout.regressor(np.asarray(geometry, dtype=np.float64), derivatives=False, **grid)
+    F0 = measure(model)(mech.original, **grid)[idx]
+    g64 = np.asarray(geometry, dtype=np.float64)
+    Y = np.concatenate([lay.regressor(g64, derivatives=False, **grid) for lay in layouts], axis=2)
     delta = grid["samples"] - 1
-    total = layout.total(mech.original)
+    total = np.concatenate([layout.total(mech.original), np.zeros(Y.shape[2] - 12)])
+    rotor_max = 0.0 if rotor is None else float(rotor.max_inertia)
     if norm == "peak":
         rows = objective_sets.component_rows(idx, mech.model)
-        prog = _program(k, spec, bool(ideal), not balanced, tuple(len(r) == 2 for r in rows), Y.shape[1])
+        prog = _program(k, spec, bool(ideal), not balanced, tuple(len(r) == 2 for r in rows), Y.shape[1], rotor_max)
         for j, r in enumerate(rows):
             for A, (P, b) in zip((Y[i] / F0[j] for i in r), ((prog.P[j], prog.b[j]), (prog.Q[j], prog.c[j]))):
                 assert P is not None and b is not None  # a second component only for a magnitude
                 P.value, b.value = A * prog.S, A @ total
     else:
-        prog = _program(k, spec, bool(ideal), not balanced)
+        prog = _program(k, spec, bool(ideal), not balanced, rotor_max=rotor_max)
         for j in range(k):
             R = np.linalg.qr(Y[idx[j]] / (delta * F0[j]), mode="r")
             prog.P[j].value, prog.b[j].value = R * prog.S, R @ total
@@ -278,13 +342,17 @@ def solve_counterweights(
         assert prog.weights is not None  # a weighted program has its weights parameter
         prog.weights.value = weights
     search = None
-    if ideal:
+    if ideal or not spec.links:  # no pairs (e.g. a counter-rotor alone): one exact program
         dphi, bound = prog.solve(time_limit)
         solver_value = bound
     else:  # the pairs' set is not convex in their mass: branch and bound, certified
         search = best_pairs(prog, spec, time_limit)
         dphi, solver_value, bound = search["dphi"], search["value"], search["bound"]
-    added = dphi.reshape(3, 4).copy()
+    inertia = None if rotor is None else float(np.clip(dphi[12], 0.0, rotor_max))
+    if inertia is not None and inertia < 1e-9 * rotor_max:  # the solver's round-off of "none"
+        inertia = 0.0
+        dphi = np.concatenate([dphi[:12], [0.0]])
+    added = dphi[:12].reshape(3, 4).copy()
     # the solver's round-off: links without counterweights, or with less than 1e-9 M_p
     # (no part; its moments' ratios would be noise)
     added[
@@ -303,7 +371,8 @@ def solve_counterweights(
                 parts[str(p)] = made
             added[p - 1] = parts_moments(made)
     x = layout.design(geometry, phi0 + added.ravel())
-    values = objectives(x, **grid)[idx] / F0
+    exact = hardware.model if rotor is None else WithCounterRotor(hardware.model, rotor, inertia or 0.0)
+    values = measure(exact)(x, **grid)[idx] / F0
     value = float(values.max() if balanced else weights @ values)
     reductions = {n: 100.0 * (1.0 - float(v)) for n, v in zip(names, values)}
     return CounterweightResult(
@@ -318,4 +387,5 @@ def solve_counterweights(
         solver_value,
         None if search is None else search["boxes"],
         0 if search is None else search["failed_solves"],
+        inertia,
     )

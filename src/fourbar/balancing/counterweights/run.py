@@ -4,9 +4,11 @@ dict and files (:func:`run_counterweights`), the printed summary and ``fourbar o
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 from ... import __version__, objective_sets
+from ...counter_rotor import ROTOR_RESPONSES, CounterRotor, WithCounterRotor, load_counter_rotor, rotor_costs
 from ...design import RESPONSES, as_dict
 from ...experiments.cases import case_field, case_text
 from ...experiments.identity import g_field, parts_field
@@ -50,13 +52,15 @@ def _certificate(res: CounterweightResult, limit: CounterweightResult) -> dict:
 
 
 def run_counterweights(
-    mech, case, *, balanced=True, spec=None, out=None, layout=None, clearance=None, norm="paper"
+    mech, case, *, balanced=True, spec=None, out=None, layout=None, clearance=None, norm="paper", rotor=None
 ) -> dict:
     """Solve the counterweight problem of ``case`` on ``mech`` (plate parts and the ideal
     limit) and return the result dict; with ``out`` write result.json, responses.csv and
     the workshop's parts.csv and parts.dxf (:mod:`.workshop`). ``clearance``: a
     :class:`.clearance.Clearance`, its lowest y respected (the regions shrunk) and both
-    rules checked over the revolution (``result["clearance"]``)."""
+    rules checked over the revolution (``result["clearance"]``). ``rotor``: a
+    :class:`fourbar.counter_rotor.CounterRotor` optimised with them (``spec.links`` may
+    then be empty: the rotor alone); ``result["counter_rotor"]`` its parts and costs."""
     import time
 
     spec = counterweight_spec(mech) if spec is None else spec
@@ -64,10 +68,16 @@ def run_counterweights(
     spec = respecting(spec, mech.original, clearance, mech.name)
     names, idx = case_objectives(case)
     t0 = time.perf_counter()
-    res = solve_counterweights(mech, case, balanced=balanced, spec=spec, layout=layout, norm=norm)
-    limit = solve_counterweights(mech, case, balanced=balanced, spec=spec, ideal=True, layout=layout, norm=norm)
+    res = solve_counterweights(mech, case, balanced=balanced, spec=spec, layout=layout, norm=norm, rotor=rotor)
+    limit = solve_counterweights(
+        mech, case, balanced=balanced, spec=spec, ideal=True, layout=layout, norm=norm, rotor=rotor
+    )
     wall = time.perf_counter() - t0
     model = mech.model  # with the mechanism's fixed parts, if any
+    original_model = model
+    if rotor is not None:  # the machine with the rotor's gear on the rocker and the rotor
+        hardware = mech.replace(parts=(*mech.parts, rotor.rocker_gear()))
+        model = WithCounterRotor(hardware.model, rotor, res.rotor_inertia or 0.0)
     # the responses, then the resultant magnitudes when one is an objective (objective_sets)
     magnitudes = objective_sets.has_magnitudes(idx, model)
     every = (
@@ -76,7 +86,16 @@ def run_counterweights(
         else objective_sets.measure_function(model, norm, magnitudes)
     )
     responses = objective_sets.choices(model) if magnitudes else RESPONSES
-    F, F0 = every(res.design, **mech.grid), every(mech.original, **mech.grid)
+    F = every(res.design, **mech.grid)
+    F0 = (
+        original_model.objectives
+        if norm == "paper" and not magnitudes
+        else objective_sets.measure_function(original_model, norm, magnitudes)
+    )(mech.original, **mech.grid)
+    series, original_series = (
+        model.response_series(res.design, **mech.grid),
+        original_model.response_series(mech.original, **mech.grid),
+    )
     links = {
         str(p): {
             "added": dict(zip(("dm", "du", "dv", "dI"), map(float, res.added[p - 1]))),
@@ -103,8 +122,8 @@ def run_counterweights(
         "original_objectives": dict(zip(responses, map(float, F0))),
         "reduction_percent": reduction_percent(F, F0, responses),
         "case_reduction_percent": case_reductions(reduction_percent(F, F0, responses), names),
-        "resultants": resultant_measures(model.response_series(res.design, **mech.grid), model.resultants),
-        "original_resultants": resultant_measures(model.response_series(mech.original, **mech.grid), model.resultants),
+        "resultants": resultant_measures(series, model.resultants),
+        "original_resultants": resultant_measures(original_series, model.resultants),
         "wall_time_s": wall,
         "certificate": _certificate(res, limit),
         "counterweights": {
@@ -115,21 +134,42 @@ def run_counterweights(
         "buildability": buildability(res.design, mech, spec),
         "clearance": clearance_check(res.design, res.parts, clearance),
     }
+    if rotor is not None:
+        inertia = float(res.rotor_inertia or 0.0)
+        result["counter_rotor"] = {
+            "spec": rotor.to_dict(),
+            "parts": rotor.parts(inertia, float(mech.original[3])),
+            "ideal_limit_inertia": limit.rotor_inertia,
+            "costs": rotor_costs(series, original_series, rotor),
+        }
+        result["certificate"]["kind"] = (
+            result["certificate"]["kind"] + ", with the counter-rotor's inertia a variable of each"
+            if spec.links
+            else "counter-rotor: one cone program over its inertia, exact"
+        )
     if out is not None:
         from pathlib import Path
 
-        write_run(Path(out), result, mech, figures=False)
+        write_run(Path(out), result, mech, figures=False, model=model, extra=() if rotor is None else ROTOR_RESPONSES)
         write_parts_csv(Path(out) / "parts.csv", result)
         write_parts_dxf(Path(out) / "parts.dxf", result, {p: float(mech.original[p - 1]) for p in (1, 2, 3)})
         whole = model.inertial_layout().with_fixed  # the links drawn with their fixed parts
         comparison_figure(
             Path(out) / "mechanism.png",
-            [("original", whole(mech.original)), ("with counterweights", whole(res.design))],
+            [("original", whole(mech.original)), (f"with {_hardware(rotor, spec)}", whole(res.design))],
             0.0,
-            title=f"{case_text(case, capital=True)}, counterweights ({mech.name})",
+            title=f"{case_text(case, capital=True)}, {_hardware(rotor, spec)} ({mech.name})",
             parts={int(p): link["parts"] for p, link in links.items()},
+            rotor=None if rotor is None else result["counter_rotor"]["parts"],
         )
     return result
+
+
+def _hardware(rotor, spec) -> str:
+    """What a run adds: counterweights, a counter-rotor, or both."""
+    if rotor is None:
+        return "counterweights"
+    return "counterweights and a counter-rotor" if spec.links else "a counter-rotor"
 
 
 def summary_lines(r: dict) -> list:
@@ -148,14 +188,22 @@ def summary_lines(r: dict) -> list:
             f"{n:8s} {r['original_objectives'][n]:12.6g} {r['objectives'][n]:12.6g} "
             f"{'n/a' if red is None else f'{red:12.3f}'}{'*' if n in r['objective_names'] else ' '}"
         )
-    lines.append(
-        f"certificate: no pair of plate discs on arms in the regions reaches more than {c['bound_percent']:.3f} % "
-        f"(branch and bound, {c['boxes']} boxes); this design {c['design_percent']:.3f} %, gap "
-        f"{c['gap_points']:.3f} points; any counterweight of any shape in the regions: at most "
-        f"{c['ideal_limit_percent']:.3f} %"
-    )
+    if c["boxes"] is None:  # no counterweights: the rotor's one exact program
+        lines.append(
+            f"certificate: no rotor inertia in [0, {r['counter_rotor']['spec']['max_inertia']:g}] kg m^2 reaches more "
+            f"than {c['bound_percent']:.3f} % (one cone program, exact); this design {c['design_percent']:.3f} %"
+        )
+    else:
+        lines.append(
+            f"certificate: no pair of plate discs on arms in the regions reaches more than {c['bound_percent']:.3f} % "
+            f"(branch and bound, {c['boxes']} boxes); this design {c['design_percent']:.3f} %, gap "
+            f"{c['gap_points']:.3f} points; any counterweight of any shape in the regions: at most "
+            f"{c['ideal_limit_percent']:.3f} %"
+        )
     if r.get("clearance"):
         lines.append(clearance_line(r["clearance"]))
+    if "counter_rotor" in r:
+        lines += rotor_lines(r["counter_rotor"])
     for p, link in r["counterweights"]["links"].items():
         a = link["added"]
         if not link["parts"]:
@@ -180,13 +228,47 @@ def summary_lines(r: dict) -> list:
     return lines
 
 
-def cli_counterweights(mech, case, balanced, mechanism_file, out, norm="paper") -> dict:
-    """``fourbar optimize --counterweights``: solve, write ``out``/result.json, print the
-    summary (the command adds its loads, worse and buildable lines); the result."""
+def rotor_lines(c: dict) -> list:
+    """The summary's lines of a counter-rotor: its parts, then what it costs."""
+    p, k = c["parts"], c["costs"]
+    if p["inertia"] <= 0.0:
+        return [
+            f"counter-rotor: none (no inertia up to {c['spec']['max_inertia']:g} kg m^2 helps this case); the figures "
+            f"above still carry the rocker's gear ({p['rocker_gear_mass']:.3g} kg): without a rotor leave it out too"
+        ]
+    return [
+        f"counter-rotor: J_r {p['inertia']:.5g} kg m^2 (of {c['spec']['max_inertia']:g} allowed): a disc of "
+        f"{p['diameter'] * 1e3:.1f} mm x {p['thickness'] * 1e3:.2f} mm, {p['mass']:.4g} kg, on an axis at "
+        f"({p['axis'][0] * 1e3:.1f}, {p['axis'][1] * 1e3:.1f}) mm, geared to the rocker at k = {p['ratio']:g} "
+        f"(pitch radii: rocker {p['rocker_pitch_radius'] * 1e3:.1f} mm, rotor {p['rotor_pitch_radius'] * 1e3:.1f} mm; "
+        f"the rocker's gear {p['rocker_gear_mass']:.3g} kg)",
+        f"  what it costs: drive torque peak {k['original_M1_peak']:.4g} -> {k['M1_peak']:.4g} N m, RMS "
+        f"{k['original_M1_rms']:.4g} -> {k['M1_rms']:.4g} N m; bearing O4 peak {k['original_O4_peak']:.4g} -> "
+        f"{k['O4_peak']:.4g} N; the rotor's bearing peak {k['R_peak']:.4g} N, mesh force peak "
+        f"{k['mesh_force_peak']:.4g} N; rotor speed up to {k['rotor_speed_peak_rpm']:.0f} rpm",
+    ]
+
+
+def cli_counterweights(mech, case, balanced, mechanism_file, out, norm="paper", rotor=False) -> dict:
+    """``fourbar optimize --counterweights`` (``--counter-rotor``: ``rotor`` True, with
+    counterweights or alone): solve, write ``out``/result.json, print the summary (the
+    command adds its loads, worse and buildable lines); the result."""
     spec = load_counterweights(mechanism_file, mech) if mechanism_file else counterweight_spec(mech)
     clearance = load_clearance(mechanism_file) if mechanism_file else Clearance()
+    counter_rotor = None
+    if rotor:
+        counter_rotor = load_counter_rotor(mechanism_file) if mechanism_file else CounterRotor()
+        if rotor == "alone":
+            spec = dataclasses.replace(spec, links=())
+        if case in (1, 2):
+            raise UsageError(
+                f"--counter-rotor: Case {case} would weigh the rotor's bearing (X_R, Y_R), which the original "
+                "machine does not have to normalise by; Case 3 or --objectives (e.g. F_shx F_shy M_sh M1)"
+            )
     try:
-        r = run_counterweights(mech, case, balanced=balanced, spec=spec, out=out, clearance=clearance, norm=norm)
+        r = run_counterweights(
+            mech, case, balanced=balanced, spec=spec, out=out, clearance=clearance, norm=norm, rotor=counter_rotor
+        )
     except BalancingError as e:
         raise UsageError(f"counterweights: {e}") from None
     print("\n".join(summary_lines(r)))

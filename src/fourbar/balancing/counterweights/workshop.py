@@ -28,7 +28,7 @@ from pathlib import Path
 
 from ...io import atomic_write_bytes, atomic_write_text
 
-__all__ = ["PARTS_COLUMNS", "parts_rows", "write_parts_csv", "write_parts_dxf", "LINK_NAMES", "JOINTS"]
+__all__ = ["PARTS_COLUMNS", "parts_rows", "rotor_rows", "write_parts_csv", "write_parts_dxf", "LINK_NAMES", "JOINTS"]
 
 LINK_NAMES = {1: "crank", 2: "coupler", 3: "rocker"}
 JOINTS = {1: ("O1", "O2"), 2: ("O2", "O3"), 3: ("O4", "O3")}
@@ -83,12 +83,58 @@ def parts_rows(result: dict) -> list[dict]:
     return rows
 
 
+def rotor_rows(result: dict) -> list[dict]:
+    """A counter-rotor's two rows: the rocker's gear (link 3's frame, centred on O4; its
+    face width as the thickness, its pitch diameter as the diameter) and the rotor disc
+    ("link 4", the frame: x, y of its axis from O1 in the mechanism's frame). Empty
+    without a rotor."""
+    c = result.get("counter_rotor")
+    if not c:
+        return []
+    p, spec = c["parts"], c["spec"]
+    empty = {"face": "", "arm_length_mm": 0.0, "arm_width_mm": 0.0, "arm_mass_kg": 0.0}
+    gear = {
+        **empty,
+        "link": 3,
+        "link_name": "rocker",
+        "joint": "O4",
+        "part": f"rocker gear, pitch radius {1e3 * p['rocker_pitch_radius']:.3f} mm, meshing at {p['direction_deg']:g} deg",
+        "material_density_kg_m3": spec["density"],
+        "thickness_mm": 1e3 * spec["gear_width"],
+        "diameter_mm": 2e3 * p["rocker_pitch_radius"],
+        "mass_kg": p["rocker_gear_mass"],
+        "x_mm": 0.0,
+        "y_mm": 0.0,
+        "distance_mm": 0.0,
+        "angle_deg": 0.0,
+    }
+    ax, ay = p["axis"]
+    rotor = {
+        **empty,
+        "link": 4,
+        "link_name": "frame",
+        "joint": "O1",
+        "part": f"counter-rotor disc, J {p['inertia']:.6g} kg m^2, its gear's pitch radius "
+        f"{1e3 * p['rotor_pitch_radius']:.3f} mm, ratio {p['ratio']:g}",
+        "material_density_kg_m3": spec["density"],
+        "thickness_mm": 1e3 * p["thickness"],
+        "diameter_mm": 1e3 * p["diameter"],
+        "mass_kg": p["mass"],
+        "x_mm": 1e3 * ax,
+        "y_mm": 1e3 * ay,
+        "distance_mm": 1e3 * math.hypot(ax, ay),
+        "angle_deg": math.degrees(math.atan2(ay, ax)),
+    }
+    return [gear, rotor]  # the gear is in the model even where J_r = 0
+
+
 def write_parts_csv(path: Path, result: dict) -> None:
-    """``parts.csv``: :data:`PARTS_COLUMNS`, a row per disc (full precision: ``repr`` of each float)."""
+    """``parts.csv``: :data:`PARTS_COLUMNS`, a row per disc (full precision: ``repr`` of each
+    float), then a counter-rotor's (:func:`rotor_rows`)."""
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=PARTS_COLUMNS, lineterminator="\n")
     w.writeheader()
-    for row in parts_rows(result):
+    for row in parts_rows(result) + rotor_rows(result):
         w.writerow({k: repr(v) if isinstance(v, float) else v for k, v in row.items()})
     atomic_write_text(path, buf.getvalue())
 

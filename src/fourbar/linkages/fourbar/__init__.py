@@ -42,7 +42,7 @@ class FourBar(LinkageModel):
         ("Shaking force", ("F_shx", "F_shy"), "force [N]"),
         ("Shaking moment and driving torque", ("M_sh", "M1"), "moment [N m]"),
     )
-    file_tables = frozenset({"constraints", "counterweights", "clearance", "bars"})
+    file_tables = frozenset({"constraints", "counterweights", "clearance", "bars", "counter_rotor"})
     first_kernels: ClassVar[dict[str, tuple[str, str]]] = {
         "series": ("fourbar.generated.kernels", "responses"),
         "population": ("fourbar.generated.batch", "objectives"),

@@ -145,7 +145,41 @@ def plt_circle(centre, radius, gid):
     return Circle(tuple(centre), radius, facecolor="0.6", edgecolor="k", alpha=0.6, zorder=4, gid=gid)
 
 
-def comparison_figure(path, designs, theta1=0.0, title=None, parts=None) -> list:
+def draw_rotor(ax, x, theta1, rotor) -> dict:
+    """A counter-rotor on ``ax``: the rocker gear's and the rotor gear's pitch circles
+    (dashed), the rotor disc (translucent) on its axis and a spoke at its angle k th3
+    (so that it turns in an animation). ``rotor``: result.json's ``counter_rotor.parts``.
+    Returns {gid: artist}."""
+    from matplotlib.patches import Circle
+
+    p = positions(x, float(theta1))
+    O4, R = np.asarray(p["O4"]), np.asarray(rotor["axis"])
+    art = {
+        "rotor": ax.add_patch(
+            Circle(tuple(R), rotor["diameter"] / 2, facecolor="C4", edgecolor="k", alpha=0.25, zorder=1, gid="rotor")
+        ),
+        "rocker_gear": ax.add_patch(
+            Circle(tuple(O4), rotor["rocker_pitch_radius"], fill=False, ls="--", ec="C4", zorder=2, gid="rocker_gear")
+        ),
+        "rotor_gear": ax.add_patch(
+            Circle(tuple(R), rotor["rotor_pitch_radius"], fill=False, ls="--", ec="C4", zorder=2, gid="rotor_gear")
+        ),
+    }
+    (art["rotor_spoke"],) = ax.plot(*rotor_spoke(x, theta1, rotor), color="C4", lw=2, gid="rotor_spoke", zorder=2)
+    return art
+
+
+def rotor_spoke(x, theta1, rotor):
+    """The rotor's spoke from its axis at its angle k th3 (x, y arrays, m)."""
+    p = positions(x, float(theta1))
+    dx, dy = np.asarray(p["O3"]) - np.asarray(p["O4"])
+    th3 = np.arctan2(dy, dx)
+    R, r = np.asarray(rotor["axis"]), rotor["diameter"] / 2
+    a = rotor["ratio"] * th3
+    return np.array([R[0], R[0] + r * np.cos(a)]), np.array([R[1], R[1] + r * np.sin(a)])
+
+
+def comparison_figure(path, designs, theta1=0.0, title=None, parts=None, rotor=None) -> list:
     """Designs side by side at the same crank angle and the same scale.
 
     Parameters
@@ -158,6 +192,8 @@ def comparison_figure(path, designs, theta1=0.0, title=None, parts=None) -> list
         Crank angle, rad.
     parts : dict, optional
         Counterweight discs of the last design (see :func:`part_centres`).
+    rotor : dict, optional
+        A counter-rotor of the last design (:func:`draw_rotor`).
 
     Returns
     -------
@@ -170,10 +206,15 @@ def comparison_figure(path, designs, theta1=0.0, title=None, parts=None) -> list
     if box is not None:  # the discs may reach beyond the linkage (behind a joint)
         pad = 0.05 * max(x1 - x0, y1 - y0)
         x0, x1, y0, y1 = min(x0, box[0] - pad), max(x1, box[1] + pad), min(y0, box[2] - pad), max(y1, box[3] + pad)
+    if rotor is not None:
+        (a, b), r = rotor["axis"], rotor["diameter"] / 2
+        x0, x1, y0, y1 = min(x0, a - 1.1 * r), max(x1, a + 1.1 * r), min(y0, b - 1.1 * r), max(y1, b + 1.1 * r)
     fig, axes = plt.subplots(1, len(vs), figsize=(5.5 * len(vs), 5), squeeze=False)
     drawn = []
     for k, (ax, (label, _), v, c) in enumerate(zip(axes[0], designs, vs, ("C0", "C1", "C2", "C3"))):
         drawn.append(draw_linkage(ax, v, theta1, colour=c, parts=parts if k == len(vs) - 1 else None))
+        if rotor is not None and k == len(vs) - 1:
+            drawn[-1]["artists"].update(draw_rotor(ax, v, theta1, rotor))
         ax.set_xlim(x0, x1)
         ax.set_ylim(y0, y1)
         ax.set_title(f"{label}, theta1 = {np.degrees(theta1):.1f} deg")
