@@ -56,6 +56,7 @@ def _oracle_objectives(x, rotor_parts, inertia):
     return dict(zip(oracle.RESPONSES, F))
 
 
+@pytest.mark.slow
 def test_counterweights_and_rotor_optimum_is_the_oracles(capsys, tmp_path):
     code, out, err = _run(
         capsys, "optimize", "--counterweights", "--counter-rotor", "--case", "3", "--balanced", "--out", str(tmp_path)
@@ -80,6 +81,7 @@ def test_counterweights_and_rotor_optimum_is_the_oracles(capsys, tmp_path):
     assert "X_R [N]" in head and "F_t [N]" in head
 
 
+@pytest.mark.slow
 def test_rotor_alone_takes_the_least_squares_inertia(capsys, tmp_path):
     """Alone, the rotor cannot touch the shaking force; for M_sh its best J_r is the
     projection J* = -<M_sh0, a> / <a, a>, a = -k th3'' (the oracle's series)."""
@@ -153,3 +155,33 @@ def test_room_enough_balances_force_and_moment_completely(tmp_path):
     for n in ("F_shx", "F_shy", "M_sh"):
         assert F[n] < 1e-5 * F0[n], n  # 99.999 % or better
     assert r["certificate"]["design_percent"] > 99.999
+
+
+def test_a_rotor_that_does_not_pay_is_left_out_with_its_gear(capsys, tmp_path):
+    """The drive torque only grows with rotor inertia, and the gear alone adds mass to the
+    rocker: for M1 alone the answer is the original machine, rotor and gear left out."""
+    code, out, err = _run(capsys, "optimize", "--counter-rotor", "--objectives", "M1", "--out", str(tmp_path))
+    assert code == 0, err
+    r = json.loads((tmp_path / "result.json").read_text())
+    assert r["counter_rotor"]["fitted"] is False and r["counter_rotor"]["parts"]["inertia"] == 0.0
+    assert r["objectives"]["M1"] == pytest.approx(r["original_objectives"]["M1"], rel=1e-12)
+    assert "not fitted" in out and "rocker gear" not in (tmp_path / "parts.csv").read_text()
+
+
+@pytest.mark.slow
+def test_the_animation_turns_the_rotor_at_k_times_the_rocker(tmp_path):
+    from fourbar.linkages.fourbar.drawing import animate_revolution
+
+    rotor = {
+        "axis": [0.45, 0.0],
+        "diameter": 0.2,
+        "ratio": -2.0,
+        "rocker_pitch_radius": 0.05,
+        "rotor_pitch_radius": 0.025,
+    }
+    out = animate_revolution(tmp_path / "a.gif", ne.B1, frames=8, rotor=rotor)
+    th3 = ne.kinematics(ne.B1, out["theta1"], OMEGA)["theta3"]  # the oracle's rocker angle
+    for k, frame in enumerate(out["drawn"]):
+        (x0, y0), (x1, y1) = frame["rotor_spoke"]  # its points
+        angle = math.atan2(y1 - y0, x1 - x0)
+        assert math.cos(angle - (-2.0) * th3[k]) == pytest.approx(1.0, abs=1e-9)

@@ -45,6 +45,7 @@ import dataclasses
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -105,11 +106,16 @@ class Mechanism:
     linkage: str = registry.DEFAULT
     parts: tuple[FixedPart, ...] = ()
     g: float = G
+    hardware: Any = None
 
     @property
     def model(self) -> LinkageModel:
         """The :class:`fourbar.model.LinkageModel` of :attr:`linkage`; with :attr:`parts`, one
-        that adds them to every evaluation (:class:`fourbar.fixed_parts.WithFixedParts`)."""
+        that adds them to every evaluation (:class:`fourbar.fixed_parts.WithFixedParts`);
+        with :attr:`hardware`, the model whose designs are the counterweights and rotor
+        added to a mechanism (:mod:`fourbar.balancing.counterweights.hardware`)."""
+        if self.hardware is not None:
+            return self.hardware.model()
         model = registry.get(self.linkage)
         return WithFixedParts(model, self.parts) if self.parts else model
 

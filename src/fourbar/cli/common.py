@@ -176,3 +176,37 @@ def parts_lines(model) -> list[str]:
             f"{p.inertia:g} kg m^2 about its centre; the design is the bars'"
         )
     return out
+
+
+def _with_hardware(mech, args, cases):
+    """``mech`` as the mechanism of the counterweights and counter-rotor added to it, when
+    ``--counterweights`` or ``--counter-rotor`` asks (the tables of --mechanism, else the
+    defaults; one line for a case the rotor cannot take); else ``mech``."""
+    cw, rotor_asked = getattr(args, "counterweights", False), getattr(args, "counter_rotor", False)
+    if not (cw or rotor_asked):
+        return mech
+    import dataclasses
+
+    from ..balancing.counterweights import counterweight_spec, load_counterweights
+    from ..balancing.counterweights.clearance import Clearance, load_clearance, respecting
+    from ..balancing.counterweights.hardware import hardware_mechanism
+    from ..counter_rotor import CounterRotor, load_counter_rotor
+
+    if "counterweights" not in mech.model.file_tables:
+        raise UsageError(f"--counterweights and --counter-rotor are the four-bar's, not the {mech.model.name}'s")
+    if mech.min_transmission_angle is not None:
+        raise UsageError("--counterweights keeps the lengths: a transmission-angle rule cannot change by them")
+    path = getattr(args, "mechanism", None)
+    spec = load_counterweights(path, mech) if path else counterweight_spec(mech)
+    spec = respecting(spec, mech.original, load_clearance(path) if path else Clearance(), mech.name)
+    if not cw:
+        spec = dataclasses.replace(spec, links=())
+    rotor = None
+    if rotor_asked:
+        rotor = load_counter_rotor(path) if path else CounterRotor()
+        if any(c in (1, 2) for c in cases):
+            raise UsageError(
+                "--counter-rotor: Cases 1 and 2 would weigh the rotor's bearing (X_R, Y_R), which the original "
+                "machine does not have to normalise by; --cases 3 or --objectives"
+            )
+    return hardware_mechanism(mech, spec, rotor)

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from .. import registry
 from ..design import InfeasibleDesign
-from ..fixed_parts import WithFixedParts, parse_parts
+from ..fixed_parts import FixedPart, WithFixedParts, parse_parts
 from ..grid import G
 from ..io import UsageError, _read_json, read_design_source, read_result_json
 from .common import _linkage, _one_design, _output_file, grid_of, motion_text, parts_lines
@@ -24,6 +24,13 @@ def _discs(path) -> dict | None:
     return discs or None
 
 
+def _rotor(path) -> dict | None:
+    """A counter-rotor result's fitted rotor (result.json's ``counter_rotor.parts``), None otherwise."""
+    _, data = _read_json(path, "result")
+    c = (data.get("counter_rotor") or {}) if isinstance(data, dict) else {}
+    return c["parts"] if c.get("fitted") else None
+
+
 def _designs_to_draw(args, model):
     """([(label, x)], rpm, title, model, g, discs) from RESULT.json (discs: a counterweight
     result's, on the optimised design), else :func:`_one_design`."""
@@ -33,8 +40,15 @@ def _designs_to_draw(args, model):
         x, x0, rpm, name, _ = read_result_json(args.result)
         rpm = args.rpm if args.rpm is not None else rpm
         src = read_design_source(args.result)
-        if src.parts:  # a result's designs are its bars
-            model = WithFixedParts(model, parse_parts(list(src.parts), model, str(args.result)))
+        parts = parse_parts(list(src.parts), model, str(args.result)) if src.parts else ()
+        rotor = _rotor(args.result)
+        if rotor is not None:  # its gear is a part of the rocker
+            parts = (
+                *parts,
+                FixedPart(3, rotor["rocker_gear_mass"], (0.0, 0.0), rotor["rocker_gear_inertia"], "rocker gear"),
+            )
+        if parts:  # a result's designs are its bars
+            model = WithFixedParts(model, parts)
         discs = _discs(args.result)
         return [("original", x0), ("with counterweights" if discs else "optimised", x)], rpm, name, model, src.g, discs
     x, rpm, label, _, model, g = _one_design(args, model)
@@ -66,6 +80,13 @@ def run(args):
             f"diameter {parts[0]['diameter'] * 1e3:.1f} mm (drawn grey)"
         )
     extra = {"parts": discs} if discs else {}  # only a counterweight result has discs to draw
+    rotor = _rotor(args.result) if args.result else None
+    if rotor is not None:
+        extra["rotor"] = rotor
+        print(
+            f"counter-rotor: J_r {rotor['inertia']:.4g} kg m^2, a disc of {rotor['diameter'] * 1e3:.0f} mm on "
+            f"({rotor['axis'][0] * 1e3:.0f}, {rotor['axis'][1] * 1e3:.0f}) mm, k = {rotor['ratio']:g} (drawn purple)"
+        )
     if out is not None:
         model.comparison_figure(out, designs, math.radians(args.angle), title=f"{name}, {rpm:g} rpm", **extra)
         print(f"wrote {out}")

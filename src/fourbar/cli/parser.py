@@ -291,8 +291,24 @@ def _fill_optimize(o):
     _add_linkage(o)
 
 
+def _add_hardware(p, what):
+    """--counterweights and --counter-rotor for the metaheuristics' commands."""
+    p.add_argument(
+        "--counterweights",
+        action="store_true",
+        help=f"{what} on the counterweights added to the links (the default [counterweights] table, or "
+        "--mechanism's), each run certified against their exact optimum",
+    )
+    p.add_argument(
+        "--counter-rotor",
+        action="store_true",
+        help="and (or alone) the inertia of a disc geared to the rocker ([counter_rotor]; Case 3 or --objectives)",
+    )
+
+
 def _fill_reproduce(r):
     r.add_argument("--seed", type=_seed, default=1, help="seed of every run (>= 0, default 1)")
+    _add_hardware(r, "Table 3's runs")
     _add_budget(r)
     _add_rule_option(r)
     r.add_argument("--out", required=True, metavar="DIR")
@@ -348,6 +364,7 @@ def _fill_study(p):
         help=f"budget of every run (default {DEFAULT_EVALUATIONS}, the paper's CS budget)",
     )
     _add_mechanism_options(p)
+    _add_hardware(p, "the algorithms")
     p.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler, e.g. tcp://host:8786")
     p.add_argument(
         "--workers",

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from .. import registry
 from ..experiments.reproduce import reproduce
-from .common import _output_folder, _refuse_options
+from .common import _output_folder, _refuse_options, _with_hardware
 
 
 def run(args):
@@ -27,6 +27,9 @@ def run(args):
             min_transmission_angle=args.min_transmission_angle,
             force=args.force,
             linkage=linkage,
+            hardware=(lambda mech: _with_hardware(mech, args, [3] if args.counter_rotor else [1, 2, 3]))
+            if args.counterweights or args.counter_rotor
+            else None,
         )
     except KeyboardInterrupt:
         print(f"fourbar: interrupted; finished runs are kept in {out}/ and a rerun resumes", file=sys.stderr)

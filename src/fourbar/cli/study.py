@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from ..experiments.study import run_study
-from .common import _mechanism_from_args, _output_folder, _refuse_fixed_box
+from .common import _mechanism_from_args, _output_folder, _refuse_fixed_box, _with_hardware
 
 
 def _sigterm_as_interrupt(signum, frame):
@@ -17,13 +17,14 @@ def _sigterm_as_interrupt(signum, frame):
 def run(args):
     _output_folder(args.out)
     out = Path(args.out)
-    mech = _mechanism_from_args(args)
+    cases = args.cases if args.objectives is None else [tuple(args.objectives)]
+    mech = _with_hardware(_mechanism_from_args(args), args, cases)
     _refuse_fixed_box(mech)
     old = signal.signal(signal.SIGTERM, _sigterm_as_interrupt)  # `kill` stops cleanly too
     try:
         run_study(
             out,
-            cases=args.cases if args.objectives is None else [tuple(args.objectives)],
+            cases=cases,
             algorithms=args.algorithms,
             seeds=args.seeds,
             evaluations=args.evaluations,

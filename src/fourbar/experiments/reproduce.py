@@ -49,6 +49,7 @@ def reproduce(
     min_transmission_angle=None,
     force=False,
     linkage=None,
+    hardware=None,
 ):
     """Run the 10 runs of Table 3 and write table3.md/.csv.
 
@@ -57,16 +58,24 @@ def reproduce(
     naming it unless ``force``, which replaces it (:func:`fourbar.experiments.identity.existing_run`).
     ``min_transmission_angle`` (degrees) puts the transmission-angle rule on every run;
     the reductions stay against the original B1 (which breaks a 40 deg rule).
-    ``linkage="slider-crank"``: B2's runs (:func:`reproduce_runs`).
+    ``linkage="slider-crank"``: B2's runs (:func:`reproduce_runs`). ``hardware``: a function
+    of the benchmark mechanism giving the mechanism of its counterweights and counter-rotor
+    (:func:`fourbar.balancing.counterweights.hardware.hardware_mechanism`): the runs are then
+    its model's (FA, CS, H-CS-FA per case), each certified against the exact optimum.
     """
+    wrap = hardware if hardware is not None else (lambda m: m)
+    columns = wrap(builtin(None, linkage)).model.reproduce_runs if hardware is not None else reproduce_runs(linkage)
     if iterations is None and evaluations is None:
         iterations = DEFAULT_ITERATIONS
-    for alg in {alg for _, _, alg, _ in reproduce_runs(linkage)}:  # a bad budget: one line, before any run
+    for alg in {alg for _, _, alg, _ in columns}:  # a bad budget: one line, before any run
         termination(alg, iterations, evaluations)
     out.mkdir(parents=True, exist_ok=True)
     runs = []
-    for folder, case, alg, bounds in reproduce_runs(linkage):  # every folder checked before anything runs
-        mech = builtin(bounds, linkage).replace(min_transmission_angle=min_transmission_angle)
+    for folder, case, alg, bounds in columns:  # every folder checked before anything runs
+        if hardware is not None:  # the hardware's box is its own
+            mech = wrap(builtin(None, linkage))
+        else:
+            mech = builtin(bounds, linkage).replace(min_transmission_angle=min_transmission_angle)
         want = run_identity(
             mech, case, alg, seed, iterations=iterations, evaluations=evaluations, balanced=_balanced(alg)
         )
@@ -164,7 +173,13 @@ def table3(results):
             row.append("" if v is None else repr(float(v)))  # a number, not np.float64(...)
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
         w.writerow(row)
+    hardware = any(
+        str((r.get("certificate") or {}).get("kind", "")).startswith("the exact optimum of the same hardware")
+        for _, r in results
+    )
     for key, title in CERTIFICATE_ROWS:
+        if hardware and key == "bound_percent":  # the runs' counterweights (and rotor): their exact optimum
+            title = "certificate: exact optimum of the same counterweights (and rotor) B %"
         cells = [_certificate_cell(r, key) for _, r in results]
         lines.append(f"| {title} | " + " | ".join("n/a" if c is None else f"{c:.3f}" for c in cells) + " |")
         w.writerow([f"certificate {key}", *["" if c is None else repr(c) for c in cells]])

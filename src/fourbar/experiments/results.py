@@ -127,7 +127,10 @@ def arrays_path(json_path) -> Path:
 
 
 def _tables(result: dict, archive_dtype=np.float64) -> dict:
-    DESIGN_VARIABLES = registry.get(result.get("linkage")).design_variables  # noqa: N806  (the result's linkage's)
+    # the result's own design variables (a hardware run's: the counterweights'), else its linkage's
+    DESIGN_VARIABLES = (
+        list(result["design"]) if result.get("design") else registry.get(result.get("linkage")).design_variables
+    )  # noqa: N806
     names = list(result["objective_names"])
     archive = result.get("archive") or []
     history = result.get("history") or []

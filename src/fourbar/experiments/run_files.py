@@ -54,7 +54,16 @@ def _reusable_bounds(mech: Mechanism, x: np.ndarray) -> tuple[np.ndarray, str]:
 def _write_design_files(out: Path, result: dict, mech: Mechanism, x: np.ndarray) -> None:
     """design.json (the optimised design, with the run's rpm and g) and mechanism.toml (it,
     with bounds that hold it, rpm, g and rule: ``fourbar optimize --mechanism`` goes on
-    from there)."""
+    from there). A hardware run's (counterweights, a counter-rotor: its model has
+    ``physical``) are the machine's: the links with the counterweights, the rotor's gear
+    among the parts; the rotor itself and the hardware's own variables are in result.json."""
+    parts, note = mech.parts, ""
+    if hasattr(mech.model, "physical"):
+        x, inertia = mech.model.physical(x)
+        rotor, mech = mech.hardware.rotor, mech.hardware.mech
+        if inertia > 0:
+            parts = (*mech.parts, rotor.rocker_gear())
+            note = f"\nThe counter-rotor (J_r = {inertia:.6g} kg m^2, result.json's design) is not in this file."
     model = mech.model
     atomic_write_json(out / "design.json", {**model.as_dict(x), "rpm": float(mech.rpm), "g": float(mech.g)})
     case = case_text(result["case"], result["objective_names"])
@@ -62,10 +71,13 @@ def _write_design_files(out: Path, result: dict, mech: Mechanism, x: np.ndarray)
     if result.get("seed") is not None:  # a counterweight run has none: it is exact
         how.append(f"seed {result['seed']}")
     bounds, said = _reusable_bounds(mech, x)
-    comment = f"The optimised design of fourbar optimize ({', '.join(how)}) on {mech.name},\nwith {said} and the run's motion."
+    comment = (
+        f"The optimised design of fourbar optimize ({', '.join(how)}) on {mech.name},\nwith {said} and the run's motion."
+        + note
+    )
     atomic_write_text(
         out / "mechanism.toml",
-        mechanism_toml(x, bounds, mech.rpm, mech.rule, comment, model.name, mech.parts, mech.g),
+        mechanism_toml(x, bounds, mech.rpm, mech.rule, comment, model.name, parts, mech.g),
     )
 
 

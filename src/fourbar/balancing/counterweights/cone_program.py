@@ -5,6 +5,7 @@ bound of :mod:`.branch_and_bound`; the package's doc)."""
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import warnings
 from dataclasses import dataclass
@@ -250,6 +251,7 @@ class CounterweightResult:
     boxes: int | None = None  # boxes the branch and bound solved (pairs on arms)
     failed_solves: int = 0  # its cone programs the solver could not finish (the bound stays valid)
     rotor_inertia: float | None = None  # a counter-rotor's J_r (kg m^2), when it has one
+    rotor_fitted: bool = False  # the design has the rotor and its gear (else neither: it did not pay)
 
 
 def case_objectives(case):
@@ -289,8 +291,26 @@ def solve_counterweights(
     whose inertia J_r in [0, max_inertia] is chosen in the same program (its J_r column is
     exact: one more variable), the rocker's gear a fixed part of the rocker; the objectives
     stay normalised by the original machine's, without rotor and gear.
+    The rotor comes with its gear, which costs a little even at J_r = 0: the machine without
+    both is a candidate too (its program solved when its ideal limit could beat the
+    rotor's design), the better one returned (``rotor_fitted``), the bound the least of both.
     Raises :class:`fourbar.balancing.BalancingError` subclasses.
     """
+    options = dict(balanced=balanced, weights=weights, spec=spec, layout=layout, time_limit=time_limit, norm=norm)
+    found = _one_program(mech, case, ideal=ideal, rotor=rotor, **options)
+    if rotor is None:
+        return found
+    plain = _one_program(mech, case, ideal=True, rotor=None, **options)  # no rotor, no gear: its limit first
+    if not ideal and plain.bound < found.value:
+        plain = _one_program(mech, case, ideal=False, rotor=None, **options)
+    bound = min(found.bound, plain.bound)
+    if plain.value < found.value:
+        return dataclasses.replace(plain, bound=bound, rotor_inertia=0.0)
+    return dataclasses.replace(found, bound=bound, rotor_fitted=True)
+
+
+def _one_program(mech, case, *, balanced, weights, spec, ideal, layout, time_limit, norm, rotor) -> CounterweightResult:
+    """One program of :func:`solve_counterweights`: with ``rotor``, its gear always fitted."""
     hardware, model = mech, mech.model
     if rotor is not None:
         from ...counter_rotor import WithCounterRotor

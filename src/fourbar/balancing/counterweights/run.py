@@ -75,8 +75,8 @@ def run_counterweights(
     wall = time.perf_counter() - t0
     model = mech.model  # with the mechanism's fixed parts, if any
     original_model = model
-    if rotor is not None:  # the machine with the rotor's gear on the rocker and the rotor
-        hardware = mech.replace(parts=(*mech.parts, rotor.rocker_gear()))
+    if rotor is not None:  # the machine with the rotor and its gear on the rocker (or neither)
+        hardware = mech.replace(parts=(*mech.parts, rotor.rocker_gear())) if res.rotor_fitted else mech
         model = WithCounterRotor(hardware.model, rotor, res.rotor_inertia or 0.0)
     # the responses, then the resultant magnitudes when one is an objective (objective_sets)
     magnitudes = objective_sets.has_magnitudes(idx, model)
@@ -137,6 +137,7 @@ def run_counterweights(
     if rotor is not None:
         inertia = float(res.rotor_inertia or 0.0)
         result["counter_rotor"] = {
+            "fitted": res.rotor_fitted,
             "spec": rotor.to_dict(),
             "parts": rotor.parts(inertia, float(mech.original[3])),
             "ideal_limit_inertia": limit.rotor_inertia,
@@ -160,7 +161,7 @@ def run_counterweights(
             0.0,
             title=f"{case_text(case, capital=True)}, {_hardware(rotor, spec)} ({mech.name})",
             parts={int(p): link["parts"] for p, link in links.items()},
-            rotor=None if rotor is None else result["counter_rotor"]["parts"],
+            rotor=result["counter_rotor"]["parts"] if rotor is not None and res.rotor_fitted else None,
         )
     return result
 
@@ -191,7 +192,8 @@ def summary_lines(r: dict) -> list:
     if c["boxes"] is None:  # no counterweights: the rotor's one exact program
         lines.append(
             f"certificate: no rotor inertia in [0, {r['counter_rotor']['spec']['max_inertia']:g}] kg m^2 reaches more "
-            f"than {c['bound_percent']:.3f} % (one cone program, exact); this design {c['design_percent']:.3f} %"
+            f"than {round(c['bound_percent'], 3) + 0.0:.3f} % (one cone program, exact); this design "
+            f"{round(c['design_percent'], 3) + 0.0:.3f} %"  # + 0.0: no "-0.000" of round-off
         )
     else:
         lines.append(
@@ -231,10 +233,10 @@ def summary_lines(r: dict) -> list:
 def rotor_lines(c: dict) -> list:
     """The summary's lines of a counter-rotor: its parts, then what it costs."""
     p, k = c["parts"], c["costs"]
-    if p["inertia"] <= 0.0:
+    if not c["fitted"]:
         return [
-            f"counter-rotor: none (no inertia up to {c['spec']['max_inertia']:g} kg m^2 helps this case); the figures "
-            f"above still carry the rocker's gear ({p['rocker_gear_mass']:.3g} kg): without a rotor leave it out too"
+            f"counter-rotor: not fitted: no inertia up to {c['spec']['max_inertia']:g} kg m^2 pays for itself and the "
+            f"rocker's gear ({p['rocker_gear_mass']:.3g} kg) in this case; the design above has neither (certified)"
         ]
     return [
         f"counter-rotor: J_r {p['inertia']:.5g} kg m^2 (of {c['spec']['max_inertia']:g} allowed): a disc of "

@@ -87,9 +87,9 @@ def rotor_rows(result: dict) -> list[dict]:
     """A counter-rotor's two rows: the rocker's gear (link 3's frame, centred on O4; its
     face width as the thickness, its pitch diameter as the diameter) and the rotor disc
     ("link 4", the frame: x, y of its axis from O1 in the mechanism's frame). Empty
-    without a rotor."""
+    without a rotor, or when the run found it does not pay (not fitted)."""
     c = result.get("counter_rotor")
-    if not c:
+    if not c or not c["fitted"]:
         return []
     p, spec = c["parts"], c["spec"]
     empty = {"face": "", "arm_length_mm": 0.0, "arm_width_mm": 0.0, "arm_mass_kg": 0.0}
@@ -125,7 +125,7 @@ def rotor_rows(result: dict) -> list[dict]:
         "distance_mm": 1e3 * math.hypot(ax, ay),
         "angle_deg": math.degrees(math.atan2(ay, ax)),
     }
-    return [gear, rotor]  # the gear is in the model even where J_r = 0
+    return [gear, rotor]
 
 
 def write_parts_csv(path: Path, result: dict) -> None:

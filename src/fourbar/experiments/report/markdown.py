@@ -355,13 +355,22 @@ def _quartile_text(values, digits=3) -> str:
     return f"{format_number(median, digits)} [{format_number(q25, digits)}, {format_number(q75, digits)}]"
 
 
+#: The certificate table's D and B: of runs on the linkage's numbers, and on counterweights (and a rotor).
+_CERTIFICATE_B = {
+    False: " at its own lengths: D its smallest reduction over the case's objectives, B the largest that any mass distribution within the bounds reaches at those lengths (a certified bound, docs/balancing.md)",
+    True: ": D its smallest reduction over the case's objectives, B the exact optimum of the same counterweights (and counter-rotor), certified by their cone program (docs/counterweights.md)",
+}
+
+
+def _of_hardware(case: CaseAnalysis) -> bool:  # runs on counterweights (and a rotor), certified by their optimum
+    return any("same hardware" in str((r.get("certificate") or {}).get("kind")) for g in case.groups for r in g.runs)
+
+
 def _certificate_table(case: CaseAnalysis) -> list[str]:
     if not any(np.isfinite(g.certificate_values("gap_points")).any() for g in case.groups):
         return []
     lines = [
-        "Certificate of the reported design at its own lengths: D its smallest reduction over the case's "
-        "objectives, B the largest that any mass distribution within the bounds reaches at those lengths "
-        "(a certified bound, docs/balancing.md), gap = B - D:",
+        f"Certificate of the reported design{_CERTIFICATE_B[_of_hardware(case)]}, gap = B - D:",
         "",
         "| algorithm | " + " | ".join(t for _, t in CERTIFICATE_COLUMNS) + " |",
         "|---|" + "---|" * len(CERTIFICATE_COLUMNS),
@@ -376,13 +385,13 @@ def _certificate_table(case: CaseAnalysis) -> list[str]:
 
 
 def _certificate_sentence(case: CaseAnalysis) -> list[str]:
-    parts = []
+    parts, below = [], "the exact optimum of its hardware" if _of_hardware(case) else "the best possible at its lengths"
     for g in case.groups:
         median = quartiles(g.certificate_values("gap_points"))[1]
         if np.isfinite(median):
             parts.append(
                 f"{_label(g.algorithm)}'s {f'Case-{case.case}' if case.case is not None else _case_name(case)} design is a median "
-                f"{format_number(median, 3)} points below the best possible at its lengths"
+                f"{format_number(median, 3)} points below {below}"
             )
     return [f"- Certificate: {'; '.join(parts)}."] if parts else []
 

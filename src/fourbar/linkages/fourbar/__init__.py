@@ -99,10 +99,10 @@ class FourBar(LinkageModel):
         return counterweights.buildability(x, mech)
 
     def comparison_figure(
-        self, path: Any, designs: list, theta1: float, title: str | None = None, parts: Any = None
+        self, path: Any, designs: list, theta1: float, title: str | None = None, parts: Any = None, rotor: Any = None
     ) -> Any:
-        # parts: the last design's counterweight discs, drawn on its links
-        return drawing.comparison_figure(path, designs, theta1, title=title, parts=parts)
+        # parts, rotor: the last design's counterweight discs and counter-rotor, drawn
+        return drawing.comparison_figure(path, designs, theta1, title=title, parts=parts, rotor=rotor)
 
     def animate(self, path: Any, designs: list, **options: Any) -> list[str]:
         # the last design, its shaking-force arrow to the first's scale: the balancing shows

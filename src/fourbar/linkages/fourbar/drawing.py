@@ -244,7 +244,9 @@ def _disc_extent(x, th, parts):
     return b[:, 0].min(), b[:, 1].max(), b[:, 2].min(), b[:, 3].max()
 
 
-def animate_revolution(path, x, *, rpm=300.0, frames=72, fps=24, dpi=80, g=G, reference=None, parts=None) -> dict:
+def animate_revolution(
+    path, x, *, rpm=300.0, frames=72, fps=24, dpi=80, g=G, reference=None, parts=None, rotor=None
+) -> dict:
     """Write a GIF of one revolution of ``x``, the shaking force an arrow at O1.
 
     Written by :func:`fourbar.animation.write_revolution` (Pillow, atomically).
@@ -263,6 +265,8 @@ def animate_revolution(path, x, *, rpm=300.0, frames=72, fps=24, dpi=80, g=G, re
         is); by default by ``x``'s own.
     parts : dict, optional
         Counterweight discs of ``x`` (see :func:`part_centres`), turning with their links.
+    rotor : dict, optional
+        A counter-rotor (:func:`draw_rotor`), its spoke turning at k times the rocker.
 
     Returns
     -------
@@ -286,6 +290,10 @@ def animate_revolution(path, x, *, rpm=300.0, frames=72, fps=24, dpi=80, g=G, re
     box = _disc_extent(v, th, parts)
     if box is not None:
         x0, x1, y0, y1 = min(x0, box[0]), max(x1, box[1]), min(y0, box[2]), max(y1, box[3])
+    if rotor is not None:
+        art.update(draw_rotor(ax, v, th[0], rotor))
+        (a, b), r = rotor["axis"], rotor["diameter"] / 2
+        x0, x1, y0, y1 = min(x0, a - 1.1 * r), max(x1, a + 1.1 * r), min(y0, b - 1.1 * r), max(y1, b + 1.1 * r)
     ax.set_xlim(min(x0, -0.45 * v[3]), max(x1, 0.45 * v[3]))
     ax.set_ylim(min(y0, -0.45 * v[3]), max(y1, 0.45 * v[3]))
 
@@ -300,6 +308,8 @@ def animate_revolution(path, x, *, rpm=300.0, frames=72, fps=24, dpi=80, g=G, re
         for i, (link, _, _) in enumerate(part_centres(v, th[0], parts)):
             art[f"part{i}"].center = tuple(discs[k, i])
             art[f"partarm{i}"].set_data(*np.array([q[base[link]], discs[k, i]]).T)
+        if rotor is not None:
+            art["rotor_spoke"].set_data(*rotor_spoke(v, th[k], rotor))
         return art
 
     (view,) = animation.write_revolution(
