@@ -79,6 +79,15 @@ def test_counterweights_and_rotor_optimum_is_the_oracles(capsys, tmp_path):
     assert "counter-rotor: J_r" in out and "what it costs: drive torque" in out
     head = (tmp_path / "responses.csv").read_text().splitlines()[0]
     assert "X_R [N]" in head and "F_t [N]" in head
+    # its mechanism.toml is the machine, rotor included: simulated, the run's objectives
+    from fourbar.counter_rotor import file_rotor, machine_with_rotor
+    from fourbar.mechanism import load_mechanism
+
+    mech = load_mechanism(tmp_path / "mechanism.toml")
+    model = machine_with_rotor(mech, file_rotor(tmp_path / "mechanism.toml"))
+    F = model.objectives(mech.original, **mech.grid)
+    for j, n in enumerate(fourbar.RESPONSES):
+        assert F[j] == pytest.approx(r["objectives"][n], rel=1e-12), n
 
 
 @pytest.mark.slow
@@ -185,3 +194,17 @@ def test_the_animation_turns_the_rotor_at_k_times_the_rocker(tmp_path):
         (x0, y0), (x1, y1) = frame["rotor_spoke"]  # its points
         angle = math.atan2(y1 - y0, x1 - x0)
         assert math.cos(angle - (-2.0) * th3[k]) == pytest.approx(1.0, abs=1e-9)
+
+
+def test_a_file_with_a_rotor_is_simulated_with_it_and_not_optimised_without_it(capsys, tmp_path):
+    f = tmp_path / "m.toml"
+    f.write_text(EXAMPLE.read_text() + "\n[counter_rotor]\ninertia = 0.02\n")
+    code, out, err = _run(capsys, "simulate", "--mechanism", str(f))
+    assert code == 0, err
+    assert "counter-rotor: J_r 0.02 kg m^2" in out and "\nX_R " in out and "\nF_t " in out
+    # F_t's peak is J_r k^2 max|th3''| / r3 (the rotor's torque over the pitch radius; k = -1, r3 = 0.05 m)
+    th3 = ne.kinematics(ne.B1, OMEGA * 0.2 * np.arange(N) / (N - 1), OMEGA)["ddtheta3"]
+    peak = float(next(line.split()[2] for line in out.splitlines() if line.startswith("F_t ")))
+    assert peak == pytest.approx(0.02 * np.max(np.abs(th3)) / 0.05, rel=1e-5)
+    code, _, err = _run(capsys, "optimize", "--case", "3", "--mechanism", str(f), "--out", str(tmp_path / "o"))
+    assert code == 2 and "this machine has a counter-rotor" in err

@@ -18,6 +18,7 @@ A mechanism file describes it as::
     max_inertia = 0.1       # kg m^2, the most the rotor may have about its axis
     gear_width = 0.01       # m, face width of the rocker's gear (a solid steel blank)
     density = 7850.0        # kg/m^3, of the rotor and the gear
+    inertia = 0.03          # kg m^2, optional: the rotor this machine has (simulate, draw)
 
 The rotor is a solid disc of the given diameter whose thickness the optimiser chooses:
 J_r = m_r D^2 / 8, so its mass m_r = 8 J_r / D^2 is linear in J_r and the balancing
@@ -64,6 +65,7 @@ KEYS = (
     "max_inertia",
     "gear_width",
     "density",
+    "inertia",
 )
 
 
@@ -73,7 +75,8 @@ class CounterRotor:
 
     ``ratio`` k (< 0), ``pitch_radius`` r3 of the rocker's gear (m), ``direction`` of
     the rotor's axis from O4 (deg), ``pressure_angle`` (deg), rotor disc ``diameter``
-    (m), ``max_inertia`` (kg m^2), ``gear_width`` (m), ``density`` (kg/m^3).
+    (m), ``max_inertia`` (kg m^2), ``gear_width`` (m), ``density`` (kg/m^3); ``inertia``
+    (kg m^2): the rotor the machine has (0: none; ``optimize --counter-rotor`` chooses it).
     """
 
     ratio: float = -1.0
@@ -84,6 +87,7 @@ class CounterRotor:
     max_inertia: float = 0.1
     gear_width: float = 0.01
     density: float = 7850.0
+    inertia: float = 0.0
 
     @property
     def rotor_pitch_radius(self) -> float:
@@ -135,11 +139,25 @@ class CounterRotor:
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)
 
+    def toml(self, inertia: float) -> str:
+        """The ``[counter_rotor]`` table of a machine with this rotor of inertia J_r (kg m^2)."""
+        from .io import toml_number
+
+        values = {**self.to_dict(), "inertia": float(inertia)}
+        return "[counter_rotor]\nlink = 3\n" + "".join(f"{k} = {toml_number(v)}\n" for k, v in values.items())
+
 
 def _positive(table, key, default, where, low=0.0, high=math.inf) -> float:
     v = table.get(key, default)
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not (low < v < high):
         raise UsageError(f"{where}: [counter_rotor] {key} = {v!r}: a number in ({low:g}, {high:g}) is needed")
+    return float(v)
+
+
+def _nonnegative(table, key, where) -> float:
+    v = table.get(key, 0.0)
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0.0 <= v < 1e4):
+        raise UsageError(f"{where}: [counter_rotor] {key} = {v!r}: a number in [0, 1e4) is needed (kg m^2)")
     return float(v)
 
 
@@ -187,6 +205,7 @@ def parse_counter_rotor(table, where: str) -> CounterRotor:
         max_inertia=_positive(table, "max_inertia", d.max_inertia, where, high=1e4),
         gear_width=_positive(table, "gear_width", d.gear_width, where, high=1.0),
         density=_positive(table, "density", d.density, where, low=0.16, high=22590.0),
+        inertia=_nonnegative(table, "inertia", where),
     )
 
 
@@ -247,9 +266,16 @@ class WithCounterRotor:
     def __repr__(self) -> str:
         return f"<{self.base!r} with a counter-rotor of {self.inertia:.6g} kg m^2>"
 
+    #: The series beyond the linkage's responses (simulate and responses.csv write them).
+    extra_series = ROTOR_RESPONSES
+
     @property
     def series_units(self) -> dict:
         return {**self.base.series_units, **{n: "N" for n in ROTOR_RESPONSES}}
+
+    @property
+    def units(self) -> dict:
+        return {**self.base.units, **{n: "N" for n in ROTOR_RESPONSES}}
 
     def response_series(self, x, **grid) -> dict:
         s = self.base.response_series(x, **grid)
@@ -315,3 +341,22 @@ def rotor_costs(series: dict, original: dict, rotor: CounterRotor) -> dict:
         * 60.0
         / (2 * math.pi),
     }
+
+
+def machine_with_rotor(mech, rotor: CounterRotor, inertia: float | None = None):
+    """The model of ``mech`` with ``rotor`` fitted (its gear a part of the rocker) at J_r =
+    ``inertia`` (default the table's ``inertia``)."""
+    J = rotor.inertia if inertia is None else float(inertia)
+    geared = dataclasses.replace(mech, parts=(*mech.parts, rotor.rocker_gear()))
+    return WithCounterRotor(geared.model, rotor, J)
+
+
+def file_rotor(path) -> CounterRotor | None:
+    """The rotor a mechanism file's machine has (``[counter_rotor]`` with ``inertia`` > 0), else None."""
+    from .io import read_toml
+
+    data = read_toml(path)
+    if "counter_rotor" not in data:
+        return None
+    rotor = parse_counter_rotor(data["counter_rotor"], str(path))
+    return rotor if rotor.inertia > 0 else None

@@ -304,14 +304,17 @@ def toml_number(v: float) -> str:
     return repr(v)
 
 
-def mechanism_toml(design, bounds=None, rpm=None, constraints=None, comment="", linkage=None, parts=(), g=G) -> str:
+def mechanism_toml(
+    design, bounds=None, rpm=None, constraints=None, comment="", linkage=None, parts=(), g=G, tables=""
+) -> str:
     """A mechanism file's text: ``[linkage]`` (not for :data:`fourbar.registry.DEFAULT`), ``[design]``,
     ``[bounds]``, ``[motion]``, ``[constraints]``, ``[[parts]]`` (:class:`fourbar.fixed_parts.FixedPart`).
 
     ``design`` (d,) and ``bounds`` (d, 2) in SI units, in the linkage's design-variable
     order; ``g`` (m/s^2) written in ``[motion]`` when not 9.81; ``constraints`` a dict of numbers (e.g.
     ``{"min_transmission_angle": 40}``, degrees). Numbers are the shortest that
-    round-trip (:func:`toml_number`).
+    round-trip (:func:`toml_number`). ``tables``: more tables' text, appended (e.g. a
+    ``[counter_rotor]``).
     """
     lines = [f"# {c}" if c else "#" for c in comment.splitlines()]
     lines += ["# SI units: m, rad, kg, kg m^2; rpm; transmission angle in degrees.", ""]
@@ -337,6 +340,8 @@ def mechanism_toml(design, bounds=None, rpm=None, constraints=None, comment="", 
         ]
         if part.name:
             lines += [f"name = {json.dumps(part.name)}"]
+    if tables:
+        lines += ["", tables.rstrip("\n")]
     return "\n".join(lines) + "\n"
 
 

@@ -36,6 +36,14 @@ def _mechanism_from_args(args):
     _refuse_options(args, registry.get(linkage))
     free = getattr(args, "free_lengths", False)
     mech = load_mechanism(args.mechanism, free_lengths=free) if args.mechanism else None
+    if args.mechanism and not getattr(args, "counter_rotor", False):
+        from ..counter_rotor import file_rotor
+
+        if file_rotor(args.mechanism) is not None:
+            raise UsageError(
+                f"{args.mechanism}: [counter_rotor] inertia: this machine has a counter-rotor, which "
+                f"{args.command} would leave out; --counter-rotor chooses it (optimize), or remove `inertia`"
+            )
     design = getattr(args, "design", None)
     if design:
         mech = _with_original(mech, design, args.bounds, linkage, free)
@@ -137,6 +145,11 @@ def _one_design(args, model):
         mech = load_mechanism(args.mechanism)
         x, rpm, label, rule, model = mech.original, mech.rpm, mech.name, mech.min_transmission_angle, mech.model
         g = mech.g
+        from ..counter_rotor import file_rotor, machine_with_rotor
+
+        rotor = file_rotor(args.mechanism)
+        if rotor is not None:  # the machine has a counter-rotor (and its gear on the rocker)
+            model = machine_with_rotor(mech, rotor)
     elif args.design:
         src = read_design_source(args.design)
         x, rpm, label, g = src.design, src.rpm, src.label, G if src.g is None else src.g

@@ -81,6 +81,8 @@ def run(args):
         )
     extra = {"parts": discs} if discs else {}  # only a counterweight result has discs to draw
     rotor = _rotor(args.result) if args.result else None
+    if rotor is None and hasattr(model, "rotor"):  # a mechanism file's machine with its counter-rotor
+        rotor = model.rotor.parts(model.inertia, float(designs[-1][1][3]))
     if rotor is not None:
         extra["rotor"] = rotor
         print(

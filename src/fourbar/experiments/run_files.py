@@ -57,13 +57,16 @@ def _write_design_files(out: Path, result: dict, mech: Mechanism, x: np.ndarray)
     from there). A hardware run's (counterweights, a counter-rotor: its model has
     ``physical``) are the machine's: the links with the counterweights, the rotor's gear
     among the parts; the rotor itself and the hardware's own variables are in result.json."""
-    parts, note = mech.parts, ""
+    tables = ""
     if hasattr(mech.model, "physical"):
         x, inertia = mech.model.physical(x)
         rotor, mech = mech.hardware.rotor, mech.hardware.mech
-        if inertia > 0:
-            parts = (*mech.parts, rotor.rocker_gear())
-            note = f"\nThe counter-rotor (J_r = {inertia:.6g} kg m^2, result.json's design) is not in this file."
+        if inertia > 0:  # the machine's rotor (and so its gear): [counter_rotor] with its inertia
+            tables = rotor.toml(inertia)
+    elif (result.get("counter_rotor") or {}).get("fitted"):
+        from ..counter_rotor import CounterRotor
+
+        tables = CounterRotor(**result["counter_rotor"]["spec"]).toml(result["counter_rotor"]["parts"]["inertia"])
     model = mech.model
     atomic_write_json(out / "design.json", {**model.as_dict(x), "rpm": float(mech.rpm), "g": float(mech.g)})
     case = case_text(result["case"], result["objective_names"])
@@ -71,13 +74,10 @@ def _write_design_files(out: Path, result: dict, mech: Mechanism, x: np.ndarray)
     if result.get("seed") is not None:  # a counterweight run has none: it is exact
         how.append(f"seed {result['seed']}")
     bounds, said = _reusable_bounds(mech, x)
-    comment = (
-        f"The optimised design of fourbar optimize ({', '.join(how)}) on {mech.name},\nwith {said} and the run's motion."
-        + note
-    )
+    comment = f"The optimised design of fourbar optimize ({', '.join(how)}) on {mech.name},\nwith {said} and the run's motion."
     atomic_write_text(
         out / "mechanism.toml",
-        mechanism_toml(x, bounds, mech.rpm, mech.rule, comment, model.name, parts, mech.g),
+        mechanism_toml(x, bounds, mech.rpm, mech.rule, comment, model.name, mech.parts, mech.g, tables),
     )
 
 
