@@ -79,6 +79,21 @@ def test_counterweights_and_rotor_optimum_is_the_oracles(capsys, tmp_path):
     assert "counter-rotor: J_r" in out and "what it costs: drive torque" in out
     head = (tmp_path / "responses.csv").read_text().splitlines()[0]
     assert "X_R [N]" in head and "F_t [N]" in head
+    # parts.dxf: the rocker's gear on O4 in LINK3, the disc and its gear in ROTOR (mm)
+    import ezdxf
+
+    doc = ezdxf.readfile(tmp_path / "parts.dxf")
+    radii = {
+        (e.dxf.layer, round(e.dxf.radius, 6))
+        for name in ("LINK3", "ROTOR")
+        for e in doc.blocks[name]
+        if e.dxftype() == "CIRCLE"
+    }
+    assert ("GEAR", round(1e3 * p["rocker_pitch_radius"], 6)) in radii and (
+        "ROTOR",
+        round(1e3 * p["diameter"] / 2, 6),
+    ) in radii
+    assert ("GEAR", round(1e3 * p["rotor_pitch_radius"], 6)) in radii
     # its mechanism.toml is the machine, rotor included: simulated, the run's objectives
     from fourbar.counter_rotor import file_rotor, machine_with_rotor
     from fourbar.mechanism import load_mechanism

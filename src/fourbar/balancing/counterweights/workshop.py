@@ -11,6 +11,10 @@ plate of the ``[counterweights]`` table. Each disc hangs on its arm: a strip of 
 arm's width from the joint's centre to the disc's centre, on the disc's face (disc and
 arm one piece of plate, or the arm a bar of the ``arm_mass_per_length``).
 
+A counter-rotor (``optimize --counter-rotor``) adds the rocker's gear to ``LINK3`` (its pitch
+circle on O4, layer ``GEAR``) and a block ``ROTOR``: the disc (layer ``ROTOR``) and its gear's
+pitch circle about its axis, both dimensioned, its axis' place from O1 written beside it.
+
 The DXF has one block per link (``LINK1``, ``LINK2``, ``LINK3``), drawn in the link's own
 frame and inserted side by side along x: the bar as its centre line from the joint (a
 circle marks each joint) to its other joint, each disc as a circle and its arm as the
@@ -153,10 +157,19 @@ def write_parts_dxf(path: Path, result: dict, lengths: dict) -> None:
 
     doc = ezdxf.new("R2010", setup=True)
     doc.units = ezdxf.units.MM
-    for name, colour in (("LINK", 7), ("FRONT", 1), ("BACK", 5), ("DIMENSIONS", 3), ("TEXT", 7)):
+    for name, colour in (
+        ("LINK", 7),
+        ("FRONT", 1),
+        ("BACK", 5),
+        ("DIMENSIONS", 3),
+        ("TEXT", 7),
+        ("GEAR", 6),
+        ("ROTOR", 4),
+    ):
         doc.layers.add(name, color=colour)
     msp = doc.modelspace()
     rows = parts_rows(result)
+    gear, rotor = (rotor_rows(result) or [None, None])[:2]
     x0 = 0.0
     for p in sorted(lengths):
         L = 1e3 * lengths[p]
@@ -205,8 +218,31 @@ def write_parts_dxf(path: Path, result: dict, lengths: dict) -> None:
             blk.add_linear_dim(
                 base=(c[0] + 8.0, 0), p1=(c[0], 0), p2=c, angle=90, dxfattribs={"layer": "DIMENSIONS"}
             ).render()
+        if p == 3 and gear:  # the rocker's gear, centred on O4
+            blk.add_circle((0, 0), gear["diameter_mm"] / 2, dxfattribs={"layer": "GEAR"})
+            blk.add_text(
+                gear["part"], height=2.5, dxfattribs={"layer": "TEXT", "insert": (0, gear["diameter_mm"] / 2 + 2.0)}
+            )
+            blk.add_diameter_dim(
+                (0, 0), radius=gear["diameter_mm"] / 2, angle=135.0, dxfattribs={"layer": "DIMENSIONS"}
+            ).render()
         msp.add_blockref(f"LINK{p}", (x0, 0))
         x0 += right + 60.0
+    if rotor:  # the counter-rotor in its own frame: its axis at the origin
+        blk = doc.blocks.new("ROTOR")
+        r_disc, r_gear = rotor["diameter_mm"] / 2, 1e3 * result["counter_rotor"]["parts"]["rotor_pitch_radius"]
+        blk.add_circle((0, 0), r_disc, dxfattribs={"layer": "ROTOR"})
+        blk.add_circle((0, 0), r_gear, dxfattribs={"layer": "GEAR"})
+        blk.add_circle((0, 0), 2.0, dxfattribs={"layer": "ROTOR"})
+        blk.add_diameter_dim((0, 0), radius=r_disc, angle=45.0, dxfattribs={"layer": "DIMENSIONS"}).render()
+        blk.add_diameter_dim((0, 0), radius=r_gear, angle=135.0, dxfattribs={"layer": "DIMENSIONS"}).render()
+        blk.add_text(
+            f"{rotor['part']}: {rotor['mass_kg']:.4g} kg, t {rotor['thickness_mm']:.2f} mm; axis at "
+            f"({rotor['x_mm']:.1f}, {rotor['y_mm']:.1f}) mm from O1",
+            height=3.0,
+            dxfattribs={"layer": "TEXT", "insert": (-r_disc, -r_disc - 10.0)},
+        )
+        msp.add_blockref("ROTOR", (x0 + r_disc, 0))
     buf = io.StringIO()
     doc.write(buf)
     atomic_write_bytes(path, buf.getvalue().encode("utf-8"))
