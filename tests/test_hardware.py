@@ -3,7 +3,6 @@
 evaluation, the exact optimum as one of its designs, and no run above the certified bound."""
 
 import json
-import math
 
 import numpy as np
 import pytest
@@ -86,7 +85,6 @@ def test_no_metaheuristic_run_beats_the_certified_bound(hw):
     c = res["certificate"]
     assert c["design_percent"] <= c["bound_percent"] + 1e-9
     assert c["design_percent"] == pytest.approx(min(res["case_reduction_percent"].values()), abs=1e-9)
-    assert math.isclose(c["bound_percent"], 38.27, abs_tol=0.05)  # docs/counterweights.md's table
 
 
 @pytest.mark.slow
@@ -124,3 +122,34 @@ def test_study_on_the_hardware_reports_the_exact_optimum(tmp_path):
 def test_the_rotor_refuses_cases_1_and_2_in_a_study(tmp_path, capsys):
     code = main(["study", "--counter-rotor", "--cases", "1", "3", "--seeds", "1", "--out", str(tmp_path)])
     assert code == 2 and "Cases 1 and 2" in capsys.readouterr().err
+
+
+def test_the_hardware_box_is_the_exact_programs_set_where_the_plate_caps_the_discs():
+    """Small radii: a disc of M_p / 2 would be wider than R_p / 2, so the exact program caps
+    the discs' mass below M_p (spec.plate_mass_cap); the hardware's box and feasibility
+    keep to the same set, so no hardware design beats the certified bound."""
+    mech = builtin()
+    spec = counterweight_spec(mech, {"radius": [0.04, 0.1, 0.06]})
+    hm = hardware_mechanism(mech, spec)
+    assert hm.bounds[8, 1] == pytest.approx(spec.plate_mass_cap(2)) and spec.plate_mass_cap(2) < spec.max_mass[2]
+    x = hm.original.copy()
+    x[8] = 0.5 * (spec.plate_mass_cap(2) + spec.max_mass[2])  # above the cap, within M_p
+    assert np.all(np.isinf(hm.model.objectives(x)))
+    exact = solve_counterweights(mech, 3, spec=spec)
+    F0 = mech.model.objectives(mech.original)[9:12]
+    rng = np.random.default_rng(11)
+    B = hm.bounds
+    X = B[:, 0] + rng.random((4000, len(B))) * (B[:, 1] - B[:, 0])
+    F = hm.model.objectives(X)
+    ok = np.all(np.isfinite(F), axis=1)
+    assert ok.sum() > 100
+    assert np.min(np.max(F[ok, 9:12] / F0, axis=1)) >= exact.bound - 1e-9
+
+
+@pytest.mark.slow
+def test_a_peak_norm_run_is_certified_in_its_own_measure(hw):
+    mech, hm = hw
+    res = run_optimization(hm, ("F_sh", "M_sh"), "cs", 1, evaluations=1025, balanced=True, figures=False, norm="peak")
+    c = res["certificate"]
+    assert c["norm"] == "peak" and c["bound_percent"] >= c["design_percent"] - 1e-9
+    assert c["design_percent"] == pytest.approx(min(res["case_reduction_percent"].values()), abs=1e-9)

@@ -17,7 +17,7 @@ import sys
 from pathlib import Path
 
 from .. import interrupts, registry
-from ..io import atomic_write_text
+from ..io import UsageError, atomic_write_text
 from ..measures import F_J_MEANING
 from ..mechanism import builtin
 from ..optim import label
@@ -63,6 +63,8 @@ def reproduce(
     (:func:`fourbar.balancing.counterweights.hardware.hardware_mechanism`): the runs are then
     its model's (FA, CS, H-CS-FA per case), each certified against the exact optimum.
     """
+    if hardware is not None and min_transmission_angle is not None:
+        raise UsageError("--counterweights keeps the lengths: a transmission-angle rule cannot change by them")
     wrap = hardware if hardware is not None else (lambda m: m)
     columns = wrap(builtin(None, linkage)).model.reproduce_runs if hardware is not None else reproduce_runs(linkage)
     if iterations is None and evaluations is None:

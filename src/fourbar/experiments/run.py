@@ -289,6 +289,8 @@ def run_certificate(res, problem, mech) -> dict | None:
         return None
     bounds = np.column_stack([problem.lower, problem.upper])
     try:
+        if getattr(mech, "hardware", None) is not None:  # counterweights (and a rotor): their exact optimum
+            return mech.model.certificate(res.x, problem.indices, problem.scale, bounds, problem.grid, problem.norm)
         if problem.magnitudes or problem.norm != "paper":  # the generic certificate over the layout's rows
             if problem.layout is None:
                 return None

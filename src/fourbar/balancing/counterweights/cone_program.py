@@ -158,13 +158,9 @@ _REFINE_SLACK = 1e-9
 _RETRY_TOLERANCES = {"tol_gap_abs": 1e-9, "tol_gap_rel": 1e-9, "tol_feas": 1e-9}
 
 
-#: Clarabel's statuses: solved (or to reduced accuracy), proved empty, and those on which
-#: cvxpy raises SolverError (retried once at :data:`_RETRY_TOLERANCES`).
-_SOLVED, _EMPTY, _ERRORS = (
-    ("Solved", "AlmostSolved"),
-    ("PrimalInfeasible",),
-    ("NumericalError", "InsufficientProgress", "Unsolved"),
-)
+#: Clarabel's statuses: solved (or to reduced accuracy) and proved empty; any other but
+#: MaxTime is retried once at :data:`_RETRY_TOLERANCES` (cvxpy's SolverError did so).
+_SOLVED, _EMPTY = ("Solved", "AlmostSolved"), ("PrimalInfeasible",)
 
 
 def _clarabel(problem, options):
@@ -188,16 +184,19 @@ def _solve(problem, time_limit) -> float:
 
     Raises :class:`EmptyRegion` when the solver proves it infeasible, :class:`SolverFailure`
     when it fails (after one retry at looser tolerances) or stops short."""
+    import cvxpy as cp
+
+    assert isinstance(problem.objective, cp.Minimize)  # Clarabel's obj_val is the minimum's
     options = {"time_limit": float(time_limit), **_TOLERANCES}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)
         raw, offsets, constant = _clarabel(problem, options)
-        if str(raw.status) in _ERRORS:
+        if str(raw.status) not in (*_SOLVED, *_EMPTY, "MaxTime"):  # as cvxpy's SolverError: once more
             raw, offsets, constant = _clarabel(problem, {**options, **_RETRY_TOLERANCES})
     status = str(raw.status)
     if status in _EMPTY:
         raise EmptyRegion("no counterweight in this region (the solver proved it infeasible)")
-    if status in _ERRORS:
+    if status not in (*_SOLVED, "MaxTime", "MaxIterations"):
         raise SolverFailure(f"the conic solver (Clarabel) failed: status {status}")
     if status not in _SOLVED:
         raise SolverFailure(f"the conic solver (Clarabel) stopped with status {status!r}")

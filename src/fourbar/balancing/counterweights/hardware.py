@@ -7,15 +7,16 @@ that they can be compared with the exact answer of the cone program
 p that may carry counterweights, four variables describe its pair of discs on arms
 (:mod:`.parts`):
 
-    dm_p   kg   the two discs' mass, in [0, M_p]
-    r_p    m    the arms' length (the discs' centres from the joint), in [0, R_p]
+    dm_p   kg   the two discs' mass, in [0, M'_p] (the plate cap: M_p, or less where a disc of
+                M_p / 2 would be wider than R_p / 2)
+    r_p    m    the arms' length (the discs' centres from the joint), in [0, R_p - b_p / 2]
     phi_p  rad  the direction of the pair's mass centre from the link line, in [-pi, pi]
     psi_p  rad  half the angle between the two discs, in [0, pi/2]
 
 and ``J_r`` (kg m^2, in [0, max_inertia]) the counter-rotor's inertia; J_r > 0 fits the
 rotor and the rocker's gear, J_r = 0 neither (as the exact answer compares them). A
 design whose discs and arms weigh more than M_p or reach beyond R_p is infeasible (its
-objectives inf). The original design is all zeros: the machine as it is.
+objectives inf): the same set as the exact program's (:mod:`.pair_region`). The original design is all zeros: the machine as it is.
 
 The objectives are exact at the mechanism's fixed lengths: every response is the
 regressor's Y(t) phi plus J_r times the rotor's column (derive/), so a population is
@@ -70,7 +71,8 @@ class Hardware:
         rows = []
         for p in self.spec.links:
             q = p - 1
-            rows += [(0.0, self.spec.max_mass[q]), (0.0, self.spec.radius[q]), (-math.pi, math.pi), (0.0, math.pi / 2)]
+            top = max(self.spec.radius[q] - self.spec.arm_width[q] / 2, 0.0)  # the exact program's box
+            rows += [(0.0, self.spec.plate_mass_cap(q)), (0.0, top), (-math.pi, math.pi), (0.0, math.pi / 2)]
         if self.rotor is not None:
             rows.append((0.0, float(self.rotor.max_inertia)))
         return np.array(rows, dtype=np.float64)
@@ -166,10 +168,10 @@ class HardwareModel(LinkageModel):
             for i in np.flatnonzero(ok):
                 dm, r, phi, psi = X[i, 4 * k : 4 * k + 4]
                 a = math.sqrt(max(dm, 0.0) / (2 * math.pi * spec.sigma))
-                # the exact program's region: discs and arms within M_p, r + max(a, b/2) <= R_p
-                if dm + 2 * lam * r > spec.max_mass[q] * (1 + 1e-12) or r + max(a, b / 2) > spec.radius[q] * (
-                    1 + 1e-12
-                ):
+                # the exact program's region (pair_region.PairRegion): discs within the plate
+                # cap, discs and arms within M_p, r + max(a, b/2) <= R_p
+                over = dm > spec.plate_mass_cap(q) * (1 + 1e-12) or dm + 2 * lam * r > spec.max_mass[q] * (1 + 1e-12)
+                if over or r + max(a, b / 2) > spec.radius[q] * (1 + 1e-12):
                     ok[i] = False
                     continue
                 c = r * math.cos(psi) * np.array([math.cos(phi), math.sin(phi)])
@@ -267,15 +269,16 @@ class HardwareModel(LinkageModel):
     def facts_line(self, facts: dict) -> str:
         return self.base.facts_line(facts)
 
-    def certificate(self, x, indices, scale, bounds, grid) -> dict | None:
-        """The exact answer of the run's objectives (balanced: the largest ratio), by the
-        cone program over the same hardware (:func:`.cone_program.solve_counterweights`),
-        and how far design ``x`` is from it."""
+    def certificate(self, x, indices, scale, bounds, grid, norm="paper") -> dict | None:
+        """The exact answer of the run's objectives (balanced: the largest ratio, in the
+        measure ``norm``), by the cone program over the same hardware
+        (:func:`.cone_program.solve_counterweights`), and how far design ``x`` is from it:
+        ``gap_points`` < 0 would say the bound is wrong (it is not clipped)."""
         from ... import objective_sets
 
         names = tuple(objective_sets.choices(self)[i] for i in indices)
-        exact = _exact(self.hardware, names)
-        F = objective_sets.extend(self.objectives(x, **grid), self)
+        exact = _exact(self.hardware, names, norm)
+        F = objective_sets.measured(self, np.asarray(x)[None, :], norm, True, dict(grid))[0]
         design = 100.0 * (1.0 - float(np.max(F[list(indices)] / scale)))
         bound = 100.0 * (1.0 - exact["bound"])
         return {
@@ -283,8 +286,9 @@ class HardwareModel(LinkageModel):
             "(branch and bound over the pairs)" + (" with the rotor's inertia" if self.hardware.rotor else ""),
             "bound_percent": bound,
             "design_percent": design,
-            "gap_points": max(bound - design, 0.0),
+            "gap_points": bound - design,
             "exact_design_percent": 100.0 * (1.0 - exact["value"]),
+            **({"norm": norm} if norm != "paper" else {}),
         }
 
     def buildability(self, x: np.ndarray, mech: Any) -> dict | None:
@@ -323,10 +327,10 @@ def _rows(hardware: Hardware, rpm, samples, duration, g):
 
 
 @functools.lru_cache(maxsize=16)
-def _exact(hardware: Hardware, names: tuple) -> dict:
-    """The cone program's balanced optimum of ``names`` on ``hardware`` (cached: a study
-    asks it once per case)."""
+def _exact(hardware: Hardware, names: tuple, norm: str = "paper") -> dict:
+    """The cone program's balanced optimum of ``names`` on ``hardware`` in the measure
+    ``norm`` (cached: a study asks it once per case)."""
     from .cone_program import solve_counterweights
 
-    r = solve_counterweights(hardware.mech, names, spec=hardware.spec, rotor=hardware.rotor)
+    r = solve_counterweights(hardware.mech, names, spec=hardware.spec, rotor=hardware.rotor, norm=norm)
     return {"value": r.value, "bound": r.bound}
