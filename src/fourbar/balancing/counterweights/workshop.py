@@ -169,7 +169,8 @@ def write_parts_dxf(path: Path, result: dict, lengths: dict) -> None:
         doc.layers.add(name, color=colour)
     msp = doc.modelspace()
     rows = parts_rows(result)
-    gear, rotor = (rotor_rows(result) or [None, None])[:2]
+    extra = rotor_rows(result)  # a counter-rotor's gear and disc, if it has one
+    gear, rotor = (extra[0], extra[1]) if extra else (None, None)
     x0 = 0.0
     for p in sorted(lengths):
         L = 1e3 * lengths[p]
