@@ -292,18 +292,21 @@ def solve_counterweights(
     stay normalised by the original machine's, without rotor and gear.
     The rotor comes with its gear, which costs a little even at J_r = 0: the machine without
     both is a candidate too (its program solved when its ideal limit could beat the
-    rotor's design), the better one returned (``rotor_fitted``), the bound the least of both.
+    rotor's design, or when the rotor's best inertia is 0: J_r = 0 fits neither), the better
+    one returned (``rotor_fitted``), the bound the least of both.
     Raises :class:`fourbar.balancing.BalancingError` subclasses.
     """
     options = dict(balanced=balanced, weights=weights, spec=spec, layout=layout, time_limit=time_limit, norm=norm)
     found = _one_program(mech, case, ideal=ideal, rotor=rotor, **options)
     if rotor is None:
         return found
-    plain = _one_program(mech, case, ideal=True, rotor=None, **options)  # no rotor, no gear: its limit first
-    if not ideal and plain.bound < found.value:
+    limit = _one_program(mech, case, ideal=True, rotor=None, **options)  # no rotor, no gear: its limit first
+    # J_r = 0 is no rotor, so no gear either: the machine without both is then the answer
+    plain = limit if ideal else None
+    if not ideal and (limit.bound < found.value or not found.rotor_inertia):
         plain = _one_program(mech, case, ideal=False, rotor=None, **options)
-    bound = min(found.bound, plain.bound)
-    if plain.value < found.value:
+    bound = min(found.bound, limit.bound if plain is None else plain.bound)
+    if plain is not None and (plain.value < found.value or not found.rotor_inertia):
         return dataclasses.replace(plain, bound=bound, rotor_inertia=0.0)
     return dataclasses.replace(found, bound=bound, rotor_fitted=True)
 
