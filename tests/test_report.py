@@ -699,3 +699,25 @@ def test_certificate_and_buildable_blocks_line_by_line():
         "regions (`buildability` of each result.json, docs/counterweights.md): CS 2 of 3."
     ]
     assert "- Certificate: CS's Case-3 design is a median 2 points below the best possible at its lengths." in lines
+
+
+def test_convergence_csv_puts_every_run_on_one_evaluation_grid(tmp_path):
+    """Long format, one grid of 101 points over the budget for every algorithm; each value
+    the run's last checkpoint at or before the point (fake_run: balanced 0 % from 10
+    evaluations, its final figure from 100; hypervolume 0 from 0, its final from 100)."""
+    runs = sample_runs(3)
+    write_report(tmp_path, runs, figures=False)
+    rows = read_csv(tmp_path / "convergence.csv")
+    assert len(rows) == len(runs) * 101
+    grid = sorted({int(r["evaluations"]) for r in rows})
+    assert grid[0] == 0 and grid[-1] == 100 and len(grid) == 101
+    for run in runs:
+        mine = {
+            int(r["evaluations"]): r
+            for r in rows
+            if r["algorithm"] == run["algorithm"] and int(r["seed"]) == run["seed"]
+        }
+        assert mine[5]["best_balanced_reduction_percent"] == ""  # before its first checkpoint
+        assert float(mine[50]["best_balanced_reduction_percent"]) == 0.0
+        assert float(mine[100]["best_balanced_reduction_percent"]) == pytest.approx(run["balanced_reduction_percent"])
+        assert float(mine[99]["hypervolume"]) == 0.0 and float(mine[100]["hypervolume"]) == run["hypervolume"]

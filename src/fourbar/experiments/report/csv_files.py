@@ -1,11 +1,15 @@
-"""``summary.csv`` and ``tests.csv``: the records of :mod:`fourbar.experiments.report.records` as rows."""
+"""``summary.csv``, ``tests.csv`` and ``convergence.csv``: the records of
+:mod:`fourbar.experiments.report.records` as rows."""
 
 from __future__ import annotations
 
 import csv
 import io
 
-from .records import StudyAnalysis
+import numpy as np
+
+from .figures import convergence_curves
+from .records import BALANCED_REDUCTION, HYPERVOLUME, StudyAnalysis
 
 
 def _csv(header, rows) -> str:
@@ -75,3 +79,30 @@ def render_tests_csv(study: StudyAnalysis) -> str:
             for c in case.comparisons
         ),
     )
+
+
+#: Points of convergence.csv's evaluation grid: every 1 % of the budget, 0 included.
+CONVERGENCE_POINTS = 101
+
+
+def render_convergence_csv(study: StudyAnalysis) -> str:
+    """``convergence.csv``, long format: one row per case, algorithm, seed and point of one
+    evaluation grid shared by every algorithm (0, 1 %, ..., 100 % of the budget, rounded
+    to whole evaluations), so that curves compare at equal cost: the archive's hypervolume
+    and the best balanced reduction % so far, each the last checkpoint's value at or before
+    the point (empty before the first: an algorithm's own checkpoints differ, by generation)."""
+    grid = np.round(np.linspace(0, study.budget, CONVERGENCE_POINTS))
+
+    def cell(v):
+        return "" if not np.isfinite(v) else repr(float(v))
+
+    rows = []
+    for case in study.cases:
+        for g in case.groups:
+            curves = convergence_curves(g, grid)
+            for k, r in enumerate(g.runs):
+                hv, bal = curves[HYPERVOLUME][k], curves[BALANCED_REDUCTION][k]
+                rows += [
+                    [case.case, g.algorithm, r["seed"], int(e), cell(h), cell(b)] for e, h, b in zip(grid, hv, bal)
+                ]
+    return _csv(["case", "algorithm", "seed", "evaluations", "hypervolume", "best_balanced_reduction_percent"], rows)
